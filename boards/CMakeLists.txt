@@ -1,0 +1,1 @@
+# boards: filled by the HAL and boards issues

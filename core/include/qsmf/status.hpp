@@ -1,0 +1,31 @@
+#pragma once
+// Status: what setup returns. Only setup can fail; the per-sample step never fails, it degrades
+// safely (a rejected sample is counted and the output holds), as CMSIS-DSP's arm_status does.
+#include <stdint.h>
+
+namespace qsmf {
+
+enum class Status : uint8_t {
+  ok = 0,
+  bad_F,          // F <= 0 or not finite
+  bad_alpha,      // alpha < 1 or not finite
+  bad_T,          // T <= 0 or not finite
+  bad_range,      // F*T*T underflows to 0, or F*T*T, alpha*F*T*T or 1/T is not finite
+  fixed_overflow, // fixed point: alpha*c or 1/T does not fit the internal format
+  fixed_resolution, // fixed point: c = F*T^2 rounds to fewer than 16 LSBs; add guard bits
+};
+
+constexpr const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::bad_F: return "F must be finite and > 0";
+    case Status::bad_alpha: return "alpha must be finite and >= 1";
+    case Status::bad_T: return "T must be finite and > 0";
+    case Status::bad_range: return "F*T^2 (or alpha*F*T^2, 1/T) is not a finite non-zero number";
+    case Status::fixed_overflow: return "alpha*F*T^2 or 1/T does not fit the fixed-point format";
+    case Status::fixed_resolution: return "F*T^2 is below 16 LSB of the fixed-point format: use more guard bits";
+  }
+  return "unknown status";
+}
+
+}  // namespace qsmf

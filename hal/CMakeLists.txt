@@ -1,0 +1,1 @@
+# hal: filled by the HAL issue

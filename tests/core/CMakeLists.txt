@@ -1,0 +1,1 @@
+# core tests: see issue 2

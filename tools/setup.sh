@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs everything qsmf needs on a Debian 12 machine (run as root). Idempotent: it installs
+# only what is missing, so running it before every build costs a few dpkg queries.
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ clang libclang-rt-14-dev      # host toolchains (clang for libFuzzer)
+  libgtest-dev libgmock-dev libbenchmark-dev          # tests and benchmarks
+  valgrind                                            # callgrind: deterministic instruction counts
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # firmware
+  qemu-system-arm                                     # runs the firmware (mps2-an385/an386)
+  user-mode-linux kmod iproute2 can-utils             # a real vcan0 where the host kernel has no CAN
+  python3 python3-numpy python3-scipy python3-matplotlib python3-can python3-canmatrix  # references, plots, DBC
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup: missing packages: ${missing[*]}; run this script as root (or sudo) to install them" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} packages present"
+fi
