@@ -13,6 +13,9 @@ enum class Status : uint8_t {
   bad_range,      // F*T*T underflows to 0, or F*T*T, alpha*F*T*T or 1/T is not finite
   fixed_overflow, // fixed point: alpha*c or 1/T does not fit the internal format
   fixed_resolution, // fixed point: c = F*T^2 rounds to fewer than 16 LSBs; add guard bits
+  bad_cutoff,     // comparators: a cutoff frequency <= 0, not finite, or at/above Nyquist (1/2T)
+  bad_window,     // median: window N even, 0, or above the capacity template parameter
+  bad_param,      // comparators: another parameter out of its domain (e.g. 1-euro beta < 0)
 };
 
 constexpr const char* to_string(Status s) {
@@ -24,6 +27,9 @@ constexpr const char* to_string(Status s) {
     case Status::bad_range: return "F*T^2 (or alpha*F*T^2, 1/T) is not a finite non-zero number";
     case Status::fixed_overflow: return "alpha*F*T^2 or 1/T does not fit the fixed-point format";
     case Status::fixed_resolution: return "F*T^2 is below 16 LSB of the fixed-point format: use more guard bits";
+    case Status::bad_cutoff: return "cutoff must be finite, > 0 and below the Nyquist frequency 1/(2T)";
+    case Status::bad_window: return "median window must be odd, >= 1 and at most the capacity";
+    case Status::bad_param: return "a comparator parameter is out of its domain";
   }
   return "unknown status";
 }

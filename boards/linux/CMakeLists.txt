@@ -1,0 +1,1 @@
+# boards/linux: qsmf-node

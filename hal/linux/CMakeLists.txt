@@ -1,0 +1,1 @@
+# hal/linux: SocketCAN backend
