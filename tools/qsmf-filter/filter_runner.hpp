@@ -1,0 +1,25 @@
+#pragma once
+// One filter of the user's choice (kind x number type) behind one interface: text in, text out.
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "options.hpp"
+
+namespace qsmf_filter {
+
+class Runner {
+ public:
+  virtual ~Runner() = default;
+  // Filters the sample written in `token` (trimmed) and appends "x1<sep>x2" to out. Returns false,
+  // appending nothing and leaving the filter as it was, if the token is not a number.
+  virtual bool step(std::string_view token, char sep, std::string& out) = 0;
+  // What standard error should hear at the end (rejected, clamped, saturated samples); may be empty.
+  virtual std::string summary() const = 0;
+};
+
+// Builds the filter the options describe. Throws UsageError naming the option and the reason
+// (the core's validate() status) when the parameters do not make a valid filter.
+std::unique_ptr<Runner> make_runner(const Options& options);
+
+}  // namespace qsmf_filter

@@ -1,0 +1,239 @@
+#include "options.hpp"
+
+#include <cstddef>
+#include <string_view>
+
+#include "number_text.hpp"
+
+namespace qsmf_filter {
+
+const char* name(FilterKind k) {
+  switch (k) {
+    case FilterKind::qsmf: return "qsmf";
+    case FilterKind::esds_be: return "esds-be";
+    case FilterKind::esds_euler: return "esds-euler";
+    case FilterKind::butterworth: return "butterworth";
+    case FilterKind::median: return "median";
+    case FilterKind::one_euro: return "one-euro";
+  }
+  return "?";
+}
+
+const char* name(SampleType t) {
+  switch (t) {
+    case SampleType::f64: return "double";
+    case SampleType::f32: return "float";
+    case SampleType::q16_16: return "q16_16";
+    case SampleType::q8_24: return "q8_24";
+    case SampleType::q24_8: return "q24_8";
+  }
+  return "?";
+}
+
+namespace {
+
+using std::string_view;
+
+FilterKind parse_filter(string_view v) {
+  for (FilterKind k : {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler,
+                       FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
+    if (v == name(k)) return k;
+  throw UsageError("--filter: unknown filter '" + std::string(v) +
+                   "' (choose qsmf, esds-be, esds-euler, butterworth, median or one-euro)");
+}
+
+SampleType parse_type(string_view v) {
+  for (SampleType t : {SampleType::f64, SampleType::f32, SampleType::q16_16, SampleType::q8_24,
+                       SampleType::q24_8})
+    if (v == name(t)) return t;
+  throw UsageError("--type: unknown type '" + std::string(v) +
+                   "' (choose double, float, q16_16, q8_24 or q24_8)");
+}
+
+void set_number(Number& n, string_view option, string_view v) {
+  if (n.given) throw UsageError(std::string(option) + " is given twice");
+  const auto x = parse_double(v);
+  if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
+  n.given = true;
+  n.text = std::string(v);
+  n.value = *x;
+}
+
+long long parse_count(string_view option, string_view v) {
+  if (v.empty() || v.size() > 9) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a whole number from 1 to 999999999");
+  long long n = 0;
+  for (char ch : v) {
+    if (ch < '0' || ch > '9')
+      throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a whole number from 1 to 999999999");
+    n = n * 10 + (ch - '0');
+  }
+  return n;
+}
+
+// Options that configure one filter only, with the filters they belong to.
+void check_applies(const Options& o) {
+  auto refuse = [&](bool given, const char* option, const char* belongs_to) {
+    if (given)
+      throw UsageError(std::string(option) + " does not apply to --filter " + name(o.filter) +
+                       " (it is for " + belongs_to + ")");
+  };
+  const FilterKind k = o.filter;
+  const bool sliding = k == FilterKind::qsmf || k == FilterKind::esds_be || k == FilterKind::esds_euler;
+  refuse(!sliding && o.F.given, "--F", "qsmf, esds-be and esds-euler");
+  refuse(!(k == FilterKind::qsmf || k == FilterKind::esds_euler) && o.alpha.given, "--alpha",
+         k == FilterKind::esds_be ? "qsmf and esds-euler; esds-be is alpha = 1" : "qsmf and esds-euler");
+  refuse(k != FilterKind::butterworth && o.cutoff.given, "--cutoff", "butterworth");
+  refuse(k != FilterKind::median && o.window.has_value(), "--window", "median");
+  refuse(k != FilterKind::one_euro && o.min_cutoff.given, "--min-cutoff", "one-euro");
+  refuse(k != FilterKind::one_euro && o.beta.given, "--beta", "one-euro");
+  refuse(k != FilterKind::one_euro && o.d_cutoff.given, "--d-cutoff", "one-euro");
+
+  auto need = [&](bool given, const char* option) {
+    if (!given) throw UsageError(std::string("--filter ") + name(k) + " needs " + option);
+  };
+  need(o.T.given, "--T (the sampling period in s)");
+  if (sliding) need(o.F.given, "--F (the acceleration bound, input units per s^2)");
+  if (k == FilterKind::qsmf) need(o.alpha.given, "--alpha (>= 1)");
+  if (k == FilterKind::butterworth) need(o.cutoff.given, "--cutoff (Hz)");
+  if (k == FilterKind::median) need(o.window.has_value(), "--window (an odd number of samples)");
+  if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
+  if (o.column && !o.csv) throw UsageError("--column needs --csv");
+  if (o.header && !o.csv) throw UsageError("--header needs --csv");
+}
+
+}  // namespace
+
+Options parse_options(int argc, const char* const* argv) {
+  Options o;
+  bool filter_given = false, type_given = false, csv_given = false, header_given = false;
+  for (int i = 1; i < argc; ++i) {
+    string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      o.help = true;
+      return o;
+    }
+    if (arg.size() < 3 || arg.substr(0, 2) != "--")
+      throw UsageError("unexpected argument '" + std::string(arg) +
+                       "' (the input is read from standard input; see --help)");
+    // --name value or --name=value
+    string_view opt = arg;
+    std::optional<string_view> inline_value;
+    if (const std::size_t eq = arg.find('='); eq != string_view::npos) {
+      opt = arg.substr(0, eq);
+      inline_value = arg.substr(eq + 1);
+    }
+    const std::string option(opt);
+    auto flag = [&](bool& seen, bool& target) {
+      if (inline_value) throw UsageError(option + " takes no value");
+      if (seen) throw UsageError(option + " is given twice");
+      seen = true;
+      target = true;
+    };
+    auto value = [&]() -> string_view {
+      if (inline_value) return *inline_value;
+      if (i + 1 >= argc) throw UsageError(option + " needs a value");
+      return argv[++i];
+    };
+    if (opt == "--csv") flag(csv_given, o.csv);
+    else if (opt == "--header") flag(header_given, o.header);
+    else if (opt == "--F") set_number(o.F, opt, value());
+    else if (opt == "--alpha") set_number(o.alpha, opt, value());
+    else if (opt == "--T") set_number(o.T, opt, value());
+    else if (opt == "--x0") set_number(o.x0, opt, value());
+    else if (opt == "--v0") set_number(o.v0, opt, value());
+    else if (opt == "--cutoff") set_number(o.cutoff, opt, value());
+    else if (opt == "--min-cutoff") set_number(o.min_cutoff, opt, value());
+    else if (opt == "--beta") set_number(o.beta, opt, value());
+    else if (opt == "--d-cutoff") set_number(o.d_cutoff, opt, value());
+    else if (opt == "--window") {
+      if (o.window) throw UsageError("--window is given twice");
+      o.window = parse_count(opt, value());
+    } else if (opt == "--filter") {
+      if (filter_given) throw UsageError("--filter is given twice");
+      filter_given = true;
+      o.filter = parse_filter(value());
+    } else if (opt == "--type") {
+      if (type_given) throw UsageError("--type is given twice");
+      type_given = true;
+      o.type = parse_type(value());
+    } else if (opt == "--column") {
+      if (o.column) throw UsageError("--column is given twice");
+      const string_view v = value();
+      if (v.empty()) throw UsageError("--column needs a value");
+      o.column = std::string(v);
+    } else {
+      throw UsageError("unknown option '" + option + "' (see --help)");
+    }
+  }
+  check_applies(o);
+  return o;
+}
+
+const char* const help_text = R"(qsmf-filter: filter a signal, one sample per line, with the realtime quadratic sliding mode
+filter (Jin, Kikuuwe and Yamamoto, algorithm (21)) or one of its comparators.
+
+Usage:
+  qsmf-filter --F F --alpha ALPHA --T T [options] < input > output
+  qsmf-filter --filter esds-be --F F --T T [options] < input > output
+  qsmf-filter --filter butterworth --cutoff HZ --T T [options] < input > output
+  qsmf-filter --filter median --window N --T T [options] < input > output
+  qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
+
+Input: one number per line on standard input (surrounding spaces and tabs are ignored, blank
+lines are skipped). "nan" and "inf" are read as numbers and refused by the filter: the output
+holds its last value, and a summary "N samples rejected" goes to standard error at the end.
+Anything else that is not a whole number ("abc", "1.2.3", "5 6") stops the program with the
+line number and exit status 2. Numbers are read in the "C" locale ('.' is the decimal point).
+
+Output: one line "x1 x2" per input sample: x1 the filtered value, x2 its filtered derivative
+(per second), printed so that reading them back gives the same bits: %.17g for double, %.9g for
+float, and for the fixed-point types the exact decimal value of the raw sample.
+
+Filter:
+  --filter NAME     qsmf (default): algorithm (21), needs --F, --alpha, --T
+                    esds-be: (21) with alpha = 1, i.e. algorithm (22); needs --F, --T
+                    esds-euler: ESDS (1) integrated with forward Euler (the chattering baseline);
+                                needs --F, --T (and --alpha as for qsmf if given)
+                    butterworth: 2nd-order Butterworth low-pass; needs --cutoff, --T
+                    median: causal running median over the last N samples; needs --window, --T
+                    one-euro: the 1-euro filter (Casiez et al. 2012); needs --T
+  --F F             acceleration bound of the sliding mode, input units per s^2, > 0
+  --alpha ALPHA     gain on the attracting side of the sliding surface, >= 1
+  --T T             sampling period in s, > 0
+  --cutoff HZ       butterworth cutoff frequency in Hz, below the Nyquist frequency 1/(2T)
+  --window N        median window, odd, >= 1
+  --min-cutoff HZ   one-euro minimum cutoff in Hz (default 1)
+  --beta B          one-euro speed coefficient, >= 0 (default 0)
+  --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
+  --type TYPE       number type of the filter: double (default), float, or the fixed-point
+                    formats q16_16, q8_24, q24_8 (Q<bits, fraction bits>: samples are
+                    rounded to the format and saturate at its range; a summary of clamped
+                    samples and saturated steps goes to standard error)
+
+Initial state:
+  (default)         the filter starts at the first sample the filter accepts, with zero
+                    derivative (reset(u0)); that sample's output is (u0, 0)
+  --x0 X [--v0 V]   the filter starts at x1 = X, x2 = V (V defaults to 0) before the first
+                    sample; --x0 0 --v0 0 starts at rest at zero, as in the paper
+
+CSV input:
+  --csv             the input is comma-separated; the output is "x1,x2" per line
+  --column N        the column to filter, counted from 1 (default 1)
+  --column NAME     the column whose header is NAME: the first line is the header, and the
+                    output starts with the header line "x1,x2"
+  --header          with a numbered column: the first line is a header; skip it (and print
+                    the header "x1,x2")
+
+  --help, -h        this text
+
+Options take their value as "--F 200" or "--F=200"; each may be given once.
+
+Exit status: 0 on success (also when samples were rejected, see the summary on standard error),
+2 for a bad option, an invalid parameter or a line that is not a number, 1 if writing the
+output failed.
+
+Example (the README's first command; a noisy step with impulses):
+  qsmf-filter --F 200 --alpha 4 --T 0.001 < tools/qsmf-filter/example.txt
+)";
+
+}  // namespace qsmf_filter
