@@ -1,0 +1,99 @@
+#pragma once
+// qsmf::OneEuro<R>, R = float or double: the 1-euro filter of Casiez, Roussel and Vogel ("1 EUR
+// Filter: A Simple Speed-based Low-pass Filter for Noisy Input in Interactive Systems", CHI 2012),
+// an exponential smoother whose cutoff rises with the estimated speed: little lag when the
+// signal moves, strong smoothing when it rests. Widely used for noisy realtime input.
+//
+// With a fixed period T, per step (the paper's algorithm, in this order):
+//   dx   = (u - x(k-1)) / T                          raw derivative from the previous output
+//   dx^  = dx^(k-1) + alpha(d_cutoff) (dx - dx^(k-1))     its low-pass: the derivative estimate
+//   fc   = min_cutoff + beta |dx^|
+//   x(k) = x(k-1) + alpha(fc) (u - x(k-1))           the output
+// with alpha(f) = 1 / (1 + tau / T), tau = 1 / (2 pi f), computed as r / (1 + r), r = 2 pi T f:
+// one division per step and no libm (an infinite fc gives alpha = 1, never NaN).
+// The paper's first sample (x = u, dx = 0) is reset(u0); a constructed filter starts at rest at 0.
+#include "qsmf/detail/float_ops.hpp"
+#include "qsmf/detail/setup_math.hpp"
+#include "qsmf/filter.hpp"
+#include "qsmf/status.hpp"
+
+namespace qsmf {
+
+template <class R> struct OneEuroParams {
+  static_assert(detail::is_floating<R>, "qsmf::OneEuroParams<R>: R must be float or double");
+  R min_cutoff;  // Hz, the cutoff at rest, 0 < min_cutoff < 1/(2T)
+  R beta;        // s (cutoff Hz per unit/s of speed), >= 0; 0 makes it a plain exponential smoother
+  R d_cutoff;    // Hz, the cutoff of the derivative's smoother, 0 < d_cutoff < 1/(2T)
+  R T;           // sampling period in s
+};
+
+template <class R> constexpr Status validate(const OneEuroParams<R>& p) {
+  using detail::float_limits;
+  if (!(p.T > R(0) && p.T <= float_limits<R>::max)) return Status::bad_T;
+  const R nyquist = R(0.5) / p.T;
+  if (!(p.min_cutoff > R(0) && p.min_cutoff < nyquist)) return Status::bad_cutoff;
+  if (!(p.d_cutoff > R(0) && p.d_cutoff < nyquist)) return Status::bad_cutoff;
+  if (!(p.beta >= R(0) && p.beta <= float_limits<R>::max)) return Status::bad_param;
+  if (!(R(1) / p.T <= float_limits<R>::max)) return Status::bad_T;
+  return Status::ok;
+}
+
+template <class R> class OneEuro {
+  static_assert(detail::is_floating<R>, "qsmf::OneEuro<R>: R must be float or double");
+
+ public:
+  // Starts at rest at zero. Params must pass validate().
+  constexpr explicit OneEuro(const OneEuroParams<R>& p)
+      : min_cutoff_(p.min_cutoff), beta_(p.beta), inv_T_(R(1) / p.T),
+        two_pi_T_(R(2.0 * detail::pi) * p.T), alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)) {}
+
+  constexpr R step(R u) {
+    if (!detail::within(u, max_sample<R>)) {  // NaN, +-Inf or beyond max/4: hold, count
+      if (rejected_ != 0xFFFFFFFFu) ++rejected_;
+      return x_;
+    }
+    const R diff = u - x_;  // |diff| <= max/2: finite
+    R dx = diff * inv_T_;
+    // A huge sample with a small T can overflow dx; clamp it so that dx^ stays finite (a convex
+    // combination of finite values) and the next difference cannot become Inf - Inf.
+    if (!detail::within(dx, max_sample<R>)) {
+      dx = dx > R(0) ? max_sample<R> : -max_sample<R>;
+      if (saturated_ != 0xFFFFFFFFu) ++saturated_;
+    }
+    dx_ = dx_ + alpha_d_ * (dx - dx_);
+    const R fc = min_cutoff_ + beta_ * detail::abs(dx_);
+    x_ = x_ + alpha_of(two_pi_T_ * fc) * diff;
+    return x_;
+  }
+
+  constexpr R value() const { return x_; }
+  constexpr R derivative() const { return dx_; }  // dx^, the filter's smoothed derivative
+  constexpr uint32_t rejected() const { return rejected_; }
+  constexpr uint32_t saturated() const { return saturated_; }  // steps in which dx was clamped
+
+  // Sets the output and the derivative estimate; invalid values become 0. reset(u0) is the
+  // paper's first sample (x = u0, dx^ = 0).
+  constexpr void reset(R x1, R x2) {
+    x_ = detail::within(x1, max_sample<R>) ? x1 : R(0);
+    dx_ = detail::within(x2, max_sample<R>) ? x2 : R(0);
+  }
+  constexpr void reset(R u0) { reset(u0, R(0)); }
+
+ private:
+  // alpha = 1 / (1 + tau/T) with tau = 1/(2 pi f) is r / (1 + r), r = 2 pi T f (exact to
+  // rounding for small r, where 1 - 1/(1 + r) would cancel); a huge r (fc near Inf) gives 1
+  // instead of Inf/Inf.
+  static constexpr R alpha_of(R r) { return r < R(1e30) ? r / (R(1) + r) : R(1); }
+
+  R min_cutoff_;
+  R beta_;
+  R inv_T_;
+  R two_pi_T_;
+  R alpha_d_;
+  R x_ = R(0);
+  R dx_ = R(0);
+  uint32_t rejected_ = 0;
+  uint32_t saturated_ = 0;
+};
+
+}  // namespace qsmf
