@@ -1,5 +1,21 @@
 # hal: CAN frame type, sensor codecs and the wire protocol (freestanding), and hal/linux, the
 # SocketCAN backend (host only).
+
+# qsmf::hal: header-only and freestanding like the core (only <stdint.h>/<stddef.h>; no
+# libstdc++ header, no heap, no exceptions). tests/hal/freestanding proves it header by header.
+add_library(qsmf_hal INTERFACE)
+add_library(qsmf::hal ALIAS qsmf_hal)
+target_include_directories(qsmf_hal INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qsmf_hal INTERFACE qsmf::core)
+target_compile_features(qsmf_hal INTERFACE cxx_std_20)
+
 if(QSMF_HOST)
+  # qsmf::hal_host: the candump log reader/writer (hosted C++).
+  add_library(qsmf_hal_host STATIC src/candump_log.cpp)
+  add_library(qsmf::hal_host ALIAS qsmf_hal_host)
+  target_link_libraries(qsmf_hal_host PUBLIC qsmf::hal PRIVATE qsmf::warnings)
+
   add_subdirectory(linux)
 endif()
