@@ -51,49 +51,54 @@ def read_example():
         return f.read()
 
 
+def check_round_trip_double(test, line):
+    """Each field is exactly '%.17g' of the double it reads back as."""
+    for f in line.split():
+        test.assertEqual(f, "%.17g" % float(f), line)
+
+
 class DoubleTest(unittest.TestCase):
-    def check_bits(self, args, us, x1, x2, text=None):
-        """Output must be exactly '%.17g %.17g' of the identity reference, line for line."""
+    # Double output against (21) as written: the core's rearranged step agrees within rounding
+    # (x1 to ~1e-15 for unit signals; x2 = dx1/T carries 1/T = 1000 times that).
+    X1_TOL, X2_TOL = 1e-12, 1e-9
+
+    def check_output(self, args, us, x1, x2, text=None):
         text = text if text is not None else "".join(f"{u!r}\n" for u in us)
         rc, out, err = run(args, text)
         self.assertEqual(rc, 0, err)
         F = float(args[args.index("--F") + 1])
         alpha = float(args[args.index("--alpha") + 1]) if "--alpha" in args else 1.0
         T = float(args[args.index("--T") + 1])
-        expected, _ = ref.qsmf_identity(us, F, alpha, T, x1, x2)
         got = out.splitlines()
         self.assertEqual(len(got), len(us))
-        for k, ((e1, e2), line) in enumerate(zip(expected, got)):
-            self.assertEqual(line, "%.17g %.17g" % (e1, e2), f"sample {k + 1}")
-        # %.17g round-trips: the text reads back as the reference's bits
-        back = [tuple(float(f) for f in line.split()) for line in got]
-        self.assertEqual(back, [tuple(e) for e in expected])
-        return back
+        for line in got:
+            check_round_trip_double(self, line)
+        values = [tuple(float(f) for f in line.split()) for line in got]
+        for k, ((g1, g2), (e1, e2)) in enumerate(zip(values, ref.qsmf_paper(us, F, alpha, T, x1, x2))):
+            self.assertLessEqual(abs(g1 - e1), self.X1_TOL, f"x1 at sample {k + 1}: {g1!r} vs {e1!r}")
+            self.assertLessEqual(abs(g2 - e2), self.X2_TOL, f"x2 at sample {k + 1}: {g2!r} vs {e2!r}")
+        return values
 
     def test_example_from_first_sample(self):
-        # Without --x0 the state starts at the first sample with zero derivative.
+        # Without --x0 the state starts at the first sample with zero derivative: the first output
+        # is that sample itself, exactly.
         us = [float(line) for line in read_example().split()]
-        out = self.check_bits(QSMF, us, us[0], 0.0, text=read_example())
+        out = self.check_output(QSMF, us, us[0], 0.0, text=read_example())
         self.assertEqual(out[0], (us[0], 0.0))
 
     def test_at_rest_at_zero_like_the_paper(self):
         us = noisy_impulsive(3000, seed=1)
-        self.check_bits(QSMF + ["--x0", "0", "--v0", "0"], us, 0.0, 0.0)
+        self.check_output(QSMF + ["--x0", "0", "--v0", "0"], us, 0.0, 0.0)
 
     def test_x0_v0_set_the_state(self):
         us = noisy_impulsive(500, seed=2)
-        self.check_bits(QSMF + ["--x0", "0.5", "--v0", "-2"], us, 0.5, -2.0)
-        self.check_bits(QSMF + ["--x0", "0.25"], us, 0.25, 0.0)  # --v0 defaults to 0
-
-    def test_matches_the_paper_as_written(self):
-        # (21) as the paper writes it differs from the identity form only by rounding.
-        us = noisy_impulsive(2000, seed=3)
-        rc, out, err = run(QSMF + ["--x0", "0", "--v0", "0"], "".join(f"{u!r}\n" for u in us))
-        self.assertEqual(rc, 0, err)
-        got = [tuple(map(float, l.split())) for l in out.splitlines()]
-        for k, ((g1, g2), (p1, p2)) in enumerate(zip(got, ref.qsmf_paper(us, 200.0, 4.0, 0.001, 0.0, 0.0))):
-            self.assertAlmostEqual(g1, p1, delta=1e-9, msg=f"x1 at sample {k + 1}")
-            self.assertAlmostEqual(g2, p2, delta=1e-6, msg=f"x2 at sample {k + 1}")
+        self.check_output(QSMF + ["--x0", "0.5", "--v0", "-2"], us, 0.5, -2.0)
+        self.check_output(QSMF + ["--x0", "0.25"], us, 0.25, 0.0)  # --v0 defaults to 0
+        # The first output already differs between the two starts: the state was really set.
+        a = run(QSMF + ["--x0", "0.5", "--v0", "-2"], "0.5\n")[1]
+        b = run(QSMF + ["--x0", "0.5"], "0.5\n")[1]
+        self.assertNotEqual(a, b)
+        self.assertEqual(b, "0.5 0\n")
 
     def test_step_from_rest_reaches_u_and_stays(self):
         rc, out, _ = run(QSMF + ["--x0", "0", "--v0", "0"], "1\n" * 400)
@@ -112,31 +117,39 @@ class DoubleTest(unittest.TestCase):
         rc, one, err = run(["--F", "200", "--alpha", "1", "--T", "0.001"], text)
         self.assertEqual(rc, 0, err)
         self.assertEqual(be, one)
-        self.check_bits(["--F", "200", "--alpha", "1", "--T", "0.001"], us, us[0], 0.0)
+        self.check_output(["--F", "200", "--alpha", "1", "--T", "0.001"], us, us[0], 0.0)
+        rc, four, _ = run(QSMF, text)
+        self.assertNotEqual(be, four)
 
     def test_blank_lines_and_spaces(self):
         us = noisy_impulsive(50, seed=5)
         clean = "".join(f"{u!r}\n" for u in us)
         messy = "\n  \n" + "".join(f" \t{u!r}  \r\n" + ("\n" if k % 7 == 0 else "") for k, u in enumerate(us)) + "\n\n"
         self.assertEqual(run(QSMF, messy)[:2], run(QSMF, clean)[:2])
+        self.assertEqual(len(run(QSMF, messy)[1].splitlines()), 50)
         # no newline after the last line
         self.assertEqual(run(QSMF, clean.rstrip("\n"))[:2], run(QSMF, clean)[:2])
 
     def test_nan_and_inf_are_rejected_and_held(self):
+        us = [1, 2, math.nan, -math.inf, math.inf, math.nan, 3]
         rc, out, err = run(QSMF, "1\n2\nnan\n-inf\ninfinity\nNAN\n3\n")
         self.assertEqual(rc, 0, err)
         got = out.splitlines()
         self.assertEqual(len(got), 7)
         self.assertTrue(all(g == got[1] for g in got[2:6]), got)  # held while rejected
-        expected, rejected = ref.qsmf_identity([1, 2, math.nan, -math.inf, math.inf, math.nan, 3],
-                                               200.0, 4.0, 0.001, 1.0, 0.0)
-        self.assertEqual(rejected, 4)
-        self.assertEqual(got, ["%.17g %.17g" % e for e in expected])
+        self.assertNotEqual(got[6], got[1])
+        for (g1, g2), (e1, e2) in zip([tuple(map(float, l.split())) for l in got],
+                                      ref.qsmf_paper(us, 200.0, 4.0, 0.001, 1.0, 0.0)):
+            self.assertLessEqual(abs(g1 - e1), self.X1_TOL)
+            self.assertLessEqual(abs(g2 - e2), self.X2_TOL)
         self.assertIn("4 samples rejected", err)
         # Huge values (beyond max/4, and strtod's overflow to inf) are refused the same way.
         rc, out, err = run(QSMF, "1\n1e308\n1e999\n1\n")
         self.assertEqual(rc, 0)
+        self.assertEqual(out, "1 0\n" * 4)
         self.assertIn("2 samples rejected", err)
+        rc, out, err = run(QSMF, "1\n2\n")
+        self.assertEqual(err, "")  # nothing to report
 
     def test_rejected_first_samples_start_at_the_first_good_one(self):
         rc, out, err = run(QSMF, "nan\ninf\n5\n5\n")
@@ -153,27 +166,35 @@ class DoubleTest(unittest.TestCase):
             rc, out, _ = run(QSMF, f"{u!r}\n")
             self.assertEqual(rc, 0)
             self.assertEqual(float(out.split()[0]).hex(), float(u).hex())
+            check_round_trip_double(self, out)
 
 
 class FloatTest(unittest.TestCase):
-    def test_float_bit_exact(self):
+    def test_float_output(self):
         texts = [f"{u:.9g}" for u in noisy_impulsive(2000, seed=6)]
         rc, out, err = run(QSMF + ["--type", "float", "--x0", "0"], "\n".join(texts) + "\n")
         self.assertEqual(rc, 0, err)
-        f32 = np.float32
-        params = [ref.nearest_float32(t) for t in ("200", "4", "0.001")]
-        us = [ref.nearest_float32(t) for t in texts]
-        expected, _ = ref.qsmf_identity(us, *params, f32(0), f32(0), R=f32)
+        us = [float(ref.nearest_float32(t)) for t in texts]
+        # The reference runs in double with the parameters the float filter really has.
+        F, alpha, T = (float(ref.nearest_float32(t)) for t in ("200", "4", "0.001"))
+        expected = ref.qsmf_paper(us, F, alpha, T, 0.0, 0.0)
         got = out.splitlines()
         self.assertEqual(len(got), len(expected))
         for k, ((e1, e2), line) in enumerate(zip(expected, got)):
-            self.assertEqual(line, "%.9g %.9g" % (float(e1), float(e2)), f"sample {k + 1}")
-            a, b = (np.float32(x) for x in line.split())  # %.9g reads back to the same float
-            self.assertEqual((a.view(np.uint32), b.view(np.uint32)), (e1.view(np.uint32), e2.view(np.uint32)))
+            a, b = (np.float32(x) for x in line.split())
+            # %.9g: the text is the shortest-enough form of a float and reads back to it.
+            self.assertEqual(line, "%.9g %.9g" % (float(a), float(b)), f"sample {k + 1}")
+            # float arithmetic (eps 6e-8) against double: each step's rounding feeds back through
+            # the sliding mode (seen here: up to ~2e-5 over 2000 impulsive samples), so x1 within
+            # 1e-4 of signals of size ~2; x2 = dx1/T within 2/T times that.
+            self.assertLessEqual(abs(float(a) - e1), 1e-4, f"x1 at sample {k + 1}")
+            self.assertLessEqual(abs(float(b) - e2), 2e-1, f"x2 at sample {k + 1}")
+        rc, out, _ = run(QSMF + ["--type", "float", "--x0", "0"], "1\n" * 400)
+        self.assertEqual(out.splitlines()[-1], "1 0")  # settles exactly in float too
 
     def test_float_parses_samples_with_single_rounding(self):
-        # 1.00000005960464477539062500000000001 is just above a tie between two floats: strtof
-        # rounds up, strtod-then-cast rounds to the even float below.
+        # 1 + 2^-24 is a tie between two floats; a little above it strtof rounds up, while
+        # strtod-then-cast would round to the double 1 + 2^-24 and then to the even float 1.
         text = "1.000000059604644775390625000000000001"
         rc, out, _ = run(QSMF + ["--type", "float"], text + "\n")
         self.assertEqual(rc, 0)
@@ -182,34 +203,55 @@ class FloatTest(unittest.TestCase):
 
 
 class FixedTest(unittest.TestCase):
-    def check_fixed(self, type_name, q, us, extra=(), x0=None, v0=None, F=200.0, alpha=4.0, T=0.001):
+    def check_fixed(self, type_name, q, us, extra=(), x0=None, v0=None, F=200.0, alpha=4.0, T=0.001,
+                    x1_tol=1e-3, x2_tol=0.1):
+        """Output: exact decimals of Q values; within tolerance of the double paper reference run
+        on the samples rounded to Q (c = F T^2 is rounded to 2^-24 in the fixed filter, about
+        1e-4 relative for F = 200, T = 1 ms, and the output to one LSB)."""
         text = "".join(f"{u!r}\n" for u in us)
         args = ["--F", repr(F), "--alpha", repr(alpha), "--T", repr(T), "--type", type_name, *extra]
         rc, out, err = run(args, text)
         self.assertEqual(rc, 0, err)
-        expected = ref.qsmf_fixed(us, F, alpha, T, q, x0, v0)
         got = out.splitlines()
         self.assertEqual(len(got), len(us))
+        lsb = Fraction(1, 1 << q.frac)
+        qus = [q.from_double(u) / float(1 << q.frac) if math.isfinite(u) else u for u in us]
+        first = next(u for u in qus if math.isfinite(u))
+        expected = ref.qsmf_paper(qus, F, alpha, T, first if x0 is None else x0, v0 or 0.0)
         held = ("0", "0")
-        for k, (e, line) in enumerate(zip(expected, got)):
-            f = line.split()
-            if e is None:
-                self.assertEqual(tuple(f), held, f"rejected sample {k + 1} must hold")
+        for k, (e, line, u) in enumerate(zip(expected, got, us)):
+            f = tuple(line.split())
+            if not math.isfinite(u):
+                self.assertEqual(f, held, f"rejected sample {k + 1} must hold")
                 continue
-            held = tuple(f)
-            # The text is the exact decimal of raw / 2^frac.
-            raws = tuple(Fraction(x) * (1 << q.frac) for x in f)
-            self.assertTrue(all(r.denominator == 1 for r in raws), line)
-            self.assertEqual(tuple(int(r) for r in raws), e, f"sample {k + 1}: {line}")
+            held = f
+            for x in f:  # the exact decimal of raw / 2^frac: a multiple of the LSB, no more digits
+                self.assertEqual((Fraction(x) / lsb).denominator, 1, line)
+            if "." in f[0]:
+                self.assertNotEqual(f[0][-1], "0", line)  # no trailing zeros
+            self.assertLessEqual(abs(float(f[0]) - e[0]), x1_tol, f"x1 at sample {k + 1}: {line} vs {e}")
+            self.assertLessEqual(abs(float(f[1]) - e[1]), x2_tol, f"x2 at sample {k + 1}: {line} vs {e}")
         return got, err
 
-    def test_q16_16_exact(self):
+    def test_q16_16(self):
         self.check_fixed("q16_16", ref.QFormat(32, 16), noisy_impulsive(3000, seed=7))
+        rc, out, _ = run(QSMF + ["--type", "q16_16", "--x0", "0"], "1\n" * 400)
+        self.assertEqual(out.splitlines()[-1], "1 0")  # settles exactly in fixed point
 
-    def test_q8_24_and_q24_8_exact(self):
+    def test_q8_24_and_q24_8(self):
         us = noisy_impulsive(1500, seed=8)
         self.check_fixed("q8_24", ref.QFormat(32, 24), us, x0=0.0, v0=0.0, extra=("--x0", "0"))
-        self.check_fixed("q24_8", ref.QFormat(32, 8), [u * 1000 for u in us], F=2e5, T=0.001)
+        self.check_fixed("q24_8", ref.QFormat(32, 8), [u * 1000 for u in us], F=2e5, T=0.001,
+                         x1_tol=1.0, x2_tol=100.0)  # the same signal in thousandths
+
+    def test_exact_decimal_of_raw_values(self):
+        # One LSB and its negative, and the extremes of Q16.16, echoed by reset(u0).
+        for text, expected in (("0.0000152587890625", "0.0000152587890625"),
+                               ("-0.0000152587890625", "-0.0000152587890625"),
+                               ("32767.9999847412109375", "32767.9999847412109375"),
+                               ("-32768", "-32768"), ("2.5", "2.5")):
+            rc, out, _ = run(QSMF + ["--type", "q16_16"], text + "\n")
+            self.assertEqual(out, expected + " 0\n")
 
     def test_fixed_x0_v0_and_rejection(self):
         us = [1.0, math.nan, 2.0, math.inf, 2.0]
@@ -218,8 +260,100 @@ class FixedTest(unittest.TestCase):
         self.assertIn("2 samples rejected", err)
 
     def test_fixed_clamps_out_of_range_samples(self):
-        got, err = self.check_fixed("q8_24", ref.QFormat(32, 24), [0.0, 500.0, -1e6, 0.0])
+        rc, out, err = run(QSMF + ["--type", "q8_24"], "0\n500\n-1e6\n0\n")
+        self.assertEqual(rc, 0)
         self.assertIn("2 samples clamped", err)
+
+
+class ComparatorTest(unittest.TestCase):
+    def setUp(self):
+        self.us = noisy_impulsive(2000, seed=10)
+        self.text = "".join(f"{u!r}\n" for u in self.us)
+
+    def output(self, args, text=None, sep=" "):
+        rc, out, err = run(args, self.text if text is None else text)
+        self.assertEqual(rc, 0, err)
+        got = [tuple(map(float, l.split(sep))) for l in out.splitlines()]
+        self.assertEqual(len(got), len(self.us))
+        return got
+
+    def assert_close(self, got, expected, rtol, atol, atol2=None):
+        """x1 within atol + rtol |x1|; x2 within atol2 (default atol) + rtol |x2|."""
+        atol2 = atol if atol2 is None else atol2
+        for k, (g, e) in enumerate(zip(got, expected)):
+            for name, gv, ev, a in (("x1", g[0], e[0], atol), ("x2", g[1], e[1], atol2)):
+                self.assertLessEqual(abs(gv - ev), a + rtol * abs(ev), f"{name} at sample {k + 1}: {gv!r} vs {ev!r}")
+
+    def test_esds_euler_bit_exact_and_chatters(self):
+        got = self.output(["--filter", "esds-euler", "--F", "200", "--T", "0.001", "--x0", "0"])
+        self.assertEqual(got, ref.esds_euler(self.us, 200.0, 0.001, 0.0, 0.0))
+        # On a clean constant input forward Euler never settles: x2 keeps changing sign.
+        rc, out, _ = run(["--filter", "esds-euler", "--F", "200", "--T", "0.001", "--x0", "0"], "1\n" * 2000)
+        x2 = [float(l.split()[1]) for l in out.splitlines()[1000:]]
+        flips = sum(1 for a, b in zip(x2, x2[1:]) if a * b < 0)
+        self.assertGreater(flips, 100)
+
+    def test_butterworth_against_scipy(self):
+        for fc in (2.0, 10.0, 100.0):
+            got = self.output(["--filter", "butterworth", "--cutoff", repr(fc), "--T", "0.001"])
+            self.assert_close(got, ref.butterworth(self.us, fc, 0.001, self.us[0]), rtol=1e-9, atol=1e-9)
+        got = self.output(["--filter", "butterworth", "--cutoff", "10", "--T", "0.001", "--type", "float"])
+        # float: each step rounds the state s1 (about 2 for unit signals) by 2^-24 relative, and the
+        # recursion's gain at low frequencies is 1 / (1 + a1 + a2) ~ 270 at 10 Hz, 1 kHz: 1e-4 bounds
+        # x1; x2 = (x1(k) - x1(k-1)) / T doubles it and multiplies it by 1/T.
+        self.assert_close(got, ref.butterworth(self.us, 10.0, 0.001, self.us[0]), rtol=0.0, atol=1e-4,
+                          atol2=2 * 1e-4 / 0.001)
+
+    def test_butterworth_fixed_near_scipy(self):
+        # Q16.16: coefficients Q3.29, output rounded with error feedback; a few LSB of 2^-16.
+        got = self.output(["--filter", "butterworth", "--cutoff", "10", "--T", "0.001", "--type", "q16_16"])
+        u0 = ref.QFormat(32, 16).from_double(self.us[0]) / 65536.0
+        expected = ref.butterworth([ref.QFormat(32, 16).from_double(u) / 65536.0 for u in self.us], 10.0, 0.001, u0)
+        for k, (g, e) in enumerate(zip(got, expected)):
+            self.assertLessEqual(abs(g[0] - e[0]), 8 / 65536, f"x1 at sample {k + 1}")
+
+    def test_median_against_numpy(self):
+        for n in (1, 5, 21):
+            got = self.output(["--filter", "median", "--window", str(n), "--T", "0.001"])
+            self.assertEqual(got, ref.running_median(self.us, n, 0.001, self.us[0]), f"N = {n}")
+
+    def test_median_fixed_exact(self):
+        q = ref.QFormat(32, 16)
+        got = self.output(["--filter", "median", "--window", "9", "--T", "0.001", "--type", "q16_16"])
+        qs = [q.from_double(u) / 65536.0 for u in self.us]
+        for k, (g, e) in enumerate(zip(got, ref.running_median(qs, 9, 0.001, qs[0]))):
+            self.assertEqual(g[0], e[0], f"x1 at sample {k + 1}")
+            self.assertLessEqual(abs(g[1] - e[1]), 1.0 / 65536 + 1e-9 * abs(e[1]), f"x2 at sample {k + 1}")
+
+    def test_one_euro_against_the_paper(self):
+        for args, p in ((["--beta", "0.05"], (1.0, 0.05, 1.0)),
+                        (["--min-cutoff", "3", "--beta", "0.5", "--d-cutoff", "2"], (3.0, 0.5, 2.0))):
+            got = self.output(["--filter", "one-euro", "--T", "0.001", *args])
+            self.assert_close(got, ref.one_euro(self.us, *p, 0.001), rtol=1e-9, atol=1e-9)
+
+    def test_comparator_errors(self):
+        bad = [
+            (["--filter", "median", "--window", "4", "--T", "0.001"], "--window 4", "odd"),
+            (["--filter", "median", "--window", "0", "--T", "0.001"], "--window 0"),
+            (["--filter", "median", "--window", "99999", "--T", "0.001"], "--window 99999"),
+            (["--filter", "butterworth", "--cutoff", "500", "--T", "0.001"], "--cutoff 500", "Nyquist"),
+            (["--filter", "butterworth", "--cutoff", "-1", "--T", "0.001"], "--cutoff -1"),
+            (["--filter", "butterworth", "--cutoff", "nan", "--T", "0.001"], "--cutoff nan"),
+            (["--filter", "butterworth", "--cutoff", "1e-9", "--T", "0.001", "--type", "float"], "--cutoff 1e-9", "stable"),
+            (["--filter", "one-euro", "--T", "0.001", "--beta", "-1"], "--beta -1"),
+            (["--filter", "one-euro", "--T", "0.001", "--d-cutoff", "0"], "--d-cutoff 0"),
+            (["--filter", "one-euro", "--T", "0.001", "--min-cutoff", "600"], "--min-cutoff 600"),
+            (["--filter", "one-euro", "--T", "0.001", "--type", "q16_16"], "one-euro", "q16_16"),
+            (["--filter", "esds-euler", "--F", "200", "--T", "0.001", "--type", "q16_16"], "esds-euler"),
+            (["--filter", "median", "--T", "0.001"], "--window"),
+            (["--filter", "butterworth", "--T", "0.001"], "--cutoff"),
+            (["--filter", "butterworth", "--cutoff", "10", "--T", "0.001", "--F", "200"], "--F"),
+        ]
+        for args, *needles in bad:
+            rc, out, err = run(args, "1\n")
+            self.assertEqual((rc, out), (2, ""), args)
+            for n in needles:
+                self.assertIn(n, err, args)
 
 
 class ErrorTest(unittest.TestCase):

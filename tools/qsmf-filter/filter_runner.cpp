@@ -161,8 +161,29 @@ string shown(const char* option, const Number& n) { return string(option) + " " 
       what = string("--type ") + name(o.type) + " with " + shown("--F", o.F) +
              (o.alpha.given ? " " + shown("--alpha", o.alpha) : "") + " " + shown("--T", o.T);
       break;
-    case qsmf::Status::bad_cutoff: what = shown("--cutoff", o.cutoff) + " with " + shown("--T", o.T); break;
-    case qsmf::Status::bad_window: what = "--window " + std::to_string(o.window.value_or(0)); break;
+    case qsmf::Status::bad_cutoff:
+      if (o.filter == FilterKind::one_euro) {
+        // Name the cutoff that is out of (0, 1/(2T)); both have the same rule.
+        const double nyquist = 0.5 / o.T.value;
+        const bool min_ok = !o.min_cutoff.given || (o.min_cutoff.value > 0 && o.min_cutoff.value < nyquist);
+        what = !min_ok ? shown("--min-cutoff", o.min_cutoff)
+               : o.d_cutoff.given ? shown("--d-cutoff", o.d_cutoff)
+                                  : string("--min-cutoff 1 / --d-cutoff 1 (defaults)");
+      } else {
+        what = shown("--cutoff", o.cutoff);
+      }
+      what += " with " + shown("--T", o.T);
+      break;
+    case qsmf::Status::bad_param:
+      what = o.filter == FilterKind::one_euro && o.beta.given ? shown("--beta", o.beta)
+                                                              : string("--filter ") + name(o.filter) + " parameters";
+      break;
+    case qsmf::Status::bad_window:
+      what = "--window " + std::to_string(o.window.value_or(0));
+      break;
+    case qsmf::Status::unstable_coeffs:
+      what = shown("--cutoff", o.cutoff) + " with " + shown("--T", o.T);
+      break;
     default:  // unstable_coeffs and any later status: the filter's parameters as a whole
       what = string("--filter ") + name(o.filter) + " parameters";
       break;
@@ -177,6 +198,19 @@ template <class R> qsmf::Params<R> sliding_params(const Options& o, bool alpha_i
   return qsmf::Params<R>{SampleIo<R>::param(o.F), alpha, SampleIo<R>::param(o.T)};
 }
 
+// The largest median window the CLI offers (the window lives inside the filter object).
+constexpr uint32_t median_capacity = 4095;
+
+template <class S> std::unique_ptr<Runner> make_median(const Options& o) {
+  const qsmf::MedianParams p{static_cast<uint32_t>(*o.window), o.T.value};
+  using M = qsmf::Median<S, median_capacity>;
+  if (*o.window > median_capacity)
+    throw UsageError("invalid parameter: --window " + std::to_string(*o.window) +
+                     ": the largest window qsmf-filter offers is " + std::to_string(median_capacity));
+  if (const qsmf::Status s = M::validate(p); s != qsmf::Status::ok) invalid(s, o);
+  return make<S>(M{p}, o);
+}
+
 template <class R> std::unique_ptr<Runner> make_float(const Options& o) {
   switch (o.filter) {
     case FilterKind::qsmf:
@@ -185,9 +219,27 @@ template <class R> std::unique_ptr<Runner> make_float(const Options& o) {
       if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
       return make<R>(qsmf::Filter<R>{p}, o);
     }
-    default: break;
+    case FilterKind::esds_euler: {
+      // System (1) has no alpha; EsdsEuler shares Params (and validate) with Filter.
+      const qsmf::Params<R> p = sliding_params<R>(o, true);
+      if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
+      return make<R>(qsmf::EsdsEuler<R>{p}, o);
+    }
+    case FilterKind::butterworth: {
+      const qsmf::ButterworthParams<R> p{SampleIo<R>::param(o.cutoff), SampleIo<R>::param(o.T)};
+      if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
+      return make<R>(qsmf::Butterworth<R>{p}, o);
+    }
+    case FilterKind::median: return make_median<R>(o);
+    case FilterKind::one_euro: {
+      auto or_default = [](const Number& n, R d) { return n.given ? SampleIo<R>::param(n) : d; };
+      const qsmf::OneEuroParams<R> p{or_default(o.min_cutoff, R(1)), or_default(o.beta, R(0)),
+                                     or_default(o.d_cutoff, R(1)), SampleIo<R>::param(o.T)};
+      if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
+      return make<R>(qsmf::OneEuro<R>{p}, o);
+    }
   }
-  throw UsageError(string("--filter ") + name(o.filter) + " is not available with --type " + name(o.type));
+  throw UsageError("unknown --filter");
 }
 
 template <class Qt> std::unique_ptr<Runner> make_fixed(const Options& o) {
@@ -198,10 +250,18 @@ template <class Qt> std::unique_ptr<Runner> make_fixed(const Options& o) {
       if (const qsmf::Status s = qsmf::validate_fixed<Qt>(p); s != qsmf::Status::ok) invalid(s, o);
       return make<Qt>(qsmf::Filter<Qt>{p}, o);
     }
-    default: break;
+    case FilterKind::butterworth: {
+      const qsmf::ButterworthParams<double> p{o.cutoff.value, o.T.value};
+      using B = qsmf::Butterworth<Qt>;
+      if (const qsmf::Status s = B::validate(p); s != qsmf::Status::ok) invalid(s, o);
+      return make<Qt>(B{p}, o);
+    }
+    case FilterKind::median: return make_median<Qt>(o);
+    case FilterKind::esds_euler:
+    case FilterKind::one_euro: break;
   }
   throw UsageError(string("--filter ") + name(o.filter) + " is not available with --type " + name(o.type) +
-                   " (use --type double or float)");
+                   " (it has no fixed-point version; use --type double or float)");
 }
 
 }  // namespace

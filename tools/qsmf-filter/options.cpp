@@ -80,8 +80,10 @@ void check_applies(const Options& o) {
   const FilterKind k = o.filter;
   const bool sliding = k == FilterKind::qsmf || k == FilterKind::esds_be || k == FilterKind::esds_euler;
   refuse(!sliding && o.F.given, "--F", "qsmf, esds-be and esds-euler");
-  refuse(!(k == FilterKind::qsmf || k == FilterKind::esds_euler) && o.alpha.given, "--alpha",
-         k == FilterKind::esds_be ? "qsmf and esds-euler; esds-be is alpha = 1" : "qsmf and esds-euler");
+  refuse(k != FilterKind::qsmf && o.alpha.given, "--alpha",
+         k == FilterKind::esds_be      ? "qsmf; esds-be is alpha = 1"
+         : k == FilterKind::esds_euler ? "qsmf; ESDS (1) has no alpha"
+                                       : "qsmf");
   refuse(k != FilterKind::butterworth && o.cutoff.given, "--cutoff", "butterworth");
   refuse(k != FilterKind::median && o.window.has_value(), "--window", "median");
   refuse(k != FilterKind::one_euro && o.min_cutoff.given, "--min-cutoff", "one-euro");
@@ -192,23 +194,28 @@ float, and for the fixed-point types the exact decimal value of the raw sample.
 Filter:
   --filter NAME     qsmf (default): algorithm (21), needs --F, --alpha, --T
                     esds-be: (21) with alpha = 1, i.e. algorithm (22); needs --F, --T
-                    esds-euler: ESDS (1) integrated with forward Euler (the chattering baseline);
-                                needs --F, --T (and --alpha as for qsmf if given)
-                    butterworth: 2nd-order Butterworth low-pass; needs --cutoff, --T
-                    median: causal running median over the last N samples; needs --window, --T
+                    esds-euler: ESDS (1) integrated with forward Euler (the chattering
+                                baseline the paper improves on); needs --F, --T
+                    butterworth: 2nd-order Butterworth low-pass (bilinear, pre-warped);
+                                 needs --cutoff, --T
+                    median: causal running median of the last N samples; needs --window, --T
                     one-euro: the 1-euro filter (Casiez et al. 2012); needs --T
+                  x2 is each filter's derivative: the sliding mode filters' velocity state
+                  x2, the 1-euro filter's smoothed derivative, and for butterworth and median
+                  the backward difference of the output, (x1(k) - x1(k-1)) / T.
   --F F             acceleration bound of the sliding mode, input units per s^2, > 0
   --alpha ALPHA     gain on the attracting side of the sliding surface, >= 1
   --T T             sampling period in s, > 0
   --cutoff HZ       butterworth cutoff frequency in Hz, below the Nyquist frequency 1/(2T)
-  --window N        median window, odd, >= 1
+  --window N        median window, odd, 1 to 4095
   --min-cutoff HZ   one-euro minimum cutoff in Hz (default 1)
   --beta B          one-euro speed coefficient, >= 0 (default 0)
   --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
   --type TYPE       number type of the filter: double (default), float, or the fixed-point
                     formats q16_16, q8_24, q24_8 (Q<bits, fraction bits>: samples are
                     rounded to the format and saturate at its range; a summary of clamped
-                    samples and saturated steps goes to standard error)
+                    samples and saturated steps goes to standard error). Fixed point is
+                    available for qsmf, esds-be, butterworth and median.
 
 Initial state:
   (default)         the filter starts at the first sample the filter accepts, with zero
