@@ -1,1 +1,23 @@
-# core tests: see issue 2
+# tests/core: the filter core against an independent reference and the paper's properties.
+# reference/qsmf_reference.py (Debian python3 + numpy) writes golden/*.csv; both are committed and
+# the test `core.golden_vectors_reproducible` proves the committed files are what the script makes.
+
+set(QSMF_CORE_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+
+add_executable(qsmf_core_tests
+  test_golden.cpp
+  test_properties.cpp)
+target_link_libraries(qsmf_core_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)
+target_compile_definitions(qsmf_core_tests PRIVATE QSMF_GOLDEN_DIR="${QSMF_CORE_GOLDEN_DIR}")
+gtest_discover_tests(qsmf_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
+
+# Rerun the reference into the build tree and require byte-identical files.
+add_test(NAME core.golden_vectors_reproducible
+  COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON}
+          -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/reference/qsmf_reference.py
+          -DCOMMITTED=${QSMF_CORE_GOLDEN_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_golden_reproducible.cmake)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/comparators/CMakeLists.txt)
+  add_subdirectory(comparators)
+endif()

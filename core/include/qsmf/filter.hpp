@@ -7,7 +7,10 @@
 //   v'  = v - gsat(gsat(-alpha c, v, -c), v - v*, gsat(c, v, alpha c))          (21b) * T
 //   x1 += v';  x2 = v' / T                                                      (21c)
 // Mathematically identical to (21); it needs one square root, no division (1/T is kept) and the
-// sqrt argument stays in the input's own units, so precision does not depend on F or T.
+// sqrt argument stays in the input's own units, so precision does not depend on F or T. One
+// deliberate difference from (21a) evaluated as written: where |d| < 4 eps c, v* is taken as -d
+// (its exact value to within eps^2 c) instead of a difference that rounds to 0, so the state
+// reaches (u, 0) exactly instead of stalling a few ulps short (see step_with).
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/gsat.hpp"
 #include "qsmf/params.hpp"
@@ -53,7 +56,15 @@ constexpr R step_with(State<R>& s, const R u, const R T, const R c, const R two_
   }
   const R d = s.x1 - u;
   const R ad = abs(d);
-  const R m = c - sqrt(c2 + two_c * ad);  // <= 0: the magnitude of v*, negated
+  // m = -|v*| <= 0. The difference c - sqrt(c^2 + 2c|d|) carries an absolute rounding error of
+  // about 1.5 eps c, which is harmless while |d| >> eps c but makes the last step of a settling
+  // stall: below |d| ~ eps c / 4 it is exactly 0, so the state would stop short of u (by up to
+  // ~100 ulps when |u| ~ c; the paper's (21a) as written does the same). Below 4 eps c the exact
+  // value is -|d| (1 - |d|/2c + ...) = -|d| to within 8 eps^2 c, so take -|d|: a settling state
+  // then lands on (u, 0) exactly. (The cancellation-free -2c|d| / (c + sqrt(...)) would also do,
+  // at the price of a division in every step.) If c^2 + 2c|d| overflows (extreme c and d only),
+  // m = -Inf and the outer gsat of (21b) clamps: no NaN can arise.
+  const R m = ad <= c * R(4 * float_bits<R>::eps) ? -ad : c - sqrt(c2 + two_c * ad);
   const R vstar = d < R(0) ? -m : (d > R(0) ? m : R(0));
   const R v = s.x2 * T;
   const R lo = gsat(-ac, v, -c);

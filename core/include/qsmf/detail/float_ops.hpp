@@ -20,17 +20,46 @@ template <class R> constexpr R abs(R x) { return x < R(0) ? -x : x; }
 // True for finite x with |x| <= lim; false for NaN (every comparison with NaN is false) and ±Inf.
 template <class R> constexpr bool within(R x, R lim) { return abs(x) <= lim; }
 
-// Newton iteration, only for constant evaluation (setup computed at compile time).
+template <class R> struct float_bits;
+template <> struct float_bits<float> {
+  static constexpr float eps = 1.1920928955078125e-7f;  // 2^-23
+  static constexpr float split = 4097.0f;               // 2^12 + 1 (Veltkamp)
+};
+template <> struct float_bits<double> {
+  static constexpr double eps = 2.220446049250313e-16;  // 2^-52
+  static constexpr double split = 134217729.0;          // 2^27 + 1
+};
+
+// sign of (r + h)^2 - x, computed exactly for r in [1, 2), x in [1, 4), |h| = eps/2 or 0.
+// r*r = p + e exactly (Dekker); p - x is exact (Sterbenz), r*2h and h^2 are powers-of-two scalings.
+template <class R> constexpr int square_vs(R r, R h, R x) {
+  const R p = r * r;
+  const R t = float_bits<R>::split * r;
+  const R hi = t - (t - r);
+  const R lo = r - hi;
+  const R e = ((hi * hi - p) + R(2) * hi * lo) + lo * lo;
+  const R sum = (((p - x) + R(2) * r * h) + e) + h * h;
+  return sum > R(0) ? 1 : (sum < R(0) ? -1 : 0);
+}
+
+// Correctly rounded square root for constant evaluation only, so that a step evaluated at compile
+// time gives the same bits as the hardware instruction at run time. x is scaled by powers of 4
+// into [1, 4), Newton gets within an ulp, and the result is moved to the neighbour whose rounding
+// interval holds sqrt(x), decided by the exact sign test above (sqrt never lands on a midpoint).
 template <class R> constexpr R constexpr_sqrt(R x) {
   if (!(x > R(0))) return R(0);
   if (!(x <= float_limits<R>::max)) return x;
-  R r = x < R(1) ? R(1) : x;
-  for (int i = 0; i < 2000; ++i) {
-    R n = (r + x / r) / R(2);
-    if (!(n < r)) break;
-    r = n;
-  }
-  return r;
+  R scale = R(1);
+  while (x >= R(4)) { x *= R(0.25); scale *= R(2); }
+  while (x < R(1)) { x *= R(4); scale *= R(0.5); }
+  R r = (R(1) + x) / R(2);
+  for (int i = 0; i < 8; ++i) r = (r + x / r) / R(2);
+  const R ulp = float_bits<R>::eps;
+  if (r >= R(2)) r = R(2) - ulp;
+  if (r < R(1)) r = R(1);
+  while (r + ulp < R(2) && square_vs(r, ulp / R(2), x) < 0) r += ulp;
+  while (r > R(1) && square_vs(r, -ulp / R(2), x) > 0) r -= ulp;
+  return r * scale;
 }
 
 // Square root of x >= 0 (the caller guarantees it): one hardware instruction where there is one.
