@@ -1,14 +1,22 @@
 #pragma once
 // qsmf::Butterworth<R>, R = float or double: the 2nd-order Butterworth low-pass the paper compares
 // against ("BWF"), designed by the bilinear transform with the cutoff pre-warped, so that the
-// digital filter has exactly -3 dB at cutoff_hz, and run in transposed direct form II (two
-// state variables, the form with the best float round-off for a single biquad).
+// digital filter has exactly -3 dB at cutoff_hz.
 //
 // Design (the same as scipy.signal.butter(2, fc, fs=1/T)): K = tan(pi fc T), D = 1 + sqrt2 K + K^2,
 //   b0 = b2 = K^2/D, b1 = 2 b0, a1 = 2 (K^2 - 1)/D, a2 = (1 - sqrt2 K + K^2)/D,
 //   H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
 // The design runs once, in double, in a constexpr function (no libm: tan is a series, see
-// detail/setup_math.hpp); the per-sample step is five multiplies and four adds in R.
+// detail/setup_math.hpp).
+//
+// Structure: transposed direct form II, run on the input's increments. Because H(1) = 1,
+// H = 1 + (1 - z^-1) G with G = (g0 + g1 z^-1)/A(z), so y = u + w, w = G (u(k) - u(k-1)), and G
+// runs in TDF-II (states s1, s2). Why not TDF-II on u itself: its states hold about |u|, and
+// their rounding (2^-24 |u| in float) reaches the output amplified by up to 1/A(1) = 1/(4 b0),
+// which at a low cutoff is huge: float, fc = 0.2 Hz at 1 kHz, gave a 5 % DC error (1.18 for
+// 1.25). Here the states hold only what the input changes, a constant input comes out exactly
+// (the DC gain is 1 by construction, whatever the coefficients round to), and the step costs
+// four multiplies and five adds, one multiply fewer than plain TDF-II.
 // Fixed point: Butterworth<Q<Int, Frac>> in butterworth_fixed.hpp.
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/detail/setup_math.hpp"
@@ -41,6 +49,20 @@ constexpr BiquadCoeffs<double> butterworth_design(double fc, double T) {
   return BiquadCoeffs<double>{b0, 2.0 * b0, b0, 2.0 * (K2 - 1.0) / D, (1.0 - sqrt2 * K + K2) / D};
 }
 
+// The same filter split as H(z) = 1 + (1 - z^-1) G(z), G = (g0 + g1 z^-1) / (1 + a1 z^-1 + a2 z^-2),
+// possible because H(1) = 1: g0 = b0 - 1 = -(1 + sqrt2 K)/D, g1 = a2 - b2 = (1 - sqrt2 K)/D
+// (closed forms, no cancellation).
+struct IncrementCoeffs {
+  double g0, g1, a1, a2;
+};
+constexpr IncrementCoeffs butterworth_increments(double fc, double T) {
+  const double K = tan_half_open(pi * fc * T);
+  const double K2 = K * K;
+  const double D = 1.0 + sqrt2 * K + K2;
+  return IncrementCoeffs{-(1.0 + sqrt2 * K) / D, (1.0 - sqrt2 * K) / D, 2.0 * (K2 - 1.0) / D,
+                         (1.0 - sqrt2 * K + K2) / D};
+}
+
 // Domain of ButterworthParams, checked in double (NaN fails every comparison).
 constexpr Status butterworth_domain(double fc, double T) {
   if (!(T > 0.0 && T <= 1.0e30)) return Status::bad_T;
@@ -49,12 +71,17 @@ constexpr Status butterworth_domain(double fc, double T) {
   return Status::ok;
 }
 
-// Stability triangle of 1 + a1 z^-1 + a2 z^-2 with the coefficients as actually stored (after
-// rounding to R or to fixed point): |a2| < 1 and |a1| < 1 + a2. A very low cutoff puts the poles
-// so close to z = 1 that rounding a1 to -2 pushes one outside the unit circle.
-constexpr bool biquad_stable(double a1, double a2) {
+// Whether the coefficients as actually stored (rounded to R or to fixed point) still make this
+// filter: the stability triangle of 1 + a1 z^-1 + a2 z^-2 (|a2| < 1, |a1| < 1 + a2), and
+// A(1) = 1 + a1 + a2 within 10 % of the design's 4 b0. At a low cutoff A(1) ~ (2 pi fc T)^2 is
+// tiny, rounding a1 and a2 changes it by a large factor (moving the cutoff and damping by about
+// half that factor) and finally puts a pole outside the unit circle.
+constexpr bool biquad_usable(double a1, double a2, double dc_design) {
   const double abs_a1 = a1 < 0.0 ? -a1 : a1;
-  return a2 < 1.0 && a2 > -1.0 && 1.0 + a2 - abs_a1 > 0.0;
+  if (!(a2 < 1.0 && a2 > -1.0 && 1.0 + a2 - abs_a1 > 0.0)) return false;
+  const double dc = (1.0 + a1) + a2;
+  const double dev = dc > dc_design ? dc - dc_design : dc_design - dc;
+  return dev <= 0.1 * dc_design;
 }
 
 }  // namespace detail
@@ -63,7 +90,7 @@ template <class R> constexpr Status validate(const ButterworthParams<R>& p) {
   const Status s = detail::butterworth_domain(double(p.cutoff_hz), double(p.T));
   if (s != Status::ok) return s;
   const BiquadCoeffs<double> d = detail::butterworth_design(double(p.cutoff_hz), double(p.T));
-  if (!detail::biquad_stable(double(R(d.a1)), double(R(d.a2)))) return Status::unstable_coeffs;
+  if (!detail::biquad_usable(double(R(d.a1)), double(R(d.a2)), 4.0 * d.b0)) return Status::unstable_coeffs;
   return Status::ok;
 }
 
@@ -73,17 +100,20 @@ template <class R> class Butterworth {
                 "include qsmf/butterworth_fixed.hpp");
 
  public:
-  // Samples beyond +-max/16 are refused like NaN: the states then stay below
-  // (|b1| + |b2| + 2 (|a1| + |a2|)) max/16 <= 9 max/16 (|y| <= 2 |u|max covers the overshoot),
-  // so nothing in the step can overflow to infinity.
+  // Samples beyond +-max/16 are refused like NaN. Then |du| <= max/8, |w| = |y - u| <= 3 max/16
+  // (|y| <= 2 max/16 covers the overshoot), and the states stay below
+  // |g1| max/8 + (|a1| + |a2|) 3 max/16 <= 11 max/16: nothing in the step can overflow to Inf.
   static constexpr R max_sample = detail::float_limits<R>::max / R(16);
 
   // Starts at rest at zero. Params that fail validate() give a filter that passes its input
-  // through unchanged (b0 = 1), and status() says why.
+  // through unchanged (G = 0), and status() says why.
   constexpr explicit Butterworth(const ButterworthParams<R>& p) : status_(validate(p)) {
     if (status_ != Status::ok) return;
-    const BiquadCoeffs<double> d = detail::butterworth_design(double(p.cutoff_hz), double(p.T));
-    k_ = BiquadCoeffs<R>{R(d.b0), R(d.b1), R(d.b2), R(d.a1), R(d.a2)};
+    const detail::IncrementCoeffs d = detail::butterworth_increments(double(p.cutoff_hz), double(p.T));
+    g0_ = R(d.g0);
+    g1_ = R(d.g1);
+    a1_ = R(d.a1);
+    a2_ = R(d.a2);
     T_ = p.T;
     inv_T_ = R(1.0 / double(p.T));
   }
@@ -95,12 +125,14 @@ template <class R> class Butterworth {
       if (rejected_ != 0xFFFFFFFFu) ++rejected_;
       return y_;
     }
-    const R y = k_.b0 * u + s1_;
-    s1_ = k_.b1 * u - k_.a1 * y + s2_;
-    s2_ = k_.b2 * u - k_.a2 * y;
+    const R du = u - u_prev_;
+    const R w = g0_ * du + s1_;
+    s1_ = g1_ * du - a1_ * w + s2_;
+    s2_ = -a2_ * w;
+    u_prev_ = u;
     y_prev_ = y_;
-    y_ = y;
-    return y;
+    y_ = u + w;
+    return y_;
   }
 
   constexpr R value() const { return y_; }
@@ -110,30 +142,42 @@ template <class R> class Butterworth {
   static constexpr uint32_t saturated() { return 0; }  // float states cannot saturate (see max_sample)
 
   // The state the filter would have if its input and its output had both been x1 - x2 T at the
-  // previous sample and x1 now: value() == x1, derivative() == x2, and reset(u0, 0) is the
-  // steady state for a constant input u0. Non-finite or out-of-range values become 0.
+  // previous sample and x1 now: value() == x1, derivative() == x2, and reset(u0) is the steady
+  // state for a constant input u0 (all increment states 0). Non-finite values become 0.
   constexpr void reset(R x1, R x2) {
     if (!detail::within(x1, max_sample)) x1 = R(0);
-    R prev = x1 - (detail::within(x2, detail::float_limits<R>::max) ? x2 * T_ : R(0));
-    if (!detail::within(prev, max_sample)) prev = x1;
-    // s2(k) = b2 x(k) - a2 y(k); s1(k) = b1 x(k) - a1 y(k) + b2 x(k-1) - a2 y(k-1), x = y.
-    s2_ = (k_.b2 - k_.a2) * x1;
-    s1_ = (k_.b1 - k_.a1) * x1 + (k_.b2 - k_.a2) * prev;
+    R du = detail::within(x2, detail::float_limits<R>::max) ? x2 * T_ : R(0);
+    if (!detail::within(du, max_sample) || !detail::within(x1 - du, max_sample)) du = R(0);
+    // w(k) = w(k-1) = 0 and du(k) = x2 T: s2 = -a2 w(k) = 0, s1 = g1 du(k) - a1 w(k) + s2(k-1).
+    s1_ = g1_ * du;
+    s2_ = R(0);
+    u_prev_ = x1;
     y_ = x1;
-    y_prev_ = prev;
+    y_prev_ = x1 - du;
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
   constexpr Status status() const { return status_; }
-  constexpr const BiquadCoeffs<R>& coeffs() const { return k_; }
+  // The stored filter as a direct-form biquad, H = 1 + (1 - z^-1) G:
+  // b0 = 1 + g0, b1 = a1 + g1 - g0, b2 = a2 - g1 (for reports; the step never uses these).
+  constexpr BiquadCoeffs<R> coeffs() const {
+    return BiquadCoeffs<R>{R(1) + g0_, a1_ + g1_ - g0_, a2_ - g1_, a1_, a2_};
+  }
+  constexpr detail::IncrementCoeffs increment_coeffs() const {
+    return detail::IncrementCoeffs{double(g0_), double(g1_), double(a1_), double(a2_)};
+  }
 
  private:
   Status status_;
-  BiquadCoeffs<R> k_{R(1), R(0), R(0), R(0), R(0)};
+  R g0_ = R(0);  // b0 - 1
+  R g1_ = R(0);  // a2 - b2
+  R a1_ = R(0);
+  R a2_ = R(0);
   R T_ = R(1);
   R inv_T_ = R(1);
   R s1_ = R(0);
   R s2_ = R(0);
+  R u_prev_ = R(0);
   R y_ = R(0);
   R y_prev_ = R(0);
   uint32_t rejected_ = 0;

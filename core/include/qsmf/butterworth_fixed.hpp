@@ -1,6 +1,9 @@
 #pragma once
 // qsmf::Butterworth<Q<Int, Frac>>: the 2nd-order Butterworth low-pass of butterworth.hpp in
 // integer arithmetic (no FPU, no float helper in the step), for Q samples of at most 32 bits.
+// Transposed direct form II with full error feedback: the output is the exact response of the
+// Q3.29 coefficients rounded to the nearest LSB (within 1/2 LSB plus a drift below 2^-29 LSB
+// times the sum of |h| of 1/A(z)), with no dead band and no limit cycle around a constant input.
 //
 // Scaling and overflow
 // --------------------
@@ -8,19 +11,21 @@
 // two integer bits suffice; one more bit than that is spent so that the 64-bit states provably
 // cannot overflow (with Q2.30 the bound below would be 3 * 2^62). They are rounded from the
 // double design at setup, except b1, which is set to 2^29 + a1 + a2 - b0 - b2 so that the DC gain
-// is exactly 1 in integers: a constant input then comes out exactly (no DC offset).
+// is exactly 1 in integers: a constant input then comes out exactly.
 // Samples x and outputs y are the raw integers (|x|, |y| <= 2^31). The states s1, s2 are int64
 // at scale Frac + 29 and are never rounded:
-//   |s2| = |b2 x - a2 y|           <= 2^29 * 2^31 + 2^29 * 2^31           = 2^61
-//   |s1| = |b1 x - a1 y + s2|      <= 2 (2^30 + 2) 2^31 + 2^61             < 3.01 * 2^61
-//   |acc| = |b0 x + s1 + e|        <= 2^60 + 3.01 * 2^61 + 2^29            < 7.1 * 2^60 < 2^63
-// (|b0|, |b2|, |a2| <= 2^29 and |b1|, |a1| <= 2^30 + 2 in raw units, rounding included), so no
-// sum can overflow.
-// The output is y = floor(acc / 2^29) with first-order error feedback: the remainder
-// e = acc - y * 2^29, 0 <= e < 2^29, is added to the next accumulator. The output error is then
-// the remainder shaped by (1 - z^-1) / A(z), which is zero at DC: without it a rounded DF-I/TDF-II
-// biquad with a low cutoff has a dead band of about 1/(8 b0) LSB around a constant input.
-// The output saturates to the Int range (counted in saturated(), e is cleared then).
+//   |s2| = |b2 x - a2 y|           <= 2^29 * 2^31 + 2^29 * 2^31             = 2^61
+//   |s1| = |b1 x - a1 y + s2|      <= 2 (2^30 + 2) 2^31 + 2^61               < 3.01 * 2^61
+//   |acc| = |b0 x + s1 + f|        <= 2^60 + 3.01 * 2^61 + 2^31              < 7.1 * 2^60 < 2^63
+// (|b0|, |b2|, |a2| <= 2^29 and |b1|, |a1| <= 2^30 + 2 in raw units, rounding included).
+// The output is y = round(acc / 2^29) (ties up) and e = acc - y 2^29, |e| <= 2^28, is what the
+// rounding dropped. Feeding y back instead of acc loses -a1 e(k-1) - a2 e(k-2); the step adds
+// exactly that back, f = floor(-(a1 e(k-1) + a2 e(k-2)) / 2^29), |a1 e| + |a2 e| < 2^59, |f| < 2^31.
+// So acc follows the unquantized recursion except for the floor of f (< 1 unit of 2^-29 LSB per
+// step). Plain output rounding instead has a dead band of about 1/(8 b0) LSB around a constant
+// input (hundreds of LSB at fc = 1 Hz, T = 1 ms), first-order error feedback 40 LSB of noise there.
+// The output saturates to the Int range (counted in saturated(); e is cleared then, so the
+// filter carries on from the saturated output as saturating arithmetic does).
 // Everything is in int64 with explicit saturation, so there is no undefined behaviour.
 #include <stdint.h>
 
@@ -52,15 +57,19 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
     if (!detail::FixedRate(p.T).ok) return Status::fixed_overflow;
     const BiquadCoeffs<int32_t> q = quantize(detail::butterworth_design(p.cutoff_hz, p.T));
     const int64_t one = int64_t(1) << coeff_frac;
-    const int64_t abs_a1 = q.a1 < 0 ? -int64_t(q.a1) : int64_t(q.a1);
-    if (!(q.a2 < one && q.a2 > -one && abs_a1 < one + q.a2)) return Status::unstable_coeffs;
+    const double scale = double(one);
+    if (!detail::biquad_usable(double(q.a1) / scale, double(q.a2) / scale,
+                               4.0 * detail::butterworth_design(p.cutoff_hz, p.T).b0))
+      return Status::unstable_coeffs;
     return Status::ok;
   }
 
   constexpr sample_type step(sample_type u) {
     const int64_t x = u.raw;
-    const int64_t acc = int64_t(k_.b0) * x + s1_ + e_;
-    int64_t y = acc >> coeff_frac;  // floor (arithmetic shift)
+    // >> of a negative int64 is an arithmetic shift (floor) in C++20.
+    const int64_t f = -(int64_t(k_.a1) * e1_ + int64_t(k_.a2) * e2_) >> coeff_frac;
+    const int64_t acc = int64_t(k_.b0) * x + s1_ + f;
+    int64_t y = (acc + (int64_t(1) << (coeff_frac - 1))) >> coeff_frac;
     int64_t e = acc - y * (int64_t(1) << coeff_frac);
     if (y > sample_type::raw_max || y < sample_type::raw_min) {
       y = detail::clamp64(y, sample_type::raw_min, sample_type::raw_max);
@@ -69,7 +78,8 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
     }
     s1_ = int64_t(k_.b1) * x - int64_t(k_.a1) * y + s2_;
     s2_ = int64_t(k_.b2) * x - int64_t(k_.a2) * y;
-    e_ = e;
+    e2_ = e1_;
+    e1_ = int32_t(e);
     y_prev_ = y_;
     y_ = Int(y);
     return sample_type::from_raw(y_);
@@ -92,7 +102,8 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
     const int64_t c2 = int64_t(k_.b2) - int64_t(k_.a2);
     s2_ = c2 * y;
     s1_ = (int64_t(k_.b1) - int64_t(k_.a1)) * y + c2 * prev;
-    e_ = 0;
+    e1_ = 0;
+    e2_ = 0;
     y_ = Int(y);
     y_prev_ = Int(prev);
   }
@@ -119,7 +130,8 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
   BiquadCoeffs<int32_t> k_{int32_t(1) << coeff_frac, 0, 0, 0, 0};
   int64_t s1_ = 0;
   int64_t s2_ = 0;
-  int64_t e_ = 0;
+  int32_t e1_ = 0;  // rounding remainders of the last two outputs, |e| <= 2^28
+  int32_t e2_ = 0;
   Int y_ = 0;
   Int y_prev_ = 0;
   uint32_t saturated_ = 0;

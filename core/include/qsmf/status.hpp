@@ -16,7 +16,7 @@ enum class Status : uint8_t {
   bad_cutoff,     // comparators: a cutoff frequency <= 0, not finite, or at/above Nyquist (1/2T)
   bad_window,     // median: window N even, 0, or above the capacity template parameter
   bad_param,      // comparators: another parameter out of its domain (e.g. 1-euro beta < 0)
-  unstable_coeffs, // Butterworth: cutoff*T so small that the rounded coefficients are not stable
+  unstable_coeffs, // Butterworth: cutoff*T so small that the rounded coefficients are unstable or off
 };
 
 constexpr const char* to_string(Status s) {
@@ -31,7 +31,7 @@ constexpr const char* to_string(Status s) {
     case Status::bad_cutoff: return "cutoff must be finite, > 0 and below the Nyquist frequency 1/(2T)";
     case Status::bad_window: return "median window must be odd, >= 1 and at most the capacity";
     case Status::bad_param: return "a comparator parameter is out of its domain";
-    case Status::unstable_coeffs: return "cutoff*T is too small: the rounded biquad coefficients would not be stable in this number type";
+    case Status::unstable_coeffs: return "cutoff*T is too small for this number type: the rounded biquad coefficients would be unstable or move the cutoff (use double or fixed point)";
   }
   return "unknown status";
 }
