@@ -16,3 +16,26 @@ add_test(NAME tools.qsmf_filter.example_is_generated
           -DEXPECTED=${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_generated.cmake)
 set_tests_properties(tools.qsmf_filter.example_is_generated PROPERTIES LABELS "tools")
+
+# Smoke runs of the benchmark tools (label "bench"): they prove qsmf-bench, ratios.py,
+# qsmf-count-steps and callgrind_counts.sh work end to end. They time nothing that is checked;
+# the figures come from running qsmf-bench by hand (see tools/qsmf-bench/bench_filters.cpp).
+if(TARGET qsmf-bench)
+  add_test(NAME tools.qsmf_bench.smoke
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:qsmf-bench> -DPYTHON=${QSMF_PYTHON}
+            -DRATIOS=${PROJECT_SOURCE_DIR}/tools/qsmf-bench/ratios.py
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+  set_tests_properties(tools.qsmf_bench.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()
+find_program(QSMF_VALGRIND valgrind)
+if(QSMF_SANITIZED)
+  # valgrind cannot run ASan binaries; the plain build runs this smoke test.
+elseif(QSMF_VALGRIND)
+  add_test(NAME tools.qsmf_bench.callgrind_smoke
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/qsmf-bench/callgrind_counts.sh $<TARGET_FILE:qsmf-count-steps> 2000)
+  set_tests_properties(tools.qsmf_bench.callgrind_smoke PROPERTIES LABELS "bench" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "qsmf_float +[0-9.]+ +[0-9.]+x")
+else()
+  message(WARNING "qsmf: valgrind not found, tools.qsmf_bench.callgrind_smoke is not run (tools/setup.sh installs it)")
+endif()

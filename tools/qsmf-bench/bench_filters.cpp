@@ -1,0 +1,181 @@
+// qsmf-bench: time per sample of qsmf and its comparators, one channel and 64 channels, on a
+// pre-generated noisy impulsive signal. Run it in a Release/RelWithDebInfo build:
+//   build/<dir>/bin/qsmf-bench --benchmark_repetitions=5 --benchmark_min_time=0.2
+// and for the qsmf / Butterworth ratio table of that same run:
+//   ... --benchmark_format=json --benchmark_out=bench.json; python3 tools/qsmf-bench/ratios.py bench.json
+//
+// Per benchmark: items_per_second (samples; ns/sample = 1e9 / it), and the counter tsc/sample:
+// time stamp counter ticks per sample (x86 rdtsc; it ticks at the nominal frequency, reported as
+// tsc_ghz in the context, not at the momentary core clock).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
+
+#include "bench_signal.hpp"
+#include "qsmf/qsmf.hpp"
+
+namespace {
+
+constexpr std::size_t samples_per_iteration = 16384;  // 64 KiB of float in and out: L2-resident
+constexpr std::size_t channels = 64;
+constexpr std::size_t steps_per_channel = samples_per_iteration / channels;
+constexpr uint64_t seed = 0x5EED'0F'05'F1'17E5ull;
+
+uint64_t ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __rdtsc();
+#else
+  return uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
+template <class S> S from_double(double x) {
+  if constexpr (qsmf::is_q<S>) return S::from_double(x);
+  else return static_cast<S>(x);
+}
+
+// Single channel: the signal in time order. Many channels: interleaved by time step
+// (in[t * channels + c]), channel c playing its own stretch of the signal.
+template <class S> std::vector<S> input(bool interleaved) {
+  const std::vector<double> u = qsmf_bench::noisy_impulsive(samples_per_iteration, seed);
+  std::vector<S> in(samples_per_iteration);
+  for (std::size_t i = 0; i < samples_per_iteration; ++i) {
+    const std::size_t src = interleaved ? (i % channels) * steps_per_channel + i / channels : i;
+    in[i] = from_double<S>(u[src]);
+  }
+  return in;
+}
+
+void report(benchmark::State& st, uint64_t tsc) {
+  const double samples = double(st.iterations()) * double(samples_per_iteration);
+  st.SetItemsProcessed(int64_t(samples));
+  st.counters["tsc/sample"] = benchmark::Counter(double(tsc) / samples);
+}
+
+// One filter object, one sample after the other: the latency of the step's dependency chain.
+template <class S, class Flt> void single(benchmark::State& st, const Flt& proto) {
+  const std::vector<S> in = input<S>(false);
+  std::vector<S> out(samples_per_iteration);
+  Flt f = proto;
+  const uint64_t t0 = ticks();
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = f.step(in[i]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  report(st, ticks() - t0);
+}
+
+// Many channels stepped in turn each sample period: independent chains, so the CPU overlaps them
+// (throughput). Bank::step(c, u) filters channel c.
+template <class S, class Bank> void multi(benchmark::State& st, const Bank& proto) {
+  const std::vector<S> in = input<S>(true);
+  std::vector<S> out(samples_per_iteration);
+  Bank bank = proto;
+  const uint64_t t0 = ticks();
+  for (auto _ : st) {
+    for (std::size_t t = 0; t < steps_per_channel; ++t) {
+      const std::size_t base = t * channels;
+      for (std::size_t c = 0; c < channels; ++c) out[base + c] = bank.step(c, in[base + c]);
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  report(st, ticks() - t0);
+}
+
+// 64 qsmf channels sharing one Coeffs (the free step(coeffs, state, u)).
+template <class R> struct SharedQsmf {
+  qsmf::Coeffs<R> k;
+  qsmf::State<R> s[channels]{};
+  R step(std::size_t c, R u) { return qsmf::step(k, s[c], u); }
+};
+template <class Qt> struct SharedFixedQsmf {
+  qsmf::FixedCoeffs<Qt> k;
+  qsmf::FixedState s[channels]{};
+  Qt step(std::size_t c, Qt u) { return qsmf::step(k, s[c], u); }
+};
+// Filters without a shared-coefficient form: one object per channel.
+template <class Flt> struct Each {
+  std::vector<Flt> f;
+  explicit Each(const Flt& proto) : f(channels, proto) {}
+  auto step(std::size_t c, auto u) { return f[c].step(u); }
+};
+
+template <class S, class Flt> void add(const std::string& name, const Flt& f) {
+  benchmark::RegisterBenchmark((name + "/1ch").c_str(), [f](benchmark::State& st) { single<S>(st, f); });
+  benchmark::RegisterBenchmark((name + "/64ch").c_str(),
+                               [f](benchmark::State& st) { multi<S>(st, Each<Flt>{f}); });
+}
+
+template <class R> void add_qsmf(const std::string& type) {
+  const qsmf::Params<R> p{R(200), R(4), R(0.001)};
+  benchmark::RegisterBenchmark(("qsmf/" + type + "/1ch").c_str(),
+                               [p](benchmark::State& st) { single<R>(st, qsmf::Filter<R>{p}); });
+  benchmark::RegisterBenchmark(("qsmf/" + type + "/64ch").c_str(), [p](benchmark::State& st) {
+    multi<R>(st, SharedQsmf<R>{qsmf::Coeffs<R>{p}});
+  });
+}
+
+template <class Qt> void add_fixed_qsmf(const std::string& type) {
+  const qsmf::Params<double> p{200.0, 4.0, 0.001};
+  benchmark::RegisterBenchmark(("qsmf/" + type + "/1ch").c_str(),
+                               [p](benchmark::State& st) { single<Qt>(st, qsmf::Filter<Qt>{p}); });
+  benchmark::RegisterBenchmark(("qsmf/" + type + "/64ch").c_str(), [p](benchmark::State& st) {
+    multi<Qt>(st, SharedFixedQsmf<Qt>{qsmf::FixedCoeffs<Qt>{p}});
+  });
+}
+
+void register_all() {
+  add_qsmf<float>("float");
+  add_qsmf<double>("double");
+  add_fixed_qsmf<qsmf::q16_16>("q16_16");
+  add<float>("esds_be/float", qsmf::Filter<float>{qsmf::esds_be_params(200.0f, 0.001f)});
+  add<double>("esds_be/double", qsmf::Filter<double>{qsmf::esds_be_params(200.0, 0.001)});
+  add<float>("esds_euler/float", qsmf::EsdsEuler<float>{{200.0f, 1.0f, 0.001f}});
+  add<float>("butterworth/float", qsmf::Butterworth<float>{{10.0f, 0.001f}});
+  add<double>("butterworth/double", qsmf::Butterworth<double>{{10.0, 0.001}});
+  add<qsmf::q16_16>("butterworth/q16_16", qsmf::Butterworth<qsmf::q16_16>{{10.0, 0.001}});
+  add<float>("median5/float", qsmf::Median<float, 5>{{5, 0.001}});
+  add<float>("median9/float", qsmf::Median<float, 9>{{9, 0.001}});
+  add<float>("median21/float", qsmf::Median<float, 21>{{21, 0.001}});
+  add<float>("one_euro/float", qsmf::OneEuro<float>{{1.0f, 0.05f, 1.0f, 0.001f}});
+  add<double>("one_euro/double", qsmf::OneEuro<double>{{1.0, 0.05, 1.0, 0.001}});
+}
+
+// The TSC rate, so that tsc/sample can be read as time: ticks over 50 ms of wall clock.
+double tsc_ghz() {
+  const auto w0 = std::chrono::steady_clock::now();
+  const uint64_t t0 = ticks();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const uint64_t t1 = ticks();
+  const auto w1 = std::chrono::steady_clock::now();
+  return double(t1 - t0) / double(std::chrono::duration_cast<std::chrono::nanoseconds>(w1 - w0).count());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("tsc_ghz", std::to_string(tsc_ghz()));
+#ifdef NDEBUG
+  benchmark::AddCustomContext("qsmf_build", "optimized (NDEBUG)");
+#else
+  benchmark::AddCustomContext("qsmf_build", "NOT optimized: figures are meaningless, use a Release build");
+#endif
+  benchmark::AddCustomContext("compiler", __VERSION__);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
