@@ -1,1 +1,26 @@
-# sim: filled by the sim issue
+# qsmf::sim: signal and noise generators, scenarios, metrics, the comparison bank, cycle budgets and
+# the HIL driver. Host only. The qsmf-sim program lives in cli/.
+add_library(qsmf_sim STATIC
+  src/text.cpp
+  src/signal.cpp
+  src/noise.cpp
+  src/scenario.cpp
+  src/trace.cpp
+  src/metrics.cpp
+  src/filters.cpp
+  src/evaluate.cpp
+  src/budget.cpp)
+# qsmf::hal for the sensor codecs: the sim decodes its frames exactly as the node does.
+add_library(qsmf::sim ALIAS qsmf_sim)
+target_include_directories(qsmf_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal PRIVATE qsmf::warnings)
+target_compile_features(qsmf_sim PUBLIC cxx_std_20)
+# Where qsmf-sim finds its scenarios and budgets when not told (the source tree).
+target_compile_definitions(qsmf_sim PUBLIC QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(qsmf-sim cli/main.cpp)
+target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::warnings)
+
+# The step driver that the callgrind budget check runs (one filter and policy per process).
+add_executable(qsmf-sim-steps cli/steps.cpp)
+target_link_libraries(qsmf-sim-steps PRIVATE qsmf::sim qsmf::warnings)

@@ -1,0 +1,47 @@
+#pragma once
+// One scenario through every filter: the trace, the tuned bank, each run and its scores.
+#include <string>
+#include <vector>
+
+#include "qsmf/sim/filters.hpp"
+#include "qsmf/sim/metrics.hpp"
+#include "qsmf/sim/scenario.hpp"
+#include "qsmf/sim/trace.hpp"
+
+namespace qsmf::sim {
+
+struct FilterResult {
+  FilterSpec spec;
+  Run run;
+  Metrics m;
+};
+
+struct ScenarioResult {
+  std::string name;
+  std::string units;
+  double F = 0, alpha = 0;
+  std::string F_rule;
+  Trace trace;
+  Bank bank;
+  MetricWindows windows;
+  std::vector<FilterResult> results;
+  double zoom_t0 = 0, zoom_t1 = 0;
+  const FilterResult* find(const std::string& filter) const;
+};
+
+// 95th-percentile longest burst of a scenario's impulse/dropout noise (0: none).
+uint32_t burst_rule_length(const Scenario& s);
+
+ScenarioResult evaluate(Scenario& s);
+// A user's trace (no scenario file): F must be given or come from the truth.
+ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha,
+                              double settle, uint32_t longest_burst);
+
+// The table (one row per scenario and filter) as CSV, and a fixed-width text version.
+std::string table_csv_header();
+std::string table_csv_rows(const ScenarioResult& r);
+std::string table_text(const ScenarioResult& r);
+// Per-sample traces: t,u,truth,truth_d, then y_<filter> and dy_<filter> for every filter.
+void write_trace_csv(const ScenarioResult& r, const std::string& path);
+
+}  // namespace qsmf::sim

@@ -1,0 +1,141 @@
+#include "qsmf/sim/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "qsmf/sim/text.hpp"
+
+namespace qsmf::sim {
+
+const FilterResult* ScenarioResult::find(const std::string& filter) const {
+  for (const auto& r : results)
+    if (r.spec.name == filter || r.spec.name.rfind(filter + "-", 0) == 0) return &r;
+  return nullptr;
+}
+
+uint32_t burst_rule_length(const Scenario& s) {
+  uint64_t L = 0;
+  auto scan = [&](const std::vector<NoiseModel>& v) {
+    for (const auto& m : v)
+      if (m.burst_kind() && m.p > 0) L = std::max<uint64_t>(L, m.len.quantile_len(0.95));
+  };
+  scan(s.noise);
+  scan(s.input_noise);
+  return uint32_t(L > 31 ? 31 : L);
+}
+
+namespace {
+
+ScenarioResult run_all(ScenarioResult r, uint32_t longest_burst) {
+  const Trace& tr = r.trace;
+  const size_t from = std::min(tr.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9)));
+  r.bank = make_bank({&tr.u, tr.T, r.F, r.alpha, from, longest_burst});
+  for (const FilterSpec& spec : r.bank.filters) {
+    auto f = spec.make();
+    FilterResult fr{spec, run_filter(*f, tr.u), {}};
+    if (tr.has_truth()) {
+      fr.m = score(fr.run.y, fr.run.dy, tr.truth, tr.has_truth_d() ? tr.truth_d : std::vector<double>{}, r.windows);
+    } else {
+      const double nan = std::nan("");
+      fr.m = {nan, nan, nan, nan, nan, nan, nan, nan, nan};
+      fr.m.roughness = roughness(fr.run.y, std::min(fr.run.y.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9))));
+    }
+    r.results.push_back(std::move(fr));
+  }
+  return r;
+}
+
+}  // namespace
+
+ScenarioResult evaluate(Scenario& s) {
+  ScenarioResult r;
+  r.trace = build_trace(s);
+  r.name = s.name;
+  r.units = s.units;
+  r.F = s.F();
+  r.alpha = s.alpha;
+  r.F_rule = s.F_fixed > 0 ? "F = " + fmt(s.F_fixed, 6) + " (scenario)"
+                           : "F = " + fmt(s.F_margin, 3) + " x max|d2 truth/dt2| = " + fmt(s.F_auto, 4);
+  r.windows = {s.T, s.settle, s.max_lag, s.settle_band, 0.2, 0.0};
+  r.zoom_t0 = s.zoom_t0;
+  r.zoom_t1 = s.zoom_t1;
+  return run_all(std::move(r), burst_rule_length(s));
+}
+
+ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha, double settle,
+                              uint32_t longest_burst) {
+  ScenarioResult r;
+  r.name = name;
+  r.alpha = alpha;
+  if (F > 0) {
+    r.F = F;
+    r.F_rule = "F = " + fmt(F, 6) + " (--F)";
+  } else {
+    if (!tr.has_truth()) throw std::invalid_argument("no truth column: give --F");
+    double amax = 0;
+    for (double a : tr.truth_dd) if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));
+    if (!(amax > 0)) throw std::invalid_argument("the truth column has no acceleration: give --F");
+    r.F = 10 * amax;
+    r.F_rule = "F = 10 x max|d2 truth/dt2| = " + fmt(r.F, 4);
+  }
+  r.windows = {tr.T, settle, 0.25, 0.05, 0.2, 0.0};
+  r.trace = std::move(tr);
+  return run_all(std::move(r), longest_burst);
+}
+
+std::string table_csv_header() {
+  return "scenario,filter,tuning,rmse,max_err,lag_ms,overshoot_pct,settling_s,chatter_per_s,tv_rest,roughness,deriv_rmse,rejected\n";
+}
+
+std::string table_csv_rows(const ScenarioResult& r) {
+  std::string out;
+  for (const auto& fr : r.results) {
+    const Metrics& m = fr.m;
+    out += r.name + "," + fr.spec.name + "," + fr.spec.tuning + "," + fmt(m.rmse, 6) + "," +
+           fmt(m.max_err, 6) + "," + fmt(m.lag * 1e3, 5) + "," + fmt(m.overshoot * 100, 4) + "," +
+           fmt(m.settling, 5) + "," + fmt(m.chatter, 5) + "," + fmt(m.tv_rest, 5) + "," + fmt(m.roughness, 5) + "," +
+           fmt(m.deriv_rmse, 6) + "," + std::to_string(fr.run.rejected) + "\n";
+  }
+  return out;
+}
+
+std::string table_text(const ScenarioResult& r) {
+  std::string out = "== " + r.name + "  (" + r.F_rule + ", alpha = " + fmt(r.alpha, 3) + ", T = " +
+                    fmt(r.trace.T, 4) + " s, " + std::to_string(r.trace.size()) + " samples, scored from t = " +
+                    fmt(r.windows.settle, 4) + " s" + (r.units.empty() ? "" : ", units " + r.units) + ")\n";
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%-11s %-24s %10s %10s %8s %8s %8s %8s %10s %9s %10s %6s\n", "filter", "tuning",
+                "rmse", "max_err", "lag_ms", "over_%", "settle_s", "chat/s", "tv_rest", "rough", "d_rmse", "rej");
+  out += buf;
+  for (const auto& fr : r.results) {
+    const Metrics& m = fr.m;
+    std::snprintf(buf, sizeof buf, "%-11s %-24s %10.4g %10.4g %8.3g %8.3g %8.3g %8.3g %10.4g %9.3g %10.4g %6llu\n",
+                  fr.spec.name.c_str(), fr.spec.tuning.c_str(), m.rmse, m.max_err, m.lag * 1e3,
+                  m.overshoot * 100, m.settling, m.chatter, m.tv_rest, m.roughness, m.deriv_rmse,
+                  static_cast<unsigned long long>(fr.run.rejected));
+    out += buf;
+  }
+  return out;
+}
+
+void write_trace_csv(const ScenarioResult& r, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot write trace CSV");
+  const Trace& tr = r.trace;
+  f << "t,u,truth,truth_d";
+  for (const auto& fr : r.results) f << ",y_" << fr.spec.name << ",dy_" << fr.spec.name;
+  f << "\n";
+  for (size_t k = 0; k < tr.size(); ++k) {
+    f << fmt(tr.t[k], 10) << "," << fmt(tr.u[k], 10) << ","
+      << (tr.has_truth() ? fmt(tr.truth[k], 10) : "") << "," << (tr.has_truth_d() ? fmt(tr.truth_d[k], 10) : "");
+    for (const auto& fr : r.results) f << "," << fmt(fr.run.y[k], 10) << "," << fmt(fr.run.dy[k], 10);
+    f << "\n";
+  }
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace qsmf::sim
