@@ -62,9 +62,14 @@ constexpr R step_with(State<R>& s, const R u, const R T, const R c, const R two_
   // ~100 ulps when |u| ~ c; the paper's (21a) as written does the same). Below 4 eps c the exact
   // value is -|d| (1 - |d|/2c + ...) = -|d| to within 8 eps^2 c, so take -|d|: a settling state
   // then lands on (u, 0) exactly. (The cancellation-free -2c|d| / (c + sqrt(...)) would also do,
-  // at the price of a division in every step.) If c^2 + 2c|d| overflows (extreme c and d only),
-  // m = -Inf and the outer gsat of (21b) clamps: no NaN can arise.
-  const R m = ad <= c * R(4 * float_bits<R>::eps) ? -ad : c - sqrt(c2 + two_c * ad);
+  // at the price of a division in every step.)
+  R root = sqrt(c2 + two_c * ad);
+  // c^2 + 2c|d| overflows only for extreme c and d (c > ~1e150 in double, ~1e17 in float, or a
+  // huge c|d|). An infinite root would make v* infinite and drive the state off at full
+  // acceleration, so take the root as sqrt(c) * sqrt(c + 2|d|), which is finite: |d| <= |x1| + |u|
+  // stays far below max/2 (samples are at most max/4 and the state does not run away).
+  if (!(root <= float_limits<R>::max)) root = sqrt(c) * sqrt(c + R(2) * ad);
+  const R m = ad <= c * R(4 * float_bits<R>::eps) ? -ad : c - root;
   const R vstar = d < R(0) ? -m : (d > R(0) ? m : R(0));
   const R v = s.x2 * T;
   const R lo = gsat(-ac, v, -c);
