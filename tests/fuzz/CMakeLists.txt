@@ -39,3 +39,4 @@ function(qsmf_fuzz_target name)
 endfunction()
 
 qsmf_fuzz_target(filter SOURCES fuzz_filter.cpp LIBS qsmf::core)
+qsmf_fuzz_target(decoders SOURCES fuzz_decoders.cpp LIBS qsmf::hal)

@@ -76,7 +76,77 @@ def filter_known_bugs():
     kb("q8_24_huge_T_cast_ub", bytes([3]) + d(4.20928e-318, 4.0, 8.786947356069198e158) + struct.pack("<i", 0))
 
 
-TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs}
+def crc8h2f(data, crc=0xFF):
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x2F) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc
+
+
+def sealed(can_id, extended, payload):
+    did = can_id | (0x80000000 if extended else 0)
+    return bytes(payload) + bytes([crc8h2f(bytes(payload), crc8h2f(struct.pack("<I", did))) ^ 0xFF])
+
+
+def frame(header, data, can_id=None):
+    """One frame record of fuzz_decoders: header byte, [4-byte id], length byte, data."""
+    rec = bytes([header])
+    if can_id is not None:
+        rec += struct.pack("<I", can_id)
+    return rec + bytes([len(data)]) + bytes(data)
+
+
+def decoder_seeds():
+    t = "decoders"
+    OWN = 0x20  # header bit: use the channel's input identifier
+    enc = lambda cnt, ts, alive: sealed(0x100, False, struct.pack("<IHB", cnt & 0xFFFFFFFF, ts & 0xFFFF, alive & 0xFF))
+    uls = lambda echo, ts, alive: sealed(0x110, False, struct.pack("<HHB", echo, ts & 0xFFFF, alive & 0xFF))
+    # a clean stream for every channel type, sane config 0
+    for typ in range(4):
+        for flags, tag in ((0x00, "velocity"), (0x01, "angle"), (0x25, "angle_sensor_time_start")):
+            stream = b"".join(frame(OWN, enc(1000 + 7 * k - (k * k) // 50, 1000 * k, k)) for k in range(60))
+            write(t, f"encoder{typ}_{tag}", bytes([typ, flags, 0, 0]) + stream)
+    # counter wrap, lost frames, repeats, jumps
+    wrap = [0xFFFFFFF0 + 3 * k for k in range(12)]
+    stream = b"".join(frame(OWN, enc(c, 1000 * k, k if k != 5 else 4)) for k, c in enumerate(wrap))
+    stream += frame(OWN, enc(50, 20000, 20)) + frame(OWN, enc(10**9, 21000, 21)) + frame(OWN, enc(10**9 + 5, 22000, 22))
+    write(t, "encoder_wrap_lost_repeat_jump", bytes([0, 0x01, 0, 1]) + stream)
+    for typ in (4, 5, 6):
+        for flags, tag in ((0x08, "noecho_max"), (0x00, "noecho_zero"), (0x10, "noecho_hold"), (0x2C, "sensor_time")):
+            echoes = [2900 + 20 * k if k % 9 else 0xFFFF for k in range(50)] + [60001, 65534]
+            stream = b"".join(frame(OWN, uls(e, 10000 * k, k)) for k, e in enumerate(echoes))
+            write(t, f"ultrasonic{typ}_{tag}", bytes([typ, flags, 2, 0]) + stream)
+    # malformed frames of every kind on a good stream
+    bad = b""
+    good = enc(100, 0, 0)
+    bad += frame(OWN, good)
+    for n in range(0, 9):
+        bad += frame(OWN, good[:n]) if n != 8 else b""
+    bad += frame(OWN | 0x02, b"")                       # RTR
+    bad += frame(OWN | 0x04, good)                      # FD
+    bad += frame(0x08 | 0x80, bytes(8), 0x20000004)     # error frame
+    bad += frame(OWN | 0x01, good)                      # 29-bit on an 11-bit channel
+    bad += frame(0x80, good, 0x123)                     # unknown identifier
+    flipped = bytearray(enc(101, 1000, 1)); flipped[2] ^= 0x10
+    bad += frame(OWN, bytes(flipped))                   # bad CRC
+    bad += frame(OWN, enc(101, 1000, 0))                # repeated alive
+    bad += frame(OWN, enc(102, 2000, 1))
+    write(t, "encoder_malformed", bytes([0, 0x01, 0, 0]) + bad)
+    # raw config: paper parameters given as raw bits
+    raw = struct.pack("<ddddd", 200.0, 4.0, 0.001, 20.0, 80.0) + struct.pack("<IIH", 4096, 1000, 60000)
+    write(t, "encoder_raw_config", bytes([1, 0x41]) + raw + b"".join(frame(OWN, enc(10 * k, 1000 * k, k)) for k in range(30)))
+    write(t, "ultrasonic_raw_config", bytes([5, 0x48]) + raw + b"".join(frame(OWN, uls(3000 + k, 10000 * k, k)) for k in range(30)))
+    # output and status parsers
+    outp = sealed(0x200, False, [1, 2, 3, 4, 5, 6, 0x31])
+    stat = sealed(0x700, False, [0, 0xFF, 1, 0, 0, 0, 7])
+    stat_bad = sealed(0x700, False, [16, 0xFF, 1, 0, 0, 0, 7])
+    write(t, "parsers", bytes([7, 0]) + b"".join(bytes([h]) + struct.pack("<I", i) + bytes([len(d)]) + d
+                                              for h, i, d in ((0, 0x200, outp), (0, 0x700, stat), (0, 0x700, stat_bad),
+                                                              (0x10, 0x1234567, bytes(8)), (1, 0x1234567, bytes(3)))))
+
+
+TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs, "decoders": decoder_seeds}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or TARGETS:
