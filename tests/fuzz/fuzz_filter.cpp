@@ -45,7 +45,9 @@ template <class R> void fuzz_float(ByteReader& in, bool with_reset) {
   if (st != qsmf::Status::ok) return;  // refused: nothing the step must handle
   qsmf::Filter<R> f{p};
   if (with_reset) {
-    f.reset(in.take<R>(), in.take<R>());
+    const R x1 = in.take<R>();  // two statements: argument evaluation order is unspecified
+    const R x2 = in.take<R>();
+    f.reset(x1, x2);
   }
   check_state(f.state(), "after reset");
   while (!in.empty()) {
