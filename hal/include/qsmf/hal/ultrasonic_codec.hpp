@@ -45,8 +45,9 @@ template <class V> class UltrasonicCodec {
     if (!(c.max_range_cm > 0 && c.max_range_cm < 1e300)) { status_ = CodecStatus::bad_max_range; return; }
     if (is_q<V> && c.time == TimeSource::sensor) { status_ = CodecStatus::bad_time_source; return; }
     bool sat = false;
-    max_range_ = input_scale<V>(c.max_range_cm).from_int(1, 1u, sat);
-    if (sat) { status_ = CodecStatus::bad_range; return; }
+    const Scale<V> range = input_scale<V>(c.max_range_cm);
+    max_range_ = range.from_int(1, 1u, sat);
+    if (!range.ok() || sat) { status_ = CodecStatus::bad_range; return; }
     status_ = set_temperature(c.temperature_c);
   }
 
