@@ -1,0 +1,357 @@
+// qsmf-node configuration parser: see config.hpp and qsmf-node.example.conf.
+#include "config.hpp"
+
+#include <errno.h>
+#include <string.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace qsmf::node {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool parse_double(std::string_view v, double& out) {
+  if (v.empty()) return false;
+  const char* b = v.data();
+  const char* e = v.data() + v.size();
+  if (*b == '+') ++b;  // from_chars refuses a leading '+'
+  const auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+bool parse_u64(std::string_view v, uint64_t& out) {
+  if (v.empty()) return false;
+  int base = 10;
+  if (v.size() > 2 && v[0] == '0' && (v[1] == 'x' || v[1] == 'X')) { base = 16; v.remove_prefix(2); }
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), out, base);
+  return r.ec == std::errc() && r.ptr == v.data() + v.size();
+}
+
+bool parse_bool(std::string_view v, bool& out) {
+  if (v == "yes" || v == "true" || v == "on" || v == "1") { out = true; return true; }
+  if (v == "no" || v == "false" || v == "off" || v == "0") { out = false; return true; }
+  return false;
+}
+
+struct Parser {
+  const std::string& file;
+  std::string& error;
+  int line = 0;
+
+  bool fail(std::string_view key, const std::string& msg) {
+    error = file + ":" + std::to_string(line) + ": ";
+    if (!key.empty()) error += "key '" + std::string(key) + "': ";
+    error += msg;
+    return false;
+  }
+  bool fail_line(int at, const std::string& msg) {
+    error = file + ":" + std::to_string(at) + ": " + msg;
+    return false;
+  }
+  bool number(std::string_view key, std::string_view v, double& out, double lo, bool lo_open,
+              const char* what) {
+    double x = 0;
+    if (!parse_double(v, x)) return fail(key, std::string("expected ") + what + ", got '" + std::string(v) + "'");
+    if (lo_open ? !(x > lo) : !(x >= lo))
+      return fail(key, std::string("expected ") + what + ", got " + std::string(v));
+    out = x;
+    return true;
+  }
+  bool integer(std::string_view key, std::string_view v, uint64_t& out, uint64_t lo, uint64_t hi) {
+    uint64_t x = 0;
+    if (!parse_u64(v, x) || x < lo || x > hi)
+      return fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                           "], got '" + std::string(v) + "'");
+    out = x;
+    return true;
+  }
+  bool frame_id(std::string_view key, std::string_view v, hal::FrameId& out) {
+    std::string why;
+    if (!parse_frame_id(v, out, why)) return fail(key, why);
+    return true;
+  }
+};
+
+// Which keys a section has set, to find the missing and the repeated ones.
+struct Seen {
+  std::vector<std::string> keys;
+  bool has(std::string_view k) const {
+    for (const auto& s : keys) if (s == k) return true;
+    return false;
+  }
+};
+
+bool set_node_key(Parser& p, NodeConfig& n, std::string_view key, std::string_view v) {
+  if (key == "interface") {
+    if (v.empty() || v.size() > 15) return p.fail(key, "expected an interface name of 1 to 15 characters, got '" + std::string(v) + "'");
+    n.interface = std::string(v);
+    return true;
+  }
+  if (key == "status_id") return p.frame_id(key, v, n.status_id);
+  if (key == "status_period_ms") {
+    uint64_t x = 0;
+    if (!p.integer(key, v, x, 0, 3600000)) return false;
+    n.status_period_ms = int(x);
+    return true;
+  }
+  return p.fail(key, "unknown key in [node] (known: interface, status_id, status_period_ms)");
+}
+
+bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::string_view v) {
+  uint64_t u = 0;
+  if (key == "sensor") {
+    if (v == "encoder") c.sensor = Sensor::encoder;
+    else if (v == "ultrasonic") c.sensor = Sensor::ultrasonic;
+    else return p.fail(key, "expected encoder or ultrasonic, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "input_id") return p.frame_id(key, v, c.input);
+  if (key == "output_id") return p.frame_id(key, v, c.output);
+  if (key == "F") return p.number(key, v, c.F, 0, true, "a number > 0 (input units/s^2)");
+  if (key == "alpha") return p.number(key, v, c.alpha, 1, false, "a number >= 1");
+  if (key == "T") {
+    if (v == "from-timestamps") { c.from_timestamps = true; return true; }
+    return p.number(key, v, c.T, 0, true, "a period in seconds > 0, or from-timestamps");
+  }
+  if (key == "nominal_T") return p.number(key, v, c.T, 0, true, "a period in seconds > 0");
+  if (key == "policy") {
+    if (v == "float") c.policy = Policy::f32;
+    else if (v == "double") c.policy = Policy::f64;
+    else if (v == "fixed") c.policy = Policy::fixed;
+    else return p.fail(key, "expected float, double or fixed, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "start_at_first_sample") {
+    if (!parse_bool(v, c.start_at_first_sample)) return p.fail(key, "expected yes or no, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "stale_timeout_ms") {
+    if (!p.integer(key, v, u, 0, 3600000)) return false;
+    c.stale_timeout_ms = int(u);
+    return true;
+  }
+  if (key == "counts_per_rev") {
+    if (!p.integer(key, v, u, 1, 0xFFFFFFFFu)) return false;
+    c.counts_per_rev = uint32_t(u);
+    return true;
+  }
+  if (key == "mode") {
+    if (v == "velocity") c.mode = hal::EncoderMode::velocity;
+    else if (v == "angle") c.mode = hal::EncoderMode::angle;
+    else return p.fail(key, "expected velocity or angle, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "unit") {
+    if (v == "deg") c.unit = hal::AngleUnit::degrees;
+    else if (v == "rad") c.unit = hal::AngleUnit::radians;
+    else return p.fail(key, "expected deg or rad, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "max_abs_delta") {
+    if (!p.integer(key, v, u, 1, 0x7FFFFFFFu)) return false;
+    c.max_abs_delta = uint32_t(u);
+    return true;
+  }
+  if (key == "temperature") {
+    double t = 0;
+    if (!parse_double(v, t) || !(hal::speed_of_sound(t) > 0))
+      return p.fail(key, "expected an air temperature in degC above -546, got '" + std::string(v) + "'");
+    c.temperature_c = t;
+    return true;
+  }
+  if (key == "no_echo") {
+    if (v == "zero") c.no_echo = hal::NoEcho::zero;
+    else if (v == "max-range") c.no_echo = hal::NoEcho::max_range;
+    else if (v == "no-sample") c.no_echo = hal::NoEcho::no_sample;
+    else return p.fail(key, "expected zero, max-range or no-sample, got '" + std::string(v) + "'");
+    return true;
+  }
+  if (key == "max_range_cm") return p.number(key, v, c.max_range_cm, 0, true, "a distance in cm > 0");
+  if (key == "max_echo_us") {
+    if (!p.integer(key, v, u, 1, 0xFFFE)) return false;
+    c.max_echo_us = uint16_t(u);
+    return true;
+  }
+  return p.fail(key, "unknown key in [channel " + c.name + "]");
+}
+
+// Keys that only make sense for one sensor type.
+bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen, const std::vector<int>& lines) {
+  static const char* const encoder_only[] = {"counts_per_rev", "mode", "unit", "max_abs_delta"};
+  static const char* const ultrasonic_only[] = {"temperature", "no_echo", "max_range_cm", "max_echo_us"};
+  const auto& wrong = c.sensor == Sensor::encoder ? ultrasonic_only : encoder_only;
+  for (const char* k : wrong)
+    for (size_t i = 0; i < seen.keys.size(); ++i)
+      if (seen.keys[i] == k)
+        return p.fail_line(lines[i], std::string("key '") + k + "': only for sensor = " +
+                                         (c.sensor == Sensor::encoder ? "ultrasonic" : "encoder") +
+                                         ", this channel is " +
+                                         (c.sensor == Sensor::encoder ? "an encoder" : "ultrasonic"));
+  return true;
+}
+
+bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen, const std::vector<int>& lines) {
+  for (const char* k : {"sensor", "input_id", "F", "alpha", "T"})
+    if (!seen.has(k))
+      return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k + "'");
+  if (c.from_timestamps && !seen.has("nominal_T"))
+    c.T = c.sensor == Sensor::encoder ? 0.001 : 0.01;  // the codecs' defaults
+  if (!c.from_timestamps && seen.has("nominal_T"))
+    for (size_t i = 0; i < seen.keys.size(); ++i)
+      if (seen.keys[i] == "nominal_T")
+        return p.fail_line(lines[i], "key 'nominal_T': only with T = from-timestamps (T is the period)");
+  return sensor_specific_ok(p, c, seen, lines);
+}
+
+}  // namespace
+
+bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
+  std::string_view d = v;
+  if (d.size() > 2 && d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) d.remove_prefix(2);
+  uint64_t x = 0;
+  const auto r = std::from_chars(d.data(), d.data() + d.size(), x, 16);
+  if (d.empty() || r.ec != std::errc() || r.ptr != d.data() + d.size()) {
+    why = "expected a hex identifier such as 0x100 (11-bit) or 0x00000100 (29-bit), got '" + std::string(v) + "'";
+    return false;
+  }
+  if (d.size() <= 3) {
+    if (x > 0x7FF) { why = "11-bit identifier " + std::string(v) + " is above 0x7FF"; return false; }
+    out = {uint32_t(x), false};
+    return true;
+  }
+  if (d.size() == 8) {
+    if (x > 0x1FFFFFFF) { why = "29-bit identifier " + std::string(v) + " is above 0x1FFFFFFF"; return false; }
+    out = {uint32_t(x), true};
+    return true;
+  }
+  why = "write 1 to 3 hex digits for an 11-bit identifier (0x100) or exactly 8 for a 29-bit one "
+        "(0x00000100), as candump does; got '" + std::string(v) + "'";
+  return false;
+}
+
+std::string format_frame_id(hal::FrameId id) {
+  char b[16];
+  snprintf(b, sizeof b, id.extended ? "0x%08X" : "0x%03X", unsigned(id.id));
+  return b;
+}
+
+bool parse_config(std::string_view text, const std::string& filename, NodeConfig& out,
+                  std::string& error) {
+  Parser p{filename, error};
+  NodeConfig n;
+  enum class In { nothing, node, channel } in = In::nothing;
+  Seen seen;
+  std::vector<int> seen_lines;
+  bool node_seen = false;
+
+  auto close_section = [&]() -> bool {
+    if (in == In::channel && !finish_channel(p, n.channels.back(), seen, seen_lines)) return false;
+    seen = Seen{};
+    seen_lines.clear();
+    return true;
+  };
+
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    size_t eol = text.find('\n', pos);
+    if (eol == std::string_view::npos) eol = text.size();
+    std::string_view raw = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++p.line;
+    if (const size_t hash = raw.find('#'); hash != std::string_view::npos) raw = raw.substr(0, hash);
+    const std::string_view l = trim(raw);
+    if (l.empty()) {
+      if (eol == text.size()) break;
+      continue;
+    }
+    if (l.front() == '[') {
+      if (l.back() != ']') return p.fail({}, "section header must end with ']': '" + std::string(l) + "'");
+      if (!close_section()) return false;
+      const std::string_view name = trim(l.substr(1, l.size() - 2));
+      if (name == "node") {
+        if (node_seen) return p.fail({}, "second [node] section");
+        node_seen = true;
+        in = In::node;
+      } else if (name.substr(0, 8) == "channel " && !trim(name.substr(8)).empty()) {
+        ChannelConfig c;
+        c.name = std::string(trim(name.substr(8)));
+        c.line = p.line;
+        for (const auto& o : n.channels)
+          if (o.name == c.name)
+            return p.fail({}, "channel '" + c.name + "' defined twice (first at line " + std::to_string(o.line) + ")");
+        n.channels.push_back(std::move(c));
+        in = In::channel;
+      } else {
+        return p.fail({}, "unknown section '" + std::string(l) + "' (expected [node] or [channel NAME])");
+      }
+      continue;
+    }
+    const size_t eq = l.find('=');
+    if (eq == std::string_view::npos) return p.fail({}, "expected 'key = value' or a [section], got '" + std::string(l) + "'");
+    const std::string_view key = trim(l.substr(0, eq));
+    const std::string_view value = trim(l.substr(eq + 1));
+    if (key.empty()) return p.fail({}, "missing key before '='");
+    if (in == In::nothing) return p.fail(key, "outside a section: put it under [node] or [channel NAME]");
+    if (value.empty()) return p.fail(key, "missing value");
+    if (seen.has(key)) return p.fail(key, "set twice in this section");
+    seen.keys.emplace_back(key);
+    seen_lines.push_back(p.line);
+    if (in == In::node ? !set_node_key(p, n, key, value) : !set_channel_key(p, n.channels.back(), key, value))
+      return false;
+  }
+  ++p.line;
+  if (!close_section()) return false;
+  if (n.channels.empty()) {
+    error = filename + ": no [channel NAME] section: the node needs at least one channel";
+    return false;
+  }
+  // Identifiers: every input unique, outputs unique, no output on an input or the status id
+  // (on one vcan every socket hears every other: an output on an input id would loop back).
+  for (size_t i = 0; i < n.channels.size(); ++i) {
+    const ChannelConfig& a = n.channels[i];
+    if (a.input == n.status_id)
+      return p.fail_line(a.line, "[channel " + a.name + "]: input_id " + format_frame_id(a.input) + " is the node's status_id");
+    for (size_t j = 0; j < n.channels.size(); ++j) {
+      const ChannelConfig& b = n.channels[j];
+      if (j > i && a.input == b.input)
+        return p.fail_line(b.line, "[channel " + b.name + "]: input_id " + format_frame_id(b.input) +
+                                       " is already channel '" + a.name + "''s input");
+      if (b.output.id != 0 || b.output.extended) {
+        if (a.input == b.output)
+          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " + format_frame_id(b.output) +
+                                         " is channel '" + a.name + "''s input_id (it would loop back)");
+        if (j > i && (a.output.id != 0 || a.output.extended) && a.output == b.output)
+          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " + format_frame_id(b.output) +
+                                         " is already channel '" + a.name + "''s output");
+      }
+    }
+  }
+  out = std::move(n);
+  return true;
+}
+
+bool load_config(const std::string& path, NodeConfig& out, std::string& error) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    error = path + ": cannot open the configuration file: " + strerror(errno);
+    return false;
+  }
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) {
+    error = path + ": cannot read the configuration file: " + strerror(errno);
+    return false;
+  }
+  return parse_config(ss.str(), path, out, error);
+}
+
+}  // namespace qsmf::node

@@ -1,0 +1,65 @@
+#pragma once
+// qsmf-node's configuration file: an INI-like text, one "key = value" per line, grouped in
+// sections [node] and [channel NAME]; '#' starts a comment. qsmf-node.example.conf beside this
+// directory documents every key. Every error names the file, the line and the key:
+//   node.conf:12: key 'F': expected a number > 0, got 'fast'
+#include <stdint.h>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "qsmf/hal/encoder_codec.hpp"
+#include "qsmf/hal/protocol.hpp"
+#include "qsmf/hal/ultrasonic_codec.hpp"
+
+namespace qsmf::node {
+
+enum class Sensor : uint8_t { encoder, ultrasonic };
+enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed point
+
+struct ChannelConfig {
+  std::string name;
+  int line = 0;  // the [channel NAME] line, for errors found after the section is read
+  Sensor sensor = Sensor::encoder;
+  hal::FrameId input{};
+  hal::FrameId output{};  // {0, false}: the protocol default for the sensor and mode
+  double F = 0;
+  double alpha = 0;
+  double T = 0;                // nominal period, s
+  bool from_timestamps = false;  // dt from the sensor's timestamp field instead of T
+  Policy policy = Policy::f32;
+  bool start_at_first_sample = true;
+  int stale_timeout_ms = 0;    // 0: no stale outputs
+  // encoder
+  uint32_t counts_per_rev = 4096;
+  hal::EncoderMode mode = hal::EncoderMode::velocity;
+  hal::AngleUnit unit = hal::AngleUnit::degrees;
+  uint32_t max_abs_delta = 0x7FFFFFFFu;
+  // ultrasonic
+  double temperature_c = 20.0;
+  hal::NoEcho no_echo = hal::NoEcho::max_range;
+  double max_range_cm = 80.0;
+  uint16_t max_echo_us = 60000;
+};
+
+struct NodeConfig {
+  std::string interface;  // [node] interface: the default for --interface
+  hal::FrameId status_id = hal::default_node_status_id;
+  int status_period_ms = 1000;  // 0: no status frames
+  std::vector<ChannelConfig> channels;
+};
+
+// Parses text read from filename (used in messages only). On error returns false and error is
+// "filename:line: ..." naming the key where there is one.
+bool parse_config(std::string_view text, const std::string& filename, NodeConfig& out,
+                  std::string& error);
+// Reads and parses a file; a file that cannot be read is an error naming it and strerror.
+bool load_config(const std::string& path, NodeConfig& out, std::string& error);
+
+// "0x100" (1..3 hex digits: 11-bit) or "0x00000100" (8 hex digits: 29-bit), as candump writes
+// identifiers; the "0x" is optional. false with a reason on anything else.
+bool parse_frame_id(std::string_view text, hal::FrameId& out, std::string& why);
+std::string format_frame_id(hal::FrameId id);  // "0x100" / "0x00000100"
+
+}  // namespace qsmf::node

@@ -1,0 +1,333 @@
+// qsmf-node: filters sensor frames read from SocketCAN and publishes filtered frames (live), or
+// does the same from a candump log into a candump log (replay). See --help.
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <errno.h>
+
+#include <climits>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "config.hpp"
+#include "node.hpp"
+#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/linux/socketcan.hpp"
+
+namespace {
+
+using qsmf::hal::CanFrame;
+using qsmf::hal::LogWriter;
+namespace sc = qsmf::socketcan;
+
+const char* const usage_text =
+    R"(usage: qsmf-node --config FILE [--interface IF] [--log FILE] [options]
+       qsmf-node --config FILE --replay IN.log --write OUT.log [options]
+
+Filters encoder and ultrasonic sensor frames with the quadratic sliding mode filter and publishes
+the filtered value and derivative (qsmf wire protocol, hal/PROTOCOL.md, hal/qsmf.dbc).
+
+Live (default): reads the channels' input identifiers from a SocketCAN interface (kernel filters,
+error frames, SO_TIMESTAMPNS, SO_RXQ_OVFL), publishes output frames and a periodic node status
+frame, and survives the link going down and the interface being deleted and re-created.
+SIGINT or SIGTERM stop it; it then prints its counters:
+  frames in = filtered + primed + held + rejected (by reason)
+plus lost frames (alive-counter gaps), kernel drops and bus errors.
+
+Replay: reads a candump -l log (the format canplayer reads) instead of a bus and writes the frames
+the node would have sent as a candump log, time-stamped with the input frames' times.
+
+  --config FILE      channel configuration (see boards/linux/qsmf-node.example.conf)
+  --interface IF     SocketCAN interface (default: [node] interface in the config, else vcan0)
+  --log FILE         live: also write every frame sent to FILE as a candump log
+  --replay IN.log    replay mode: read frames from a candump log
+  --write OUT.log    replay mode: write the output frames here ("-" = standard output)
+  --no-status        send no node status frames (overrides [node] status_period_ms)
+  --stats FILE       at exit, write the counters as "key value" lines to FILE
+  --ready FILE       live: write the process id to FILE once the socket is bound
+  --rcvbuf BYTES     live: socket receive buffer (SO_RCVBUFFORCE as root, else SO_RCVBUF)
+  --quiet            no start-up line and no counters at exit (errors are still printed)
+  --help             this text
+Exit status: 0 after SIGINT/SIGTERM or at the end of a replay, 1 on errors, 2 on usage errors.
+)";
+
+volatile sig_atomic_t g_signal = 0;
+sc::Bus* g_bus = nullptr;
+
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  if (g_bus != nullptr) g_bus->wake();  // eventfd write: async-signal-safe
+}
+
+int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+struct Args {
+  std::string config, interface, log, replay, write, stats, ready;
+  int rcvbuf = 0;
+  bool no_status = false, quiet = false;
+};
+
+int usage_error(const std::string& msg) {
+  fprintf(stderr, "qsmf-node: %s\n(see qsmf-node --help)\n", msg.c_str());
+  return 2;
+}
+
+// Writes the frames the node sends to the log with the send time (live) or the input's (replay).
+void write_log(LogWriter& w, std::string_view iface, const CanFrame& f, int64_t t_ns) {
+  uint64_t s = 0;
+  uint32_t us = 0;
+  LogWriter::split_ns(uint64_t(t_ns), s, us);
+  w.write(s, us, iface, f);
+}
+
+struct LiveSink final : qsmf::node::Sink {
+  sc::Bus& bus;
+  LogWriter* log;
+  std::string_view iface;
+  LiveSink(sc::Bus& b, LogWriter* l, std::string_view i) : bus(b), log(l), iface(i) {}
+  void emit(const CanFrame& f, int64_t) override {
+    const bool sent = bus.send(f);
+    if (sent && log != nullptr) write_log(*log, iface, f, realtime_ns());
+  }
+};
+
+struct ReplaySink final : qsmf::node::Sink {
+  LogWriter& out;
+  std::string_view iface;
+  explicit ReplaySink(LogWriter& o) : out(o) {}
+  void emit(const CanFrame& f, int64_t t_ns) override { write_log(out, iface, f, t_ns); }
+};
+
+bool write_stats(const std::string& path, const std::string& text) {
+  if (path.empty()) return true;
+  std::ofstream f(path);
+  f << text;
+  if (!f) {
+    fprintf(stderr, "qsmf-node: cannot write --stats file %s: %s\n", path.c_str(), strerror(errno));
+    return false;
+  }
+  return true;
+}
+
+void print_start(const qsmf::node::Node& n, const std::string& where) {
+  fprintf(stderr, "qsmf-node: %s: %zu channel(s)", where.c_str(), n.channel_count());
+  for (size_t i = 0; i < n.channel_count(); ++i)
+    fprintf(stderr, "%s %s %s->%s", i ? "," : ":", n.channel_name(i).c_str(),
+            qsmf::node::format_frame_id(n.channel(i).input_id()).c_str(),
+            qsmf::node::format_frame_id(n.channel(i).output_id()).c_str());
+  if (n.config().status_period_ms > 0)
+    fprintf(stderr, "; status %s every %d ms", qsmf::node::format_frame_id(n.config().status_id).c_str(),
+            n.config().status_period_ms);
+  fprintf(stderr, "\n");
+}
+
+int run_replay(const Args& a, qsmf::node::Node& node) {
+  std::ifstream in(a.replay, std::ios::binary);
+  if (!in) {
+    fprintf(stderr, "qsmf-node: --replay %s: cannot open: %s\n", a.replay.c_str(), strerror(errno));
+    return 1;
+  }
+  std::ofstream out_file;
+  std::ostream* out = &std::cout;
+  if (a.write != "-") {
+    out_file.open(a.write, std::ios::binary | std::ios::trunc);
+    if (!out_file) {
+      fprintf(stderr, "qsmf-node: --write %s: cannot create: %s\n", a.write.c_str(), strerror(errno));
+      return 1;
+    }
+    out = &out_file;
+  }
+  LogWriter w(*out);
+  ReplaySink sink(w);
+  qsmf::hal::LogReader r(in);
+  qsmf::hal::LogRecord rec;
+  bool started = false;
+  if (!a.quiet) print_start(node, "replay " + a.replay);
+  while (r.next(rec)) {
+    const int64_t t = int64_t(rec.seconds) * 1000000000 + int64_t(rec.micros) * 1000;
+    if (!started) { node.start(t); started = true; }
+    sink.iface = rec.interface;
+    node.on_tick(t, sink);
+    node.on_frame(rec.frame, t, sink);
+  }
+  if (!r.error().ok()) {
+    fprintf(stderr, "qsmf-node: %s: %s\n", a.replay.c_str(), r.describe_error().c_str());
+    return 1;
+  }
+  out->flush();
+  if (!*out) {
+    fprintf(stderr, "qsmf-node: --write %s: write failed: %s\n", a.write.c_str(), strerror(errno));
+    return 1;
+  }
+  if (!a.quiet) fprintf(stderr, "qsmf-node: end of %s\n%s", a.replay.c_str(), node.summary().c_str());
+  return write_stats(a.stats, node.stats()) ? 0 : 1;
+}
+
+std::string bus_stats(const sc::Bus& bus) {
+  const sc::Counters& c = bus.counters();
+  std::string s;
+  auto kv = [&](const std::string& k, uint64_t v) { s += k + " " + std::to_string(v) + "\n"; };
+  kv("bus_rx_frames", c.rx_frames);
+  kv("bus_rx_error_frames", c.rx_error_frames);
+  for (int b = 0; b < sc::error_class_count; ++b)
+    kv(std::string("bus_error_class_") + sc::error_class_name(b), c.error_class[b]);
+  kv("bus_rx_bad_size", c.rx_bad_size);
+  kv("bus_rx_own", c.rx_own);
+  kv("bus_tx_frames", c.tx_frames);
+  kv("bus_tx_retries", c.tx_retries);
+  kv("bus_tx_dropped_nobufs", c.tx_dropped_nobufs);
+  kv("bus_tx_dropped_down", c.tx_dropped_down);
+  kv("bus_tx_dropped_nodev", c.tx_dropped_nodev);
+  kv("bus_link_down", c.link_down);
+  kv("bus_link_up", c.link_up);
+  kv("bus_gone", c.gone);
+  kv("bus_reopened", c.reopened);
+  return s;
+}
+
+void print_event(void*, const char* msg) { fprintf(stderr, "qsmf-node: %s\n", msg); }
+
+int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
+  sc::Options o;
+  o.interface = iface;
+  o.consume = node.input_ids();
+  o.own_outputs = node.output_ids();
+  o.rcvbuf_bytes = a.rcvbuf;
+  std::string err;
+  std::unique_ptr<sc::Bus> bus = sc::Bus::open(o, err);
+  if (!bus) {
+    fprintf(stderr, "qsmf-node: %s\n", err.c_str());
+    return 1;
+  }
+  bus->set_event_sink(print_event, nullptr);
+  g_bus = bus.get();
+  struct sigaction sa{};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR, and the eventfd is readable anyway
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  std::ofstream log_file;
+  std::unique_ptr<LogWriter> log;
+  if (!a.log.empty()) {
+    log_file.open(a.log, std::ios::binary | std::ios::trunc);
+    if (!log_file) {
+      fprintf(stderr, "qsmf-node: --log %s: cannot create: %s\n", a.log.c_str(), strerror(errno));
+      return 1;
+    }
+    log = std::make_unique<LogWriter>(log_file);
+  }
+  qsmf::node::ExternalCounters ext;
+  node.set_external(&ext);
+  LiveSink sink(*bus, log.get(), iface);
+  if (!a.quiet) print_start(node, iface);
+  if (!a.ready.empty()) {
+    std::ofstream r(a.ready);
+    r << getpid() << "\n";
+  }
+  const int64_t t0 = realtime_ns();
+  node.start(t0);
+  sc::Received rx;
+  int rc = 0;
+  for (;;) {
+    const int64_t now = realtime_ns();
+    const int64_t dl = node.next_deadline_ns();
+    int timeout = -1;
+    if (dl != INT64_MAX) {
+      const int64_t ms = dl <= now ? 0 : (dl - now + 999999) / 1000000;
+      timeout = ms > INT_MAX ? INT_MAX : int(ms);
+    }
+    const sc::Wait w = bus->receive(rx, timeout);
+    ext.rx_overflow = bus->counters().rx_overflow;
+    ext.tx_dropped = bus->counters().tx_dropped();
+    if (w == sc::Wait::shutdown) break;
+    if (w == sc::Wait::failed) {
+      fprintf(stderr, "qsmf-node: %s\n", bus->last_error());
+      rc = 1;
+      break;
+    }
+    if (w == sc::Wait::frame) node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), sink);
+    node.on_tick(realtime_ns(), sink);
+  }
+  g_bus = nullptr;
+  if (log) log_file.flush();
+  const double secs = double(realtime_ns() - t0) * 1e-9;
+  if (!a.quiet) {
+    const char* why = g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : "an error";
+    fprintf(stderr, "qsmf-node: stopped by %s after %.3f s on %s\n%s", why, secs, iface.c_str(),
+            node.summary().c_str());
+    const sc::Counters& c = bus->counters();
+    fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
+    for (int b = 0; b < sc::error_class_count; ++b)
+      if (c.error_class[b]) fprintf(stderr, " %s=%llu", sc::error_class_name(b), (unsigned long long)c.error_class[b]);
+    fprintf(stderr, "; link down %llu, up %llu, gone %llu, reopened %llu; tx %llu (retries %llu)\n",
+            (unsigned long long)c.link_down, (unsigned long long)c.link_up, (unsigned long long)c.gone,
+            (unsigned long long)c.reopened, (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
+  }
+  if (!write_stats(a.stats, node.stats() + bus_stats(*bus))) rc = 1;
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&](std::string& dst) -> bool {
+      if (i + 1 >= argc) return false;
+      dst = argv[++i];
+      return true;
+    };
+    if (k == "--help" || k == "-h") { fputs(usage_text, stdout); return 0; }
+    else if (k == "--config") { if (!value(a.config)) return usage_error("--config needs a file"); }
+    else if (k == "--interface") { if (!value(a.interface)) return usage_error("--interface needs a name"); }
+    else if (k == "--log") { if (!value(a.log)) return usage_error("--log needs a file"); }
+    else if (k == "--replay") { if (!value(a.replay)) return usage_error("--replay needs a file"); }
+    else if (k == "--write") { if (!value(a.write)) return usage_error("--write needs a file"); }
+    else if (k == "--stats") { if (!value(a.stats)) return usage_error("--stats needs a file"); }
+    else if (k == "--ready") { if (!value(a.ready)) return usage_error("--ready needs a file"); }
+    else if (k == "--rcvbuf") {
+      std::string v;
+      if (!value(v)) return usage_error("--rcvbuf needs a size in bytes");
+      char* end = nullptr;
+      const long n = strtol(v.c_str(), &end, 10);
+      if (end == v.c_str() || *end != '\0' || n <= 0 || n > INT_MAX) return usage_error("--rcvbuf: expected a positive size in bytes, got '" + v + "'");
+      a.rcvbuf = int(n);
+    }
+    else if (k == "--no-status") a.no_status = true;
+    else if (k == "--quiet") a.quiet = true;
+    else return usage_error("unknown argument '" + k + "'");
+  }
+  if (a.config.empty()) return usage_error("--config FILE is required");
+  if (!a.replay.empty() && a.write.empty()) return usage_error("--replay needs --write OUT.log");
+  if (a.replay.empty() && !a.write.empty()) return usage_error("--write is for --replay; live, use --log");
+  if (!a.replay.empty() && (!a.log.empty() || !a.ready.empty() || a.rcvbuf != 0 || !a.interface.empty()))
+    return usage_error("--interface, --log, --ready and --rcvbuf are for the live mode, not --replay");
+
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  if (!qsmf::node::load_config(a.config, cfg, err)) {
+    fprintf(stderr, "qsmf-node: %s\n", err.c_str());
+    return 1;
+  }
+  if (a.no_status) cfg.status_period_ms = 0;
+  std::unique_ptr<qsmf::node::Node> node = qsmf::node::Node::create(cfg, a.config, err);
+  if (!node) {
+    fprintf(stderr, "qsmf-node: %s\n", err.c_str());
+    return 1;
+  }
+  if (!a.replay.empty()) return run_replay(a, *node);
+  const std::string iface = !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
+  return run_live(a, *node, iface);
+}

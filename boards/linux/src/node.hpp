@@ -1,0 +1,116 @@
+#pragma once
+// qsmf::node::Node: the node's logic without any I/O, so that the live bus, the replay of a
+// candump log and the tests drive the same code. Frames go in through on_frame(), output and
+// status frames come out through a Sink; time is whatever clock the caller's timestamps use
+// (kernel CLOCK_REALTIME receive times live, the log's timestamps in replay).
+//
+// Counting, per data frame read (error frames are counted apart, as bus errors):
+//   frames in = filtered + primed + held + rejected (by reason)
+//   filtered: a sample stepped a filter; primed: an accepted frame that yields no sample yet (an
+//   encoder's first frame in velocity mode); held: an accepted frame with no sample ("no echo"
+//   configured as no-sample, or no sensor time elapsed) - the filter holds and says so. Frames
+//   that never arrived are counted as lost (alive-counter gaps) and, live, as kernel drops
+//   (SO_RXQ_OVFL).
+// After create(), on_frame() and on_tick() allocate nothing.
+#include <stdint.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "qsmf/hal/can_frame.hpp"
+#include "qsmf/hal/channel.hpp"
+#include "qsmf/hal/decode.hpp"
+
+namespace qsmf::node {
+
+struct ChannelHolder;  // owns one concrete hal::Channel<Codec> (node.cpp)
+
+class Sink {
+ public:
+  virtual void emit(const hal::CanFrame& f, int64_t t_ns) = 0;
+
+ protected:
+  ~Sink() = default;
+};
+
+struct NodeCounters {
+  uint64_t in = 0;        // data frames read
+  uint64_t filtered = 0;  // samples that stepped a filter
+  uint64_t primed = 0;
+  uint64_t held = 0;
+  uint64_t rejected[hal::reject_reason_count] = {};  // by hal::Reject; [0] unused
+  uint64_t filter_refused = 0;  // of filtered: samples the filter itself refused (output held)
+  uint64_t lost = 0;            // alive-counter gaps
+  uint64_t bus_errors = 0;      // error frames
+  uint64_t outputs = 0;         // output frames emitted (including stale)
+  uint64_t stale = 0;
+  uint64_t status = 0;          // status frames emitted
+  uint64_t rejected_total() const {
+    uint64_t s = 0;
+    for (int i = 1; i < hal::reject_reason_count; ++i) s += rejected[i];
+    return s;
+  }
+  bool balanced() const { return in == filtered + primed + held + rejected_total(); }
+};
+
+// Counters the node reports but does not keep (the bus backend keeps them).
+struct ExternalCounters {
+  uint64_t rx_overflow = 0;
+  uint64_t tx_dropped = 0;
+};
+
+class Node {
+ public:
+  // Builds the channels. Setup errors name the config file and the channel's line.
+  static std::unique_ptr<Node> create(const NodeConfig& cfg, const std::string& filename,
+                                      std::string& error);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  void on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out);
+  // Status frames and stale outputs that are due at now_ns.
+  void on_tick(int64_t now_ns, Sink& out);
+  // When on_tick next has something to do (INT64_MAX: never).
+  int64_t next_deadline_ns() const;
+  void start(int64_t now_ns);  // the clock's origin (uptime, first status, stale timers)
+
+  void set_external(const ExternalCounters* ext) { ext_ = ext; }
+  const NodeCounters& counters() const { return c_; }
+  const NodeConfig& config() const { return cfg_; }
+  size_t channel_count() const { return ch_.size(); }
+  const hal::ChannelInterface& channel(size_t i) const { return *ch_[i].ch; }
+  const std::string& channel_name(size_t i) const { return cfg_.channels[i].name; }
+  std::vector<hal::FrameId> input_ids() const;
+  std::vector<hal::FrameId> output_ids() const;  // channel outputs and the status id
+
+  // The multi-line summary printed at exit: the identity, rejections by reason, per channel.
+  std::string summary() const;
+  // "key value" lines for scripts and tests.
+  std::string stats() const;
+
+ private:
+  struct Slot {
+    hal::ChannelInterface* ch = nullptr;
+    hal::FrameId input{};
+    int64_t stale_ns = 0;
+    int64_t last_valid_ns = 0;
+    int64_t next_stale_ns = INT64_MAX;
+  };
+  explicit Node(const NodeConfig& cfg);
+  void send_status(int64_t now_ns, Sink& out);
+  uint32_t status_value(hal::StatusCounter k, int64_t now_ns) const;
+
+  NodeConfig cfg_;
+  std::vector<std::unique_ptr<ChannelHolder>> owners_;
+  std::vector<Slot> ch_;
+  NodeCounters c_{};
+  const ExternalCounters* ext_ = nullptr;
+  int64_t start_ns_ = 0;
+  int64_t next_status_ns_ = INT64_MAX;
+  uint8_t status_alive_ = 0;
+};
+
+}  // namespace qsmf::node

@@ -1,0 +1,388 @@
+// SocketCAN backend: see socketcan.hpp for the hygiene list this follows.
+#include "qsmf/hal/linux/socketcan.hpp"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/eventfd.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstring>
+
+namespace qsmf::socketcan {
+
+namespace {
+
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void sleep_us(int us) {
+  timespec ts{us / 1000000, long(us % 1000000) * 1000};
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+  }
+}
+
+// The kernel filter for one consumed identifier: exact id, exact format, no remote frames.
+can_filter filter_for(hal::FrameId id) {
+  can_filter f{};
+  if (id.extended) {
+    f.can_id = (id.id & CAN_EFF_MASK) | CAN_EFF_FLAG;
+    f.can_mask = CAN_EFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  } else {
+    f.can_id = id.id & CAN_SFF_MASK;
+    f.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  }
+  return f;
+}
+
+static_assert(CAN_ERR_TX_TIMEOUT == 1u << 0 && CAN_ERR_LOSTARB == 1u << 1 && CAN_ERR_CRTL == 1u << 2 &&
+                  CAN_ERR_PROT == 1u << 3 && CAN_ERR_TRX == 1u << 4 && CAN_ERR_ACK == 1u << 5 &&
+                  CAN_ERR_BUSOFF == 1u << 6 && CAN_ERR_BUSERROR == 1u << 7 &&
+                  CAN_ERR_RESTARTED == 1u << 8,
+              "error_class_name() assumes the CAN_ERR_* class bits of linux/can/error.h");
+
+}  // namespace
+
+const char* error_class_name(int bit) {
+  switch (bit) {
+    case 0: return "tx-timeout";
+    case 1: return "lost-arbitration";
+    case 2: return "controller";
+    case 3: return "protocol";
+    case 4: return "transceiver";
+    case 5: return "no-ack";
+    case 6: return "bus-off";
+    case 7: return "bus-error";
+    case 8: return "restarted";
+    case 9: return "error-counter";  // CAN_ERR_CNT (Linux 6.1+): TX/RX error counters present
+  }
+  return "unknown";
+}
+
+const char* to_string(LinkState s) {
+  switch (s) {
+    case LinkState::up: return "up";
+    case LinkState::down: return "down";
+    case LinkState::gone: return "gone";
+  }
+  return "unknown";
+}
+
+Bus::Bus(const Options& opt) : opt_(opt) {}
+
+Bus::~Bus() {
+  close_socket();
+  if (efd_ >= 0) close(efd_);
+}
+
+std::unique_ptr<Bus> Bus::open(const Options& opt, std::string& error) {
+  if (opt.interface.empty() || opt.interface.size() >= IFNAMSIZ) {
+    error = "interface name '" + opt.interface + "' must have 1 to " + std::to_string(IFNAMSIZ - 1) +
+            " characters";
+    return nullptr;
+  }
+  std::unique_ptr<Bus> b(new Bus(opt));
+  b->efd_ = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (b->efd_ < 0) {
+    error = std::string("eventfd: ") + strerror(errno);
+    return nullptr;
+  }
+  if (!b->open_socket(&error)) return nullptr;
+  return b;
+}
+
+bool Bus::open_socket(std::string* error) {
+  const std::string& name = opt_.interface;
+  auto bad = [&](const std::string& what, int err) {
+    if (error) *error = name + ": " + what + ": " + strerror(err);
+    if (fd_ >= 0) { ::close(fd_); fd_ = -1; }
+    return false;
+  };
+  fd_ = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd_ < 0) {
+    const int e = errno;
+    if (e == EAFNOSUPPORT)
+      return bad("socket(PF_CAN, SOCK_RAW, CAN_RAW) (this kernel has no CAN support: load can and "
+                 "can-raw, or run inside tools/vcan/vcan-run)", e);
+    return bad("socket(PF_CAN, SOCK_RAW, CAN_RAW)", e);
+  }
+  std::vector<can_filter> filters;
+  filters.reserve(opt_.consume.size());
+  for (const hal::FrameId& id : opt_.consume) filters.push_back(filter_for(id));
+  // An empty list (nullptr, 0) receives nothing: the send-only socket of the hygiene list.
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.empty() ? nullptr : filters.data(),
+                 socklen_t(filters.size() * sizeof(can_filter))) != 0)
+    return bad("setsockopt(CAN_RAW_FILTER)", errno);
+  const can_err_mask_t err_mask = opt_.error_frames ? CAN_ERR_MASK : 0;
+  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)
+    return bad("setsockopt(CAN_RAW_ERR_FILTER)", errno);
+  if (opt_.fd) {
+    const int on = 1;
+    if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
+      return bad("setsockopt(CAN_RAW_FD_FRAMES)", errno);
+  }
+  const int on = 1;
+  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0)
+    return bad("setsockopt(SO_TIMESTAMPNS)", errno);
+  if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0)
+    return bad("setsockopt(SO_RXQ_OVFL)", errno);
+  if (opt_.rcvbuf_bytes > 0) {
+    const int sz = opt_.rcvbuf_bytes;
+    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &sz, sizeof sz) != 0 &&
+        setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &sz, sizeof sz) != 0)
+      return bad("setsockopt(SO_RCVBUF)", errno);
+  }
+  const unsigned idx = if_nametoindex(name.c_str());
+  if (idx == 0) {
+    const int e = errno;
+    return bad(e == ENODEV ? "no such interface (if_nametoindex)" : "if_nametoindex", e);
+  }
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = int(idx);
+  if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0)
+    return bad("bind(ifindex " + std::to_string(idx) + ")", errno);
+  last_ovfl_ = 0;  // a new socket's drop counter starts at 0
+  return true;
+}
+
+void Bus::close_socket() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+void Bus::fail(const char* what, int err) {
+  snprintf(last_error_, sizeof last_error_, "%s: %s: %s", opt_.interface.c_str(), what, strerror(err));
+}
+
+void Bus::set_state(LinkState s, int err) {
+  if (s == state_) return;
+  char msg[256];
+  const char* name = opt_.interface.c_str();
+  switch (s) {
+    case LinkState::down:
+      ++c_.link_down;
+      snprintf(msg, sizeof msg, "%s: link down (%s); socket kept, waiting for the link", name,
+               strerror(err ? err : ENETDOWN));
+      break;
+    case LinkState::gone:
+      ++c_.gone;
+      snprintf(msg, sizeof msg, "%s: interface gone (%s); looking for it every %d ms", name,
+               strerror(err ? err : ENODEV), opt_.reopen_interval_ms);
+      break;
+    case LinkState::up:
+      if (state_ == LinkState::gone) {
+        ++c_.reopened;
+        snprintf(msg, sizeof msg, "%s: interface back (ifindex %u): new socket bound", name,
+                 if_nametoindex(name));
+      } else {
+        ++c_.link_up;
+        snprintf(msg, sizeof msg, "%s: link up again", name);
+      }
+      break;
+  }
+  state_ = s;
+  next_link_poll_ns_ = monotonic_ns() + int64_t(opt_.reopen_interval_ms) * 1000000;
+  if (sink_) sink_(sink_ctx_, msg);
+}
+
+void Bus::poll_link() {
+  const int64_t now = monotonic_ns();
+  if (now < next_link_poll_ns_) return;
+  next_link_poll_ns_ = now + int64_t(opt_.reopen_interval_ms) * 1000000;
+  if (state_ == LinkState::gone) {
+    if (if_nametoindex(opt_.interface.c_str()) == 0) return;
+    std::string err;  // not per-frame: only while the interface is missing
+    if (open_socket(&err)) {
+      set_state(LinkState::up, 0);
+    }
+    return;
+  }
+  if (state_ == LinkState::down && fd_ >= 0) {
+    ifreq ifr{};
+    std::memcpy(ifr.ifr_name, opt_.interface.c_str(), opt_.interface.size() + 1);
+    if (ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) != 0)
+      set_state(LinkState::up, 0);
+  }
+}
+
+bool Bus::is_own_output(const hal::CanFrame& f) const {
+  if (f.error) return false;
+  for (const hal::FrameId& id : opt_.own_outputs)
+    if (id.id == f.id && id.extended == f.extended) return true;
+  return false;
+}
+
+void Bus::wake() {
+  const uint64_t one = 1;
+  // Async-signal-safe; a full counter (EAGAIN) still leaves the eventfd readable.
+  [[maybe_unused]] const ssize_t n = ::write(efd_, &one, sizeof one);
+}
+
+Wait Bus::receive(Received& out, int timeout_ms) {
+  const int64_t deadline = timeout_ms < 0 ? -1 : monotonic_ns() + int64_t(timeout_ms) * 1000000;
+  for (;;) {
+    if (state_ != LinkState::up) poll_link();
+    int wait_ms = -1;
+    const int64_t now = monotonic_ns();
+    if (deadline >= 0) {
+      if (now >= deadline) wait_ms = 0;
+      else wait_ms = int((deadline - now + 999999) / 1000000);
+    }
+    if (state_ != LinkState::up) {  // wake up in time for the next interface check
+      const int64_t to_poll = next_link_poll_ns_ - now;
+      const int poll_ms = to_poll <= 0 ? 0 : int((to_poll + 999999) / 1000000);
+      if (wait_ms < 0 || poll_ms < wait_ms) wait_ms = poll_ms;
+    }
+    pollfd p[2] = {{efd_, POLLIN, 0}, {fd_, POLLIN, 0}};
+    const nfds_t n = fd_ >= 0 ? 2 : 1;
+    const int r = ::poll(p, n, wait_ms);
+    if (r < 0) {
+      if (errno == EINTR) continue;  // a signal: its handler calls wake() if it means stop
+      fail("poll", errno);
+      return Wait::failed;
+    }
+    if ((p[0].revents & POLLIN) != 0) return Wait::shutdown;  // not consumed: stays readable
+    if (r == 0 || n < 2 || p[1].revents == 0) {
+      if (deadline >= 0 && monotonic_ns() >= deadline) return Wait::timeout;
+      continue;
+    }
+
+    canfd_frame raw{};
+    iovec iov{&raw, sizeof raw};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t got = recvmsg(fd_, &msg, MSG_DONTWAIT);
+    if (got < 0) {
+      const int e = errno;
+      if (e == EAGAIN || e == EINTR) continue;
+      if (e == ENETDOWN) { set_state(LinkState::down, e); continue; }
+      if (e == ENODEV) {
+        close_socket();
+        set_state(LinkState::gone, e);
+        continue;
+      }
+      fail("recvmsg", e);
+      return Wait::failed;
+    }
+    if (state_ == LinkState::down) set_state(LinkState::up, 0);  // frames flow: the link is back
+
+    int64_t ts = 0;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET) continue;
+      if (c->cmsg_type == SO_TIMESTAMPNS) {
+        timespec t{};
+        std::memcpy(&t, CMSG_DATA(c), sizeof t);
+        ts = int64_t(t.tv_sec) * 1000000000 + t.tv_nsec;
+      } else if (c->cmsg_type == SO_RXQ_OVFL) {
+        uint32_t ovfl = 0;
+        std::memcpy(&ovfl, CMSG_DATA(c), sizeof ovfl);
+        c_.rx_overflow += uint32_t(ovfl - last_ovfl_);  // the kernel's counter wraps at 2^32
+        last_ovfl_ = ovfl;
+      }
+    }
+
+    const bool fd_frame = got == ssize_t(CANFD_MTU);
+    if ((got != ssize_t(CAN_MTU) && !fd_frame) || raw.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)) {
+      ++c_.rx_bad_size;
+      continue;
+    }
+    hal::CanFrame& f = out.frame;
+    f = hal::CanFrame{};
+    hal::unpack_can_id(raw.can_id, f);
+    f.fd = fd_frame;
+    f.fd_flags = fd_frame ? uint8_t(raw.flags & (CANFD_BRS | CANFD_ESI)) : 0;
+    f.len = raw.len;
+    std::memcpy(f.data, raw.data, raw.len);
+    out.kernel_ns = ts;
+    if (f.error) {
+      ++c_.rx_error_frames;
+      for (int b = 0; b < error_class_count; ++b)
+        if ((raw.can_id & (1u << b)) != 0) ++c_.error_class[b];
+      return Wait::frame;
+    }
+    if (is_own_output(f)) {
+      ++c_.rx_own;
+      continue;
+    }
+    ++c_.rx_frames;
+    return Wait::frame;
+  }
+}
+
+bool Bus::send(const hal::CanFrame& f) {
+  if (state_ == LinkState::gone || fd_ < 0) {
+    poll_link();
+    if (state_ == LinkState::gone || fd_ < 0) {
+      ++c_.tx_dropped_nodev;
+      return false;
+    }
+  }
+  canfd_frame raw{};
+  raw.can_id = hal::pack_can_id(f);
+  const bool as_fd = f.fd && opt_.fd;
+  if (f.fd && !opt_.fd) {  // an FD frame on a classical-only socket: refuse, do not truncate
+    ++c_.tx_dropped_other;
+    return false;
+  }
+  const uint8_t max = as_fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN;
+  raw.len = f.len > max ? max : f.len;
+  if (as_fd) raw.flags = uint8_t(f.fd_flags & (CANFD_BRS | CANFD_ESI));
+  std::memcpy(raw.data, f.data, raw.len);
+  const size_t mtu = as_fd ? CANFD_MTU : CAN_MTU;  // struct can_frame is the first CAN_MTU bytes
+
+  int pause = opt_.enobufs_pause_us;
+  for (int attempt = 0;; ++attempt) {
+    const ssize_t n = ::write(fd_, &raw, mtu);
+    if (n == ssize_t(mtu)) {
+      ++c_.tx_frames;
+      if (state_ == LinkState::down) set_state(LinkState::up, 0);
+      return true;
+    }
+    if (n >= 0) {  // a short write cannot happen on CAN_RAW; count it if it ever does
+      ++c_.tx_dropped_other;
+      return false;
+    }
+    const int e = errno;
+    if (e == EINTR) continue;
+    if ((e == ENOBUFS || e == EAGAIN) && attempt < opt_.enobufs_retries) {
+      ++c_.tx_retries;
+      sleep_us(pause);
+      pause *= 2;
+      continue;
+    }
+    if (e == ENOBUFS || e == EAGAIN) { ++c_.tx_dropped_nobufs; return false; }
+    if (e == ENETDOWN) {
+      set_state(LinkState::down, e);
+      ++c_.tx_dropped_down;
+      return false;
+    }
+    if (e == ENODEV || e == ENXIO) {
+      close_socket();
+      set_state(LinkState::gone, e);
+      ++c_.tx_dropped_nodev;
+      return false;
+    }
+    fail("write", e);
+    ++c_.tx_dropped_other;
+    return false;
+  }
+}
+
+}  // namespace qsmf::socketcan
