@@ -407,6 +407,8 @@ class ErrorTest(unittest.TestCase):
     def test_option_combinations(self):
         self.assert_usage_error(QSMF + ["--F", "3"], "", "--F", "twice")
         self.assert_usage_error(QSMF + ["--v0", "1"], "", "--v0", "--x0")
+        self.assert_usage_error(QSMF + ["--x0", "nan"], "", "--x0 nan", "finite")
+        self.assert_usage_error(QSMF + ["--x0", "0", "--v0", "-inf"], "", "--v0 -inf", "finite")
         self.assert_usage_error(QSMF + ["--column", "2"], "", "--column", "--csv")
         self.assert_usage_error(QSMF + ["--type", "int"], "", "--type", "'int'")
         self.assert_usage_error(QSMF + ["--filter", "kalman"], "", "--filter", "'kalman'")

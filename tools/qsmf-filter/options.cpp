@@ -1,6 +1,8 @@
 #include "options.hpp"
 
+#include <cmath>
 #include <cstddef>
+#include <utility>
 #include <string_view>
 
 #include "number_text.hpp"
@@ -99,6 +101,10 @@ void check_applies(const Options& o) {
   if (k == FilterKind::butterworth) need(o.cutoff.given, "--cutoff (Hz)");
   if (k == FilterKind::median) need(o.window.has_value(), "--window (an odd number of samples)");
   if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
+  // The filters would quietly replace a non-finite state by 0; say so instead.
+  for (const auto& [n, option] : {std::pair{&o.x0, "--x0"}, std::pair{&o.v0, "--v0"}})
+    if (n->given && !std::isfinite(n->value))
+      throw UsageError(std::string(option) + " " + n->text + ": the initial state must be a finite number");
   if (o.column && !o.csv) throw UsageError("--column needs --csv");
   if (o.header && !o.csv) throw UsageError("--header needs --csv");
 }
