@@ -12,8 +12,8 @@ template <> struct float_limits<double> {
 };
 
 template <class R> constexpr bool is_floating = false;
-template <> constexpr bool is_floating<float> = true;
-template <> constexpr bool is_floating<double> = true;
+template <> inline constexpr bool is_floating<float> = true;  // inline: one definition across TUs (clang)
+template <> inline constexpr bool is_floating<double> = true;
 
 template <class R> constexpr R abs(R x) { return x < R(0) ? -x : x; }
 
