@@ -12,6 +12,12 @@
 // with alpha(f) = 1 / (1 + tau / T), tau = 1 / (2 pi f), computed as r / (1 + r), r = 2 pi T f:
 // one division per step and no libm (an infinite fc gives alpha = 1, never NaN).
 // The paper's first sample (x = u, dx = 0) is reset(u0); a constructed filter starts at rest at 0.
+//
+// dx is taken against the previous OUTPUT, as the paper's pseudocode has it (x - hatxprev) and
+// as the authors' own C++ does since 2023 (some older ports use the previous raw sample). So dx^,
+// speed() here, is the speed signal that steers the cutoff, not a velocity: while the output lags
+// a ramp of slope v it settles near v / alpha, not v. derivative() is therefore, as for the other
+// smoothers, the backward difference of the output, (x(k) - x(k-1)) / T, which settles at v.
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/detail/setup_math.hpp"
 #include "qsmf/filter.hpp"
@@ -44,7 +50,7 @@ template <class R> class OneEuro {
  public:
   // Starts at rest at zero. Params must pass validate().
   constexpr explicit OneEuro(const OneEuroParams<R>& p)
-      : min_cutoff_(p.min_cutoff), beta_(p.beta), inv_T_(R(1) / p.T),
+      : min_cutoff_(p.min_cutoff), beta_(p.beta), T_(p.T), inv_T_(R(1) / p.T),
         two_pi_T_(R(2.0 * detail::pi) * p.T), alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)) {}
 
   constexpr R step(R u) {
@@ -62,20 +68,27 @@ template <class R> class OneEuro {
     }
     dx_ = dx_ + alpha_d_ * (dx - dx_);
     const R fc = min_cutoff_ + beta_ * detail::abs(dx_);
+    x_prev_ = x_;
     x_ = x_ + alpha_of(two_pi_T_ * fc) * diff;
     return x_;
   }
 
   constexpr R value() const { return x_; }
-  constexpr R derivative() const { return dx_; }  // dx^, the filter's smoothed derivative
+  // Backward difference of the output, (x(k) - x(k-1)) / T: the velocity in units/s.
+  constexpr R derivative() const { return (x_ - x_prev_) * inv_T_; }
+  // dx^: the paper's smoothed speed signal, (u - x(k-1))/T low-passed at d_cutoff (see above).
+  constexpr R speed() const { return dx_; }
   constexpr uint32_t rejected() const { return rejected_; }
   constexpr uint32_t saturated() const { return saturated_; }  // steps in which dx was clamped
 
-  // Sets the output and the derivative estimate; invalid values become 0. reset(u0) is the
+  // Sets the output to x1 and the velocity to x2: derivative() == x2 (the previous output is
+  // taken as x1 - x2 T) and the speed signal dx^ = x2. Invalid values become 0. reset(u0) is the
   // paper's first sample (x = u0, dx^ = 0).
   constexpr void reset(R x1, R x2) {
     x_ = detail::within(x1, max_sample<R>) ? x1 : R(0);
     dx_ = detail::within(x2, max_sample<R>) ? x2 : R(0);
+    const R prev = x_ - dx_ * T_;
+    x_prev_ = detail::within(prev, max_sample<R>) ? prev : x_;
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
@@ -87,10 +100,12 @@ template <class R> class OneEuro {
 
   R min_cutoff_;
   R beta_;
+  R T_;
   R inv_T_;
   R two_pi_T_;
   R alpha_d_;
   R x_ = R(0);
+  R x_prev_ = R(0);
   R dx_ = R(0);
   uint32_t rejected_ = 0;
   uint32_t saturated_ = 0;

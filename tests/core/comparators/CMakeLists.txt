@@ -5,7 +5,10 @@
 set(QSMF_COMPARATORS_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 
 add_executable(qsmf_comparator_tests
-  butterworth_test.cpp)
+  butterworth_test.cpp
+  esds_euler_test.cpp
+  median_test.cpp
+  one_euro_test.cpp)
 target_link_libraries(qsmf_comparator_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_comparator_tests PRIVATE
   QSMF_COMPARATORS_GOLDEN_DIR="${QSMF_COMPARATORS_GOLDEN_DIR}")

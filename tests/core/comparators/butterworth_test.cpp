@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "carry_over.hpp"
 #include "golden.hpp"
 #include "qsmf/butterworth.hpp"
 #include "qsmf/butterworth_fixed.hpp"
@@ -302,19 +303,6 @@ TEST(Butterworth, RejectsNonFiniteSamplesAndHolds) {
   EXPECT_EQ(clean.rejected(), 0u);
 }
 
-template <class F, class R> void expect_split_equals_whole(F f, const std::vector<R>& u, std::size_t cut) {
-  F whole = f;
-  std::vector<R> a;
-  for (const R x : u) a.push_back(whole.step(x));
-  F first = f;
-  std::vector<R> b;
-  for (std::size_t k = 0; k < cut; ++k) b.push_back(first.step(u[k]));
-  F second = first;  // the whole state travels in the object
-  for (std::size_t k = cut; k < u.size(); ++k) b.push_back(second.step(u[k]));
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_TRUE(a[k] == b[k]) << "sample " << k;
-}
-
 TEST(Butterworth, StateCarriesOverASplitInput) {
   std::vector<double> ud;
   std::vector<float> uf;
@@ -325,9 +313,9 @@ TEST(Butterworth, StateCarriesOverASplitInput) {
     uf.push_back(float(u));
     uq.push_back(qsmf::q16_16::from_double(u));
   }
-  expect_split_equals_whole(Butterworth<double>{{10.0, 1e-3}}, ud, 417);
-  expect_split_equals_whole(Butterworth<float>{{10.0f, 1e-3f}}, uf, 417);
-  expect_split_equals_whole(Butterworth<qsmf::q16_16>{{10.0, 1e-3}}, uq, 417);
+  qsmf_test::expect_split_equals_whole(Butterworth<double>{{10.0, 1e-3}}, ud, 417);
+  qsmf_test::expect_split_equals_whole(Butterworth<float>{{10.0f, 1e-3f}}, uf, 417);
+  qsmf_test::expect_split_equals_whole(Butterworth<qsmf::q16_16>{{10.0, 1e-3}}, uq, 417);
 }
 
 TEST(Butterworth, ResetSetsValueAndDerivative) {
