@@ -114,6 +114,28 @@ TEST(Channel, LostFramesFlaggedAndVelocitySpansTheGap) {
   EXPECT_EQ(ch.counters().decode.lost, 2u);
 }
 
+TEST(Channel, ReceiveTimeStepsOverTheMeasuredInterval) {
+  UsD::Config c;
+  c.codec.time = TimeSource::receive;
+  c.params = {500.0, 4.0, 0.01};
+  UsD ch{c};
+  ASSERT_TRUE(ch.ok()) << ch.setup_error();
+  qsmf::Filter<double> ref{qsmf::Params<double>{500.0, 4.0, 0.01}};
+  CanFrame out;
+  uint64_t t = 5'000'000;
+  const uint32_t gaps[] = {10000, 12000, 8000, 30000, 10000};
+  ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{3000, 0, 0}), t, out);
+  ref.reset(343.42 * 3000 * 5e-5);
+  for (uint8_t i = 0; i < 5; ++i) {
+    t += gaps[i];
+    const uint16_t echo = uint16_t(3000 + 100 * i);
+    ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{echo, 0, uint8_t(i + 1)}), t, out);
+    ref.step(343.42 * echo * 5e-5, gaps[i] * 1e-6);
+    EXPECT_NEAR(ch.value(), ref.value(), 1e-9) << int(i);
+    EXPECT_NEAR(ch.derivative(), ref.derivative(), 1e-6) << int(i);
+  }
+}
+
 TEST(Channel, StaleRepeatsTheHeldState) {
   EncF ch{angle_cfg()};
   CanFrame a, b;

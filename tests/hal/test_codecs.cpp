@@ -89,6 +89,20 @@ TEST(EncoderCodec, RadiansAndSensorTimestamps) {
   EXPECT_EQ(s.kind, SampleKind::hold);
 }
 
+TEST(EncoderCodec, ReceiveTimestamps) {
+  EncoderCodecConfig c = cfg(EncoderMode::velocity);
+  c.time = TimeSource::receive;
+  EncoderCodec<double> k{c};
+  ASSERT_EQ(k.status(), CodecStatus::ok);
+  k.update({0, 0, 0}, 0, 1'000'000'000'000ull);
+  auto s = k.update({20, 0, 1}, 0, 1'000'000'002'000ull);  // 20 counts in 2 ms
+  EXPECT_EQ(s.dt_us, 2000u);
+  EXPECT_NEAR(s.value, 20 * 0.09 / 0.002, 1e-9);
+  s = k.update({30, 0, 2}, 0, 1'000'000'001'000ull);  // time went backwards (a replayed log)
+  EXPECT_EQ(s.kind, SampleKind::hold);
+  EXPECT_EQ(k.position_counts(), 30) << "the position still follows the counts";
+}
+
 TEST(EncoderCodec, FixedPointMatchesDoubleWithinOneLsb) {
   EncoderCodec<qsmf::q16_16> kq{cfg(EncoderMode::velocity)};
   EncoderCodec<double> kd{cfg(EncoderMode::velocity)};
@@ -186,6 +200,17 @@ TEST(UltrasonicCodec, FixedPointDistance) {
   }
   const auto m = kq.update({no_echo, 0, 0}, 0);
   EXPECT_EQ(m.value.raw, 80 << 16);
+}
+
+TEST(UltrasonicCodec, SensorTimestampsWrap) {
+  UltrasonicCodecConfig c = ucfg(NoEcho::zero);
+  c.time = TimeSource::sensor;
+  UltrasonicCodec<float> k{c};
+  EXPECT_EQ(k.update({1000, 60000, 0}, 0).dt_us, 0u);
+  EXPECT_EQ(k.update({1000, 4464, 1}, 0).dt_us, 10000u);  // 60000 -> 70000 mod 65536
+  EXPECT_EQ(k.update({1000, 4464, 2}, 0).kind, SampleKind::hold);
+  c.time = TimeSource::receive;
+  EXPECT_EQ(UltrasonicCodec<qsmf::q16_16>{c}.status(), CodecStatus::bad_time_source);
 }
 
 TEST(UltrasonicCodec, SetupErrors) {

@@ -53,7 +53,10 @@ struct ChannelCounters {
 // array. The destructor is protected and non-virtual: channels are never deleted through it.
 class ChannelInterface {
  public:
-  virtual ChannelEvent on_frame(const CanFrame& in, CanFrame& out) = 0;
+  // rx_time_us: the frame's receive time in us (any epoch, monotonic), used only by channels
+  // configured with TimeSource::receive.
+  virtual ChannelEvent on_frame(const CanFrame& in, uint64_t rx_time_us, CanFrame& out) = 0;
+  ChannelEvent on_frame(const CanFrame& in, CanFrame& out) { return on_frame(in, 0, out); }
   virtual void stale(CanFrame& out) = 0;
   virtual FrameId input_id() const = 0;
   virtual FrameId output_id() const = 0;
@@ -139,7 +142,8 @@ template <class Codec> class Channel final : public ChannelInterface {
   constexpr CodecStatus codec_status() const { return codec_.status(); }
   constexpr Status filter_status() const { return filter_status_; }
 
-  ChannelEvent on_frame(const CanFrame& in, CanFrame& out) override {
+  using ChannelInterface::on_frame;
+  ChannelEvent on_frame(const CanFrame& in, uint64_t rx_time_us, CanFrame& out) override {
     ChannelEvent ev;
     const auto d = decoder_.decode(in);
     ev.reject = d.reject;
@@ -147,11 +151,11 @@ template <class Codec> class Channel final : public ChannelInterface {
     if (d.lost != 0) pending_ |= out_status::lost;
     if (!d.ok()) {
       // An out-of-range frame is authentic (CRC and counter good): the codec follows it.
-      if (d.reject == Reject::out_of_range) codec_.resync(d.msg);
+      if (d.reject == Reject::out_of_range) codec_.resync(d.msg, rx_time_us);
       if (d.reject != Reject::wrong_id) pending_ |= out_status::rejected;
       return ev;
     }
-    const Sample<value_type> s = codec_.update(d.msg, d.lost);
+    const Sample<value_type> s = codec_.update(d.msg, d.lost, rx_time_us);
     ev.kind = s.kind;
     if (s.kind == SampleKind::none) return ev;
     uint8_t flags = 0;
@@ -199,7 +203,7 @@ template <class Codec> class Channel final : public ChannelInterface {
  private:
   void step(const Sample<value_type>& s) {
     if constexpr (is_q<value_type>) {
-      filter_.step(s.value);  // fixed point: nominal T only (the codec refused sensor time)
+      filter_.step(s.value);  // fixed point: nominal T only (the codec refused timestamps)
     } else {
       using R = value_type;
       if (s.dt_us != 0) filter_.step(s.value, R(s.dt_us) * R(1e-6));

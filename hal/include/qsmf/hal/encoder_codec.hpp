@@ -55,13 +55,13 @@ template <class V> class EncoderCodec {
   constexpr explicit EncoderCodec(const EncoderCodecConfig& c) : cfg_(c) {
     if (c.counts_per_rev == 0) { status_ = CodecStatus::bad_counts_per_rev; return; }
     if (!(c.T > 0 && c.T < 1e300)) { status_ = CodecStatus::bad_period; return; }
-    if (is_q<V> && c.time == TimeSource::sensor) { status_ = CodecStatus::bad_time_source; return; }
+    if (is_q<V> && c.time != TimeSource::nominal) { status_ = CodecStatus::bad_time_source; return; }
     const double full = c.unit == AngleUnit::degrees ? 360.0 : 2.0 * pi;
     unit_per_count_ = full / double(c.counts_per_rev);
     angle_ = input_scale<V>(unit_per_count_);
     velocity_ = input_scale<V>(unit_per_count_ / c.T);
-    if (c.time == TimeSource::sensor) velocity_us_ = input_scale<V>(unit_per_count_ * 1e6);
-    if (!angle_.ok() || !velocity_.ok() || (c.time == TimeSource::sensor && !velocity_us_.ok()))
+    if (c.time != TimeSource::nominal) velocity_us_ = input_scale<V>(unit_per_count_ * 1e6);
+    if (!angle_.ok() || !velocity_.ok() || (c.time != TimeSource::nominal && !velocity_us_.ok()))
       status_ = CodecStatus::bad_range;
   }
 
@@ -69,13 +69,16 @@ template <class V> class EncoderCodec {
   constexpr const EncoderCodecConfig& config() const { return cfg_; }
   constexpr double unit_per_count() const { return unit_per_count_; }
 
-  // One accepted frame; lost = frames missing before it (from the decoder).
-  constexpr Sample<V> update(const EncoderMsg& m, uint32_t lost) {
+  // One accepted frame; lost = frames missing before it (from the decoder); rx_time_us is used
+  // only with TimeSource::receive.
+  constexpr Sample<V> update(const EncoderMsg& m, uint32_t lost, uint64_t rx_time_us = 0) {
     Sample<V> s;
     s.periods = lost + 1u;
+    s.dt_us = clock_.tick(cfg_.time, m.timestamp_us, rx_time_us);
     if (!have_) {
       position_ = int64_t(count_delta(m.count, 0u));
-      remember(m);
+      last_count_ = m.count;
+      have_ = true;
       if (cfg_.mode == EncoderMode::angle) {
         s.value = angle_.from_int(position_, 1u, s.saturated);
         s.kind = SampleKind::sample;
@@ -84,48 +87,48 @@ template <class V> class EncoderCodec {
     }
     const int32_t delta = count_delta(m.count, last_count_);
     position_ += delta;
-    if (cfg_.time == TimeSource::sensor) s.dt_us = uint16_t(m.timestamp_us - last_ts_);
-    remember(m);
+    last_count_ = m.count;
+    if (cfg_.time != TimeSource::nominal && s.dt_us == 0) {
+      s.kind = SampleKind::hold;  // no time passed: no velocity, and no step of the filter either
+      return s;
+    }
     if (cfg_.mode == EncoderMode::angle) {
       s.value = angle_.from_int(position_, 1u, s.saturated);
-      s.kind = SampleKind::sample;
-    } else if (cfg_.time == TimeSource::sensor) {
-      if (s.dt_us == 0) { s.kind = SampleKind::hold; return s; }  // no time passed: no velocity
+    } else if (cfg_.time != TimeSource::nominal) {
       s.value = velocity_us_.from_int(delta, s.dt_us, s.saturated);
-      s.kind = SampleKind::sample;
     } else {
       s.value = velocity_.from_int(delta, s.periods, s.saturated);
-      s.kind = SampleKind::sample;
     }
+    s.kind = SampleKind::sample;
     return s;
   }
 
   // After a frame the decoder rejected as out_of_range (a jump): continue from its count without
   // producing a sample, so the next delta is measured from where the sensor really is.
-  constexpr void resync(const EncoderMsg& m) {
+  constexpr void resync(const EncoderMsg& m, uint64_t rx_time_us = 0) {
     if (!have_) position_ = int64_t(count_delta(m.count, 0u));
-    remember(m);
+    last_count_ = m.count;
+    have_ = true;
+    clock_.tick(cfg_.time, m.timestamp_us, rx_time_us);
   }
 
-  constexpr void reset() { have_ = false; position_ = 0; }
+  constexpr void reset() {
+    have_ = false;
+    position_ = 0;
+    clock_.reset();
+  }
   constexpr int64_t position_counts() const { return position_; }
 
  private:
-  constexpr void remember(const EncoderMsg& m) {
-    last_count_ = m.count;
-    last_ts_ = m.timestamp_us;
-    have_ = true;
-  }
-
   EncoderCodecConfig cfg_;
   CodecStatus status_ = CodecStatus::ok;
   double unit_per_count_ = 0;
   Scale<V> angle_{};        // counts -> unit
   Scale<V> velocity_{};     // counts per nominal period -> unit/s
-  Scale<V> velocity_us_{};  // counts per us -> unit/s
+  Scale<V> velocity_us_{};  // counts per us -> unit/s (sensor or receive time)
   int64_t position_ = 0;
   uint32_t last_count_ = 0;
-  uint16_t last_ts_ = 0;
+  SampleClock clock_{};
   bool have_ = false;
 };
 

@@ -43,7 +43,7 @@ template <class V> class UltrasonicCodec {
   constexpr explicit UltrasonicCodec(const UltrasonicCodecConfig& c) : cfg_(c) {
     if (!(c.T > 0 && c.T < 1e300)) { status_ = CodecStatus::bad_period; return; }
     if (!(c.max_range_cm > 0 && c.max_range_cm < 1e300)) { status_ = CodecStatus::bad_max_range; return; }
-    if (is_q<V> && c.time == TimeSource::sensor) { status_ = CodecStatus::bad_time_source; return; }
+    if (is_q<V> && c.time != TimeSource::nominal) { status_ = CodecStatus::bad_time_source; return; }
     bool sat = false;
     const Scale<V> range = input_scale<V>(c.max_range_cm);
     max_range_ = range.from_int(1, 1u, sat);
@@ -65,14 +65,16 @@ template <class V> class UltrasonicCodec {
   constexpr CodecStatus status() const { return status_; }
   constexpr const UltrasonicCodecConfig& config() const { return cfg_; }
 
-  constexpr Sample<V> update(const UltrasonicMsg& m, uint32_t lost) {
+  // One accepted frame; rx_time_us is used only with TimeSource::receive.
+  constexpr Sample<V> update(const UltrasonicMsg& m, uint32_t lost, uint64_t rx_time_us = 0) {
     Sample<V> s;
     s.periods = lost + 1u;
-    if (cfg_.time == TimeSource::sensor && have_) s.dt_us = uint16_t(m.timestamp_us - last_ts_);
-    const bool first = !have_;
-    last_ts_ = m.timestamp_us;
-    have_ = true;
-    if (cfg_.time == TimeSource::sensor && !first && s.dt_us == 0) { s.kind = SampleKind::hold; return s; }
+    const bool first = !clock_.primed();
+    s.dt_us = clock_.tick(cfg_.time, m.timestamp_us, rx_time_us);
+    if (cfg_.time != TimeSource::nominal && !first && s.dt_us == 0) {
+      s.kind = SampleKind::hold;  // no time passed: the filter cannot step
+      return s;
+    }
     if (m.has_echo()) {
       s.value = cm_per_us_.from_int(m.echo_us, 1u, s.saturated);
       s.kind = SampleKind::sample;
@@ -86,19 +88,17 @@ template <class V> class UltrasonicCodec {
     return s;
   }
 
-  constexpr void resync(const UltrasonicMsg& m) {
-    last_ts_ = m.timestamp_us;
-    have_ = true;
+  constexpr void resync(const UltrasonicMsg& m, uint64_t rx_time_us = 0) {
+    clock_.tick(cfg_.time, m.timestamp_us, rx_time_us);
   }
-  constexpr void reset() { have_ = false; }
+  constexpr void reset() { clock_.reset(); }
 
  private:
   UltrasonicCodecConfig cfg_;
   CodecStatus status_ = CodecStatus::ok;
   Scale<V> cm_per_us_{};
   V max_range_{};
-  uint16_t last_ts_ = 0;
-  bool have_ = false;
+  SampleClock clock_{};
 };
 
 }  // namespace qsmf::hal
