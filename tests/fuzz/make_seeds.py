@@ -146,7 +146,88 @@ def decoder_seeds():
                                                               (0x10, 0x1234567, bytes(8)), (1, 0x1234567, bytes(3)))))
 
 
-TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs, "decoders": decoder_seeds}
+def candump_seeds():
+    t = "candump"
+    lines = [
+        "(1436509053.650713) vcan0 123#DEADBEEF",
+        "(0000000001.000002) can0 12345678#1122334455667788",
+        "(1436509053.650713) vcan0 123#",
+        "(1436509053.650713) vcan0 123#R",
+        "(1436509053.650713) vcan0 123#R5",
+        "(1436509053.650713) vcan0 123##1DEADBEEF",
+        "(1436509053.650713) vcan0 123##3" + "AB" * 64,
+        "(1436509053.650713) vcan0 20000004#0004000000000000",
+        "(1436509053.650713) vcan0 123#de.ad.be.ef R",
+        "(1436509053.650713) vcan0 1FFFFFFF#00 T",
+        "(1436509053.650713) vcan0 100#E80300000000002A",
+        # refused ones, one per error
+        "",
+        "1436509053.650713 vcan0 123#00",
+        "(14x6509053.650713) vcan0 123#00",
+        "(1436509053650713) vcan0 123#00",
+        "(1436509053.65071) vcan0 123#00",
+        "(1436509053.650713 vcan0 123#00",
+        "(1436509053.650713)",
+        "(1436509053.650713) averyveryverylongifname 123#00",
+        "(1436509053.650713) vcan0",
+        "(1436509053.650713) vcan0 1234#00",
+        "(1436509053.650713) vcan0 12G#00",
+        "(1436509053.650713) vcan0 800#00",
+        "(1436509053.650713) vcan0 123##G00",
+        "(1436509053.650713) vcan0 123#R9",
+        "(1436509053.650713) vcan0 123#ZZ",
+        "(1436509053.650713) vcan0 123#ABC",
+        "(1436509053.650713) vcan0 123#112233445566778899",
+        "(1436509053.650713) vcan0 123##0" + "00" * 9,
+        "(1436509053.650713) vcan0 123#00 X",
+        "(1436509053.650713) vcan0 123#00 R extra",
+        "(1436509053.650713) vcan0 123#\xc3\xa9",
+    ]
+    for i, line in enumerate(lines):
+        raw = line.encode("latin-1").decode("unicode_escape").encode("latin-1")
+        write(t, f"line{i:02d}", bytes([0]) + raw)
+    frames = ["123#DEADBEEF", "12345678#", "123#R", "123##2" + "00" * 12, "20000080#0000000000000000", "7FF#0.1.2"]
+    for i, fr in enumerate(frames):
+        write(t, f"frame{i:02d}", bytes([1]) + fr.encode())
+    log = "\n".join(lines[:11]) + "\n# comment\n\n" + "\r\n".join(lines[:3]) + "\n"
+    write(t, "log_good", bytes([2]) + log.encode())
+    write(t, "log_error_line5", bytes([2]) + ("\n".join(lines[:4] + ["(1.000000) vcan0 123#ABC"] + lines[:2])).encode())
+
+
+def cli_seeds():
+    t = "cli"
+    samples = "0\n0.5\n  1.25  \n\n-3e-5\n1e308\n-1e308\ninf\n-Infinity\nnan\n0x1p-3\n+7\n4.9e-324\n1\n"
+    bad = ["1.2.3", "5abc", " 1", "--", "1e", "\t", "\xff\xfe", "1,2"]
+    for i in range(14):
+        if i in (12, 13):
+            text = ("t,pos,vel\n" if i == 13 else "") + "".join(f"{k * 0.001},{0.1 * k},{k}\n" for k in range(20)) + "1,2\n"
+        else:
+            text = samples
+        write(t, f"opts{i:02d}", bytes([i]) + text.encode())
+    for j, b in enumerate(bad):
+        write(t, f"bad{j}", bytes([0]) + ("1\n" + b + "\n2\n").encode("latin-1").decode("unicode_escape").encode("latin-1"))
+    argvs = [
+        ["--F", "200", "--alpha", "4", "--T", "0.001"],
+        ["--F", "0", "--alpha", "4", "--T", "0.001"],
+        ["--F", "200", "--alpha", "0.5", "--T", "0.001"],
+        ["--F", "200", "--alpha", "4", "--T", "-1"],
+        ["--F", "nan", "--alpha", "4", "--T", "0.001"],
+        ["--F", "1e300", "--alpha", "4", "--T", "1e4", "--type", "q16_16"],
+        ["--filter", "median", "--window", "4", "--T", "0.001"],
+        ["--filter", "butterworth", "--cutoff", "600", "--T", "0.001"],
+        ["--filter", "one-euro", "--min-cutoff", "1", "--beta", "-1", "--T", "0.001"],
+        ["--F", "200", "--F", "300", "--alpha", "4", "--T", "0.001"],
+        ["--bogus"],
+        ["--help"],
+        ["--F"],
+        ["--v0", "1", "--F", "200", "--alpha", "4", "--T", "0.001"],
+    ]
+    for k, a in enumerate(argvs):
+        write(t, f"argv{k:02d}", bytes([0x80]) + b"\0".join(x.encode() for x in a))
+
+
+TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs, "decoders": decoder_seeds,
+           "candump": candump_seeds, "cli": cli_seeds}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or TARGETS:
