@@ -107,15 +107,17 @@ def running_median(us, N, T, u0):
 
 def one_euro(us, min_cutoff, beta, d_cutoff, T):
     """The 1-euro filter as Casiez et al. (CHI 2012) write it: alpha = 1 / (1 + tau/T),
-    tau = 1 / (2 pi fc); the first sample initialises x = u, dx = 0."""
+    tau = 1 / (2 pi fc); the first sample initialises x = u, dx = 0. Returns (x, the backward
+    difference of x per second), the pair qsmf-filter prints (dx itself only steers the cutoff)."""
     def alpha(fc):
         tau = 1.0 / (2.0 * math.pi * fc)
         return 1.0 / (1.0 + tau / T)
     x, dx = us[0], 0.0
-    out = [(x, dx)]
+    out = [(x, 0.0)]
     for u in us[1:]:
         d = (u - x) / T
         dx = dx + alpha(d_cutoff) * (d - dx)
+        x_prev = x
         x = x + alpha(min_cutoff + beta * abs(dx)) * (u - x)
-        out.append((x, dx))
+        out.append((x, (x - x_prev) / T))
     return out

@@ -329,7 +329,8 @@ class ComparatorTest(unittest.TestCase):
         for args, p in ((["--beta", "0.05"], (1.0, 0.05, 1.0)),
                         (["--min-cutoff", "3", "--beta", "0.5", "--d-cutoff", "2"], (3.0, 0.5, 2.0))):
             got = self.output(["--filter", "one-euro", "--T", "0.001", *args])
-            self.assert_close(got, ref.one_euro(self.us, *p, 0.001), rtol=1e-9, atol=1e-9)
+            # x2 is a difference of outputs over T: rounding of x (~1e-16) times 1/T.
+            self.assert_close(got, ref.one_euro(self.us, *p, 0.001), rtol=1e-9, atol=1e-9, atol2=1e-9)
 
     def test_comparator_errors(self):
         bad = [

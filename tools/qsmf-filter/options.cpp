@@ -207,8 +207,8 @@ Filter:
                     median: causal running median of the last N samples; needs --window, --T
                     one-euro: the 1-euro filter (Casiez et al. 2012); needs --T
                   x2 is each filter's derivative: the sliding mode filters' velocity state
-                  x2, the 1-euro filter's smoothed derivative, and for butterworth and median
-                  the backward difference of the output, (x1(k) - x1(k-1)) / T.
+                  x2; for butterworth, median and one-euro the backward difference of the
+                  output, (x1(k) - x1(k-1)) / T.
   --F F             acceleration bound of the sliding mode, input units per s^2, > 0
   --alpha ALPHA     gain on the attracting side of the sliding surface, >= 1
   --T T             sampling period in s, > 0
