@@ -1,9 +1,15 @@
 # tools/qsmf-filter: the command-line filter (host only; uses the hosted C++ library freely).
-add_executable(qsmf-filter
-  main.cpp
+# Everything but main() is the library qsmf::filter_cli, so that other tools (the fuzz target)
+# can link the option and sample parsers without listing these sources.
+add_library(qsmf_filter_cli STATIC
   options.cpp
   filter_runner.cpp
   number_text.cpp
   csv_line.cpp)
-target_link_libraries(qsmf-filter PRIVATE qsmf::core qsmf::warnings)
+add_library(qsmf::filter_cli ALIAS qsmf_filter_cli)
+target_include_directories(qsmf_filter_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core PRIVATE qsmf::warnings)
+
+add_executable(qsmf-filter main.cpp)
+target_link_libraries(qsmf-filter PRIVATE qsmf::filter_cli qsmf::warnings)
 install(TARGETS qsmf-filter RUNTIME DESTINATION bin)
