@@ -172,6 +172,73 @@ TEST(CandumpLog, ReaderSkipsCommentsAndNamesTheBadLine) {
   EXPECT_EQ(rd.describe_error(), "line 5, column 22: odd number of hex digits in the data");
 }
 
+// Property: format then parse gives the frame back, for random well-formed frames of every kind.
+TEST(CandumpLog, RandomFramesRoundTrip) {
+  uint32_t x = 12345;
+  auto rnd = [&x]() { x = x * 1664525u + 1013904223u; return x >> 8; };
+  const uint8_t fd_lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
+  for (int n = 0; n < 20000; ++n) {
+    CanFrame f;
+    const uint32_t kind = rnd() % 5;
+    f.extended = rnd() % 2 == 0;
+    f.id = rnd() & (f.extended ? eff_mask : sff_mask);
+    if (kind == 0) { f.rtr = true; f.len = uint8_t(rnd() % 9); }
+    else if (kind == 1) { f.fd = true; f.fd_flags = uint8_t(rnd() % 16); f.len = fd_lens[rnd() % 16]; }
+    else if (kind == 2) { f.error = true; f.extended = false; f.id = rnd() & eff_mask; f.len = 8; }
+    else f.len = uint8_t(rnd() % 9);
+    if (!f.rtr) for (int i = 0; i < f.len; ++i) f.data[i] = uint8_t(rnd());
+    const uint64_t sec = uint64_t(rnd()) * 977u;
+    const uint32_t us = rnd() % 1000000u;
+    const std::string line = format_log_line(sec, us, "can0", f);
+    LogRecord r;
+    ASSERT_TRUE(parse_log_line(line, r).ok()) << line;
+    EXPECT_EQ(r.seconds, sec);
+    EXPECT_EQ(r.micros, us);
+    EXPECT_EQ(r.frame.id, f.id) << line;
+    EXPECT_EQ(r.frame.extended, f.extended) << line;
+    EXPECT_EQ(r.frame.rtr, f.rtr) << line;
+    EXPECT_EQ(r.frame.error, f.error) << line;
+    EXPECT_EQ(r.frame.fd, f.fd) << line;
+    EXPECT_EQ(r.frame.fd_flags, f.fd_flags) << line;
+    ASSERT_EQ(r.frame.len, f.len) << line;
+    for (int i = 0; i < f.len && !f.rtr; ++i) ASSERT_EQ(r.frame.data[i], f.data[i]) << line;
+  }
+}
+
+// Property: any mutation of a valid line either parses or fails with a column inside the line,
+// and never writes the record on failure.
+TEST(CandumpLog, MutatedLinesFailCleanly) {
+  const std::string base = "(1436509053.650713) vcan0 12345678##3DEADBEEF00112233445566778899AABB";
+  const char alphabet[] = "0123456789ABCDEFabcdefRr#.() \t\x80xG";
+  uint32_t x = 99;
+  auto rnd = [&x]() { x = x * 1664525u + 1013904223u; return x >> 8; };
+  int failed = 0;
+  for (int n = 0; n < 20000; ++n) {
+    std::string s = base;
+    const int edits = 1 + int(rnd() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = rnd() % s.size();
+      switch (rnd() % 3) {
+        case 0: s[at] = alphabet[rnd() % (sizeof alphabet - 1)]; break;
+        case 1: s.erase(at, 1); break;
+        default: s.insert(at, 1, alphabet[rnd() % (sizeof alphabet - 1)]); break;
+      }
+    }
+    LogRecord r;
+    r.interface = "untouched";
+    const LogParse p = parse_log_line(s, r);
+    if (!p.ok()) {
+      ++failed;
+      EXPECT_LE(p.column, s.size()) << s;
+      EXPECT_EQ(r.interface, "untouched") << s;
+    } else {
+      std::string again;
+      EXPECT_TRUE(format_log_line(r, again)) << s;
+    }
+  }
+  EXPECT_GT(failed, 10000) << "most random edits should break the line";
+}
+
 // ---- against can-utils ------------------------------------------------------------------------
 
 struct ToolFrame {
