@@ -56,11 +56,11 @@ def log_line(t, can_id, data, iface="vcan0", extended=False):
 
 
 def parse_log_line(line):
-    """'(t) iface ID#DATA' -> (t, iface, can_id, data); classical frames only."""
+    """'(t) iface ID#DATA' -> (t, iface, can_id, data); data is None for a remote frame (ID#R)."""
     ts, iface, frame = line.split()[:3]
     t = float(ts.strip("()"))
     ident, data = frame.split("#", 1)
-    return t, iface, int(ident, 16), bytes.fromhex(data)
+    return t, iface, int(ident, 16), None if data.startswith("R") else bytes.fromhex(data)
 
 
 def sgn(z):
