@@ -60,6 +60,32 @@ std::vector<double> stress_input(size_t n, bool finite_only) {
   return x;
 }
 
+std::vector<std::string> input_classes() { return {"stress", "clean", "impulse", "extreme", "invalid"}; }
+
+std::vector<double> class_input(const std::string& kind, size_t n, bool finite_only) {
+  if (kind == "stress") return stress_input(n, finite_only);
+  std::vector<double> x(n);
+  Rng r(substream_seed(0xC1A55, 0));
+  for (size_t k = 0; k < n; ++k) x[k] = 40.0 + 30.0 * std::sin(6.283185307179586 * double(k) * 1e-3) + 0.5 * r.normal();
+  if (kind == "clean") return x;
+  if (kind == "impulse") {
+    for (size_t k = 1; k < n; k += 2) x[k] += (k % 4 == 1) ? 100.0 : -100.0;
+    return x;
+  }
+  if (kind == "extreme") {
+    const double big = finite_only ? 32767.0 : 1e300;
+    for (size_t k = 0; k < n; ++k) x[k] = (k % 2 == 0) ? big : -big;
+    return x;
+  }
+  if (kind == "invalid") {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double v[4] = {std::nan(""), inf, -inf, 1e308};
+    for (size_t k = 0; k < n; ++k) x[k] = finite_only ? ((k % 2 == 0) ? 32767.99 : -32768.0) : v[k % 4];
+    return x;
+  }
+  throw std::invalid_argument("unknown input class '" + kind + "' (stress, clean, impulse, extreme, invalid)");
+}
+
 CycleStats summarise(std::vector<uint64_t> s) {
   CycleStats st;
   st.n = s.size();
@@ -132,10 +158,10 @@ constexpr const char* timer_name = "clock_gettime (ns; no cycle counter on this 
 
 }  // namespace
 
-double run_steps(const Target& t, size_t steps) {
+double run_steps(const Target& t, size_t steps, const std::string& input_class) {
   return with_target(t, [&](auto& f, auto zero) {
     using S = decltype(zero);
-    const auto in = convert<S>(stress_input(4096, is_q<S>));
+    const auto in = convert<S>(class_input(input_class, 4096, is_q<S>));
     double sum = 0;
     for (size_t k = 0; k < steps; ++k) sum += to_d(measured_step(f, in[k & 4095u]));
     return sum;

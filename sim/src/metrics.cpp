@@ -14,6 +14,9 @@ size_t first_index(const MetricWindows& w, size_t n) {
 }  // namespace
 
 std::vector<RestWindow> rest_windows(const std::vector<double>& truth, const MetricWindows& w) {
+  // Constant runs of the truth: those of at least min_rest are rest windows; any run of two or
+  // more samples marks where an approach begins (a step begins at the new level's first sample,
+  // a move at the end of the level before it).
   std::vector<RestWindow> out;
   const size_t n = truth.size();
   const size_t min_len = size_t(std::ceil(w.min_rest / w.T));
@@ -23,8 +26,8 @@ std::vector<RestWindow> rest_windows(const std::vector<double>& truth, const Met
   while (k < n) {
     size_t e = k + 1;
     while (e < n && truth[e] == truth[k]) ++e;
-    if (e - k >= min_len && e - k >= 2) {
-      out.push_back({k, e, truth[k], prev_level, prev_end});
+    if (e - k >= 2) {
+      if (e - k >= min_len) out.push_back({k, e, truth[k], prev_level, prev_end});
       prev_level = truth[k];
       prev_end = e;
     }
@@ -80,7 +83,7 @@ double best_lag(const std::vector<double>& y, const std::vector<double>& x, size
     return m ? s / double(m) : std::numeric_limits<double>::infinity();
   };
   std::vector<double> e(size_t(2 * max_lag + 1));
-  long best = 0;
+  long best = -max_lag;
   for (long l = -max_lag; l <= max_lag; ++l) {
     e[size_t(l + max_lag)] = mse(l);
     if (e[size_t(l + max_lag)] < e[size_t(best + max_lag)]) best = l;

@@ -16,6 +16,13 @@ namespace qsmf::sim {
 // The stress input every budget run uses: a noisy sine with single impulses, bursts, dropouts
 // to 0 and to the maximum, saturation, NaN and out-of-range samples (a fixed seed).
 std::vector<double> stress_input(size_t n, bool finite_only);
+// Inputs of one kind each, so that the cost of every path is seen on its own (a slow path that is
+// rare in the stress mix would hide in its average): "stress" (the mix above), "clean" (noisy
+// sine only), "impulse" (every other sample a +-100 spike), "extreme" (alternating +-1e300, or
+// the Q format's limits), "invalid" (NaN, +-Inf and beyond max/4 only: every sample refused; for
+// fixed point, which has no invalid raw value, alternating raw min and max).
+std::vector<double> class_input(const std::string& kind, size_t n, bool finite_only);
+std::vector<std::string> input_classes();
 
 struct CycleStats {
   double p50 = 0, p99 = 0, p999 = 0, max = 0;
@@ -33,7 +40,7 @@ std::vector<Target> budget_targets();
 // Runs `steps` steps of the target on the stress input; returns the sum of outputs (so that the
 // work cannot be optimised away). The step itself is the noinline function measured_step, which
 // the callgrind check collects (--toggle-collect=*measured_step*).
-double run_steps(const Target& t, size_t steps);
+double run_steps(const Target& t, size_t steps, const std::string& input_class = "stress");
 
 struct CycleRow {
   Target target;

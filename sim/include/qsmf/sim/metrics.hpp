@@ -7,11 +7,12 @@
 //                      parabola through it and its two neighbours; searched in [-max_lag, max_lag]
 //   rest windows       runs of at least `min_rest` s where the truth does not change at all
 //   overshoot          over rest windows: max(0, (y - L) * sgn(L - P)) / |L - P|, where L is the
-//                      window's level and P the level before it (the previous rest window, or the
-//                      filters' initial state 0 for the first); the largest, as a fraction
-//   settling           for the rest window with the largest |L - P|: the time from the end of the
-//                      previous rest window to the last entry of y into L +- band*|L - P|
-//                      (NaN: never settles)
+//                      window's level and P the level of the constant run (>= 2 samples) before
+//                      it, or the filters' initial state 0 for the first; the largest, as a fraction
+//   settling           for the rest window with the largest |L - P|: the time from the end of that
+//                      previous constant run (the step, or the start of the move) to the last
+//                      entry of y into L +- band*|L - P|; NaN if y is not inside the band for the
+//                      window's last quarter
 //   chatter            sign changes of y[k] - y[k-1] (ignoring |dy| <= 1e-9 * scale) per second,
 //                      over the second half of every rest window (the filter had the first half
 //                      to settle), and only from the evaluation window's start on

@@ -1,0 +1,12 @@
+# Re-runs the Python references into the build tree and compares with the committed golden files.
+foreach(name prng metrics)
+  execute_process(COMMAND ${PYTHON} ${SRC}/reference/${name}_reference.py ${OUT}/${name}.csv RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${SRC}/reference/${name}_reference.py failed (${rc})")
+  endif()
+  file(READ ${OUT}/${name}.csv fresh)
+  file(READ ${SRC}/golden/${name}.csv committed)
+  if(NOT fresh STREQUAL committed)
+    message(FATAL_ERROR "tests/sim/golden/${name}.csv differs from what reference/${name}_reference.py writes now")
+  endif()
+endforeach()

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# qsmf-sim's command line: results, files written, and clear errors with exit status 2 (1 for a
+# broken budget).
+set -uo pipefail
+sim=$1 out=$2
+rm -rf "$out" && mkdir -p "$out"
+fail=0
+expect() {  # expect STATUS REGEX -- command...
+  local want=$1 re=$2; shift 3
+  local got
+  got=$("$@" 2>&1); local rc=$?
+  if [[ $rc -ne $want ]]; then echo "FAIL (exit $rc, wanted $want): $*"; echo "$got" | head -5; fail=1; return; fi
+  if ! grep -Eq -- "$re" <<<"$got"; then echo "FAIL (no /$re/): $*"; echo "$got" | head -5; fail=1; return; fi
+  echo "ok: $*"
+}
+expect 0 'scenario NAME' -- "$sim" --help
+expect 2 "unknown option '--frobnicate'" -- "$sim" --frobnicate
+expect 2 "option --out needs a value" -- "$sim" --out
+expect 2 "no scenario 'nosuch' in .*known:.*ultrasonic-0cm" -- "$sim" --scenario nosuch
+expect 2 "--input needs --T" -- "$sim" --input x.csv
+expect 2 "cannot open input CSV" -- "$sim" --input "$out/missing.csv" --T 0.001 --F 10
+printf 'signal = set 1; hold 1\nT = abc\n' >"$out/bad.ini"
+expect 2 "bad.ini:2: T: 'abc' is not a number" -- "$sim" --scenario "$out/bad.ini" --out "$out"
+expect 0 'ultrasonic-0cm .*no echo reads 0 cm' -- "$sim" --list
+expect 0 '^qsmf +F=200 alpha=4' -- "$sim" --quiet --scenario step --out "$out/step"
+[[ -s $out/step/table.csv && -s $out/step/step.trace.csv && -s $out/step/meta.csv ]] || { echo "FAIL: step outputs missing"; fail=1; }
+grep -q '^step,qsmf,' "$out/step/table.csv" || { echo "FAIL: table.csv has no qsmf row"; fail=1; }
+# A user CSV with and without a truth column.
+awk 'BEGIN { print "t,reading,true"; for (k = 0; k < 2000; ++k) { t = k * 0.001; x = (t >= 0.5) ? 2 : 0;
+  n = (k % 97 == 0) ? 5 : 0; printf "%.3f,%.6f,%.6f\n", t, x + n, x } }' >"$out/user.csv"
+expect 0 '^qsmf +F=400' -- "$sim" --quiet --input "$out/user.csv" --column reading --truth-column true --T 0.001 --F 400 --out "$out/user"
+expect 2 'no truth column: give --F' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
+expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
+expect 2 "no column named 'nope'" -- "$sim" --input "$out/user.csv" --column nope --T 0.001 --F 1
+# --budget names a broken budget (a budget of one cycle is broken by any real step).
+printf 'qsmf double 100 1 3\nBWF double 40 1000000 1.01\n' >"$out/tight.txt"
+expect 1 'qsmf double: p99 .* > 1 cycles' -- "$sim" --budget --budgets "$out/tight.txt" --samples 2000 --out "$out/b"
+printf 'qsmf quadruple 1 1 1\n' >"$out/badbudget.txt"
+expect 2 "badbudget.txt:1: unknown filter/policy 'qsmf quadruple'" -- "$sim" --budget --budgets "$out/badbudget.txt" --out "$out/b"
+exit $fail
