@@ -30,9 +30,10 @@ include(cmake/warnings.cmake)
 
 add_subdirectory(core)
 add_subdirectory(hal)
+# boards/ decides for itself: the node on the host, the firmware in a cross build (QSMF_HOST OFF).
+add_subdirectory(boards)
 if(QSMF_HOST)
   add_subdirectory(sim)
-  add_subdirectory(boards)
   add_subdirectory(tools)
 endif()
 

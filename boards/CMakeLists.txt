@@ -1,3 +1,10 @@
-# boards: what runs on a target. boards/linux is the SocketCAN node; the Cortex-M firmware is
-# built by boards/firmware.cmake through the arm-none-eabi toolchain (see the boards issue).
-add_subdirectory(linux)
+# boards: what runs on a target. boards/linux is the SocketCAN node (host builds); the Cortex-M
+# firmware is built by boards/firmware.cmake in a cross build (QSMF_HOST=OFF with
+# cmake/arm-none-eabi.cmake), which the host build drives through boards/firmware_superbuild.cmake
+# so that its ctest builds and runs the firmware under qemu.
+if(QSMF_HOST)
+  add_subdirectory(linux)
+  include(firmware_superbuild.cmake)
+elseif(CMAKE_CROSSCOMPILING AND DEFINED QSMF_MCU)
+  include(firmware.cmake)
+endif()

@@ -1,0 +1,266 @@
+// The scenario firmware: a real sample loop (read the sensor, filter, emit the result) over the
+// scenarios generated at build time, then exact per-step instruction counts, then a report.
+//
+// Output over semihosting:
+//   stdout           the report, one "QSMF-..." line per fact (tests/boards parses it)
+//   qsmf-out.bin     per step: value and derivative as raw 32-bit words (float bits or Q raw)
+//   qsmf-counts.bin  per step: instructions of that step (uint16), from step_counter.hpp
+// The policy (float or q16_16) is chosen by QSMF_FW_FIXED, set per MCU by boards/firmware.cmake.
+#include <stddef.h>
+#include <stdint.h>
+
+#include <array>
+#include <utility>
+
+#include "board.hpp"
+#include "qsmf/qsmf.hpp"
+#include "scenarios.hpp"
+#include "semihosting.hpp"
+#include "stack_paint.hpp"
+#include "step_counter.hpp"
+#include "systick.hpp"
+#include "text.hpp"
+
+namespace {
+
+using qsmf_board::Line;
+namespace sh = qsmf_board::semihosting;
+namespace st = qsmf_board::systick;
+constexpr auto& board = qsmf_board::this_board;
+
+#if QSMF_FW_FIXED
+struct Policy {
+  static constexpr const char* name = "q16_16";
+  using Sample = qsmf::q16_16;
+  using Filter = qsmf::Filter<qsmf::q16_16>;
+  using Raw = int32_t;
+  using Setup = qsmf::FixedCoeffs<qsmf::q16_16>;
+  using State = qsmf::FixedState;
+  static constexpr auto& scenarios = qsmf_scenarios::q16_scenarios;
+  // Coefficients are built at compile time from Params<double>: no double arithmetic at run time.
+  static constexpr Setup setup(const qsmf_scenarios::Scenario<Raw>& s) {
+    return Setup{qsmf::Params<double>{s.F, s.alpha, s.T}};
+  }
+  static constexpr bool ok(const Setup& k) { return k.status == qsmf::Status::ok; }
+  static Sample sample(Raw r) { return Sample::from_raw(r); }
+  static Filter make(const Setup& k, Raw x0) {
+    Filter f{k};
+    f.reset(Sample::from_raw(x0));
+    return f;
+  }
+  static uint32_t bits(Sample s) { return uint32_t(s.raw); }
+  static uint32_t counter(const Filter& f) { return f.saturated(); }
+  static constexpr const char* counter_name = "saturated";
+};
+#else
+struct Policy {
+  static constexpr const char* name = "float";
+  using Sample = float;
+  using Filter = qsmf::Filter<float>;
+  using Raw = float;
+  using Setup = qsmf::Params<float>;
+  using State = qsmf::State<float>;
+  static constexpr auto& scenarios = qsmf_scenarios::f32_scenarios;
+  static constexpr Setup setup(const qsmf_scenarios::Scenario<Raw>& s) {
+    return Setup{float(s.F), float(s.alpha), float(s.T)};
+  }
+  static constexpr bool ok(const Setup& p) { return qsmf::validate(p) == qsmf::Status::ok; }
+  static Sample sample(Raw r) { return r; }
+  static Filter make(const Setup& p, Raw x0) {
+    Filter f{p};
+    f.reset(x0);
+    return f;
+  }
+  static uint32_t bits(Sample s) { return __builtin_bit_cast(uint32_t, s); }
+  static uint32_t counter(const Filter& f) { return f.rejected(); }
+  static constexpr const char* counter_name = "rejected";
+};
+#endif
+
+using Sample = Policy::Sample;
+using Filter = Policy::Filter;
+constexpr size_t n_scenarios = sizeof(Policy::scenarios) / sizeof(Policy::scenarios[0]);
+
+template <size_t... I> constexpr auto make_setups(std::index_sequence<I...>) {
+  return std::array<Policy::Setup, sizeof...(I)>{Policy::setup(Policy::scenarios[I])...};
+}
+constexpr auto setups = make_setups(std::make_index_sequence<n_scenarios>{});
+template <size_t... I> constexpr bool all_ok(std::index_sequence<I...>) {
+  return (Policy::ok(setups[I]) && ...);
+}
+static_assert(all_ok(std::make_index_sequence<n_scenarios>{}),
+              "a scenario's parameters do not validate for this policy (see gen_scenarios.py)");
+static_assert(sizeof(Policy::State) <= 16, "per-channel state must stay within 16 bytes");
+
+// The emulated sensor: a volatile read per sample, as from a peripheral's data register.
+class ReplaySensor {
+ public:
+  explicit ReplaySensor(const Policy::Raw* p) : p_(p) {}
+  Policy::Raw read() { return static_cast<const volatile Policy::Raw*>(p_)[k_++]; }
+
+ private:
+  const Policy::Raw* p_;
+  uint32_t k_ = 0;
+};
+
+// FNV-1a over the little-endian bytes of 32-bit words: a checksum the host recomputes.
+struct Fnv {
+  uint32_t h = 0x811C9DC5u;
+  void add(uint32_t w) {
+    for (int i = 0; i < 4; ++i) h = (h ^ ((w >> (8 * i)) & 0xFFu)) * 0x01000193u;
+  }
+};
+
+// Buffers records and writes them to a semihosting file (handle < 0: discard, for the empty loop).
+class Sink {
+ public:
+  explicit Sink(int handle) : h_(handle) {}
+  void put(uint32_t a, uint32_t b) {
+    buf_[n_++] = a;
+    buf_[n_++] = b;
+    fnv.add(a);
+    fnv.add(b);
+    if (n_ == 128) flush();
+  }
+  void flush() {
+    if (h_ >= 0 && n_ != 0 && !sh::write(h_, buf_, n_ * 4)) ok = false;
+    n_ = 0;
+  }
+  Fnv fnv;
+  bool ok = true;
+
+ private:
+  int h_;
+  uint32_t buf_[128];
+  uint32_t n_ = 0;
+};
+
+Filter make_filter(size_t i) { return Policy::make(setups[i], Policy::scenarios[i].x0); }
+
+__attribute__((noipa)) Sample step_fn(Filter& f, Sample u) { return f.step(u); }
+__attribute__((noipa)) Sample empty_fn(Filter&, Sample u) { return u; }
+
+[[noreturn]] void fail(const char* what) {
+  Line{}.str("QSMF-FW-FAIL ").str(what).emit();
+  sh::exit(2);
+}
+
+struct Totals {
+  uint32_t min = 0xFFFFFFFFu, max = 0;
+  uint64_t sum = 0, n = 0;
+  void add(uint32_t c) {
+    min = c < min ? c : min;
+    max = c > max ? c : max;
+    sum += c;
+    ++n;
+  }
+  uint64_t mean100() const { return n == 0 ? 0 : (sum * 100u + n / 2) / n; }
+};
+
+// The firmware loop as a product would run it, timed as a whole against the same loop without
+// the filter; returns the output checksum.
+uint32_t run_loop(size_t i, int out_handle) {
+  const auto& sc = Policy::scenarios[i];
+  Filter f = make_filter(i);
+  Fnv in;
+  for (uint32_t k = 0; k < sc.n; ++k) in.add(Policy::bits(Policy::sample(sc.samples[k])));
+
+  Sink out{out_handle};
+  ReplaySensor sensor{sc.samples};
+  const uint32_t t0 = st::now();
+  for (uint32_t k = 0; k < sc.n; ++k) {
+    const Sample u = Policy::sample(sensor.read());
+    const Sample y = f.step(u);
+    out.put(Policy::bits(y), Policy::bits(f.derivative()));
+  }
+  const uint32_t t_loop = st::elapsed(t0, st::now());
+  out.flush();
+
+  Sink discard{-1};
+  ReplaySensor sensor2{sc.samples};
+  const uint32_t t1 = st::now();
+  for (uint32_t k = 0; k < sc.n; ++k) {
+    const Sample u = Policy::sample(sensor2.read());
+    discard.put(Policy::bits(u), Policy::bits(u));
+  }
+  const uint32_t t_empty = st::elapsed(t1, st::now());
+  if (!out.ok) fail("semihosting write to qsmf-out.bin failed");
+
+  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
+  const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
+  Line{}.str("QSMF-SCENARIO").ks("name", sc.name).kv("n", sc.n).kx("input_fnv", in.h)
+      .kx("output_fnv", out.fnv.h).ks("counter", Policy::counter_name)
+      .kv("count", Policy::counter(f)).kx("last_value", Policy::bits(f.value()))
+      .kx("last_derivative", Policy::bits(f.derivative())).emit();
+  Line{}.str("QSMF-LOOP").ks("name", sc.name).kv("loop_ticks", t_loop).kv("empty_ticks", t_empty)
+      .centi("instructions_per_sample", (net * ipt2 * 50u + sc.n / 2) / sc.n).emit();
+  return out.fnv.h;
+}
+
+// Exact per-step counts (step_counter.hpp); also re-derives the outputs and checks that they are
+// the ones the real loop produced.
+void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
+                qsmf_board::StepCounter<Filter, Sample>& counter, Totals& all) {
+  const auto& sc = Policy::scenarios[i];
+  Filter work = make_filter(i);
+  Filter saved = work;
+  Sample sink{};
+  Totals t;
+  uint32_t argmax = 0;
+  Fnv replayed;
+  uint16_t buf[256];
+  uint32_t nb = 0;
+  for (uint32_t k = 0; k < sc.n; ++k) {
+    saved = work;
+    const uint32_t c = counter.count(step_fn, &work, &saved, Policy::sample(sc.samples[k]), &sink);
+    if (c > t.max) argmax = k;
+    t.add(c);
+    all.add(c);
+    replayed.add(Policy::bits(work.value()));
+    replayed.add(Policy::bits(work.derivative()));
+    buf[nb++] = uint16_t(c > 0xFFFFu ? 0xFFFFu : c);
+    if (nb == 256 || k + 1 == sc.n) {
+      if (!sh::write(counts_handle, buf, nb * 2)) fail("semihosting write to qsmf-counts.bin failed");
+      nb = 0;
+    }
+  }
+  Line{}.str("QSMF-STEPS").ks("name", sc.name).kv("min", t.min).centi("mean", t.mean100())
+      .kv("max", t.max).kv("argmax", argmax).kv("replay_matches_loop", replayed.h == loop_fnv)
+      .emit();
+}
+
+}  // namespace
+
+int main() {
+  st::start();
+  Line{}.str("QSMF-FW").ks("board", board.name).ks("core", board.core).ks("policy", Policy::name)
+      .kv("sizeof_state", sizeof(Policy::State)).kv("sizeof_filter", sizeof(Filter))
+      .kv("scenarios", n_scenarios).emit();
+  const int out = sh::open_write("qsmf-out.bin");
+  const int counts = sh::open_write("qsmf-counts.bin");
+  if (out < 0 || counts < 0) fail("cannot open the output files over semihosting");
+
+  qsmf_board::StepCounter<Filter, Sample> counter{board};
+  {
+    Filter work = make_filter(0);
+    const Filter saved = work;
+    Sample sink{};
+    counter.calibrate(empty_fn, &work, &saved, Policy::sample(Policy::scenarios[0].samples[0]),
+                      &sink);
+  }
+  Totals all;
+  for (size_t i = 0; i < n_scenarios; ++i) {
+    const uint32_t fnv = run_loop(i, out);
+    run_counts(i, counts, fnv, counter, all);
+  }
+  sh::close(out);
+  sh::close(counts);
+  Line{}.str("QSMF-STEPS-ALL").kv("min", all.min).centi("mean", all.mean100()).kv("max", all.max)
+      .kv("empty_call", counter.empty_x2k / (2 * counter.reps))
+      .kv("exact", counter.residual_ok).kv("worst_residual", uint64_t(counter.worst_residual))
+      .kv("residual_limit", uint64_t(counter.residual_limit())).kv("reps", counter.reps).emit();
+  Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
+      .emit();
+  Line{}.str("QSMF-FW-DONE").emit();
+  return 0;
+}

@@ -1,0 +1,68 @@
+# Cross build of the firmware images for QSMF_MCU (configured with cmake/arm-none-eabi.cmake,
+# QSMF_HOST=OFF: the presets cortex-m4f / cortex-m3 / cortex-m0, or the host's superbuild).
+#   qsmf-fw-<mcu>.elf      the scenario firmware (boards/common/firmware_main.cpp)
+#   qsmf-fw-min-<mcu>.elf  the one-channel firmware, for flash/RAM figures
+# Target `qsmf_firmware` builds both (the superbuild builds only it).
+
+if(QSMF_MCU STREQUAL "cortex-m4f")
+  set(QSMF_BOARD mps2-an386)
+  set(_fixed 0)
+elseif(QSMF_MCU STREQUAL "cortex-m3")
+  set(QSMF_BOARD mps2-an385)
+  set(_fixed 1)
+elseif(QSMF_MCU STREQUAL "cortex-m0")
+  set(QSMF_BOARD microbit)
+  set(_fixed 1)
+else()
+  message(FATAL_ERROR "boards/firmware.cmake: QSMF_MCU='${QSMF_MCU}' has no board")
+endif()
+set(_board_dir ${CMAKE_CURRENT_SOURCE_DIR}/${QSMF_BOARD})
+set(_common ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
+# Any host python3 will do: the generator is pure Python.
+find_program(QSMF_GEN_PYTHON NAMES python3 REQUIRED)
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${_gen}/scenarios.hpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
+  COMMAND ${QSMF_GEN_PYTHON} ${_common}/gen_scenarios.py ${_gen}/scenarios.hpp
+  DEPENDS ${_common}/gen_scenarios.py
+  COMMENT "Generating the firmware's scenario tables")
+add_custom_target(qsmf_fw_scenarios DEPENDS ${_gen}/scenarios.hpp)
+
+# The flags a user's firmware builds the core with (README "Use it in your firmware").
+add_library(qsmf_firmware_flags INTERFACE)
+target_compile_options(qsmf_firmware_flags INTERFACE
+  -ffunction-sections -fdata-sections
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>
+  -fno-unwind-tables -fno-asynchronous-unwind-tables)
+target_link_options(qsmf_firmware_flags INTERFACE
+  -nostartfiles --specs=nano.specs -Wl,--gc-sections
+  -L${_board_dir} -L${_common} -T${_board_dir}/memory.ld)
+
+function(qsmf_add_firmware name source)
+  add_executable(${name} ${source} ${_common}/startup.cpp)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf
+    LINK_DEPENDS "${_board_dir}/memory.ld;${_common}/sections.ld")
+  target_include_directories(${name} PRIVATE ${_board_dir} ${_common} ${_gen})
+  target_compile_definitions(${name} PRIVATE QSMF_FW_FIXED=${_fixed})
+  target_link_libraries(${name} PRIVATE qsmf::core qsmf::warnings qsmf_firmware_flags)
+  target_link_options(${name} PRIVATE -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map)
+  add_dependencies(${name} qsmf_fw_scenarios)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>)
+endfunction()
+
+qsmf_add_firmware(qsmf-fw-${QSMF_MCU} ${_common}/firmware_main.cpp)
+qsmf_add_firmware(qsmf-fw-min-${QSMF_MCU} ${_common}/minimal_main.cpp)
+set(_all qsmf-fw-${QSMF_MCU} qsmf-fw-min-${QSMF_MCU})
+# Images that fault, hang and stay silent: the runner's own tests (tests/boards).
+foreach(_bad IN ITEMS fault:1 hang:2 silent:3)
+  string(REPLACE ":" ";" _bad ${_bad})
+  list(GET _bad 0 _what)
+  list(GET _bad 1 _code)
+  qsmf_add_firmware(qsmf-fw-${_what}-${QSMF_MCU} ${_common}/misbehave_main.cpp)
+  target_compile_definitions(qsmf-fw-${_what}-${QSMF_MCU} PRIVATE QSMF_MISBEHAVE=${_code})
+  list(APPEND _all qsmf-fw-${_what}-${QSMF_MCU})
+endforeach()
+add_custom_target(qsmf_firmware ALL DEPENDS ${_all})
