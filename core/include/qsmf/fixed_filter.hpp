@@ -14,7 +14,9 @@
 // only v* in [v - alpha*c, v + alpha*c] can change the result (outside it the outer gsat clamps),
 // and |v| <= 2^31, so any |v*| >= W = 2^31 - 1 + alpha*c + c acts the same. dmax =
 // ceil((W^2 - c^2) / 2c) makes |v*| >= W there and keeps A <= W^2 + 2c < 2^64 (W < 2^32).
-// isqrt() is the exact floor, so v* is within 1 LSB (2^-S units) of the exact value.
+// isqrt() is the exact floor; the step rounds it to nearest (r + 1 when a - r^2 > r, i.e. when
+// a > (r + 1/2)^2; r + 1 <= W + 1 < 2^32), so v* is within 1/2 LSB (2^-S units) of the exact
+// value and unbiased: a floor would stop a settling state 1 LSB short of u, with v* = 0 there.
 // The output rounds x1 to nearest at the sample's Frac bits; the derivative x2 = v/T is
 // v * round(2^K / T) >> (Guard + K), with K chosen so the factor stays below 2^31 (product < 2^62).
 // Nothing in the step can overflow an int64 and every narrowing is an explicit saturation, so
@@ -29,10 +31,18 @@
 
 namespace qsmf {
 
-// Guard bits by default bring the internal scale to 24 fraction bits: c = F*T^2 then has
-// 2^-24 resolution (F = 200, T = 1 ms: c = 3355 LSB, 0.015 % quantization), and v keeps
-// +-128 input units per sample of range.
-constexpr int default_guard(int frac) { return frac >= 24 ? 0 : 24 - frac; }
+// Default guard bits: 12, capped so that the internal scale S = Frac + Guard is at most 28.
+// The error against the double filter is dominated by the quantization of c = F*T^2 to 2^-S:
+// a relative change delta <= 1/(2c) of F (c in raw units), which moves x1 by up to about
+// delta * A during a transient of height A (the bang-bang arcs run delta/2 faster or slower).
+// At S = 28, F = 200, T = 1 ms: c = 53687 LSB, delta = 1.7e-6 (9.3e-6 at most), against
+// c = 3355, delta up to 1.5e-4 at S = 24. The guard bits also hide the step's own roundings
+// (1/2 LSB of S in v* each time the state leaves the sliding surface, carried along the arc)
+// below the output's LSB. The price is range: v = T*x2 is an int32 at scale S, so it spans
+// +-2^(31-S) units per sample (q16_16, q8_24: 8 units/sample = 8000 units/s at 1 kHz; q24_8,
+// S = 20: 2048 counts/sample), and (alpha + 1) * c must stay below 2^(30-S) units/sample^2.
+// Choose Guard explicitly (FixedFilter<Qt, Guard>) when a signal needs another trade.
+constexpr int default_guard(int frac) { return frac + 12 <= 28 ? 12 : (frac >= 28 ? 0 : 28 - frac); }
 
 template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs {
   static_assert(is_q<Qt>, "qsmf::FixedCoeffs<Qt>: Qt must be a qsmf::Q<Int, Frac>");
@@ -116,7 +126,8 @@ constexpr Qt step(const FixedCoeffs<Qt, Guard>& k, FixedState& s, Qt u) {
   const int64_t d = s.x1 - detail::shift_left(u.raw, Guard);
   const uint64_t ad = d < 0 ? uint64_t(-d) : uint64_t(d);
   const uint64_t a = k.c2 + k.two_c * (ad < k.dmax ? ad : k.dmax);
-  const int64_t m = int64_t(k.c) - int64_t(isqrt(a));  // -|v*|
+  const uint64_t r = isqrt(a);
+  const int64_t m = int64_t(k.c) - int64_t(r + (a - r * r > r ? 1u : 0u));  // -|v*|, rounded
   const int64_t vstar = d < 0 ? -m : (d > 0 ? m : 0);
   const int64_t v = s.v;
   const int64_t lo = gsat<int64_t>(-k.ac, v, -k.c);
