@@ -41,8 +41,5 @@ endfunction()
 qsmf_fuzz_target(filter SOURCES fuzz_filter.cpp LIBS qsmf::core)
 qsmf_fuzz_target(decoders SOURCES fuzz_decoders.cpp LIBS qsmf::hal)
 qsmf_fuzz_target(candump SOURCES fuzz_candump.cpp LIBS qsmf::hal_host)
-# qsmf-filter's parsers are not a library: its own sources (all but main.cpp) are compiled in.
-set(QSMF_CLI_DIR ${PROJECT_SOURCE_DIR}/tools/qsmf-filter)
-qsmf_fuzz_target(cli SOURCES fuzz_cli.cpp ${QSMF_CLI_DIR}/options.cpp ${QSMF_CLI_DIR}/filter_runner.cpp
-                 ${QSMF_CLI_DIR}/number_text.cpp ${QSMF_CLI_DIR}/csv_line.cpp LIBS qsmf::core)
-target_include_directories(qsmf-fuzz-cli PRIVATE ${QSMF_CLI_DIR})
+# qsmf-filter's parsers and runner (qsmf::filter_cli: everything but its main()).
+qsmf_fuzz_target(cli SOURCES fuzz_cli.cpp LIBS qsmf::filter_cli)

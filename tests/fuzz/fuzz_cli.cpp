@@ -1,5 +1,5 @@
-// Fuzz target: qsmf-filter's input path, through its own functions (tools/qsmf-filter is linked
-// in as source; main.cpp is not, its loop is mirrored below): the option parser, the sample
+// Fuzz target: qsmf-filter's input path, through its own functions (qsmf::filter_cli, all of
+// tools/qsmf-filter but main.cpp, whose loop is mirrored below): the option parser, the sample
 // parser (parse_double / parse_float, csv_field) and every filter x number type behind Runner.
 //
 // Input: byte 0 < 0x80: an option set from the table below, then the rest is standard input;
