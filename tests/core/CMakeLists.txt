@@ -22,6 +22,8 @@ add_test(NAME core.golden_vectors_reproducible
           -DCOMMITTED=${QSMF_CORE_GOLDEN_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun
           -P ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_golden_reproducible.cmake)
 
+add_subdirectory(freestanding)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/comparators/CMakeLists.txt)
   add_subdirectory(comparators)
 endif()
