@@ -11,7 +11,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "ratios.py failed (${rc})")
 endif()
 foreach(needed "qsmf/float/1ch" "butterworth/float/1ch" "qsmf/float/64ch" "qsmf/q16_16/1ch" "median21/float/1ch"
-               "one_euro/float/1ch" "esds_be/float/1ch" "qsmf/float/1ch / butterworth/float/1ch = ")
+               "one_euro/float/1ch" "esds_be/float/1ch" "qsmf/float/1ch / butterworth/float/1ch: ")
   string(FIND "${table}" "${needed}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "ratios.py output lacks '${needed}'")

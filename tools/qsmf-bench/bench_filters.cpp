@@ -4,9 +4,13 @@
 // and for the qsmf / Butterworth ratio table of that same run:
 //   ... --benchmark_format=json --benchmark_out=bench.json; python3 tools/qsmf-bench/ratios.py bench.json
 //
-// Per benchmark: items_per_second (samples; ns/sample = 1e9 / it), and the counter tsc/sample:
-// time stamp counter ticks per sample (x86 rdtsc; it ticks at the nominal frequency, reported as
-// tsc_ghz in the context, not at the momentary core clock).
+// Per benchmark: items_per_second (samples per second of CPU time; ns/sample = 1e9 / it) and two
+// time stamp counter figures (x86 rdtsc, which ticks at the nominal frequency reported as tsc_ghz
+// in the context, not at the momentary core clock):
+//   tsc/sample      wall-clock ticks over the whole run / samples: includes any preemption;
+//   tsc_min/sample  the fastest block of 16384 samples / 16384: what a core of its own would
+//                   see, and robust when the machine is loaded (blocks take ~0.1 ms, far less
+//                   than a scheduler slice, so most run undisturbed).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -55,24 +59,39 @@ template <class S> std::vector<S> input(bool interleaved) {
   return in;
 }
 
-void report(benchmark::State& st, uint64_t tsc) {
+void report(benchmark::State& st, uint64_t tsc, uint64_t tsc_min_block) {
   const double samples = double(st.iterations()) * double(samples_per_iteration);
   st.SetItemsProcessed(int64_t(samples));
   st.counters["tsc/sample"] = benchmark::Counter(double(tsc) / samples);
+  st.counters["tsc_min/sample"] = benchmark::Counter(double(tsc_min_block) / double(samples_per_iteration));
 }
+
+// Ticks of the fastest block so far.
+struct MinBlock {
+  uint64_t best = ~uint64_t{0};
+  uint64_t start = 0;
+  void begin() { start = ticks(); }
+  void end() {
+    const uint64_t t = ticks() - start;
+    if (t < best) best = t;
+  }
+};
 
 // One filter object, one sample after the other: the latency of the step's dependency chain.
 template <class S, class Flt> void single(benchmark::State& st, const Flt& proto) {
   const std::vector<S> in = input<S>(false);
   std::vector<S> out(samples_per_iteration);
   Flt f = proto;
+  MinBlock block;
   const uint64_t t0 = ticks();
   for (auto _ : st) {
+    block.begin();
     for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = f.step(in[i]);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
+    block.end();
   }
-  report(st, ticks() - t0);
+  report(st, ticks() - t0, block.best);
 }
 
 // Many channels stepped in turn each sample period: independent chains, so the CPU overlaps them
@@ -81,16 +100,19 @@ template <class S, class Bank> void multi(benchmark::State& st, const Bank& prot
   const std::vector<S> in = input<S>(true);
   std::vector<S> out(samples_per_iteration);
   Bank bank = proto;
+  MinBlock block;
   const uint64_t t0 = ticks();
   for (auto _ : st) {
+    block.begin();
     for (std::size_t t = 0; t < steps_per_channel; ++t) {
       const std::size_t base = t * channels;
       for (std::size_t c = 0; c < channels; ++c) out[base + c] = bank.step(c, in[base + c]);
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
+    block.end();
   }
-  report(st, ticks() - t0);
+  report(st, ticks() - t0, block.best);
 }
 
 // 64 qsmf channels sharing one Coeffs (the free step(coeffs, state, u)).

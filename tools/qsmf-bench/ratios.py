@@ -1,7 +1,12 @@
 #!/usr/bin/env python3
 """Prints qsmf-bench's figures and each filter's cost relative to the Butterworth biquad of the
-same number type and channel layout, all taken from ONE run (its --benchmark_format=json output),
-so that machine load and clock affect numerator and denominator alike.
+same number type and channel layout, all taken from ONE run (its JSON output), so that the
+machine and its clock are the same for numerator and denominator.
+
+Two measures, each with its ratio:
+  ns/sample       CPU time per sample (Google Benchmark's own timing, median of repetitions);
+  min ns/sample   the fastest block of 16384 samples (tsc_min/sample / tsc_ghz): a core of its
+                  own, undisturbed by other processes; the steadier of the two on a busy machine.
 
   build/<dir>/bin/qsmf-bench --benchmark_repetitions=5 --benchmark_min_time=0.2 \
       --benchmark_out=bench.json --benchmark_out_format=json
@@ -29,8 +34,8 @@ def load(path):
     figures = {}
     for name, bs in runs.items():
         ns = statistics.median(1e9 / b["items_per_second"] for b in bs)
-        tsc = statistics.median(b["tsc/sample"] for b in bs)
-        figures[name] = (ns, tsc, len(bs))
+        tsc_min = min(b["tsc_min/sample"] for b in bs)
+        figures[name] = (ns, tsc_min, len(bs))
     return data.get("context", {}), figures
 
 
@@ -50,35 +55,44 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     context, figures = load(args[0])
+    ghz = float(context.get("tsc_ghz", "nan"))
+    load_avg = context.get("load_avg", [])
+    load_avg = " ".join(f"{v:.1f}" for v in load_avg) if isinstance(load_avg, list) else str(load_avg)
     rows = []
-    for name, (ns, tsc, n) in figures.items():
+    for name, (ns, tsc_min, n) in figures.items():
         ref = reference_of(name)
-        ratio = ns / figures[ref][0] if ref in figures else None
-        rows.append((name, ns, tsc, ratio, ref if ref in figures else "-", n))
-    reps = max(r[5] for r in rows) if rows else 0
-    print(f"# qsmf-bench, {reps} repetition(s), median; host: {context.get('host_name', '?')}, "
+        have = ref in figures
+        rows.append((name, ns, tsc_min, tsc_min / ghz,
+                     ns / figures[ref][0] if have else None,
+                     tsc_min / figures[ref][1] if have else None, n))
+    reps = max(r[6] for r in rows) if rows else 0
+    print(f"# qsmf-bench, {reps} repetition(s); host: {context.get('host_name', '?')}, "
           f"{context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
-          f"TSC {context.get('tsc_ghz', '?')} GHz, build: {context.get('qsmf_build', '?')}")
+          f"TSC {ghz:.3f} GHz, load average {load_avg}, build: {context.get('qsmf_build', '?')}")
+
+    def x(r):
+        return "" if r is None else f"{r:.2f}x"
     if markdown:
-        print("| benchmark | ns/sample | TSC ticks/sample | / Butterworth (same type, channels) |")
-        print("|---|---:|---:|---:|")
-        for name, ns, tsc, ratio, ref, _ in rows:
-            print(f"| `{name}` | {ns:.2f} | {tsc:.1f} | {'' if ratio is None else f'{ratio:.2f}x'} |")
+        print("| benchmark | ns/sample (CPU time) | / Butterworth | min ns/sample (TSC ticks) | / Butterworth |")
+        print("|---|---:|---:|---:|---:|")
+        for name, ns, tsc, mns, r1, r2, _ in rows:
+            print(f"| `{name}` | {ns:.2f} | {x(r1)} | {mns:.2f} ({tsc:.1f}) | {x(r2)} |")
     else:
-        print(f"{'benchmark':26} {'ns/sample':>10} {'tsc/sample':>11} {'/ butterworth':>14}  (reference)")
-        for name, ns, tsc, ratio, ref, _ in rows:
-            r = "" if ratio is None else f"{ratio:.2f}x"
-            print(f"{name:26} {ns:10.2f} {tsc:11.1f} {r:>14}  ({ref})")
+        print(f"{'benchmark':24} {'ns/sample':>9} {'/ bw':>7}  {'min ns':>7} {'ticks':>7} {'/ bw':>7}")
+        for name, ns, tsc, mns, r1, r2, _ in rows:
+            print(f"{name:24} {ns:9.2f} {x(r1):>7}  {mns:7.2f} {tsc:7.1f} {x(r2):>7}")
+    print("(/ bw: relative to butterworth of the same type and channel count; float-only filters "
+          "against float)")
     ok = True
     for ch in ("1ch", "64ch"):
         q, b = figures.get(f"qsmf/float/{ch}"), figures.get(f"butterworth/float/{ch}")
         if q and b:
-            ratio = q[0] / b[0]
-            met = ratio <= BAR
+            r_cpu, r_min = q[0] / b[0], q[1] / b[1]
+            met = r_cpu <= BAR and r_min <= BAR
             if ch == "1ch":
                 ok = met
-            print(f"qsmf/float/{ch} / butterworth/float/{ch} = {ratio:.2f}x"
-                  f" ({'within' if met else 'ABOVE'} the {BAR:g}x bar{'' if ch == '1ch' else ', for information'})")
+            print(f"qsmf/float/{ch} / butterworth/float/{ch}: {r_cpu:.2f}x (CPU time), {r_min:.2f}x (fastest block)"
+                  f" -> {'within' if met else 'ABOVE'} the {BAR:g}x bar{'' if ch == '1ch' else ' (for information)'}")
         elif ch == "1ch":
             ok = False
             print("qsmf/float/1ch or butterworth/float/1ch missing from the run")
