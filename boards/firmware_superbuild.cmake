@@ -14,10 +14,11 @@ find_program(QSMF_QEMU_ARM qemu-system-arm)
 
 # core -> qemu machine; the policy each image runs is chosen in boards/firmware.cmake.
 set(QSMF_FIRMWARE_MCUS cortex-m4f cortex-m3 cortex-m0 CACHE STRING "Cores the host build makes firmware for")
-set(QSMF_FIRMWARE_ROOT ${CMAKE_BINARY_DIR}/firmware)
+# tests/boards reads these (a sibling directory scope, hence INTERNAL cache entries).
+set(QSMF_FIRMWARE_ROOT ${CMAKE_BINARY_DIR}/firmware CACHE INTERNAL "Where the firmware builds go")
 
 if(QSMF_ARM_GCC AND QSMF_ARM_NM AND QSMF_ARM_OBJDUMP AND QSMF_ARM_SIZE)
-  set(QSMF_FIRMWARE_AVAILABLE ON)
+  set(QSMF_FIRMWARE_AVAILABLE ON CACHE INTERNAL "The cross toolchain is here")
   foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
     ExternalProject_Add(qsmf_firmware_${mcu}
       SOURCE_DIR ${PROJECT_SOURCE_DIR}
@@ -37,7 +38,7 @@ if(QSMF_ARM_GCC AND QSMF_ARM_NM AND QSMF_ARM_OBJDUMP AND QSMF_ARM_SIZE)
       USES_TERMINAL_BUILD ON)
   endforeach()
 else()
-  set(QSMF_FIRMWARE_AVAILABLE OFF)
+  set(QSMF_FIRMWARE_AVAILABLE OFF CACHE INTERNAL "The cross toolchain is here")
   message(WARNING "arm-none-eabi toolchain not found: the firmware is not built and the "
                   "boards.toolchain test will fail (run tools/setup.sh)")
 endif()

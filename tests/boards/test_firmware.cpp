@@ -1,0 +1,268 @@
+// The firmware images against the host: bit-exact outputs on the same scenarios, the budgets on
+// the deterministic instruction counts, state and image sizes, and what must not be linked.
+// Inputs: the run directories the qemu fixtures fill (tests/boards/run_qemu.py), the images and
+// the arm-none-eabi binutils; all paths come from tests/boards/CMakeLists.txt.
+#include <gtest/gtest.h>
+#include <stdint.h>
+
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "firmware_report.hpp"
+#include "qsmf/qsmf.hpp"
+#include "scenarios.hpp"
+#include "synthetic_sensor.hpp"
+
+namespace {
+
+using qsmf_test::Fnv;
+using qsmf_test::Report;
+
+// The budgets of the boards issue, on the exact per-step counts (max over every step).
+constexpr uint32_t float_step_budget_m4f = 60;
+constexpr uint32_t fixed_step_budget_m3 = 300;
+
+std::string run_dir(const std::string& mcu) { return std::string(QSMF_BOARDS_RUN_DIR) + "/" + mcu; }
+std::string image(const std::string& mcu, const std::string& kind) {
+  return std::string(QSMF_FIRMWARE_ROOT) + "/" + mcu + "/bin/qsmf-fw-" + kind + mcu + ".elf";
+}
+
+uint32_t bits(float x) {
+  uint32_t b;
+  std::memcpy(&b, &x, 4);
+  return b;
+}
+uint32_t bits(qsmf::q16_16 x) { return uint32_t(x.raw); }
+
+std::string hex(uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08x", v);
+  return b;
+}
+
+static_assert(sizeof(qsmf::State<float>) <= 16, "float state per channel must fit 16 bytes");
+static_assert(sizeof(qsmf::FixedState) <= 16, "q16_16 state per channel must fit 16 bytes");
+
+// The host runs the very filter the firmware runs, on the same generated samples, and the
+// firmware's output file must hold the same bits, step by step.
+template <class Scen, class MakeFilter, class ToSample>
+void expect_outputs_match(const std::string& mcu, const Scen& scenarios, MakeFilter make,
+                          ToSample to_sample) {
+  const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+  const auto out = qsmf_test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-out.bin");
+  size_t at = 0;
+  for (const auto& sc : scenarios) {
+    SCOPED_TRACE(mcu + " scenario " + sc.name);
+    const std::string key = std::string("QSMF-SCENARIO ") + sc.name;
+    auto f = make(sc);
+    Fnv in, host;
+    uint32_t mismatches = 0;
+    ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-out.bin is shorter than the scenarios";
+    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
+      const auto u = to_sample(sc.samples[k]);
+      in.add(bits(u));
+      const uint32_t y = bits(f.step(u));
+      const uint32_t dy = bits(f.derivative());
+      host.add(y);
+      host.add(dy);
+      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
+        ADD_FAILURE() << "step " << k << ": firmware value " << hex(out[at]) << " derivative "
+                      << hex(out[at + 1]) << ", host " << hex(y) << " " << hex(dy);
+    }
+    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+    EXPECT_EQ(r.get(key, "input_fnv"), hex(in.h)) << "the firmware filtered other samples";
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    EXPECT_EQ(r.get(key, "last_value"), hex(bits(f.value())));
+  }
+  EXPECT_EQ(at, out.size()) << "qsmf-out.bin holds more records than the scenarios";
+}
+
+TEST(Firmware, M4fFloatOutputsEqualHostFloatFilterBitForBit) {
+  expect_outputs_match(
+      "cortex-m4f", qsmf_scenarios::f32_scenarios,
+      [](const auto& sc) {
+        qsmf::Filter<float> f{qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)}};
+        f.reset(sc.x0);
+        return f;
+      },
+      [](float u) { return u; });
+}
+
+template <class Scen> void expect_fixed_match(const std::string& mcu, const Scen& scenarios) {
+  expect_outputs_match(
+      mcu, scenarios,
+      [](const auto& sc) {
+        qsmf::Filter<qsmf::q16_16> f{qsmf::Params<double>{sc.F, sc.alpha, sc.T}};
+        f.reset(qsmf::q16_16::from_raw(sc.x0));
+        return f;
+      },
+      [](int32_t raw) { return qsmf::q16_16::from_raw(raw); });
+}
+
+TEST(Firmware, M3FixedOutputsEqualHostFixedFilterBitForBit) {
+  expect_fixed_match("cortex-m3", qsmf_scenarios::q16_scenarios);
+}
+TEST(Firmware, M0FixedOutputsEqualHostFixedFilterBitForBit) {
+  expect_fixed_match("cortex-m0", qsmf_scenarios::q16_scenarios);
+}
+
+// The saturating scenario must really saturate, and the float one really refuse samples: else
+// the extreme paths were not exercised on the target.
+TEST(Firmware, ExtremeScenariosExerciseSaturationAndRejection) {
+  EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m3") + "/report.txt")
+                .num("QSMF-SCENARIO extreme_fixed", "count"), 0u);
+  EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m4f") + "/report.txt")
+                .num("QSMF-SCENARIO extreme_float", "count"), 0u);
+}
+
+struct StepFigures {
+  uint32_t min = 0xFFFFFFFFu, max = 0;
+  double mean = 0;
+};
+
+// Per-step counts from qsmf-counts.bin, cross-checked against the report; the counting must
+// have come out integral (exact=1) and the replayed outputs equal the real loop's.
+StepFigures check_counts(const std::string& mcu, uint32_t budget) {
+  const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+  const auto counts = qsmf_test::read_words<uint16_t>(run_dir(mcu) + "/qsmf-counts.bin");
+  EXPECT_EQ(r.num("QSMF-STEPS-ALL", "exact"), 1u)
+      << "step counts were not integral: is qemu running with -icount shift=0?";
+  StepFigures s;
+  uint64_t sum = 0;
+  for (uint16_t c : counts) {
+    s.min = c < s.min ? c : s.min;
+    s.max = c > s.max ? c : s.max;
+    sum += c;
+  }
+  EXPECT_FALSE(counts.empty());
+  if (counts.empty()) return s;
+  s.mean = double(sum) / double(counts.size());
+  EXPECT_EQ(s.max, r.num("QSMF-STEPS-ALL", "max"));
+  EXPECT_EQ(s.min, r.num("QSMF-STEPS-ALL", "min"));
+  for (const auto& [key, fields] : r.lines) {
+    if (key.rfind("QSMF-STEPS ", 0) == 0) {
+      EXPECT_EQ(fields.at("replay_matches_loop"), "1") << key << ": replayed outputs differ";
+    }
+  }
+  if (budget != 0) {
+    EXPECT_LE(s.max, budget) << mcu << ": the slowest step takes " << s.max
+                             << " instructions, over the budget of " << budget;
+  }
+  std::cout << mcu << " instructions per step: min " << s.min << " mean " << s.mean << " max "
+            << s.max << " over " << counts.size() << " steps" << (budget ? " (budget " : "")
+            << (budget ? std::to_string(budget) + ")" : "") << "\n";
+  return s;
+}
+
+TEST(Firmware, M4fFloatStepWithinBudget) { check_counts("cortex-m4f", float_step_budget_m4f); }
+TEST(Firmware, M3FixedStepWithinBudget) { check_counts("cortex-m3", fixed_step_budget_m3); }
+TEST(Firmware, M0FixedStepCountsAreExact) { check_counts("cortex-m0", 0); }
+
+TEST(Firmware, StatePerChannelAtMost16Bytes) {
+  for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
+    const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    EXPECT_LE(r.num("QSMF-FW", "sizeof_state"), 16u) << mcu;
+  }
+}
+
+TEST(Firmware, StackStaysWithinItsReservation) {
+  for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
+    const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const uint64_t used = r.num("QSMF-STACK", "used"), size = r.num("QSMF-STACK", "size");
+    EXPECT_LT(used + 512, size) << mcu << ": stack high-water mark " << used << " of " << size;
+    std::cout << mcu << " stack high-water mark: " << used << " of " << size << " bytes\n";
+  }
+}
+
+// nm of every image: no allocator, no exception or RTTI support, and no double-precision
+// helper (coefficients are computed at compile time); the fixed-point images use no float at all.
+TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
+  const std::regex heap(R"( (malloc|free|calloc|realloc|_malloc_r|_free_r|_sbrk|_sbrk_r|sbrk|_Zn[wa][jm]\w*|_Zd[la]Pv\w*)\n)");
+  const std::regex eh(R"( (__cxa_throw|__cxa_allocate_exception|__gxx_personality_v0|_ZTI\w+|__aeabi_unwind_cpp_pr\d)\n)");
+  const std::regex soft_double(R"( __aeabi_d\w+\n| __aeabi_[lu]?[il]2d\n| __aeabi_f2d\n)");
+  const std::regex soft_float(R"( __aeabi_f\w+\n| __aeabi_[iu]2f\n)");
+  for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
+    for (const char* kind : {"", "min-"}) {
+      const std::string elf = image(mcu, kind);
+      const std::string syms = qsmf_test::capture(std::string(QSMF_ARM_NM) + " " + elf);
+      std::smatch m;
+      EXPECT_FALSE(std::regex_search(syms, m, heap)) << elf << " links " << m.str();
+      EXPECT_FALSE(std::regex_search(syms, m, eh)) << elf << " links " << m.str();
+      EXPECT_FALSE(std::regex_search(syms, m, soft_double)) << elf << " links " << m.str();
+      if (std::string(mcu) != "cortex-m4f") {
+        EXPECT_FALSE(std::regex_search(syms, m, soft_float)) << elf << " links " << m.str();
+      }
+    }
+  }
+}
+
+// GCC contracts a*b+c into vfma even in ISO C++ mode; the firmware builds with
+// -ffp-contract=off, and this proves no fused operation reached the image (the host has none).
+TEST(Firmware, M4fImageHasNoFusedMultiplyAdd) {
+  const std::string dis =
+      qsmf_test::capture(std::string(QSMF_ARM_OBJDUMP) + " -d " + image("cortex-m4f", ""));
+  EXPECT_NE(dis.find("vsqrt.f32"), std::string::npos) << "expected the hardware square root";
+  for (const char* op : {"vfma", "vfms", "vfnma", "vfnms"})
+    EXPECT_EQ(dis.find(op), std::string::npos) << op << " in the M4F image";
+}
+
+struct Sizes {
+  uint64_t text = 0, data = 0, bss = 0, stack = 0;
+};
+Sizes sizes(const std::string& elf) {
+  const std::string out = qsmf_test::capture(std::string(QSMF_ARM_SIZE) + " -A " + elf);
+  Sizes s;
+  std::regex row(R"(^(\.\w+)\s+(\d+)\s+\d+)");
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, row)) continue;
+    const uint64_t n = std::stoull(m[2]);
+    const std::string sec = m[1];
+    if (sec == ".text" || sec == ".ARM.exidx" || sec == ".init_array") s.text += n;
+    if (sec == ".data") s.data += n;
+    if (sec == ".bss") s.bss += n;
+    if (sec == ".stack") s.stack += n;
+  }
+  return s;
+}
+
+// The one-channel firmware: flash = .text + .data (its initial values), RAM = .data + .bss (the
+// stack reservation is reported apart). Loose ceilings: a library dragged in by accident (printf,
+// soft double) costs kilobytes and fails here.
+TEST(Firmware, OneChannelImageSizes) {
+  for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
+    const Sizes s = sizes(image(mcu, "min-"));
+    std::cout << mcu << " one-channel firmware: .text " << s.text << " .data " << s.data
+              << " .bss " << s.bss << " (flash " << s.text + s.data << ", RAM "
+              << s.data + s.bss << " + stack " << s.stack << ")\n";
+    EXPECT_LT(s.text + s.data, 8192u) << mcu;
+    EXPECT_LT(s.data + s.bss, 256u) << mcu;
+    EXPECT_GT(s.text, 0u) << mcu;
+  }
+}
+
+// The one-channel firmware filters an integer-only synthetic signal the host reproduces.
+TEST(Firmware, OneChannelImageOutputsEqualHost) {
+  for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
+    const Report r = qsmf_test::read_report(run_dir(std::string(mcu) + "-min") + "/report.txt");
+    qsmf_board::SyntheticSensor sensor;
+    Fnv h;
+    const uint32_t n = uint32_t(r.num("QSMF-MIN", "n"));
+    if (std::string(mcu) == "cortex-m4f") {
+      qsmf::Filter<float> f{qsmf::Params<float>{200.0f, 4.0f, 0.001f}};
+      for (uint32_t k = 0; k < n; ++k) h.add(bits(f.step(sensor.read_float())));
+    } else {
+      qsmf::Filter<qsmf::q16_16> f{qsmf::Params<double>{200.0, 4.0, 0.001}};
+      for (uint32_t k = 0; k < n; ++k) h.add(bits(f.step(qsmf::q16_16::from_raw(sensor.read_q16()))));
+    }
+    EXPECT_EQ(r.get("QSMF-MIN", "output_fnv"), hex(h.h)) << mcu;
+  }
+}
+
+}  // namespace
