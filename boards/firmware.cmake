@@ -4,6 +4,7 @@
 #   qsmf-fw-min-<mcu>.elf  the one-channel firmware, for flash/RAM figures
 # Target `qsmf_firmware` builds both (the superbuild builds only it).
 
+# Board directory = qemu machine name.
 if(QSMF_MCU STREQUAL "cortex-m4f")
   set(QSMF_BOARD mps2-an386)
   set(_fixed 0)
@@ -66,3 +67,18 @@ foreach(_bad IN ITEMS fault:1 hang:2 silent:3)
   list(APPEND _all qsmf-fw-${_what}-${QSMF_MCU})
 endforeach()
 add_custom_target(qsmf_firmware ALL DEPENDS ${_all})
+
+# `cmake --build --preset <mcu> --target qsmf_fw_run`: the scenario firmware under qemu, its
+# files in <build>/run (the same run the host's ctest does, without the checks).
+find_program(QSMF_QEMU_ARM qemu-system-arm)
+if(QSMF_QEMU_ARM)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/run)
+  add_custom_target(qsmf_fw_run
+    COMMAND ${QSMF_QEMU_ARM} -M ${QSMF_BOARD} -nographic -monitor none -serial none
+            -semihosting-config enable=on,target=native -icount shift=0
+            -kernel $<TARGET_FILE:qsmf-fw-${QSMF_MCU}>
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/run
+    DEPENDS qsmf-fw-${QSMF_MCU}
+    USES_TERMINAL
+    COMMENT "qemu-system-arm -M ${QSMF_BOARD}: qsmf-fw-${QSMF_MCU}.elf")
+endif()
