@@ -205,6 +205,8 @@ class FloatTest(unittest.TestCase):
 class FixedTest(unittest.TestCase):
     def check_fixed(self, type_name, q, us, extra=(), x0=None, v0=None, F=200.0, alpha=4.0, T=0.001,
                     x1_tol=1e-3, x2_tol=0.1):
+        # The derivative is a sample of the same format, so it saturates at the format's range.
+        x2_lo, x2_hi = q.raw_min / float(1 << q.frac), q.raw_max / float(1 << q.frac)
         """Output: exact decimals of Q values; within tolerance of the double paper reference run
         on the samples rounded to Q (c = F T^2 is rounded to 2^-24 in the fixed filter, about
         1e-4 relative for F = 200, T = 1 ms, and the output to one LSB)."""
@@ -230,7 +232,8 @@ class FixedTest(unittest.TestCase):
             if "." in f[0]:
                 self.assertNotEqual(f[0][-1], "0", line)  # no trailing zeros
             self.assertLessEqual(abs(float(f[0]) - e[0]), x1_tol, f"x1 at sample {k + 1}: {line} vs {e}")
-            self.assertLessEqual(abs(float(f[1]) - e[1]), x2_tol, f"x2 at sample {k + 1}: {line} vs {e}")
+            e2 = min(max(e[1], x2_lo), x2_hi)
+            self.assertLessEqual(abs(float(f[1]) - e2), x2_tol, f"x2 at sample {k + 1}: {line} vs {e}")
         return got, err
 
     def test_q16_16(self):
@@ -243,6 +246,12 @@ class FixedTest(unittest.TestCase):
         self.check_fixed("q8_24", ref.QFormat(32, 24), us, x0=0.0, v0=0.0, extra=("--x0", "0"))
         self.check_fixed("q24_8", ref.QFormat(32, 8), [u * 1000 for u in us], F=2e5, T=0.001,
                          x1_tol=1.0, x2_tol=100.0)  # the same signal in thousandths
+
+    def test_q1_15(self):
+        # 16-bit samples in [-1, 1): the signal scaled to fit; x2 saturates at +-1 per second.
+        us = [0.4 * u for u in noisy_impulsive(2000, seed=11)]
+        us = [min(max(u, -1.0), 0.99) for u in us]
+        self.check_fixed("q1_15", ref.QFormat(16, 15), us, x1_tol=2e-3, x2_tol=0.1)
 
     def test_exact_decimal_of_raw_values(self):
         # One LSB and its negative, and the extremes of Q16.16, echoed by reset(u0).
@@ -425,7 +434,7 @@ class ErrorTest(unittest.TestCase):
         for opt in ["--filter", "--F", "--alpha", "--T", "--type", "--x0", "--v0", "--cutoff", "--window",
                     "--min-cutoff", "--beta", "--d-cutoff", "--csv", "--column", "--header", "--help",
                     "qsmf", "esds-be", "esds-euler", "butterworth", "median", "one-euro",
-                    "double", "float", "q16_16", "q8_24", "q24_8", "Exit status", "example.txt"]:
+                    "double", "float", "q16_16", "q8_24", "q24_8", "q1_15", "Exit status", "example.txt"]:
             self.assertIn(opt, out)
         self.assertEqual(run(["-h"], "")[:2], (0, out))
 

@@ -273,6 +273,7 @@ std::unique_ptr<Runner> make_runner(const Options& o) {
     case SampleType::q16_16: return make_fixed<qsmf::q16_16>(o);
     case SampleType::q8_24: return make_fixed<qsmf::q8_24>(o);
     case SampleType::q24_8: return make_fixed<qsmf::q24_8>(o);
+    case SampleType::q1_15: return make_fixed<qsmf::q1_15>(o);
   }
   throw UsageError("unknown --type");
 }

@@ -28,6 +28,7 @@ const char* name(SampleType t) {
     case SampleType::q16_16: return "q16_16";
     case SampleType::q8_24: return "q8_24";
     case SampleType::q24_8: return "q24_8";
+    case SampleType::q1_15: return "q1_15";
   }
   return "?";
 }
@@ -46,10 +47,10 @@ FilterKind parse_filter(string_view v) {
 
 SampleType parse_type(string_view v) {
   for (SampleType t : {SampleType::f64, SampleType::f32, SampleType::q16_16, SampleType::q8_24,
-                       SampleType::q24_8})
+                       SampleType::q24_8, SampleType::q1_15})
     if (v == name(t)) return t;
   throw UsageError("--type: unknown type '" + std::string(v) +
-                   "' (choose double, float, q16_16, q8_24 or q24_8)");
+                   "' (choose double, float, q16_16, q8_24, q24_8 or q1_15)");
 }
 
 void set_number(Number& n, string_view option, string_view v) {
@@ -218,7 +219,8 @@ Filter:
   --beta B          one-euro speed coefficient, >= 0 (default 0)
   --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
   --type TYPE       number type of the filter: double (default), float, or the fixed-point
-                    formats q16_16, q8_24, q24_8 (Q<bits, fraction bits>: samples are
+                    formats q16_16, q8_24, q24_8 (32-bit) and q1_15 (16-bit, [-1, 1))
+                    (Q<integer bits, fraction bits>: samples are
                     rounded to the format and saturate at its range; a summary of clamped
                     samples and saturated steps goes to standard error). Fixed point is
                     available for qsmf, esds-be, butterworth and median.
