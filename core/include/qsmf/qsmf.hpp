@@ -3,6 +3,7 @@
 #include "qsmf/butterworth.hpp"
 #include "qsmf/butterworth_fixed.hpp"
 #include "qsmf/esds_euler.hpp"
+#include "qsmf/esds_rk4.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/gsat.hpp"

@@ -1,5 +1,6 @@
-// EsdsEuler<R>: against an independent forward-Euler integration of ESDS (1)-(2) in Python, and
-// the paper's point: explicit integration chatters and overshoots where algorithm (21) does not.
+// EsdsEuler<R> and EsdsRk4<R>: against independent forward-Euler and RK4 integrations of ESDS
+// (1)-(2) in Python, and the paper's point: explicit integration chatters and overshoots where
+// algorithm (21) does not.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "carry_over.hpp"
 #include "golden.hpp"
 #include "qsmf/esds_euler.hpp"
+#include "qsmf/esds_rk4.hpp"
 #include "qsmf/filter.hpp"
 
 namespace {
@@ -22,10 +24,10 @@ using qsmf_test::load_golden;
 
 static_assert(std::is_trivially_copyable_v<EsdsEuler<float>>);
 
-TEST(EsdsEuler, MatchesAnIndependentForwardEuler) {
+template <class Filt> void check_golden(const std::string& stem) {
   for (int i = 0; i < 3; ++i) {
-    const auto g = load_golden("esds_euler_" + std::to_string(i) + ".txt");
-    EsdsEuler<double> f{{g.params[0], 1.0, g.params[1]}};  // from rest at 0, as the reference
+    const auto g = load_golden(stem + std::to_string(i) + ".txt");
+    Filt f{{g.params[0], 1.0, g.params[1]}};  // from rest at 0, as the reference
     std::size_t k = 0;
     for (const auto& r : g.rows) {
       // The same IEEE operations in the same order: the same bits, even through sgn() switching.
@@ -35,6 +37,9 @@ TEST(EsdsEuler, MatchesAnIndependentForwardEuler) {
     }
   }
 }
+
+TEST(EsdsEuler, MatchesAnIndependentForwardEuler) { check_golden<EsdsEuler<double>>("esds_euler_"); }
+TEST(EsdsRk4, MatchesAnIndependentRungeKutta) { check_golden<qsmf::EsdsRk4<double>>("esds_rk4_"); }
 
 // Sign changes of x2 and the largest |x1 - u| over samples [from, n) of a unit step from rest.
 template <class Filt, class R> void step_response(Filt f, int from, int n, int* flips, R* dev, R* peak) {
@@ -60,19 +65,23 @@ template <class Filt, class R> void step_response(Filt f, int from, int n, int* 
 // backward-Euler filter sits exactly at (u, 0): the paper's Fig. 4 against Fig. 10.
 template <class R> void check_chatter() {
   const Params<R> p{R(200), R(4), R(0.001)};
-  int flips_e = 0, flips_q = 0, flips_be = 0;
-  R dev_e{}, dev_q{}, dev_be{}, peak_e{}, peak_q{}, peak_be{};
+  int flips_e = 0, flips_q = 0, flips_be = 0, flips_rk = 0;
+  R dev_e{}, dev_q{}, dev_be{}, dev_rk{}, peak_e{}, peak_q{}, peak_be{}, peak_rk{};
   step_response(EsdsEuler<R>{p}, 500, 2000, &flips_e, &dev_e, &peak_e);
+  step_response(qsmf::EsdsRk4<R>{p}, 500, 2000, &flips_rk, &dev_rk, &peak_rk);
   step_response(qsmf::Filter<R>{p}, 500, 2000, &flips_q, &dev_q, &peak_q);
   step_response(qsmf::Filter<R>{qsmf::esds_be_params(R(200), R(0.001))}, 500, 2000, &flips_be, &dev_be,
                 &peak_be);
   EXPECT_GE(flips_e, 100) << "forward Euler keeps chattering";
   EXPECT_GT(dev_e, R(0));
+  EXPECT_GE(flips_rk, 100) << "so does RK4: the right-hand side is discontinuous";
+  EXPECT_GT(dev_rk, R(0));
   EXPECT_EQ(flips_q, 0) << "algorithm (21) does not chatter";
   EXPECT_EQ(flips_be, 0) << "ESDS-BE (22) does not chatter either";
   EXPECT_LE(dev_q, R(1e-6));
   // And it overshoots a clean step, which (21) does not.
   EXPECT_GT(peak_e, R(1));
+  EXPECT_GT(peak_rk, R(1));
   EXPECT_LE(peak_q, R(1));
 }
 
@@ -119,6 +128,30 @@ TEST(EsdsEuler, StateCarriesOverASplitInput) {
   std::vector<double> u;
   for (int k = 0; k < 1000; ++k) u.push_back((k > 200 ? 1.0 : 0.0) + 0.01 * std::sin(0.3 * k));
   qsmf_test::expect_split_equals_whole(EsdsEuler<double>{{200.0, 4.0, 1e-3}}, u, 555);
+  qsmf_test::expect_split_equals_whole(qsmf::EsdsRk4<double>{{200.0, 4.0, 1e-3}}, u, 555);
+}
+
+TEST(EsdsRk4, RejectsNonFiniteSamplesAndKeepsTheStateFinite) {
+  qsmf::EsdsRk4<double> clean{{200.0, 1.0, 1e-3}};
+  qsmf::EsdsRk4<double> dirty{{200.0, 1.0, 1e-3}};
+  for (int k = 0; k < 500; ++k) {
+    if (k % 29 == 1) {
+      const double held = dirty.value();
+      EXPECT_EQ(dirty.step(std::numeric_limits<double>::quiet_NaN()), held);
+    }
+    ASSERT_EQ(dirty.step(k > 50 ? 1.0 : 0.0), clean.step(k > 50 ? 1.0 : 0.0)) << k;
+  }
+  EXPECT_EQ(dirty.rejected(), 18u);
+  qsmf::EsdsRk4<float> f{{1e36f, 1.0f, 1.0f}};
+  const float big = std::numeric_limits<float>::max() / 4.0f;
+  for (int k = 0; k < 3000; ++k) {
+    f.step((k / 100) % 2 ? big : -big);
+    ASSERT_TRUE(std::isfinite(f.value()) && std::isfinite(f.derivative())) << k;
+  }
+  EXPECT_GT(f.saturated(), 0u);
+  f.reset(1.0f, 2.0f);
+  EXPECT_EQ(f.value(), 1.0f);
+  EXPECT_EQ(f.derivative(), 2.0f);
 }
 
 TEST(EsdsEuler, ResetSetsTheState) {

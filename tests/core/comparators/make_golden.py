@@ -9,6 +9,7 @@ esds_euler.hpp), computed by references that share no code with the C++:
   one_euro_*.txt           the 1-euro filter written from the pseudocode of Casiez, Roussel and
                            Vogel (CHI 2012): LowPassFilter with hatxprev, alpha = 1/(1 + tau/Te)
   esds_euler_*.txt         forward-Euler integration of ESDS (1)-(2), written out plainly
+  esds_rk4_*.txt           classical RK4 integration of ESDS (1)-(2), the sample held over the step
 
 Run with Debian's python3 (numpy, scipy):  /usr/bin/python3 make_golden.py [outdir]
 Every file is plain text: lines starting with '#' are comments, the first non-comment line holds
@@ -238,9 +239,40 @@ def esds_euler():
               [g(F), g(T)], rows)
 
 
+def esds_rk4():
+    for i, (F, T, noise) in enumerate(ESDS_CASES):
+        n = 1500
+        t = np.arange(n) * T
+        u = np.where(t >= 0.05, 1.0, 0.0)
+        if noise:
+            u = u + noise * np.random.RandomState(700 + i).standard_normal(n)
+
+        def accel(x1, x2, uk):
+            sigma = 2.0 * F * (x1 - uk) + abs(x2) * x2
+            return -F if sigma > 0 else (F if sigma < 0 else 0.0)
+
+        h2, h6 = T / 2.0, T / 6.0
+        x1 = x2 = 0.0
+        rows = []
+        for uk in u:
+            v1 = x2
+            a1 = accel(x1, v1, uk)
+            v2 = x2 + h2 * a1
+            a2 = accel(x1 + h2 * v1, v2, uk)
+            v3 = x2 + h2 * a2
+            a3 = accel(x1 + h2 * v2, v3, uk)
+            v4 = x2 + T * a3
+            a4 = accel(x1 + T * v3, v4, uk)
+            x1, x2 = x1 + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4), x2 + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            rows.append([g(uk), g(x1), g(x2)])
+        write("esds_rk4_%d.txt" % i, "F T | per sample: u x1 x2  (RK4 of (1), from rest at 0)",
+              [g(F), g(T)], rows)
+
+
 if __name__ == "__main__":
     butterworth()
     butterworth_fixed()
     median()
     one_euro()
     esds_euler()
+    esds_rk4()
