@@ -34,3 +34,15 @@ add_test(NAME hal.crc_hamming_distance
   COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crc_hamming_distance.py)
 
 add_subdirectory(freestanding)
+
+# Per-frame cost of Channel::on_frame in callgrind instruction counts (deterministic), with a
+# generous bound so a regression that multiplies it fails. Skipped under sanitizers (their
+# instrumentation is what would be counted).
+add_executable(qsmf_channel_cost channel_cost.cpp)
+target_link_libraries(qsmf_channel_cost PRIVATE qsmf::hal qsmf::warnings)
+find_program(QSMF_VALGRIND valgrind)
+if(QSMF_VALGRIND AND NOT QSMF_SANITIZED)
+  add_test(NAME hal.channel_cost_callgrind
+    COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/measure_channel_cost.py
+            $<TARGET_FILE:qsmf_channel_cost> 5000 --max-per-frame 2000)
+endif()

@@ -82,6 +82,10 @@ template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
   static constexpr Status validate(const Params<double>& p) { return validate_fixed<Q<Int, Frac>>(p); }
 };
 
+template <class V> struct StepReal_ { using type = V; };
+template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
+template <class V> using StepReal = typename StepReal_<V>::type;
+
 template <class Codec> struct CodecTraits;
 template <class V> struct CodecTraits<EncoderCodec<V>> {
   static constexpr OutputKind kind(const EncoderCodecConfig& c) {
@@ -207,7 +211,7 @@ template <class Codec> class Channel final : public ChannelInterface {
     } else {
       using R = value_type;
       if (s.dt_us != 0) filter_.step(s.value, R(s.dt_us) * R(1e-6));
-      else if (s.periods > 1) filter_.step(s.value, R(s.periods) * R(cfg_.params.T));
+      else if (s.periods > 1) filter_.step(s.value, R(s.periods) * T_);
       else filter_.step(s.value);
     }
   }
@@ -229,6 +233,8 @@ template <class Codec> class Channel final : public ChannelInterface {
   }
 
   Config cfg_;
+  // T in the filter's own type, converted once, so a lost frame costs no double->float helper.
+  detail::StepReal<value_type> T_ = detail::StepReal<value_type>(cfg_.params.T);
   decoder_type decoder_;
   Codec codec_;
   filter_type filter_;

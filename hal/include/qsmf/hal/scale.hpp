@@ -56,7 +56,9 @@ constexpr int64_t clamp64(int64_t v, int64_t lo, int64_t hi, bool& sat) {
   if (v < lo) { sat = true; return lo; }
   return v;
 }
-// Round-to-nearest integer division by a positive divisor (ties away from zero).
+// Round-to-nearest integer division by a positive divisor (ties away from zero). Only runs when
+// frames were lost (the divisor is the number of periods), so its 64-bit division (a libgcc call
+// on Cortex-M) is off the common path.
 constexpr int64_t div_round(int64_t x, uint32_t d) {
   const int64_t dd = int64_t(d);
   return x >= 0 ? (x + dd / 2) / dd : -((-x + dd / 2) / dd);
@@ -72,7 +74,9 @@ template <class R> struct FloatScale {
   constexpr bool ok() const { return true; }
   // x * factor / div, div >= 1.
   constexpr R from_int(int64_t x, uint32_t div, bool&) const {
-    const R y = R(x) * k;
+    // int32 -> float is one instruction on an FPU; int64 -> float is a libgcc call (__aeabi_l2f).
+    const bool small = x >= -0x7FFFFFFF - 1 && x <= 0x7FFFFFFF;
+    const R y = (small ? R(int32_t(x)) : R(x)) * k;
     return div == 1u ? y : y / R(div);
   }
   // round(v * factor) clamped to [lo, hi]; NaN gives 0 and reports saturation.
