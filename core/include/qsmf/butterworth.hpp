@@ -158,10 +158,12 @@ template <class R> class Butterworth {
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
   constexpr Status status() const { return status_; }
-  // The stored filter as a direct-form biquad, H = 1 + (1 - z^-1) G:
-  // b0 = 1 + g0, b1 = a1 + g1 - g0, b2 = a2 - g1 (for reports; the step never uses these).
-  constexpr BiquadCoeffs<R> coeffs() const {
-    return BiquadCoeffs<R>{R(1) + g0_, a1_ + g1_ - g0_, a2_ - g1_, a1_, a2_};
+  // The stored filter as a direct-form biquad, H = 1 + (1 - z^-1) G: b0 = 1 + g0,
+  // b1 = a1 + g1 - g0, b2 = a2 - g1 (for reports; the step never uses these). In double, so that
+  // for float they are exact (a float b0 would lose the small b0 of a low cutoff entirely).
+  constexpr BiquadCoeffs<double> coeffs() const {
+    const double g0 = double(g0_), g1 = double(g1_), a1 = double(a1_), a2 = double(a2_);
+    return BiquadCoeffs<double>{1.0 + g0, a1 + g1 - g0, a2 - g1, a1, a2};
   }
   constexpr detail::IncrementCoeffs increment_coeffs() const {
     return detail::IncrementCoeffs{double(g0_), double(g1_), double(a1_), double(a2_)};
