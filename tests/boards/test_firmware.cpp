@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -178,23 +178,49 @@ TEST(Firmware, StackStaysWithinItsReservation) {
   }
 }
 
+// The symbol names nm lists (the last field of each line).
+std::vector<std::string> symbols(const std::string& elf) {
+  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_NM) + " " + elf));
+  std::vector<std::string> names;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto sp = line.find_last_of(' ');
+    names.push_back(sp == std::string::npos ? line : line.substr(sp + 1));
+  }
+  return names;
+}
+
+bool starts(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+
 // nm of every image: no allocator, no exception or RTTI support, and no double-precision
 // helper (coefficients are computed at compile time); the fixed-point images use no float at all.
 TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
-  const std::regex heap(R"( (malloc|free|calloc|realloc|_malloc_r|_free_r|_sbrk|_sbrk_r|sbrk|_Zn[wa][jm]\w*|_Zd[la]Pv\w*)\n)");
-  const std::regex eh(R"( (__cxa_throw|__cxa_allocate_exception|__gxx_personality_v0|_ZTI\w+|__aeabi_unwind_cpp_pr\d)\n)");
-  const std::regex soft_double(R"( __aeabi_d\w+\n| __aeabi_[lu]?[il]2d\n| __aeabi_f2d\n)");
-  const std::regex soft_float(R"( __aeabi_f\w+\n| __aeabi_[iu]2f\n)");
+  const std::vector<std::string> heap = {"malloc", "free", "calloc", "realloc", "_malloc_r",
+                                         "_free_r", "_sbrk", "_sbrk_r", "sbrk", "end"};
+  const std::vector<std::string> eh = {"__cxa_throw", "__cxa_allocate_exception",
+                                       "__gxx_personality_v0", "__aeabi_unwind_cpp_pr0",
+                                       "__aeabi_unwind_cpp_pr1", "__aeabi_unwind_cpp_pr2"};
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
     for (const char* kind : {"", "min-"}) {
       const std::string elf = image(mcu, kind);
-      const std::string syms = qsmf_test::capture(std::string(QSMF_ARM_NM) + " " + elf);
-      std::smatch m;
-      EXPECT_FALSE(std::regex_search(syms, m, heap)) << elf << " links " << m.str();
-      EXPECT_FALSE(std::regex_search(syms, m, eh)) << elf << " links " << m.str();
-      EXPECT_FALSE(std::regex_search(syms, m, soft_double)) << elf << " links " << m.str();
-      if (std::string(mcu) != "cortex-m4f") {
-        EXPECT_FALSE(std::regex_search(syms, m, soft_float)) << elf << " links " << m.str();
+      const auto names = symbols(elf);
+      EXPECT_GT(names.size(), 10u) << elf << ": nm listed almost nothing";
+      for (const std::string& n : names) {
+        for (const auto& h : heap) EXPECT_NE(n, h) << elf << " links the heap";
+        for (const auto& e : eh) EXPECT_NE(n, e) << elf << " links exception support";
+        EXPECT_FALSE(starts(n, "_Znw") || starts(n, "_Zna") || starts(n, "_Zdl") ||
+                     starts(n, "_Zda"))
+            << elf << " links operator new/delete: " << n;
+        EXPECT_FALSE(starts(n, "_ZTI")) << elf << " links RTTI: " << n;
+        // __aeabi_d*: double arithmetic; __aeabi_f2d / __aeabi_[u]i2d / __aeabi_l2d: to double.
+        const bool to_double = n.size() > 2 && starts(n, "__aeabi_") && n.substr(n.size() - 2) == "2d";
+        EXPECT_FALSE(starts(n, "__aeabi_d") || to_double)
+            << elf << " links double-precision arithmetic: " << n;
+        if (std::string(mcu) != "cortex-m4f") {
+          const bool to_float = starts(n, "__aeabi_") && n.size() > 2 && n.substr(n.size() - 2) == "2f";
+          EXPECT_FALSE(starts(n, "__aeabi_f") || to_float)
+              << elf << " (fixed point) links float arithmetic: " << n;
+        }
       }
     }
   }
@@ -214,16 +240,14 @@ struct Sizes {
   uint64_t text = 0, data = 0, bss = 0, stack = 0;
 };
 Sizes sizes(const std::string& elf) {
-  const std::string out = qsmf_test::capture(std::string(QSMF_ARM_SIZE) + " -A " + elf);
+  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_SIZE) + " -A " + elf));
   Sizes s;
-  std::regex row(R"(^(\.\w+)\s+(\d+)\s+\d+)");
-  std::istringstream in(out);
   std::string line;
   while (std::getline(in, line)) {
-    std::smatch m;
-    if (!std::regex_search(line, m, row)) continue;
-    const uint64_t n = std::stoull(m[2]);
-    const std::string sec = m[1];
+    std::istringstream row(line);
+    std::string sec;
+    uint64_t n = 0;
+    if (!(row >> sec >> n)) continue;
     if (sec == ".text" || sec == ".ARM.exidx" || sec == ".init_array") s.text += n;
     if (sec == ".data") s.data += n;
     if (sec == ".bss") s.bss += n;
