@@ -12,7 +12,8 @@
 // One output frame is published per frame that produced a sample or a "hold"; rejected frames
 // publish nothing but set out_status::rejected on the next output; alive-counter gaps set
 // out_status::lost. stale() publishes the held state with out_status::stale: the caller (the node
-// or the firmware's timer) decides when an input is stale.
+// or the firmware's timer) decides when an input is stale. The caller routes frames by
+// input_id(); a frame on another identifier is counted as wrong_id and changes nothing else.
 #include <stdint.h>
 
 #include "qsmf/filter.hpp"
