@@ -33,6 +33,7 @@ if(QSMF_ARM_GXX AND QSMF_ARM_NM)
       -I${PROJECT_SOURCE_DIR}/core/include -I${PROJECT_SOURCE_DIR}/hal/include)
   set(m3 -mcpu=cortex-m3 -mfloat-abi=soft)
   set(m4 -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16)
+  set(m0 -mcpu=cortex-m0 -mfloat-abi=soft)
   # Anywhere: no heap, no exceptions, no RTTI.
   set(no_heap_eh "malloc|free|calloc|realloc|_Znw.*|_Zna.*|_Zdl.*|_Zda.*|__cxa_.*alloc.*|__cxa_throw|__cxa_begin_catch|__gxx_personality.*|_Unwind_.*|_ZTI.*")
   # M3 fixed-point per-frame path: no float or double helper at all.
@@ -52,6 +53,8 @@ if(QSMF_ARM_GXX AND QSMF_ARM_NM)
   qsmf_hal_cross(per_frame_cortex-m3_fixed "${m3};${common};-DQSMF_PER_FRAME_FIXED" "${no_float}"
     ${CMAKE_CURRENT_SOURCE_DIR}/per_frame.cpp)
   qsmf_hal_cross(per_frame_cortex-m4f_float "${m4};${common}" "${no_double}"
+    ${CMAKE_CURRENT_SOURCE_DIR}/per_frame.cpp)
+  qsmf_hal_cross(per_frame_cortex-m0_fixed "${m0};${common};-DQSMF_PER_FRAME_FIXED" "${no_float}"
     ${CMAKE_CURRENT_SOURCE_DIR}/per_frame.cpp)
   # The checker finds what it is there to find.
   set(QSMF_HAL_CROSS_EXTRA -DEXPECT_FORBIDDEN=ON)
