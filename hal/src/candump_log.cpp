@@ -130,7 +130,7 @@ void put_hex(std::string& o, uint32_t v, int digits) {
 LogParse parse_frame(std::string_view text, CanFrame& out) {
   for (size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x80 || c < 0x20) return fail(LogError::non_ascii, i);
+    if (c >= 0x7F || c < 0x20) return fail(LogError::non_ascii, i);
   }
   if (text.empty()) return fail(LogError::missing_frame, 0);
   return parse_frame_at(text, 0, out);
@@ -142,7 +142,7 @@ LogParse parse_log_line(std::string_view line, LogRecord& out) {
   if (line.empty()) return fail(LogError::empty_line, 0);
   for (size_t i = 0; i < line.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(line[i]);
-    if (c >= 0x80 || (c < 0x20 && c != '\t')) return fail(LogError::non_ascii, i);
+    if (c >= 0x7F || (c < 0x20 && c != '\t')) return fail(LogError::non_ascii, i);
   }
   if (line[0] != '(') return fail(LogError::no_open_paren, 0);
   size_t i = 1;
