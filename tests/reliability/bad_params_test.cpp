@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct ParamRow {
   double F, alpha, T;
   Status dbl, flt, q16_16, q8_24, q24_8;
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const ParamRow& r, std::ostream* os) { *os << r.name; }
 
 // Fixed formats hold c = F*T^2 with S = Frac + Guard internal fraction bits (S is 24 to 28 for
 // the default guard bits): c*2^S must be >= 15.5 LSB (resolution) and c*2^S*(1 + alpha) < 2^30
@@ -192,6 +195,8 @@ struct ComparatorRow {
   double a, b, d, T;
   uint32_t n;
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const ComparatorRow& r, std::ostream* os) { *os << r.name; }
 
 const ComparatorRow comparator_rows[] = {
     {"sane", Status::ok, Status::ok, Status::ok, 20, 0.01, 1, 0.001, 5},
@@ -238,6 +243,8 @@ struct ChannelRow {
   uint32_t counts_per_rev;
   const char* message_part;  // nullptr: setup succeeds
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const ChannelRow& r, std::ostream* os) { *os << r.name; }
 
 const ChannelRow channel_rows[] = {
     {"sane", 200, 4, 0.001, 4096, nullptr},

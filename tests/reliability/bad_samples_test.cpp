@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct SampleRow {
                  // answer is the same for both types unless want_float says otherwise)
   Want want_double, want_float;
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const SampleRow& r, std::ostream* os) { *os << r.name; }
 
 constexpr double dnan = std::numeric_limits<double>::quiet_NaN();
 constexpr double dinf = std::numeric_limits<double>::infinity();
@@ -91,6 +94,8 @@ struct FixedRow {
   const char* name;
   Pattern pattern;
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const FixedRow& r, std::ostream* os) { *os << r.name; }
 
 const FixedRow fixed_rows[] = {
     {"held_max", Pattern::held_max},
@@ -167,6 +172,8 @@ struct DtRow {
   double dt;   // seconds since the previous sample, as a node computes from timestamps
   Want want;
 };
+// gtest prints a row by its name (in ctest names and failure messages).
+inline void PrintTo(const DtRow& r, std::ostream* os) { *os << r.name; }
 
 const DtRow dt_rows[] = {
     {"equal_timestamps", 0.0, Want::refused},
