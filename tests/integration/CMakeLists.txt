@@ -20,3 +20,34 @@ foreach(case filter lost malformed recovery burst)
             --timeout ${harness_timeout})
   set_tests_properties(vcan_node_${case} PROPERTIES LABELS vcan TIMEOUT ${timeout})
 endforeach()
+
+# The node's config parser and its allocation-free per-frame path (no bus needed).
+add_executable(test_node_config test_node_config.cpp)
+target_link_libraries(test_node_config PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_config PRIVATE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+gtest_discover_tests(test_node_config)
+
+add_executable(test_node_alloc test_node_alloc.cpp)
+target_link_libraries(test_node_alloc PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_alloc PRIVATE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+gtest_discover_tests(test_node_alloc)
+
+# On vcan0: the same allocation check through socketcan::Bus, and the backend's hygiene list.
+# These binaries run whole inside vcan-run (gtest_discover_tests would list them on the host).
+add_executable(test_node_alloc_vcan test_node_alloc.cpp)
+target_link_libraries(test_node_alloc_vcan PRIVATE qsmf::node_lib qsmf::hal_host qsmf::hal_linux
+                      GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_alloc_vcan PRIVATE QSMF_ALLOC_LIVE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+qsmf_add_vcan_test(NAME vcan_node_alloc TIMEOUT 180 COMMAND $<TARGET_FILE:test_node_alloc_vcan>)
+
+add_executable(test_socketcan_vcan test_socketcan_vcan.cpp)
+target_link_libraries(test_socketcan_vcan PRIVATE qsmf::hal_linux GTest::gtest_main qsmf::warnings)
+qsmf_add_vcan_test(NAME vcan_socketcan_backend TIMEOUT 120 COMMAND $<TARGET_FILE:test_socketcan_vcan>)
+
+# The harness itself: exit status relayed, environment and cwd carried in, timeout, loud failure.
+add_test(NAME vcan_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_harness_test.sh
+                                   ${QSMF_VCAN_RUN} $<TARGET_FILE:qsmf-uml-launch>)
+set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 180)

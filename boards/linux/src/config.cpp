@@ -122,6 +122,12 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     if (v == "from-timestamps") { c.from_timestamps = true; return true; }
     return p.number(key, v, c.T, 0, true, "a period in seconds > 0, or from-timestamps");
   }
+  if (key == "timestamps") {
+    if (v == "sensor") c.receive_timestamps = false;
+    else if (v == "receive") c.receive_timestamps = true;
+    else return p.fail(key, "expected sensor or receive, got '" + std::string(v) + "'");
+    return true;
+  }
   if (key == "nominal_T") return p.number(key, v, c.T, 0, true, "a period in seconds > 0");
   if (key == "policy") {
     if (v == "float") c.policy = Policy::f32;
@@ -205,10 +211,11 @@ bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen, const std::ve
       return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k + "'");
   if (c.from_timestamps && !seen.has("nominal_T"))
     c.T = c.sensor == Sensor::encoder ? 0.001 : 0.01;  // the codecs' defaults
-  if (!c.from_timestamps && seen.has("nominal_T"))
-    for (size_t i = 0; i < seen.keys.size(); ++i)
-      if (seen.keys[i] == "nominal_T")
-        return p.fail_line(lines[i], "key 'nominal_T': only with T = from-timestamps (T is the period)");
+  for (const char* k : {"nominal_T", "timestamps"})
+    if (!c.from_timestamps && seen.has(k))
+      for (size_t i = 0; i < seen.keys.size(); ++i)
+        if (seen.keys[i] == k)
+          return p.fail_line(lines[i], std::string("key '") + k + "': only with T = from-timestamps (T is the period)");
   return sensor_specific_ok(p, c, seen, lines);
 }
 

@@ -27,7 +27,9 @@ struct ChannelConfig {
   double F = 0;
   double alpha = 0;
   double T = 0;                // nominal period, s
-  bool from_timestamps = false;  // dt from the sensor's timestamp field instead of T
+  bool from_timestamps = false;  // dt from timestamps instead of T (T is then the nominal period)
+  bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or
+                                    // the log's (replay) instead of the sensor's own field
   Policy policy = Policy::f32;
   bool start_at_first_sample = true;
   int stale_timeout_ms = 0;    // 0: no stale outputs

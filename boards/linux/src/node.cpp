@@ -24,7 +24,8 @@ template <class C> struct HolderOf final : ChannelHolder {
 };
 
 hal::TimeSource time_of(const ChannelConfig& c) {
-  return c.from_timestamps ? hal::TimeSource::sensor : hal::TimeSource::nominal;
+  if (!c.from_timestamps) return hal::TimeSource::nominal;
+  return c.receive_timestamps ? hal::TimeSource::receive : hal::TimeSource::sensor;
 }
 
 template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
@@ -169,7 +170,9 @@ void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
     return;
   }
   hal::CanFrame o;
-  const hal::ChannelEvent ev = slot->ch->on_frame(f, o);
+  // Receive time in us for TimeSource::receive channels (kernel SO_TIMESTAMPNS live, the log's
+  // time in replay); others ignore it.
+  const hal::ChannelEvent ev = slot->ch->on_frame(f, uint64_t(t_ns < 0 ? 0 : t_ns / 1000), o);
   c_.lost += ev.lost;
   if (ev.reject != hal::Reject::none) {
     ++c_.rejected[int(ev.reject)];

@@ -198,6 +198,13 @@ void Bus::set_state(LinkState s, int err) {
   if (sink_) sink_(sink_ctx_, msg);
 }
 
+bool Bus::link_is_up() const {
+  if (fd_ < 0) return false;
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, opt_.interface.c_str(), opt_.interface.size() + 1);
+  return ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) != 0;
+}
+
 void Bus::poll_link() {
   const int64_t now = monotonic_ns();
   if (now < next_link_poll_ns_) return;
@@ -210,12 +217,7 @@ void Bus::poll_link() {
     }
     return;
   }
-  if (state_ == LinkState::down && fd_ >= 0) {
-    ifreq ifr{};
-    std::memcpy(ifr.ifr_name, opt_.interface.c_str(), opt_.interface.size() + 1);
-    if (ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) != 0)
-      set_state(LinkState::up, 0);
-  }
+  if (state_ == LinkState::down && link_is_up()) set_state(LinkState::up, 0);
 }
 
 bool Bus::is_own_output(const hal::CanFrame& f) const {
@@ -369,6 +371,9 @@ bool Bus::send(const hal::CanFrame& f) {
     }
     if (e == ENOBUFS || e == EAGAIN) { ++c_.tx_dropped_nobufs; return false; }
     if (e == ENETDOWN) {
+      // The kernel reports a link-down event once to every socket, as a pending error that the
+      // next call returns even if the link is already up again: retry once if it is.
+      if (attempt == 0 && link_is_up()) continue;
       set_state(LinkState::down, e);
       ++c_.tx_dropped_down;
       return false;

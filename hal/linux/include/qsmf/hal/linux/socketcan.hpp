@@ -120,6 +120,7 @@ class Bus {
   void close_socket();
   void set_state(LinkState s, int err);
   void poll_link();                      // while down: IFF_UP? while gone: back?
+  bool link_is_up() const;               // SIOCGIFFLAGS has IFF_UP
   bool is_own_output(const hal::CanFrame& f) const;
   void fail(const char* what, int err);
 
