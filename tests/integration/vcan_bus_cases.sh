@@ -54,7 +54,7 @@ start_node() {  # NAME [extra args]
   local i
   for i in $(seq 400); do
     [[ -f $name.ready ]] && return 0
-    kill -0 "$node_pid" 2>/dev/null || { cat "$name.stderr" >&2; die "qsmf-node exited at start-up"; }
+    kill -0 "$node_pid" 2>/dev/null || { while IFS= read -r l; do echo "$l" >&2; done <"$name.stderr"; die "qsmf-node exited at start-up"; }
     sleep 0.01
   done
   die "qsmf-node did not become ready"
@@ -63,7 +63,7 @@ stop_node() {  # NAME: SIGTERM, wait, record the exit status
   kill -TERM "$node_pid"
   wait "$node_pid"
   echo $? >"$1.rc"
-  cat "$1.stderr"
+  while IFS= read -r l; do echo "$l"; done <"$1.stderr"  # (no cat: see vcan-run)
   node_pid=""
 }
 
