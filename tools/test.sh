@@ -1,16 +1,26 @@
 #!/usr/bin/env bash
-# Builds and runs every qsmf test: the host build (warnings as errors) with its full ctest suite,
-# which includes the vcan tests (inside user-mode Linux where the kernel has no CAN) and the
-# firmware under qemu; then the same suite again under ASan + UBSan.
+# Builds and runs every qsmf test:
+#   1. ci:    GCC 12, warnings as errors, the whole ctest suite: unit and golden tests, the vcan tests
+#             (inside user-mode Linux where the kernel has no CAN), the Cortex-M firmware under qemu,
+#             callgrind budgets;
+#   2. asan:  the same suite again under ASan + UBSan, no recovery;
+#   3. clang: clang 14, warnings as errors, the suite without the vcan/qemu labels (compiler coverage);
+#   4. fuzz:  every libFuzzer target for FUZZ_SECONDS (default 30) from its committed corpus.
+# Any failure stops the run with a non-zero exit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
-run_preset() {
-  local preset=$1
-  echo "== $preset: configure, build, test"
+start=$SECONDS
+stage() {
+  local preset=$1; shift
+  echo "== $preset: configure, build, test ($((SECONDS - start)) s so far)"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
-  ctest --preset "$preset" -j "$jobs"
+  ctest --preset "$preset" -j "$jobs" "$@"
 }
-run_preset ci
-run_preset asan
+stage ci
+stage asan
+stage clang -LE 'vcan|qemu'
+echo "== fuzz ($((SECONDS - start)) s so far)"
+bash tools/fuzz/run-all.sh
+echo "== all stages passed in $((SECONDS - start)) s"
