@@ -216,14 +216,16 @@ TEST(Butterworth, DcGainIsOne) {
     Butterworth<float> f{{float(fc), 1e-3f}};
     Butterworth<qsmf::q16_16> q{{fc, 1e-3}};
     const auto u = qsmf::q16_16::from_double(1.25);
-    const int n = int(40.0 / (fc * 1e-3)) + 100;
+    const int n = int(60.0 / (fc * 1e-3)) + 20000;  // the slowest pole (fc 0.2 Hz) decays by 1e-45
     for (int k = 0; k < n; ++k) {
       d.step(1.25);
       f.step(1.25f);
       q.step(u);
     }
-    EXPECT_NEAR(d.value(), 1.25, 1e-12) << "fc " << fc;
-    EXPECT_NEAR(f.value(), 1.25f, 1.25f * 1e-5f) << "fc " << fc;
+    // The increment form: once the input rests, the states decay to 0 and y = u + 0 exactly,
+    // even in float at fc T = 2e-4 (where plain TDF-II ends up 5 % off).
+    EXPECT_EQ(d.value(), 1.25) << "fc " << fc;
+    EXPECT_EQ(f.value(), 1.25f) << "fc " << fc;
     // Integer DC gain is exactly 1 and the error feedback leaves no dead band.
     EXPECT_EQ(q.value().raw, u.raw) << "fc " << fc;
   }
