@@ -298,7 +298,12 @@ def case_burst(args, work):
     balanced(st, "burst")
     check(st["lost"] <= st["rx_overflow"] and (st["rx_overflow"] > 0 or st["lost"] == 0),
           "alive-counter losses %d consistent with kernel drops %d" % (st["lost"], st["rx_overflow"]))
-    check(st["rejected"] == 0, "no frame rejected in the burst (%d)" % st["rejected"])
+    # A run of kernel drops that is a multiple of 256 frames leaves the 8-bit alive counter where
+    # it was: the decoder must then call the next frame "repeated" (PROTOCOL.md: gaps of M or
+    # more alias). Nothing else may be rejected: every frame sent was valid.
+    check(st["rejected"] == st["rejected_repeated"] and (st["rx_overflow"] >= 256 or st["rejected"] == 0),
+          "rejected only as aliased alive counters after >= 256 drops (rejected %d, repeated %d)"
+          % (st["rejected"], st["rejected_repeated"]))
 
 
 def main():

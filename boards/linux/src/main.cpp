@@ -239,11 +239,12 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
   node.start(t0);
   sc::Received rx;
   int rc = 0;
+  int64_t now = t0;  // the latest time known: a frame's kernel receive time, or the clock
   for (;;) {
-    const int64_t now = realtime_ns();
     const int64_t dl = node.next_deadline_ns();
     int timeout = -1;
     if (dl != INT64_MAX) {
+      if (dl <= now) now = realtime_ns();  // due by the last known time: check the clock
       const int64_t ms = dl <= now ? 0 : (dl - now + 999999) / 1000000;
       timeout = ms > INT_MAX ? INT_MAX : int(ms);
     }
@@ -256,8 +257,16 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
       rc = 1;
       break;
     }
-    if (w == sc::Wait::frame) node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), sink);
-    node.on_tick(realtime_ns(), sink);
+    // A frame carries its kernel time (SO_TIMESTAMPNS, CLOCK_REALTIME): no clock read per frame.
+    // The timeout may undershoot by the time the frame spent queued; then the loop checks the
+    // clock before waiting.
+    if (w == sc::Wait::frame) {
+      now = rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns();
+      node.on_frame(rx.frame, now, sink);
+    } else {
+      now = realtime_ns();
+    }
+    if (now >= dl) node.on_tick(now, sink);
   }
   g_bus = nullptr;
   if (log) log_file.flush();

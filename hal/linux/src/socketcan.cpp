@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <atomic>
 
 namespace qsmf::socketcan {
 
@@ -228,39 +229,46 @@ bool Bus::is_own_output(const hal::CanFrame& f) const {
 }
 
 void Bus::wake() {
+  stop_.store(true, std::memory_order_relaxed);  // lock-free: allowed in a signal handler
   const uint64_t one = 1;
   // Async-signal-safe; a full counter (EAGAIN) still leaves the eventfd readable.
   [[maybe_unused]] const ssize_t n = ::write(efd_, &one, sizeof one);
 }
 
 Wait Bus::receive(Received& out, int timeout_ms) {
-  const int64_t deadline = timeout_ms < 0 ? -1 : monotonic_ns() + int64_t(timeout_ms) * 1000000;
+  // Fast path first: when frames are queued, read one without poll() or a clock read (each is a
+  // system call, and under user-mode Linux every system call is a ptrace round trip). Only an
+  // empty queue costs the clock and the poll.
+  bool try_read = fd_ >= 0 && state_ == LinkState::up;
+  int64_t deadline = INT64_MIN;  // computed when first needed
   for (;;) {
-    if (state_ != LinkState::up) poll_link();
-    int wait_ms = -1;
-    const int64_t now = monotonic_ns();
-    if (deadline >= 0) {
-      if (now >= deadline) wait_ms = 0;
-      else wait_ms = int((deadline - now + 999999) / 1000000);
+    if (stop_.load(std::memory_order_relaxed)) return Wait::shutdown;
+    if (!try_read) {
+      if (state_ != LinkState::up) poll_link();
+      const int64_t now = monotonic_ns();
+      if (deadline == INT64_MIN) deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
+      int wait_ms = -1;
+      if (deadline >= 0) wait_ms = now >= deadline ? 0 : int((deadline - now + 999999) / 1000000);
+      if (state_ != LinkState::up) {  // wake up in time for the next interface check
+        const int64_t to_poll = next_link_poll_ns_ - now;
+        const int poll_ms = to_poll <= 0 ? 0 : int((to_poll + 999999) / 1000000);
+        if (wait_ms < 0 || poll_ms < wait_ms) wait_ms = poll_ms;
+      }
+      pollfd p[2] = {{efd_, POLLIN, 0}, {fd_, POLLIN, 0}};
+      const nfds_t n = fd_ >= 0 ? 2 : 1;
+      const int r = ::poll(p, n, wait_ms);
+      if (r < 0) {
+        if (errno == EINTR) continue;  // a signal: its handler calls wake() if it means stop
+        fail("poll", errno);
+        return Wait::failed;
+      }
+      if ((p[0].revents & POLLIN) != 0) return Wait::shutdown;  // not consumed: stays readable
+      if (r == 0 || n < 2 || p[1].revents == 0) {
+        if (deadline >= 0 && monotonic_ns() >= deadline) return Wait::timeout;
+        continue;
+      }
     }
-    if (state_ != LinkState::up) {  // wake up in time for the next interface check
-      const int64_t to_poll = next_link_poll_ns_ - now;
-      const int poll_ms = to_poll <= 0 ? 0 : int((to_poll + 999999) / 1000000);
-      if (wait_ms < 0 || poll_ms < wait_ms) wait_ms = poll_ms;
-    }
-    pollfd p[2] = {{efd_, POLLIN, 0}, {fd_, POLLIN, 0}};
-    const nfds_t n = fd_ >= 0 ? 2 : 1;
-    const int r = ::poll(p, n, wait_ms);
-    if (r < 0) {
-      if (errno == EINTR) continue;  // a signal: its handler calls wake() if it means stop
-      fail("poll", errno);
-      return Wait::failed;
-    }
-    if ((p[0].revents & POLLIN) != 0) return Wait::shutdown;  // not consumed: stays readable
-    if (r == 0 || n < 2 || p[1].revents == 0) {
-      if (deadline >= 0 && monotonic_ns() >= deadline) return Wait::timeout;
-      continue;
-    }
+    try_read = false;  // after this read, wait (poll) before reading again unless it got a frame
 
     canfd_frame raw{};
     iovec iov{&raw, sizeof raw};
@@ -273,7 +281,7 @@ Wait Bus::receive(Received& out, int timeout_ms) {
     const ssize_t got = recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (got < 0) {
       const int e = errno;
-      if (e == EAGAIN || e == EINTR) continue;
+      if (e == EAGAIN || e == EINTR) continue;  // nothing queued: poll
       if (e == ENETDOWN) { set_state(LinkState::down, e); continue; }
       if (e == ENODEV) {
         close_socket();
@@ -284,6 +292,7 @@ Wait Bus::receive(Received& out, int timeout_ms) {
       return Wait::failed;
     }
     if (state_ == LinkState::down) set_state(LinkState::up, 0);  // frames flow: the link is back
+    try_read = true;  // a frame came: the next one may be queued too
 
     int64_t ts = 0;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {

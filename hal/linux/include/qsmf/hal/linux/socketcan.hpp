@@ -24,6 +24,7 @@
 // Nothing on the per-frame path (receive, send) allocates.
 #include <stdint.h>
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -134,6 +135,8 @@ class Bus {
   EventSink sink_ = nullptr;
   void* sink_ctx_ = nullptr;
   char last_error_[192] = {};
+  std::atomic<bool> stop_{false};  // set by wake(); the eventfd wakes a poll() in progress
+  static_assert(std::atomic<bool>::is_always_lock_free, "wake() must be async-signal-safe");
 };
 
 }  // namespace qsmf::socketcan
