@@ -18,8 +18,17 @@ target_compile_features(qsmf_sim PUBLIC cxx_std_20)
 # Where qsmf-sim finds its scenarios and budgets when not told (the source tree).
 target_compile_definitions(qsmf_sim PUBLIC QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# qsmf::sim_hil: the hardware-in-the-loop driver (SocketCAN through hal/linux, qsmf-node replay).
+add_library(qsmf_sim_hil STATIC src/hil.cpp)
+add_library(qsmf::sim_hil ALIAS qsmf_sim_hil)
+target_link_libraries(qsmf_sim_hil PUBLIC qsmf::sim qsmf::hal_host qsmf::hal_linux PRIVATE qsmf::warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(qsmf_sim_hil PRIVATE Threads::Threads)
+
 add_executable(qsmf-sim cli/main.cpp)
-target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::warnings)
+target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::sim_hil qsmf::warnings)
+# The HIL mode runs qsmf-node (next to qsmf-sim in <build>/bin by default).
+add_dependencies(qsmf-sim qsmf-node)
 
 # The step driver that the callgrind budget check runs (one filter and policy per process).
 add_executable(qsmf-sim-steps cli/steps.cpp)

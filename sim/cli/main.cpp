@@ -12,8 +12,12 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+#include <algorithm>
+
 #include "qsmf/sim/budget.hpp"
 #include "qsmf/sim/evaluate.hpp"
+#include "qsmf/sim/hil.hpp"
 #include "qsmf/sim/scenario.hpp"
 #include "qsmf/sim/text.hpp"
 
@@ -39,6 +43,16 @@ const char* usage =
     "  --budget                 measure cycles per step of every filter and policy, check them\n"
     "    --budgets FILE         budget file (default: " QSMF_SIM_DATA_DIR "/budgets.txt)\n"
     "    --samples N            steps measured per filter (default 200000)\n"
+    "  --hil                    hardware in the loop: play the scenario's sensor frames onto the\n"
+    "                           interface at its rate, let qsmf-node filter them, score its output\n"
+    "                           frames exactly as offline (needs a sensor scenario and a vcan0:\n"
+    "                           tools/vcan/vcan-run -- qsmf-sim --hil ...)\n"
+    "    --interface IF         SocketCAN interface (default vcan0)\n"
+    "    --node PATH            qsmf-node (default: beside qsmf-sim)\n"
+    "    --speed X              play X times faster than the scenario's rate (default 1)\n"
+    "  --hil-replay             the same through qsmf-node --replay (candump logs, no bus)\n"
+    "  --check                  with --hil/--hil-replay: exit 1 unless every output frame arrived\n"
+    "                           and equals the offline reference\n"
     "  --quiet                  no progress on stderr\n"
     "  --help\n";
 
@@ -55,6 +69,9 @@ struct Options {
   std::string budgets = std::string(QSMF_SIM_DATA_DIR) + "/budgets.txt";
   size_t samples = 200000;
   bool quiet = false;
+  bool hil = false, hil_replay = false, check = false;
+  std::string interface = "vcan0", node;
+  double speed = 1.0;
 };
 
 [[noreturn]] void bad(const std::string& msg) {
@@ -92,11 +109,26 @@ Options parse(int argc, char** argv) {
     else if (a == "--budgets") o.budgets = value();
     else if (a == "--samples") { const double s = number(); if (!(s >= 1000)) bad("--samples must be >= 1000"); o.samples = size_t(s); }
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--hil") o.hil = true;
+    else if (a == "--hil-replay") o.hil_replay = true;
+    else if (a == "--check") o.check = true;
+    else if (a == "--interface") o.interface = value();
+    else if (a == "--node") o.node = value();
+    else if (a == "--speed") { o.speed = number(); if (!(o.speed > 0 && o.speed <= 1000)) bad("--speed must be in (0, 1000]"); }
     else bad("unknown option '" + a + "'");
   }
   if (!o.input.empty() && !(o.T > 0)) bad("--input needs --T (the sample period in seconds)");
   if (!o.input.empty() && !o.scenarios.empty()) bad("--input and --scenario are exclusive");
   if (o.input.empty() && (!o.column.empty() || !o.truth_column.empty())) bad("--column/--truth-column need --input");
+  if ((o.hil || o.hil_replay) && !o.input.empty()) bad("--hil needs scenarios with sensor frames, not --input");
+  if (o.hil && o.hil_replay) bad("--hil and --hil-replay are exclusive");
+  if (o.check && !o.hil && !o.hil_replay) bad("--check goes with --hil or --hil-replay");
+  if (o.node.empty()) {
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n > 0) { self[n] = 0; o.node = (std::filesystem::path(self).parent_path() / "qsmf-node").string(); }
+    else o.node = "qsmf-node";
+  }
   return o;
 }
 
@@ -155,9 +187,91 @@ int run_budget(const Options& o) {
   return 0;
 }
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
+
+// Runs one scenario through qsmf-node (live or replay), appends the rows "qsmf-wire" (the offline
+// reference as the wire carries it) and "qsmf-HIL" (what came back), prints the summary.
+// Returns false when --check is on and the run is not exact.
+bool run_hil(const Options& o, const Scenario& s, ScenarioResult& r) {
+  const WireSetup w = wire_setup(s, r);
+  const std::vector<qsmf::hal::CanFrame> frames = sensor_frames(r.trace, w);
+  const WireRun ref = offline_wire(r, w);
+  const std::string work = o.out + "/hil-" + s.name;
+  WireRun got;
+  if (o.hil) {
+    LiveOptions lo;
+    lo.node = o.node;
+    lo.interface = o.interface;
+    lo.speed = o.speed;
+    lo.work_dir = work;
+    lo.quiet = o.quiet;
+    if (!o.quiet)
+      std::fprintf(stderr, "  hil: %zu frames onto %s every %.3g ms (speed %g) ...\n", frames.size(),
+                   o.interface.c_str(), s.T / o.speed * 1e3, o.speed);
+    got = run_live(frames, w, s.T, r.trace.size(), lo);
+  } else {
+    got = run_replay(o.node, frames, w, s.T, r.trace.size(), work);
+  }
+  const HilComparison c = compare(r, ref, got);
+  FilterResult wire{qsmf_double(r.F, r.alpha, r.trace.T), {ref.y, ref.dy, 0}, c.offline};
+  wire.spec.name = "qsmf-wire";
+  wire.spec.tuning = "offline, wire LSB";
+  FilterResult hil{qsmf_double(r.F, r.alpha, r.trace.T), {got.y, got.dy, got.rejected_frames}, c.hil};
+  hil.spec.name = o.hil ? "qsmf-HIL" : "qsmf-replay";
+  hil.spec.tuning = o.hil ? "qsmf-node on " + o.interface : "qsmf-node --replay";
+  r.results.push_back(wire);
+  r.results.push_back(hil);
+  std::printf("%s %s: frames sent %zu, outputs expected %zu, received %zu, lost %zu, late %zu, rejected %zu, "
+              "malformed %zu; equal to the offline reference: %s",
+              o.hil ? "HIL" : "replay", s.name.c_str(), frames.size(), got.expected, got.received, got.lost, got.late,
+              got.rejected_frames, got.bad,
+              c.mismatches == 0 ? "yes, every sample" : (std::to_string(c.mismatches) + " samples differ, first at " +
+                                                         std::to_string(c.first_mismatch)).c_str());
+  if (!got.latency_us.empty())
+    std::printf("; latency (node output kernel time - sim send time) p50 %.0f us, p99 %.0f us, max %.0f us",
+                quantile(got.latency_us, 0.5), quantile(got.latency_us, 0.99), quantile(got.latency_us, 1.0));
+  std::printf("\n");
+  std::filesystem::create_directories(o.out);
+  std::ofstream f(o.out + "/" + s.name + ".hil.csv");
+  f << "t,truth,y_reference,dy_reference,y_node,dy_node,status\n";
+  for (size_t k = 0; k < ref.y.size(); ++k)
+    f << fmt(r.trace.t[k], 10) << "," << fmt(r.trace.truth[k], 10) << "," << fmt(ref.y[k], 10) << ","
+      << fmt(ref.dy[k], 10) << "," << fmt(got.y[k], 10) << "," << fmt(got.dy[k], 10) << "," << int(got.status[k]) << "\n";
+  std::ofstream(o.out + "/" + s.name + ".node-stats.txt") << got.node_stats;
+  return !o.check || (c.mismatches == 0 && got.lost == 0 && got.received == got.expected);
+}
+
 }  // namespace
 
+// Inside user-mode Linux in its fxsave FPU mode (tools/vcan/vcan-run on kernels without CAN) only
+// the x87/SSE registers survive a context switch; the upper halves of the AVX registers do not.
+// The harness clears glibc's AVX hwcaps, but glibc 2.36 still picks its AVX memmove through the
+// AVX_Fast_Unaligned_Load preference, so a vector copy interrupted at the wrong moment loses 16
+// of every 32 bytes (seen here: samples 2, 3, 6, 7 of a copied trace became 0). So before doing
+// anything, qsmf-sim turns that preference off too and restarts itself; qsmf-node, its child,
+// inherits the setting.
+void avoid_avx_memmove_under_uml(char** argv) {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  bool uml = false;
+  for (int i = 0; i < 8 && std::getline(cpu, line); ++i) uml = uml || line.find("User Mode Linux") != std::string::npos;
+  if (!uml) return;
+  const char* t = std::getenv("GLIBC_TUNABLES");
+  const std::string cur = t ? t : "";
+  if (cur.find("-AVX_Fast_Unaligned_Load") != std::string::npos) return;
+  // The last glibc.cpu.hwcaps entry wins, so the whole list goes last.
+  const std::string add = "glibc.cpu.hwcaps=-AVX_Fast_Unaligned_Load,-AVX,-AVX2,-AVX512F,-AVX512VL,-AVX512BW,"
+                          "-AVX512DQ,-AVX512CD,-AVX_VNNI";
+  setenv("GLIBC_TUNABLES", (cur.empty() ? add : cur + ":" + add).c_str(), 1);
+  execv("/proc/self/exe", argv);  // only returns on failure: then carry on as we are
+}
+
 int main(int argc, char** argv) {
+  avoid_avx_memmove_under_uml(argv);
   const Options o = parse(argc, argv);
   try {
     if (o.budget) return run_budget(o);
@@ -169,6 +283,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::vector<ScenarioResult> results;
+    bool hil_failed = false;
     const auto t0 = std::chrono::steady_clock::now();
     if (!o.input.empty()) {
       Trace tr = read_csv_trace(o.input, o.T, o.column, o.truth_column);
@@ -186,6 +301,10 @@ int main(int argc, char** argv) {
       if (files.empty()) bad("no scenarios in " + o.scenario_dir);
       std::vector<Scenario> sc;
       for (const auto& f : files) sc.push_back(load_scenario(f));  // all parse errors before any work
+      if (o.hil || o.hil_replay)
+        for (const auto& s : sc)
+          if (s.sensor == SensorKind::none)
+            bad(s.name + ": --hil needs a scenario with sensor = ultrasonic or encoder (e.g. ultrasonic-0cm, encoder)");
       for (size_t i = 0; i < sc.size(); ++i) {
         const auto a = std::chrono::steady_clock::now();
         results.push_back(evaluate(sc[i]));
@@ -193,6 +312,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "[%zu/%zu] %-20s %7zu samples  %.1f s\n", i + 1, sc.size(), sc[i].name.c_str(),
                        results.back().trace.size(),
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        if (o.hil || o.hil_replay) {
+          if (!run_hil(o, sc[i], results.back())) hil_failed = true;
+        }
       }
     }
     std::filesystem::create_directories(o.out);
@@ -211,6 +333,10 @@ int main(int argc, char** argv) {
       std::fputs("\n", stdout);
       table << table_csv_rows(r);
       if (o.traces) write_trace_csv(r, o.out + "/" + r.name + ".trace.csv");
+    }
+    if (hil_failed) {
+      std::fprintf(stderr, "qsmf-sim: HIL check failed: outputs lost or different from the offline reference\n");
+      return 1;
     }
     if (!o.quiet)
       std::fprintf(stderr, "wrote %s/table.csv%s (%.1f s)\n", o.out.c_str(), o.traces ? " and traces" : "",

@@ -26,10 +26,13 @@ STYLE = {
     "ESDS-Euler": dict(color="#9467bd", lw=1.0),
     "BWF": dict(color="#2ca02c", lw=1.0),
     "BWF-s": dict(color="#2ca02c", lw=1.0, ls="--"),
-    "median": dict(color="#ff7f0e", lw=1.0),
-    "1euro": dict(color="#8c564b", lw=1.0),
+    "median": dict(color="#ff7f0e", lw=0.7, alpha=0.7),
+    "1euro": dict(color="#8c564b", lw=0.8, alpha=0.8),
 }
-SKIP = ("qsmf-f32", "qsmf-q16")  # identical to qsmf at plot resolution
+SKIP = ("qsmf-f32", "qsmf-q16", "qsmf-wire")  # identical to qsmf at plot resolution
+# Derivative panel: the filters whose derivative is a state of the filter, plus BWF for reference
+# (median's and 1-euro's are differences of their outputs and would cover everything).
+DERIV = ("qsmf", "ESDS-BE", "ESDS-Euler", "BWF", "qsmf-HIL", "qsmf-replay")
 
 
 def style(name):
@@ -84,6 +87,8 @@ def plot_one(name, d, meta, png, small):
         if ref is not None and has_truth:
             a.plot(t[sel], ref[sel], color="k", lw=1.0, ls=":", label="truth", zorder=6)
         for f in fl:
+            if deriv and f not in DERIV:
+                continue
             a.plot(t[sel], d[("dy_" if deriv else "y_") + f][sel], label=f, **style(f))
         a.grid(alpha=0.3)
         a.set_xlim(lo, hi)
@@ -96,7 +101,8 @@ def plot_one(name, d, meta, png, small):
     pad = 0.25 * (hi - lo if hi > lo else 1.0)
     ax[0].set_ylim(lo - pad, hi + pad)
     ax[0].set_title(f"{name}: input, truth and outputs" + (f" [{units}]" if units else ""), fontsize=10)
-    ax[0].legend(fontsize=7, ncol=5, loc="best")
+    handles, labels = ax[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 10), fontsize=7, frameon=False)
     draw(ax[1], z0, z1)
     sel = (t >= z0) & (t <= z1)
     zc = np.concatenate([v[sel] for v in ([truth] if has_truth else []) + [d["y_qsmf"], d["y_BWF"]] if v is not None])
@@ -111,7 +117,7 @@ def plot_one(name, d, meta, png, small):
     dl, dh = np.min(dc), np.max(dc)
     dp = 0.5 * (dh - dl if dh > dl else 1.0)
     ax[2].set_ylim(dl - dp, dh + dp)
-    ax[2].set_title("derivative outputs (x2) in the zoom window", fontsize=10)
+    ax[2].set_title("derivative outputs (qsmf/ESDS: x2; BWF: difference) in the zoom window", fontsize=10)
     ax[-1 if not step_like else 2].set_xlabel("t [s]")
     if step_like:
         a = ax[3]
@@ -123,7 +129,7 @@ def plot_one(name, d, meta, png, small):
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
         a.set_title("phase portrait x1-x2 in the zoom window", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.96 if not small else 0.95))
     fig.savefig(png, dpi=80 if small else 110)
     plt.close(fig)
 

@@ -28,3 +28,21 @@ if(NOT QSMF_SANITIZED)
             ${PROJECT_SOURCE_DIR}/sim/budgets.txt)
   set_tests_properties(sim.budget_callgrind PROPERTIES LABELS "sim;budget" TIMEOUT 600)
 endif()
+
+# Hardware in the loop. Without a bus: the scenario's frames through qsmf-node --replay must give
+# exactly the offline reference. On a real vcan0 (user-mode Linux on this kernel): the frames
+# played at 5x the scenario rate, qsmf-node filtering live; every output must arrive and equal the
+# offline reference sample for sample (qsmf-sim --check exits 1 otherwise).
+add_test(NAME sim.hil_replay
+  COMMAND $<TARGET_FILE:qsmf-sim> --hil-replay --check --quiet --scenario ultrasonic-0cm,ultrasonic-80cm,encoder,encoder-angle
+          --out ${CMAKE_CURRENT_BINARY_DIR}/hil-replay)
+set_tests_properties(sim.hil_replay PROPERTIES LABELS sim)
+qsmf_add_vcan_test(NAME sim.hil_vcan TIMEOUT 240 LABELS sim
+  COMMAND $<TARGET_FILE:qsmf-sim> --hil --check --quiet --speed 5 --scenario ultrasonic-0cm,encoder
+          --out ${CMAKE_CURRENT_BINARY_DIR}/hil-vcan)
+
+add_executable(qsmf_sim_hil_tests test_hil.cpp)
+target_link_libraries(qsmf_sim_hil_tests PRIVATE qsmf::sim_hil GTest::gtest_main qsmf::warnings)
+target_compile_definitions(qsmf_sim_hil_tests PRIVATE QSMF_NODE="$<TARGET_FILE:qsmf-node>")
+add_dependencies(qsmf_sim_hil_tests qsmf-node)
+gtest_discover_tests(qsmf_sim_hil_tests PROPERTIES LABELS sim DISCOVERY_TIMEOUT 60)
