@@ -114,6 +114,7 @@ TEST(CandumpLog, EveryErrorReason) {
       {"", LogError::empty_line},
       {"(1.000000) vcan0 123#DE\xC3\x84", LogError::non_ascii},
       {"(1.000000) vcan0 123#DE\x01", LogError::non_ascii},
+      {"(1.000000) vc\x7Fn0 123#11", LogError::non_ascii},  // DEL is a control character
       {"1.000000) vcan0 123#11", LogError::no_open_paren},
       {"(.000000) vcan0 123#11", LogError::bad_seconds},
       {"(99999999999999999999.000000) vcan0 123#11", LogError::bad_seconds},
