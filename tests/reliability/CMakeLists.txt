@@ -8,3 +8,17 @@ add_executable(qsmf-reliability-tables
 target_link_libraries(qsmf-reliability-tables PRIVATE qsmf::core qsmf::hal qsmf::hal_host qsmf::warnings
                       GTest::gtest_main)
 gtest_discover_tests(qsmf-reliability-tables TEST_PREFIX "reliability." PROPERTIES LABELS "reliability")
+
+# Fault injection and soak on vcan0 (label vcan), through tools/vcan/vcan-run. The traffic and
+# faults come from qsmf-fault-tool (raw SocketCAN, independent of the node's backend); the
+# cases are in vcan_faults.sh, each checks the node's own counters against what was sent.
+add_executable(qsmf-fault-tool tools/fault_tool.cpp)
+target_link_libraries(qsmf-fault-tool PRIVATE qsmf::warnings)
+set(QSMF_FAULTS_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+foreach(case downup delete errors flood sigstop badconfig soak)
+  qsmf_add_vcan_test(NAME vcan_fault_${case} TIMEOUT 180
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_faults.sh ${case} ${QSMF_FAULTS_WORK}/${case}
+            $<TARGET_FILE:qsmf-node> $<TARGET_FILE:qsmf-fault-tool>
+            ${CMAKE_CURRENT_SOURCE_DIR}/reliability_node.conf
+    LABELS reliability)
+endforeach()
