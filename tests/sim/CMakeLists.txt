@@ -37,9 +37,14 @@ add_test(NAME sim.hil_replay
   COMMAND $<TARGET_FILE:qsmf-sim> --hil-replay --check --quiet --scenario ultrasonic-0cm,ultrasonic-80cm,encoder,encoder-angle
           --out ${CMAKE_CURRENT_BINARY_DIR}/hil-replay)
 set_tests_properties(sim.hil_replay PROPERTIES LABELS sim)
-qsmf_add_vcan_test(NAME sim.hil_vcan TIMEOUT 240 LABELS sim
-  COMMAND $<TARGET_FILE:qsmf-sim> --hil --check --quiet --speed 5 --scenario ultrasonic-0cm,encoder
-          --out ${CMAKE_CURRENT_BINARY_DIR}/hil-vcan)
+# Not in the sanitizer build: an ASan binary cannot start inside user-mode Linux ("Shadow memory
+# range interleaves with an existing memory mapping": UML maps ld.so at 0x40000000), and this
+# kernel needs UML for vcan0. The replay test above covers the same code under the sanitizers.
+if(NOT QSMF_SANITIZED)
+  qsmf_add_vcan_test(NAME sim.hil_vcan TIMEOUT 240 LABELS sim
+    COMMAND $<TARGET_FILE:qsmf-sim> --hil --check --quiet --speed 5 --scenario ultrasonic-0cm,encoder
+            --out ${CMAKE_CURRENT_BINARY_DIR}/hil-vcan)
+endif()
 
 add_executable(qsmf_sim_hil_tests test_hil.cpp)
 target_link_libraries(qsmf_sim_hil_tests PRIVATE qsmf::sim_hil GTest::gtest_main qsmf::warnings)
