@@ -41,6 +41,11 @@ target_link_options(qsmf_firmware_flags INTERFACE
   -nostartfiles --specs=nano.specs -Wl,--gc-sections
   -L${_board_dir} -L${_common} -T${_board_dir}/memory.ld)
 
+# The startup's .data copy and .bss fill stay loops: as memcpy/memset calls they would pull
+# newlib's speed-optimised versions (about 460 bytes) into an image that needs neither.
+set_source_files_properties(${_common}/startup.cpp PROPERTIES
+  COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
+
 function(qsmf_add_firmware name source)
   add_executable(${name} ${source} ${_common}/startup.cpp)
   set_target_properties(${name} PROPERTIES SUFFIX .elf

@@ -234,8 +234,9 @@ void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
 int main() {
   st::start();
   Line{}.str("QSMF-FW").ks("board", board.name).ks("core", board.core).ks("policy", Policy::name)
-      .kv("sizeof_state", sizeof(Policy::State)).kv("sizeof_filter", sizeof(Filter))
-      .kv("scenarios", n_scenarios).emit();
+      .kv("sizeof_state", uint32_t(sizeof(Policy::State)))
+      .kv("sizeof_filter", uint32_t(sizeof(Filter)))
+      .kv("scenarios", uint32_t(n_scenarios)).emit();
   const int out = sh::open_write("qsmf-out.bin");
   const int counts = sh::open_write("qsmf-counts.bin");
   if (out < 0 || counts < 0) fail("cannot open the output files over semihosting");
@@ -256,9 +257,9 @@ int main() {
   sh::close(out);
   sh::close(counts);
   Line{}.str("QSMF-STEPS-ALL").kv("min", all.min).centi("mean", all.mean100()).kv("max", all.max)
-      .kv("empty_call", counter.empty_x2k / (2 * counter.reps))
-      .kv("exact", counter.residual_ok).kv("worst_residual", uint64_t(counter.worst_residual))
-      .kv("residual_limit", uint64_t(counter.residual_limit())).kv("reps", counter.reps).emit();
+      .kv64("empty_call", counter.empty_x2k / (2 * counter.reps))
+      .kv("exact", counter.residual_ok).kv64("worst_residual", uint64_t(counter.worst_residual))
+      .kv64("residual_limit", uint64_t(counter.residual_limit())).kv("reps", counter.reps).emit();
   Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
       .emit();
   Line{}.str("QSMF-FW-DONE").emit();

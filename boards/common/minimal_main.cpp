@@ -7,6 +7,7 @@
 #include "board.hpp"
 #include "qsmf/qsmf.hpp"
 #include "semihosting.hpp"
+#include "stack_paint.hpp"
 #include "synthetic_sensor.hpp"
 #include "text.hpp"
 
@@ -38,6 +39,6 @@ int main() {
     for (int i = 0; i < 4; ++i) fnv = (fnv ^ ((y >> (8 * i)) & 0xFFu)) * 0x01000193u;
   }
   qsmf_board::Line{}.str("QSMF-MIN").ks("board", qsmf_board::this_board.name).kv("n", 5000u)
-      .kx("output_fnv", fnv).emit();
+      .kx("output_fnv", fnv).kv("stack_used", qsmf_board::stack_used()).emit();
   return 0;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // SyntheticSensor: an integer-only test signal for the one-channel firmware, so that it needs no
 // sample table (its size is the filter's and the board's) and the host reproduces it exactly.
-// A triangle wave of +-1 unit and period 1000 samples, +-1/64 unit of xorshift noise and, every
-// 97th sample, an outlier of +3 units: raw Q16.16 values.
+// A triangle wave of +-1 unit and period 1024 samples, +-1/64 unit of xorshift noise and, every
+// 97th sample, an outlier of +3 units: raw Q16.16 values. No signed division (the M0 would link
+// a helper for it that the filter does not need).
 #include <stdint.h>
 
 namespace qsmf_board {
@@ -11,8 +12,8 @@ class SyntheticSensor {
  public:
   int32_t read_q16() {
     const uint32_t k = k_++;
-    const int32_t phase = int32_t(k % 1000u);
-    const int32_t tri = (phase < 500 ? phase : 1000 - phase) * 2 * 65536 / 500 - 65536;
+    const int32_t phase = int32_t(k & 1023u);
+    const int32_t tri = (phase < 512 ? phase : 1024 - phase) * 256 - 65536;
     x_ ^= x_ << 13;
     x_ ^= x_ >> 17;
     x_ ^= x_ << 5;
