@@ -6,6 +6,8 @@ file(MAKE_DIRECTORY ${QSMF_INTEGRATION_WORK})
 # Host-driven cases: vcan_node_test.py prepares inputs and checks results with Python on the
 # host (canmatrix, the reference of (21)); it runs the bus half through vcan-run itself, so the
 # test fails, never skips, when no vcan0 can be made.
+# (QSMF_VCAN_TESTS is OFF in sanitized builds: see tools/vcan/vcan.cmake.)
+if(QSMF_VCAN_TESTS)
 foreach(case filter lost malformed recovery burst)
   set(timeout 150)
   if(case STREQUAL burst)
@@ -20,6 +22,7 @@ foreach(case filter lost malformed recovery burst)
             --timeout ${harness_timeout})
   set_tests_properties(vcan_node_${case} PROPERTIES LABELS vcan TIMEOUT ${timeout})
 endforeach()
+endif()
 
 # The node's config parser and its allocation-free per-frame path (no bus needed).
 add_executable(test_node_config test_node_config.cpp)
@@ -48,6 +51,8 @@ target_link_libraries(test_socketcan_vcan PRIVATE qsmf::hal_linux GTest::gtest_m
 qsmf_add_vcan_test(NAME vcan_socketcan_backend TIMEOUT 120 COMMAND $<TARGET_FILE:test_socketcan_vcan>)
 
 # The harness itself: exit status relayed, environment and cwd carried in, timeout, loud failure.
-add_test(NAME vcan_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_harness_test.sh
-                                   ${QSMF_VCAN_RUN} $<TARGET_FILE:qsmf-uml-launch>)
-set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 180)
+if(QSMF_VCAN_TESTS)
+  add_test(NAME vcan_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_harness_test.sh
+                                     ${QSMF_VCAN_RUN} $<TARGET_FILE:qsmf-uml-launch>)
+  set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 180)
+endif()

@@ -7,7 +7,20 @@
 # Generator expressions ($<TARGET_FILE:...>) are allowed in COMMAND.
 set(QSMF_VCAN_RUN ${CMAKE_CURRENT_LIST_DIR}/vcan-run CACHE INTERNAL "the vcan0 harness script")
 
+# Sanitized builds (the asan preset, QSMF_SANITIZED) register no vcan test: ASan's shadow memory
+# (0x7fff8000 .. 0x10007fff8000) does not fit the address space of a process inside user-mode
+# Linux (it ends at 0x7fc0000000), so an ASan binary aborts there at start-up ("Shadow memory
+# range interleaves with an existing memory mapping"). The ci and clang presets run them all.
+set(QSMF_VCAN_TESTS ON CACHE INTERNAL "")
+if(QSMF_SANITIZED)
+  set(QSMF_VCAN_TESTS OFF CACHE INTERNAL "")
+  message(STATUS "qsmf: sanitized build: vcan tests are not registered (ASan cannot run inside user-mode Linux)")
+endif()
+
 function(qsmf_add_vcan_test)
+  if(NOT QSMF_VCAN_TESTS)
+    return()
+  endif()
   cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;TIMEOUT;WORKING_DIRECTORY"
                         "COMMAND;LABELS;ENVIRONMENT")
   if(NOT arg_NAME OR NOT arg_COMMAND)
