@@ -5,6 +5,6 @@
 if(QSMF_HOST)
   add_subdirectory(linux)
   include(firmware_superbuild.cmake)
-elseif(CMAKE_CROSSCOMPILING AND DEFINED QSMF_MCU)
+elseif(CMAKE_CROSSCOMPILING AND QSMF_TOP_LEVEL AND DEFINED QSMF_MCU)
   include(firmware.cmake)
 endif()
