@@ -226,8 +226,30 @@ def cli_seeds():
         write(t, f"argv{k:02d}", bytes([0x80]) + b"\0".join(x.encode() for x in a))
 
 
+def config_seeds():
+    t = "config"
+    root = os.path.dirname(os.path.dirname(HERE))
+    for name, path in (("example", "boards/linux/qsmf-node.example.conf"), ("integration", "tests/integration/node_test.conf"),
+                       ("reliability", "tests/reliability/reliability_node.conf")):
+        with open(os.path.join(root, path), "rb") as f:
+            write(t, name, f.read())
+    small = [
+        "[channel a]\nsensor = encoder\ninput_id = 0x100\nF = 200\nalpha = 4\nT = 0.001\npolicy = fixed\n",
+        "[channel u]\nsensor = ultrasonic\ninput_id = 0x00000110\nF = 200\nalpha = 2\nT = from-timestamps\ntimestamps = receive\nno_echo = no-sample\n",
+        "[node]\nstatus_period_ms = 0\n[channel a]\nsensor = encoder\nmode = angle\nunit = rad\ninput_id = 7FF\nF = 1e6\nalpha = 1\nT = 0.0005\nstale_timeout_ms = 5\n",
+        "[channel a]\nsensor = encoder\ncolour = red\n",
+        "[channel a]\nsensor encoder\n",
+        "[node\n",
+        "key = value\n",
+        "[channel a]\n[channel a]\n",
+        "",
+    ]
+    for i, text in enumerate(small):
+        write(t, f"small{i}", text.encode())
+
+
 TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs, "decoders": decoder_seeds,
-           "candump": candump_seeds, "cli": cli_seeds}
+           "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or TARGETS:
