@@ -5,7 +5,7 @@ documented scaling, not from the CLI's output).
                    that are not finite or beyond max/4 are refused and the state holds.
 - nearest_float32: correct rounding of a decimal string to float, as strtof does.
 - QFormat:         Q<bits, frac> rounding and saturation of a double (Q::from_double's rule).
-- comparators:     ESDS with forward Euler from (1)-(2), scipy's Butterworth, numpy's median,
+- comparators:     ESDS with forward Euler and with RK4 from (1)-(2), scipy's Butterworth, numpy's median,
                    and the 1-euro filter as its paper writes it.
 The C++ core rearranges (21) for speed and precision, so the CLI's output agrees with these
 within rounding (tolerances are in the tests); what the CLI itself must get exactly right (the
@@ -84,6 +84,29 @@ def esds_euler(us, F, T, x1, x2):
         sigma = two_F * (x1 - u) + abs(x2) * x2
         s = 1.0 if sigma > 0 else (-1.0 if sigma < 0 else 0.0)
         x1, x2 = x1 + T * x2, x2 - TF * s
+        out.append((x1, x2))
+    return out
+
+
+def esds_rk4(us, F, T, x1, x2):
+    """ESDS (1)-(2) with classical RK4 over each period, u(k) held: k1..k4 of f(x1, x2) =
+    (x2, -F sgn(2F (x1 - u) + |x2| x2)), x += T/6 (k1 + 2 k2 + 2 k3 + k4)."""
+    two_F, half_T, sixth_T = 2.0 * F, T / 2.0, T / 6.0
+
+    def accel(a, b, u):
+        sigma = two_F * (a - u) + abs(b) * b
+        return -F if sigma > 0 else (F if sigma < 0 else 0.0)
+    out = []
+    for u in us:
+        v1 = x2
+        a1 = accel(x1, v1, u)
+        v2 = x2 + half_T * a1
+        a2 = accel(x1 + half_T * v1, v2, u)
+        v3 = x2 + half_T * a2
+        a3 = accel(x1 + half_T * v2, v3, u)
+        v4 = x2 + T * a3
+        a4 = accel(x1 + T * v3, v4, u)
+        x1, x2 = x1 + sixth_T * (v1 + 2.0 * v2 + 2.0 * v3 + v4), x2 + sixth_T * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         out.append((x1, x2))
     return out
 

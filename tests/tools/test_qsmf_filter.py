@@ -302,6 +302,13 @@ class ComparatorTest(unittest.TestCase):
         flips = sum(1 for a, b in zip(x2, x2[1:]) if a * b < 0)
         self.assertGreater(flips, 100)
 
+    def test_esds_rk4_bit_exact_and_chatters(self):
+        got = self.output(["--filter", "esds-rk4", "--F", "200", "--T", "0.001", "--x0", "0"])
+        self.assertEqual(got, ref.esds_rk4(self.us, 200.0, 0.001, 0.0, 0.0))
+        rc, out, _ = run(["--filter", "esds-rk4", "--F", "200", "--T", "0.001", "--x0", "0"], "1\n" * 2000)
+        x2 = [float(l.split()[1]) for l in out.splitlines()[1000:]]
+        self.assertGreater(sum(1 for a, b in zip(x2, x2[1:]) if a * b < 0), 100)
+
     def test_butterworth_against_scipy(self):
         for fc in (2.0, 10.0, 100.0):
             got = self.output(["--filter", "butterworth", "--cutoff", repr(fc), "--T", "0.001"])
@@ -355,6 +362,9 @@ class ComparatorTest(unittest.TestCase):
             (["--filter", "one-euro", "--T", "0.001", "--min-cutoff", "600"], "--min-cutoff 600"),
             (["--filter", "one-euro", "--T", "0.001", "--type", "q16_16"], "one-euro", "q16_16"),
             (["--filter", "esds-euler", "--F", "200", "--T", "0.001", "--type", "q16_16"], "esds-euler"),
+            (["--filter", "esds-rk4", "--F", "200", "--T", "0.001", "--type", "q16_16"], "esds-rk4"),
+            (["--filter", "esds-rk4", "--F", "200", "--alpha", "4", "--T", "0.001"], "--alpha"),
+            (["--filter", "esds-rk4", "--F", "0", "--T", "0.001"], "--F 0"),
             (["--filter", "median", "--T", "0.001"], "--window"),
             (["--filter", "butterworth", "--T", "0.001"], "--cutoff"),
             (["--filter", "butterworth", "--cutoff", "10", "--T", "0.001", "--F", "200"], "--F"),
@@ -433,7 +443,7 @@ class ErrorTest(unittest.TestCase):
         self.assertEqual((rc, err), (0, ""))
         for opt in ["--filter", "--F", "--alpha", "--T", "--type", "--x0", "--v0", "--cutoff", "--window",
                     "--min-cutoff", "--beta", "--d-cutoff", "--csv", "--column", "--header", "--help",
-                    "qsmf", "esds-be", "esds-euler", "butterworth", "median", "one-euro",
+                    "qsmf", "esds-be", "esds-euler", "esds-rk4", "butterworth", "median", "one-euro",
                     "double", "float", "q16_16", "q8_24", "q24_8", "q1_15", "Exit status", "example.txt"]:
             self.assertIn(opt, out)
         self.assertEqual(run(["-h"], "")[:2], (0, out))

@@ -164,6 +164,7 @@ void register_all() {
   add<float>("esds_be/float", qsmf::Filter<float>{qsmf::esds_be_params(200.0f, 0.001f)});
   add<double>("esds_be/double", qsmf::Filter<double>{qsmf::esds_be_params(200.0, 0.001)});
   add<float>("esds_euler/float", qsmf::EsdsEuler<float>{{200.0f, 1.0f, 0.001f}});
+  add<float>("esds_rk4/float", qsmf::EsdsRk4<float>{{200.0f, 1.0f, 0.001f}});
   add<float>("butterworth/float", qsmf::Butterworth<float>{{10.0f, 0.001f}});
   add<double>("butterworth/double", qsmf::Butterworth<double>{{10.0, 0.001}});
   add<qsmf::q16_16>("butterworth/q16_16", qsmf::Butterworth<qsmf::q16_16>{{10.0, 0.001}});

@@ -225,6 +225,11 @@ template <class R> std::unique_ptr<Runner> make_float(const Options& o) {
       if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
       return make<R>(qsmf::EsdsEuler<R>{p}, o);
     }
+    case FilterKind::esds_rk4: {
+      const qsmf::Params<R> p = sliding_params<R>(o, true);
+      if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
+      return make<R>(qsmf::EsdsRk4<R>{p}, o);
+    }
     case FilterKind::butterworth: {
       const qsmf::ButterworthParams<R> p{SampleIo<R>::param(o.cutoff), SampleIo<R>::param(o.T)};
       if (const qsmf::Status s = qsmf::validate(p); s != qsmf::Status::ok) invalid(s, o);
@@ -258,6 +263,7 @@ template <class Qt> std::unique_ptr<Runner> make_fixed(const Options& o) {
     }
     case FilterKind::median: return make_median<Qt>(o);
     case FilterKind::esds_euler:
+    case FilterKind::esds_rk4:
     case FilterKind::one_euro: break;
   }
   throw UsageError(string("--filter ") + name(o.filter) + " is not available with --type " + name(o.type) +

@@ -14,6 +14,7 @@ const char* name(FilterKind k) {
     case FilterKind::qsmf: return "qsmf";
     case FilterKind::esds_be: return "esds-be";
     case FilterKind::esds_euler: return "esds-euler";
+    case FilterKind::esds_rk4: return "esds-rk4";
     case FilterKind::butterworth: return "butterworth";
     case FilterKind::median: return "median";
     case FilterKind::one_euro: return "one-euro";
@@ -38,11 +39,11 @@ namespace {
 using std::string_view;
 
 FilterKind parse_filter(string_view v) {
-  for (FilterKind k : {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler,
+  for (FilterKind k : {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler, FilterKind::esds_rk4,
                        FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
     if (v == name(k)) return k;
   throw UsageError("--filter: unknown filter '" + std::string(v) +
-                   "' (choose qsmf, esds-be, esds-euler, butterworth, median or one-euro)");
+                   "' (choose qsmf, esds-be, esds-euler, esds-rk4, butterworth, median or one-euro)");
 }
 
 SampleType parse_type(string_view v) {
@@ -81,11 +82,12 @@ void check_applies(const Options& o) {
                        " (it is for " + belongs_to + ")");
   };
   const FilterKind k = o.filter;
-  const bool sliding = k == FilterKind::qsmf || k == FilterKind::esds_be || k == FilterKind::esds_euler;
-  refuse(!sliding && o.F.given, "--F", "qsmf, esds-be and esds-euler");
+  const bool sliding = k == FilterKind::qsmf || k == FilterKind::esds_be ||
+                       k == FilterKind::esds_euler || k == FilterKind::esds_rk4;
+  refuse(!sliding && o.F.given, "--F", "qsmf, esds-be, esds-euler and esds-rk4");
   refuse(k != FilterKind::qsmf && o.alpha.given, "--alpha",
          k == FilterKind::esds_be      ? "qsmf; esds-be is alpha = 1"
-         : k == FilterKind::esds_euler ? "qsmf; ESDS (1) has no alpha"
+         : k == FilterKind::esds_euler || k == FilterKind::esds_rk4 ? "qsmf; ESDS (1) has no alpha"
                                        : "qsmf");
   refuse(k != FilterKind::butterworth && o.cutoff.given, "--cutoff", "butterworth");
   refuse(k != FilterKind::median && o.window.has_value(), "--window", "median");
@@ -203,6 +205,8 @@ Filter:
                     esds-be: (21) with alpha = 1, i.e. algorithm (22); needs --F, --T
                     esds-euler: ESDS (1) integrated with forward Euler (the chattering
                                 baseline the paper improves on); needs --F, --T
+                    esds-rk4: ESDS (1) integrated with classical Runge-Kutta 4 (Emaru's
+                              original integrator; chatters too); needs --F, --T
                     butterworth: 2nd-order Butterworth low-pass (bilinear, pre-warped);
                                  needs --cutoff, --T
                     median: causal running median of the last N samples; needs --window, --T
@@ -211,6 +215,7 @@ Filter:
                   x2; for butterworth, median and one-euro the backward difference of the
                   output, (x1(k) - x1(k-1)) / T.
   --F F             acceleration bound of the sliding mode, input units per s^2, > 0
+                    (qsmf, esds-be, esds-euler, esds-rk4)
   --alpha ALPHA     gain on the attracting side of the sliding surface, >= 1
   --T T             sampling period in s, > 0
   --cutoff HZ       butterworth cutoff frequency in Hz, below the Nyquist frequency 1/(2T)

@@ -15,7 +15,7 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class FilterKind { qsmf, esds_be, esds_euler, butterworth, median, one_euro };
+enum class FilterKind { qsmf, esds_be, esds_euler, esds_rk4, butterworth, median, one_euro };
 enum class SampleType { f64, f32, q16_16, q8_24, q24_8, q1_15 };
 
 const char* name(FilterKind k);
