@@ -5,13 +5,15 @@
 # qsmf-node filter them, scores the node's output frames against the truth exactly as offline,
 # prints the table and writes the plots.
 #   sim/hil-demo.sh [OUT_DIR] [extra qsmf-sim options, e.g. --speed 5]
+# QSMF_BUILD_DIR picks the build directory (default build/default, the default preset's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-sim-out}
 shift || true
-cmake --preset default >/dev/null
-cmake --build --preset default -j "$(nproc)" --target qsmf-sim qsmf-node qsmf-uml-launch
-bin=build/default/bin
+build=${QSMF_BUILD_DIR:-build/default}
+cmake --preset default -B "$build" >/dev/null
+cmake --build "$build" -j "$(nproc)" --target qsmf-sim qsmf-node qsmf-uml-launch
+bin=$build/bin
 echo "== HIL: ultrasonic (T = 10 ms) and encoder (T = 1 ms) frames onto vcan0, qsmf-node filtering"
 tools/vcan/vcan-run --launcher "$bin/qsmf-uml-launch" -- \
   "$bin/qsmf-sim" --hil --check --scenario ultrasonic-0cm,ultrasonic-80cm,encoder --out "$out" "$@"
