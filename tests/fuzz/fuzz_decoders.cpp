@@ -6,7 +6,8 @@
 //   byte 0 : channel type: bits 0-2 select encoder float/double/q16_16/q24_8 or ultrasonic
 //            float/double/q16_16 (7: output/status parsers only)
 //   byte 1 : config flags: bit 0 encoder mode angle, bit 1 radians, bit 2 sensor time source,
-//            bits 3-4 no-echo handling, bit 5 start at first sample, bit 6 raw config below
+//            bits 3-4 no-echo handling, bit 5 start at first sample, bit 6 raw config below,
+//            bit 7 receive-time source (each frame record then starts with an int32 step in us)
 //   then   : raw config (F, alpha, T, temperature, max range as doubles; counts per rev, max
 //            abs delta as uint32; max echo as uint16) when bit 6 is set, else one byte picking a
 //            sane config from a table
@@ -94,7 +95,7 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
     if (in.byte() & 1) max_abs_delta = 1000;
   }
   cfg.codec.T = cfg.params.T;
-  cfg.codec.time = (flags & 4) ? TimeSource::sensor : TimeSource::nominal;
+  cfg.codec.time = (flags & 0x80) ? TimeSource::receive : (flags & 4) ? TimeSource::sensor : TimeSource::nominal;
   if constexpr (requires { cfg.codec.mode; }) {
     cfg.codec.mode = (flags & 1) ? EncoderMode::angle : EncoderMode::velocity;
     cfg.codec.unit = (flags & 2) ? AngleUnit::radians : AngleUnit::degrees;
@@ -120,7 +121,10 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
 
   AliveModel alive;
   uint32_t fed = 0, published = 0, lost_sum = 0;
+  uint64_t rx_us = 1000000;
   while (!in.empty()) {
+    // Receive time: any step, including 0 and (by wrap-around of the sum) backwards.
+    if (cfg.codec.time == TimeSource::receive) rx_us += uint64_t(int64_t(in.take<int32_t>()));
     const uint8_t h = in.byte();
     CanFrame f{};
     f.extended = (h & 1) != 0;
@@ -160,7 +164,7 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
     }
 
     CanFrame out{};
-    const ChannelEvent ev = ch.on_frame(f, out);
+    const ChannelEvent ev = ch.on_frame(f, rx_us, out);
     ++fed;
     if (expect != Reject::none) {
       FUZZ_CHECK(ev.reject == expect, "reject %s, expected %s (id %x len %u)", to_string(ev.reject),

@@ -3,7 +3,8 @@
 // Input layout (ByteReader: a short input reads as zeros):
 //   byte 0 : bits 0-2 the number type (double, float, q16_16, q8_24, q24_8, q1_15, and the free
 //            step() on shared Coeffs<double>/<float> with per-sample dt); bit 3: start with
-//            reset(x1, x2) from the next bytes instead of at rest
+//            reset(x1, x2) from the next bytes instead of at rest; bit 4: a fixed type (bits
+//            0-1) with explicit guard bits taken from the next byte (0 .. 28 - Frac)
 //   then   : Params F, alpha, T (raw bits of the type's float; double for the fixed types)
 //   then   : [reset x1, x2], then samples (raw bits of the sample type) [and dt] to the end.
 //
@@ -130,12 +131,12 @@ template <class Qt, int G> void check_fixed_outputs(const qsmf::FixedFilter<Qt, 
              static_cast<long long>(f.derivative().raw), static_cast<long long>(der));
 }
 
-template <class Qt> void fuzz_fixed(ByteReader& in, bool with_reset) {
+template <class Qt, int G = qsmf::default_guard(Qt::frac_bits)> void fuzz_fixed(ByteReader& in, bool with_reset) {
   const qsmf::Params<double> p{in.take<double>(), in.take<double>(), in.take<double>()};
-  const qsmf::Status st = qsmf::validate_fixed<Qt>(p);
+  const qsmf::Status st = qsmf::validate_fixed<Qt, G>(p);
   if (st != qsmf::Status::ok) return;
   FUZZ_CHECK(qsmf::validate(p) == qsmf::Status::ok, "validate_fixed accepted what validate refuses");
-  qsmf::Filter<Qt> f{p};
+  qsmf::FixedFilter<Qt, G> f{p};
   using raw = typename Qt::raw_type;
   if (with_reset) {
     const raw x1 = in.take<raw>();
@@ -165,12 +166,37 @@ template <class Qt> void fuzz_fixed_if_usable(ByteReader& in, bool with_reset) {
   if constexpr (q_usable<Qt>) fuzz_fixed<Qt>(in, with_reset);
 }
 
+// The same with the guard bits chosen by the byte after the mode (0 .. 28 - Frac): users may pick
+// their own (FixedFilter<Qt, Guard>), and Guard = 0 has the least headroom.
+template <class Qt, int G = 0> void fuzz_fixed_any_guard(ByteReader& in, bool with_reset, int guard) {
+  if constexpr (G + Qt::frac_bits <= 28) {
+    if (guard == G) fuzz_fixed<Qt, G>(in, with_reset);
+    else fuzz_fixed_any_guard<Qt, G + 1>(in, with_reset, guard);
+  }
+}
+
+template <class Qt> void fuzz_any_guard_if_usable(ByteReader& in, bool with_reset, int guard) {
+  if constexpr (q_usable<Qt>) fuzz_fixed_any_guard<Qt>(in, with_reset, guard);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ByteReader in(data, size);
   const uint8_t mode = in.byte();
   const bool with_reset = (mode & 8) != 0;
+  if (mode & 0x10) {  // explicit guard bits
+    const int guard = in.byte() % 29;
+    switch (mode & 3) {
+      case 0: fuzz_fixed_any_guard<qsmf::q16_16>(in, with_reset, guard % 13); break;
+      case 1: fuzz_fixed_any_guard<qsmf::q8_24>(in, with_reset, guard % 5); break;
+      case 2: fuzz_fixed_any_guard<qsmf::q24_8>(in, with_reset, guard % 21); break;
+      case 3:
+        fuzz_any_guard_if_usable<qsmf::q1_15>(in, with_reset, guard % 14);
+        break;
+    }
+    return 0;
+  }
   switch (mode & 7) {
     case 0: fuzz_float<double>(in, with_reset); break;
     case 1: fuzz_float<float>(in, with_reset); break;

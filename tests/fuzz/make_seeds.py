@@ -50,6 +50,12 @@ def filter_seeds():
         write(t, f"{name}_noisy", bytes([mode]) + d(*paper) + q(fmt, frac, [0.5 * x for x in noisy]))
         write(t, f"{name}_extremes", bytes([mode]) + d(*paper) + ext * 20)
         write(t, f"{name}_reset_extremes", bytes([mode | 8]) + d(2000.0, 8.0, 0.01) + ext[: 2 * struct.calcsize(fmt)] + ext * 10)
+    # explicit guard bits (mode bit 4): guard 0 and a middle value for each format
+    for sel, name, fmt, frac in ((0, "q16_16", "<i", 16), (1, "q8_24", "<i", 24), (2, "q24_8", "<i", 8), (3, "q1_15", "<h", 15)):
+        ext = ext16 if fmt == "<h" else ext32
+        for g in (0, 4):
+            write(t, f"{name}_guard{g}_noisy", bytes([0x10 | sel, g]) + d(*paper) + q(fmt, frac, [0.5 * x for x in noisy]))
+            write(t, f"{name}_guard{g}_extremes", bytes([0x18 | sel, g]) + d(2000.0, 8.0, 0.01) + ext[: 2 * struct.calcsize(fmt)] + ext * 10)
     # variable period (free step with dt)
     dts = [0.001, 0.001, 0.002, 0.0005, 0.0, -0.001, math.nan, math.inf, 3600.0, 5e-324, 0.001]
     write(t, "double_dt", bytes([6]) + d(*paper) + b"".join(d(1.0, x) for x in dts))
@@ -74,6 +80,9 @@ def filter_known_bugs():
     # FixedCoeffs: T >= 2^31 s with Guard = 0 (q8_24) reaches T_raw = uint32_t(T * 2^0 + 0.5):
     # float-to-integer overflow, undefined behaviour (UBSan: float-cast-overflow).
     kb("q8_24_huge_T_cast_ub", bytes([3]) + d(4.20928e-318, 4.0, 8.786947356069198e158) + struct.pack("<i", 0))
+    # The same with explicit Guard = 0 (FixedFilter<q8_24, 0>), which the default guard bits no
+    # longer select since the core moved to 12 guard bits.
+    kb("q8_24_guard0_huge_T_cast_ub", bytes([0x11, 0]) + d(4.20928e-318, 4.0, 8.786947356069198e158) + struct.pack("<i", 0))
 
 
 def crc8h2f(data, crc=0xFF):
@@ -133,6 +142,12 @@ def decoder_seeds():
     bad += frame(OWN, enc(101, 1000, 0))                # repeated alive
     bad += frame(OWN, enc(102, 2000, 1))
     write(t, "encoder_malformed", bytes([0, 0x01, 0, 0]) + bad)
+    # receive-time source: steps of 1 ms, 0 (same time), backwards, half an hour
+    steps = [1000, 1000, 0, 1000, -5000, 1000, 2000 * 10**6, 1000]
+    for typ in (0, 1, 4, 5):
+        mk = (lambda k: enc(10 * k, 0, k)) if typ < 4 else (lambda k: uls(2900 + k, 0, k))
+        write(t, f"receive_time{typ}", bytes([typ, 0x81 if typ < 4 else 0x88, 0, 0]) +
+              b"".join(struct.pack("<i", steps[k % len(steps)]) + frame(OWN, mk(k)) for k in range(40)))
     # raw config: paper parameters given as raw bits
     raw = struct.pack("<ddddd", 200.0, 4.0, 0.001, 20.0, 80.0) + struct.pack("<IIH", 4096, 1000, 60000)
     write(t, "encoder_raw_config", bytes([1, 0x41]) + raw + b"".join(frame(OWN, enc(10 * k, 1000 * k, k)) for k in range(30)))
