@@ -1,8 +1,16 @@
 #!/usr/bin/env bash
-# The README's main job: build qsmf and run the demo.
+# The README's main job, on a fresh Debian 12 machine after tools/setup.sh:
+#   1. build qsmf (default preset) and run qsmf-filter on the built-in example (a noisy step);
+#   2. the hardware-in-the-loop demo: start a real vcan0 (user-mode Linux where the host kernel has
+#      no CAN), play the paper's ultrasonic and encoder scenarios onto it as sensor frames,
+#      let qsmf-node filter them, score its output frames against the truth exactly as offline,
+#      print the comparison table and write the plots (sim-out/*.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+out=${1:-sim-out}
 cmake --preset default >/dev/null
 cmake --build --preset default -j "$(nproc)" --target qsmf-filter
-echo "== qsmf-filter on a noisy step with impulses (tools/qsmf-filter/example.txt): every 50th sample"
-build/default/bin/qsmf-filter --F 200 --alpha 4 --T 0.001 < tools/qsmf-filter/example.txt | awk 'NR % 50 == 1'
+echo "== qsmf-filter on a noisy step with impulses (tools/qsmf-filter/example.txt), every 100th sample: x1 x2"
+build/default/bin/qsmf-filter --F 200 --alpha 4 --T 0.001 < tools/qsmf-filter/example.txt | awk 'NR % 100 == 1'
+bash sim/hil-demo.sh "$out"
+echo "== demo done: table above, CSVs and plots in $out/"
