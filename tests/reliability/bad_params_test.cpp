@@ -29,6 +29,8 @@ constexpr double denorm = std::numeric_limits<double>::denorm_min();
 // "any" marks a cell whose answer the row does not pin down; the safety test still runs it if
 // the validator says ok.
 constexpr Status any = Status(255);
+// "refused" marks a cell that must be refused, by whichever check comes first.
+constexpr Status refused = Status(254);
 
 struct ParamRow {
   const char* name;
@@ -93,9 +95,9 @@ const ParamRow param_rows[] = {
     // T >= 2^31 s: T*2^shift cannot be held in 32 bits (fuzz known bug q8_24_huge_T_cast_ub).
     {"T_beyond_2e31_s", 4.20928e-318, 4, 8.786947356069198e158, Status::ok, Status::bad_F,
      Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
-    // c = F*T^2 = 1e308: see the safety test (fuzz known bug c_near_max_x1_inf).
-    {"c_near_double_max", 1e300, 1, 1e4, any, Status::bad_F, Status::fixed_overflow, Status::fixed_overflow,
-     Status::fixed_overflow},
+    // c = F*T^2 = 1e308: the step moves x1 by up to c, past DBL_MAX (fuzz known bug
+    // c_near_max_x1_inf), so it must be refused.
+    {"c_near_double_max", 1e300, 1, 1e4, refused, Status::bad_F, refused, refused, refused},
     {"c_max_over_16", dmax / 16, 1, 1, Status::ok, Status::bad_F, Status::fixed_overflow,
      Status::fixed_overflow, Status::fixed_overflow},
 };
@@ -106,6 +108,10 @@ class BadParams : public ::testing::TestWithParam<ParamRow> {};
 
 void expect_status(Status got, Status want, const char* who, const ParamRow& r) {
   if (want == any) return;
+  if (want == refused) {
+    EXPECT_NE(int(got), int(Status::ok)) << r.name << ": " << who << " accepted what the table says it must refuse";
+    return;
+  }
   EXPECT_EQ(int(got), int(want)) << r.name << ": " << who << " answered \"" << qsmf::to_string(got)
                                  << "\", the table expects \"" << qsmf::to_string(want) << "\"";
 }
