@@ -1,9 +1,9 @@
 #pragma once
 // Exact instruction counts per filter step under qemu -icount shift=0.
 //
-// qemu 7.2 does not model the DWT cycle counter (DWT_CTRL and CYCCNT read 0, writes are ignored),
-// so SysTick it is. SysTick ticks once per 40 instructions on mps2 (25 MHz; 62.5 on the 16 MHz micro:bit), too
-// coarse for one step. So each step is replayed `reps` times from the same saved filter state and
+// qemu 7.2 does not model the DWT cycle counter (DWT_CTRL and CYCCNT read 0, writes are
+// ignored), so SysTick it is. SysTick ticks once per 40 instructions on mps2 (25 MHz; 62.5 on
+// the 16 MHz micro:bit), too coarse for one step. So each step is replayed `reps` times from the same saved filter state and
 // the same sample (the same path through the code every time), and the per-iteration cost of an
 // identical replay of an empty function with the step's signature, measured once over many
 // iterations, is subtracted. One reading is uncertain by less than one tick, plus the replay's
