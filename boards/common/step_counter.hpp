@@ -3,13 +3,13 @@
 //
 // qemu 7.2 does not model the DWT cycle counter (DWT_CTRL and CYCCNT read 0, writes are
 // ignored), so SysTick it is. SysTick ticks once per 40 instructions on mps2 (25 MHz; 62.5 on
-// the 16 MHz micro:bit), too coarse for one step. So each step is replayed `reps` times from the same saved filter state and
-// the same sample (the same path through the code every time), and the per-iteration cost of an
-// identical replay of an empty function with the step's signature, measured once over many
-// iterations, is subtracted. One reading is uncertain by less than one tick, plus the replay's
-// fixed entry/exit instructions (under 32): with reps = 256 (512 at 62.5 instructions a tick)
-// that is below 0.3 instruction per step, so rounding gives the exact integer count; a residual
-// beyond that bound clears `residual_ok` (the run then fails its test).
+// the 16 MHz micro:bit), too coarse for one step. So each step is replayed `reps` times from the
+// same saved filter state and the same sample (the same path through the code every time), and
+// the per-iteration cost of an identical replay of an empty function with the step's signature,
+// measured once over many iterations, is subtracted. One reading is uncertain by less than one
+// tick, plus the replay's fixed entry/exit instructions (under 32): with reps = 256 (512 at 62.5
+// instructions a tick) that is below 0.3 instruction per step, so rounding gives the exact
+// integer count; a residual beyond that bound clears `residual_ok` (the run then fails its test).
 // The count is the instructions of one call of the out-of-line step (its prologue, body,
 // epilogue and return), less those of the empty function (its return).
 #include <stdint.h>
