@@ -18,7 +18,7 @@ t1=$(date +%s.%N)
 t "exit status 7 relayed" "[[ $rc -eq 7 ]]"
 t "stdout relayed, environment and cwd carried in" "[[ \$out == 'a b\$c|$tmp' ]]"
 t "stderr relayed" "grep -qx err '$tmp/err'"
-echo "boot-to-exit overhead of one run: $(echo "$t1 - $t0" | bc) s"
+echo "boot-to-exit overhead of one run: $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s"
 
 out=$("$run" --launcher "$launch" -- bash -c 'candump -n 1 vcan0 & sleep 0.3; cansend vcan0 123#C0FFEE; wait' 2>/dev/null)
 t "vcan0 is live: cansend -> candump" "[[ \$out == *'123   [3]  C0 FF EE'* ]]"
