@@ -7,8 +7,8 @@ project(qsmf VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-# ISO mode, not gnu++20: GNU mode lets GCC contract a*b+c into an FMA, which would make the
-# float filter's results depend on the target and break host/firmware bit-exactness.
+# ISO C++20 without GNU extensions. (This does not stop GCC from contracting a*b+c into an FMA in
+# C++: qsmf::core asks for -ffp-contract=off itself, see core/CMakeLists.txt.)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
@@ -20,7 +20,14 @@ endif()
 
 option(QSMF_BUILD_TESTS "Build the qsmf tests" ${QSMF_TOP_LEVEL})
 option(QSMF_WERROR "Treat warnings as errors (CI turns this on)" OFF)
-option(QSMF_HOST "Build the host parts (hal/linux, node, sim, tools); OFF for firmware-only builds" ON)
+# A cross build (a user's firmware adding qsmf with add_subdirectory) gets only core and hal.
+if(CMAKE_CROSSCOMPILING)
+  set(_qsmf_host_default OFF)
+else()
+  set(_qsmf_host_default ON)
+endif()
+option(QSMF_HOST "Build the host parts (hal/linux, node, sim, tools); OFF for firmware-only builds"
+       ${_qsmf_host_default})
 
 if(QSMF_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

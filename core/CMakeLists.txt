@@ -6,3 +6,8 @@ target_include_directories(qsmf_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(qsmf_core INTERFACE cxx_std_20)
+# The float filter gives the same bits on the host and on a Cortex-M4F only if no a*b+c is fused
+# into an FMA; GCC fuses by default even in ISO C++ mode where the target has FMA (vfma on the
+# M4F), so every user of the core gets -ffp-contract=off (clang's default is already "on" within
+# a statement only; off makes both compilers agree).
+target_compile_options(qsmf_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
