@@ -85,7 +85,7 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
   qsmf::Filter<R> f{{R(200), R(4), R(0.001)}};
   for (int k = 0; k < 50; ++k) f.step(R(1));
   const R bad_dt[] = {R(0), -R(0), R(-0.001), L::quiet_NaN(), L::infinity(), -L::infinity(),
-                      L::denorm_min(), L::min(), L::max()};
+                      L::denorm_min(), L::min(), L::max(), std::sqrt(L::max())};
   uint32_t n = 0;
   for (const R dt : bad_dt) {
     const qsmf::State<R> before = f.state();
@@ -95,14 +95,23 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
     EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2)) << dt;
     EXPECT_EQ(f.rejected(), n) << "dt=" << dt;
   }
+  // Found by the fuzz target: with F = max/2 a denormal dt has F dt^2 > 0 but 1/dt = Inf, which
+  // would make x2 infinite; it is refused like the same T in validate().
+  qsmf::Filter<R> g{{L::max() / R(2), R(1), R(1e-20)}};
+  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), R(1e-20)}), qsmf::Status::ok);
+  const R tiny_dt = L::denorm_min() * R(16);
+  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), tiny_dt}), qsmf::Status::bad_range);
+  g.step(R(1), tiny_dt);
+  EXPECT_EQ(g.rejected(), 1u);
+  EXPECT_TRUE(std::isfinite(g.derivative()));
   // A valid odd period is accepted.
   f.step(R(0.5), R(0.0037));
   EXPECT_EQ(f.rejected(), n);
 }
 
 // Extreme but valid input held and alternated for many samples, with extreme but valid
-// parameters (c = F T^2 up to max/16, where c^2 overflows): the state stays finite (never NaN or
-// Inf), bounded, and nothing is rejected.
+// parameters (c = F T^2 up to the limit (alpha + 1) c = max/4, where c^2 overflows): the state
+// stays finite (never NaN or Inf), bounded, and nothing is rejected.
 TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
   using R = TypeParam;
   using L = std::numeric_limits<R>;
@@ -111,7 +120,9 @@ TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
                                     {R(1), R(1), R(1)},
                                     {L::max() / R(16), R(1), R(1)},
                                     {R(1e4), R(1e3), R(0.01)},
-                                    {L::min() * R(1e6), R(1), R(1)}};
+                                    {L::min() * R(1e6), R(1), R(1)},
+                                    {L::max() / R(8), R(1), R(1)},
+                                    {L::max() / R(21), R(4), R(1)}};
   for (const auto& p : params) {
     ASSERT_EQ(qsmf::validate(p), qsmf::Status::ok) << p.F;
     for (int pattern = 0; pattern < 4; ++pattern) {
@@ -130,6 +141,25 @@ TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
         ASSERT_LE(std::fabs(f.value()), R(2) * M) << "F=" << p.F << " pattern " << pattern << " k " << k;
       }
       EXPECT_EQ(f.rejected(), 0u);
+    }
+  }
+}
+
+// Found by the fuzz target (tests/fuzz/README.md): a huge reset velocity with a long period used
+// to carry x1 past the largest float before the braking (alpha c per sample) could stop it.
+TYPED_TEST(BadInput, HugeResetVelocityCannotOverflowTheState) {
+  using R = TypeParam;
+  const R M = qsmf::max_sample<R>;
+  for (const R T : {R(3156), R(0.001), R(1)}) {
+    for (const R x2 : {R(-4.69e32), std::numeric_limits<R>::max(), -std::numeric_limits<R>::max()}) {
+      qsmf::Filter<R> f{{R(200), R(4), T}};
+      ASSERT_EQ(qsmf::validate(qsmf::Params<R>{R(200), R(4), T}), qsmf::Status::ok);
+      f.reset(M, x2);
+      for (int k = 0; k < 12000; ++k) {
+        f.step((k / 1000) % 2 ? M : -M);
+        ASSERT_TRUE(std::isfinite(f.value()) && std::isfinite(f.derivative()))
+            << "T=" << T << " x2=" << x2 << " k=" << k << " x1=" << f.value();
+      }
     }
   }
 }
@@ -168,6 +198,11 @@ TYPED_TEST(BadInput, ValidateTable) {
       {L::max(), R(1), R(2), Status::bad_range},          // F T^2 overflows
       {L::max() / R(2), R(4), R(1), Status::bad_range},   // alpha F T^2 overflows
       {R(1), R(1), L::max(), Status::bad_range},          // T^2 overflows
+      {L::max() / R(8), R(1), R(1), Status::ok},          // (alpha + 1) c = max/4: the limit
+      {L::max() / R(7), R(1), R(1), Status::bad_range},   // (alpha + 1) c > max/4
+      {L::max() / R(19), R(4), R(1), Status::bad_range},  // 5 c > max/4
+      {L::max() / R(21), R(4), R(1), Status::ok},
+      {L::max() * R(1e-8), R(1), R(1e4), Status::bad_range},  // c = max (fuzz: x1 went to Inf)
   };
   for (const Row& r : rows) {
     const qsmf::Params<R> p{r.F, r.alpha, r.T};
@@ -212,9 +247,15 @@ TYPED_TEST(BadInput, Reset) {
   f.reset(std::nextafter(qsmf::max_sample<R>, L::infinity()), -L::infinity());
   EXPECT_EQ(f.value(), R(0));
   EXPECT_EQ(f.derivative(), R(0));
+  // A finite but absurd velocity is limited to |x2 T| <= sqrt(c max_sample) (filter.hpp).
   f.reset(qsmf::max_sample<R>, L::max());
   EXPECT_EQ(f.value(), qsmf::max_sample<R>);
-  EXPECT_EQ(f.derivative(), L::max());
+  const R lim = std::sqrt(f.coeffs().c) * std::sqrt(qsmf::max_sample<R>) / R(0.001);
+  EXPECT_NEAR(double(f.derivative()), double(lim), 1e-5 * double(lim));
+  f.reset(R(1), -L::max());
+  EXPECT_NEAR(double(f.derivative()), -double(lim), 1e-5 * double(lim));
+  f.reset(R(1), R(-1e6));  // an ordinary velocity is kept exactly
+  EXPECT_EQ(f.derivative(), R(-1e6));
   EXPECT_EQ(f.rejected(), 1u);
   // After reset(u0) at the input's level the filter is settled: the output is u0 and stays.
   f.reset(R(2));

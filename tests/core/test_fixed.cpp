@@ -365,6 +365,9 @@ TEST(FixedCoeffs, StatusTable) {
       {1e4, 4.0, 0.1, Status::fixed_overflow, Status::fixed_overflow, Status::ok},     // c = 100
       {1e9, 4.0, 0.001, Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
       {300.0, 1.0, 1.0, Status::fixed_overflow, Status::fixed_overflow, Status::ok},   // 2c < 1024
+      // T of 2^31 s or more cannot be represented for reset() (found by the fuzz target with
+      // Guard 0: the cast of T to an integer was undefined behaviour).
+      {4.2e-318 * 1e300, 4.0, 8.8e158, Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
       // c below 16 LSB of the internal scale.
       {1e-3, 4.0, 0.001, Status::fixed_resolution, Status::fixed_resolution, Status::fixed_resolution},
       {0.5, 4.0, 0.001, Status::ok, Status::ok, Status::fixed_resolution},  // c = 134 LSB at S = 28, 0.5 at S = 20
@@ -377,6 +380,16 @@ TEST(FixedCoeffs, StatusTable) {
     EXPECT_EQ(qsmf::validate_fixed<q24_8>(p), r.q24) << r.F << " " << r.alpha << " " << r.T;
     EXPECT_EQ(qsmf::FixedCoeffs<q16_16>{p}.status, qsmf::validate_fixed<q16_16>(p));
   }
+}
+
+// Guard 0 with a huge T: setup refuses it without undefined behaviour (UBSan in the asan preset).
+TEST(FixedCoeffs, HugePeriodWithoutGuardBits) {
+  // The fuzz input: F = 4.2e-318 (denormal), T = 8.8e158 s, so c = F T^2 = 3.3 is in range.
+  EXPECT_EQ(qsmf::validate(qsmf::Params<double>{4.2e-318, 4.0, 8.8e158}), qsmf::Status::ok);
+  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({4.2e-318, 4.0, 8.8e158})), qsmf::Status::fixed_overflow);
+  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({1e-3 / (4294967296.0 * 4294967296.0) * 1e6, 4.0, 4294967296.0})),
+            qsmf::Status::fixed_overflow);
+  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({200.0, 4.0, 0.001})), qsmf::Status::ok);
 }
 
 // Q conversions: round to nearest, saturate, NaN to 0; to_double is exact.

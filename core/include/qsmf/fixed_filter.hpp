@@ -91,7 +91,8 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
     int kt = 0;
     double t = p.T;
     while (kt < 62 && t * 2.0 < 2147483647.0) { t *= 2.0; ++kt; }
-    if (kt < Guard) { status = Status::fixed_overflow; return; }
+    // T >= 2^31 s leaves t unscaled; refusing it here also keeps the cast below defined.
+    if (kt < Guard || !(t < 2147483647.0)) { status = Status::fixed_overflow; return; }
     T_raw = uint32_t(t + 0.5);
     T_shift = int8_t(kt);
   }

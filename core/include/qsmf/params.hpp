@@ -16,15 +16,28 @@ template <class R> struct Params {
   R T;
 };
 
+namespace detail {
+
+template <class R> constexpr R max_sample_of() { return float_limits<R>::max / R(4); }
+
+// A period T is usable with F and alpha when c = F T^2 is a normal-range positive number with
+// (alpha + 1) c <= max/4 (the step's increments then cannot carry the state to infinity; see
+// filter.hpp) and 1/T is finite. Also the rule for step(u, dt). NaN fails every comparison.
+template <class R> constexpr bool period_in_range(R F, R alpha, R T) {
+  if (!(T > R(0) && T <= float_limits<R>::max)) return false;
+  const R c = F * T * T;
+  return c > R(0) && alpha * c + c <= max_sample_of<R>() && R(1) / T <= float_limits<R>::max;
+}
+
+}  // namespace detail
+
 // Refuses what the step cannot handle. The checks are written so that NaN fails every one.
 template <class R> constexpr Status validate(const Params<R>& p) {
   using detail::float_limits;
   if (!(p.F > R(0) && p.F <= float_limits<R>::max)) return Status::bad_F;
   if (!(p.alpha >= R(1) && p.alpha <= float_limits<R>::max)) return Status::bad_alpha;
   if (!(p.T > R(0) && p.T <= float_limits<R>::max)) return Status::bad_T;
-  const R c = p.F * p.T * p.T;
-  const R lim = float_limits<R>::max;
-  if (!(c > R(0) && c <= lim && p.alpha * c <= lim && R(1) / p.T <= lim)) return Status::bad_range;
+  if (!detail::period_in_range(p.F, p.alpha, p.T)) return Status::bad_range;
   return Status::ok;
 }
 

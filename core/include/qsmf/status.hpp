@@ -10,7 +10,7 @@ enum class Status : uint8_t {
   bad_F,          // F <= 0 or not finite
   bad_alpha,      // alpha < 1 or not finite
   bad_T,          // T <= 0 or not finite
-  bad_range,      // F*T*T underflows to 0, or F*T*T, alpha*F*T*T or 1/T is not finite
+  bad_range,      // F*T*T underflows to 0, (alpha+1)*F*T*T exceeds max/4, or 1/T is not finite
   fixed_overflow, // fixed point: alpha*c or 1/T does not fit the internal format
   fixed_resolution, // fixed point: c = F*T^2 rounds to fewer than 16 LSBs; add guard bits
   bad_cutoff,     // comparators: a cutoff frequency <= 0, not finite, or at/above Nyquist (1/2T)
@@ -25,7 +25,7 @@ constexpr const char* to_string(Status s) {
     case Status::bad_F: return "F must be finite and > 0";
     case Status::bad_alpha: return "alpha must be finite and >= 1";
     case Status::bad_T: return "T must be finite and > 0";
-    case Status::bad_range: return "F*T^2 (or alpha*F*T^2, 1/T) is not a finite non-zero number";
+    case Status::bad_range: return "F*T^2 underflows to 0, (alpha+1)*F*T^2 exceeds a quarter of the largest number, or 1/T is not finite";
     case Status::fixed_overflow: return "alpha*F*T^2 or 1/T does not fit the fixed-point format";
     case Status::fixed_resolution: return "F*T^2 is below 16 LSB of the fixed-point format: use more guard bits";
     case Status::bad_cutoff: return "cutoff must be finite, > 0 and below the Nyquist frequency 1/(2T)";

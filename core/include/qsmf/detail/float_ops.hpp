@@ -15,7 +15,9 @@ template <class R> constexpr bool is_floating = false;
 template <> inline constexpr bool is_floating<float> = true;  // inline: one definition across TUs (clang)
 template <> inline constexpr bool is_floating<double> = true;
 
-template <class R> constexpr R abs(R x) { return x < R(0) ? -x : x; }
+// |x| as one instruction (vabs.f32, andps), constexpr, no libm: __builtin_fabs is always inline.
+constexpr float abs(float x) { return __builtin_fabsf(x); }
+constexpr double abs(double x) { return __builtin_fabs(x); }
 
 // True for finite x with |x| <= lim; false for NaN (every comparison with NaN is false) and ±Inf.
 template <class R> constexpr bool within(R x, R lim) { return abs(x) <= lim; }
