@@ -62,8 +62,10 @@ def main():
                 continue
             got = float(decoded[sig].phys_value)
             factor = float(frame.signal_by_name(sig).factor)
-            # A value the node rounded to the wire's LSB is within half an LSB of what it computed.
-            tol = factor / 2 * (1 + 1e-6) + 1e-9 * abs(expect)
+            # A value the node rounded to the wire's LSB is within half an LSB of what it computed,
+            # plus the rounding of value * (1 / LSB) itself, which float channels do in float
+            # (2^-24 relative: 562.92499f * 100 rounds to 56292.5 and then up to 56293).
+            tol = factor / 2 * (1 + 1e-6) + 2.0**-23 * abs(expect)
             checked += 1
             if abs(got - expect) > tol:
                 failures += 1
