@@ -63,13 +63,13 @@ def filter_seeds():
     write(t, "float_dt", bytes([7]) + f(*paper) + b"".join(f(1.0, x) for x in dts))
 
 
-def filter_known_bugs():
-    """Inputs that break an invariant of the current core (found by the fuzzer, minimised by
-    hand): kept out of the replayed corpus until fixed, then moved into corpus/filter/."""
+def filter_regressions():
+    """Inputs that broke an invariant of the core (found by the fuzzer, minimised by hand), fixed
+    in core e0a5320: kept in the replayed corpus as regressions (names start with regression_)."""
     t = "filter"
     d = lambda *xs: b"".join(struct.pack("<d", x) for x in xs)
     f = lambda *xs: b"".join(struct.pack("<f", x) for x in xs)
-    kb = lambda name, data: write(t, name, data, "known-bugs")
+    kb = lambda name, data: write(t, "regression_" + name, data)
     # step(u, dt): a denormal dt passes the dt > 0 and F*dt*dt > 0 checks but 1/dt is +Inf.
     kb("dt_denormal_inv_dt_inf", bytes([6]) + d(1e308, 1.0, 1.0) + d(1.0, 4e-309, 2.0, 4e-309))
     # validate() accepts c = F*T^2 = 1e308; x1 + v' then overflows to +-Inf.
@@ -263,7 +263,7 @@ def config_seeds():
         write(t, f"small{i}", text.encode())
 
 
-TARGETS = {"filter": filter_seeds, "filter-known-bugs": filter_known_bugs, "decoders": decoder_seeds,
+TARGETS = {"filter": filter_seeds, "filter-regressions": filter_regressions, "decoders": decoder_seeds,
            "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds}
 
 if __name__ == "__main__":
