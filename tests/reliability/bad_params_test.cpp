@@ -160,7 +160,7 @@ template <class R> void run_float_safety(const ParamRow& r) {
     ASSERT_TRUE(std::isfinite(f.value()) && std::isfinite(f.derivative()))
         << r.name << " (" << (sizeof(R) == 4 ? "float" : "double") << "): validate() accepted, but after "
         << k << " extreme samples x1 = " << f.value() << ", x2 = " << f.derivative()
-        << " (see tests/fuzz/README.md, known bugs)";
+        << " (see tests/fuzz/README.md, bugs found)";
     ++k;
   }
   EXPECT_EQ(f.rejected(), 0u);
