@@ -22,11 +22,12 @@ if ! command -v clang++ >/dev/null; then
   exit 1
 fi
 san="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+mkdir -p "$build"
 echo "== fuzz: configure $build (clang++, QSMF_FUZZ=ON)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DQSMF_FUZZ=ON -DQSMF_WERROR=ON \
-  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_C_FLAGS="$san" >"$build.configure.log" 2>&1 || {
-  cat "$build.configure.log" >&2
+  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_C_FLAGS="$san" >"$build/configure.log" 2>&1 || {
+  cat "$build/configure.log" >&2
   exit 1
 }
 echo "== fuzz: build"
