@@ -19,8 +19,8 @@ gtest_discover_tests(qsmf_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
 add_test(NAME core.golden_vectors_reproducible
   COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON}
           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/reference/qsmf_reference.py
-          -DCOMMITTED=${QSMF_CORE_GOLDEN_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_golden_reproducible.cmake)
+          -DCOMMITTED=${QSMF_CORE_GOLDEN_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun -DEXT=csv
+          -P ${PROJECT_SOURCE_DIR}/tests/check_golden_reproducible.cmake)
 
 add_subdirectory(freestanding)
 

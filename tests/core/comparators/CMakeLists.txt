@@ -18,5 +18,5 @@ add_test(NAME core.comparators.golden_reproducible
   COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON}
           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/make_golden.py
           -DCOMMITTED=${QSMF_COMPARATORS_GOLDEN_DIR}
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_golden_reproducible.cmake)
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_rerun -DEXT=txt
+          -P ${PROJECT_SOURCE_DIR}/tests/check_golden_reproducible.cmake)

@@ -1,7 +1,8 @@
-# cmake -DPYTHON=... -DSCRIPT=... -DCOMMITTED=<dir> -DOUT=<dir> -P check_golden_reproducible.cmake
-# Reruns the reference script into OUT and fails unless OUT and COMMITTED hold the same files with
-# the same bytes: the committed golden vectors are provably what the committed script writes.
-foreach(v PYTHON SCRIPT COMMITTED OUT)
+# cmake -DPYTHON=... -DSCRIPT=... -DCOMMITTED=<dir> -DOUT=<dir> -DEXT=<csv|txt> -P check_golden_reproducible.cmake
+# Reruns the reference script into OUT and fails unless OUT and COMMITTED hold the same *.EXT files
+# with the same bytes: the committed golden vectors are provably what the committed script writes.
+# Shared by every test dir whose golden files come from a committed Python script.
+foreach(v PYTHON SCRIPT COMMITTED OUT EXT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "check_golden_reproducible: -D${v}=... is required")
   endif()
@@ -11,10 +12,13 @@ execute_process(COMMAND ${PYTHON} ${SCRIPT} ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "reference script ${SCRIPT} failed (exit ${rc})")
 endif()
-file(GLOB committed RELATIVE ${COMMITTED} ${COMMITTED}/*.csv)
-file(GLOB fresh RELATIVE ${OUT} ${OUT}/*.csv)
+file(GLOB committed RELATIVE ${COMMITTED} ${COMMITTED}/*.${EXT})
+file(GLOB fresh RELATIVE ${OUT} ${OUT}/*.${EXT})
 list(SORT committed)
 list(SORT fresh)
+if(NOT committed)
+  message(FATAL_ERROR "no committed golden files ${COMMITTED}/*.${EXT}")
+endif()
 if(NOT committed STREQUAL fresh)
   message(FATAL_ERROR "golden file sets differ:\n committed: ${committed}\n script writes: ${fresh}")
 endif()
