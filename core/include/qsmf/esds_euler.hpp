@@ -15,6 +15,7 @@
 //
 // ESDS with backward Euler (22) ("ESDS-BE") needs no class of its own: it is qsmf::Filter with
 // alpha = 1, see esds_be_params() below.
+#include "qsmf/detail/esds_state.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/params.hpp"
@@ -27,7 +28,7 @@ template <class R> constexpr Params<R> esds_be_params(R F, R T) { return Params<
 // EsdsEuler takes the same Params<R> as Filter and is checked by the same validate(); alpha is
 // ignored (system (1) has no alpha) but must still be valid (>= 1), so one Params value can
 // configure every sliding mode filter.
-template <class R> class EsdsEuler {
+template <class R> class EsdsEuler : public detail::EsdsState<R, 1> {
   static_assert(detail::is_floating<R>, "qsmf::EsdsEuler<R>: R must be float or double");
 
  public:
@@ -36,52 +37,30 @@ template <class R> class EsdsEuler {
       : F_(p.F), T_(p.T), two_F_(R(2) * p.F), TF_(p.T * p.F) {}
 
   constexpr R step(R u) {
-    if (!detail::within(u, max_sample<R>)) {  // NaN, +-Inf or beyond max/4: hold, count
-      if (rejected_ != 0xFFFFFFFFu) ++rejected_;
-      return x1_;
-    }
+    if (this->refuse(u)) return x1_;  // NaN, +-Inf or beyond max/4: hold, count
     // sigma can be +-Inf for huge states, or NaN (Inf - Inf); NaN then gives sgn = 0, and the
     // clamps below keep the state finite in every case.
     const R sigma = two_F_ * (x1_ - u) + detail::abs(x2_) * x2_;
     const R s = sigma > R(0) ? R(1) : (sigma < R(0) ? R(-1) : R(0));
     const R x1 = x1_ + T_ * x2_;
     const R x2 = x2_ - TF_ * s;
-    x1_ = clamp(x1, max_sample<R>);
-    x2_ = clamp(x2, detail::float_limits<R>::max);
+    this->store(x1, x2);  // x1 clamped at +-max/4, x2 at +-max (counted in saturated())
     return x1_;
   }
 
-  constexpr R value() const { return x1_; }
-  constexpr R derivative() const { return x2_; }  // x2, the filter's own velocity state
-  constexpr uint32_t rejected() const { return rejected_; }
-  // Steps in which x1 (at +-max/4) or x2 (at +-max) had to be clamped: only absurd inputs.
-  constexpr uint32_t saturated() const { return saturated_; }
-
-  // Sets the state; a non-finite or out-of-range value is replaced by 0, as in Filter.
-  constexpr void reset(R x1, R x2) {
-    x1_ = detail::within(x1, max_sample<R>) ? x1 : R(0);
-    x2_ = detail::within(x2, detail::float_limits<R>::max) ? x2 : R(0);
-  }
-  constexpr void reset(R u0) { reset(u0, R(0)); }
+  // value(), derivative(), rejected(), saturated(), reset(x1, x2), reset(u0): detail::EsdsState.
 
   constexpr R F() const { return F_; }
   constexpr R T() const { return T_; }
 
  private:
-  constexpr R clamp(R x, R lim) {
-    if (detail::within(x, lim)) return x;
-    if (saturated_ != 0xFFFFFFFFu) ++saturated_;
-    return x > R(0) ? lim : (x < R(0) ? -lim : R(0));  // NaN (not reachable) would become 0
-  }
+  using detail::EsdsState<R, 1>::x1_;
+  using detail::EsdsState<R, 1>::x2_;
 
   R F_;
   R T_;
   R two_F_;  // 2F
   R TF_;     // T*F: the change of x2 per step
-  R x1_ = R(0);
-  R x2_ = R(0);
-  uint32_t rejected_ = 0;
-  uint32_t saturated_ = 0;
 };
 
 }  // namespace qsmf
