@@ -28,14 +28,9 @@ hal::TimeSource time_of(const ChannelConfig& c) {
   return c.receive_timestamps ? hal::TimeSource::receive : hal::TimeSource::sensor;
 }
 
-template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
-  using Ch = hal::Channel<hal::EncoderCodec<V>>;
-  typename Ch::Config k;
+// The fields every sensor's channel takes alike from its ChannelConfig; then the holder.
+template <class Ch> std::unique_ptr<ChannelHolder> hold(typename Ch::Config k, const ChannelConfig& c) {
   k.decoder.id = c.input;
-  k.decoder.max_abs_delta = c.max_abs_delta;
-  k.codec.counts_per_rev = c.counts_per_rev;
-  k.codec.unit = c.unit;
-  k.codec.mode = c.mode;
   k.codec.T = c.T;
   k.codec.time = time_of(c);
   k.out = c.output;
@@ -44,20 +39,24 @@ template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConf
   return std::make_unique<HolderOf<Ch>>(k);
 }
 
+template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
+  using Ch = hal::Channel<hal::EncoderCodec<V>>;
+  typename Ch::Config k;
+  k.decoder.max_abs_delta = c.max_abs_delta;
+  k.codec.counts_per_rev = c.counts_per_rev;
+  k.codec.unit = c.unit;
+  k.codec.mode = c.mode;
+  return hold<Ch>(k, c);
+}
+
 template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelConfig& c) {
   using Ch = hal::Channel<hal::UltrasonicCodec<V>>;
   typename Ch::Config k;
-  k.decoder.id = c.input;
   k.decoder.max_echo_us = c.max_echo_us;
   k.codec.temperature_c = c.temperature_c;
   k.codec.max_range_cm = c.max_range_cm;
   k.codec.no_echo = c.no_echo;
-  k.codec.T = c.T;
-  k.codec.time = time_of(c);
-  k.out = c.output;
-  k.params = {c.F, c.alpha, c.T};
-  k.start_at_first_sample = c.start_at_first_sample;
-  return std::make_unique<HolderOf<Ch>>(k);
+  return hold<Ch>(k, c);
 }
 
 std::unique_ptr<ChannelHolder> make_channel(const ChannelConfig& c) {
