@@ -155,7 +155,8 @@ int cmd_stream(const Args& a) {
       seal(f);
       count = c;
     } else {
-      const uint16_t echo = (sent_ult % 97) == 50 ? 0xFFFF : uint16_t(2900 + 400 * std::sin(double(sent_ult) * 0.01));
+      const uint16_t echo = (sent_ult % 97) == 50 ? uint16_t(0xFFFF)
+                                                    : uint16_t(2900 + 400 * std::sin(double(sent_ult) * 0.01));
       f.can_id = 0x110;
       f.can_dlc = 6;
       f.data[0] = uint8_t(echo);
