@@ -138,6 +138,11 @@ int cmd_stream(const Args& a) {
     if (period > 0) {
       const int64_t t = now_ns();
       if (next > t) sleep_ns(next - t);
+      // Sleep jitter is made up (the soak needs its rate), but a sensor samples on its own
+      // clock: slots missed in an outage (link down, interface gone) are not sent late in a
+      // burst. Such a burst, 256 frames per identifier before the node rebinds, would alias
+      // its mod-256 alive counter and hide the gap.
+      if (t - next > 10000000) next = t;
       next += period;
     }
     const bool enc = (k % 2) == 0;

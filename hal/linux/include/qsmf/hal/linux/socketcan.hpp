@@ -47,7 +47,8 @@ struct Options {
   int rcvbuf_bytes = 0;                   // > 0: SO_RCVBUFFORCE (root) or SO_RCVBUF
   int enobufs_retries = 8;                // send retries after ENOBUFS/EAGAIN before dropping
   int enobufs_pause_us = 50;              // first pause, doubled each retry (50 us .. 6.4 ms)
-  int reopen_interval_ms = 100;           // how often to look for a deleted interface
+  int reopen_interval_ms = 20;            // how often to look for a deleted interface (one
+                                          // if_nametoindex: cheap, and a short outage window)
 };
 
 struct Counters {
