@@ -360,7 +360,10 @@ bool Bus::send(const hal::CanFrame& f) {
 
   int pause = opt_.enobufs_pause_us;
   for (int attempt = 0;; ++attempt) {
-    const ssize_t n = ::write(fd_, &raw, mtu);
+    // EINTR: nothing was written; write again at once. Not a retry and not an attempt: a
+    // `continue` of this loop would run ++attempt and so spend the ENOBUFS/EAGAIN retries.
+    ssize_t n;
+    do n = ::write(fd_, &raw, mtu); while (n < 0 && errno == EINTR);
     if (n == ssize_t(mtu)) {
       ++c_.tx_frames;
       if (state_ == LinkState::down) set_state(LinkState::up, 0);
@@ -371,7 +374,6 @@ bool Bus::send(const hal::CanFrame& f) {
       return false;
     }
     const int e = errno;
-    if (e == EINTR) continue;
     if ((e == ENOBUFS || e == EAGAIN) && attempt < opt_.enobufs_retries) {
       ++c_.tx_retries;
       sleep_us(pause);
