@@ -56,3 +56,10 @@ if(QSMF_VCAN_TESTS)
                                      ${QSMF_VCAN_RUN} $<TARGET_FILE:qsmf-uml-launch>)
   set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 180)
 endif()
+
+# Bus::send under ENOBUFS/EAGAIN/EINTR on vcan0: the test interposes write() (and nanosleep, to
+# record the pauses) in its own executable, since vcan never refuses a frame by itself.
+add_executable(test_socketcan_enobufs test_socketcan_enobufs.cpp)
+target_link_libraries(test_socketcan_enobufs PRIVATE qsmf::hal_linux GTest::gtest_main qsmf::warnings
+                      ${CMAKE_DL_LIBS})
+qsmf_add_vcan_test(NAME vcan_socketcan_enobufs TIMEOUT 120 COMMAND $<TARGET_FILE:test_socketcan_enobufs>)
