@@ -2,7 +2,9 @@
 # QSMF_HOST=OFF: the presets cortex-m4f / cortex-m3 / cortex-m0, or the host's superbuild).
 #   qsmf-fw-<mcu>.elf      the scenario firmware (boards/common/firmware_main.cpp)
 #   qsmf-fw-min-<mcu>.elf  the one-channel firmware, for flash/RAM figures
-# Target `qsmf_firmware` builds both (the superbuild builds only it).
+#   qsmf-fw-can-<mcu>.elf  the CAN-node firmware: raw frames through qsmf::hal::Channel
+#                          (boards/common/can_node_main.cpp)
+# Target `qsmf_firmware` builds them all (the superbuild builds only it).
 
 # Board directory = qemu machine name.
 if(QSMF_MCU STREQUAL "cortex-m4f")
@@ -30,6 +32,13 @@ add_custom_command(
   DEPENDS ${_common}/gen_scenarios.py
   COMMENT "Generating the firmware's scenario tables")
 add_custom_target(qsmf_fw_scenarios DEPENDS ${_gen}/scenarios.hpp)
+add_custom_command(
+  OUTPUT ${_gen}/can_frames.hpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
+  COMMAND ${QSMF_GEN_PYTHON} ${_common}/gen_can_frames.py ${_gen}/can_frames.hpp
+  DEPENDS ${_common}/gen_can_frames.py
+  COMMENT "Generating the CAN-node firmware's frame tables")
+add_custom_target(qsmf_fw_can_frames DEPENDS ${_gen}/can_frames.hpp)
 
 # The flags a user's firmware builds the core with (README "Use it in your firmware").
 add_library(qsmf_firmware_flags INTERFACE)
@@ -61,7 +70,10 @@ endfunction()
 
 qsmf_add_firmware(qsmf-fw-${QSMF_MCU} ${_common}/firmware_main.cpp)
 qsmf_add_firmware(qsmf-fw-min-${QSMF_MCU} ${_common}/minimal_main.cpp)
-set(_all qsmf-fw-${QSMF_MCU} qsmf-fw-min-${QSMF_MCU})
+qsmf_add_firmware(qsmf-fw-can-${QSMF_MCU} ${_common}/can_node_main.cpp)
+target_link_libraries(qsmf-fw-can-${QSMF_MCU} PRIVATE qsmf::hal)
+add_dependencies(qsmf-fw-can-${QSMF_MCU} qsmf_fw_can_frames)
+set(_all qsmf-fw-${QSMF_MCU} qsmf-fw-min-${QSMF_MCU} qsmf-fw-can-${QSMF_MCU})
 # Images that fault, hang and stay silent: the runner's own tests (tests/boards).
 foreach(_bad IN ITEMS fault:1 hang:2 silent:3)
   string(REPLACE ":" ";" _bad ${_bad})

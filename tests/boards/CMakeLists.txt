@@ -6,6 +6,9 @@
 #   boards.runner_detects_*     the runner turns a fault, a hang and silence into failures
 #   boards.Firmware.*           test_firmware.cpp: bit-exact outputs, budgets, sizes, symbols
 #   boards.<mcu>.double_reference  check_double_reference.py: against (21) in double precision
+#   boards.<mcu>.run_can        fixture: runs the CAN-node firmware (qsmf::hal::Channel on target)
+#   boards.CanFirmware.*        test_can_firmware.cpp: output frames equal the host's Channels,
+#                               counters equal the planted faults, instructions per frame, sizes
 
 add_test(NAME boards.toolchain
   COMMAND ${CMAKE_COMMAND}
@@ -84,3 +87,31 @@ foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
 endforeach()
 gtest_discover_tests(qsmf_boards_tests TEST_PREFIX "boards." DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS qemu FIXTURES_REQUIRED qsmf_fw)
+
+# The CAN-node firmware: raw frames (gen_can_frames.py) through qsmf::hal::Channel on the target,
+# checked against the same Channel types compiled here.
+foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
+  add_test(NAME boards.${mcu}.run_can
+    COMMAND ${QSMF_PYTHON} ${_runner} --qemu ${QSMF_QEMU_ARM} --machine ${_machine_${mcu}}
+      --elf ${QSMF_FIRMWARE_ROOT}/${mcu}/bin/qsmf-fw-can-${mcu}.elf --workdir ${_run_dir}/${mcu}-can
+      --expect QSMF-CAN-DONE --timeout 60)
+  set_tests_properties(boards.${mcu}.run_can PROPERTIES
+    FIXTURES_SETUP qsmf_fw_can LABELS qemu TIMEOUT 90)
+endforeach()
+add_custom_command(
+  OUTPUT ${_gen}/can_frames.hpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
+  COMMAND ${QSMF_PYTHON} ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py ${_gen}/can_frames.hpp
+  DEPENDS ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py
+  COMMENT "Generating the CAN frame tables for the CAN firmware tests")
+add_executable(qsmf_boards_can_tests test_can_firmware.cpp ${_gen}/can_frames.hpp)
+target_include_directories(qsmf_boards_can_tests PRIVATE ${_gen} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qsmf_boards_can_tests PRIVATE qsmf::hal qsmf::warnings GTest::gtest_main)
+target_compile_definitions(qsmf_boards_can_tests PRIVATE
+  QSMF_BOARDS_RUN_DIR="${_run_dir}" QSMF_FIRMWARE_ROOT="${QSMF_FIRMWARE_ROOT}"
+  QSMF_ARM_SIZE="${QSMF_ARM_SIZE}")
+foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
+  add_dependencies(qsmf_boards_can_tests qsmf_firmware_${mcu})
+endforeach()
+gtest_discover_tests(qsmf_boards_can_tests TEST_PREFIX "boards." DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS qemu FIXTURES_REQUIRED qsmf_fw_can)

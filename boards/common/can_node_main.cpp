@@ -1,0 +1,213 @@
+// The CAN-node firmware: the HAL end to end on the target, as a product's CAN sensor node runs
+// it. Each loop iteration "receives" one raw frame (volatile reads from the generated table, as
+// from a CAN controller's receive mailbox), routes it by identifier to one of two
+// qsmf::hal::Channel objects (encoder in velocity mode, ultrasonic), and "transmits" every output
+// frame a channel publishes. The loop is then run again without the channels, so that the
+// difference is the channels' cost per frame (decode + codec + filter + encode).
+//
+// Output over semihosting:
+//   stdout            the report, one "QSMF-CAN..." line per fact (tests/boards parses it)
+//   qsmf-can-out.bin  per transmitted frame, 16 bytes: id (uint32 LE), dlc (uint8), 3 zero bytes,
+//                     data[8]; in transmit order
+// The policy (float or q16_16 codecs and filters) is chosen by QSMF_FW_FIXED, per MCU by
+// boards/firmware.cmake, as in firmware_main.cpp.
+#include <stdint.h>
+
+#include "board.hpp"
+#include "can_frames.hpp"
+#include "qsmf/hal/channel.hpp"
+#include "semihosting.hpp"
+#include "stack_paint.hpp"
+#include "systick.hpp"
+#include "text.hpp"
+
+namespace {
+
+namespace qh = qsmf::hal;
+namespace cf = qsmf_can_frames;
+namespace sh = qsmf_board::semihosting;
+namespace st = qsmf_board::systick;
+using qsmf_board::Line;
+constexpr auto& board = qsmf_board::this_board;
+
+#if QSMF_FW_FIXED
+using V = qsmf::q16_16;
+constexpr const char* policy_name = "q16_16";
+#else
+using V = float;
+constexpr const char* policy_name = "float";
+#endif
+using EncoderChannel = qh::Channel<qh::EncoderCodec<V>>;
+using UltrasonicChannel = qh::Channel<qh::UltrasonicCodec<V>>;
+
+// The configuration the generator wrote (tests/boards builds its host Channels the same way).
+constexpr EncoderChannel::Config encoder_config() {
+  EncoderChannel::Config c;
+  c.decoder.id = qh::FrameId{cf::encoder_id, false};
+  c.codec.counts_per_rev = cf::encoder_cpr;
+  c.codec.mode = qh::EncoderMode::velocity;
+  c.codec.T = cf::encoder_T;
+  c.params = qsmf::Params<double>{cf::encoder_F, cf::encoder_alpha, cf::encoder_T};
+  return c;
+}
+constexpr UltrasonicChannel::Config ultrasonic_config() {
+  UltrasonicChannel::Config c;
+  c.decoder.id = qh::FrameId{cf::ultrasonic_id, false};
+  c.decoder.max_echo_us = uint16_t(cf::ultrasonic_max_echo_us);
+  c.codec.temperature_c = cf::ultrasonic_temperature_c;
+  c.codec.max_range_cm = cf::ultrasonic_max_range_cm;
+  c.codec.no_echo = qh::NoEcho::max_range;
+  c.codec.T = cf::ultrasonic_T;
+  c.params = qsmf::Params<double>{cf::ultrasonic_F, cf::ultrasonic_alpha, cf::ultrasonic_T};
+  return c;
+}
+static_assert(EncoderChannel{encoder_config()}.ok(), "the encoder channel's setup fails");
+static_assert(UltrasonicChannel{ultrasonic_config()}.ok(), "the ultrasonic channel's setup fails");
+
+// constinit: the setup (scales and coefficients, in double) runs in the compiler; the target
+// only ever runs the per-frame path.
+constinit EncoderChannel encoder{encoder_config()};
+constinit UltrasonicChannel ultrasonic{ultrasonic_config()};
+constexpr uint32_t n_channels = 2;
+qh::ChannelInterface* const channels[n_channels] = {&encoder, &ultrasonic};
+constexpr const char* channel_names[n_channels] = {"encoder", "ultrasonic"};
+
+// The emulated CAN controller: one receive mailbox whose registers are read per frame.
+class Mailbox {
+ public:
+  bool receive(qh::CanFrame& f) {
+    if (k_ == cf::n_frames) return false;
+    const volatile cf::RawFrame& r = static_cast<const volatile cf::RawFrame*>(cf::frames)[k_++];
+    f.id = r.id;
+    f.len = r.dlc;
+    for (uint32_t i = 0; i < 8; ++i) f.data[i] = r.data[i];
+    return true;
+  }
+
+ private:
+  uint32_t k_ = 0;
+};
+
+// FNV-1a over the little-endian bytes of 32-bit words: a checksum the host recomputes.
+struct Fnv {
+  uint32_t h = 0x811C9DC5u;
+  void add(uint32_t w) {
+    for (int i = 0; i < 4; ++i) h = (h ^ ((w >> (8 * i)) & 0xFFu)) * 0x01000193u;
+  }
+};
+
+// The emulated transmit path: records buffered and written to a semihosting file (handle < 0:
+// discard, for the loop without channels). One checksum per channel.
+class Transmitter {
+ public:
+  explicit Transmitter(int handle) : h_(handle) {}
+  void send(uint32_t channel, const qh::CanFrame& f) {
+    uint32_t* w = buf_ + 4 * n_;
+    w[0] = f.id;
+    w[1] = f.len;
+    w[2] = qh::load_u32_le(f.data);
+    w[3] = qh::load_u32_le(f.data + 4);
+    for (int i = 0; i < 4; ++i) fnv[channel].add(w[i]);
+    if (++n_ == records) flush();
+  }
+  void flush() {
+    if (h_ >= 0 && n_ != 0 && !sh::write(h_, buf_, n_ * 16u)) ok = false;
+    n_ = 0;
+  }
+  Fnv fnv[n_channels];
+  bool ok = true;
+
+ private:
+  static constexpr uint32_t records = 32;
+  int h_;
+  uint32_t buf_[4 * records];
+  uint32_t n_ = 0;
+};
+
+// The receive filter: identifier -> channel index, n_channels for "no channel consumes it".
+struct Router {
+  qh::FrameId ids[n_channels];
+  uint32_t route(const qh::CanFrame& f) const {
+    for (uint32_t i = 0; i < n_channels; ++i)
+      if (f.id == ids[i].id && f.extended == ids[i].extended) return i;
+    return n_channels;
+  }
+};
+
+[[noreturn]] void fail(const char* what) {
+  Line{}.str("QSMF-FW-FAIL ").str(what).emit();
+  sh::exit(2);
+}
+
+}  // namespace
+
+int main() {
+  st::start();
+  Line{}.str("QSMF-CAN").ks("board", board.name).ks("core", board.core).ks("policy", policy_name)
+      .kv("frames", cf::n_frames).kv("table_bytes", uint32_t(sizeof(cf::frames)))
+      .kv("sizeof_encoder_channel", uint32_t(sizeof(EncoderChannel)))
+      .kv("sizeof_ultrasonic_channel", uint32_t(sizeof(UltrasonicChannel))).emit();
+  const int out = sh::open_write("qsmf-can-out.bin");
+  if (out < 0) fail("cannot open qsmf-can-out.bin over semihosting");
+
+  Router router;
+  for (uint32_t i = 0; i < n_channels; ++i) router.ids[i] = channels[i]->input_id();
+  qh::CanFrame in{};
+  qh::CanFrame tx{};
+
+  // The product's loop: receive, route, run the channel, transmit what it publishes.
+  uint32_t routed[n_channels + 1] = {};
+  Mailbox rx;
+  Transmitter can_tx{out};
+  const uint32_t t0 = st::now();
+  while (rx.receive(in)) {
+    const uint32_t i = router.route(in);
+    ++routed[i];
+    if (i != n_channels && channels[i]->on_frame(in, tx).published) can_tx.send(i, tx);
+  }
+  const uint32_t t_loop = st::elapsed(t0, st::now());
+  can_tx.flush();
+  sh::close(out);
+  if (!can_tx.ok) fail("semihosting write to qsmf-can-out.bin failed");
+
+  // The same loop without the channels: every routed frame is transmitted as received.
+  uint32_t routed_empty[n_channels + 1] = {};
+  Mailbox rx2;
+  Transmitter discard{-1};
+  const uint32_t t1 = st::now();
+  while (rx2.receive(in)) {
+    const uint32_t i = router.route(in);
+    ++routed_empty[i];
+    if (i != n_channels) discard.send(i, in);
+  }
+  const uint32_t t_empty = st::elapsed(t1, st::now());
+
+  for (uint32_t i = 0; i < n_channels; ++i) {
+    const qh::ChannelCounters c = channels[i]->counters();
+    const qh::DecodeCounters& d = c.decode;
+    Line{}.str("QSMF-CAN-CHANNEL").ks("name", channel_names[i])
+        .kx("in_id", channels[i]->input_id().id).kx("out_id", channels[i]->output_id().id)
+        .kv("frames_in", routed[i]).kv("accepted", d.accepted)
+        .kv("wrong_id", d.rejected_by(qh::Reject::wrong_id))
+        .kv("wrong_format", d.rejected_by(qh::Reject::wrong_format))
+        .kv("wrong_length", d.rejected_by(qh::Reject::wrong_length))
+        .kv("bad_crc", d.rejected_by(qh::Reject::bad_crc))
+        .kv("repeated", d.rejected_by(qh::Reject::repeated))
+        .kv("out_of_range", d.rejected_by(qh::Reject::out_of_range)).kv("lost", d.lost).emit();
+    // A second line: one Line holds 200 characters.
+    Line{}.str("QSMF-CAN-OUT").ks("name", channel_names[i]).kv("frames_out", c.frames_out).kv("filter_rejected", c.filter_rejected)
+        .kv("saturated", c.saturated).kv("stale", c.stale).kx("output_fnv", can_tx.fnv[i].h)
+        .emit();
+  }
+  const uint32_t n_routed = routed[0] + routed[1];
+  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
+  const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
+  Line{}.str("QSMF-CAN-LOOP").kv("routed", n_routed).kv("unrouted", routed[n_channels])
+      .kv("empty_loop_same_routing", routed_empty[0] == routed[0] && routed_empty[1] == routed[1])
+      .kv("loop_ticks", t_loop).kv("empty_ticks", t_empty)
+      .centi("instructions_per_frame", (net * ipt2 * 50u + n_routed / 2) / n_routed).emit();
+  Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
+      .emit();
+  Line{}.str("QSMF-CAN-DONE").emit();
+  return 0;
+}
