@@ -110,6 +110,9 @@ class Transmitter {
     for (int i = 0; i < 4; ++i) fnv[channel].add(w[i]);
     if (++n_ == records) flush();
   }
+  void reset_checksums() {
+    for (Fnv& f : fnv) f = Fnv{};
+  }
   void flush() {
     if (h_ >= 0 && n_ != 0 && !sh::write(h_, buf_, n_ * 16u)) ok = false;
     n_ = 0;
@@ -118,7 +121,7 @@ class Transmitter {
   bool ok = true;
 
  private:
-  static constexpr uint32_t records = 32;
+  static constexpr uint32_t records = 16;
   int h_;
   uint32_t buf_[4 * records];
   uint32_t n_ = 0;
@@ -139,6 +142,52 @@ struct Router {
   sh::exit(2);
 }
 
+// Frames routed to each channel; [n_channels]: frames no channel consumes.
+struct Routed {
+  uint32_t n[n_channels + 1] = {};
+};
+
+// The product's loop: receive, route, run the channel, transmit what it publishes. A null
+// channel's frames are routed and dropped (the per-channel measurement). Returns SysTick ticks.
+__attribute__((noinline)) uint32_t run_loop(const Router& router,
+                                            qh::ChannelInterface* const (&chs)[n_channels],
+                                            Transmitter& can_tx, Routed& routed) {
+  Mailbox rx;
+  qh::CanFrame in{};
+  qh::CanFrame tx{};
+  const uint32_t t0 = st::now();
+  while (rx.receive(in)) {
+    const uint32_t i = router.route(in);
+    ++routed.n[i];
+    if (i != n_channels && chs[i] != nullptr && chs[i]->on_frame(in, tx).published)
+      can_tx.send(i, tx);
+  }
+  return st::elapsed(t0, st::now());
+}
+
+// The same loop without the channels: each routed frame of an `active` channel is transmitted as
+// received. Subtracted from run_loop's ticks it leaves decode + codec + filter + encode.
+__attribute__((noinline)) uint32_t run_empty_loop(const Router& router,
+                                                  const bool (&active)[n_channels],
+                                                  Transmitter& discard, Routed& routed) {
+  Mailbox rx;
+  qh::CanFrame in{};
+  const uint32_t t0 = st::now();
+  while (rx.receive(in)) {
+    const uint32_t i = router.route(in);
+    ++routed.n[i];
+    if (i != n_channels && active[i]) discard.send(i, in);
+  }
+  return st::elapsed(t0, st::now());
+}
+
+// Instructions per frame, in hundredths, from the two loops' ticks.
+uint64_t centi_per_frame(uint32_t t_loop, uint32_t t_empty, uint32_t frames) {
+  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
+  const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
+  return frames == 0 ? 0 : (net * ipt2 * 50u + frames / 2) / frames;
+}
+
 }  // namespace
 
 int main() {
@@ -152,42 +201,26 @@ int main() {
 
   Router router;
   for (uint32_t i = 0; i < n_channels; ++i) router.ids[i] = channels[i]->input_id();
-  qh::CanFrame in{};
-  qh::CanFrame tx{};
+  // Fresh copies for the per-channel measurement below (the channels are stateful).
+  EncoderChannel encoder_copy = encoder;
+  UltrasonicChannel ultrasonic_copy = ultrasonic;
 
-  // The product's loop: receive, route, run the channel, transmit what it publishes.
-  uint32_t routed[n_channels + 1] = {};
-  Mailbox rx;
+  Routed routed;
   Transmitter can_tx{out};
-  const uint32_t t0 = st::now();
-  while (rx.receive(in)) {
-    const uint32_t i = router.route(in);
-    ++routed[i];
-    if (i != n_channels && channels[i]->on_frame(in, tx).published) can_tx.send(i, tx);
-  }
-  const uint32_t t_loop = st::elapsed(t0, st::now());
+  const uint32_t t_loop = run_loop(router, channels, can_tx, routed);
   can_tx.flush();
   sh::close(out);
   if (!can_tx.ok) fail("semihosting write to qsmf-can-out.bin failed");
-
-  // The same loop without the channels: every routed frame is transmitted as received.
-  uint32_t routed_empty[n_channels + 1] = {};
-  Mailbox rx2;
+  Routed routed_empty;
   Transmitter discard{-1};
-  const uint32_t t1 = st::now();
-  while (rx2.receive(in)) {
-    const uint32_t i = router.route(in);
-    ++routed_empty[i];
-    if (i != n_channels) discard.send(i, in);
-  }
-  const uint32_t t_empty = st::elapsed(t1, st::now());
+  const uint32_t t_empty = run_empty_loop(router, {true, true}, discard, routed_empty);
 
   for (uint32_t i = 0; i < n_channels; ++i) {
     const qh::ChannelCounters c = channels[i]->counters();
     const qh::DecodeCounters& d = c.decode;
     Line{}.str("QSMF-CAN-CHANNEL").ks("name", channel_names[i])
         .kx("in_id", channels[i]->input_id().id).kx("out_id", channels[i]->output_id().id)
-        .kv("frames_in", routed[i]).kv("accepted", d.accepted)
+        .kv("frames_in", routed.n[i]).kv("accepted", d.accepted)
         .kv("wrong_id", d.rejected_by(qh::Reject::wrong_id))
         .kv("wrong_format", d.rejected_by(qh::Reject::wrong_format))
         .kv("wrong_length", d.rejected_by(qh::Reject::wrong_length))
@@ -195,17 +228,33 @@ int main() {
         .kv("repeated", d.rejected_by(qh::Reject::repeated))
         .kv("out_of_range", d.rejected_by(qh::Reject::out_of_range)).kv("lost", d.lost).emit();
     // A second line: one Line holds 200 characters.
-    Line{}.str("QSMF-CAN-OUT").ks("name", channel_names[i]).kv("frames_out", c.frames_out).kv("filter_rejected", c.filter_rejected)
-        .kv("saturated", c.saturated).kv("stale", c.stale).kx("output_fnv", can_tx.fnv[i].h)
-        .emit();
+    Line{}.str("QSMF-CAN-OUT").ks("name", channel_names[i]).kv("frames_out", c.frames_out)
+        .kv("filter_rejected", c.filter_rejected).kv("saturated", c.saturated)
+        .kv("stale", c.stale).kx("output_fnv", can_tx.fnv[i].h).emit();
   }
-  const uint32_t n_routed = routed[0] + routed[1];
-  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
-  const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
-  Line{}.str("QSMF-CAN-LOOP").kv("routed", n_routed).kv("unrouted", routed[n_channels])
-      .kv("empty_loop_same_routing", routed_empty[0] == routed[0] && routed_empty[1] == routed[1])
+  const uint32_t n_routed = routed.n[0] + routed.n[1];
+  Line{}.str("QSMF-CAN-LOOP").kv("routed", n_routed).kv("unrouted", routed.n[n_channels])
+      .kv("empty_loop_same_routing",
+          routed_empty.n[0] == routed.n[0] && routed_empty.n[1] == routed.n[1])
       .kv("loop_ticks", t_loop).kv("empty_ticks", t_empty)
-      .centi("instructions_per_frame", (net * ipt2 * 50u + n_routed / 2) / n_routed).emit();
+      .centi("instructions_per_frame", centi_per_frame(t_loop, t_empty, n_routed)).emit();
+
+  // Each channel alone, on its fresh copy: the same frames must give the same output checksum.
+  qh::ChannelInterface* const copies[n_channels] = {&encoder_copy, &ultrasonic_copy};
+  for (uint32_t i = 0; i < n_channels; ++i) {
+    qh::ChannelInterface* const only[n_channels] = {i == 0 ? copies[0] : nullptr,
+                                                    i == 1 ? copies[1] : nullptr};
+    const bool active[n_channels] = {i == 0, i == 1};
+    Routed r1, r2;
+    discard.reset_checksums();
+    const uint32_t t1 = run_loop(router, only, discard, r1);
+    const uint32_t same = discard.fnv[i].h == can_tx.fnv[i].h;
+    const uint32_t t2 = run_empty_loop(router, active, discard, r2);
+    Line{}.str("QSMF-CAN-CHANNEL-LOOP").ks("name", channel_names[i]).kv("frames_in", r1.n[i])
+        .kv("loop_ticks", t1).kv("empty_ticks", t2)
+        .kv("same_outputs", same)
+        .centi("instructions_per_frame", centi_per_frame(t1, t2, r1.n[i])).emit();
+  }
   Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
       .emit();
   Line{}.str("QSMF-CAN-DONE").emit();

@@ -109,7 +109,7 @@ target_include_directories(qsmf_boards_can_tests PRIVATE ${_gen} ${CMAKE_CURRENT
 target_link_libraries(qsmf_boards_can_tests PRIVATE qsmf::hal qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_boards_can_tests PRIVATE
   QSMF_BOARDS_RUN_DIR="${_run_dir}" QSMF_FIRMWARE_ROOT="${QSMF_FIRMWARE_ROOT}"
-  QSMF_ARM_SIZE="${QSMF_ARM_SIZE}")
+  QSMF_ARM_NM="${QSMF_ARM_NM}" QSMF_ARM_SIZE="${QSMF_ARM_SIZE}")
 foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
   add_dependencies(qsmf_boards_can_tests qsmf_firmware_${mcu})
 endforeach()

@@ -264,15 +264,33 @@ Sizes sizes(const std::string& elf) {
 }
 
 // (d) Instructions per routed frame (decode + codec + filter + encode, the loop without the
-// channels subtracted) under -icount shift=0, deterministic; and the image's sections. The
-// budgets hold the counts measured at this commit with a margin of about 25 %: a regression of
-// that size (a CRC gone bitwise, a double helper on the frame path) fails here.
+// channels subtracted) under -icount shift=0, deterministic; also each channel alone (a second
+// run on fresh copies, which must give the same outputs); and the image's sections. The budgets
+// are the counts measured at this commit (M4F 561, M3 ~830, M0 ~2050) plus about 20-25 %: a
+// regression of that size (a CRC gone bitwise, a double helper on the frame path) fails here.
 struct CanBudget {
   const char* mcu;
   double instructions_per_frame;
 };
 constexpr CanBudget can_budgets[] = {{"cortex-m4f", 700.0}, {"cortex-m3", 1000.0},
                                      {"cortex-m0", 2500.0}};
+
+// Bytes of the image's qsmf functions and objects (nm -S; the HAL and the core: decoders,
+// codecs, filters, encoders, CRC table), apart from the harness (report, semihosting, table).
+uint64_t qsmf_bytes(const std::string& elf) {
+  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_NM) + " -C -S " + elf));
+  uint64_t sum = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string addr, size, type;
+    if (!(row >> addr >> size >> type)) continue;
+    std::string name;
+    std::getline(row, name);
+    if (name.find(" qsmf::") == 0) sum += std::stoull(size, nullptr, 16);
+  }
+  return sum;
+}
 
 TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
   for (const CanBudget& b : can_budgets) {
@@ -286,12 +304,29 @@ TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
     EXPECT_GT(s.text, table) << b.mcu;
     std::cout << b.mcu << " " << rep.get("QSMF-CAN", "policy") << " CAN node: " << ipf
               << " instructions per frame (budget " << b.instructions_per_frame << "; "
-              << rep.num("QSMF-CAN-LOOP", "routed") << " frames); .text " << s.text
-              << " (of which frame table " << table << ", code " << s.text - table << ") .data "
-              << s.data << " .bss " << s.bss << " + stack " << s.stack << "; channels "
+              << rep.num("QSMF-CAN-LOOP", "routed") << " frames)";
+    for (const char* name : channel_names) {
+      const std::string key = std::string("QSMF-CAN-CHANNEL-LOOP ") + name;
+      EXPECT_EQ(rep.num(key, "same_outputs"), 1u)
+          << b.mcu << " " << name << ": the channel's fresh copy gave other outputs";
+      EXPECT_EQ(rep.num(key, "frames_in"),
+                rep.num(std::string("QSMF-CAN-CHANNEL ") + name, "frames_in"));
+      std::cout << ", " << name << " alone " << rep.get(key, "instructions_per_frame");
+    }
+    std::cout << "\n  .text " << s.text << " (frame table " << table << ", qsmf functions "
+              << qsmf_bytes(image(b.mcu)) << ") .data " << s.data << " .bss " << s.bss
+              << " + stack " << s.stack << "; channel objects "
               << rep.num("QSMF-CAN", "sizeof_encoder_channel") << " + "
-              << rep.num("QSMF-CAN", "sizeof_ultrasonic_channel") << " bytes; stack used "
-              << rep.num("QSMF-STACK", "used") << "\n";
+              << rep.num("QSMF-CAN", "sizeof_ultrasonic_channel") << " bytes\n";
+  }
+}
+
+TEST(CanFirmware, StackStaysWithinItsReservation) {
+  for (const char* mcu : mcus) {
+    const Report rep = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const uint64_t used = rep.num("QSMF-STACK", "used"), size = rep.num("QSMF-STACK", "size");
+    EXPECT_LT(used + 512, size) << mcu << ": stack high-water mark " << used << " of " << size;
+    std::cout << mcu << " CAN node stack high-water mark: " << used << " of " << size << " bytes\n";
   }
 }
 
