@@ -266,7 +266,7 @@ Sizes sizes(const std::string& elf) {
 // (d) Instructions per routed frame (decode + codec + filter + encode, the loop without the
 // channels subtracted) under -icount shift=0, deterministic; also each channel alone (a second
 // run on fresh copies, which must give the same outputs); and the image's sections. The budgets
-// are the counts measured at this commit (M4F 561, M3 ~830, M0 ~2050) plus about 20-25 %: a
+// are the counts measured when they were set (M4F 561.4, M3 816.5, M0 2037.3) plus 22-25 %: a
 // regression of that size (a CRC gone bitwise, a double helper on the frame path) fails here.
 struct CanBudget {
   const char* mcu;
