@@ -3,7 +3,8 @@
 // from a CAN controller's receive mailbox), routes it by identifier to one of two
 // qsmf::hal::Channel objects (encoder in velocity mode, ultrasonic), and "transmits" every output
 // frame a channel publishes. The loop is then run again without the channels, so that the
-// difference is the channels' cost per frame (decode + codec + filter + encode).
+// difference is the channels' cost per frame (decode + codec + filter + encode); then each
+// channel alone, on a copy taken before the first loop, for its own cost per frame.
 //
 // Output over semihosting:
 //   stdout            the report, one "QSMF-CAN..." line per fact (tests/boards parses it)

@@ -115,6 +115,9 @@ def encoder_stream(n=2000):
         s.expected["none"] += 1
         if k in repeat_after:
             s.repeat_last()
+    counts = [int.from_bytes(bytes(f[1][:4]), "little") for f in s.frames]
+    assert any(a > 0xF0000000 and b < 0x10000000 for a, b in zip(counts, counts[1:])), \
+        "the encoder count must wrap across 0xFFFFFFFF"
     # Velocity mode: the first accepted frame only primes the difference, every later one publishes.
     s.frames_out = s.expected["none"] - 1
     return s
