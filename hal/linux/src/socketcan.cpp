@@ -377,7 +377,7 @@ bool Bus::send(const hal::CanFrame& f) {
     if ((e == ENOBUFS || e == EAGAIN) && attempt < opt_.enobufs_retries) {
       ++c_.tx_retries;
       sleep_us(pause);
-      pause *= 2;
+      pause = pause < (1 << 20) ? pause * 2 : pause;  // capped near 1 s: no int overflow for any retry count
       continue;
     }
     if (e == ENOBUFS || e == EAGAIN) { ++c_.tx_dropped_nobufs; return false; }
