@@ -321,27 +321,8 @@ TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
   }
 }
 
-// The product image links no allocator and no exception or RTTI support (Channel's virtual
-// functions need neither). Soft-double helpers are there (the vtable keeps ChannelInterface's
-// double value()/derivative()), but the per-frame path never calls them: the outputs above were
-// produced by it, and tests/hal/freestanding checks its undefined symbols.
-TEST(CanFirmware, NoHeapNoExceptionsNoRtti) {
-  for (const char* mcu : mcus) {
-    std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_NM) + " " + image(mcu)));
-    std::string line;
-    size_t n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      const std::string name = line.substr(line.find_last_of(' ') + 1);
-      for (const char* bad : {"malloc", "free", "calloc", "realloc", "_sbrk", "__cxa_throw",
-                              "__cxa_allocate_exception", "__gxx_personality_v0"})
-        EXPECT_NE(name, bad) << mcu;
-      for (const char* prefix : {"_Znw", "_Zna", "_Zdl", "_Zda", "_ZTI", "__aeabi_unwind_cpp_pr"})
-        EXPECT_NE(name.rfind(prefix, 0), 0u) << mcu << " links " << name;
-    }
-    EXPECT_GT(n, 10u) << mcu << ": nm listed almost nothing";
-  }
-}
+// The image's symbols (no heap, exceptions, RTTI or soft double) are checked with the other
+// product images: test_firmware.cpp, Firmware.NoHeapNoExceptionsNoSoftDouble.
 
 TEST(CanFirmware, StackStaysWithinItsReservation) {
   for (const char* mcu : mcus) {

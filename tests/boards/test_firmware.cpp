@@ -192,8 +192,9 @@ std::vector<std::string> symbols(const std::string& elf) {
 
 bool starts(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
 
-// nm of every image: no allocator, no exception or RTTI support, and no double-precision
-// helper (coefficients are computed at compile time); the fixed-point images use no float at all.
+// nm of every product image (scenario, one-channel, CAN node): no allocator, no exception or RTTI
+// support, and no double-precision helper (coefficients and the CAN channels' scales are computed
+// at compile time); the fixed-point images use no float at all.
 TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
   const std::vector<std::string> heap = {"malloc", "free", "calloc", "realloc", "_malloc_r",
                                          "_free_r", "_sbrk", "_sbrk_r", "sbrk", "end"};
@@ -201,7 +202,7 @@ TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
                                        "__gxx_personality_v0", "__aeabi_unwind_cpp_pr0",
                                        "__aeabi_unwind_cpp_pr1", "__aeabi_unwind_cpp_pr2"};
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    for (const char* kind : {"", "min-"}) {
+    for (const char* kind : {"", "min-", "can-"}) {
       const std::string elf = image(mcu, kind);
       const auto names = symbols(elf);
       EXPECT_GT(names.size(), 10u) << elf << ": nm listed almost nothing";

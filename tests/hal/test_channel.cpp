@@ -263,7 +263,7 @@ TEST(Channel, UsableThroughTheInterface) {
       }
   EXPECT_EQ(published, 2);
   EXPECT_EQ(chans[1]->output_kind(), OutputKind::ultrasonic);
-  EXPECT_NEAR(chans[1]->value(), 343.42 * 3000 * 5e-5, 1.0 / 65536);
+  EXPECT_NEAR(u.value(), 343.42 * 3000 * 5e-5, 1.0 / 65536);
 }
 
 }  // namespace

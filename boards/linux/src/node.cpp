@@ -12,6 +12,8 @@ struct ChannelHolder {
   virtual ~ChannelHolder() = default;
   virtual hal::ChannelInterface& get() = 0;
   virtual const char* setup_error() const = 0;
+  virtual double value() const = 0;  // the concrete Channel's (not virtual in hal: see channel.hpp)
+  virtual double derivative() const = 0;
 };
 
 namespace {
@@ -21,6 +23,8 @@ template <class C> struct HolderOf final : ChannelHolder {
   explicit HolderOf(const typename C::Config& c) : ch(c) {}
   hal::ChannelInterface& get() override { return ch; }
   const char* setup_error() const override { return ch.setup_error(); }
+  double value() const override { return ch.value(); }
+  double derivative() const override { return ch.derivative(); }
 };
 
 hal::TimeSource time_of(const ChannelConfig& c) {
@@ -280,8 +284,8 @@ std::string Node::summary() const {
     appendf(s, "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, out %u, value %.6g, derivative %.6g\n",
             cfg_.channels[i].name.c_str(), format_frame_id(ch_[i].input).c_str(),
             format_frame_id(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
-            k.decode.rejected_total(), k.decode.lost, k.frames_out, ch_[i].ch->value(),
-            ch_[i].ch->derivative());
+            k.decode.rejected_total(), k.decode.lost, k.frames_out, owners_[i]->value(),
+            owners_[i]->derivative());
   }
   return s;
 }

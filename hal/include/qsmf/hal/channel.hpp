@@ -63,8 +63,10 @@ class ChannelInterface {
   virtual FrameId output_id() const = 0;
   virtual OutputKind output_kind() const = 0;
   virtual ChannelCounters counters() const = 0;
-  virtual double value() const = 0;       // filtered value, in the codec's unit (deg, rad, cm)
-  virtual double derivative() const = 0;  // filtered derivative, unit/s
+  // No virtual value()/derivative() in double here: a vtable entry is linked whether or not it
+  // is called, and would pull kilobytes of soft-double helpers into every firmware image that
+  // holds a Channel. Channel<Codec> has them (non-virtual); the Linux node reaches them through
+  // its own holder.
 
  protected:
   ChannelInterface() = default;
@@ -197,8 +199,9 @@ template <class Codec> class Channel final : public ChannelInterface {
     c.decode = decoder_.counters();
     return c;
   }
-  double value() const override { return double(Scale<value_type>::to_real(filter_.value())); }
-  double derivative() const override { return double(Scale<value_type>::to_real(filter_.derivative())); }
+  // The filtered value in the codec's unit (deg, rad, cm) and its derivative (unit/s).
+  double value() const { return double(Scale<value_type>::to_real(filter_.value())); }
+  double derivative() const { return double(Scale<value_type>::to_real(filter_.derivative())); }
 
   constexpr const filter_type& filter() const { return filter_; }
   constexpr const Codec& codec() const { return codec_; }
