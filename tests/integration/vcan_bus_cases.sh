@@ -114,7 +114,7 @@ case $case_name in
     kill -0 "$node_pid" 2>/dev/null && echo 1 >alive-after-delete || echo 0 >alive-after-delete
     log "re-create $IF"
     ip link add dev "$IF" type vcan && ip link set up "$IF"
-    sleep 0.5  # the node looks for the interface every 100 ms
+    sleep 0.5  # the node looks for the interface every 20 ms
     start_candump candump2.log
     canplayer -I chunk2.log
     wait_quiet candump2.log

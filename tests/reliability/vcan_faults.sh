@@ -49,7 +49,8 @@ stop_stream() {
   touch "$work/stop"
   wait "$stream_pid" || die "the stream sender failed: $(cat stream.err)"
 }
-drained() { "$tool" quiet "$IF" --ids 201,210 --quiet-ms 1000 --max-s 120 >/dev/null || die "the node did not drain"; }
+# The node has read everything queued: its own status frames say so (see the tool's "settled").
+drained() { "$tool" settled "$IF" --status-id 700 --max-s 120 >/dev/null || die "the node did not drain"; }
 # The node publishes again: 50 output frames within 10 s of the fault ending.
 recovered() { timeout 10 candump -n 50 "$IF,201:7FF,210:7FF" >/dev/null 2>&1; }
 alive() { kill -0 "$node_pid" 2>/dev/null; }
@@ -224,5 +225,8 @@ ROWS
     echo "FIGURES case=soak frames=$sent lost=$lost rx_overflow=$ovfl seconds=$((ms / 1000)) frames_per_s=$((sent * 1000 / (ms > 0 ? ms : 1))) rss_start_kb=$rss1 rss_max_kb=$max_rss rss_end_kb=$rss2 fd_start=$fd1 fd_end=$fd2" ;;
   *) die "unknown case $case_name" ;;
 esac
+if (( fails > 0 )); then  # every counter, for the reader of a failed run's log
+  for f in node.stats stream.stats; do [[ -f $f ]] && { echo "--- $f"; tr '\n' ' ' <"$f"; echo; }; done
+fi
 echo "faults[$case_name]: $fails failure(s)"
 (( fails == 0 ))
