@@ -202,6 +202,31 @@ TEST(SocketCan, WakeFromASignalHandlerEndsAnEndlessWaitAndStaysSet) {
   g_bus = nullptr;
 }
 
+// After wake(), receive() only says shutdown, but what the kernel already queued can still be read,
+// in order, without waiting; an own-output frame among them is still dropped and counted.
+TEST(SocketCan, QueuedFramesAreReadAfterShutdownWithoutWaiting) {
+  sc::Options o;
+  o.own_outputs = {{0x201, false}};
+  o.consume = {{0x100, false}, {0x201, false}};
+  auto bus = open_bus(o);
+  Peer p;
+  for (uint8_t k = 0; k < 5; ++k) ASSERT_TRUE(p.send(0x100, 8, uint8_t(0x10 * k)));
+  ASSERT_TRUE(p.send(0x201, 8));
+  ASSERT_TRUE(p.send(0x100, 8, 0x50));
+  bus->wake();
+  sc::Received r;
+  EXPECT_EQ(bus->receive(r, 1000), sc::Wait::shutdown);
+  for (uint8_t k = 0; k < 6; ++k) {
+    ASSERT_EQ(bus->receive_queued(r), sc::Wait::frame) << "frame " << int(k);
+    EXPECT_EQ(r.frame.id, 0x100u);
+    EXPECT_EQ(r.frame.data[0], uint8_t(0x10 * k)) << "in order";
+  }
+  EXPECT_EQ(bus->receive_queued(r), sc::Wait::timeout);  // dry (and never waits: it would hang)
+  EXPECT_EQ(bus->counters().rx_frames, 6u);
+  EXPECT_EQ(bus->counters().rx_own, 1u);
+  EXPECT_EQ(bus->receive(r, 0), sc::Wait::shutdown);  // still sticky
+}
+
 TEST(SocketCan, EintrDoesNotEndTheWaitEarly) {
   auto bus = open_bus();
   arm_timer(noop_handler, 50);

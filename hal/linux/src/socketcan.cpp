@@ -235,14 +235,23 @@ void Bus::wake() {
   [[maybe_unused]] const ssize_t n = ::write(efd_, &one, sizeof one);
 }
 
-Wait Bus::receive(Received& out, int timeout_ms) {
+Wait Bus::receive(Received& out, int timeout_ms) { return read_frame(out, timeout_ms, false); }
+
+Wait Bus::receive_queued(Received& out) { return read_frame(out, 0, true); }
+
+Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
   // Fast path first: when frames are queued, read one without poll() or a clock read (each is a
   // system call, and under user-mode Linux every system call is a ptrace round trip). Only an
   // empty queue costs the clock and the poll.
   bool try_read = fd_ >= 0 && state_ == LinkState::up;
   int64_t deadline = INT64_MIN;  // computed when first needed
   for (;;) {
-    if (stop_.load(std::memory_order_relaxed)) return Wait::shutdown;
+    if (queued_only) {
+      if (fd_ < 0) return Wait::timeout;
+      try_read = true;
+    } else if (stop_.load(std::memory_order_relaxed)) {
+      return Wait::shutdown;
+    }
     if (!try_read) {
       if (state_ != LinkState::up) poll_link();
       const int64_t now = monotonic_ns();
@@ -281,8 +290,13 @@ Wait Bus::receive(Received& out, int timeout_ms) {
     const ssize_t got = recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (got < 0) {
       const int e = errno;
+      if (e == EAGAIN && queued_only) return Wait::timeout;  // the queue is dry
       if (e == EAGAIN || e == EINTR) continue;  // nothing queued: poll
-      if (e == ENETDOWN) { set_state(LinkState::down, e); continue; }
+      if (e == ENETDOWN) {
+        set_state(LinkState::down, e);
+        if (queued_only) return Wait::timeout;
+        continue;
+      }
       if (e == ENODEV) {
         close_socket();
         set_state(LinkState::gone, e);

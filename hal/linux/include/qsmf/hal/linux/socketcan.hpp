@@ -12,6 +12,7 @@
 //     32-bit drop counter, turned into a 64-bit count of deltas).
 //   - poll with a timeout on the socket and an eventfd: wake() (async-signal-safe) ends receive()
 //     with Wait::shutdown, and keeps doing so; EINTR restarts the wait with the time left.
+//     receive_queued() then reads what is still queued, without waiting.
 //   - send: ENOBUFS/EAGAIN are back-pressure: bounded retries with a growing pause, then the
 //     frame is dropped and counted.
 //   - ENETDOWN: the link went down; the socket stays bound and frames flow again when the link
@@ -106,6 +107,10 @@ class Bus {
 
   // Waits up to timeout_ms (< 0: forever) for the next frame.
   Wait receive(Received& out, int timeout_ms);
+  // After a shutdown: one frame already in the socket's queue (Wait::frame), or Wait::timeout
+  // when it is empty; never waits, and ignores wake(). A node reads its queue dry before it
+  // exits, so that frames the kernel has accepted are counted, not lost unseen.
+  Wait receive_queued(Received& out);
   // Writes one frame. false: it was dropped (counted by reason in counters()).
   bool send(const hal::CanFrame& f);
   // Async-signal-safe: makes the current and every later receive() return Wait::shutdown.
@@ -118,6 +123,7 @@ class Bus {
 
  private:
   explicit Bus(const Options& opt);
+  Wait read_frame(Received& out, int timeout_ms, bool queued_only);
   bool open_socket(std::string* error);  // creates, configures, binds fd_
   void close_socket();
   void set_state(LinkState s, int err);
