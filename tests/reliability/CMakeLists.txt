@@ -15,7 +15,7 @@ gtest_discover_tests(qsmf-reliability-tables TEST_PREFIX "reliability." PROPERTI
 add_executable(qsmf-fault-tool tools/fault_tool.cpp)
 target_link_libraries(qsmf-fault-tool PRIVATE qsmf::warnings)
 set(QSMF_FAULTS_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
-foreach(case downup delete errors flood sigstop badconfig soak)
+foreach(case downup delete errors flood sigstop stopdrain badconfig soak)
   qsmf_add_vcan_test(NAME vcan_fault_${case} TIMEOUT 180
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_faults.sh ${case} ${QSMF_FAULTS_WORK}/${case}
             $<TARGET_FILE:qsmf-node> $<TARGET_FILE:qsmf-fault-tool>

@@ -9,7 +9,7 @@
 #   sent = in + rx_overflow                        (where the kernel dropped them: SIGSTOP, flood)
 # Only bash, awk, can-utils, iproute2 and the two binaries run here (no Python inside UML).
 #   vcan_faults.sh CASE WORK NODE TOOL CONFIG
-# Cases: downup delete errors flood sigstop badconfig soak (soak: SOAK_FRAMES, SOAK_RATE).
+# Cases: downup delete errors flood sigstop stopdrain badconfig soak (soak: SOAK_FRAMES, SOAK_RATE).
 set -u
 case_name=$1 work=$2 node=$3 tool=$4 config=$5
 IF=vcan0
@@ -153,6 +153,23 @@ case $case_name in
     finish overflow
     check "$(stat node.stats rx_overflow) > 0" "the receive-queue overflow was counted (SO_RXQ_OVFL $(stat node.stats rx_overflow))"
     check "$(stat node.stats lost) > 0" "and seen as alive-counter gaps ($(stat node.stats lost), modulo 256 per channel)" ;;
+  stopdrain)
+    # SIGTERM while frames wait in the node's queue: they are read and counted before it exits.
+    # The node is stopped while they are sent, so all of them are still queued when SIGTERM and
+    # SIGCONT arrive together.
+    start_node node --rcvbuf 16777216
+    kill -STOP "$node_pid"
+    "$tool" stream "$IF" --rate 0 --count 500 >stream.stats 2>stream.err || die "the stream sender failed: $(cat stream.err)"
+    kill -TERM "$node_pid"
+    kill -CONT "$node_pid"
+    wait "$node_pid"
+    rc=$? sent=$(stat stream.stats sent) in=$(stat node.stats in) drained=$(stat node.stats drained_at_stop)
+    check "rc == 0" "qsmf-node exits 0 after SIGTERM (rc $rc)"
+    check "sent == 500 && in == sent" "all $sent frames sent while it was stopped were read: in $in"
+    check "drained > 0 && drained <= in" "$drained of them after the stop request (drained_at_stop)"
+    check "$(stat node.stats balanced) == 1 && $(stat node.stats rx_overflow) == 0" \
+      "in $in = filtered $(stat node.stats filtered) + primed $(stat node.stats primed) + held $(stat node.stats held) + rejected $(stat node.stats rejected), no kernel drops"
+    echo "FIGURES case=stopdrain sent=$sent in=$in drained_at_stop=$drained" ;;
   badconfig)
     # Each bad config: exit status 1, a message naming file:line and the key, nothing bound.
     n=0

@@ -35,7 +35,8 @@ the filtered value and derivative (qsmf wire protocol, hal/PROTOCOL.md, hal/qsmf
 Live (default): reads the channels' input identifiers from a SocketCAN interface (kernel filters,
 error frames, SO_TIMESTAMPNS, SO_RXQ_OVFL), publishes output frames and a periodic node status
 frame, and survives the link going down and the interface being deleted and re-created.
-SIGINT or SIGTERM stop it; it then prints its counters:
+SIGINT or SIGTERM stop it; it reads the frames already queued for it (bounded), then prints
+its counters:
   frames in = filtered + primed + held + rejected (by reason)
 plus lost frames (alive-counter gaps), kernel drops and bus errors.
 
@@ -268,13 +269,25 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
     }
     if (now >= dl) node.on_tick(now, sink);
   }
+  // Stopped by a signal: the frames the kernel already queued for us are read and filtered, not
+  // dropped unseen (they would be in no counter). Bounded, in case the bus keeps them coming.
+  uint64_t drained = 0;
+  if (rc == 0) {
+    constexpr uint64_t max_drain = 1u << 20;  // more than any receive buffer holds
+    while (drained < max_drain && bus->receive_queued(rx) == sc::Wait::frame) {
+      node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), sink);
+      ++drained;
+    }
+    ext.rx_overflow = bus->counters().rx_overflow;
+    ext.tx_dropped = bus->counters().tx_dropped();
+  }
   g_bus = nullptr;
   if (log) log_file.flush();
   const double secs = double(realtime_ns() - t0) * 1e-9;
   if (!a.quiet) {
     const char* why = g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : "an error";
-    fprintf(stderr, "qsmf-node: stopped by %s after %.3f s on %s\n%s", why, secs, iface.c_str(),
-            node.summary().c_str());
+    fprintf(stderr, "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
+            why, secs, iface.c_str(), (unsigned long long)drained, node.summary().c_str());
     const sc::Counters& c = bus->counters();
     fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
     for (int b = 0; b < sc::error_class_count; ++b)
@@ -283,7 +296,8 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
             (unsigned long long)c.link_down, (unsigned long long)c.link_up, (unsigned long long)c.gone,
             (unsigned long long)c.reopened, (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
   }
-  if (!write_stats(a.stats, node.stats() + bus_stats(*bus))) rc = 1;
+  if (!write_stats(a.stats, node.stats() + bus_stats(*bus) + "drained_at_stop " + std::to_string(drained) + "\n"))
+    rc = 1;
   return rc;
 }
 
