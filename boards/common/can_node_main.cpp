@@ -15,7 +15,9 @@
 #include <stdint.h>
 
 #include "board.hpp"
+#include "can_channels.hpp"
 #include "can_frames.hpp"
+#include "fnv.hpp"
 #include "qsmf/hal/channel.hpp"
 #include "semihosting.hpp"
 #include "stack_paint.hpp"
@@ -28,6 +30,7 @@ namespace qh = qsmf::hal;
 namespace cf = qsmf_can_frames;
 namespace sh = qsmf_board::semihosting;
 namespace st = qsmf_board::systick;
+using qsmf_board::Fnv;
 using qsmf_board::Line;
 constexpr auto& board = qsmf_board::this_board;
 
@@ -38,37 +41,18 @@ constexpr const char* policy_name = "q16_16";
 using V = float;
 constexpr const char* policy_name = "float";
 #endif
-using EncoderChannel = qh::Channel<qh::EncoderCodec<V>>;
-using UltrasonicChannel = qh::Channel<qh::UltrasonicCodec<V>>;
+using EncoderChannel = qsmf_board::EncoderChannel<V>;
+using UltrasonicChannel = qsmf_board::UltrasonicChannel<V>;
+using qsmf_board::encoder_config;
+using qsmf_board::ultrasonic_config;
 
-// The configuration the generator wrote (tests/boards builds its host Channels the same way).
-constexpr EncoderChannel::Config encoder_config() {
-  EncoderChannel::Config c;
-  c.decoder.id = qh::FrameId{cf::encoder_id, false};
-  c.codec.counts_per_rev = cf::encoder_cpr;
-  c.codec.mode = qh::EncoderMode::velocity;
-  c.codec.T = cf::encoder_T;
-  c.params = qsmf::Params<double>{cf::encoder_F, cf::encoder_alpha, cf::encoder_T};
-  return c;
-}
-constexpr UltrasonicChannel::Config ultrasonic_config() {
-  UltrasonicChannel::Config c;
-  c.decoder.id = qh::FrameId{cf::ultrasonic_id, false};
-  c.decoder.max_echo_us = uint16_t(cf::ultrasonic_max_echo_us);
-  c.codec.temperature_c = cf::ultrasonic_temperature_c;
-  c.codec.max_range_cm = cf::ultrasonic_max_range_cm;
-  c.codec.no_echo = qh::NoEcho::max_range;
-  c.codec.T = cf::ultrasonic_T;
-  c.params = qsmf::Params<double>{cf::ultrasonic_F, cf::ultrasonic_alpha, cf::ultrasonic_T};
-  return c;
-}
-static_assert(EncoderChannel{encoder_config()}.ok(), "the encoder channel's setup fails");
-static_assert(UltrasonicChannel{ultrasonic_config()}.ok(), "the ultrasonic channel's setup fails");
+static_assert(EncoderChannel{encoder_config<V>()}.ok(), "the encoder channel's setup fails");
+static_assert(UltrasonicChannel{ultrasonic_config<V>()}.ok(), "the ultrasonic channel's setup fails");
 
 // constinit: the setup (scales and coefficients, in double) runs in the compiler; the target
 // only ever runs the per-frame path.
-constinit EncoderChannel encoder{encoder_config()};
-constinit UltrasonicChannel ultrasonic{ultrasonic_config()};
+constinit EncoderChannel encoder{encoder_config<V>()};
+constinit UltrasonicChannel ultrasonic{ultrasonic_config<V>()};
 constexpr uint32_t n_channels = 2;
 qh::ChannelInterface* const channels[n_channels] = {&encoder, &ultrasonic};
 constexpr const char* channel_names[n_channels] = {"encoder", "ultrasonic"};
@@ -87,14 +71,6 @@ class Mailbox {
 
  private:
   uint32_t k_ = 0;
-};
-
-// FNV-1a over the little-endian bytes of 32-bit words: a checksum the host recomputes.
-struct Fnv {
-  uint32_t h = 0x811C9DC5u;
-  void add(uint32_t w) {
-    for (int i = 0; i < 4; ++i) h = (h ^ ((w >> (8 * i)) & 0xFFu)) * 0x01000193u;
-  }
 };
 
 // The emulated transmit path: records buffered and written to a semihosting file (handle < 0:

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "board.hpp"
+#include "fnv.hpp"
 #include "qsmf/qsmf.hpp"
 #include "scenarios.hpp"
 #include "semihosting.hpp"
@@ -23,6 +24,7 @@
 
 namespace {
 
+using qsmf_board::Fnv;
 using qsmf_board::Line;
 namespace sh = qsmf_board::semihosting;
 namespace st = qsmf_board::systick;
@@ -101,14 +103,6 @@ class ReplaySensor {
  private:
   const Policy::Raw* p_;
   uint32_t k_ = 0;
-};
-
-// FNV-1a over the little-endian bytes of 32-bit words: a checksum the host recomputes.
-struct Fnv {
-  uint32_t h = 0x811C9DC5u;
-  void add(uint32_t w) {
-    for (int i = 0; i < 4; ++i) h = (h ^ ((w >> (8 * i)) & 0xFFu)) * 0x01000193u;
-  }
 };
 
 // Buffers records and writes them to a semihosting file (handle < 0: discard, for the empty loop).

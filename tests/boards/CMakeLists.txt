@@ -105,7 +105,8 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py
   COMMENT "Generating the CAN frame tables for the CAN firmware tests")
 add_executable(qsmf_boards_can_tests test_can_firmware.cpp ${_gen}/can_frames.hpp)
-target_include_directories(qsmf_boards_can_tests PRIVATE ${_gen} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(qsmf_boards_can_tests PRIVATE ${_gen} ${PROJECT_SOURCE_DIR}/boards/common
+  ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qsmf_boards_can_tests PRIVATE qsmf::hal qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_boards_can_tests PRIVATE
   QSMF_BOARDS_RUN_DIR="${_run_dir}" QSMF_FIRMWARE_ROOT="${QSMF_FIRMWARE_ROOT}"

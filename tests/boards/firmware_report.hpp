@@ -3,12 +3,15 @@
 // core): report.txt (QSMF-... lines of key=value pairs), qsmf-out.bin and qsmf-counts.bin.
 #include <stdint.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "fnv.hpp"
 
 namespace qsmf_test {
 
@@ -83,11 +86,27 @@ inline std::string capture(const std::string& cmd) {
   return out;
 }
 
-struct Fnv {
-  uint32_t h = 0x811C9DC5u;
-  void add(uint32_t w) {
-    for (int i = 0; i < 4; ++i) h = (h ^ ((w >> (8 * i)) & 0xFFu)) * 0x01000193u;
-  }
+// An image's sections (`size -A`): .text counts the code's unwind and init tables too.
+struct Sizes {
+  uint64_t text = 0, data = 0, bss = 0, stack = 0;
 };
+inline Sizes image_sizes(const std::string& size_tool, const std::string& elf) {
+  std::istringstream in(capture(size_tool + " -A " + elf));
+  Sizes s;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string sec;
+    uint64_t n = 0;
+    if (!(row >> sec >> n)) continue;
+    if (sec == ".text" || sec == ".ARM.exidx" || sec == ".init_array") s.text += n;
+    if (sec == ".data") s.data += n;
+    if (sec == ".bss") s.bss += n;
+    if (sec == ".stack") s.stack += n;
+  }
+  return s;
+}
+
+using Fnv = qsmf_board::Fnv;  // the firmware's checksum (boards/common/fnv.hpp), recomputed here
 
 }  // namespace qsmf_test

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "can_channels.hpp"
 #include "can_frames.hpp"
 #include "firmware_report.hpp"
 #include "qsmf/hal/channel.hpp"
@@ -40,27 +41,8 @@ std::string hex(uint32_t v) {
   return b;
 }
 
-// The same configuration as the firmware's (both from the generated constants).
-template <class V> typename qh::Channel<qh::EncoderCodec<V>>::Config encoder_config() {
-  typename qh::Channel<qh::EncoderCodec<V>>::Config c;
-  c.decoder.id = qh::FrameId{cf::encoder_id, false};
-  c.codec.counts_per_rev = cf::encoder_cpr;
-  c.codec.mode = qh::EncoderMode::velocity;
-  c.codec.T = cf::encoder_T;
-  c.params = qsmf::Params<double>{cf::encoder_F, cf::encoder_alpha, cf::encoder_T};
-  return c;
-}
-template <class V> typename qh::Channel<qh::UltrasonicCodec<V>>::Config ultrasonic_config() {
-  typename qh::Channel<qh::UltrasonicCodec<V>>::Config c;
-  c.decoder.id = qh::FrameId{cf::ultrasonic_id, false};
-  c.decoder.max_echo_us = uint16_t(cf::ultrasonic_max_echo_us);
-  c.codec.temperature_c = cf::ultrasonic_temperature_c;
-  c.codec.max_range_cm = cf::ultrasonic_max_range_cm;
-  c.codec.no_echo = qh::NoEcho::max_range;
-  c.codec.T = cf::ultrasonic_T;
-  c.params = qsmf::Params<double>{cf::ultrasonic_F, cf::ultrasonic_alpha, cf::ultrasonic_T};
-  return c;
-}
+using qsmf_board::encoder_config;  // the firmware's own configuration (can_channels.hpp)
+using qsmf_board::ultrasonic_config;
 
 // One transmitted frame as the firmware writes it: id, dlc, data bytes 0..3, 4..7 (LE words).
 using Record = std::array<uint32_t, 4>;
@@ -243,26 +225,6 @@ TEST(CanFirmware, OutputFramesDecodeForAConsumerWithTheFaultsFlagged) {
   }
 }
 
-struct Sizes {
-  uint64_t text = 0, data = 0, bss = 0, stack = 0;
-};
-Sizes sizes(const std::string& elf) {
-  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_SIZE) + " -A " + elf));
-  Sizes s;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string sec;
-    uint64_t n = 0;
-    if (!(row >> sec >> n)) continue;
-    if (sec == ".text" || sec == ".ARM.exidx" || sec == ".init_array") s.text += n;
-    if (sec == ".data") s.data += n;
-    if (sec == ".bss") s.bss += n;
-    if (sec == ".stack") s.stack += n;
-  }
-  return s;
-}
-
 // (d) Instructions per routed frame (decode + codec + filter + encode, the loop without the
 // channels subtracted) under -icount shift=0, deterministic; also each channel alone (a second
 // run on fresh copies, which must give the same outputs); and the image's sections. The budgets
@@ -296,7 +258,7 @@ TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
   for (const CanBudget& b : can_budgets) {
     const Report rep = qsmf_test::read_report(run_dir(b.mcu) + "/report.txt");
     const double ipf = std::stod(rep.get("QSMF-CAN-LOOP", "instructions_per_frame"));
-    const Sizes s = sizes(image(b.mcu));
+    const qsmf_test::Sizes s = qsmf_test::image_sizes(QSMF_ARM_SIZE, image(b.mcu));
     const uint64_t table = rep.num("QSMF-CAN", "table_bytes");
     EXPECT_GT(ipf, 50.0) << b.mcu << ": the channels cannot cost almost nothing";
     EXPECT_LE(ipf, b.instructions_per_frame) << b.mcu << " (" << rep.get("QSMF-CAN", "policy")

@@ -237,32 +237,12 @@ TEST(Firmware, M4fImageHasNoFusedMultiplyAdd) {
     EXPECT_EQ(dis.find(op), std::string::npos) << op << " in the M4F image";
 }
 
-struct Sizes {
-  uint64_t text = 0, data = 0, bss = 0, stack = 0;
-};
-Sizes sizes(const std::string& elf) {
-  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_SIZE) + " -A " + elf));
-  Sizes s;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string sec;
-    uint64_t n = 0;
-    if (!(row >> sec >> n)) continue;
-    if (sec == ".text" || sec == ".ARM.exidx" || sec == ".init_array") s.text += n;
-    if (sec == ".data") s.data += n;
-    if (sec == ".bss") s.bss += n;
-    if (sec == ".stack") s.stack += n;
-  }
-  return s;
-}
-
 // The one-channel firmware: flash = .text + .data (its initial values), RAM = .data + .bss (the
 // stack reservation is reported apart). Loose ceilings: a library dragged in by accident (printf,
 // soft double) costs kilobytes and fails here.
 TEST(Firmware, OneChannelImageSizes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    const Sizes s = sizes(image(mcu, "min-"));
+    const qsmf_test::Sizes s = qsmf_test::image_sizes(QSMF_ARM_SIZE, image(mcu, "min-"));
     std::cout << mcu << " one-channel firmware: .text " << s.text << " .data " << s.data
               << " .bss " << s.bss << " (flash " << s.text + s.data << ", RAM "
               << s.data + s.bss << " + stack " << s.stack << ")\n";
