@@ -90,31 +90,35 @@ class Stream:
         self.frames.append(self.frames[-1])
         self.expected["repeated"] += 1
 
+    def sample(self, k, payload, faults, outcome="none"):
+        """Frame k of the stream with the faults planted on it (dropped: never sent, counted lost;
+        bad_crc / wrong_len: a corrupted copy first; repeat_after: the frame sent twice); the
+        good frame itself must decode to outcome."""
+        if k in faults["dropped"]:
+            self.lost += 1
+            return
+        if k in faults["bad_crc"]:
+            self.bad_crc(payload)
+        if k in faults["wrong_len"]:
+            self.wrong_length(payload, faults["wrong_len"][k])
+        self.good(payload)
+        self.expected[outcome] += 1
+        if k in faults["repeat_after"]:
+            self.repeat_last()
+
 
 def encoder_stream(n=2000):
     s = Stream(ENCODER_ID, 8)
     glitch = {150: 40, 480: -40, 990: 40, 1520: -35, 1900: 30}  # counts, this frame only
-    dropped = {400} | {700, 701, 702} | set(range(1300, 1305))  # gaps of 1, 3 and 5 frames
-    bad_crc = {101, 555, 1207, 1800}
-    wrong_len = {333: 7, 1444: 6}
-    repeat_after = {250, 900, 1650}
+    faults = {"dropped": {400} | {700, 701, 702} | set(range(1300, 1305)),  # gaps of 1, 3, 5
+              "bad_crc": {101, 555, 1207, 1800}, "wrong_len": {333: 7, 1444: 6},
+              "repeat_after": {250, 900, 1650}}
     start = 0xFFFFFFFF - 3000  # wraps to 0 after about 250 frames
     pos = 0.0
     for k in range(n):
         pos += 12.0 + 9.0 * math.sin(2.0 * math.pi * k / 700.0)
         count = (start + int(round(pos)) + glitch.get(k, 0)) & 0xFFFFFFFF
-        payload = le(count, 4) + le((k * 1000) & 0xFFFF, 2) + [k & 0xFF]
-        if k in dropped:
-            s.lost += 1
-            continue
-        if k in bad_crc:
-            s.bad_crc(payload)
-        if k in wrong_len:
-            s.wrong_length(payload, wrong_len[k])
-        s.good(payload)
-        s.expected["none"] += 1
-        if k in repeat_after:
-            s.repeat_last()
+        s.sample(k, le(count, 4) + le((k * 1000) & 0xFFFF, 2) + [k & 0xFF], faults)
     counts = [int.from_bytes(bytes(f[1][:4]), "little") for f in s.frames]
     assert any(a > 0xF0000000 and b < 0x10000000 for a, b in zip(counts, counts[1:])), \
         "the encoder count must wrap across 0xFFFFFFFF"
@@ -129,25 +133,13 @@ def ultrasonic_stream(n=220):
     us_per_cm = 1.0 / (c * 5e-5)  # round trip: d[cm] = c * t[us] * 5e-5
     no_echo = {30, 77, 78, 150, 199}
     too_far = {90: 60001, 170: 65000}  # authentic frames (good CRC) with an implausible echo
-    dropped = {60} | {140, 141}
-    bad_crc = {45, 180}
-    wrong_len = {110: 8, 205: 5}
-    repeat_after = {20, 125}
+    faults = {"dropped": {60} | {140, 141}, "bad_crc": {45, 180}, "wrong_len": {110: 8, 205: 5},
+              "repeat_after": {20, 125}}
     for k in range(n):
         d_cm = 45.0 + 12.0 * math.sin(2.0 * math.pi * k / 150.0)
         echo = NO_ECHO if k in no_echo else too_far.get(k, int(round(d_cm * us_per_cm)))
-        payload = le(echo, 2) + le((k * 10000) & 0xFFFF, 2) + [k & 0xFF]
-        if k in dropped:
-            s.lost += 1
-            continue
-        if k in bad_crc:
-            s.bad_crc(payload)
-        if k in wrong_len:
-            s.wrong_length(payload, wrong_len[k])
-        s.good(payload)
-        s.expected["out_of_range" if k in too_far else "none"] += 1
-        if k in repeat_after:
-            s.repeat_last()
+        s.sample(k, le(echo, 2) + le((k * 10000) & 0xFFFF, 2) + [k & 0xFF], faults,
+                 "out_of_range" if k in too_far else "none")
     # Every accepted frame gives a sample (no echo records the maximum range): one output each.
     s.frames_out = s.expected["none"]
     return s
