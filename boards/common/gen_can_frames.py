@@ -65,8 +65,8 @@ CONFIG = {
 class Stream:
     """One sensor's frames with its planted faults and the decoder outcome each one must get."""
 
-    def __init__(self, can_id, length):
-        self.can_id, self.length = can_id, length
+    def __init__(self, can_id):
+        self.can_id = can_id
         self.frames = []  # (id, payload bytes)
         self.expected = {r: 0 for r in REASONS}
         self.lost = 0
@@ -108,7 +108,7 @@ class Stream:
 
 
 def encoder_stream(n=2000):
-    s = Stream(ENCODER_ID, 8)
+    s = Stream(ENCODER_ID)
     glitch = {150: 40, 480: -40, 990: 40, 1520: -35, 1900: 30}  # counts, this frame only
     faults = {"dropped": {400} | {700, 701, 702} | set(range(1300, 1305)),  # gaps of 1, 3, 5
               "bad_crc": {101, 555, 1207, 1800}, "wrong_len": {333: 7, 1444: 6},
@@ -128,7 +128,7 @@ def encoder_stream(n=2000):
 
 
 def ultrasonic_stream(n=220):
-    s = Stream(ULTRASONIC_ID, 6)
+    s = Stream(ULTRASONIC_ID)
     c = 331.3 + 0.606 * CONFIG["ultrasonic_temperature_c"]  # m/s
     us_per_cm = 1.0 / (c * 5e-5)  # round trip: d[cm] = c * t[us] * 5e-5
     no_echo = {30, 77, 78, 150, 199}
