@@ -25,19 +25,12 @@ set(_common ${CMAKE_CURRENT_SOURCE_DIR}/common)
 # Any host python3 will do: the generator is pure Python.
 find_program(QSMF_GEN_PYTHON NAMES python3 REQUIRED)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(
-  OUTPUT ${_gen}/scenarios.hpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
-  COMMAND ${QSMF_GEN_PYTHON} ${_common}/gen_scenarios.py ${_gen}/scenarios.hpp
-  DEPENDS ${_common}/gen_scenarios.py
-  COMMENT "Generating the firmware's scenario tables")
+include(${PROJECT_SOURCE_DIR}/cmake/generated_header.cmake)
+qsmf_generated_header(${_gen}/scenarios.hpp ${_common}/gen_scenarios.py ${QSMF_GEN_PYTHON}
+  "Generating the firmware's scenario tables")
 add_custom_target(qsmf_fw_scenarios DEPENDS ${_gen}/scenarios.hpp)
-add_custom_command(
-  OUTPUT ${_gen}/can_frames.hpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
-  COMMAND ${QSMF_GEN_PYTHON} ${_common}/gen_can_frames.py ${_gen}/can_frames.hpp
-  DEPENDS ${_common}/gen_can_frames.py
-  COMMENT "Generating the CAN-node firmware's frame tables")
+qsmf_generated_header(${_gen}/can_frames.hpp ${_common}/gen_can_frames.py ${QSMF_GEN_PYTHON}
+  "Generating the CAN-node firmware's frame tables")
 add_custom_target(qsmf_fw_can_frames DEPENDS ${_gen}/can_frames.hpp)
 
 # The flags a user's firmware builds the core with (README "Use it in your firmware").

@@ -67,12 +67,9 @@ endforeach()
 
 # The host side of the comparison: the same generated scenarios, the same core.
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(
-  OUTPUT ${_gen}/scenarios.hpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
-  COMMAND ${QSMF_PYTHON} ${PROJECT_SOURCE_DIR}/boards/common/gen_scenarios.py ${_gen}/scenarios.hpp
-  DEPENDS ${PROJECT_SOURCE_DIR}/boards/common/gen_scenarios.py
-  COMMENT "Generating the scenario tables for the firmware tests")
+include(${PROJECT_SOURCE_DIR}/cmake/generated_header.cmake)
+qsmf_generated_header(${_gen}/scenarios.hpp ${PROJECT_SOURCE_DIR}/boards/common/gen_scenarios.py
+  ${QSMF_PYTHON} "Generating the scenario tables for the firmware tests")
 add_executable(qsmf_boards_tests test_firmware.cpp ${_gen}/scenarios.hpp)
 target_include_directories(qsmf_boards_tests PRIVATE ${_gen} ${PROJECT_SOURCE_DIR}/boards/common
   ${CMAKE_CURRENT_SOURCE_DIR})
@@ -98,12 +95,8 @@ foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
   set_tests_properties(boards.${mcu}.run_can PROPERTIES
     FIXTURES_SETUP qsmf_fw_can LABELS qemu TIMEOUT 90)
 endforeach()
-add_custom_command(
-  OUTPUT ${_gen}/can_frames.hpp
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
-  COMMAND ${QSMF_PYTHON} ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py ${_gen}/can_frames.hpp
-  DEPENDS ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py
-  COMMENT "Generating the CAN frame tables for the CAN firmware tests")
+qsmf_generated_header(${_gen}/can_frames.hpp ${PROJECT_SOURCE_DIR}/boards/common/gen_can_frames.py
+  ${QSMF_PYTHON} "Generating the CAN frame tables for the CAN firmware tests")
 add_executable(qsmf_boards_can_tests test_can_firmware.cpp ${_gen}/can_frames.hpp)
 target_include_directories(qsmf_boards_can_tests PRIVATE ${_gen} ${PROJECT_SOURCE_DIR}/boards/common
   ${CMAKE_CURRENT_SOURCE_DIR})
