@@ -229,6 +229,11 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
     log = std::make_unique<LogWriter>(log_file);
   }
   qsmf::node::ExternalCounters ext;
+  // The bus's counters that the node reports in its status frames and summary.
+  auto refresh_ext = [&] {
+    ext.rx_overflow = bus->counters().rx_overflow;
+    ext.tx_dropped = bus->counters().tx_dropped();
+  };
   node.set_external(&ext);
   LiveSink sink(*bus, log.get(), iface);
   if (!a.quiet) print_start(node, iface);
@@ -250,8 +255,7 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
       timeout = ms > INT_MAX ? INT_MAX : int(ms);
     }
     const sc::Wait w = bus->receive(rx, timeout);
-    ext.rx_overflow = bus->counters().rx_overflow;
-    ext.tx_dropped = bus->counters().tx_dropped();
+    refresh_ext();
     if (w == sc::Wait::shutdown) break;
     if (w == sc::Wait::failed) {
       fprintf(stderr, "qsmf-node: %s\n", bus->last_error());
@@ -278,8 +282,7 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
       node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), sink);
       ++drained;
     }
-    ext.rx_overflow = bus->counters().rx_overflow;
-    ext.tx_dropped = bus->counters().tx_dropped();
+    refresh_ext();
   }
   g_bus = nullptr;
   if (log) log_file.flush();
