@@ -49,16 +49,14 @@ stop_stream() {
   touch "$work/stop"
   wait "$stream_pid" || die "the stream sender failed: $(cat stream.err)"
 }
-# The node has read everything queued: its own status frames say so (see the tool's "settled").
-drained() { "$tool" settled "$IF" --status-id 700 --max-s 120 >/dev/null || die "the node did not drain"; }
 # The node publishes again: 50 output frames within 10 s of the fault ending.
 recovered() { timeout 10 candump -n 50 "$IF,201:7FF,210:7FF" >/dev/null 2>&1; }
 alive() { kill -0 "$node_pid" 2>/dev/null; }
 
-# Common end of a case: stop the stream, let the node drain, stop it, check the balance.
+# Common end of a case: stop the stream, stop the node, check the balance. No wait in between:
+# on SIGTERM the node reads what is still queued for it before it exits (case stopdrain).
 finish() {  # EXPECT: "gaps" (sent = in + lost) or "overflow" (sent = in + rx_overflow)
   stop_stream
-  drained
   stop_node node
   local rc sent in filtered primed held rejected lost ovfl bal
   rc=$(cat node.rc) sent=$(stat stream.stats sent) in=$(stat node.stats in)
@@ -226,7 +224,6 @@ ROWS
       sleep 1
     done
     wait "$stream_pid" || die "the stream sender failed: $(cat stream.err)"
-    drained
     rss2=$(awk '/^VmRSS/ { print $2 }' "/proc/$node_pid/status") fd2=$(ls "/proc/$node_pid/fd" | wc -l)
     stop_node node
     sent=$(stat stream.stats sent) in=$(stat node.stats in) lost=$(stat node.stats lost) ovfl=$(stat node.stats rx_overflow)

@@ -16,13 +16,6 @@
 //       As fast as the socket takes them: garbage on the consumed identifiers (bad CRC, wrong
 //       length), frames the node's kernel filter must keep away (other identifiers, 29-bit and
 //       remote frames on the consumed numbers).
-//   qsmf-fault-tool settled IF [--status-id ID] [--max-s S]
-//       Run after the senders have stopped: returns 0 once two successive node status frames
-//       (StatusCounter frames_in, channel 0xFF, CRC checked) report the same frames_in, and
-//       prints it; 1 if that does not happen within S seconds. Equal values mean the node read
-//       nothing between them, so one of its reads found the queue empty: it has drained. (A
-//       wall-clock "no output for a second" is not proof: under a loaded host the node can be
-//       slower than that with frames still queued.)
 // Statistics files hold "key value" lines.
 #include <errno.h>
 #include <fcntl.h>
@@ -30,7 +23,6 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -119,9 +111,8 @@ struct Stats {
 
 struct Args {
   std::string ifname, stop_file, stats;
-  double rate = 2000, seconds = 2, max_s = 120;
+  double rate = 2000, seconds = 2;
   uint64_t count = 0, each = 3;
-  uint32_t status_id = 0x700;
 };
 
 // ---- stream -------------------------------------------------------------------------------
@@ -311,49 +302,10 @@ int cmd_flood(const Args& a) {
   return 0;
 }
 
-// ---- settled ------------------------------------------------------------------------------
-
-int cmd_settled(const Args& a) {
-  const int fd = open_socket(a.ifname.c_str(), false, true);
-  if (fd < 0) die(a.ifname.c_str());
-  const can_filter flt{a.status_id, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
-  if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &flt, sizeof flt) != 0) die("CAN_RAW_FILTER");
-  const int64_t deadline = now_ns() + int64_t(a.max_s * 1e9);
-  bool have = false;
-  uint32_t last = 0;
-  uint64_t bad = 0;
-  while (now_ns() < deadline) {
-    pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, 100) <= 0) continue;
-    can_frame f;
-    while (read(fd, &f, sizeof f) == ssize_t(sizeof f)) {
-      if (f.can_dlc != 8) { ++bad; continue; }
-      can_frame g = f;
-      seal(g);
-      if (g.data[7] != f.data[7]) { ++bad; continue; }
-      if (f.data[0] != 0 || f.data[1] != 0xFF) continue;  // not the node's frames_in
-      uint32_t v;
-      memcpy(&v, f.data + 2, 4);  // little-endian host (x86-64), as the wire is
-      if (have && v == last) {
-        printf("settled frames_in %u (status frames with a bad length or CRC: %llu)\n", v,
-               (unsigned long long)bad);
-        close(fd);
-        return 0;
-      }
-      have = true;
-      last = v;
-    }
-  }
-  fprintf(stderr, "qsmf-fault-tool: settled: the node's frames_in still changing (or no status frame) after %.0f s\n",
-          a.max_s);
-  close(fd);
-  return 1;
-}
-
 [[noreturn]] void usage() {
   fprintf(stderr,
-          "usage: qsmf-fault-tool stream|errors|flood|settled IFACE [--rate HZ] [--count N] [--stop-file F]\n"
-          "       [--stats FILE] [--each K] [--seconds S] [--status-id ID] [--max-s S]\n");
+          "usage: qsmf-fault-tool stream|errors|flood IFACE [--rate HZ] [--count N] [--stop-file F]\n"
+          "       [--stats FILE] [--each K] [--seconds S]\n");
   exit(2);
 }
 
@@ -374,8 +326,6 @@ int main(int argc, char** argv) {
     else if (k == "--stats") a.stats = v;
     else if (k == "--each") a.each = strtoull(v, nullptr, 10);
     else if (k == "--seconds") a.seconds = atof(v);
-    else if (k == "--max-s") a.max_s = atof(v);
-    else if (k == "--status-id") a.status_id = uint32_t(strtoul(v, nullptr, 16));
     else usage();
   }
   struct sigaction sa{};
@@ -385,6 +335,5 @@ int main(int argc, char** argv) {
   if (cmd == "stream") return cmd_stream(a);
   if (cmd == "errors") return cmd_errors(a);
   if (cmd == "flood") return cmd_flood(a);
-  if (cmd == "settled") return cmd_settled(a);
   usage();
 }
