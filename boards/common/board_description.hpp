@@ -12,14 +12,14 @@ struct Memory {
 };
 
 struct BoardDescription {
-  const char* name;          // as qemu-system-arm -M calls it
-  const char* core;          // cortex-m4f, cortex-m3, cortex-m0
-  uint32_t cpu_hz;           // core clock on the real board
-  uint32_t systick_hz;       // SysTick with CLKSOURCE = 1 (processor clock), as qemu models it
-  Memory flash;              // code (on mps2 a ZBT SSRAM standing in for flash)
+  const char* name;     // as qemu-system-arm -M calls it
+  const char* core;     // cortex-m4f, cortex-m3, cortex-m0
+  uint32_t cpu_hz;      // core clock on the real board
+  uint32_t systick_hz;  // SysTick with CLKSOURCE = 1 (processor clock), as qemu models it
+  Memory flash;         // code (on mps2 a ZBT SSRAM standing in for flash)
   Memory ram;
-  bool fpu_single;           // FPv4-SP: float in hardware, double in software
-  uint32_t stack_bytes;      // what the linker script reserves for the main stack
+  bool fpu_single;       // FPv4-SP: float in hardware, double in software
+  uint32_t stack_bytes;  // what the linker script reserves for the main stack
 };
 
 // Instructions per SysTick tick under qemu -icount shift=0 (1 instruction = 1 ns of virtual

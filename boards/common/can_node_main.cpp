@@ -47,7 +47,8 @@ using qsmf_board::encoder_config;
 using qsmf_board::ultrasonic_config;
 
 static_assert(EncoderChannel{encoder_config<V>()}.ok(), "the encoder channel's setup fails");
-static_assert(UltrasonicChannel{ultrasonic_config<V>()}.ok(), "the ultrasonic channel's setup fails");
+static_assert(UltrasonicChannel{ultrasonic_config<V>()}.ok(),
+              "the ultrasonic channel's setup fails");
 
 // constinit: the setup (scales and coefficients, in double) runs in the compiler; the target
 // only ever runs the per-frame path.
@@ -169,10 +170,16 @@ uint64_t centi_per_frame(uint32_t t_loop, uint32_t t_empty, uint32_t frames) {
 
 int main() {
   st::start();
-  Line{}.str("QSMF-CAN").ks("board", board.name).ks("core", board.core).ks("policy", policy_name)
-      .kv("frames", cf::n_frames).kv("table_bytes", uint32_t(sizeof(cf::frames)))
+  Line{}
+      .str("QSMF-CAN")
+      .ks("board", board.name)
+      .ks("core", board.core)
+      .ks("policy", policy_name)
+      .kv("frames", cf::n_frames)
+      .kv("table_bytes", uint32_t(sizeof(cf::frames)))
       .kv("sizeof_encoder_channel", uint32_t(sizeof(EncoderChannel)))
-      .kv("sizeof_ultrasonic_channel", uint32_t(sizeof(UltrasonicChannel))).emit();
+      .kv("sizeof_ultrasonic_channel", uint32_t(sizeof(UltrasonicChannel)))
+      .emit();
   const int out = sh::open_write("qsmf-can-out.bin");
   if (out < 0) fail("cannot open qsmf-can-out.bin over semihosting");
 
@@ -195,26 +202,43 @@ int main() {
   for (uint32_t i = 0; i < n_channels; ++i) {
     const qh::ChannelCounters c = channels[i]->counters();
     const qh::DecodeCounters& d = c.decode;
-    Line{}.str("QSMF-CAN-CHANNEL").ks("name", channel_names[i])
-        .kx("in_id", channels[i]->input_id().id).kx("out_id", channels[i]->output_id().id)
-        .kv("frames_in", routed.n[i]).kv("accepted", d.accepted)
+    Line{}
+        .str("QSMF-CAN-CHANNEL")
+        .ks("name", channel_names[i])
+        .kx("in_id", channels[i]->input_id().id)
+        .kx("out_id", channels[i]->output_id().id)
+        .kv("frames_in", routed.n[i])
+        .kv("accepted", d.accepted)
         .kv("wrong_id", d.rejected_by(qh::Reject::wrong_id))
         .kv("wrong_format", d.rejected_by(qh::Reject::wrong_format))
         .kv("wrong_length", d.rejected_by(qh::Reject::wrong_length))
         .kv("bad_crc", d.rejected_by(qh::Reject::bad_crc))
         .kv("repeated", d.rejected_by(qh::Reject::repeated))
-        .kv("out_of_range", d.rejected_by(qh::Reject::out_of_range)).kv("lost", d.lost).emit();
+        .kv("out_of_range", d.rejected_by(qh::Reject::out_of_range))
+        .kv("lost", d.lost)
+        .emit();
     // A second line: one Line holds 200 characters.
-    Line{}.str("QSMF-CAN-OUT").ks("name", channel_names[i]).kv("frames_out", c.frames_out)
-        .kv("filter_rejected", c.filter_rejected).kv("saturated", c.saturated)
-        .kv("stale", c.stale).kx("output_fnv", can_tx.fnv[i].h).emit();
+    Line{}
+        .str("QSMF-CAN-OUT")
+        .ks("name", channel_names[i])
+        .kv("frames_out", c.frames_out)
+        .kv("filter_rejected", c.filter_rejected)
+        .kv("saturated", c.saturated)
+        .kv("stale", c.stale)
+        .kx("output_fnv", can_tx.fnv[i].h)
+        .emit();
   }
   const uint32_t n_routed = routed.n[0] + routed.n[1];
-  Line{}.str("QSMF-CAN-LOOP").kv("routed", n_routed).kv("unrouted", routed.n[n_channels])
+  Line{}
+      .str("QSMF-CAN-LOOP")
+      .kv("routed", n_routed)
+      .kv("unrouted", routed.n[n_channels])
       .kv("empty_loop_same_routing",
           routed_empty.n[0] == routed.n[0] && routed_empty.n[1] == routed.n[1])
-      .kv("loop_ticks", t_loop).kv("empty_ticks", t_empty)
-      .centi("instructions_per_frame", centi_per_frame(t_loop, t_empty, n_routed)).emit();
+      .kv("loop_ticks", t_loop)
+      .kv("empty_ticks", t_empty)
+      .centi("instructions_per_frame", centi_per_frame(t_loop, t_empty, n_routed))
+      .emit();
 
   // Each channel alone, on its fresh copy: the same frames must give the same output checksum.
   qh::ChannelInterface* const copies[n_channels] = {&encoder_copy, &ultrasonic_copy};
@@ -227,12 +251,20 @@ int main() {
     const uint32_t t1 = run_loop(router, only, discard, r1);
     const uint32_t same = discard.fnv[i].h == can_tx.fnv[i].h;
     const uint32_t t2 = run_empty_loop(router, active, discard, r2);
-    Line{}.str("QSMF-CAN-CHANNEL-LOOP").ks("name", channel_names[i]).kv("frames_in", r1.n[i])
-        .kv("loop_ticks", t1).kv("empty_ticks", t2)
+    Line{}
+        .str("QSMF-CAN-CHANNEL-LOOP")
+        .ks("name", channel_names[i])
+        .kv("frames_in", r1.n[i])
+        .kv("loop_ticks", t1)
+        .kv("empty_ticks", t2)
         .kv("same_outputs", same)
-        .centi("instructions_per_frame", centi_per_frame(t1, t2, r1.n[i])).emit();
+        .centi("instructions_per_frame", centi_per_frame(t1, t2, r1.n[i]))
+        .emit();
   }
-  Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
+  Line{}
+      .str("QSMF-STACK")
+      .kv("used", qsmf_board::stack_used())
+      .kv("size", qsmf_board::stack_size())
       .emit();
   Line{}.str("QSMF-CAN-DONE").emit();
   return 0;

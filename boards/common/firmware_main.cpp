@@ -182,12 +182,24 @@ uint32_t run_loop(size_t i, int out_handle) {
 
   const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
   const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
-  Line{}.str("QSMF-SCENARIO").ks("name", sc.name).kv("n", sc.n).kx("input_fnv", in.h)
-      .kx("output_fnv", out.fnv.h).ks("counter", Policy::counter_name)
-      .kv("count", Policy::counter(f)).kx("last_value", Policy::bits(f.value()))
-      .kx("last_derivative", Policy::bits(f.derivative())).emit();
-  Line{}.str("QSMF-LOOP").ks("name", sc.name).kv("loop_ticks", t_loop).kv("empty_ticks", t_empty)
-      .centi("instructions_per_sample", (net * ipt2 * 50u + sc.n / 2) / sc.n).emit();
+  Line{}
+      .str("QSMF-SCENARIO")
+      .ks("name", sc.name)
+      .kv("n", sc.n)
+      .kx("input_fnv", in.h)
+      .kx("output_fnv", out.fnv.h)
+      .ks("counter", Policy::counter_name)
+      .kv("count", Policy::counter(f))
+      .kx("last_value", Policy::bits(f.value()))
+      .kx("last_derivative", Policy::bits(f.derivative()))
+      .emit();
+  Line{}
+      .str("QSMF-LOOP")
+      .ks("name", sc.name)
+      .kv("loop_ticks", t_loop)
+      .kv("empty_ticks", t_empty)
+      .centi("instructions_per_sample", (net * ipt2 * 50u + sc.n / 2) / sc.n)
+      .emit();
   return out.fnv.h;
 }
 
@@ -214,12 +226,19 @@ void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
     replayed.add(Policy::bits(work.derivative()));
     buf[nb++] = uint16_t(c > 0xFFFFu ? 0xFFFFu : c);
     if (nb == 256 || k + 1 == sc.n) {
-      if (!sh::write(counts_handle, buf, nb * 2)) fail("semihosting write to qsmf-counts.bin failed");
+      if (!sh::write(counts_handle, buf, nb * 2))
+        fail("semihosting write to qsmf-counts.bin failed");
       nb = 0;
     }
   }
-  Line{}.str("QSMF-STEPS").ks("name", sc.name).kv("min", t.min).centi("mean", t.mean100())
-      .kv("max", t.max).kv("argmax", argmax).kv("replay_matches_loop", replayed.h == loop_fnv)
+  Line{}
+      .str("QSMF-STEPS")
+      .ks("name", sc.name)
+      .kv("min", t.min)
+      .centi("mean", t.mean100())
+      .kv("max", t.max)
+      .kv("argmax", argmax)
+      .kv("replay_matches_loop", replayed.h == loop_fnv)
       .emit();
 }
 
@@ -227,10 +246,15 @@ void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
 
 int main() {
   st::start();
-  Line{}.str("QSMF-FW").ks("board", board.name).ks("core", board.core).ks("policy", Policy::name)
+  Line{}
+      .str("QSMF-FW")
+      .ks("board", board.name)
+      .ks("core", board.core)
+      .ks("policy", Policy::name)
       .kv("sizeof_state", uint32_t(sizeof(Policy::State)))
       .kv("sizeof_filter", uint32_t(sizeof(Filter)))
-      .kv("scenarios", uint32_t(n_scenarios)).emit();
+      .kv("scenarios", uint32_t(n_scenarios))
+      .emit();
   const int out = sh::open_write("qsmf-out.bin");
   const int counts = sh::open_write("qsmf-counts.bin");
   if (out < 0 || counts < 0) fail("cannot open the output files over semihosting");
@@ -250,11 +274,21 @@ int main() {
   }
   sh::close(out);
   sh::close(counts);
-  Line{}.str("QSMF-STEPS-ALL").kv("min", all.min).centi("mean", all.mean100()).kv("max", all.max)
+  Line{}
+      .str("QSMF-STEPS-ALL")
+      .kv("min", all.min)
+      .centi("mean", all.mean100())
+      .kv("max", all.max)
       .kv64("empty_call", counter.empty_x2k / (2 * counter.reps))
-      .kv("exact", counter.residual_ok).kv64("worst_residual", uint64_t(counter.worst_residual))
-      .kv64("residual_limit", uint64_t(counter.residual_limit())).kv("reps", counter.reps).emit();
-  Line{}.str("QSMF-STACK").kv("used", qsmf_board::stack_used()).kv("size", qsmf_board::stack_size())
+      .kv("exact", counter.residual_ok)
+      .kv64("worst_residual", uint64_t(counter.worst_residual))
+      .kv64("residual_limit", uint64_t(counter.residual_limit()))
+      .kv("reps", counter.reps)
+      .emit();
+  Line{}
+      .str("QSMF-STACK")
+      .kv("used", qsmf_board::stack_used())
+      .kv("size", qsmf_board::stack_size())
       .emit();
   Line{}.str("QSMF-FW-DONE").emit();
   return 0;

@@ -17,7 +17,9 @@ namespace {
 constexpr qsmf::FixedCoeffs<qsmf::q16_16> coeffs{qsmf::Params<double>{200.0, 4.0, 0.001}};
 static_assert(coeffs.status == qsmf::Status::ok, "the tuning does not fit q16_16");
 constinit qsmf::Filter<qsmf::q16_16> filter{coeffs};
-inline qsmf::q16_16 read(qsmf_board::SyntheticSensor& s) { return qsmf::q16_16::from_raw(s.read_q16()); }
+inline qsmf::q16_16 read(qsmf_board::SyntheticSensor& s) {
+  return qsmf::q16_16::from_raw(s.read_q16());
+}
 inline uint32_t bits(qsmf::q16_16 y) { return uint32_t(y.raw); }
 #else
 constinit qsmf::Filter<float> filter{qsmf::Params<float>{200.0f, 4.0f, 0.001f}};
@@ -38,7 +40,12 @@ int main() {
     output_register = y;
     for (int i = 0; i < 4; ++i) fnv = (fnv ^ ((y >> (8 * i)) & 0xFFu)) * 0x01000193u;
   }
-  qsmf_board::Line{}.str("QSMF-MIN").ks("board", qsmf_board::this_board.name).kv("n", 5000u)
-      .kx("output_fnv", fnv).kv("stack_used", qsmf_board::stack_used()).emit();
+  qsmf_board::Line{}
+      .str("QSMF-MIN")
+      .ks("board", qsmf_board::this_board.name)
+      .kv("n", 5000u)
+      .kx("output_fnv", fnv)
+      .kv("stack_used", qsmf_board::stack_used())
+      .emit();
   return 0;
 }

@@ -50,7 +50,10 @@ __attribute__((section(".vectors"), used)) const Handler qsmf_vectors[16] = {
     qsmf_fault_handler,       // MemManage
     qsmf_fault_handler,       // BusFault
     qsmf_fault_handler,       // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     qsmf_unexpected_handler,  // SVCall
     qsmf_unexpected_handler,  // DebugMonitor
     nullptr,

@@ -40,9 +40,9 @@ template <class Filter, class Sample> struct StepCounter {
 
   // Instructions x2 per replay iteration of the empty function, rounded; `residual_ok` says the
   // measurement came out integral (a sanity check that -icount is on and deterministic).
-  uint64_t ipt2;             // instructions per tick, x2
-  uint32_t reps;             // replays per step
-  uint64_t empty_x2k = 0;    // empty-iteration instructions x 2 x reps
+  uint64_t ipt2;           // instructions per tick, x2
+  uint32_t reps;           // replays per step
+  uint64_t empty_x2k = 0;  // empty-iteration instructions x 2 x reps
   bool residual_ok = true;
   int64_t worst_residual = 0;  // largest |estimate - integer| seen, in x2 instructions x reps
 
@@ -54,7 +54,7 @@ template <class Filter, class Sample> struct StepCounter {
 
   void calibrate(Fn empty, Filter* work, const Filter* saved, Sample u, Sample* sink) {
     const uint64_t t = replay(empty, work, saved, u, empty_reps, sink);
-    const uint64_t x2 = t * ipt2;                              // 2 x instructions
+    const uint64_t x2 = t * ipt2;                               // 2 x instructions
     const uint64_t per = (x2 + empty_reps) / (2 * empty_reps);  // rounded instructions/iteration
     const int64_t resid = int64_t(x2) - int64_t(per * 2 * empty_reps);
     note(resid);

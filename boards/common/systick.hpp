@@ -15,8 +15,8 @@ constexpr uint32_t mask = 0x00FFFFFFu;
 
 inline void start() {
   regs().rvr = mask;
-  regs().cvr = 0;        // any write clears it; the counter reloads from RVR
-  regs().csr = 0x5u;     // ENABLE | CLKSOURCE (processor clock); no interrupt
+  regs().cvr = 0;     // any write clears it; the counter reloads from RVR
+  regs().csr = 0x5u;  // ENABLE | CLKSOURCE (processor clock); no interrupt
 }
 
 inline uint32_t now() { return regs().cvr; }

@@ -19,14 +19,18 @@ const char* to_string(LogError e) {
     case LogError::missing_interface: return "interface name missing after the timestamp";
     case LogError::interface_too_long: return "interface name longer than 15 characters";
     case LogError::missing_frame: return "frame missing after the interface name";
-    case LogError::bad_id_length: return "identifier must be 3 (11-bit) or 8 (29-bit) hex digits before '#'";
+    case LogError::bad_id_length:
+      return "identifier must be 3 (11-bit) or 8 (29-bit) hex digits before '#'";
     case LogError::bad_id_digit: return "non-hex character in the identifier";
-    case LogError::id_out_of_range: return "identifier out of range (11-bit > 0x7FF or 29-bit > 0x1FFFFFFF)";
+    case LogError::id_out_of_range:
+      return "identifier out of range (11-bit > 0x7FF or 29-bit > 0x1FFFFFFF)";
     case LogError::bad_fd_flags: return "CAN FD '##' must be followed by one hex digit of flags";
-    case LogError::bad_rtr: return "remote frame: DLC digit above 8, trailing characters, or on FD/error frame";
+    case LogError::bad_rtr:
+      return "remote frame: DLC digit above 8, trailing characters, or on FD/error frame";
     case LogError::bad_hex_digit: return "non-hex character in the data";
     case LogError::odd_hex_digits: return "odd number of hex digits in the data";
-    case LogError::data_too_long: return "more data bytes than the frame type allows (8 classical, 64 FD)";
+    case LogError::data_too_long:
+      return "more data bytes than the frame type allows (8 classical, 64 FD)";
     case LogError::bad_fd_length: return "CAN FD length must be 0..8, 12, 16, 20, 24, 32, 48 or 64";
     case LogError::bad_direction: return "direction field must be R or T";
     case LogError::trailing_garbage: return "unexpected text after the frame";

@@ -12,7 +12,8 @@
 int main(int argc, char** argv) {
   using namespace qsmf::sim;
   if (argc == 2 && std::string(argv[1]) == "--list") {
-    for (const Target& t : budget_targets()) std::printf("%s %s\n", t.filter.c_str(), t.policy.c_str());
+    for (const Target& t : budget_targets())
+      std::printf("%s %s\n", t.filter.c_str(), t.policy.c_str());
     return 0;
   }
   if (argc == 2 && std::string(argv[1]) == "--inputs") {
@@ -25,7 +26,10 @@ int main(int argc, char** argv) {
   }
   try {
     const long long n = std::atoll(argv[3]);
-    if (n <= 0) { std::fprintf(stderr, "qsmf-sim-steps: STEPS must be a positive integer\n"); return 2; }
+    if (n <= 0) {
+      std::fprintf(stderr, "qsmf-sim-steps: STEPS must be a positive integer\n");
+      return 2;
+    }
     const std::string input = argc == 5 ? argv[4] : "stress";
     const double s = run_steps({argv[1], argv[2]}, size_t(n), input);
     std::printf("%s %s %s steps=%lld sum=%.17g\n", argv[1], argv[2], input.c_str(), n, s);

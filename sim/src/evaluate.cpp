@@ -38,11 +38,13 @@ ScenarioResult run_all(ScenarioResult r, uint32_t longest_burst) {
     auto f = spec.make();
     FilterResult fr{spec, run_filter(*f, tr.u), {}};
     if (tr.has_truth()) {
-      fr.m = score(fr.run.y, fr.run.dy, tr.truth, tr.has_truth_d() ? tr.truth_d : std::vector<double>{}, r.windows);
+      fr.m = score(fr.run.y, fr.run.dy, tr.truth,
+                   tr.has_truth_d() ? tr.truth_d : std::vector<double>{}, r.windows);
     } else {
       const double nan = std::nan("");
       fr.m = {nan, nan, nan, nan, nan, nan, nan, nan, nan};
-      fr.m.roughness = roughness(fr.run.y, std::min(fr.run.y.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9))));
+      fr.m.roughness = roughness(
+          fr.run.y, std::min(fr.run.y.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9))));
     }
     r.results.push_back(std::move(fr));
   }
@@ -58,16 +60,17 @@ ScenarioResult evaluate(Scenario& s) {
   r.units = s.units;
   r.F = s.F();
   r.alpha = s.alpha;
-  r.F_rule = s.F_fixed > 0 ? "F = " + fmt(s.F_fixed, 6) + " (scenario)"
-                           : "F = " + fmt(s.F_margin, 3) + " x max|d2 truth/dt2| = " + fmt(s.F_auto, 4);
+  r.F_rule = s.F_fixed > 0
+                 ? "F = " + fmt(s.F_fixed, 6) + " (scenario)"
+                 : "F = " + fmt(s.F_margin, 3) + " x max|d2 truth/dt2| = " + fmt(s.F_auto, 4);
   r.windows = {s.T, s.settle, s.max_lag, s.settle_band, 0.2, 0.0};
   r.zoom_t0 = s.zoom_t0;
   r.zoom_t1 = s.zoom_t1;
   return run_all(std::move(r), burst_rule_length(s));
 }
 
-ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha, double settle,
-                              uint32_t longest_burst) {
+ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha,
+                              double settle, uint32_t longest_burst) {
   ScenarioResult r;
   r.name = name;
   r.alpha = alpha;
@@ -77,7 +80,8 @@ ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, doubl
   } else {
     if (!tr.has_truth()) throw std::invalid_argument("no truth column: give --F");
     double amax = 0;
-    for (double a : tr.truth_dd) if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));
+    for (double a : tr.truth_dd)
+      if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));
     if (!(amax > 0)) throw std::invalid_argument("the truth column has no acceleration: give --F");
     r.F = 10 * amax;
     r.F_rule = "F = 10 x max|d2 truth/dt2| = " + fmt(r.F, 4);
@@ -88,7 +92,8 @@ ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, doubl
 }
 
 std::string table_csv_header() {
-  return "scenario,filter,tuning,rmse,max_err,lag_ms,overshoot_pct,settling_s,chatter_per_s,tv_rest,roughness,deriv_rmse,rejected\n";
+  return "scenario,filter,tuning,rmse,max_err,lag_ms,overshoot_pct,settling_s,chatter_per_s,tv_"
+         "rest,roughness,deriv_rmse,rejected\n";
 }
 
 std::string table_csv_rows(const ScenarioResult& r) {
@@ -97,23 +102,27 @@ std::string table_csv_rows(const ScenarioResult& r) {
     const Metrics& m = fr.m;
     out += r.name + "," + fr.spec.name + "," + fr.spec.tuning + "," + fmt(m.rmse, 6) + "," +
            fmt(m.max_err, 6) + "," + fmt(m.lag * 1e3, 5) + "," + fmt(m.overshoot * 100, 4) + "," +
-           fmt(m.settling, 5) + "," + fmt(m.chatter, 5) + "," + fmt(m.tv_rest, 5) + "," + fmt(m.roughness, 5) + "," +
-           fmt(m.deriv_rmse, 6) + "," + std::to_string(fr.run.rejected) + "\n";
+           fmt(m.settling, 5) + "," + fmt(m.chatter, 5) + "," + fmt(m.tv_rest, 5) + "," +
+           fmt(m.roughness, 5) + "," + fmt(m.deriv_rmse, 6) + "," +
+           std::to_string(fr.run.rejected) + "\n";
   }
   return out;
 }
 
 std::string table_text(const ScenarioResult& r) {
-  std::string out = "== " + r.name + "  (" + r.F_rule + ", alpha = " + fmt(r.alpha, 3) + ", T = " +
-                    fmt(r.trace.T, 4) + " s, " + std::to_string(r.trace.size()) + " samples, scored from t = " +
-                    fmt(r.windows.settle, 4) + " s" + (r.units.empty() ? "" : ", units " + r.units) + ")\n";
+  std::string out = "== " + r.name + "  (" + r.F_rule + ", alpha = " + fmt(r.alpha, 3) +
+                    ", T = " + fmt(r.trace.T, 4) + " s, " + std::to_string(r.trace.size()) +
+                    " samples, scored from t = " + fmt(r.windows.settle, 4) + " s" +
+                    (r.units.empty() ? "" : ", units " + r.units) + ")\n";
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%-11s %-24s %10s %10s %8s %8s %8s %8s %10s %9s %10s %6s\n", "filter", "tuning",
-                "rmse", "max_err", "lag_ms", "over_%", "settle_s", "chat/s", "tv_rest", "rough", "d_rmse", "rej");
+  std::snprintf(buf, sizeof buf, "%-11s %-24s %10s %10s %8s %8s %8s %8s %10s %9s %10s %6s\n",
+                "filter", "tuning", "rmse", "max_err", "lag_ms", "over_%", "settle_s", "chat/s",
+                "tv_rest", "rough", "d_rmse", "rej");
   out += buf;
   for (const auto& fr : r.results) {
     const Metrics& m = fr.m;
-    std::snprintf(buf, sizeof buf, "%-11s %-24s %10.4g %10.4g %8.3g %8.3g %8.3g %8.3g %10.4g %9.3g %10.4g %6llu\n",
+    std::snprintf(buf, sizeof buf,
+                  "%-11s %-24s %10.4g %10.4g %8.3g %8.3g %8.3g %8.3g %10.4g %9.3g %10.4g %6llu\n",
                   fr.spec.name.c_str(), fr.spec.tuning.c_str(), m.rmse, m.max_err, m.lag * 1e3,
                   m.overshoot * 100, m.settling, m.chatter, m.tv_rest, m.roughness, m.deriv_rmse,
                   static_cast<unsigned long long>(fr.run.rejected));
@@ -131,8 +140,10 @@ void write_trace_csv(const ScenarioResult& r, const std::string& path) {
   f << "\n";
   for (size_t k = 0; k < tr.size(); ++k) {
     f << fmt(tr.t[k], 10) << "," << fmt(tr.u[k], 10) << ","
-      << (tr.has_truth() ? fmt(tr.truth[k], 10) : "") << "," << (tr.has_truth_d() ? fmt(tr.truth_d[k], 10) : "");
-    for (const auto& fr : r.results) f << "," << fmt(fr.run.y[k], 10) << "," << fmt(fr.run.dy[k], 10);
+      << (tr.has_truth() ? fmt(tr.truth[k], 10) : "") << ","
+      << (tr.has_truth_d() ? fmt(tr.truth_d[k], 10) : "");
+    for (const auto& fr : r.results)
+      f << "," << fmt(fr.run.y[k], 10) << "," << fmt(fr.run.dy[k], 10);
     f << "\n";
   }
   if (!f) throw std::runtime_error(path + ": write failed");

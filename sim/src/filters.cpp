@@ -1,12 +1,11 @@
 #include "qsmf/sim/filters.hpp"
 
+#include <cmath>
 #include <qsmf/butterworth.hpp>
 #include <qsmf/esds_euler.hpp>
 #include <qsmf/median.hpp>
 #include <qsmf/one_euro.hpp>
 #include <qsmf/qsmf.hpp>
-
-#include <cmath>
 #include <stdexcept>
 
 #include "qsmf/sim/metrics.hpp"
@@ -33,7 +32,10 @@ template <class Fl> class FixedAdapter final : public SimFilter {
  public:
   explicit FixedAdapter(const Fl& f) : f_(f) {}
   double step(double u) override {
-    if (!std::isfinite(u)) { ++rejected_; return f_.value().to_double(); }
+    if (!std::isfinite(u)) {
+      ++rejected_;
+      return f_.value().to_double();
+    }
     return f_.step(q16_16::from_double(u)).to_double();
   }
   double derivative() const override { return f_.derivative().to_double(); }
@@ -67,63 +69,87 @@ Run run_filter(SimFilter& f, const std::vector<double>& u) {
 FilterSpec qsmf_double(double F, double alpha, double T) {
   const Params<double> p{F, alpha, T};
   check(validate(p), "qsmf");
-  return {"qsmf", fq(F, alpha), [p] { return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p}); }};
+  return {"qsmf", fq(F, alpha), [p] {
+            return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
+          }};
 }
 FilterSpec qsmf_float(double F, double alpha, double T) {
   const Params<float> p{float(F), float(alpha), float(T)};
   check(validate(p), "qsmf-f32");
-  return {"qsmf-f32", fq(F, alpha), [p] { return std::make_unique<FloatAdapter<Filter<float>, float>>(Filter<float>{p}); }};
+  return {"qsmf-f32", fq(F, alpha),
+          [p] { return std::make_unique<FloatAdapter<Filter<float>, float>>(Filter<float>{p}); }};
 }
 FilterSpec qsmf_q16(double F, double alpha, double T) {
   const Params<double> p{F, alpha, T};
   check(validate_fixed<q16_16>(p), "qsmf-q16");
-  return {"qsmf-q16", fq(F, alpha), [p] { return std::make_unique<FixedAdapter<Filter<q16_16>>>(Filter<q16_16>{p}); }};
+  return {"qsmf-q16", fq(F, alpha),
+          [p] { return std::make_unique<FixedAdapter<Filter<q16_16>>>(Filter<q16_16>{p}); }};
 }
 FilterSpec esds_be(double F, double T) {
   const Params<double> p = esds_be_params(F, T);
   check(validate(p), "ESDS-BE");
-  return {"ESDS-BE", "F=" + fmt(F, 4), [p] { return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p}); }};
+  return {"ESDS-BE", "F=" + fmt(F, 4), [p] {
+            return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
+          }};
 }
 FilterSpec esds_euler(double F, double T) {
   const Params<double> p{F, 1.0, T};
   check(validate(p), "ESDS-Euler");
-  return {"ESDS-Euler", "F=" + fmt(F, 4), [p] { return std::make_unique<FloatAdapter<EsdsEuler<double>, double>>(EsdsEuler<double>{p}); }};
+  return {"ESDS-Euler", "F=" + fmt(F, 4), [p] {
+            return std::make_unique<FloatAdapter<EsdsEuler<double>, double>>(EsdsEuler<double>{p});
+          }};
 }
 FilterSpec butterworth(double fc, double T) {
   const ButterworthParams<double> p{fc, T};
   check(validate(p), "BWF");
-  return {"BWF", "fc=" + fmt(fc, 4) + "Hz", [p] { return std::make_unique<FloatAdapter<Butterworth<double>, double>>(Butterworth<double>{p}); }};
+  return {
+      "BWF", "fc=" + fmt(fc, 4) + "Hz", [p] {
+        return std::make_unique<FloatAdapter<Butterworth<double>, double>>(Butterworth<double>{p});
+      }};
 }
 FilterSpec butterworth_float(double fc, double T) {
   const ButterworthParams<float> p{float(fc), float(T)};
   check(validate(p), "BWF-f32");
-  return {"BWF-f32", "fc=" + fmt(fc, 4) + "Hz", [p] { return std::make_unique<FloatAdapter<Butterworth<float>, float>>(Butterworth<float>{p}); }};
+  return {"BWF-f32", "fc=" + fmt(fc, 4) + "Hz", [p] {
+            return std::make_unique<FloatAdapter<Butterworth<float>, float>>(Butterworth<float>{p});
+          }};
 }
 FilterSpec butterworth_q16(double fc, double T) {
   const ButterworthParams<double> p{fc, T};
   check(Butterworth<q16_16>::validate(p), "BWF-q16");
-  return {"BWF-q16", "fc=" + fmt(fc, 4) + "Hz", [p] { return std::make_unique<FixedAdapter<Butterworth<q16_16>>>(Butterworth<q16_16>{p}); }};
+  return {"BWF-q16", "fc=" + fmt(fc, 4) + "Hz", [p] {
+            return std::make_unique<FixedAdapter<Butterworth<q16_16>>>(Butterworth<q16_16>{p});
+          }};
 }
 FilterSpec median(uint32_t N, double T) {
   const MedianParams p{N, T};
   check(Median<double, 63>::validate(p), "median");
-  return {"median-" + std::to_string(N), "N=" + std::to_string(N), [p] { return std::make_unique<FloatAdapter<Median<double, 63>, double>>(Median<double, 63>{p}); }};
+  return {
+      "median-" + std::to_string(N), "N=" + std::to_string(N), [p] {
+        return std::make_unique<FloatAdapter<Median<double, 63>, double>>(Median<double, 63>{p});
+      }};
 }
 FilterSpec one_euro(double mc, double beta, double dc, double T) {
   const OneEuroParams<double> p{mc, beta, dc, T};
   check(validate(p), "1euro");
-  return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3), [p] { return std::make_unique<FloatAdapter<OneEuro<double>, double>>(OneEuro<double>{p}); }};
+  return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3), [p] {
+            return std::make_unique<FloatAdapter<OneEuro<double>, double>>(OneEuro<double>{p});
+          }};
 }
 
 namespace {
 
-double rms_to(const FilterSpec& s, const std::vector<double>& u, const std::vector<double>& ref, size_t from) {
+double rms_to(const FilterSpec& s, const std::vector<double>& u, const std::vector<double>& ref,
+              size_t from) {
   auto f = s.make();
   double acc = 0;
   size_t m = 0;
   for (size_t k = 0; k < u.size(); ++k) {
     const double y = f->step(u[k]);
-    if (k >= from) { acc += (y - ref[k]) * (y - ref[k]); ++m; }
+    if (k >= from) {
+      acc += (y - ref[k]) * (y - ref[k]);
+      ++m;
+    }
   }
   return m ? std::sqrt(acc / double(m)) : 0;
 }
@@ -135,8 +161,19 @@ template <class G> double golden_log(G g, double a, double b, int iters) {
   double c = lb - r * (lb - la), d = la + r * (lb - la);
   double gc = g(std::exp(c)), gd = g(std::exp(d));
   for (int i = 0; i < iters; ++i) {
-    if (gc < gd) { lb = d; d = c; gd = gc; c = lb - r * (lb - la); gc = g(std::exp(c)); }
-    else { la = c; c = d; gc = gd; d = la + r * (lb - la); gd = g(std::exp(d)); }
+    if (gc < gd) {
+      lb = d;
+      d = c;
+      gd = gc;
+      c = lb - r * (lb - la);
+      gc = g(std::exp(c));
+    } else {
+      la = c;
+      c = d;
+      gc = gd;
+      d = la + r * (lb - la);
+      gd = g(std::exp(d));
+    }
   }
   return std::exp(0.5 * (la + lb));
 }
@@ -168,9 +205,13 @@ Bank make_bank(const TuneInput& in) {
   for (int i = 0; i < G; ++i) {
     grid[size_t(i)] = fmin * std::pow(fmax / fmin, double(i) / (G - 1));
     const double c = bwf_cost(grid[size_t(i)]);
-    if (i == 0 || c < best_cost) { best = i; best_cost = c; }
+    if (i == 0 || c < best_cost) {
+      best = i;
+      best_cost = c;
+    }
   }
-  const double lo = grid[size_t(best > 0 ? best - 1 : 0)], hi = grid[size_t(best < G - 1 ? best + 1 : G - 1)];
+  const double lo = grid[size_t(best > 0 ? best - 1 : 0)],
+               hi = grid[size_t(best < G - 1 ? best + 1 : G - 1)];
   b.bwf_cutoff = golden_log(bwf_cost, lo, hi, 30);
   b.filters.push_back(butterworth(b.bwf_cutoff, T));
 
@@ -183,7 +224,10 @@ Bank make_bank(const TuneInput& in) {
     double la = std::log(fmin), lb = std::log(fmax);
     for (int i = 0; i < 40; ++i) {
       const double mid = 0.5 * (la + lb);
-      if (rough(std::exp(mid)) < target) la = mid; else lb = mid;
+      if (rough(std::exp(mid)) < target)
+        la = mid;
+      else
+        lb = mid;
     }
     b.bwf_smooth_cutoff = std::exp(0.5 * (la + lb));
     FilterSpec s = butterworth(b.bwf_smooth_cutoff, T);
@@ -201,7 +245,11 @@ Bank make_bank(const TuneInput& in) {
     for (int j = 0; j < 13; ++j) {
       const double beta = j == 0 ? 0.0 : 1e-4 * std::pow(10.0, double(j - 1) / 2.0);  // 1e-4 .. 1e2
       const double e = rms_to(one_euro(mc, beta, 1.0, T), u, ref, in.eval_from);
-      if (best_e < 0 || e < best_e) { best_e = e; b.euro_min_cutoff = mc; b.euro_beta = beta; }
+      if (best_e < 0 || e < best_e) {
+        best_e = e;
+        b.euro_min_cutoff = mc;
+        b.euro_beta = beta;
+      }
     }
   }
   b.filters.push_back(one_euro(b.euro_min_cutoff, b.euro_beta, 1.0, T));

@@ -1,13 +1,5 @@
 #include "qsmf/sim/hil.hpp"
 
-#include <qsmf/hal/candump_log.hpp>
-#include <qsmf/hal/decode.hpp>
-#include <qsmf/hal/encode.hpp>
-#include <qsmf/hal/linux/socketcan.hpp>
-#include <qsmf/hal/messages.hpp>
-#include <qsmf/hal/protocol.hpp>
-#include <qsmf/hal/scale.hpp>
-
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -22,6 +14,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <qsmf/hal/candump_log.hpp>
+#include <qsmf/hal/decode.hpp>
+#include <qsmf/hal/encode.hpp>
+#include <qsmf/hal/linux/socketcan.hpp>
+#include <qsmf/hal/messages.hpp>
+#include <qsmf/hal/protocol.hpp>
+#include <qsmf/hal/scale.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -61,7 +60,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
     execv(a[0], a.data());
     std::fprintf(stderr, "exec %s: %s\n", a[0], std::strerror(errno));
     _exit(127);
@@ -77,7 +80,8 @@ int wait_exit(pid_t pid) {
 
 void check_node(const std::string& node) {
   if (access(node.c_str(), X_OK) != 0)
-    throw std::runtime_error(node + ": qsmf-node not found or not executable (build it, or give --node PATH)");
+    throw std::runtime_error(
+        node + ": qsmf-node not found or not executable (build it, or give --node PATH)");
 }
 
 }  // namespace
@@ -90,26 +94,31 @@ WireSetup wire_setup(const Scenario& s, const ScenarioResult& r) {
     w.input_id = hal::default_ultrasonic_id;
     w.output_id = hal::default_ultrasonic_out_id;
     kind = hal::OutputKind::ultrasonic;
-    ch = "sensor = ultrasonic\ntemperature = " + g17(s.temperature_c) + "\nno_echo = " +
-         (s.no_echo == NoEcho::max ? "max-range" : "zero") + "\nmax_range_cm = " + g17(s.range_max) +
-         "\nmax_echo_us = 65534\n";
+    ch = "sensor = ultrasonic\ntemperature = " + g17(s.temperature_c) +
+         "\nno_echo = " + (s.no_echo == NoEcho::max ? "max-range" : "zero") +
+         "\nmax_range_cm = " + g17(s.range_max) + "\nmax_echo_us = 65534\n";
   } else if (s.sensor == SensorKind::encoder) {
     const bool vel = s.encoder_output == EncoderOutput::velocity;
     w.input_id = hal::default_encoder_id;
     w.output_id = vel ? hal::default_encoder_velocity_out_id : hal::default_encoder_angle_out_id;
     kind = vel ? hal::OutputKind::encoder_velocity : hal::OutputKind::encoder_angle;
-    ch = "sensor = encoder\nmode = " + std::string(vel ? "velocity" : "angle") + "\ncounts_per_rev = " +
-         std::to_string(s.counts_per_rev) + "\nunit = deg\nmax_abs_delta = 2147483647\n";
+    ch = "sensor = encoder\nmode = " + std::string(vel ? "velocity" : "angle") +
+         "\ncounts_per_rev = " + std::to_string(s.counts_per_rev) +
+         "\nunit = deg\nmax_abs_delta = 2147483647\n";
   } else {
-    throw std::invalid_argument(s.name + ": HIL needs a scenario with sensor = ultrasonic or encoder "
-                                         "(the node only takes sensor frames)");
+    throw std::invalid_argument(s.name +
+                                ": HIL needs a scenario with sensor = ultrasonic or encoder "
+                                "(the node only takes sensor frames)");
   }
   const hal::OutputScale os = hal::output_scale(kind);
   w.value_lsb = os.value_lsb;
   w.derivative_lsb = os.derivative_lsb;
-  w.node_config = "# written by qsmf-sim --hil for scenario " + s.name + "\n[node]\nstatus_period_ms = 0\n\n"
-                  "[channel " + s.name + "]\n" + ch + "input_id = " + hex_id(w.input_id) + "\noutput_id = " +
-                  hex_id(w.output_id) + "\nF = " + g17(r.F) + "\nalpha = " + g17(r.alpha) + "\nT = " + g17(s.T) +
+  w.node_config = "# written by qsmf-sim --hil for scenario " + s.name +
+                  "\n[node]\nstatus_period_ms = 0\n\n"
+                  "[channel " +
+                  s.name + "]\n" + ch + "input_id = " + hex_id(w.input_id) +
+                  "\noutput_id = " + hex_id(w.output_id) + "\nF = " + g17(r.F) +
+                  "\nalpha = " + g17(r.alpha) + "\nT = " + g17(s.T) +
                   "\npolicy = double\nstart_at_first_sample = no\nstale_timeout_ms = 0\n";
   return w;
 }
@@ -148,7 +157,8 @@ WireRun offline_wire(const ScenarioResult& r, const WireSetup& w) {
   for (size_t k = 0; k < o.expected; ++k) {
     bool sat = false;
     o.y.push_back(double(vs.to_int(q->run.y[k], hal::i24_min, hal::i24_max, sat)) * w.value_lsb);
-    o.dy.push_back(double(ds.to_int(q->run.dy[k], hal::i24_min, hal::i24_max, sat)) * w.derivative_lsb);
+    o.dy.push_back(double(ds.to_int(q->run.dy[k], hal::i24_min, hal::i24_max, sat)) *
+                   w.derivative_lsb);
     o.status.push_back(sat ? hal::out_status::saturated : 0);
   }
   o.received = o.expected;
@@ -165,7 +175,10 @@ WireRun decode_outputs(const std::vector<hal::CanFrame>& out, const WireSetup& w
   size_t idx = 0;
   for (const hal::CanFrame& f : out) {
     const auto d = dec.decode(f);
-    if (!d.ok()) { ++o.bad; continue; }
+    if (!d.ok()) {
+      ++o.bad;
+      continue;
+    }
     idx += d.lost;
     o.lost += d.lost;
     if (idx < expected) {
@@ -182,8 +195,8 @@ WireRun decode_outputs(const std::vector<hal::CanFrame>& out, const WireSetup& w
   return o;
 }
 
-WireRun run_replay(const std::string& node, const std::vector<hal::CanFrame>& frames, const WireSetup& w,
-                   double T, size_t expected, const std::string& dir) {
+WireRun run_replay(const std::string& node, const std::vector<hal::CanFrame>& frames,
+                   const WireSetup& w, double T, size_t expected, const std::string& dir) {
   check_node(node);
   std::filesystem::create_directories(dir);
   const std::string cfg = dir + "/node.conf", in = dir + "/sensor.log", out = dir + "/node-out.log",
@@ -197,26 +210,31 @@ WireRun run_replay(const std::string& node, const std::vector<hal::CanFrame>& fr
       uint64_t s = 0;
       uint32_t us = 0;
       hal::LogWriter::split_ns(ns, s, us);
-      if (!lw.write(s, us, "vcan0", frames[i])) throw std::runtime_error(in + ": cannot write the sensor log");
+      if (!lw.write(s, us, "vcan0", frames[i]))
+        throw std::runtime_error(in + ": cannot write the sensor log");
     }
   }
-  const int rc = wait_exit(spawn({node, "--config", cfg, "--replay", in, "--write", out, "--no-status", "--quiet",
-                                  "--stats", stats}, log));
-  if (rc != 0) throw std::runtime_error("qsmf-node --replay failed (exit " + std::to_string(rc) + "): " + slurp(log));
+  const int rc = wait_exit(spawn({node, "--config", cfg, "--replay", in, "--write", out,
+                                  "--no-status", "--quiet", "--stats", stats},
+                                 log));
+  if (rc != 0)
+    throw std::runtime_error("qsmf-node --replay failed (exit " + std::to_string(rc) +
+                             "): " + slurp(log));
   std::ifstream f(out);
   hal::LogReader rd(f);
   hal::LogRecord rec;
   std::vector<hal::CanFrame> got;
   while (rd.next(rec))
-    if (rec.frame.id == w.output_id.id && rec.frame.extended == w.output_id.extended) got.push_back(rec.frame);
+    if (rec.frame.id == w.output_id.id && rec.frame.extended == w.output_id.extended)
+      got.push_back(rec.frame);
   if (!rd.error().ok()) throw std::runtime_error(out + ": " + rd.describe_error());
   WireRun o = decode_outputs(got, w, expected);
   o.node_stats = slurp(stats);
   return o;
 }
 
-WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, double T, size_t expected,
-                 const LiveOptions& opt) {
+WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, double T,
+                 size_t expected, const LiveOptions& opt) {
   check_node(opt.node);
   std::filesystem::create_directories(opt.work_dir);
   const std::string cfg = opt.work_dir + "/node.conf", ready = opt.work_dir + "/node.ready",
@@ -240,19 +258,27 @@ WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, d
   auto tx = socketcan::Bus::open(txo, err);
   if (!tx) throw std::runtime_error(err);
 
-  const pid_t node = spawn({opt.node, "--config", cfg, "--interface", opt.interface, "--no-status", "--quiet",
-                            "--ready", ready, "--stats", stats, "--rcvbuf", "4194304"}, log);
+  const pid_t node = spawn({opt.node, "--config", cfg, "--interface", opt.interface, "--no-status",
+                            "--quiet", "--ready", ready, "--stats", stats, "--rcvbuf", "4194304"},
+                           log);
   for (int i = 0;; ++i) {
     std::error_code ec;
     if (std::filesystem::exists(ready, ec) && std::filesystem::file_size(ready, ec) > 0) break;
     int st = 0;
     if (waitpid(node, &st, WNOHANG) == node)
       throw std::runtime_error("qsmf-node exited before it was ready: " + slurp(log));
-    if (i > 1000) { kill(node, SIGKILL); wait_exit(node); throw std::runtime_error("qsmf-node not ready after 10 s: " + slurp(log)); }
+    if (i > 1000) {
+      kill(node, SIGKILL);
+      wait_exit(node);
+      throw std::runtime_error("qsmf-node not ready after 10 s: " + slurp(log));
+    }
     usleep(10000);
   }
 
-  struct Got { hal::CanFrame f; int64_t ns; };
+  struct Got {
+    hal::CanFrame f;
+    int64_t ns;
+  };
   std::vector<Got> got;
   got.reserve(expected + 16);
   std::atomic<bool> stop{false};
@@ -281,13 +307,17 @@ WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, d
     sent_ns[i] = now_ns(CLOCK_REALTIME);
     if (!tx->send(frames[i])) ++tx_fail;
     if (!opt.quiet && i % 1000 == 999)
-      std::fprintf(stderr, "  hil: %zu/%zu frames sent, %zu outputs back\r", i + 1, frames.size(), n_got.load());
+      std::fprintf(stderr, "  hil: %zu/%zu frames sent, %zu outputs back\r", i + 1, frames.size(),
+                   n_got.load());
   }
   // Wait for the tail: until every output is in, or 2 s without progress.
   size_t last = n_got.load();
   for (int quiet_ms = 0; n_got.load() < expected && quiet_ms < 2000; quiet_ms += 10) {
     usleep(10000);
-    if (n_got.load() != last) { last = n_got.load(); quiet_ms = 0; }
+    if (n_got.load() != last) {
+      last = n_got.load();
+      quiet_ms = 0;
+    }
   }
   stop.store(true);
   rx->wake();
@@ -331,7 +361,10 @@ HilComparison compare(const ScenarioResult& r, const WireRun& ref, const WireRun
   for (size_t k = 0; k < ref.y.size(); ++k) {
     const bool same = k < got.y.size() && got.y[k] == ref.y[k] && got.dy[k] == ref.dy[k];
     if (!same) {
-      if (first) { c.first_mismatch = k; first = false; }
+      if (first) {
+        c.first_mismatch = k;
+        first = false;
+      }
       ++c.mismatches;
     }
   }

@@ -68,7 +68,8 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b, 
   return any ? m : nan;
 }
 
-double best_lag(const std::vector<double>& y, const std::vector<double>& x, size_t from, long max_lag) {
+double best_lag(const std::vector<double>& y, const std::vector<double>& x, size_t from,
+                long max_lag) {
   const long n = long(y.size());
   auto mse = [&](long lag) {
     double s = 0;
@@ -122,8 +123,10 @@ Metrics score(const std::vector<double>& y, const std::vector<double>& dy,
     const double jump = r.level - r.prev_level;
     if (jump != 0) {
       const double s = jump > 0 ? 1.0 : -1.0;
-      for (size_t k = r.begin; k < r.end; ++k) os = std::fmax(os, (y[k] - r.level) * s / std::fabs(jump));
-      if (!biggest || std::fabs(jump) > std::fabs(biggest->level - biggest->prev_level)) biggest = &r;
+      for (size_t k = r.begin; k < r.end; ++k)
+        os = std::fmax(os, (y[k] - r.level) * s / std::fabs(jump));
+      if (!biggest || std::fabs(jump) > std::fabs(biggest->level - biggest->prev_level))
+        biggest = &r;
     }
     const size_t half = r.begin + (r.end - r.begin) / 2;
     const size_t h = half > from ? half : from;

@@ -83,13 +83,20 @@ NoiseModel NoiseModel::parse(const std::string& text, const std::string& where_i
   if (w.empty()) throw std::invalid_argument(where + ": empty noise model");
   NoiseModel m;
   m.text = trim(text);
-  if (w[0] == "gaussian") m.kind = NoiseKind::gaussian;
-  else if (w[0] == "impulse") m.kind = NoiseKind::impulse;
-  else if (w[0] == "dropout") m.kind = NoiseKind::dropout;
-  else if (w[0] == "quantize") m.kind = NoiseKind::quantize;
-  else if (w[0] == "nan") m.kind = NoiseKind::nan;
-  else if (w[0] == "clip") m.kind = NoiseKind::clip;
-  else if (w[0] == "pulse") m.kind = NoiseKind::pulse;
+  if (w[0] == "gaussian")
+    m.kind = NoiseKind::gaussian;
+  else if (w[0] == "impulse")
+    m.kind = NoiseKind::impulse;
+  else if (w[0] == "dropout")
+    m.kind = NoiseKind::dropout;
+  else if (w[0] == "quantize")
+    m.kind = NoiseKind::quantize;
+  else if (w[0] == "nan")
+    m.kind = NoiseKind::nan;
+  else if (w[0] == "clip")
+    m.kind = NoiseKind::clip;
+  else if (w[0] == "pulse")
+    m.kind = NoiseKind::pulse;
   else
     throw std::invalid_argument(where + ": unknown model '" + w[0] +
                                 "' (gaussian, impulse, dropout, quantize, nan, clip, pulse)");
@@ -98,42 +105,65 @@ NoiseModel NoiseModel::parse(const std::string& text, const std::string& where_i
        have_hi = false;
   for (size_t i = 1; i < w.size(); ++i) {
     const size_t eq = w[i].find('=');
-    if (eq == std::string::npos) throw std::invalid_argument(where + ": '" + w[i] + "' is not key=value");
+    if (eq == std::string::npos)
+      throw std::invalid_argument(where + ": '" + w[i] + "' is not key=value");
     const std::string k = w[i].substr(0, eq), v = w[i].substr(eq + 1);
     const std::string kw = where + " " + k;
     if (k == "p") {
       m.p = parse_double(v, kw);
-      if (!(m.p >= 0 && m.p <= 1)) throw std::invalid_argument(kw + ": a probability must be in [0, 1]");
+      if (!(m.p >= 0 && m.p <= 1))
+        throw std::invalid_argument(kw + ": a probability must be in [0, 1]");
       have_p = true;
     } else if (k == "sigma") {
-      m.sigma = parse_double(v, kw); have_sigma = true;
+      m.sigma = parse_double(v, kw);
+      have_sigma = true;
     } else if (k == "len") {
       m.len = Dist::parse(v, kw);
     } else if (k == "amp") {
-      if (m.kind == NoiseKind::pulse) { m.pulse_amp = parse_double(v, kw); have_pamp = true; }
-      else { m.amp = Dist::parse(v, kw); have_amp = true; }
+      if (m.kind == NoiseKind::pulse) {
+        m.pulse_amp = parse_double(v, kw);
+        have_pamp = true;
+      } else {
+        m.amp = Dist::parse(v, kw);
+        have_amp = true;
+      }
     } else if (k == "at") {
-      m.at = parse_double(v, kw); have_at = true;
+      m.at = parse_double(v, kw);
+      have_at = true;
     } else if (k == "dur") {
-      m.dur = parse_double(v, kw); have_dur = true;
+      m.dur = parse_double(v, kw);
+      have_dur = true;
       if (!(m.dur > 0)) throw std::invalid_argument(kw + ": the pulse duration must be > 0");
     } else if (k == "pol") {
-      if (v == "+") m.pol = 1;
-      else if (v == "-") m.pol = -1;
-      else if (v == "+-" || v == "-+" || v == "random") m.pol = 0;
-      else throw std::invalid_argument(kw + ": polarity is +, - or +-");
+      if (v == "+")
+        m.pol = 1;
+      else if (v == "-")
+        m.pol = -1;
+      else if (v == "+-" || v == "-+" || v == "random")
+        m.pol = 0;
+      else
+        throw std::invalid_argument(kw + ": polarity is +, - or +-");
     } else if (k == "value") {
-      if (v == "0") m.fill = Fill::zero;
-      else if (v == "max") m.fill = Fill::max;
-      else if (v == "missing") m.fill = Fill::missing;
-      else { m.fill = Fill::number; m.fill_value = parse_double(v, kw); }
+      if (v == "0")
+        m.fill = Fill::zero;
+      else if (v == "max")
+        m.fill = Fill::max;
+      else if (v == "missing")
+        m.fill = Fill::missing;
+      else {
+        m.fill = Fill::number;
+        m.fill_value = parse_double(v, kw);
+      }
     } else if (k == "step") {
-      m.step = parse_double(v, kw); have_step = true;
+      m.step = parse_double(v, kw);
+      have_step = true;
       if (!(m.step > 0)) throw std::invalid_argument(kw + ": the quantization step must be > 0");
     } else if (k == "lo") {
-      m.lo = parse_double(v, kw); have_lo = true;
+      m.lo = parse_double(v, kw);
+      have_lo = true;
     } else if (k == "hi") {
-      m.hi = parse_double(v, kw); have_hi = true;
+      m.hi = parse_double(v, kw);
+      have_hi = true;
     } else {
       throw std::invalid_argument(where + ": unknown key '" + k + "'");
     }
@@ -143,13 +173,21 @@ NoiseModel NoiseModel::parse(const std::string& text, const std::string& where_i
   };
   switch (m.kind) {
     case NoiseKind::gaussian: require(have_sigma, "sigma"); break;
-    case NoiseKind::impulse: require(have_p, "p"); require(have_amp, "amp"); break;
+    case NoiseKind::impulse:
+      require(have_p, "p");
+      require(have_amp, "amp");
+      break;
     case NoiseKind::dropout: require(have_p, "p"); break;
     case NoiseKind::quantize: require(have_step, "step"); break;
     case NoiseKind::nan: require(have_p, "p"); break;
-    case NoiseKind::pulse: require(have_at, "at"); require(have_dur, "dur"); require(have_pamp, "amp"); break;
+    case NoiseKind::pulse:
+      require(have_at, "at");
+      require(have_dur, "dur");
+      require(have_pamp, "amp");
+      break;
     case NoiseKind::clip:
-      require(have_lo, "lo"); require(have_hi, "hi");
+      require(have_lo, "lo");
+      require(have_hi, "hi");
       if (!(m.lo <= m.hi)) throw std::invalid_argument(where + ": clip needs lo <= hi");
       break;
   }
@@ -163,7 +201,10 @@ void apply_noise(const NoiseModel& m, Rng& rng, double range_max, double T, std:
     case NoiseKind::pulse:
       for (size_t k = 0; k < n; ++k) {
         const double t = double(k) * T;
-        if (t >= m.at - 1e-9 * T && t < m.at + m.dur - 1e-9 * T) { x[k] += m.pulse_amp; ++counts.impulses; }
+        if (t >= m.at - 1e-9 * T && t < m.at + m.dur - 1e-9 * T) {
+          x[k] += m.pulse_amp;
+          ++counts.impulses;
+        }
       }
       return;
     case NoiseKind::gaussian:
@@ -181,19 +222,28 @@ void apply_noise(const NoiseModel& m, Rng& rng, double range_max, double T, std:
       return;
     case NoiseKind::nan:
       for (size_t k = 0; k < n; ++k)
-        if (rng.bernoulli(m.p)) { x[k] = std::numeric_limits<double>::quiet_NaN(); ++counts.nans; }
+        if (rng.bernoulli(m.p)) {
+          x[k] = std::numeric_limits<double>::quiet_NaN();
+          ++counts.nans;
+        }
       return;
     case NoiseKind::impulse:
     case NoiseKind::dropout: {
       size_t k = 0;
       while (k < n) {
-        if (!rng.bernoulli(m.p)) { ++k; continue; }
+        if (!rng.bernoulli(m.p)) {
+          ++k;
+          continue;
+        }
         ++counts.bursts;
         const uint64_t len = m.len.draw_len(rng);
         if (m.kind == NoiseKind::impulse) {
           const double a = m.amp.draw(rng);
           const double s = m.pol != 0 ? double(m.pol) : (rng.bernoulli(0.5) ? 1.0 : -1.0);
-          for (uint64_t j = 0; j < len && k < n; ++j, ++k) { x[k] += s * a; ++counts.impulses; }
+          for (uint64_t j = 0; j < len && k < n; ++j, ++k) {
+            x[k] += s * a;
+            ++counts.impulses;
+          }
         } else {
           for (uint64_t j = 0; j < len && k < n; ++j, ++k) {
             ++counts.dropped;

@@ -42,51 +42,78 @@ Scenario parse_scenario(const std::string& text, const std::string& origin) {
       auto num = [&] { return parse_double(val, kw); };
       auto positive = [&] {
         const double v = num();
-        if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(kw + ": must be finite and > 0");
+        if (!(v > 0) || !std::isfinite(v))
+          throw std::invalid_argument(kw + ": must be finite and > 0");
         return v;
       };
-      if (key == "name") s.name = val;
-      else if (key == "description") s.description = val;
-      else if (key == "units") s.units = val;
-      else if (key == "T") s.T = positive();
-      else if (key == "duration") s.duration = positive();
-      else if (key == "seed") s.seed = uint64_t(parse_int(val, kw));
+      if (key == "name")
+        s.name = val;
+      else if (key == "description")
+        s.description = val;
+      else if (key == "units")
+        s.units = val;
+      else if (key == "T")
+        s.T = positive();
+      else if (key == "duration")
+        s.duration = positive();
+      else if (key == "seed")
+        s.seed = uint64_t(parse_int(val, kw));
       else if (key == "signal") {
         s.signal = Signal::parse(val);
         s.signal_text = val;
         have_signal = true;
       } else if (key == "sensor") {
-        if (val == "none") s.sensor = SensorKind::none;
-        else if (val == "ultrasonic") s.sensor = SensorKind::ultrasonic;
-        else if (val == "encoder") s.sensor = SensorKind::encoder;
-        else throw std::invalid_argument(kw + ": '" + val + "' is not none, ultrasonic or encoder");
-      } else if (key == "range_max") s.range_max = positive();
-      else if (key == "temperature_c") s.temperature_c = num();
+        if (val == "none")
+          s.sensor = SensorKind::none;
+        else if (val == "ultrasonic")
+          s.sensor = SensorKind::ultrasonic;
+        else if (val == "encoder")
+          s.sensor = SensorKind::encoder;
+        else
+          throw std::invalid_argument(kw + ": '" + val + "' is not none, ultrasonic or encoder");
+      } else if (key == "range_max")
+        s.range_max = positive();
+      else if (key == "temperature_c")
+        s.temperature_c = num();
       else if (key == "no_echo") {
-        if (val == "zero" || val == "0") s.no_echo = NoEcho::zero;
-        else if (val == "max") s.no_echo = NoEcho::max;
-        else throw std::invalid_argument(kw + ": '" + val + "' is not zero or max");
+        if (val == "zero" || val == "0")
+          s.no_echo = NoEcho::zero;
+        else if (val == "max")
+          s.no_echo = NoEcho::max;
+        else
+          throw std::invalid_argument(kw + ": '" + val + "' is not zero or max");
       } else if (key == "counts_per_rev") {
         const long long c = parse_int(val, kw);
         if (c < 1 || c > 0x7FFFFFFF) throw std::invalid_argument(kw + ": must be in 1..2^31-1");
         s.counts_per_rev = uint32_t(c);
       } else if (key == "encoder_output") {
-        if (val == "velocity") s.encoder_output = EncoderOutput::velocity;
-        else if (val == "angle") s.encoder_output = EncoderOutput::angle;
-        else throw std::invalid_argument(kw + ": '" + val + "' is not velocity or angle");
-      } else if (key == "noise") s.noise.push_back(NoiseModel::parse(val, kw));
-      else if (key == "input_noise") s.input_noise.push_back(NoiseModel::parse(val, kw));
+        if (val == "velocity")
+          s.encoder_output = EncoderOutput::velocity;
+        else if (val == "angle")
+          s.encoder_output = EncoderOutput::angle;
+        else
+          throw std::invalid_argument(kw + ": '" + val + "' is not velocity or angle");
+      } else if (key == "noise")
+        s.noise.push_back(NoiseModel::parse(val, kw));
+      else if (key == "input_noise")
+        s.input_noise.push_back(NoiseModel::parse(val, kw));
       else if (key == "F") {
-        if (val == "auto") s.F_fixed = 0; else s.F_fixed = positive();
-      } else if (key == "F_margin") s.F_margin = positive();
+        if (val == "auto")
+          s.F_fixed = 0;
+        else
+          s.F_fixed = positive();
+      } else if (key == "F_margin")
+        s.F_margin = positive();
       else if (key == "alpha") {
         s.alpha = num();
         if (!(s.alpha >= 1)) throw std::invalid_argument(kw + ": alpha must be >= 1");
       } else if (key == "settle") {
         s.settle = num();
         if (!(s.settle >= 0)) throw std::invalid_argument(kw + ": must be >= 0");
-      } else if (key == "max_lag") s.max_lag = positive();
-      else if (key == "settle_band") s.settle_band = positive();
+      } else if (key == "max_lag")
+        s.max_lag = positive();
+      else if (key == "settle_band")
+        s.settle_band = positive();
       else if (key == "zoom") {
         const auto w = words(val);
         if (w.size() != 2) throw std::invalid_argument(kw + ": zoom takes two times, t0 t1");
@@ -103,9 +130,11 @@ Scenario parse_scenario(const std::string& text, const std::string& origin) {
   }
   if (!have_signal) throw std::runtime_error(origin + ": no 'signal =' line");
   if (s.sensor == SensorKind::ultrasonic && s.range_max <= 0)
-    throw std::runtime_error(origin + ": sensor = ultrasonic needs range_max (the sensor's maximum)");
+    throw std::runtime_error(origin +
+                             ": sensor = ultrasonic needs range_max (the sensor's maximum)");
   if (s.duration == 0) s.duration = s.signal.duration();
-  if (!(s.duration >= s.T)) throw std::runtime_error(origin + ": duration is shorter than one sample");
+  if (!(s.duration >= s.T))
+    throw std::runtime_error(origin + ": duration is shorter than one sample");
   return s;
 }
 
@@ -136,7 +165,9 @@ Trace build_trace(Scenario& s) {
   for (size_t k = 0; k < n; ++k) {
     tr.t[k] = double(k) * s.T;
     const Sample3 q = s.signal.at(tr.t[k]);
-    x[k] = q.x; v[k] = q.v; a[k] = q.a;
+    x[k] = q.x;
+    v[k] = q.v;
+    a[k] = q.a;
   }
   // Jerk by central difference of the analytic acceleration (only the velocity-input encoder
   // case needs it, as the second derivative of its truth).
@@ -153,11 +184,16 @@ Trace build_trace(Scenario& s) {
   }
 
   // The sensor turns the physical quantity into what the filter sees.
-  const bool velocity_input = s.sensor == SensorKind::encoder && s.encoder_output == EncoderOutput::velocity;
+  const bool velocity_input =
+      s.sensor == SensorKind::encoder && s.encoder_output == EncoderOutput::velocity;
   if (velocity_input) {
-    tr.truth = v; tr.truth_d = a; tr.truth_dd = j;
+    tr.truth = v;
+    tr.truth_d = a;
+    tr.truth_dd = j;
   } else {
-    tr.truth = x; tr.truth_d = v; tr.truth_dd = a;
+    tr.truth = x;
+    tr.truth_d = v;
+    tr.truth_dd = a;
   }
   // First pass: what the sensor measures, decoded, before any noise on the decoded input.
   const UltrasonicModel um{s.temperature_c, s.range_max, s.no_echo == NoEcho::max, s.T};
@@ -197,13 +233,15 @@ Trace build_trace(Scenario& s) {
   }
   switch (s.sensor) {
     case SensorKind::none:
-      for (size_t k = 0; k < n; ++k) if (missing2[k]) u[k] = std::nan("");
+      for (size_t k = 0; k < n; ++k)
+        if (missing2[k]) u[k] = std::nan("");
       break;
     case SensorKind::ultrasonic: {
       tr.raw_kind = RawKind::ultrasonic_echo_us;
       tr.raw.resize(n);
       hal::UltrasonicCodec<double> codec{um.codec_config()};
-      if (codec.status() != hal::CodecStatus::ok) throw std::runtime_error(s.file + ": the HAL refuses this ultrasonic configuration");
+      if (codec.status() != hal::CodecStatus::ok)
+        throw std::runtime_error(s.file + ": the HAL refuses this ultrasonic configuration");
       for (size_t k = 0; k < n; ++k) {
         // A missing echo stays a missing echo (it is not the distance 0 or 80 cm echoing back).
         const bool none = missing[k] || missing2[k] || std::isnan(u[k]);
@@ -218,14 +256,16 @@ Trace build_trace(Scenario& s) {
     case SensorKind::encoder: {
       tr.raw_kind = RawKind::encoder_count;
       hal::EncoderCodec<double> codec{em.codec_config()};
-      if (codec.status() != hal::CodecStatus::ok) throw std::runtime_error(s.file + ": the HAL refuses this encoder configuration");
+      if (codec.status() != hal::CodecStatus::ok)
+        throw std::runtime_error(s.file + ": the HAL refuses this encoder configuration");
       std::vector<uint32_t> c;
       if (velocity_input) {
         // Integrate the (possibly disturbed) velocity back into counts, after a priming frame.
         uint32_t cur = em.encode_angle(phys[0]);
         c.push_back(cur);
         for (size_t k = 0; k < n; ++k) {
-          const double steps = std::isnan(u[k]) ? 0.0 : u[k] * s.T * double(s.counts_per_rev) / 360.0;
+          const double steps =
+              std::isnan(u[k]) ? 0.0 : u[k] * s.T * double(s.counts_per_rev) / 360.0;
           cur = uint32_t(cur + uint32_t(int64_t(std::llround(steps))));
           c.push_back(cur);
         }
@@ -242,7 +282,9 @@ Trace build_trace(Scenario& s) {
         const hal::Sample<double> smp = codec.update(m, 0);
         if (smp.kind == hal::SampleKind::sample) u[k++] = smp.value;
       }
-      if (k != n) throw std::logic_error("encoder codec produced " + std::to_string(k) + " samples for " + std::to_string(n));
+      if (k != n)
+        throw std::logic_error("encoder codec produced " + std::to_string(k) + " samples for " +
+                               std::to_string(n));
       break;
     }
   }
@@ -253,7 +295,8 @@ Trace build_trace(Scenario& s) {
   for (size_t k = 0; k < n; ++k) amax = std::fmax(amax, std::fabs(tr.truth_dd[k]));
   s.F_auto = s.F_margin * amax;
   if (s.F_fixed <= 0 && !(s.F_auto > 0))
-    throw std::runtime_error(s.file + ": F = auto, but the truth has no acceleration (constant or "
+    throw std::runtime_error(s.file +
+                             ": F = auto, but the truth has no acceleration (constant or "
                              "steps only): give F a value");
   return tr;
 }

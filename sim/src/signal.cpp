@@ -43,24 +43,43 @@ Signal Signal::parse(const std::string& text) {
     auto need = [&](size_t lo, size_t hi) {
       if (w.size() - 1 < lo || w.size() - 1 > hi)
         throw std::invalid_argument("signal segment '" + trim(item) + "': '" + w[0] + "' takes " +
-                                    std::to_string(lo) + (hi > lo ? ".." + std::to_string(hi) : "") +
-                                    " numbers");
+                                    std::to_string(lo) +
+                                    (hi > lo ? ".." + std::to_string(hi) : "") + " numbers");
     };
     auto num = [&](size_t i) { return parse_double(w[i], "signal segment '" + trim(item) + "'"); };
     Segment s{};
     if (w[0] == "set" || w[0] == "step") {
-      need(1, 1); s.kind = SegKind::set; s.to = num(1);
+      need(1, 1);
+      s.kind = SegKind::set;
+      s.to = num(1);
     } else if (w[0] == "hold") {
-      need(1, 1); s.kind = SegKind::hold; s.duration = num(1);
+      need(1, 1);
+      s.kind = SegKind::hold;
+      s.duration = num(1);
     } else if (w[0] == "ramp") {
-      need(2, 2); s.kind = SegKind::ramp; s.to = num(1); s.duration = num(2);
+      need(2, 2);
+      s.kind = SegKind::ramp;
+      s.to = num(1);
+      s.duration = num(2);
     } else if (w[0] == "minjerk") {
-      need(2, 2); s.kind = SegKind::minjerk; s.to = num(1); s.duration = num(2);
+      need(2, 2);
+      s.kind = SegKind::minjerk;
+      s.to = num(1);
+      s.duration = num(2);
     } else if (w[0] == "sine") {
-      need(3, 4); s.kind = SegKind::sine; s.amp = num(1); s.f0 = num(2); s.duration = num(3);
+      need(3, 4);
+      s.kind = SegKind::sine;
+      s.amp = num(1);
+      s.f0 = num(2);
+      s.duration = num(3);
       if (w.size() == 5) s.phase = num(4) * two_pi / 360.0;
     } else if (w[0] == "chirp") {
-      need(4, 4); s.kind = SegKind::chirp; s.amp = num(1); s.f0 = num(2); s.f1 = num(3); s.duration = num(4);
+      need(4, 4);
+      s.kind = SegKind::chirp;
+      s.amp = num(1);
+      s.f0 = num(2);
+      s.f1 = num(3);
+      s.duration = num(4);
     } else {
       throw std::invalid_argument("signal segment '" + trim(item) + "': unknown kind '" + w[0] +
                                   "' (set, hold, ramp, minjerk, sine, chirp)");
@@ -80,7 +99,10 @@ Sample3 Signal::at(double t) const {
   // instant wins, so the value at a step's instant is already the new level).
   const Segment* s = &segs_.front();
   for (const Segment& g : segs_) {
-    if (g.t0 <= t) s = &g; else break;
+    if (g.t0 <= t)
+      s = &g;
+    else
+      break;
   }
   const double tl = std::fmin(t - s->t0, s->duration);
   switch (s->kind) {
@@ -120,7 +142,8 @@ double Signal::end_x_at(const Segment& s) {
     case SegKind::sine:
       return s.start + s.amp * (std::sin(two_pi * s.f0 * s.duration + s.phase) - std::sin(s.phase));
     case SegKind::chirp:
-      return s.start + s.amp * std::sin(two_pi * (s.f0 * s.duration + 0.5 * (s.f1 - s.f0) * s.duration));
+      return s.start +
+             s.amp * std::sin(two_pi * (s.f0 * s.duration + 0.5 * (s.f1 - s.f0) * s.duration));
     default: return s.to;
   }
 }

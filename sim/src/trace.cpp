@@ -13,11 +13,13 @@ Trace read_csv_trace(const std::string& path, double T, const std::string& colum
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open input CSV");
   std::string line;
-  if (!std::getline(f, line)) throw std::runtime_error(path + ": empty file (a header line is expected)");
+  if (!std::getline(f, line))
+    throw std::runtime_error(path + ": empty file (a header line is expected)");
   std::vector<std::string> head = split(line, ",");
   for (auto& h : head) h = trim(h);
   auto find = [&](const std::string& name) -> long {
-    for (size_t i = 0; i < head.size(); ++i) if (head[i] == name) return long(i);
+    for (size_t i = 0; i < head.size(); ++i)
+      if (head[i] == name) return long(i);
     return -1;
   };
   long tcol = find("t");
@@ -25,16 +27,23 @@ Trace read_csv_trace(const std::string& path, double T, const std::string& colum
   long ucol = -1, vcol = -1;
   if (!column.empty()) {
     ucol = find(column);
-    if (ucol < 0) throw std::runtime_error(path + ":1: no column named '" + column + "' in the header");
+    if (ucol < 0)
+      throw std::runtime_error(path + ":1: no column named '" + column + "' in the header");
   }
   if (!truth_column.empty()) {
     vcol = find(truth_column);
-    if (vcol < 0) throw std::runtime_error(path + ":1: no truth column named '" + truth_column + "' in the header");
+    if (vcol < 0)
+      throw std::runtime_error(path + ":1: no truth column named '" + truth_column +
+                               "' in the header");
   }
   if (ucol < 0) {
     for (size_t i = 0; i < head.size(); ++i)
-      if (long(i) != tcol && long(i) != vcol) { ucol = long(i); break; }
-    if (ucol < 0) throw std::runtime_error(path + ":1: no input column (the header names only time/truth)");
+      if (long(i) != tcol && long(i) != vcol) {
+        ucol = long(i);
+        break;
+      }
+    if (ucol < 0)
+      throw std::runtime_error(path + ":1: no input column (the header names only time/truth)");
   }
   Trace tr;
   tr.T = T;
@@ -45,10 +54,12 @@ Trace read_csv_trace(const std::string& path, double T, const std::string& colum
     const auto cells = split(line, ",");
     auto cell = [&](long c, const char* what) {
       if (size_t(c) >= cells.size())
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": missing " + what + " column '" + head[size_t(c)] + "'");
+        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": missing " + what +
+                                 " column '" + head[size_t(c)] + "'");
       const std::string s = trim(cells[size_t(c)]);
       if (s == "nan" || s == "NaN" || s.empty()) return std::nan("");
-      return parse_double(s, path + ":" + std::to_string(lineno) + ": column '" + head[size_t(c)] + "'");
+      return parse_double(
+          s, path + ":" + std::to_string(lineno) + ": column '" + head[size_t(c)] + "'");
     };
     tr.u.push_back(cell(ucol, "input"));
     if (vcol >= 0) tr.truth.push_back(cell(vcol, "truth"));

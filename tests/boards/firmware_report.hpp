@@ -23,7 +23,8 @@ struct Report {
 
   const Fields& at(const std::string& key) const {
     const auto it = lines.find(key);
-    if (it == lines.end()) throw std::runtime_error("the firmware report has no line '" + key + "'");
+    if (it == lines.end())
+      throw std::runtime_error("the firmware report has no line '" + key + "'");
     return it->second;
   }
   std::string get(const std::string& key, const std::string& field) const {

@@ -130,9 +130,15 @@ void expect_frames_equal_host(const std::string& mcu) {
             << (mcu == "cortex-m4f" ? "float" : "q16_16") << " channels)\n";
 }
 
-TEST(CanFirmware, M4fFloatOutputFramesEqualHostFloatChannels) { expect_frames_equal_host("cortex-m4f"); }
-TEST(CanFirmware, M3FixedOutputFramesEqualHostFixedChannels) { expect_frames_equal_host("cortex-m3"); }
-TEST(CanFirmware, M0FixedOutputFramesEqualHostFixedChannels) { expect_frames_equal_host("cortex-m0"); }
+TEST(CanFirmware, M4fFloatOutputFramesEqualHostFloatChannels) {
+  expect_frames_equal_host("cortex-m4f");
+}
+TEST(CanFirmware, M3FixedOutputFramesEqualHostFixedChannels) {
+  expect_frames_equal_host("cortex-m3");
+}
+TEST(CanFirmware, M0FixedOutputFramesEqualHostFixedChannels) {
+  expect_frames_equal_host("cortex-m0");
+}
 
 const cf::Expected& expected(uint32_t ch) {
   return ch == 0 ? cf::expected_encoder : cf::expected_ultrasonic;
@@ -234,8 +240,8 @@ struct CanBudget {
   const char* mcu;
   double instructions_per_frame;
 };
-constexpr CanBudget can_budgets[] = {{"cortex-m4f", 700.0}, {"cortex-m3", 1000.0},
-                                     {"cortex-m0", 2500.0}};
+constexpr CanBudget can_budgets[] = {
+    {"cortex-m4f", 700.0}, {"cortex-m3", 1000.0}, {"cortex-m0", 2500.0}};
 
 // Bytes of the image's qsmf functions and objects (nm -S; the HAL and the core: decoders,
 // codecs, filters, encoders, CRC table), apart from the harness (report, semihosting, table).

@@ -114,9 +114,11 @@ TEST(Firmware, M0FixedOutputsEqualHostFixedFilterBitForBit) {
 // the extreme paths were not exercised on the target.
 TEST(Firmware, ExtremeScenariosExerciseSaturationAndRejection) {
   EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m3") + "/report.txt")
-                .num("QSMF-SCENARIO extreme_fixed", "count"), 0u);
+                .num("QSMF-SCENARIO extreme_fixed", "count"),
+            0u);
   EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m4f") + "/report.txt")
-                .num("QSMF-SCENARIO extreme_float", "count"), 0u);
+                .num("QSMF-SCENARIO extreme_float", "count"),
+            0u);
 }
 
 struct StepFigures {
@@ -196,11 +198,14 @@ bool starts(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
 // support, and no double-precision helper (coefficients and the CAN channels' scales are computed
 // at compile time); the fixed-point images use no float at all.
 TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
-  const std::vector<std::string> heap = {"malloc", "free", "calloc", "realloc", "_malloc_r",
-                                         "_free_r", "_sbrk", "_sbrk_r", "sbrk", "end"};
-  const std::vector<std::string> eh = {"__cxa_throw", "__cxa_allocate_exception",
-                                       "__gxx_personality_v0", "__aeabi_unwind_cpp_pr0",
-                                       "__aeabi_unwind_cpp_pr1", "__aeabi_unwind_cpp_pr2"};
+  const std::vector<std::string> heap = {"malloc",  "free",  "calloc",  "realloc", "_malloc_r",
+                                         "_free_r", "_sbrk", "_sbrk_r", "sbrk",    "end"};
+  const std::vector<std::string> eh = {"__cxa_throw",
+                                       "__cxa_allocate_exception",
+                                       "__gxx_personality_v0",
+                                       "__aeabi_unwind_cpp_pr0",
+                                       "__aeabi_unwind_cpp_pr1",
+                                       "__aeabi_unwind_cpp_pr2"};
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
     for (const char* kind : {"", "min-", "can-"}) {
       const std::string elf = image(mcu, kind);
@@ -214,11 +219,13 @@ TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
             << elf << " links operator new/delete: " << n;
         EXPECT_FALSE(starts(n, "_ZTI")) << elf << " links RTTI: " << n;
         // __aeabi_d*: double arithmetic; __aeabi_f2d / __aeabi_[u]i2d / __aeabi_l2d: to double.
-        const bool to_double = n.size() > 2 && starts(n, "__aeabi_") && n.substr(n.size() - 2) == "2d";
+        const bool to_double =
+            n.size() > 2 && starts(n, "__aeabi_") && n.substr(n.size() - 2) == "2d";
         EXPECT_FALSE(starts(n, "__aeabi_d") || to_double)
             << elf << " links double-precision arithmetic: " << n;
         if (std::string(mcu) != "cortex-m4f") {
-          const bool to_float = starts(n, "__aeabi_") && n.size() > 2 && n.substr(n.size() - 2) == "2f";
+          const bool to_float =
+              starts(n, "__aeabi_") && n.size() > 2 && n.substr(n.size() - 2) == "2f";
           EXPECT_FALSE(starts(n, "__aeabi_f") || to_float)
               << elf << " (fixed point) links float arithmetic: " << n;
         }
@@ -243,9 +250,9 @@ TEST(Firmware, M4fImageHasNoFusedMultiplyAdd) {
 TEST(Firmware, OneChannelImageSizes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
     const qsmf_test::Sizes s = qsmf_test::image_sizes(QSMF_ARM_SIZE, image(mcu, "min-"));
-    std::cout << mcu << " one-channel firmware: .text " << s.text << " .data " << s.data
-              << " .bss " << s.bss << " (flash " << s.text + s.data << ", RAM "
-              << s.data + s.bss << " + stack " << s.stack << ")\n";
+    std::cout << mcu << " one-channel firmware: .text " << s.text << " .data " << s.data << " .bss "
+              << s.bss << " (flash " << s.text + s.data << ", RAM " << s.data + s.bss << " + stack "
+              << s.stack << ")\n";
     EXPECT_LT(s.text + s.data, 8192u) << mcu;
     EXPECT_LT(s.data + s.bss, 256u) << mcu;
     EXPECT_GT(s.text, 0u) << mcu;
@@ -264,7 +271,8 @@ TEST(Firmware, OneChannelImageOutputsEqualHost) {
       for (uint32_t k = 0; k < n; ++k) h.add(bits(f.step(sensor.read_float())));
     } else {
       qsmf::Filter<qsmf::q16_16> f{qsmf::Params<double>{200.0, 4.0, 0.001}};
-      for (uint32_t k = 0; k < n; ++k) h.add(bits(f.step(qsmf::q16_16::from_raw(sensor.read_q16()))));
+      for (uint32_t k = 0; k < n; ++k)
+        h.add(bits(f.step(qsmf::q16_16::from_raw(sensor.read_q16()))));
     }
     EXPECT_EQ(r.get("QSMF-MIN", "output_fnv"), hex(h.h)) << mcu;
   }

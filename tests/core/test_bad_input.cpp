@@ -27,8 +27,14 @@ TYPED_TEST(BadInput, NonFiniteAndHugeSamplesAreRejectedAndCounted) {
   using L = std::numeric_limits<R>;
   const R M = qsmf::max_sample<R>;
   EXPECT_EQ(M, L::max() / R(4));
-  const R bad[] = {L::quiet_NaN(), -L::quiet_NaN(), L::signaling_NaN(), L::infinity(), -L::infinity(),
-                   std::nextafter(M, L::infinity()), -std::nextafter(M, L::infinity()), L::max(),
+  const R bad[] = {L::quiet_NaN(),
+                   -L::quiet_NaN(),
+                   L::signaling_NaN(),
+                   L::infinity(),
+                   -L::infinity(),
+                   std::nextafter(M, L::infinity()),
+                   -std::nextafter(M, L::infinity()),
+                   L::max(),
                    -L::max()};
   const qsmf::Params<R> p{R(200), R(4), R(0.001)};
   qsmf::Filter<R> f{p}, clean{p};
@@ -84,8 +90,9 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
   using L = std::numeric_limits<R>;
   qsmf::Filter<R> f{{R(200), R(4), R(0.001)}};
   for (int k = 0; k < 50; ++k) f.step(R(1));
-  const R bad_dt[] = {R(0), -R(0), R(-0.001), L::quiet_NaN(), L::infinity(), -L::infinity(),
-                      L::denorm_min(), L::min(), L::max(), std::sqrt(L::max())};
+  const R bad_dt[] = {
+      R(0),           -R(0),           R(-0.001), L::quiet_NaN(), L::infinity(),
+      -L::infinity(), L::denorm_min(), L::min(),  L::max(),       std::sqrt(L::max())};
   uint32_t n = 0;
   for (const R dt : bad_dt) {
     const qsmf::State<R> before = f.state();
@@ -100,7 +107,8 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
   qsmf::Filter<R> g{{L::max() / R(2), R(1), R(1e-20)}};
   EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), R(1e-20)}), qsmf::Status::ok);
   const R tiny_dt = L::denorm_min() * R(16);
-  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), tiny_dt}), qsmf::Status::bad_range);
+  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), tiny_dt}),
+            qsmf::Status::bad_range);
   g.step(R(1), tiny_dt);
   EXPECT_EQ(g.rejected(), 1u);
   EXPECT_TRUE(std::isfinite(g.derivative()));
@@ -116,12 +124,9 @@ TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
   using R = TypeParam;
   using L = std::numeric_limits<R>;
   const R M = qsmf::max_sample<R>;
-  const qsmf::Params<R> params[] = {{R(200), R(4), R(0.001)},
-                                    {R(1), R(1), R(1)},
-                                    {L::max() / R(16), R(1), R(1)},
-                                    {R(1e4), R(1e3), R(0.01)},
-                                    {L::min() * R(1e6), R(1), R(1)},
-                                    {L::max() / R(8), R(1), R(1)},
+  const qsmf::Params<R> params[] = {{R(200), R(4), R(0.001)},        {R(1), R(1), R(1)},
+                                    {L::max() / R(16), R(1), R(1)},  {R(1e4), R(1e3), R(0.01)},
+                                    {L::min() * R(1e6), R(1), R(1)}, {L::max() / R(8), R(1), R(1)},
                                     {L::max() / R(21), R(4), R(1)}};
   for (const auto& p : params) {
     ASSERT_EQ(qsmf::validate(p), qsmf::Status::ok) << p.F;
@@ -138,7 +143,8 @@ TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
             << " x2=" << f.derivative();
         // No runaway: the output stays within the input range widened by at most one more range
         // (ESDS, alpha = 1, can overshoot), which keeps d = x1 - u below max/2.
-        ASSERT_LE(std::fabs(f.value()), R(2) * M) << "F=" << p.F << " pattern " << pattern << " k " << k;
+        ASSERT_LE(std::fabs(f.value()), R(2) * M)
+            << "F=" << p.F << " pattern " << pattern << " k " << k;
       }
       EXPECT_EQ(f.rejected(), 0u);
     }
@@ -151,7 +157,8 @@ TYPED_TEST(BadInput, HugeResetVelocityCannotOverflowTheState) {
   using R = TypeParam;
   const R M = qsmf::max_sample<R>;
   for (const R T : {R(3156), R(0.001), R(1)}) {
-    for (const R x2 : {R(-4.69e32), std::numeric_limits<R>::max(), -std::numeric_limits<R>::max()}) {
+    for (const R x2 :
+         {R(-4.69e32), std::numeric_limits<R>::max(), -std::numeric_limits<R>::max()}) {
       qsmf::Filter<R> f{{R(200), R(4), T}};
       ASSERT_EQ(qsmf::validate(qsmf::Params<R>{R(200), R(4), T}), qsmf::Status::ok);
       f.reset(M, x2);
@@ -213,8 +220,9 @@ TYPED_TEST(BadInput, ValidateTable) {
 
 TEST(Status, EveryCodeHasItsOwnMessage) {
   using qsmf::Status;
-  const Status all[] = {Status::ok, Status::bad_F, Status::bad_alpha, Status::bad_T, Status::bad_range,
-                        Status::fixed_overflow, Status::fixed_resolution};
+  const Status all[] = {
+      Status::ok,        Status::bad_F,          Status::bad_alpha,       Status::bad_T,
+      Status::bad_range, Status::fixed_overflow, Status::fixed_resolution};
   for (size_t i = 0; i < std::size(all); ++i) {
     const std::string a = qsmf::to_string(all[i]);
     EXPECT_FALSE(a.empty());

@@ -54,13 +54,15 @@ std::vector<Signal> signals_for(double range, uint64_t seed) {
   }
   {
     Signal s{"sine", p, 0.0, {}};
-    for (int k = 0; k < 6000; ++k) s.u.push_back(0.005 * range * std::sin(2.0 * M_PI * 0.8 * k * 0.001));
+    for (int k = 0; k < 6000; ++k)
+      s.u.push_back(0.005 * range * std::sin(2.0 * M_PI * 0.8 * k * 0.001));
     out.push_back(s);
   }
   {
     Signal s{"noisy_impulses", p, 0.05 * range, {}};
     for (int k = 0; k < 8000; ++k) {
-      double v = 0.05 * range + 0.01 * range * std::sin(2.0 * M_PI * 0.7 * k * 0.001) + 1e-3 * range * n(rng);
+      double v = 0.05 * range + 0.01 * range * std::sin(2.0 * M_PI * 0.7 * k * 0.001) +
+                 1e-3 * range * n(rng);
       if (U(rng) < 0.02) v += (U(rng) - 0.5) * 0.4 * range;
       s.u.push_back(v);
     }
@@ -135,8 +137,8 @@ template <class F> Errors compare(const Signal& s, bool effective) {
   return e;
 }
 
-template <class F> void check_format(const char* fmt, const std::vector<Signal>& sigs, double arith_lsb,
-                                    double x2_bound) {
+template <class F> void check_format(const char* fmt, const std::vector<Signal>& sigs,
+                                     double arith_lsb, double x2_bound) {
   for (const Signal& s : sigs) {
     const F f{s.p};
     const int S = F::coeffs_type::scale;
@@ -148,9 +150,11 @@ template <class F> void check_format(const char* fmt, const std::vector<Signal>&
     const double total_lsb = arith_lsb + delta * (hi - lo) * std::ldexp(1.0, Qt::frac_bits);
     const Errors a = compare<F>(s, true);
     const Errors t = compare<F>(s, false);
-    std::printf("[fixed] %-10s %-15s S=%d c=%-8d arithmetic: x1 %5.2f LSB (bound %g), x2 %5.2f (bound %g);"
-                " total: x1 %7.2f LSB (bound %.1f)\n",
-                fmt, s.name.c_str(), S, int(f.coeffs().c), a.x1, arith_lsb, a.x2, x2_bound, t.x1, total_lsb);
+    std::printf(
+        "[fixed] %-10s %-15s S=%d c=%-8d arithmetic: x1 %5.2f LSB (bound %g), x2 %5.2f (bound %g);"
+        " total: x1 %7.2f LSB (bound %.1f)\n",
+        fmt, s.name.c_str(), S, int(f.coeffs().c), a.x1, arith_lsb, a.x2, x2_bound, t.x1,
+        total_lsb);
     EXPECT_LE(a.x1, arith_lsb) << fmt << " " << s.name;
     EXPECT_LE(a.x2, x2_bound) << fmt << " " << s.name;
     EXPECT_LE(t.x1, total_lsb) << fmt << " " << s.name;
@@ -192,7 +196,8 @@ template <class Qt> void check_exact_step(double A, qsmf::Params<double> p) {
       ASSERT_EQ(y.raw, u.raw) << "left the target at " << k;
       ASSERT_EQ(f.state().v, 0) << "chattering at " << k;
     }
-    settled = settled || (f.state().x1 == int64_t(u.raw) * (int64_t(1) << f.coeffs().guard) && f.state().v == 0);
+    settled = settled || (f.state().x1 == int64_t(u.raw) * (int64_t(1) << f.coeffs().guard) &&
+                          f.state().v == 0);
   }
   EXPECT_TRUE(settled) << A;
   EXPECT_EQ(f.derivative().raw, 0);
@@ -288,15 +293,14 @@ template <class Qt> void check_extremes(qsmf::Params<double> p, bool expect_satu
       if (f.saturated() != before) {
         ASSERT_TRUE(at_bound) << "counted without hitting a bound, k " << k;
       }
-      if (!at_bound) {
-        ASSERT_EQ(f.saturated(), before) << k;
-      }
+      if (!at_bound) { ASSERT_EQ(f.saturated(), before) << k; }
       (void)v_before;
       (void)f.derivative();
     }
     total_saturated += f.saturated();
   }
-  std::printf("[saturation] F=%g alpha=%g: %u saturated steps in 5 x 12000\n", p.F, p.alpha, total_saturated);
+  std::printf("[saturation] F=%g alpha=%g: %u saturated steps in 5 x 12000\n", p.F, p.alpha,
+              total_saturated);
   if (expect_saturation) {
     EXPECT_GT(total_saturated, 0u);
   } else {
@@ -339,7 +343,8 @@ TEST(FixedSaturation, CounterSaturates) {
   const qsmf::FixedCoeffs<q16_16> k{{5e5, 1.0, 0.001}};
   qsmf::FixedState s{};
   s.saturated = 0xFFFFFFFEu;
-  for (int i = 0; i < 100; ++i) qsmf::step(k, s, q16_16::from_raw(q16_16::raw_max));  // v hits 8 units/sample
+  for (int i = 0; i < 100; ++i)
+    qsmf::step(k, s, q16_16::from_raw(q16_16::raw_max));  // v hits 8 units/sample
   EXPECT_EQ(s.saturated, 0xFFFFFFFFu);
 }
 
@@ -358,24 +363,29 @@ TEST(FixedCoeffs, StatusTable) {
       {nan, 4.0, 0.001, Status::bad_F, Status::bad_F, Status::bad_F},
       {200.0, 0.5, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha},
       {200.0, 4.0, -1.0, Status::bad_T, Status::bad_T, Status::bad_T},
-      {200.0, 4.0, std::numeric_limits<double>::infinity(), Status::bad_T, Status::bad_T, Status::bad_T},
+      {200.0, 4.0, std::numeric_limits<double>::infinity(), Status::bad_T, Status::bad_T,
+       Status::bad_T},
       // (alpha + 1) c beyond 2^30 LSB: q16_16 and q8_24 at S = 28 allow < 4 units/sample^2,
       // q24_8 at S = 20 < 1024.
-      {1e6, 4.0, 0.001, Status::fixed_overflow, Status::fixed_overflow, Status::ok},   // c = 1
-      {1e4, 4.0, 0.1, Status::fixed_overflow, Status::fixed_overflow, Status::ok},     // c = 100
+      {1e6, 4.0, 0.001, Status::fixed_overflow, Status::fixed_overflow, Status::ok},  // c = 1
+      {1e4, 4.0, 0.1, Status::fixed_overflow, Status::fixed_overflow, Status::ok},    // c = 100
       {1e9, 4.0, 0.001, Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
-      {300.0, 1.0, 1.0, Status::fixed_overflow, Status::fixed_overflow, Status::ok},   // 2c < 1024
+      {300.0, 1.0, 1.0, Status::fixed_overflow, Status::fixed_overflow, Status::ok},  // 2c < 1024
       // T of 2^31 s or more cannot be represented for reset() (found by the fuzz target with
       // Guard 0: the cast of T to an integer was undefined behaviour).
-      {4.2e-318 * 1e300, 4.0, 8.8e158, Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
+      {4.2e-318 * 1e300, 4.0, 8.8e158, Status::fixed_overflow, Status::fixed_overflow,
+       Status::fixed_overflow},
       // c below 16 LSB of the internal scale.
-      {1e-3, 4.0, 0.001, Status::fixed_resolution, Status::fixed_resolution, Status::fixed_resolution},
-      {0.5, 4.0, 0.001, Status::ok, Status::ok, Status::fixed_resolution},  // c = 134 LSB at S = 28, 0.5 at S = 20
+      {1e-3, 4.0, 0.001, Status::fixed_resolution, Status::fixed_resolution,
+       Status::fixed_resolution},
+      {0.5, 4.0, 0.001, Status::ok, Status::ok,
+       Status::fixed_resolution},  // c = 134 LSB at S = 28, 0.5 at S = 20
   };
   for (const Row& r : rows) {
     const qsmf::Params<double> p{r.F, r.alpha, r.T};
-    EXPECT_EQ(qsmf::validate_fixed<q16_16>(p), r.q16) << r.F << " " << r.alpha << " " << r.T << ": "
-                                                      << qsmf::to_string(qsmf::validate_fixed<q16_16>(p));
+    EXPECT_EQ(qsmf::validate_fixed<q16_16>(p), r.q16)
+        << r.F << " " << r.alpha << " " << r.T << ": "
+        << qsmf::to_string(qsmf::validate_fixed<q16_16>(p));
     EXPECT_EQ(qsmf::validate_fixed<q8_24>(p), r.q8) << r.F << " " << r.alpha << " " << r.T;
     EXPECT_EQ(qsmf::validate_fixed<q24_8>(p), r.q24) << r.F << " " << r.alpha << " " << r.T;
     EXPECT_EQ(qsmf::FixedCoeffs<q16_16>{p}.status, qsmf::validate_fixed<q16_16>(p));
@@ -386,8 +396,10 @@ TEST(FixedCoeffs, StatusTable) {
 TEST(FixedCoeffs, HugePeriodWithoutGuardBits) {
   // The fuzz input: F = 4.2e-318 (denormal), T = 8.8e158 s, so c = F T^2 = 3.3 is in range.
   EXPECT_EQ(qsmf::validate(qsmf::Params<double>{4.2e-318, 4.0, 8.8e158}), qsmf::Status::ok);
-  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({4.2e-318, 4.0, 8.8e158})), qsmf::Status::fixed_overflow);
-  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({1e-3 / (4294967296.0 * 4294967296.0) * 1e6, 4.0, 4294967296.0})),
+  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({4.2e-318, 4.0, 8.8e158})),
+            qsmf::Status::fixed_overflow);
+  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>(
+                {1e-3 / (4294967296.0 * 4294967296.0) * 1e6, 4.0, 4294967296.0})),
             qsmf::Status::fixed_overflow);
   EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({200.0, 4.0, 0.001})), qsmf::Status::ok);
 }
@@ -415,11 +427,18 @@ TEST(QFormat, Conversions) {
 }
 
 // The fixed filter has no step(u, dt): its period is built into c at setup.
-template <class F, class U> concept has_dt_step = requires(F f, U u) { f.step(u, u); };
-template <class F, class U> concept has_step = requires(F f, U u) { f.step(u); };
+template <class F, class U>
+concept has_dt_step = requires(F f, U u) {
+  f.step(u, u);
+};
+template <class F, class U>
+concept has_step = requires(F f, U u) {
+  f.step(u);
+};
 static_assert(!has_dt_step<qsmf::Filter<q16_16>, q16_16>);
 static_assert(has_step<qsmf::Filter<q16_16>, q16_16>);
 static_assert(has_dt_step<qsmf::Filter<float>, float>);
-static_assert(std::is_same_v<decltype(qsmf::Filter<q16_16>{qsmf::Params<double>{}}.value()), q16_16>);
+static_assert(
+    std::is_same_v<decltype(qsmf::Filter<q16_16>{qsmf::Params<double>{}}.value()), q16_16>);
 
 }  // namespace

@@ -63,19 +63,22 @@ template <class R> Worst run_case(const GoldenCase& c, Mode mode, double K1, dou
   Worst w;
   for (size_t k = 0; k < c.rows.size(); ++k) {
     const auto& r = c.rows[k];
-    const R y = mode == Mode::step_u      ? f.step(R(r.u))
-                : mode == Mode::step_u_T  ? f.step(R(r.u), p.T)
-                                          : f.step(R(r.u), R(r.dt));
+    const R y = mode == Mode::step_u     ? f.step(R(r.u))
+                : mode == Mode::step_u_T ? f.step(R(r.u), p.T)
+                                         : f.step(R(r.u), R(r.dt));
     EXPECT_EQ(y, f.value());
     const double e1 = std::fabs(double(f.value()) - r.x1);
     const double e2 = std::fabs(double(f.derivative()) - r.x2);
-    if (e1 / (eps * S) > w.x1) { w.x1 = e1 / (eps * S); w.at = k; }
+    if (e1 / (eps * S) > w.x1) {
+      w.x1 = e1 / (eps * S);
+      w.at = k;
+    }
     w.x2 = std::max(w.x2, e2 / (eps * S / min_dt(c)));
     if (e1 > tol1 || e2 > tol2) {
-      ADD_FAILURE() << c.name << " sample " << k + 1 << " (u=" << r.u << "): x1=" << double(f.value())
-                    << " ref " << r.x1 << " (err " << e1 << ", tol " << tol1 << "), x2="
-                    << double(f.derivative()) << " ref " << r.x2 << " (err " << e2 << ", tol " << tol2
-                    << ")";
+      ADD_FAILURE() << c.name << " sample " << k + 1 << " (u=" << r.u
+                    << "): x1=" << double(f.value()) << " ref " << r.x1 << " (err " << e1
+                    << ", tol " << tol1 << "), x2=" << double(f.derivative()) << " ref " << r.x2
+                    << " (err " << e2 << ", tol " << tol2 << ")";
       return w;
     }
   }
@@ -85,7 +88,8 @@ template <class R> Worst run_case(const GoldenCase& c, Mode mode, double K1, dou
 
 class Golden : public ::testing::TestWithParam<std::string> {};
 
-template <class R> void check_all_modes(const GoldenCase& c, double K1, double K2, const char* type) {
+template <class R>
+void check_all_modes(const GoldenCase& c, double K1, double K2, const char* type) {
   if (c.variable_dt) {
     const Worst w = run_case<R>(c, Mode::step_u_dt, K1, K2);
     std::printf("[golden] %s %-20s step(u,dt): max |dx1| = %.2f eps*S, max |dx2| = %.2f eps*S/dt\n",
@@ -93,8 +97,10 @@ template <class R> void check_all_modes(const GoldenCase& c, double K1, double K
   } else {
     const Worst a = run_case<R>(c, Mode::step_u, K1, K2);
     const Worst b = run_case<R>(c, Mode::step_u_T, K1, K2);
-    std::printf("[golden] %s %-20s step(u): max |dx1| = %.2f eps*S, max |dx2| = %.2f eps*S/T"
-                " (step(u,T): %.2f, %.2f)\n", type, c.name.c_str(), a.x1, a.x2, b.x1, b.x2);
+    std::printf(
+        "[golden] %s %-20s step(u): max |dx1| = %.2f eps*S, max |dx2| = %.2f eps*S/T"
+        " (step(u,T): %.2f, %.2f)\n",
+        type, c.name.c_str(), a.x1, a.x2, b.x1, b.x2);
   }
 }
 

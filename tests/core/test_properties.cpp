@@ -23,7 +23,8 @@ TYPED_TEST_SUITE(Properties, FloatTypes);
 // Within n ulps of target (x1 of float cannot always be u exactly: the last step lands on a
 // neighbour when u's ulp is below the rounding of x1 + v).
 template <class R> bool within_ulps(R x, R target, int n) {
-  const R ulp = std::nextafter(std::fabs(target), std::numeric_limits<R>::infinity()) - std::fabs(target);
+  const R ulp =
+      std::nextafter(std::fabs(target), std::numeric_limits<R>::infinity()) - std::fabs(target);
   return std::fabs(x - target) <= R(n) * ulp;
 }
 
@@ -94,9 +95,7 @@ TYPED_TEST(Properties, StepFromRestReachesTargetAndStays) {
         ASSERT_EQ(x2, R(0)) << "chattering at " << k;
       }
     }
-    if (!below_c) {
-      EXPECT_EQ(last_sign_change, -1) << "x2 changed sign: overshoot or chattering";
-    }
+    if (!below_c) { EXPECT_EQ(last_sign_change, -1) << "x2 changed sign: overshoot or chattering"; }
     ASSERT_GT(settled, 0) << "never reached (u, 0)";
     // The continuous-time settling time, to within the discretisation: within c of u at most 5
     // samples later, and exactly there after the few more steps of the final (quadratically
@@ -179,12 +178,14 @@ TYPED_TEST(Properties, StateCarriesOverBitForBit) {
     qsmf::Filter<R> first{p};
     size_t k = 0;
     for (; k < split; ++k) ASSERT_TRUE(same_bits(first.step(R(u[k])), y_whole[k]));
-    qsmf::Filter<R> copy = first;        // a copy of the filter
-    qsmf::Filter<R> fresh{p};            // a new filter given the state
+    qsmf::Filter<R> copy = first;  // a copy of the filter
+    qsmf::Filter<R> fresh{p};      // a new filter given the state
     fresh.reset(first.value(), first.derivative());
     for (; k < u.size(); ++k) {
-      ASSERT_TRUE(same_bits(copy.step(R(u[k])), y_whole[k])) << "copy, split " << split << " k " << k;
-      ASSERT_TRUE(same_bits(fresh.step(R(u[k])), y_whole[k])) << "reset, split " << split << " k " << k;
+      ASSERT_TRUE(same_bits(copy.step(R(u[k])), y_whole[k]))
+          << "copy, split " << split << " k " << k;
+      ASSERT_TRUE(same_bits(fresh.step(R(u[k])), y_whole[k]))
+          << "reset, split " << split << " k " << k;
       ASSERT_TRUE(same_bits(first.step(R(u[k])), y_whole[k])) << "continued, split " << split;
     }
     EXPECT_TRUE(same_bits(copy.derivative(), whole.derivative()));
@@ -233,7 +234,8 @@ TYPED_TEST(Properties, StepWithPeriodEqualsStepBitForBit) {
   std::uniform_real_distribution<double> logF(-1.0, 5.0), alpha(1.0, 8.0), logT(-5.0, -1.0),
       amp(-1e4, 1e4);
   for (int trial = 0; trial < 300; ++trial) {
-    const qsmf::Params<R> p{R(std::pow(10.0, logF(rng))), R(alpha(rng)), R(std::pow(10.0, logT(rng)))};
+    const qsmf::Params<R> p{R(std::pow(10.0, logF(rng))), R(alpha(rng)),
+                            R(std::pow(10.0, logT(rng)))};
     ASSERT_EQ(qsmf::validate(p), qsmf::Status::ok);
     qsmf::Filter<R> a{p}, b{p};
     const double scale = std::pow(10.0, double(trial % 7) - 3.0);

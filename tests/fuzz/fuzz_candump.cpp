@@ -27,27 +27,33 @@ namespace {
 using namespace qsmf::hal;
 
 bool same_frame(const CanFrame& a, const CanFrame& b) {
-  return a.id == b.id && a.extended == b.extended && a.rtr == b.rtr && a.error == b.error && a.fd == b.fd &&
-         (!a.fd || a.fd_flags == b.fd_flags) && a.len == b.len && std::memcmp(a.data, b.data, a.len) == 0;
+  return a.id == b.id && a.extended == b.extended && a.rtr == b.rtr && a.error == b.error &&
+         a.fd == b.fd && (!a.fd || a.fd_flags == b.fd_flags) && a.len == b.len &&
+         std::memcmp(a.data, b.data, a.len) == 0;
 }
 
 void check_error(const LogParse& p, size_t line_size) {
   FUZZ_CHECK(to_string(p.error) != nullptr && to_string(p.error)[0] != '\0', "unnamed error");
-  FUZZ_CHECK(p.column <= line_size + 1, "error column %zu beyond a line of %zu", p.column, line_size);
+  FUZZ_CHECK(p.column <= line_size + 1, "error column %zu beyond a line of %zu", p.column,
+             line_size);
 }
 
 void check_record(const LogRecord& r) {
   FUZZ_CHECK(is_well_formed(r.frame), "a parsed frame is not well formed");
   FUZZ_CHECK(r.micros < 1000000u, "micros %u", unsigned(r.micros));
-  FUZZ_CHECK(!r.interface.empty() && r.interface.size() <= 15, "interface of %zu chars", r.interface.size());
-  FUZZ_CHECK(r.direction == 0 || r.direction == 'R' || r.direction == 'T', "direction %d", r.direction);
+  FUZZ_CHECK(!r.interface.empty() && r.interface.size() <= 15, "interface of %zu chars",
+             r.interface.size());
+  FUZZ_CHECK(r.direction == 0 || r.direction == 'R' || r.direction == 'T', "direction %d",
+             r.direction);
   std::string text;
   FUZZ_CHECK(format_log_line(r, text), "format_log_line refused a parsed record");
   LogRecord again;
   const LogParse p2 = parse_log_line(text, again);
-  FUZZ_CHECK(p2.ok(), "own output does not parse: %s at %zu in \"%s\"", to_string(p2.error), p2.column, text.c_str());
-  FUZZ_CHECK(again.seconds == r.seconds && again.micros == r.micros && again.interface == r.interface &&
-                 again.direction == r.direction && same_frame(again.frame, r.frame),
+  FUZZ_CHECK(p2.ok(), "own output does not parse: %s at %zu in \"%s\"", to_string(p2.error),
+             p2.column, text.c_str());
+  FUZZ_CHECK(again.seconds == r.seconds && again.micros == r.micros &&
+                 again.interface == r.interface && again.direction == r.direction &&
+                 same_frame(again.frame, r.frame),
              "round trip changed the record: \"%s\"", text.c_str());
   std::string text2;
   FUZZ_CHECK(format_log_line(again, text2) && text2 == text, "formatting is not a fixed point");
@@ -62,8 +68,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (mode == 0) {
     LogRecord r;
     const LogParse p = parse_log_line(text, r);
-    if (p.ok()) check_record(r);
-    else check_error(p, text.size());
+    if (p.ok())
+      check_record(r);
+    else
+      check_error(p, text.size());
   } else if (mode == 1) {
     CanFrame f;
     const LogParse p = parse_frame(text, f);

@@ -47,14 +47,13 @@ const std::vector<std::vector<const char*>> option_sets = {
 
 SampleType type_of(const Options& o) { return o.type; }
 
-bool parses_as_number(std::string_view field) {
-  return parse_double(trim(field)).has_value();
-}
+bool parses_as_number(std::string_view field) { return parse_double(trim(field)).has_value(); }
 
 // The two fields step() appended, separated by sep.
 void check_output(std::string_view appended, char sep) {
   const size_t k = appended.find(sep);
-  FUZZ_CHECK(k != std::string_view::npos, "no separator in \"%.*s\"", int(appended.size()), appended.data());
+  FUZZ_CHECK(k != std::string_view::npos, "no separator in \"%.*s\"", int(appended.size()),
+             appended.data());
   FUZZ_CHECK(parses_as_number(appended.substr(0, k)) && parses_as_number(appended.substr(k + 1)),
              "output \"%.*s\" is not two numbers", int(appended.size()), appended.data());
 }
@@ -100,8 +99,9 @@ void run_input(const Options& o, std::string_view text) {
                                                        : parse_double(token).has_value();
     const size_t before = out.size();
     const bool ok = runner->step(token, sep, out);
-    FUZZ_CHECK(ok == numeric, "step() %s token \"%.*s\" that the parser %s", ok ? "accepted" : "refused",
-               int(token.size()), token.data(), numeric ? "accepts" : "refuses");
+    FUZZ_CHECK(ok == numeric, "step() %s token \"%.*s\" that the parser %s",
+               ok ? "accepted" : "refused", int(token.size()), token.data(),
+               numeric ? "accepts" : "refuses");
     if (!ok) {
       FUZZ_CHECK(out.size() == before, "a refused token appended output");
       return;  // the CLI stops with exit 2 naming the line
@@ -112,7 +112,8 @@ void run_input(const Options& o, std::string_view text) {
       std::string s;
       append_number(s, *x);
       const auto y = parse_double(s);
-      FUZZ_CHECK(y && std::memcmp(&*x, &*y, sizeof(double)) == 0, "%%.17g does not round-trip %s", s.c_str());
+      FUZZ_CHECK(y && std::memcmp(&*x, &*y, sizeof(double)) == 0, "%%.17g does not round-trip %s",
+                 s.c_str());
     }
     if (out.size() > (1u << 16)) out.clear();
   }
@@ -146,8 +147,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     run_input(o, text);
   } catch (const UsageError& e) {
     FUZZ_CHECK(e.what()[0] != '\0', "empty UsageError");
-  } catch (const std::exception& e) {
-    FUZZ_CHECK(false, "unexpected exception: %s", e.what());
-  }
+  } catch (const std::exception& e) { FUZZ_CHECK(false, "unexpected exception: %s", e.what()); }
   return 0;
 }

@@ -37,7 +37,11 @@ size_t line_of(const std::string& err, const std::string& file) {
   if (err.rfind(file + ":", 0) != 0) return 0;
   size_t i = file.size() + 1, n = 0;
   bool any = false;
-  while (i < err.size() && err[i] >= '0' && err[i] <= '9') { n = n * 10 + size_t(err[i] - '0'); ++i; any = true; }
+  while (i < err.size() && err[i] >= '0' && err[i] <= '9') {
+    n = n * 10 + size_t(err[i] - '0');
+    ++i;
+    any = true;
+  }
   return any && i < err.size() && err[i] == ':' ? n : 0;
 }
 
@@ -51,18 +55,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!qsmf::node::parse_config(text, file, cfg, err)) {
     FUZZ_CHECK(err.rfind(file + ":", 0) == 0, "error does not name the file: %s", err.c_str());
     const size_t line = line_of(err, file);
-    FUZZ_CHECK(line <= count_lines(text), "error names line %zu of %zu: %s", line, count_lines(text), err.c_str());
+    FUZZ_CHECK(line <= count_lines(text), "error names line %zu of %zu: %s", line,
+               count_lines(text), err.c_str());
     return 0;
   }
   for (const auto& ch : cfg.channels) {
     const std::string s = qsmf::node::format_frame_id(ch.input);
     qsmf::hal::FrameId back{};
     std::string why;
-    FUZZ_CHECK(qsmf::node::parse_frame_id(s, back, why) && back == ch.input, "id %s does not round-trip", s.c_str());
+    FUZZ_CHECK(qsmf::node::parse_frame_id(s, back, why) && back == ch.input,
+               "id %s does not round-trip", s.c_str());
   }
   auto node = qsmf::node::Node::create(cfg, file, err);
   if (!node) {
-    FUZZ_CHECK(err.rfind(file + ":", 0) == 0, "create error does not name the file: %s", err.c_str());
+    FUZZ_CHECK(err.rfind(file + ":", 0) == 0, "create error does not name the file: %s",
+               err.c_str());
     return 0;
   }
   NullSink sink;
@@ -73,8 +80,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& id : ids) {
       t += 1000000;
       node->on_tick(t, sink);
-      node->on_frame(qsmf::hal::encode(id, qsmf::hal::EncoderMsg{uint32_t(100 * k), uint16_t(1000 * k), uint8_t(k)}), t, sink);
-      node->on_frame(qsmf::hal::encode(id, qsmf::hal::UltrasonicMsg{uint16_t(2900 + k), uint16_t(1000 * k), uint8_t(k)}), t, sink);
+      node->on_frame(qsmf::hal::encode(id, qsmf::hal::EncoderMsg{uint32_t(100 * k),
+                                                                 uint16_t(1000 * k), uint8_t(k)}),
+                     t, sink);
+      node->on_frame(
+          qsmf::hal::encode(
+              id, qsmf::hal::UltrasonicMsg{uint16_t(2900 + k), uint16_t(1000 * k), uint8_t(k)}),
+          t, sink);
       qsmf::hal::CanFrame err_frame{};
       err_frame.error = true;
       err_frame.id = 0x40;

@@ -65,7 +65,7 @@ struct SaneConfig {
   uint32_t counts_per_rev;
 };
 constexpr SaneConfig sane[] = {
-    {200.0, 4.0, 0.001, 4096}, {2000.0, 4.0, 0.001, 1024}, {50.0, 1.0, 0.01, 360},
+    {200.0, 4.0, 0.001, 4096}, {2000.0, 4.0, 0.001, 1024},      {50.0, 1.0, 0.01, 360},
     {1e5, 8.0, 0.0005, 1},     {200.0, 2.0, 0.01, 0x80000000u}, {1.0, 1.5, 0.1, 100000},
 };
 
@@ -91,11 +91,14 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
   } else {
     const SaneConfig& s = sane[in.byte() % (sizeof sane / sizeof sane[0])];
     cfg.params = {s.F, s.alpha, s.T};
-    if constexpr (requires { cfg.codec.counts_per_rev; }) cfg.codec.counts_per_rev = s.counts_per_rev;
+    if constexpr (requires { cfg.codec.counts_per_rev; })
+      cfg.codec.counts_per_rev = s.counts_per_rev;
     if (in.byte() & 1) max_abs_delta = 1000;
   }
   cfg.codec.T = cfg.params.T;
-  cfg.codec.time = (flags & 0x80) ? TimeSource::receive : (flags & 4) ? TimeSource::sensor : TimeSource::nominal;
+  cfg.codec.time = (flags & 0x80) ? TimeSource::receive
+                   : (flags & 4)  ? TimeSource::sensor
+                                  : TimeSource::nominal;
   if constexpr (requires { cfg.codec.mode; }) {
     cfg.codec.mode = (flags & 1) ? EncoderMode::angle : EncoderMode::velocity;
     cfg.codec.unit = (flags & 2) ? AngleUnit::radians : AngleUnit::degrees;
@@ -111,7 +114,8 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
 
   Ch ch{cfg};
   if (!ch.ok()) {
-    FUZZ_CHECK(ch.setup_error() != nullptr && ch.setup_error()[0] != '\0', "refused setup without a message");
+    FUZZ_CHECK(ch.setup_error() != nullptr && ch.setup_error()[0] != '\0',
+               "refused setup without a message");
     return;  // the node refuses such a config; nothing to run
   }
   const FrameId want = ch.input_id();
@@ -135,32 +139,46 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
       const uint32_t id = in.take<uint32_t>();
       f.id = id & (f.extended || f.error ? eff_mask : sff_mask);
     }
-    if (h & 0x20) { f.id = want.id; f.extended = want.extended; }
+    if (h & 0x20) {
+      f.id = want.id;
+      f.extended = want.extended;
+    }
     f.len = uint8_t(in.byte() % 65u);
     for (uint8_t i = 0; i < f.len; ++i) f.data[i] = in.byte();
     if ((h & 0x40) && f.len > alive_at) f.data[alive_at] = uint8_t(alive.last + 1u);
     if ((h & 0x10) && f.len >= 1) f.data[f.len - 1] = ref_frame_crc(f);
     if (f.len >= 1) {
-      FUZZ_CHECK(frame_crc8(crc_data_id(f.id, f.extended), f.data, size_t(f.len - 1u)) == ref_frame_crc(f),
-                 "HAL CRC differs from the bitwise reference");
+      FUZZ_CHECK(
+          frame_crc8(crc_data_id(f.id, f.extended), f.data, size_t(f.len - 1u)) == ref_frame_crc(f),
+          "HAL CRC differs from the bitwise reference");
     }
 
     // The stateless checks, in the documented order.
     Reject expect = Reject::none;
-    if (f.error) expect = Reject::wrong_format;
-    else if (f.id != want.id) expect = Reject::wrong_id;
-    else if (f.extended != want.extended || f.rtr || f.fd) expect = Reject::wrong_format;
-    else if (f.len != want_len) expect = Reject::wrong_length;
-    else if (f.data[f.len - 1] != ref_frame_crc(f)) expect = Reject::bad_crc;
+    if (f.error)
+      expect = Reject::wrong_format;
+    else if (f.id != want.id)
+      expect = Reject::wrong_id;
+    else if (f.extended != want.extended || f.rtr || f.fd)
+      expect = Reject::wrong_format;
+    else if (f.len != want_len)
+      expect = Reject::wrong_length;
+    else if (f.data[f.len - 1] != ref_frame_crc(f))
+      expect = Reject::bad_crc;
     uint32_t expect_lost = 0;
     if (expect == Reject::none) {
       const unsigned a = f.data[alive_at];
       if (alive.have) {
         const unsigned step = (a + 256u - alive.last) % 256u;
-        if (step == 0) expect = Reject::repeated;
-        else expect_lost = step - 1u;
+        if (step == 0)
+          expect = Reject::repeated;
+        else
+          expect_lost = step - 1u;
       }
-      if (expect == Reject::none) { alive.have = true; alive.last = a; }
+      if (expect == Reject::none) {
+        alive.have = true;
+        alive.last = a;
+      }
     }
 
     CanFrame out{};
@@ -173,7 +191,8 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
       // Only the range check can still refuse a frame that passed everything above.
       FUZZ_CHECK(ev.reject == Reject::none || ev.reject == Reject::out_of_range,
                  "reject %s, expected accepted or out of range", to_string(ev.reject));
-      FUZZ_CHECK(ev.lost == expect_lost, "lost %u, expected %u", unsigned(ev.lost), unsigned(expect_lost));
+      FUZZ_CHECK(ev.lost == expect_lost, "lost %u, expected %u", unsigned(ev.lost),
+                 unsigned(expect_lost));
     }
     lost_sum += ev.lost;
     if (ev.reject != Reject::none) FUZZ_CHECK(!ev.published, "a rejected frame was published");
@@ -184,15 +203,17 @@ template <class Ch> void run_channel(ByteReader& in, uint8_t flags, bool is_enco
       FUZZ_CHECK(d.lost == 0, "published alive counter skipped %u", unsigned(d.lost));
     }
     if constexpr (!qsmf::is_q<typename Ch::value_type>) {
-      FUZZ_CHECK(std::isfinite(ch.value()) && std::isfinite(ch.derivative()), "value %g derivative %g",
-                 ch.value(), ch.derivative());
+      FUZZ_CHECK(std::isfinite(ch.value()) && std::isfinite(ch.derivative()),
+                 "value %g derivative %g", ch.value(), ch.derivative());
     }
     const ChannelCounters c = ch.counters();
     FUZZ_CHECK(uint64_t(c.decode.accepted) + c.decode.rejected_total() == fed,
                "accepted %u + rejected %u != fed %u", unsigned(c.decode.accepted),
                unsigned(c.decode.rejected_total()), unsigned(fed));
-    FUZZ_CHECK(c.decode.lost == lost_sum, "lost counter %u, gaps sum %u", unsigned(c.decode.lost), unsigned(lost_sum));
-    FUZZ_CHECK(c.frames_out == published, "frames_out %u, published %u", unsigned(c.frames_out), unsigned(published));
+    FUZZ_CHECK(c.decode.lost == lost_sum, "lost counter %u, gaps sum %u", unsigned(c.decode.lost),
+               unsigned(lost_sum));
+    FUZZ_CHECK(c.frames_out == published, "frames_out %u, published %u", unsigned(c.frames_out),
+               unsigned(published));
   }
 }
 
@@ -214,7 +235,8 @@ void run_parsers(ByteReader& in) {
     StatusMsg sm;
     EncoderMsg em;
     UltrasonicMsg um;
-    const Reject ro = parse(f, id, om), rs = parse(f, id, sm), re = parse(f, id, em), ru = parse(f, id, um);
+    const Reject ro = parse(f, id, om), rs = parse(f, id, sm), re = parse(f, id, em),
+                 ru = parse(f, id, um);
     const bool plain = !f.error && !f.rtr && !f.fd;
     const bool crc_ok = f.len >= 1 && f.data[f.len - 1] == ref_frame_crc(f);
     for (Reject r : {ro, rs, re, ru}) {
@@ -223,7 +245,8 @@ void run_parsers(ByteReader& in) {
     }
     if (plain && crc_ok && f.len == 8) {
       FUZZ_CHECK(ro == Reject::none && re == Reject::none, "a sealed 8-byte frame was refused");
-      FUZZ_CHECK((rs == Reject::none) == (f.data[0] < status_counter_count), "status multiplexor check");
+      FUZZ_CHECK((rs == Reject::none) == (f.data[0] < status_counter_count),
+                 "status multiplexor check");
     }
   }
 }

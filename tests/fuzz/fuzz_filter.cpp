@@ -57,14 +57,16 @@ template <class R> void fuzz_float(ByteReader& in, bool with_reset) {
     const R y = f.step(u);
     const qsmf::State<R>& s = f.state();
     if (acceptable_sample(u)) {
-      FUZZ_CHECK(s.rejected == before.rejected, "finite sample %a was counted as rejected", double(u));
+      FUZZ_CHECK(s.rejected == before.rejected, "finite sample %a was counted as rejected",
+                 double(u));
     } else {
       FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.x2, before.x2),
                  "refused sample %a changed the state", double(u));
       FUZZ_CHECK(s.rejected == before.rejected + 1 || before.rejected == 0xFFFFFFFFu,
                  "refused sample %a not counted", double(u));
     }
-    FUZZ_CHECK(same_bits(y, f.value()), "step returned %a, value() is %a", double(y), double(f.value()));
+    FUZZ_CHECK(same_bits(y, f.value()), "step returned %a, value() is %a", double(y),
+               double(f.value()));
     check_state(s, "after step(u)");
   }
 }
@@ -114,7 +116,8 @@ template <class Qt, int G> void check_fixed_outputs(const qsmf::FixedFilter<Qt, 
   constexpr int64_t x1_max = int64_t(Qt::raw_max) * (int64_t(1) << G);
   constexpr int64_t x1_min = int64_t(Qt::raw_min) * (int64_t(1) << G);
   FUZZ_CHECK(s.x1 >= x1_min && s.x1 <= x1_max, "x1 raw %lld outside [%lld, %lld]",
-             static_cast<long long>(s.x1), static_cast<long long>(x1_min), static_cast<long long>(x1_max));
+             static_cast<long long>(s.x1), static_cast<long long>(x1_min),
+             static_cast<long long>(x1_max));
   FUZZ_CHECK(s.v >= -0x7FFFFFFF, "v raw %d below -(2^31 - 1)", int(s.v));
   auto round_shift = [](i128 x, int n) -> i128 {
     return n == 0 ? x : (x + (i128(1) << (n - 1))) >> n;
@@ -123,19 +126,22 @@ template <class Qt, int G> void check_fixed_outputs(const qsmf::FixedFilter<Qt, 
     return x < Qt::raw_min ? Qt::raw_min : (x > Qt::raw_max ? Qt::raw_max : x);
   };
   const i128 val = round_shift(s.x1, G);
-  FUZZ_CHECK(val >= Qt::raw_min && val <= Qt::raw_max, "value %lld out of range", static_cast<long long>(val));
-  FUZZ_CHECK(f.value().raw == val, "value() raw %lld, expected %lld", static_cast<long long>(f.value().raw),
+  FUZZ_CHECK(val >= Qt::raw_min && val <= Qt::raw_max, "value %lld out of range",
              static_cast<long long>(val));
+  FUZZ_CHECK(f.value().raw == val, "value() raw %lld, expected %lld",
+             static_cast<long long>(f.value().raw), static_cast<long long>(val));
   const i128 der = sat(round_shift(i128(s.v) * k.inv_T, G + k.inv_T_shift));
   FUZZ_CHECK(f.derivative().raw == der, "derivative() raw %lld, expected %lld",
              static_cast<long long>(f.derivative().raw), static_cast<long long>(der));
 }
 
-template <class Qt, int G = qsmf::default_guard(Qt::frac_bits)> void fuzz_fixed(ByteReader& in, bool with_reset) {
+template <class Qt, int G = qsmf::default_guard(Qt::frac_bits)>
+void fuzz_fixed(ByteReader& in, bool with_reset) {
   const qsmf::Params<double> p{in.take<double>(), in.take<double>(), in.take<double>()};
   const qsmf::Status st = qsmf::validate_fixed<Qt, G>(p);
   if (st != qsmf::Status::ok) return;
-  FUZZ_CHECK(qsmf::validate(p) == qsmf::Status::ok, "validate_fixed accepted what validate refuses");
+  FUZZ_CHECK(qsmf::validate(p) == qsmf::Status::ok,
+             "validate_fixed accepted what validate refuses");
   qsmf::FixedFilter<Qt, G> f{p};
   using raw = typename Qt::raw_type;
   if (with_reset) {
@@ -148,8 +154,8 @@ template <class Qt, int G = qsmf::default_guard(Qt::frac_bits)> void fuzz_fixed(
     const Qt u = Qt::from_raw(in.take<raw>());
     const uint32_t sat_before = f.saturated();
     const Qt y = f.step(u);
-    FUZZ_CHECK(y == f.value(), "step returned raw %lld, value() raw %lld", static_cast<long long>(y.raw),
-               static_cast<long long>(f.value().raw));
+    FUZZ_CHECK(y == f.value(), "step returned raw %lld, value() raw %lld",
+               static_cast<long long>(y.raw), static_cast<long long>(f.value().raw));
     FUZZ_CHECK(f.saturated() >= sat_before, "saturated() went down");
     check_fixed_outputs(f);
   }
@@ -168,10 +174,13 @@ template <class Qt> void fuzz_fixed_if_usable(ByteReader& in, bool with_reset) {
 
 // The same with the guard bits chosen by the byte after the mode (0 .. 28 - Frac): users may pick
 // their own (FixedFilter<Qt, Guard>), and Guard = 0 has the least headroom.
-template <class Qt, int G = 0> void fuzz_fixed_any_guard(ByteReader& in, bool with_reset, int guard) {
+template <class Qt, int G = 0>
+void fuzz_fixed_any_guard(ByteReader& in, bool with_reset, int guard) {
   if constexpr (G + Qt::frac_bits <= 28) {
-    if (guard == G) fuzz_fixed<Qt, G>(in, with_reset);
-    else fuzz_fixed_any_guard<Qt, G + 1>(in, with_reset, guard);
+    if (guard == G)
+      fuzz_fixed<Qt, G>(in, with_reset);
+    else
+      fuzz_fixed_any_guard<Qt, G + 1>(in, with_reset, guard);
   }
 }
 
@@ -191,9 +200,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 0: fuzz_fixed_any_guard<qsmf::q16_16>(in, with_reset, guard % 13); break;
       case 1: fuzz_fixed_any_guard<qsmf::q8_24>(in, with_reset, guard % 5); break;
       case 2: fuzz_fixed_any_guard<qsmf::q24_8>(in, with_reset, guard % 21); break;
-      case 3:
-        fuzz_any_guard_if_usable<qsmf::q1_15>(in, with_reset, guard % 14);
-        break;
+      case 3: fuzz_any_guard_if_usable<qsmf::q1_15>(in, with_reset, guard % 14); break;
     }
     return 0;
   }

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "replay: cannot read %s\n", f.c_str());
       return 2;
     }
-    const std::vector<char> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<char> buf((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
     // A copy in exactly-sized heap memory, as libFuzzer passes it, so ASan sees any over-read.
     std::vector<uint8_t> data(buf.begin(), buf.end());
     LLVMFuzzerTestOneInput(data.empty() ? nullptr : data.data(), data.size());

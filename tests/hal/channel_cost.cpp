@@ -12,8 +12,9 @@
 
 using namespace qsmf::hal;
 
-extern "C" __attribute__((noinline)) unsigned qsmf_run_frames(ChannelInterface& ch, const CanFrame* in,
-                                                              size_t n, CanFrame* out) {
+extern "C" __attribute__((noinline)) unsigned qsmf_run_frames(ChannelInterface& ch,
+                                                              const CanFrame* in, size_t n,
+                                                              CanFrame* out) {
   unsigned published = 0;
   for (size_t i = 0; i < n; ++i) published += ch.on_frame(in[i], out[i]).published;
   return published;

@@ -28,9 +28,8 @@ std::string status_kv(uint8_t s) {
          kv("Lost", (s >> 3) & 1);
 }
 
-template <class Ch>
-void run_channel(Ch& ch, const char* msg, const char* vname, const char* dname, double to_wire_unit,
-                 const CanFrame* in, int n) {
+template <class Ch> void run_channel(Ch& ch, const char* msg, const char* vname, const char* dname,
+                                     double to_wire_unit, const CanFrame* in, int n) {
   for (int i = 0; i < n; ++i) {
     CanFrame out;
     const ChannelEvent ev = ch.on_frame(in[i], out);
@@ -85,7 +84,8 @@ int main() {
     CanFrame uin[300];
     for (int k = 0; k < 300; ++k) {
       const uint16_t t = uint16_t(3000 + 500 * std::sin(0.03 * k));
-      uin[k] = encode(default_ultrasonic_id, UltrasonicMsg{k % 23 == 4 ? no_echo : t, 0, uint8_t(k)});
+      uin[k] =
+          encode(default_ultrasonic_id, UltrasonicMsg{k % 23 == 4 ? no_echo : t, 0, uint8_t(k)});
     }
     Channel<UltrasonicCodec<qsmf::q16_16>>::Config c;
     c.params = {500.0, 4.0, 0.01};
@@ -98,15 +98,17 @@ int main() {
     emit(st, "UltrasonicOut", kv("Distance", ch.value()) + status_kv(m.status));
   }
   // Node status, every counter.
-  static const char* names[] = {"FramesIn", "FramesOut", "RejectedId", "RejectedFormat",
-                                "RejectedLength", "RejectedCrc", "RejectedRepeated", "RejectedRange",
-                                "Lost", "BusErrors", "RxOverflow", "TxDropped", "FilterRejected",
-                                "Saturated", "Stale", "UptimeS"};
+  static const char* names[] = {
+      "FramesIn",    "FramesOut",        "RejectedId",     "RejectedFormat", "RejectedLength",
+      "RejectedCrc", "RejectedRepeated", "RejectedRange",  "Lost",           "BusErrors",
+      "RxOverflow",  "TxDropped",        "FilterRejected", "Saturated",      "Stale",
+      "UptimeS"};
   for (uint8_t c = 0; c < status_counter_count; ++c) {
     const uint32_t v = c == 3 ? 0xFFFFFFFFu : 1000u * c + 7u;
     const uint8_t chan = c % 3 == 0 ? status_channel_node : c;
     emit(encode(default_node_status_id, StatusMsg{StatusCounter(c), chan, v, uint8_t(c + 200)}),
-         "NodeStatus", kv("Counter", c) + kv("Channel", chan) + kv(names[c], v) + kv("Alive", c + 200));
+         "NodeStatus",
+         kv("Counter", c) + kv("Channel", chan) + kv(names[c], v) + kv("Alive", c + 200));
   }
   return 0;
 }

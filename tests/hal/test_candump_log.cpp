@@ -160,7 +160,8 @@ TEST(CandumpLog, ErrorsPointAtTheColumn) {
 }
 
 TEST(CandumpLog, ReaderSkipsCommentsAndNamesTheBadLine) {
-  std::istringstream in("# a comment\n(1.000000) vcan0 123#11\n\n(2.000000) vcan0 456#\n(3.000000) vcan0 789#1\n");
+  std::istringstream in(
+      "# a comment\n(1.000000) vcan0 123#11\n\n(2.000000) vcan0 456#\n(3.000000) vcan0 789#1\n");
   LogReader rd(in);
   LogRecord rec;
   ASSERT_TRUE(rd.next(rec));
@@ -176,18 +177,32 @@ TEST(CandumpLog, ReaderSkipsCommentsAndNamesTheBadLine) {
 // Property: format then parse gives the frame back, for random well-formed frames of every kind.
 TEST(CandumpLog, RandomFramesRoundTrip) {
   uint32_t x = 12345;
-  auto rnd = [&x]() { x = x * 1664525u + 1013904223u; return x >> 8; };
+  auto rnd = [&x]() {
+    x = x * 1664525u + 1013904223u;
+    return x >> 8;
+  };
   const uint8_t fd_lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
   for (int n = 0; n < 20000; ++n) {
     CanFrame f;
     const uint32_t kind = rnd() % 5;
     f.extended = rnd() % 2 == 0;
     f.id = rnd() & (f.extended ? eff_mask : sff_mask);
-    if (kind == 0) { f.rtr = true; f.len = uint8_t(rnd() % 9); }
-    else if (kind == 1) { f.fd = true; f.fd_flags = uint8_t(rnd() % 16); f.len = fd_lens[rnd() % 16]; }
-    else if (kind == 2) { f.error = true; f.extended = false; f.id = rnd() & eff_mask; f.len = 8; }
-    else f.len = uint8_t(rnd() % 9);
-    if (!f.rtr) for (int i = 0; i < f.len; ++i) f.data[i] = uint8_t(rnd());
+    if (kind == 0) {
+      f.rtr = true;
+      f.len = uint8_t(rnd() % 9);
+    } else if (kind == 1) {
+      f.fd = true;
+      f.fd_flags = uint8_t(rnd() % 16);
+      f.len = fd_lens[rnd() % 16];
+    } else if (kind == 2) {
+      f.error = true;
+      f.extended = false;
+      f.id = rnd() & eff_mask;
+      f.len = 8;
+    } else
+      f.len = uint8_t(rnd() % 9);
+    if (!f.rtr)
+      for (int i = 0; i < f.len; ++i) f.data[i] = uint8_t(rnd());
     const uint64_t sec = uint64_t(rnd()) * 977u;
     const uint32_t us = rnd() % 1000000u;
     const std::string line = format_log_line(sec, us, "can0", f);
@@ -212,7 +227,10 @@ TEST(CandumpLog, MutatedLinesFailCleanly) {
   const std::string base = "(1436509053.650713) vcan0 12345678##3DEADBEEF00112233445566778899AABB";
   const char alphabet[] = "0123456789ABCDEFabcdefRr#.() \t\x80xG";
   uint32_t x = 99;
-  auto rnd = [&x]() { x = x * 1664525u + 1013904223u; return x >> 8; };
+  auto rnd = [&x]() {
+    x = x * 1664525u + 1013904223u;
+    return x >> 8;
+  };
   int failed = 0;
   for (int n = 0; n < 20000; ++n) {
     std::string s = base;
@@ -284,8 +302,14 @@ ToolFrame log2long(const std::string& line) {
   t.len = std::atoi(len.c_str() + 1);
   std::string tok;
   while (s >> tok) {
-    if (tok == "remote") { t.remote = true; break; }
-    if (tok == "ERRORFRAME") { t.error = true; break; }
+    if (tok == "remote") {
+      t.remote = true;
+      break;
+    }
+    if (tok == "ERRORFRAME") {
+      t.error = true;
+      break;
+    }
     if (tok[0] == '\'') break;
     t.data.push_back(int(std::strtol(tok.c_str(), nullptr, 16)));
   }
@@ -373,7 +397,7 @@ TEST(CandumpVsCanUtils, LinesCanUtilsAltersAndWeRefuse) {
     LogError ours;
     int tool_len;  // what can-utils makes of it
   } cases[] = {
-      {"(1.000000) vcan0 123#112233445566778899", LogError::data_too_long, 8},     // 9th byte dropped
+      {"(1.000000) vcan0 123#112233445566778899", LogError::data_too_long, 8},  // 9th byte dropped
       {"(1.000000) vcan0 123##0112233445566778899", LogError::bad_fd_length, 9},  // no such FD DLC
       {"(1.000000) vcan0 800#11", LogError::id_out_of_range, 1},                  // 12-bit "id"
       {"(1.000000) vcan0 123#R9", LogError::bad_rtr, 0},                          // DLC ignored

@@ -43,8 +43,10 @@ TEST(Channel, MatchesHandComposedPipeline) {
     const ChannelEvent ev = ch.on_frame(in, out);
     ASSERT_TRUE(ev.published);
     const float u = float(qsmf::hal::count_delta(count, 0)) * float(360.0 / 4000.0);
-    if (k == 0) ref.reset(u);
-    else ref.step(u);
+    if (k == 0)
+      ref.reset(u);
+    else
+      ref.step(u);
     const auto d = od.decode(out);
     ASSERT_TRUE(d.ok());
     EXPECT_EQ(d.lost, 0u);
@@ -88,7 +90,8 @@ TEST(Channel, RejectedFramePublishesNothingAndFlagsTheNextOutput) {
   EXPECT_EQ(m.status, out_status::rejected);
   EXPECT_EQ(m.value, int32_t(std::lround(double(ref.value()) / 0.001)));
   ch.on_frame(encode(default_encoder_id, EncoderMsg{20, 0, 2}), out);
-  EXPECT_EQ(read_out(out, default_encoder_angle_out_id).status, 0) << "the flag is cleared once reported";
+  EXPECT_EQ(read_out(out, default_encoder_angle_out_id).status, 0)
+      << "the flag is cleared once reported";
   EXPECT_EQ(ch.counters().decode.rejected_by(Reject::bad_crc), 1u);
 }
 
@@ -159,7 +162,8 @@ TEST(Channel, NoEchoAsNoSampleHolds) {
   ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{3261, 0, 0}), out);
   ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{3300, 0, 1}), out);
   const OutputMsg before = read_out(out, default_ultrasonic_out_id);
-  const ChannelEvent ev = ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{no_echo, 0, 2}), out);
+  const ChannelEvent ev =
+      ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{no_echo, 0, 2}), out);
   EXPECT_TRUE(ev.published);
   EXPECT_TRUE(ev.filter_rejected);
   const OutputMsg held = read_out(out, default_ultrasonic_out_id);
@@ -177,7 +181,8 @@ TEST(Channel, MaxRangeImpulseIsFilteredNotPassed) {
   UsD ch{c};
   CanFrame out;
   uint8_t a = 0;
-  for (int k = 0; k < 50; ++k) ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{3261, 0, a++}), out);
+  for (int k = 0; k < 50; ++k)
+    ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{3261, 0, a++}), out);
   ch.on_frame(encode(default_ultrasonic_id, UltrasonicMsg{no_echo, 0, a++}), out);
   const OutputMsg m = read_out(out, default_ultrasonic_out_id);
   const double d = m.value * 0.001;
@@ -195,12 +200,13 @@ TEST(Channel, FixedPointUltrasonicTracksDouble) {
   CanFrame oq, od;
   for (int k = 0; k < 300; ++k) {
     const uint16_t t = uint16_t(3000 + 300 * std::sin(0.05 * k));
-    const CanFrame in = encode(default_ultrasonic_id, UltrasonicMsg{k % 17 == 5 ? no_echo : t, 0, uint8_t(k)});
+    const CanFrame in =
+        encode(default_ultrasonic_id, UltrasonicMsg{k % 17 == 5 ? no_echo : t, 0, uint8_t(k)});
     q.on_frame(in, oq);
     d.on_frame(in, od);
     const OutputMsg mq = read_out(oq, default_ultrasonic_out_id);
     const OutputMsg md = read_out(od, default_ultrasonic_out_id);
-    EXPECT_NEAR(mq.value, md.value, 2) << k;          // 0.002 cm
+    EXPECT_NEAR(mq.value, md.value, 2) << k;              // 0.002 cm
     EXPECT_NEAR(mq.derivative, md.derivative, 200) << k;  // 0.2 cm/s: x2 = v/T amplifies 1 LSB
   }
 }

@@ -52,7 +52,7 @@ TEST(EncoderCodec, VelocityModeDifferenceAcrossWrap) {
   s = k.update({0x00000003u, 0, 1}, 0);  // +5 counts in 1 ms
   ASSERT_EQ(s.kind, SampleKind::sample);
   EXPECT_NEAR(s.value, 5 * 0.09 / 0.001, 1e-9);  // 450 deg/s
-  s = k.update({0xFFFFFFFFu, 0, 2}, 0);           // -4 counts back across the wrap
+  s = k.update({0xFFFFFFFFu, 0, 2}, 0);          // -4 counts back across the wrap
   EXPECT_NEAR(s.value, -4 * 0.09 / 0.001, 1e-9);
   // Two frames lost: the 9 counts took 3 periods.
   s = k.update({0x00000008u, 0, 5}, 2);

@@ -13,7 +13,9 @@ TEST(Crc8, CatalogueCheckValue) {
   static_assert(detail::crc8_table.v[1] == crc8_poly, "table entry 1 is the polynomial");
 }
 
-TEST(Crc8, EmptyInputIsInitXorOut) { EXPECT_EQ(crc8(nullptr, 0), uint8_t(crc8_init ^ crc8_xorout)); }
+TEST(Crc8, EmptyInputIsInitXorOut) {
+  EXPECT_EQ(crc8(nullptr, 0), uint8_t(crc8_init ^ crc8_xorout));
+}
 
 TEST(Crc8, TableMatchesBitwiseDefinition) {
   for (unsigned b = 0; b < 256; ++b) {

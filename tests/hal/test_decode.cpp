@@ -74,7 +74,8 @@ TEST(Layout, OutputClampsToInt24) {
 }
 
 TEST(Layout, StatusBytesAndUnknownCounter) {
-  const CanFrame f = encode(default_node_status_id, StatusMsg{StatusCounter::lost, 2, 0xA1B2C3D4u, 9});
+  const CanFrame f =
+      encode(default_node_status_id, StatusMsg{StatusCounter::lost, 2, 0xA1B2C3D4u, 9});
   const uint8_t want[7] = {8, 2, 0xD4, 0xC3, 0xB2, 0xA1, 9};
   for (int i = 0; i < 7; ++i) EXPECT_EQ(f.data[i], want[i]) << i;
   StatusMsg m;
@@ -94,7 +95,8 @@ template <class Msg> void every_wrong_length(FrameId id, const Msg& msg, uint8_t
     if (len == good) continue;
     f.len = len;
     // Make the CRC right for the new length so only the length is wrong.
-    if (len > 0) f.data[len - 1] = frame_crc8(crc_data_id(f.id, f.extended), f.data, uint8_t(len - 1));
+    if (len > 0)
+      f.data[len - 1] = frame_crc8(crc_data_id(f.id, f.extended), f.data, uint8_t(len - 1));
     Msg out;
     EXPECT_EQ(parse(f, id, out), Reject::wrong_length) << "len " << int(len);
   }
@@ -217,15 +219,18 @@ TEST(Decoder, OutputAliveIsFourBits) {
     EXPECT_EQ(r.lost, 0u);
     a = uint8_t((a + 1) & 0xF);
   }
-  const auto r = d.decode(encode(default_ultrasonic_out_id, OutputMsg{0, 0, 0, uint8_t((a + 3) & 0xF)}));
+  const auto r =
+      d.decode(encode(default_ultrasonic_out_id, OutputMsg{0, 0, 0, uint8_t((a + 3) & 0xF)}));
   EXPECT_EQ(r.lost, 3u);
 }
 
 TEST(Decoder, UltrasonicRangeAndNoEcho) {
   UltrasonicDecoder d{{default_ultrasonic_id, 30000}};
   EXPECT_TRUE(d.decode(encode(default_ultrasonic_id, UltrasonicMsg{30000, 0, 0})).ok());
-  EXPECT_EQ(d.decode(encode(default_ultrasonic_id, UltrasonicMsg{30001, 0, 1})).reject, Reject::out_of_range);
-  EXPECT_EQ(d.decode(encode(default_ultrasonic_id, UltrasonicMsg{0xFFFE, 0, 2})).reject, Reject::out_of_range);
+  EXPECT_EQ(d.decode(encode(default_ultrasonic_id, UltrasonicMsg{30001, 0, 1})).reject,
+            Reject::out_of_range);
+  EXPECT_EQ(d.decode(encode(default_ultrasonic_id, UltrasonicMsg{0xFFFE, 0, 2})).reject,
+            Reject::out_of_range);
   const auto r = d.decode(encode(default_ultrasonic_id, UltrasonicMsg{no_echo, 0, 3}));
   EXPECT_TRUE(r.ok());
   EXPECT_FALSE(r.msg.has_echo());
@@ -243,7 +248,8 @@ TEST(Decoder, EncoderDeltaLimitSurvivesWrapAndScalesWithLoss) {
   EXPECT_EQ(d.decode(encode(default_encoder_id, EncoderMsg{0xFFFFFFBCu - 101u, 0, 3})).reject,
             Reject::out_of_range);
   // The jump re-primes: the next delta is from the jumped count.
-  EXPECT_TRUE(d.decode(encode(default_encoder_id, EncoderMsg{0xFFFFFFBCu - 101u + 50u, 0, 4})).ok());
+  EXPECT_TRUE(
+      d.decode(encode(default_encoder_id, EncoderMsg{0xFFFFFFBCu - 101u + 50u, 0, 4})).ok());
   // Two frames lost: 3 periods may cover 300 counts.
   const auto r = d.decode(encode(default_encoder_id, EncoderMsg{0xFFFFFFBCu - 51u + 290u, 0, 7}));
   EXPECT_TRUE(r.ok());

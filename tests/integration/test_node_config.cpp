@@ -56,7 +56,8 @@ std::string error_of(const std::string& text) {
   return err;
 }
 
-const std::string channel_head = "[channel a]\nsensor = encoder\ninput_id = 0x100\nF = 10\nalpha = 2\nT = 0.001\n";
+const std::string channel_head =
+    "[channel a]\nsensor = encoder\ninput_id = 0x100\nF = 10\nalpha = 2\nT = 0.001\n";
 
 TEST(NodeConfig, ParsesEveryKey) {
   NodeConfig c;
@@ -109,57 +110,89 @@ TEST(NodeConfig, TheExampleFileParsesAndBuildsANode) {
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {
-  EXPECT_EQ(error_of(channel_head + "policy = quad\n"), "n.conf:7: key 'policy': expected float, double or fixed, got 'quad'");
+  EXPECT_EQ(error_of(channel_head + "policy = quad\n"),
+            "n.conf:7: key 'policy': expected float, double or fixed, got 'quad'");
   EXPECT_EQ(error_of("[channel a]\nsensor = encoder\ninput_id = 0x100\nF = fast\n"),
             "n.conf:4: key 'F': expected a number > 0 (input units/s^2), got 'fast'");
-  EXPECT_EQ(error_of("[channel a]\nF = -1\n"), "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got -1");
-  EXPECT_EQ(error_of("[channel a]\nalpha = 0.5\n"), "n.conf:2: key 'alpha': expected a number >= 1, got 0.5");
-  EXPECT_EQ(error_of("[channel a]\nT = nan\n"), "n.conf:2: key 'T': expected a period in seconds > 0, or from-timestamps, got 'nan'");
-  EXPECT_EQ(error_of("[channel a]\nF = 1e999\n"), "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got '1e999'");
-  EXPECT_EQ(error_of("[channel a]\nsensor = lidar\n"), "n.conf:2: key 'sensor': expected encoder or ultrasonic, got 'lidar'");
-  EXPECT_EQ(error_of("[channel a]\ninput_id = 0x800\n"), "n.conf:2: key 'input_id': 11-bit identifier 0x800 is above 0x7FF");
-  EXPECT_EQ(error_of("[channel a]\ninput_id = 0x3FFFFFFF\n"), "n.conf:2: key 'input_id': 29-bit identifier 0x3FFFFFFF is above 0x1FFFFFFF");
-  EXPECT_NE(error_of("[channel a]\ninput_id = 0x12345\n").find("n.conf:2: key 'input_id': write 1 to 3 hex digits"), std::string::npos);
-  EXPECT_NE(error_of("[channel a]\noutput_id = zz\n").find("n.conf:2: key 'output_id': expected a hex identifier"), std::string::npos);
-  EXPECT_EQ(error_of("[channel a]\ncounts_per_rev = 0\n"), "n.conf:2: key 'counts_per_rev': expected an integer in [1, 4294967295], got '0'");
-  EXPECT_EQ(error_of("[channel a]\nmax_echo_us = 65535\n"), "n.conf:2: key 'max_echo_us': expected an integer in [1, 65534], got '65535'");
-  EXPECT_EQ(error_of("[channel a]\nno_echo = ignore\n"), "n.conf:2: key 'no_echo': expected zero, max-range or no-sample, got 'ignore'");
-  EXPECT_EQ(error_of("[channel a]\ntemperature = -600\n"), "n.conf:2: key 'temperature': expected an air temperature in degC above -546, got '-600'");
-  EXPECT_EQ(error_of("[channel a]\nstart_at_first_sample = maybe\n"), "n.conf:2: key 'start_at_first_sample': expected yes or no, got 'maybe'");
-  EXPECT_EQ(error_of("[node]\nstatus_period_ms = -5\n"), "n.conf:2: key 'status_period_ms': expected an integer in [0, 3600000], got '-5'");
+  EXPECT_EQ(error_of("[channel a]\nF = -1\n"),
+            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got -1");
+  EXPECT_EQ(error_of("[channel a]\nalpha = 0.5\n"),
+            "n.conf:2: key 'alpha': expected a number >= 1, got 0.5");
+  EXPECT_EQ(error_of("[channel a]\nT = nan\n"),
+            "n.conf:2: key 'T': expected a period in seconds > 0, or from-timestamps, got 'nan'");
+  EXPECT_EQ(error_of("[channel a]\nF = 1e999\n"),
+            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got '1e999'");
+  EXPECT_EQ(error_of("[channel a]\nsensor = lidar\n"),
+            "n.conf:2: key 'sensor': expected encoder or ultrasonic, got 'lidar'");
+  EXPECT_EQ(error_of("[channel a]\ninput_id = 0x800\n"),
+            "n.conf:2: key 'input_id': 11-bit identifier 0x800 is above 0x7FF");
+  EXPECT_EQ(error_of("[channel a]\ninput_id = 0x3FFFFFFF\n"),
+            "n.conf:2: key 'input_id': 29-bit identifier 0x3FFFFFFF is above 0x1FFFFFFF");
+  EXPECT_NE(error_of("[channel a]\ninput_id = 0x12345\n")
+                .find("n.conf:2: key 'input_id': write 1 to 3 hex digits"),
+            std::string::npos);
+  EXPECT_NE(error_of("[channel a]\noutput_id = zz\n")
+                .find("n.conf:2: key 'output_id': expected a hex identifier"),
+            std::string::npos);
+  EXPECT_EQ(error_of("[channel a]\ncounts_per_rev = 0\n"),
+            "n.conf:2: key 'counts_per_rev': expected an integer in [1, 4294967295], got '0'");
+  EXPECT_EQ(error_of("[channel a]\nmax_echo_us = 65535\n"),
+            "n.conf:2: key 'max_echo_us': expected an integer in [1, 65534], got '65535'");
+  EXPECT_EQ(error_of("[channel a]\nno_echo = ignore\n"),
+            "n.conf:2: key 'no_echo': expected zero, max-range or no-sample, got 'ignore'");
+  EXPECT_EQ(
+      error_of("[channel a]\ntemperature = -600\n"),
+      "n.conf:2: key 'temperature': expected an air temperature in degC above -546, got '-600'");
+  EXPECT_EQ(error_of("[channel a]\nstart_at_first_sample = maybe\n"),
+            "n.conf:2: key 'start_at_first_sample': expected yes or no, got 'maybe'");
+  EXPECT_EQ(error_of("[node]\nstatus_period_ms = -5\n"),
+            "n.conf:2: key 'status_period_ms': expected an integer in [0, 3600000], got '-5'");
 }
 
 TEST(NodeConfig, StructuralErrorsNameTheLine) {
-  EXPECT_EQ(error_of("F = 1\n"), "n.conf:1: key 'F': outside a section: put it under [node] or [channel NAME]");
-  EXPECT_EQ(error_of("[node]\nspeed = 3\n"), "n.conf:2: key 'speed': unknown key in [node] (known: interface, status_id, status_period_ms)");
-  EXPECT_EQ(error_of("[channel a]\ncolour = red\n"), "n.conf:2: key 'colour': unknown key in [channel a]");
+  EXPECT_EQ(error_of("F = 1\n"),
+            "n.conf:1: key 'F': outside a section: put it under [node] or [channel NAME]");
+  EXPECT_EQ(error_of("[node]\nspeed = 3\n"),
+            "n.conf:2: key 'speed': unknown key in [node] (known: interface, status_id, "
+            "status_period_ms)");
+  EXPECT_EQ(error_of("[channel a]\ncolour = red\n"),
+            "n.conf:2: key 'colour': unknown key in [channel a]");
   EXPECT_EQ(error_of(channel_head + "F = 3\n"), "n.conf:7: key 'F': set twice in this section");
   EXPECT_EQ(error_of(channel_head + "F =\n"), "n.conf:7: key 'F': missing value");
-  EXPECT_EQ(error_of("[channel a]\njust words\n"), "n.conf:2: expected 'key = value' or a [section], got 'just words'");
+  EXPECT_EQ(error_of("[channel a]\njust words\n"),
+            "n.conf:2: expected 'key = value' or a [section], got 'just words'");
   EXPECT_EQ(error_of("[channel a\n"), "n.conf:1: section header must end with ']': '[channel a'");
-  EXPECT_EQ(error_of("[sensors]\n"), "n.conf:1: unknown section '[sensors]' (expected [node] or [channel NAME])");
+  EXPECT_EQ(error_of("[sensors]\n"),
+            "n.conf:1: unknown section '[sensors]' (expected [node] or [channel NAME])");
   EXPECT_EQ(error_of("[node]\n[node]\n"), "n.conf:2: second [node] section");
-  EXPECT_EQ(error_of(channel_head + "[channel a]\n"), "n.conf:7: channel 'a' defined twice (first at line 1)");
-  EXPECT_EQ(error_of("[node]\n"), "n.conf: no [channel NAME] section: the node needs at least one channel");
+  EXPECT_EQ(error_of(channel_head + "[channel a]\n"),
+            "n.conf:7: channel 'a' defined twice (first at line 1)");
+  EXPECT_EQ(error_of("[node]\n"),
+            "n.conf: no [channel NAME] section: the node needs at least one channel");
 }
 
 TEST(NodeConfig, MissingAndMisplacedKeysNameTheChannelOrTheKey) {
   EXPECT_EQ(error_of("\n[channel a]\nsensor = encoder\nF = 1\nalpha = 1\nT = 0.01\n"),
             "n.conf:2: [channel a]: missing key 'input_id'");
-  EXPECT_EQ(error_of(channel_head + "temperature = 20\n"),
-            "n.conf:7: key 'temperature': only for sensor = ultrasonic, this channel is an encoder");
+  EXPECT_EQ(
+      error_of(channel_head + "temperature = 20\n"),
+      "n.conf:7: key 'temperature': only for sensor = ultrasonic, this channel is an encoder");
   EXPECT_EQ(error_of(channel_head + "nominal_T = 0.01\n"),
             "n.conf:7: key 'nominal_T': only with T = from-timestamps (T is the period)");
   EXPECT_EQ(error_of(channel_head + "timestamps = receive\n"),
             "n.conf:7: key 'timestamps': only with T = from-timestamps (T is the period)");
-  EXPECT_EQ(error_of("[channel a]\ntimestamps = gps\n"), "n.conf:2: key 'timestamps': expected sensor or receive, got 'gps'");
+  EXPECT_EQ(error_of("[channel a]\ntimestamps = gps\n"),
+            "n.conf:2: key 'timestamps': expected sensor or receive, got 'gps'");
 }
 
 TEST(NodeConfig, IdentifierClashesAreRefused) {
-  const std::string b = "[channel b]\nsensor = encoder\ninput_id = 0x100\nF = 10\nalpha = 2\nT = 0.001\n";
-  EXPECT_EQ(error_of(channel_head + b), "n.conf:7: [channel b]: input_id 0x100 is already channel 'a''s input");
-  EXPECT_EQ(error_of(channel_head + "output_id = 0x100\n"),
-            "n.conf:1: [channel a]: output_id 0x100 is channel 'a''s input_id (it would loop back)");
+  const std::string b =
+      "[channel b]\nsensor = encoder\ninput_id = 0x100\nF = 10\nalpha = 2\nT = 0.001\n";
+  EXPECT_EQ(error_of(channel_head + b),
+            "n.conf:7: [channel b]: input_id 0x100 is already channel 'a''s input");
+  EXPECT_EQ(
+      error_of(channel_head + "output_id = 0x100\n"),
+      "n.conf:1: [channel a]: output_id 0x100 is channel 'a''s input_id (it would loop back)");
   EXPECT_EQ(error_of("[node]\nstatus_id = 0x100\n" + channel_head),
             "n.conf:3: [channel a]: input_id 0x100 is the node's status_id");
 }
@@ -174,17 +207,20 @@ TEST(NodeConfig, SetupErrorsFoundByTheNodeNameTheChannelLine) {
   EXPECT_EQ(err, std::string("n.conf:2: [channel a]: ") +
                      qsmf::hal::to_string(qsmf::hal::CodecStatus::bad_time_source));
   // Two encoder channels in velocity mode without output_id both default to 0x201.
-  const std::string b = "[channel b]\nsensor = encoder\ninput_id = 0x101\nF = 10\nalpha = 2\nT = 0.001\n";
+  const std::string b =
+      "[channel b]\nsensor = encoder\ninput_id = 0x101\nF = 10\nalpha = 2\nT = 0.001\n";
   ASSERT_TRUE(parse_config(channel_head + b, "n.conf", c, err)) << err;
   EXPECT_EQ(qsmf::node::Node::create(c, "n.conf", err), nullptr);
-  EXPECT_EQ(err, "n.conf:7: [channel b]: output 0x201 is also channel 'a''s output (set output_id)");
+  EXPECT_EQ(err,
+            "n.conf:7: [channel b]: output 0x201 is also channel 'a''s output (set output_id)");
 }
 
 TEST(NodeConfig, LoadNamesAMissingFile) {
   NodeConfig c;
   std::string err;
   EXPECT_FALSE(qsmf::node::load_config("/nonexistent/q.conf", c, err));
-  EXPECT_EQ(err, "/nonexistent/q.conf: cannot open the configuration file: No such file or directory");
+  EXPECT_EQ(err,
+            "/nonexistent/q.conf: cannot open the configuration file: No such file or directory");
 }
 
 }  // namespace

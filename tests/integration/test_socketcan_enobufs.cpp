@@ -6,9 +6,8 @@
 // interposed the same way, only to record the pauses the backend asks for (it still sleeps):
 // the doubling is checked on the requested values, never on the wall clock.
 // Every test asserts the number of calls the interposer saw, so a bypassed interposer fails.
-#include <gtest/gtest.h>
-
 #include <dlfcn.h>
+#include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -41,12 +40,12 @@ struct Plan {
   std::atomic<bool> armed{false};
   Step steps[4] = {};
   int n_steps = 0;
-  int step = 0;        // the step now failing calls
-  int done = 0;        // calls failed in that step
-  int calls = 0;       // intercepted calls (failed + forwarded)
-  int failed = 0;      // calls answered with -1
-  int forwarded = 0;   // calls passed to the real write
-  int fd = -1;         // the socket seen (-2: more than one)
+  int step = 0;       // the step now failing calls
+  int done = 0;       // calls failed in that step
+  int calls = 0;      // intercepted calls (failed + forwarded)
+  int failed = 0;     // calls answered with -1
+  int forwarded = 0;  // calls passed to the real write
+  int fd = -1;        // the socket seen (-2: more than one)
   long pauses_us[64] = {};
   int n_pauses = 0;
 };
@@ -55,8 +54,7 @@ Plan g_plan;
 using write_fn = ssize_t (*)(int, const void*, size_t);
 using nanosleep_fn = int (*)(const timespec*, timespec*);
 
-template <typename Fn>
-Fn next_symbol(const char* name) {
+template <typename Fn> Fn next_symbol(const char* name) {
   void* p = dlsym(RTLD_NEXT, name);
   if (p == nullptr) abort();  // no libc below us: nothing sensible to do in a write()
   Fn f;

@@ -1,7 +1,6 @@
 // qsmf::socketcan::Bus on a real vcan0 (run through tools/vcan/vcan-run): every item of the
 // hygiene list in design.md, checked against the kernel's behaviour.
 #include <gtest/gtest.h>
-
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -64,11 +63,11 @@ std::unique_ptr<sc::Bus> open_bus(sc::Options o = {}) {
 TEST(SocketCan, KernelFilterPassesExactlyTheConsumedIds) {
   auto bus = open_bus();
   Peer p;
-  ASSERT_TRUE(p.send(0x101, 1));                         // other id
-  ASSERT_TRUE(p.send(0x100 | CAN_RTR_FLAG, 0));          // remote frame on a consumed id
-  ASSERT_TRUE(p.send(0x100 | CAN_EFF_FLAG, 2));          // 29-bit 0x00000100
-  ASSERT_TRUE(p.send(0x1234567, 3));                     // 11-bit view of the 29-bit id (masked)
-  ASSERT_TRUE(p.send(0x100, 8, 0x10));                   // consumed
+  ASSERT_TRUE(p.send(0x101, 1));                           // other id
+  ASSERT_TRUE(p.send(0x100 | CAN_RTR_FLAG, 0));            // remote frame on a consumed id
+  ASSERT_TRUE(p.send(0x100 | CAN_EFF_FLAG, 2));            // 29-bit 0x00000100
+  ASSERT_TRUE(p.send(0x1234567, 3));                       // 11-bit view of the 29-bit id (masked)
+  ASSERT_TRUE(p.send(0x100, 8, 0x10));                     // consumed
   ASSERT_TRUE(p.send(0x1234567 | CAN_EFF_FLAG, 4, 0x20));  // consumed, 29-bit
   sc::Received r;
   const int64_t t0 = now_ns(CLOCK_REALTIME);
@@ -182,7 +181,7 @@ extern "C" void wake_handler(int) { g_bus->wake(); }
 extern "C" void noop_handler(int) {}
 
 void arm_timer(void (*h)(int), long ms) {
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = h;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGALRM, &sa, nullptr);

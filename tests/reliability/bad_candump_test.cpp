@@ -4,8 +4,8 @@
 // data and lines, and non-ASCII / control bytes.
 #include <gtest/gtest.h>
 
-#include <sstream>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -49,36 +49,57 @@ std::vector<LineRow> line_rows() {
   // Odd hex digits, in each position of the data.
   rows.push_back({"odd_digits_1", "(1436509053.650713) vcan0 123#A", LogError::odd_hex_digits});
   rows.push_back({"odd_digits_3", "(1436509053.650713) vcan0 123#ABC", LogError::odd_hex_digits});
-  rows.push_back({"odd_digits_15", "(1436509053.650713) vcan0 123#112233445566778", LogError::odd_hex_digits});
-  rows.push_back({"odd_digits_dotted", "(1436509053.650713) vcan0 123#11.22.3", LogError::odd_hex_digits});
-  rows.push_back({"dot_inside_a_byte", "(1436509053.650713) vcan0 123#11.2.33", LogError::bad_hex_digit});
-  rows.push_back({"odd_digits_fd", "(1436509053.650713) vcan0 123##1ABC", LogError::odd_hex_digits});
+  rows.push_back(
+      {"odd_digits_15", "(1436509053.650713) vcan0 123#112233445566778", LogError::odd_hex_digits});
+  rows.push_back(
+      {"odd_digits_dotted", "(1436509053.650713) vcan0 123#11.22.3", LogError::odd_hex_digits});
+  rows.push_back(
+      {"dot_inside_a_byte", "(1436509053.650713) vcan0 123#11.2.33", LogError::bad_hex_digit});
+  rows.push_back(
+      {"odd_digits_fd", "(1436509053.650713) vcan0 123##1ABC", LogError::odd_hex_digits});
   // Over-long.
-  rows.push_back({"classical_9_bytes", "(1436509053.650713) vcan0 123#112233445566778899", LogError::data_too_long});
-  rows.push_back({"fd_65_bytes", "(1436509053.650713) vcan0 123##0" + std::string(130, 'A'), LogError::data_too_long});
+  rows.push_back({"classical_9_bytes", "(1436509053.650713) vcan0 123#112233445566778899",
+                  LogError::data_too_long});
+  rows.push_back({"fd_65_bytes", "(1436509053.650713) vcan0 123##0" + std::string(130, 'A'),
+                  LogError::data_too_long});
   rows.push_back({"fd_9_bytes_not_a_dlc", "(1436509053.650713) vcan0 123##0" + std::string(18, 'A'),
                   LogError::bad_fd_length});
-  rows.push_back({"id_9_digits", "(1436509053.650713) vcan0 123456789#00", LogError::bad_id_length});
-  rows.push_back({"seconds_21_digits", "(123456789012345678901.650713) vcan0 123#00", LogError::bad_seconds});
-  rows.push_back({"fraction_7_digits", "(1436509053.6507130) vcan0 123#00", LogError::bad_fraction});
-  rows.push_back({"interface_16_chars", "(1436509053.650713) abcdefghijklmnop 123#00", LogError::interface_too_long});
+  rows.push_back(
+      {"id_9_digits", "(1436509053.650713) vcan0 123456789#00", LogError::bad_id_length});
+  rows.push_back(
+      {"seconds_21_digits", "(123456789012345678901.650713) vcan0 123#00", LogError::bad_seconds});
+  rows.push_back(
+      {"fraction_7_digits", "(1436509053.6507130) vcan0 123#00", LogError::bad_fraction});
+  rows.push_back({"interface_16_chars", "(1436509053.650713) abcdefghijklmnop 123#00",
+                  LogError::interface_too_long});
   rows.push_back({"line_of_100k_chars", "(1436509053.650713) vcan0 123#" + std::string(100000, '0'),
                   LogError::data_too_long});
-  rows.push_back({"trailing_garbage", "(1436509053.650713) vcan0 123#00 R more", LogError::trailing_garbage});
+  rows.push_back(
+      {"trailing_garbage", "(1436509053.650713) vcan0 123#00 R more", LogError::trailing_garbage});
   // Non-ASCII and control bytes, in the timestamp, the interface, the frame.
-  rows.push_back({"utf8_in_interface", "(1436509053.650713) vcan\xc3\xa9 123#00", LogError::non_ascii});
+  rows.push_back(
+      {"utf8_in_interface", "(1436509053.650713) vcan\xc3\xa9 123#00", LogError::non_ascii});
   rows.push_back({"latin1_in_data", "(1436509053.650713) vcan0 123#0\xe9", LogError::non_ascii});
   rows.push_back({"byte_0x80", "(1436509053.650713) vcan0 123#\x80", LogError::non_ascii});
   rows.push_back({"byte_0xff_first", "\xff(1436509053.650713) vcan0 123#00", LogError::non_ascii});
-  rows.push_back({"nul_byte", std::string("(1436509053.650713) vcan0 123#00\0", 34) + "11", LogError::non_ascii});
-  rows.push_back({"control_0x01", "(1436509053.650713) vcan0 123#\x01" "00", LogError::non_ascii});
+  rows.push_back({"nul_byte", std::string("(1436509053.650713) vcan0 123#00\0", 34) + "11",
+                  LogError::non_ascii});
+  rows.push_back({"control_0x01",
+                  "(1436509053.650713) vcan0 123#\x01"
+                  "00",
+                  LogError::non_ascii});
   rows.push_back({"bell_in_timestamp", "(14365\a09053.650713) vcan0 123#00", LogError::non_ascii});
   rows.push_back({"del_0x7f_in_data", "(1436509053.650713) vcan0 123#00\x7f", LogError::non_ascii});
-  rows.push_back({"del_0x7f_in_interface", "(1436509053.650713) vc\x7f" "an0 123#00", LogError::non_ascii});
+  rows.push_back({"del_0x7f_in_interface",
+                  "(1436509053.650713) vc\x7f"
+                  "an0 123#00",
+                  LogError::non_ascii});
   rows.push_back({"tab_separators_are_fine", "(1436509053.650713)\tvcan0\t123#00", LogError::none});
   // Structure.
-  rows.push_back({"id_out_of_range_11bit", "(1436509053.650713) vcan0 800#00", LogError::id_out_of_range});
-  rows.push_back({"id_out_of_range_29bit", "(1436509053.650713) vcan0 40000000#00", LogError::id_out_of_range});
+  rows.push_back(
+      {"id_out_of_range_11bit", "(1436509053.650713) vcan0 800#00", LogError::id_out_of_range});
+  rows.push_back({"id_out_of_range_29bit", "(1436509053.650713) vcan0 40000000#00",
+                  LogError::id_out_of_range});
   rows.push_back({"hex_g_in_data", "(1436509053.650713) vcan0 123#0G", LogError::bad_hex_digit});
   rows.push_back({"rtr_dlc_9", "(1436509053.650713) vcan0 123#R9", LogError::bad_rtr});
   rows.push_back({"fd_flags_missing", "(1436509053.650713) vcan0 123##", LogError::bad_fd_flags});
@@ -93,9 +114,9 @@ TEST_P(BadCandumpLines, ParseAnswersAsTheTableSays) {
   const LineRow& row = GetParam();
   qsmf::hal::LogRecord rec;
   const qsmf::hal::LogParse p = qsmf::hal::parse_log_line(row.line, rec);
-  EXPECT_EQ(int(p.error), int(row.want)) << row.name << ": got \"" << qsmf::hal::to_string(p.error)
-                                         << "\" at column " << p.column << ", want \""
-                                         << qsmf::hal::to_string(row.want) << "\"";
+  EXPECT_EQ(int(p.error), int(row.want))
+      << row.name << ": got \"" << qsmf::hal::to_string(p.error) << "\" at column " << p.column
+      << ", want \"" << qsmf::hal::to_string(row.want) << "\"";
   EXPECT_LE(p.column, row.line.size() + 1) << row.name;
 }
 

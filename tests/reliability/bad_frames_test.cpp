@@ -33,7 +33,8 @@ struct FrameRow {
 inline void PrintTo(const FrameRow& r, std::ostream* os) { *os << r.name; }
 
 CanFrame valid_frame(Sensor s, uint8_t alive) {
-  if (s == Sensor::encoder) return encode(default_encoder_id, EncoderMsg{1000u + alive, uint16_t(1000u * alive), alive});
+  if (s == Sensor::encoder)
+    return encode(default_encoder_id, EncoderMsg{1000u + alive, uint16_t(1000u * alive), alive});
   return encode(default_ultrasonic_id, UltrasonicMsg{2900, uint16_t(10000u * alive), alive});
 }
 
@@ -55,8 +56,8 @@ std::vector<FrameRow> frame_rows() {
       for (int bit = 0; bit < 8; ++bit) {
         CanFrame f = good;
         f.data[byte] = uint8_t(f.data[byte] ^ (1u << bit));
-        rows.push_back({tag + "flip_byte" + std::to_string(byte) + "_bit" + std::to_string(bit), s, f,
-                        Reject::bad_crc});
+        rows.push_back({tag + "flip_byte" + std::to_string(byte) + "_bit" + std::to_string(bit), s,
+                        f, Reject::bad_crc});
       }
     // Every single-bit flip of the 11-bit identifier: another identifier, not this channel's.
     for (int bit = 0; bit < 11; ++bit) {
@@ -94,9 +95,11 @@ std::vector<FrameRow> frame_rows() {
   }
   // Range checks: an encoder jump beyond max_abs_delta, an echo beyond max_echo_us.
   rows.push_back({"encoder_jump_beyond_max_delta", Sensor::encoder,
-                  encode(default_encoder_id, EncoderMsg{1000u + 5000u, 1000, 1}), Reject::out_of_range, true});
+                  encode(default_encoder_id, EncoderMsg{1000u + 5000u, 1000, 1}),
+                  Reject::out_of_range, true});
   rows.push_back({"ultrasonic_echo_beyond_max", Sensor::ultrasonic,
-                  encode(default_ultrasonic_id, UltrasonicMsg{60001, 10000, 1}), Reject::out_of_range});
+                  encode(default_ultrasonic_id, UltrasonicMsg{60001, 10000, 1}),
+                  Reject::out_of_range});
   rows.push_back({"ultrasonic_no_echo_marker_is_valid", Sensor::ultrasonic,
                   encode(default_ultrasonic_id, UltrasonicMsg{no_echo, 10000, 1}), Reject::none});
   return rows;
@@ -114,7 +117,8 @@ template <class Ch> void run_row(const FrameRow& row, typename Ch::Config cfg) {
   const ChannelCounters c = ch.counters();
   EXPECT_EQ(ev.reject, row.want) << row.name << ": got \"" << to_string(ev.reject) << "\", want \""
                                  << to_string(row.want) << "\"";
-  EXPECT_EQ(c.decode.accepted + c.decode.rejected_total(), 2u) << row.name << ": not every frame counted";
+  EXPECT_EQ(c.decode.accepted + c.decode.rejected_total(), 2u)
+      << row.name << ": not every frame counted";
   if (row.want == Reject::none) {
     EXPECT_EQ(c.decode.accepted, 2u) << row.name;
     return;
@@ -126,8 +130,9 @@ template <class Ch> void run_row(const FrameRow& row, typename Ch::Config cfg) {
   EXPECT_EQ(ch.derivative(), d0) << row.name;
   // The next valid frame is accepted and its output carries the Rejected bit (except for a
   // foreign identifier, which is not this channel's business).
-  const CanFrame next = row.resume_from_frame ? encode(default_encoder_id, EncoderMsg{6002u, 2000, 2})
-                                             : valid_frame(row.sensor, 2);
+  const CanFrame next = row.resume_from_frame
+                            ? encode(default_encoder_id, EncoderMsg{6002u, 2000, 2})
+                            : valid_frame(row.sensor, 2);
   ASSERT_TRUE(ch.on_frame(next, out).published) << row.name;
   const bool flagged = (out.data[output_layout::status_alive] & out_status::rejected) != 0;
   EXPECT_EQ(flagged, row.want != Reject::wrong_id) << row.name;

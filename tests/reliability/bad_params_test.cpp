@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "qsmf/qsmf.hpp"
 #include "qsmf/butterworth.hpp"
 #include "qsmf/butterworth_fixed.hpp"
+#include "qsmf/hal/channel.hpp"
 #include "qsmf/median.hpp"
 #include "qsmf/one_euro.hpp"
-#include "qsmf/hal/channel.hpp"
+#include "qsmf/qsmf.hpp"
 
 namespace {
 
@@ -46,49 +46,60 @@ inline void PrintTo(const ParamRow& r, std::ostream* os) { *os << r.name; }
 // fewest, 20 or 24 depending on the core's default guard bits).
 const ParamRow param_rows[] = {
     {"paper", 200, 4, 0.001, Status::ok, Status::ok, Status::ok, Status::ok, Status::ok},
-    {"alpha_1_is_esds_be", 200, 1, 0.001, Status::ok, Status::ok, Status::ok, Status::ok, Status::ok},
-    {"F_zero", 0, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F},
-    {"F_negative", -200, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F},
-    {"F_nan", nan, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F},
-    {"F_inf", inf, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F},
-    {"F_minus_inf", -inf, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F},
+    {"alpha_1_is_esds_be", 200, 1, 0.001, Status::ok, Status::ok, Status::ok, Status::ok,
+     Status::ok},
+    {"F_zero", 0, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
+    {"F_negative", -200, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
+    {"F_nan", nan, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
+    {"F_inf", inf, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
+    {"F_minus_inf", -inf, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
     // 5e-324 is a valid double F, but F*T^2 underflows to 0; in float the F itself rounds to 0.
-    {"F_denormal", denorm, 4, 0.001, Status::bad_range, Status::bad_F, Status::bad_range, Status::bad_range,
-     Status::bad_range},
+    {"F_denormal", denorm, 4, 0.001, Status::bad_range, Status::bad_F, Status::bad_range,
+     Status::bad_range, Status::bad_range},
     {"alpha_below_1", 200, 0.999, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
      Status::bad_alpha, Status::bad_alpha},
-    {"alpha_zero", 200, 0, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
-     Status::bad_alpha},
+    {"alpha_zero", 200, 0, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
+     Status::bad_alpha, Status::bad_alpha},
     {"alpha_negative", 200, -4, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
      Status::bad_alpha, Status::bad_alpha},
-    {"alpha_nan", 200, nan, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
-     Status::bad_alpha},
-    {"alpha_inf", 200, inf, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
-     Status::bad_alpha},
-    {"T_zero", 200, 4, 0, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T},
-    {"T_negative", 200, 4, -0.001, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T},
-    {"T_nan", 200, 4, nan, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T},
-    {"T_inf", 200, 4, inf, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T},
+    {"alpha_nan", 200, nan, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
+     Status::bad_alpha, Status::bad_alpha},
+    {"alpha_inf", 200, inf, 0.001, Status::bad_alpha, Status::bad_alpha, Status::bad_alpha,
+     Status::bad_alpha, Status::bad_alpha},
+    {"T_zero", 200, 4, 0, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T,
+     Status::bad_T},
+    {"T_negative", 200, 4, -0.001, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T,
+     Status::bad_T},
+    {"T_nan", 200, 4, nan, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T,
+     Status::bad_T},
+    {"T_inf", 200, 4, inf, Status::bad_T, Status::bad_T, Status::bad_T, Status::bad_T,
+     Status::bad_T},
     // T = 5e-324: 1/T overflows (double); in float T rounds to 0.
-    {"T_denormal", 200, 4, denorm, Status::bad_range, Status::bad_T, Status::bad_range, Status::bad_range,
-     Status::bad_range},
+    {"T_denormal", 200, 4, denorm, Status::bad_range, Status::bad_T, Status::bad_range,
+     Status::bad_range, Status::bad_range},
     // F*T^2 = 1e-6*1e-40 underflows in float only.
     // (A Q format sees a positive c far below its resolution.)
-    {"FT2_underflows_float", 1e-40, 1, 1e-3, Status::ok, Status::bad_range, Status::fixed_resolution,
-     Status::fixed_resolution, Status::fixed_resolution},
+    {"FT2_underflows_float", 1e-40, 1, 1e-3, Status::ok, Status::bad_range,
+     Status::fixed_resolution, Status::fixed_resolution, Status::fixed_resolution},
     // c = 1e30*1e10 = 1e40 overflows float, is fine in double, and is far beyond a Q format.
     {"FT2_overflows_float", 1e30, 1, 1e5, Status::ok, Status::bad_range, Status::fixed_overflow,
      Status::fixed_overflow, Status::fixed_overflow},
-    {"alpha_c_overflows_double", dmax / 2, 4, 1, Status::bad_range, Status::bad_F, Status::bad_range,
-     Status::bad_range, Status::bad_range},
+    {"alpha_c_overflows_double", dmax / 2, 4, 1, Status::bad_range, Status::bad_F,
+     Status::bad_range, Status::bad_range, Status::bad_range},
     // The Q-format boundaries: c*(1 + alpha) reaches 2^30 LSB; c below 16 LSB.
-    {"FT2_overflows_Q", 1e6, 4, 0.1, Status::ok, Status::ok, Status::fixed_overflow, Status::fixed_overflow,
-     Status::fixed_overflow},
+    {"FT2_overflows_Q", 1e6, 4, 0.1, Status::ok, Status::ok, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
     {"alpha_c_overflows_Q", 200, 1e6, 0.01, Status::ok, Status::ok, Status::fixed_overflow,
      Status::fixed_overflow, Status::fixed_overflow},
     {"FT2_below_Q_resolution", 0.01, 4, 0.001, Status::ok, Status::ok, Status::fixed_resolution,
      Status::fixed_resolution, Status::fixed_resolution},
-    {"FT2_at_Q_resolution", 20, 4, 0.001, Status::ok, Status::ok, Status::ok, Status::ok, Status::ok},
+    {"FT2_at_Q_resolution", 20, 4, 0.001, Status::ok, Status::ok, Status::ok, Status::ok,
+     Status::ok},
     // 1/T = 1e15 per second: x2 = v/T needs 1/T * 2^-Guard < 2^31 (Guard <= 19 here).
     {"inv_T_overflows_Q", 1e26, 1, 1e-15, Status::ok, Status::ok, Status::fixed_overflow,
      Status::fixed_overflow, Status::fixed_overflow},
@@ -109,7 +120,8 @@ class BadParams : public ::testing::TestWithParam<ParamRow> {};
 void expect_status(Status got, Status want, const char* who, const ParamRow& r) {
   if (want == any) return;
   if (want == refused) {
-    EXPECT_NE(int(got), int(Status::ok)) << r.name << ": " << who << " accepted what the table says it must refuse";
+    EXPECT_NE(int(got), int(Status::ok))
+        << r.name << ": " << who << " accepted what the table says it must refuse";
     return;
   }
   EXPECT_EQ(int(got), int(want)) << r.name << ": " << who << " answered \"" << qsmf::to_string(got)
@@ -118,12 +130,16 @@ void expect_status(Status got, Status want, const char* who, const ParamRow& r) 
 
 TEST_P(BadParams, EveryValidatorAnswersAsTheTableSays) {
   const ParamRow& r = GetParam();
-  expect_status(qsmf::validate(qsmf::Params<double>{r.F, r.alpha, r.T}), r.dbl, "validate<double>", r);
+  expect_status(qsmf::validate(qsmf::Params<double>{r.F, r.alpha, r.T}), r.dbl, "validate<double>",
+                r);
   expect_status(qsmf::validate(qsmf::Params<float>{float(r.F), float(r.alpha), float(r.T)}), r.flt,
                 "validate<float>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q16_16>({r.F, r.alpha, r.T}), r.q16_16, "validate_fixed<q16_16>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q8_24>({r.F, r.alpha, r.T}), r.q8_24, "validate_fixed<q8_24>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q24_8>({r.F, r.alpha, r.T}), r.q24_8, "validate_fixed<q24_8>", r);
+  expect_status(qsmf::validate_fixed<qsmf::q16_16>({r.F, r.alpha, r.T}), r.q16_16,
+                "validate_fixed<q16_16>", r);
+  expect_status(qsmf::validate_fixed<qsmf::q8_24>({r.F, r.alpha, r.T}), r.q8_24,
+                "validate_fixed<q8_24>", r);
+  expect_status(qsmf::validate_fixed<qsmf::q24_8>({r.F, r.alpha, r.T}), r.q24_8,
+                "validate_fixed<q24_8>", r);
 }
 
 // The message a refused row produces names the parameter (what the CLI and the node print).
@@ -158,9 +174,9 @@ template <class R> void run_float_safety(const ParamRow& r) {
   for (const R u : extreme_inputs(m)) {
     f.step(u);
     ASSERT_TRUE(std::isfinite(f.value()) && std::isfinite(f.derivative()))
-        << r.name << " (" << (sizeof(R) == 4 ? "float" : "double") << "): validate() accepted, but after "
-        << k << " extreme samples x1 = " << f.value() << ", x2 = " << f.derivative()
-        << " (see tests/fuzz/README.md, bugs found)";
+        << r.name << " (" << (sizeof(R) == 4 ? "float" : "double")
+        << "): validate() accepted, but after " << k << " extreme samples x1 = " << f.value()
+        << ", x2 = " << f.derivative() << " (see tests/fuzz/README.md, bugs found)";
     ++k;
   }
   EXPECT_EQ(f.rejected(), 0u);
@@ -209,8 +225,10 @@ const ComparatorRow comparator_rows[] = {
     {"cutoff_zero", Status::bad_cutoff, Status::ok, Status::bad_cutoff, 0, 0.01, 1, 0.001, 5},
     {"cutoff_negative", Status::bad_cutoff, Status::ok, Status::bad_cutoff, -20, 0.01, 1, 0.001, 5},
     {"cutoff_nan", Status::bad_cutoff, Status::ok, Status::bad_cutoff, nan, 0.01, 1, 0.001, 5},
-    {"cutoff_at_nyquist", Status::bad_cutoff, Status::ok, Status::bad_cutoff, 500, 0.01, 1, 0.001, 5},
-    {"cutoff_above_nyquist", Status::bad_cutoff, Status::ok, Status::bad_cutoff, 1e6, 0.01, 1, 0.001, 5},
+    {"cutoff_at_nyquist", Status::bad_cutoff, Status::ok, Status::bad_cutoff, 500, 0.01, 1, 0.001,
+     5},
+    {"cutoff_above_nyquist", Status::bad_cutoff, Status::ok, Status::bad_cutoff, 1e6, 0.01, 1,
+     0.001, 5},
     {"d_cutoff_at_nyquist", Status::ok, Status::ok, Status::bad_cutoff, 20, 0.01, 500, 0.001, 5},
     {"beta_negative", Status::ok, Status::ok, Status::bad_param, 20, -0.01, 1, 0.001, 5},
     {"beta_nan", Status::ok, Status::ok, Status::bad_param, 20, nan, 1, 0.001, 5},

@@ -43,12 +43,14 @@ const SampleRow sample_rows[] = {
     {"double_max", std::numeric_limits<double>::max(), Want::refused, Want::refused},
     {"double_lowest", std::numeric_limits<double>::lowest(), Want::refused, Want::refused},
     {"double_max_over_4", std::numeric_limits<double>::max() / 4, Want::accepted, Want::refused},
-    {"above_double_max_over_4", std::nextafter(std::numeric_limits<double>::max() / 4, dinf), Want::refused,
-     Want::refused},
+    {"above_double_max_over_4", std::nextafter(std::numeric_limits<double>::max() / 4, dinf),
+     Want::refused, Want::refused},
     {"float_max", double(std::numeric_limits<float>::max()), Want::accepted, Want::refused},
-    {"float_max_over_4", double(std::numeric_limits<float>::max() / 4), Want::accepted, Want::accepted},
+    {"float_max_over_4", double(std::numeric_limits<float>::max() / 4), Want::accepted,
+     Want::accepted},
     {"denormal", std::numeric_limits<double>::denorm_min(), Want::accepted, Want::accepted},
-    {"float_denormal", double(std::numeric_limits<float>::denorm_min()), Want::accepted, Want::accepted},
+    {"float_denormal", double(std::numeric_limits<float>::denorm_min()), Want::accepted,
+     Want::accepted},
     {"minus_zero", -0.0, Want::accepted, Want::accepted},
     {"huge_finite", 1e300, Want::accepted, Want::refused},
     {"ordinary", 1.5, Want::accepted, Want::accepted},
@@ -88,7 +90,14 @@ INSTANTIATE_TEST_SUITE_P(Table, BadSamples, ::testing::ValuesIn(sample_rows),
 
 // ---- Fixed point: extreme raw sequences ---------------------------------------------------------
 
-enum class Pattern { held_max, held_min, alternate_every_sample, bursts_of_1000, max_then_zero, min_max_min };
+enum class Pattern {
+  held_max,
+  held_min,
+  alternate_every_sample,
+  bursts_of_1000,
+  max_then_zero,
+  min_max_min
+};
 
 struct FixedRow {
   const char* name;
@@ -146,7 +155,8 @@ template <class Qt> void check_fixed(const FixedRow& row) {
   const int64_t samples = 4 * (range_lsb / 0x7FFFFFFF) + 20000;
   for (int64_t k = 0; k < samples; ++k) f.step(mid);
   EXPECT_LE(std::abs(int64_t(f.value().raw) - int64_t(mid.raw)), 1)
-      << row.name << ": after " << samples << " samples of 0.25 the output is " << f.value().to_double();
+      << row.name << ": after " << samples << " samples of 0.25 the output is "
+      << f.value().to_double();
   EXPECT_EQ(f.derivative().raw, 0) << row.name;
 }
 
@@ -169,7 +179,7 @@ TEST(BadFixedSamples, SaturatedCountsOnlyRealClipping) {
 
 struct DtRow {
   const char* name;
-  double dt;   // seconds since the previous sample, as a node computes from timestamps
+  double dt;  // seconds since the previous sample, as a node computes from timestamps
   Want want;
 };
 // gtest prints a row by its name (in ctest names and failure messages).
@@ -204,7 +214,8 @@ template <class R> void check_dt(const DtRow& row) {
   const R u = R(3);
   f.step(u, R(row.dt));
   if (row.want == Want::refused) {
-    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2)) << row.name;
+    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2))
+        << row.name;
     EXPECT_EQ(f.rejected(), 1u) << row.name;
   } else {
     EXPECT_EQ(f.rejected(), 0u) << row.name;
@@ -214,7 +225,8 @@ template <class R> void check_dt(const DtRow& row) {
     EXPECT_GE(f.value(), before.x1) << row.name;
     EXPECT_LE(f.value(), u) << row.name;
     if (row.dt >= 3600.0) {
-      EXPECT_NEAR(double(f.value()), double(u), 1e-6) << row.name << ": after a gap of " << row.dt << " s";
+      EXPECT_NEAR(double(f.value()), double(u), 1e-6)
+          << row.name << ": after a gap of " << row.dt << " s";
     }
   }
   // Steady nominal steps afterwards: the filter settles on u.

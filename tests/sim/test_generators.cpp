@@ -2,10 +2,10 @@
 // statistically right.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <algorithm>
 #include <numbers>
 #include <numeric>
 #include <sstream>
@@ -29,7 +29,10 @@ TEST(Rng, MatchesPythonReferenceBitForBit) {
   while (std::getline(f, line)) {
     const auto c = split(line, ",");
     const uint64_t s = std::stoull(c[0]);
-    if (s != seed) { seed = s; r = Rng(s); }
+    if (s != seed) {
+      seed = s;
+      r = Rng(s);
+    }
     Rng copy = r;
     const uint64_t w = r.next();
     char hex[32];
@@ -57,13 +60,18 @@ TEST(Rng, NormalHasUnitVarianceAndZeroMean) {
   Rng r(5);
   const int n = 200000;
   double s = 0, s2 = 0;
-  for (int i = 0; i < n; ++i) { const double x = r.normal(); s += x; s2 += x * x; }
+  for (int i = 0; i < n; ++i) {
+    const double x = r.normal();
+    s += x;
+    s2 += x * x;
+  }
   EXPECT_NEAR(s / n, 0.0, 5.0 / std::sqrt(n));
   EXPECT_NEAR(s2 / n, 1.0, 5.0 * std::sqrt(2.0 / n));
 }
 
 namespace {
-NoiseCounts noisify(const std::string& spec, std::vector<double>& x, uint64_t seed = 1, double T = 1e-3) {
+NoiseCounts noisify(const std::string& spec, std::vector<double>& x, uint64_t seed = 1,
+                    double T = 1e-3) {
   std::vector<uint8_t> miss(x.size(), 0);
   NoiseCounts c;
   Rng r(seed);
@@ -79,7 +87,12 @@ TEST(Noise, SingleImpulseDensityIsBinomial) {
   const double mean = 0.01 * n, sd = std::sqrt(n * 0.01 * 0.99);
   EXPECT_NEAR(double(c.impulses), mean, 5 * sd);
   size_t hit = 0;
-  for (double v : x) { if (v != 0) { EXPECT_EQ(v, 5.0); ++hit; } }
+  for (double v : x) {
+    if (v != 0) {
+      EXPECT_EQ(v, 5.0);
+      ++hit;
+    }
+  }
   EXPECT_EQ(hit, c.impulses);
 }
 
@@ -91,7 +104,14 @@ TEST(Noise, BurstLengthsHaveTheRequestedMeanAndPolarityIsMixed) {
   // Samples hit / bursts = mean length (bursts are back to back at most rarely at this density).
   EXPECT_NEAR(double(c.impulses) / double(c.bursts), 4.0, 0.25);
   size_t pos = 0, neg = 0;
-  for (double v : x) { if (v > 0) { EXPECT_LE(v, 2.0 + 1e-12); EXPECT_GE(v, 1.0); ++pos; } if (v < 0) ++neg; }
+  for (double v : x) {
+    if (v > 0) {
+      EXPECT_LE(v, 2.0 + 1e-12);
+      EXPECT_GE(v, 1.0);
+      ++pos;
+    }
+    if (v < 0) ++neg;
+  }
   EXPECT_NEAR(double(pos) / double(pos + neg), 0.5, 0.05);
 }
 
@@ -110,7 +130,11 @@ TEST(Noise, DropoutsWriteTheFixedValue) {
   EXPECT_EQ(c.dropped, d.dropped);
   size_t at_max = 0;
   for (size_t k = 0; k < x.size(); ++k) {
-    if (x[k] != 33.0) { EXPECT_EQ(x[k], 80.0); EXPECT_EQ(y[k], 0.0); ++at_max; }
+    if (x[k] != 33.0) {
+      EXPECT_EQ(x[k], 80.0);
+      EXPECT_EQ(y[k], 0.0);
+      ++at_max;
+    }
   }
   EXPECT_EQ(at_max, c.dropped);
   EXPECT_NEAR(double(c.dropped) / 100000.0, 0.03 / (1 + 0.01 * 2), 0.004);  // p*L / (1 + p*(L-1))
@@ -127,7 +151,8 @@ TEST(Noise, QuantizeClipNanAndPulseAreExact) {
   EXPECT_EQ(y, (std::vector<double>{0, 0, 5, 5}));
   std::vector<double> z(1000, 1.0);
   const NoiseCounts c = noisify("nan p=0.1", z);
-  EXPECT_EQ(size_t(std::count_if(z.begin(), z.end(), [](double v) { return std::isnan(v); })), c.nans);
+  EXPECT_EQ(size_t(std::count_if(z.begin(), z.end(), [](double v) { return std::isnan(v); })),
+            c.nans);
   std::vector<double> p(100, 0.0);
   noisify("pulse at=0.010 dur=0.005 amp=2", p);
   for (size_t k = 0; k < p.size(); ++k) EXPECT_EQ(p[k], (k >= 10 && k < 15) ? 2.0 : 0.0) << k;
@@ -144,7 +169,9 @@ TEST(Noise, SameSeedSameSamplesDifferentSeedDifferent) {
 
 TEST(Noise, ParseErrorsNameTheProblem) {
   auto msg = [](const std::string& s) {
-    try { NoiseModel::parse(s, "f.ini:3: noise"); } catch (const std::invalid_argument& e) { return std::string(e.what()); }
+    try {
+      NoiseModel::parse(s, "f.ini:3: noise");
+    } catch (const std::invalid_argument& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   EXPECT_NE(msg("impulse p=2 amp=1").find("probability"), std::string::npos);
@@ -194,7 +221,9 @@ TEST(Signal, StepRampSineAndChirp) {
 
 TEST(Signal, ParseErrorsNameTheSegment) {
   auto msg = [](const std::string& s) {
-    try { Signal::parse(s); } catch (const std::invalid_argument& e) { return std::string(e.what()); }
+    try {
+      Signal::parse(s);
+    } catch (const std::invalid_argument& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   EXPECT_NE(msg("set 1; wobble 3").find("unknown kind 'wobble'"), std::string::npos);

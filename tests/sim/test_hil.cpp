@@ -2,11 +2,10 @@
 // the alive counter), and that a single differing sample is caught.
 #include <gtest/gtest.h>
 
-#include <qsmf/hal/encode.hpp>
-#include <qsmf/hal/protocol.hpp>
-
 #include <cmath>
 #include <filesystem>
+#include <qsmf/hal/encode.hpp>
+#include <qsmf/hal/protocol.hpp>
 
 #include "qsmf/sim/hil.hpp"
 
@@ -17,7 +16,8 @@ struct Fixture {
   Scenario s;
   ScenarioResult r;
   WireSetup w;
-  explicit Fixture(const std::string& name) : s(load_scenario(QSMF_SIM_DATA_DIR "/scenarios/" + name + ".ini")) {
+  explicit Fixture(const std::string& name)
+      : s(load_scenario(QSMF_SIM_DATA_DIR "/scenarios/" + name + ".ini")) {
     r = evaluate(s);
     w = wire_setup(s, r);
   }
@@ -73,7 +73,8 @@ TEST(Hil, ReplayThroughTheNodeEqualsTheOfflineReference) {
   Fixture f("encoder-angle");
   const WireRun ref = offline_wire(f.r, f.w);
   const auto dir = std::filesystem::temp_directory_path() / "qsmf-sim-hil-test";
-  const WireRun got = run_replay(QSMF_NODE, sensor_frames(f.r.trace, f.w), f.w, f.s.T, f.r.trace.size(), dir.string());
+  const WireRun got = run_replay(QSMF_NODE, sensor_frames(f.r.trace, f.w), f.w, f.s.T,
+                                 f.r.trace.size(), dir.string());
   EXPECT_EQ(got.received, ref.y.size());
   EXPECT_EQ(got.lost, 0u);
   EXPECT_EQ(compare(f.r, ref, got).mismatches, 0u);
@@ -87,7 +88,9 @@ TEST(Hil, ScenarioWithoutSensorIsRefusedByName) {
     f = &g;
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("step: HIL needs a scenario with sensor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step: HIL needs a scenario with sensor"),
+              std::string::npos)
+        << e.what();
   }
   (void)f;
 }

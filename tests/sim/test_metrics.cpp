@@ -40,7 +40,8 @@ TEST(Metrics, RestWindowsOvershootChatterAndSettling) {
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(r[1].begin, 5u);
   EXPECT_EQ(r[1].prev_level, 0.0);
-  const Metrics m = score(y, std::vector<double>(y.size(), 0.0), truth, std::vector<double>(y.size(), 0.0), w);
+  const Metrics m =
+      score(y, std::vector<double>(y.size(), 0.0), truth, std::vector<double>(y.size(), 0.0), w);
   EXPECT_NEAR(m.overshoot, 0.2, 1e-12);
   // Settling: last sample outside 1 +- 0.05 is k = 7 (1.1); the approach began at k = 5
   // (end of the first rest window), so it settles 3 samples later.
@@ -70,17 +71,24 @@ TEST(Metrics, AgreeWithNumpy) {
   // The same closed-form cases as metrics_reference.py.
   const size_t N = 4000, FROM = 500;
   const long MAXLAG = 60;
-  auto xs = [](double t) { return std::sin(2 * std::numbers::pi * t / 400.0) + 0.3 * std::sin(2 * std::numbers::pi * t / 97.0); };
+  auto xs = [](double t) {
+    return std::sin(2 * std::numbers::pi * t / 400.0) +
+           0.3 * std::sin(2 * std::numbers::pi * t / 97.0);
+  };
   std::vector<double> x(N);
   for (size_t k = 0; k < N; ++k) x[k] = xs(double(k));
   auto make = [&](const std::string& name) {
     std::vector<double> y(N);
     for (size_t k = 0; k < N; ++k) {
       const double t = double(k);
-      if (name == "delay7.4") y[k] = xs(t - 7.4) + 0.01 * std::cos(2 * std::numbers::pi * t / 13.0);
-      else if (name == "delay0") y[k] = x[k] + 0.05 * std::sin(2 * std::numbers::pi * t / 7.0);
-      else if (name == "advance3") y[k] = xs(t + 3.0);
-      else y[k] = 0.8 * xs(t - 25.0) + 0.1;
+      if (name == "delay7.4")
+        y[k] = xs(t - 7.4) + 0.01 * std::cos(2 * std::numbers::pi * t / 13.0);
+      else if (name == "delay0")
+        y[k] = x[k] + 0.05 * std::sin(2 * std::numbers::pi * t / 7.0);
+      else if (name == "advance3")
+        y[k] = xs(t + 3.0);
+      else
+        y[k] = 0.8 * xs(t - 25.0) + 0.1;
     }
     return y;
   };

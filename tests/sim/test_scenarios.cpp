@@ -2,11 +2,10 @@
 // HAL decodes, and the paper's qualitative results hold as measured figures.
 #include <gtest/gtest.h>
 
-#include <qsmf/hal/encoder_codec.hpp>
-#include <qsmf/hal/ultrasonic_codec.hpp>
-
 #include <cmath>
 #include <map>
+#include <qsmf/hal/encoder_codec.hpp>
+#include <qsmf/hal/ultrasonic_codec.hpp>
 #include <string>
 
 #include "qsmf/sim/evaluate.hpp"
@@ -56,14 +55,19 @@ TEST(Scenarios, EveryFileParsesAndBuildsDeterministically) {
 
 TEST(Scenarios, ErrorsNameFileLineAndKey) {
   auto msg = [](const std::string& text) {
-    try { parse_scenario(text, "x.ini"); } catch (const std::runtime_error& e) { return std::string(e.what()); }
+    try {
+      parse_scenario(text, "x.ini");
+    } catch (const std::runtime_error& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   EXPECT_EQ(msg("signal = set 1; hold 1\nT = -1\n"), "x.ini:2: T: must be finite and > 0");
-  EXPECT_NE(msg("signal = set 1; hold 1\nwhatever = 3\n").find("x.ini:2: whatever: unknown key"), std::string::npos);
+  EXPECT_NE(msg("signal = set 1; hold 1\nwhatever = 3\n").find("x.ini:2: whatever: unknown key"),
+            std::string::npos);
   EXPECT_NE(msg("T = 0.01\n").find("no 'signal =' line"), std::string::npos);
-  EXPECT_NE(msg("signal = set 1; hold 1\nsensor = ultrasonic\n").find("needs range_max"), std::string::npos);
-  EXPECT_NE(msg("signal = set 1; hold 1\nnoise = impulse p=0.1\n").find("x.ini:2: noise"), std::string::npos);
+  EXPECT_NE(msg("signal = set 1; hold 1\nsensor = ultrasonic\n").find("needs range_max"),
+            std::string::npos);
+  EXPECT_NE(msg("signal = set 1; hold 1\nnoise = impulse p=0.1\n").find("x.ini:2: noise"),
+            std::string::npos);
   Scenario flat = parse_scenario("signal = set 1; hold 1\nF = auto\n", "flat.ini");
   try {
     build_trace(flat);
@@ -88,7 +92,10 @@ TEST(Scenarios, UltrasonicInputIsWhatTheHalDecodesFromTheFrames) {
     qsmf::hal::UltrasonicMsg msg;
     msg.echo_us = uint16_t(tr.raw[k]);
     EXPECT_EQ(codec.update(msg, 0).value, tr.u[k]) << k;
-    if (tr.raw[k] == qsmf::hal::no_echo) { ++no_echo; EXPECT_EQ(tr.u[k], 0.0); }
+    if (tr.raw[k] == qsmf::hal::no_echo) {
+      ++no_echo;
+      EXPECT_EQ(tr.u[k], 0.0);
+    }
   }
   // Dropouts p = 0.08, mean length 1.5: about 11.5 % of the samples have no echo.
   EXPECT_NEAR(double(no_echo) / double(tr.size()), 0.12 / 1.04, 0.02);
@@ -97,9 +104,7 @@ TEST(Scenarios, UltrasonicInputIsWhatTheHalDecodesFromTheFrames) {
   Scenario s80 = load_scenario(dir + "/ultrasonic-80cm.ini");
   const Trace t80 = build_trace(s80);
   for (size_t k = 0; k < t80.size(); ++k) {
-    if (t80.raw[k] == qsmf::hal::no_echo) {
-      EXPECT_EQ(t80.u[k], 80.0);
-    }
+    if (t80.raw[k] == qsmf::hal::no_echo) { EXPECT_EQ(t80.u[k], 80.0); }
   }
 }
 
@@ -115,7 +120,10 @@ TEST(Scenarios, EncoderVelocityIsTheCountDifferenceWithOnePrimingFrame) {
   for (size_t k = 0; k < tr.size(); ++k) {
     const double v = double(qsmf::hal::count_delta(tr.raw[k + 1], tr.raw[k])) * q;
     EXPECT_NEAR(tr.u[k], v, 1e-9) << k;
-    if (std::fabs(tr.u[k] - tr.truth[k]) > biggest) { biggest = std::fabs(tr.u[k] - tr.truth[k]); at = k; }
+    if (std::fabs(tr.u[k] - tr.truth[k]) > biggest) {
+      biggest = std::fabs(tr.u[k] - tr.truth[k]);
+      at = k;
+    }
   }
   EXPECT_EQ(at, 1554u);  // the paper's impulse at t = 1.554 s is the largest deviation
   EXPECT_GT(biggest, 250.0);
@@ -140,13 +148,16 @@ TEST(PaperResults, StepReachesTheTargetExactlyWithoutOvershoot) {
   EXPECT_GT(m("step", "BWF").overshoot, 0.03);  // a 2nd-order Butterworth overshoots ~4 %
   // Bang-bang: reaches the unit step in 2 sqrt(1/F) = 0.1414 s; it enters the 5 % band when
   // F tau^2 / 2 = 0.05 is left, tau = sqrt(0.1 / F), i.e. at 0.1414 - 0.0224 = 0.119 s.
-  EXPECT_NEAR(m("step", "qsmf").settling, 2 * std::sqrt(1.0 / 200.0) - std::sqrt(0.1 / 200.0), 0.003);
+  EXPECT_NEAR(m("step", "qsmf").settling, 2 * std::sqrt(1.0 / 200.0) - std::sqrt(0.1 / 200.0),
+              0.003);
 }
 
 TEST(PaperResults, LessOvershootThanEsdsBe) {
-  EXPECT_LT(m("disturbed-steps", "qsmf").overshoot, 0.5 * m("disturbed-steps", "ESDS-BE").overshoot);
+  EXPECT_LT(m("disturbed-steps", "qsmf").overshoot,
+            0.5 * m("disturbed-steps", "ESDS-BE").overshoot);
   EXPECT_LT(m("ultrasonic-0cm", "qsmf").overshoot, m("ultrasonic-0cm", "ESDS-BE").overshoot);
-  EXPECT_LT(m("ultrasonic-80cm", "qsmf").overshoot, 0.2 * m("ultrasonic-80cm", "ESDS-BE").overshoot);
+  EXPECT_LT(m("ultrasonic-80cm", "qsmf").overshoot,
+            0.2 * m("ultrasonic-80cm", "ESDS-BE").overshoot);
 }
 
 TEST(PaperResults, LessOscillatoryThanBwfAndEsdsInTheSteadyState) {

@@ -43,8 +43,10 @@ uint64_t ticks() {
 }
 
 template <class S> S from_double(double x) {
-  if constexpr (qsmf::is_q<S>) return S::from_double(x);
-  else return static_cast<S>(x);
+  if constexpr (qsmf::is_q<S>)
+    return S::from_double(x);
+  else
+    return static_cast<S>(x);
 }
 
 // Single channel: the signal in time order. Many channels: interleaved by time step
@@ -63,7 +65,8 @@ void report(benchmark::State& st, uint64_t tsc, uint64_t tsc_min_block) {
   const double samples = double(st.iterations()) * double(samples_per_iteration);
   st.SetItemsProcessed(int64_t(samples));
   st.counters["tsc/sample"] = benchmark::Counter(double(tsc) / samples);
-  st.counters["tsc_min/sample"] = benchmark::Counter(double(tsc_min_block) / double(samples_per_iteration));
+  st.counters["tsc_min/sample"] =
+      benchmark::Counter(double(tsc_min_block) / double(samples_per_iteration));
 }
 
 // Ticks of the fastest block so far.
@@ -134,7 +137,8 @@ template <class Flt> struct Each {
 };
 
 template <class S, class Flt> void add(const std::string& name, const Flt& f) {
-  benchmark::RegisterBenchmark((name + "/1ch").c_str(), [f](benchmark::State& st) { single<S>(st, f); });
+  benchmark::RegisterBenchmark((name + "/1ch").c_str(),
+                               [f](benchmark::State& st) { single<S>(st, f); });
   benchmark::RegisterBenchmark((name + "/64ch").c_str(),
                                [f](benchmark::State& st) { multi<S>(st, Each<Flt>{f}); });
 }
@@ -182,7 +186,8 @@ double tsc_ghz() {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const uint64_t t1 = ticks();
   const auto w1 = std::chrono::steady_clock::now();
-  return double(t1 - t0) / double(std::chrono::duration_cast<std::chrono::nanoseconds>(w1 - w0).count());
+  return double(t1 - t0) /
+         double(std::chrono::duration_cast<std::chrono::nanoseconds>(w1 - w0).count());
 }
 
 }  // namespace
@@ -195,7 +200,8 @@ int main(int argc, char** argv) {
 #ifdef NDEBUG
   benchmark::AddCustomContext("qsmf_build", "optimized (NDEBUG)");
 #else
-  benchmark::AddCustomContext("qsmf_build", "NOT optimized: figures are meaningless, use a Release build");
+  benchmark::AddCustomContext("qsmf_build",
+                              "NOT optimized: figures are meaningless, use a Release build");
 #endif
   benchmark::AddCustomContext("compiler", __VERSION__);
   benchmark::RunSpecifiedBenchmarks();

@@ -15,7 +15,7 @@ struct SplitMix64 {
     return z ^ (z >> 31);
   }
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double gauss() {  // Box-Muller; one of the pair is enough here
+  double gauss() {                      // Box-Muller; one of the pair is enough here
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);

@@ -17,8 +17,10 @@ template <class S> std::vector<S> input(std::size_t n) {
   const std::vector<double> u = qsmf_bench::noisy_impulsive(n, 0x5EED0F05F117E5ull);
   std::vector<S> in(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if constexpr (qsmf::is_q<S>) in[i] = S::from_double(u[i]);
-    else in[i] = static_cast<S>(u[i]);
+    if constexpr (qsmf::is_q<S>)
+      in[i] = S::from_double(u[i]);
+    else
+      in[i] = static_cast<S>(u[i]);
   }
   return in;
 }
@@ -31,12 +33,11 @@ template <class S, class Flt> void loop(Flt& f, const S* in, S* out, std::size_t
 
 // One extern "C", never-inlined function per filter: callgrind's --toggle-collect matches it by
 // name, and the count covers the loop (load, step, store) and nothing else.
-#define QSMF_COUNT(NAME, S, ...)                                                 \
-  extern "C" __attribute__((noinline)) void count_##NAME(const S* in, S* out,  \
-                                                         std::size_t n) {       \
-    auto f = __VA_ARGS__;                                                        \
-    loop<S>(f, in, out, n);                                                      \
-    __asm__ volatile("" ::"r"(out) : "memory");                                  \
+#define QSMF_COUNT(NAME, S, ...)                                                               \
+  extern "C" __attribute__((noinline)) void count_##NAME(const S* in, S* out, std::size_t n) { \
+    auto f = __VA_ARGS__;                                                                      \
+    loop<S>(f, in, out, n);                                                                    \
+    __asm__ volatile("" ::"r"(out) : "memory");                                                \
   }
 
 QSMF_COUNT(qsmf_float, float, qsmf::Filter<float>{{200.0f, 4.0f, 0.001f}})
@@ -68,7 +69,8 @@ const Entry entries[] = {
     {"qsmf_q16_16", [](std::size_t n) { return run<qsmf::q16_16>(count_qsmf_q16_16, n); }},
     {"butterworth_float", [](std::size_t n) { return run<float>(count_butterworth_float, n); }},
     {"butterworth_double", [](std::size_t n) { return run<double>(count_butterworth_double, n); }},
-    {"butterworth_q16_16", [](std::size_t n) { return run<qsmf::q16_16>(count_butterworth_q16_16, n); }},
+    {"butterworth_q16_16",
+     [](std::size_t n) { return run<qsmf::q16_16>(count_butterworth_q16_16, n); }},
     {"median9_float", [](std::size_t n) { return run<float>(count_median9_float, n); }},
     {"one_euro_float", [](std::size_t n) { return run<float>(count_one_euro_float, n); }},
 };

@@ -47,7 +47,8 @@ template <class Fn> std::size_t for_each_field(std::string_view line, Fn fn) {
 
 }  // namespace
 
-std::size_t find_column(std::string_view header, std::string_view name, unsigned long long line_no) {
+std::size_t find_column(std::string_view header, std::string_view name,
+                        unsigned long long line_no) {
   bool found = false;
   std::size_t at = 0;
   std::string names;

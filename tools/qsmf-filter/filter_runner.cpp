@@ -40,18 +40,24 @@ template <class Int, int Frac> struct SampleIo<qsmf::Q<Int, Frac>> {
 template <class S> constexpr bool is_fixed = qsmf::is_q<S>;
 
 template <class S> S zero() {
-  if constexpr (is_fixed<S>) return S::from_raw(0);
-  else return S(0);
+  if constexpr (is_fixed<S>)
+    return S::from_raw(0);
+  else
+    return S(0);
 }
 
 // Filters differ in which counters they have; absent ones count nothing.
 template <class Flt> uint32_t rejected_of(const Flt& f) {
-  if constexpr (requires { f.rejected(); }) return static_cast<uint32_t>(f.rejected());
-  else return 0;
+  if constexpr (requires { f.rejected(); })
+    return static_cast<uint32_t>(f.rejected());
+  else
+    return 0;
 }
 template <class Flt> uint32_t saturated_of(const Flt& f) {
-  if constexpr (requires { f.saturated(); }) return static_cast<uint32_t>(f.saturated());
-  else return 0;
+  if constexpr (requires { f.saturated(); })
+    return static_cast<uint32_t>(f.saturated());
+  else
+    return 0;
 }
 
 // ---- the runner ------------------------------------------------------------------------------
@@ -108,7 +114,8 @@ template <class S, class Flt> class FilterRunner final : public Runner {
     string s;
     if (rejected_ != 0)
       s += std::to_string(rejected_) +
-           " samples rejected (NaN, Inf or out of the filter's range): the output held its last value\n";
+           " samples rejected (NaN, Inf or out of the filter's range): the output held its last "
+           "value\n";
     if (clamped_ != 0)
       s += std::to_string(clamped_) + " samples clamped to the range of the fixed-point type\n";
     if (const uint32_t n = saturated_of(f_); n != 0)
@@ -131,8 +138,7 @@ template <class S, class Flt> class FilterRunner final : public Runner {
   uint64_t clamped_ = 0;
 };
 
-template <class S, class Flt>
-std::unique_ptr<Runner> make(const Flt& f, const Options& o) {
+template <class S, class Flt> std::unique_ptr<Runner> make(const Flt& f, const Options& o) {
   std::optional<std::pair<S, S>> start;
   if (o.x0.given) {
     const S x0 = SampleIo<S>::param(o.x0);
@@ -165,8 +171,9 @@ string shown(const char* option, const Number& n) { return string(option) + " " 
       if (o.filter == FilterKind::one_euro) {
         // Name the cutoff that is out of (0, 1/(2T)); both have the same rule.
         const double nyquist = 0.5 / o.T.value;
-        const bool min_ok = !o.min_cutoff.given || (o.min_cutoff.value > 0 && o.min_cutoff.value < nyquist);
-        what = !min_ok ? shown("--min-cutoff", o.min_cutoff)
+        const bool min_ok =
+            !o.min_cutoff.given || (o.min_cutoff.value > 0 && o.min_cutoff.value < nyquist);
+        what = !min_ok            ? shown("--min-cutoff", o.min_cutoff)
                : o.d_cutoff.given ? shown("--d-cutoff", o.d_cutoff)
                                   : string("--min-cutoff 1 / --d-cutoff 1 (defaults)");
       } else {
@@ -175,12 +182,11 @@ string shown(const char* option, const Number& n) { return string(option) + " " 
       what += " with " + shown("--T", o.T);
       break;
     case qsmf::Status::bad_param:
-      what = o.filter == FilterKind::one_euro && o.beta.given ? shown("--beta", o.beta)
-                                                              : string("--filter ") + name(o.filter) + " parameters";
+      what = o.filter == FilterKind::one_euro && o.beta.given
+                 ? shown("--beta", o.beta)
+                 : string("--filter ") + name(o.filter) + " parameters";
       break;
-    case qsmf::Status::bad_window:
-      what = "--window " + std::to_string(o.window.value_or(0));
-      break;
+    case qsmf::Status::bad_window: what = "--window " + std::to_string(o.window.value_or(0)); break;
     case qsmf::Status::unstable_coeffs:
       what = shown("--cutoff", o.cutoff) + " with " + shown("--T", o.T);
       break;
@@ -206,7 +212,8 @@ template <class S> std::unique_ptr<Runner> make_median(const Options& o) {
   using M = qsmf::Median<S, median_capacity>;
   if (*o.window > median_capacity)
     throw UsageError("invalid parameter: --window " + std::to_string(*o.window) +
-                     ": the largest window qsmf-filter offers is " + std::to_string(median_capacity));
+                     ": the largest window qsmf-filter offers is " +
+                     std::to_string(median_capacity));
   if (const qsmf::Status s = M::validate(p); s != qsmf::Status::ok) invalid(s, o);
   return make<S>(M{p}, o);
 }
@@ -266,8 +273,8 @@ template <class Qt> std::unique_ptr<Runner> make_fixed(const Options& o) {
     case FilterKind::esds_rk4:
     case FilterKind::one_euro: break;
   }
-  throw UsageError(string("--filter ") + name(o.filter) + " is not available with --type " + name(o.type) +
-                   " (it has no fixed-point version; use --type double or float)");
+  throw UsageError(string("--filter ") + name(o.filter) + " is not available with --type " +
+                   name(o.type) + " (it has no fixed-point version; use --type double or float)");
 }
 
 }  // namespace

@@ -70,7 +70,8 @@ int run(const qsmf_filter::Options& o) {
       std::fflush(stdout);
       std::string msg = "line " + std::to_string(line_no);
       if (o.csv) msg += ", column " + std::to_string(column + 1);
-      const std::string shown = token.size() > 40 ? std::string(token.substr(0, 40)) + "..." : std::string(token);
+      const std::string shown =
+          token.size() > 40 ? std::string(token.substr(0, 40)) + "..." : std::string(token);
       msg += ": '" + shown + "' is not a number";
       if (o.csv && line_no == 1 && !o.header && !column_by_name)
         msg += " (a header line? use --header, or --column NAME)";
@@ -86,7 +87,8 @@ int run(const qsmf_filter::Options& o) {
     std::fprintf(stderr, "qsmf-filter: error reading standard input\n");
     return 1;
   }
-  if (expect_header) return fail("the input is empty: no header line with the column '" + *o.column + "'");
+  if (expect_header)
+    return fail("the input is empty: no header line with the column '" + *o.column + "'");
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   const std::string summary = runner->summary();
   for (std::size_t b = 0; b < summary.size();) {  // one "qsmf-filter: ..." line per counter
@@ -111,7 +113,5 @@ int main(int argc, char** argv) {
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
     return run(o);
-  } catch (const UsageError& e) {
-    return fail(e.what());
-  }
+  } catch (const UsageError& e) { return fail(e.what()); }
 }

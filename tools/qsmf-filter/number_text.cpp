@@ -10,8 +10,7 @@ namespace {
 // strtod skips leading whitespace and reads the longest prefix that is a number; both would let
 // a malformed line pass, so the token must start with a sign, digit or '.' / letter of nan/inf
 // and the parse must consume it completely.
-template <class R, class Parse>
-std::optional<R> parse_whole(std::string_view token, Parse parse) {
+template <class R, class Parse> std::optional<R> parse_whole(std::string_view token, Parse parse) {
   if (token.empty()) return std::nullopt;
   const unsigned char first = static_cast<unsigned char>(token.front());
   if (first == ' ' || first == '\t' || first == '\n' || first == '\r' || first == '\f' ||
@@ -54,7 +53,8 @@ void append_fixed(std::string& out, int64_t raw, int frac) {
   const bool negative = raw < 0;
   // |raw| of an int64 beyond int32 range never occurs (raw comes from a <= 32-bit sample), but
   // the unsigned negation is defined for every value anyway.
-  const uint64_t magnitude = negative ? 0u - static_cast<uint64_t>(raw) : static_cast<uint64_t>(raw);
+  const uint64_t magnitude =
+      negative ? 0u - static_cast<uint64_t>(raw) : static_cast<uint64_t>(raw);
   const uint64_t mask = (uint64_t{1} << frac) - 1u;
   uint64_t fraction = magnitude & mask;
   if (negative) out.push_back('-');

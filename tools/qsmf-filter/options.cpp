@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstddef>
-#include <utility>
 #include <string_view>
+#include <utility>
 
 #include "number_text.hpp"
 
@@ -39,11 +39,13 @@ namespace {
 using std::string_view;
 
 FilterKind parse_filter(string_view v) {
-  for (FilterKind k : {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler, FilterKind::esds_rk4,
-                       FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
+  for (FilterKind k :
+       {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler, FilterKind::esds_rk4,
+        FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
     if (v == name(k)) return k;
-  throw UsageError("--filter: unknown filter '" + std::string(v) +
-                   "' (choose qsmf, esds-be, esds-euler, esds-rk4, butterworth, median or one-euro)");
+  throw UsageError(
+      "--filter: unknown filter '" + std::string(v) +
+      "' (choose qsmf, esds-be, esds-euler, esds-rk4, butterworth, median or one-euro)");
 }
 
 SampleType parse_type(string_view v) {
@@ -64,11 +66,14 @@ void set_number(Number& n, string_view option, string_view v) {
 }
 
 long long parse_count(string_view option, string_view v) {
-  if (v.empty() || v.size() > 9) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a whole number from 1 to 999999999");
+  if (v.empty() || v.size() > 9)
+    throw UsageError(std::string(option) + ": '" + std::string(v) +
+                     "' is not a whole number from 1 to 999999999");
   long long n = 0;
   for (char ch : v) {
     if (ch < '0' || ch > '9')
-      throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a whole number from 1 to 999999999");
+      throw UsageError(std::string(option) + ": '" + std::string(v) +
+                       "' is not a whole number from 1 to 999999999");
     n = n * 10 + (ch - '0');
   }
   return n;
@@ -86,9 +91,9 @@ void check_applies(const Options& o) {
                        k == FilterKind::esds_euler || k == FilterKind::esds_rk4;
   refuse(!sliding && o.F.given, "--F", "qsmf, esds-be, esds-euler and esds-rk4");
   refuse(k != FilterKind::qsmf && o.alpha.given, "--alpha",
-         k == FilterKind::esds_be      ? "qsmf; esds-be is alpha = 1"
+         k == FilterKind::esds_be                                   ? "qsmf; esds-be is alpha = 1"
          : k == FilterKind::esds_euler || k == FilterKind::esds_rk4 ? "qsmf; ESDS (1) has no alpha"
-                                       : "qsmf");
+                                                                    : "qsmf");
   refuse(k != FilterKind::butterworth && o.cutoff.given, "--cutoff", "butterworth");
   refuse(k != FilterKind::median && o.window.has_value(), "--window", "median");
   refuse(k != FilterKind::one_euro && o.min_cutoff.given, "--min-cutoff", "one-euro");
@@ -107,7 +112,8 @@ void check_applies(const Options& o) {
   // The filters would quietly replace a non-finite state by 0; say so instead.
   for (const auto& [n, option] : {std::pair{&o.x0, "--x0"}, std::pair{&o.v0, "--v0"}})
     if (n->given && !std::isfinite(n->value))
-      throw UsageError(std::string(option) + " " + n->text + ": the initial state must be a finite number");
+      throw UsageError(std::string(option) + " " + n->text +
+                       ": the initial state must be a finite number");
   if (o.column && !o.csv) throw UsageError("--column needs --csv");
   if (o.header && !o.csv) throw UsageError("--header needs --csv");
 }
@@ -145,17 +151,28 @@ Options parse_options(int argc, const char* const* argv) {
       if (i + 1 >= argc) throw UsageError(option + " needs a value");
       return argv[++i];
     };
-    if (opt == "--csv") flag(csv_given, o.csv);
-    else if (opt == "--header") flag(header_given, o.header);
-    else if (opt == "--F") set_number(o.F, opt, value());
-    else if (opt == "--alpha") set_number(o.alpha, opt, value());
-    else if (opt == "--T") set_number(o.T, opt, value());
-    else if (opt == "--x0") set_number(o.x0, opt, value());
-    else if (opt == "--v0") set_number(o.v0, opt, value());
-    else if (opt == "--cutoff") set_number(o.cutoff, opt, value());
-    else if (opt == "--min-cutoff") set_number(o.min_cutoff, opt, value());
-    else if (opt == "--beta") set_number(o.beta, opt, value());
-    else if (opt == "--d-cutoff") set_number(o.d_cutoff, opt, value());
+    if (opt == "--csv")
+      flag(csv_given, o.csv);
+    else if (opt == "--header")
+      flag(header_given, o.header);
+    else if (opt == "--F")
+      set_number(o.F, opt, value());
+    else if (opt == "--alpha")
+      set_number(o.alpha, opt, value());
+    else if (opt == "--T")
+      set_number(o.T, opt, value());
+    else if (opt == "--x0")
+      set_number(o.x0, opt, value());
+    else if (opt == "--v0")
+      set_number(o.v0, opt, value());
+    else if (opt == "--cutoff")
+      set_number(o.cutoff, opt, value());
+    else if (opt == "--min-cutoff")
+      set_number(o.min_cutoff, opt, value());
+    else if (opt == "--beta")
+      set_number(o.beta, opt, value());
+    else if (opt == "--d-cutoff")
+      set_number(o.d_cutoff, opt, value());
     else if (opt == "--window") {
       if (o.window) throw UsageError("--window is given twice");
       o.window = parse_count(opt, value());
@@ -180,7 +197,8 @@ Options parse_options(int argc, const char* const* argv) {
   return o;
 }
 
-const char* const help_text = R"(qsmf-filter: filter a signal, one sample per line, with the realtime quadratic sliding mode
+const char* const help_text =
+    R"(qsmf-filter: filter a signal, one sample per line, with the realtime quadratic sliding mode
 filter (Jin, Kikuuwe and Yamamoto, algorithm (21)) or one of its comparators.
 
 Usage:

@@ -35,12 +35,12 @@ struct Options {
   SampleType type = SampleType::f64;
   Number F, alpha, T;
   Number x0, v0;
-  Number cutoff;                       // butterworth
-  std::optional<long long> window;     // median
-  Number min_cutoff, beta, d_cutoff;   // one-euro
+  Number cutoff;                      // butterworth
+  std::optional<long long> window;    // median
+  Number min_cutoff, beta, d_cutoff;  // one-euro
   bool csv = false;
-  bool header = false;                 // --csv with a numbered column: skip the first line
-  std::optional<std::string> column;   // 1-based number, or a header name
+  bool header = false;                // --csv with a numbered column: skip the first line
+  std::optional<std::string> column;  // 1-based number, or a header name
 };
 
 // Throws UsageError naming the option and the reason.

@@ -15,7 +15,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -31,14 +32,23 @@ bool parse_double(std::string_view v, double& out) {
 bool parse_u64(std::string_view v, uint64_t& out) {
   if (v.empty()) return false;
   int base = 10;
-  if (v.size() > 2 && v[0] == '0' && (v[1] == 'x' || v[1] == 'X')) { base = 16; v.remove_prefix(2); }
+  if (v.size() > 2 && v[0] == '0' && (v[1] == 'x' || v[1] == 'X')) {
+    base = 16;
+    v.remove_prefix(2);
+  }
   const auto r = std::from_chars(v.data(), v.data() + v.size(), out, base);
   return r.ec == std::errc() && r.ptr == v.data() + v.size();
 }
 
 bool parse_bool(std::string_view v, bool& out) {
-  if (v == "yes" || v == "true" || v == "on" || v == "1") { out = true; return true; }
-  if (v == "no" || v == "false" || v == "off" || v == "0") { out = false; return true; }
+  if (v == "yes" || v == "true" || v == "on" || v == "1") {
+    out = true;
+    return true;
+  }
+  if (v == "no" || v == "false" || v == "off" || v == "0") {
+    out = false;
+    return true;
+  }
   return false;
 }
 
@@ -60,7 +70,8 @@ struct Parser {
   bool number(std::string_view key, std::string_view v, double& out, double lo, bool lo_open,
               const char* what) {
     double x = 0;
-    if (!parse_double(v, x)) return fail(key, std::string("expected ") + what + ", got '" + std::string(v) + "'");
+    if (!parse_double(v, x))
+      return fail(key, std::string("expected ") + what + ", got '" + std::string(v) + "'");
     if (lo_open ? !(x > lo) : !(x >= lo))
       return fail(key, std::string("expected ") + what + ", got " + std::string(v));
     out = x;
@@ -85,14 +96,17 @@ struct Parser {
 struct Seen {
   std::vector<std::string> keys;
   bool has(std::string_view k) const {
-    for (const auto& s : keys) if (s == k) return true;
+    for (const auto& s : keys)
+      if (s == k) return true;
     return false;
   }
 };
 
 bool set_node_key(Parser& p, NodeConfig& n, std::string_view key, std::string_view v) {
   if (key == "interface") {
-    if (v.empty() || v.size() > 15) return p.fail(key, "expected an interface name of 1 to 15 characters, got '" + std::string(v) + "'");
+    if (v.empty() || v.size() > 15)
+      return p.fail(
+          key, "expected an interface name of 1 to 15 characters, got '" + std::string(v) + "'");
     n.interface = std::string(v);
     return true;
   }
@@ -109,9 +123,12 @@ bool set_node_key(Parser& p, NodeConfig& n, std::string_view key, std::string_vi
 bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::string_view v) {
   uint64_t u = 0;
   if (key == "sensor") {
-    if (v == "encoder") c.sensor = Sensor::encoder;
-    else if (v == "ultrasonic") c.sensor = Sensor::ultrasonic;
-    else return p.fail(key, "expected encoder or ultrasonic, got '" + std::string(v) + "'");
+    if (v == "encoder")
+      c.sensor = Sensor::encoder;
+    else if (v == "ultrasonic")
+      c.sensor = Sensor::ultrasonic;
+    else
+      return p.fail(key, "expected encoder or ultrasonic, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "input_id") return p.frame_id(key, v, c.input);
@@ -119,25 +136,36 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
   if (key == "F") return p.number(key, v, c.F, 0, true, "a number > 0 (input units/s^2)");
   if (key == "alpha") return p.number(key, v, c.alpha, 1, false, "a number >= 1");
   if (key == "T") {
-    if (v == "from-timestamps") { c.from_timestamps = true; return true; }
+    if (v == "from-timestamps") {
+      c.from_timestamps = true;
+      return true;
+    }
     return p.number(key, v, c.T, 0, true, "a period in seconds > 0, or from-timestamps");
   }
   if (key == "timestamps") {
-    if (v == "sensor") c.receive_timestamps = false;
-    else if (v == "receive") c.receive_timestamps = true;
-    else return p.fail(key, "expected sensor or receive, got '" + std::string(v) + "'");
+    if (v == "sensor")
+      c.receive_timestamps = false;
+    else if (v == "receive")
+      c.receive_timestamps = true;
+    else
+      return p.fail(key, "expected sensor or receive, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "nominal_T") return p.number(key, v, c.T, 0, true, "a period in seconds > 0");
   if (key == "policy") {
-    if (v == "float") c.policy = Policy::f32;
-    else if (v == "double") c.policy = Policy::f64;
-    else if (v == "fixed") c.policy = Policy::fixed;
-    else return p.fail(key, "expected float, double or fixed, got '" + std::string(v) + "'");
+    if (v == "float")
+      c.policy = Policy::f32;
+    else if (v == "double")
+      c.policy = Policy::f64;
+    else if (v == "fixed")
+      c.policy = Policy::fixed;
+    else
+      return p.fail(key, "expected float, double or fixed, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "start_at_first_sample") {
-    if (!parse_bool(v, c.start_at_first_sample)) return p.fail(key, "expected yes or no, got '" + std::string(v) + "'");
+    if (!parse_bool(v, c.start_at_first_sample))
+      return p.fail(key, "expected yes or no, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "stale_timeout_ms") {
@@ -151,15 +179,21 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     return true;
   }
   if (key == "mode") {
-    if (v == "velocity") c.mode = hal::EncoderMode::velocity;
-    else if (v == "angle") c.mode = hal::EncoderMode::angle;
-    else return p.fail(key, "expected velocity or angle, got '" + std::string(v) + "'");
+    if (v == "velocity")
+      c.mode = hal::EncoderMode::velocity;
+    else if (v == "angle")
+      c.mode = hal::EncoderMode::angle;
+    else
+      return p.fail(key, "expected velocity or angle, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "unit") {
-    if (v == "deg") c.unit = hal::AngleUnit::degrees;
-    else if (v == "rad") c.unit = hal::AngleUnit::radians;
-    else return p.fail(key, "expected deg or rad, got '" + std::string(v) + "'");
+    if (v == "deg")
+      c.unit = hal::AngleUnit::degrees;
+    else if (v == "rad")
+      c.unit = hal::AngleUnit::radians;
+    else
+      return p.fail(key, "expected deg or rad, got '" + std::string(v) + "'");
     return true;
   }
   if (key == "max_abs_delta") {
@@ -170,18 +204,24 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
   if (key == "temperature") {
     double t = 0;
     if (!parse_double(v, t) || !(hal::speed_of_sound(t) > 0))
-      return p.fail(key, "expected an air temperature in degC above -546, got '" + std::string(v) + "'");
+      return p.fail(key,
+                    "expected an air temperature in degC above -546, got '" + std::string(v) + "'");
     c.temperature_c = t;
     return true;
   }
   if (key == "no_echo") {
-    if (v == "zero") c.no_echo = hal::NoEcho::zero;
-    else if (v == "max-range") c.no_echo = hal::NoEcho::max_range;
-    else if (v == "no-sample") c.no_echo = hal::NoEcho::no_sample;
-    else return p.fail(key, "expected zero, max-range or no-sample, got '" + std::string(v) + "'");
+    if (v == "zero")
+      c.no_echo = hal::NoEcho::zero;
+    else if (v == "max-range")
+      c.no_echo = hal::NoEcho::max_range;
+    else if (v == "no-sample")
+      c.no_echo = hal::NoEcho::no_sample;
+    else
+      return p.fail(key, "expected zero, max-range or no-sample, got '" + std::string(v) + "'");
     return true;
   }
-  if (key == "max_range_cm") return p.number(key, v, c.max_range_cm, 0, true, "a distance in cm > 0");
+  if (key == "max_range_cm")
+    return p.number(key, v, c.max_range_cm, 0, true, "a distance in cm > 0");
   if (key == "max_echo_us") {
     if (!p.integer(key, v, u, 1, 0xFFFE)) return false;
     c.max_echo_us = uint16_t(u);
@@ -191,17 +231,20 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
 }
 
 // Keys that only make sense for one sensor type.
-bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen, const std::vector<int>& lines) {
+bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen,
+                        const std::vector<int>& lines) {
   static const char* const encoder_only[] = {"counts_per_rev", "mode", "unit", "max_abs_delta"};
-  static const char* const ultrasonic_only[] = {"temperature", "no_echo", "max_range_cm", "max_echo_us"};
+  static const char* const ultrasonic_only[] = {"temperature", "no_echo", "max_range_cm",
+                                                "max_echo_us"};
   const auto& wrong = c.sensor == Sensor::encoder ? ultrasonic_only : encoder_only;
   for (const char* k : wrong)
     for (size_t i = 0; i < seen.keys.size(); ++i)
       if (seen.keys[i] == k)
-        return p.fail_line(lines[i], std::string("key '") + k + "': only for sensor = " +
-                                         (c.sensor == Sensor::encoder ? "ultrasonic" : "encoder") +
-                                         ", this channel is " +
-                                         (c.sensor == Sensor::encoder ? "an encoder" : "ultrasonic"));
+        return p.fail_line(
+            lines[i],
+            std::string("key '") + k +
+                "': only for sensor = " + (c.sensor == Sensor::encoder ? "ultrasonic" : "encoder") +
+                ", this channel is " + (c.sensor == Sensor::encoder ? "an encoder" : "ultrasonic"));
   return true;
 }
 
@@ -215,7 +258,8 @@ bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen, const std::ve
     if (!c.from_timestamps && seen.has(k))
       for (size_t i = 0; i < seen.keys.size(); ++i)
         if (seen.keys[i] == k)
-          return p.fail_line(lines[i], std::string("key '") + k + "': only with T = from-timestamps (T is the period)");
+          return p.fail_line(lines[i], std::string("key '") + k +
+                                           "': only with T = from-timestamps (T is the period)");
   return sensor_specific_ok(p, c, seen, lines);
 }
 
@@ -227,21 +271,30 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   uint64_t x = 0;
   const auto r = std::from_chars(d.data(), d.data() + d.size(), x, 16);
   if (d.empty() || r.ec != std::errc() || r.ptr != d.data() + d.size()) {
-    why = "expected a hex identifier such as 0x100 (11-bit) or 0x00000100 (29-bit), got '" + std::string(v) + "'";
+    why = "expected a hex identifier such as 0x100 (11-bit) or 0x00000100 (29-bit), got '" +
+          std::string(v) + "'";
     return false;
   }
   if (d.size() <= 3) {
-    if (x > 0x7FF) { why = "11-bit identifier " + std::string(v) + " is above 0x7FF"; return false; }
+    if (x > 0x7FF) {
+      why = "11-bit identifier " + std::string(v) + " is above 0x7FF";
+      return false;
+    }
     out = {uint32_t(x), false};
     return true;
   }
   if (d.size() == 8) {
-    if (x > 0x1FFFFFFF) { why = "29-bit identifier " + std::string(v) + " is above 0x1FFFFFFF"; return false; }
+    if (x > 0x1FFFFFFF) {
+      why = "29-bit identifier " + std::string(v) + " is above 0x1FFFFFFF";
+      return false;
+    }
     out = {uint32_t(x), true};
     return true;
   }
-  why = "write 1 to 3 hex digits for an 11-bit identifier (0x100) or exactly 8 for a 29-bit one "
-        "(0x00000100), as candump does; got '" + std::string(v) + "'";
+  why =
+      "write 1 to 3 hex digits for an 11-bit identifier (0x100) or exactly 8 for a 29-bit one "
+      "(0x00000100), as candump does; got '" +
+      std::string(v) + "'";
   return false;
 }
 
@@ -274,14 +327,16 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     std::string_view raw = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++p.line;
-    if (const size_t hash = raw.find('#'); hash != std::string_view::npos) raw = raw.substr(0, hash);
+    if (const size_t hash = raw.find('#'); hash != std::string_view::npos)
+      raw = raw.substr(0, hash);
     const std::string_view l = trim(raw);
     if (l.empty()) {
       if (eol == text.size()) break;
       continue;
     }
     if (l.front() == '[') {
-      if (l.back() != ']') return p.fail({}, "section header must end with ']': '" + std::string(l) + "'");
+      if (l.back() != ']')
+        return p.fail({}, "section header must end with ']': '" + std::string(l) + "'");
       if (!close_section()) return false;
       const std::string_view name = trim(l.substr(1, l.size() - 2));
       if (name == "node") {
@@ -294,25 +349,30 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
         c.line = p.line;
         for (const auto& o : n.channels)
           if (o.name == c.name)
-            return p.fail({}, "channel '" + c.name + "' defined twice (first at line " + std::to_string(o.line) + ")");
+            return p.fail({}, "channel '" + c.name + "' defined twice (first at line " +
+                                  std::to_string(o.line) + ")");
         n.channels.push_back(std::move(c));
         in = In::channel;
       } else {
-        return p.fail({}, "unknown section '" + std::string(l) + "' (expected [node] or [channel NAME])");
+        return p.fail(
+            {}, "unknown section '" + std::string(l) + "' (expected [node] or [channel NAME])");
       }
       continue;
     }
     const size_t eq = l.find('=');
-    if (eq == std::string_view::npos) return p.fail({}, "expected 'key = value' or a [section], got '" + std::string(l) + "'");
+    if (eq == std::string_view::npos)
+      return p.fail({}, "expected 'key = value' or a [section], got '" + std::string(l) + "'");
     const std::string_view key = trim(l.substr(0, eq));
     const std::string_view value = trim(l.substr(eq + 1));
     if (key.empty()) return p.fail({}, "missing key before '='");
-    if (in == In::nothing) return p.fail(key, "outside a section: put it under [node] or [channel NAME]");
+    if (in == In::nothing)
+      return p.fail(key, "outside a section: put it under [node] or [channel NAME]");
     if (value.empty()) return p.fail(key, "missing value");
     if (seen.has(key)) return p.fail(key, "set twice in this section");
     seen.keys.emplace_back(key);
     seen_lines.push_back(p.line);
-    if (in == In::node ? !set_node_key(p, n, key, value) : !set_channel_key(p, n.channels.back(), key, value))
+    if (in == In::node ? !set_node_key(p, n, key, value)
+                       : !set_channel_key(p, n.channels.back(), key, value))
       return false;
   }
   ++p.line;
@@ -326,19 +386,23 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
   for (size_t i = 0; i < n.channels.size(); ++i) {
     const ChannelConfig& a = n.channels[i];
     if (a.input == n.status_id)
-      return p.fail_line(a.line, "[channel " + a.name + "]: input_id " + format_frame_id(a.input) + " is the node's status_id");
+      return p.fail_line(a.line, "[channel " + a.name + "]: input_id " + format_frame_id(a.input) +
+                                     " is the node's status_id");
     for (size_t j = 0; j < n.channels.size(); ++j) {
       const ChannelConfig& b = n.channels[j];
       if (j > i && a.input == b.input)
-        return p.fail_line(b.line, "[channel " + b.name + "]: input_id " + format_frame_id(b.input) +
-                                       " is already channel '" + a.name + "''s input");
+        return p.fail_line(b.line, "[channel " + b.name + "]: input_id " +
+                                       format_frame_id(b.input) + " is already channel '" + a.name +
+                                       "''s input");
       if (b.output.id != 0 || b.output.extended) {
         if (a.input == b.output)
-          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " + format_frame_id(b.output) +
-                                         " is channel '" + a.name + "''s input_id (it would loop back)");
+          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " +
+                                         format_frame_id(b.output) + " is channel '" + a.name +
+                                         "''s input_id (it would loop back)");
         if (j > i && (a.output.id != 0 || a.output.extended) && a.output == b.output)
-          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " + format_frame_id(b.output) +
-                                         " is already channel '" + a.name + "''s output");
+          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " +
+                                         format_frame_id(b.output) + " is already channel '" +
+                                         a.name + "''s output");
       }
     }
   }

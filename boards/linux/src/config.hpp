@@ -26,13 +26,13 @@ struct ChannelConfig {
   hal::FrameId output{};  // {0, false}: the protocol default for the sensor and mode
   double F = 0;
   double alpha = 0;
-  double T = 0;                // nominal period, s
+  double T = 0;                  // nominal period, s
   bool from_timestamps = false;  // dt from timestamps instead of T (T is then the nominal period)
   bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or
                                     // the log's (replay) instead of the sensor's own field
   Policy policy = Policy::f32;
   bool start_at_first_sample = true;
-  int stale_timeout_ms = 0;    // 0: no stale outputs
+  int stale_timeout_ms = 0;  // 0: no stale outputs
   // encoder
   uint32_t counts_per_rev = 4096;
   hal::EncoderMode mode = hal::EncoderMode::velocity;

@@ -1,12 +1,11 @@
 // qsmf-node: filters sensor frames read from SocketCAN and publishes filtered frames (live), or
 // does the same from a candump log into a candump log (replay). See --help.
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-#include <errno.h>
 
 #include <climits>
 #include <fstream>
@@ -126,8 +125,8 @@ void print_start(const qsmf::node::Node& n, const std::string& where) {
             qsmf::node::format_frame_id(n.channel(i).input_id()).c_str(),
             qsmf::node::format_frame_id(n.channel(i).output_id()).c_str());
   if (n.config().status_period_ms > 0)
-    fprintf(stderr, "; status %s every %d ms", qsmf::node::format_frame_id(n.config().status_id).c_str(),
-            n.config().status_period_ms);
+    fprintf(stderr, "; status %s every %d ms",
+            qsmf::node::format_frame_id(n.config().status_id).c_str(), n.config().status_period_ms);
   fprintf(stderr, "\n");
 }
 
@@ -142,7 +141,8 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
   if (a.write != "-") {
     out_file.open(a.write, std::ios::binary | std::ios::trunc);
     if (!out_file) {
-      fprintf(stderr, "qsmf-node: --write %s: cannot create: %s\n", a.write.c_str(), strerror(errno));
+      fprintf(stderr, "qsmf-node: --write %s: cannot create: %s\n", a.write.c_str(),
+              strerror(errno));
       return 1;
     }
     out = &out_file;
@@ -155,7 +155,10 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
   if (!a.quiet) print_start(node, "replay " + a.replay);
   while (r.next(rec)) {
     const int64_t t = int64_t(rec.seconds) * 1000000000 + int64_t(rec.micros) * 1000;
-    if (!started) { node.start(t); started = true; }
+    if (!started) {
+      node.start(t);
+      started = true;
+    }
     sink.iface = rec.interface;
     node.on_tick(t, sink);
     node.on_frame(rec.frame, t, sink);
@@ -169,7 +172,8 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
     fprintf(stderr, "qsmf-node: --write %s: write failed: %s\n", a.write.c_str(), strerror(errno));
     return 1;
   }
-  if (!a.quiet) fprintf(stderr, "qsmf-node: end of %s\n%s", a.replay.c_str(), node.summary().c_str());
+  if (!a.quiet)
+    fprintf(stderr, "qsmf-node: end of %s\n%s", a.replay.c_str(), node.summary().c_str());
   return write_stats(a.stats, node.stats()) ? 0 : 1;
 }
 
@@ -211,7 +215,7 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
   }
   bus->set_event_sink(print_event, nullptr);
   g_bus = bus.get();
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR, and the eventfd is readable anyway
@@ -289,17 +293,22 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
   const double secs = double(realtime_ns() - t0) * 1e-9;
   if (!a.quiet) {
     const char* why = g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : "an error";
-    fprintf(stderr, "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
-            why, secs, iface.c_str(), (unsigned long long)drained, node.summary().c_str());
+    fprintf(
+        stderr,
+        "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
+        why, secs, iface.c_str(), (unsigned long long)drained, node.summary().c_str());
     const sc::Counters& c = bus->counters();
     fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
     for (int b = 0; b < sc::error_class_count; ++b)
-      if (c.error_class[b]) fprintf(stderr, " %s=%llu", sc::error_class_name(b), (unsigned long long)c.error_class[b]);
+      if (c.error_class[b])
+        fprintf(stderr, " %s=%llu", sc::error_class_name(b), (unsigned long long)c.error_class[b]);
     fprintf(stderr, "; link down %llu, up %llu, gone %llu, reopened %llu; tx %llu (retries %llu)\n",
-            (unsigned long long)c.link_down, (unsigned long long)c.link_up, (unsigned long long)c.gone,
-            (unsigned long long)c.reopened, (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
+            (unsigned long long)c.link_down, (unsigned long long)c.link_up,
+            (unsigned long long)c.gone, (unsigned long long)c.reopened,
+            (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
   }
-  if (!write_stats(a.stats, node.stats() + bus_stats(*bus) + "drained_at_stop " + std::to_string(drained) + "\n"))
+  if (!write_stats(a.stats, node.stats() + bus_stats(*bus) + "drained_at_stop " +
+                                std::to_string(drained) + "\n"))
     rc = 1;
   return rc;
 }
@@ -315,31 +324,46 @@ int main(int argc, char** argv) {
       dst = argv[++i];
       return true;
     };
-    if (k == "--help" || k == "-h") { fputs(usage_text, stdout); return 0; }
-    else if (k == "--config") { if (!value(a.config)) return usage_error("--config needs a file"); }
-    else if (k == "--interface") { if (!value(a.interface)) return usage_error("--interface needs a name"); }
-    else if (k == "--log") { if (!value(a.log)) return usage_error("--log needs a file"); }
-    else if (k == "--replay") { if (!value(a.replay)) return usage_error("--replay needs a file"); }
-    else if (k == "--write") { if (!value(a.write)) return usage_error("--write needs a file"); }
-    else if (k == "--stats") { if (!value(a.stats)) return usage_error("--stats needs a file"); }
-    else if (k == "--ready") { if (!value(a.ready)) return usage_error("--ready needs a file"); }
-    else if (k == "--rcvbuf") {
+    if (k == "--help" || k == "-h") {
+      fputs(usage_text, stdout);
+      return 0;
+    } else if (k == "--config") {
+      if (!value(a.config)) return usage_error("--config needs a file");
+    } else if (k == "--interface") {
+      if (!value(a.interface)) return usage_error("--interface needs a name");
+    } else if (k == "--log") {
+      if (!value(a.log)) return usage_error("--log needs a file");
+    } else if (k == "--replay") {
+      if (!value(a.replay)) return usage_error("--replay needs a file");
+    } else if (k == "--write") {
+      if (!value(a.write)) return usage_error("--write needs a file");
+    } else if (k == "--stats") {
+      if (!value(a.stats)) return usage_error("--stats needs a file");
+    } else if (k == "--ready") {
+      if (!value(a.ready)) return usage_error("--ready needs a file");
+    } else if (k == "--rcvbuf") {
       std::string v;
       if (!value(v)) return usage_error("--rcvbuf needs a size in bytes");
       char* end = nullptr;
       const long n = strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0' || n <= 0 || n > INT_MAX) return usage_error("--rcvbuf: expected a positive size in bytes, got '" + v + "'");
+      if (end == v.c_str() || *end != '\0' || n <= 0 || n > INT_MAX)
+        return usage_error("--rcvbuf: expected a positive size in bytes, got '" + v + "'");
       a.rcvbuf = int(n);
-    }
-    else if (k == "--no-status") a.no_status = true;
-    else if (k == "--quiet") a.quiet = true;
-    else return usage_error("unknown argument '" + k + "'");
+    } else if (k == "--no-status")
+      a.no_status = true;
+    else if (k == "--quiet")
+      a.quiet = true;
+    else
+      return usage_error("unknown argument '" + k + "'");
   }
   if (a.config.empty()) return usage_error("--config FILE is required");
   if (!a.replay.empty() && a.write.empty()) return usage_error("--replay needs --write OUT.log");
-  if (a.replay.empty() && !a.write.empty()) return usage_error("--write is for --replay; live, use --log");
-  if (!a.replay.empty() && (!a.log.empty() || !a.ready.empty() || a.rcvbuf != 0 || !a.interface.empty()))
-    return usage_error("--interface, --log, --ready and --rcvbuf are for the live mode, not --replay");
+  if (a.replay.empty() && !a.write.empty())
+    return usage_error("--write is for --replay; live, use --log");
+  if (!a.replay.empty() &&
+      (!a.log.empty() || !a.ready.empty() || a.rcvbuf != 0 || !a.interface.empty()))
+    return usage_error(
+        "--interface, --log, --ready and --rcvbuf are for the live mode, not --replay");
 
   qsmf::node::NodeConfig cfg;
   std::string err;

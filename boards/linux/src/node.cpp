@@ -33,7 +33,8 @@ hal::TimeSource time_of(const ChannelConfig& c) {
 }
 
 // The fields every sensor's channel takes alike from its ChannelConfig; then the holder.
-template <class Ch> std::unique_ptr<ChannelHolder> hold(typename Ch::Config k, const ChannelConfig& c) {
+template <class Ch>
+std::unique_ptr<ChannelHolder> hold(typename Ch::Config k, const ChannelConfig& c) {
   k.decoder.id = c.input;
   k.codec.T = c.T;
   k.codec.time = time_of(c);
@@ -126,7 +127,8 @@ std::unique_ptr<Node> Node::create(const NodeConfig& cfg, const std::string& fil
     };
     if (oi == cfg.status_id) return clash("is the node's status_id");
     for (size_t j = 0; j < n->ch_.size(); ++j) {
-      if (n->ch_[j].input == oi) return clash("is channel '" + cfg.channels[j].name + "''s input_id");
+      if (n->ch_[j].input == oi)
+        return clash("is channel '" + cfg.channels[j].name + "''s input_id");
       if (j < i && n->ch_[j].ch->output_id() == oi)
         return clash("is also channel '" + cfg.channels[j].name + "''s output");
     }
@@ -149,7 +151,8 @@ std::vector<hal::FrameId> Node::output_ids() const {
 
 void Node::start(int64_t now_ns) {
   start_ns_ = now_ns;
-  next_status_ns_ = cfg_.status_period_ms > 0 ? now_ns + int64_t(cfg_.status_period_ms) * 1000000 : INT64_MAX;
+  next_status_ns_ =
+      cfg_.status_period_ms > 0 ? now_ns + int64_t(cfg_.status_period_ms) * 1000000 : INT64_MAX;
   for (Slot& s : ch_) {
     s.last_valid_ns = now_ns;
     s.next_stale_ns = s.stale_ns > 0 ? now_ns + s.stale_ns : INT64_MAX;
@@ -164,10 +167,16 @@ void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
   ++c_.in;
   Slot* slot = nullptr;
   for (Slot& s : ch_)
-    if (s.input.id == f.id && s.input.extended == f.extended) { slot = &s; break; }
+    if (s.input.id == f.id && s.input.extended == f.extended) {
+      slot = &s;
+      break;
+    }
   if (slot == nullptr)  // same number, other format: the decoder says wrong_format
     for (Slot& s : ch_)
-      if (s.input.id == f.id) { slot = &s; break; }
+      if (s.input.id == f.id) {
+        slot = &s;
+        break;
+      }
   if (slot == nullptr) {
     ++c_.rejected[int(hal::Reject::wrong_id)];
     return;
@@ -219,7 +228,8 @@ void Node::on_tick(int64_t now_ns, Sink& out) {
   if (now_ns >= next_status_ns_) {
     send_status(now_ns, out);
     next_status_ns_ += int64_t(cfg_.status_period_ms) * 1000000;
-    if (next_status_ns_ <= now_ns) next_status_ns_ = now_ns + int64_t(cfg_.status_period_ms) * 1000000;
+    if (next_status_ns_ <= now_ns)
+      next_status_ns_ = now_ns + int64_t(cfg_.status_period_ms) * 1000000;
   }
 }
 
@@ -276,12 +286,16 @@ std::string Node::summary() const {
   appendf(s, "lost (alive-counter gaps) %llu, kernel drops (SO_RXQ_OVFL) %llu, bus errors %llu\n",
           (unsigned long long)c.lost, (unsigned long long)(ext_ ? ext_->rx_overflow : 0),
           (unsigned long long)c.bus_errors);
-  appendf(s, "frames out: outputs %llu (stale %llu), status %llu, tx dropped %llu; filter refused %llu\n",
-          (unsigned long long)c.outputs, (unsigned long long)c.stale, (unsigned long long)c.status,
-          (unsigned long long)(ext_ ? ext_->tx_dropped : 0), (unsigned long long)c.filter_refused);
+  appendf(
+      s,
+      "frames out: outputs %llu (stale %llu), status %llu, tx dropped %llu; filter refused %llu\n",
+      (unsigned long long)c.outputs, (unsigned long long)c.stale, (unsigned long long)c.status,
+      (unsigned long long)(ext_ ? ext_->tx_dropped : 0), (unsigned long long)c.filter_refused);
   for (size_t i = 0; i < ch_.size(); ++i) {
     const hal::ChannelCounters k = ch_[i].ch->counters();
-    appendf(s, "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, out %u, value %.6g, derivative %.6g\n",
+    appendf(s,
+            "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, out %u, value %.6g, "
+            "derivative %.6g\n",
             cfg_.channels[i].name.c_str(), format_frame_id(ch_[i].input).c_str(),
             format_frame_id(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
             k.decode.rejected_total(), k.decode.lost, k.frames_out, owners_[i]->value(),

@@ -46,7 +46,7 @@ struct NodeCounters {
   uint64_t bus_errors = 0;      // error frames
   uint64_t outputs = 0;         // output frames emitted (including stale)
   uint64_t stale = 0;
-  uint64_t status = 0;          // status frames emitted
+  uint64_t status = 0;  // status frames emitted
   uint64_t rejected_total() const {
     uint64_t s = 0;
     for (int i = 1; i < hal::reject_reason_count; ++i) s += rejected[i];

@@ -25,8 +25,9 @@
 namespace qsmf {
 
 template <class R> struct ButterworthParams {
-  static_assert(detail::is_floating<R>, "qsmf::ButterworthParams<R>: R must be float or double; "
-                                        "fixed-point Butterworth takes ButterworthParams<double>");
+  static_assert(detail::is_floating<R>,
+                "qsmf::ButterworthParams<R>: R must be float or double; "
+                "fixed-point Butterworth takes ButterworthParams<double>");
   R cutoff_hz;  // -3 dB frequency, 0 < cutoff_hz < 1/(2T)
   R T;          // sampling period in s
 };
@@ -90,7 +91,8 @@ template <class R> constexpr Status validate(const ButterworthParams<R>& p) {
   const Status s = detail::butterworth_domain(double(p.cutoff_hz), double(p.T));
   if (s != Status::ok) return s;
   const BiquadCoeffs<double> d = detail::butterworth_design(double(p.cutoff_hz), double(p.T));
-  if (!detail::biquad_usable(double(R(d.a1)), double(R(d.a2)), 4.0 * d.b0)) return Status::unstable_coeffs;
+  if (!detail::biquad_usable(double(R(d.a1)), double(R(d.a2)), 4.0 * d.b0))
+    return Status::unstable_coeffs;
   return Status::ok;
 }
 
@@ -109,7 +111,8 @@ template <class R> class Butterworth {
   // through unchanged (G = 0), and status() says why.
   constexpr explicit Butterworth(const ButterworthParams<R>& p) : status_(validate(p)) {
     if (status_ != Status::ok) return;
-    const detail::IncrementCoeffs d = detail::butterworth_increments(double(p.cutoff_hz), double(p.T));
+    const detail::IncrementCoeffs d =
+        detail::butterworth_increments(double(p.cutoff_hz), double(p.T));
     g0_ = R(d.g0);
     g1_ = R(d.g1);
     a1_ = R(d.a1);
@@ -139,7 +142,9 @@ template <class R> class Butterworth {
   // Backward difference of the output, (y(k) - y(k-1)) / T.
   constexpr R derivative() const { return (y_ - y_prev_) * inv_T_; }
   constexpr uint32_t rejected() const { return rejected_; }
-  static constexpr uint32_t saturated() { return 0; }  // float states cannot saturate (see max_sample)
+  static constexpr uint32_t saturated() {
+    return 0;
+  }  // float states cannot saturate (see max_sample)
 
   // The state the filter would have if its input and its output had both been x1 - x2 T at the
   // previous sample and x1 now: value() == x1, derivative() == x2, and reset(u0) is the steady

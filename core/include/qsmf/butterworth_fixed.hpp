@@ -89,7 +89,8 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
   // Backward difference (y(k) - y(k-1)) / T, rounded to nearest, saturated to the format.
   constexpr sample_type derivative() const {
     const int64_t d = rate_.per_T(int64_t(y_) - int64_t(y_prev_));
-    return sample_type::from_raw(Int(detail::clamp64(d, sample_type::raw_min, sample_type::raw_max)));
+    return sample_type::from_raw(
+        Int(detail::clamp64(d, sample_type::raw_min, sample_type::raw_max)));
   }
   static constexpr uint32_t rejected() { return 0; }  // every raw value is a valid sample
   constexpr uint32_t saturated() const { return saturated_; }
@@ -97,8 +98,8 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
   // As Butterworth<R>::reset: input and output both x1 - x2 T at the previous sample, x1 now.
   constexpr void reset(sample_type x1, sample_type x2) {
     const int64_t y = x1.raw;
-    const int64_t prev = detail::clamp64(y - rate_.times_T(x2.raw), sample_type::raw_min,
-                                         sample_type::raw_max);
+    const int64_t prev =
+        detail::clamp64(y - rate_.times_T(x2.raw), sample_type::raw_min, sample_type::raw_max);
     const int64_t c2 = int64_t(k_.b2) - int64_t(k_.a2);
     s2_ = c2 * y;
     s1_ = (int64_t(k_.b1) - int64_t(k_.a1)) * y + c2 * prev;

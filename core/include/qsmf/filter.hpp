@@ -34,8 +34,8 @@ template <class R> struct PeriodTerms {
 
 template <class R> constexpr PeriodTerms<R> period_terms(R F, R alpha, R T) {
   const R c = F * T * T;
-  return PeriodTerms<R>{T, c, R(0.5) * c, sqrt(R(2) * c), c * R(8 * float_bits<R>::eps), alpha * c,
-                        R(1) / T};
+  return PeriodTerms<R>{
+      T, c, R(0.5) * c, sqrt(R(2) * c), c * R(8 * float_bits<R>::eps), alpha * c, R(1) / T};
 }
 
 }  // namespace detail
@@ -113,8 +113,9 @@ template <class R> constexpr R step(const Coeffs<R>& k, State<R>& s, R u, R dt) 
 }
 
 template <class R> class Filter {
-  static_assert(detail::is_floating<R>,
-                "qsmf::Filter<R>: R must be float, double or a qsmf::Q<Int, Frac> fixed-point type");
+  static_assert(
+      detail::is_floating<R>,
+      "qsmf::Filter<R>: R must be float, double or a qsmf::Q<Int, Frac> fixed-point type");
 
  public:
   // Starts at rest at zero (x1 = x2 = 0), as in the paper. Params must pass validate().

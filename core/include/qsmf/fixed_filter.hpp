@@ -42,7 +42,9 @@ namespace qsmf {
 // +-2^(31-S) units per sample (q16_16, q8_24: 8 units/sample = 8000 units/s at 1 kHz; q24_8,
 // S = 20: 2048 counts/sample), and (alpha + 1) * c must stay below 2^(30-S) units/sample^2.
 // Choose Guard explicitly (FixedFilter<Qt, Guard>) when a signal needs another trade.
-constexpr int default_guard(int frac) { return frac + 12 <= 28 ? 12 : (frac >= 28 ? 0 : 28 - frac); }
+constexpr int default_guard(int frac) {
+  return frac + 12 <= 28 ? 12 : (frac >= 28 ? 0 : 28 - frac);
+}
 
 template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs {
   static_assert(is_q<Qt>, "qsmf::FixedCoeffs<Qt>: Qt must be a qsmf::Q<Int, Frac>");
@@ -53,13 +55,13 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
   static constexpr int scale = Qt::frac_bits + Guard;
 
   Status status = Status::ok;
-  int32_t c = 0;        // F*T^2 at scale S
-  int32_t ac = 0;       // alpha*F*T^2 at scale S
-  uint64_t c2 = 0;      // c^2 (scale 2S)
-  uint64_t two_c = 0;   // 2c
-  uint64_t dmax = 0;    // |d| clamp, see "Scaling and overflow"
-  uint32_t inv_T = 0;   // round(2^inv_T_shift / T)
-  uint32_t T_raw = 0;   // round(T * 2^T_shift), for reset(x1, x2)
+  int32_t c = 0;       // F*T^2 at scale S
+  int32_t ac = 0;      // alpha*F*T^2 at scale S
+  uint64_t c2 = 0;     // c^2 (scale 2S)
+  uint64_t two_c = 0;  // 2c
+  uint64_t dmax = 0;   // |d| clamp, see "Scaling and overflow"
+  uint32_t inv_T = 0;  // round(2^inv_T_shift / T)
+  uint32_t T_raw = 0;  // round(T * 2^T_shift), for reset(x1, x2)
   int8_t inv_T_shift = 0;
   int8_t T_shift = 0;
 
@@ -72,8 +74,14 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
     const double one_s = double(int64_t(1) << scale);
     const double cr = p.F * p.T * p.T * one_s;
     const double acr = p.alpha * cr;
-    if (!(cr + acr < double(1 << 30))) { status = Status::fixed_overflow; return; }
-    if (!(cr >= 15.5)) { status = Status::fixed_resolution; return; }
+    if (!(cr + acr < double(1 << 30))) {
+      status = Status::fixed_overflow;
+      return;
+    }
+    if (!(cr >= 15.5)) {
+      status = Status::fixed_resolution;
+      return;
+    }
     c = int32_t(cr + 0.5);
     ac = int32_t(acr + 0.5);
     c2 = uint64_t(c) * uint64_t(c);
@@ -83,16 +91,31 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
     // 1/T with as many bits as fit below 2^31.
     int k = 0;
     double inv = 1.0 / p.T;
-    while (k < 62 && inv * 2.0 < 2147483647.0) { inv *= 2.0; ++k; }
-    while (k > -62 && inv >= 2147483647.0) { inv *= 0.5; --k; }
-    if (Guard + k < 0 || Guard + k > 62) { status = Status::fixed_overflow; return; }
+    while (k < 62 && inv * 2.0 < 2147483647.0) {
+      inv *= 2.0;
+      ++k;
+    }
+    while (k > -62 && inv >= 2147483647.0) {
+      inv *= 0.5;
+      --k;
+    }
+    if (Guard + k < 0 || Guard + k > 62) {
+      status = Status::fixed_overflow;
+      return;
+    }
     inv_T = uint32_t(inv + 0.5);
     inv_T_shift = int8_t(k);
     int kt = 0;
     double t = p.T;
-    while (kt < 62 && t * 2.0 < 2147483647.0) { t *= 2.0; ++kt; }
+    while (kt < 62 && t * 2.0 < 2147483647.0) {
+      t *= 2.0;
+      ++kt;
+    }
     // T >= 2^31 s leaves t unscaled; refusing it here also keeps the cast below defined.
-    if (kt < Guard || !(t < 2147483647.0)) { status = Status::fixed_overflow; return; }
+    if (kt < Guard || !(t < 2147483647.0)) {
+      status = Status::fixed_overflow;
+      return;
+    }
     T_raw = uint32_t(t + 0.5);
     T_shift = int8_t(kt);
   }
@@ -112,7 +135,9 @@ struct FixedState {
 
 namespace detail {
 constexpr int64_t sat(int64_t x, int64_t lo, int64_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
-constexpr int64_t shift_left(int64_t x, int n) { return x * (int64_t(1) << n); }  // defined for x < 0
+constexpr int64_t shift_left(int64_t x, int n) {
+  return x * (int64_t(1) << n);
+}  // defined for x < 0
 constexpr int64_t round_shift(int64_t x, int n) {  // x / 2^n rounded to nearest (ties up)
   return n == 0 ? x : (x + (int64_t(1) << (n - 1))) >> n;
 }
@@ -157,7 +182,8 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter 
   }
   // x2 = v / T, rounded to nearest, saturated to the sample format.
   constexpr Qt derivative() const {
-    const int64_t x2 = detail::round_shift(int64_t(s_.v) * int64_t(k_.inv_T), Guard + k_.inv_T_shift);
+    const int64_t x2 =
+        detail::round_shift(int64_t(s_.v) * int64_t(k_.inv_T), Guard + k_.inv_T_shift);
     return Qt::from_raw(typename Qt::raw_type(detail::sat(x2, Qt::raw_min, Qt::raw_max)));
   }
   static constexpr uint32_t rejected() { return 0; }  // every raw value is a valid sample

@@ -43,7 +43,7 @@ constexpr uint32_t isqrt(uint64_t a) {
   const uint32_t s1 = detail::isqrt_top(h);
   const uint32_t r1 = h - s1 * s1;
   const uint32_t q = ((r1 << 15) + (l >> 17)) / s1;  // <= 2^16
-  const uint64_t s_up = (uint64_t(s1) << 16) + q;     // floor(sqrt(n)) or one more, <= 2^32
+  const uint64_t s_up = (uint64_t(s1) << 16) + q;    // floor(sqrt(n)) or one more, <= 2^32
   uint32_t s = s_up > 0xFFFFFFFFu ? 0xFFFFFFFFu : uint32_t(s_up);
   if (uint64_t(s) * s > n) --s;
   return s >> k;

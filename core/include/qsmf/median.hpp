@@ -74,7 +74,8 @@ template <class Int, int Frac> struct median_traits<Q<Int, Frac>, false> {
       return Qt::from_raw(Int(clamp64(d, Qt::raw_min, Qt::raw_max)));
     }
     constexpr Qt minus_times_T(Qt x1, Qt x2) const {
-      return Qt::from_raw(Int(clamp64(int64_t(x1.raw) - r.times_T(x2.raw), Qt::raw_min, Qt::raw_max)));
+      return Qt::from_raw(
+          Int(clamp64(int64_t(x1.raw) - r.times_T(x2.raw), Qt::raw_min, Qt::raw_max)));
     }
   };
 };
@@ -161,7 +162,10 @@ template <class R, uint32_t NMax> class Median {
     uint32_t hi = n_;
     while (lo < hi) {
       const uint32_t mid = lo + (hi - lo) / 2u;
-      if (traits::key(sorted_[mid]) < k_old) lo = mid + 1u; else hi = mid;
+      if (traits::key(sorted_[mid]) < k_old)
+        lo = mid + 1u;
+      else
+        hi = mid;
     }
     uint32_t i = lo;
     if (k_old < k_new) {

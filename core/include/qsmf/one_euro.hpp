@@ -50,8 +50,12 @@ template <class R> class OneEuro {
  public:
   // Starts at rest at zero. Params must pass validate().
   constexpr explicit OneEuro(const OneEuroParams<R>& p)
-      : min_cutoff_(p.min_cutoff), beta_(p.beta), T_(p.T), inv_T_(R(1) / p.T),
-        two_pi_T_(R(2.0 * detail::pi) * p.T), alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)) {}
+      : min_cutoff_(p.min_cutoff),
+        beta_(p.beta),
+        T_(p.T),
+        inv_T_(R(1) / p.T),
+        two_pi_T_(R(2.0 * detail::pi) * p.T),
+        alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)) {}
 
   constexpr R step(R u) {
     if (!detail::within(u, max_sample<R>)) {  // NaN, +-Inf or beyond max/4: hold, count

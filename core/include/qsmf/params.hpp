@@ -9,8 +9,9 @@
 namespace qsmf {
 
 template <class R> struct Params {
-  static_assert(detail::is_floating<R>, "qsmf::Params<R>: R must be float or double; fixed-point "
-                                        "filters take Params<double> and convert at setup");
+  static_assert(detail::is_floating<R>,
+                "qsmf::Params<R>: R must be float or double; fixed-point "
+                "filters take Params<double> and convert at setup");
   R F;
   R alpha;
   R T;

@@ -7,13 +7,15 @@
 namespace qsmf {
 
 template <class Int, int Frac> struct Q {
-  static_assert(sizeof(Int) == 4 || sizeof(Int) == 2,
-                "qsmf::Q<Int, Frac>: Int must be int32_t or int16_t (the filter's intermediates are "
-                "64-bit, which leaves headroom only for samples of at most 32 bits)");
+  static_assert(
+      sizeof(Int) == 4 || sizeof(Int) == 2,
+      "qsmf::Q<Int, Frac>: Int must be int32_t or int16_t (the filter's intermediates are "
+      "64-bit, which leaves headroom only for samples of at most 32 bits)");
   static_assert(Int(-1) < Int(0), "qsmf::Q<Int, Frac>: Int must be a signed integer type");
-  static_assert(Frac >= 0 && Frac <= int(sizeof(Int) * 8) - 1,
-                "qsmf::Q<Int, Frac>: Frac must be between 0 and the number of bits besides the sign "
-                "(Q<int16_t, 15> is the [-1, 1) format, q1_15)");
+  static_assert(
+      Frac >= 0 && Frac <= int(sizeof(Int) * 8) - 1,
+      "qsmf::Q<Int, Frac>: Frac must be between 0 and the number of bits besides the sign "
+      "(Q<int16_t, 15> is the [-1, 1) format, q1_15)");
 
   using raw_type = Int;
   static constexpr int frac_bits = Frac;

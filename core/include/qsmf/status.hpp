@@ -7,16 +7,16 @@ namespace qsmf {
 
 enum class Status : uint8_t {
   ok = 0,
-  bad_F,          // F <= 0 or not finite
-  bad_alpha,      // alpha < 1 or not finite
-  bad_T,          // T <= 0 or not finite
-  bad_range,      // F*T*T underflows to 0, (alpha+1)*F*T*T exceeds max/4, or 1/T is not finite
-  fixed_overflow, // fixed point: alpha*c or 1/T does not fit the internal format
-  fixed_resolution, // fixed point: c = F*T^2 rounds to fewer than 16 LSBs; add guard bits
-  bad_cutoff,     // comparators: a cutoff frequency <= 0, not finite, or at/above Nyquist (1/2T)
-  bad_window,     // median: window N even, 0, or above the capacity template parameter
-  bad_param,      // comparators: another parameter out of its domain (e.g. 1-euro beta < 0)
-  unstable_coeffs, // Butterworth: cutoff*T so small that the rounded coefficients are unstable or off
+  bad_F,             // F <= 0 or not finite
+  bad_alpha,         // alpha < 1 or not finite
+  bad_T,             // T <= 0 or not finite
+  bad_range,         // F*T*T underflows to 0, (alpha+1)*F*T*T exceeds max/4, or 1/T is not finite
+  fixed_overflow,    // fixed point: alpha*c or 1/T does not fit the internal format
+  fixed_resolution,  // fixed point: c = F*T^2 rounds to fewer than 16 LSBs; add guard bits
+  bad_cutoff,        // comparators: a cutoff frequency <= 0, not finite, or at/above Nyquist (1/2T)
+  bad_window,        // median: window N even, 0, or above the capacity template parameter
+  bad_param,         // comparators: another parameter out of its domain (e.g. 1-euro beta < 0)
+  unstable_coeffs,  // Butterworth: cutoff*T so small that the rounded coefficients are unstable or off
 };
 
 constexpr const char* to_string(Status s) {
@@ -25,13 +25,19 @@ constexpr const char* to_string(Status s) {
     case Status::bad_F: return "F must be finite and > 0";
     case Status::bad_alpha: return "alpha must be finite and >= 1";
     case Status::bad_T: return "T must be finite and > 0";
-    case Status::bad_range: return "F*T^2 underflows to 0, (alpha+1)*F*T^2 exceeds a quarter of the largest number, or 1/T is not finite";
+    case Status::bad_range:
+      return "F*T^2 underflows to 0, (alpha+1)*F*T^2 exceeds a quarter of the largest number, or "
+             "1/T is not finite";
     case Status::fixed_overflow: return "alpha*F*T^2 or 1/T does not fit the fixed-point format";
-    case Status::fixed_resolution: return "F*T^2 is below 16 LSB of the fixed-point format: use more guard bits";
-    case Status::bad_cutoff: return "cutoff must be finite, > 0 and below the Nyquist frequency 1/(2T)";
+    case Status::fixed_resolution:
+      return "F*T^2 is below 16 LSB of the fixed-point format: use more guard bits";
+    case Status::bad_cutoff:
+      return "cutoff must be finite, > 0 and below the Nyquist frequency 1/(2T)";
     case Status::bad_window: return "median window must be odd, >= 1 and at most the capacity";
     case Status::bad_param: return "a comparator parameter is out of its domain";
-    case Status::unstable_coeffs: return "cutoff*T is too small for this number type: the rounded biquad coefficients would be unstable or move the cutoff (use double or fixed point)";
+    case Status::unstable_coeffs:
+      return "cutoff*T is too small for this number type: the rounded biquad coefficients would be "
+             "unstable or move the cutoff (use double or fixed point)";
   }
   return "unknown status";
 }

@@ -16,8 +16,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <cstring>
 #include <atomic>
+#include <cstring>
 
 namespace qsmf::socketcan {
 
@@ -31,8 +31,7 @@ int64_t monotonic_ns() {
 
 void sleep_us(int us) {
   timespec ts{us / 1000000, long(us % 1000000) * 1000};
-  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
-  }
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
 }
 
 // The kernel filter for one consumed identifier: exact id, exact format, no remote frames.
@@ -48,10 +47,10 @@ can_filter filter_for(hal::FrameId id) {
   return f;
 }
 
-static_assert(CAN_ERR_TX_TIMEOUT == 1u << 0 && CAN_ERR_LOSTARB == 1u << 1 && CAN_ERR_CRTL == 1u << 2 &&
-                  CAN_ERR_PROT == 1u << 3 && CAN_ERR_TRX == 1u << 4 && CAN_ERR_ACK == 1u << 5 &&
-                  CAN_ERR_BUSOFF == 1u << 6 && CAN_ERR_BUSERROR == 1u << 7 &&
-                  CAN_ERR_RESTARTED == 1u << 8,
+static_assert(CAN_ERR_TX_TIMEOUT == 1u << 0 && CAN_ERR_LOSTARB == 1u << 1 &&
+                  CAN_ERR_CRTL == 1u << 2 && CAN_ERR_PROT == 1u << 3 && CAN_ERR_TRX == 1u << 4 &&
+                  CAN_ERR_ACK == 1u << 5 && CAN_ERR_BUSOFF == 1u << 6 &&
+                  CAN_ERR_BUSERROR == 1u << 7 && CAN_ERR_RESTARTED == 1u << 8,
               "error_class_name() assumes the CAN_ERR_* class bits of linux/can/error.h");
 
 }  // namespace
@@ -90,8 +89,8 @@ Bus::~Bus() {
 
 std::unique_ptr<Bus> Bus::open(const Options& opt, std::string& error) {
   if (opt.interface.empty() || opt.interface.size() >= IFNAMSIZ) {
-    error = "interface name '" + opt.interface + "' must have 1 to " + std::to_string(IFNAMSIZ - 1) +
-            " characters";
+    error = "interface name '" + opt.interface + "' must have 1 to " +
+            std::to_string(IFNAMSIZ - 1) + " characters";
     return nullptr;
   }
   std::unique_ptr<Bus> b(new Bus(opt));
@@ -108,15 +107,20 @@ bool Bus::open_socket(std::string* error) {
   const std::string& name = opt_.interface;
   auto bad = [&](const std::string& what, int err) {
     if (error) *error = name + ": " + what + ": " + strerror(err);
-    if (fd_ >= 0) { ::close(fd_); fd_ = -1; }
+    if (fd_ >= 0) {
+      ::close(fd_);
+      fd_ = -1;
+    }
     return false;
   };
   fd_ = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0) {
     const int e = errno;
     if (e == EAFNOSUPPORT)
-      return bad("socket(PF_CAN, SOCK_RAW, CAN_RAW) (this kernel has no CAN support: load can and "
-                 "can-raw, or run inside tools/vcan/vcan-run)", e);
+      return bad(
+          "socket(PF_CAN, SOCK_RAW, CAN_RAW) (this kernel has no CAN support: load can and "
+          "can-raw, or run inside tools/vcan/vcan-run)",
+          e);
     return bad("socket(PF_CAN, SOCK_RAW, CAN_RAW)", e);
   }
   std::vector<can_filter> filters;
@@ -165,7 +169,8 @@ void Bus::close_socket() {
 }
 
 void Bus::fail(const char* what, int err) {
-  snprintf(last_error_, sizeof last_error_, "%s: %s: %s", opt_.interface.c_str(), what, strerror(err));
+  snprintf(last_error_, sizeof last_error_, "%s: %s: %s", opt_.interface.c_str(), what,
+           strerror(err));
 }
 
 void Bus::set_state(LinkState s, int err) {
@@ -213,9 +218,7 @@ void Bus::poll_link() {
   if (state_ == LinkState::gone) {
     if (if_nametoindex(opt_.interface.c_str()) == 0) return;
     std::string err;  // not per-frame: only while the interface is missing
-    if (open_socket(&err)) {
-      set_state(LinkState::up, 0);
-    }
+    if (open_socket(&err)) { set_state(LinkState::up, 0); }
     return;
   }
   if (state_ == LinkState::down && link_is_up()) set_state(LinkState::up, 0);
@@ -255,7 +258,8 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
     if (!try_read) {
       if (state_ != LinkState::up) poll_link();
       const int64_t now = monotonic_ns();
-      if (deadline == INT64_MIN) deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
+      if (deadline == INT64_MIN)
+        deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
       int wait_ms = -1;
       if (deadline >= 0) wait_ms = now >= deadline ? 0 : int((deadline - now + 999999) / 1000000);
       if (state_ != LinkState::up) {  // wake up in time for the next interface check
@@ -291,7 +295,7 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
     if (got < 0) {
       const int e = errno;
       if (e == EAGAIN && queued_only) return Wait::timeout;  // the queue is dry
-      if (e == EAGAIN || e == EINTR) continue;  // nothing queued: poll
+      if (e == EAGAIN || e == EINTR) continue;               // nothing queued: poll
       if (e == ENETDOWN) {
         set_state(LinkState::down, e);
         if (queued_only) return Wait::timeout;
@@ -324,7 +328,8 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
     }
 
     const bool fd_frame = got == ssize_t(CANFD_MTU);
-    if ((got != ssize_t(CAN_MTU) && !fd_frame) || raw.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)) {
+    if ((got != ssize_t(CAN_MTU) && !fd_frame) ||
+        raw.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)) {
       ++c_.rx_bad_size;
       continue;
     }
@@ -377,7 +382,8 @@ bool Bus::send(const hal::CanFrame& f) {
     // EINTR: nothing was written; write again at once. Not a retry and not an attempt: a
     // `continue` of this loop would run ++attempt and so spend the ENOBUFS/EAGAIN retries.
     ssize_t n;
-    do n = ::write(fd_, &raw, mtu); while (n < 0 && errno == EINTR);
+    do n = ::write(fd_, &raw, mtu);
+    while (n < 0 && errno == EINTR);
     if (n == ssize_t(mtu)) {
       ++c_.tx_frames;
       if (state_ == LinkState::down) set_state(LinkState::up, 0);
@@ -391,10 +397,14 @@ bool Bus::send(const hal::CanFrame& f) {
     if ((e == ENOBUFS || e == EAGAIN) && attempt < opt_.enobufs_retries) {
       ++c_.tx_retries;
       sleep_us(pause);
-      pause = pause < (1 << 20) ? pause * 2 : pause;  // capped near 1 s: no int overflow for any retry count
+      pause = pause < (1 << 20) ? pause * 2
+                                : pause;  // capped near 1 s: no int overflow for any retry count
       continue;
     }
-    if (e == ENOBUFS || e == EAGAIN) { ++c_.tx_dropped_nobufs; return false; }
+    if (e == ENOBUFS || e == EAGAIN) {
+      ++c_.tx_dropped_nobufs;
+      return false;
+    }
     if (e == ENETDOWN) {
       // The kernel reports a link-down event once to every socket, as a pending error that the
       // next call returns even if the link is already up again: retry once if it is.

@@ -1,5 +1,7 @@
 // Butterworth<R> and Butterworth<Q>: against scipy (butter + lfilter) and a Python integer model,
 // and the properties a 2nd-order Butterworth low-pass must have.
+#include "qsmf/butterworth.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/butterworth.hpp"
 #include "qsmf/butterworth_fixed.hpp"
 
 namespace {
@@ -34,7 +35,8 @@ static_assert(kConstFixed.status() == Status::ok);
 static_assert(kConstFixed.coeffs().b0 > 0);
 
 // Max |y - column col| over the case, and the input's scale.
-template <class R> double run_max_error(const qsmf_test::Golden& g, std::size_t col, double* scale) {
+template <class R>
+double run_max_error(const qsmf_test::Golden& g, std::size_t col, double* scale) {
   Butterworth<R> f{ButterworthParams<R>{R(g.params[0]), R(g.params[1])}};
   EXPECT_EQ(f.status(), Status::ok);
   double err = 0.0;
@@ -58,7 +60,8 @@ TEST(Butterworth, CoefficientsMatchScipyButter) {
     const double tol_b = 1e-15 / (4.0 * want[0]);
     for (int j = 0; j < 5; ++j)
       EXPECT_NEAR(have[j], want[j], (j < 3 ? tol_b : 1e-15) * std::fabs(want[j]))
-          << "case " << i << " (fc " << g.params[0] << " Hz, T " << g.params[1] << ") coefficient " << j;
+          << "case " << i << " (fc " << g.params[0] << " Hz, T " << g.params[1] << ") coefficient "
+          << j;
   }
 }
 
@@ -68,7 +71,8 @@ TEST(Butterworth, DoubleMatchesScipyLfilter) {
     double scale = 0;
     const double err = run_max_error<double>(g, 1, &scale);
     EXPECT_LE(err, 1e-11 * scale) << "case " << i << " fc " << g.params[0] << " T " << g.params[1];
-    std::printf("butterworth double case %d: max |y - scipy| = %.3g (input scale %.3g)\n", i, err, scale);
+    std::printf("butterworth double case %d: max |y - scipy| = %.3g (input scale %.3g)\n", i, err,
+                scale);
   }
 }
 
@@ -77,7 +81,8 @@ TEST(Butterworth, FloatMatchesScipyLfilter) {
     const auto g = load_golden("butterworth_" + std::to_string(i) + ".txt");
     double scale = 0;
     const double err = run_max_error<float>(g, 2, &scale);
-    std::printf("butterworth float case %d: max |y - scipy| = %.3g (input scale %.3g)\n", i, err, scale);
+    std::printf("butterworth float case %d: max |y - scipy| = %.3g (input scale %.3g)\n", i, err,
+                scale);
     // The float state rounding (2^-24 of the signal per step) is amplified by up to the DC gain
     // of 1/A(z), 1/(4 b0): large at a low cutoff, which is why fc*T < 1e-3 wants double or fixed.
     const double b0 = g.params[2];
@@ -121,7 +126,8 @@ TEST(ButterworthFixed, BitExactAgainstPythonIntegerModel) {
     } else if (bits == 16 && frac == 12) {
       check_fixed_case<qsmf::Q<int16_t, 12>>(g, i);
     } else {
-      FAIL() << "golden case " << i << " uses a format the test does not know: Q" << bits << "." << frac;
+      FAIL() << "golden case " << i << " uses a format the test does not know: Q" << bits << "."
+             << frac;
     }
   }
 }
@@ -150,16 +156,18 @@ template <class Qt> void check_error_bound(const qsmf_test::Golden& g, int i) {
   const double lsb = std::ldexp(1.0, -Qt::frac_bits);
   Butterworth<Qt> f{{g.params[0], g.params[1]}};
   Butterworth<double> d{{g.params[0], g.params[1]}};
-  const double bound = 0.5 + std::ldexp(inverse_a_l1(f.coeffs(), g.params[0], g.params[1]), -29) + 1e-4;
+  const double bound =
+      0.5 + std::ldexp(inverse_a_l1(f.coeffs(), g.params[0], g.params[1]), -29) + 1e-4;
   double worst = 0, worst_design = 0;
   for (const auto& r : g.rows) {
     const double y = double(f.step(Qt::from_raw(typename Qt::raw_type(r[0]))).raw);
     worst = std::fmax(worst, std::fabs(y - r[2]));
     worst_design = std::fmax(worst_design, std::fabs(y * lsb - d.step(r[0] * lsb)) / lsb);
   }
-  std::printf("butterworth fixed case %d (fc %g Hz, Q.%d): |y - same coeffs unquantized| <= %.4f LSB "
-              "(bound %.4f); |y - double design| <= %.3f LSB\n",
-              i, g.params[0], Qt::frac_bits, worst, bound, worst_design);
+  std::printf(
+      "butterworth fixed case %d (fc %g Hz, Q.%d): |y - same coeffs unquantized| <= %.4f LSB "
+      "(bound %.4f); |y - double design| <= %.3f LSB\n",
+      i, g.params[0], Qt::frac_bits, worst, bound, worst_design);
   EXPECT_LE(worst, bound) << "case " << i;
 }
 
@@ -249,7 +257,10 @@ TEST(Butterworth, ImpulseResponseDecays) {
 TEST(Butterworth, ValidateTable) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  struct Row { double fc, T; Status want; };
+  struct Row {
+    double fc, T;
+    Status want;
+  };
   const Row rows[] = {
       {10.0, 1e-3, Status::ok},          {499.9, 1e-3, Status::ok},
       {1e-3, 1e-3, Status::ok},          {10.0, 0.0, Status::bad_T},
@@ -260,7 +271,8 @@ TEST(Butterworth, ValidateTable) {
       {600.0, 1e-3, Status::bad_cutoff}, {1e-300, 1e-300, Status::bad_cutoff},
   };
   for (const auto& r : rows) {
-    EXPECT_EQ(qsmf::validate(ButterworthParams<double>{r.fc, r.T}), r.want) << r.fc << " Hz, T " << r.T;
+    EXPECT_EQ(qsmf::validate(ButterworthParams<double>{r.fc, r.T}), r.want)
+        << r.fc << " Hz, T " << r.T;
     EXPECT_NE(std::string(qsmf::to_string(r.want)), "unknown status");
   }
   // The same cutoff is fine in double, but float's rounded a1 = -2 puts a pole outside the unit
@@ -353,9 +365,7 @@ TEST(ButterworthFixed, ExtremesHeldForThousandsOfSamples) {
     EXPECT_EQ(f.value().raw, Q::raw_min) << "fc " << fc;
     // Alternating full scale: the output stays in range and ends up near the mean.
     for (int k = 0; k < 20000; ++k) f.step(Q::from_raw(k % 2 ? Q::raw_max : Q::raw_min));
-    if (fc < 100.0) {
-      EXPECT_LT(std::abs(f.value().to_double()), 1.0) << "fc " << fc;
-    }
+    if (fc < 100.0) { EXPECT_LT(std::abs(f.value().to_double()), 1.0) << "fc " << fc; }
     EXPECT_GE(f.derivative().raw, Q::raw_min);
   }
   Butterworth<Q> f{{499.0, 1e-3}};

@@ -1,6 +1,8 @@
 // EsdsEuler<R> and EsdsRk4<R>: against independent forward-Euler and RK4 integrations of ESDS
 // (1)-(2) in Python, and the paper's point: explicit integration chatters and overshoots where
 // algorithm (21) does not.
+#include "qsmf/esds_euler.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/esds_euler.hpp"
 #include "qsmf/esds_rk4.hpp"
 #include "qsmf/filter.hpp"
 
@@ -38,11 +39,14 @@ template <class Filt> void check_golden(const std::string& stem) {
   }
 }
 
-TEST(EsdsEuler, MatchesAnIndependentForwardEuler) { check_golden<EsdsEuler<double>>("esds_euler_"); }
+TEST(EsdsEuler, MatchesAnIndependentForwardEuler) {
+  check_golden<EsdsEuler<double>>("esds_euler_");
+}
 TEST(EsdsRk4, MatchesAnIndependentRungeKutta) { check_golden<qsmf::EsdsRk4<double>>("esds_rk4_"); }
 
 // Sign changes of x2 and the largest |x1 - u| over samples [from, n) of a unit step from rest.
-template <class Filt, class R> void step_response(Filt f, int from, int n, int* flips, R* dev, R* peak) {
+template <class Filt, class R>
+void step_response(Filt f, int from, int n, int* flips, R* dev, R* peak) {
   *flips = 0;
   *dev = R(0);
   *peak = R(0);
@@ -70,8 +74,8 @@ template <class R> void check_chatter() {
   step_response(EsdsEuler<R>{p}, 500, 2000, &flips_e, &dev_e, &peak_e);
   step_response(qsmf::EsdsRk4<R>{p}, 500, 2000, &flips_rk, &dev_rk, &peak_rk);
   step_response(qsmf::Filter<R>{p}, 500, 2000, &flips_q, &dev_q, &peak_q);
-  step_response(qsmf::Filter<R>{qsmf::esds_be_params(R(200), R(0.001))}, 500, 2000, &flips_be, &dev_be,
-                &peak_be);
+  step_response(qsmf::Filter<R>{qsmf::esds_be_params(R(200), R(0.001))}, 500, 2000, &flips_be,
+                &dev_be, &peak_be);
   EXPECT_GE(flips_e, 100) << "forward Euler keeps chattering";
   EXPECT_GT(dev_e, R(0));
   EXPECT_GE(flips_rk, 100) << "so does RK4: the right-hand side is discontinuous";

@@ -1,5 +1,7 @@
 // Median<R, NMax>: against numpy.median over the causal window, against a brute-force sort, and
 // the property it is chosen for (isolated impulses shorter than (N+1)/2 vanish exactly).
+#include "qsmf/median.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/median.hpp"
 
 namespace {
 
@@ -23,7 +24,8 @@ using qsmf::Status;
 using qsmf_test::load_golden;
 
 static_assert(std::is_trivially_copyable_v<Median<float, 21>>);
-static_assert(sizeof(Median<float, 21>) < 2 * 21 * sizeof(float) + 64, "two windows and a few words");
+static_assert(sizeof(Median<float, 21>) < 2 * 21 * sizeof(float) + 64,
+              "two windows and a few words");
 
 // Usable in constant expressions: a board can build and even run one at compile time.
 constexpr float kConstMedian = [] {
@@ -64,7 +66,8 @@ TEST(Median, FixedPointMatchesNumpyExactly) {
     std::size_t k = 0;
     for (const auto& r : g.rows) {
       const auto y = m.step(qsmf::q16_16::from_raw(int32_t(r[0])));
-      ASSERT_EQ(y.raw, int32_t(r[1])) << "N " << N << " sample " << k << " raw 0x" << std::hex << y.raw;
+      ASSERT_EQ(y.raw, int32_t(r[1]))
+          << "N " << N << " sample " << k << " raw 0x" << std::hex << y.raw;
       ++k;
     }
   }
@@ -115,9 +118,9 @@ TEST(Median, WarmUpStartsFromAFullWindow) {
   EXPECT_EQ(fresh.step(5.0), 0.0);     // median(0, 0, 5)
   EXPECT_EQ(fresh.step(5.0), 5.0);     // median(0, 5, 5)
   Median<double, 5> started{{3, 1e-3}};
-  started.reset(7.0);                   // window 7 7 7
-  EXPECT_EQ(started.step(1.0), 7.0);    // median(7, 7, 1)
-  EXPECT_EQ(started.step(1.0), 1.0);    // median(7, 1, 1)
+  started.reset(7.0);                 // window 7 7 7
+  EXPECT_EQ(started.step(1.0), 7.0);  // median(7, 7, 1)
+  EXPECT_EQ(started.step(1.0), 1.0);  // median(7, 1, 1)
 }
 
 TEST(Median, DerivativeIsTheBackwardDifference) {
@@ -142,12 +145,17 @@ TEST(Median, DerivativeIsTheBackwardDifference) {
 
 TEST(Median, ValidateTable) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  struct Row { uint32_t N; double T; Status want; };
+  struct Row {
+    uint32_t N;
+    double T;
+    Status want;
+  };
   const Row rows[] = {
-      {1, 1e-3, Status::ok},          {21, 1e-3, Status::ok},        {2, 1e-3, Status::bad_window},
-      {0, 1e-3, Status::bad_window},  {22, 1e-3, Status::bad_window}, {23, 1e-3, Status::bad_window},
-      {5, 0.0, Status::bad_T},        {5, -1.0, Status::bad_T},       {5, nan, Status::bad_T},
-      {5, std::numeric_limits<double>::infinity(), Status::bad_T},
+      {1, 1e-3, Status::ok},          {21, 1e-3, Status::ok},
+      {2, 1e-3, Status::bad_window},  {0, 1e-3, Status::bad_window},
+      {22, 1e-3, Status::bad_window}, {23, 1e-3, Status::bad_window},
+      {5, 0.0, Status::bad_T},        {5, -1.0, Status::bad_T},
+      {5, nan, Status::bad_T},        {5, std::numeric_limits<double>::infinity(), Status::bad_T},
   };
   for (const auto& r : rows) {
     EXPECT_EQ((Median<float, 21>::validate({r.N, r.T})), r.want) << "N " << r.N << " T " << r.T;

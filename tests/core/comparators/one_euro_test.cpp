@@ -1,5 +1,7 @@
 // OneEuro<R>: against an independent Python implementation written from the paper's pseudocode,
 // and the behaviour the filter is designed for.
+#include "qsmf/one_euro.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/one_euro.hpp"
 
 namespace {
 
@@ -25,7 +26,8 @@ static_assert(std::is_trivially_copyable_v<OneEuro<float>>);
 
 constexpr int kCases = 4;
 
-template <class R> void check_golden(int i, double rel_value, double rel_speed, double rel_derivative) {
+template <class R>
+void check_golden(int i, double rel_value, double rel_speed, double rel_derivative) {
   const auto g = load_golden("one_euro_" + std::to_string(i) + ".txt");
   const OneEuroParams<R> p{R(g.params[0]), R(g.params[1]), R(g.params[2]), R(g.params[3])};
   ASSERT_EQ(qsmf::validate(p), Status::ok);
@@ -43,9 +45,10 @@ template <class R> void check_golden(int i, double rel_value, double rel_speed, 
     sd = std::fmax(sd, std::fabs(d));
     prev = r[1];
   }
-  std::printf("one-euro %s case %d: max |x - ref| = %.3g (scale %.3g), |speed - ref| = %.3g (scale %.3g), "
-              "|derivative - ref| = %.3g (scale %.3g)\n",
-              sizeof(R) == 4 ? "float" : "double", i, ev, su, es, ss, ed, sd);
+  std::printf(
+      "one-euro %s case %d: max |x - ref| = %.3g (scale %.3g), |speed - ref| = %.3g (scale %.3g), "
+      "|derivative - ref| = %.3g (scale %.3g)\n",
+      sizeof(R) == 4 ? "float" : "double", i, ev, su, es, ss, ed, sd);
   EXPECT_LE(ev, rel_value * su) << "case " << i;
   EXPECT_LE(es, rel_speed * ss) << "case " << i;
   EXPECT_LE(ed, rel_derivative * sd) << "case " << i;
@@ -84,21 +87,24 @@ TEST(OneEuro, SpeedRaisesTheCutoff) {
   const double u = 2.0 * 2999 * T;
   EXPECT_LT(u - fast.value(), 0.5 * (u - slow.value()));
   EXPECT_NEAR(fast.derivative(), 2.0, 1e-3);  // the velocity settles at the slope
-  EXPECT_GT(fast.speed(), 2.0);               // the speed signal includes the lag (see one_euro.hpp)
+  EXPECT_GT(fast.speed(), 2.0);  // the speed signal includes the lag (see one_euro.hpp)
 }
 
 TEST(OneEuro, ValidateTable) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  struct Row { double mc, beta, dc, T; Status want; };
+  struct Row {
+    double mc, beta, dc, T;
+    Status want;
+  };
   const Row rows[] = {
-      {1.0, 0.007, 1.0, 1e-3, Status::ok},        {1.0, 0.0, 1.0, 1e-3, Status::ok},
-      {499.0, 1.0, 499.0, 1e-3, Status::ok},      {1.0, 0.007, 1.0, 0.0, Status::bad_T},
-      {1.0, 0.007, 1.0, -1.0, Status::bad_T},     {1.0, 0.007, 1.0, nan, Status::bad_T},
-      {0.0, 0.007, 1.0, 1e-3, Status::bad_cutoff}, {nan, 0.007, 1.0, 1e-3, Status::bad_cutoff},
+      {1.0, 0.007, 1.0, 1e-3, Status::ok},           {1.0, 0.0, 1.0, 1e-3, Status::ok},
+      {499.0, 1.0, 499.0, 1e-3, Status::ok},         {1.0, 0.007, 1.0, 0.0, Status::bad_T},
+      {1.0, 0.007, 1.0, -1.0, Status::bad_T},        {1.0, 0.007, 1.0, nan, Status::bad_T},
+      {0.0, 0.007, 1.0, 1e-3, Status::bad_cutoff},   {nan, 0.007, 1.0, 1e-3, Status::bad_cutoff},
       {500.0, 0.007, 1.0, 1e-3, Status::bad_cutoff}, {1.0, 0.007, 0.0, 1e-3, Status::bad_cutoff},
-      {1.0, 0.007, inf, 1e-3, Status::bad_cutoff}, {1.0, -0.1, 1.0, 1e-3, Status::bad_param},
-      {1.0, nan, 1.0, 1e-3, Status::bad_param},   {1.0, inf, 1.0, 1e-3, Status::bad_param},
+      {1.0, 0.007, inf, 1e-3, Status::bad_cutoff},   {1.0, -0.1, 1.0, 1e-3, Status::bad_param},
+      {1.0, nan, 1.0, 1e-3, Status::bad_param},      {1.0, inf, 1.0, 1e-3, Status::bad_param},
   };
   for (const auto& r : rows) {
     EXPECT_EQ(qsmf::validate(OneEuroParams<double>{r.mc, r.beta, r.dc, r.T}), r.want)

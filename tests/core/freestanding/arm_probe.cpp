@@ -18,14 +18,18 @@ __attribute__((noinline)) int32_t qsmf_probe_fixed_shared_step(qsmf::FixedState*
 __attribute__((noinline)) int32_t qsmf_probe_fixed_derivative(const qsmf::Filter<qsmf::q16_16>* f) {
   return f->derivative().raw;
 }
-__attribute__((noinline)) void qsmf_probe_fixed_reset(qsmf::Filter<qsmf::q16_16>* f, int32_t x1, int32_t x2) {
+__attribute__((noinline)) void qsmf_probe_fixed_reset(qsmf::Filter<qsmf::q16_16>* f, int32_t x1,
+                                                      int32_t x2) {
   f->reset(qsmf::q16_16::from_raw(x1), qsmf::q16_16::from_raw(x2));
 }
 __attribute__((noinline)) uint32_t qsmf_probe_isqrt(uint64_t a) { return qsmf::isqrt(a); }
 
 #ifndef QSMF_PROBE_FIXED_ONLY
-__attribute__((noinline)) float qsmf_probe_float_step(qsmf::Filter<float>* f, float u) { return f->step(u); }
-__attribute__((noinline)) float qsmf_probe_float_step_dt(qsmf::Filter<float>* f, float u, float dt) {
+__attribute__((noinline)) float qsmf_probe_float_step(qsmf::Filter<float>* f, float u) {
+  return f->step(u);
+}
+__attribute__((noinline)) float qsmf_probe_float_step_dt(qsmf::Filter<float>* f, float u,
+                                                         float dt) {
   return f->step(u, dt);
 }
 __attribute__((noinline)) uint32_t qsmf_probe_float_validate(float F, float alpha, float T) {

@@ -10,7 +10,9 @@ template class qh::Channel<qh::UltrasonicCodec<float>>;
 template class qh::Channel<qh::UltrasonicCodec<double>>;
 template class qh::Channel<qh::UltrasonicCodec<qsmf::q16_16>>;
 
-bool qsmf_hal_freestanding_step(qh::ChannelInterface& ch, const qh::CanFrame& in, qh::CanFrame& out);
-bool qsmf_hal_freestanding_step(qh::ChannelInterface& ch, const qh::CanFrame& in, qh::CanFrame& out) {
+bool qsmf_hal_freestanding_step(qh::ChannelInterface& ch, const qh::CanFrame& in,
+                                qh::CanFrame& out);
+bool qsmf_hal_freestanding_step(qh::ChannelInterface& ch, const qh::CanFrame& in,
+                                qh::CanFrame& out) {
   return ch.on_frame(in, out).published;
 }

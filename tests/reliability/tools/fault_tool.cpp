@@ -66,7 +66,8 @@ int open_socket(const char* ifname, bool send_only, bool nonblock) {
   if (idx == 0) return -1;
   const int fd = socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC | (nonblock ? SOCK_NONBLOCK : 0), CAN_RAW);
   if (fd < 0) die("socket(PF_CAN)");
-  if (send_only && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) != 0) die("CAN_RAW_FILTER");
+  if (send_only && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) != 0)
+    die("CAN_RAW_FILTER");
   sockaddr_can a{};
   a.can_family = AF_CAN;
   a.can_ifindex = int(idx);
@@ -98,7 +99,10 @@ struct Stats {
   std::vector<std::pair<std::string, uint64_t>> kv;
   void set(const std::string& k, uint64_t v) {
     for (auto& p : kv)
-      if (p.first == k) { p.second = v; return; }
+      if (p.first == k) {
+        p.second = v;
+        return;
+      }
     kv.emplace_back(k, v);
   }
   void write(const std::string& path) const {
@@ -154,8 +158,9 @@ int cmd_stream(const Args& a) {
       seal(f);
       count = c;
     } else {
-      const uint16_t echo = (sent_ult % 97) == 50 ? uint16_t(0xFFFF)
-                                                    : uint16_t(2900 + 400 * std::sin(double(sent_ult) * 0.01));
+      const uint16_t echo = (sent_ult % 97) == 50
+                                ? uint16_t(0xFFFF)
+                                : uint16_t(2900 + 400 * std::sin(double(sent_ult) * 0.01));
       f.can_id = 0x110;
       f.can_dlc = 6;
       f.data[0] = uint8_t(echo);
@@ -167,19 +172,32 @@ int cmd_stream(const Args& a) {
     }
     if (fd < 0) {  // the interface is gone: look for it again
       fd = open_socket(a.ifname.c_str(), true, false);
-      if (fd < 0) { ++failed_nodev; sleep_ns(2000000); continue; }
+      if (fd < 0) {
+        ++failed_nodev;
+        sleep_ns(2000000);
+        continue;
+      }
       ++reopened;
     }
     const ssize_t n = write(fd, &f, sizeof f);
     if (n == ssize_t(sizeof f)) {
       ++k;
       down_waiting = false;
-      if (enc) { ++sent_enc; alive_enc = uint8_t(alive_enc + 1); }
-      else { ++sent_ult; alive_ult = uint8_t(alive_ult + 1); }
+      if (enc) {
+        ++sent_enc;
+        alive_enc = uint8_t(alive_enc + 1);
+      } else {
+        ++sent_ult;
+        alive_ult = uint8_t(alive_ult + 1);
+      }
       continue;
     }
     const int e = errno;
-    if (e == ENOBUFS || e == EAGAIN) { ++enobufs; sleep_ns(100000); continue; }
+    if (e == ENOBUFS || e == EAGAIN) {
+      ++enobufs;
+      sleep_ns(100000);
+      continue;
+    }
     if (e == ENETDOWN) {
       if (!down_waiting) down_waiting = true;
       ++failed_down;
@@ -228,11 +246,17 @@ int cmd_errors(const Args& a) {
     can_frame f{};
     f.can_id = CAN_ERR_FLAG | classes;
     f.can_dlc = CAN_ERR_DLC;
-    if (classes & CAN_ERR_LOSTARB) f.data[0] = 5;                        // bit 5 lost
+    if (classes & CAN_ERR_LOSTARB) f.data[0] = 5;  // bit 5 lost
     if (classes & CAN_ERR_CRTL) f.data[1] = CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_WARNING;
-    if (classes & CAN_ERR_PROT) { f.data[2] = CAN_ERR_PROT_STUFF; f.data[3] = CAN_ERR_PROT_LOC_DATA; }
+    if (classes & CAN_ERR_PROT) {
+      f.data[2] = CAN_ERR_PROT_STUFF;
+      f.data[3] = CAN_ERR_PROT_LOC_DATA;
+    }
     if (classes & CAN_ERR_TRX) f.data[4] = CAN_ERR_TRX_CANH_SHORT_TO_GND;
-    if (classes & CAN_ERR_CNT) { f.data[6] = 128; f.data[7] = 127; }   // TX / RX error counters
+    if (classes & CAN_ERR_CNT) {
+      f.data[6] = 128;
+      f.data[7] = 127;
+    }  // TX / RX error counters
     if (!write_frame(fd, f)) die("write error frame");
     for (int b = 0; b < 10; ++b)
       if (classes & (1u << b)) ++per_class[b];
@@ -245,8 +269,9 @@ int cmd_errors(const Args& a) {
   close(fd);
   Stats s;
   s.set("error_frames", total);
-  static const char* names[10] = {"tx-timeout", "lost-arbitration", "controller", "protocol", "transceiver",
-                                  "no-ack", "bus-off", "bus-error", "restarted", "counters"};
+  static const char* names[10] = {"tx-timeout",  "lost-arbitration", "controller", "protocol",
+                                  "transceiver", "no-ack",           "bus-off",    "bus-error",
+                                  "restarted",   "counters"};
   (void)names;
   for (int b = 0; b < 10; ++b) s.set("class_bit" + std::to_string(b), per_class[b]);
   s.write(a.stats);
@@ -260,7 +285,10 @@ int cmd_flood(const Args& a) {
   if (fd < 0) die(a.ifname.c_str());
   uint64_t consumed_bad_crc = 0, consumed_bad_len = 0, foreign = 0, enobufs = 0;
   uint32_t rnd = 12345;
-  auto next_rnd = [&] { rnd = rnd * 1103515245u + 12345u; return rnd >> 8; };
+  auto next_rnd = [&] {
+    rnd = rnd * 1103515245u + 12345u;
+    return rnd >> 8;
+  };
   const int64_t end = now_ns() + int64_t(a.seconds * 1e9);
   uint64_t k = 0;
   while (!g_stop && now_ns() < end) {
@@ -268,13 +296,35 @@ int cmd_flood(const Args& a) {
     const unsigned kind = unsigned(k % 8);
     for (auto& b : f.data) b = uint8_t(next_rnd());
     switch (kind) {
-      case 0: case 1: f.can_id = 0x100; f.can_dlc = 8; break;         // consumed, CRC wrong
-      case 2: f.can_id = 0x110; f.can_dlc = 6; break;                 // consumed, CRC wrong
-      case 3: f.can_id = 0x100; f.can_dlc = uint8_t(next_rnd() % 8); break;  // wrong length
-      case 4: f.can_id = 0x123; f.can_dlc = 8; break;                 // nobody's identifier
-      case 5: f.can_id = CAN_EFF_FLAG | 0x100; f.can_dlc = 8; break;  // 29-bit, same number
-      case 6: f.can_id = CAN_RTR_FLAG | 0x100; f.can_dlc = 0; break;  // remote frame
-      default: f.can_id = 0x7FF; f.can_dlc = 8; break;
+      case 0:
+      case 1:
+        f.can_id = 0x100;
+        f.can_dlc = 8;
+        break;  // consumed, CRC wrong
+      case 2:
+        f.can_id = 0x110;
+        f.can_dlc = 6;
+        break;  // consumed, CRC wrong
+      case 3:
+        f.can_id = 0x100;
+        f.can_dlc = uint8_t(next_rnd() % 8);
+        break;  // wrong length
+      case 4:
+        f.can_id = 0x123;
+        f.can_dlc = 8;
+        break;  // nobody's identifier
+      case 5:
+        f.can_id = CAN_EFF_FLAG | 0x100;
+        f.can_dlc = 8;
+        break;  // 29-bit, same number
+      case 6:
+        f.can_id = CAN_RTR_FLAG | 0x100;
+        f.can_dlc = 0;
+        break;  // remote frame
+      default:
+        f.can_id = 0x7FF;
+        f.can_dlc = 8;
+        break;
     }
     // A random byte is right by chance once in 256: seal those wrong on purpose.
     if (kind <= 2) {
@@ -283,13 +333,20 @@ int cmd_flood(const Args& a) {
       if (g.data[f.can_dlc - 1] == f.data[f.can_dlc - 1]) f.data[f.can_dlc - 1] ^= 1;
     }
     if (write(fd, &f, sizeof f) != ssize_t(sizeof f)) {
-      if (errno == ENOBUFS || errno == EAGAIN) { ++enobufs; sleep_ns(20000); continue; }
+      if (errno == ENOBUFS || errno == EAGAIN) {
+        ++enobufs;
+        sleep_ns(20000);
+        continue;
+      }
       die("write");
     }
     ++k;
-    if (kind <= 2) ++consumed_bad_crc;
-    else if (kind == 3) ++consumed_bad_len;
-    else ++foreign;
+    if (kind <= 2)
+      ++consumed_bad_crc;
+    else if (kind == 3)
+      ++consumed_bad_len;
+    else
+      ++foreign;
   }
   close(fd);
   Stats s;
@@ -303,9 +360,10 @@ int cmd_flood(const Args& a) {
 }
 
 [[noreturn]] void usage() {
-  fprintf(stderr,
-          "usage: qsmf-fault-tool stream|errors|flood IFACE [--rate HZ] [--count N] [--stop-file F]\n"
-          "       [--stats FILE] [--each K] [--seconds S]\n");
+  fprintf(
+      stderr,
+      "usage: qsmf-fault-tool stream|errors|flood IFACE [--rate HZ] [--count N] [--stop-file F]\n"
+      "       [--stats FILE] [--each K] [--seconds S]\n");
   exit(2);
 }
 
@@ -320,15 +378,22 @@ int main(int argc, char** argv) {
     const std::string k = argv[i];
     if (i + 1 >= argc) usage();
     const char* v = argv[++i];
-    if (k == "--rate") a.rate = atof(v);
-    else if (k == "--count") a.count = strtoull(v, nullptr, 10);
-    else if (k == "--stop-file") a.stop_file = v;
-    else if (k == "--stats") a.stats = v;
-    else if (k == "--each") a.each = strtoull(v, nullptr, 10);
-    else if (k == "--seconds") a.seconds = atof(v);
-    else usage();
+    if (k == "--rate")
+      a.rate = atof(v);
+    else if (k == "--count")
+      a.count = strtoull(v, nullptr, 10);
+    else if (k == "--stop-file")
+      a.stop_file = v;
+    else if (k == "--stats")
+      a.stats = v;
+    else if (k == "--each")
+      a.each = strtoull(v, nullptr, 10);
+    else if (k == "--seconds")
+      a.seconds = atof(v);
+    else
+      usage();
   }
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);

@@ -4,15 +4,12 @@
 namespace qsmf::detail {
 
 template <class R> struct float_limits;
-template <> struct float_limits<float> {
-  static constexpr float max = 3.40282347e+38f;
-};
-template <> struct float_limits<double> {
-  static constexpr double max = 1.7976931348623157e+308;
-};
+template <> struct float_limits<float> { static constexpr float max = 3.40282347e+38f; };
+template <> struct float_limits<double> { static constexpr double max = 1.7976931348623157e+308; };
 
 template <class R> constexpr bool is_floating = false;
-template <> inline constexpr bool is_floating<float> = true;  // inline: one definition across TUs (clang)
+template <> inline constexpr bool is_floating<float> =
+    true;  // inline: one definition across TUs (clang)
 template <> inline constexpr bool is_floating<double> = true;
 
 // |x| as one instruction (vabs.f32, andps), constexpr, no libm: __builtin_fabs is always inline.
@@ -52,8 +49,14 @@ template <class R> constexpr R constexpr_sqrt(R x) {
   if (!(x > R(0))) return R(0);
   if (!(x <= float_limits<R>::max)) return x;
   R scale = R(1);
-  while (x >= R(4)) { x *= R(0.25); scale *= R(2); }
-  while (x < R(1)) { x *= R(4); scale *= R(0.5); }
+  while (x >= R(4)) {
+    x *= R(0.25);
+    scale *= R(2);
+  }
+  while (x < R(1)) {
+    x *= R(4);
+    scale *= R(0.5);
+  }
   R r = (R(1) + x) / R(2);
   for (int i = 0; i < 8; ++i) r = (r + x / r) / R(2);
   const R ulp = float_bits<R>::eps;
@@ -99,7 +102,7 @@ constexpr double sqrt(double x) {
   asm("fsqrt %d0, %d1" : "=w"(r) : "w"(x));
   return r;
 #else
-  return __builtin_sqrt(x);  // no double-precision FPU (e.g. Cortex-M4F): libm's soft sqrt
+  return __builtin_sqrt(x);   // no double-precision FPU (e.g. Cortex-M4F): libm's soft sqrt
 #endif
 }
 

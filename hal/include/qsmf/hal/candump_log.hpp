@@ -33,36 +33,36 @@ namespace qsmf::hal {
 enum class LogError : uint8_t {
   none = 0,
   empty_line,
-  non_ascii,             // a byte >= 0x80 or a control character
-  no_open_paren,         // the line does not start with '('
-  bad_seconds,           // missing, non-digit or too large seconds
-  no_fraction_dot,       // no '.' after the seconds
-  bad_fraction,          // the fraction is not exactly 6 decimal digits
-  no_close_paren,        // no ')' after the fraction
-  missing_interface,     // no interface name after the timestamp
-  interface_too_long,    // 16 characters or more (IFNAMSIZ)
-  missing_frame,         // no frame after the interface
-  bad_id_length,         // the identifier is neither 3 nor 8 hex digits before '#'
-  bad_id_digit,          // a non-hex character in the identifier
-  id_out_of_range,       // 3 digits above 0x7FF, or 8 digits above 0x1FFFFFFF (not an error frame)
-  bad_fd_flags,          // "##" not followed by one hex digit
-  bad_rtr,               // RTR with a DLC above 8, with trailing characters, on CAN FD or an error frame
-  bad_hex_digit,         // a non-hex character in the data
-  odd_hex_digits,        // a data byte with only one hex digit
-  data_too_long,         // more than 8 (classical) / 64 (FD) data bytes
-  bad_fd_length,         // CAN FD payload length not one of 0..8, 12, 16, 20, 24, 32, 48, 64
-  bad_direction,         // a fourth field other than "R" or "T"
-  trailing_garbage,      // more fields after the frame
+  non_ascii,           // a byte >= 0x80 or a control character
+  no_open_paren,       // the line does not start with '('
+  bad_seconds,         // missing, non-digit or too large seconds
+  no_fraction_dot,     // no '.' after the seconds
+  bad_fraction,        // the fraction is not exactly 6 decimal digits
+  no_close_paren,      // no ')' after the fraction
+  missing_interface,   // no interface name after the timestamp
+  interface_too_long,  // 16 characters or more (IFNAMSIZ)
+  missing_frame,       // no frame after the interface
+  bad_id_length,       // the identifier is neither 3 nor 8 hex digits before '#'
+  bad_id_digit,        // a non-hex character in the identifier
+  id_out_of_range,     // 3 digits above 0x7FF, or 8 digits above 0x1FFFFFFF (not an error frame)
+  bad_fd_flags,        // "##" not followed by one hex digit
+  bad_rtr,         // RTR with a DLC above 8, with trailing characters, on CAN FD or an error frame
+  bad_hex_digit,   // a non-hex character in the data
+  odd_hex_digits,  // a data byte with only one hex digit
+  data_too_long,   // more than 8 (classical) / 64 (FD) data bytes
+  bad_fd_length,   // CAN FD payload length not one of 0..8, 12, 16, 20, 24, 32, 48, 64
+  bad_direction,   // a fourth field other than "R" or "T"
+  trailing_garbage,  // more fields after the frame
 };
 
 const char* to_string(LogError e);
 
 struct LogRecord {
   uint64_t seconds = 0;
-  uint32_t micros = 0;     // 0..999999
-  std::string interface;   // e.g. "vcan0"
+  uint32_t micros = 0;    // 0..999999
+  std::string interface;  // e.g. "vcan0"
   CanFrame frame{};
-  char direction = 0;      // 'R', 'T', or 0 when the line has no direction field
+  char direction = 0;  // 'R', 'T', or 0 when the line has no direction field
 };
 
 struct LogParse {

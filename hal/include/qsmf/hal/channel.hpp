@@ -35,15 +35,15 @@ namespace qsmf::hal {
 
 // What happened to one input frame.
 struct ChannelEvent {
-  Reject reject = Reject::none;       // why the decoder refused it (none: accepted)
-  uint32_t lost = 0;                  // frames lost just before it
-  SampleKind kind = SampleKind::none; // what the codec made of an accepted frame
-  bool filter_rejected = false;       // the filter refused the sample (or held for no sample)
-  bool published = false;             // out holds a frame to send
+  Reject reject = Reject::none;        // why the decoder refused it (none: accepted)
+  uint32_t lost = 0;                   // frames lost just before it
+  SampleKind kind = SampleKind::none;  // what the codec made of an accepted frame
+  bool filter_rejected = false;        // the filter refused the sample (or held for no sample)
+  bool published = false;              // out holds a frame to send
 };
 
 struct ChannelCounters {
-  DecodeCounters decode{};       // accepted, rejected by reason, lost
+  DecodeCounters decode{};  // accepted, rejected by reason, lost
   uint32_t frames_out = 0;
   uint32_t filter_rejected = 0;  // samples the filter refused + holds (no echo as no sample)
   uint32_t saturated = 0;        // outputs with out_status::saturated
@@ -77,12 +77,16 @@ class ChannelInterface {
 
 namespace detail {
 template <class V> struct FilterSetup {  // float, double
-  static constexpr Params<V> params(const Params<double>& p) { return {V(p.F), V(p.alpha), V(p.T)}; }
+  static constexpr Params<V> params(const Params<double>& p) {
+    return {V(p.F), V(p.alpha), V(p.T)};
+  }
   static constexpr Status validate(const Params<double>& p) { return qsmf::validate(params(p)); }
 };
 template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
   static constexpr Params<double> params(const Params<double>& p) { return p; }
-  static constexpr Status validate(const Params<double>& p) { return validate_fixed<Q<Int, Frac>>(p); }
+  static constexpr Status validate(const Params<double>& p) {
+    return validate_fixed<Q<Int, Frac>>(p);
+  }
 };
 
 template <class V> struct StepReal_ { using type = V; };
@@ -96,13 +100,16 @@ template <class V> struct CodecTraits<EncoderCodec<V>> {
   }
   static constexpr double wire_per_unit(const EncoderCodecConfig& c) { return degrees_per(c.unit); }
   static constexpr FrameId default_out(const EncoderCodecConfig& c) {
-    return c.mode == EncoderMode::angle ? default_encoder_angle_out_id : default_encoder_velocity_out_id;
+    return c.mode == EncoderMode::angle ? default_encoder_angle_out_id
+                                        : default_encoder_velocity_out_id;
   }
 };
 template <class V> struct CodecTraits<UltrasonicCodec<V>> {
   static constexpr OutputKind kind(const UltrasonicCodecConfig&) { return OutputKind::ultrasonic; }
   static constexpr double wire_per_unit(const UltrasonicCodecConfig&) { return 1.0; }  // cm
-  static constexpr FrameId default_out(const UltrasonicCodecConfig&) { return default_ultrasonic_out_id; }
+  static constexpr FrameId default_out(const UltrasonicCodecConfig&) {
+    return default_ultrasonic_out_id;
+  }
 };
 }  // namespace detail
 
@@ -117,15 +124,17 @@ template <class Codec> class Channel final : public ChannelInterface {
   struct Config {
     typename decoder_type::Config decoder{};  // input identifier and plausibility limits
     typename Codec::config_type codec{};
-    FrameId out{0, false};                    // {0, false}: the protocol default for the kind
-    Params<double> params{100.0, 2.0, 0.001}; // F, alpha, T (T should equal codec.T)
+    FrameId out{0, false};                     // {0, false}: the protocol default for the kind
+    Params<double> params{100.0, 2.0, 0.001};  // F, alpha, T (T should equal codec.T)
     // Start the filter at the first sample (x1 = u0, x2 = 0) instead of at rest at 0, so the
     // output does not ramp from 0 to the sensor's first reading.
     bool start_at_first_sample = true;
   };
 
   constexpr explicit Channel(const Config& c)
-      : cfg_(c), decoder_(c.decoder), codec_(c.codec),
+      : cfg_(c),
+        decoder_(c.decoder),
+        codec_(c.codec),
         filter_(detail::FilterSetup<value_type>::params(c.params)) {
     if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = traits::default_out(c.codec);
     kind_ = traits::kind(c.codec);
@@ -176,11 +185,15 @@ template <class Codec> class Channel final : public ChannelInterface {
       const uint32_t rej0 = filter_.rejected();
       const uint32_t sat0 = filter_.saturated();
       step(s);
-      if (filter_.rejected() != rej0) { ev.filter_rejected = true; flags |= out_status::rejected; }
+      if (filter_.rejected() != rej0) {
+        ev.filter_rejected = true;
+        flags |= out_status::rejected;
+      }
       if (filter_.saturated() != sat0) flags |= out_status::saturated;
     }
     if (s.kind == SampleKind::sample) started_ = true;
-    if (ev.filter_rejected) counters_.filter_rejected = DecodeCounters::add_sat(counters_.filter_rejected, 1);
+    if (ev.filter_rejected)
+      counters_.filter_rejected = DecodeCounters::add_sat(counters_.filter_rejected, 1);
     publish(flags, out);
     ev.published = true;
     return ev;
@@ -214,9 +227,12 @@ template <class Codec> class Channel final : public ChannelInterface {
       filter_.step(s.value);  // fixed point: nominal T only (the codec refused timestamps)
     } else {
       using R = value_type;
-      if (s.dt_us != 0) filter_.step(s.value, R(s.dt_us) * R(1e-6));
-      else if (s.periods > 1) filter_.step(s.value, R(s.periods) * T_);
-      else filter_.step(s.value);
+      if (s.dt_us != 0)
+        filter_.step(s.value, R(s.dt_us) * R(1e-6));
+      else if (s.periods > 1)
+        filter_.step(s.value, R(s.periods) * T_);
+      else
+        filter_.step(s.value);
     }
   }
 

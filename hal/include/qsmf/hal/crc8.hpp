@@ -29,7 +29,8 @@ constexpr Crc8Table make_crc8_table() {
   Crc8Table t{};
   for (unsigned i = 0; i < 256; ++i) {
     unsigned r = i;
-    for (int b = 0; b < 8; ++b) r = (r & 0x80u) != 0 ? ((r << 1) ^ crc8_poly) & 0xFFu : (r << 1) & 0xFFu;
+    for (int b = 0; b < 8; ++b)
+      r = (r & 0x80u) != 0 ? ((r << 1) ^ crc8_poly) & 0xFFu : (r << 1) & 0xFFu;
     t.v[i] = uint8_t(r);
   }
   return t;

@@ -142,8 +142,10 @@ struct DecodeCounters {
     return s;
   }
   constexpr void count(Reject r, uint32_t lost_frames) {
-    if (r == Reject::none) accepted = add_sat(accepted, 1);
-    else rejected[uint8_t(r)] = add_sat(rejected[uint8_t(r)], 1);
+    if (r == Reject::none)
+      accepted = add_sat(accepted, 1);
+    else
+      rejected[uint8_t(r)] = add_sat(rejected[uint8_t(r)], 1);
     lost = add_sat(lost, lost_frames);
   }
   static constexpr uint32_t add_sat(uint32_t a, uint32_t b) {
@@ -216,7 +218,8 @@ class UltrasonicDecoder {
     Decoded<UltrasonicMsg> d;
     d.reject = parse(f, cfg_.id, d.msg);
     if (d.ok() && !alive_.accept(d.msg.alive, d.lost)) d.reject = Reject::repeated;
-    if (d.ok() && d.msg.has_echo() && d.msg.echo_us > cfg_.max_echo_us) d.reject = Reject::out_of_range;
+    if (d.ok() && d.msg.has_echo() && d.msg.echo_us > cfg_.max_echo_us)
+      d.reject = Reject::out_of_range;
     counters_.count(d.reject, d.lost);
     return d;
   }

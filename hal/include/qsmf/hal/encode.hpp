@@ -22,7 +22,9 @@ constexpr void seal(CanFrame& f) {  // CRC in the last byte
   const uint8_t n = uint8_t(f.len - 1u);
   f.data[n] = frame_crc8(crc_data_id(f.id, f.extended), f.data, n);
 }
-constexpr int32_t clamp_i24(int32_t v) { return v > i24_max ? i24_max : (v < i24_min ? i24_min : v); }
+constexpr int32_t clamp_i24(int32_t v) {
+  return v > i24_max ? i24_max : (v < i24_min ? i24_min : v);
+}
 }  // namespace detail
 
 constexpr CanFrame encode(FrameId id, const EncoderMsg& m) {

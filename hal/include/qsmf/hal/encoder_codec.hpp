@@ -41,7 +41,7 @@ struct EncoderCodecConfig {
   uint32_t counts_per_rev = 4096;  // counts per revolution (quadrature edges, after x4 decoding)
   AngleUnit unit = AngleUnit::degrees;
   EncoderMode mode = EncoderMode::velocity;
-  double T = 0.001;                // nominal sample period, s
+  double T = 0.001;  // nominal sample period, s
   TimeSource time = TimeSource::nominal;
 };
 
@@ -53,9 +53,18 @@ template <class V> class EncoderCodec {
   using decoder_type = EncoderDecoder;
 
   constexpr explicit EncoderCodec(const EncoderCodecConfig& c) : cfg_(c) {
-    if (c.counts_per_rev == 0) { status_ = CodecStatus::bad_counts_per_rev; return; }
-    if (!(c.T > 0 && c.T < 1e300)) { status_ = CodecStatus::bad_period; return; }
-    if (is_q<V> && c.time != TimeSource::nominal) { status_ = CodecStatus::bad_time_source; return; }
+    if (c.counts_per_rev == 0) {
+      status_ = CodecStatus::bad_counts_per_rev;
+      return;
+    }
+    if (!(c.T > 0 && c.T < 1e300)) {
+      status_ = CodecStatus::bad_period;
+      return;
+    }
+    if (is_q<V> && c.time != TimeSource::nominal) {
+      status_ = CodecStatus::bad_time_source;
+      return;
+    }
     const double full = c.unit == AngleUnit::degrees ? 360.0 : 2.0 * pi;
     unit_per_count_ = full / double(c.counts_per_rev);
     angle_ = input_scale<V>(unit_per_count_);

@@ -119,22 +119,22 @@ inline constexpr uint8_t crc = 7;
 inline constexpr uint8_t status_channel_node = 0xFF;
 
 enum class StatusCounter : uint8_t {
-  frames_in = 0,        // frames read on consumed identifiers (accepted + rejected)
-  frames_out = 1,       // output frames published
-  rejected_id = 2,      // frames on an identifier no channel consumes
-  rejected_format = 3,  // wrong frame format: RTR, error frame, FD, or 11/29-bit mismatch
-  rejected_length = 4,  // wrong payload length
-  rejected_crc = 5,     // CRC-8 mismatch
+  frames_in = 0,          // frames read on consumed identifiers (accepted + rejected)
+  frames_out = 1,         // output frames published
+  rejected_id = 2,        // frames on an identifier no channel consumes
+  rejected_format = 3,    // wrong frame format: RTR, error frame, FD, or 11/29-bit mismatch
+  rejected_length = 4,    // wrong payload length
+  rejected_crc = 5,       // CRC-8 mismatch
   rejected_repeated = 6,  // alive counter did not advance (repeated or replayed frame)
-  rejected_range = 7,   // value out of its plausible range
-  lost = 8,             // frames missing according to alive-counter gaps
-  bus_errors = 9,       // CAN error frames received
-  rx_overflow = 10,     // frames the kernel dropped (SO_RXQ_OVFL)
-  tx_dropped = 11,      // output frames dropped after bounded ENOBUFS retries
-  filter_rejected = 12, // samples the filter refused or "no echo" held
-  saturated = 13,       // steps in which the filter saturated or the output was clipped
-  stale = 14,           // stale outputs published
-  uptime_s = 15,        // seconds since the node started
+  rejected_range = 7,     // value out of its plausible range
+  lost = 8,               // frames missing according to alive-counter gaps
+  bus_errors = 9,         // CAN error frames received
+  rx_overflow = 10,       // frames the kernel dropped (SO_RXQ_OVFL)
+  tx_dropped = 11,        // output frames dropped after bounded ENOBUFS retries
+  filter_rejected = 12,   // samples the filter refused or "no echo" held
+  saturated = 13,         // steps in which the filter saturated or the output was clipped
+  stale = 14,             // stale outputs published
+  uptime_s = 15,          // seconds since the node started
 };
 inline constexpr uint8_t status_counter_count = 16;
 

@@ -7,7 +7,7 @@ namespace qsmf::hal {
 enum class SampleKind : uint8_t {
   none = 0,    // nothing to filter yet (e.g. the first encoder frame in velocity mode primes)
   sample = 1,  // value is a new sample: step the filter
-  hold = 2,    // no sample this period (no echo configured as "no sample", dt of 0): the filter holds
+  hold = 2,  // no sample this period (no echo configured as "no sample", dt of 0): the filter holds
 };
 
 // How the time between samples is known.

@@ -28,12 +28,21 @@ struct IntScale {
     const bool neg = factor < 0;
     double m = neg ? -factor : factor;
     if (!(m < 2147483648.0)) return s;  // too large (or infinite)
-    if (m == 0) { s.ok = true; return s; }
+    if (m == 0) {
+      s.ok = true;
+      return s;
+    }
     int sh = 0;
-    while (m < 1073741824.0 && sh < 62) { m *= 2.0; ++sh; }
+    while (m < 1073741824.0 && sh < 62) {
+      m *= 2.0;
+      ++sh;
+    }
     if (m < 1.0) return s;  // below 2^-62: not representable
     s.mult = int64_t(m + 0.5);
-    if (s.mult >= (int64_t(1) << 31)) { s.mult >>= 1; --sh; }  // rounding carried into bit 31
+    if (s.mult >= (int64_t(1) << 31)) {
+      s.mult >>= 1;
+      --sh;
+    }  // rounding carried into bit 31
     if (neg) s.mult = -s.mult;
     s.shift = sh;
     s.ok = sh >= 0;
@@ -43,8 +52,14 @@ struct IntScale {
   // round(x * factor), not yet range-limited. x beyond +-(2^31 - 1) is clamped first (sat set).
   constexpr int64_t apply(int64_t x, bool& sat) const {
     constexpr int64_t lim = 0x7FFFFFFF;
-    if (x > lim) { x = lim; sat = true; }
-    if (x < -lim) { x = -lim; sat = true; }
+    if (x > lim) {
+      x = lim;
+      sat = true;
+    }
+    if (x < -lim) {
+      x = -lim;
+      sat = true;
+    }
     const int64_t p = x * mult;
     return shift == 0 ? p : (p + (int64_t(1) << (shift - 1))) >> shift;
   }
@@ -52,8 +67,14 @@ struct IntScale {
 
 namespace detail {
 constexpr int64_t clamp64(int64_t v, int64_t lo, int64_t hi, bool& sat) {
-  if (v > hi) { sat = true; return hi; }
-  if (v < lo) { sat = true; return lo; }
+  if (v > hi) {
+    sat = true;
+    return hi;
+  }
+  if (v < lo) {
+    sat = true;
+    return lo;
+  }
   return v;
 }
 // Round-to-nearest integer division by a positive divisor (ties away from zero). Only runs when
@@ -82,9 +103,18 @@ template <class R> struct FloatScale {
   // round(v * factor) clamped to [lo, hi]; NaN gives 0 and reports saturation.
   constexpr int32_t to_int(R v, int32_t lo, int32_t hi, bool& sat) const {
     const R y = v * k;
-    if (!(y == y)) { sat = true; return 0; }
-    if (y >= R(hi)) { if (y > R(hi)) sat = true; return hi; }
-    if (y <= R(lo)) { if (y < R(lo)) sat = true; return lo; }
+    if (!(y == y)) {
+      sat = true;
+      return 0;
+    }
+    if (y >= R(hi)) {
+      if (y > R(hi)) sat = true;
+      return hi;
+    }
+    if (y <= R(lo)) {
+      if (y < R(lo)) sat = true;
+      return lo;
+    }
     return int32_t(y < R(0) ? y - R(0.5) : y + R(0.5));
   }
   static constexpr R to_real(R v) { return v; }
@@ -98,8 +128,16 @@ template <class Int, int Frac> struct Scale<Q<Int, Frac>> {
   constexpr Scale() = default;
   // factor in physical units. Produces Q raw (x * factor * 2^Frac) in from_int and consumes Q raw
   // (raw * 2^-Frac * factor) in to_int: the two directions are built by from_input/for_output.
-  static constexpr Scale for_input(double factor) { Scale r; r.s = IntScale::from(factor * double(int64_t(1) << Frac)); return r; }
-  static constexpr Scale for_output(double factor) { Scale r; r.s = IntScale::from(factor / double(int64_t(1) << Frac)); return r; }
+  static constexpr Scale for_input(double factor) {
+    Scale r;
+    r.s = IntScale::from(factor * double(int64_t(1) << Frac));
+    return r;
+  }
+  static constexpr Scale for_output(double factor) {
+    Scale r;
+    r.s = IntScale::from(factor / double(int64_t(1) << Frac));
+    return r;
+  }
   constexpr bool ok() const { return s.ok; }
   constexpr Qt from_int(int64_t x, uint32_t div, bool& sat) const {
     int64_t raw = s.apply(x, sat);
@@ -114,12 +152,16 @@ template <class Int, int Frac> struct Scale<Q<Int, Frac>> {
 
 // Build a Scale in the right direction for any V: floats ignore the direction.
 template <class V> constexpr Scale<V> input_scale(double factor) {
-  if constexpr (is_q<V>) return Scale<V>::for_input(factor);
-  else return Scale<V>(factor);
+  if constexpr (is_q<V>)
+    return Scale<V>::for_input(factor);
+  else
+    return Scale<V>(factor);
 }
 template <class V> constexpr Scale<V> output_scale_for(double factor) {
-  if constexpr (is_q<V>) return Scale<V>::for_output(factor);
-  else return Scale<V>(factor);
+  if constexpr (is_q<V>)
+    return Scale<V>::for_output(factor);
+  else
+    return Scale<V>(factor);
 }
 
 }  // namespace qsmf::hal

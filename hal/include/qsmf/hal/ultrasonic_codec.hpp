@@ -29,7 +29,7 @@ struct UltrasonicCodecConfig {
   double temperature_c = 20.0;
   double max_range_cm = 80.0;  // recorded for NoEcho::max_range (the paper's 80 cm)
   NoEcho no_echo = NoEcho::max_range;
-  double T = 0.01;             // nominal sample period, s (the paper's T = 0.01 s)
+  double T = 0.01;  // nominal sample period, s (the paper's T = 0.01 s)
   TimeSource time = TimeSource::nominal;
 };
 
@@ -41,13 +41,25 @@ template <class V> class UltrasonicCodec {
   using decoder_type = UltrasonicDecoder;
 
   constexpr explicit UltrasonicCodec(const UltrasonicCodecConfig& c) : cfg_(c) {
-    if (!(c.T > 0 && c.T < 1e300)) { status_ = CodecStatus::bad_period; return; }
-    if (!(c.max_range_cm > 0 && c.max_range_cm < 1e300)) { status_ = CodecStatus::bad_max_range; return; }
-    if (is_q<V> && c.time != TimeSource::nominal) { status_ = CodecStatus::bad_time_source; return; }
+    if (!(c.T > 0 && c.T < 1e300)) {
+      status_ = CodecStatus::bad_period;
+      return;
+    }
+    if (!(c.max_range_cm > 0 && c.max_range_cm < 1e300)) {
+      status_ = CodecStatus::bad_max_range;
+      return;
+    }
+    if (is_q<V> && c.time != TimeSource::nominal) {
+      status_ = CodecStatus::bad_time_source;
+      return;
+    }
     bool sat = false;
     const Scale<V> range = input_scale<V>(c.max_range_cm);
     max_range_ = range.from_int(1, 1u, sat);
-    if (!range.ok() || sat) { status_ = CodecStatus::bad_range; return; }
+    if (!range.ok() || sat) {
+      status_ = CodecStatus::bad_range;
+      return;
+    }
     status_ = set_temperature(c.temperature_c);
   }
 
@@ -81,8 +93,14 @@ template <class V> class UltrasonicCodec {
       return s;
     }
     switch (cfg_.no_echo) {
-      case NoEcho::zero: s.value = V{}; s.kind = SampleKind::sample; break;
-      case NoEcho::max_range: s.value = max_range_; s.kind = SampleKind::sample; break;
+      case NoEcho::zero:
+        s.value = V{};
+        s.kind = SampleKind::sample;
+        break;
+      case NoEcho::max_range:
+        s.value = max_range_;
+        s.kind = SampleKind::sample;
+        break;
       case NoEcho::no_sample: s.kind = SampleKind::hold; break;
     }
     return s;

@@ -44,7 +44,7 @@ double run_steps(const Target& t, size_t steps, const std::string& input_class =
 
 struct CycleRow {
   Target target;
-  CycleStats stats;   // cycles per step, the timer's own overhead subtracted
+  CycleStats stats;      // cycles per step, the timer's own overhead subtracted
   double ratio_p50 = 0;  // p50 / BWF's p50 of the same policy
 };
 // Measures every target; `overhead` receives the timer's own p50 (subtracted from the rows).

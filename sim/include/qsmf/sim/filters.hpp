@@ -62,7 +62,7 @@ struct TuneInput {
   const std::vector<double>* u;
   double T;
   double F, alpha;
-  size_t eval_from;      // evaluation window start (sample index)
+  size_t eval_from;        // evaluation window start (sample index)
   uint32_t longest_burst;  // 95th percentile burst length of the noise (0: no impulsive noise)
 };
 

@@ -9,11 +9,10 @@
 // and quantized by the wire's output scale (hal::output_scale); the HIL output must equal it
 // sample for sample, and then every metric is equal too.
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <qsmf/hal/can_frame.hpp>
 #include <qsmf/hal/protocol.hpp>
+#include <string>
+#include <vector>
 
 #include "qsmf/sim/evaluate.hpp"
 #include "qsmf/sim/scenario.hpp"
@@ -33,8 +32,8 @@ std::vector<hal::CanFrame> sensor_frames(const Trace& tr, const WireSetup& w);
 
 // What came back (or what should come back, for the offline reference).
 struct WireRun {
-  std::vector<double> y, dy;     // per sample; NaN where no output arrived
-  std::vector<uint8_t> status;   // out_status bits per sample
+  std::vector<double> y, dy;    // per sample; NaN where no output arrived
+  std::vector<uint8_t> status;  // out_status bits per sample
   size_t expected = 0, received = 0, lost = 0, late = 0, rejected_frames = 0, bad = 0;
   std::vector<double> latency_us;  // output kernel time - input send time, per received output
   std::string node_stats;          // qsmf-node --stats
@@ -46,26 +45,26 @@ WireRun offline_wire(const ScenarioResult& r, const WireSetup& w);
 WireRun decode_outputs(const std::vector<hal::CanFrame>& out, const WireSetup& w, size_t expected);
 
 // Runs qsmf-node --replay on the frames; throws std::runtime_error with the node's message.
-WireRun run_replay(const std::string& node, const std::vector<hal::CanFrame>& frames, const WireSetup& w,
-                   double T, size_t expected, const std::string& work_dir);
+WireRun run_replay(const std::string& node, const std::vector<hal::CanFrame>& frames,
+                   const WireSetup& w, double T, size_t expected, const std::string& work_dir);
 
 struct LiveOptions {
-  std::string node;        // qsmf-node executable
-  std::string interface;   // e.g. vcan0
-  double speed = 1.0;      // 1 = the scenario's rate; 10 = ten times faster (the node uses
-                           // the nominal T, so the results do not change)
+  std::string node;          // qsmf-node executable
+  std::string interface;     // e.g. vcan0
+  double speed = 1.0;        // 1 = the scenario's rate; 10 = ten times faster (the node uses
+                             // the nominal T, so the results do not change)
   double late_factor = 1.0;  // an output later than late_factor * T (at the played rate) is late
   std::string work_dir;
   bool quiet = false;
 };
 // Starts qsmf-node on the interface, plays the frames, collects the outputs, stops the node.
-WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, double T, size_t expected,
-                 const LiveOptions& o);
+WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, double T,
+                 size_t expected, const LiveOptions& o);
 
 // The HIL row of the table: the scores of a wire run, and whether it equals the reference.
 struct HilComparison {
   Metrics offline, hil;
-  size_t mismatches = 0;   // samples whose value or derivative differs from the reference
+  size_t mismatches = 0;  // samples whose value or derivative differs from the reference
   size_t first_mismatch = 0;
 };
 HilComparison compare(const ScenarioResult& r, const WireRun& reference, const WireRun& got);

@@ -52,7 +52,8 @@ double roughness(const std::vector<double>& y, size_t from);
 double rmse(const std::vector<double>& a, const std::vector<double>& b, size_t from);
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b, size_t from);
 // Best delay (in samples, sub-sample refined) of y against x over k >= from, |lag| <= max_lag.
-double best_lag(const std::vector<double>& y, const std::vector<double>& x, size_t from, long max_lag);
+double best_lag(const std::vector<double>& y, const std::vector<double>& x, size_t from,
+                long max_lag);
 
 Metrics score(const std::vector<double>& y, const std::vector<double>& dy,
               const std::vector<double>& truth, const std::vector<double>& truth_d,

@@ -56,9 +56,9 @@ struct NoiseModel {
 
 // What a noise model did, for the report and for tests of density.
 struct NoiseCounts {
-  uint64_t impulses = 0;   // samples hit by impulse bursts
-  uint64_t bursts = 0;     // bursts started (impulse and dropout)
-  uint64_t dropped = 0;    // samples dropped out
+  uint64_t impulses = 0;  // samples hit by impulse bursts
+  uint64_t bursts = 0;    // bursts started (impulse and dropout)
+  uint64_t dropped = 0;   // samples dropped out
   uint64_t nans = 0;
   uint64_t clipped = 0;
 };

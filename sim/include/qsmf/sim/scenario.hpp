@@ -21,14 +21,14 @@ struct Scenario {
   std::string file;        // where it was read from
   std::string units = "";  // of the filter's input, for plots and tables
   double T = 0.001;
-  double duration = 0;     // 0: the signal's own duration
+  double duration = 0;  // 0: the signal's own duration
   uint64_t seed = 1;
   Signal signal;
   std::string signal_text;
   SensorKind sensor = SensorKind::none;
-  double range_max = 0;          // sensor maximum (dropout value=max, ultrasonic range)
-  double temperature_c = 20;     // ultrasonic: speed of sound c = 331.3 + 0.606 theta m/s
-  NoEcho no_echo = NoEcho::zero; // ultrasonic: what a missing echo reads as (paper 4.1)
+  double range_max = 0;           // sensor maximum (dropout value=max, ultrasonic range)
+  double temperature_c = 20;      // ultrasonic: speed of sound c = 331.3 + 0.606 theta m/s
+  NoEcho no_echo = NoEcho::zero;  // ultrasonic: what a missing echo reads as (paper 4.1)
   uint32_t counts_per_rev = 10000;
   EncoderOutput encoder_output = EncoderOutput::velocity;
   std::vector<NoiseModel> noise;        // on the physical quantity, before the sensor
@@ -37,13 +37,13 @@ struct Scenario {
   double F_fixed = 0;
   double F_margin = 10;
   double alpha = 4;
-  double settle = 0;       // s: metrics are computed from here on
-  double max_lag = 0.25;   // s: largest delay the lag search tries
-  double settle_band = 0.05;  // settling time band, fraction of the step
+  double settle = 0;                // s: metrics are computed from here on
+  double max_lag = 0.25;            // s: largest delay the lag search tries
+  double settle_band = 0.05;        // settling time band, fraction of the step
   double zoom_t0 = 0, zoom_t1 = 0;  // plot zoom window (0, 0: none)
 
-  double F() const;  // needs build() first when the rule is automatic
-  double F_auto = 0; // filled by build()
+  double F() const;   // needs build() first when the rule is automatic
+  double F_auto = 0;  // filled by build()
 };
 
 // Parses a scenario file. Throws std::runtime_error("<file>:<line>: <key>: <what>").

@@ -2,20 +2,19 @@
 // Sensor models: what the sensor sends (echo time, encoder count) and how the receiver decodes
 // it. Decoding goes through the HAL's own codecs (hal/include/qsmf/hal/*_codec.hpp), so the sim's
 // input is bit for bit what qsmf-node would filter after receiving the same frames.
+#include <cmath>
+#include <cstdint>
 #include <qsmf/hal/encoder_codec.hpp>
 #include <qsmf/hal/messages.hpp>
 #include <qsmf/hal/ultrasonic_codec.hpp>
-
-#include <cmath>
-#include <cstdint>
 
 namespace qsmf::sim {
 
 // Ultrasonic sensor side: distance (cm) -> round-trip echo time in whole microseconds.
 struct UltrasonicModel {
   static constexpr uint32_t no_echo_us = hal::no_echo;
-  double temperature_c;  // speed of sound c = 331.3 + 0.606 theta m/s
-  double range_max_cm;   // echoes from farther than this do not come back within the period
+  double temperature_c;    // speed of sound c = 331.3 + 0.606 theta m/s
+  double range_max_cm;     // echoes from farther than this do not come back within the period
   bool no_echo_reads_max;  // the paper's two configurations: no echo reads 0 cm or the maximum
   double T;
 

@@ -18,14 +18,14 @@ enum class SegKind { set, hold, ramp, minjerk, sine, chirp };
 
 struct Segment {
   SegKind kind;
-  double to = 0;      // set/ramp/minjerk: target level
-  double amp = 0;     // sine/chirp
-  double f0 = 0;      // sine: frequency; chirp: start frequency (Hz)
-  double f1 = 0;      // chirp: end frequency
-  double phase = 0;   // sine: radians
+  double to = 0;     // set/ramp/minjerk: target level
+  double amp = 0;    // sine/chirp
+  double f0 = 0;     // sine: frequency; chirp: start frequency (Hz)
+  double f1 = 0;     // chirp: end frequency
+  double phase = 0;  // sine: radians
   double duration = 0;
-  double t0 = 0;      // filled by Signal: start time
-  double start = 0;   // filled by Signal: level at the start
+  double t0 = 0;     // filled by Signal: start time
+  double start = 0;  // filled by Signal: level at the start
 };
 
 struct Sample3 {

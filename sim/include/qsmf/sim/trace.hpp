@@ -12,15 +12,15 @@ enum class RawKind : uint8_t { none, ultrasonic_echo_us, encoder_count };
 
 struct Trace {
   double T = 0;
-  std::vector<double> t;        // sample times, s
-  std::vector<double> u;        // filter input (may hold NaN: a sample the filter must refuse)
-  std::vector<double> truth;    // empty when unknown (a user CSV without a truth column)
-  std::vector<double> truth_d;  // d truth / dt; empty when unknown
-  std::vector<double> truth_dd; // d^2 truth / dt^2 (for the F rule); empty when unknown
+  std::vector<double> t;         // sample times, s
+  std::vector<double> u;         // filter input (may hold NaN: a sample the filter must refuse)
+  std::vector<double> truth;     // empty when unknown (a user CSV without a truth column)
+  std::vector<double> truth_d;   // d truth / dt; empty when unknown
+  std::vector<double> truth_dd;  // d^2 truth / dt^2 (for the F rule); empty when unknown
   RawKind raw_kind = RawKind::none;
-  std::vector<uint32_t> raw;    // echo time in us (0xFFFF = no echo) or encoder count (wraps)
-  size_t raw_lead = 0;          // frames in raw before the one of sample 0 (1 for the encoder
-                                // in velocity mode: its first frame only primes the difference)
+  std::vector<uint32_t> raw;  // echo time in us (0xFFFF = no echo) or encoder count (wraps)
+  size_t raw_lead = 0;        // frames in raw before the one of sample 0 (1 for the encoder
+                              // in velocity mode: its first frame only primes the difference)
   size_t size() const { return u.size(); }
   bool has_truth() const { return truth.size() == u.size() && !u.empty(); }
   bool has_truth_d() const { return truth_d.size() == u.size() && !u.empty(); }

@@ -53,22 +53,22 @@ struct Options {
 };
 
 struct Counters {
-  uint64_t rx_frames = 0;        // data frames handed up
-  uint64_t rx_error_frames = 0;  // error frames handed up
+  uint64_t rx_frames = 0;                        // data frames handed up
+  uint64_t rx_error_frames = 0;                  // error frames handed up
   uint64_t error_class[error_class_count] = {};  // per CAN_ERR_* class bit
-  uint64_t rx_overflow = 0;      // frames the kernel dropped for this socket (SO_RXQ_OVFL)
-  uint64_t rx_bad_size = 0;      // reads of neither CAN_MTU nor CANFD_MTU bytes, or bad length
-  uint64_t rx_own = 0;           // frames on our own output identifiers, dropped
-  uint64_t tx_frames = 0;        // frames written in full
-  uint64_t tx_retries = 0;       // ENOBUFS/EAGAIN retries
+  uint64_t rx_overflow = 0;        // frames the kernel dropped for this socket (SO_RXQ_OVFL)
+  uint64_t rx_bad_size = 0;        // reads of neither CAN_MTU nor CANFD_MTU bytes, or bad length
+  uint64_t rx_own = 0;             // frames on our own output identifiers, dropped
+  uint64_t tx_frames = 0;          // frames written in full
+  uint64_t tx_retries = 0;         // ENOBUFS/EAGAIN retries
   uint64_t tx_dropped_nobufs = 0;  // dropped after the bounded retries
   uint64_t tx_dropped_down = 0;    // dropped: link down (ENETDOWN)
   uint64_t tx_dropped_nodev = 0;   // dropped: interface gone (no socket)
   uint64_t tx_dropped_other = 0;   // dropped: short write or another error
-  uint64_t link_down = 0;        // times the link was seen going down
-  uint64_t link_up = 0;          // times it was seen coming back
-  uint64_t gone = 0;             // times the interface disappeared (ENODEV)
-  uint64_t reopened = 0;         // times a new socket was bound after that
+  uint64_t link_down = 0;          // times the link was seen going down
+  uint64_t link_up = 0;            // times it was seen coming back
+  uint64_t gone = 0;               // times the interface disappeared (ENODEV)
+  uint64_t reopened = 0;           // times a new socket was bound after that
   uint64_t tx_dropped() const {
     return tx_dropped_nobufs + tx_dropped_down + tx_dropped_nodev + tx_dropped_other;
   }
@@ -103,7 +103,10 @@ class Bus {
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
 
-  void set_event_sink(EventSink sink, void* ctx) { sink_ = sink; sink_ctx_ = ctx; }
+  void set_event_sink(EventSink sink, void* ctx) {
+    sink_ = sink;
+    sink_ctx_ = ctx;
+  }
 
   // Waits up to timeout_ms (< 0: forever) for the next frame.
   Wait receive(Received& out, int timeout_ms);
@@ -127,8 +130,8 @@ class Bus {
   bool open_socket(std::string* error);  // creates, configures, binds fd_
   void close_socket();
   void set_state(LinkState s, int err);
-  void poll_link();                      // while down: IFF_UP? while gone: back?
-  bool link_is_up() const;               // SIOCGIFFLAGS has IFF_UP
+  void poll_link();         // while down: IFF_UP? while gone: back?
+  bool link_is_up() const;  // SIOCGIFFLAGS has IFF_UP
   bool is_own_output(const hal::CanFrame& f) const;
   void fail(const char* what, int err);
 
