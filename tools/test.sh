@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Builds and runs every qsmf test:
+#   0. format: every C/C++ file as clang-format-14 makes it (tools/check-format.sh);
 #   1. ci:    GCC 12, warnings as errors, the whole ctest suite: unit and golden tests, the vcan tests
 #             (inside user-mode Linux where the kernel has no CAN), the Cortex-M firmware under qemu,
 #             callgrind budgets;
@@ -18,6 +19,8 @@ stage() {
   cmake --build --preset "$preset" -j "$jobs"
   ctest --preset "$preset" -j "$jobs" "$@"
 }
+echo "== format"
+bash tools/check-format.sh
 stage ci
 stage asan
 stage clang -LE 'vcan|qemu'
