@@ -1,5 +1,5 @@
-# hal: CAN frame type, sensor codecs and the wire protocol (freestanding), and hal/linux, the
-# SocketCAN backend (host only).
+# hal: CAN frame type, sensor codecs and the wire protocol (freestanding); hal/host, the hosted
+# candump log library, and hal/linux, the SocketCAN backend (host only).
 
 # qsmf::hal: header-only and freestanding like the core (only <stdint.h>/<stddef.h>; no
 # libstdc++ header, no heap, no exceptions). tests/hal/freestanding proves it header by header.
@@ -12,10 +12,6 @@ target_link_libraries(qsmf_hal INTERFACE qsmf::core)
 target_compile_features(qsmf_hal INTERFACE cxx_std_20)
 
 if(QSMF_HOST)
-  # qsmf::hal_host: the candump log reader/writer (hosted C++).
-  add_library(qsmf_hal_host STATIC src/candump_log.cpp)
-  add_library(qsmf::hal_host ALIAS qsmf_hal_host)
-  target_link_libraries(qsmf_hal_host PUBLIC qsmf::hal PRIVATE qsmf::warnings)
-
-  add_subdirectory(linux)
+  add_subdirectory(host)   # qsmf::hal_host: candump logs (hosted C++)
+  add_subdirectory(linux)  # qsmf::hal_linux: the SocketCAN backend
 endif()

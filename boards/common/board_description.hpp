@@ -1,10 +1,10 @@
 #pragma once
 // BoardDescription: what firmware needs to know about a board, as constants (clocks, memories,
-// FPU). Each board directory defines `qsmf_board::this_board` in its board.hpp; the startup code
+// FPU). Each board directory defines `qsmf::board::this_board` in its board.hpp; the startup code
 // checks it against the linker script's memory regions, so the two cannot drift apart silently.
 #include <stdint.h>
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 struct Memory {
   uint32_t origin;
@@ -28,4 +28,4 @@ constexpr uint32_t twice_instructions_per_tick(const BoardDescription& b) {
   return uint32_t(2000000000u / b.systick_hz);
 }
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

@@ -5,13 +5,13 @@
 #include "can_frames.hpp"
 #include "qsmf/hal/channel.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 template <class V> using EncoderChannel = qsmf::hal::Channel<qsmf::hal::EncoderCodec<V>>;
 template <class V> using UltrasonicChannel = qsmf::hal::Channel<qsmf::hal::UltrasonicCodec<V>>;
 
 template <class V> constexpr typename EncoderChannel<V>::Config encoder_config() {
-  namespace cf = qsmf_can_frames;
+  namespace cf = qsmf::board::can_frames;
   typename EncoderChannel<V>::Config c;
   c.decoder.id = qsmf::hal::FrameId{cf::encoder_id, false};
   c.codec.counts_per_rev = cf::encoder_cpr;
@@ -22,7 +22,7 @@ template <class V> constexpr typename EncoderChannel<V>::Config encoder_config()
 }
 
 template <class V> constexpr typename UltrasonicChannel<V>::Config ultrasonic_config() {
-  namespace cf = qsmf_can_frames;
+  namespace cf = qsmf::board::can_frames;
   typename UltrasonicChannel<V>::Config c;
   c.decoder.id = qsmf::hal::FrameId{cf::ultrasonic_id, false};
   c.decoder.max_echo_us = uint16_t(cf::ultrasonic_max_echo_us);
@@ -34,4 +34,4 @@ template <class V> constexpr typename UltrasonicChannel<V>::Config ultrasonic_co
   return c;
 }
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

@@ -27,12 +27,12 @@
 namespace {
 
 namespace qh = qsmf::hal;
-namespace cf = qsmf_can_frames;
-namespace sh = qsmf_board::semihosting;
-namespace st = qsmf_board::systick;
-using qsmf_board::Fnv;
-using qsmf_board::Line;
-constexpr auto& board = qsmf_board::this_board;
+namespace cf = qsmf::board::can_frames;
+namespace sh = qsmf::board::semihosting;
+namespace st = qsmf::board::systick;
+using qsmf::board::Fnv;
+using qsmf::board::Line;
+constexpr auto& board = qsmf::board::this_board;
 
 #if QSMF_FW_FIXED
 using V = qsmf::q16_16;
@@ -41,10 +41,10 @@ constexpr const char* policy_name = "q16_16";
 using V = float;
 constexpr const char* policy_name = "float";
 #endif
-using EncoderChannel = qsmf_board::EncoderChannel<V>;
-using UltrasonicChannel = qsmf_board::UltrasonicChannel<V>;
-using qsmf_board::encoder_config;
-using qsmf_board::ultrasonic_config;
+using EncoderChannel = qsmf::board::EncoderChannel<V>;
+using UltrasonicChannel = qsmf::board::UltrasonicChannel<V>;
+using qsmf::board::encoder_config;
+using qsmf::board::ultrasonic_config;
 
 static_assert(EncoderChannel{encoder_config<V>()}.ok(), "the encoder channel's setup fails");
 static_assert(UltrasonicChannel{ultrasonic_config<V>()}.ok(),
@@ -161,7 +161,7 @@ __attribute__((noinline)) uint32_t run_empty_loop(const Router& router,
 
 // Instructions per frame, in hundredths, from the two loops' ticks.
 uint64_t centi_per_frame(uint32_t t_loop, uint32_t t_empty, uint32_t frames) {
-  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
+  const uint64_t ipt2 = qsmf::board::twice_instructions_per_tick(board);
   const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
   return frames == 0 ? 0 : (net * ipt2 * 50u + frames / 2) / frames;
 }
@@ -263,8 +263,8 @@ int main() {
   }
   Line{}
       .str("QSMF-STACK")
-      .kv("used", qsmf_board::stack_used())
-      .kv("size", qsmf_board::stack_size())
+      .kv("used", qsmf::board::stack_used())
+      .kv("size", qsmf::board::stack_size())
       .emit();
   Line{}.str("QSMF-CAN-DONE").emit();
   return 0;

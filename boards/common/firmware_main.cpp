@@ -24,11 +24,11 @@
 
 namespace {
 
-using qsmf_board::Fnv;
-using qsmf_board::Line;
-namespace sh = qsmf_board::semihosting;
-namespace st = qsmf_board::systick;
-constexpr auto& board = qsmf_board::this_board;
+using qsmf::board::Fnv;
+using qsmf::board::Line;
+namespace sh = qsmf::board::semihosting;
+namespace st = qsmf::board::systick;
+constexpr auto& board = qsmf::board::this_board;
 
 #if QSMF_FW_FIXED
 struct Policy {
@@ -180,7 +180,7 @@ uint32_t run_loop(size_t i, int out_handle) {
   const uint32_t t_empty = st::elapsed(t1, st::now());
   if (!out.ok) fail("semihosting write to qsmf-out.bin failed");
 
-  const uint64_t ipt2 = qsmf_board::twice_instructions_per_tick(board);
+  const uint64_t ipt2 = qsmf::board::twice_instructions_per_tick(board);
   const uint64_t net = t_loop > t_empty ? uint64_t(t_loop - t_empty) : 0;
   Line{}
       .str("QSMF-SCENARIO")
@@ -206,7 +206,7 @@ uint32_t run_loop(size_t i, int out_handle) {
 // Exact per-step counts (step_counter.hpp); also re-derives the outputs and checks that they are
 // the ones the real loop produced.
 void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
-                qsmf_board::StepCounter<Filter, Sample>& counter, Totals& all) {
+                qsmf::board::StepCounter<Filter, Sample>& counter, Totals& all) {
   const auto& sc = Policy::scenarios[i];
   Filter work = make_filter(i);
   Filter saved = work;
@@ -259,7 +259,7 @@ int main() {
   const int counts = sh::open_write("qsmf-counts.bin");
   if (out < 0 || counts < 0) fail("cannot open the output files over semihosting");
 
-  qsmf_board::StepCounter<Filter, Sample> counter{board};
+  qsmf::board::StepCounter<Filter, Sample> counter{board};
   {
     Filter work = make_filter(0);
     const Filter saved = work;
@@ -287,8 +287,8 @@ int main() {
       .emit();
   Line{}
       .str("QSMF-STACK")
-      .kv("used", qsmf_board::stack_used())
-      .kv("size", qsmf_board::stack_size())
+      .kv("used", qsmf::board::stack_used())
+      .kv("size", qsmf::board::stack_size())
       .emit();
   Line{}.str("QSMF-FW-DONE").emit();
   return 0;

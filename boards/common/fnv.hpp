@@ -3,7 +3,7 @@
 // outputs, and the host test recomputes over the records it read back.
 #include <stdint.h>
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 struct Fnv {
   uint32_t h = 0x811C9DC5u;
@@ -12,4 +12,4 @@ struct Fnv {
   }
 };
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

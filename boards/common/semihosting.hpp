@@ -4,7 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-namespace qsmf_board::semihosting {
+namespace qsmf::board::semihosting {
 
 inline uint32_t call(uint32_t op, const void* arg) {
   register uint32_t r0 asm("r0") = op;
@@ -41,4 +41,4 @@ inline bool close(int handle) {
   for (;;) {}
 }
 
-}  // namespace qsmf_board::semihosting
+}  // namespace qsmf::board::semihosting

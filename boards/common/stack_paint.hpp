@@ -6,7 +6,7 @@
 extern "C" uint32_t __stack_limit[];  // lowest address of the stack (linker script)
 extern "C" uint32_t __stack_top[];    // initial SP
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 constexpr uint32_t stack_paint = 0xA5C3A5C3u;
 
@@ -18,4 +18,4 @@ inline uint32_t stack_used() {
 
 inline uint32_t stack_size() { return uint32_t(uintptr_t(__stack_top) - uintptr_t(__stack_limit)); }
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

@@ -35,8 +35,8 @@ uintptr_t address(const void* p) {
 }
 
 [[noreturn]] void fail(const char* what) {
-  qsmf_board::Line{}.str("QSMF-FW-FAULT ").str(what).emit();
-  qsmf_board::semihosting::exit(3);
+  qsmf::board::Line{}.str("QSMF-FW-FAULT ").str(what).emit();
+  qsmf::board::semihosting::exit(3);
 }
 
 }  // namespace
@@ -72,16 +72,16 @@ extern "C" void qsmf_reset_handler() {
   // Paint the stack below this frame (the reset handler's own few words stay unpainted).
   uint32_t* sp;
   asm volatile("mov %0, sp" : "=r"(sp));
-  for (uint32_t* p = __stack_limit; p < sp - 8;) *p++ = qsmf_board::stack_paint;
+  for (uint32_t* p = __stack_limit; p < sp - 8;) *p++ = qsmf::board::stack_paint;
   for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();
 
-  constexpr auto& b = qsmf_board::this_board;
+  constexpr auto& b = qsmf::board::this_board;
   if (address(__flash_origin) != b.flash.origin || address(__flash_length) != b.flash.size ||
       address(__ram_origin) != b.ram.origin || address(__ram_length) != b.ram.size ||
-      qsmf_board::stack_size() != b.stack_bytes)
+      qsmf::board::stack_size() != b.stack_bytes)
     fail("linker script memory does not match the board description");
   const int rc = qsmf_application_main();
-  qsmf_board::semihosting::exit(uint32_t(rc));
+  qsmf::board::semihosting::exit(uint32_t(rc));
 }
 
 // Naked: at entry MSP points at the exception frame (r0 r1 r2 r3 r12 lr pc xpsr); hand it on.
@@ -90,7 +90,7 @@ extern "C" __attribute__((naked)) void qsmf_fault_handler() {
 }
 
 extern "C" __attribute__((used)) void qsmf_fault_report(const uint32_t* frame) {
-  qsmf_board::Line l;
+  qsmf::board::Line l;
   l.str("QSMF-FW-FAULT HardFault").kx("pc", frame[6]).kx("lr", frame[5]);
 #if !defined(__ARM_ARCH_6M__)
   // Configurable Fault Status and HardFault Status (ARMv7-M only; ARMv6-M has neither).
@@ -98,7 +98,7 @@ extern "C" __attribute__((used)) void qsmf_fault_report(const uint32_t* frame) {
       .kx("HFSR", *reinterpret_cast<volatile uint32_t*>(0xE000ED2Cu));
 #endif
   l.emit();
-  qsmf_board::semihosting::exit(3);
+  qsmf::board::semihosting::exit(3);
 }
 
 extern "C" void qsmf_unexpected_handler() { fail("unexpected exception"); }

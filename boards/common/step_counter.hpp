@@ -17,7 +17,7 @@
 #include "board_description.hpp"
 #include "systick.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 template <class Filter, class Sample> struct StepCounter {
   using Fn = Sample (*)(Filter&, Sample);
@@ -84,4 +84,4 @@ template <class Filter, class Sample> struct StepCounter {
   }
 };
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

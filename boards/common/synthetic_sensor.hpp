@@ -6,7 +6,7 @@
 // a helper for it that the filter does not need).
 #include <stdint.h>
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 class SyntheticSensor {
  public:
@@ -28,4 +28,4 @@ class SyntheticSensor {
   uint32_t x_ = 2463534242u;
 };
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

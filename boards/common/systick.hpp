@@ -4,7 +4,7 @@
 // counts divided by (1e9 / systick_hz): deterministic, unlike wall time.
 #include <stdint.h>
 
-namespace qsmf_board::systick {
+namespace qsmf::board::systick {
 
 struct Regs {
   volatile uint32_t csr, rvr, cvr, calib;
@@ -24,4 +24,4 @@ inline uint32_t now() { return regs().cvr; }
 // Ticks from `earlier` to `later` readings (the counter counts down; one wrap at most).
 inline uint32_t elapsed(uint32_t earlier, uint32_t later) { return (earlier - later) & mask; }
 
-}  // namespace qsmf_board::systick
+}  // namespace qsmf::board::systick

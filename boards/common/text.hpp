@@ -5,7 +5,7 @@
 
 #include "semihosting.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 class Line {
  public:
@@ -69,4 +69,4 @@ class Line {
   unsigned n_ = 0;
 };
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

@@ -3,7 +3,7 @@
 // the core and SysTick at 16 MHz, so one tick is 62.5 instructions under -icount shift=0.
 #include "board_description.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 inline constexpr BoardDescription this_board{
     .name = "microbit",
@@ -20,4 +20,4 @@ inline constexpr BoardDescription this_board{
 #error "microbit firmware must be built for the Cortex-M0 (QSMF_MCU=cortex-m0)"
 #endif
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

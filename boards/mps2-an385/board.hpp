@@ -2,7 +2,7 @@
 // Arm MPS2 with the AN385 FPGA image: Cortex-M3, no FPU (qemu-system-arm -M mps2-an385).
 #include "board_description.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 inline constexpr BoardDescription this_board{
     .name = "mps2-an385",
@@ -19,4 +19,4 @@ inline constexpr BoardDescription this_board{
 #error "mps2-an385 is a Cortex-M3 without FPU (QSMF_MCU=cortex-m3)"
 #endif
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

@@ -2,7 +2,7 @@
 // Arm MPS2 with the AN386 FPGA image: Cortex-M4 with FPv4-SP (qemu-system-arm -M mps2-an386).
 #include "board_description.hpp"
 
-namespace qsmf_board {
+namespace qsmf::board {
 
 inline constexpr BoardDescription this_board{
     .name = "mps2-an386",
@@ -19,4 +19,4 @@ inline constexpr BoardDescription this_board{
 #error "mps2-an386 firmware must be built for the FPU (QSMF_MCU=cortex-m4f)"
 #endif
 
-}  // namespace qsmf_board
+}  // namespace qsmf::board

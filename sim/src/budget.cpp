@@ -5,14 +5,14 @@
 #include <ctime>
 #include <fstream>
 #include <limits>
-#include <qsmf/butterworth.hpp>
-#include <qsmf/butterworth_fixed.hpp>
-#include <qsmf/esds_euler.hpp>
-#include <qsmf/median.hpp>
-#include <qsmf/one_euro.hpp>
-#include <qsmf/qsmf.hpp>
 #include <stdexcept>
 
+#include "qsmf/comparators/butterworth.hpp"
+#include "qsmf/comparators/butterworth_fixed.hpp"
+#include "qsmf/comparators/esds_euler.hpp"
+#include "qsmf/comparators/median.hpp"
+#include "qsmf/comparators/one_euro.hpp"
+#include "qsmf/qsmf.hpp"
 #include "qsmf/sim/noise.hpp"
 #include "qsmf/sim/rng.hpp"
 #include "qsmf/sim/text.hpp"

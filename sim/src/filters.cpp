@@ -1,13 +1,10 @@
 #include "qsmf/sim/filters.hpp"
 
 #include <cmath>
-#include <qsmf/butterworth.hpp>
-#include <qsmf/esds_euler.hpp>
-#include <qsmf/median.hpp>
-#include <qsmf/one_euro.hpp>
-#include <qsmf/qsmf.hpp>
 #include <stdexcept>
 
+#include "qsmf/comparators.hpp"
+#include "qsmf/qsmf.hpp"
 #include "qsmf/sim/metrics.hpp"
 #include "qsmf/sim/text.hpp"
 

@@ -14,9 +14,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <qsmf/hal/candump_log.hpp>
 #include <qsmf/hal/decode.hpp>
 #include <qsmf/hal/encode.hpp>
+#include <qsmf/hal/host/candump_log.hpp>
 #include <qsmf/hal/linux/socketcan.hpp>
 #include <qsmf/hal/messages.hpp>
 #include <qsmf/hal/protocol.hpp>
@@ -245,17 +245,17 @@ WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, d
 
   // The listener first, so no output can be missed.
   std::string err;
-  socketcan::Options rxo;
+  hal::socketcan::Options rxo;
   rxo.interface = opt.interface;
   rxo.consume = {w.output_id};
   rxo.error_frames = false;
   rxo.rcvbuf_bytes = 4 << 20;
-  auto rx = socketcan::Bus::open(rxo, err);
+  auto rx = hal::socketcan::Bus::open(rxo, err);
   if (!rx) throw std::runtime_error(err);
-  socketcan::Options txo;
+  hal::socketcan::Options txo;
   txo.interface = opt.interface;
   txo.error_frames = false;
-  auto tx = socketcan::Bus::open(txo, err);
+  auto tx = hal::socketcan::Bus::open(txo, err);
   if (!tx) throw std::runtime_error(err);
 
   const pid_t node = spawn({opt.node, "--config", cfg, "--interface", opt.interface, "--no-status",
@@ -284,13 +284,13 @@ WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, d
   std::atomic<bool> stop{false};
   std::atomic<size_t> n_got{0};
   std::thread listener([&] {
-    socketcan::Received r;
+    hal::socketcan::Received r;
     while (!stop.load()) {
       const auto wres = rx->receive(r, 20);
-      if (wres == socketcan::Wait::frame) {
+      if (wres == hal::socketcan::Wait::frame) {
         got.push_back({r.frame, r.kernel_ns});
         n_got.store(got.size());
-      } else if (wres == socketcan::Wait::failed || wres == socketcan::Wait::shutdown) {
+      } else if (wres == hal::socketcan::Wait::failed || wres == hal::socketcan::Wait::shutdown) {
         break;
       }
     }

@@ -15,6 +15,8 @@ add_test(NAME boards.toolchain
     "-DTOOLS=arm-none-eabi-gcc=${QSMF_ARM_GCC};arm-none-eabi-nm=${QSMF_ARM_NM};arm-none-eabi-objdump=${QSMF_ARM_OBJDUMP};arm-none-eabi-size=${QSMF_ARM_SIZE};qemu-system-arm=${QSMF_QEMU_ARM}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/require_tools.cmake)
 set_tests_properties(boards.toolchain PROPERTIES LABELS qemu)
+add_subdirectory(linux)  # qsmf-node's logic (host)
+
 if(NOT QSMF_FIRMWARE_AVAILABLE)
   return()
 endif()

@@ -13,7 +13,7 @@
 
 #include "fnv.hpp"
 
-namespace qsmf_test {
+namespace qsmf::test {
 
 using Fields = std::map<std::string, std::string>;
 
@@ -108,6 +108,6 @@ inline Sizes image_sizes(const std::string& size_tool, const std::string& elf) {
   return s;
 }
 
-using Fnv = qsmf_board::Fnv;  // the firmware's checksum (boards/common/fnv.hpp), recomputed here
+using Fnv = qsmf::board::Fnv;  // the firmware's checksum (boards/common/fnv.hpp), recomputed here
 
-}  // namespace qsmf_test
+}  // namespace qsmf::test

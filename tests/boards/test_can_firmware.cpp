@@ -22,9 +22,9 @@
 namespace {
 
 namespace qh = qsmf::hal;
-namespace cf = qsmf_can_frames;
-using qsmf_test::Fnv;
-using qsmf_test::Report;
+namespace cf = qsmf::board::can_frames;
+using qsmf::test::Fnv;
+using qsmf::test::Report;
 
 constexpr const char* mcus[] = {"cortex-m4f", "cortex-m3", "cortex-m0"};
 constexpr const char* channel_names[] = {"encoder", "ultrasonic"};
@@ -41,8 +41,8 @@ std::string hex(uint32_t v) {
   return b;
 }
 
-using qsmf_board::encoder_config;  // the firmware's own configuration (can_channels.hpp)
-using qsmf_board::ultrasonic_config;
+using qsmf::board::encoder_config;  // the firmware's own configuration (can_channels.hpp)
+using qsmf::board::ultrasonic_config;
 
 // One transmitted frame as the firmware writes it: id, dlc, data bytes 0..3, 4..7 (LE words).
 using Record = std::array<uint32_t, 4>;
@@ -109,7 +109,7 @@ std::string describe(const Record& r) {
 // (a) The firmware transmitted exactly the host's frames, in the same order, byte for byte.
 void expect_frames_equal_host(const std::string& mcu) {
   const HostRun& host = host_for(mcu);
-  const auto words = qsmf_test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-can-out.bin");
+  const auto words = qsmf::test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-can-out.bin");
   ASSERT_EQ(words.size() % 4, 0u) << "qsmf-can-out.bin is not whole 16-byte records";
   const size_t n = words.size() / 4;
   EXPECT_EQ(n, host.records.size()) << mcu << ": transmitted frames, firmware vs host";
@@ -121,7 +121,7 @@ void expect_frames_equal_host(const std::string& mcu) {
                     << "): firmware " << describe(fw) << ", host " << describe(host.records[k]);
   }
   EXPECT_EQ(mismatches, 0u) << mcu << ": output frames that differ from the host's";
-  const Report rep = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+  const Report rep = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
   for (uint32_t i = 0; i < 2; ++i)
     EXPECT_EQ(rep.get(std::string("QSMF-CAN-OUT ") + channel_names[i], "output_fnv"),
               hex(host.fnv[i].h))
@@ -165,7 +165,7 @@ TEST(CanFirmware, CountersEqualPlantedFaultsAndEveryFrameIsAccountedForOnce) {
     }
   }
   for (const char* mcu : mcus) {
-    const Report rep = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const Report rep = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
     const HostRun& host = host_for(mcu);
     uint64_t routed = 0;
     for (uint32_t i = 0; i < 2; ++i) {
@@ -203,7 +203,7 @@ TEST(CanFirmware, CountersEqualPlantedFaultsAndEveryFrameIsAccountedForOnce) {
 // sees valid CRCs and an unbroken 4-bit alive sequence per output identifier.
 TEST(CanFirmware, OutputFramesDecodeForAConsumerWithTheFaultsFlagged) {
   for (const char* mcu : mcus) {
-    const auto words = qsmf_test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-can-out.bin");
+    const auto words = qsmf::test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-can-out.bin");
     qh::OutputDecoder dec[2] = {qh::OutputDecoder{qh::default_encoder_velocity_out_id},
                                 qh::OutputDecoder{qh::default_ultrasonic_out_id}};
     uint32_t rejected_bits[2] = {}, lost_bits[2] = {};
@@ -246,7 +246,7 @@ constexpr CanBudget can_budgets[] = {
 // Bytes of the image's qsmf functions and objects (nm -S; the HAL and the core: decoders,
 // codecs, filters, encoders, CRC table), apart from the harness (report, semihosting, table).
 uint64_t qsmf_bytes(const std::string& elf) {
-  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_NM) + " -C -S " + elf));
+  std::istringstream in(qsmf::test::capture(std::string(QSMF_ARM_NM) + " -C -S " + elf));
   uint64_t sum = 0;
   std::string line;
   while (std::getline(in, line)) {
@@ -262,9 +262,9 @@ uint64_t qsmf_bytes(const std::string& elf) {
 
 TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
   for (const CanBudget& b : can_budgets) {
-    const Report rep = qsmf_test::read_report(run_dir(b.mcu) + "/report.txt");
+    const Report rep = qsmf::test::read_report(run_dir(b.mcu) + "/report.txt");
     const double ipf = std::stod(rep.get("QSMF-CAN-LOOP", "instructions_per_frame"));
-    const qsmf_test::Sizes s = qsmf_test::image_sizes(QSMF_ARM_SIZE, image(b.mcu));
+    const qsmf::test::Sizes s = qsmf::test::image_sizes(QSMF_ARM_SIZE, image(b.mcu));
     const uint64_t table = rep.num("QSMF-CAN", "table_bytes");
     EXPECT_GT(ipf, 50.0) << b.mcu << ": the channels cannot cost almost nothing";
     EXPECT_LE(ipf, b.instructions_per_frame) << b.mcu << " (" << rep.get("QSMF-CAN", "policy")
@@ -294,7 +294,7 @@ TEST(CanFirmware, InstructionsPerFrameAndImageSizes) {
 
 TEST(CanFirmware, StackStaysWithinItsReservation) {
   for (const char* mcu : mcus) {
-    const Report rep = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const Report rep = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
     const uint64_t used = rep.num("QSMF-STACK", "used"), size = rep.num("QSMF-STACK", "size");
     EXPECT_LT(used + 512, size) << mcu << ": stack high-water mark " << used << " of " << size;
     std::cout << mcu << " CAN node stack high-water mark: " << used << " of " << size << " bytes\n";

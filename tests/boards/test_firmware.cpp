@@ -19,8 +19,8 @@
 
 namespace {
 
-using qsmf_test::Fnv;
-using qsmf_test::Report;
+using qsmf::test::Fnv;
+using qsmf::test::Report;
 
 // The budgets of the boards issue, on the exact per-step counts (max over every step).
 constexpr uint32_t float_step_budget_m4f = 60;
@@ -52,8 +52,8 @@ static_assert(sizeof(qsmf::FixedState) <= 16, "q16_16 state per channel must fit
 template <class Scen, class MakeFilter, class ToSample>
 void expect_outputs_match(const std::string& mcu, const Scen& scenarios, MakeFilter make,
                           ToSample to_sample) {
-  const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
-  const auto out = qsmf_test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-out.bin");
+  const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
+  const auto out = qsmf::test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-out.bin");
   size_t at = 0;
   for (const auto& sc : scenarios) {
     SCOPED_TRACE(mcu + " scenario " + sc.name);
@@ -113,10 +113,10 @@ TEST(Firmware, M0FixedOutputsEqualHostFixedFilterBitForBit) {
 // The saturating scenario must really saturate, and the float one really refuse samples: else
 // the extreme paths were not exercised on the target.
 TEST(Firmware, ExtremeScenariosExerciseSaturationAndRejection) {
-  EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m3") + "/report.txt")
+  EXPECT_GT(qsmf::test::read_report(run_dir("cortex-m3") + "/report.txt")
                 .num("QSMF-SCENARIO extreme_fixed", "count"),
             0u);
-  EXPECT_GT(qsmf_test::read_report(run_dir("cortex-m4f") + "/report.txt")
+  EXPECT_GT(qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt")
                 .num("QSMF-SCENARIO extreme_float", "count"),
             0u);
 }
@@ -129,8 +129,8 @@ struct StepFigures {
 // Per-step counts from qsmf-counts.bin, cross-checked against the report; the counting must
 // have come out integral (exact=1) and the replayed outputs equal the real loop's.
 StepFigures check_counts(const std::string& mcu, uint32_t budget) {
-  const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
-  const auto counts = qsmf_test::read_words<uint16_t>(run_dir(mcu) + "/qsmf-counts.bin");
+  const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
+  const auto counts = qsmf::test::read_words<uint16_t>(run_dir(mcu) + "/qsmf-counts.bin");
   EXPECT_EQ(r.num("QSMF-STEPS-ALL", "exact"), 1u)
       << "step counts were not integral: is qemu running with -icount shift=0?";
   StepFigures s;
@@ -166,14 +166,14 @@ TEST(Firmware, M0FixedStepCountsAreExact) { check_counts("cortex-m0", 0); }
 
 TEST(Firmware, StatePerChannelAtMost16Bytes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
     EXPECT_LE(r.num("QSMF-FW", "sizeof_state"), 16u) << mcu;
   }
 }
 
 TEST(Firmware, StackStaysWithinItsReservation) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    const Report r = qsmf_test::read_report(run_dir(mcu) + "/report.txt");
+    const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
     const uint64_t used = r.num("QSMF-STACK", "used"), size = r.num("QSMF-STACK", "size");
     EXPECT_LT(used + 512, size) << mcu << ": stack high-water mark " << used << " of " << size;
     std::cout << mcu << " stack high-water mark: " << used << " of " << size << " bytes\n";
@@ -182,7 +182,7 @@ TEST(Firmware, StackStaysWithinItsReservation) {
 
 // The symbol names nm lists (the last field of each line).
 std::vector<std::string> symbols(const std::string& elf) {
-  std::istringstream in(qsmf_test::capture(std::string(QSMF_ARM_NM) + " " + elf));
+  std::istringstream in(qsmf::test::capture(std::string(QSMF_ARM_NM) + " " + elf));
   std::vector<std::string> names;
   std::string line;
   while (std::getline(in, line)) {
@@ -238,7 +238,7 @@ TEST(Firmware, NoHeapNoExceptionsNoSoftDouble) {
 // -ffp-contract=off, and this proves no fused operation reached the image (the host has none).
 TEST(Firmware, M4fImageHasNoFusedMultiplyAdd) {
   const std::string dis =
-      qsmf_test::capture(std::string(QSMF_ARM_OBJDUMP) + " -d " + image("cortex-m4f", ""));
+      qsmf::test::capture(std::string(QSMF_ARM_OBJDUMP) + " -d " + image("cortex-m4f", ""));
   EXPECT_NE(dis.find("vsqrt.f32"), std::string::npos) << "expected the hardware square root";
   for (const char* op : {"vfma", "vfms", "vfnma", "vfnms"})
     EXPECT_EQ(dis.find(op), std::string::npos) << op << " in the M4F image";
@@ -249,7 +249,7 @@ TEST(Firmware, M4fImageHasNoFusedMultiplyAdd) {
 // soft double) costs kilobytes and fails here.
 TEST(Firmware, OneChannelImageSizes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    const qsmf_test::Sizes s = qsmf_test::image_sizes(QSMF_ARM_SIZE, image(mcu, "min-"));
+    const qsmf::test::Sizes s = qsmf::test::image_sizes(QSMF_ARM_SIZE, image(mcu, "min-"));
     std::cout << mcu << " one-channel firmware: .text " << s.text << " .data " << s.data << " .bss "
               << s.bss << " (flash " << s.text + s.data << ", RAM " << s.data + s.bss << " + stack "
               << s.stack << ")\n";
@@ -262,8 +262,8 @@ TEST(Firmware, OneChannelImageSizes) {
 // The one-channel firmware filters an integer-only synthetic signal the host reproduces.
 TEST(Firmware, OneChannelImageOutputsEqualHost) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
-    const Report r = qsmf_test::read_report(run_dir(std::string(mcu) + "-min") + "/report.txt");
-    qsmf_board::SyntheticSensor sensor;
+    const Report r = qsmf::test::read_report(run_dir(std::string(mcu) + "-min") + "/report.txt");
+    qsmf::board::SyntheticSensor sensor;
     Fnv h;
     const uint32_t n = uint32_t(r.num("QSMF-MIN", "n"));
     if (std::string(mcu) == "cortex-m4f") {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace qsmf_test {
+namespace qsmf::test {
 
 struct GoldenRow {
   double u, dt, x1, x2;
@@ -87,4 +87,4 @@ inline const std::vector<std::string>& golden_case_names() {
 
 inline std::string golden_dir() { return QSMF_GOLDEN_DIR; }
 
-}  // namespace qsmf_test
+}  // namespace qsmf::test

@@ -30,7 +30,7 @@ constexpr double kFloatK1 = 192.0, kFloatK2 = 24.0;
 
 namespace {
 
-using qsmf_test::GoldenCase;
+using qsmf::test::GoldenCase;
 
 enum class Mode { step_u, step_u_T, step_u_dt };
 
@@ -105,22 +105,22 @@ void check_all_modes(const GoldenCase& c, double K1, double K2, const char* type
 }
 
 TEST_P(Golden, DoubleMatchesPaperAlgorithm) {
-  const GoldenCase c = qsmf_test::read_golden(qsmf_test::golden_dir(), GetParam());
+  const GoldenCase c = qsmf::test::read_golden(qsmf::test::golden_dir(), GetParam());
   check_all_modes<double>(c, kDoubleK1, kDoubleK2, "double");
 }
 
 TEST_P(Golden, FloatMatchesPaperAlgorithm) {
-  const GoldenCase c = qsmf_test::read_golden(qsmf_test::golden_dir(), GetParam());
+  const GoldenCase c = qsmf::test::read_golden(qsmf::test::golden_dir(), GetParam());
   check_all_modes<float>(c, kFloatK1, kFloatK2, "float ");
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, Golden, ::testing::ValuesIn(qsmf_test::golden_case_names()),
+INSTANTIATE_TEST_SUITE_P(AllCases, Golden, ::testing::ValuesIn(qsmf::test::golden_case_names()),
                          [](const auto& case_info) { return case_info.param; });
 
 // The settled part of a clean step is exact in double: the golden file ends at (u, 0) exactly and
 // so must the filter (the property test checks it without the reference too).
 TEST(GoldenStep, DoubleEndsExactlyAtTarget) {
-  const GoldenCase c = qsmf_test::read_golden(qsmf_test::golden_dir(), "step_from_rest");
+  const GoldenCase c = qsmf::test::read_golden(qsmf::test::golden_dir(), "step_from_rest");
   qsmf::Filter<double> f{{c.F, c.alpha, c.T}};
   for (const auto& r : c.rows) f.step(r.u);
   EXPECT_EQ(c.rows.back().x1, 1.0);

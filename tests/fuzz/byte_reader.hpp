@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace qsmf_fuzz {
+namespace qsmf::fuzz {
 
 class ByteReader {
  public:
@@ -43,4 +43,4 @@ class ByteReader {
   size_t n_;
 };
 
-}  // namespace qsmf_fuzz
+}  // namespace qsmf::fuzz

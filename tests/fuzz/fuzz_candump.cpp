@@ -20,7 +20,7 @@
 
 #include "byte_reader.hpp"
 #include "fuzz_check.hpp"
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 namespace {
 

@@ -26,7 +26,7 @@
 
 namespace {
 
-using namespace qsmf_filter;
+using namespace qsmf::cli;
 
 const std::vector<std::vector<const char*>> option_sets = {
     {"--F", "200", "--alpha", "4", "--T", "0.001"},

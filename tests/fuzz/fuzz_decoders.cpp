@@ -37,7 +37,7 @@
 namespace {
 
 using namespace qsmf::hal;
-using qsmf_fuzz::ByteReader;
+using qsmf::fuzz::ByteReader;
 
 // CRC-8/AUTOSAR (poly 0x2F, init 0xFF, xorout 0xFF, not reflected), bit by bit: an independent
 // reference for the HAL's table-driven crc8.

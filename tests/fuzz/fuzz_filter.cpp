@@ -26,7 +26,7 @@
 
 namespace {
 
-using qsmf_fuzz::ByteReader;
+using qsmf::fuzz::ByteReader;
 
 __extension__ typedef __int128 i128;  // a wider type than the step's int64 for recomputation
 

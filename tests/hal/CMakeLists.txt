@@ -34,6 +34,7 @@ add_test(NAME hal.crc_hamming_distance
   COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crc_hamming_distance.py)
 
 add_subdirectory(freestanding)
+add_subdirectory(linux)
 
 # Per-frame cost of Channel::on_frame in callgrind instruction counts (deterministic), with a
 # generous bound so a regression that multiplies it fails. Skipped under sanitizers (their

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "qsmf/hal/candump_log.hpp"
 #include "qsmf/hal/channel.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 using namespace qsmf::hal;
 

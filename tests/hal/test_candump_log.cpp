@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 #ifndef QSMF_LOG2LONG
 #error "QSMF_LOG2LONG must name can-utils' log2long"

@@ -1,6 +1,6 @@
 #!/bin/bash
 # The bus half of the vcan integration tests: runs on a live vcan0 (inside tools/vcan/vcan-run)
-# and uses only qsmf-node, can-utils and iproute2. vcan_node_test.py prepares the inputs on the
+# and uses only qsmf-node, can-utils and iproute2. test_vcan_node.py prepares the inputs on the
 # host before and checks the results after (Python does not start inside user-mode Linux in its
 # FXSAVE mode, see tools/vcan/uml-fxsave-launch.c, so no Python runs here).
 #   vcan_bus_cases.sh CASE WORK NODE CONFIG

@@ -11,11 +11,11 @@ add_test(NAME sim.golden_are_current
           -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.cmake)
 set_tests_properties(sim.golden_are_current PROPERTIES LABELS sim)
 
-add_test(NAME sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:qsmf-sim>
+add_test(NAME sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:qsmf-sim>
          ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(sim.cli PROPERTIES LABELS sim)
 
-add_test(NAME sim.plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:qsmf-sim>
+add_test(NAME sim.plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.sh $<TARGET_FILE:qsmf-sim>
          ${QSMF_PYTHON} ${PROJECT_SOURCE_DIR}/sim/plots/plot_traces.py ${CMAKE_CURRENT_BINARY_DIR}/plots)
 set_tests_properties(sim.plots PROPERTIES LABELS sim)
 

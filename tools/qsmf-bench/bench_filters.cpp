@@ -25,6 +25,7 @@
 #endif
 
 #include "bench_signal.hpp"
+#include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 
 namespace {
@@ -52,7 +53,7 @@ template <class S> S from_double(double x) {
 // Single channel: the signal in time order. Many channels: interleaved by time step
 // (in[t * channels + c]), channel c playing its own stretch of the signal.
 template <class S> std::vector<S> input(bool interleaved) {
-  const std::vector<double> u = qsmf_bench::noisy_impulsive(samples_per_iteration, seed);
+  const std::vector<double> u = qsmf::bench::noisy_impulsive(samples_per_iteration, seed);
   std::vector<S> in(samples_per_iteration);
   for (std::size_t i = 0; i < samples_per_iteration; ++i) {
     const std::size_t src = interleaved ? (i % channels) * steps_per_channel + i / channels : i;

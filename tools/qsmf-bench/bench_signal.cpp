@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace qsmf_bench {
+namespace qsmf::bench {
 namespace {
 
 // splitmix64: small, fast and fully specified, unlike std::normal_distribution.
@@ -38,4 +38,4 @@ std::vector<double> noisy_impulsive(std::size_t n, uint64_t seed) {
   return u;
 }
 
-}  // namespace qsmf_bench
+}  // namespace qsmf::bench

@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <vector>
 
-namespace qsmf_bench {
+namespace qsmf::bench {
 
 // n samples of: a slow sine (0.5 Hz, amplitude 1), steps of +-0.5 every 0.4 s, Gaussian noise
 // (sigma 0.02) and 3 % outliers (+-0.3 to +-3 off the signal), at T = 1 ms.
 // The same seed gives the same samples on every machine (own PRNG, no <random> distributions).
 std::vector<double> noisy_impulsive(std::size_t n, uint64_t seed);
 
-}  // namespace qsmf_bench
+}  // namespace qsmf::bench

@@ -9,12 +9,13 @@
 #include <vector>
 
 #include "bench_signal.hpp"
+#include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 
 namespace {
 
 template <class S> std::vector<S> input(std::size_t n) {
-  const std::vector<double> u = qsmf_bench::noisy_impulsive(n, 0x5EED0F05F117E5ull);
+  const std::vector<double> u = qsmf::bench::noisy_impulsive(n, 0x5EED0F05F117E5ull);
   std::vector<S> in(n);
   for (std::size_t i = 0; i < n; ++i) {
     if constexpr (qsmf::is_q<S>)

@@ -2,7 +2,7 @@
 
 #include "options.hpp"
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 std::string_view trim(std::string_view s) {
   constexpr std::string_view space = " \t\r\n\f\v";
@@ -83,4 +83,4 @@ std::string_view csv_field(std::string_view line, std::size_t column, unsigned l
   return field;
 }
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 std::string_view trim(std::string_view s);
 
@@ -19,4 +19,4 @@ std::size_t find_column(std::string_view header, std::string_view name, unsigned
 // Field `column` (0-based) of a data line, trimmed; throws UsageError if the line is too short.
 std::string_view csv_field(std::string_view line, std::size_t column, unsigned long long line_no);
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

@@ -6,9 +6,10 @@
 #include <utility>
 
 #include "number_text.hpp"
+#include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 namespace {
 
 using std::string;
@@ -291,4 +292,4 @@ std::unique_ptr<Runner> make_runner(const Options& o) {
   throw UsageError("unknown --type");
 }
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

@@ -6,7 +6,7 @@
 
 #include "options.hpp"
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 class Runner {
  public:
@@ -22,4 +22,4 @@ class Runner {
 // (the core's validate() status) when the parameters do not make a valid filter.
 std::unique_ptr<Runner> make_runner(const Options& options);
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

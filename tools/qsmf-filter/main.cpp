@@ -11,7 +11,7 @@
 
 namespace {
 
-using qsmf_filter::UsageError;
+using qsmf::cli::UsageError;
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "qsmf-filter: %s\n", message.c_str());
@@ -22,8 +22,8 @@ bool write_out(const std::string& text) {
   return std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
 }
 
-int run(const qsmf_filter::Options& o) {
-  const auto runner = qsmf_filter::make_runner(o);
+int run(const qsmf::cli::Options& o) {
+  const auto runner = qsmf::cli::make_runner(o);
   const char sep = o.csv ? ',' : ' ';
 
   // With --csv the column is a number (from 1) or, if it is not all digits, a header name
@@ -32,9 +32,9 @@ int run(const qsmf_filter::Options& o) {
   bool column_by_name = false;
   bool expect_header = false;
   if (o.csv && o.column) {
-    column_by_name = !qsmf_filter::is_column_number(*o.column);
+    column_by_name = !qsmf::cli::is_column_number(*o.column);
     if (!column_by_name) {
-      column = qsmf_filter::column_number(*o.column);
+      column = qsmf::cli::column_number(*o.column);
       if (column == 0) throw UsageError("--column: columns are counted from 1");
       --column;
     }
@@ -47,18 +47,18 @@ int run(const qsmf_filter::Options& o) {
   unsigned long long line_no = 0;
   while (std::getline(std::cin, line)) {
     ++line_no;
-    const std::string_view text = qsmf_filter::trim(line);
+    const std::string_view text = qsmf::cli::trim(line);
     if (text.empty()) continue;
     std::string_view token = text;
     if (o.csv) {
       try {
         if (expect_header) {
           expect_header = false;
-          if (column_by_name) column = qsmf_filter::find_column(text, *o.column, line_no);
+          if (column_by_name) column = qsmf::cli::find_column(text, *o.column, line_no);
           out += "x1,x2\n";
           continue;
         }
-        token = qsmf_filter::csv_field(text, column, line_no);
+        token = qsmf::cli::csv_field(text, column, line_no);
       } catch (const UsageError&) {
         write_out(out);  // the lines before the bad one are valid output
         std::fflush(stdout);
@@ -107,9 +107,9 @@ int run(const qsmf_filter::Options& o) {
 
 int main(int argc, char** argv) {
   try {
-    const qsmf_filter::Options o = qsmf_filter::parse_options(argc, argv);
+    const qsmf::cli::Options o = qsmf::cli::parse_options(argc, argv);
     if (o.help) {
-      std::fputs(qsmf_filter::help_text, stdout);
+      std::fputs(qsmf::cli::help_text, stdout);
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
     return run(o);

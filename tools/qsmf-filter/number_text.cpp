@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 namespace {
 
 // strtod skips leading whitespace and reads the longest prefix that is a number; both would let
@@ -70,4 +70,4 @@ void append_fixed(std::string& out, int64_t raw, int frac) {
   }
 }
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 // Parses a whole token as a double / float. Leading and trailing whitespace must already be
 // trimmed; anything left after the number ("1.2.3", "5abc") makes it fail. "nan", "inf",
@@ -23,4 +23,4 @@ void append_number(std::string& out, float x);
 // most frac digits), e.g. raw 1, frac 16 -> "0.0000152587890625". frac must be in [0, 31].
 void append_fixed(std::string& out, int64_t raw, int frac);
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

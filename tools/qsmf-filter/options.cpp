@@ -7,7 +7,7 @@
 
 #include "number_text.hpp"
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 const char* name(FilterKind k) {
   switch (k) {
@@ -274,4 +274,4 @@ Example (the README's first command; a noisy step with impulses):
   qsmf-filter --F 200 --alpha 4 --T 0.001 < tools/qsmf-filter/example.txt
 )";
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace qsmf_filter {
+namespace qsmf::cli {
 
 // Every problem with the command line or the input: main() prints it and exits 2.
 class UsageError : public std::runtime_error {
@@ -48,4 +48,4 @@ Options parse_options(int argc, const char* const* argv);
 
 extern const char* const help_text;
 
-}  // namespace qsmf_filter
+}  // namespace qsmf::cli

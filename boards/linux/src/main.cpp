@@ -15,14 +15,14 @@
 
 #include "config.hpp"
 #include "node.hpp"
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/linux/socketcan.hpp"
 
 namespace {
 
 using qsmf::hal::CanFrame;
 using qsmf::hal::LogWriter;
-namespace sc = qsmf::socketcan;
+namespace sc = qsmf::hal::socketcan;
 
 const char* const usage_text =
     R"(usage: qsmf-node --config FILE [--interface IF] [--log FILE] [options]

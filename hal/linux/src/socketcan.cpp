@@ -19,7 +19,7 @@
 #include <atomic>
 #include <cstring>
 
-namespace qsmf::socketcan {
+namespace qsmf::hal::socketcan {
 
 namespace {
 
@@ -425,4 +425,4 @@ bool Bus::send(const hal::CanFrame& f) {
   }
 }
 
-}  // namespace qsmf::socketcan
+}  // namespace qsmf::hal::socketcan

@@ -5,10 +5,10 @@
 set(QSMF_COMPARATORS_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 
 add_executable(qsmf_comparator_tests
-  butterworth_test.cpp
-  esds_euler_test.cpp
-  median_test.cpp
-  one_euro_test.cpp)
+  test_butterworth.cpp
+  test_esds_euler.cpp
+  test_median.cpp
+  test_one_euro.cpp)
 target_link_libraries(qsmf_comparator_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_comparator_tests PRIVATE
   QSMF_COMPARATORS_GOLDEN_DIR="${QSMF_COMPARATORS_GOLDEN_DIR}")

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace qsmf_test {
+namespace qsmf::test {
 
 template <class F, class R>
 void expect_split_equals_whole(const F& f, const std::vector<R>& u, std::size_t cut) {
@@ -24,4 +24,4 @@ void expect_split_equals_whole(const F& f, const std::vector<R>& u, std::size_t 
   EXPECT_TRUE(whole.derivative() == second.derivative());
 }
 
-}  // namespace qsmf_test
+}  // namespace qsmf::test

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace qsmf_test {
+namespace qsmf::test {
 
 struct Golden {
   std::vector<double> params;
@@ -59,4 +59,4 @@ inline double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-}  // namespace qsmf_test
+}  // namespace qsmf::test

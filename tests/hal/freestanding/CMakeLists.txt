@@ -8,7 +8,6 @@
 
 file(GLOB QSMF_HAL_FREESTANDING_HEADERS CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/hal/include/qsmf/hal/*.hpp)
-list(FILTER QSMF_HAL_FREESTANDING_HEADERS EXCLUDE REGEX "candump_log\\.hpp$")  # host only
 
 set(QSMF_HAL_FS_FLAGS -ffreestanding -nostdinc++ -fno-exceptions -fno-rtti)
 set(srcs ${CMAKE_CURRENT_SOURCE_DIR}/instantiate.cpp)

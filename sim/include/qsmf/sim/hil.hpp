@@ -9,11 +9,11 @@
 // and quantized by the wire's output scale (hal::output_scale); the HIL output must equal it
 // sample for sample, and then every metric is equal too.
 #include <cstdint>
-#include <qsmf/hal/can_frame.hpp>
-#include <qsmf/hal/protocol.hpp>
 #include <string>
 #include <vector>
 
+#include "qsmf/hal/can_frame.hpp"
+#include "qsmf/hal/protocol.hpp"
 #include "qsmf/sim/evaluate.hpp"
 #include "qsmf/sim/scenario.hpp"
 

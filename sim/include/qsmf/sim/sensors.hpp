@@ -4,9 +4,10 @@
 // input is bit for bit what qsmf-node would filter after receiving the same frames.
 #include <cmath>
 #include <cstdint>
-#include <qsmf/hal/encoder_codec.hpp>
-#include <qsmf/hal/messages.hpp>
-#include <qsmf/hal/ultrasonic_codec.hpp>
+
+#include "qsmf/hal/encoder_codec.hpp"
+#include "qsmf/hal/messages.hpp"
+#include "qsmf/hal/ultrasonic_codec.hpp"
 
 namespace qsmf::sim {
 

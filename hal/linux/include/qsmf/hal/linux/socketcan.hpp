@@ -1,6 +1,7 @@
 #pragma once
-// qsmf::socketcan::Bus: one CAN_RAW socket on one SocketCAN interface, with the hygiene of
-// design.md built in, so the node's loop only sees frames, timeouts and a shutdown request:
+// qsmf::hal::socketcan::Bus: one CAN_RAW socket on one SocketCAN interface, with the SocketCAN
+// hygiene of the kernel docs and can-utils built in, so the node's loop only sees frames, timeouts
+// and a shutdown request:
 //   - CAN_RAW_FILTER holds exactly the consumed identifiers (mask includes CAN_EFF_FLAG and
 //     CAN_RTR_FLAG, so an 11-bit filter never matches a 29-bit frame or a remote frame); an empty
 //     list makes a send-only socket.
@@ -33,7 +34,9 @@
 #include "qsmf/hal/can_frame.hpp"
 #include "qsmf/hal/protocol.hpp"
 
-namespace qsmf::socketcan {
+// The namespace follows the include path qsmf/hal/linux/ except for its last word: `linux` is a
+// predefined macro in GNU C++ modes (-std=gnu++20), where qsmf::hal::linux would not compile.
+namespace qsmf::hal::socketcan {
 
 // The classes of an error frame (linux/can/error.h CAN_ERR_* bits of the can_id), in bit order.
 inline constexpr int error_class_count = 10;
@@ -149,4 +152,4 @@ class Bus {
   static_assert(std::atomic<bool>::is_always_lock_free, "wake() must be async-signal-safe");
 };
 
-}  // namespace qsmf::socketcan
+}  // namespace qsmf::hal::socketcan

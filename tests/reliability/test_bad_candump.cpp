@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 namespace {
 

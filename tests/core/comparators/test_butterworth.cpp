@@ -1,7 +1,5 @@
 // Butterworth<R> and Butterworth<Q>: against scipy (butter + lfilter) and a Python integer model,
 // and the properties a 2nd-order Butterworth low-pass must have.
-#include "qsmf/butterworth.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,15 +11,16 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/butterworth_fixed.hpp"
+#include "qsmf/comparators/butterworth.hpp"
+#include "qsmf/comparators/butterworth_fixed.hpp"
 
 namespace {
 
 using qsmf::Butterworth;
 using qsmf::ButterworthParams;
 using qsmf::Status;
-using qsmf_test::load_golden;
-using qsmf_test::max_abs;
+using qsmf::test::load_golden;
+using qsmf::test::max_abs;
 
 constexpr int kFloatCases = 6;
 constexpr int kFixedCases = 7;
@@ -36,7 +35,7 @@ static_assert(kConstFixed.coeffs().b0 > 0);
 
 // Max |y - column col| over the case, and the input's scale.
 template <class R>
-double run_max_error(const qsmf_test::Golden& g, std::size_t col, double* scale) {
+double run_max_error(const qsmf::test::Golden& g, std::size_t col, double* scale) {
   Butterworth<R> f{ButterworthParams<R>{R(g.params[0]), R(g.params[1])}};
   EXPECT_EQ(f.status(), Status::ok);
   double err = 0.0;
@@ -91,7 +90,7 @@ TEST(Butterworth, FloatMatchesScipyLfilter) {
   }
 }
 
-template <class Qt> void check_fixed_case(const qsmf_test::Golden& g, int i) {
+template <class Qt> void check_fixed_case(const qsmf::test::Golden& g, int i) {
   const Butterworth<Qt> f0{{g.params[0], g.params[1]}};
   ASSERT_EQ(f0.status(), Status::ok) << qsmf::to_string(f0.status());
   const auto& c = f0.coeffs();
@@ -152,7 +151,7 @@ double inverse_a_l1(const qsmf::BiquadCoeffs<int32_t>& c, double fc, double T) {
 // and the output is its rounding: |y - y_unquantized| <= 1/2 + 2^-29 sum|h_{1/A}| LSB. Checked
 // against the same coefficients run unquantized (double, in the golden file; 1e-4 LSB allows
 // for its own rounding); the distance to the exact double design is printed for the README.
-template <class Qt> void check_error_bound(const qsmf_test::Golden& g, int i) {
+template <class Qt> void check_error_bound(const qsmf::test::Golden& g, int i) {
   const double lsb = std::ldexp(1.0, -Qt::frac_bits);
   Butterworth<Qt> f{{g.params[0], g.params[1]}};
   Butterworth<double> d{{g.params[0], g.params[1]}};
@@ -327,9 +326,9 @@ TEST(Butterworth, StateCarriesOverASplitInput) {
     uf.push_back(float(u));
     uq.push_back(qsmf::q16_16::from_double(u));
   }
-  qsmf_test::expect_split_equals_whole(Butterworth<double>{{10.0, 1e-3}}, ud, 417);
-  qsmf_test::expect_split_equals_whole(Butterworth<float>{{10.0f, 1e-3f}}, uf, 417);
-  qsmf_test::expect_split_equals_whole(Butterworth<qsmf::q16_16>{{10.0, 1e-3}}, uq, 417);
+  qsmf::test::expect_split_equals_whole(Butterworth<double>{{10.0, 1e-3}}, ud, 417);
+  qsmf::test::expect_split_equals_whole(Butterworth<float>{{10.0f, 1e-3f}}, uf, 417);
+  qsmf::test::expect_split_equals_whole(Butterworth<qsmf::q16_16>{{10.0, 1e-3}}, uq, 417);
 }
 
 TEST(Butterworth, ResetSetsValueAndDerivative) {

@@ -15,7 +15,7 @@
 //
 // ESDS with backward Euler (22) ("ESDS-BE") needs no class of its own: it is qsmf::Filter with
 // alpha = 1, see esds_be_params() below.
-#include "qsmf/detail/esds_state.hpp"
+#include "qsmf/comparators/detail/esds_state.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/params.hpp"

@@ -2,7 +2,7 @@
 # tools/vcan/vcan-run checks itself: what the command prints and its exit status come back,
 # the caller's environment and working directory are re-established, vcan0 is live, a hung
 # command is killed at the timeout (124), and a harness failure is loud (125, never 77).
-#   vcan_harness_test.sh VCAN_RUN LAUNCHER
+#   test_vcan_harness.sh VCAN_RUN LAUNCHER
 set -u
 run=$1 launch=$2
 fails=0

@@ -2,7 +2,7 @@
 // after a warm-up, and 100 000 more frames (valid, malformed, with status and stale ticks) go
 // through the node. Built twice: without QSMF_ALLOC_LIVE the frames come from memory and the
 // outputs go to a candump LogWriter (the --replay / --log path); with it (run through vcan-run)
-// they are sent on vcan0 by a second socket and go through socketcan::Bus::receive and send, the
+// they are sent on vcan0 by a second socket and go through hal::socketcan::Bus::receive and send, the
 // live path of qsmf-node.
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 
 #include "config.hpp"
 #include "node.hpp"
-#include "qsmf/hal/candump_log.hpp"
 #include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 #ifdef QSMF_ALLOC_LIVE
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -141,9 +141,9 @@ TEST(NodeAlloc, TheCounterSeesAllocations) {  // the test above could not pass b
 }
 #else
 struct BusSink final : qsmf::node::Sink {
-  qsmf::socketcan::Bus& bus;
+  qsmf::hal::socketcan::Bus& bus;
   LogSink& log;
-  BusSink(qsmf::socketcan::Bus& b, LogSink& l) : bus(b), log(l) {}
+  BusSink(qsmf::hal::socketcan::Bus& b, LogSink& l) : bus(b), log(l) {}
   void emit(const CanFrame& f, int64_t t) override {
     bus.send(f);
     log.emit(f, t);
@@ -172,13 +172,13 @@ bool send_raw(int s, const CanFrame& f) {
 TEST(NodeAllocLive, ReceiveFilterPublishOnVcanAllocatesNothing) {
   auto node = make_node();
   ASSERT_NE(node, nullptr);
-  qsmf::socketcan::Options o;
+  qsmf::hal::socketcan::Options o;
   o.interface = "vcan0";
   o.consume = node->input_ids();
   o.own_outputs = node->output_ids();
   o.rcvbuf_bytes = 1 << 22;
   std::string err;
-  auto bus = qsmf::socketcan::Bus::open(o, err);
+  auto bus = qsmf::hal::socketcan::Bus::open(o, err);
   ASSERT_NE(bus, nullptr) << err;
   const int tx = sender_socket();
   ASSERT_GE(tx, 0) << "cannot open a sender socket on vcan0";
@@ -187,7 +187,7 @@ TEST(NodeAllocLive, ReceiveFilterPublishOnVcanAllocatesNothing) {
   LogSink log(w);
   BusSink sink(*bus, log);
   Frames gen;
-  qsmf::socketcan::Received rx;
+  qsmf::hal::socketcan::Received rx;
   node->start(0);
   long got = 0;
   // Sends a chunk, then reads until the chunk is in (the queue never overflows).
@@ -195,7 +195,7 @@ TEST(NodeAllocLive, ReceiveFilterPublishOnVcanAllocatesNothing) {
     for (int c = 0; c < chunks; ++c) {
       for (int i = 0; i < 100; ++i) ASSERT_TRUE(send_raw(tx, gen.next()));
       for (int i = 0; i < 100; ++i) {
-        ASSERT_EQ(bus->receive(rx, 2000), qsmf::socketcan::Wait::frame);
+        ASSERT_EQ(bus->receive(rx, 2000), qsmf::hal::socketcan::Wait::frame);
         node->on_frame(rx.frame, rx.kernel_ns, sink);
         node->on_tick(rx.kernel_ns, sink);
         ++got;

@@ -18,8 +18,8 @@
 // (the DC gain is 1 by construction, whatever the coefficients round to), and the step costs
 // four multiplies and five adds, one multiply fewer than plain TDF-II.
 // Fixed point: Butterworth<Q<Int, Frac>> in butterworth_fixed.hpp.
+#include "qsmf/comparators/detail/setup_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
-#include "qsmf/detail/setup_math.hpp"
 #include "qsmf/status.hpp"
 
 namespace qsmf {
@@ -99,7 +99,7 @@ template <class R> constexpr Status validate(const ButterworthParams<R>& p) {
 template <class R> class Butterworth {
   static_assert(detail::is_floating<R>,
                 "qsmf::Butterworth<R>: R must be float or double; for qsmf::Q<Int, Frac> samples "
-                "include qsmf/butterworth_fixed.hpp");
+                "include qsmf/comparators/butterworth_fixed.hpp");
 
  public:
   // Samples beyond +-max/16 are refused like NaN. Then |du| <= max/8, |w| = |y - u| <= 3 max/16

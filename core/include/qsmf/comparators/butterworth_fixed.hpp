@@ -29,7 +29,7 @@
 // Everything is in int64 with explicit saturation, so there is no undefined behaviour.
 #include <stdint.h>
 
-#include "qsmf/butterworth.hpp"
+#include "qsmf/comparators/butterworth.hpp"
 #include "qsmf/detail/fixed_rate.hpp"
 #include "qsmf/q.hpp"
 

@@ -1,4 +1,4 @@
-// qsmf::socketcan::Bus::send under back-pressure, on a real vcan0 (run through tools/vcan/vcan-run).
+// qsmf::hal::socketcan::Bus::send under back-pressure, on a real vcan0 (run through tools/vcan/vcan-run).
 // vcan never refuses a frame, so this executable interposes write(): while a test arms a plan,
 // CAN_MTU-sized writes on a PF_CAN socket fail with the planned errno for the planned number of
 // calls, then go to the real write (dlsym(RTLD_NEXT)). The backend is a static library linked
@@ -113,7 +113,7 @@ extern "C" int nanosleep(const timespec* req, timespec* rem) {
 
 namespace {
 
-namespace sc = qsmf::socketcan;
+namespace sc = qsmf::hal::socketcan;
 using qsmf::hal::CanFrame;
 
 void arm(std::initializer_list<Step> steps) {

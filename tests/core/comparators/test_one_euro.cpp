@@ -1,7 +1,5 @@
 // OneEuro<R>: against an independent Python implementation written from the paper's pseudocode,
 // and the behaviour the filter is designed for.
-#include "qsmf/one_euro.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,14 +11,15 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
+#include "qsmf/comparators/one_euro.hpp"
 
 namespace {
 
 using qsmf::OneEuro;
 using qsmf::OneEuroParams;
 using qsmf::Status;
-using qsmf_test::load_golden;
-using qsmf_test::max_abs;
+using qsmf::test::load_golden;
+using qsmf::test::max_abs;
 
 static_assert(std::is_trivially_copyable_v<OneEuro<float>>);
 
@@ -147,7 +146,7 @@ TEST(OneEuro, HugeSamplesKeepTheStateFinite) {
 TEST(OneEuro, StateCarriesOverASplitInput) {
   std::vector<float> u;
   for (int k = 0; k < 900; ++k) u.push_back(std::sin(0.02f * float(k)) + (k > 400 ? 1.0f : 0.0f));
-  qsmf_test::expect_split_equals_whole(OneEuro<float>{{1.0f, 0.007f, 1.0f, 1e-3f}}, u, 451);
+  qsmf::test::expect_split_equals_whole(OneEuro<float>{{1.0f, 0.007f, 1.0f, 1e-3f}}, u, 451);
 }
 
 TEST(OneEuro, ResetSetsValueAndDerivative) {

@@ -1,5 +1,5 @@
-// qsmf::socketcan::Bus on a real vcan0 (run through tools/vcan/vcan-run): every item of the
-// hygiene list in design.md, checked against the kernel's behaviour.
+// qsmf::hal::socketcan::Bus on a real vcan0 (run through tools/vcan/vcan-run): every item of the
+// SocketCAN hygiene list in socketcan.hpp, checked against the kernel's behaviour.
 #include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -18,7 +18,7 @@
 
 namespace {
 
-namespace sc = qsmf::socketcan;
+namespace sc = qsmf::hal::socketcan;
 using qsmf::hal::CanFrame;
 using qsmf::hal::FrameId;
 

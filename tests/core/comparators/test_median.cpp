@@ -1,7 +1,5 @@
 // Median<R, NMax>: against numpy.median over the causal window, against a brute-force sort, and
 // the property it is chosen for (isolated impulses shorter than (N+1)/2 vanish exactly).
-#include "qsmf/median.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,13 +13,14 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
+#include "qsmf/comparators/median.hpp"
 
 namespace {
 
 using qsmf::Median;
 using qsmf::MedianParams;
 using qsmf::Status;
-using qsmf_test::load_golden;
+using qsmf::test::load_golden;
 
 static_assert(std::is_trivially_copyable_v<Median<float, 21>>);
 static_assert(sizeof(Median<float, 21>) < 2 * 21 * sizeof(float) + 64,
@@ -202,8 +201,8 @@ TEST(Median, StateCarriesOverASplitInput) {
     ud.push_back(u);
     uq.push_back(qsmf::q16_16::from_double(u));
   }
-  qsmf_test::expect_split_equals_whole(Median<double, 21>{{21, 1e-3}}, ud, 333);
-  qsmf_test::expect_split_equals_whole(Median<qsmf::q16_16, 9>{{9, 1e-3}}, uq, 333);
+  qsmf::test::expect_split_equals_whole(Median<double, 21>{{21, 1e-3}}, ud, 333);
+  qsmf::test::expect_split_equals_whole(Median<qsmf::q16_16, 9>{{9, 1e-3}}, uq, 333);
 }
 
 TEST(Median, FixedPointExtremesAndSaturatedDerivative) {

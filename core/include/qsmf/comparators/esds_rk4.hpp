@@ -10,7 +10,7 @@
 //   k1 = f(x),  k2 = f(x + h/2 k1),  k3 = f(x + h/2 k2),  k4 = f(x + h k3)
 //   x(k) = x(k-1) + h/6 (k1 + 2 k2 + 2 k3 + k4)
 // Same Params<R> as Filter and EsdsEuler (alpha ignored, must still be valid).
-#include "qsmf/detail/esds_state.hpp"
+#include "qsmf/comparators/detail/esds_state.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/params.hpp"

@@ -4,7 +4,7 @@
 Each case prepares its input on the host, runs its bus half (vcan_bus_cases.sh: qsmf-node,
 can-utils, iproute2) on a live private vcan0 through tools/vcan/vcan-run, then checks the
 results on the host:
-  vcan_node_test.py CASE --node BIN --dbc hal/qsmf.dbc --config node_test.conf --work DIR \
+  test_vcan_node.py CASE --node BIN --dbc hal/qsmf.dbc --config node_test.conf --work DIR \
                     --vcan-run tools/vcan/vcan-run [--launcher qsmf-uml-launch]
 
 Cases:

@@ -1,5 +1,5 @@
 // candump log lines: see candump_log.hpp for the grammar and where we are stricter than canplayer.
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 
 #include <istream>
 #include <ostream>

@@ -18,8 +18,8 @@
 // speed() here, is the speed signal that steers the cutoff, not a velocity: while the output lags
 // a ramp of slope v it settles near v / alpha, not v. derivative() is therefore, as for the other
 // smoothers, the backward difference of the output, (x(k) - x(k-1)) / T, which settles at v.
+#include "qsmf/comparators/detail/setup_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
-#include "qsmf/detail/setup_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/status.hpp"
 

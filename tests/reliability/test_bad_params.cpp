@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "qsmf/butterworth.hpp"
-#include "qsmf/butterworth_fixed.hpp"
+#include "qsmf/comparators.hpp"
+#include "qsmf/comparators/butterworth.hpp"
+#include "qsmf/comparators/butterworth_fixed.hpp"
+#include "qsmf/comparators/median.hpp"
+#include "qsmf/comparators/one_euro.hpp"
 #include "qsmf/hal/channel.hpp"
-#include "qsmf/median.hpp"
-#include "qsmf/one_euro.hpp"
 #include "qsmf/qsmf.hpp"
 
 namespace {

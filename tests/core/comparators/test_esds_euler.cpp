@@ -1,8 +1,6 @@
 // EsdsEuler<R> and EsdsRk4<R>: against independent forward-Euler and RK4 integrations of ESDS
 // (1)-(2) in Python, and the paper's point: explicit integration chatters and overshoots where
 // algorithm (21) does not.
-#include "qsmf/esds_euler.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,14 +12,15 @@
 
 #include "carry_over.hpp"
 #include "golden.hpp"
-#include "qsmf/esds_rk4.hpp"
+#include "qsmf/comparators/esds_euler.hpp"
+#include "qsmf/comparators/esds_rk4.hpp"
 #include "qsmf/filter.hpp"
 
 namespace {
 
 using qsmf::EsdsEuler;
 using qsmf::Params;
-using qsmf_test::load_golden;
+using qsmf::test::load_golden;
 
 static_assert(std::is_trivially_copyable_v<EsdsEuler<float>>);
 
@@ -131,8 +130,8 @@ TEST(EsdsEuler, HugeInputsKeepTheStateFinite) {
 TEST(EsdsEuler, StateCarriesOverASplitInput) {
   std::vector<double> u;
   for (int k = 0; k < 1000; ++k) u.push_back((k > 200 ? 1.0 : 0.0) + 0.01 * std::sin(0.3 * k));
-  qsmf_test::expect_split_equals_whole(EsdsEuler<double>{{200.0, 4.0, 1e-3}}, u, 555);
-  qsmf_test::expect_split_equals_whole(qsmf::EsdsRk4<double>{{200.0, 4.0, 1e-3}}, u, 555);
+  qsmf::test::expect_split_equals_whole(EsdsEuler<double>{{200.0, 4.0, 1e-3}}, u, 555);
+  qsmf::test::expect_split_equals_whole(qsmf::EsdsRk4<double>{{200.0, 4.0, 1e-3}}, u, 555);
 }
 
 TEST(EsdsRk4, RejectsNonFiniteSamplesAndKeepsTheStateFinite) {

@@ -1,0 +1,10 @@
+# hal/host: the hosted parts of the HAL (qsmf::hal_host): the candump log reader and writer. They
+# use the hosted C++ library (std::string, streams), so they stay out of the freestanding
+# hal/include tree that firmware compiles.
+add_library(qsmf_hal_host STATIC src/candump_log.cpp)
+add_library(qsmf::hal_host ALIAS qsmf_hal_host)
+target_include_directories(qsmf_hal_host PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qsmf_hal_host PUBLIC qsmf::hal PRIVATE qsmf::warnings)
+target_compile_features(qsmf_hal_host PUBLIC cxx_std_20)

@@ -1,0 +1,22 @@
+# tests/boards/linux: qsmf-node's own logic (boards/linux/src): the config parser and the
+# allocation-free per-frame path, offline; the same allocation check on vcan0 (label vcan).
+add_executable(test_node_config test_node_config.cpp)
+target_link_libraries(test_node_config PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_config PRIVATE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+gtest_discover_tests(test_node_config)
+
+add_executable(test_node_alloc test_node_alloc.cpp)
+target_link_libraries(test_node_alloc PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_alloc PRIVATE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+gtest_discover_tests(test_node_alloc)
+
+# On vcan0: the same allocation check through socketcan::Bus. The binary runs whole inside
+# vcan-run (gtest_discover_tests would list it on the host).
+add_executable(test_node_alloc_vcan test_node_alloc.cpp)
+target_link_libraries(test_node_alloc_vcan PRIVATE qsmf::node_lib qsmf::hal_host qsmf::hal_linux
+                      GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_alloc_vcan PRIVATE QSMF_ALLOC_LIVE
+  QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
+qsmf_add_vcan_test(NAME vcan_node_alloc TIMEOUT 180 COMMAND $<TARGET_FILE:test_node_alloc_vcan>)
