@@ -2,6 +2,7 @@
 # the HIL driver. Host only. The qsmf-sim program lives in cli/.
 add_library(qsmf_sim STATIC
   src/text.cpp
+  src/recording.cpp
   src/signal.cpp
   src/noise.cpp
   src/scenario.cpp
@@ -10,10 +11,11 @@ add_library(qsmf_sim STATIC
   src/filters.cpp
   src/evaluate.cpp
   src/budget.cpp)
-# qsmf::hal for the sensor codecs: the sim decodes its frames exactly as the node does.
+# qsmf::hal for the sensor codecs: the sim decodes its frames exactly as the node does;
+# qsmf::hal_host for the escaping of untrusted text in the recording reader's messages.
 add_library(qsmf::sim ALIAS qsmf_sim)
 target_include_directories(qsmf_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::warnings)
 target_compile_features(qsmf_sim PUBLIC cxx_std_20)
 # Where qsmf-sim finds its scenarios and budgets when not told (the source tree).
 target_compile_definitions(qsmf_sim PUBLIC QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "qsmf/hal/host/text_escape.hpp"
+
 namespace qsmf::sim {
 
 std::string trim(const std::string& s) {
@@ -20,7 +22,8 @@ std::vector<std::string> split(const std::string& s, const char* seps) {
   std::vector<std::string> out;
   std::string cur;
   for (char ch : s) {
-    if (std::strchr(seps, ch) != nullptr) {
+    // strchr finds the terminating NUL of seps too: a NUL in s is text, never a separator.
+    if (ch != '\0' && std::strchr(seps, ch) != nullptr) {
       out.push_back(cur);
       cur.clear();
     } else {
@@ -45,7 +48,7 @@ double parse_double(const std::string& text, const std::string& where) {
   errno = 0;
   const double v = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size() || errno == ERANGE)
-    throw std::invalid_argument(where + ": '" + t + "' is not a number");
+    throw std::invalid_argument(where + ": '" + hal::escape_text(t) + "' is not a number");
   return v;
 }
 
@@ -55,7 +58,7 @@ long long parse_int(const std::string& text, const std::string& where) {
   errno = 0;
   const long long v = std::strtoll(t.c_str(), &end, 10);
   if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE)
-    throw std::invalid_argument(where + ": '" + t + "' is not an integer");
+    throw std::invalid_argument(where + ": '" + hal::escape_text(t) + "' is not an integer");
   return v;
 }
 

@@ -2,21 +2,50 @@
 
 #include <cmath>
 #include <fstream>
+#include <istream>
 #include <stdexcept>
 
-#include "qsmf/sim/text.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace qsmf::sim {
+
+namespace {
+
+// "f.csv:12:5: column 'pos': control character \x00 in '2\x003'": the byte, its line and column,
+// the CSV column that holds it (by its header name where there is one) and that field's text.
+[[noreturn]] void refuse_control_byte(const std::string& path, int lineno, std::string_view body,
+                                      std::size_t at, const std::vector<std::string>& head) {
+  const std::size_t field = csv_field_index_at(body, at);
+  const std::string column = field < head.size() ? "column '" + hal::escape_text(head[field]) + "'"
+                                                 : "column " + std::to_string(field + 1);
+  throw std::runtime_error(path + ":" + std::to_string(lineno) + ":" + std::to_string(at + 1) +
+                           ": " + column + ": control character " +
+                           hal::escape_byte(static_cast<unsigned char>(body[at])) + " in '" +
+                           hal::escape_text(csv_field(body, field).value_or(body)) + "'");
+}
+
+}  // namespace
 
 Trace read_csv_trace(const std::string& path, double T, const std::string& column,
                      const std::string& truth_column) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open input CSV");
+  return read_csv_trace(f, path, T, column, truth_column);
+}
+
+Trace read_csv_trace(std::istream& f, const std::string& path, double T, const std::string& column,
+                     const std::string& truth_column) {
   std::string line;
   if (!std::getline(f, line))
     throw std::runtime_error(path + ": empty file (a header line is expected)");
-  std::vector<std::string> head = split(line, ",");
-  for (auto& h : head) h = trim(h);
+  std::vector<std::string> head;
+  {
+    const std::string_view body = line_body(line);
+    for (std::string_view h : csv_fields(body)) head.emplace_back(h);
+    if (const std::size_t at = hal::find_control_byte(body); at != std::string_view::npos)
+      refuse_control_byte(path, 1, body, at, {});
+  }
   auto find = [&](const std::string& name) -> long {
     for (size_t i = 0; i < head.size(); ++i)
       if (head[i] == name) return long(i);
@@ -28,13 +57,14 @@ Trace read_csv_trace(const std::string& path, double T, const std::string& colum
   if (!column.empty()) {
     ucol = find(column);
     if (ucol < 0)
-      throw std::runtime_error(path + ":1: no column named '" + column + "' in the header");
+      throw std::runtime_error(path + ":1: no column named '" + hal::escape_text(column) +
+                               "' in the header");
   }
   if (!truth_column.empty()) {
     vcol = find(truth_column);
     if (vcol < 0)
-      throw std::runtime_error(path + ":1: no truth column named '" + truth_column +
-                               "' in the header");
+      throw std::runtime_error(path + ":1: no truth column named '" +
+                               hal::escape_text(truth_column) + "' in the header");
   }
   if (ucol < 0) {
     for (size_t i = 0; i < head.size(); ++i)
@@ -50,16 +80,21 @@ Trace read_csv_trace(const std::string& path, double T, const std::string& colum
   int lineno = 1;
   while (std::getline(f, line)) {
     ++lineno;
-    if (trim(line).empty()) continue;
-    const auto cells = split(line, ",");
+    const std::string_view body = line_body(line);
+    if (const std::size_t at = hal::find_control_byte(body); at != std::string_view::npos)
+      refuse_control_byte(path, lineno, body, at, head);
+    if (trim_blanks(body).empty()) continue;
     auto cell = [&](long c, const char* what) {
-      if (size_t(c) >= cells.size())
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": missing " + what +
-                                 " column '" + head[size_t(c)] + "'");
-      const std::string s = trim(cells[size_t(c)]);
-      if (s == "nan" || s == "NaN" || s.empty()) return std::nan("");
-      return parse_double(
-          s, path + ":" + std::to_string(lineno) + ": column '" + head[size_t(c)] + "'");
+      const auto field = csv_field(body, size_t(c));
+      const std::string where = path + ":" + std::to_string(lineno) + ": ";
+      const std::string name = hal::escape_text(head[size_t(c)]);
+      if (!field) throw std::runtime_error(where + "missing " + what + " column '" + name + "'");
+      if (*field == "nan" || *field == "NaN" || field->empty()) return std::nan("");
+      const auto x = read_double(*field);
+      if (!x)
+        throw std::invalid_argument(where + "column '" + name + "': '" + hal::escape_text(*field) +
+                                    "' is not a number");
+      return *x;
     };
     tr.u.push_back(cell(ucol, "input"));
     if (vcol >= 0) tr.truth.push_back(cell(vcol, "truth"));

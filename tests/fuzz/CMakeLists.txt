@@ -43,4 +43,6 @@ qsmf_fuzz_target(decoders SOURCES fuzz_decoders.cpp LIBS qsmf::hal)
 qsmf_fuzz_target(candump SOURCES fuzz_candump.cpp LIBS qsmf::hal_host)
 # qsmf-filter's parsers and runner (qsmf::filter_cli: everything but its main()).
 qsmf_fuzz_target(cli SOURCES fuzz_cli.cpp LIBS qsmf::filter_cli)
-qsmf_fuzz_target(config SOURCES fuzz_config.cpp LIBS qsmf::node_lib)
+qsmf_fuzz_target(config SOURCES fuzz_config.cpp LIBS qsmf::node_lib qsmf::hal_host)
+# The shared recording reader (qsmf-filter, qsmf-sim, qsmf-tune) and qsmf-sim's CSV reader on it.
+qsmf_fuzz_target(recording SOURCES fuzz_recording.cpp LIBS qsmf::sim)

@@ -11,7 +11,8 @@
 //     that output gives the same record (the writer's form is a fixed point: formatting again
 //     gives the same text);
 //   - parse_frame likewise round-trips through format_frame;
-//   - LogReader reports line numbers that only grow, and an error with a non-empty description.
+//   - LogReader reports line numbers that only grow, and an error with a non-empty description
+//     that holds no raw control byte and names a refused non-ASCII or control byte escaped.
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "byte_reader.hpp"
 #include "fuzz_check.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
 
 namespace {
 
@@ -95,7 +97,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       check_record(r);
     }
     if (!reader.error().ok()) {
-      FUZZ_CHECK(!reader.describe_error().empty(), "empty error description");
+      const std::string d = reader.describe_error();
+      FUZZ_CHECK(!d.empty(), "empty error description");
+      FUZZ_CHECK(qsmf::hal::find_control_byte(d) == std::string::npos,
+                 "raw control byte in the error description: %s", d.c_str());
+      if (reader.error().error == LogError::non_ascii)
+        FUZZ_CHECK(d.find("\\x") != std::string::npos, "the refused byte is not named: %s",
+                   d.c_str());
       FUZZ_CHECK(reader.line_number() >= 1, "error without a line number");
     }
   }

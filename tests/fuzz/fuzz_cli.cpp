@@ -1,13 +1,16 @@
 // Fuzz target: qsmf-filter's input path, through its own functions (qsmf::filter_cli, all of
-// tools/qsmf-filter but main.cpp, whose loop is mirrored below): the option parser, the sample
-// parser (parse_double / parse_float, csv_field) and every filter x number type behind Runner.
+// tools/qsmf-filter but main.cpp, whose loop is mirrored below): the option parser, the input
+// lines (InputLines over the shared recording reader: control bytes, CSV columns, the header),
+// the sample parser (read_double / read_float) and every filter x number type behind Runner.
 //
 // Input: byte 0 < 0x80: an option set from the table below, then the rest is standard input;
 //        byte 0 >= 0x80: the rest is argv, NUL-separated, and a fixed sample set is filtered.
 // Invariants:
-//   - parse_options and make_runner throw only UsageError, with a non-empty message;
+//   - parse_options, make_runner and InputLines throw only UsageError, with a non-empty message
+//     that holds no raw control byte (the input's text is escaped);
+//   - a line InputLines accepts holds no control byte;
 //   - Runner::step accepts a token exactly when the CLI's number parser does (for the float type
-//     parse_float, otherwise parse_double), appends nothing when it refuses, and otherwise
+//     read_float, otherwise read_double), appends nothing when it refuses, and otherwise
 //     appends two fields that parse back as numbers;
 //   - an accepted finite double round-trips bit for bit through append_number (%.17g).
 #include <cmath>
@@ -18,15 +21,22 @@
 #include <string_view>
 #include <vector>
 
-#include "csv_line.hpp"
 #include "filter_runner.hpp"
 #include "fuzz_check.hpp"
-#include "number_text.hpp"
+#include "input_lines.hpp"
 #include "options.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace {
 
 using namespace qsmf::cli;
+using qsmf::hal::find_control_byte;
+using qsmf::sim::append_number;
+using qsmf::sim::line_body;
+using qsmf::sim::read_double;
+using qsmf::sim::read_float;
+using qsmf::sim::trim_blanks;
 
 const std::vector<std::vector<const char*>> option_sets = {
     {"--F", "200", "--alpha", "4", "--T", "0.001"},
@@ -47,7 +57,9 @@ const std::vector<std::vector<const char*>> option_sets = {
 
 SampleType type_of(const Options& o) { return o.type; }
 
-bool parses_as_number(std::string_view field) { return parse_double(trim(field)).has_value(); }
+bool parses_as_number(std::string_view field) {
+  return read_double(trim_blanks(field)).has_value();
+}
 
 // The two fields step() appended, separated by sep.
 void check_output(std::string_view appended, char sep) {
@@ -58,45 +70,37 @@ void check_output(std::string_view appended, char sep) {
              "output \"%.*s\" is not two numbers", int(appended.size()), appended.data());
 }
 
+// The message of a UsageError: non-empty, and every byte of input text it quotes escaped.
+void check_message(const char* what) {
+  FUZZ_CHECK(what[0] != '\0', "empty UsageError");
+  FUZZ_CHECK(qsmf::hal::find_control_byte(what) == std::string_view::npos,
+             "a message holds a raw control byte: %s", what);
+}
+
+// main()'s loop, through the same InputLines.
 void run_input(const Options& o, std::string_view text) {
   const auto runner = make_runner(o);
   const char sep = o.csv ? ',' : ' ';
-  size_t column = 0;
-  bool expect_header = false;
-  if (o.csv && o.column) {
-    if (is_column_number(*o.column)) {
-      column = column_number(*o.column);
-      if (column == 0) return;
-      --column;
-    } else {
-      expect_header = true;
-    }
-  }
+  InputLines input(o);
   std::string out;
-  unsigned long long line_no = 0;
   while (!text.empty()) {
     const size_t nl = text.find('\n');
     const std::string_view line = text.substr(0, nl);
     text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
-    ++line_no;
-    const std::string_view t = trim(line);
-    if (t.empty()) continue;
-    std::string_view token = t;
-    if (o.csv) {
-      try {
-        if (expect_header) {
-          expect_header = false;
-          column = find_column(t, *o.column, line_no);
-          continue;
-        }
-        token = csv_field(t, column, line_no);
-      } catch (const UsageError& e) {
-        FUZZ_CHECK(e.what()[0] != '\0', "empty UsageError");
-        return;  // the CLI stops here with exit 2
-      }
+    InputLines::Line l;
+    try {
+      l = input.read(line);
+    } catch (const UsageError& e) {
+      check_message(e.what());
+      return;  // the CLI stops here with exit 2
     }
-    const bool numeric = type_of(o) == SampleType::f32 ? parse_float(token).has_value()
-                                                       : parse_double(token).has_value();
+    // A line that passed holds no control byte, except the '\r' of a CRLF line end.
+    FUZZ_CHECK(find_control_byte(line_body(line)) == std::string_view::npos,
+               "a line with a control byte was accepted");
+    if (l.kind != InputLines::Kind::sample) continue;
+    const std::string_view token = l.sample;
+    const bool numeric = type_of(o) == SampleType::f32 ? read_float(token).has_value()
+                                                       : read_double(token).has_value();
     const size_t before = out.size();
     const bool ok = runner->step(token, sep, out);
     FUZZ_CHECK(ok == numeric, "step() %s token \"%.*s\" that the parser %s",
@@ -104,14 +108,16 @@ void run_input(const Options& o, std::string_view text) {
                numeric ? "accepts" : "refuses");
     if (!ok) {
       FUZZ_CHECK(out.size() == before, "a refused token appended output");
+      const std::string msg = input.not_a_number(token);
+      check_message(msg.c_str());
       return;  // the CLI stops with exit 2 naming the line
     }
     check_output(std::string_view(out).substr(before), sep);
     out.push_back('\n');
-    if (const auto x = parse_double(token); x && std::isfinite(*x)) {
+    if (const auto x = read_double(token); x && std::isfinite(*x)) {
       std::string s;
       append_number(s, *x);
-      const auto y = parse_double(s);
+      const auto y = read_double(s);
       FUZZ_CHECK(y && std::memcmp(&*x, &*y, sizeof(double)) == 0, "%%.17g does not round-trip %s",
                  s.c_str());
     }
@@ -145,8 +151,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const Options o = parse_options(int(argv.size()), argv.data());
     if (o.help) return 0;
     run_input(o, text);
-  } catch (const UsageError& e) {
-    FUZZ_CHECK(e.what()[0] != '\0', "empty UsageError");
-  } catch (const std::exception& e) { FUZZ_CHECK(false, "unexpected exception: %s", e.what()); }
+  } catch (const UsageError& e) { check_message(e.what()); } catch (const std::exception& e) {
+    FUZZ_CHECK(false, "unexpected exception: %s", e.what());
+  }
   return 0;
 }

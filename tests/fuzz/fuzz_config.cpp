@@ -3,8 +3,10 @@
 //
 // Input: the whole input is the config text.
 // Invariants:
-//   - parse_config either succeeds or fails with an error that starts with "<file>:" and, when it
-//     names a line, that line exists in the text;
+//   - parse_config either succeeds or fails with an error that starts with "<file>:", holds no
+//     raw control byte (the text it quotes is escaped) and, when it names a line, that line
+//     exists in the text; a text with a control byte in a line (other than a CRLF's '\r') is
+//     always refused;
 //   - a parsed config either builds a Node or fails with an error naming the file;
 //   - a built Node takes a valid frame for each of its inputs, error frames and garbage, and its
 //     counters balance (in = filtered + primed + held + rejected);
@@ -18,6 +20,7 @@
 #include "fuzz_check.hpp"
 #include "node.hpp"
 #include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
 
 namespace {
 
@@ -54,10 +57,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string err;
   if (!qsmf::node::parse_config(text, file, cfg, err)) {
     FUZZ_CHECK(err.rfind(file + ":", 0) == 0, "error does not name the file: %s", err.c_str());
+    FUZZ_CHECK(qsmf::hal::find_control_byte(err) == std::string::npos,
+               "raw control byte in the error: %s", err.c_str());
     const size_t line = line_of(err, file);
     FUZZ_CHECK(line <= count_lines(text), "error names line %zu of %zu: %s", line,
                count_lines(text), err.c_str());
     return 0;
+  }
+  for (std::string_view rest = text; !rest.empty();) {
+    const size_t nl = rest.find('\n');
+    std::string_view line = rest.substr(0, nl);
+    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    FUZZ_CHECK(qsmf::hal::find_control_byte(line) == std::string_view::npos,
+               "a config with a control byte was accepted");
   }
   for (const auto& ch : cfg.channels) {
     const std::string s = qsmf::node::format_frame_id(ch.input);

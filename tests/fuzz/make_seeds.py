@@ -197,6 +197,8 @@ def candump_seeds():
         "(1436509053.650713) vcan0 123#00 X",
         "(1436509053.650713) vcan0 123#00 R extra",
         "(1436509053.650713) vcan0 123#\xc3\xa9",
+        "(1436509053.650713) vcan0 123#00\x0011",
+        "(1436509053.650713) vc\x1ban0 123#00",
     ]
     for i, line in enumerate(lines):
         raw = line.encode("latin-1").decode("unicode_escape").encode("latin-1")
@@ -212,7 +214,9 @@ def candump_seeds():
 def cli_seeds():
     t = "cli"
     samples = "0\n0.5\n  1.25  \n\n-3e-5\n1e308\n-1e308\ninf\n-Infinity\nnan\n0x1p-3\n+7\n4.9e-324\n1\n"
-    bad = ["1.2.3", "5abc", " 1", "--", "1e", "\t", "\xff\xfe", "1,2"]
+    bad = ["1.2.3", "5abc", " 1", "--", "1e", "\t", "\xff\xfe", "1,2",
+           # control bytes inside a value (issue 15): refused naming line and character
+           "2\x003", "\x00", "1\x01", "\x1b[31m1", "1\x7f", "1\r2", "\x0c1", "1\\\\x00"]
     for i in range(14):
         if i in (12, 13):
             text = ("t,pos,vel\n" if i == 13 else "") + "".join(f"{k * 0.001},{0.1 * k},{k}\n" for k in range(20)) + "1,2\n"
@@ -221,6 +225,12 @@ def cli_seeds():
         write(t, f"opts{i:02d}", bytes([i]) + text.encode())
     for j, b in enumerate(bad):
         write(t, f"bad{j}", bytes([0]) + ("1\n" + b + "\n2\n").encode("latin-1").decode("unicode_escape").encode("latin-1"))
+    # CSV (option sets 12: --column 2, 13: --column pos) with a control byte in the read column,
+    # in another column and in the header; and a CRLF file, which is fine.
+    csv = [(12, b"0,1\n0,2\x003\n0,3\n"), (12, b"0\x00,1\n"), (13, b"t,p\x00os\n0,1\n"),
+           (13, b"t,pos\n0,1,\x01\n"), (12, b"0,1\r\n0,2\r\n0,3\r\n"), (0, b"1\r\n2\r\n\r\n3\r\n")]
+    for j, (opts, text) in enumerate(csv):
+        write(t, f"control{j}", bytes([opts]) + text)
     argvs = [
         ["--F", "200", "--alpha", "4", "--T", "0.001"],
         ["--F", "0", "--alpha", "4", "--T", "0.001"],
@@ -258,13 +268,50 @@ def config_seeds():
         "key = value\n",
         "[channel a]\n[channel a]\n",
         "",
+        # control bytes (issue 15): in a value, a key, a section name, a comment; a CRLF file
+        "[channel a]\nsensor = encoder\nF = 2\x003\n",
+        "[channel a]\nsen\x01sor = encoder\n",
+        "[chan\x00nel a]\n",
+        "[channel a]  # \x1b[31m red\n",
+        "[channel a]\r\nsensor = encoder\r\ninput_id = 0x100\r\nF = 200\r\nalpha = 4\r\nT = 0.001\r\n",
     ]
     for i, text in enumerate(small):
         write(t, f"small{i}", text.encode())
 
 
+def recording_seeds():
+    """fuzz_recording: byte 0 picks the columns (bits 0-1: input "", "u", "pos", "t"; bit 2: truth),
+    the rest is the CSV text."""
+    t = "recording"
+    good = "t,u,truth\n" + "".join(f"{k * 0.001!r},{math.sin(k * 0.1)!r},{math.sin(k * 0.1) * 0.9!r}\n" for k in range(30))
+    texts = [
+        (1 | 4, good),
+        (0, good),
+        (2, 't, "pos" ,vel\n0, 1 ,0\n0.001,"2",0\n0.002,nan,0\n0.003,,0\n'),
+        (1, "u\r\n1\r\n2\r\n\r\n3\r\n"),
+        (1, "u\n1e999\n-1e999\n1e-400\ninf\n-Infinity\n0x1p-3\n+7\n"),
+        (1, "u\n1\n2\x003\n4\n"),          # issue 15: a NUL in a cell
+        (1 | 4, "u,truth\n1,1\n2,2\x01\n"),  # a control byte in the truth column
+        (1, "u,x\n1,2\n1,\x7f\n"),           # in a column nobody reads
+        (1, "u\x00,v\n1,2\n"),                # in the header
+        (1, "u\n1\n2\r3\n"),                 # a bare CR inside a line
+        (1, "u\n1\n\x0c\n2\n"),             # a line of a form feed is not blank
+        (1, "u\n1\nabc\n"),
+        (2, "u,v\n1,2\n"),
+        (1 | 4, "u\n1\n2\n"),
+        (3, "t\n1\n2\n"),
+        (1, "u\n1\n"),
+        (1, ""),
+        (1, "u,v\n1\n2,3\n"),
+        (0, "p\xc3\xa9,\xff\xfe\n1,2\n3,4\n"),
+        (1, "u\n1\\x00\n2\n"),
+    ]
+    for i, (sel, text) in enumerate(texts):
+        write(t, f"csv{i:02d}", bytes([sel]) + text.encode("latin-1"))
+
+
 TARGETS = {"filter": filter_seeds, "filter-regressions": filter_regressions, "decoders": decoder_seeds,
-           "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds}
+           "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds, "recording": recording_seeds}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or TARGETS:

@@ -4,9 +4,12 @@ add_executable(qsmf-reliability-tables
   test_bad_params.cpp
   test_bad_samples.cpp
   test_bad_frames.cpp
-  test_bad_candump.cpp)
-target_link_libraries(qsmf-reliability-tables PRIVATE qsmf::core qsmf::hal qsmf::hal_host qsmf::warnings
-                      GTest::gtest_main)
+  test_bad_candump.cpp
+  test_bad_text.cpp)
+# test_bad_text.cpp drives every text reader: qsmf-filter's (filter_cli), qsmf-sim's (sim), the
+# node's config (node_lib) and candump logs (hal_host).
+target_link_libraries(qsmf-reliability-tables PRIVATE qsmf::core qsmf::hal qsmf::hal_host
+                      qsmf::sim qsmf::filter_cli qsmf::node_lib qsmf::warnings GTest::gtest_main)
 gtest_discover_tests(qsmf-reliability-tables TEST_PREFIX "reliability." PROPERTIES LABELS "reliability")
 
 # Fault injection and soak on vcan0 (label vcan), through tools/vcan/vcan-run. The traffic and

@@ -32,6 +32,14 @@ expect 0 '^qsmf +F=400' -- "$sim" --quiet --input "$out/user.csv" --column readi
 expect 2 'no truth column: give --F' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
 expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
 expect 2 "no column named 'nope'" -- "$sim" --input "$out/user.csv" --column nope --T 0.001 --F 1
+# A NUL or control byte in a recording is refused naming file, line, column and the byte, escaped
+# (issue 15: the cell "2<NUL>3" was read as 2 and scored).
+printf 'a,b\n1,0\n2\0003,0\n4,0\n' >"$out/nul.csv"
+expect 2 '^qsmf-sim: .*/nul\.csv:3:2: column .a.: control character \\x00 in .2\\x003.$' -- "$sim" --quiet --input "$out/nul.csv" --column a --T 0.01 --F 10 --out "$out/nul"
+printf 'a,b\n1,0\n2,\033[31m\n' >"$out/esc.csv"
+expect 2 '^qsmf-sim: .*/esc\.csv:3:3: column .b.: control character \\x1b in .\\x1b\[31m.$' -- "$sim" --quiet --input "$out/esc.csv" --column a --T 0.01 --F 10 --out "$out/esc"
+printf 'a,b\r\n1,0\r\n2,0\r\n3,0\r\n' >"$out/crlf.csv"
+expect 0 '^qsmf +F=10' -- "$sim" --quiet --input "$out/crlf.csv" --column a --T 0.01 --F 10 --out "$out/crlf"
 # --budget names a broken budget (a budget of one cycle is broken by any real step).
 printf 'qsmf double 100 1 3\nBWF double 40 1000000 1.01\n' >"$out/tight.txt"
 expect 1 'qsmf double: p99 .* > 1 cycles' -- "$sim" --budget --budgets "$out/tight.txt" --samples 2000 --out "$out/b"

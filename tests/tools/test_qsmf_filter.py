@@ -402,6 +402,39 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--F", "200", "--T", "0.001"], "", "--alpha")
         self.assert_usage_error(["--alpha", "4", "--T", "0.001"], "", "--F")
 
+    def assert_no_raw_control_byte(self, err):
+        self.assertFalse([c for c in err.rstrip("\n") if ord(c) < 0x20 and c != "\t" or ord(c) == 0x7F], repr(err))
+
+    def test_control_bytes_are_refused_and_shown_escaped(self):
+        # Issue 15: a NUL or other control byte inside a value stops the program naming the line
+        # and the character; the message shows the byte as \xhh (it used to end at a NUL).
+        cases = [
+            ("2\x003", "line 3, character 2: control character \\x00 in '2\\x003'"),
+            ("\x00", "line 3, character 1: control character \\x00 in '\\x00'"),
+            ("  7\x01", "line 3, character 4: control character \\x01 in '7\\x01'"),
+            ("1\x1b[31m", "line 3, character 2: control character \\x1b in '1\\x1b[31m'"),
+            ("1\x7f", "line 3, character 2: control character \\x7f in '1\\x7f'"),
+            ("1\r2", "line 3, character 2: control character \\x0d in '1\\x0d2'"),
+            ("\x0c1", "line 3, character 1: control character \\x0c in '\\x0c1'"),  # not a blank
+            (" \x0b ", "line 3, character 2: control character \\x0b in '\\x0b'"),
+        ]
+        for bad, message in cases:
+            out, err = self.assert_usage_error(QSMF, f"1\n2\n{bad}\n4\n")
+            self.assertEqual(err, f"qsmf-filter: {message}\n", repr(bad))
+            self.assertEqual(len(out.splitlines()), 2, repr(bad))  # the lines before it were written
+            self.assert_no_raw_control_byte(err)
+        # A backslash in a value is shown doubled, so that "\x00" typed as text is told apart.
+        out, err = self.assert_usage_error(QSMF, "1\\x00\n")
+        self.assertEqual(err, "qsmf-filter: line 1: '1\\\\x00' is not a number\n")
+        # Control bytes in options are shown escaped too.
+        out, err = self.assert_usage_error(QSMF + ["--type", "q\x1b16"], "")
+        self.assertIn("'q\\x1b16'", err)
+        self.assert_no_raw_control_byte(err)
+        # A CRLF file is fine: the '\r' of the line end is not part of the line.
+        p = subprocess.run([BINARY, *QSMF], input=b"1\r\n2\r\n\r\n3\r\n", capture_output=True, timeout=60)
+        self.assertEqual((p.returncode, p.stderr), (0, b""))
+        self.assertEqual(p.stdout, run(QSMF, "1\n2\n3\n")[1].encode())
+
     def test_bad_numbers_in_options(self):
         self.assert_usage_error(["--F", "abc", "--alpha", "4", "--T", "0.001"], "", "--F", "'abc'")
         self.assert_usage_error(["--F", "200", "--alpha", "4", "--T", "1ms"], "", "--T", "'1ms'")
@@ -488,6 +521,30 @@ class CsvTest(unittest.TestCase):
         rc, out, err = run(QSMF + ["--csv", "--column", "2"], "1,,3\n")
         self.assertEqual(rc, 2)
         self.assertIn("line 1, column 2", err)
+        rc, out, err = run(QSMF + ["--csv", "--header"], "")
+        self.assertEqual((rc, err), (2, "qsmf-filter: the input is empty: no header line\n"))
+
+    def test_control_bytes_in_csv(self):
+        # Issue 15: refused wherever they are (the column read, another one, the header), naming
+        # the line, the CSV column that holds the byte, and its character in the line.
+        cases = [
+            (["--column", "2"], "0,1\n0,2\x003\n", 1,
+             "line 2, column 2, character 4: control character \\x00 in '2\\x003'"),
+            (["--column", "2"], "0,1\n\"0\x00\",2\n", 1,
+             "line 2, column 1, character 3: control character \\x00 in '0\\x00'"),
+            (["--column", "pos"], "t,p\x01os\n0,1\n", 0,
+             "line 1, column 2, character 4: control character \\x01 in 'p\\x01os'"),
+            (["--column", "pos"], "t,pos\n0,1\n0,1,\x7f\n", 2,
+             "line 3, column 3, character 5: control character \\x7f in '\\x7f'"),
+        ]
+        for args, text, lines_out, message in cases:
+            rc, out, err = run(QSMF + ["--csv", *args], text)
+            self.assertEqual((rc, err), (2, f"qsmf-filter: {message}\n"), repr(text))
+            self.assertEqual(len(out.splitlines()), lines_out, repr(text))
+        p = subprocess.run([BINARY, *QSMF, "--csv", "--column", "2"], input=b"0,1\r\n0,2\r\n",
+                           capture_output=True, timeout=60)
+        self.assertEqual((p.returncode, p.stderr), (0, b""))
+        self.assertEqual(p.stdout, run(QSMF, "1\n2\n")[1].replace(" ", ",").encode())
 
 
 def main():

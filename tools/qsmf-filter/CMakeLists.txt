@@ -1,14 +1,14 @@
 # tools/qsmf-filter: the command-line filter (host only; uses the hosted C++ library freely).
 # Everything but main() is the library qsmf::filter_cli, so that other tools (the fuzz target)
-# can link the option and sample parsers without listing these sources.
+# can link the option and sample parsers without listing these sources. The text of the input
+# (numbers, CSV fields, control bytes) is read by the shared recording reader in qsmf::sim.
 add_library(qsmf_filter_cli STATIC
   options.cpp
   filter_runner.cpp
-  number_text.cpp
-  csv_line.cpp)
+  input_lines.cpp)
 add_library(qsmf::filter_cli ALIAS qsmf_filter_cli)
 target_include_directories(qsmf_filter_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core qsmf::sim qsmf::hal_host PRIVATE qsmf::warnings)
 
 add_executable(qsmf-filter main.cpp)
 target_link_libraries(qsmf-filter PRIVATE qsmf::filter_cli qsmf::warnings)

@@ -5,13 +5,17 @@
 #include <optional>
 #include <utility>
 
-#include "number_text.hpp"
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
 namespace {
 
+using qsmf::sim::append_fixed;
+using qsmf::sim::append_number;
+using qsmf::sim::read_double;
+using qsmf::sim::read_float;
 using std::string;
 using std::string_view;
 
@@ -20,15 +24,15 @@ using std::string_view;
 template <class S> struct SampleIo;
 
 template <> struct SampleIo<double> {
-  static std::optional<double> parse(string_view t) { return parse_double(t); }
+  static std::optional<double> parse(string_view t) { return read_double(t); }
   static double param(const Number& n) { return n.value; }
   static void append(string& out, double x) { append_number(out, x); }
 };
 
 template <> struct SampleIo<float> {
-  static std::optional<float> parse(string_view t) { return parse_float(t); }
+  static std::optional<float> parse(string_view t) { return read_float(t); }
   // Re-read the option's text as float: one rounding, as a float literal in firmware would get.
-  static float param(const Number& n) { return *parse_float(n.text); }
+  static float param(const Number& n) { return *read_float(n.text); }
   static void append(string& out, float x) { append_number(out, x); }
 };
 
@@ -75,7 +79,7 @@ template <class S, class Flt> class FilterRunner final : public Runner {
   bool step(string_view token, char sep, string& out) override {
     S u{};
     if constexpr (is_fixed<S>) {
-      const std::optional<double> x = parse_double(token);
+      const std::optional<double> x = read_double(token);
       if (!x) return false;
       if (!std::isfinite(*x)) {  // a fixed-point sample cannot hold NaN/Inf: refuse it here
         ++rejected_;

@@ -5,7 +5,8 @@
 #include <string_view>
 #include <utility>
 
-#include "number_text.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
 
@@ -44,7 +45,7 @@ FilterKind parse_filter(string_view v) {
         FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
     if (v == name(k)) return k;
   throw UsageError(
-      "--filter: unknown filter '" + std::string(v) +
+      "--filter: unknown filter '" + hal::escape_text(v) +
       "' (choose qsmf, esds-be, esds-euler, esds-rk4, butterworth, median or one-euro)");
 }
 
@@ -52,14 +53,14 @@ SampleType parse_type(string_view v) {
   for (SampleType t : {SampleType::f64, SampleType::f32, SampleType::q16_16, SampleType::q8_24,
                        SampleType::q24_8, SampleType::q1_15})
     if (v == name(t)) return t;
-  throw UsageError("--type: unknown type '" + std::string(v) +
+  throw UsageError("--type: unknown type '" + hal::escape_text(v) +
                    "' (choose double, float, q16_16, q8_24, q24_8 or q1_15)");
 }
 
 void set_number(Number& n, string_view option, string_view v) {
   if (n.given) throw UsageError(std::string(option) + " is given twice");
-  const auto x = parse_double(v);
-  if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
+  const auto x = qsmf::sim::read_double(v);
+  if (!x) throw UsageError(std::string(option) + ": '" + hal::escape_text(v) + "' is not a number");
   n.given = true;
   n.text = std::string(v);
   n.value = *x;
@@ -67,12 +68,12 @@ void set_number(Number& n, string_view option, string_view v) {
 
 long long parse_count(string_view option, string_view v) {
   if (v.empty() || v.size() > 9)
-    throw UsageError(std::string(option) + ": '" + std::string(v) +
+    throw UsageError(std::string(option) + ": '" + hal::escape_text(v) +
                      "' is not a whole number from 1 to 999999999");
   long long n = 0;
   for (char ch : v) {
     if (ch < '0' || ch > '9')
-      throw UsageError(std::string(option) + ": '" + std::string(v) +
+      throw UsageError(std::string(option) + ": '" + hal::escape_text(v) +
                        "' is not a whole number from 1 to 999999999");
     n = n * 10 + (ch - '0');
   }
@@ -130,7 +131,7 @@ Options parse_options(int argc, const char* const* argv) {
       return o;
     }
     if (arg.size() < 3 || arg.substr(0, 2) != "--")
-      throw UsageError("unexpected argument '" + std::string(arg) +
+      throw UsageError("unexpected argument '" + hal::escape_text(arg) +
                        "' (the input is read from standard input; see --help)");
     // --name value or --name=value
     string_view opt = arg;
@@ -190,7 +191,7 @@ Options parse_options(int argc, const char* const* argv) {
       if (v.empty()) throw UsageError("--column needs a value");
       o.column = std::string(v);
     } else {
-      throw UsageError("unknown option '" + option + "' (see --help)");
+      throw UsageError("unknown option '" + hal::escape_text(option) + "' (see --help)");
     }
   }
   check_applies(o);

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "qsmf/hal/host/text_escape.hpp"
+
 namespace qsmf::node {
 
 namespace {
@@ -59,7 +61,7 @@ struct Parser {
 
   bool fail(std::string_view key, const std::string& msg) {
     error = file + ":" + std::to_string(line) + ": ";
-    if (!key.empty()) error += "key '" + std::string(key) + "': ";
+    if (!key.empty()) error += "key '" + hal::escape_text(key) + "': ";
     error += msg;
     return false;
   }
@@ -67,13 +69,34 @@ struct Parser {
     error = file + ":" + std::to_string(at) + ": " + msg;
     return false;
   }
+  // "node.conf:5:5: key 'F': control character \x00 in '2\x003'": the byte at column at + 1 of
+  // the line, and the value that holds it (or the whole line, when the byte is not in a value).
+  bool control_byte(std::string_view body, size_t at) {
+    const auto blanks_off = [](std::string_view s) {  // trim() would also drop a final '\r'
+      while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+      while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+      return s;
+    };
+    const std::string_view code = body.substr(0, body.find('#'));
+    const size_t eq = code.find('=');
+    std::string_view key, shown = blanks_off(body);
+    if (at < code.size() && eq != std::string_view::npos && at > eq) {
+      key = blanks_off(code.substr(0, eq));
+      shown = blanks_off(code.substr(eq + 1));
+    }
+    error = file + ":" + std::to_string(line) + ":" + std::to_string(at + 1) + ": ";
+    if (!key.empty()) error += "key '" + hal::escape_text(key) + "': ";
+    error += "control character " + hal::escape_byte(static_cast<unsigned char>(body[at])) +
+             " in '" + hal::escape_text(shown) + "'";
+    return false;
+  }
   bool number(std::string_view key, std::string_view v, double& out, double lo, bool lo_open,
               const char* what) {
     double x = 0;
     if (!parse_double(v, x))
-      return fail(key, std::string("expected ") + what + ", got '" + std::string(v) + "'");
+      return fail(key, std::string("expected ") + what + ", got '" + hal::escape_text(v) + "'");
     if (lo_open ? !(x > lo) : !(x >= lo))
-      return fail(key, std::string("expected ") + what + ", got " + std::string(v));
+      return fail(key, std::string("expected ") + what + ", got " + hal::escape_text(v));
     out = x;
     return true;
   }
@@ -81,7 +104,7 @@ struct Parser {
     uint64_t x = 0;
     if (!parse_u64(v, x) || x < lo || x > hi)
       return fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                           "], got '" + std::string(v) + "'");
+                           "], got '" + hal::escape_text(v) + "'");
     out = x;
     return true;
   }
@@ -105,8 +128,8 @@ struct Seen {
 bool set_node_key(Parser& p, NodeConfig& n, std::string_view key, std::string_view v) {
   if (key == "interface") {
     if (v.empty() || v.size() > 15)
-      return p.fail(
-          key, "expected an interface name of 1 to 15 characters, got '" + std::string(v) + "'");
+      return p.fail(key, "expected an interface name of 1 to 15 characters, got '" +
+                             hal::escape_text(v) + "'");
     n.interface = std::string(v);
     return true;
   }
@@ -128,7 +151,7 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "ultrasonic")
       c.sensor = Sensor::ultrasonic;
     else
-      return p.fail(key, "expected encoder or ultrasonic, got '" + std::string(v) + "'");
+      return p.fail(key, "expected encoder or ultrasonic, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "input_id") return p.frame_id(key, v, c.input);
@@ -148,7 +171,7 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "receive")
       c.receive_timestamps = true;
     else
-      return p.fail(key, "expected sensor or receive, got '" + std::string(v) + "'");
+      return p.fail(key, "expected sensor or receive, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "nominal_T") return p.number(key, v, c.T, 0, true, "a period in seconds > 0");
@@ -160,12 +183,12 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "fixed")
       c.policy = Policy::fixed;
     else
-      return p.fail(key, "expected float, double or fixed, got '" + std::string(v) + "'");
+      return p.fail(key, "expected float, double or fixed, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "start_at_first_sample") {
     if (!parse_bool(v, c.start_at_first_sample))
-      return p.fail(key, "expected yes or no, got '" + std::string(v) + "'");
+      return p.fail(key, "expected yes or no, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "stale_timeout_ms") {
@@ -184,7 +207,7 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "angle")
       c.mode = hal::EncoderMode::angle;
     else
-      return p.fail(key, "expected velocity or angle, got '" + std::string(v) + "'");
+      return p.fail(key, "expected velocity or angle, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "unit") {
@@ -193,7 +216,7 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "rad")
       c.unit = hal::AngleUnit::radians;
     else
-      return p.fail(key, "expected deg or rad, got '" + std::string(v) + "'");
+      return p.fail(key, "expected deg or rad, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "max_abs_delta") {
@@ -204,8 +227,8 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
   if (key == "temperature") {
     double t = 0;
     if (!parse_double(v, t) || !(hal::speed_of_sound(t) > 0))
-      return p.fail(key,
-                    "expected an air temperature in degC above -546, got '" + std::string(v) + "'");
+      return p.fail(
+          key, "expected an air temperature in degC above -546, got '" + hal::escape_text(v) + "'");
     c.temperature_c = t;
     return true;
   }
@@ -217,7 +240,8 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     else if (v == "no-sample")
       c.no_echo = hal::NoEcho::no_sample;
     else
-      return p.fail(key, "expected zero, max-range or no-sample, got '" + std::string(v) + "'");
+      return p.fail(key,
+                    "expected zero, max-range or no-sample, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "max_range_cm")
@@ -272,12 +296,12 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   const auto r = std::from_chars(d.data(), d.data() + d.size(), x, 16);
   if (d.empty() || r.ec != std::errc() || r.ptr != d.data() + d.size()) {
     why = "expected a hex identifier such as 0x100 (11-bit) or 0x00000100 (29-bit), got '" +
-          std::string(v) + "'";
+          hal::escape_text(v) + "'";
     return false;
   }
   if (d.size() <= 3) {
     if (x > 0x7FF) {
-      why = "11-bit identifier " + std::string(v) + " is above 0x7FF";
+      why = "11-bit identifier " + hal::escape_text(v) + " is above 0x7FF";
       return false;
     }
     out = {uint32_t(x), false};
@@ -285,7 +309,7 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   }
   if (d.size() == 8) {
     if (x > 0x1FFFFFFF) {
-      why = "29-bit identifier " + std::string(v) + " is above 0x1FFFFFFF";
+      why = "29-bit identifier " + hal::escape_text(v) + " is above 0x1FFFFFFF";
       return false;
     }
     out = {uint32_t(x), true};
@@ -294,7 +318,7 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   why =
       "write 1 to 3 hex digits for an 11-bit identifier (0x100) or exactly 8 for a 29-bit one "
       "(0x00000100), as candump does; got '" +
-      std::string(v) + "'";
+      hal::escape_text(v) + "'";
   return false;
 }
 
@@ -327,6 +351,12 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     std::string_view raw = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++p.line;
+    // No control byte anywhere in a line (a NUL would cut every message that quotes the value);
+    // only the '\r' of a CRLF line end is allowed.
+    const std::string_view body =
+        !raw.empty() && raw.back() == '\r' ? raw.substr(0, raw.size() - 1) : raw;
+    if (const size_t at = hal::find_control_byte(body); at != std::string_view::npos)
+      return p.control_byte(body, at);
     if (const size_t hash = raw.find('#'); hash != std::string_view::npos)
       raw = raw.substr(0, hash);
     const std::string_view l = trim(raw);
@@ -336,7 +366,7 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     }
     if (l.front() == '[') {
       if (l.back() != ']')
-        return p.fail({}, "section header must end with ']': '" + std::string(l) + "'");
+        return p.fail({}, "section header must end with ']': '" + hal::escape_text(l) + "'");
       if (!close_section()) return false;
       const std::string_view name = trim(l.substr(1, l.size() - 2));
       if (name == "node") {
@@ -354,14 +384,14 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
         n.channels.push_back(std::move(c));
         in = In::channel;
       } else {
-        return p.fail(
-            {}, "unknown section '" + std::string(l) + "' (expected [node] or [channel NAME])");
+        return p.fail({}, "unknown section '" + hal::escape_text(l) +
+                              "' (expected [node] or [channel NAME])");
       }
       continue;
     }
     const size_t eq = l.find('=');
     if (eq == std::string_view::npos)
-      return p.fail({}, "expected 'key = value' or a [section], got '" + std::string(l) + "'");
+      return p.fail({}, "expected 'key = value' or a [section], got '" + hal::escape_text(l) + "'");
     const std::string_view key = trim(l.substr(0, eq));
     const std::string_view value = trim(l.substr(eq + 1));
     if (key.empty()) return p.fail({}, "missing key before '='");

@@ -3,6 +3,9 @@
 // sections [node] and [channel NAME]; '#' starts a comment. qsmf-node.example.conf beside this
 // directory documents every key. Every error names the file, the line and the key:
 //   node.conf:12: key 'F': expected a number > 0, got 'fast'
+// A line may hold no control byte (0x00-0x1F but tab, and DEL; the '\r' of a CRLF line end is
+// fine); one that does is refused naming its column, the byte escaped:
+//   node.conf:5:6: key 'F': control character \x00 in '2\x003'
 #include <stdint.h>
 
 #include <string>

@@ -4,6 +4,8 @@
 #include <istream>
 #include <ostream>
 
+#include "qsmf/hal/host/text_escape.hpp"
+
 namespace qsmf::hal {
 
 const char* to_string(LogError e) {
@@ -295,8 +297,13 @@ bool LogReader::next(LogRecord& rec) {
 }
 
 std::string LogReader::describe_error() const {
-  return "line " + std::to_string(line_no_) + ", column " + std::to_string(err_.column + 1) + ": " +
-         to_string(err_.error);
+  std::string d = "line " + std::to_string(line_no_) + ", column " +
+                  std::to_string(err_.column + 1) + ": " + to_string(err_.error);
+  // Name the byte itself, escaped: printed as is, a NUL or control byte would cut or garble
+  // the message.
+  if (err_.error == LogError::non_ascii && err_.column < line_.size())
+    d += " " + escape_byte(static_cast<unsigned char>(line_[err_.column]));
+  return d;
 }
 
 bool LogWriter::write(const LogRecord& r) {

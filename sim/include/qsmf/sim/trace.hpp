@@ -2,6 +2,7 @@
 // A trace: what a filter is fed (u) beside what it should produce (truth, and the truth's
 // derivative for scoring the filter's derivative output), sampled every T.
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,13 @@ struct Trace {
 
 // Reads a CSV with a header line. `column` names the input column (default: the first numeric
 // column that is not time/truth), `truth_column` the truth (optional, "" = none), and time comes
-// from a column named t or time (else sample index * T). Throws std::runtime_error naming the file,
-// line and column.
+// from a column named t or time (else sample index * T). The text follows the shared recording
+// rules (recording.hpp): a control byte anywhere, or a cell that is not a number, throws
+// std::runtime_error naming the file, line and column.
 Trace read_csv_trace(const std::string& path, double T, const std::string& column,
+                     const std::string& truth_column);
+// The same from a stream; `name` is the file name the messages give.
+Trace read_csv_trace(std::istream& in, const std::string& name, double T, const std::string& column,
                      const std::string& truth_column);
 
 }  // namespace qsmf::sim

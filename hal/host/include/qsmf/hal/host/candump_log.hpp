@@ -93,7 +93,8 @@ class LogReader {
   bool next(LogRecord& rec);
   LogParse error() const { return err_; }
   size_t line_number() const { return line_no_; }
-  // "line 12, column 5: odd number of hex digits in the data", for messages.
+  // "line 12, column 5: odd number of hex digits in the data", for messages; a non-ASCII or
+  // control byte is named escaped: "line 3, column 34: non-ASCII or control character \x00".
   std::string describe_error() const;
 
  private:

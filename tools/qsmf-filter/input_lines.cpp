@@ -1,0 +1,87 @@
+#include "input_lines.hpp"
+
+#include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/sim/recording.hpp"
+
+namespace qsmf::cli {
+
+namespace rec = qsmf::sim;
+
+std::string shown_text(std::string_view text) {
+  if (text.size() > 40) return hal::escape_text(text.substr(0, 40)) + "...";
+  return hal::escape_text(text);
+}
+
+InputLines::InputLines(const Options& o) : o_(o) {
+  // With --csv the column is a number (from 1) or, if it is not all digits, a header name
+  // looked up in the first non-blank line.
+  if (o.csv && o.column) {
+    column_by_name_ = !rec::is_column_number(*o.column);
+    if (!column_by_name_) {
+      column_ = rec::column_number(*o.column);
+      if (column_ == 0) throw UsageError("--column: columns are counted from 1");
+      --column_;
+    }
+  }
+  expect_header_ = o.csv && (column_by_name_ || o.header);
+}
+
+std::string InputLines::where() const {
+  std::string w = "line " + std::to_string(line_no_);
+  if (o_.csv) w += ", column " + std::to_string(column_ + 1);
+  return w;
+}
+
+InputLines::Line InputLines::read(std::string_view line) {
+  ++line_no_;
+  const std::string_view body = rec::line_body(line);
+  if (const std::size_t at = hal::find_control_byte(body); at != std::string_view::npos) {
+    // Name the byte, where it is, and the value that holds it: the line, or its CSV field.
+    std::string msg = "line " + std::to_string(line_no_);
+    std::string_view value = rec::trim_blanks(body);
+    if (o_.csv) {
+      const std::size_t field = rec::csv_field_index_at(body, at);
+      msg += ", column " + std::to_string(field + 1);
+      value = rec::csv_field(body, field).value_or(value);
+    }
+    msg += ", character " + std::to_string(at + 1) + ": control character " +
+           hal::escape_byte(static_cast<unsigned char>(body[at])) + " in '" + shown_text(value) +
+           "'";
+    throw UsageError(msg);
+  }
+  const std::string_view text = rec::trim_blanks(body);
+  if (text.empty()) return {};
+  if (!o_.csv) return {Kind::sample, text};
+  if (expect_header_) {
+    expect_header_ = false;
+    if (column_by_name_) {
+      const auto at = rec::find_column(text, *o_.column);
+      if (!at) {
+        std::string names;
+        for (std::string_view f : rec::csv_fields(text)) {
+          if (!names.empty()) names += ", ";
+          names += hal::escape_text(f);
+        }
+        throw UsageError("line " + std::to_string(line_no_) + ": the header has no column '" +
+                         hal::escape_text(*o_.column) + "' (it has: " + names + ")");
+      }
+      column_ = *at;
+    }
+    return {Kind::header, {}};
+  }
+  const auto field = rec::csv_field(text, column_);
+  if (!field)
+    throw UsageError("line " + std::to_string(line_no_) + ": has " +
+                     std::to_string(rec::csv_fields(text).size()) +
+                     " columns, --column asks for column " + std::to_string(column_ + 1));
+  return {Kind::sample, *field};
+}
+
+std::string InputLines::not_a_number(std::string_view sample) const {
+  std::string msg = where() + ": '" + shown_text(sample) + "' is not a number";
+  if (o_.csv && line_no_ == 1 && !o_.header && !column_by_name_)
+    msg += " (a header line? use --header, or --column NAME)";
+  return msg;
+}
+
+}  // namespace qsmf::cli

@@ -1,0 +1,49 @@
+#pragma once
+// qsmf-filter's input, line by line: which text of a line is the sample (the whole line, or one
+// CSV column), the header line of --csv, and the messages for a line that is refused. The rules
+// of the text itself are the shared recording reader's (qsmf/sim/recording.hpp); main() and the
+// fuzz target both read through this class.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "options.hpp"
+
+namespace qsmf::cli {
+
+class InputLines {
+ public:
+  // Throws UsageError for --column 0.
+  explicit InputLines(const Options& o);
+
+  enum class Kind { blank, header, sample };
+  struct Line {
+    Kind kind = Kind::blank;
+    std::string_view sample;  // for Kind::sample: the text to parse (a view into the line)
+  };
+
+  // One input line without its '\n'. Throws UsageError naming the line (and column) if the line
+  // holds a control byte, or --csv cannot find the column in it.
+  Line read(std::string_view line);
+
+  // The message for a sample the filter cannot parse, naming its line (and column).
+  std::string not_a_number(std::string_view sample) const;
+
+  // At the end of the input: the --column NAME header never came (the input was blank).
+  bool header_missing() const { return expect_header_; }
+
+ private:
+  std::string where() const;  // "line 4" or, with --csv, "line 4, column 2"
+
+  const Options& o_;
+  std::size_t column_ = 0;  // 0-based
+  bool column_by_name_ = false;
+  bool expect_header_ = false;
+  unsigned long long line_no_ = 0;
+};
+
+// Text from the input as a message shows it: escaped (qsmf/hal/host/text_escape.hpp) and, if
+// long, cut after 40 bytes with "...".
+std::string shown_text(std::string_view text);
+
+}  // namespace qsmf::cli
