@@ -159,7 +159,17 @@ Options parse(int argc, char** argv) {
     } else
       bad("unknown option '" + a + "'");
   }
-  if (!o.input.empty() && !(o.T > 0)) bad("--input needs --T (the sample period in seconds)");
+  if (!o.input.empty()) {  // every missing option in one message
+    std::vector<std::string> missing;
+    if (!(o.T > 0)) missing.push_back("--T (the sample period in seconds)");
+    if (!(o.F > 0) && o.truth_column.empty())
+      missing.push_back("--F (qsmf's acceleration bound; or --truth-column, to derive it from)");
+    if (!missing.empty()) {
+      std::string list = missing[0];
+      for (size_t i = 1; i < missing.size(); ++i) list += " and " + missing[i];
+      bad("--input needs " + list);
+    }
+  }
   if (!o.input.empty() && !o.scenarios.empty()) bad("--input and --scenario are exclusive");
   if (o.input.empty() && (!o.column.empty() || !o.truth_column.empty()))
     bad("--column/--truth-column need --input");

@@ -402,6 +402,28 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--F", "200", "--T", "0.001"], "", "--alpha")
         self.assert_usage_error(["--alpha", "4", "--T", "0.001"], "", "--F")
 
+    def test_every_missing_parameter_is_named_at_once(self):
+        # Issue 15: one message names all that the chosen filter still needs, in the usage order.
+        F = "--F (the acceleration bound, input units per s^2)"
+        A = "--alpha (>= 1)"
+        T = "--T (the sampling period in s)"
+        cases = [
+            ([], f"--filter qsmf needs {F}, {A} and {T}"),
+            (["--T", "0.001"], f"--filter qsmf needs {F} and {A}"),
+            (["--alpha", "4"], f"--filter qsmf needs {F} and {T}"),
+            (["--F", "200"], f"--filter qsmf needs {A} and {T}"),
+            (["--F", "200", "--alpha", "4"], f"--filter qsmf needs {T}"),
+            (["--filter", "esds-be"], f"--filter esds-be needs {F} and {T}"),
+            (["--filter", "esds-euler"], f"--filter esds-euler needs {F} and {T}"),
+            (["--filter", "esds-rk4", "--type", "float"], f"--filter esds-rk4 needs {F} and {T}"),
+            (["--filter", "butterworth"], f"--filter butterworth needs --cutoff (Hz) and {T}"),
+            (["--filter", "median"], f"--filter median needs --window (an odd number of samples) and {T}"),
+            (["--filter", "one-euro", "--beta", "1"], f"--filter one-euro needs {T}"),
+        ]
+        for args, message in cases:
+            rc, out, err = run(args, "1\n")
+            self.assertEqual((rc, out, err), (2, "", f"qsmf-filter: {message}\n"), args)
+
     def assert_no_raw_control_byte(self, err):
         self.assertFalse([c for c in err.rstrip("\n") if ord(c) < 0x20 and c != "\t" or ord(c) == 0x7F], repr(err))
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
@@ -101,14 +102,22 @@ void check_applies(const Options& o) {
   refuse(k != FilterKind::one_euro && o.beta.given, "--beta", "one-euro");
   refuse(k != FilterKind::one_euro && o.d_cutoff.given, "--d-cutoff", "one-euro");
 
+  // Every missing parameter in one message, in the order of the usage lines.
+  std::vector<const char*> missing;
   auto need = [&](bool given, const char* option) {
-    if (!given) throw UsageError(std::string("--filter ") + name(k) + " needs " + option);
+    if (!given) missing.push_back(option);
   };
-  need(o.T.given, "--T (the sampling period in s)");
   if (sliding) need(o.F.given, "--F (the acceleration bound, input units per s^2)");
   if (k == FilterKind::qsmf) need(o.alpha.given, "--alpha (>= 1)");
   if (k == FilterKind::butterworth) need(o.cutoff.given, "--cutoff (Hz)");
   if (k == FilterKind::median) need(o.window.has_value(), "--window (an odd number of samples)");
+  need(o.T.given, "--T (the sampling period in s)");
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == missing.size() ? " and " : ", ") + std::string(missing[i]);
+    throw UsageError(std::string("--filter ") + name(k) + " needs " + list);
+  }
   if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
   // The filters would quietly replace a non-finite state by 0; say so instead.
   for (const auto& [n, option] : {std::pair{&o.x0, "--x0"}, std::pair{&o.v0, "--v0"}})
