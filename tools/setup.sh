@@ -10,6 +10,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # firmware
   qemu-system-arm                                     # runs the firmware (mps2-an385/an386)
   user-mode-linux kmod iproute2 can-utils             # a real vcan0 where the host kernel has no CAN
+  procps                                              # pgrep: vcan-run and its tests check nothing is left
   python3 python3-numpy python3-scipy python3-matplotlib python3-can python3-canmatrix  # references, plots, DBC
 )
 missing=()

@@ -25,9 +25,10 @@ foreach(case filter lost malformed recovery burst)
 endforeach()
 endif()
 
-# The harness itself: exit status relayed, environment and cwd carried in, timeout, loud failure.
+# The harness itself: exit status relayed, environment and cwd carried in, timeout, loud failure,
+# no process left behind (about 15 UML boots: 2-3 s each on an idle host, 20 s on a loaded one).
 if(QSMF_VCAN_TESTS)
   add_test(NAME vcan_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_vcan_harness.sh
                                      ${QSMF_VCAN_RUN} $<TARGET_FILE:qsmf-uml-launch>)
-  set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 180)
+  set_tests_properties(vcan_harness PROPERTIES LABELS vcan TIMEOUT 420)
 endif()

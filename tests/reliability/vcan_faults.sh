@@ -26,7 +26,8 @@ stat() { awk -v k="$2" '$1 == k { print $2; found = 1 } END { if (!found) print 
 node_pid=""
 start_node() {  # NAME [extra args]
   local name=$1; shift
-  "$node" --config "$config" --interface "$IF" --ready "$name.ready" --stats "$name.stats" "$@" 2>"$name.err" &
+  # Absolute paths, so that the node's command line names $work (see left_behind).
+  "$node" --config "$config" --interface "$IF" --ready "$work/$name.ready" --stats "$work/$name.stats" "$@" 2>"$name.err" &
   local i
   for i in $(seq 500); do
     [[ -s $name.ready ]] && { node_pid=$(cat "$name.ready"); return 0; }
@@ -49,6 +50,9 @@ stop_stream() {
   touch "$work/stop"
   wait "$stream_pid" || die "the stream sender failed: $(cat stream.err)"
 }
+# The processes this case started that still run: the node and the senders name $work/ on their
+# command lines. None may be left once the case has stopped them (the node killed by SIGTERM).
+left_behind() { echo $(pgrep -f -- "$work/"); }
 # The node publishes again: 50 output frames within 10 s of the fault ending.
 recovered() { timeout 10 candump -n 50 "$IF,201:7FF,210:7FF" >/dev/null 2>&1; }
 alive() { kill -0 "$node_pid" 2>/dev/null; }
@@ -73,6 +77,9 @@ finish() {  # EXPECT: "gaps" (sent = in + lost) or "overflow" (sent = in + rx_ov
       "sent $sent + flood ${EXTRA_CONSUMED:-0} = in $in + kernel drops (SO_RXQ_OVFL) $ovfl"
   fi
   echo "FIGURES case=$case_name sent=$sent in=$in filtered=$filtered rejected=$rejected lost=$lost rx_overflow=$ovfl"
+  local left
+  left=$(left_behind)
+  check "${#left} == 0" "no process this case started is left (${left:-none})"
 }
 
 case $case_name in
@@ -165,6 +172,8 @@ case $case_name in
     check "rc == 0" "qsmf-node exits 0 after SIGTERM (rc $rc)"
     check "sent == 500 && in == sent" "all $sent frames sent while it was stopped were read: in $in"
     check "drained > 0 && drained <= in" "$drained of them after the stop request (drained_at_stop)"
+    left=$(left_behind)
+    check "${#left} == 0" "no process this case started is left (${left:-none})"
     check "$(stat node.stats balanced) == 1 && $(stat node.stats rx_overflow) == 0" \
       "in $in = filtered $(stat node.stats filtered) + primed $(stat node.stats primed) + held $(stat node.stats held) + rejected $(stat node.stats rejected), no kernel drops"
     echo "FIGURES case=stopdrain sent=$sent in=$in drained_at_stop=$drained" ;;
