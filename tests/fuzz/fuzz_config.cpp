@@ -20,6 +20,7 @@
 #include "fuzz_check.hpp"
 #include "node.hpp"
 #include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 
 namespace {
@@ -73,7 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                "a config with a control byte was accepted");
   }
   for (const auto& ch : cfg.channels) {
-    const std::string s = qsmf::node::format_frame_id(ch.input);
+    const std::string s = qsmf::hal::frame_id_text(ch.input).c_str();
     qsmf::hal::FrameId back{};
     std::string why;
     FUZZ_CHECK(qsmf::node::parse_frame_id(s, back, why) && back == ch.input,

@@ -10,7 +10,8 @@ add_executable(qsmf_hal_tests
   test_codecs.cpp
   test_channel.cpp
   test_candump_log.cpp
-  test_text_escape.cpp)
+  test_text_escape.cpp
+  test_tables.cpp)
 target_link_libraries(qsmf_hal_tests PRIVATE qsmf::hal qsmf::hal_host qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_hal_tests PRIVATE
   QSMF_LOG2LONG="${QSMF_LOG2LONG}" QSMF_LOG2ASC="${QSMF_LOG2ASC}")

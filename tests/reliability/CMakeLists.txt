@@ -16,7 +16,7 @@ gtest_discover_tests(qsmf-reliability-tables TEST_PREFIX "reliability." PROPERTI
 # faults come from qsmf-fault-tool (raw SocketCAN, independent of the node's backend); the
 # cases are in vcan_faults.sh, each checks the node's own counters against what was sent.
 add_executable(qsmf-fault-tool tools/fault_tool.cpp)
-target_link_libraries(qsmf-fault-tool PRIVATE qsmf::warnings)
+target_link_libraries(qsmf-fault-tool PRIVATE qsmf::hal qsmf::warnings)  # hal: name tables only
 set(QSMF_FAULTS_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 foreach(case downup delete errors flood sigstop stopdrain badconfig soak)
   qsmf_add_vcan_test(NAME vcan_fault_${case} TIMEOUT 180

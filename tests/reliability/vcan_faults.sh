@@ -124,12 +124,15 @@ case $case_name in
     sent_err=$(stat errors.stats error_frames)
     check "$(stat node.stats bus_errors) == sent_err" "bus errors $(stat node.stats bus_errors) = error frames sent $sent_err"
     check "$(stat node.stats rejected) == 0 && $(stat node.stats lost) == 0" "error frames neither rejected data nor broke the alive counters"
-    b=0
-    for name in tx-timeout lost-arbitration controller protocol transceiver no-ack bus-off bus-error restarted error-counter; do
-      want=$(stat errors.stats "class_bit$b") got=$(stat node.stats "bus_error_class_$name")
-      check "got == want" "error class $name (bit $b): counted $got, sent $want"
-      b=$((b + 1))
-    done ;;
+    # Every class the injector sent (class_<name>, the node's names) counted as often.
+    classes=0
+    while read -r key want; do
+      [[ $key == class_* ]] || continue
+      name=${key#class_} got=$(stat node.stats "bus_error_class_$name")
+      check "got == want && want > 0" "error class $name: counted $got, sent $want"
+      classes=$((classes + 1))
+    done <errors.stats
+    check "classes == 10" "the injector reported $classes of the 10 error classes" ;;
   flood)
     start_node node  # the default receive buffer: the flood may overflow it, and must be counted
     start_stream 2000
@@ -140,10 +143,10 @@ case $case_name in
     EXTRA_CONSUMED=$(stat flood.stats flood_consumed) finish overflow
     ovfl=$(stat node.stats rx_overflow)
     if (( ovfl == 0 )); then
-      check "$(stat node.stats rejected_crc) == $(stat flood.stats flood_bad_crc)" \
-        "no kernel drops: every bad-CRC frame counted ($(stat node.stats rejected_crc) of $(stat flood.stats flood_bad_crc))"
-      check "$(stat node.stats rejected_length) == $(stat flood.stats flood_bad_length)" \
-        "and every wrong-length frame ($(stat node.stats rejected_length) of $(stat flood.stats flood_bad_length))"
+      check "$(stat node.stats rejected_crc) == $(stat flood.stats flood_rejected_crc)" \
+        "no kernel drops: every bad-CRC frame counted ($(stat node.stats rejected_crc) of $(stat flood.stats flood_rejected_crc))"
+      check "$(stat node.stats rejected_length) == $(stat flood.stats flood_rejected_length)" \
+        "and every wrong-length frame ($(stat node.stats rejected_length) of $(stat flood.stats flood_rejected_length))"
     fi
     check "$(stat node.stats rejected_id) == 0" "the kernel filter kept $(stat flood.stats flood_foreign) foreign frames away (rejected_id 0)"
     echo "FIGURES case=flood flood_frames=$(( $(stat flood.stats flood_consumed) + $(stat flood.stats flood_foreign) ))" ;;

@@ -322,12 +322,6 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   return false;
 }
 
-std::string format_frame_id(hal::FrameId id) {
-  char b[16];
-  snprintf(b, sizeof b, id.extended ? "0x%08X" : "0x%03X", unsigned(id.id));
-  return b;
-}
-
 bool parse_config(std::string_view text, const std::string& filename, NodeConfig& out,
                   std::string& error) {
   Parser p{filename, error};
@@ -411,31 +405,7 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     error = filename + ": no [channel NAME] section: the node needs at least one channel";
     return false;
   }
-  // Identifiers: every input unique, outputs unique, no output on an input or the status id
-  // (on one vcan every socket hears every other: an output on an input id would loop back).
-  for (size_t i = 0; i < n.channels.size(); ++i) {
-    const ChannelConfig& a = n.channels[i];
-    if (a.input == n.status_id)
-      return p.fail_line(a.line, "[channel " + a.name + "]: input_id " + format_frame_id(a.input) +
-                                     " is the node's status_id");
-    for (size_t j = 0; j < n.channels.size(); ++j) {
-      const ChannelConfig& b = n.channels[j];
-      if (j > i && a.input == b.input)
-        return p.fail_line(b.line, "[channel " + b.name + "]: input_id " +
-                                       format_frame_id(b.input) + " is already channel '" + a.name +
-                                       "''s input");
-      if (b.output.id != 0 || b.output.extended) {
-        if (a.input == b.output)
-          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " +
-                                         format_frame_id(b.output) + " is channel '" + a.name +
-                                         "''s input_id (it would loop back)");
-        if (j > i && (a.output.id != 0 || a.output.extended) && a.output == b.output)
-          return p.fail_line(b.line, "[channel " + b.name + "]: output_id " +
-                                         format_frame_id(b.output) + " is already channel '" +
-                                         a.name + "''s output");
-      }
-    }
-  }
+  // Identifier clashes are checked by Node::create, on the identifiers the channels resolve.
   out = std::move(n);
   return true;
 }

@@ -64,7 +64,7 @@ bool load_config(const std::string& path, NodeConfig& out, std::string& error);
 
 // "0x100" (1..3 hex digits: 11-bit) or "0x00000100" (8 hex digits: 29-bit), as candump writes
 // identifiers; the "0x" is optional. false with a reason on anything else.
+// hal::frame_id_text() writes them back.
 bool parse_frame_id(std::string_view text, hal::FrameId& out, std::string& why);
-std::string format_frame_id(hal::FrameId id);  // "0x100" / "0x00000100"
 
 }  // namespace qsmf::node

@@ -15,12 +15,15 @@
 
 #include "config.hpp"
 #include "node.hpp"
+#include "qsmf/hal/error_class.hpp"
+#include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/linux/socketcan.hpp"
 
 namespace {
 
 using qsmf::hal::CanFrame;
+using qsmf::hal::frame_id_text;
 using qsmf::hal::LogWriter;
 namespace sc = qsmf::hal::socketcan;
 
@@ -122,11 +125,11 @@ void print_start(const qsmf::node::Node& n, const std::string& where) {
   fprintf(stderr, "qsmf-node: %s: %zu channel(s)", where.c_str(), n.channel_count());
   for (size_t i = 0; i < n.channel_count(); ++i)
     fprintf(stderr, "%s %s %s->%s", i ? "," : ":", n.channel_name(i).c_str(),
-            qsmf::node::format_frame_id(n.channel(i).input_id()).c_str(),
-            qsmf::node::format_frame_id(n.channel(i).output_id()).c_str());
+            frame_id_text(n.channel(i).input_id()).c_str(),
+            frame_id_text(n.channel(i).output_id()).c_str());
   if (n.config().status_period_ms > 0)
-    fprintf(stderr, "; status %s every %d ms",
-            qsmf::node::format_frame_id(n.config().status_id).c_str(), n.config().status_period_ms);
+    fprintf(stderr, "; status %s every %d ms", frame_id_text(n.config().status_id).c_str(),
+            n.config().status_period_ms);
   fprintf(stderr, "\n");
 }
 
@@ -177,14 +180,13 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
   return write_stats(a.stats, node.stats()) ? 0 : 1;
 }
 
-std::string bus_stats(const sc::Bus& bus) {
-  const sc::Counters& c = bus.counters();
+std::string bus_stats(const sc::Counters& c) {
   std::string s;
   auto kv = [&](const std::string& k, uint64_t v) { s += k + " " + std::to_string(v) + "\n"; };
   kv("bus_rx_frames", c.rx_frames);
   kv("bus_rx_error_frames", c.rx_error_frames);
-  for (int b = 0; b < sc::error_class_count; ++b)
-    kv(std::string("bus_error_class_") + sc::error_class_name(b), c.error_class[b]);
+  for (uint8_t b = 0; b < qsmf::hal::error_class_count; ++b)
+    kv(std::string("bus_error_class_") + qsmf::hal::error_classes[b].name, c.error_class[b]);
   kv("bus_rx_bad_size", c.rx_bad_size);
   kv("bus_rx_own", c.rx_own);
   kv("bus_tx_frames", c.tx_frames);
@@ -199,9 +201,25 @@ std::string bus_stats(const sc::Bus& bus) {
   return s;
 }
 
+// The bus's line of the report at exit: error frames by class (those seen), link events, sends.
+void print_bus_summary(const sc::Counters& c) {
+  fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
+  for (uint8_t b = 0; b < qsmf::hal::error_class_count; ++b)
+    if (c.error_class[b])
+      fprintf(stderr, " %s=%llu", qsmf::hal::error_classes[b].name,
+              (unsigned long long)c.error_class[b]);
+  fprintf(stderr, "; link down %llu, up %llu, gone %llu, reopened %llu; tx %llu (retries %llu)\n",
+          (unsigned long long)c.link_down, (unsigned long long)c.link_up,
+          (unsigned long long)c.gone, (unsigned long long)c.reopened,
+          (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
+}
+
 void print_event(void*, const char* msg) { fprintf(stderr, "qsmf-node: %s\n", msg); }
 
-int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
+// ---- live: the steps of run_live ---------------------------------------------------------------
+
+std::unique_ptr<sc::Bus> open_bus(const Args& a, const qsmf::node::Node& node,
+                                  const std::string& iface) {
   sc::Options o;
   o.interface = iface;
   o.consume = node.input_ids();
@@ -211,103 +229,140 @@ int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
   std::unique_ptr<sc::Bus> bus = sc::Bus::open(o, err);
   if (!bus) {
     fprintf(stderr, "qsmf-node: %s\n", err.c_str());
-    return 1;
+    return nullptr;
   }
   bus->set_event_sink(print_event, nullptr);
-  g_bus = bus.get();
+  return bus;
+}
+
+// SIGINT and SIGTERM wake the bus: the loop sees Wait::shutdown.
+void stop_on_signals(sc::Bus& bus) {
+  g_bus = &bus;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR, and the eventfd is readable anyway
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
 
-  std::ofstream log_file;
-  std::unique_ptr<LogWriter> log;
-  if (!a.log.empty()) {
-    log_file.open(a.log, std::ios::binary | std::ios::trunc);
-    if (!log_file) {
-      fprintf(stderr, "qsmf-node: --log %s: cannot create: %s\n", a.log.c_str(), strerror(errno));
-      return 1;
+// --log FILE: every frame the node sends, as a candump log.
+struct SentLog {
+  std::ofstream file;
+  std::unique_ptr<LogWriter> writer;  // null without --log
+  bool open(const std::string& path) {
+    if (path.empty()) return true;
+    file.open(path, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      fprintf(stderr, "qsmf-node: --log %s: cannot create: %s\n", path.c_str(), strerror(errno));
+      return false;
     }
-    log = std::make_unique<LogWriter>(log_file);
+    writer = std::make_unique<LogWriter>(file);
+    return true;
   }
-  qsmf::node::ExternalCounters ext;
+};
+
+void write_ready_file(const std::string& path) {
+  if (path.empty()) return;
+  std::ofstream r(path);
+  r << getpid() << "\n";
+}
+
+// The node with its bus: what the loop, the drain and the report share.
+struct Live {
+  sc::Bus& bus;
+  qsmf::node::Node& node;
+  qsmf::node::Sink& sink;
+  qsmf::node::ExternalCounters ext{};  // the bus's counters the node reports
+  int64_t t0 = 0;                      // when the loop started (CLOCK_REALTIME)
+
   // The bus's counters that the node reports in its status frames and summary.
-  auto refresh_ext = [&] {
-    ext.rx_overflow = bus->counters().rx_overflow;
-    ext.tx_dropped = bus->counters().tx_dropped();
-  };
-  node.set_external(&ext);
-  LiveSink sink(*bus, log.get(), iface);
-  if (!a.quiet) print_start(node, iface);
-  if (!a.ready.empty()) {
-    std::ofstream r(a.ready);
-    r << getpid() << "\n";
+  void refresh_ext() {
+    ext.rx_overflow = bus.counters().rx_overflow;
+    ext.tx_dropped = bus.counters().tx_dropped();
   }
-  const int64_t t0 = realtime_ns();
-  node.start(t0);
+};
+
+// How long to wait for a frame: until the deadline (INT64_MAX: none, -1 = forever), in whole ms
+// rounded up. now is the latest time known; it is refreshed from the clock when the deadline
+// looks due by it.
+int wait_ms_until(int64_t deadline, int64_t& now) {
+  if (deadline == INT64_MAX) return -1;
+  if (deadline <= now) now = realtime_ns();  // due by the last known time: check the clock
+  const int64_t ms = deadline <= now ? 0 : (deadline - now + 999999) / 1000000;
+  return ms > INT_MAX ? INT_MAX : int(ms);
+}
+
+// Frames and deadlines until a signal stops it (0) or the bus fails (1).
+int run_loop(Live& l) {
+  int64_t now = l.t0;  // the latest time known: a frame's kernel receive time, or the clock
   sc::Received rx;
-  int rc = 0;
-  int64_t now = t0;  // the latest time known: a frame's kernel receive time, or the clock
   for (;;) {
-    const int64_t dl = node.next_deadline_ns();
-    int timeout = -1;
-    if (dl != INT64_MAX) {
-      if (dl <= now) now = realtime_ns();  // due by the last known time: check the clock
-      const int64_t ms = dl <= now ? 0 : (dl - now + 999999) / 1000000;
-      timeout = ms > INT_MAX ? INT_MAX : int(ms);
-    }
-    const sc::Wait w = bus->receive(rx, timeout);
-    refresh_ext();
-    if (w == sc::Wait::shutdown) break;
+    const int64_t due = l.node.next_deadline_ns();
+    const sc::Wait w = l.bus.receive(rx, wait_ms_until(due, now));
+    l.refresh_ext();
+    if (w == sc::Wait::shutdown) return 0;
     if (w == sc::Wait::failed) {
-      fprintf(stderr, "qsmf-node: %s\n", bus->last_error());
-      rc = 1;
-      break;
+      fprintf(stderr, "qsmf-node: %s\n", l.bus.last_error());
+      return 1;
     }
     // A frame carries its kernel time (SO_TIMESTAMPNS, CLOCK_REALTIME): no clock read per frame.
     // The timeout may undershoot by the time the frame spent queued; then the loop checks the
     // clock before waiting.
     if (w == sc::Wait::frame) {
       now = rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns();
-      node.on_frame(rx.frame, now, sink);
+      l.node.on_frame(rx.frame, now, l.sink);
     } else {
       now = realtime_ns();
     }
-    if (now >= dl) node.on_tick(now, sink);
+    if (now >= due) l.node.on_tick(now, l.sink);
   }
-  // Stopped by a signal: the frames the kernel already queued for us are read and filtered, not
-  // dropped unseen (they would be in no counter). Bounded, in case the bus keeps them coming.
+}
+
+// Stopped by a signal: the frames the kernel already queued for us are read and filtered, not
+// dropped unseen (they would be in no counter). Bounded, in case the bus keeps them coming.
+// Returns how many were read.
+uint64_t drain_queue(Live& l) {
+  constexpr uint64_t max_drain = 1u << 20;  // more than any receive buffer holds
   uint64_t drained = 0;
-  if (rc == 0) {
-    constexpr uint64_t max_drain = 1u << 20;  // more than any receive buffer holds
-    while (drained < max_drain && bus->receive_queued(rx) == sc::Wait::frame) {
-      node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), sink);
-      ++drained;
-    }
-    refresh_ext();
+  sc::Received rx;
+  while (drained < max_drain && l.bus.receive_queued(rx) == sc::Wait::frame) {
+    l.node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), l.sink);
+    ++drained;
   }
+  l.refresh_ext();
+  return drained;
+}
+
+void print_live_summary(const Live& l, const std::string& iface, uint64_t drained) {
+  const double secs = double(realtime_ns() - l.t0) * 1e-9;
+  const char* why = g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : "an error";
+  fprintf(
+      stderr,
+      "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
+      why, secs, iface.c_str(), (unsigned long long)drained, l.node.summary().c_str());
+  print_bus_summary(l.bus.counters());
+}
+
+int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
+  std::unique_ptr<sc::Bus> bus = open_bus(a, node, iface);
+  if (!bus) return 1;
+  stop_on_signals(*bus);
+  SentLog log;
+  if (!log.open(a.log)) return 1;
+  LiveSink sink(*bus, log.writer.get(), iface);
+  Live l{*bus, node, sink};
+  node.set_external(&l.ext);
+  if (!a.quiet) print_start(node, iface);
+  write_ready_file(a.ready);
+  l.t0 = realtime_ns();
+  node.start(l.t0);
+  int rc = run_loop(l);
+  const uint64_t drained = rc == 0 ? drain_queue(l) : 0;
   g_bus = nullptr;
-  if (log) log_file.flush();
-  const double secs = double(realtime_ns() - t0) * 1e-9;
-  if (!a.quiet) {
-    const char* why = g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : "an error";
-    fprintf(
-        stderr,
-        "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
-        why, secs, iface.c_str(), (unsigned long long)drained, node.summary().c_str());
-    const sc::Counters& c = bus->counters();
-    fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
-    for (int b = 0; b < sc::error_class_count; ++b)
-      if (c.error_class[b])
-        fprintf(stderr, " %s=%llu", sc::error_class_name(b), (unsigned long long)c.error_class[b]);
-    fprintf(stderr, "; link down %llu, up %llu, gone %llu, reopened %llu; tx %llu (retries %llu)\n",
-            (unsigned long long)c.link_down, (unsigned long long)c.link_up,
-            (unsigned long long)c.gone, (unsigned long long)c.reopened,
-            (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
-  }
-  if (!write_stats(a.stats, node.stats() + bus_stats(*bus) + "drained_at_stop " +
+  if (log.writer) log.file.flush();
+  if (!a.quiet) print_live_summary(l, iface, drained);
+  if (!write_stats(a.stats, node.stats() + bus_stats(bus->counters()) + "drained_at_stop " +
                                 std::to_string(drained) + "\n"))
     rc = 1;
   return rc;

@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/q.hpp"
 
 namespace qsmf::node {
@@ -64,27 +65,65 @@ template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelC
   return hold<Ch>(k, c);
 }
 
-std::unique_ptr<ChannelHolder> make_channel(const ChannelConfig& c) {
-  const bool enc = c.sensor == Sensor::encoder;
-  switch (c.policy) {
-    case Policy::f32: return enc ? make_encoder<float>(c) : make_ultrasonic<float>(c);
-    case Policy::f64: return enc ? make_encoder<double>(c) : make_ultrasonic<double>(c);
-    case Policy::fixed: return enc ? make_encoder<q16_16>(c) : make_ultrasonic<q16_16>(c);
+// One channel of sensor kind c.sensor computing in V. A new sensor kind is a make_<kind>() above
+// and a case here.
+template <class V> std::unique_ptr<ChannelHolder> make_for_sensor(const ChannelConfig& c) {
+  switch (c.sensor) {
+    case Sensor::encoder: return make_encoder<V>(c);
+    case Sensor::ultrasonic: return make_ultrasonic<V>(c);
   }
   return nullptr;
 }
 
-const char* reject_key(int r) {
-  switch (hal::Reject(r)) {
-    case hal::Reject::wrong_id: return "id";
-    case hal::Reject::wrong_format: return "format";
-    case hal::Reject::wrong_length: return "length";
-    case hal::Reject::bad_crc: return "crc";
-    case hal::Reject::repeated: return "repeated";
-    case hal::Reject::out_of_range: return "range";
-    case hal::Reject::none: break;
+std::unique_ptr<ChannelHolder> make_channel(const ChannelConfig& c) {
+  switch (c.policy) {
+    case Policy::f32: return make_for_sensor<float>(c);
+    case Policy::f64: return make_for_sensor<double>(c);
+    case Policy::fixed: return make_for_sensor<q16_16>(c);
   }
-  return "none";
+  return nullptr;
+}
+
+// Identifier clashes, on the identifiers the channels resolved (an output without output_id is
+// the protocol's default for the sensor and mode): inputs unique and not the status id; an
+// output on no input (on one vcan every socket hears every other: it would loop back), not the
+// status id and not another channel's output. The first clash is reported at the line of the
+// later channel; an output the config did not set asks for output_id.
+bool check_identifiers(const NodeConfig& cfg, const std::vector<hal::FrameId>& outputs,
+                       const std::string& filename, std::string& error) {
+  auto id = [](hal::FrameId f) { return std::string(hal::frame_id_text(f).c_str()); };
+  for (size_t i = 0; i < cfg.channels.size(); ++i) {
+    const ChannelConfig& c = cfg.channels[i];
+    const hal::FrameId out = outputs[i];
+    const bool out_set = c.output != hal::FrameId{};
+    auto clash = [&](const std::string& what) {
+      error = filename + ":" + std::to_string(c.line) + ": [channel " + c.name + "]: " + what;
+      return false;
+    };
+    // An output the config set is named by its key; a defaulted one asks for output_id.
+    auto out_clash = [&](const std::string& if_set, const std::string& if_default) {
+      return clash(out_set ? "output_id " + id(out) + " " + if_set
+                           : "output " + id(out) + " " + if_default + " (set output_id)");
+    };
+    if (c.input == cfg.status_id)
+      return clash("input_id " + id(c.input) + " is the node's status_id");
+    for (size_t j = 0; j < i; ++j)
+      if (cfg.channels[j].input == c.input)
+        return clash("input_id " + id(c.input) + " is already channel '" + cfg.channels[j].name +
+                     "''s input");
+    for (size_t j = 0; j < cfg.channels.size(); ++j) {
+      const std::string input_j = "is channel '" + cfg.channels[j].name + "''s input_id";
+      if (cfg.channels[j].input == out)
+        return out_clash(input_j + " (it would loop back)", input_j);
+    }
+    if (out == cfg.status_id)
+      return out_clash("is the node's status_id", "is the node's status_id");
+    for (size_t j = 0; j < i; ++j)
+      if (outputs[j] == out)
+        return out_clash("is already channel '" + cfg.channels[j].name + "''s output",
+                         "is also channel '" + cfg.channels[j].name + "''s output");
+  }
+  return true;
 }
 
 void appendf(std::string& s, const char* fmt, auto... args) {
@@ -116,23 +155,9 @@ std::unique_ptr<Node> Node::create(const NodeConfig& cfg, const std::string& fil
     n->ch_.push_back(s);
     n->owners_.push_back(std::move(h));
   }
-  // Outputs defaulted from the protocol (no output_id) may collide: check the resolved ones.
-  for (size_t i = 0; i < n->ch_.size(); ++i) {
-    const hal::FrameId oi = n->ch_[i].ch->output_id();
-    const ChannelConfig& ci = cfg.channels[i];
-    auto clash = [&](const std::string& what) {
-      error = filename + ":" + std::to_string(ci.line) + ": [channel " + ci.name + "]: output " +
-              format_frame_id(oi) + " " + what + " (set output_id)";
-      return nullptr;
-    };
-    if (oi == cfg.status_id) return clash("is the node's status_id");
-    for (size_t j = 0; j < n->ch_.size(); ++j) {
-      if (n->ch_[j].input == oi)
-        return clash("is channel '" + cfg.channels[j].name + "''s input_id");
-      if (j < i && n->ch_[j].ch->output_id() == oi)
-        return clash("is also channel '" + cfg.channels[j].name + "''s output");
-    }
-  }
+  std::vector<hal::FrameId> outputs;
+  for (const Slot& s : n->ch_) outputs.push_back(s.ch->output_id());
+  if (!check_identifiers(cfg, outputs, filename, error)) return nullptr;
   return n;
 }
 
@@ -233,39 +258,62 @@ void Node::on_tick(int64_t now_ns, Sink& out) {
   }
 }
 
-uint32_t Node::status_value(hal::StatusCounter k, int64_t now_ns) const {
+CounterTable Node::counter_table() const {
+  using T = CounterTable;
+  CounterTable t;
+  t.set(T::in, "in", c_.in);
+  t.set(T::filtered, "filtered", c_.filtered);
+  t.set(T::primed, "primed", c_.primed);
+  t.set(T::held, "held", c_.held);
+  t.set(T::rejected, "rejected", c_.rejected_total());
+  for (const hal::RejectReason& r : hal::reject_reasons)  // "rejected_crc": the status counter
+    t.set(T::rejected_row(r.value), hal::to_string(r.counter), c_.rejected[uint8_t(r.value)]);
+  t.set(T::filter_refused, "filter_refused", c_.filter_refused);
+  t.set(T::lost, "lost", c_.lost);
+  t.set(T::bus_errors, "bus_errors", c_.bus_errors);
+  t.set(T::outputs, "outputs", c_.outputs);
+  t.set(T::stale, "stale", c_.stale);
+  t.set(T::status, "status", c_.status);
+  t.set(T::rx_overflow, "rx_overflow", ext_ ? ext_->rx_overflow : 0);
+  t.set(T::tx_dropped, "tx_dropped", ext_ ? ext_->tx_dropped : 0);
+  t.set(T::balanced, "balanced", c_.balanced() ? 1 : 0);
+  return t;
+}
+
+uint32_t Node::status_value(hal::StatusCounter k, const CounterTable& t, int64_t now_ns) const {
   using K = hal::StatusCounter;
-  using R = hal::Reject;
+  using T = CounterTable;
   uint64_t v = 0;
   switch (k) {
-    case K::frames_in: v = c_.in; break;
-    case K::frames_out: v = c_.outputs; break;
-    case K::rejected_id: v = c_.rejected[int(R::wrong_id)]; break;
-    case K::rejected_format: v = c_.rejected[int(R::wrong_format)]; break;
-    case K::rejected_length: v = c_.rejected[int(R::wrong_length)]; break;
-    case K::rejected_crc: v = c_.rejected[int(R::bad_crc)]; break;
-    case K::rejected_repeated: v = c_.rejected[int(R::repeated)]; break;
-    case K::rejected_range: v = c_.rejected[int(R::out_of_range)]; break;
-    case K::lost: v = c_.lost; break;
-    case K::bus_errors: v = c_.bus_errors; break;
-    case K::rx_overflow: v = ext_ ? ext_->rx_overflow : 0; break;
-    case K::tx_dropped: v = ext_ ? ext_->tx_dropped : 0; break;
-    case K::filter_rejected: v = c_.held + c_.filter_refused; break;
+    case K::frames_in: v = t[T::in]; break;
+    case K::frames_out: v = t[T::outputs]; break;
+    case K::rejected_id:
+    case K::rejected_format:
+    case K::rejected_length:
+    case K::rejected_crc:
+    case K::rejected_repeated:
+    case K::rejected_range: v = t[T::rejected_row(hal::reject_counted_by(k))]; break;
+    case K::lost: v = t[T::lost]; break;
+    case K::bus_errors: v = t[T::bus_errors]; break;
+    case K::rx_overflow: v = t[T::rx_overflow]; break;
+    case K::tx_dropped: v = t[T::tx_dropped]; break;
+    case K::filter_rejected: v = t[T::held] + t[T::filter_refused]; break;
     case K::saturated:
       for (const Slot& s : ch_) v += s.ch->counters().saturated;
       break;
-    case K::stale: v = c_.stale; break;
+    case K::stale: v = t[T::stale]; break;
     case K::uptime_s: v = uint64_t((now_ns - start_ns_) / 1000000000); break;
   }
   return uint32_t(v & 0xFFFFFFFFu);  // the wire value wraps; consumers take differences
 }
 
 void Node::send_status(int64_t now_ns, Sink& out) {
+  const CounterTable t = counter_table();  // the counts as they were when the burst began
   for (uint8_t i = 0; i < hal::status_counter_count; ++i) {
     hal::StatusMsg m;
     m.counter = hal::StatusCounter(i);
     m.channel = hal::status_channel_node;
-    m.value = status_value(m.counter, now_ns);
+    m.value = status_value(m.counter, t, now_ns);
     m.alive = status_alive_++;
     out.emit(hal::encode(cfg_.status_id, m), now_ns);
     ++c_.status;
@@ -273,31 +321,31 @@ void Node::send_status(int64_t now_ns, Sink& out) {
 }
 
 std::string Node::summary() const {
+  using T = CounterTable;
+  using ull = unsigned long long;
+  const CounterTable t = counter_table();
   std::string s;
-  const NodeCounters& c = c_;
   appendf(s, "frames in %llu = filtered %llu + primed %llu + held %llu + rejected %llu%s\n",
-          (unsigned long long)c.in, (unsigned long long)c.filtered, (unsigned long long)c.primed,
-          (unsigned long long)c.held, (unsigned long long)c.rejected_total(),
-          c.balanced() ? "" : "  (UNBALANCED: a bug)");
+          ull(t[T::in]), ull(t[T::filtered]), ull(t[T::primed]), ull(t[T::held]),
+          ull(t[T::rejected]), t[T::balanced] ? "" : "  (UNBALANCED: a bug)");
   s += "rejected by reason:";
-  for (int r = 1; r < hal::reject_reason_count; ++r)
-    appendf(s, " %s %llu", reject_key(r), (unsigned long long)c.rejected[r]);
+  for (const hal::RejectReason& r : hal::reject_reasons)
+    appendf(s, " %s %llu", r.key, ull(t[T::rejected_row(r.value)]));
   s += "\n";
   appendf(s, "lost (alive-counter gaps) %llu, kernel drops (SO_RXQ_OVFL) %llu, bus errors %llu\n",
-          (unsigned long long)c.lost, (unsigned long long)(ext_ ? ext_->rx_overflow : 0),
-          (unsigned long long)c.bus_errors);
+          ull(t[T::lost]), ull(t[T::rx_overflow]), ull(t[T::bus_errors]));
   appendf(
       s,
       "frames out: outputs %llu (stale %llu), status %llu, tx dropped %llu; filter refused %llu\n",
-      (unsigned long long)c.outputs, (unsigned long long)c.stale, (unsigned long long)c.status,
-      (unsigned long long)(ext_ ? ext_->tx_dropped : 0), (unsigned long long)c.filter_refused);
+      ull(t[T::outputs]), ull(t[T::stale]), ull(t[T::status]), ull(t[T::tx_dropped]),
+      ull(t[T::filter_refused]));
   for (size_t i = 0; i < ch_.size(); ++i) {
     const hal::ChannelCounters k = ch_[i].ch->counters();
     appendf(s,
             "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, out %u, value %.6g, "
             "derivative %.6g\n",
-            cfg_.channels[i].name.c_str(), format_frame_id(ch_[i].input).c_str(),
-            format_frame_id(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
+            cfg_.channels[i].name.c_str(), hal::frame_id_text(ch_[i].input).c_str(),
+            hal::frame_id_text(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
             k.decode.rejected_total(), k.decode.lost, k.frames_out, owners_[i]->value(),
             owners_[i]->derivative());
   }
@@ -306,27 +354,8 @@ std::string Node::summary() const {
 
 std::string Node::stats() const {
   std::string s;
-  const NodeCounters& c = c_;
-  auto kv = [&](const char* k, uint64_t v) { appendf(s, "%s %llu\n", k, (unsigned long long)v); };
-  kv("in", c.in);
-  kv("filtered", c.filtered);
-  kv("primed", c.primed);
-  kv("held", c.held);
-  kv("rejected", c.rejected_total());
-  for (int r = 1; r < hal::reject_reason_count; ++r) {
-    char k[32];
-    snprintf(k, sizeof k, "rejected_%s", reject_key(r));
-    kv(k, c.rejected[r]);
-  }
-  kv("filter_refused", c.filter_refused);
-  kv("lost", c.lost);
-  kv("bus_errors", c.bus_errors);
-  kv("outputs", c.outputs);
-  kv("stale", c.stale);
-  kv("status", c.status);
-  kv("rx_overflow", ext_ ? ext_->rx_overflow : 0);
-  kv("tx_dropped", ext_ ? ext_->tx_dropped : 0);
-  kv("balanced", c.balanced() ? 1 : 0);
+  for (const CounterTable::Entry& e : counter_table().rows)
+    appendf(s, "%s %llu\n", e.key, (unsigned long long)e.value);
   return s;
 }
 

@@ -61,9 +61,43 @@ struct ExternalCounters {
   uint64_t tx_dropped = 0;
 };
 
+// Every count the node reports, one key and value per row, in the order --stats writes them as
+// "key value" lines. The summary and the status frames read the same rows: each count has one
+// source, and each key is written once (Node::counter_table()).
+struct CounterTable {
+  enum Row : uint8_t {
+    in,
+    filtered,
+    primed,
+    held,
+    rejected,
+    rejected_first,  // one row per hal::Reject reason from here, in the reasons' order
+    filter_refused = rejected_first + hal::reject_reason_count - 1,
+    lost,
+    bus_errors,
+    outputs,
+    stale,
+    status,
+    rx_overflow,
+    tx_dropped,
+    balanced,
+    row_count
+  };
+  struct Entry {
+    const char* key = nullptr;
+    uint64_t value = 0;
+  };
+  Entry rows[row_count];
+
+  static constexpr Row rejected_row(hal::Reject r) { return Row(rejected_first + uint8_t(r) - 1); }
+  uint64_t operator[](Row r) const { return rows[r].value; }
+  void set(Row r, const char* key, uint64_t value) { rows[r] = {key, value}; }
+};
+
 class Node {
  public:
-  // Builds the channels. Setup errors name the config file and the channel's line.
+  // Builds the channels and checks their identifiers as resolved (outputs defaulted from the
+  // protocol included). Errors name the config file and the channel's line.
   static std::unique_ptr<Node> create(const NodeConfig& cfg, const std::string& filename,
                                       std::string& error);
   ~Node();
@@ -79,6 +113,7 @@ class Node {
 
   void set_external(const ExternalCounters* ext) { ext_ = ext; }
   const NodeCounters& counters() const { return c_; }
+  CounterTable counter_table() const;
   const NodeConfig& config() const { return cfg_; }
   size_t channel_count() const { return ch_.size(); }
   const hal::ChannelInterface& channel(size_t i) const { return *ch_[i].ch; }
@@ -101,7 +136,7 @@ class Node {
   };
   explicit Node(const NodeConfig& cfg);
   void send_status(int64_t now_ns, Sink& out);
-  uint32_t status_value(hal::StatusCounter k, int64_t now_ns) const;
+  uint32_t status_value(hal::StatusCounter k, const CounterTable& t, int64_t now_ns) const;
 
   NodeConfig cfg_;
   std::vector<std::unique_ptr<ChannelHolder>> owners_;

@@ -47,28 +47,82 @@ can_filter filter_for(hal::FrameId id) {
   return f;
 }
 
-static_assert(CAN_ERR_TX_TIMEOUT == 1u << 0 && CAN_ERR_LOSTARB == 1u << 1 &&
-                  CAN_ERR_CRTL == 1u << 2 && CAN_ERR_PROT == 1u << 3 && CAN_ERR_TRX == 1u << 4 &&
-                  CAN_ERR_ACK == 1u << 5 && CAN_ERR_BUSOFF == 1u << 6 &&
-                  CAN_ERR_BUSERROR == 1u << 7 && CAN_ERR_RESTARTED == 1u << 8,
-              "error_class_name() assumes the CAN_ERR_* class bits of linux/can/error.h");
+// The error classes of hal/error_class.hpp are the kernel's bits.
+constexpr bool error_classes_match_kernel() {
+  constexpr uint32_t kernel[hal::error_class_count] = {
+      CAN_ERR_TX_TIMEOUT, CAN_ERR_LOSTARB, CAN_ERR_CRTL,     CAN_ERR_PROT,      CAN_ERR_TRX,
+      CAN_ERR_ACK,        CAN_ERR_BUSOFF,  CAN_ERR_BUSERROR, CAN_ERR_RESTARTED, CAN_ERR_CNT};
+  for (uint8_t b = 0; b < hal::error_class_count; ++b)
+    if (hal::error_classes[b].bit != kernel[b]) return false;
+  return true;
+}
+static_assert(error_classes_match_kernel(),
+              "hal/error_class.hpp must list the CAN_ERR_* class bits of linux/can/error.h");
+
+// What one recvmsg's control messages carry.
+struct Control {
+  int64_t kernel_ns = 0;  // SO_TIMESTAMPNS; 0 if the kernel gave none
+  bool have_overflow = false;
+  uint32_t overflow = 0;  // SO_RXQ_OVFL: the socket's cumulative drop counter
+};
+
+Control read_control(msghdr& msg) {
+  Control ctl;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec t{};
+      std::memcpy(&t, CMSG_DATA(c), sizeof t);
+      ctl.kernel_ns = int64_t(t.tv_sec) * 1000000000 + t.tv_nsec;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&ctl.overflow, CMSG_DATA(c), sizeof ctl.overflow);
+      ctl.have_overflow = true;
+    }
+  }
+  return ctl;
+}
+
+// One recvmsg without waiting: the bytes read (or -1 with errno) and, on success, the control
+// messages.
+ssize_t receive_one(int fd, canfd_frame& raw, Control& ctl) {
+  iovec iov{&raw, sizeof raw};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t got = recvmsg(fd, &msg, MSG_DONTWAIT);
+  if (got >= 0) ctl = read_control(msg);
+  return got;
+}
+
+// Exactly CAN_MTU or CANFD_MTU bytes with a length that fits: false for anything else.
+bool to_can_frame(const canfd_frame& raw, ssize_t got, hal::CanFrame& f) {
+  const bool fd_frame = got == ssize_t(CANFD_MTU);
+  if ((got != ssize_t(CAN_MTU) && !fd_frame) ||
+      raw.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN))
+    return false;
+  f = hal::CanFrame{};
+  hal::unpack_can_id(raw.can_id, f);
+  f.fd = fd_frame;
+  f.fd_flags = fd_frame ? uint8_t(raw.flags & (CANFD_BRS | CANFD_ESI)) : 0;
+  f.len = raw.len;
+  std::memcpy(f.data, raw.data, raw.len);
+  return true;
+}
 
 }  // namespace
 
-const char* error_class_name(int bit) {
-  switch (bit) {
-    case 0: return "tx-timeout";
-    case 1: return "lost-arbitration";
-    case 2: return "controller";
-    case 3: return "protocol";
-    case 4: return "transceiver";
-    case 5: return "no-ack";
-    case 6: return "bus-off";
-    case 7: return "bus-error";
-    case 8: return "restarted";
-    case 9: return "error-counter";  // CAN_ERR_CNT (Linux 6.1+): TX/RX error counters present
+Wait Bus::wait_of(Step s) {
+  switch (s) {
+    case Step::timeout: return Wait::timeout;
+    case Step::shutdown: return Wait::shutdown;
+    case Step::read:
+    case Step::again:
+    case Step::failed: break;
   }
-  return "unknown";
+  return Wait::failed;
 }
 
 const char* to_string(LinkState s) {
@@ -256,104 +310,92 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
       return Wait::shutdown;
     }
     if (!try_read) {
-      if (state_ != LinkState::up) poll_link();
-      const int64_t now = monotonic_ns();
-      if (deadline == INT64_MIN)
-        deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
-      int wait_ms = -1;
-      if (deadline >= 0) wait_ms = now >= deadline ? 0 : int((deadline - now + 999999) / 1000000);
-      if (state_ != LinkState::up) {  // wake up in time for the next interface check
-        const int64_t to_poll = next_link_poll_ns_ - now;
-        const int poll_ms = to_poll <= 0 ? 0 : int((to_poll + 999999) / 1000000);
-        if (wait_ms < 0 || poll_ms < wait_ms) wait_ms = poll_ms;
-      }
-      pollfd p[2] = {{efd_, POLLIN, 0}, {fd_, POLLIN, 0}};
-      const nfds_t n = fd_ >= 0 ? 2 : 1;
-      const int r = ::poll(p, n, wait_ms);
-      if (r < 0) {
-        if (errno == EINTR) continue;  // a signal: its handler calls wake() if it means stop
-        fail("poll", errno);
-        return Wait::failed;
-      }
-      if ((p[0].revents & POLLIN) != 0) return Wait::shutdown;  // not consumed: stays readable
-      if (r == 0 || n < 2 || p[1].revents == 0) {
-        if (deadline >= 0 && monotonic_ns() >= deadline) return Wait::timeout;
-        continue;
-      }
+      const Step s = wait_readable(timeout_ms, deadline);
+      if (s == Step::again) continue;
+      if (s != Step::read) return wait_of(s);
     }
     try_read = false;  // after this read, wait (poll) before reading again unless it got a frame
-
     canfd_frame raw{};
-    iovec iov{&raw, sizeof raw};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    const ssize_t got = recvmsg(fd_, &msg, MSG_DONTWAIT);
+    Control ctl;
+    const ssize_t got = receive_one(fd_, raw, ctl);
     if (got < 0) {
-      const int e = errno;
-      if (e == EAGAIN && queued_only) return Wait::timeout;  // the queue is dry
-      if (e == EAGAIN || e == EINTR) continue;               // nothing queued: poll
-      if (e == ENETDOWN) {
-        set_state(LinkState::down, e);
-        if (queued_only) return Wait::timeout;
-        continue;
-      }
-      if (e == ENODEV) {
-        close_socket();
-        set_state(LinkState::gone, e);
-        continue;
-      }
-      fail("recvmsg", e);
-      return Wait::failed;
+      const Step s = after_receive_error(errno, queued_only);
+      if (s == Step::again) continue;
+      return wait_of(s);
     }
     if (state_ == LinkState::down) set_state(LinkState::up, 0);  // frames flow: the link is back
     try_read = true;  // a frame came: the next one may be queued too
-
-    int64_t ts = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SO_TIMESTAMPNS) {
-        timespec t{};
-        std::memcpy(&t, CMSG_DATA(c), sizeof t);
-        ts = int64_t(t.tv_sec) * 1000000000 + t.tv_nsec;
-      } else if (c->cmsg_type == SO_RXQ_OVFL) {
-        uint32_t ovfl = 0;
-        std::memcpy(&ovfl, CMSG_DATA(c), sizeof ovfl);
-        c_.rx_overflow += uint32_t(ovfl - last_ovfl_);  // the kernel's counter wraps at 2^32
-        last_ovfl_ = ovfl;
-      }
-    }
-
-    const bool fd_frame = got == ssize_t(CANFD_MTU);
-    if ((got != ssize_t(CAN_MTU) && !fd_frame) ||
-        raw.len > (fd_frame ? CANFD_MAX_DLEN : CAN_MAX_DLEN)) {
+    if (ctl.have_overflow) count_overflow(ctl.overflow);
+    if (!to_can_frame(raw, got, out.frame)) {
       ++c_.rx_bad_size;
       continue;
     }
-    hal::CanFrame& f = out.frame;
-    f = hal::CanFrame{};
-    hal::unpack_can_id(raw.can_id, f);
-    f.fd = fd_frame;
-    f.fd_flags = fd_frame ? uint8_t(raw.flags & (CANFD_BRS | CANFD_ESI)) : 0;
-    f.len = raw.len;
-    std::memcpy(f.data, raw.data, raw.len);
-    out.kernel_ns = ts;
-    if (f.error) {
-      ++c_.rx_error_frames;
-      for (int b = 0; b < error_class_count; ++b)
-        if ((raw.can_id & (1u << b)) != 0) ++c_.error_class[b];
-      return Wait::frame;
-    }
-    if (is_own_output(f)) {
-      ++c_.rx_own;
-      continue;
-    }
-    ++c_.rx_frames;
-    return Wait::frame;
+    out.kernel_ns = ctl.kernel_ns;
+    if (count_received(out.frame)) return Wait::frame;
   }
+}
+
+Bus::Step Bus::wait_readable(int timeout_ms, int64_t& deadline) {
+  if (state_ != LinkState::up) poll_link();
+  const int64_t now = monotonic_ns();
+  if (deadline == INT64_MIN) deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
+  int wait_ms = -1;
+  if (deadline >= 0) wait_ms = now >= deadline ? 0 : int((deadline - now + 999999) / 1000000);
+  if (state_ != LinkState::up) {  // wake up in time for the next interface check
+    const int64_t to_poll = next_link_poll_ns_ - now;
+    const int poll_ms = to_poll <= 0 ? 0 : int((to_poll + 999999) / 1000000);
+    if (wait_ms < 0 || poll_ms < wait_ms) wait_ms = poll_ms;
+  }
+  pollfd p[2] = {{efd_, POLLIN, 0}, {fd_, POLLIN, 0}};
+  const nfds_t n = fd_ >= 0 ? 2 : 1;
+  const int r = ::poll(p, n, wait_ms);
+  if (r < 0) {
+    if (errno == EINTR) return Step::again;  // a signal: its handler calls wake() if it means stop
+    fail("poll", errno);
+    return Step::failed;
+  }
+  if ((p[0].revents & POLLIN) != 0) return Step::shutdown;  // not consumed: stays readable
+  if (r == 0 || n < 2 || p[1].revents == 0) {
+    if (deadline >= 0 && monotonic_ns() >= deadline) return Step::timeout;
+    return Step::again;
+  }
+  return Step::read;
+}
+
+Bus::Step Bus::after_receive_error(int err, bool queued_only) {
+  if (err == EAGAIN && queued_only) return Step::timeout;  // the queue is dry
+  if (err == EAGAIN || err == EINTR) return Step::again;   // nothing queued: poll
+  if (err == ENETDOWN) {
+    set_state(LinkState::down, err);
+    return queued_only ? Step::timeout : Step::again;
+  }
+  if (err == ENODEV) {
+    close_socket();
+    set_state(LinkState::gone, err);
+    return Step::again;
+  }
+  fail("recvmsg", err);
+  return Step::failed;
+}
+
+void Bus::count_overflow(uint32_t kernel_count) {
+  c_.rx_overflow += uint32_t(kernel_count - last_ovfl_);  // the kernel's counter wraps at 2^32
+  last_ovfl_ = kernel_count;
+}
+
+bool Bus::count_received(const hal::CanFrame& f) {
+  if (f.error) {
+    ++c_.rx_error_frames;
+    for (uint8_t b = 0; b < hal::error_class_count; ++b)
+      if ((f.id & hal::error_classes[b].bit) != 0) ++c_.error_class[b];
+    return true;
+  }
+  if (is_own_output(f)) {
+    ++c_.rx_own;
+    return false;
+  }
+  ++c_.rx_frames;
+  return true;
 }
 
 bool Bus::send(const hal::CanFrame& f) {

@@ -1,10 +1,15 @@
-# tests/boards/linux: qsmf-node's own logic (boards/linux/src): the config parser and the
-# allocation-free per-frame path, offline; the same allocation check on vcan0 (label vcan).
+# tests/boards/linux: qsmf-node's own logic (boards/linux/src): the config parser, the counters
+# and the allocation-free per-frame path, offline; the same allocation check on vcan0 (label vcan).
 add_executable(test_node_config test_node_config.cpp)
 target_link_libraries(test_node_config PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
 target_compile_definitions(test_node_config PRIVATE
   QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
 gtest_discover_tests(test_node_config)
+
+# One counter table behind --stats, the summary and the status frames.
+add_executable(test_node_counters test_node_counters.cpp)
+target_link_libraries(test_node_counters PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+gtest_discover_tests(test_node_counters)
 
 add_executable(test_node_alloc test_node_alloc.cpp)
 target_link_libraries(test_node_alloc PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main qsmf::warnings)

@@ -185,16 +185,38 @@ TEST(NodeConfig, MissingAndMisplacedKeysNameTheChannelOrTheKey) {
             "n.conf:2: key 'timestamps': expected sensor or receive, got 'gps'");
 }
 
+// The config parses; building the node refuses it. Identifier clashes are found there, once, on
+// the identifiers the channels resolved.
+std::string create_error_of(const std::string& text) {
+  NodeConfig c;
+  std::string err;
+  EXPECT_TRUE(parse_config(text, "n.conf", c, err)) << err;
+  EXPECT_EQ(qsmf::node::Node::create(c, "n.conf", err), nullptr) << "accepted:\n" << text;
+  return err;
+}
+
 TEST(NodeConfig, IdentifierClashesAreRefused) {
   const std::string b =
       "[channel b]\nsensor = encoder\ninput_id = 0x100\nF = 10\nalpha = 2\nT = 0.001\n";
-  EXPECT_EQ(error_of(channel_head + b),
+  EXPECT_EQ(create_error_of(channel_head + b),
             "n.conf:7: [channel b]: input_id 0x100 is already channel 'a''s input");
   EXPECT_EQ(
-      error_of(channel_head + "output_id = 0x100\n"),
+      create_error_of(channel_head + "output_id = 0x100\n"),
       "n.conf:1: [channel a]: output_id 0x100 is channel 'a''s input_id (it would loop back)");
-  EXPECT_EQ(error_of("[node]\nstatus_id = 0x100\n" + channel_head),
+  EXPECT_EQ(create_error_of("[node]\nstatus_id = 0x100\n" + channel_head),
             "n.conf:3: [channel a]: input_id 0x100 is the node's status_id");
+  EXPECT_EQ(create_error_of(channel_head + "output_id = 0x700\n"),
+            "n.conf:1: [channel a]: output_id 0x700 is the node's status_id");
+  // Both outputs written: the second names the first.
+  const std::string b2 =
+      "[channel b]\nsensor = encoder\ninput_id = 0x101\nF = 10\nalpha = 2\nT = 0.001\n";
+  EXPECT_EQ(create_error_of(channel_head + "output_id = 0x300\n" + b2 + "output_id = 0x300\n"),
+            "n.conf:8: [channel b]: output_id 0x300 is already channel 'a''s output");
+  // A 29-bit input with the same number as an 11-bit output is no clash.
+  NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(parse_config(channel_head + "output_id = 0x00000100\n", "n.conf", c, err)) << err;
+  EXPECT_NE(qsmf::node::Node::create(c, "n.conf", err), nullptr) << err;
 }
 
 TEST(NodeConfig, SetupErrorsFoundByTheNodeNameTheChannelLine) {
@@ -206,13 +228,21 @@ TEST(NodeConfig, SetupErrorsFoundByTheNodeNameTheChannelLine) {
   EXPECT_EQ(qsmf::node::Node::create(c, "n.conf", err), nullptr);
   EXPECT_EQ(err, std::string("n.conf:2: [channel a]: ") +
                      qsmf::hal::to_string(qsmf::hal::CodecStatus::bad_time_source));
+}
+
+// Outputs without output_id are the protocol's defaults: the clash names them and asks for one.
+TEST(NodeConfig, ClashesOfDefaultedOutputsAskForOutputId) {
   // Two encoder channels in velocity mode without output_id both default to 0x201.
   const std::string b =
       "[channel b]\nsensor = encoder\ninput_id = 0x101\nF = 10\nalpha = 2\nT = 0.001\n";
-  ASSERT_TRUE(parse_config(channel_head + b, "n.conf", c, err)) << err;
-  EXPECT_EQ(qsmf::node::Node::create(c, "n.conf", err), nullptr);
-  EXPECT_EQ(err,
+  EXPECT_EQ(create_error_of(channel_head + b),
             "n.conf:7: [channel b]: output 0x201 is also channel 'a''s output (set output_id)");
+  EXPECT_EQ(create_error_of(channel_head + "mode = angle\n" +
+                            "[channel b]\nsensor = encoder\ninput_id = 0x200\nF = 10\nalpha = "
+                            "2\nT = 0.001\noutput_id = 0x300\n"),
+            "n.conf:1: [channel a]: output 0x200 is channel 'b''s input_id (set output_id)");
+  EXPECT_EQ(create_error_of("[node]\nstatus_id = 0x201\n" + channel_head),
+            "n.conf:3: [channel a]: output 0x201 is the node's status_id (set output_id)");
 }
 
 TEST(NodeConfig, LoadNamesAMissingFile) {

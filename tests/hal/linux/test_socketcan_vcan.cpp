@@ -104,7 +104,7 @@ TEST(SocketCan, ErrorFramesAreDeliveredAndCountedByClass) {
   EXPECT_EQ(c.error_class[6], 1u);
   EXPECT_EQ(c.error_class[7], 1u);
   EXPECT_EQ(c.error_class[0] + c.error_class[1] + c.error_class[4] + c.error_class[5], 0u);
-  EXPECT_STREQ(sc::error_class_name(6), "bus-off");
+  EXPECT_STREQ(qsmf::hal::error_classes[6].name, "bus-off");
   sc::Options o;
   o.error_frames = false;
   auto quiet = open_bus(o);

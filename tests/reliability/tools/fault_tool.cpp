@@ -11,11 +11,13 @@
 //       counted, not sent. Ends after N frames, when F exists, or on SIGTERM/SIGINT.
 //   qsmf-fault-tool errors IF [--each K]
 //       K error frames (CAN_ERR_FLAG) of each of the 10 classes in linux/can/error.h, then K of
-//       bus-off + restarted together and K of every class at once.
+//       bus-off + restarted together and K of every class at once. Counts per class as
+//       class_<name> (the names of qsmf/hal/error_class.hpp, as the node's bus_error_class_<name>).
 //   qsmf-fault-tool flood IF [--seconds S] [--stats FILE]
 //       As fast as the socket takes them: garbage on the consumed identifiers (bad CRC, wrong
 //       length), frames the node's kernel filter must keep away (other identifiers, 29-bit and
-//       remote frames on the consumed numbers).
+//       remote frames on the consumed numbers). The garbage is counted as flood_<node's key>
+//       (flood_rejected_crc, flood_rejected_length), the counter it must show up in.
 // Statistics files hold "key value" lines.
 #include <errno.h>
 #include <fcntl.h>
@@ -36,7 +38,27 @@
 #include <string>
 #include <vector>
 
+// Names only, from the tables the node reports by (header-only, freestanding): the traffic
+// itself is built here from linux/can.h alone.
+#include "qsmf/hal/error_class.hpp"
+#include "qsmf/hal/reject.hpp"
+
 namespace {
+
+namespace qh = qsmf::hal;
+
+constexpr bool error_classes_match_kernel() {
+  constexpr uint32_t kernel[qh::error_class_count] = {
+      CAN_ERR_TX_TIMEOUT, CAN_ERR_LOSTARB, CAN_ERR_CRTL,     CAN_ERR_PROT,      CAN_ERR_TRX,
+      CAN_ERR_ACK,        CAN_ERR_BUSOFF,  CAN_ERR_BUSERROR, CAN_ERR_RESTARTED, CAN_ERR_CNT};
+  for (uint8_t b = 0; b < qh::error_class_count; ++b)
+    if (qh::error_classes[b].bit != kernel[b]) return false;
+  return true;
+}
+static_assert(error_classes_match_kernel(), "qsmf/hal/error_class.hpp: not the kernel's bits");
+
+// The node's --stats key for a reason ("rejected_crc").
+std::string node_key(qh::Reject r) { return qh::to_string(qh::reject_reason(r).counter); }
 
 volatile sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
@@ -240,7 +262,7 @@ bool write_frame(int fd, const can_frame& f) {
 int cmd_errors(const Args& a) {
   const int fd = open_socket(a.ifname.c_str(), true, false);
   if (fd < 0) die(a.ifname.c_str());
-  uint64_t per_class[10] = {};
+  uint64_t per_class[qh::error_class_count] = {};
   uint64_t total = 0;
   auto send_err = [&](uint32_t classes) {
     can_frame f{};
@@ -258,22 +280,19 @@ int cmd_errors(const Args& a) {
       f.data[7] = 127;
     }  // TX / RX error counters
     if (!write_frame(fd, f)) die("write error frame");
-    for (int b = 0; b < 10; ++b)
-      if (classes & (1u << b)) ++per_class[b];
+    for (uint8_t b = 0; b < qh::error_class_count; ++b)
+      if (classes & qh::error_classes[b].bit) ++per_class[b];
     ++total;
   };
-  for (int b = 0; b < 10; ++b)
-    for (uint64_t i = 0; i < a.each; ++i) send_err(1u << b);
+  for (const qh::ErrorClass& c : qh::error_classes)
+    for (uint64_t i = 0; i < a.each; ++i) send_err(c.bit);
   for (uint64_t i = 0; i < a.each; ++i) send_err(CAN_ERR_BUSOFF | CAN_ERR_RESTARTED);
   for (uint64_t i = 0; i < a.each; ++i) send_err(0x3FFu);
   close(fd);
   Stats s;
   s.set("error_frames", total);
-  static const char* names[10] = {"tx-timeout",  "lost-arbitration", "controller", "protocol",
-                                  "transceiver", "no-ack",           "bus-off",    "bus-error",
-                                  "restarted",   "counters"};
-  (void)names;
-  for (int b = 0; b < 10; ++b) s.set("class_bit" + std::to_string(b), per_class[b]);
+  for (uint8_t b = 0; b < qh::error_class_count; ++b)
+    s.set(std::string("class_") + qh::error_classes[b].name, per_class[b]);
   s.write(a.stats);
   return 0;
 }
@@ -351,8 +370,8 @@ int cmd_flood(const Args& a) {
   close(fd);
   Stats s;
   s.set("flood_consumed", consumed_bad_crc + consumed_bad_len);
-  s.set("flood_bad_crc", consumed_bad_crc);
-  s.set("flood_bad_length", consumed_bad_len);
+  s.set("flood_" + node_key(qh::Reject::bad_crc), consumed_bad_crc);
+  s.set("flood_" + node_key(qh::Reject::wrong_length), consumed_bad_len);
   s.set("flood_foreign", foreign);
   s.set("flood_enobufs", enobufs);
   s.write(a.stats);

@@ -9,46 +9,9 @@
 #include "qsmf/hal/crc8.hpp"
 #include "qsmf/hal/messages.hpp"
 #include "qsmf/hal/protocol.hpp"
+#include "qsmf/hal/reject.hpp"
 
 namespace qsmf::hal {
-
-enum class Reject : uint8_t {
-  none = 0,
-  wrong_id,      // not the identifier this decoder consumes
-  wrong_format,  // RTR, error frame, CAN FD, or 11/29-bit format mismatch
-  wrong_length,  // payload length is not the layout's
-  bad_crc,       // CRC-8 (with data ID) mismatch
-  repeated,      // alive counter equal to the previous one: repeated or replayed frame
-  out_of_range,  // value outside its plausible range
-};
-inline constexpr uint8_t reject_reason_count = 7;
-
-constexpr const char* to_string(Reject r) {
-  switch (r) {
-    case Reject::none: return "accepted";
-    case Reject::wrong_id: return "wrong identifier";
-    case Reject::wrong_format: return "wrong frame format (RTR, error, FD or 11/29-bit mismatch)";
-    case Reject::wrong_length: return "wrong payload length";
-    case Reject::bad_crc: return "CRC-8 mismatch";
-    case Reject::repeated: return "alive counter repeated";
-    case Reject::out_of_range: return "value out of range";
-  }
-  return "unknown reject reason";
-}
-
-// The node-status counter that counts a reject reason.
-constexpr StatusCounter status_counter_for(Reject r) {
-  switch (r) {
-    case Reject::wrong_id: return StatusCounter::rejected_id;
-    case Reject::wrong_format: return StatusCounter::rejected_format;
-    case Reject::wrong_length: return StatusCounter::rejected_length;
-    case Reject::bad_crc: return StatusCounter::rejected_crc;
-    case Reject::repeated: return StatusCounter::rejected_repeated;
-    case Reject::out_of_range: return StatusCounter::rejected_range;
-    case Reject::none: break;
-  }
-  return StatusCounter::frames_in;
-}
 
 // Identifier, format, length and CRC: everything that needs no history.
 constexpr Reject check_frame(const CanFrame& f, FrameId expect, uint8_t len) {

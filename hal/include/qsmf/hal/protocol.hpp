@@ -138,26 +138,42 @@ enum class StatusCounter : uint8_t {
 };
 inline constexpr uint8_t status_counter_count = 16;
 
+// The name of every status counter, in StatusCounter's order (row i is counter i). The node's
+// --stats keys for rejections are these names (reject.hpp); hal/qsmf.dbc spells them CamelCase.
+struct StatusCounterName {
+  StatusCounter value;
+  const char* name;
+};
+inline constexpr StatusCounterName status_counter_names[status_counter_count] = {
+    {StatusCounter::frames_in, "frames_in"},
+    {StatusCounter::frames_out, "frames_out"},
+    {StatusCounter::rejected_id, "rejected_id"},
+    {StatusCounter::rejected_format, "rejected_format"},
+    {StatusCounter::rejected_length, "rejected_length"},
+    {StatusCounter::rejected_crc, "rejected_crc"},
+    {StatusCounter::rejected_repeated, "rejected_repeated"},
+    {StatusCounter::rejected_range, "rejected_range"},
+    {StatusCounter::lost, "lost"},
+    {StatusCounter::bus_errors, "bus_errors"},
+    {StatusCounter::rx_overflow, "rx_overflow"},
+    {StatusCounter::tx_dropped, "tx_dropped"},
+    {StatusCounter::filter_rejected, "filter_rejected"},
+    {StatusCounter::saturated, "saturated"},
+    {StatusCounter::stale, "stale"},
+    {StatusCounter::uptime_s, "uptime_s"},
+};
+
+namespace detail {
+constexpr bool status_rows_in_order() {
+  for (uint8_t i = 0; i < status_counter_count; ++i)
+    if (uint8_t(status_counter_names[i].value) != i) return false;
+  return true;
+}
+}  // namespace detail
+static_assert(detail::status_rows_in_order(), "status_counter_names: row i must be counter i");
+
 constexpr const char* to_string(StatusCounter c) {
-  switch (c) {
-    case StatusCounter::frames_in: return "frames_in";
-    case StatusCounter::frames_out: return "frames_out";
-    case StatusCounter::rejected_id: return "rejected_id";
-    case StatusCounter::rejected_format: return "rejected_format";
-    case StatusCounter::rejected_length: return "rejected_length";
-    case StatusCounter::rejected_crc: return "rejected_crc";
-    case StatusCounter::rejected_repeated: return "rejected_repeated";
-    case StatusCounter::rejected_range: return "rejected_range";
-    case StatusCounter::lost: return "lost";
-    case StatusCounter::bus_errors: return "bus_errors";
-    case StatusCounter::rx_overflow: return "rx_overflow";
-    case StatusCounter::tx_dropped: return "tx_dropped";
-    case StatusCounter::filter_rejected: return "filter_rejected";
-    case StatusCounter::saturated: return "saturated";
-    case StatusCounter::stale: return "stale";
-    case StatusCounter::uptime_s: return "uptime_s";
-  }
-  return "unknown";
+  return uint8_t(c) < status_counter_count ? status_counter_names[uint8_t(c)].name : "unknown";
 }
 
 }  // namespace qsmf::hal

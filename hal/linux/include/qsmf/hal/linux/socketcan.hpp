@@ -32,15 +32,12 @@
 #include <vector>
 
 #include "qsmf/hal/can_frame.hpp"
+#include "qsmf/hal/error_class.hpp"
 #include "qsmf/hal/protocol.hpp"
 
 // The namespace follows the include path qsmf/hal/linux/ except for its last word: `linux` is a
 // predefined macro in GNU C++ modes (-std=gnu++20), where qsmf::hal::linux would not compile.
 namespace qsmf::hal::socketcan {
-
-// The classes of an error frame (linux/can/error.h CAN_ERR_* bits of the can_id), in bit order.
-inline constexpr int error_class_count = 10;
-const char* error_class_name(int bit);  // "tx-timeout", "lost-arbitration", ...
 
 struct Options {
   std::string interface = "vcan0";
@@ -56,9 +53,9 @@ struct Options {
 };
 
 struct Counters {
-  uint64_t rx_frames = 0;                        // data frames handed up
-  uint64_t rx_error_frames = 0;                  // error frames handed up
-  uint64_t error_class[error_class_count] = {};  // per CAN_ERR_* class bit
+  uint64_t rx_frames = 0;                             // data frames handed up
+  uint64_t rx_error_frames = 0;                       // error frames handed up
+  uint64_t error_class[hal::error_class_count] = {};  // per class bit (hal/error_class.hpp)
   uint64_t rx_overflow = 0;        // frames the kernel dropped for this socket (SO_RXQ_OVFL)
   uint64_t rx_bad_size = 0;        // reads of neither CAN_MTU nor CANFD_MTU bytes, or bad length
   uint64_t rx_own = 0;             // frames on our own output identifiers, dropped
@@ -128,9 +125,24 @@ class Bus {
   const Options& options() const { return opt_; }
 
  private:
+  // The steps of read_frame(): wait until the socket is readable, read one frame, make sense of
+  // a failed read, count what was read.
+  enum class Step : uint8_t {
+    read,      // the socket has something: read it
+    again,     // nothing yet (EINTR, a link check, nothing queued): go round again
+    timeout,   // the caller's timeout passed, or the queue is dry (receive_queued)
+    shutdown,  // wake() was called
+    failed,    // last_error() says why
+  };
+  static Wait wait_of(Step s);  // for timeout, shutdown and failed
+
   explicit Bus(const Options& opt);
   Wait read_frame(Received& out, int timeout_ms, bool queued_only);
-  bool open_socket(std::string* error);  // creates, configures, binds fd_
+  Step wait_readable(int timeout_ms, int64_t& deadline);  // deadline: INT64_MIN until first set
+  Step after_receive_error(int err, bool queued_only);    // recvmsg failed with err
+  void count_overflow(uint32_t kernel_count);             // SO_RXQ_OVFL: deltas, 64 bits
+  bool count_received(const hal::CanFrame& f);            // false: our own output, dropped
+  bool open_socket(std::string* error);                   // creates, configures, binds fd_
   void close_socket();
   void set_state(LinkState s, int err);
   void poll_link();         // while down: IFF_UP? while gone: back?
