@@ -10,7 +10,7 @@
 //   - a parsed config either builds a Node or fails with an error naming the file;
 //   - a built Node takes a valid frame for each of its inputs, error frames and garbage, and its
 //     counters balance (in = filtered + primed + held + rejected);
-//   - parse_frame_id round-trips through format_frame_id.
+//   - parse_frame_id round-trips through hal::frame_id_text.
 #include <cstdint>
 #include <cstdlib>
 #include <string>
