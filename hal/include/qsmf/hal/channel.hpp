@@ -93,24 +93,6 @@ template <class V> struct StepReal_ { using type = V; };
 template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
 template <class V> using StepReal = typename StepReal_<V>::type;
 
-template <class Codec> struct CodecTraits;
-template <class V> struct CodecTraits<EncoderCodec<V>> {
-  static constexpr OutputKind kind(const EncoderCodecConfig& c) {
-    return c.mode == EncoderMode::angle ? OutputKind::encoder_angle : OutputKind::encoder_velocity;
-  }
-  static constexpr double wire_per_unit(const EncoderCodecConfig& c) { return degrees_per(c.unit); }
-  static constexpr FrameId default_out(const EncoderCodecConfig& c) {
-    return c.mode == EncoderMode::angle ? default_encoder_angle_out_id
-                                        : default_encoder_velocity_out_id;
-  }
-};
-template <class V> struct CodecTraits<UltrasonicCodec<V>> {
-  static constexpr OutputKind kind(const UltrasonicCodecConfig&) { return OutputKind::ultrasonic; }
-  static constexpr double wire_per_unit(const UltrasonicCodecConfig&) { return 1.0; }  // cm
-  static constexpr FrameId default_out(const UltrasonicCodecConfig&) {
-    return default_ultrasonic_out_id;
-  }
-};
 }  // namespace detail
 
 template <class Codec> class Channel final : public ChannelInterface {
@@ -119,7 +101,15 @@ template <class Codec> class Channel final : public ChannelInterface {
   using value_type = typename Codec::value_type;
   using decoder_type = typename Codec::decoder_type;
   using filter_type = qsmf::Filter<value_type>;
-  using traits = detail::CodecTraits<Codec>;
+  // What a codec brings besides decoding: what it publishes. Adding a codec is a local change.
+  static_assert(
+      requires(const typename Codec::config_type& c) {
+        Codec::output_kind(c);        // OutputKind: the output frame's scales
+        Codec::wire_per_unit(c);      // double: wire units (deg, cm) per codec unit
+        Codec::default_output_id(c);  // FrameId: the output identifier without one configured
+      },
+      "a Channel codec says what it publishes: static output_kind(config), wire_per_unit(config) "
+      "and default_output_id(config) (see EncoderCodec)");
 
   struct Config {
     typename decoder_type::Config decoder{};  // input identifier and plausibility limits
@@ -136,10 +126,10 @@ template <class Codec> class Channel final : public ChannelInterface {
         decoder_(c.decoder),
         codec_(c.codec),
         filter_(detail::FilterSetup<value_type>::params(c.params)) {
-    if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = traits::default_out(c.codec);
-    kind_ = traits::kind(c.codec);
+    if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = Codec::default_output_id(c.codec);
+    kind_ = Codec::output_kind(c.codec);
     const OutputScale os = output_scale(kind_);
-    const double wpu = traits::wire_per_unit(c.codec);
+    const double wpu = Codec::wire_per_unit(c.codec);
     value_out_ = output_scale_for<value_type>(wpu / os.value_lsb);
     derivative_out_ = output_scale_for<value_type>(wpu / os.derivative_lsb);
     filter_status_ = detail::FilterSetup<value_type>::validate(c.params);

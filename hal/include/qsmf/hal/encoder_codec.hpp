@@ -17,6 +17,7 @@
 #include "qsmf/hal/codec_status.hpp"
 #include "qsmf/hal/decode.hpp"
 #include "qsmf/hal/messages.hpp"
+#include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/sample.hpp"
 #include "qsmf/hal/scale.hpp"
 #include "qsmf/q.hpp"
@@ -72,6 +73,17 @@ template <class V> class EncoderCodec {
     if (c.time != TimeSource::nominal) velocity_us_ = input_scale<V>(unit_per_count_ * 1e6);
     if (!angle_.ok() || !velocity_.ok() || (c.time != TimeSource::nominal && !velocity_us_.ok()))
       status_ = CodecStatus::bad_range;
+  }
+
+  // What a Channel publishes for this codec (channel.hpp): the angle or the velocity, on the
+  // wire in degrees.
+  static constexpr OutputKind output_kind(const EncoderCodecConfig& c) {
+    return c.mode == EncoderMode::angle ? OutputKind::encoder_angle : OutputKind::encoder_velocity;
+  }
+  static constexpr double wire_per_unit(const EncoderCodecConfig& c) { return degrees_per(c.unit); }
+  static constexpr FrameId default_output_id(const EncoderCodecConfig& c) {
+    return c.mode == EncoderMode::angle ? default_encoder_angle_out_id
+                                        : default_encoder_velocity_out_id;
   }
 
   constexpr CodecStatus status() const { return status_; }

@@ -15,6 +15,7 @@
 #include "qsmf/hal/codec_status.hpp"
 #include "qsmf/hal/decode.hpp"
 #include "qsmf/hal/messages.hpp"
+#include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/sample.hpp"
 #include "qsmf/hal/scale.hpp"
 #include "qsmf/q.hpp"
@@ -72,6 +73,15 @@ template <class V> class UltrasonicCodec {
     cm_per_us_ = s;
     cfg_.temperature_c = theta_c;
     return CodecStatus::ok;
+  }
+
+  // What a Channel publishes for this codec (channel.hpp): the distance, on the wire in cm.
+  static constexpr OutputKind output_kind(const UltrasonicCodecConfig&) {
+    return OutputKind::ultrasonic;
+  }
+  static constexpr double wire_per_unit(const UltrasonicCodecConfig&) { return 1.0; }
+  static constexpr FrameId default_output_id(const UltrasonicCodecConfig&) {
+    return default_ultrasonic_out_id;
   }
 
   constexpr CodecStatus status() const { return status_; }
