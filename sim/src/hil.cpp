@@ -16,6 +16,7 @@
 #include <fstream>
 #include <qsmf/hal/decode.hpp>
 #include <qsmf/hal/encode.hpp>
+#include <qsmf/hal/frame_id_text.hpp>
 #include <qsmf/hal/host/candump_log.hpp>
 #include <qsmf/hal/linux/socketcan.hpp>
 #include <qsmf/hal/messages.hpp>
@@ -32,11 +33,6 @@ namespace qsmf::sim {
 namespace {
 
 std::string g17(double x) { return fmt(x, 17); }
-std::string hex_id(hal::FrameId id) {
-  char b[16];
-  std::snprintf(b, sizeof b, id.extended ? "0x%08X" : "0x%03X", unsigned(id.id));
-  return b;
-}
 
 int64_t now_ns(clockid_t c) {
   timespec ts{};
@@ -84,6 +80,32 @@ void check_node(const std::string& node) {
         node + ": qsmf-node not found or not executable (build it, or give --node PATH)");
 }
 
+// The node's output frames, in arrival order, each placed at the sample it answers: one output per
+// sample, and an alive-counter gap moves the place past the samples whose outputs were lost.
+// on(sample, frame index, message) for each good frame.
+struct OutputWalk {
+  size_t bad = 0;   // frames that did not decode
+  size_t lost = 0;  // outputs missing by alive-counter gaps
+  size_t end = 0;   // the place after the last output
+};
+template <class On>
+OutputWalk walk_outputs(const std::vector<hal::CanFrame>& out, hal::FrameId id, On&& on) {
+  OutputWalk walk;
+  hal::OutputDecoder dec(id);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const auto d = dec.decode(out[i]);
+    if (!d.ok()) {
+      ++walk.bad;
+      continue;
+    }
+    walk.end += d.lost;
+    walk.lost += d.lost;
+    on(walk.end, i, d.msg);
+    ++walk.end;
+  }
+  return walk;
+}
+
 }  // namespace
 
 WireSetup wire_setup(const Scenario& s, const ScenarioResult& r) {
@@ -116,8 +138,8 @@ WireSetup wire_setup(const Scenario& s, const ScenarioResult& r) {
   w.node_config = "# written by qsmf-sim --hil for scenario " + s.name +
                   "\n[node]\nstatus_period_ms = 0\n\n"
                   "[channel " +
-                  s.name + "]\n" + ch + "input_id = " + hex_id(w.input_id) +
-                  "\noutput_id = " + hex_id(w.output_id) + "\nF = " + g17(r.F) +
+                  s.name + "]\n" + ch + "input_id = " + hal::frame_id_text(w.input_id).c_str() +
+                  "\noutput_id = " + hal::frame_id_text(w.output_id).c_str() + "\nF = " + g17(r.F) +
                   "\nalpha = " + g17(r.alpha) + "\nT = " + g17(s.T) +
                   "\npolicy = double\nstart_at_first_sample = no\nstale_timeout_ms = 0\n";
   return w;
@@ -171,27 +193,19 @@ WireRun decode_outputs(const std::vector<hal::CanFrame>& out, const WireSetup& w
   o.y.assign(expected, std::nan(""));
   o.dy.assign(expected, std::nan(""));
   o.status.assign(expected, 0);
-  hal::OutputDecoder dec(w.output_id);
-  size_t idx = 0;
-  for (const hal::CanFrame& f : out) {
-    const auto d = dec.decode(f);
-    if (!d.ok()) {
-      ++o.bad;
-      continue;
-    }
-    idx += d.lost;
-    o.lost += d.lost;
-    if (idx < expected) {
-      o.y[idx] = double(d.msg.value) * w.value_lsb;
-      o.dy[idx] = double(d.msg.derivative) * w.derivative_lsb;
-      o.status[idx] = d.msg.status;
-      if (d.msg.status & hal::out_status::rejected) ++o.rejected_frames;
-    }
-    ++idx;
-    ++o.received;
-  }
+  const OutputWalk walk =
+      walk_outputs(out, w.output_id, [&](size_t k, size_t, const hal::OutputMsg& m) {
+        ++o.received;
+        if (k >= expected) return;
+        o.y[k] = double(m.value) * w.value_lsb;
+        o.dy[k] = double(m.derivative) * w.derivative_lsb;
+        o.status[k] = m.status;
+        if (m.status & hal::out_status::rejected) ++o.rejected_frames;
+      });
+  o.bad = walk.bad;
+  o.lost = walk.lost;
   // Outputs missing at the end (no later frame revealed the gap) are lost too.
-  if (idx < expected) o.lost += expected - idx;
+  if (walk.end < expected) o.lost += expected - walk.end;
   return o;
 }
 
@@ -332,23 +346,16 @@ WireRun run_live(const std::vector<hal::CanFrame>& frames, const WireSetup& w, d
   o.node_stats = slurp(stats);
   if (rc != 0) o.node_stats += "qsmf-node exit status " + std::to_string(rc) + ": " + slurp(log);
   if (tx_fail) o.node_stats += "frames the sim could not send: " + std::to_string(tx_fail) + "\n";
-  // Latency of each output against the send time of the input frame that caused it (outputs in
-  // order; an alive gap moves the index like decode_outputs does).
+  // Latency of each output against the send time of the input frame that caused it, placed as
+  // decode_outputs places it.
   const size_t lead = frames.size() - expected;
-  hal::OutputDecoder dec(w.output_id);
-  size_t idx = 0;
   const double late_ns = opt.late_factor * double(period);
-  for (const Got& g : got) {
-    const auto d = dec.decode(g.f);
-    if (!d.ok()) continue;
-    idx += d.lost;
-    if (idx < expected && g.ns > 0) {
-      const double lat = double(g.ns - sent_ns[idx + lead]);
-      o.latency_us.push_back(lat / 1e3);
-      if (lat > late_ns) ++o.late;
-    }
-    ++idx;
-  }
+  walk_outputs(frames_out, w.output_id, [&](size_t k, size_t i, const hal::OutputMsg&) {
+    if (k >= expected || got[i].ns <= 0) return;
+    const double lat = double(got[i].ns - sent_ns[k + lead]);
+    o.latency_us.push_back(lat / 1e3);
+    if (lat > late_ns) ++o.late;
+  });
   return o;
 }
 
