@@ -1,5 +1,6 @@
-// Bad input never corrupts the filter: rejected samples and periods, the validate() table for
-// bad parameters, reset(), extreme but valid inputs, and the layout promises of the API.
+// Bad input never corrupts the filter: rejected samples and periods, reset(), extreme but valid
+// inputs, and the layout promises of the API. The table of bad parameters, for every validator
+// (float, double, each fixed format), is tests/reliability/test_bad_params.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -168,53 +169,6 @@ TYPED_TEST(BadInput, HugeResetVelocityCannotOverflowTheState) {
             << "T=" << T << " x2=" << x2 << " k=" << k << " x1=" << f.value();
       }
     }
-  }
-}
-
-// validate(): every bad parameter is refused with the status naming it.
-TYPED_TEST(BadInput, ValidateTable) {
-  using R = TypeParam;
-  using L = std::numeric_limits<R>;
-  using qsmf::Status;
-  const R nan = L::quiet_NaN(), inf = L::infinity();
-  struct Row {
-    R F, alpha, T;
-    Status want;
-  };
-  const Row rows[] = {
-      {R(200), R(4), R(0.001), Status::ok},
-      {R(200), R(1), R(0.001), Status::ok},  // alpha = 1 is ESDS-BE, valid
-      {R(0), R(4), R(0.001), Status::bad_F},
-      {-R(0), R(4), R(0.001), Status::bad_F},
-      {R(-200), R(4), R(0.001), Status::bad_F},
-      {nan, R(4), R(0.001), Status::bad_F},
-      {inf, R(4), R(0.001), Status::bad_F},
-      {-inf, R(4), R(0.001), Status::bad_F},
-      {R(200), R(0.999), R(0.001), Status::bad_alpha},
-      {R(200), std::nextafter(R(1), R(0)), R(0.001), Status::bad_alpha},
-      {R(200), R(0), R(0.001), Status::bad_alpha},
-      {R(200), R(-4), R(0.001), Status::bad_alpha},
-      {R(200), nan, R(0.001), Status::bad_alpha},
-      {R(200), inf, R(0.001), Status::bad_alpha},
-      {R(200), R(4), R(0), Status::bad_T},
-      {R(200), R(4), R(-0.001), Status::bad_T},
-      {R(200), R(4), nan, Status::bad_T},
-      {R(200), R(4), inf, Status::bad_T},
-      {L::min(), R(1), L::min(), Status::bad_range},      // F T^2 underflows to 0
-      {R(1), R(1), L::denorm_min(), Status::bad_range},   // T^2 underflows, 1/T overflows
-      {L::max(), R(1), R(2), Status::bad_range},          // F T^2 overflows
-      {L::max() / R(2), R(4), R(1), Status::bad_range},   // alpha F T^2 overflows
-      {R(1), R(1), L::max(), Status::bad_range},          // T^2 overflows
-      {L::max() / R(8), R(1), R(1), Status::ok},          // (alpha + 1) c = max/4: the limit
-      {L::max() / R(7), R(1), R(1), Status::bad_range},   // (alpha + 1) c > max/4
-      {L::max() / R(19), R(4), R(1), Status::bad_range},  // 5 c > max/4
-      {L::max() / R(21), R(4), R(1), Status::ok},
-      {L::max() * R(1e-8), R(1), R(1e4), Status::bad_range},  // c = max (fuzz: x1 went to Inf)
-  };
-  for (const Row& r : rows) {
-    const qsmf::Params<R> p{r.F, r.alpha, r.T};
-    EXPECT_EQ(qsmf::validate(p), r.want) << "F=" << r.F << " alpha=" << r.alpha << " T=" << r.T
-                                         << ": got " << qsmf::to_string(qsmf::validate(p));
   }
 }
 

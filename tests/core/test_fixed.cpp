@@ -14,8 +14,10 @@
 // of rounding to the format).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -264,8 +266,9 @@ TEST(FixedProperties, Reset) {
 }
 
 // Extreme inputs held and alternated for 12 000 samples with gentle and violent parameters: no UB
-// (the asan preset runs this under UBSan), the state within the bounds of the "Scaling and
-// overflow" comment, and saturated() counting exactly when a bound was hit.
+// (the asan preset runs this under UBSan), the step's rules kept at the bounds of the "Scaling and
+// overflow" comment, the derivative right there too, and saturated() counting exactly when a
+// bound was hit.
 template <class Qt> void check_extremes(qsmf::Params<double> p, bool expect_saturation) {
   using raw = typename Qt::raw_type;
   constexpr int G = qsmf::default_guard(Qt::frac_bits);
@@ -282,20 +285,27 @@ template <class Qt> void check_extremes(qsmf::Params<double> p, bool expect_satu
                     : pattern == 3 ? ((k / 1000) % 2 ? Qt::raw_max : Qt::raw_min)
                                    : ((k / 3) % 2 ? Qt::raw_min : raw(0));
       const uint32_t before = f.saturated();
-      const int64_t v_before = f.state().v;
+      const qsmf::FixedState s0 = f.state();
       const Qt y = f.step(Qt::from_raw(r));
-      ASSERT_GE(f.state().x1, x1_min);
-      ASSERT_LE(f.state().x1, x1_max);
-      ASSERT_GE(f.state().v, -0x7FFFFFFF);
+      // The step clamps x1 and v to their bounds by construction; what it must keep besides is
+      // the acceleration bound of (21), |change of v| <= alpha*c, and x1 integrating v.
+      ASSERT_LE(std::llabs(int64_t(f.state().v) - int64_t(s0.v)), int64_t(f.coeffs().ac)) << k;
+      if (f.state().x1 != x1_min && f.state().x1 != x1_max) {
+        ASSERT_EQ(f.state().x1 - s0.x1, int64_t(f.state().v)) << k;
+      }
       ASSERT_EQ(y.raw, f.value().raw);
+      // x2 = v/T within 1.5 LSB of the exact quotient (1/2 for the rounding, and the factor
+      // round(2^K/T) is off by at most 2^-31 relative, 1 LSB of a full-range x2), saturated to
+      // the format.
+      const double x2 = std::clamp(double(f.state().v) / std::ldexp(1.0, G) / p.T,
+                                   double(Qt::raw_min), double(Qt::raw_max));
+      ASSERT_LE(std::fabs(double(f.derivative().raw) - x2), 1.5) << k;
       const bool at_bound = f.state().x1 == x1_min || f.state().x1 == x1_max ||
                             std::abs(int64_t(f.state().v)) == 0x7FFFFFFF;
       if (f.saturated() != before) {
         ASSERT_TRUE(at_bound) << "counted without hitting a bound, k " << k;
       }
       if (!at_bound) { ASSERT_EQ(f.saturated(), before) << k; }
-      (void)v_before;
-      (void)f.derivative();
     }
     total_saturated += f.saturated();
   }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -26,6 +27,10 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double dmax = std::numeric_limits<double>::max();
 constexpr double denorm = std::numeric_limits<double>::denorm_min();
+constexpr double dmin = std::numeric_limits<double>::min();
+constexpr double fmax = double(std::numeric_limits<float>::max());
+constexpr double fmin = double(std::numeric_limits<float>::min());
+constexpr double fdenorm = double(std::numeric_limits<float>::denorm_min());
 
 // "any" marks a cell whose answer the row does not pin down; the safety test still runs it if
 // the validator says ok.
@@ -112,6 +117,49 @@ const ParamRow param_rows[] = {
     {"c_near_double_max", 1e300, 1, 1e4, refused, Status::bad_F, refused, refused, refused},
     {"c_max_over_16", dmax / 16, 1, 1, Status::ok, Status::bad_F, Status::fixed_overflow,
      Status::fixed_overflow, Status::fixed_overflow},
+    // The edges of each float type (rows formerly in tests/core/test_bad_input.cpp, one table
+    // now): (alpha + 1) c <= max/4 is the limit, c must not underflow to 0, 1/T must be finite.
+    {"F_minus_zero", -0.0, 4, 0.001, Status::bad_F, Status::bad_F, Status::bad_F, Status::bad_F,
+     Status::bad_F},
+    // 1 - 2^-53 rounds to 1 in float, where it is ESDS-BE; 1 - 2^-24 does not.
+    {"alpha_one_double_ulp_below_1", 200, 1.0 - 0x1p-53, 0.001, Status::bad_alpha, Status::ok,
+     Status::bad_alpha, Status::bad_alpha, Status::bad_alpha},
+    {"alpha_one_float_ulp_below_1", 200, 1.0 - 0x1p-24, 0.001, Status::bad_alpha, Status::bad_alpha,
+     Status::bad_alpha, Status::bad_alpha, Status::bad_alpha},
+    {"FT2_underflows_double", dmin, 1, dmin, Status::bad_range, Status::bad_F, Status::bad_range,
+     Status::bad_range, Status::bad_range},
+    {"FT2_underflows_float_normal", fmin, 1, fmin, Status::ok, Status::bad_range,
+     Status::fixed_resolution, Status::fixed_resolution, Status::fixed_resolution},
+    // T = the least float denormal: T^2 underflows and 1/T overflows in float only.
+    {"T_float_denormal", 1, 1, fdenorm, Status::ok, Status::bad_range, Status::fixed_resolution,
+     Status::fixed_resolution, Status::fixed_resolution},
+    {"FT2_overflows_double", dmax, 1, 2, Status::bad_range, Status::bad_F, Status::bad_range,
+     Status::bad_range, Status::bad_range},
+    {"T2_overflows_double", 1, 1, dmax, Status::bad_range, Status::bad_T, Status::bad_range,
+     Status::bad_range, Status::bad_range},
+    {"T2_overflows_float", 1, 1, fmax, Status::ok, Status::bad_range, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    {"alpha_c_overflows_float", fmax / 2, 4, 1, Status::ok, Status::bad_range,
+     Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
+    {"c_at_double_limit", dmax / 8, 1, 1, Status::ok, Status::bad_F, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    {"c_above_double_limit", dmax / 7, 1, 1, Status::bad_range, Status::bad_F, Status::bad_range,
+     Status::bad_range, Status::bad_range},
+    {"alpha_c_above_double_limit", dmax / 19, 4, 1, Status::bad_range, Status::bad_F,
+     Status::bad_range, Status::bad_range, Status::bad_range},
+    {"alpha_c_at_double_limit", dmax / 21, 4, 1, Status::ok, Status::bad_F, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    {"c_at_float_limit", fmax / 8, 1, 1, Status::ok, Status::ok, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    {"c_above_float_limit", fmax / 7, 1, 1, Status::ok, Status::bad_range, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    {"alpha_c_above_float_limit", fmax / 19, 4, 1, Status::ok, Status::bad_range,
+     Status::fixed_overflow, Status::fixed_overflow, Status::fixed_overflow},
+    {"alpha_c_at_float_limit", fmax / 21, 4, 1, Status::ok, Status::ok, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
+    // c = F T^2 at the float maximum (fuzz: x1 went to Inf).
+    {"c_near_float_max", fmax * 1e-8, 1, 1e4, Status::ok, Status::bad_range, Status::fixed_overflow,
+     Status::fixed_overflow, Status::fixed_overflow},
 };
 
 std::string row_name(const ::testing::TestParamInfo<ParamRow>& i) { return i.param.name; }
@@ -183,18 +231,32 @@ template <class R> void run_float_safety(const ParamRow& r) {
   EXPECT_EQ(f.rejected(), 0u);
 }
 
+// The fixed step clamps x1 and v to their bounds by construction (fixed_filter.hpp), so a bound
+// check here could not fail. What can: the state keeps the algorithm's own rules on extreme
+// input, namely |change of v| <= alpha*c per sample (the acceleration bound of (21)) and x1
+// integrating v wherever it is not held at its bound; and held at +max from rest, the output
+// has moved up.
 template <class Qt> void run_fixed_safety(const ParamRow& r) {
   const qsmf::Params<double> p{r.F, r.alpha, r.T};
   if (qsmf::validate_fixed<Qt>(p) != Status::ok) return;
   qsmf::Filter<Qt> f{p};
-  const auto m = Qt::from_raw(Qt::raw_max);
   constexpr int G = qsmf::default_guard(Qt::frac_bits);
+  const int64_t x1_max = int64_t(Qt::raw_max) * (int64_t(1) << G);
+  const int64_t x1_min = int64_t(Qt::raw_min) * (int64_t(1) << G);
+  size_t k = 0;
   for (const auto raw : extreme_inputs<typename Qt::raw_type>(Qt::raw_max)) {
+    const qsmf::FixedState before = f.state();
     f.step(Qt::from_raw(raw == -Qt::raw_max ? Qt::raw_min : raw));
-    ASSERT_LE(f.state().x1, int64_t(Qt::raw_max) * (int64_t(1) << G)) << r.name;
-    ASSERT_GE(f.state().x1, int64_t(Qt::raw_min) * (int64_t(1) << G)) << r.name;
+    const qsmf::FixedState& s = f.state();
+    ASSERT_LE(std::llabs(int64_t(s.v) - int64_t(before.v)), int64_t(f.coeffs().ac))
+        << r.name << ": v jumped by more than alpha*c at sample " << k;
+    if (s.x1 != x1_max && s.x1 != x1_min) {
+      ASSERT_EQ(s.x1 - before.x1, int64_t(s.v)) << r.name << ": x1 did not move by v at " << k;
+    }
+    if (++k == 3000) {
+      ASSERT_GT(f.value().raw, 0) << r.name << ": 3000 samples at +max did not move it up";
+    }
   }
-  (void)m;
 }
 
 TEST_P(BadParams, WhatAValidatorAcceptsTheStepSurvives) {

@@ -82,15 +82,12 @@ TEST(Hil, ReplayThroughTheNodeEqualsTheOfflineReference) {
 }
 
 TEST(Hil, ScenarioWithoutSensorIsRefusedByName) {
-  Fixture* f = nullptr;
   try {
     Fixture g("step");
-    f = &g;
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("step: HIL needs a scenario with sensor"),
               std::string::npos)
         << e.what();
   }
-  (void)f;
 }
