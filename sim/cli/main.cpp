@@ -321,33 +321,7 @@ bool run_hil(const Options& o, const Scenario& s, ScenarioResult& r) {
 
 }  // namespace
 
-// Inside user-mode Linux in its fxsave FPU mode (tools/vcan/vcan-run on kernels without CAN) only
-// the x87/SSE registers survive a context switch; the upper halves of the AVX registers do not.
-// The harness clears glibc's AVX hwcaps, but glibc 2.36 still picks its AVX memmove through the
-// AVX_Fast_Unaligned_Load preference, so a vector copy interrupted at the wrong moment loses 16
-// of every 32 bytes (seen here: samples 2, 3, 6, 7 of a copied trace became 0). So before doing
-// anything, qsmf-sim turns that preference off too and restarts itself; qsmf-node, its child,
-// inherits the setting.
-void avoid_avx_memmove_under_uml(char** argv) {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line;
-  bool uml = false;
-  for (int i = 0; i < 8 && std::getline(cpu, line); ++i)
-    uml = uml || line.find("User Mode Linux") != std::string::npos;
-  if (!uml) return;
-  const char* t = std::getenv("GLIBC_TUNABLES");
-  const std::string cur = t ? t : "";
-  if (cur.find("-AVX_Fast_Unaligned_Load") != std::string::npos) return;
-  // The last glibc.cpu.hwcaps entry wins, so the whole list goes last.
-  const std::string add =
-      "glibc.cpu.hwcaps=-AVX_Fast_Unaligned_Load,-AVX,-AVX2,-AVX512F,-AVX512VL,-AVX512BW,"
-      "-AVX512DQ,-AVX512CD,-AVX_VNNI";
-  setenv("GLIBC_TUNABLES", (cur.empty() ? add : cur + ":" + add).c_str(), 1);
-  execv("/proc/self/exe", argv);  // only returns on failure: then carry on as we are
-}
-
 int main(int argc, char** argv) {
-  avoid_avx_memmove_under_uml(argv);
   const Options o = parse(argc, argv);
   try {
     if (o.budget) return run_budget(o);

@@ -58,6 +58,17 @@ vrun exit0 -- true 2>/dev/null
 t "exit status 0 relayed" "[[ $? -eq 0 ]]"
 none_left exit0
 
+# Inside UML in its fxsave FPU mode only x87/SSE registers survive a context switch, so the
+# harness turns glibc's AVX string copies off for every command it runs (uml-fxsave-launch.c):
+# the programs under test (qsmf-sim, qsmf-node) carry no workaround of their own.
+where=$(vrun avx -- bash -c 'grep -q "User Mode Linux" /proc/cpuinfo && echo uml || echo host; echo "$GLIBC_TUNABLES"' 2>/dev/null)
+if [[ ${where%%$'\n'*} == uml && $("$launch" --probe) == fxsave ]]; then
+  t "fxsave UML: the command runs with glibc's AVX memmove off" "[[ \$where == *-AVX_Fast_Unaligned_Load* && \$where == *-AVX2* ]]"
+else
+  echo "n/a   AVX memmove off: not in fxsave UML here (${where%%$'\n'*}), nothing to turn off"
+fi
+none_left avx
+
 vrun timeout --timeout 3 -- sleep 60 2>"$tmp/err"
 rc=$?
 t "a hung command is killed at the timeout: 124" "[[ $rc -eq 124 ]] && grep -q 'timed out after 3 s' '$tmp/err'"
