@@ -38,24 +38,15 @@
 #include <string>
 #include <vector>
 
-// Names only, from the tables the node reports by (header-only, freestanding): the traffic
-// itself is built here from linux/can.h alone.
+// The names (and the error classes' bits) come from the tables the node reports by, header-only
+// and freestanding; the bits are checked against linux/can/error.h where the backend is
+// compiled (hal/linux/src/socketcan.cpp). Everything else about the frames is built here.
 #include "qsmf/hal/error_class.hpp"
 #include "qsmf/hal/reject.hpp"
 
 namespace {
 
 namespace qh = qsmf::hal;
-
-constexpr bool error_classes_match_kernel() {
-  constexpr uint32_t kernel[qh::error_class_count] = {
-      CAN_ERR_TX_TIMEOUT, CAN_ERR_LOSTARB, CAN_ERR_CRTL,     CAN_ERR_PROT,      CAN_ERR_TRX,
-      CAN_ERR_ACK,        CAN_ERR_BUSOFF,  CAN_ERR_BUSERROR, CAN_ERR_RESTARTED, CAN_ERR_CNT};
-  for (uint8_t b = 0; b < qh::error_class_count; ++b)
-    if (qh::error_classes[b].bit != kernel[b]) return false;
-  return true;
-}
-static_assert(error_classes_match_kernel(), "qsmf/hal/error_class.hpp: not the kernel's bits");
 
 // The node's --stats key for a reason ("rejected_crc").
 std::string node_key(qh::Reject r) { return qh::to_string(qh::reject_reason(r).counter); }
