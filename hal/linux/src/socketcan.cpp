@@ -270,6 +270,7 @@ void Bus::poll_link() {
   if (now < next_link_poll_ns_) return;
   next_link_poll_ns_ = now + int64_t(opt_.reopen_interval_ms) * 1000000;
   if (state_ == LinkState::gone) {
+    if (fd_ >= 0) return;  // the old socket's queue is still being read dry
     if (if_nametoindex(opt_.interface.c_str()) == 0) return;
     std::string err;  // not per-frame: only while the interface is missing
     if (open_socket(&err)) { set_state(LinkState::up, 0); }
@@ -302,6 +303,7 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
   // empty queue costs the clock and the poll.
   bool try_read = fd_ >= 0 && state_ == LinkState::up;
   int64_t deadline = INT64_MIN;  // computed when first needed
+  receiving_ = true;
   for (;;) {
     if (queued_only) {
       if (fd_ < 0) return Wait::timeout;
@@ -336,6 +338,7 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
 }
 
 Bus::Step Bus::wait_readable(int timeout_ms, int64_t& deadline) {
+  if (state_ == LinkState::gone && fd_ >= 0) return Step::read;  // read the old queue dry first
   if (state_ != LinkState::up) poll_link();
   const int64_t now = monotonic_ns();
   if (deadline == INT64_MIN) deadline = timeout_ms < 0 ? -1 : now + int64_t(timeout_ms) * 1000000;
@@ -363,6 +366,10 @@ Bus::Step Bus::wait_readable(int timeout_ms, int64_t& deadline) {
 }
 
 Bus::Step Bus::after_receive_error(int err, bool queued_only) {
+  if (err == EAGAIN && state_ == LinkState::gone) {  // the old socket is read dry: now close it
+    close_socket();
+    return queued_only ? Step::timeout : Step::again;
+  }
   if (err == EAGAIN && queued_only) return Step::timeout;  // the queue is dry
   if (err == EAGAIN || err == EINTR) return Step::again;   // nothing queued: poll
   if (err == ENETDOWN) {
@@ -370,7 +377,10 @@ Bus::Step Bus::after_receive_error(int err, bool queued_only) {
     return queued_only ? Step::timeout : Step::again;
   }
   if (err == ENODEV) {
-    close_socket();
+    // The kernel reports the deletion once (sk_err) and keeps what it had already queued: the
+    // socket stays open until those frames are read (wait_readable), so a node that lags behind
+    // its bus loses none of them with the interface. A second ENODEV means nothing is left.
+    if (state_ == LinkState::gone) close_socket();
     set_state(LinkState::gone, err);
     return Step::again;
   }
@@ -400,6 +410,7 @@ bool Bus::count_received(const hal::CanFrame& f) {
 
 bool Bus::send(const hal::CanFrame& f) {
   if (state_ == LinkState::gone || fd_ < 0) {
+    if (fd_ >= 0 && !receiving_) close_socket();  // send-only: nothing queued to read dry
     poll_link();
     if (state_ == LinkState::gone || fd_ < 0) {
       ++c_.tx_dropped_nodev;
@@ -456,7 +467,7 @@ bool Bus::send(const hal::CanFrame& f) {
       return false;
     }
     if (e == ENODEV || e == ENXIO) {
-      close_socket();
+      if (!receiving_) close_socket();  // else receive() reads the queue dry, then closes it
       set_state(LinkState::gone, e);
       ++c_.tx_dropped_nodev;
       return false;

@@ -284,6 +284,36 @@ TEST(SocketCan, DeletedInterfaceIsFoundAgainAndRebound) {
   EXPECT_TRUE(bus->send(f));
 }
 
+// What the kernel had queued when the interface was deleted is still handed up, in order, before
+// the bus is gone: a node that lags behind its bus loses none of it. The outputs it publishes
+// meanwhile are dropped and counted, and do not close the old socket before it is read dry.
+TEST(SocketCan, FramesQueuedBeforeDeletionAreStillRead) {
+  auto bus = open_bus();
+  {
+    Peer p;
+    for (uint8_t k = 0; k < 20; ++k) ASSERT_TRUE(p.send(0x100, 8, uint8_t(0x10 + k)));
+  }
+  sh("ip link del vcan0");
+  sc::Received r;
+  CanFrame out;
+  out.id = 0x300;
+  out.len = 1;
+  for (uint8_t k = 0; k < 20; ++k) {
+    ASSERT_EQ(bus->receive(r, 300), sc::Wait::frame) << "frame " << int(k);
+    EXPECT_EQ(r.frame.data[0], uint8_t(0x10 + k)) << "in order";
+    EXPECT_FALSE(bus->send(out));
+  }
+  EXPECT_EQ(bus->receive(r, 100), sc::Wait::timeout);  // read dry: the old socket is closed
+  EXPECT_EQ(bus->state(), sc::LinkState::gone);
+  EXPECT_EQ(bus->counters().rx_frames, 20u);
+  EXPECT_EQ(bus->counters().gone, 1u);
+  EXPECT_EQ(bus->counters().tx_dropped_nodev, 20u);
+  sh("ip link add dev vcan0 type vcan && ip link set up vcan0");
+  EXPECT_EQ(bus->receive(r, 400), sc::Wait::timeout);
+  EXPECT_EQ(bus->state(), sc::LinkState::up);
+  EXPECT_EQ(bus->counters().reopened, 1u);
+}
+
 TEST(SocketCan, OpenNamesTheInterfaceAndTheReason) {
   sc::Options o;
   o.interface = "nosuchcan0";

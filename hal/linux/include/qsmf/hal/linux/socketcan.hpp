@@ -18,9 +18,11 @@
 //     frame is dropped and counted.
 //   - ENETDOWN: the link went down; the socket stays bound and frames flow again when the link
 //     is up (checked with SIOCGIFFLAGS while down, and by the next frame).
-//   - ENODEV (or ENXIO on send): the interface was deleted; the socket is closed, and every
-//     reopen_interval the interface is looked up by name (if_nametoindex) and, once it is back,
-//     a new socket is made and bound with the same options.
+//   - ENODEV (or ENXIO on send): the interface was deleted; the frames the kernel had already
+//     queued are still read (a node that lags behind its bus loses none of them), then the
+//     socket is closed, and every reopen_interval the interface is looked up by name
+//     (if_nametoindex) and, once it is back, a new socket is made and bound with the same
+//     options.
 //   - frames on our own output identifiers (another socket on the same vcan, or a filter list
 //     that let them through) are dropped and counted, never handed up.
 // Nothing on the per-frame path (receive, send) allocates.
@@ -156,6 +158,7 @@ class Bus {
   LinkState state_ = LinkState::up;
   uint32_t last_ovfl_ = 0;
   int64_t next_link_poll_ns_ = 0;
+  bool receiving_ = false;  // receive() was called: a deleted interface's queue is read dry first
   Counters c_{};
   EventSink sink_ = nullptr;
   void* sink_ctx_ = nullptr;
