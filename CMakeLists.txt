@@ -11,6 +11,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 # C++: qsmf::core asks for -ffp-contract=off itself, see core/CMakeLists.txt.)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# valgrind 3.19 (Debian 12) cannot read clang 14's default DWARF 5, and the callgrind checks need
+# function names from every object a measured program links; -fdebug-default-version changes
+# the format only, it does not turn on -g.
+add_compile_options("$<$<COMPILE_LANG_AND_ID:CXX,Clang>:-fdebug-default-version=4>"
+                    "$<$<COMPILE_LANG_AND_ID:C,Clang>:-fdebug-default-version=4>")
 
 if(CMAKE_PROJECT_NAME STREQUAL PROJECT_NAME)
   set(QSMF_TOP_LEVEL ON)

@@ -35,7 +35,3 @@ add_dependencies(qsmf-sim qsmf-node)
 # The step driver that the callgrind budget check runs (one filter and policy per process).
 add_executable(qsmf-sim-steps cli/steps.cpp)
 target_link_libraries(qsmf-sim-steps PRIVATE qsmf::sim qsmf::warnings)
-# valgrind 3.19 (Debian 12) cannot read clang 14's default DWARF 5; the callgrind check needs
-# the function names of measured_step, so those objects carry DWARF 4.
-target_compile_options(qsmf_sim PRIVATE $<$<CXX_COMPILER_ID:Clang>:-gdwarf-4>)
-target_compile_options(qsmf-sim-steps PRIVATE $<$<CXX_COMPILER_ID:Clang>:-gdwarf-4>)
