@@ -1,0 +1,21 @@
+# qsmf::tune: picks F and alpha from a noisy recording alone (hosted C++, may allocate). Depends
+# on the core only; the validation against the truth (validate/) also uses the sim's generators.
+add_library(qsmf_tune STATIC
+  src/mask.cpp
+  src/noise.cpp
+  src/score.cpp
+  src/tune.cpp
+  src/format.cpp)
+add_library(qsmf::tune ALIAS qsmf_tune)
+target_include_directories(qsmf_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(qsmf_tune PUBLIC qsmf::core PRIVATE qsmf::warnings)
+target_compile_features(qsmf_tune PUBLIC cxx_std_20)
+
+# Recordings with known truth (the sim's signals, noise and sensors), the oracle and the old rule.
+add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp)
+add_library(qsmf::tune_validate ALIAS qsmf_tune_validate)
+target_include_directories(qsmf_tune_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/validate)
+target_link_libraries(qsmf_tune_validate PUBLIC qsmf::tune qsmf::sim PRIVATE qsmf::warnings)
+
+add_executable(qsmf-tune-validate validate/main.cpp)
+target_link_libraries(qsmf-tune-validate PRIVATE qsmf::tune_validate qsmf::warnings)

@@ -1,0 +1,32 @@
+#pragma once
+// A tuning result as text: JSON (the dict a script or the Python binding gets), the F/alpha/T
+// lines of a qsmf-node [channel] section, and a page for a person. qsmf-tune prints exactly these.
+#include <string>
+#include <vector>
+
+#include "qsmf/tune/tune.hpp"
+
+namespace qsmf::tune {
+
+// One JSON object: "F", "alpha", "T" (numbers), "hold_sentinels" (a boolean, only when
+// sentinels were given), "expected_rmse", "diagnostics" (an object), "warnings" (strings).
+// Non-finite numbers are written as null. Ends with a newline.
+std::string to_json(const Result& r);
+
+// "F = ...\nalpha = ...\nT = ...\n" after a comment line; with hold_sentinels a comment says
+// to set the channel's no_echo = no-sample.
+std::string to_ini(const Result& r);
+
+// What the page's qsmf-filter command line needs to know about the input.
+struct TextContext {
+  std::vector<double> sentinels;  // turned into nan by the command when they should be held
+  std::string filter_input;       // qsmf-filter's options for the input, e.g. "--csv --column 2"
+};
+
+// The choice, the diagnostics, the warnings and a qsmf-filter command line.
+std::string to_text(const Result& r, const TextContext& context = {});
+
+// The shortest decimal that reads back as exactly x (%.{1..17}g).
+std::string shortest(double x);
+
+}  // namespace qsmf::tune

@@ -1,0 +1,125 @@
+#pragma once
+// qsmf::tune: picks qsmf's F and alpha from a noisy recording alone (no truth, no guess).
+//
+//   qsmf::tune::Options o;  o.sentinels = {0.0};           // the sensor's "no reading" value
+//   qsmf::tune::Result r = qsmf::tune::tune(samples, 0.01, o);
+//   qsmf::Params<double> p{r.F, r.alpha, r.T};               // and r.hold_sentinels
+//
+// Method (docs/tuning.md has the measurements behind every choice):
+//  1. Mask. Non-finite samples, the sentinel values and samples outside Options::range are never
+//     scored as readings. Then a Hampel identifier flags impulses: a sample is an impulse when it
+//     is more than `hampel_threshold` robust standard deviations from a running median of its
+//     neighbours. The median window (in samples that are not already excluded) starts at
+//     2 * hampel_half_window + 1 and grows once or more until it is wider than twice the longest
+//     cluster of flagged samples, so that dense bursts cannot outvote the signal; a second pass
+//     re-judges every sample against a short median (hampel_level_half_window) of the samples
+//     kept so far, so that samples flagged only because the wide median lagged a bend come back.
+//     The same short median, interpolated across the flagged samples, is the "level": the
+//     tuner's estimate of the truth where the reading is an impulse or missing.
+//  2. Noise. The variance gamma0 and lag-1 autocovariance gamma1 of the noise come from the
+//     second and third differences of the kept samples (an MA(1) model: white noise, or noise
+//     differenced once, as the velocity from a quantised encoder is, which has rho1 near -0.5).
+//     Differences of 5 robust deviations or more (steps) are left out.
+//  3. Score every candidate (F, alpha) by Stein's unbiased risk estimate of the filter's mean
+//     square error against the truth, run through qsmf::Filter<double> exactly as qsmf-filter
+//     runs it (starting at the first accepted sample, at rest). For a kept sample k,
+//         (x1(k) - u(k))^2 - gamma0 + 2 gamma0 dx1(k)/du(k) + 2 gamma1 dx1(k)/du(k-1)
+//     is an unbiased estimate of (x1(k) - truth(k))^2 for Gaussian noise; the derivatives of the
+//     step (21) are closed-form (score.hpp). The last term is the correction for correlated
+//     noise and is used only when |gamma1 / gamma0| >= correlation_threshold. A masked sample
+//     scores (x1(k) - level(k))^2. The first `warmup_fraction` of the recording is not scored.
+//     Options::score = prediction scores the one-step prediction error instead (kept for the
+//     comparison in docs/tuning.md).
+//  4. Search: c = F T^2 on a log grid of 4 points per decade from R/N^2 to R (R the range of
+//     the kept samples, N their number) for alpha in {1, 2, 4, 8}, then a grid of 24 points per
+//     decade over +-1/4 decade around the best for every alpha in Options::alphas.
+//  5. With sentinels, both ways of feeding them are scored: as values (raw) and held (refused
+//     like NaN, the node's no_echo = no-sample); the better one is recommended (hold_sentinels).
+//
+// Assumptions: the noise is roughly Gaussian after the impulses are masked, with correlation at
+// lag 1 at most; the truth is smooth compared with the sample rate (the level is a median of 11
+// kept samples); the recording is long enough to show the motion the filter must follow.
+// Failure modes (each reported in Result::warnings): too short a recording; noise correlated
+// beyond lag 1 (e.g. already low-pass filtered); impulses so dense that more than half of a
+// window is impulsive; a signal that never moves (any small F is as good as another); a
+// quantised input whose steps are as large as the noise (the masking then flags many samples);
+// the best F on the edge of the searched range.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qsmf::tune {
+
+// Every input the tuner cannot work with: T <= 0 or not finite, too few samples, every sample
+// masked, bad options. The message says why.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Score : uint8_t { sure, prediction };
+
+struct Range {
+  double lo, hi;  // plausible readings: [lo, hi]
+};
+
+struct Options {
+  std::vector<double> sentinels;  // values that mean "no reading"
+  std::optional<Range> range;
+  std::vector<double> alphas{1, 1.5, 2, 3, 4, 6, 8};
+  double warmup_fraction = 0.1;  // not scored: the filter's start-up transient
+  double hampel_threshold = 4;   // robust standard deviations
+  size_t hampel_half_window = 15;
+  size_t hampel_max_half_window = 100;
+  size_t hampel_level_half_window = 5;
+  double correlation_threshold = 0.2;  // |rho1| from which the lag-1 correction is applied
+  size_t min_samples = 200;            // fewer is an Error
+  size_t min_kept = 100;               // fewer unmasked samples is an Error
+  Score score = Score::sure;
+};
+
+struct Diagnostics {
+  size_t samples = 0;            // given, including non-finite ones
+  size_t nonfinite = 0;          // NaN / Inf: skipped (refused by the filter) and counted
+  size_t sentinel = 0;           // equal to a sentinel
+  size_t out_of_range = 0;       // outside Options::range
+  size_t impulses = 0;           // flagged by the Hampel identifier
+  size_t scored = 0;             // samples in the scored window
+  double impulse_fraction = 0;   // impulses / samples
+  double sentinel_fraction = 0;  // sentinel / samples
+  size_t longest_burst = 0;      // longest run of masked samples (impulses, sentinels, ...)
+  double longest_burst_s = 0;
+  size_t hampel_half_window = 0;  // the window it settled on
+  double noise_sigma = 0;         // sqrt(gamma0), input units
+  double noise_rho1 = 0;          // gamma1 / gamma0
+  bool noise_correlated = false;  // |rho1| >= correlation_threshold: corrected for
+  // Autocorrelation of the residual of the kept samples from a local fit of their neighbours
+  // (noise.hpp): a view of the noise's correlation at lags 1 to 3. It looks white when lags 2
+  // and 3 are below correlation_threshold and lag 1 is too or is corrected for.
+  double residual_rho1 = 0, residual_rho2 = 0, residual_rho3 = 0;
+  bool residual_white = false;
+  double expected_rmse = 0;      // sqrt of the chosen score: the tuner's estimate against truth
+  double expected_rmse_raw = 0;  // with sentinels: the best of each way to feed them
+  double expected_rmse_held = 0;
+  double expected_lag_s = 0;    // delay of x1 behind the level estimate at the choice
+  double signal_range = 0;      // R: 1st to 99th percentile of the kept samples
+  double F_min = 0, F_max = 0;  // the searched range
+  size_t candidates = 0;        // (F, alpha) pairs scored
+};
+
+struct Result {
+  double F = 0, alpha = 0, T = 0;
+  bool sentinels_given = false;
+  bool hold_sentinels = false;  // meaningful when sentinels_given
+  Diagnostics diag;
+  std::vector<std::string> warnings;
+};
+
+// Throws Error (T, too few samples, all masked, bad options).
+Result tune(std::span<const double> samples, double T, const Options& options = {});
+
+}  // namespace qsmf::tune

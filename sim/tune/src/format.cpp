@@ -1,0 +1,152 @@
+#include "qsmf/tune/format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace qsmf::tune {
+namespace {
+
+std::string g(double x, int digits) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+
+std::string jnum(double x) { return std::isfinite(x) ? shortest(x) : "null"; }
+
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += ch;
+    }
+  }
+  return o + "\"";
+}
+
+std::string jbool(bool b) { return b ? "true" : "false"; }
+
+}  // namespace
+
+std::string shortest(double x) {
+  if (!std::isfinite(x)) return g(x, 17);
+  // At least as many digits as the integer part has, so that 5800 is not written 5.8e+03.
+  const int whole = x != 0 && std::fabs(x) >= 1 ? int(std::floor(std::log10(std::fabs(x)))) + 1 : 1;
+  for (int d = std::min(whole, 17); d <= 17; ++d) {
+    const std::string s = g(x, d);
+    if (std::strtod(s.c_str(), nullptr) == x) return s;
+  }
+  return g(x, 17);
+}
+
+std::string to_json(const Result& r) {
+  const Diagnostics& d = r.diag;
+  std::string o =
+      "{\"F\": " + jnum(r.F) + ", \"alpha\": " + jnum(r.alpha) + ", \"T\": " + jnum(r.T);
+  if (r.sentinels_given) o += ", \"hold_sentinels\": " + jbool(r.hold_sentinels);
+  o += ", \"expected_rmse\": " + jnum(d.expected_rmse);
+  o += ", \"diagnostics\": {";
+  auto field = [&](const char* k, const std::string& v, bool first = false) {
+    if (!first) o += ", ";
+    o += jstr(k) + ": " + v;
+  };
+  auto count = [](size_t n) { return std::to_string(n); };
+  field("samples", count(d.samples), true);
+  field("nonfinite", count(d.nonfinite));
+  field("sentinel", count(d.sentinel));
+  field("out_of_range", count(d.out_of_range));
+  field("impulses", count(d.impulses));
+  field("scored", count(d.scored));
+  field("impulse_fraction", jnum(d.impulse_fraction));
+  field("sentinel_fraction", jnum(d.sentinel_fraction));
+  field("longest_burst", count(d.longest_burst));
+  field("longest_burst_s", jnum(d.longest_burst_s));
+  field("hampel_half_window", count(d.hampel_half_window));
+  field("noise_sigma", jnum(d.noise_sigma));
+  field("noise_rho1", jnum(d.noise_rho1));
+  field("noise_correlated", jbool(d.noise_correlated));
+  field("residual_rho1", jnum(d.residual_rho1));
+  field("residual_rho2", jnum(d.residual_rho2));
+  field("residual_rho3", jnum(d.residual_rho3));
+  field("residual_white", jbool(d.residual_white));
+  field("expected_lag_s", jnum(d.expected_lag_s));
+  if (r.sentinels_given) {
+    field("expected_rmse_raw", jnum(d.expected_rmse_raw));
+    field("expected_rmse_held", jnum(d.expected_rmse_held));
+  }
+  field("signal_range", jnum(d.signal_range));
+  field("F_min", jnum(d.F_min));
+  field("F_max", jnum(d.F_max));
+  field("candidates", count(d.candidates));
+  o += "}, \"warnings\": [";
+  for (size_t i = 0; i < r.warnings.size(); ++i) o += (i ? ", " : "") + jstr(r.warnings[i]);
+  return o + "]}\n";
+}
+
+std::string to_ini(const Result& r) {
+  std::string o = "# qsmf-tune: expected rmse " + g(r.diag.expected_rmse, 3) + ", noise sigma " +
+                  g(r.diag.noise_sigma, 3) + ", lag " + g(r.diag.expected_lag_s, 3) + " s\n";
+  if (r.sentinels_given && r.hold_sentinels)
+    o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
+  o += "F = " + shortest(r.F) + "\nalpha = " + shortest(r.alpha) + "\nT = " + shortest(r.T) + "\n";
+  return o;
+}
+
+std::string to_text(const Result& r, const TextContext& ctx) {
+  const std::vector<double>& sentinels = ctx.sentinels;
+  const Diagnostics& d = r.diag;
+  auto pct = [](double f) { return g(100 * f, 3) + " %"; };
+  std::string o;
+  o += "qsmf-tune: " + std::to_string(d.samples) + " samples, T = " + shortest(r.T) + " s\n";
+  o += "choice     F = " + shortest(r.F) + " (input units/s^2), alpha = " + shortest(r.alpha);
+  if (r.sentinels_given)
+    o += r.hold_sentinels ? ", sentinels held" : ", sentinels filtered as values";
+  o += "\n";
+  o += "expected   rmse " + g(d.expected_rmse, 3) +
+       " against the truth (the tuner's estimate), lag " + g(d.expected_lag_s * 1e3, 3) + " ms\n";
+  o += "noise      sigma " + g(d.noise_sigma, 3) + ", lag-1 correlation " + g(d.noise_rho1, 2) +
+       (d.noise_correlated ? " (correlated: corrected for)" : "") +
+       "; residual autocorrelation at lags 1-3: " + g(d.residual_rho1, 2) + " " +
+       g(d.residual_rho2, 2) + " " + g(d.residual_rho3, 2) +
+       (d.residual_white ? " (white, or lag 1 corrected)" : " (correlated beyond lag 1)") + "\n";
+  o += "masked     " + pct(d.impulse_fraction) + " impulses, " + pct(d.sentinel_fraction) +
+       " sentinels, " + std::to_string(d.out_of_range) + " out of range, " +
+       std::to_string(d.nonfinite) + " not finite; longest burst " +
+       std::to_string(d.longest_burst) + (d.longest_burst == 1 ? " sample (" : " samples (") +
+       g(d.longest_burst_s, 3) + " s)\n";
+  if (r.sentinels_given)
+    o += "sentinels  held: rmse " + g(d.expected_rmse_held, 3) +
+         ", as values: " + g(d.expected_rmse_raw, 3) + " -> " +
+         (r.hold_sentinels ? "hold them" : "filter them as values") + "\n";
+  o += "searched   F in [" + g(d.F_min, 3) + ", " + g(d.F_max, 3) + "], " +
+       std::to_string(d.candidates) + " candidates\n";
+  std::string cmd = "qsmf-filter " +
+                    (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ") + "--F " +
+                    shortest(r.F) + " --alpha " + shortest(r.alpha) + " --T " + shortest(r.T);
+  if (r.sentinels_given && r.hold_sentinels && !sentinels.empty()) {
+    std::string cond;
+    for (size_t i = 0; i < sentinels.size(); ++i)
+      cond += (i ? " || $1 == " : "$1 == ") + shortest(sentinels[i]);
+    if (ctx.filter_input.empty())
+      cmd = "awk '{ print (" + cond + ") ? \"nan\" : $1 }' RECORDING | " + cmd;
+    else
+      cmd += " < RECORDING  (with the sentinel readings replaced by nan)";
+  } else {
+    cmd += " < RECORDING";
+  }
+  o += "command    " + cmd + "\n";
+  for (const std::string& w : r.warnings) o += "warning    " + w + "\n";
+  return o;
+}
+
+}  // namespace qsmf::tune

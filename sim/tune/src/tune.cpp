@@ -1,0 +1,297 @@
+#include "qsmf/tune/tune.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "qsmf/tune/mask.hpp"
+#include "qsmf/tune/noise.hpp"
+#include "qsmf/tune/score.hpp"
+
+namespace qsmf::tune {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+std::string num(double x, int digits = 3) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+
+void check_options(double T, const Options& o) {
+  if (!(std::isfinite(T) && T > 0)) throw Error("T must be finite and > 0, got " + num(T, 17));
+  if (o.alphas.empty()) throw Error("no alpha to try");
+  for (double a : o.alphas)
+    if (!(std::isfinite(a) && a >= 1))
+      throw Error("every alpha must be finite and >= 1, got " + num(a, 17));
+  if (!(o.warmup_fraction >= 0 && o.warmup_fraction <= 0.5))
+    throw Error("warmup_fraction must be in [0, 0.5]");
+  if (!(o.hampel_threshold > 0)) throw Error("hampel_threshold must be > 0");
+  if (o.hampel_half_window < 1 || o.hampel_level_half_window < 1)
+    throw Error("Hampel windows must be >= 1");
+  if (o.range &&
+      !(std::isfinite(o.range->lo) && std::isfinite(o.range->hi) && o.range->lo < o.range->hi))
+    throw Error("range needs finite LO < HI");
+  for (double s : o.sentinels)
+    if (!std::isfinite(s)) throw Error("a sentinel must be a finite number");
+}
+
+double quantile(std::vector<double> v, double q) {
+  const size_t i = std::min(v.size() - 1, size_t(q * double(v.size())));
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(i), v.end());
+  return v[i];
+}
+
+// Delay (s) of y behind x over [from, to): the integer d in [0, dmax] minimising the mean of
+// (y(k) - x(k - d))^2, refined by the vertex of the parabola through it and its neighbours.
+double lag_behind(const std::vector<double>& y, const std::vector<double>& x, size_t from,
+                  size_t to, size_t dmax, double T) {
+  auto cost = [&](size_t d) {
+    double s = 0;
+    size_t n = 0;
+    for (size_t k = std::max(from, d); k < to; ++k, ++n) s += (y[k] - x[k - d]) * (y[k] - x[k - d]);
+    return n ? s / double(n) : inf;
+  };
+  std::vector<double> c(dmax + 1);
+  size_t best = 0;
+  for (size_t d = 0; d <= dmax; ++d) {
+    c[d] = cost(d);
+    if (c[d] < c[best]) best = d;
+  }
+  double frac = 0;
+  if (best > 0 && best < dmax) {
+    const double den = c[best - 1] - 2 * c[best] + c[best + 1];
+    if (den > 0) frac = 0.5 * (c[best - 1] - c[best + 1]) / den;
+  }
+  return (double(best) + frac) * T;
+}
+
+struct Choice {
+  double c = 0, alpha = 0, score = inf;
+};
+
+}  // namespace
+
+Result tune(std::span<const double> u, double T, const Options& o) {
+  check_options(T, o);
+  const size_t n = u.size();
+  Result r;
+  r.T = T;
+  r.sentinels_given = !o.sentinels.empty();
+  Diagnostics& dg = r.diag;
+  dg.samples = n;
+  for (double x : u)
+    if (!std::isfinite(x)) ++dg.nonfinite;
+  if (n - dg.nonfinite < o.min_samples)
+    throw Error("too few samples: " + std::to_string(n - dg.nonfinite) +
+                " finite, the tuner needs at least " + std::to_string(o.min_samples));
+
+  const Mask m = make_mask(u, o);
+  dg.sentinel = m.count(SampleClass::sentinel);
+  dg.out_of_range = m.count(SampleClass::out_of_range);
+  dg.impulses = m.count(SampleClass::impulse);
+  dg.impulse_fraction = double(dg.impulses) / double(n);
+  dg.sentinel_fraction = double(dg.sentinel) / double(n);
+  dg.hampel_half_window = m.half_window;
+  std::vector<uint8_t> keep(n);
+  std::vector<double> kept_values;
+  size_t run = 0;
+  for (size_t k = 0; k < n; ++k) {
+    keep[k] = m.cls[k] == SampleClass::kept;
+    if (keep[k]) kept_values.push_back(u[k]);
+    run = keep[k] ? 0 : run + 1;
+    dg.longest_burst = std::max(dg.longest_burst, run);
+  }
+  dg.longest_burst_s = double(dg.longest_burst) * T;
+  if (kept_values.size() < o.min_kept)
+    throw Error("every sample is masked but " + std::to_string(kept_values.size()) + " (" +
+                std::to_string(dg.nonfinite) + " not finite, " + std::to_string(dg.sentinel) +
+                " sentinels, " + std::to_string(dg.out_of_range) + " out of range, " +
+                std::to_string(dg.impulses) + " impulses): the tuner needs at least " +
+                std::to_string(o.min_kept) + " readings");
+
+  // The scored window: after the warm-up, and short of the last samples, where the Hampel
+  // windows have shrunk to a few samples and cannot tell an impulse.
+  const size_t edge = std::min(o.hampel_half_window, n / 4);
+  ScoreSetup setup;
+  setup.u = u;
+  setup.T = T;
+  setup.cls = m.cls;
+  setup.level = m.level;
+  setup.from = std::max<size_t>(1, size_t(std::ceil(o.warmup_fraction * double(n))));
+  setup.to = n - edge;
+  dg.scored = setup.to - setup.from;
+
+  const NoiseEstimate noise = estimate_noise(u, keep, edge, n - edge);
+  dg.noise_sigma = std::sqrt(noise.gamma0);
+  dg.noise_rho1 = noise.rho1();
+  dg.noise_correlated = std::fabs(dg.noise_rho1) >= o.correlation_threshold;
+
+  // The searched range of c = F T^2: from moving the signal's range R once over the whole
+  // recording (c = R / N^2) to jumping it in one sample (c = R).
+  const double R = quantile(kept_values, 0.99) - quantile(kept_values, 0.01);
+  dg.signal_range = R;
+  double Reff = std::max(R, 6 * dg.noise_sigma);
+  if (!(Reff > 0)) Reff = std::max(1.0, std::fabs(quantile(kept_values, 0.5)));
+  const double decades = 2 * std::log10(double(n));
+  const double c_hi = Reff, c_lo = Reff * std::pow(10.0, -decades);
+  dg.F_min = c_lo / (T * T);
+  dg.F_max = c_hi / (T * T);
+
+  auto score_of = [&](const CandidateSums& s) {
+    return o.score == Score::sure ? sure_score(s, noise, dg.noise_correlated)
+                                  : prediction_score(s, noise, dg.noise_correlated);
+  };
+  std::vector<double> alphas = o.alphas;
+  std::sort(alphas.begin(), alphas.end());
+  // Two alphas for the coarse pass, at a third and two thirds of the list's log span.
+  std::vector<double> coarse_alphas;
+  {
+    const double l0 = std::log(alphas.front()), l1 = std::log(alphas.back());
+    for (double f : {1.0 / 3, 2.0 / 3}) {
+      const double want = l0 + f * (l1 - l0);
+      double pick = alphas.front();
+      for (double a : alphas)
+        if (std::fabs(std::log(a) - want) < std::fabs(std::log(pick) - want)) pick = a;
+      if (coarse_alphas.empty() || coarse_alphas.back() != pick) coarse_alphas.push_back(pick);
+    }
+  }
+
+  // Scores the candidates (exponent e: c = c_hi 10^-e) in one pass over the data; returns
+  // their choices, and keeps the best in `best`.
+  auto evaluate = [&](const std::vector<std::pair<double, double>>& ea, Choice& best) {
+    std::vector<Candidate> cands;
+    for (const auto& [e, a] : ea) cands.push_back({c_hi * std::pow(10.0, -e) / (T * T), a});
+    std::vector<CandidateSums> sums(cands.size());
+    score_candidates(setup, cands, sums);
+    dg.candidates += cands.size();
+    std::vector<Choice> got(cands.size());
+    for (size_t i = 0; i < cands.size(); ++i) {
+      got[i] = {cands[i].F * T * T, cands[i].alpha, score_of(sums[i])};
+      if (got[i].score < best.score) best = got[i];
+    }
+    return got;
+  };
+  auto in_range = [&](double e) { return e >= -1e-9 && e <= decades + 1e-9; };
+  // Coarse to fine in log10(c): 4 points per decade over the whole range for two alphas, then
+  // 12 per decade over +-1/4 decade around the best for every alpha, then 48 per decade over
+  // +-1/12 decade around the two best alphas' best.
+  auto search = [&](bool hold) {
+    setup.hold_sentinels = hold;
+    Choice best;
+    std::vector<std::pair<double, double>> ea;
+    for (double e = 0; e <= decades + 1e-9; e += 0.25)
+      for (double a : coarse_alphas) ea.emplace_back(e, a);
+    evaluate(ea, best);
+    if (!std::isfinite(best.score)) return best;
+    const double e0 = std::log10(c_hi / best.c);
+    ea.clear();
+    for (double a : alphas)
+      for (int i = -3; i <= 3; ++i)
+        if (in_range(e0 + i / 12.0)) ea.emplace_back(e0 + i / 12.0, a);
+    const std::vector<Choice> mid = evaluate(ea, best);
+    std::vector<Choice> per_alpha;
+    for (double a : alphas) {
+      Choice b;
+      for (const Choice& c : mid)
+        if (c.alpha == a && c.score < b.score) b = c;
+      per_alpha.push_back(b);
+    }
+    std::sort(per_alpha.begin(), per_alpha.end(),
+              [](const Choice& x, const Choice& y) { return x.score < y.score; });
+    ea.clear();
+    for (size_t i = 0; i < per_alpha.size() && i < 2; ++i) {
+      if (!std::isfinite(per_alpha[i].score)) continue;
+      const double e1 = std::log10(c_hi / per_alpha[i].c);
+      for (int j = -3; j <= 3; ++j)
+        if (j != 0 && in_range(e1 + j / 48.0)) ea.emplace_back(e1 + j / 48.0, per_alpha[i].alpha);
+    }
+    evaluate(ea, best);
+    return best;
+  };
+
+  Choice raw = search(false), held;
+  bool hold = false;
+  if (r.sentinels_given) {
+    dg.expected_rmse_raw = std::sqrt(std::max(0.0, raw.score));
+    if (dg.sentinel > 0) {
+      held = search(true);
+      dg.expected_rmse_held = std::sqrt(std::max(0.0, held.score));
+      hold = held.score < raw.score;
+    } else {
+      dg.expected_rmse_held = dg.expected_rmse_raw;  // no sentinel occurs: the same filter
+    }
+  }
+  const Choice& ch = hold ? held : raw;
+  if (!std::isfinite(ch.score))
+    throw Error("no candidate (F, alpha) is valid for this T and signal range");
+  // Four significant digits: the search's resolution is 1/24 decade (10 %), so more would only
+  // make every format print a long tail.
+  r.F = std::strtod(num(ch.c / (T * T), 4).c_str(), nullptr);
+  r.alpha = ch.alpha;
+  r.hold_sentinels = hold;
+  dg.expected_rmse = std::sqrt(std::max(0.0, ch.score));
+
+  // The choice's own trajectory: residual whiteness and lag.
+  const std::vector<double> y = run_filter(u, m.cls, T, {r.F, r.alpha}, hold);
+  {
+    // The noise looks white where its lags 2 and 3 are small and lag 1 is small or corrected.
+    const double t = o.correlation_threshold;
+    dg.residual_rho1 = noise.rho[1];
+    dg.residual_rho2 = noise.rho[2];
+    dg.residual_rho3 = noise.rho[3];
+    dg.residual_white = (std::fabs(noise.rho[1]) < t || dg.noise_correlated) &&
+                        std::fabs(noise.rho[2]) < t && std::fabs(noise.rho[3]) < t;
+  }
+  dg.expected_lag_s =
+      lag_behind(y, m.level, setup.from, setup.to, std::min<size_t>(2000, setup.to / 4), T);
+
+  // Warnings: where the recording cannot support a good choice.
+  auto warn = [&](const std::string& w) { r.warnings.push_back(w); };
+  const size_t kept_scored =
+      size_t(std::count(keep.begin() + std::ptrdiff_t(setup.from),
+                        keep.begin() + std::ptrdiff_t(setup.to), uint8_t(1)));
+  if (kept_scored < 1000)
+    warn("short recording: " + std::to_string(kept_scored) +
+         " readings scored; record at least a few thousand samples of the motion the filter must "
+         "follow");
+  if (dg.noise_correlated)
+    warn("the noise is correlated at lag 1 (rho1 = " + num(dg.noise_rho1, 2) +
+         "; an encoder's differenced velocity gives about -0.5): the score was corrected for it");
+  if (!dg.residual_white)
+    warn("the noise is correlated beyond lag 1 (residual autocorrelation at lags 1, 2, 3: " +
+         num(dg.residual_rho1, 2) + ", " + num(dg.residual_rho2, 2) + ", " +
+         num(dg.residual_rho3, 2) +
+         "; a sensor that filters before it sends?): the score corrects lag 1 only, so F may come "
+         "out too "
+         "high; check the choice on a plot");
+  if (R < 3 * dg.noise_sigma)
+    warn("the signal hardly moves (range " + num(R) + " against noise " + num(dg.noise_sigma) +
+         "): the data do not determine F; record the motion the filter must follow");
+  if (dg.impulse_fraction + dg.sentinel_fraction + double(dg.out_of_range) / double(n) > 0.3)
+    warn(
+        "more than 30 % of the samples are masked: impulses this dense can outvote the signal in "
+        "the median "
+        "windows, and the filter itself is biased by them");
+  {
+    std::vector<double> v = kept_values;
+    std::sort(v.begin(), v.end());
+    const size_t distinct = size_t(std::unique(v.begin(), v.end()) - v.begin());
+    if (distinct < 32)
+      warn("the input takes only " + std::to_string(distinct) +
+           " distinct values: quantisation steps as large as the noise make qsmf's output a "
+           "staircase; filter "
+           "the undifferentiated quantity or use a finer sensor");
+  }
+  const double e_best = std::log10(c_hi / ch.c);
+  if (e_best < 0.25 || e_best > decades - 0.25)
+    warn("the best F lies on the edge of the searched range [" + num(dg.F_min) + ", " +
+         num(dg.F_max) + "]: the recording does not pin it down");
+  if (r.sentinels_given && dg.sentinel == 0) warn("no sample equals a sentinel: nothing to hold");
+  return r;
+}
+
+}  // namespace qsmf::tune

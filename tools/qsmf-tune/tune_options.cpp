@@ -1,0 +1,201 @@
+#include "tune_options.hpp"
+
+#include <cmath>
+#include <string_view>
+
+#include "number_text.hpp"
+
+namespace qsmf_tune_cli {
+namespace {
+
+using std::string_view;
+
+double number(string_view option, string_view v) {
+  const auto x = qsmf_filter::parse_double(v);
+  if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
+  return *x;
+}
+
+qsmf::tune::Range parse_range(string_view v) {
+  const size_t colon = v.find(':');
+  if (colon == string_view::npos)
+    throw UsageError("--range: '" + std::string(v) + "' is not LO:HI");
+  const double lo = number("--range", v.substr(0, colon)),
+               hi = number("--range", v.substr(colon + 1));
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
+    throw UsageError("--range " + std::string(v) + ": needs finite LO < HI");
+  return {lo, hi};
+}
+
+}  // namespace
+
+Options parse_options(int argc, const char* const* argv) {
+  Options o;
+  std::vector<std::string> seen;
+  auto once = [&](const std::string& opt) {
+    for (const auto& s : seen)
+      if (s == opt) throw UsageError(opt + " is given twice");
+    seen.push_back(opt);
+  };
+  for (int i = 1; i < argc; ++i) {
+    const string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      o.help = true;
+      return o;
+    }
+    if (arg.size() < 3 || arg.substr(0, 2) != "--")
+      throw UsageError("unexpected argument '" + std::string(arg) +
+                       "' (the recording is read from standard input; see --help)");
+    string_view opt = arg;
+    std::optional<string_view> inline_value;
+    if (const size_t eq = arg.find('='); eq != string_view::npos) {
+      opt = arg.substr(0, eq);
+      inline_value = arg.substr(eq + 1);
+    }
+    const std::string option(opt);
+    auto value = [&]() -> string_view {
+      if (inline_value) return *inline_value;
+      if (i + 1 >= argc) throw UsageError(option + " needs a value");
+      return argv[++i];
+    };
+    auto flag = [&](bool& target) {
+      if (inline_value) throw UsageError(option + " takes no value");
+      once(option);
+      target = true;
+    };
+    auto text = [&](std::string& target) {
+      once(option);
+      const string_view v = value();
+      if (v.empty()) throw UsageError(option + " needs a value");
+      target = std::string(v);
+    };
+    if (opt == "--T") {
+      once(option);
+      o.T_text = std::string(value());
+      o.T = number(opt, o.T_text);
+      if (!(std::isfinite(*o.T) && *o.T > 0))
+        throw UsageError("--T " + o.T_text + ": the sampling period must be finite and > 0");
+    } else if (opt == "--sentinel") {  // repeatable
+      const double s = number(opt, value());
+      if (!std::isfinite(s)) throw UsageError("--sentinel: a sentinel must be a finite number");
+      o.sentinels.push_back(s);
+    } else if (opt == "--range") {
+      once(option);
+      o.range = parse_range(value());
+    } else if (opt == "--csv") {
+      flag(o.csv);
+    } else if (opt == "--header") {
+      flag(o.header);
+    } else if (opt == "--column") {
+      std::string c;
+      text(c);
+      o.column = c;
+    } else if (opt == "--format") {
+      once(option);
+      const string_view v = value();
+      if (v == "text")
+        o.format = Format::text;
+      else if (v == "json")
+        o.format = Format::json;
+      else if (v == "ini")
+        o.format = Format::ini;
+      else
+        throw UsageError("--format: '" + std::string(v) + "' is not text, json or ini");
+    } else if (opt == "--score") {
+      once(option);
+      const string_view v = value();
+      if (v == "sure")
+        o.score = qsmf::tune::Score::sure;
+      else if (v == "prediction")
+        o.score = qsmf::tune::Score::prediction;
+      else
+        throw UsageError("--score: '" + std::string(v) + "' is not sure or prediction");
+    } else if (opt == "--config") {
+      text(o.config);
+    } else if (opt == "--channel") {
+      text(o.channel);
+    } else if (opt == "--replay") {
+      text(o.replay);
+    } else if (opt == "--write-config") {
+      text(o.write_config);
+    } else {
+      throw UsageError("unknown option '" + option + "' (see --help)");
+    }
+  }
+  // What is missing or does not belong, all in one message.
+  std::vector<std::string> missing, misplaced;
+  if (o.node_input()) {
+    if (o.channel.empty()) missing.push_back("--channel NAME");
+    if (o.replay.empty()) missing.push_back("--replay CANDUMP.LOG");
+    if (o.T) misplaced.push_back("--T (the channel's T is used)");
+    if (o.csv || o.header || o.column)
+      misplaced.push_back("--csv/--header/--column (for standard input)");
+  } else {
+    if (!o.T) missing.push_back("--T SECONDS");
+    for (const auto& [given, name] :
+         {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
+          std::pair{!o.write_config.empty(), "--write-config"}})
+      if (given) misplaced.push_back(std::string(name) + " (needs --config)");
+    if (o.column && !o.csv) misplaced.push_back("--column (needs --csv)");
+    if (o.header && !o.csv) misplaced.push_back("--header (needs --csv)");
+  }
+  std::string msg;
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+  };
+  if (!missing.empty()) msg = "missing " + list(missing);
+  if (!misplaced.empty())
+    msg += (msg.empty() ? "" : "; ") + std::string("not applicable: ") + list(misplaced);
+  if (!msg.empty()) throw UsageError(msg + " (see --help)");
+  return o;
+}
+
+const char* const help_text =
+    R"(qsmf-tune: choose qsmf's F and alpha from a noisy recording alone (no truth needed).
+
+Usage:
+  qsmf-tune --T SECONDS [--sentinel V]... [--range LO:HI] [--csv --column N|NAME [--header]]
+            [--format text|json|ini] < recording
+  qsmf-tune --config node.conf --channel NAME --replay candump.log [--write-config OUT]
+            [--format text|json|ini]
+
+Input (standard input, as qsmf-filter reads it): one number per line; blank lines are skipped;
+"nan" and "inf" are skipped and counted (the filter refuses them: its output holds). Any other
+text that is not a number stops with its line number and exit status 2.
+  --T SECONDS        sampling period, > 0
+  --csv              comma-separated input; --column N (from 1, default 1) or NAME (a header
+                     name); --header skips a header line when the column is a number
+With --config, the channel's raw frames are decoded from a candump -l log through the same HAL
+decoder and codec as qsmf-node (encoder counts to velocity or angle, echo times to cm with the
+channel's no_echo policy; a missing echo read as 0 or the maximum range is a sentinel, one
+configured as no-sample is held), with the channel's T.
+  --config FILE      a qsmf-node configuration (boards/linux/qsmf-node.example.conf)
+  --channel NAME     its [channel NAME] section
+  --replay LOG       the candump log
+  --write-config OUT write the configuration to OUT with the channel's F and alpha replaced,
+                     every other byte as it was
+
+What is known about the sensor:
+  --sentinel V       a value that means "no reading" (an ultrasonic sensor's 0 cm or its
+                     maximum range); repeatable. The tuner scores both ways of feeding them
+                     (as values, and held: refused like nan) and recommends the better one
+                     ("hold_sentinels")
+  --range LO:HI      plausible readings; samples outside are taken as impulses
+
+Output:
+  --format text      (default) the choice, the diagnostics, a ready qsmf-filter command
+  --format json      one JSON object: "F", "alpha", "T", "hold_sentinels" (with --sentinel),
+                     "expected_rmse", "diagnostics", "warnings"
+  --format ini       the F, alpha and T lines of a qsmf-node [channel] section
+  --score sure|prediction
+                     the criterion (default sure, Stein's unbiased risk estimate; prediction,
+                     the one-step prediction error, is kept for comparison, docs/tuning.md)
+
+Exit status: 0 tuned (warnings, if any, are in the output), 1 an I/O error, 2 bad options or
+input (the message names the line or the option and why).
+The method, its assumptions and its failure modes: docs/tuning.md.
+)";
+
+}  // namespace qsmf_tune_cli
