@@ -12,16 +12,16 @@
 
 namespace {
 
-using qsmf_tune_cli::UsageError;
+using qsmf::cli::UsageError;
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "qsmf-tune: %s\n", message.c_str());
   return 2;
 }
 
-int run(const qsmf_tune_cli::Options& o) {
+int run(const qsmf::cli::TuneOptions& o) {
   std::ios::sync_with_stdio(false);
-  const qsmf_tune_cli::Recording rec = qsmf_tune_cli::read_recording(o, std::cin);
+  const qsmf::cli::Recording rec = qsmf::cli::read_recording(o, std::cin);
   qsmf::tune::Options to;
   to.sentinels = o.sentinels;
   for (double s : rec.sentinels)
@@ -35,9 +35,9 @@ int run(const qsmf_tune_cli::Options& o) {
   } catch (const qsmf::tune::Error& e) { return fail(e.what()); }
   std::string out;
   switch (o.format) {
-    case qsmf_tune_cli::Format::json: out = qsmf::tune::to_json(r); break;
-    case qsmf_tune_cli::Format::ini: out = qsmf::tune::to_ini(r); break;
-    case qsmf_tune_cli::Format::text:
+    case qsmf::cli::Format::json: out = qsmf::tune::to_json(r); break;
+    case qsmf::cli::Format::ini: out = qsmf::tune::to_ini(r); break;
+    case qsmf::cli::Format::text:
       out = qsmf::tune::to_text(r, {to.sentinels, rec.filter_input});
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       break;
@@ -57,9 +57,9 @@ int run(const qsmf_tune_cli::Options& o) {
 
 int main(int argc, char** argv) {
   try {
-    const qsmf_tune_cli::Options o = qsmf_tune_cli::parse_options(argc, argv);
+    const qsmf::cli::TuneOptions o = qsmf::cli::parse_tune_options(argc, argv);
     if (o.help) {
-      std::fputs(qsmf_tune_cli::help_text, stdout);
+      std::fputs(qsmf::cli::tune_help_text, stdout);
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
     return run(o);

@@ -8,7 +8,7 @@
 
 #include "tune_options.hpp"
 
-namespace qsmf_tune_cli {
+namespace qsmf::cli {
 
 struct Recording {
   std::vector<double> t, u;  // u: NaN where the source has no sample (held by the filter)
@@ -21,9 +21,9 @@ struct Recording {
   std::vector<std::string> notes;  // what the source counted (frames rejected, lost, ...)
 };
 
-Recording read_recording(const Options& o, std::istream& in);
+Recording read_recording(const TuneOptions& o, std::istream& in);
 
 // One number per line, or one column of a CSV; t = k T.
-Recording read_numbers(std::istream& in, const Options& o);
+Recording read_numbers(std::istream& in, const TuneOptions& o);
 
-}  // namespace qsmf_tune_cli
+}  // namespace qsmf::cli

@@ -5,13 +5,13 @@
 
 #include "number_text.hpp"
 
-namespace qsmf_tune_cli {
+namespace qsmf::cli {
 namespace {
 
 using std::string_view;
 
 double number(string_view option, string_view v) {
-  const auto x = qsmf_filter::parse_double(v);
+  const auto x = parse_double(v);
   if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
   return *x;
 }
@@ -29,8 +29,8 @@ qsmf::tune::Range parse_range(string_view v) {
 
 }  // namespace
 
-Options parse_options(int argc, const char* const* argv) {
-  Options o;
+TuneOptions parse_tune_options(int argc, const char* const* argv) {
+  TuneOptions o;
   std::vector<std::string> seen;
   auto once = [&](const std::string& opt) {
     for (const auto& s : seen)
@@ -152,7 +152,7 @@ Options parse_options(int argc, const char* const* argv) {
   return o;
 }
 
-const char* const help_text =
+const char* const tune_help_text =
     R"(qsmf-tune: choose qsmf's F and alpha from a noisy recording alone (no truth needed).
 
 Usage:
@@ -198,4 +198,4 @@ input (the message names the line or the option and why).
 The method, its assumptions and its failure modes: docs/tuning.md.
 )";
 
-}  // namespace qsmf_tune_cli
+}  // namespace qsmf::cli

@@ -2,23 +2,17 @@
 // qsmf-tune's command line, checked for form: every option known, values present and numbers
 // where numbers are due, no option twice, every missing required option named in one message.
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "options.hpp"  // qsmf-filter's: qsmf::cli::UsageError, which both tools exit 2 on
 #include "qsmf/tune/tune.hpp"
 
-namespace qsmf_tune_cli {
-
-// Every problem with the command line or the input: main() prints it and exits 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace qsmf::cli {
 
 enum class Format { text, json, ini };
 
-struct Options {
+struct TuneOptions {
   bool help = false;
   // Input: one number per line (or a CSV column) on standard input, or a qsmf-node channel
   // decoded from a candump log.
@@ -36,8 +30,8 @@ struct Options {
 };
 
 // Throws UsageError naming the option and the reason.
-Options parse_options(int argc, const char* const* argv);
+TuneOptions parse_tune_options(int argc, const char* const* argv);
 
-extern const char* const help_text;
+extern const char* const tune_help_text;
 
-}  // namespace qsmf_tune_cli
+}  // namespace qsmf::cli

@@ -20,27 +20,26 @@ struct Sensitivity {
   double carry;  // dx1(k)/dx1(k-1) + dx1(k)/dv(k-1)
 };
 
-// The step's derivatives at the pre-step state (x1p, x2p) and input u; see score.hpp.
-Sensitivity sensitivity(const Coeffs& k, double x1p, double x2p, double u) {
+// The step's derivatives (score.hpp), from the velocity before the step (x2p) and after it
+// (x2n), as the filter computed them. Which branch of (21b) the step took is read off its
+// result without repeating its square root: a clamped step sets v' = v - b for the bound b, so
+// x2n == (v - b) / T with the bits the filter produced (the same expressions on the same
+// coefficients give the same bits); any other step is linear, with v' = v* and so
+// sqrt(c^2 + 2c|d|) = c + |v*|, D = c / (c + |v'|).
+[[gnu::always_inline]] inline Sensitivity sensitivity(const Coeffs& k, double x2p, double x2n) {
   const double v = x2p * k.T;
-  const double d = x1p - u;
-  const double ad = std::fabs(d);
-  const double root = k.sqrt_2c * std::sqrt(k.half_c + ad);
-  const double m = ad <= k.tiny ? -ad : k.c - root;
-  const double vstar = d > 0 ? m : -m;
   const bool forward = v >= 0;
   const double lo = forward ? -k.c : qsmf::gsat(-k.ac, v, -k.c);
   const double hi = forward ? qsmf::gsat(k.c, v, k.ac) : k.c;
-  const double z = v - vstar;
-  if (z < lo) {
+  if (x2n == (v - lo) * k.inv_T) {
     const bool passes_v = !forward && v > -k.ac && v < -k.c;
     return {0.0, passes_v ? 1.0 : 2.0};
   }
-  if (z > hi) {
+  if (x2n == (v - hi) * k.inv_T) {
     const bool passes_v = forward && v > k.c && v < k.ac;
     return {0.0, passes_v ? 1.0 : 2.0};
   }
-  const double D = ad <= k.tiny ? 1.0 : k.c / root;
+  const double D = k.c / (k.c + std::fabs(x2n * k.T));
   return {D, 1.0 - D};
 }
 
@@ -51,112 +50,106 @@ double filter_input(double u, SampleClass c, bool hold_sentinels) {
                                                       : u;
 }
 
+namespace {
+
+struct Lane {
+  qsmf::Filter<double> f;
+  bool hold = false;     // holds the sentinel samples
+  bool started = false;  // has accepted its first sample (reset there)
+  double Dprev = 0;      // dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
+};
+
+// One sample through one lane: the filter's step and the sums of its score. x is what the lane
+// is fed; the flags say what the sample is (the same for every lane).
+template <bool kScored, bool kKept, bool kDifferentiate>
+[[gnu::always_inline]] inline void lane_step(Lane& l, CandidateSums& a, double x, bool steps,
+                                             double uj, double lv) {
+  double D = 0, carry = 1;  // a refused sample: the state holds, dx1(k)/dx1(k-1) = 1
+  double x1p, x2p = 0;
+  if (!l.started) {
+    // qsmf-filter's start: the first sample it accepts sets x1 = u, x2 = 0 (D = 0).
+    if (steps) {
+      l.f.reset(x);
+      l.started = true;
+    }
+    x1p = l.f.value();
+  } else {
+    x1p = l.f.value();
+    x2p = l.f.derivative();
+    l.f.step(x);
+    if (kDifferentiate && steps) {
+      const Sensitivity sv = sensitivity(l.f.coeffs(), x2p, l.f.derivative());
+      D = sv.D;
+      carry = sv.carry;
+    }
+  }
+  if constexpr (kScored) {
+    const double x1 = l.f.value();
+    if constexpr (kKept) {
+      const double pr = uj - (x1p + l.f.coeffs().T * x2p);
+      ++a.kept;
+      a.fit += (x1 - uj) * (x1 - uj);
+      a.d += D;
+      a.e += l.Dprev * carry;
+      a.pred += pr * pr;
+      a.dprev += l.Dprev;
+    } else {
+      ++a.masked;
+      a.off += (x1 - lv) * (x1 - lv);
+    }
+  }
+  // What this sample passes on to the next one's dx1/du(k-1): D of a stepped kept sample (a
+  // masked sample's noise is not the kept samples' noise: it passes nothing on).
+  l.Dprev = kDifferentiate && steps ? D : 0.0;
+}
+
+template <bool kScored, bool kKept, bool kDifferentiate>
+void all_lanes(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, bool sentinel, double uj,
+               double lv) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool steps_raw = accepted(uj);
+  for (size_t i = 0; i < lanes.size(); ++i) {
+    Lane& l = lanes[i];
+    const bool held = sentinel && l.hold;
+    lane_step<kScored, kKept, kDifferentiate>(l, acc[i], held ? nan : uj, steps_raw && !held, uj,
+                                              lv);
+  }
+}
+
+}  // namespace
+
 void score_candidates(const ScoreSetup& s, std::span<const Candidate> cands,
                       std::span<CandidateSums> out) {
   const size_t n = std::min(s.to, s.u.size());
   // Samples outer, candidates inner: every candidate sees the same sample at the same time, so
-  // the per-sample decisions (is it kept, scored, fed) are made once, and the candidates' step
-  // chains, which do not depend on each other, overlap in the processor.
-  struct Lane {
-    qsmf::Filter<double> f;
-    double Dprev = 0;  // dx1(k-1)/du(k-1): 0 when sample k-1 did not step the filter
-  };
+  // what depends on the sample alone (is it kept, scored, differentiated) is decided once per
+  // sample (the template flags), and the candidates' step chains, which do not depend on each
+  // other, overlap in the processor.
   std::vector<Lane> lanes;
   std::vector<size_t> index;  // lanes[j] scores candidate index[j]
   for (size_t i = 0; i < cands.size(); ++i) {
     out[i] = CandidateSums{};
     const qsmf::Params<double> p{cands[i].F, cands[i].alpha, s.T};
     if (qsmf::validate(p) != qsmf::Status::ok) continue;
-    out[i].valid = true;
-    lanes.push_back({qsmf::Filter<double>{p}, 0.0});
+    lanes.push_back({qsmf::Filter<double>{p}, cands[i].hold_sentinels, false, 0.0});
     index.push_back(i);
   }
   std::vector<CandidateSums> acc(lanes.size());
-  bool started = false;
   for (size_t j = 0; j < n; ++j) {
-    const double x = filter_input(s.u[j], s.cls[j], s.hold_sentinels);
+    const double uj = s.u[j], lv = s.level[j];
     const bool scored = j >= s.from;
     const bool kept = s.cls[j] == SampleClass::kept;
-    const double uj = s.u[j], lv = s.level[j];
-    if (!started) {
-      // The start rule is the same for every candidate: the first sample the filter accepts.
-      if (accepted(x)) {
-        for (Lane& l : lanes) l.f.reset(x);
-        started = true;
-      }
-      if (scored)  // the output is x1 (0 before the start, u0 at it), D = 0
-        for (size_t i = 0; i < lanes.size(); ++i) {
-          const double x1 = lanes[i].f.value();
-          if (kept) {
-            ++acc[i].kept;
-            acc[i].fit += (x1 - uj) * (x1 - uj);
-            acc[i].pred += (x1 - uj) * (x1 - uj);
-          } else {
-            ++acc[i].masked;
-            acc[i].off += (x1 - lv) * (x1 - lv);
-          }
-        }
-      continue;
-    }
-    const bool steps = accepted(x);
-    if (!steps) {  // refused: every state holds (the filter counts it)
-      for (size_t i = 0; i < lanes.size(); ++i) {
-        Lane& l = lanes[i];
-        l.f.step(x);
-        if (scored) {
-          const double x1 = l.f.value();
-          if (kept) {  // not reached: a kept sample is always accepted; kept for completeness
-            ++acc[i].kept;
-            acc[i].fit += (x1 - uj) * (x1 - uj);
-            acc[i].e += l.Dprev;
-            acc[i].pred += (x1 - uj) * (x1 - uj);
-            acc[i].dprev += l.Dprev;
-          } else {
-            ++acc[i].masked;
-            acc[i].off += (x1 - lv) * (x1 - lv);
-          }
-        }
-        l.Dprev = 0;
-      }
-      continue;
-    }
-    if (kept && j + 1 >= s.from) {  // differentiated: this sample or the next one is scored
-      for (size_t i = 0; i < lanes.size(); ++i) {
-        Lane& l = lanes[i];
-        const double x1p = l.f.value(), x2p = l.f.derivative();
-        const Sensitivity sv = sensitivity(l.f.coeffs(), x1p, x2p, x);
-        l.f.step(x);
-        if (scored) {
-          const double x1 = l.f.value();
-          const double pr = uj - (x1p + l.f.coeffs().T * x2p);
-          CandidateSums& a = acc[i];
-          ++a.kept;
-          a.fit += (x1 - uj) * (x1 - uj);
-          a.d += sv.D;
-          a.e += l.Dprev * sv.carry;
-          a.pred += pr * pr;
-          a.dprev += l.Dprev;
-        }
-        l.Dprev = sv.D;
-      }
-    } else {  // a masked sample that steps is not differentiated: it passes nothing on
-      for (size_t i = 0; i < lanes.size(); ++i) {
-        Lane& l = lanes[i];
-        l.f.step(x);
-        if (scored) {
-          const double x1 = l.f.value();
-          if (kept) {
-            ++acc[i].kept;
-            acc[i].fit += (x1 - uj) * (x1 - uj);
-            acc[i].pred += (x1 - uj) * (x1 - uj);
-          } else {
-            ++acc[i].masked;
-            acc[i].off += (x1 - lv) * (x1 - lv);
-          }
-        }
-        l.Dprev = 0;
-      }
-    }
+    const bool sentinel = s.cls[j] == SampleClass::sentinel;
+    // A kept sample is differentiated (for the score of this sample or of the next one).
+    const bool differentiate = kept && j + 1 >= s.from;
+    if (scored && kept)
+      all_lanes<true, true, true>(lanes, acc, sentinel, uj, lv);
+    else if (scored)
+      all_lanes<true, false, false>(lanes, acc, sentinel, uj, lv);
+    else if (differentiate)
+      all_lanes<false, true, true>(lanes, acc, sentinel, uj, lv);
+    else
+      all_lanes<false, false, false>(lanes, acc, sentinel, uj, lv);
   }
   for (size_t i = 0; i < lanes.size(); ++i) {
     acc[i].valid = true;
@@ -181,7 +174,7 @@ double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool
 }
 
 std::vector<double> run_filter(std::span<const double> u, std::span<const SampleClass> cls,
-                               double T, const Candidate& c, bool hold_sentinels) {
+                               double T, const Candidate& c) {
   const qsmf::Params<double> p{c.F, c.alpha, T};
   if (const qsmf::Status st = qsmf::validate(p); st != qsmf::Status::ok)
     throw Error(std::string("the filter refuses F = ") + std::to_string(c.F) +
@@ -190,7 +183,7 @@ std::vector<double> run_filter(std::span<const double> u, std::span<const Sample
   std::vector<double> y(u.size());
   bool started = false;
   for (size_t j = 0; j < u.size(); ++j) {
-    const double x = filter_input(u[j], cls[j], hold_sentinels);
+    const double x = filter_input(u[j], cls[j], c.hold_sentinels);
     if (!started) {
       if (accepted(x)) {
         f.reset(x);

@@ -70,7 +70,9 @@ double lag_behind(const std::vector<double>& y, const std::vector<double>& x, si
 }
 
 struct Choice {
-  double c = 0, alpha = 0, score = inf;
+  double c = 0, alpha = 0;
+  bool hold = false;
+  double score = inf;
 };
 
 }  // namespace
@@ -147,11 +149,14 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   };
   std::vector<double> alphas = o.alphas;
   std::sort(alphas.begin(), alphas.end());
-  // Two alphas for the coarse pass, at a third and two thirds of the list's log span.
+  // The coarse pass's alphas: the list's first and last and two between, evenly in log alpha
+  // ({1, 2, 4, 8} of the default list). Each alpha's best c differs (alpha = 1 wants about ten
+  // times less c than alpha = 4 on Gaussian noise), so every alpha's fine pass starts from the
+  // coarse best of the coarse alpha nearest to it.
   std::vector<double> coarse_alphas;
   {
     const double l0 = std::log(alphas.front()), l1 = std::log(alphas.back());
-    for (double f : {1.0 / 3, 2.0 / 3}) {
+    for (double f : {0.0, 1.0 / 3, 2.0 / 3, 1.0}) {
       const double want = l0 + f * (l1 - l0);
       double pick = alphas.front();
       for (double a : alphas)
@@ -159,75 +164,93 @@ Result tune(std::span<const double> u, double T, const Options& o) {
       if (coarse_alphas.empty() || coarse_alphas.back() != pick) coarse_alphas.push_back(pick);
     }
   }
-
-  // Scores the candidates (exponent e: c = c_hi 10^-e) in one pass over the data; returns
-  // their choices, and keeps the best in `best`.
-  auto evaluate = [&](const std::vector<std::pair<double, double>>& ea, Choice& best) {
+  auto nearest_coarse = [&](double a) {
+    size_t best = 0;
+    for (size_t i = 1; i < coarse_alphas.size(); ++i)
+      if (std::fabs(std::log(coarse_alphas[i] / a)) < std::fabs(std::log(coarse_alphas[best] / a)))
+        best = i;
+    return best;
+  };
+  // One candidate: exponent e (c = c_hi 10^-e), alpha, hold the sentinels.
+  struct Point {
+    double e, alpha;
+    bool hold;
+  };
+  // Scores the points in one pass over the data and returns their choices.
+  auto evaluate = [&](const std::vector<Point>& pts) {
     std::vector<Candidate> cands;
-    for (const auto& [e, a] : ea) cands.push_back({c_hi * std::pow(10.0, -e) / (T * T), a});
+    for (const Point& p : pts)
+      cands.push_back({c_hi * std::pow(10.0, -p.e) / (T * T), p.alpha, p.hold});
     std::vector<CandidateSums> sums(cands.size());
     score_candidates(setup, cands, sums);
     dg.candidates += cands.size();
     std::vector<Choice> got(cands.size());
-    for (size_t i = 0; i < cands.size(); ++i) {
-      got[i] = {cands[i].F * T * T, cands[i].alpha, score_of(sums[i])};
-      if (got[i].score < best.score) best = got[i];
-    }
+    for (size_t i = 0; i < cands.size(); ++i)
+      got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels, score_of(sums[i])};
     return got;
   };
   auto in_range = [&](double e) { return e >= -1e-9 && e <= decades + 1e-9; };
-  // Coarse to fine in log10(c): 4 points per decade over the whole range for two alphas, then
-  // 12 per decade over +-1/4 decade around the best for every alpha, then 48 per decade over
-  // +-1/12 decade around the two best alphas' best.
-  auto search = [&](bool hold) {
-    setup.hold_sentinels = hold;
-    Choice best;
-    std::vector<std::pair<double, double>> ea;
-    for (double e = 0; e <= decades + 1e-9; e += 0.25)
-      for (double a : coarse_alphas) ea.emplace_back(e, a);
-    evaluate(ea, best);
-    if (!std::isfinite(best.score)) return best;
-    const double e0 = std::log10(c_hi / best.c);
-    ea.clear();
-    for (double a : alphas)
-      for (int i = -3; i <= 3; ++i)
-        if (in_range(e0 + i / 12.0)) ea.emplace_back(e0 + i / 12.0, a);
-    const std::vector<Choice> mid = evaluate(ea, best);
-    std::vector<Choice> per_alpha;
-    for (double a : alphas) {
-      Choice b;
-      for (const Choice& c : mid)
-        if (c.alpha == a && c.score < b.score) b = c;
-      per_alpha.push_back(b);
-    }
-    std::sort(per_alpha.begin(), per_alpha.end(),
-              [](const Choice& x, const Choice& y) { return x.score < y.score; });
-    ea.clear();
-    for (size_t i = 0; i < per_alpha.size() && i < 2; ++i) {
-      if (!std::isfinite(per_alpha[i].score)) continue;
-      const double e1 = std::log10(c_hi / per_alpha[i].c);
-      for (int j = -3; j <= 3; ++j)
-        if (j != 0 && in_range(e1 + j / 48.0)) ea.emplace_back(e1 + j / 48.0, per_alpha[i].alpha);
-    }
-    evaluate(ea, best);
-    return best;
-  };
+  auto expo = [&](const Choice& ch) { return std::log10(c_hi / ch.c); };
 
-  Choice raw = search(false), held;
-  bool hold = false;
-  if (r.sentinels_given) {
-    dg.expected_rmse_raw = std::sqrt(std::max(0.0, raw.score));
-    if (dg.sentinel > 0) {
-      held = search(true);
-      dg.expected_rmse_held = std::sqrt(std::max(0.0, held.score));
-      hold = held.score < raw.score;
-    } else {
-      dg.expected_rmse_held = dg.expected_rmse_raw;  // no sentinel occurs: the same filter
+  // Coarse to fine in log10(c), both ways of feeding the sentinels side by side: 3 points per
+  // decade over the whole range for the coarse alphas; then 12 per decade over +-1/4 decade for
+  // every alpha (of each way whose coarse best is within 20 % of the other's score: a way that
+  // is clearly worse is not refined); then 48 per decade over +-1/12 decade around the two
+  // best (alpha, way) pairs.
+  std::vector<bool> modes{false};
+  if (r.sentinels_given && dg.sentinel > 0) modes.push_back(true);
+  std::vector<Choice> all;
+  auto keep_all = [&](const std::vector<Choice>& v) { all.insert(all.end(), v.begin(), v.end()); };
+  std::vector<Point> pts;
+  for (bool h : modes)
+    for (double e = 0; e <= decades + 1e-9; e += 1.0 / 3)
+      for (double a : coarse_alphas) pts.push_back({e, a, h});
+  const std::vector<Choice> coarse = evaluate(pts);
+  keep_all(coarse);
+  auto best_of = [&](bool h, double a, const std::vector<Choice>& v) {
+    Choice b;
+    for (const Choice& c : v)
+      if (c.hold == h && (a == 0 || c.alpha == a) && c.score < b.score) b = c;
+    return b;
+  };
+  const double coarse_best =
+      std::min(best_of(false, 0, coarse).score, best_of(true, 0, coarse).score);
+  if (!std::isfinite(coarse_best))
+    throw Error("no candidate (F, alpha) is valid for this T and signal range");
+  pts.clear();
+  for (bool h : modes) {
+    if (best_of(h, 0, coarse).score > 1.2 * coarse_best + 1e-300) continue;
+    for (double a : alphas) {
+      const Choice from = best_of(h, coarse_alphas[nearest_coarse(a)], coarse);
+      if (!std::isfinite(from.score)) continue;
+      for (int i = -3; i <= 3; ++i)
+        if (in_range(expo(from) + i / 12.0)) pts.push_back({expo(from) + i / 12.0, a, h});
     }
   }
+  const std::vector<Choice> mid = evaluate(pts);
+  keep_all(mid);
+  std::vector<Choice> pairs;  // the best of each (alpha, way) so far
+  for (bool h : modes)
+    for (double a : alphas)
+      if (const Choice b = best_of(h, a, mid); std::isfinite(b.score)) pairs.push_back(b);
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Choice& x, const Choice& y) { return x.score < y.score; });
+  pts.clear();
+  for (size_t i = 0; i < pairs.size() && i < 2; ++i)
+    for (int j = -3; j <= 3; ++j)
+      if (j != 0 && in_range(expo(pairs[i]) + j / 48.0))
+        pts.push_back({expo(pairs[i]) + j / 48.0, pairs[i].alpha, pairs[i].hold});
+  keep_all(evaluate(pts));
+
+  const Choice raw = best_of(false, 0, all), held = best_of(true, 0, all);
+  const bool hold = modes.size() > 1 && held.score < raw.score;
+  if (r.sentinels_given) {
+    dg.expected_rmse_raw = std::sqrt(std::max(0.0, raw.score));
+    // No sentinel occurs: holding them is the same filter.
+    dg.expected_rmse_held =
+        modes.size() > 1 ? std::sqrt(std::max(0.0, held.score)) : dg.expected_rmse_raw;
+  }
   const Choice& ch = hold ? held : raw;
-  if (!std::isfinite(ch.score))
-    throw Error("no candidate (F, alpha) is valid for this T and signal range");
   // Four significant digits: the search's resolution is 1/24 decade (10 %), so more would only
   // make every format print a long tail.
   r.F = std::strtod(num(ch.c / (T * T), 4).c_str(), nullptr);
@@ -236,7 +259,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   dg.expected_rmse = std::sqrt(std::max(0.0, ch.score));
 
   // The choice's own trajectory: residual whiteness and lag.
-  const std::vector<double> y = run_filter(u, m.cls, T, {r.F, r.alpha}, hold);
+  const std::vector<double> y = run_filter(u, m.cls, T, {r.F, r.alpha, hold});
   {
     // The noise looks white where its lags 2 and 3 are small and lag 1 is small or corrected.
     const double t = o.correlation_threshold;

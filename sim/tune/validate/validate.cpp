@@ -27,7 +27,7 @@ std::vector<SampleClass> sentinel_classes(const std::vector<double>& u,
 Setting run(const Recording& r, const std::vector<SampleClass>& cls, double F, double alpha,
             bool hold) {
   const auto& tr = r.trace;
-  const std::vector<double> y = run_filter(tr.u, cls, tr.T, {F, alpha}, hold);
+  const std::vector<double> y = run_filter(tr.u, cls, tr.T, {F, alpha, hold});
   return {F, alpha, hold, rmse_after_warmup(y, tr.truth)};
 }
 
@@ -47,7 +47,9 @@ Setting tuned_with(const Recording& r, Score score, Row& row, bool record) {
 
 // The oracle: log10(c) on a grid of 24 per decade from the truth's range R (c = R) down to
 // R / N^2, alpha in {1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8}; then 96 per decade over +-1/24
-// decade around the best, at its alpha.
+// decade around the best, at its alpha. The RMSEs come from the tuner's scoring loop with every
+// sample "masked" and the truth as the level, which sums exactly (x1 - truth)^2 over the same
+// window as rmse_after_warmup, for a whole grid in one pass (tests/sim/tune checks the two agree).
 Setting oracle(const Recording& r, const std::vector<SampleClass>& cls, bool hold) {
   const auto& tr = r.trace;
   double lo = tr.truth[0], hi = tr.truth[0];
@@ -58,23 +60,41 @@ Setting oracle(const Recording& r, const std::vector<SampleClass>& cls, bool hol
   const double R = hi - lo > 0 ? hi - lo : 1.0;
   const double decades = 2 * std::log10(double(tr.size()));
   const double T2 = tr.T * tr.T;
+  std::vector<SampleClass> all(cls);
+  for (SampleClass& c : all)
+    if (c != SampleClass::sentinel) c = SampleClass::impulse;
+  ScoreSetup st;
+  st.u = tr.u;
+  st.T = tr.T;
+  st.cls = all;
+  st.level = tr.truth;
+  st.from = size_t(std::ceil(0.1 * double(tr.size())));
+  st.to = tr.size();
   Setting best{0, 0, hold, std::numeric_limits<double>::infinity()};
-  const double alphas[] = {1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8};
   double e_best = 0;
-  for (int i = 0; i <= int(decades * 24); ++i) {
-    const double e = i / 24.0;
-    for (double a : alphas) {
-      const Setting s = run(r, cls, R * std::pow(10.0, -e) / T2, a, hold);
-      if (s.rmse < best.rmse) {
-        best = s;
-        e_best = e;
+  auto run_grid = [&](const std::vector<std::pair<double, double>>& ea) {
+    std::vector<Candidate> c;
+    for (const auto& [e, a] : ea) c.push_back({R * std::pow(10.0, -e) / T2, a, hold});
+    std::vector<CandidateSums> sums(c.size());
+    score_candidates(st, c, sums);
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (!sums[i].valid || sums[i].masked == 0) continue;
+      const double rmse = std::sqrt(sums[i].off / double(sums[i].masked));
+      if (rmse < best.rmse) {
+        best = {c[i].F, c[i].alpha, hold, rmse};
+        e_best = ea[i].first;
       }
     }
-  }
-  for (int i = -4; i <= 4; ++i) {
-    const Setting s = run(r, cls, R * std::pow(10.0, -(e_best + i / 96.0)) / T2, best.alpha, hold);
-    if (s.rmse < best.rmse) best = s;
-  }
+  };
+  const double alphas[] = {1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8};
+  std::vector<std::pair<double, double>> ea;
+  for (int i = 0; i <= int(decades * 24); ++i)
+    for (double a : alphas) ea.emplace_back(i / 24.0, a);
+  run_grid(ea);
+  ea.clear();
+  for (int i = -4; i <= 4; ++i)
+    if (i != 0) ea.emplace_back(e_best + i / 96.0, best.alpha);
+  run_grid(ea);
   return best;
 }
 

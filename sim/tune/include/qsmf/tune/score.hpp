@@ -13,9 +13,9 @@
 //       dx1(k)/dx1(k-1) = 1,  dx1(k)/dv = 1 - db/dv, where db/dv = 1 when b is the inner gsat
 //       passing v through (forward: c < v < alpha c; backward: -alpha c < v < -c), else 0.
 // Since x1(k-1) and v(k-1) depend on u(k-1) only through D(k-1) (both by D(k-1): linear steps
-// set x1 += v*, v = v*), dx1(k)/du(k-1) = D(k-1) (dx1(k)/dx1(k-1) + dx1(k)/dv). The pre-step
-// state is read from the filter and these few lines of the step are evaluated beside it; the
-// trajectory itself is the filter's. tests/sim/tune checks them against finite differences.
+// set x1 += v*, v = v*), dx1(k)/du(k-1) = D(k-1) (dx1(k)/dx1(k-1) + dx1(k)/dv). The branch the
+// step took is read off the filter's own result (score.cpp), so the trajectory and the branch
+// are the filter's; tests/sim/tune checks the derivatives against finite differences.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -28,6 +28,7 @@ namespace qsmf::tune {
 
 struct Candidate {
   double F = 0, alpha = 0;
+  bool hold_sentinels = false;  // sentinel samples are refused (held) instead of filtered
 };
 
 struct ScoreSetup {
@@ -35,8 +36,7 @@ struct ScoreSetup {
   double T = 0;
   std::span<const SampleClass> cls;
   std::span<const double> level;
-  size_t from = 0, to = 0;      // the scored window [from, to)
-  bool hold_sentinels = false;  // sentinel samples are refused (held) instead of filtered
+  size_t from = 0, to = 0;  // the scored window [from, to)
 };
 
 struct CandidateSums {
@@ -70,6 +70,6 @@ double filter_input(double u, SampleClass c, bool hold_sentinels);
 // sample it accepts, at rest; before that the output is 0). The input is filter_input of each
 // sample. Throws Error if the core refuses the parameters.
 std::vector<double> run_filter(std::span<const double> u, std::span<const SampleClass> cls,
-                               double T, const Candidate& c, bool hold_sentinels);
+                               double T, const Candidate& c);
 
 }  // namespace qsmf::tune
