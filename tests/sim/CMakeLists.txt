@@ -51,3 +51,4 @@ target_link_libraries(qsmf_sim_hil_tests PRIVATE qsmf::sim_hil GTest::gtest_main
 target_compile_definitions(qsmf_sim_hil_tests PRIVATE QSMF_NODE="$<TARGET_FILE:qsmf-node>")
 add_dependencies(qsmf_sim_hil_tests qsmf-node)
 gtest_discover_tests(qsmf_sim_hil_tests PROPERTIES LABELS sim DISCOVERY_TIMEOUT 60)
+add_subdirectory(tune)

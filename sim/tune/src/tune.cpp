@@ -291,8 +291,15 @@ Result tune(std::span<const double> u, double T, const Options& o) {
          "; a sensor that filters before it sends?): the score corrects lag 1 only, so F may come "
          "out too "
          "high; check the choice on a plot");
-  if (R < 3 * dg.noise_sigma)
-    warn("the signal hardly moves (range " + num(R) + " against noise " + num(dg.noise_sigma) +
+  // How far the level (the truth's estimate) moves: a still signal under noise spans about 4.7
+  // sigma in its raw samples, but its level hardly moves.
+  std::vector<double> kept_level;
+  for (size_t k = 0; k < n; ++k)
+    if (keep[k]) kept_level.push_back(m.level[k]);
+  const double level_range = quantile(kept_level, 0.99) - quantile(kept_level, 0.01);
+  if (level_range < 3 * dg.noise_sigma)
+    warn("the signal hardly moves (its level spans " + num(level_range) + " against noise " +
+         num(dg.noise_sigma) +
          "): the data do not determine F; record the motion the filter must follow");
   if (dg.impulse_fraction + dg.sentinel_fraction + double(dg.out_of_range) / double(n) > 0.3)
     warn(

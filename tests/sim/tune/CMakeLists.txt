@@ -1,0 +1,19 @@
+# tests/sim/tune: the tuner library (qsmf::tune) and its validation against the truth.
+add_executable(qsmf_tune_tests test_mask.cpp test_noise.cpp test_score.cpp test_tune.cpp test_format.cpp
+                               test_validate.cpp)
+target_link_libraries(qsmf_tune_tests PRIVATE qsmf::tune qsmf::tune_validate GTest::gtest_main qsmf::warnings)
+target_compile_definitions(qsmf_tune_tests PRIVATE QSMF_TUNE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+gtest_discover_tests(qsmf_tune_tests TEST_PREFIX tune. PROPERTIES LABELS sim DISCOVERY_TIMEOUT 60)
+
+# The golden files are what the committed Python reference writes now.
+add_test(NAME tune.golden_are_current
+  COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/reference/score_reference.py
+          -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/golden -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.cmake)
+set_tests_properties(tune.golden_are_current PROPERTIES LABELS "sim;tune")
+
+# The validation against the truth on a fixed seed set (deterministic): the tuned/oracle ratio
+# over the classes the README recommends qsmf for must meet issue 10's targets (median <= 1.05,
+# worst <= 1.25). The full table: sim/tune/validate/validate.sh (docs/tuning.md).
+add_test(NAME tune.validation COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 3 --check)
+set_tests_properties(tune.validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
