@@ -39,3 +39,12 @@ elseif(QSMF_VALGRIND)
 else()
   message(WARNING "qsmf: valgrind not found, tools.qsmf_bench.callgrind_smoke is not run (tools/setup.sh installs it)")
 endif()
+
+# qsmf-tune: formats, its choice through qsmf-filter against a grid that sees the truth, bad input.
+set(tune_cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_tune.py)
+foreach(group FormatTest ChoiceTest ErrorTest)
+  add_test(NAME tools.qsmf_tune.${group}
+    COMMAND ${QSMF_PYTHON} ${tune_cli_test} --binary $<TARGET_FILE:qsmf-tune> --filter $<TARGET_FILE:qsmf-filter>
+            ${group})
+  set_tests_properties(tools.qsmf_tune.${group} PROPERTIES LABELS "tools" TIMEOUT 300)
+endforeach()

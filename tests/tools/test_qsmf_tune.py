@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""Tests of the qsmf-tune command line: runs the built binary on recordings made here (Python's own
+random numbers, not the sim's generators), checks its three output formats, that its choice run
+through the built qsmf-filter is close to the best a grid that sees the truth finds, and its exit
+status and messages on bad input.
+
+Usage: test_qsmf_tune.py --binary PATH --filter PATH [--config EXAMPLE.conf --sim PATH --workdir DIR]
+                         [unittest args, e.g. a TestCase name]
+"""
+import argparse
+import json
+import math
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BINARY = None
+FILTER = None
+CONFIG = None
+SIM = None
+WORKDIR = None
+
+
+def run(args, text="", binary=None):
+    p = subprocess.run([binary or BINARY, *args], input=text, capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def dropout_recording(seed, n=4000, T=0.01):
+    """A chair moved slowly in front of an ultrasonic sensor (cm), Gaussian noise, bursts of
+    missing echoes that read 0."""
+    rng = random.Random(seed)
+    truth, u = [], []
+    k = 0
+    while len(u) < n:
+        t = len(u) * T
+        x = 55.0 if t < 12 else (35.0 if t > 28 else 55.0 - 20.0 * (t - 12) / 16)
+        if rng.random() < 0.05:
+            for _ in range(rng.randint(1, 4)):
+                if len(u) < n:
+                    truth.append(x)
+                    u.append(0.0)
+            continue
+        truth.append(x)
+        u.append(x + rng.gauss(0.0, 0.3))
+        k += 1
+    return u, truth
+
+
+def impulsive_sine(seed, n=5000):
+    """A 0.5 Hz sine at 1 kHz with Gaussian noise and 3 % impulse bursts."""
+    rng = random.Random(seed)
+    truth = [20 + 10 * math.sin(2 * math.pi * 0.5 * k * 0.001) for k in range(n)]
+    u = [x + rng.gauss(0.0, 0.05) for x in truth]
+    k = 0
+    while k < n:
+        if rng.random() < 0.02:
+            amp = rng.choice((-1, 1)) * rng.uniform(5, 20)
+            for _ in range(rng.randint(1, 6)):
+                if k < n:
+                    u[k] += amp
+                    k += 1
+        k += 1
+    return u, truth
+
+
+def lines(values):
+    return "".join("%r\n" % v for v in values)
+
+
+def rmse_of_filter(u, truth, F, alpha, T, hold_zero=False):
+    """RMSE against the truth of the built qsmf-filter's output, after the first tenth."""
+    text = "".join(("nan" if (hold_zero and v == 0.0) else repr(v)) + "\n" for v in u)
+    rc, out, err = run(["--F", repr(F), "--alpha", repr(alpha), "--T", repr(T)], text, FILTER)
+    assert rc == 0, err
+    y = [float(line.split()[0]) for line in out.splitlines()]
+    k0 = int(math.ceil(0.1 * len(y)))
+    return math.sqrt(sum((a - b) ** 2 for a, b in zip(y[k0:], truth[k0:])) / (len(y) - k0))
+
+
+class FormatTest(unittest.TestCase):
+    def test_json_has_the_numbers_the_hold_choice_and_the_diagnostics(self):
+        u, _ = dropout_recording(1)
+        rc, out, err = run(["--T", "0.01", "--sentinel", "0", "--format", "json"], lines(u))
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(out.count("\n"), 1)
+        j = json.loads(out)
+        for key in ("F", "alpha", "T", "expected_rmse"):
+            self.assertIsInstance(j[key], (int, float), key)
+        self.assertEqual(j["T"], 0.01)
+        self.assertGreater(j["F"], 0)
+        self.assertGreaterEqual(j["alpha"], 1)
+        self.assertIs(j["hold_sentinels"], True)
+        d = j["diagnostics"]
+        for key in ("noise_sigma", "impulse_fraction", "sentinel_fraction", "longest_burst", "residual_white",
+                    "expected_lag_s", "expected_rmse_raw", "expected_rmse_held"):
+            self.assertIn(key, d)
+        self.assertEqual(d["samples"], len(u))
+        self.assertEqual(d["sentinel"], sum(1 for v in u if v == 0.0))
+        self.assertLess(d["expected_rmse_held"], d["expected_rmse_raw"])
+        self.assertAlmostEqual(d["noise_sigma"], 0.3, delta=0.03)
+        self.assertIsInstance(j["warnings"], list)
+        # Without --sentinel there is no hold_sentinels.
+        rc, out, err = run(["--T", "0.01", "--format", "json"], lines(u))
+        self.assertEqual(rc, 0, err)
+        self.assertNotIn("hold_sentinels", json.loads(out))
+
+    def test_ini_and_text_say_the_same_numbers(self):
+        u, _ = impulsive_sine(2)
+        rc, out, err = run(["--T", "0.001", "--format", "json"], lines(u))
+        j = json.loads(out)
+        rc, ini, err = run(["--T", "0.001", "--format", "ini"], lines(u))
+        self.assertEqual(rc, 0, err)
+        kv = dict(line.split(" = ") for line in ini.splitlines() if not line.startswith("#"))
+        self.assertEqual(set(kv), {"F", "alpha", "T"})
+        self.assertEqual(float(kv["F"]), j["F"])
+        self.assertEqual(float(kv["alpha"]), j["alpha"])
+        self.assertEqual(float(kv["T"]), 0.001)
+        rc, text, err = run(["--T", "0.001"], lines(u))
+        self.assertEqual(rc, 0, err)
+        self.assertIn("choice     F = %s" % kv["F"], text)
+        self.assertIn("qsmf-filter --F %s --alpha %s --T 0.001 < RECORDING" % (kv["F"], kv["alpha"]), text)
+
+    def test_the_printed_command_runs(self):
+        u, _ = dropout_recording(3)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "rec.txt")
+            with open(path, "w") as f:
+                f.write(lines(u))
+            rc, text, err = run(["--T", "0.01", "--sentinel", "0"], lines(u))
+            self.assertEqual(rc, 0, err)
+            cmd = [ln for ln in text.splitlines() if ln.startswith("command")][0][len("command"):].strip()
+            self.assertIn("awk", cmd)  # the sentinels are held: turned into nan first
+            cmd = cmd.replace("RECORDING", path).replace("qsmf-filter", FILTER, 1)
+            p = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=60)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertEqual(len(p.stdout.splitlines()), len(u))
+            self.assertIn("samples rejected", p.stderr)  # the held ones
+
+    def test_csv_input_reads_the_same_samples(self):
+        u, _ = impulsive_sine(4, n=3000)
+        rc, plain, err = run(["--T", "0.001", "--format", "json"], lines(u))
+        csv_named = "t,pos\n" + "".join("%r,%r\n" % (k * 0.001, v) for k, v in enumerate(u))
+        csv_bare = "".join("%r,%r\n" % (k * 0.001, v) for k, v in enumerate(u))
+        for args, text in ((["--csv", "--column", "pos"], csv_named), (["--csv", "--column", "2", "--header"], csv_named),
+                           (["--csv", "--column", "2"], csv_bare)):
+            rc, out, err = run(["--T", "0.001", "--format", "json", *args], text)
+            self.assertEqual(rc, 0, err)
+            self.assertEqual(json.loads(out)["F"], json.loads(plain)["F"], args)
+        rc, text, err = run(["--T", "0.001", "--csv", "--column", "pos"], csv_named)
+        self.assertIn("qsmf-filter --csv --column pos --F", text)
+
+
+class ChoiceTest(unittest.TestCase):
+    """The CLI end to end against the truth: the tuned F, alpha through qsmf-filter against the
+    best of a grid of (F, alpha) through qsmf-filter (1/6 decade, alpha 1, 2, 4)."""
+
+    def check(self, u, truth, T, sentinel, bound):
+        args = ["--T", repr(T), "--format", "json"] + (["--sentinel", "0"] if sentinel else [])
+        rc, out, err = run(args, lines(u))
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        hold = j.get("hold_sentinels", False)
+        tuned = rmse_of_filter(u, truth, j["F"], j["alpha"], T, hold)
+        best = min(rmse_of_filter(u, truth, F, a, T, hold) for F in [j["F"] * 10 ** (i / 6) for i in range(-9, 10)]
+                   for a in (1.0, 2.0, 4.0))
+        self.assertLess(tuned, bound * best, (j["F"], j["alpha"], tuned, best))
+        return j
+
+    def test_dropouts_held(self):
+        j = self.check(*dropout_recording(5), 0.01, True, 1.1)
+        self.assertIs(j["hold_sentinels"], True)
+
+    def test_impulse_bursts(self):
+        self.check(*impulsive_sine(6), 0.001, False, 1.1)
+
+
+class ErrorTest(unittest.TestCase):
+    def assert_usage_error(self, args, text, *needles):
+        rc, out, err = run(args, text)
+        self.assertEqual(rc, 2, f"{args}: {err}")
+        self.assertTrue(err.startswith("qsmf-tune: "), err)
+        self.assertEqual(out, "")
+        for n in needles:
+            self.assertIn(n, err, args)
+        return err
+
+    def test_unparsable_line_names_its_number(self):
+        good = lines(impulsive_sine(7, n=400)[0])
+        for bad in ["abc", "1.2.3", "5abc", "1 2", "1,5", "--1"]:
+            self.assert_usage_error(["--T", "0.001"], good + bad + "\n" + good, "line 401", f"'{bad}'")
+        self.assert_usage_error(["--T", "0.001", "--csv", "--column", "2"], "0,1\n0,x\n", "line 2, column 2: 'x'")
+        self.assert_usage_error(["--T", "0.001", "--csv", "--column", "pos"], "t,x\n1,2\n", "no column 'pos'")
+
+    def test_bad_period(self):
+        for T in ["0", "-0.01", "nan", "inf", "1ms"]:
+            self.assert_usage_error(["--T", T], "1\n", "--T")
+
+    def test_too_few_samples_and_everything_masked(self):
+        self.assert_usage_error(["--T", "0.001"], lines([1.0] * 150), "too few samples: 150")
+        self.assert_usage_error(["--T", "0.001", "--sentinel", "0"], lines([0.0] * 500), "every sample is masked")
+        self.assert_usage_error(["--T", "0.001", "--range", "5:6"], lines([1.0] * 500), "every sample is masked")
+        self.assert_usage_error(["--T", "0.001"], "nan\ninf\n-inf\n" * 100, "too few samples: 0 finite")
+
+    def test_nonfinite_samples_are_skipped_and_counted(self):
+        u, _ = impulsive_sine(8, n=3000)
+        text = lines(u).replace("\n", "\nnan\n", 7) + "inf\n-inf\n"
+        rc, out, err = run(["--T", "0.001", "--format", "json"], text)
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(json.loads(out)["diagnostics"]["nonfinite"], 9)
+        self.assertIn("9 samples not finite", err)
+
+    def test_every_missing_option_in_one_message(self):
+        err = self.assert_usage_error([], "", "missing --T SECONDS")
+        err = self.assert_usage_error(["--config", "node.conf"], "", "missing --channel NAME, --replay CANDUMP.LOG")
+        err = self.assert_usage_error(["--channel", "x", "--write-config", "o"], "", "missing --T SECONDS",
+                                      "--channel (needs --config)", "--write-config (needs --config)")
+        self.assert_usage_error(["--config", "c", "--channel", "x", "--replay", "l", "--T", "1", "--csv"], "",
+                                "--T (the channel's T is used)", "--csv/--header/--column")
+
+    def test_bad_options(self):
+        self.assert_usage_error(["--T", "0.001", "--bogus"], "", "--bogus")
+        self.assert_usage_error(["--T", "0.001", "file.txt"], "", "file.txt")
+        self.assert_usage_error(["--T", "0.001", "--T", "0.002"], "", "--T is given twice")
+        self.assert_usage_error(["--T", "0.001", "--sentinel", "x"], "", "--sentinel", "'x'")
+        self.assert_usage_error(["--T", "0.001", "--sentinel", "nan"], "", "--sentinel")
+        self.assert_usage_error(["--T", "0.001", "--range", "5:1"], "", "--range", "LO < HI")
+        self.assert_usage_error(["--T", "0.001", "--range", "5"], "", "--range", "LO:HI")
+        self.assert_usage_error(["--T", "0.001", "--format", "xml"], "", "--format", "'xml'")
+        self.assert_usage_error(["--T", "0.001", "--column", "2"], "", "--column (needs --csv)")
+
+    def test_help(self):
+        rc, out, err = run(["--help"])
+        self.assertEqual(rc, 0)
+        for word in ("--sentinel", "--range", "--config", "--write-config", "--format"):
+            self.assertIn(word, out)
+
+
+def main():
+    global BINARY, FILTER, CONFIG, SIM, WORKDIR
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--binary", required=True)
+    parser.add_argument("--filter", required=True)
+    parser.add_argument("--config")
+    parser.add_argument("--sim")
+    parser.add_argument("--workdir")
+    args, rest = parser.parse_known_args()
+    BINARY, FILTER, CONFIG, SIM, WORKDIR = args.binary, args.filter, args.config, args.sim, args.workdir
+    unittest.main(argv=[sys.argv[0], "-v", *rest])
+
+
+if __name__ == "__main__":
+    main()
