@@ -21,3 +21,7 @@ endif()
 
 add_executable(qsmf-bench bench_filters.cpp bench_signal.cpp)
 target_link_libraries(qsmf-bench PRIVATE qsmf::core qsmf::warnings benchmark::benchmark)
+
+# qsmf-bench-tune: qsmf::tune on 10^5 samples, and its scoring loop per sample and candidate.
+add_executable(qsmf-bench-tune bench_tune.cpp bench_signal.cpp)
+target_link_libraries(qsmf-bench-tune PRIVATE qsmf::tune qsmf::warnings benchmark::benchmark)

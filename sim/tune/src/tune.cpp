@@ -47,6 +47,9 @@ double quantile(std::vector<double> v, double q) {
 
 // Delay (s) of y behind x over [from, to): the integer d in [0, dmax] minimising the mean of
 // (y(k) - x(k - d))^2, refined by the vertex of the parabola through it and its neighbours.
+// The cost is tried at 0 and at lags growing by 25 %, then the bracket around the best of those
+// is narrowed by ternary search (the cost is unimodal near its minimum): a few dozen passes
+// instead of dmax.
 double lag_behind(const std::vector<double>& y, const std::vector<double>& x, size_t from,
                   size_t to, size_t dmax, double T) {
   auto cost = [&](size_t d) {
@@ -55,16 +58,31 @@ double lag_behind(const std::vector<double>& y, const std::vector<double>& x, si
     for (size_t k = std::max(from, d); k < to; ++k, ++n) s += (y[k] - x[k - d]) * (y[k] - x[k - d]);
     return n ? s / double(n) : inf;
   };
-  std::vector<double> c(dmax + 1);
-  size_t best = 0;
-  for (size_t d = 0; d <= dmax; ++d) {
-    c[d] = cost(d);
-    if (c[d] < c[best]) best = d;
+  std::vector<size_t> grid{0};
+  for (double g = 1; g <= double(dmax); g *= 1.25)
+    if (size_t(g) != grid.back()) grid.push_back(size_t(g));
+  size_t bi = 0;
+  std::vector<double> gc(grid.size());
+  for (size_t i = 0; i < grid.size(); ++i) {
+    gc[i] = cost(grid[i]);
+    if (gc[i] < gc[bi]) bi = i;
   }
+  size_t lo = bi > 0 ? grid[bi - 1] : 0, hi = bi + 1 < grid.size() ? grid[bi + 1] : grid[bi];
+  while (hi - lo > 2) {
+    const size_t m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+    if (cost(m1) <= cost(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  size_t best = lo;
+  for (size_t d = lo + 1; d <= hi; ++d)
+    if (cost(d) < cost(best)) best = d;
   double frac = 0;
   if (best > 0 && best < dmax) {
-    const double den = c[best - 1] - 2 * c[best] + c[best + 1];
-    if (den > 0) frac = 0.5 * (c[best - 1] - c[best + 1]) / den;
+    const double cm = cost(best - 1), c0 = cost(best), cp = cost(best + 1);
+    const double den = cm - 2 * c0 + cp;
+    if (den > 0) frac = 0.5 * (cm - cp) / den;
   }
   return (double(best) + frac) * T;
 }
