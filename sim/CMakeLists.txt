@@ -15,7 +15,7 @@ add_library(qsmf_sim STATIC
 # qsmf::hal_host for the escaping of untrusted text in the recording reader's messages.
 add_library(qsmf::sim ALIAS qsmf_sim)
 target_include_directories(qsmf_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::tune qsmf::warnings)
 target_compile_features(qsmf_sim PUBLIC cxx_std_20)
 # Where qsmf-sim finds its scenarios and budgets when not told (the source tree).
 target_compile_definitions(qsmf_sim PUBLIC QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -37,7 +37,9 @@ const char* usage =
     "    --column NAME          its input column (default: the first that is not time or truth)\n"
     "    --truth-column NAME    its truth column, to score against (optional)\n"
     "    --T SECONDS            sample period (required with --input)\n"
-    "    --F VALUE --alpha A    qsmf's parameters (F required without a truth column; alpha 4)\n"
+    "    --F VALUE --alpha A    qsmf's parameters (alpha 4); without --F: from the truth column's\n"
+    "                           acceleration (F rule), or without one tuned from the input alone\n"
+    "                           (qsmf-tune's method; alpha too, unless --alpha is given)\n"
     "    --settle SECONDS       score from this time on (default 0)\n"
     "    --burst L              longest impulse burst expected, for the median rule N = 2L+1 (1)\n"
     "  --out DIR                write table.csv and <scenario>.trace.csv here (default: sim-out)\n"
@@ -65,7 +67,7 @@ struct Options {
   std::string scenario_dir = std::string(QSMF_SIM_DATA_DIR) + "/scenarios";
   bool list = false;
   std::string input, column, truth_column;
-  double T = 0, F = 0, alpha = 4, settle = 0;
+  double T = 0, F = 0, alpha = 0, settle = 0;  // alpha 0: not given
   uint32_t burst = 1;
   std::string out = "sim-out";
   bool traces = true;
@@ -160,10 +162,9 @@ Options parse(int argc, char** argv) {
       bad("unknown option '" + a + "'");
   }
   if (!o.input.empty()) {  // every missing option in one message
+    // (--F is not required: without it and without a truth column, the input is tuned.)
     std::vector<std::string> missing;
     if (!(o.T > 0)) missing.push_back("--T (the sample period in seconds)");
-    if (!(o.F > 0) && o.truth_column.empty())
-      missing.push_back("--F (qsmf's acceleration bound; or --truth-column, to derive it from)");
     if (!missing.empty()) {
       std::string list = missing[0];
       for (size_t i = 1; i < missing.size(); ++i) list += " and " + missing[i];

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "qsmf/sim/text.hpp"
+#include "qsmf/tune/tune.hpp"
 
 namespace qsmf::sim {
 
@@ -28,12 +29,28 @@ uint32_t burst_rule_length(const Scenario& s) {
   return uint32_t(L > 31 ? 31 : L);
 }
 
+std::vector<double> sentinels_of(const Scenario& s) {
+  std::vector<double> v;
+  auto add = [&](double x) {
+    if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+  };
+  if (s.sensor == SensorKind::ultrasonic) add(s.no_echo == NoEcho::max ? s.range_max : 0.0);
+  if (s.sensor != SensorKind::none) return v;  // an encoder has no "no reading" value
+  for (const auto& m : s.noise)
+    if (m.kind == NoiseKind::dropout && m.p > 0) {
+      if (m.fill == Fill::zero) add(0.0);
+      if (m.fill == Fill::max) add(s.range_max);
+      if (m.fill == Fill::number) add(m.fill_value);
+    }
+  return v;
+}
+
 namespace {
 
 ScenarioResult run_all(ScenarioResult r, uint32_t longest_burst) {
   const Trace& tr = r.trace;
   const size_t from = std::min(tr.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9)));
-  r.bank = make_bank({&tr.u, tr.T, r.F, r.alpha, from, longest_burst});
+  r.bank = make_bank({&tr.u, tr.T, r.F, r.alpha, from, longest_burst, r.sentinels});
   for (const FilterSpec& spec : r.bank.filters) {
     auto f = spec.make();
     FilterResult fr{spec, run_filter(*f, tr.u), {}};
@@ -66,6 +83,7 @@ ScenarioResult evaluate(Scenario& s) {
   r.windows = {s.T, s.settle, s.max_lag, s.settle_band, 0.2, 0.0};
   r.zoom_t0 = s.zoom_t0;
   r.zoom_t1 = s.zoom_t1;
+  r.sentinels = sentinels_of(s);
   return run_all(std::move(r), burst_rule_length(s));
 }
 
@@ -73,12 +91,24 @@ ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, doubl
                               double settle, uint32_t longest_burst) {
   ScenarioResult r;
   r.name = name;
-  r.alpha = alpha;
+  r.alpha = alpha > 0 ? alpha : 4;
   if (F > 0) {
     r.F = F;
     r.F_rule = "F = " + fmt(F, 6) + " (--F)";
+  } else if (!tr.has_truth()) {
+    // Neither F nor a truth: the tuner chooses from the input alone (alpha too, unless given).
+    qsmf::tune::Options o;
+    if (alpha > 0) o.alphas = {alpha};
+    try {
+      const qsmf::tune::Result t = qsmf::tune::tune(tr.u, tr.T, o);
+      r.F = t.F;
+      r.alpha = t.alpha;
+    } catch (const qsmf::tune::Error& e) {
+      throw std::invalid_argument(
+          std::string("no truth column and no --F, and the input cannot be tuned: ") + e.what());
+    }
+    r.F_rule = "F = " + fmt(r.F, 4) + " (qsmf-tune, from the input alone)";
   } else {
-    if (!tr.has_truth()) throw std::invalid_argument("no truth column: give --F");
     double amax = 0;
     for (double a : tr.truth_dd)
       if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));

@@ -1,12 +1,14 @@
 #include "qsmf/sim/filters.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 #include "qsmf/sim/metrics.hpp"
 #include "qsmf/sim/text.hpp"
+#include "qsmf/tune/tune.hpp"
 
 namespace qsmf::sim {
 
@@ -41,6 +43,24 @@ template <class Fl> class FixedAdapter final : public SimFilter {
  private:
   Fl f_;
   uint64_t rejected_ = 0;
+};
+
+// Feeds NaN (refused: the filter holds) in place of the held values.
+class HoldAdapter final : public SimFilter {
+ public:
+  HoldAdapter(std::unique_ptr<SimFilter> f, std::vector<double> held)
+      : f_(std::move(f)), held_(std::move(held)) {}
+  double step(double u) override {
+    for (double h : held_)
+      if (u == h) return f_->step(std::nan(""));
+    return f_->step(u);
+  }
+  double derivative() const override { return f_->derivative(); }
+  uint64_t rejected() const override { return f_->rejected(); }
+
+ private:
+  std::unique_ptr<SimFilter> f_;
+  std::vector<double> held_;
 };
 
 void check(Status s, const std::string& what) {
@@ -131,6 +151,22 @@ FilterSpec one_euro(double mc, double beta, double dc, double T) {
   check(validate(p), "1euro");
   return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3), [p] {
             return std::make_unique<FloatAdapter<OneEuro<double>, double>>(OneEuro<double>{p});
+          }};
+}
+
+FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
+                      const std::vector<double>& sentinels) {
+  qsmf::tune::Options o;
+  o.sentinels = sentinels;
+  const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
+  const Params<double> p{r.F, r.alpha, T};
+  check(validate(p), "qsmf-tuned");
+  const std::vector<double> held = r.hold_sentinels ? sentinels : std::vector<double>{};
+  return {"qsmf-tuned", fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [p, held] {
+            std::unique_ptr<SimFilter> f =
+                std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
+            if (held.empty()) return f;
+            return std::unique_ptr<SimFilter>(std::make_unique<HoldAdapter>(std::move(f), held));
           }};
 }
 
@@ -250,6 +286,12 @@ Bank make_bank(const TuneInput& in) {
     }
   }
   b.filters.push_back(one_euro(b.euro_min_cutoff, b.euro_beta, 1.0, T));
+  try {
+    b.filters.push_back(qsmf_tuned(u, T, in.sentinels));
+  } catch (const qsmf::tune::Error&
+               e) {  // too short, all masked: the table says so by the row's absence
+    std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
+  }
   return b;
 }
 

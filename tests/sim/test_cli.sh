@@ -17,11 +17,12 @@ expect 0 'scenario NAME' -- "$sim" --help
 expect 2 "unknown option '--frobnicate'" -- "$sim" --frobnicate
 expect 2 "option --out needs a value" -- "$sim" --out
 expect 2 "no scenario 'nosuch' in .*known:.*ultrasonic-0cm" -- "$sim" --scenario nosuch
-# Every missing option of --input in one message (issue 15).
-expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\) and --F \(qsmf's acceleration bound; or --truth-column, to derive it from\)$" -- "$sim" --input x.csv
+# Every missing option of --input in one message (issue 15). --F is not one: without it (and
+# without a truth column) F and alpha are tuned from the input (issue 10).
+expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv
 expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv --F 10
 expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv --truth-column v
-expect 2 "^qsmf-sim: --input needs --F \(qsmf's acceleration bound; or --truth-column, to derive it from\)$" -- "$sim" --input x.csv --T 0.001
+expect 2 "cannot open input CSV" -- "$sim" --input x.csv --T 0.001
 expect 2 "cannot open input CSV" -- "$sim" --input "$out/missing.csv" --T 0.001 --F 10
 printf 'signal = set 1; hold 1\nT = abc\n' >"$out/bad.ini"
 expect 2 "bad.ini:2: T: 'abc' is not a number" -- "$sim" --scenario "$out/bad.ini" --out "$out"
@@ -33,7 +34,11 @@ grep -q '^step,qsmf,' "$out/step/table.csv" || { echo "FAIL: table.csv has no qs
 awk 'BEGIN { print "t,reading,true"; for (k = 0; k < 2000; ++k) { t = k * 0.001; x = (t >= 0.5) ? 2 : 0;
   n = (k % 97 == 0) ? 5 : 0; printf "%.3f,%.6f,%.6f\n", t, x + n, x } }' >"$out/user.csv"
 expect 0 '^qsmf +F=400' -- "$sim" --quiet --input "$out/user.csv" --column reading --truth-column true --T 0.001 --F 400 --out "$out/user"
-expect 2 'input needs --F' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
+# Without a truth column and without --F, F and alpha come from the input alone (qsmf-tune).
+expect 0 'F = [0-9.e+]+ \(qsmf-tune, from the input alone\)' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
+grep -q '^user,qsmf-tuned,' "$out/user2/table.csv" || { echo "FAIL: table.csv has no qsmf-tuned row"; fail=1; }
+head -101 "$out/user.csv" >"$out/short.csv"
+expect 2 'no --F, and the input cannot be tuned: too few samples' -- "$sim" --quiet --input "$out/short.csv" --column reading --T 0.001 --out "$out/user4"
 expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
 expect 2 "no column named 'nope'" -- "$sim" --input "$out/user.csv" --column nope --T 0.001 --F 1
 # A NUL or control byte in a recording is refused naming file, line, column and the byte, escaped

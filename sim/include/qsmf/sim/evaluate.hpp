@@ -26,14 +26,20 @@ struct ScenarioResult {
   MetricWindows windows;
   std::vector<FilterResult> results;
   double zoom_t0 = 0, zoom_t1 = 0;
+  std::vector<double> sentinels;  // the sensor's "no reading" values (for qsmf-tuned)
   const FilterResult* find(const std::string& filter) const;
 };
 
 // 95th-percentile longest burst of a scenario's impulse/dropout noise (0: none).
 uint32_t burst_rule_length(const Scenario& s);
+// What a user knows about the sensor: the values it writes for "no reading" (an ultrasonic
+// sensor's no-echo value; the value of a dropout noise model without a sensor).
+std::vector<double> sentinels_of(const Scenario& s);
 
 ScenarioResult evaluate(Scenario& s);
-// A user's trace (no scenario file): F must be given or come from the truth.
+// A user's trace (no scenario file): F given (> 0), or from the truth (the F rule), or, without
+// a truth, chosen by qsmf::tune from the input alone (alpha too, unless alpha > 0 is given;
+// without F, alpha <= 0 means 4).
 ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha,
                               double settle, uint32_t longest_burst);
 

@@ -17,6 +17,10 @@
 //               length the scenario's noise can produce (1 when it has none), at most 63.
 //   1euro       d_cutoff = 1 Hz (its authors' default); min_cutoff and beta minimise the RMS
 //               difference to qsmf's output like BWF's cutoff (24 x 13 grid).
+//   qsmf-tuned  qsmf with F and alpha from qsmf::tune on the noisy input alone (docs/tuning.md),
+//               given only what a user knows about the sensor: its "no reading" values (the
+//               ultrasonic no-echo value, a dropout's value); those samples are held (fed as
+//               NaN) where the tuner recommends it.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -57,6 +61,8 @@ FilterSpec butterworth_float(double cutoff_hz, double T);
 FilterSpec butterworth_q16(double cutoff_hz, double T);
 FilterSpec median(uint32_t N, double T);
 FilterSpec one_euro(double min_cutoff, double beta, double d_cutoff, double T);
+// qsmf-tuned (above). Throws qsmf::tune::Error where the tuner cannot work with the input.
+FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels);
 
 struct TuneInput {
   const std::vector<double>* u;
@@ -64,6 +70,7 @@ struct TuneInput {
   double F, alpha;
   size_t eval_from;        // evaluation window start (sample index)
   uint32_t longest_burst;  // 95th percentile burst length of the noise (0: no impulsive noise)
+  std::vector<double> sentinels;  // the sensor's "no reading" values, for qsmf-tuned
 };
 
 struct Bank {
