@@ -42,9 +42,11 @@ endif()
 
 # qsmf-tune: formats, its choice through qsmf-filter against a grid that sees the truth, bad input.
 set(tune_cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_tune.py)
-foreach(group FormatTest ChoiceTest ErrorTest)
+# NodeTest: the candump path on the example node configuration, from the log qsmf-sim writes.
+foreach(group FormatTest ChoiceTest ErrorTest NodeTest)
   add_test(NAME tools.qsmf_tune.${group}
     COMMAND ${QSMF_PYTHON} ${tune_cli_test} --binary $<TARGET_FILE:qsmf-tune> --filter $<TARGET_FILE:qsmf-filter>
-            ${group})
+            --config ${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf --sim $<TARGET_FILE:qsmf-sim>
+            --node $<TARGET_FILE:qsmf-node> --workdir ${CMAKE_CURRENT_BINARY_DIR}/qsmf_tune ${group})
   set_tests_properties(tools.qsmf_tune.${group} PROPERTIES LABELS "tools" TIMEOUT 300)
 endforeach()

@@ -4,8 +4,10 @@ random numbers, not the sim's generators), checks its three output formats, that
 through the built qsmf-filter is close to the best a grid that sees the truth finds, and its exit
 status and messages on bad input.
 
-Usage: test_qsmf_tune.py --binary PATH --filter PATH [--config EXAMPLE.conf --sim PATH --workdir DIR]
-                         [unittest args, e.g. a TestCase name]
+Usage: test_qsmf_tune.py --binary PATH --filter PATH [--config EXAMPLE.conf --sim PATH --node PATH
+                         --workdir DIR] [unittest args, e.g. a TestCase name]
+(NodeTest needs the last four: it tunes a channel of the example node configuration from the
+candump log qsmf-sim writes for its ultrasonic scenario.)
 """
 import argparse
 import json
@@ -22,6 +24,7 @@ BINARY = None
 FILTER = None
 CONFIG = None
 SIM = None
+NODE = None
 WORKDIR = None
 
 
@@ -240,16 +243,107 @@ class ErrorTest(unittest.TestCase):
             self.assertIn(word, out)
 
 
+class NodeTest(unittest.TestCase):
+    """--config/--channel/--replay: the example configuration's ultrasonic channel (no echo = 80 cm)
+    from the frames qsmf-sim plays for its ultrasonic-80cm scenario (the same sensor)."""
+
+    @classmethod
+    def setUpClass(cls):
+        if not (CONFIG and SIM and NODE and WORKDIR):
+            raise RuntimeError("NodeTest needs --config, --sim, --node and --workdir")
+        cls.dir = os.path.join(WORKDIR, "node")
+        shutil.rmtree(cls.dir, ignore_errors=True)
+        os.makedirs(cls.dir)
+        p = subprocess.run([SIM, "--hil-replay", "--scenario", "ultrasonic-80cm", "--quiet", "--no-traces",
+                            "--node", NODE, "--out", cls.dir], capture_output=True, text=True, timeout=300)
+        if p.returncode != 0:
+            raise RuntimeError("qsmf-sim --hil-replay failed: " + p.stderr)
+        cls.log = os.path.join(cls.dir, "hil-ultrasonic-80cm", "sensor.log")
+        with open(os.path.join(cls.dir, "table.csv")) as f:
+            cls.sim_row = [line.split(",") for line in f if line.startswith("ultrasonic-80cm,qsmf-tuned,")][0]
+
+    def tune(self, *extra):
+        return run(["--config", CONFIG, "--channel", "range", "--replay", self.log, *extra])
+
+    def test_decodes_what_the_sim_filtered(self):
+        # The sim's own qsmf-tuned row tuned the samples its HAL codec decoded; the candump path
+        # decodes the frames with the node's decoder and codec: the same samples, the same choice.
+        rc, out, err = self.tune("--format", "json")
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        self.assertEqual(j["T"], 0.01)
+        self.assertIs(j["hold_sentinels"], True)  # the channel's no-echo value, 80 cm
+        self.assertEqual(j["diagnostics"]["samples"], 4001)
+        self.assertEqual("F=%.4g alpha=%.3g held" % (j["F"], j["alpha"]), self.sim_row[2])
+        rc, text, err = self.tune()
+        self.assertEqual(rc, 0, err)
+        self.assertIn("4001 for [channel range] (0x110): 4001 samples", text)
+        self.assertIn("no_echo = no-sample in [channel range]", text)
+        self.assertNotIn("qsmf-filter", text)
+
+    def test_write_config_replaces_F_and_alpha_only(self):
+        out_conf = os.path.join(self.dir, "tuned.conf")
+        rc, out, err = self.tune("--format", "json", "--write-config", out_conf)
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        with open(CONFIG, "rb") as f:
+            before = f.read().decode().split("\n")
+        with open(out_conf, "rb") as f:
+            after = f.read().decode().split("\n")
+        self.assertEqual(len(before), len(after))
+        changed = [(a, b) for a, b in zip(before, after) if a != b]
+        self.assertEqual(len(changed), 2, changed)
+        section = before.index("[channel range]")
+        for old, new in changed:
+            k = before.index(old)
+            self.assertGreater(k, section)  # in [channel range], not in [channel wheel]
+            key = old.split("=")[0]
+            self.assertEqual(new.split("=")[0], key)
+            self.assertEqual(old.split("#")[1:], new.split("#")[1:])  # the comment is kept
+            value = new.split("=")[1].split("#")[0].strip()
+            self.assertEqual(float(value), j["F"] if key.strip() == "F" else j["alpha"])
+        # qsmf-node reads it.
+        p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write",
+                            os.path.join(self.dir, "out.log"), "--quiet"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_errors(self):
+        rc, out, err = run(["--config", CONFIG, "--channel", "nosuch", "--replay", self.log])
+        self.assertEqual(rc, 2)
+        self.assertIn("has no [channel nosuch] (it has: wheel, range)", err)
+        rc, out, err = run(["--config", CONFIG, "--channel", "range", "--replay", os.path.join(self.dir, "nope.log")])
+        self.assertEqual(rc, 2)
+        self.assertIn("cannot open", err)
+        bad = os.path.join(self.dir, "bad.conf")
+        with open(bad, "w") as f:
+            f.write("[channel x]\nsensor = laser\n")
+        rc, out, err = run(["--config", bad, "--channel", "x", "--replay", self.log])
+        self.assertEqual(rc, 2)
+        self.assertIn("bad.conf:2:", err)
+        rc, out, err = run(["--config", CONFIG, "--channel", "wheel", "--replay", self.log])  # 0x100: none in it
+        self.assertEqual(rc, 2)
+        self.assertIn("no frame for [channel wheel] (0x100)", err)
+        broken = os.path.join(self.dir, "broken.log")
+        with open(self.log) as f, open(broken, "w") as g:
+            lines = f.read().splitlines()
+            g.write("\n".join(lines[:10] + ["(0000000001.5) vcan0 110#00"] + lines[10:]) + "\n")
+        rc, out, err = run(["--config", CONFIG, "--channel", "range", "--replay", broken])
+        self.assertEqual(rc, 2)
+        self.assertIn("line 11", err)
+
+
 def main():
-    global BINARY, FILTER, CONFIG, SIM, WORKDIR
+    global BINARY, FILTER, CONFIG, SIM, NODE, WORKDIR
     parser = argparse.ArgumentParser()
     parser.add_argument("--binary", required=True)
     parser.add_argument("--filter", required=True)
     parser.add_argument("--config")
     parser.add_argument("--sim")
+    parser.add_argument("--node")
     parser.add_argument("--workdir")
     args, rest = parser.parse_known_args()
-    BINARY, FILTER, CONFIG, SIM, WORKDIR = args.binary, args.filter, args.config, args.sim, args.workdir
+    BINARY, FILTER, CONFIG, SIM, NODE, WORKDIR = (args.binary, args.filter, args.config, args.sim, args.node,
+                                                  args.workdir)
     unittest.main(argv=[sys.argv[0], "-v", *rest])
 
 

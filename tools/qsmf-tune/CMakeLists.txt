@@ -1,8 +1,11 @@
-# tools/qsmf-tune: the tuner's command line (qsmf::tune). Reads its input with qsmf-filter's own
-# line, CSV and number readers (qsmf::filter_cli), so both tools accept exactly the same text.
-add_library(qsmf_tune_cli STATIC tune_options.cpp tune_input.cpp)
+# tools/qsmf-tune: the tuner's command line (qsmf::tune). Reads standard input with qsmf-filter's
+# own line, CSV and number readers (qsmf::filter_cli), so both tools accept exactly the same
+# text, and a qsmf-node channel's frames from a candump log with the node's own configuration
+# parser, decoder and codec (qsmf::node_lib, qsmf::hal_host).
+add_library(qsmf_tune_cli STATIC tune_options.cpp tune_input.cpp tune_config.cpp)
 target_include_directories(qsmf_tune_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qsmf_tune_cli PUBLIC qsmf::tune qsmf::filter_cli PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_tune_cli PUBLIC qsmf::tune qsmf::filter_cli qsmf::node_lib qsmf::hal_host
+                      PRIVATE qsmf::warnings)
 
 add_executable(qsmf-tune main.cpp)
 target_link_libraries(qsmf-tune PRIVATE qsmf_tune_cli qsmf::warnings)

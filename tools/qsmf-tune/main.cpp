@@ -1,12 +1,18 @@
 // qsmf-tune: reads a recording, chooses qsmf's F and alpha from it alone (qsmf::tune), prints
 // the choice as text, JSON or ini. See --help (options.cpp) and docs/tuning.md.
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
+#include "config.hpp"
 #include "qsmf/tune/format.hpp"
 #include "qsmf/tune/tune.hpp"
+#include "tune_config.hpp"
 #include "tune_input.hpp"
 #include "tune_options.hpp"
 
@@ -17,6 +23,27 @@ using qsmf::cli::UsageError;
 int fail(const std::string& message) {
   std::fprintf(stderr, "qsmf-tune: %s\n", message.c_str());
   return 2;
+}
+
+// --write-config: the configuration with the channel's F and alpha replaced, checked by the
+// node's own parser before it is written.
+void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) {
+  std::ifstream in(o.config, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw UsageError("--config " + o.config + ": cannot read: " + std::strerror(errno));
+  const std::string text = qsmf::cli::with_channel_params(
+      ss.str(), o.channel, qsmf::tune::shortest(r.F), qsmf::tune::shortest(r.alpha), o.config);
+  qsmf::node::NodeConfig check;
+  std::string error;
+  if (!qsmf::node::parse_config(text, o.write_config, check, error))
+    throw std::runtime_error("the rewritten configuration does not parse: " + error);
+  std::ofstream out(o.write_config, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out)
+    throw std::runtime_error("--write-config " + o.write_config +
+                             ": cannot write: " + std::strerror(errno));
 }
 
 int run(const qsmf::cli::TuneOptions& o) {
@@ -33,13 +60,24 @@ int run(const qsmf::cli::TuneOptions& o) {
   try {
     r = qsmf::tune::tune(rec.u, rec.T, to);
   } catch (const qsmf::tune::Error& e) { return fail(e.what()); }
+  if (!o.write_config.empty()) write_config(o, r);
   std::string out;
   switch (o.format) {
     case qsmf::cli::Format::json: out = qsmf::tune::to_json(r); break;
     case qsmf::cli::Format::ini: out = qsmf::tune::to_ini(r); break;
     case qsmf::cli::Format::text:
-      out = qsmf::tune::to_text(r, {to.sentinels, rec.filter_input});
+      out = qsmf::tune::to_text(r, {to.sentinels, rec.filter_input, rec.filter_readable});
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
+      if (o.node_input()) {
+        out += "config     [channel " + o.channel + "]: F = " + qsmf::tune::shortest(r.F) +
+               ", alpha = " + qsmf::tune::shortest(r.alpha) +
+               (o.write_config.empty() ? " (--write-config OUT writes them)"
+                                       : " written to " + o.write_config) +
+               "\n";
+        if (r.sentinels_given && r.hold_sentinels)
+          out += "config     hold the missing echoes: no_echo = no-sample in [channel " +
+                 o.channel + "]\n";
+      }
       break;
   }
   if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0) {

@@ -1,17 +1,117 @@
 #include "tune_input.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <limits>
 
+#include "channel_samples.hpp"
+#include "config.hpp"
 #include "csv_line.hpp"
 #include "number_text.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 #include "tune_options.hpp"
 
 namespace qsmf::cli {
 
 Recording read_recording(const TuneOptions& o, std::istream& in) {
-  if (o.node_input())
-    throw UsageError("--config: the candump source is not built into this qsmf-tune");
+  if (o.node_input()) return read_node_channel(o);
   return read_numbers(in, o);
+}
+
+Recording read_node_channel(const TuneOptions& o) {
+  qsmf::node::NodeConfig cfg;
+  std::string error;
+  if (!qsmf::node::load_config(o.config, cfg, error)) throw UsageError(error);
+  const qsmf::node::ChannelConfig* ch = nullptr;
+  std::string names;
+  for (const auto& c : cfg.channels) {
+    if (c.name == o.channel) ch = &c;
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  if (!ch)
+    throw UsageError("--channel " + o.channel + ": " + o.config + " has no [channel " + o.channel +
+                     "] (it has: " + names + ")");
+  const auto src = qsmf::node::ChannelSamples::create(*ch, error);
+  if (!src) throw UsageError(o.config + ":" + std::to_string(ch->line) + ": " + error);
+  std::ifstream in(o.replay, std::ios::binary);
+  if (!in) throw UsageError("--replay " + o.replay + ": cannot open: " + std::strerror(errno));
+
+  Recording r;
+  r.T = ch->T;  // nominal (with T = from-timestamps, nominal_T)
+  r.filter_readable = false;
+  if (ch->sensor == qsmf::node::Sensor::ultrasonic) {
+    if (ch->no_echo == qsmf::hal::NoEcho::zero) r.sentinels.push_back(0.0);
+    if (ch->no_echo == qsmf::hal::NoEcho::max_range) r.sentinels.push_back(ch->max_range_cm);
+  }
+  const qsmf::hal::FrameId id = src->input_id();
+  // Routed as the node routes: this channel's identifier in its format, or the same number in
+  // the other format when no channel has that one (the decoder then says wrong_format).
+  bool other_format_taken = false;
+  for (const auto& c : cfg.channels)
+    if (c.input.id == id.id && c.input.extended != id.extended) other_format_taken = true;
+  size_t frames = 0, for_channel = 0, primed = 0, held = 0, lost = 0, rejected = 0, bus_errors = 0;
+  size_t rejected_by[qsmf::hal::reject_reason_count] = {};
+  qsmf::hal::LogReader reader(in);
+  qsmf::hal::LogRecord rec;
+  while (reader.next(rec)) {
+    ++frames;
+    const qsmf::hal::CanFrame& f = rec.frame;
+    if (f.error) {
+      ++bus_errors;
+      continue;
+    }
+    if (f.id != id.id || (f.extended != id.extended && other_format_taken)) continue;
+    ++for_channel;
+    const uint64_t rx_us = rec.seconds * 1000000u + rec.micros;
+    const qsmf::node::DecodedSample s = src->on_frame(f, rx_us);
+    if (s.reject != qsmf::hal::Reject::none) {
+      ++rejected;
+      ++rejected_by[int(s.reject)];
+      continue;
+    }
+    lost += s.lost;
+    const double t = double(rec.seconds) + 1e-6 * double(rec.micros);
+    switch (s.kind) {
+      case qsmf::hal::SampleKind::none: ++primed; break;
+      case qsmf::hal::SampleKind::hold:
+        ++held;
+        r.t.push_back(t);
+        r.u.push_back(std::numeric_limits<double>::quiet_NaN());
+        break;
+      case qsmf::hal::SampleKind::sample:
+        // Periods lost in a gap: the node steps once over them; here the filter holds for each.
+        for (uint32_t k = 1; k < s.periods; ++k) {
+          r.t.push_back(t - double(s.periods - k) * r.T);
+          r.u.push_back(std::numeric_limits<double>::quiet_NaN());
+        }
+        r.t.push_back(t);
+        r.u.push_back(s.value);
+        break;
+    }
+  }
+  if (!reader.error().ok()) throw UsageError(o.replay + ": " + reader.describe_error());
+  if (for_channel == 0)
+    throw UsageError("--replay " + o.replay + ": no frame for [channel " + ch->name + "] (" +
+                     qsmf::node::format_frame_id(id) + ") among its " + std::to_string(frames) +
+                     " frames");
+  std::string why;
+  for (int k = 1; k < qsmf::hal::reject_reason_count; ++k)
+    if (rejected_by[k])
+      why += std::string(why.empty() ? "" : ", ") + qsmf::hal::to_string(qsmf::hal::Reject(k)) +
+             " " + std::to_string(rejected_by[k]);
+  r.notes.push_back(std::to_string(frames) + " frames in " + o.replay + ", " +
+                    std::to_string(for_channel) + " for [channel " + ch->name + "] (" +
+                    qsmf::node::format_frame_id(id) + "): " + std::to_string(r.u.size()) +
+                    " samples, " + std::to_string(primed) + " priming, " + std::to_string(held) +
+                    " held (no sample), " + std::to_string(rejected) + " rejected" +
+                    (why.empty() ? "" : " (" + why + ")") + ", " + std::to_string(lost) + " lost" +
+                    (bus_errors ? ", " + std::to_string(bus_errors) + " error frames" : ""));
+  if (ch->from_timestamps)
+    r.notes.push_back(
+        "[channel " + ch->name +
+        "] takes dt from timestamps: tuned at its nominal T = " + std::to_string(r.T) + " s");
+  return r;
 }
 
 Recording read_numbers(std::istream& in, const TuneOptions& o) {

@@ -19,11 +19,18 @@ struct Recording {
   // How qsmf-filter would read the same input (for the command line in the text output).
   std::string filter_input;
   std::vector<std::string> notes;  // what the source counted (frames rejected, lost, ...)
+  bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
 };
 
 Recording read_recording(const TuneOptions& o, std::istream& in);
 
 // One number per line, or one column of a CSV; t = k T.
 Recording read_numbers(std::istream& in, const TuneOptions& o);
+
+// A qsmf-node channel's frames in a candump log (--config, --channel, --replay), decoded by the
+// channel's own decoder and codec (boards/linux/src/channel_samples.hpp); t = the log's time.
+// A "hold" (no echo configured as no-sample) is NaN, as are the periods lost in alive-counter
+// gaps; a no-echo value read as 0 or the maximum range is one of `sentinels`.
+Recording read_node_channel(const TuneOptions& o);
 
 }  // namespace qsmf::cli

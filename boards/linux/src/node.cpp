@@ -3,6 +3,7 @@
 
 #include <stdio.h>
 
+#include "channel_config.hpp"
 #include "qsmf/hal/encode.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/q.hpp"
@@ -28,41 +29,12 @@ template <class C> struct HolderOf final : ChannelHolder {
   double derivative() const override { return ch.derivative(); }
 };
 
-hal::TimeSource time_of(const ChannelConfig& c) {
-  if (!c.from_timestamps) return hal::TimeSource::nominal;
-  return c.receive_timestamps ? hal::TimeSource::receive : hal::TimeSource::sensor;
-}
-
-// The fields every sensor's channel takes alike from its ChannelConfig; then the holder.
-template <class Ch>
-std::unique_ptr<ChannelHolder> hold(typename Ch::Config k, const ChannelConfig& c) {
-  k.decoder.id = c.input;
-  k.codec.T = c.T;
-  k.codec.time = time_of(c);
-  k.out = c.output;
-  k.params = {c.F, c.alpha, c.T};
-  k.start_at_first_sample = c.start_at_first_sample;
-  return std::make_unique<HolderOf<Ch>>(k);
-}
-
 template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
-  using Ch = hal::Channel<hal::EncoderCodec<V>>;
-  typename Ch::Config k;
-  k.decoder.max_abs_delta = c.max_abs_delta;
-  k.codec.counts_per_rev = c.counts_per_rev;
-  k.codec.unit = c.unit;
-  k.codec.mode = c.mode;
-  return hold<Ch>(k, c);
+  return std::make_unique<HolderOf<hal::Channel<hal::EncoderCodec<V>>>>(encoder_config<V>(c));
 }
 
 template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelConfig& c) {
-  using Ch = hal::Channel<hal::UltrasonicCodec<V>>;
-  typename Ch::Config k;
-  k.decoder.max_echo_us = c.max_echo_us;
-  k.codec.temperature_c = c.temperature_c;
-  k.codec.max_range_cm = c.max_range_cm;
-  k.codec.no_echo = c.no_echo;
-  return hold<Ch>(k, c);
+  return std::make_unique<HolderOf<hal::Channel<hal::UltrasonicCodec<V>>>>(ultrasonic_config<V>(c));
 }
 
 // One channel of sensor kind c.sensor computing in V. A new sensor kind is a make_<kind>() above

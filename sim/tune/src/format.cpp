@@ -144,7 +144,7 @@ std::string to_text(const Result& r, const TextContext& ctx) {
   } else {
     cmd += " < RECORDING";
   }
-  o += "command    " + cmd + "\n";
+  if (ctx.filter_command) o += "command    " + cmd + "\n";
   for (const std::string& w : r.warnings) o += "warning    " + w + "\n";
   return o;
 }

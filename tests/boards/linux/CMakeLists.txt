@@ -25,3 +25,9 @@ target_link_libraries(test_node_alloc_vcan PRIVATE qsmf::node_lib qsmf::hal_host
 target_compile_definitions(test_node_alloc_vcan PRIVATE QSMF_ALLOC_LIVE
   QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
 qsmf_add_vcan_test(NAME vcan_node_alloc TIMEOUT 180 COMMAND $<TARGET_FILE:test_node_alloc_vcan>)
+
+# ChannelSamples (what qsmf-tune decodes a channel's candump frames with) yields exactly what the
+# node's hal::Channel filters.
+add_executable(test_channel_samples test_channel_samples.cpp)
+target_link_libraries(test_channel_samples PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+gtest_discover_tests(test_channel_samples)

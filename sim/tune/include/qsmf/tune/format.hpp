@@ -21,6 +21,7 @@ std::string to_ini(const Result& r);
 struct TextContext {
   std::vector<double> sentinels;  // turned into nan by the command when they should be held
   std::string filter_input;       // qsmf-filter's options for the input, e.g. "--csv --column 2"
+  bool filter_command = true;     // false: the input is not one qsmf-filter reads (a CAN log)
 };
 
 // The choice, the diagnostics, the warnings and a qsmf-filter command line.

@@ -1,0 +1,17 @@
+#pragma once
+// --write-config: a qsmf-node configuration with one channel's F and alpha replaced and every
+// other byte as it was (comments, spacing, line endings, the other sections).
+#include <string>
+#include <string_view>
+
+namespace qsmf::cli {
+
+// Returns `text` with the values of the keys F and alpha in [channel NAME] replaced by F and
+// alpha (as written). Lines are split as qsmf-node's parser splits them ('#' starts a comment,
+// spaces and tabs around key and value are not part of them). Throws UsageError if the section
+// or one of the keys is missing.
+std::string with_channel_params(std::string_view text, const std::string& channel,
+                                const std::string& F, const std::string& alpha,
+                                const std::string& filename);
+
+}  // namespace qsmf::cli
