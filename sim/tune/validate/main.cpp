@@ -70,7 +70,7 @@ void write_recording(const Recording& r, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int seeds = 8;
+  int seeds = 12;
   uint64_t first = 1;
   std::vector<std::string> names;
   bool markdown = false, check = false, json = false;
@@ -126,19 +126,19 @@ int main(int argc, char** argv) {
     lines.push_back(
         "| class | qsmf recommended | recordings | tuned / oracle median | worst | prediction "
         "score median | "
-        "worst | old rule median | worst | sentinels held |");
-    lines.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+        "worst | old rule median | worst | sentinels held | best held / best as values |");
+    lines.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
   } else {
     char b[256];
-    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-15s %s", "class", "rec", "n",
-                  "tuned/oracle", "prediction", "old rule", "held");
+    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-15s %-6s %s", "class", "rec", "n",
+                  "tuned/oracle", "prediction", "old rule", "held", "held/raw");
     lines.push_back(b);
     std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-7s %-7s %-7s %-7s %-7s %-7s", "", "", "",
                   "median", "worst", "median", "worst", "median", "worst");
     lines.push_back(b);
   }
   for (const RecordingClass* c : cls) {
-    std::vector<double> ratio, pred, old;
+    std::vector<double> ratio, pred, old, held_gain;
     int held = 0;
     for (int s = 0; s < seeds; ++s) {
       const Recording r = make_recording(*c, first + uint64_t(s));
@@ -151,6 +151,9 @@ int main(int argc, char** argv) {
       pred.push_back(row.predicted.rmse / row.oracle.rmse);
       old.push_back(row.old_rule.rmse / row.oracle.rmse);
       held += row.tuned.hold ? 1 : 0;
+      // What holding the sentinels buys at the best tuning: the oracle over both ways against
+      // the oracle with the sentinels filtered as values.
+      if (!c->sentinels.empty()) held_gain.push_back(row.oracle.rmse / row.oracle_raw.rmse);
       if (row.recommended) {
         rec_ratio.push_back(ratio.back());
         rec_pred.push_back(pred.back());
@@ -175,18 +178,19 @@ int main(int argc, char** argv) {
     char b[512];
     const std::string held_s =
         c->sentinels.empty() ? "-" : std::to_string(held) + "/" + std::to_string(seeds);
+    const std::string gain_s = c->sentinels.empty() ? "-" : f3(median(held_gain));
     if (markdown)
-      std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s |",
+      std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s |",
                     c->name.c_str(), c->recommended ? "yes" : "no", seeds,
                     f3(median(ratio)).c_str(), f3(worst(ratio)).c_str(), f3(median(pred)).c_str(),
                     f3(worst(pred)).c_str(), f3(median(old)).c_str(), f3(worst(old)).c_str(),
-                    held_s.c_str());
+                    held_s.c_str(), gain_s.c_str());
     else
-      std::snprintf(b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %s",
+      std::snprintf(b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-6s %s",
                     c->name.c_str(), c->recommended ? "yes" : "no", seeds,
                     f3(median(ratio)).c_str(), f3(worst(ratio)).c_str(), f3(median(pred)).c_str(),
                     f3(worst(pred)).c_str(), f3(median(old)).c_str(), f3(worst(old)).c_str(),
-                    held_s.c_str());
+                    held_s.c_str(), gain_s.c_str());
     lines.push_back(b);
     std::fprintf(stderr, "%s done\n", c->name.c_str());
   }
