@@ -181,6 +181,13 @@ class ChoiceTest(unittest.TestCase):
     def test_impulse_bursts(self):
         self.check(*impulsive_sine(6), 0.001, False, 1.1)
 
+    def test_alpha_list_restricts_the_choice(self):
+        u, _ = impulsive_sine(9, n=3000)
+        for arg, allowed in (("4", {4.0}), ("1,2.5", {1.0, 2.5})):
+            rc, out, err = run(["--T", "0.001", "--format", "json", "--alpha", arg], lines(u))
+            self.assertEqual(rc, 0, err)
+            self.assertIn(json.loads(out)["alpha"], allowed)
+
 
 class ErrorTest(unittest.TestCase):
     def assert_usage_error(self, args, text, *needles):
@@ -235,6 +242,9 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--T", "0.001", "--range", "5"], "", "--range", "LO:HI")
         self.assert_usage_error(["--T", "0.001", "--format", "xml"], "", "--format", "'xml'")
         self.assert_usage_error(["--T", "0.001", "--column", "2"], "", "--column (needs --csv)")
+        self.assert_usage_error(["--T", "0.001", "--alpha", "0.5"], "", "--alpha", ">= 1")
+        self.assert_usage_error(["--T", "0.001", "--alpha", "2,x"], "", "--alpha", "'x'")
+
 
     def test_help(self):
         rc, out, err = run(["--help"])

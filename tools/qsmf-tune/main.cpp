@@ -55,6 +55,7 @@ int run(const qsmf::cli::TuneOptions& o) {
     if (std::find(to.sentinels.begin(), to.sentinels.end(), s) == to.sentinels.end())
       to.sentinels.push_back(s);
   to.range = o.range;
+  if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
   qsmf::tune::Result r;
   try {

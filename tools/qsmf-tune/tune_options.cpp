@@ -79,6 +79,18 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       const double s = number(opt, value());
       if (!std::isfinite(s)) throw UsageError("--sentinel: a sentinel must be a finite number");
       o.sentinels.push_back(s);
+    } else if (opt == "--alpha") {
+      once(option);
+      const string_view v = value();
+      for (size_t b = 0; b <= v.size();) {
+        size_t e = v.find(',', b);
+        if (e == string_view::npos) e = v.size();
+        const double a = number(opt, v.substr(b, e - b));
+        if (!(std::isfinite(a) && a >= 1))
+          throw UsageError("--alpha " + std::string(v) + ": every alpha must be finite and >= 1");
+        o.alphas.push_back(a);
+        b = e + 1;
+      }
     } else if (opt == "--range") {
       once(option);
       o.range = parse_range(value());
@@ -183,6 +195,8 @@ What is known about the sensor:
                      (as values, and held: refused like nan) and recommends the better one
                      ("hold_sentinels")
   --range LO:HI      plausible readings; samples outside are taken as impulses
+  --alpha A[,A...]   the alphas to choose from (default 1,1.5,2,3,4,6,8); --alpha 4 tunes F
+                     alone (a larger alpha is smoother and overshoots less, see docs/tuning.md)
 
 Output:
   --format text      (default) the choice, the diagnostics, a ready qsmf-filter command

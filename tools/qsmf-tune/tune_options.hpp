@@ -24,6 +24,7 @@ struct TuneOptions {
   // Tuning.
   std::vector<double> sentinels;
   std::optional<qsmf::tune::Range> range;
+  std::vector<double> alphas;  // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
   Format format = Format::text;
   bool node_input() const { return !config.empty(); }
