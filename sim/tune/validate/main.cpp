@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
         << "class,seed,recommended,samples,T,tuned_F,tuned_alpha,tuned_hold,tuned_rmse,oracle_F,"
            "oracle_alpha,"
            "oracle_hold,oracle_rmse,oracle_raw_rmse,prediction_rmse,old_rule_F,old_rule_rmse,ratio,"
-           "prediction_ratio,old_rule_ratio,tune_seconds,warnings\n";
+           "prediction_ratio,old_rule_ratio,expected_rmse,tune_seconds,warnings\n";
   }
   std::vector<double> rec_ratio, rec_pred, rec_old;
   std::vector<std::string> lines;
@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
              << "," << fmt(row.oracle_raw.rmse, 6) << "," << fmt(row.predicted.rmse, 6) << ","
              << fmt(row.old_rule.F, 6) << "," << fmt(row.old_rule.rmse, 6) << ","
              << fmt(row.ratio(), 5) << "," << fmt(pred.back(), 5) << "," << fmt(old.back(), 5)
-             << "," << fmt(row.tune_seconds, 4) << ",\"" << w << "\"\n";
+             << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.tune_seconds, 4) << ",\"" << w
+             << "\"\n";
       }
     }
     char b[512];

@@ -13,7 +13,9 @@ namespace {
 using qsmf::sim::fmt;
 
 // The free numbers of one recording, drawn in a fixed order from the seed's own stream (a
-// sub-stream apart from the scenario's noise seed, so the two never share draws).
+// sub-stream apart from the scenario's noise seed, so the two never share draws). One draw per
+// declaration: the operands of a + b are evaluated in an unspecified order (GCC and clang
+// differ), so two draws in one expression would make different recordings.
 class Draw {
  public:
   explicit Draw(uint64_t seed) : rng_(qsmf::sim::substream_seed(seed, 77)) {}
@@ -26,6 +28,13 @@ class Draw {
   qsmf::sim::Rng rng_;
 };
 
+// "noise = dropout p=P len=geometric:L value=V": P in [p0, p1], mean length L in [l0, l1].
+std::string dropout(Draw& d, double p0, double p1, const char* value, double l0 = 1.3,
+                    double l1 = 3) {
+  const std::string p = d.s(p0, p1), len = d.s(l0, l1);
+  return "noise = dropout p=" + p + " len=geometric:" + len + " value=" + value + "\n";
+}
+
 std::string header(uint64_t seed, const std::string& T) {
   // F is not used by the validation (it tunes, the oracle searches): a number keeps the
   // scenario parser from asking the truth for an acceleration a step does not have.
@@ -36,9 +45,10 @@ std::string header(uint64_t seed, const std::string& T) {
 // 25 and 70 cm joined by minimum-jerk moves of 3-10 s.
 std::string chair_motion(Draw& d) {
   const double a = d.u(45, 70), b = d.u(25, 42), c = d.u(30, 70);
-  return "signal = set " + fmt(a, 4) + "; hold " + d.s(4, 10) + "; minjerk " + fmt(b, 4) + " " +
-         d.s(3, 10) + "; hold " + d.s(4, 10) + "; minjerk " + fmt(c, 4) + " " + d.s(3, 10) +
-         "; hold " + d.s(4, 10) + "\n";
+  const std::string h0 = d.s(4, 10), m1 = d.s(3, 10), h1 = d.s(4, 10), m2 = d.s(3, 10),
+                    h2 = d.s(4, 10);
+  return "signal = set " + fmt(a, 4) + "; hold " + h0 + "; minjerk " + fmt(b, 4) + " " + m1 +
+         "; hold " + h1 + "; minjerk " + fmt(c, 4) + " " + m2 + "; hold " + h2 + "\n";
 }
 
 std::string ultrasonic(uint64_t seed, const char* no_echo) {
@@ -48,8 +58,7 @@ std::string ultrasonic(uint64_t seed, const char* no_echo) {
       "sensor = ultrasonic\nrange_max = 80\ntemperature_c = 20\nno_echo = " + std::string(no_echo) +
       "\n";
   s += "noise = gaussian sigma=" + d.s(0.15, 0.5) + "\n";
-  s +=
-      "noise = dropout p=" + d.s(0.03, 0.08) + " len=geometric:" + d.s(1.3, 3) + " value=missing\n";
+  s += dropout(d, 0.03, 0.08, "missing");
   return s;
 }
 
@@ -63,8 +72,8 @@ std::string false_echoes(uint64_t seed) {
   std::string s = header(seed, "0.01") + "units = cm\n" + chair_motion(d);
   s += "sensor = ultrasonic\nrange_max = 80\ntemperature_c = 20\nno_echo = zero\n";
   s += "noise = gaussian sigma=" + d.s(0.15, 0.5) + "\n";
-  s += "noise = dropout p=" + d.s(0.03, 0.06) + " len=geometric:" + d.s(1.3, 3) +
-       " value=" + d.s(12, 22) + "\n";
+  const std::string p = d.s(0.03, 0.06), len = d.s(1.3, 3), value = d.s(12, 22);
+  s += "noise = dropout p=" + p + " len=geometric:" + len + " value=" + value + "\n";
   return s;
 }
 
@@ -72,11 +81,12 @@ std::string false_echoes(uint64_t seed) {
 // minimum-jerk moves, with single-sample spikes; 10^5 to 10^6 counts/rev.
 std::string encoder_moves(Draw& d) {
   const double a0 = d.u(-60, 60);
-  const double a1 = a0 + (d.coin() ? 1 : -1) * d.u(40, 160);
-  const double a2 = a1 + (d.coin() ? 1 : -1) * d.u(40, 160);
-  return "signal = set " + fmt(a0, 4) + "; hold " + d.s(0.2, 0.5) + "; minjerk " + fmt(a1, 4) +
-         " " + d.s(0.8, 2.5) + "; hold " + d.s(0.2, 0.5) + "; minjerk " + fmt(a2, 4) + " " +
-         d.s(0.8, 2.5) + "; hold 0.3\n";
+  const double s1 = d.coin() ? 1 : -1, da1 = d.u(40, 160), s2 = d.coin() ? 1 : -1,
+               da2 = d.u(40, 160);
+  const double a1 = a0 + s1 * da1, a2 = a1 + s2 * da2;
+  const std::string h0 = d.s(0.2, 0.5), m1 = d.s(0.8, 2.5), h1 = d.s(0.2, 0.5), m2 = d.s(0.8, 2.5);
+  return "signal = set " + fmt(a0, 4) + "; hold " + h0 + "; minjerk " + fmt(a1, 4) + " " + m1 +
+         "; hold " + h1 + "; minjerk " + fmt(a2, 4) + " " + m2 + "; hold 0.3\n";
 }
 
 std::string encoder_velocity(uint64_t seed) {
@@ -101,16 +111,16 @@ std::string encoder_coarse(uint64_t seed) {
 }
 
 std::string sine_20(Draw& d, double duration) {
-  return "signal = set 20; sine " + d.s(5, 15) + " " + d.s(0.3, 1.0) + " " + fmt(duration, 3) +
-         " " + d.s(0, 360) + "\n";
+  const std::string amp = d.s(5, 15), freq = d.s(0.3, 1.0), phase = d.s(0, 360);
+  return "signal = set 20; sine " + amp + " " + freq + " " + fmt(duration, 3) + " " + phase + "\n";
 }
 
 std::string bursts_dense(uint64_t seed) {
   Draw d(seed);
   std::string s = header(seed, "0.001") + sine_20(d, 6);
   s += "noise = gaussian sigma=" + d.s(0.03, 0.1) + "\n";
-  s += "noise = impulse p=" + d.s(0.02, 0.04) + " len=geometric:" + d.s(3, 5) +
-       " amp=uniform:5:20 pol=+-\n";
+  const std::string p = d.s(0.02, 0.04), len = d.s(3, 5);
+  s += "noise = impulse p=" + p + " len=geometric:" + len + " amp=uniform:5:20 pol=+-\n";
   return s;
 }
 
@@ -118,7 +128,7 @@ std::string dropouts(uint64_t seed) {
   Draw d(seed);
   std::string s = header(seed, "0.001") + sine_20(d, 6);
   s += "noise = gaussian sigma=" + d.s(0.03, 0.1) + "\n";
-  s += "noise = dropout p=" + d.s(0.01, 0.03) + " len=geometric:" + d.s(2, 4) + " value=0\n";
+  s += dropout(d, 0.01, 0.03, "0", 2, 4);
   return s;
 }
 
@@ -127,7 +137,10 @@ std::string dropouts(uint64_t seed) {
 std::string heavy_tailed(uint64_t seed) {
   Draw d(seed);
   std::string sig = "signal = set 0";
-  for (int i = 0; i < 8; ++i) sig += "; minjerk " + d.s(-1, 1) + " " + d.s(0.3, 1.0);
+  for (int i = 0; i < 8; ++i) {
+    const std::string to = d.s(-1, 1), dur = d.s(0.3, 1.0);
+    sig += "; minjerk " + to + " " + dur;
+  }
   std::string s = header(seed, "0.001") + sig + "\n";
   const double sigma = d.u(0.01, 0.03);
   s += "noise = gaussian sigma=" + fmt(sigma, 4) + "\n";
@@ -140,7 +153,8 @@ std::string gaussian(uint64_t seed) {
   Draw d(seed);
   std::string s = header(seed, "0.001");
   const double amp = d.u(0.5, 2);
-  s += "signal = set 0; sine " + fmt(amp, 4) + " " + d.s(0.3, 3) + " 4 " + d.s(0, 360) + "\n";
+  const std::string freq = d.s(0.3, 3), phase = d.s(0, 360);
+  s += "signal = set 0; sine " + fmt(amp, 4) + " " + freq + " 4 " + phase + "\n";
   s += "noise = gaussian sigma=" + fmt(amp * d.u(0.005, 0.05), 4) + "\n";
   return s;
 }

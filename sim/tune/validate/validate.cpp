@@ -41,6 +41,7 @@ Setting tuned_with(const Recording& r, Score score, Row& row, bool record) {
     row.tune_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     row.warnings = res.warnings;
     row.tuned_json = to_json(res);
+    row.expected_rmse = res.diag.expected_rmse;
   }
   return run(r, sentinel_classes(r.trace.u, o.sentinels), res.F, res.alpha, res.hold_sentinels);
 }

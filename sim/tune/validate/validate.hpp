@@ -31,8 +31,9 @@ struct Row {
   Setting old_rule;    // rmse NaN where the truth has no acceleration (steps)
   double ratio() const { return tuned.rmse / oracle.rmse; }
   std::vector<std::string> warnings;
-  std::string tuned_json;   // qsmf::tune::to_json of the tuned result
-  double tune_seconds = 0;  // wall time of the tuner (reported only, never asserted)
+  std::string tuned_json;    // qsmf::tune::to_json of the tuned result
+  double expected_rmse = 0;  // the tuner's own estimate of tuned.rmse
+  double tune_seconds = 0;   // wall time of the tuner (reported only, never asserted)
 };
 
 // RMSE against the truth over the samples from ceil(N / 10) on.

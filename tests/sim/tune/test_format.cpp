@@ -17,7 +17,8 @@ using namespace qsmf::tune;
 TEST(Shortest, ReadsBackExactlyAndHasNoNeedlessExponent) {
   qsmf::sim::Rng rng(1);
   for (int i = 0; i < 20000; ++i) {
-    const double x = std::ldexp(rng.uniform() - 0.5, int(rng.below(120)) - 60);
+    const double m = rng.uniform() - 0.5;  // one draw per statement: argument order is unspecified
+    const double x = std::ldexp(m, int(rng.below(120)) - 60);
     const std::string s = shortest(x);
     EXPECT_EQ(std::strtod(s.c_str(), nullptr), x) << s;
   }

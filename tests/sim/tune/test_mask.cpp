@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "qsmf/sim/rng.hpp"
@@ -18,8 +19,11 @@ TEST(RunningMedian, EqualsTheMedianOfEveryShrunkWindow) {
   for (size_t n : {1u, 2u, 3u, 7u, 40u, 301u})
     for (size_t K : {0u, 1u, 2u, 5u, 17u}) {
       std::vector<double> x(n);
-      for (double& v : x)
-        v = double(rng.below(7)) - 3.0 + (rng.bernoulli(0.3) ? rng.uniform() : 0.0);  // ties
+      // Many ties; one draw per statement (the order of an expression's operands is unspecified).
+      for (double& v : x) {
+        const double whole = double(rng.below(7)) - 3.0;
+        v = whole + (rng.bernoulli(0.3) ? rng.uniform() : 0.0);
+      }
       const std::vector<double> got = running_median(x, K);
       ASSERT_EQ(got.size(), n);
       for (size_t k = 0; k < n; ++k) {
@@ -74,7 +78,8 @@ Burst bursty(uint64_t seed, double p, size_t max_len) {
       continue;
     }
     const size_t len = 1 + rng.below(max_len);
-    const double amp = (rng.bernoulli(0.5) ? 1 : -1) * rng.uniform(5, 20);
+    const double sign = rng.bernoulli(0.5) ? 1 : -1;
+    const double amp = sign * rng.uniform(5, 20);
     for (size_t j = 0; j < len && k < n - 100; ++j, ++k) {
       b.u[k] += amp;
       b.impulse[k] = 1;
@@ -108,12 +113,12 @@ TEST(Mask, FlagsEveryImpulseOfDenseLongBurstsAndFewCleanSamples) {
 TEST(Mask, ClassifiesSentinelsRangeAndNonFiniteBeforeTheHampelIdentifier) {
   std::vector<double> u;
   for (int k = 0; k < 400; ++k) u.push_back(30 + 0.01 * k + 0.1 * std::sin(k));
-  u[10] = 0;             // sentinel
-  u[11] = 80;            // sentinel
-  u[20] = std::nan("");  // non-finite
-  u[21] = INFINITY;      // non-finite
-  u[30] = 95;            // out of range
-  u[200] = 45;           // in range, an impulse
+  u[10] = 0;                                        // sentinel
+  u[11] = 80;                                       // sentinel
+  u[20] = std::nan("");                             // non-finite
+  u[21] = std::numeric_limits<double>::infinity();  // non-finite
+  u[30] = 95;                                       // out of range
+  u[200] = 45;                                      // in range, an impulse
   Options o;
   o.sentinels = {0, 80};
   o.range = Range{10, 90};

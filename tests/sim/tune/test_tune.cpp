@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,13 +45,13 @@ TEST(Tune, RefusesWhatItCannotWorkWith) {
   EXPECT_NE(error_of(u, 0.0).find("T must be finite and > 0"), std::string::npos);
   EXPECT_NE(error_of(u, -1).find("T must"), std::string::npos);
   EXPECT_NE(error_of(u, std::nan("")).find("T must"), std::string::npos);
-  EXPECT_NE(error_of(u, INFINITY).find("T must"), std::string::npos);
+  EXPECT_NE(error_of(u, std::numeric_limits<double>::infinity()).find("T must"), std::string::npos);
   EXPECT_NE(
       error_of(std::vector<double>(u.begin(), u.begin() + 150), 0.001).find("too few samples: 150"),
       std::string::npos);
   std::vector<double> nans(u);
   for (size_t k = 0; k < nans.size(); k += 2) nans[k] = std::nan("");
-  for (size_t k = 1; k < 1900; k += 2) nans[k] = INFINITY;
+  for (size_t k = 1; k < 1900; k += 2) nans[k] = std::numeric_limits<double>::infinity();
   EXPECT_NE(error_of(nans, 0.001).find("too few samples: 50 finite"), std::string::npos);
   Options o;
   o.sentinels = {0};
@@ -68,7 +69,7 @@ TEST(Tune, CountsNonFiniteSamplesAndTunesAroundThem) {
   std::vector<double> truth;
   std::vector<double> u = sine_noise(6000, 0.05, 2, &truth);
   for (size_t k = 500; k < u.size(); k += 101) u[k] = std::nan("");
-  u[3000] = -INFINITY;
+  u[3000] = -std::numeric_limits<double>::infinity();
   const Result r = tune(u, 0.001);
   EXPECT_EQ(r.diag.nonfinite, 56u);
   EXPECT_EQ(r.diag.samples, 6000u);
@@ -88,7 +89,8 @@ TEST(Tune, ChoosesWellAndEstimatesItsOwnError) {
       mse += (y[k] - truth[k]) * (y[k] - truth[k]) / double(u.size() - 800);
     return std::sqrt(mse);
   };
-  double best = INFINITY;  // the best that the truth allows, on a grid of 1/24 decade
+  double best = std::numeric_limits<
+      double>::infinity();  // the best that the truth allows, on a grid of 1/24 decade
   for (double e = 0; e < 6; e += 1.0 / 24)
     for (double a : {1.0, 1.5, 2.0, 3.0, 4.0}) best = std::fmin(best, rmse(std::pow(10.0, e), a));
   const double got = rmse(r.F, r.alpha);
