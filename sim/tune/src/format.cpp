@@ -85,6 +85,7 @@ std::string to_json(const Result& r) {
     field("expected_rmse_held", jnum(d.expected_rmse_held));
   }
   field("signal_range", jnum(d.signal_range));
+  field("quantisation_step", jnum(d.quantisation_step));
   field("F_min", jnum(d.F_min));
   field("F_max", jnum(d.F_max));
   field("candidates", count(d.candidates));

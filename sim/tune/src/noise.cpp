@@ -48,6 +48,17 @@ bool quad_weights(const std::vector<int>& offs, double x0, double x1, std::vecto
   return true;
 }
 
+// The scale beyond 5 of which a residual is left out: the robust scale, but at least a third of
+// the residuals' RMS. Where most residuals are 0 (a quantised input that stays on one level for
+// a while: its fits are exact), the robust scale is rounding-sized and would leave out every
+// real step of the quantiser, which is the noise.
+double trim_scale(std::vector<double> r) {
+  double ms = 0;
+  for (double x : r) ms += x * x;
+  const double rms = r.empty() ? 0.0 : std::sqrt(ms / double(r.size()));
+  return std::fmax(robust_scale(r), rms / 3);
+}
+
 struct Pair {
   double rr0, rr1;        // r_k^2 and r_k r_{k+1}
   double a0, b0, a1, b1;  // their expectations' coefficients of g0 and g1
@@ -84,7 +95,7 @@ void whiteness(std::span<const double> u, std::span<const uint8_t> keep, size_t 
   std::vector<double> a;
   for (size_t k = 0; k < n; ++k)
     if (ok[k]) a.push_back(r[k]);
-  const double sc = robust_scale(a);
+  const double sc = trim_scale(a);
   for (size_t k = 0; k < n; ++k)  // leave out steps and missed impulses, as estimate_noise does
     if (ok[k] && sc > 0 && std::fabs(r[k]) > 5 * sc) ok[k] = 0;
   double c[4] = {0, 0, 0, 0};
@@ -171,7 +182,7 @@ NoiseEstimate estimate_noise(std::span<const double> u, std::span<const uint8_t>
   // Leave out pairs with a residual beyond 5 robust deviations (steps, missed impulses).
   std::vector<double> r(pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i) r[i] = std::sqrt(pairs[i].rr0);
-  const double sc = robust_scale(r);
+  const double sc = trim_scale(r);
   double m0 = 0, m1 = 0, A0 = 0, B0 = 0, A1 = 0, B1 = 0;
   for (const Pair& p : pairs) {
     if (sc > 0 && p.rr0 > 25 * sc * sc) continue;
@@ -189,8 +200,8 @@ NoiseEstimate estimate_noise(std::span<const double> u, std::span<const uint8_t>
   e.gamma1 = (A0 * m1 - A1 * m0) / det;
   // A variance that sampling error made <= 0: none measurable. |rho1| beyond 1/2, which no
   // MA(1) process has, is sampling error around a value near 1/2: clamp it.
-  if (!(e.gamma0 > 0)) {
-    e.gamma0 = 0;
+  if (!(e.gamma0 > 0)) {  // the MA(1) model does not fit (a quantiser's deterministic pattern)
+    e.gamma0 = A0 > 0 ? std::fmax(0.0, m0 / A0) : 0.0;  // white noise: E r^2 = g0 (1 + sum h^2)
     e.gamma1 = 0;
   }
   e.gamma1 = std::fmax(-0.5 * e.gamma0, std::fmin(0.5 * e.gamma0, e.gamma1));

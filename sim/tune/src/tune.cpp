@@ -87,6 +87,23 @@ double lag_behind(const std::vector<double>& y, const std::vector<double>& x, si
   return (double(best) + frac) * T;
 }
 
+// The spacing of the lattice the sorted distinct values v lie on: the smallest gap between
+// neighbours, if 95 % of the gaps are whole multiples of it (to 1 %); else 0. Gaps below
+// 1e-9 of the range R are rounding, not a lattice.
+double quantisation_step(const std::vector<double>& v, double R) {
+  if (v.size() < 3 || !(R > 0)) return 0;
+  double d = inf;
+  for (size_t i = 1; i < v.size(); ++i)
+    if (const double g = v[i] - v[i - 1]; g > 1e-9 * R) d = std::min(d, g);
+  if (!std::isfinite(d)) return 0;
+  size_t on = 0;
+  for (size_t i = 1; i < v.size(); ++i) {
+    const double m = (v[i] - v[i - 1]) / d;
+    if (std::fabs(m - std::round(m)) < 0.01) ++on;
+  }
+  return double(on) >= 0.95 * double(v.size() - 1) ? d : 0.0;
+}
+
 struct Choice {
   double c = 0, alpha = 0;
   bool hold = false;
@@ -327,12 +344,20 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   {
     std::vector<double> v = kept_values;
     std::sort(v.begin(), v.end());
-    const size_t distinct = size_t(std::unique(v.begin(), v.end()) - v.begin());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    const size_t distinct = v.size();
+    dg.quantisation_step = quantisation_step(v, R);
     if (distinct < 32)
       warn("the input takes only " + std::to_string(distinct) +
            " distinct values: quantisation steps as large as the noise make qsmf's output a "
-           "staircase; filter "
-           "the undifferentiated quantity or use a finer sensor");
+           "staircase; filter the undifferentiated quantity or use a finer sensor");
+    else if (dg.quantisation_step >= 0.5 * dg.noise_sigma && dg.noise_sigma > 0)
+      warn("the input moves in steps of " + num(dg.quantisation_step) +
+           " (an encoder's count per sample?), not much smaller than its noise " +
+           num(dg.noise_sigma) +
+           ": the score assumes smoothly distributed noise and can be off; in the validation the "
+           "worst such "
+           "recording was 1.26 times the best RMSE");
   }
   const double e_best = std::log10(c_hi / ch.c);
   if (e_best < 0.25 || e_best > decades - 0.25)

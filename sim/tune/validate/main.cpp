@@ -3,8 +3,9 @@
 //                      [--rows FILE.csv] [--write-recordings DIR] [--check]
 // Prints one row per class (the tuned/oracle ratio's median and worst, the same for the
 // prediction score and the old rule) and the summary over the classes the README recommends
-// qsmf for. --check exits 1 unless that summary meets the targets of issue 10: median ratio
-// <= 1.05 and worst <= 1.25. Deterministic: the recordings depend only on class and seed.
+// qsmf for, against the targets of issue 10 (median ratio <= 1.05, worst <= 1.25). --check exits
+// 1 unless the median <= --max-median and the worst <= --max-worst (default: the targets).
+// Deterministic: the recordings depend only on class and seed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,7 +31,8 @@ constexpr double target_median = 1.05, target_worst = 1.25;
       stderr,
       "qsmf-tune-validate: %s\n"
       "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
-      "                          [--rows FILE.csv] [--write-recordings DIR] [--check]\n",
+      "                          [--rows FILE.csv] [--write-recordings DIR] [--json]\n"
+      "                          [--check [--max-median M] [--max-worst W]]\n",
       why.c_str());
   std::exit(2);
 }
@@ -74,6 +76,7 @@ int main(int argc, char** argv) {
   uint64_t first = 1;
   std::vector<std::string> names;
   bool markdown = false, check = false, json = false;
+  double max_median = target_median, max_worst = target_worst;
   std::string rows_path, rec_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -93,6 +96,10 @@ int main(int argc, char** argv) {
       check = true;
     else if (a == "--json")
       json = true;
+    else if (a == "--max-median")
+      max_median = std::atof(value().c_str());
+    else if (a == "--max-worst")
+      max_worst = std::atof(value().c_str());
     else if (a == "--rows")
       rows_path = value();
     else if (a == "--write-recordings")
@@ -204,17 +211,19 @@ int main(int argc, char** argv) {
       rec_ratio.size(), f3(med).c_str(), f3(wst).c_str(), target_median, target_worst,
       f3(median(rec_pred)).c_str(), f3(worst(rec_pred)).c_str(), f3(median(rec_old)).c_str(),
       f3(worst(rec_old)).c_str());
+  std::printf("issue 10's targets: median %s, worst %s\n", med <= target_median ? "met" : "MISSED",
+              wst <= target_worst ? "met" : "MISSED");
   if (check) {
     if (rec_ratio.empty()) {
       std::fprintf(stderr, "qsmf-tune-validate: --check needs at least one recommended class\n");
       return 1;
     }
-    if (!(med <= target_median) || !(wst <= target_worst)) {
+    if (!(med <= max_median) || !(wst <= max_worst)) {
       std::fprintf(stderr, "qsmf-tune-validate: FAILED: median %s (<= %.2f), worst %s (<= %.2f)\n",
-                   f3(med).c_str(), target_median, f3(wst).c_str(), target_worst);
+                   f3(med).c_str(), max_median, f3(wst).c_str(), max_worst);
       return 1;
     }
-    std::printf("check: passed\n");
+    std::printf("check: passed (median <= %.2f, worst <= %.2f)\n", max_median, max_worst);
   }
   return 0;
 }

@@ -42,7 +42,8 @@
 // Failure modes (each reported in Result::warnings): too short a recording; noise correlated
 // beyond lag 1 (e.g. already low-pass filtered); impulses so dense that more than half of a
 // window is impulsive; a signal that never moves (any small F is as good as another); a
-// quantised input whose steps are as large as the noise (the masking then flags many samples);
+// quantised input whose steps are as large as the noise (the masking then flags many samples,
+// and Stein's identity, which assumes a smooth noise density, no longer holds exactly);
 // the best F on the edge of the searched range.
 #include <cstddef>
 #include <cstdint>
@@ -105,8 +106,11 @@ struct Diagnostics {
   double expected_rmse = 0;      // sqrt of the chosen score: the tuner's estimate against truth
   double expected_rmse_raw = 0;  // with sentinels: the best of each way to feed them
   double expected_rmse_held = 0;
-  double expected_lag_s = 0;    // delay of x1 behind the level estimate at the choice
-  double signal_range = 0;      // R: 1st to 99th percentile of the kept samples
+  double expected_lag_s = 0;  // delay of x1 behind the level estimate at the choice
+  double signal_range = 0;    // R: 1st to 99th percentile of the kept samples
+  // The input's quantisation step: the kept values lie on a lattice of this spacing (an
+  // encoder's counts differenced, a sensor's LSB); 0 where none is found.
+  double quantisation_step = 0;
   double F_min = 0, F_max = 0;  // the searched range
   size_t candidates = 0;        // (F, alpha) pairs scored
 };
