@@ -9,17 +9,17 @@
 //  1. Mask. Non-finite samples, the sentinel values and samples outside Options::range are never
 //     scored as readings. Then a Hampel identifier flags impulses: a sample is an impulse when it
 //     is more than `hampel_threshold` robust standard deviations from a running median of its
-//     neighbours. The median window (in samples that are not already excluded) starts at
-//     2 * hampel_half_window + 1 and grows once or more until it is wider than twice the longest
-//     cluster of flagged samples, so that dense bursts cannot outvote the signal; a second pass
-//     re-judges every sample against a short median (hampel_level_half_window) of the samples
+//     neighbours. The median window (over the samples not already excluded) starts at
+//     2 * hampel_half_window + 1 and grows until the longest cluster of flagged samples fills at
+//     most a quarter of it, so that dense bursts cannot outvote the signal; two passes then
+//     re-judge every sample against a short median (hampel_level_half_window) of the samples
 //     kept so far, so that samples flagged only because the wide median lagged a bend come back.
 //     The same short median, interpolated across the flagged samples, is the "level": the
 //     tuner's estimate of the truth where the reading is an impulse or missing.
-//  2. Noise. The variance gamma0 and lag-1 autocovariance gamma1 of the noise come from the
-//     second and third differences of the kept samples (an MA(1) model: white noise, or noise
-//     differenced once, as the velocity from a quantised encoder is, which has rho1 near -0.5).
-//     Differences of 5 robust deviations or more (steps) are left out.
+//  2. Noise. The variance gamma0 and lag-1 autocovariance gamma1 of the noise (an MA(1) model:
+//     white noise, or noise differenced once, as the velocity from an encoder is, rho1 near
+//     -0.5), from the residuals of the kept samples about local fits of their neighbours
+//     (noise.hpp).
 //  3. Score every candidate (F, alpha) by Stein's unbiased risk estimate of the filter's mean
 //     square error against the truth, run through qsmf::Filter<double> exactly as qsmf-filter
 //     runs it (starting at the first accepted sample, at rest). For a kept sample k,
@@ -30,21 +30,24 @@
 //     scores (x1(k) - level(k))^2. The first `warmup_fraction` of the recording is not scored.
 //     Options::score = prediction scores the one-step prediction error instead (kept for the
 //     comparison in docs/tuning.md).
-//  4. Search: c = F T^2 on a log grid of 4 points per decade from R/N^2 to R (R the range of
-//     the kept samples, N their number) for alpha in {1, 2, 4, 8}, then a grid of 24 points per
-//     decade over +-1/4 decade around the best for every alpha in Options::alphas.
-//  5. With sentinels, both ways of feeding them are scored: as values (raw) and held (refused
-//     like NaN, the node's no_echo = no-sample); the better one is recommended (hold_sentinels).
+//  4. Search c = F T^2 on log grids from c = R / N^2 to R (R the range of the kept samples, N
+//     their number): 3 points per decade for alpha in {1, 2, 4, 8} (of the alpha list), then 12
+//     per decade over +-1/4 decade for every alpha (each from the best c of its nearest coarse
+//     alpha), then 48 per decade over +-1/16 decade around the two best.
+//  5. With sentinels, both ways of feeding them are scored side by side: as values (raw) and
+//     held (refused like NaN, the node's no_echo = no-sample); the better one is recommended
+//     (hold_sentinels).
 //
-// Assumptions: the noise is roughly Gaussian after the impulses are masked, with correlation at
-// lag 1 at most; the truth is smooth compared with the sample rate (the level is a median of 11
-// kept samples); the recording is long enough to show the motion the filter must follow.
+// Assumptions: the noise is roughly Gaussian, with a smooth density, after the impulses are
+// masked, and correlated at lag 1 at most; the truth is smooth compared with the sample rate
+// (the level is a median of 11 kept samples); the recording shows the motion the filter must
+// follow. What is minimised is the RMSE of x1: not smoothness, not the derivative x2.
 // Failure modes (each reported in Result::warnings): too short a recording; noise correlated
 // beyond lag 1 (e.g. already low-pass filtered); impulses so dense that more than half of a
 // window is impulsive; a signal that never moves (any small F is as good as another); a
 // quantised input whose steps are as large as the noise (the masking then flags many samples,
-// and Stein's identity, which assumes a smooth noise density, no longer holds exactly);
-// the best F on the edge of the searched range.
+// and Stein's identity, which assumes a smooth noise density, no longer holds exactly); the best
+// F on the edge of the searched range.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
