@@ -206,6 +206,10 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--T", "0.001", "--csv", "--column", "2"], "0,1\n0,x\n", "line 2, column 2: 'x'")
         self.assert_usage_error(["--T", "0.001", "--csv", "--column", "pos"], "t,x\n1,2\n", "no column 'pos'")
 
+    def test_control_bytes_are_refused_as_qsmf_filter_refuses_them(self):
+        good = lines(impulsive_sine(7, n=400)[0])
+        self.assert_usage_error(["--T", "0.001"], good + "2\x003\n", "line 401", "control character \\x00")
+
     def test_bad_period(self):
         for T in ["0", "-0.01", "nan", "inf", "1ms"]:
             self.assert_usage_error(["--T", T], "1\n", "--T")

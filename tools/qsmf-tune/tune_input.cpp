@@ -7,9 +7,10 @@
 
 #include "channel_samples.hpp"
 #include "config.hpp"
-#include "csv_line.hpp"
-#include "number_text.hpp"
+#include "input_lines.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/sim/recording.hpp"
 #include "tune_options.hpp"
 
 namespace qsmf::cli {
@@ -27,10 +28,11 @@ Recording read_node_channel(const TuneOptions& o) {
   std::string names;
   for (const auto& c : cfg.channels) {
     if (c.name == o.channel) ch = &c;
-    names += (names.empty() ? "" : ", ") + c.name;
+    names += (names.empty() ? "" : ", ") + qsmf::hal::escape_text(c.name);
   }
   if (!ch)
-    throw UsageError("--channel " + o.channel + ": " + o.config + " has no [channel " + o.channel +
+    throw UsageError("--channel " + qsmf::hal::escape_text(o.channel) + ": " + o.config +
+                     " has no [channel " + qsmf::hal::escape_text(o.channel) +
                      "] (it has: " + names + ")");
   const auto src = qsmf::node::ChannelSamples::create(*ch, error);
   if (!src) throw UsageError(o.config + ":" + std::to_string(ch->line) + ": " + error);
@@ -120,49 +122,27 @@ Recording read_numbers(std::istream& in, const TuneOptions& o) {
   r.filter_input = o.csv ? "--csv" + (o.column ? " --column " + *o.column : std::string()) +
                                (o.header ? " --header" : "")
                          : std::string();
-  size_t column = 0;
-  bool by_name = false, expect_header = false;
-  if (o.csv && o.column) {
-    by_name = !is_column_number(*o.column);
-    if (!by_name) {
-      column = column_number(*o.column);
-      if (column == 0) throw UsageError("--column: columns are counted from 1");
-      --column;
-    }
-  }
-  expect_header = o.csv && (by_name || o.header);
+  // qsmf-filter's own reader of its input lines (tools/qsmf-filter/input_lines.hpp, over the
+  // shared recording reader): the same text is taken, and refused with the same messages.
+  Options fo;
+  fo.csv = o.csv;
+  fo.header = o.header;
+  fo.column = o.column;
+  InputLines lines(fo);
   std::string line;
-  unsigned long long line_no = 0;
   while (std::getline(in, line)) {
-    ++line_no;
-    const std::string_view text = trim(line);
-    if (text.empty()) continue;
-    std::string_view token = text;
-    if (o.csv) {
-      if (expect_header) {
-        expect_header = false;
-        if (by_name) column = find_column(text, *o.column, line_no);
-        continue;
-      }
-      token = csv_field(text, column, line_no);
-    }
-    const auto x = parse_double(token);
-    if (!x) {
-      std::string msg = "line " + std::to_string(line_no);
-      if (o.csv) msg += ", column " + std::to_string(column + 1);
-      const std::string shown =
-          token.size() > 40 ? std::string(token.substr(0, 40)) + "..." : std::string(token);
-      msg += ": '" + shown + "' is not a number";
-      if (o.csv && line_no == 1 && !o.header && !by_name)
-        msg += " (a header line? use --header, or --column NAME)";
-      throw UsageError(msg);
-    }
+    const InputLines::Line l = lines.read(line);
+    if (l.kind != InputLines::Kind::sample) continue;
+    const std::optional<double> x = qsmf::sim::read_double(l.sample);
+    if (!x) throw UsageError(lines.not_a_number(l.sample));
     r.t.push_back(double(r.u.size()) * r.T);
     r.u.push_back(*x);
   }
   if (in.bad()) throw std::runtime_error("error reading standard input");
-  if (expect_header)
-    throw UsageError("the input is empty: no header line with the column '" + *o.column + "'");
+  if (lines.header_missing())
+    throw UsageError("the input is empty: no header line" +
+                     (o.column ? " with the column '" + qsmf::hal::escape_text(*o.column) + "'"
+                               : std::string()));
   return r;
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "number_text.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
 namespace {
@@ -11,7 +11,7 @@ namespace {
 using std::string_view;
 
 double number(string_view option, string_view v) {
-  const auto x = parse_double(v);
+  const auto x = qsmf::sim::read_double(v);
   if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
   return *x;
 }
