@@ -8,6 +8,7 @@
 #include "channel_samples.hpp"
 #include "config.hpp"
 #include "input_lines.hpp"
+#include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
@@ -95,8 +96,8 @@ Recording read_node_channel(const TuneOptions& o) {
   if (!reader.error().ok()) throw UsageError(o.replay + ": " + reader.describe_error());
   if (for_channel == 0)
     throw UsageError("--replay " + o.replay + ": no frame for [channel " + ch->name + "] (" +
-                     qsmf::node::format_frame_id(id) + ") among its " + std::to_string(frames) +
-                     " frames");
+                     qsmf::hal::frame_id_text(id).c_str() + ") among its " +
+                     std::to_string(frames) + " frames");
   std::string why;
   for (int k = 1; k < qsmf::hal::reject_reason_count; ++k)
     if (rejected_by[k])
@@ -104,7 +105,7 @@ Recording read_node_channel(const TuneOptions& o) {
              " " + std::to_string(rejected_by[k]);
   r.notes.push_back(std::to_string(frames) + " frames in " + o.replay + ", " +
                     std::to_string(for_channel) + " for [channel " + ch->name + "] (" +
-                    qsmf::node::format_frame_id(id) + "): " + std::to_string(r.u.size()) +
+                    qsmf::hal::frame_id_text(id).c_str() + "): " + std::to_string(r.u.size()) +
                     " samples, " + std::to_string(primed) + " priming, " + std::to_string(held) +
                     " held (no sample), " + std::to_string(rejected) + " rejected" +
                     (why.empty() ? "" : " (" + why + ")") + ", " + std::to_string(lost) + " lost" +
