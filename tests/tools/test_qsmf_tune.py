@@ -249,6 +249,10 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--T", "0.001", "--alpha", "0.5"], "", "--alpha", ">= 1")
         self.assert_usage_error(["--T", "0.001", "--alpha", "2,x"], "", "--alpha", "'x'")
 
+    def test_control_bytes_in_arguments_are_escaped_in_messages(self):
+        self.assert_usage_error(["--T", "0.001", "--bog\x1bus"], "", "'--bog\\x1bus'")
+        self.assert_usage_error(["--T", "0.001", "--format", "js\x07"], "", "'js\\x07'")
+        self.assert_usage_error(["--T", "0.001", "a\tb\x7f"], "", "\\x7f")
 
     def test_help(self):
         rc, out, err = run(["--help"])

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
@@ -12,18 +13,19 @@ using std::string_view;
 
 double number(string_view option, string_view v) {
   const auto x = qsmf::sim::read_double(v);
-  if (!x) throw UsageError(std::string(option) + ": '" + std::string(v) + "' is not a number");
+  if (!x)
+    throw UsageError(std::string(option) + ": '" + qsmf::hal::escape_text(v) + "' is not a number");
   return *x;
 }
 
 qsmf::tune::Range parse_range(string_view v) {
   const size_t colon = v.find(':');
   if (colon == string_view::npos)
-    throw UsageError("--range: '" + std::string(v) + "' is not LO:HI");
+    throw UsageError("--range: '" + qsmf::hal::escape_text(v) + "' is not LO:HI");
   const double lo = number("--range", v.substr(0, colon)),
                hi = number("--range", v.substr(colon + 1));
   if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
-    throw UsageError("--range " + std::string(v) + ": needs finite LO < HI");
+    throw UsageError("--range " + qsmf::hal::escape_text(v) + ": needs finite LO < HI");
   return {lo, hi};
 }
 
@@ -44,7 +46,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       return o;
     }
     if (arg.size() < 3 || arg.substr(0, 2) != "--")
-      throw UsageError("unexpected argument '" + std::string(arg) +
+      throw UsageError("unexpected argument '" + qsmf::hal::escape_text(arg) +
                        "' (the recording is read from standard input; see --help)");
     string_view opt = arg;
     std::optional<string_view> inline_value;
@@ -52,7 +54,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       opt = arg.substr(0, eq);
       inline_value = arg.substr(eq + 1);
     }
-    const std::string option(opt);
+    const std::string option = qsmf::hal::escape_text(opt);  // quoted in every message
     auto value = [&]() -> string_view {
       if (inline_value) return *inline_value;
       if (i + 1 >= argc) throw UsageError(option + " needs a value");
@@ -87,7 +89,8 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
         if (e == string_view::npos) e = v.size();
         const double a = number(opt, v.substr(b, e - b));
         if (!(std::isfinite(a) && a >= 1))
-          throw UsageError("--alpha " + std::string(v) + ": every alpha must be finite and >= 1");
+          throw UsageError("--alpha " + qsmf::hal::escape_text(v) +
+                           ": every alpha must be finite and >= 1");
         o.alphas.push_back(a);
         b = e + 1;
       }
@@ -112,7 +115,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       else if (v == "ini")
         o.format = Format::ini;
       else
-        throw UsageError("--format: '" + std::string(v) + "' is not text, json or ini");
+        throw UsageError("--format: '" + qsmf::hal::escape_text(v) + "' is not text, json or ini");
     } else if (opt == "--score") {
       once(option);
       const string_view v = value();
@@ -121,7 +124,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       else if (v == "prediction")
         o.score = qsmf::tune::Score::prediction;
       else
-        throw UsageError("--score: '" + std::string(v) + "' is not sure or prediction");
+        throw UsageError("--score: '" + qsmf::hal::escape_text(v) + "' is not sure or prediction");
     } else if (opt == "--config") {
       text(o.config);
     } else if (opt == "--channel") {
