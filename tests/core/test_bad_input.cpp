@@ -53,7 +53,7 @@ TYPED_TEST(BadInput, NonFiniteAndHugeSamplesAreRejectedAndCounted) {
         ++expected_rejected;
         ASSERT_TRUE(same_bits(y, held)) << "output must hold on a rejected sample";
         ASSERT_TRUE(same_bits(f.state().x1, before.x1));
-        ASSERT_TRUE(same_bits(f.state().x2, before.x2));
+        ASSERT_TRUE(same_bits(f.state().v, before.v));
         ASSERT_EQ(f.rejected(), expected_rejected);
         ASSERT_FALSE(std::isnan(f.value()) || std::isnan(f.derivative()));
       }
@@ -100,7 +100,7 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
     const R y = f.step(R(0.5), dt);
     ++n;
     EXPECT_TRUE(same_bits(y, before.x1)) << "dt=" << dt;
-    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2)) << dt;
+    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().v, before.v)) << dt;
     EXPECT_EQ(f.rejected(), n) << "dt=" << dt;
   }
   // Found by the fuzz target: with F = max/2 a denormal dt has F dt^2 > 0 but 1/dt = Inf, which

@@ -10,9 +10,10 @@
 //   |x1 - x1_ref| <= K1 * eps * S            |x2 - x2_ref| <= K2 * eps * S / T
 // (x2 is a difference of two x1 values divided by T, so its rounding unit is eps*S/T).
 // Measured maxima over all cases (each test prints its own):
-//   double: K1 65.1 (step_large_negative: 5000 samples of coasting), 20.9 params_fast, <= 6.3
-//           elsewhere; K2 0.38.
-//   float:  K1 90.1 (ultrasonic_like), 40.7 params_fast, <= 9.5 elsewhere; K2 11.4 (ultrasonic).
+//   double: K1 31.9 (step_large_negative: 5000 samples of coasting), 19.1 params_fast, <= 3.5
+//           elsewhere; K2 0.30.
+//   float:  K1 90.1 (ultrasonic_like), 53.2 step_large_negative, 29.6 params_fast, <= 9.5
+//           elsewhere; K2 11.4 (ultrasonic).
 //           The float filter's parameters and inputs are also rounded to float.
 // Bounds, about twice the measured maxima:
 constexpr double kDoubleK1 = 128.0, kDoubleK2 = 1.0;

@@ -3,6 +3,7 @@
 // overshoot, state carry-over, symmetry, and step(u, T) == step(u) bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -164,32 +165,75 @@ std::vector<double> noisy_signal(size_t n, uint64_t seed) {
   return u;
 }
 
-// Splitting the input between two calls, copying the filter, or moving the state into a fresh
-// filter with reset(x1, x2) changes nothing: the state is exactly (x1, x2).
+// Splitting the input between two calls, copying the filter, or continuing from a copy of its
+// State with the free step() changes nothing: the state is exactly (x1, v = x2 T).
 TYPED_TEST(Properties, StateCarriesOverBitForBit) {
   using R = TypeParam;
   const auto u = noisy_signal(4000, 11);
   const qsmf::Params<R> p{R(200), R(4), R(0.001)};
+  const qsmf::Coeffs<R> k{p};
   qsmf::Filter<R> whole{p};
   std::vector<R> y_whole;
   for (double v : u) y_whole.push_back(whole.step(R(v)));
 
   for (const size_t split : {size_t(1), size_t(137), size_t(2000), size_t(3999)}) {
     qsmf::Filter<R> first{p};
-    size_t k = 0;
-    for (; k < split; ++k) ASSERT_TRUE(same_bits(first.step(R(u[k])), y_whole[k]));
-    qsmf::Filter<R> copy = first;  // a copy of the filter
-    qsmf::Filter<R> fresh{p};      // a new filter given the state
-    fresh.reset(first.value(), first.derivative());
-    for (; k < u.size(); ++k) {
-      ASSERT_TRUE(same_bits(copy.step(R(u[k])), y_whole[k]))
-          << "copy, split " << split << " k " << k;
-      ASSERT_TRUE(same_bits(fresh.step(R(u[k])), y_whole[k]))
-          << "reset, split " << split << " k " << k;
-      ASSERT_TRUE(same_bits(first.step(R(u[k])), y_whole[k])) << "continued, split " << split;
+    size_t k_ = 0;
+    for (; k_ < split; ++k_) ASSERT_TRUE(same_bits(first.step(R(u[k_])), y_whole[k_]));
+    qsmf::Filter<R> copy = first;          // a copy of the filter
+    qsmf::State<R> state = first.state();  // its state, stepped with the shared coefficients
+    for (; k_ < u.size(); ++k_) {
+      ASSERT_TRUE(same_bits(copy.step(R(u[k_])), y_whole[k_]))
+          << "copy, split " << split << " k " << k_;
+      ASSERT_TRUE(same_bits(qsmf::step(k, state, R(u[k_])), y_whole[k_]))
+          << "state, split " << split << " k " << k_;
+      ASSERT_TRUE(same_bits(first.step(R(u[k_])), y_whole[k_])) << "continued, split " << split;
     }
     EXPECT_TRUE(same_bits(copy.derivative(), whole.derivative()));
   }
+}
+
+// Largest |a - b| / (eps * S) over the run, S = the largest |u| or output seen.
+template <class R> struct Drift {
+  double worst = 0, scale = 1e-300;
+  void add(double u, R a, R b) {
+    scale = std::max({scale, std::fabs(u), std::fabs(double(a))});
+    const double e =
+        std::fabs(double(a) - double(b)) / (double(std::numeric_limits<R>::epsilon()) * scale);
+    worst = std::max(worst, e);
+  }
+};
+
+// A fresh filter given the state by reset(value(), derivative()) continues as the original to
+// within rounding: the state keeps v = x2 T, and x2 -> v rounds once (about 15 % of float values
+// do not survive (v / T) * T exactly), after which the two runs differ as two roundings of the
+// same trajectory do (golden test: up to ~90 eps S while coasting). Measured here: 5 of 42
+// (float) and 4 of 42 (double) restarts change v in its last bit, and x1 then stays equal
+// (0 eps S): the clamps absorb a 1-ulp difference of v. Bound 32 eps S.
+TYPED_TEST(Properties, ResetWithValueAndDerivativeContinuesWithinRounding) {
+  using R = TypeParam;
+  const auto u = noisy_signal(4000, 11);
+  const qsmf::Params<R> p{R(200), R(4), R(0.001)};
+  double worst = 0;
+  int inexact = 0, splits = 0;  // restarts whose v did not survive the round trip exactly
+  for (size_t split = 1; split < u.size(); split += 97, ++splits) {
+    qsmf::Filter<R> first{p};
+    size_t k = 0;
+    for (; k < split; ++k) first.step(R(u[k]));
+    qsmf::Filter<R> fresh{p};
+    fresh.reset(first.value(), first.derivative());
+    EXPECT_TRUE(same_bits(fresh.value(), first.value()));
+    if (!same_bits(fresh.state().v, first.state().v)) ++inexact;
+    Drift<R> d;
+    for (; k < u.size(); ++k) d.add(u[k], fresh.step(R(u[k])), first.step(R(u[k])));
+    worst = std::max(worst, d.worst);
+  }
+  std::printf(
+      "[reset] %s: %d of %d restarts changed v in the last bit; max |x1 - x1_continued| = "
+      "%.2f eps*S\n",
+      sizeof(R) == 4 ? "float" : "double", inexact, splits, worst);
+  EXPECT_GT(inexact, 0) << "no restart exercised the rounding of x2 -> v";
+  EXPECT_LE(worst, 32.0);
 }
 
 // Channels sharing one Coeffs through the free step() behave as separate filters.
@@ -204,7 +248,7 @@ TYPED_TEST(Properties, SharedCoefficientChannels) {
     for (int c = 0; c < 3; ++c) {
       const R in = R(u[i] * double(c + 1));
       ASSERT_TRUE(same_bits(qsmf::step(k, s[c], in), f[c].step(in)));
-      ASSERT_TRUE(same_bits(s[c].x2, f[c].derivative()));
+      ASSERT_TRUE(same_bits(qsmf::derivative(k, s[c]), f[c].derivative()));
     }
   }
 }
@@ -247,18 +291,27 @@ TYPED_TEST(Properties, StepWithPeriodEqualsStepBitForBit) {
   }
 }
 
-// A period different from T behaves as the filter built with that period: step(u, dt) on a filter
-// with parameter T equals step(u) on a filter with parameter dt, bit for bit. (The golden test
-// checks jittered dt against the Python reference evaluated with each dt.)
-TYPED_TEST(Properties, StepWithOtherPeriodEqualsFilterWithThatPeriod) {
+// A period different from T behaves as the filter built with that period, to within rounding:
+// step(u, dt) on a filter with parameter T converts its v = x2 T to x2 dt and back (two roundings
+// a step that a filter with parameter dt does not make), so the two differ as two roundings of the
+// same trajectory do. (The golden test checks jittered dt against the Python reference evaluated
+// with each dt.) Measured: at most 1.5 eps S (float) and 1.3 eps S (double) on this signal; bound
+// 64, as for the golden vectors.
+TYPED_TEST(Properties, StepWithOtherPeriodTracksFilterWithThatPeriod) {
   using R = TypeParam;
+  double worst = 0;
   for (const double dt : {0.0005, 0.0013, 0.004, 0.02}) {
     qsmf::Filter<R> a{{R(200), R(4), R(0.001)}}, b{{R(200), R(4), R(dt)}};
+    Drift<R> d;
     for (double v : noisy_signal(2000, 8)) {
-      ASSERT_TRUE(same_bits(a.step(R(v), R(dt)), b.step(R(v))));
-      ASSERT_TRUE(same_bits(a.derivative(), b.derivative()));
+      d.add(v, a.step(R(v), R(dt)), b.step(R(v)));
+      ASSERT_TRUE(std::isfinite(a.derivative()));
     }
+    worst = std::max(worst, d.worst);
   }
+  std::printf("[dt] %s: max |x1(step(u, dt)) - x1(Filter{dt})| = %.2f eps*S\n",
+              sizeof(R) == 4 ? "float" : "double", worst);
+  EXPECT_LE(worst, 64.0);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ template <class R> bool same_bits(R a, R b) { return std::memcmp(&a, &b, sizeof(
 
 template <class R> void check_state(const qsmf::State<R>& s, const char* what) {
   FUZZ_CHECK(std::isfinite(s.x1), "%s: x1 = %a is not finite", what, double(s.x1));
-  FUZZ_CHECK(std::isfinite(s.x2), "%s: x2 = %a is not finite", what, double(s.x2));
+  FUZZ_CHECK(std::isfinite(s.v), "%s: v = %a is not finite", what, double(s.v));
 }
 
 template <class R> bool acceptable_sample(R u) { return std::fabs(u) <= qsmf::max_sample<R>; }
@@ -60,7 +60,7 @@ template <class R> void fuzz_float(ByteReader& in, bool with_reset) {
       FUZZ_CHECK(s.rejected == before.rejected, "finite sample %a was counted as rejected",
                  double(u));
     } else {
-      FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.x2, before.x2),
+      FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.v, before.v),
                  "refused sample %a changed the state", double(u));
       FUZZ_CHECK(s.rejected == before.rejected + 1 || before.rejected == 0xFFFFFFFFu,
                  "refused sample %a not counted", double(u));
@@ -88,7 +88,7 @@ template <class R> void fuzz_float_dt(ByteReader& in) {
     // rule for a fixed and a measured period.
     const bool dt_ok = qsmf::validate(qsmf::Params<R>{k.F, k.alpha, dt}) == qsmf::Status::ok;
     if (!dt_ok || !acceptable_sample(u)) {
-      FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.x2, before.x2),
+      FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.v, before.v),
                  "refused (u %a, dt %a) changed the state", double(u), double(dt));
       FUZZ_CHECK(s.rejected == before.rejected + 1 || before.rejected == 0xFFFFFFFFu,
                  "refused (u %a, dt %a) not counted", double(u), double(dt));
@@ -100,7 +100,7 @@ template <class R> void fuzz_float_dt(ByteReader& in) {
     if (twin_valid) {
       if (same_bits(dt, k.T)) {
         qsmf::step(k, twin, u);
-        FUZZ_CHECK(same_bits(twin.x1, s.x1) && same_bits(twin.x2, s.x2),
+        FUZZ_CHECK(same_bits(twin.x1, s.x1) && same_bits(twin.v, s.v),
                    "step(u, T) differs from step(u): x1 %a vs %a", double(s.x1), double(twin.x1));
       } else {
         twin_valid = false;

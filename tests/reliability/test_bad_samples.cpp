@@ -65,7 +65,7 @@ template <class R> void check_sample(const SampleRow& row, Want want) {
   const qsmf::State<R> before = f.state();
   const R y = f.step(u);
   if (want == Want::refused) {
-    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2))
+    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().v, before.v))
         << row.name << ": a refused sample changed the state";
     EXPECT_TRUE(same_bits(y, before.x1)) << row.name << ": the output must hold";
     EXPECT_EQ(f.rejected(), 1u) << row.name << ": refused but not counted";
@@ -214,8 +214,7 @@ template <class R> void check_dt(const DtRow& row) {
   const R u = R(3);
   f.step(u, R(row.dt));
   if (row.want == Want::refused) {
-    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().x2, before.x2))
-        << row.name;
+    EXPECT_TRUE(same_bits(f.state().x1, before.x1) && same_bits(f.state().v, before.v)) << row.name;
     EXPECT_EQ(f.rejected(), 1u) << row.name;
   } else {
     EXPECT_EQ(f.rejected(), 0u) << row.name;

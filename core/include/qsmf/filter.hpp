@@ -2,16 +2,18 @@
 // qsmf::Filter<R>, R = float or double: algorithm (21) of Jin, Kikuuwe and Yamamoto,
 // "A Realtime Quadratic Sliding Mode Filter for Removing Noise".
 //
-// The step uses the paper's equations multiplied through by T. With v = T*x2 and c = F*T^2:
+// The step uses the paper's equations multiplied through by T. With v = T*x2 (the derivative in
+// input units per sample, which is what the state keeps) and c = F*T^2:
 //   v*  = sgn(d) * (c - sqrt(c^2 + 2c|d|)),           d = x1(k-1) - u(k)        (21a) * T
 //   v'  = v - gsat(gsat(-alpha c, v, -c), v - v*, gsat(c, v, alpha c))          (21b) * T
 //   x1 += v';  x2 = v' / T                                                      (21c)
-// Mathematically identical to (21); it needs one square root, no division (1/T is kept) and the
-// sqrt argument stays in the input's own units, so precision does not depend on F or T. Two
-// deliberate differences from (21a) evaluated as written (see step_with): the root is taken as
-// sqrt(2c) * sqrt(c/2 + |d|), which cannot overflow, and where |d| < 8 eps c, v* is taken as -d
-// (its exact value to within eps^2 c) instead of a difference that rounds to 0, so the state
-// reaches (u, 0) exactly instead of stalling a few ulps short.
+// Mathematically identical to (21); it needs one square root, no division and the sqrt argument
+// stays in the input's own units, so precision does not depend on F or T. Deliberate differences
+// from (21) evaluated as written (see next_v and step_with): the root is taken as
+// sqrt(2c) * sqrt(c/2 + |d|), which cannot overflow; where |d| < 8 eps c, v* is taken as -d (its
+// exact value to within eps^2 c) instead of a difference that rounds to 0, so the state reaches
+// (u, 0) exactly instead of stalling a few ulps short; and (21b) is evaluated as a clamp of v*
+// itself, with one rounding instead of three, decided by the sign of d first (fewer compares).
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/gsat.hpp"
 #include "qsmf/params.hpp"
@@ -49,11 +51,12 @@ template <class R> struct Coeffs : detail::PeriodTerms<R> {
       : detail::PeriodTerms<R>(detail::period_terms(p.F, p.alpha, p.T)), F(p.F), alpha(p.alpha) {}
 };
 
-// Per-channel state: the paper's x1 (filtered value) and x2 (filtered derivative, per second),
-// plus a count of samples that were refused.
+// Per-channel state: the paper's x1 (filtered value) and v = T*x2 (its derivative in input units
+// per sample period T; derivative(k, s) gives x2 in units per second), plus a count of samples
+// that were refused. The step works in v, so x2 = v/T is computed only when it is read.
 template <class R> struct State {
   R x1 = R(0);
-  R x2 = R(0);
+  R v = R(0);
   uint32_t rejected = 0;  // saturates at 2^32 - 1
 };
 
@@ -68,31 +71,52 @@ template <class R> constexpr R refuse(State<R>& s) {  // hold the output, count 
   return s.x1;
 }
 
+// The magnitude term of (21a) * T: m = -|v*| = c - sqrt(c^2 + 2c|d|) <= 0 from ad = |d| and
+// s = sqrt(c/2 + |d|), for V = R or a vector of R (bank.hpp): both must give the same bits, so
+// both use this one expression and only the square root's instruction differs.
+// The root sqrt(c^2 + 2c|d|) is computed as sqrt(2c) * sqrt(c/2 + |d|): the same value (within
+// 2 eps), and c/2 + |d| stays finite where c^2 or 2c|d| would overflow. The difference c - root
+// carries an absolute rounding error of about 2 eps c, harmless while |d| >> eps c, but it makes
+// the last step of a settling stall: for |d| below ~eps c it is exactly 0, so the state would stop
+// short of u (by up to ~100 ulps when |u| ~ c; the paper's (21a) as written does the same). Below
+// 8 eps c the exact value is -|d| (1 - |d|/2c + ...) = -|d| to within 32 eps^2 c, so take -|d|: a
+// settling state then lands on (u, 0) exactly. Above it, root > c (the roundings are below 3 eps
+// c), so m < 0 there and m = -0 only at d = 0: next_v relies on that sign.
+template <class V, class K> constexpr V neg_vstar_magnitude(V ad, V s, const K& k) {
+  return ad <= k.tiny ? -ad : k.c - k.sqrt_2c * s;
+}
+
+// (21b) * T: the new v from v* = sgn(d) * (-m), the old v and c, ac = alpha c. As written,
+// v' = v - gsat(lo, v - v*, hi) with lo = gsat(-ac, v, -c), hi = gsat(c, v, ac); this is the
+// same value as the clamp gsat(v - hi, v*, v - lo) of v* itself, which rounds once (v - hi or
+// v - lo) instead of three times and is two subtractions shorter on the step's critical path.
+// Which bound can act follows from the sign of d (v* < 0 when d > 0, v* >= +0 otherwise):
+//   d > 0, v > c:   v - hi = v - min(v, ac) >= 0 > v*, so the lower bound acts whatever v* is
+//                   (braking from faster than c: by ac, but not past v = 0);
+//   d > 0, v <= c:  hi = c, and v - lo is v + c, 0 or v + ac; only v + ac can lie below v* < 0;
+//   d <= 0:         the mirror image (v* = -m >= 0, v < -c, then v - c and v - ac).
+// The cases cost a Cortex-M4F 3 or 4 compares instead of 6; a vector bank evaluates all of them
+// and selects, which gives the same bits.
+// min and max in the operand order of x86's minps/maxps (the second operand when the compare is
+// false), so that a vector compiles each to one instruction. clamp(lo, z, hi) = min(hi, max(lo,
+// z)) is gsat(lo, z, hi) exactly, signed zeros included, whenever lo <= hi: if z > hi then
+// max(lo, z) = z and hi < z; otherwise max(lo, z) <= hi and min returns it.
+template <class V> constexpr V min_of(V x, V y) { return x < y ? x : y; }
+template <class V> constexpr V max_of(V x, V y) { return x > y ? x : y; }
+template <class V> constexpr V clamp(V lo, V z, V hi) { return min_of(hi, max_of(lo, z)); }
+
+template <class V, class K> constexpr V next_v(V d, V m, V v, const K& k) {
+  return d > V{} ? (v > k.c ? v - min_of(v, k.ac) : clamp(v - k.c, m, v + k.ac))
+                 : (v < -k.c ? v - max_of(v, -k.ac) : clamp(v - k.ac, -m, v + k.c));
+}
+
 template <class R> constexpr R step_with(State<R>& s, const R u, const PeriodTerms<R>& k) {
   if (!within(u, max_sample<R>)) return refuse(s);  // NaN, +-Inf, or out of range
   const R d = s.x1 - u;
   const R ad = abs(d);
-  // m = -|v*| <= 0. The root sqrt(c^2 + 2c|d|) is computed as sqrt(2c) * sqrt(c/2 + |d|): the
-  // same value (within 2 eps), and c/2 + |d| stays finite where c^2 or 2c|d| would overflow.
-  // The difference c - root carries an absolute rounding error of about 2 eps c, harmless while
-  // |d| >> eps c, but it makes the last step of a settling stall: for |d| below ~eps c it is
-  // exactly 0, so the state would stop short of u (by up to ~100 ulps when |u| ~ c; the paper's
-  // (21a) as written does the same). Below 8 eps c the exact value is -|d| (1 - |d|/2c + ...) =
-  // -|d| to within 32 eps^2 c, so take -|d|: a settling state then lands on (u, 0) exactly.
-  // (The cancellation-free -2c|d| / (c + root) would also do, at the price of a division.)
-  const R root = k.sqrt_2c * sqrt(k.half_c + ad);
-  const R m = ad <= k.tiny ? -ad : k.c - root;
-  // v* = sgn(d) m. At d = 0, m = -|d| = -0, so -m is 0 and one comparison does.
-  const R vstar = d > R(0) ? m : -m;
-  const R v = s.x2 * k.T;
-  // The inner gsats of (21b): lo = gsat(-alpha c, v, -c), hi = gsat(c, v, alpha c). One of the
-  // two is always its constant end (-c when v >= 0, c when v < 0), so only one is evaluated.
-  const bool forward = v >= R(0);
-  const R lo = forward ? -k.c : gsat(-k.ac, v, -k.c);
-  const R hi = forward ? gsat(k.c, v, k.ac) : k.c;
-  const R vn = v - gsat(lo, v - vstar, hi);
+  const R vn = next_v(d, neg_vstar_magnitude(ad, sqrt(k.half_c + ad), k), s.v, k);
   s.x1 = s.x1 + vn;
-  s.x2 = vn * k.inv_T;
+  s.v = vn;
   return s.x1;
 }
 
@@ -103,14 +127,37 @@ template <class R> constexpr R step(const Coeffs<R>& k, State<R>& s, R u) {
   return detail::step_with(s, u, static_cast<const detail::PeriodTerms<R>&>(k));
 }
 
-// A step over dt seconds (from timestamps). dt == T gives the same bits as step(k, s, u): the
-// period's terms come from the same function as in Coeffs. A dt that validate() would refuse as T
-// (not finite and > 0, F dt^2 underflowing to 0, (alpha + 1) F dt^2 beyond max/4, 1/dt not
-// finite) refuses the sample (counted in rejected), as a NaN sample does.
-template <class R> constexpr R step(const Coeffs<R>& k, State<R>& s, R u, R dt) {
-  if (!detail::period_in_range(k.F, k.alpha, dt)) return detail::refuse(s);
-  return detail::step_with(s, u, detail::period_terms(k.F, k.alpha, dt));
+// x2 = v / T, the derivative in input units per second.
+template <class R> constexpr R derivative(const Coeffs<R>& k, const State<R>& s) {
+  return s.v * k.inv_T;
 }
+
+// A step over dt seconds (from timestamps). dt == T is step(k, s, u), bit for bit. A dt that
+// validate() would refuse as T (not finite and > 0, F dt^2 underflowing to 0, (alpha + 1) F dt^2
+// beyond max/4, 1/dt not finite) refuses the sample (counted in rejected), as a NaN sample does.
+// Otherwise the step runs with the period's own terms on v scaled to dt (x2 * dt) and back.
+template <class R> constexpr R step(const Coeffs<R>& k, State<R>& s, R u, R dt) {
+  if (dt == k.T) return step(k, s, u);
+  if (!detail::period_in_range(k.F, k.alpha, dt) || !detail::within(u, max_sample<R>))
+    return detail::refuse(s);
+  const detail::PeriodTerms<R> p = detail::period_terms(k.F, k.alpha, dt);
+  State<R> t{s.x1, derivative(k, s) * dt, s.rejected};
+  detail::step_with(t, u, p);
+  s.x1 = t.x1;
+  s.v = t.v * p.inv_T * k.T;
+  return s.x1;
+}
+
+namespace detail {
+
+// Filter::reset(x1, x2), also used by each lane of a Bank.
+template <class R> constexpr void reset_state(const PeriodTerms<R>& k, State<R>& s, R x1, R x2) {
+  s.x1 = within(x1, max_sample<R>) ? x1 : R(0);
+  const R lim = sqrt(k.c) * sqrt(max_sample<R>);
+  s.v = !within(x2, float_limits<R>::max) ? R(0) : gsat(-lim, x2 * k.T, lim);
+}
+
+}  // namespace detail
 
 template <class R> class Filter {
   static_assert(
@@ -125,7 +172,7 @@ template <class R> class Filter {
   constexpr R step(R u, R dt) { return qsmf::step(k_, s_, u, dt); }
 
   constexpr R value() const { return s_.x1; }
-  constexpr R derivative() const { return s_.x2; }
+  constexpr R derivative() const { return qsmf::derivative(k_, s_); }
   constexpr uint32_t rejected() const { return s_.rejected; }
   static constexpr uint32_t saturated() { return 0; }  // float state cannot saturate
 
@@ -133,12 +180,9 @@ template <class R> class Filter {
   // replaced by 0. A finite x2 is limited to |x2 T| <= sqrt(c max_sample), the speed at which the
   // filter's own braking (at least c per sample^2) still stops within max_sample/2: a larger one
   // could carry x1 past the largest float before the step brakes it. Far beyond any real signal
-  // (F = 200, T = 1 ms: |x2| <= 9e154 in double, 1e20 in float).
-  constexpr void reset(R x1, R x2) {
-    s_.x1 = detail::within(x1, max_sample<R>) ? x1 : R(0);
-    const R lim = detail::sqrt(k_.c) * detail::sqrt(max_sample<R>) * k_.inv_T;
-    s_.x2 = !detail::within(x2, detail::float_limits<R>::max) ? R(0) : gsat(-lim, x2, lim);
-  }
+  // (F = 200, T = 1 ms: |x2| <= 9e154 in double, 1e20 in float). The state keeps v = x2 T, so
+  // derivative() returns x2 T / T, which can differ from x2 in the last bit.
+  constexpr void reset(R x1, R x2) { detail::reset_state(k_, s_, x1, x2); }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
   constexpr const Coeffs<R>& coeffs() const { return k_; }

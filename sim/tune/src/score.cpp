@@ -20,26 +20,25 @@ struct Sensitivity {
   double carry;  // dx1(k)/dx1(k-1) + dx1(k)/dv(k-1)
 };
 
-// The step's derivatives (score.hpp), from the velocity before the step (x2p) and after it
-// (x2n), as the filter computed them. Which branch of (21b) the step took is read off its
-// result without repeating its square root: a clamped step sets v' = v - b for the bound b, so
-// x2n == (v - b) / T with the bits the filter produced (the same expressions on the same
-// coefficients give the same bits); any other step is linear, with v' = v* and so
-// sqrt(c^2 + 2c|d|) = c + |v*|, D = c / (c + |v'|).
-[[gnu::always_inline]] inline Sensitivity sensitivity(const Coeffs& k, double x2p, double x2n) {
-  const double v = x2p * k.T;
+// The step's derivatives (score.hpp), from the filter's state v = T*x2 before the step (v) and
+// after it (vn), as the filter computed them. Which branch of (21b) the step took is read off
+// its result without repeating its square root: a clamped step sets v' = v - b for the bound b,
+// so vn == v - b with the bits the filter produced (the same expressions on the same
+// coefficients give the same bits; the state's v, not x2 * T, which can differ in the last bit);
+// any other step is linear, with v' = v* and so sqrt(c^2 + 2c|d|) = c + |v*|, D = c / (c + |v'|).
+[[gnu::always_inline]] inline Sensitivity sensitivity(const Coeffs& k, double v, double vn) {
   const bool forward = v >= 0;
   const double lo = forward ? -k.c : qsmf::gsat(-k.ac, v, -k.c);
   const double hi = forward ? qsmf::gsat(k.c, v, k.ac) : k.c;
-  if (x2n == (v - lo) * k.inv_T) {
+  if (vn == v - lo) {
     const bool passes_v = !forward && v > -k.ac && v < -k.c;
     return {0.0, passes_v ? 1.0 : 2.0};
   }
-  if (x2n == (v - hi) * k.inv_T) {
+  if (vn == v - hi) {
     const bool passes_v = forward && v > k.c && v < k.ac;
     return {0.0, passes_v ? 1.0 : 2.0};
   }
-  const double D = k.c / (k.c + std::fabs(x2n * k.T));
+  const double D = k.c / (k.c + std::fabs(vn));
   return {D, 1.0 - D};
 }
 
@@ -76,9 +75,10 @@ template <bool kScored, bool kKept, bool kDifferentiate>
   } else {
     x1p = l.f.value();
     x2p = l.f.derivative();
+    const double vp = l.f.state().v;
     l.f.step(x);
     if (kDifferentiate && steps) {
-      const Sensitivity sv = sensitivity(l.f.coeffs(), x2p, l.f.derivative());
+      const Sensitivity sv = sensitivity(l.f.coeffs(), vp, l.f.state().v);
       D = sv.D;
       carry = sv.carry;
     }
