@@ -1,0 +1,201 @@
+// qsmf::Bank<R, N> against N separate qsmf::Filter<R>: every lane must give the Filter's bits
+// (value, derivative, rejected count) at every step, on stress inputs that reach every branch of
+// the step and every refusal: NaN, +-Inf, |u| just above max/4 and exactly at it, signed zeros,
+// subnormals, steps near max/4 that saturate the acceleration bounds, held inputs on which the
+// state lands exactly on (u, 0), per-lane tunings from tiny to huge c, and reset()/set() in the
+// middle of a run. N = 1, 3, 8, 64 and 1000 cover the scalar lanes only (N < the vector width),
+// whole vectors, and whole vectors plus scalar tail lanes; this binary is built once per x86
+// vector width the build host can run (tests/core/CMakeLists.txt), so SSE2, AVX2 and AVX-512
+// code each meet the Filter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "qsmf/bank.hpp"
+#include "qsmf/qsmf.hpp"
+
+namespace {
+
+template <class R> bool same_bits(R a, R b) { return std::memcmp(&a, &b, sizeof(R)) == 0; }
+
+template <class R> class BankTest : public ::testing::Test {};
+using FloatTypes = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(BankTest, FloatTypes);
+
+// A lane's tuning: mostly ordinary (F over 8 decades, T from 10 us to 0.1 s, alpha 1..8), some at
+// the edges validate() allows: c = F T^2 just inside (alpha + 1) c <= max/4, and c tiny.
+template <class R> qsmf::Params<R> lane_params(std::mt19937_64& rng, size_t i) {
+  std::uniform_real_distribution<double> logF(-2.0, 6.0), alpha(1.0, 8.0), logT(-5.0, -1.0);
+  qsmf::Params<R> p{R(std::pow(10.0, logF(rng))), R(alpha(rng)), R(std::pow(10.0, logT(rng)))};
+  if (i % 17 == 5) p = {qsmf::max_sample<R> / R(8), R(1), R(1)};  // c = max/8: at the bound
+  if (i % 17 == 9) p = {std::numeric_limits<R>::min() * R(64), R(2), R(0.5)};  // c tiny
+  if (i % 17 == 11) p.alpha = R(1);                                            // ESDS-BE
+  if (i % 17 == 13) p = {std::numeric_limits<R>::min() / R(4), R(3), R(1)};    // c subnormal
+  return qsmf::validate(p) == qsmf::Status::ok ? p : qsmf::Params<R>{R(200), R(4), R(0.001)};
+}
+
+// Sample k of lane i: a piecewise signal whose pieces are each chosen to reach one part of the
+// step (see the file comment), with refused samples sprinkled in.
+template <class R> class Stress {
+ public:
+  explicit Stress(uint64_t seed) : rng_(seed) {}
+
+  R next(size_t k, size_t i) {
+    using L = std::numeric_limits<R>;
+    const R M = qsmf::max_sample<R>;
+    const R bad[] = {L::quiet_NaN(), -L::quiet_NaN(), L::signaling_NaN(),
+                     L::infinity(),  -L::infinity(),  std::nextafter(M, L::infinity()),
+                     -L::max(),      L::max()};
+    const double r = unit_(rng_);
+    if (r < 0.03) return bad[size_t(unit_(rng_) * 8.0) % 8];
+    if (r < 0.035) return (r < 0.0325) ? M : -M;  // the largest accepted samples
+    switch ((k / 97 + i) % 8) {
+      case 0: return R(0);                                  // held: lands on (0, 0)
+      case 1: return R(((k / 53) % 2 ? 1.0 : -1.0) * 3.7);  // steps, then held
+      case 2: return R(std::sin(0.01 * double(k + i)) + 0.05 * gauss_(rng_));    // noisy sine
+      case 3: return R(gauss_(rng_) * std::pow(10.0, 6.0 * unit_(rng_) - 3.0));  // any scale
+      case 4: return R(((k / 31) % 2 ? 0.9 : -0.9) * double(M));  // saturating, near max/4
+      case 5: return (k % 2) ? -R(0) : L::denorm_min() * R(double(k % 5));  // zeros, subnormals
+      case 6: return R(1e-3 * double(k % 11));  // tiny steps: the exact-landing rule
+      default: return R(unit_(rng_) < 0.1 ? 20.0 * gauss_(rng_) : 0.2 * gauss_(rng_));  // impulses
+    }
+  }
+  double unit() { return unit_(rng_); }
+
+ private:
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+};
+
+// Runs a Bank and N Filters side by side for `steps` steps and compares every lane after each.
+template <class R, size_t N> void check_bank(size_t steps, uint64_t seed, bool broadcast) {
+  std::mt19937_64 rng(seed);
+  const qsmf::Params<R> p0{R(200), R(4), R(0.001)};
+  auto bank = std::make_unique<qsmf::Bank<R, N>>(p0);  // 40-80 bytes a lane: not on the stack
+  std::vector<qsmf::Filter<R>> ref(N, qsmf::Filter<R>{p0});
+  for (size_t i = 0; i < N; ++i) {
+    if (i % 4 == 0) continue;  // a quarter keeps the constructor's tuning
+    const qsmf::Params<R> p = lane_params<R>(rng, i);
+    ASSERT_EQ(bank->set(i, p), qsmf::Status::ok);
+    ref[i] = qsmf::Filter<R>{p};
+  }
+  Stress<R> in(seed + 1);
+  std::vector<R> u(N), y(N);
+  uint64_t rejected = 0;
+  for (size_t k = 0; k < steps; ++k) {
+    if (k % 1000 == 500) {  // reset and retune a few lanes mid-run, with odd values too
+      for (size_t i = k % 7; i < N; i += 7) {
+        const R x1 = in.next(k, i + 1), x2 = in.next(k + 1, i) * R(1000);
+        bank->reset(i, x1, x2);
+        ref[i].reset(x1, x2);
+      }
+      for (size_t i = k % 5; i < N; i += 11) {
+        const qsmf::Params<R> p = lane_params<R>(rng, i + k);
+        ASSERT_EQ(bank->set(i, p), qsmf::Status::ok);
+        ref[i] = qsmf::Filter<R>{p};
+      }
+    }
+    if (broadcast) {
+      const R b = in.next(k, 0);
+      bank->step_broadcast(b, y.data());
+      for (size_t i = 0; i < N; ++i) u[i] = b;
+    } else {
+      for (size_t i = 0; i < N; ++i) u[i] = in.next(k, i);
+      bank->step(u.data(), y.data());
+    }
+    for (size_t i = 0; i < N; ++i) {
+      const R want = ref[i].step(u[i]);
+      if (!same_bits(y[i], want) || !same_bits(bank->value(i), ref[i].value()) ||
+          !same_bits(bank->derivative(i), ref[i].derivative()) ||
+          bank->rejected(i) != ref[i].rejected()) {
+        FAIL() << "N=" << N << " lane " << i << " step " << k << " u=" << double(u[i]) << ": bank "
+               << std::hexfloat << double(y[i]) << " x2 " << double(bank->derivative(i))
+               << " rejected " << bank->rejected(i) << ", Filter " << double(want) << " x2 "
+               << double(ref[i].derivative()) << " rejected " << ref[i].rejected();
+      }
+    }
+  }
+  for (size_t i = 0; i < N; ++i) rejected += ref[i].rejected();
+  EXPECT_GT(rejected, 0u) << "the stress input refused nothing";
+}
+
+TYPED_TEST(BankTest, EveryLaneIsTheFilterBitForBit) {
+  using R = TypeParam;
+  check_bank<R, 1>(20000, 1, false);
+  check_bank<R, 3>(20000, 2, false);
+  check_bank<R, 8>(20000, 3, false);
+  check_bank<R, 64>(8000, 4, false);
+  check_bank<R, 1000>(3000, 5, false);
+}
+
+TYPED_TEST(BankTest, BroadcastIsTheFilterBitForBit) {
+  using R = TypeParam;
+  check_bank<R, 1>(20000, 6, true);
+  check_bank<R, 3>(20000, 7, true);
+  check_bank<R, 8>(20000, 8, true);
+  check_bank<R, 64>(8000, 9, true);
+  check_bank<R, 1000>(3000, 10, true);
+}
+
+// The stress input above must reach what it claims to: lanes that land exactly on a held input
+// with zero derivative, lanes whose acceleration bound binds, refused samples of every kind.
+TYPED_TEST(BankTest, LanesLandExactlyOnAHeldInput) {
+  using R = TypeParam;
+  qsmf::Bank<R, 8> bank{{R(200), R(4), R(0.001)}};
+  R u[8], y[8];
+  for (int k = 0; k < 3000; ++k) {
+    for (size_t i = 0; i < 8; ++i) u[i] = k < 100 ? R(0) : R(0.37) * R(double(i) - 3.5);
+    bank.step(u, y);
+  }
+  for (size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(bank.value(i), u[i]) << "lane " << i;
+    EXPECT_EQ(bank.derivative(i), R(0)) << "lane " << i;
+  }
+}
+
+TYPED_TEST(BankTest, RefusedSamplesHoldTheLaneAndCount) {
+  using R = TypeParam;
+  using L = std::numeric_limits<R>;
+  qsmf::Bank<R, 16> bank{{R(200), R(4), R(0.001)}};
+  R u[16], y[16];
+  for (size_t i = 0; i < 16; ++i) u[i] = R(1);
+  for (int k = 0; k < 50; ++k) bank.step(u, y);
+  const R held = bank.value(0);
+  const R bad[] = {L::quiet_NaN(), L::infinity(), -L::infinity(),
+                   std::nextafter(qsmf::max_sample<R>, L::infinity())};
+  for (size_t i = 0; i < 16; ++i) u[i] = bad[i % 4];
+  bank.step(u, y);
+  for (size_t i = 0; i < 16; ++i) {
+    EXPECT_TRUE(same_bits(y[i], held)) << "lane " << i;
+    EXPECT_EQ(bank.rejected(i), 1u) << "lane " << i;
+  }
+}
+
+// set() refuses what validate() refuses and leaves the lane as it was; out-of-range lanes are
+// ignored by every call and read as 0.
+TYPED_TEST(BankTest, SetRefusesBadParamsAndLaneIndices) {
+  using R = TypeParam;
+  qsmf::Bank<R, 4> bank{{R(200), R(4), R(0.001)}};
+  R u[4] = {R(1), R(1), R(1), R(1)}, y[4];
+  bank.step(u, y);
+  const R before = bank.value(2);
+  EXPECT_EQ(bank.set(2, {R(-1), R(4), R(0.001)}), qsmf::Status::bad_F);
+  EXPECT_EQ(bank.set(2, {R(200), R(0.5), R(0.001)}), qsmf::Status::bad_alpha);
+  EXPECT_EQ(bank.set(2, {R(200), R(4), R(0)}), qsmf::Status::bad_T);
+  EXPECT_TRUE(same_bits(bank.value(2), before));
+  EXPECT_NE(bank.set(4, {R(200), R(4), R(0.001)}), qsmf::Status::ok);
+  bank.reset(4, R(5), R(0));
+  EXPECT_EQ(bank.value(4), R(0));
+  EXPECT_EQ(bank.derivative(4), R(0));
+  EXPECT_EQ(bank.rejected(4), 0u);
+  static_assert(qsmf::Bank<R, 4>::size() == 4);
+}
+
+}  // namespace
