@@ -198,4 +198,88 @@ TYPED_TEST(BankTest, SetRefusesBadParamsAndLaneIndices) {
   static_assert(qsmf::Bank<R, 4>::size() == 4);
 }
 
+// The vector lanes use next_v_mirrored (filter.hpp), which equals next_v only if m <= 0, i.e.
+// sqrt(2c) * sqrt(c/2 + |d|) >= c wherever |d| exceeds the exact-landing threshold 8 eps c.
+// Every positive c up to max/5 (uniform over the bit patterns, so subnormal c too) with |d| just
+// above the threshold, a few times it, anywhere, and subnormal: 23 million pairs in all.
+template <class R, class U> void check_root_never_below_c() {
+  std::mt19937_64 rng(77);
+  const U max_bits = sizeof(R) == 4 ? U(0x7E7FFFFFu) : U(0x7FCFFFFFFFFFFFFFull);
+  uint64_t cases = 0;
+  for (int it = 0; it < 20000000; ++it) {
+    const U cb = U(rng()) % max_bits + 1;
+    R c;
+    std::memcpy(&c, &cb, sizeof c);
+    if (!(c * R(5) <= qsmf::max_sample<R>)) continue;
+    const qsmf::detail::PeriodTerms<R> k = qsmf::detail::period_terms(c, R(1), R(1));
+    R ad;
+    switch (it % 4) {
+      case 0: ad = std::nextafter(k.tiny, R(1)); break;
+      case 1: ad = k.tiny * R(1.0 + double(rng() % 1000) / 100.0); break;
+      case 2: {
+        const U ab = U(rng()) % max_bits;
+        std::memcpy(&ad, &ab, sizeof ad);
+        break;
+      }
+      default: ad = std::numeric_limits<R>::denorm_min() * R(double(rng() % 64)); break;
+    }
+    if (!(ad > k.tiny && ad <= qsmf::max_sample<R>)) continue;
+    ++cases;
+    const R m = qsmf::detail::neg_vstar_magnitude(ad, qsmf::detail::sqrt(k.half_c + ad), k);
+    ASSERT_LE(m, R(0)) << std::hexfloat << "c=" << double(c) << " |d|=" << double(ad);
+  }
+  EXPECT_GT(cases, 10000000u);
+}
+
+TEST(BankMath, MagnitudeTermIsNeverPositive) {
+  check_root_never_below_c<float, uint32_t>();
+  check_root_never_below_c<double, uint64_t>();
+}
+
+// next_v_mirrored (the vector form) against next_v (the Filter's), bit for bit, on scalars: v
+// on and next to every case boundary (+-c, +-ac, +-0) and at random scales, d of both signs and
+// zero, for tunings from tiny to max/8 c and alpha from 1 to 8.
+template <class R> void check_mirrored_next_v() {
+  using L = std::numeric_limits<R>;
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<double> logc(-30.0, 30.0), alpha(1.0, 8.0), unit(0.0, 1.0);
+  uint64_t compared = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const R c = t % 10 == 0 ? L::denorm_min() * R(double(t % 7 + 1)) : R(std::pow(10.0, logc(rng)));
+    const R a = t % 5 == 0 ? R(1) : R(alpha(rng));
+    if (!(c > R(0)) || !(a * c + c <= qsmf::max_sample<R>)) continue;
+    const qsmf::detail::PeriodTerms<R> k = qsmf::detail::period_terms(c, a, R(1));
+    const R edges[] = {k.c, k.ac, R(0.5) * k.c, R(2) * k.ac, k.tiny, R(0)};
+    std::vector<R> vs;
+    for (const R e : edges) {
+      for (const R x : {e, std::nextafter(e, L::infinity()), std::nextafter(e, -L::infinity())}) {
+        vs.push_back(x);
+        vs.push_back(-x);
+      }
+    }
+    for (int j = 0; j < 20; ++j) vs.push_back(R((unit(rng) - 0.5) * 8.0 * double(k.ac)));
+    for (int j = 0; j < 40; ++j) {
+      R d = R((unit(rng) - 0.5) * std::pow(10.0, 12.0 * unit(rng) - 6.0) * double(k.c));
+      if (j < 4) d = j < 2 ? R(0) * R(j == 0 ? 1 : -1) : (j == 2 ? k.tiny : -k.tiny);
+      const R ad = qsmf::detail::abs(d);
+      const R m = qsmf::detail::neg_vstar_magnitude(ad, qsmf::detail::sqrt(k.half_c + ad), k);
+      for (const R v : vs) {
+        const R want = qsmf::detail::next_v(d, m, v, k);
+        const R got =
+            qsmf::detail::next_v_mirrored(d, m, v, k, [](R dd, R x) { return dd > R(0) ? x : -x; });
+        ++compared;
+        ASSERT_TRUE(same_bits(got, want))
+            << std::hexfloat << "c=" << double(k.c) << " ac=" << double(k.ac) << " d=" << double(d)
+            << " v=" << double(v) << ": mirrored " << double(got) << ", next_v " << double(want);
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000000u);
+}
+
+TEST(BankMath, MirroredNextVIsNextVBitForBit) {
+  check_mirrored_next_v<float>();
+  check_mirrored_next_v<double>();
+}
+
 }  // namespace

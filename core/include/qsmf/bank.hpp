@@ -154,24 +154,28 @@ template <class R, size_t N> class Bank {
   template <int Bytes>
   [[gnu::always_inline]] inline void step_vector(size_t i, detail::vec<R, Bytes> u, R* y) {
     using V = detail::vec<R, Bytes>;
+    using UV = detail::uvec<R, Bytes>;
     using detail::vload;
+    // Every load first: the stores are memcpy, which may alias anything, so a load after one
+    // would be repeated.
     const VectorTerms<Bytes> k{vload<Bytes>(c_ + i), vload<Bytes>(half_c_ + i),
                                vload<Bytes>(sqrt_2c_ + i), vload<Bytes>(tiny_ + i),
                                vload<Bytes>(ac_ + i)};
     const V x1 = vload<Bytes>(x1_ + i);
     const V v = vload<Bytes>(v_ + i);
+    const UV r = detail::uload<Bytes, R>(rejected_ + i);
     const V d = x1 - u;
     const V ad = detail::vabs<R, Bytes>(d);
-    const V vn =
-        detail::next_v(d, detail::neg_vstar_magnitude(ad, detail::vsqrt(k.half_c + ad), k), v, k);
+    const V m = detail::neg_vstar_magnitude(ad, detail::vsqrt(k.half_c + ad), k);
+    const UV flip = ~UV(d > V{}) & UV(-V{});  // the sign bit where d is not > 0
+    const V vn = detail::next_v_mirrored(d, m, v, k, [flip](V, V x) { return V(UV(x) ^ flip); });
     const auto ok = detail::vabs<R, Bytes>(u) <= max_sample<R>;  // false for NaN
+    const auto count = ~ok & (r != counter_max);  // all ones where the lane counts one more
     const V x1n = ok ? x1 + vn : x1;
     detail::vstore(x1_ + i, x1n);
     detail::vstore(v_ + i, ok ? vn : v);
+    detail::vstore(rejected_ + i, r - UV(count));
     detail::vstore(y + i, x1n);
-    const detail::uvec<R, Bytes> r = detail::uload<Bytes, R>(rejected_ + i);
-    const auto count = ~ok & (r != counter_max);  // all ones where the lane counts one more
-    detail::vstore(rejected_ + i, r - detail::uvec<R, Bytes>(count));
   }
 
   // Hot: read and written by every step.

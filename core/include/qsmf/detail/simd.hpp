@@ -44,7 +44,9 @@ template <class R, int Bytes> struct simd_types {
 template <class R, int Bytes> using vec = typename simd_types<R, Bytes>::vec;
 template <class R, int Bytes> using uvec = typename simd_types<R, Bytes>::uvec;
 
-// Packed square root of every lane (the bank's arguments are >= 0 or NaN: no errno case).
+// Packed square root of every lane (the bank's arguments are >= 0 or NaN: no errno case). A
+// target without one gets only this declaration, which the bank never instantiates there.
+template <class V> V vsqrt(V) = delete;
 #if defined(__SSE2__)
 inline vec<float, 16> vsqrt(vec<float, 16> x) { return __builtin_ia32_sqrtps(x); }
 inline vec<double, 16> vsqrt(vec<double, 16> x) { return __builtin_ia32_sqrtpd(x); }
