@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev          # tests and benchmarks
   valgrind                                            # callgrind: deterministic instruction counts
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # firmware
+  g++-aarch64-linux-gnu                               # the bank's AArch64 vectorisation check
   qemu-system-arm                                     # runs the firmware (mps2-an385/an386)
   user-mode-linux kmod iproute2 can-utils             # a real vcan0 where the host kernel has no CAN
   procps                                              # pgrep: vcan-run and its tests check nothing is left

@@ -127,8 +127,10 @@ template <class R, size_t N> class Bank {
   // Steps lanes [Start, N): whole vectors of Bytes while they fit, then the next narrower width;
   // below 16 bytes, lane by lane. vector_in(Width<B>{}, i) and lane_in(i) give the input. Every
   // bound is a constant, so no lane loop tests anything but its counter.
+  // always_inline (as step_vector): clang -O3 would otherwise keep each width's loop a function
+  // of its own.
   template <int Bytes, size_t Start, class VectorIn, class LaneIn>
-  void step_from(VectorIn vector_in, LaneIn lane_in, R* y) {
+  [[gnu::always_inline]] inline void step_from(VectorIn vector_in, LaneIn lane_in, R* y) {
     if constexpr (Bytes >= 16) {
       constexpr size_t n = size_t(Bytes) / sizeof(R);
       constexpr size_t blocks = (N - Start) / n;

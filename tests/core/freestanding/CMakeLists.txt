@@ -37,3 +37,16 @@ add_test(NAME core.freestanding_arm_checker_self_test
           ${arm_work}/self_test)
 set_tests_properties(core.freestanding_arm_objects core.freestanding_arm_checker_self_test
   PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+
+# (c) check_bank_vectorised.sh compiles bank_probe.cpp with GCC and clang for x86-64 SSE2, AVX2 and
+#     AVX-512 and for AArch64 at plain -O2/-O3 and checks that the bank's step is packed square
+#     roots with no scalar root, no external symbol and no data-dependent branch; its
+#     --self-test plants a scalar loop and a branching one and requires both to be rejected.
+add_test(NAME core.bank_vectorised
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bank_vectorised.sh ${qsmf_core_include}
+          ${CMAKE_CURRENT_BINARY_DIR}/bank_vectorised)
+add_test(NAME core.bank_vectorised_checker_self_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bank_vectorised.sh --self-test
+          ${qsmf_core_include} ${CMAKE_CURRENT_BINARY_DIR}/bank_vectorised_self_test)
+set_tests_properties(core.bank_vectorised core.bank_vectorised_checker_self_test
+  PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 300)

@@ -68,19 +68,20 @@ template <class R> constexpr R constexpr_sqrt(R x) {
 }
 
 // Square root of x >= 0 (the caller guarantees it): one hardware instruction where there is one.
+// (AArch64 first: clang defines __ARM_FP there too, and the 32-bit Arm form does not assemble.)
 constexpr float sqrt(float x) {
   if (__builtin_is_constant_evaluated()) return constexpr_sqrt(x);
-#if defined(__ARM_FP) && (__ARM_FP & 4)
+#if defined(__aarch64__)
+  float r;
+  asm("fsqrt %s0, %s1" : "=w"(r) : "w"(x));
+  return r;
+#elif defined(__ARM_FP) && (__ARM_FP & 4)
   float r;
   asm("vsqrt.f32 %0, %1" : "=t"(r) : "t"(x));
   return r;
 #elif defined(__SSE__)
   float r;
   asm("sqrtss %1, %0" : "=x"(r) : "x"(x));
-  return r;
-#elif defined(__aarch64__)
-  float r;
-  asm("fsqrt %s0, %s1" : "=w"(r) : "w"(x));
   return r;
 #else
   return __builtin_sqrtf(x);  // no FPU: soft-float sqrtf from the toolchain's libm
@@ -89,17 +90,17 @@ constexpr float sqrt(float x) {
 
 constexpr double sqrt(double x) {
   if (__builtin_is_constant_evaluated()) return constexpr_sqrt(x);
-#if defined(__ARM_FP) && (__ARM_FP & 8)
+#if defined(__aarch64__)
+  double r;
+  asm("fsqrt %d0, %d1" : "=w"(r) : "w"(x));
+  return r;
+#elif defined(__ARM_FP) && (__ARM_FP & 8)
   double r;
   asm("vsqrt.f64 %P0, %P1" : "=w"(r) : "w"(x));
   return r;
 #elif defined(__SSE2__)
   double r;
   asm("sqrtsd %1, %0" : "=x"(r) : "x"(x));
-  return r;
-#elif defined(__aarch64__)
-  double r;
-  asm("fsqrt %d0, %d1" : "=w"(r) : "w"(x));
   return r;
 #else
   return __builtin_sqrt(x);   // no double-precision FPU (e.g. Cortex-M4F): libm's soft sqrt
