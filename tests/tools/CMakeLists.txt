@@ -28,6 +28,14 @@ if(TARGET qsmf-bench)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   set_tests_properties(tools.qsmf_bench.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
 endif()
+if(TARGET qsmf-bench-native)  # -march=native: built and run on this machine only
+  add_test(NAME tools.qsmf_bench_native.smoke
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:qsmf-bench-native> -DPYTHON=${QSMF_PYTHON}
+            -DRATIOS=${PROJECT_SOURCE_DIR}/tools/qsmf-bench/ratios.py
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_native_smoke.json
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+  set_tests_properties(tools.qsmf_bench_native.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()
 find_program(QSMF_VALGRIND valgrind)
 if(QSMF_SANITIZED)
   # valgrind cannot run ASan binaries; the plain build runs this smoke test.

@@ -11,7 +11,11 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "ratios.py failed (${rc})")
 endif()
 foreach(needed "qsmf/float/1ch" "butterworth/float/1ch" "qsmf/float/64ch" "qsmf/q16_16/1ch" "median21/float/1ch"
-               "one_euro/float/1ch" "esds_be/float/1ch" "qsmf/float/1ch / butterworth/float/1ch: ")
+               "one_euro/float/1ch" "esds_be/float/1ch" "qsmf/float/1ch / butterworth/float/1ch: "
+               "bank/float/64ch" "filters/float/64ch" "biquad_bank/float/64ch" "floor/float/64ch"
+               "bank/double/1024ch" "bank/float/64ch / floor/float/64ch"
+               "qsmf/float/1ch/saturating / latency floor" "latency_floor/double/1ch/quiet"
+               "biquad/float/1ch/impulsive")
   string(FIND "${table}" "${needed}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "ratios.py output lacks '${needed}'")

@@ -20,35 +20,20 @@
 #include <thread>
 #include <vector>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <x86intrin.h>
-#endif
-
+#include "bench_bank.hpp"
 #include "bench_signal.hpp"
+#include "bench_timing.hpp"
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 
 namespace {
 
-constexpr std::size_t samples_per_iteration = 16384;  // 64 KiB of float in and out: L2-resident
+using qsmf::bench::from_double;
+using qsmf::bench::samples_per_iteration;
+using qsmf::bench::ticks;
 constexpr std::size_t channels = 64;
 constexpr std::size_t steps_per_channel = samples_per_iteration / channels;
 constexpr uint64_t seed = 0x5EED'0F'05'F1'17E5ull;
-
-uint64_t ticks() {
-#if defined(__x86_64__) || defined(__i386__)
-  return __rdtsc();
-#else
-  return uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
-#endif
-}
-
-template <class S> S from_double(double x) {
-  if constexpr (qsmf::is_q<S>)
-    return S::from_double(x);
-  else
-    return static_cast<S>(x);
-}
 
 // Single channel: the signal in time order. Many channels: interleaved by time step
 // (in[t * channels + c]), channel c playing its own stretch of the signal.
@@ -62,40 +47,19 @@ template <class S> std::vector<S> input(bool interleaved) {
   return in;
 }
 
-void report(benchmark::State& st, uint64_t tsc, uint64_t tsc_min_block) {
-  const double samples = double(st.iterations()) * double(samples_per_iteration);
-  st.SetItemsProcessed(int64_t(samples));
-  st.counters["tsc/sample"] = benchmark::Counter(double(tsc) / samples);
-  st.counters["tsc_min/sample"] =
-      benchmark::Counter(double(tsc_min_block) / double(samples_per_iteration));
-}
-
-// Ticks of the fastest block so far.
-struct MinBlock {
-  uint64_t best = ~uint64_t{0};
-  uint64_t start = 0;
-  void begin() { start = ticks(); }
-  void end() {
-    const uint64_t t = ticks() - start;
-    if (t < best) best = t;
-  }
-};
-
 // One filter object, one sample after the other: the latency of the step's dependency chain.
+// The filter is copied into a local for each block so that its state can live in registers
+// (bench_bank.cpp, latency(), says why).
 template <class S, class Flt> void single(benchmark::State& st, const Flt& proto) {
   const std::vector<S> in = input<S>(false);
   std::vector<S> out(samples_per_iteration);
   Flt f = proto;
-  MinBlock block;
-  const uint64_t t0 = ticks();
-  for (auto _ : st) {
-    block.begin();
-    for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = f.step(in[i]);
+  qsmf::bench::run_blocks(st, [&] {
+    Flt local = f;
+    for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = local.step(in[i]);
+    f = local;
     benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-    block.end();
-  }
-  report(st, ticks() - t0, block.best);
+  });
 }
 
 // Many channels stepped in turn each sample period: independent chains, so the CPU overlaps them
@@ -104,19 +68,13 @@ template <class S, class Bank> void multi(benchmark::State& st, const Bank& prot
   const std::vector<S> in = input<S>(true);
   std::vector<S> out(samples_per_iteration);
   Bank bank = proto;
-  MinBlock block;
-  const uint64_t t0 = ticks();
-  for (auto _ : st) {
-    block.begin();
+  qsmf::bench::run_blocks(st, [&] {
     for (std::size_t t = 0; t < steps_per_channel; ++t) {
       const std::size_t base = t * channels;
       for (std::size_t c = 0; c < channels; ++c) out[base + c] = bank.step(c, in[base + c]);
     }
     benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-    block.end();
-  }
-  report(st, ticks() - t0, block.best);
+  });
 }
 
 // 64 qsmf channels sharing one Coeffs (the free step(coeffs, state, u)).
@@ -178,6 +136,7 @@ void register_all() {
   add<float>("median21/float", qsmf::Median<float, 21>{{21, 0.001}});
   add<float>("one_euro/float", qsmf::OneEuro<float>{{1.0f, 0.05f, 1.0f, 0.001f}});
   add<double>("one_euro/double", qsmf::OneEuro<double>{{1.0, 0.05, 1.0, 0.001}});
+  qsmf::bench::register_bank_rows();
 }
 
 // The TSC rate, so that tsc/sample can be read as time: ticks over 50 ms of wall clock.
@@ -205,6 +164,7 @@ int main(int argc, char** argv) {
                               "NOT optimized: figures are meaningless, use a Release build");
 #endif
   benchmark::AddCustomContext("compiler", __VERSION__);
+  benchmark::AddCustomContext("qsmf_flags", qsmf::bench::build_flags);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -24,17 +24,49 @@ struct SplitMix64 {
 
 }  // namespace
 
-std::vector<double> noisy_impulsive(std::size_t n, uint64_t seed) {
+namespace {
+
+std::vector<double> sine_with_steps(std::size_t n, uint64_t seed, double sigma, double outliers) {
   SplitMix64 rng{seed};
   std::vector<double> u(n);
   constexpr double T = 0.001;
   for (std::size_t k = 0; k < n; ++k) {
     const double t = double(k) * T;
     const double steps = ((k / 400u) % 2u == 0u) ? 0.5 : -0.5;
-    double x = std::sin(3.141592653589793 * t) + steps + 0.02 * rng.gauss();
-    if (rng.uniform() < 0.03) x += (rng.uniform() < 0.5 ? -1.0 : 1.0) * (0.3 + 2.7 * rng.uniform());
+    double x = std::sin(3.141592653589793 * t) + steps;
+    if (sigma > 0.0) x += sigma * rng.gauss();
+    if (outliers > 0.0 && rng.uniform() < outliers)
+      x += (rng.uniform() < 0.5 ? -1.0 : 1.0) * (0.3 + 2.7 * rng.uniform());
     u[k] = x;
   }
+  return u;
+}
+
+}  // namespace
+
+std::vector<double> noisy_impulsive(std::size_t n, uint64_t seed) {
+  return sine_with_steps(n, seed, 0.02, 0.03);
+}
+
+const char* name_of(InputClass c) {
+  switch (c) {
+    case InputClass::quiet: return "quiet";
+    case InputClass::gaussian: return "gaussian";
+    case InputClass::impulsive: return "impulsive";
+    case InputClass::saturating: return "saturating";
+  }
+  return "?";
+}
+
+std::vector<double> input_signal(InputClass c, std::size_t n, uint64_t seed) {
+  switch (c) {
+    case InputClass::quiet: return sine_with_steps(n, seed, 0.0, 0.0);
+    case InputClass::gaussian: return sine_with_steps(n, seed, 0.02, 0.0);
+    case InputClass::impulsive: return noisy_impulsive(n, seed);
+    case InputClass::saturating: break;
+  }
+  std::vector<double> u(n);
+  for (std::size_t k = 0; k < n; ++k) u[k] = (k / 100u) % 2u == 0u ? 1.0 : -1.0;
   return u;
 }
 
