@@ -14,6 +14,7 @@
 // exact value to within eps^2 c) instead of a difference that rounds to 0, so the state reaches
 // (u, 0) exactly instead of stalling a few ulps short; and (21b) is evaluated as a clamp of v*
 // itself, with one rounding instead of three, decided by the sign of d first (fewer compares).
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/gsat.hpp"
 #include "qsmf/params.hpp"
@@ -67,7 +68,7 @@ template <class R> inline constexpr R max_sample = detail::max_sample_of<R>();
 namespace detail {
 
 template <class R> constexpr R refuse(State<R>& s) {  // hold the output, count the sample
-  if (s.rejected != 0xFFFFFFFFu) ++s.rejected;
+  sat_inc(s.rejected);
   return s.x1;
 }
 

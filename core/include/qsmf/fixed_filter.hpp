@@ -14,15 +14,17 @@
 // only v* in [v - alpha*c, v + alpha*c] can change the result (outside it the outer gsat clamps),
 // and |v| <= 2^31, so any |v*| >= W = 2^31 - 1 + alpha*c + c acts the same. dmax =
 // ceil((W^2 - c^2) / 2c) makes |v*| >= W there and keeps A <= W^2 + 2c < 2^64 (W < 2^32).
-// isqrt() is the exact floor; the step rounds it to nearest (r + 1 when a - r^2 > r, i.e. when
-// a > (r + 1/2)^2; r + 1 <= W + 1 < 2^32), so v* is within 1/2 LSB (2^-S units) of the exact
-// value and unbiased: a floor would stop a settling state 1 LSB short of u, with v* = 0 there.
+// isqrt_nearest() is the exact root rounded to nearest (r <= W + 1 < 2^32), so v* is within 1/2
+// LSB (2^-S units) of the exact value and unbiased: a floor would stop a settling state 1 LSB
+// short of u, with v* = 0 there.
 // The output rounds x1 to nearest at the sample's Frac bits; the derivative x2 = v/T is
 // v * round(2^K / T) >> (Guard + K), with K chosen so the factor stays below 2^31 (product < 2^62).
 // Nothing in the step can overflow an int64 and every narrowing is an explicit saturation, so
 // there is no undefined behaviour for any input.
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
+#include "qsmf/detail/fixed_rate.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/gsat.hpp"
 #include "qsmf/isqrt.hpp"
@@ -88,36 +90,19 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
     two_c = 2u * uint64_t(c);
     const uint64_t w = uint64_t(0x7FFFFFFF) + uint64_t(ac) + uint64_t(c);
     dmax = (w * w - c2 + two_c - 1u) / two_c;
-    // 1/T with as many bits as fit below 2^31.
-    int k = 0;
-    double inv = 1.0 / p.T;
-    while (k < 62 && inv * 2.0 < 2147483647.0) {
-      inv *= 2.0;
-      ++k;
-    }
-    while (k > -62 && inv >= 2147483647.0) {
-      inv *= 0.5;
-      --k;
-    }
-    if (Guard + k < 0 || Guard + k > 62) {
+    // 1/T and T with as many bits as fit below 2^31 - 1 (they multiply the int32 v, so each
+    // product stays below 2^62); derivative() shifts by Guard + inv_T_shift, reset() by
+    // T_shift - Guard, so both must be in 0..62.
+    const detail::FixedRateOf<0x7FFFFFFFu, -62> rate{p.T};
+    if (!rate.ok || Guard + rate.inv_T_shift < 0 || Guard + rate.inv_T_shift > 62 ||
+        rate.T_shift < Guard) {
       status = Status::fixed_overflow;
       return;
     }
-    inv_T = uint32_t(inv + 0.5);
-    inv_T_shift = int8_t(k);
-    int kt = 0;
-    double t = p.T;
-    while (kt < 62 && t * 2.0 < 2147483647.0) {
-      t *= 2.0;
-      ++kt;
-    }
-    // T >= 2^31 s leaves t unscaled; refusing it here also keeps the cast below defined.
-    if (kt < Guard || !(t < 2147483647.0)) {
-      status = Status::fixed_overflow;
-      return;
-    }
-    T_raw = uint32_t(t + 0.5);
-    T_shift = int8_t(kt);
+    inv_T = rate.inv_T;
+    inv_T_shift = rate.inv_T_shift;
+    T_raw = rate.T_raw;
+    T_shift = rate.T_shift;
   }
 };
 
@@ -133,39 +118,59 @@ struct FixedState {
   uint32_t saturated = 0;  // steps in which x1 or v hit their bound; saturates at 2^32 - 1
 };
 
-namespace detail {
-constexpr int64_t sat(int64_t x, int64_t lo, int64_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
-constexpr int64_t shift_left(int64_t x, int n) {
-  return x * (int64_t(1) << n);
-}  // defined for x < 0
-constexpr int64_t round_shift(int64_t x, int n) {  // x / 2^n rounded to nearest (ties up)
-  return n == 0 ? x : (x + (int64_t(1) << (n - 1))) >> n;
-}
-}  // namespace detail
-
+// One step: the integers of (21b) * T as written, v' = v - gsat(lo, v - v*, hi), computed as the
+// clamp of v* itself case by case on the sign of d, as the float step does (filter.hpp, next_v;
+// exact here, integers do not round). With r = round(sqrt(A)) >= c, v* = c - r < 0 when d > 0
+// and v* = r - c >= 0 otherwise (0 at d = 0, where A = c^2). In each case only one of v's
+// bounds +-(2^31 - 1) can be crossed, so v* and that case's bound are saturated to 32 bits
+// before the clamp: max(clamp(z, L, H), -M) = clamp(max(z, -M), max(L, -M), H) for H > -M, and
+// the mirror. That keeps a Cortex-M3 in 32-bit registers; v saturated iff both were.
 template <class Qt, int Guard>
 constexpr Qt step(const FixedCoeffs<Qt, Guard>& k, FixedState& s, Qt u) {
   constexpr int64_t x1_max = detail::shift_left(Qt::raw_max, Guard);
   constexpr int64_t x1_min = detail::shift_left(Qt::raw_min, Guard);
-  constexpr int64_t v_max = 0x7FFFFFFF;
+  constexpr int32_t v_max = 0x7FFFFFFF;
 
   const int64_t d = s.x1 - detail::shift_left(u.raw, Guard);
-  const uint64_t ad = d < 0 ? uint64_t(-d) : uint64_t(d);
-  const uint64_t a = k.c2 + k.two_c * (ad < k.dmax ? ad : k.dmax);
-  const uint64_t r = isqrt(a);
-  const int64_t m = int64_t(k.c) - int64_t(r + (a - r * r > r ? 1u : 0u));  // -|v*|, rounded
-  const int64_t vstar = d < 0 ? -m : (d > 0 ? m : 0);
-  const int64_t v = s.v;
-  const int64_t lo = gsat<int64_t>(-k.ac, v, -k.c);
-  const int64_t hi = gsat<int64_t>(k.c, v, k.ac);
-  const int64_t vn_raw = v - gsat(lo, v - vstar, hi);
-  const int64_t vn = detail::sat(vn_raw, -v_max, v_max);
+  const uint64_t ad = d < 0 ? 0u - uint64_t(d) : uint64_t(d);
+  const uint64_t a = k.c2 + detail::mul_32x64(uint32_t(k.two_c), ad < k.dmax ? ad : k.dmax);
+  // r = round(sqrt(A)) = |v*| + c, in [c, W + 1]: r - c and c - r fit 32 bits once r is compared
+  // with c + v_max (W + 1 < 2^32, see above).
+  const uint32_t r = uint32_t(isqrt_nearest(a));
+  const uint32_t c = uint32_t(k.c);
+  const int32_t v = s.v;
+  const bool big = r - c > uint32_t(v_max);  // |v*| beyond v's range
+  int32_t vn;
+  bool sat_v = false;
+  if (d > 0) {  // v* = c - r < 0
+    if (v > k.c) {
+      vn = v - (v < k.ac ? v : k.ac);  // in [0, v)
+    } else {                           // clamp(v*, v - c, v + ac): only -v_max can be crossed
+      const bool lo_sat = v < k.c - v_max;
+      const int32_t lo = lo_sat ? -v_max : v - k.c;
+      const int32_t vs = big ? -v_max : int32_t(c - r);
+      const int32_t hi = v + k.ac;  // v <= c: below 2^30
+      vn = vs < lo ? lo : (vs > hi ? hi : vs);
+      sat_v = lo_sat && big;
+    }
+  } else {  // v* = r - c >= 0
+    if (v < -k.c) {
+      vn = v - (v > -k.ac ? v : -k.ac);  // in (v, 0]
+    } else {                             // clamp(v*, v - ac, v + c): only +v_max can be crossed
+      const bool hi_sat = v > v_max - k.c;
+      const int32_t hi = hi_sat ? v_max : v + k.c;
+      const int32_t vs = big ? v_max : int32_t(r - c);
+      const int32_t lo = v - k.ac;  // v >= -c: above -2^30
+      vn = vs > hi ? hi : (vs < lo ? lo : vs);
+      sat_v = hi_sat && big;
+    }
+  }
   const int64_t x1_raw = s.x1 + vn;
   const int64_t x1 = detail::sat(x1_raw, x1_min, x1_max);
-  if ((vn != vn_raw || x1 != x1_raw) && s.saturated != 0xFFFFFFFFu) ++s.saturated;
-  s.v = int32_t(vn);
+  if (sat_v || x1 != x1_raw) detail::sat_inc(s.saturated);
+  s.v = vn;
   s.x1 = x1;
-  return Qt::from_raw(typename Qt::raw_type(detail::round_shift(x1, Guard)));
+  return Qt::from_raw(typename Qt::raw_type(detail::round_shr(x1, Guard)));
 }
 
 template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter {
@@ -178,12 +183,11 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter 
   constexpr Qt step(Qt u) { return qsmf::step(k_, s_, u); }
 
   constexpr Qt value() const {
-    return Qt::from_raw(typename Qt::raw_type(detail::round_shift(s_.x1, Guard)));
+    return Qt::from_raw(typename Qt::raw_type(detail::round_shr(s_.x1, Guard)));
   }
   // x2 = v / T, rounded to nearest, saturated to the sample format.
   constexpr Qt derivative() const {
-    const int64_t x2 =
-        detail::round_shift(int64_t(s_.v) * int64_t(k_.inv_T), Guard + k_.inv_T_shift);
+    const int64_t x2 = detail::round_shr(int64_t(s_.v) * int64_t(k_.inv_T), Guard + k_.inv_T_shift);
     return Qt::from_raw(typename Qt::raw_type(detail::sat(x2, Qt::raw_min, Qt::raw_max)));
   }
   static constexpr uint32_t rejected() { return 0; }  // every raw value is a valid sample
@@ -191,7 +195,7 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter 
 
   constexpr void reset(Qt x1, Qt x2) {
     s_.x1 = detail::shift_left(x1.raw, Guard);
-    const int64_t v = detail::round_shift(int64_t(x2.raw) * int64_t(k_.T_raw), k_.T_shift - Guard);
+    const int64_t v = detail::round_shr(int64_t(x2.raw) * int64_t(k_.T_raw), k_.T_shift - Guard);
     s_.v = int32_t(detail::sat(v, -0x7FFFFFFF, 0x7FFFFFFF));
   }
   constexpr void reset(Qt u0) { reset(u0, Qt::from_raw(0)); }

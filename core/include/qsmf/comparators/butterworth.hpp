@@ -19,6 +19,7 @@
 // four multiplies and five adds, one multiply fewer than plain TDF-II.
 // Fixed point: Butterworth<Q<Int, Frac>> in butterworth_fixed.hpp.
 #include "qsmf/comparators/detail/setup_math.hpp"
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/status.hpp"
 
@@ -125,7 +126,7 @@ template <class R> class Butterworth {
 
   constexpr R step(R u) {
     if (!detail::within(u, max_sample)) {  // NaN, +-Inf or out of range: hold the output, count
-      if (rejected_ != 0xFFFFFFFFu) ++rejected_;
+      detail::sat_inc(rejected_);
       return y_;
     }
     const R du = u - u_prev_;

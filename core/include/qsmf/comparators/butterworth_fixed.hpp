@@ -30,6 +30,7 @@
 #include <stdint.h>
 
 #include "qsmf/comparators/butterworth.hpp"
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/fixed_rate.hpp"
 #include "qsmf/q.hpp"
 
@@ -72,9 +73,9 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
     int64_t y = (acc + (int64_t(1) << (coeff_frac - 1))) >> coeff_frac;
     int64_t e = acc - y * (int64_t(1) << coeff_frac);
     if (y > sample_type::raw_max || y < sample_type::raw_min) {
-      y = detail::clamp64(y, sample_type::raw_min, sample_type::raw_max);
+      y = detail::sat(y, sample_type::raw_min, sample_type::raw_max);
       e = 0;
-      if (saturated_ != 0xFFFFFFFFu) ++saturated_;
+      detail::sat_inc(saturated_);
     }
     s1_ = int64_t(k_.b1) * x - int64_t(k_.a1) * y + s2_;
     s2_ = int64_t(k_.b2) * x - int64_t(k_.a2) * y;
@@ -89,8 +90,7 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
   // Backward difference (y(k) - y(k-1)) / T, rounded to nearest, saturated to the format.
   constexpr sample_type derivative() const {
     const int64_t d = rate_.per_T(int64_t(y_) - int64_t(y_prev_));
-    return sample_type::from_raw(
-        Int(detail::clamp64(d, sample_type::raw_min, sample_type::raw_max)));
+    return sample_type::from_raw(Int(detail::sat(d, sample_type::raw_min, sample_type::raw_max)));
   }
   static constexpr uint32_t rejected() { return 0; }  // every raw value is a valid sample
   constexpr uint32_t saturated() const { return saturated_; }
@@ -99,7 +99,7 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
   constexpr void reset(sample_type x1, sample_type x2) {
     const int64_t y = x1.raw;
     const int64_t prev =
-        detail::clamp64(y - rate_.times_T(x2.raw), sample_type::raw_min, sample_type::raw_max);
+        detail::sat(y - rate_.times_T(x2.raw), sample_type::raw_min, sample_type::raw_max);
     const int64_t c2 = int64_t(k_.b2) - int64_t(k_.a2);
     s2_ = c2 * y;
     s1_ = (int64_t(k_.b1) - int64_t(k_.a1)) * y + c2 * prev;

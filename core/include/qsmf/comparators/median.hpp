@@ -16,6 +16,7 @@
 // k < N. Start at the first sample with reset(first) (the CLI does that without --x0).
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/fixed_rate.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
@@ -71,11 +72,10 @@ template <class Int, int Frac> struct median_traits<Q<Int, Frac>, false> {
     constexpr explicit rate(double t) : r(t) {}
     constexpr Qt per_T(Qt now, Qt before) const {
       const int64_t d = r.per_T(int64_t(now.raw) - int64_t(before.raw));
-      return Qt::from_raw(Int(clamp64(d, Qt::raw_min, Qt::raw_max)));
+      return Qt::from_raw(Int(sat(d, Qt::raw_min, Qt::raw_max)));
     }
     constexpr Qt minus_times_T(Qt x1, Qt x2) const {
-      return Qt::from_raw(
-          Int(clamp64(int64_t(x1.raw) - r.times_T(x2.raw), Qt::raw_min, Qt::raw_max)));
+      return Qt::from_raw(Int(sat(int64_t(x1.raw) - r.times_T(x2.raw), Qt::raw_min, Qt::raw_max)));
     }
   };
 };
@@ -108,7 +108,7 @@ template <class R, uint32_t NMax> class Median {
 
   constexpr R step(R u) {
     if (!traits::valid(u)) {  // NaN/Inf (float): hold the output, count
-      if (rejected_ != 0xFFFFFFFFu) ++rejected_;
+      detail::sat_inc(rejected_);
       return y_;
     }
     const R old = ring_[head_];

@@ -19,6 +19,7 @@
 // a ramp of slope v it settles near v / alpha, not v. derivative() is therefore, as for the other
 // smoothers, the backward difference of the output, (x(k) - x(k-1)) / T, which settles at v.
 #include "qsmf/comparators/detail/setup_math.hpp"
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/status.hpp"
@@ -59,7 +60,7 @@ template <class R> class OneEuro {
 
   constexpr R step(R u) {
     if (!detail::within(u, max_sample<R>)) {  // NaN, +-Inf or beyond max/4: hold, count
-      if (rejected_ != 0xFFFFFFFFu) ++rejected_;
+      detail::sat_inc(rejected_);
       return x_;
     }
     const R diff = u - x_;  // |diff| <= max/2: finite
@@ -68,7 +69,7 @@ template <class R> class OneEuro {
     // combination of finite values) and the next difference cannot become Inf - Inf.
     if (!detail::within(dx, max_sample<R>)) {
       dx = dx > R(0) ? max_sample<R> : -max_sample<R>;
-      if (saturated_ != 0xFFFFFFFFu) ++saturated_;
+      detail::sat_inc(saturated_);
     }
     dx_ = dx_ + alpha_d_ * (dx - dx_);
     const R fc = min_cutoff_ + beta_ * detail::abs(dx_);

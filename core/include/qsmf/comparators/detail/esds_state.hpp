@@ -7,6 +7,7 @@
 // max/8 for those sums to stay finite.
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"  // qsmf::max_sample
 
@@ -33,7 +34,7 @@ template <class R, unsigned X2Div> class EsdsState {
   // True (and counted) for NaN, +-Inf or beyond max/4: the caller holds its output.
   constexpr bool refuse(R u) {
     if (within(u, qsmf::max_sample<R>)) return false;
-    if (rejected_ != 0xFFFFFFFFu) ++rejected_;
+    detail::sat_inc(rejected_);
     return true;
   }
   // Stores the new state, each component clamped to its bound (and counted if it had to be).
@@ -48,7 +49,7 @@ template <class R, unsigned X2Div> class EsdsState {
  private:
   constexpr R clamp(R x, R lim) {
     if (within(x, lim)) return x;
-    if (saturated_ != 0xFFFFFFFFu) ++saturated_;
+    detail::sat_inc(saturated_);
     return x > R(0) ? lim : (x < R(0) ? -lim : R(0));  // NaN (not reachable) would become 0
   }
 
