@@ -16,6 +16,7 @@
 // input_id(); a frame on another identifier is counted as wrong_id and changes nothing else.
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/hal/can_frame.hpp"
@@ -182,15 +183,14 @@ template <class Codec> class Channel final : public ChannelInterface {
       if (filter_.saturated() != sat0) flags |= out_status::saturated;
     }
     if (s.kind == SampleKind::sample) started_ = true;
-    if (ev.filter_rejected)
-      counters_.filter_rejected = DecodeCounters::add_sat(counters_.filter_rejected, 1);
+    if (ev.filter_rejected) qsmf::detail::sat_inc(counters_.filter_rejected);
     publish(flags, out);
     ev.published = true;
     return ev;
   }
 
   void stale(CanFrame& out) override {
-    counters_.stale = DecodeCounters::add_sat(counters_.stale, 1);
+    qsmf::detail::sat_inc(counters_.stale);
     publish(out_status::stale, out);
   }
 
@@ -236,9 +236,8 @@ template <class Codec> class Channel final : public ChannelInterface {
     m.alive = alive_;
     alive_ = uint8_t((alive_ + 1u) & 0x0Fu);
     pending_ = 0;
-    if ((m.status & out_status::saturated) != 0)
-      counters_.saturated = DecodeCounters::add_sat(counters_.saturated, 1);
-    counters_.frames_out = DecodeCounters::add_sat(counters_.frames_out, 1);
+    if ((m.status & out_status::saturated) != 0) qsmf::detail::sat_inc(counters_.saturated);
+    qsmf::detail::sat_inc(counters_.frames_out);
     out = encode(cfg_.out, m);
   }
 

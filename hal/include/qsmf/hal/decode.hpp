@@ -5,6 +5,7 @@
 // gap is counted. Nothing rejected reaches a filter.
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/hal/can_frame.hpp"
 #include "qsmf/hal/crc8.hpp"
 #include "qsmf/hal/messages.hpp"
@@ -101,18 +102,12 @@ struct DecodeCounters {
   constexpr uint32_t rejected_by(Reject r) const { return rejected[uint8_t(r)]; }
   constexpr uint32_t rejected_total() const {
     uint32_t s = 0;
-    for (uint8_t i = 1; i < reject_reason_count; ++i) s = add_sat(s, rejected[i]);
+    for (uint8_t i = 1; i < reject_reason_count; ++i) s = qsmf::detail::sat_add(s, rejected[i]);
     return s;
   }
   constexpr void count(Reject r, uint32_t lost_frames) {
-    if (r == Reject::none)
-      accepted = add_sat(accepted, 1);
-    else
-      rejected[uint8_t(r)] = add_sat(rejected[uint8_t(r)], 1);
-    lost = add_sat(lost, lost_frames);
-  }
-  static constexpr uint32_t add_sat(uint32_t a, uint32_t b) {
-    return a > 0xFFFFFFFFu - b ? 0xFFFFFFFFu : a + b;
+    qsmf::detail::sat_inc(r == Reject::none ? accepted : rejected[uint8_t(r)]);
+    lost = qsmf::detail::sat_add(lost, lost_frames);
   }
 };
 
