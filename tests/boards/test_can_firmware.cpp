@@ -234,14 +234,15 @@ TEST(CanFirmware, OutputFramesDecodeForAConsumerWithTheFaultsFlagged) {
 // (d) Instructions per routed frame (decode + codec + filter + encode, the loop without the
 // channels subtracted) under -icount shift=0, deterministic; also each channel alone (a second
 // run on fresh copies, which must give the same outputs); and the image's sections. The budgets
-// are the counts measured when they were set (M4F 561.4, M3 816.5, M0 2037.3) plus 22-25 %: a
-// regression of that size (a CRC gone bitwise, a double helper on the frame path) fails here.
+// are the counts measured with the leaner filter steps of issue 11 (M4F 554.3, M3 767.8,
+// M0 1711.6; before it 561.4, 816.5, 2037.3) plus about 10 %: a regression of that size (a CRC
+// gone bitwise, a double helper on the frame path, a slower step) fails here.
 struct CanBudget {
   const char* mcu;
   double instructions_per_frame;
 };
 constexpr CanBudget can_budgets[] = {
-    {"cortex-m4f", 700.0}, {"cortex-m3", 1000.0}, {"cortex-m0", 2500.0}};
+    {"cortex-m4f", 610.0}, {"cortex-m3", 845.0}, {"cortex-m0", 1885.0}};
 
 // Bytes of the image's qsmf functions and objects (nm -S; the HAL and the core: decoders,
 // codecs, filters, encoders, CRC table), apart from the harness (report, semihosting, table).

@@ -22,9 +22,12 @@ namespace {
 using qsmf::test::Fnv;
 using qsmf::test::Report;
 
-// The budgets of the boards issue, on the exact per-step counts (max over every step).
-constexpr uint32_t float_step_budget_m4f = 60;
-constexpr uint32_t fixed_step_budget_m3 = 300;
+// Budgets on the exact per-step counts (max over every step), about 1.1x the measured maxima so
+// that a regression fails (issue 11: M4F float 43, M3 q16_16 153, M0 q16_16 447 instructions;
+// they were 59, 200 and 794 before it).
+constexpr uint32_t float_step_budget_m4f = 47;
+constexpr uint32_t fixed_step_budget_m3 = 168;
+constexpr uint32_t fixed_step_budget_m0 = 492;
 
 std::string run_dir(const std::string& mcu) { return std::string(QSMF_BOARDS_RUN_DIR) + "/" + mcu; }
 std::string image(const std::string& mcu, const std::string& kind) {
@@ -162,7 +165,7 @@ StepFigures check_counts(const std::string& mcu, uint32_t budget) {
 
 TEST(Firmware, M4fFloatStepWithinBudget) { check_counts("cortex-m4f", float_step_budget_m4f); }
 TEST(Firmware, M3FixedStepWithinBudget) { check_counts("cortex-m3", fixed_step_budget_m3); }
-TEST(Firmware, M0FixedStepCountsAreExact) { check_counts("cortex-m0", 0); }
+TEST(Firmware, M0FixedStepWithinBudget) { check_counts("cortex-m0", fixed_step_budget_m0); }
 
 TEST(Firmware, StatePerChannelAtMost16Bytes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {
