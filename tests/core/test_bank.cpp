@@ -190,7 +190,7 @@ TYPED_TEST(BankTest, SetRefusesBadParamsAndLaneIndices) {
   EXPECT_EQ(bank.set(2, {R(200), R(0.5), R(0.001)}), qsmf::Status::bad_alpha);
   EXPECT_EQ(bank.set(2, {R(200), R(4), R(0)}), qsmf::Status::bad_T);
   EXPECT_TRUE(same_bits(bank.value(2), before));
-  EXPECT_NE(bank.set(4, {R(200), R(4), R(0.001)}), qsmf::Status::ok);
+  EXPECT_EQ(bank.set(4, {R(200), R(4), R(0.001)}), qsmf::Status::bad_lane);
   bank.reset(4, R(5), R(0));
   EXPECT_EQ(bank.value(4), R(0));
   EXPECT_EQ(bank.derivative(4), R(0));

@@ -57,7 +57,7 @@ template <class R, size_t N> class Bank {
   constexpr Status set(size_t i, const Params<R>& p) {
     const Status s = validate(p);
     if (s != Status::ok) return s;
-    if (i >= N) return Status::bad_param;
+    if (i >= N) return Status::bad_lane;
     put(i, Coeffs<R>{p});
     return Status::ok;
   }

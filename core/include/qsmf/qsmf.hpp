@@ -1,7 +1,8 @@
 #pragma once
 // qsmf: the realtime quadratic sliding mode filter. One include for the product: the float and
-// fixed-point filters, their parameters and setup status. The filters it is compared against
+// fixed-point filters, the channel bank, their parameters and setup status. The filters it is compared against
 // (Butterworth, median, 1-euro, ESDS) are in qsmf/comparators.hpp.
+#include "qsmf/bank.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/gsat.hpp"

@@ -17,6 +17,7 @@ enum class Status : uint8_t {
   bad_window,        // median: window N even, 0, or above the capacity template parameter
   bad_param,         // comparators: another parameter out of its domain (e.g. 1-euro beta < 0)
   unstable_coeffs,  // Butterworth: cutoff*T so small that the rounded coefficients are unstable or off
+  bad_lane,         // Bank::set: lane index i >= N
 };
 
 constexpr const char* to_string(Status s) {
@@ -38,6 +39,7 @@ constexpr const char* to_string(Status s) {
     case Status::unstable_coeffs:
       return "cutoff*T is too small for this number type: the rounded biquad coefficients would be "
              "unstable or move the cutoff (use double or fixed point)";
+    case Status::bad_lane: return "lane index beyond the bank's N lanes";
   }
   return "unknown status";
 }
