@@ -173,7 +173,9 @@ template <class R, size_t N> class Bank {
     const V vn = detail::next_v_mirrored(d, m, v, k, [flip](V, V x) { return V(UV(x) ^ flip); });
     const auto ok = detail::vabs<R, Bytes>(u) <= max_sample<R>;  // false for NaN
     const auto count = ~ok & (r != counter_max);  // all ones where the lane counts one more
-    const V x1n = ok ? x1 + vn : x1;
+    // x1 + vn where ok, x1 where not, without a select: x1 - (-vn) is x1 + vn exactly, and
+    // x1 - (+0) is x1 exactly (-0 included); the mask turns -vn into +0.
+    const V x1n = x1 - V(UV(-vn) & UV(ok));
     detail::vstore(x1_ + i, x1n);
     detail::vstore(v_ + i, ok ? vn : v);
     detail::vstore(rejected_ + i, r - UV(count));
