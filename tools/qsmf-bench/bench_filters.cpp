@@ -48,16 +48,14 @@ template <class S> std::vector<S> input(bool interleaved) {
 }
 
 // One filter object, one sample after the other: the latency of the step's dependency chain.
-// The filter is copied into a local for each block so that its state can live in registers
-// (bench_bank.cpp, latency(), says why).
+// The filter stays where it is (a member of the benchmark's frame, behind a pointer), as these
+// rows always measured it; the issue-11 latency rows (bench_bank.cpp) copy it into a local.
 template <class S, class Flt> void single(benchmark::State& st, const Flt& proto) {
   const std::vector<S> in = input<S>(false);
   std::vector<S> out(samples_per_iteration);
   Flt f = proto;
   qsmf::bench::run_blocks(st, [&] {
-    Flt local = f;
-    for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = local.step(in[i]);
-    f = local;
+    for (std::size_t i = 0; i < samples_per_iteration; ++i) out[i] = f.step(in[i]);
     benchmark::DoNotOptimize(out.data());
   });
 }
