@@ -200,7 +200,7 @@ TYPED_TEST(BankTest, SetRefusesBadParamsAndLaneIndices) {
 
 // The vector lanes use next_v_mirrored (filter.hpp), which equals next_v only if m <= 0, i.e.
 // sqrt(2c) * sqrt(c/2 + |d|) >= c wherever |d| exceeds the exact-landing threshold 8 eps c.
-// Every positive c up to max/5 (uniform over the bit patterns, so subnormal c too) with |d| just
+// Every positive c up to max/20 (uniform over the bit patterns, so subnormal c too) with |d| just
 // above the threshold, a few times it, anywhere, and subnormal: 23 million pairs in all.
 template <class R, class U> void check_root_never_below_c() {
   std::mt19937_64 rng(77);

@@ -88,12 +88,11 @@ template <class V, class K> constexpr V neg_vstar_magnitude(V ad, V s, const K& 
 }
 
 // min and max in the operand order of x86's minps/maxps (the second operand when the compare is
-// false), so that a vector compiles each to one instruction. clamp(lo, z, hi) = min(hi, max(lo,
-// z)) is gsat(lo, z, hi) exactly, signed zeros included, whenever lo <= hi: if z > hi then
-// max(lo, z) = z and hi < z; otherwise max(lo, z) <= hi and min returns it.
+// false), so that a vector compiles each to one instruction. min(hi, max(lo, z)) is gsat(lo, z,
+// hi) exactly, signed zeros included, whenever lo <= hi: if z > hi then max(lo, z) = z and
+// hi < z; otherwise max(lo, z) <= hi and min returns it.
 template <class V> constexpr V min_of(V x, V y) { return x < y ? x : y; }
 template <class V> constexpr V max_of(V x, V y) { return x > y ? x : y; }
-template <class V> constexpr V clamp(V lo, V z, V hi) { return min_of(hi, max_of(lo, z)); }
 
 // (21b) * T: the new v from v* = sgn(d) * (-m), the old v and c, ac = alpha c. As written,
 // v' = v - gsat(lo, v - v*, hi) with lo = gsat(-ac, v, -c), hi = gsat(c, v, ac); this is the
@@ -104,11 +103,13 @@ template <class V> constexpr V clamp(V lo, V z, V hi) { return min_of(hi, max_of
 //                   (braking from faster than c: by ac, but not past v = 0);
 //   d > 0, v <= c:  hi = c, and v - lo is v + c, 0 or v + ac; only v + ac can lie below v* < 0;
 //   d <= 0:         the mirror image (v* = 0 - m >= +0, v < -c, then v - c and v - ac).
-// The cases cost a Cortex-M4F 3 or 4 compares instead of 6. The result is never -0: each
-// candidate is a sum or difference (+0 when it cancels), m (never -0 when d > 0) or 0 - m.
+// The cases cost a Cortex-M4F 3 or 4 compares instead of 6, and gsat's branches let an x86 core
+// run ahead of the square root when a bound acts (a select of min/max would wait for it). The
+// result is never -0: each candidate is a sum or difference (+0 when it cancels), m (never -0
+// when d > 0) or 0 - m.
 template <class V, class K> constexpr V next_v(V d, V m, V v, const K& k) {
-  return d > V{} ? (v > k.c ? v - min_of(v, k.ac) : clamp(v - k.c, m, v + k.ac))
-                 : (v < -k.c ? v - max_of(v, -k.ac) : clamp(v - k.ac, V{} - m, v + k.c));
+  return d > V{} ? (v > k.c ? v - min_of(v, k.ac) : gsat(v - k.c, m, v + k.ac))
+                 : (v < -k.c ? v - max_of(v, -k.ac) : gsat(v - k.ac, V{} - m, v + k.c));
 }
 
 // next_v for a vector of lanes, where every branch costs its full price: one case, no select.
@@ -116,7 +117,7 @@ template <class V, class K> constexpr V next_v(V d, V m, V v, const K& k) {
 // again), negated back; negate_unless(d, x) is d > 0 ? x : -x (a sign flip). In the d > 0 case,
 // v - min(v, ac) for v > c and v - c otherwise are both w - max(c, min(w, ac)); for v > c that
 // lower bound is >= +0 while m <= 0 (root >= c: see neg_vstar_magnitude; checked over 23 million
-// (c, |d|) pairs from subnormal to max/4 in tests/core/test_bank.cpp), so the clamp returns it
+// (c, |d|) pairs, c from subnormal to max/20, in tests/core/test_bank.cpp), so the clamp returns it
 // as next_v's branch does. With round-to-nearest every candidate of the mirror is the negation
 // of next_v's (fl(-a - b) = -fl(a + b); min and max pick the negated operand), so the two
 // differ at most in the sign of a zero, and "+ 0" (-0 + 0 = +0, x + 0 = x otherwise) removes
