@@ -12,6 +12,6 @@ target_link_libraries(qsmf_hal INTERFACE qsmf::core)
 target_compile_features(qsmf_hal INTERFACE cxx_std_20)
 
 if(QSMF_HOST)
-  add_subdirectory(host)   # qsmf::hal_host: candump logs (hosted C++)
+  add_subdirectory(host)   # qsmf::hal_host: candump logs and DBC files (hosted C++)
   add_subdirectory(linux)  # qsmf::hal_linux: the SocketCAN backend
 endif()
