@@ -49,3 +49,5 @@ if(QSMF_VALGRIND AND NOT QSMF_SANITIZED)
     COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/measure_channel_cost.py
             $<TARGET_FILE:qsmf_channel_cost> 5000 --max-per-frame 2000)
 endif()
+
+add_subdirectory(dbc)

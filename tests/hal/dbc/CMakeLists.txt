@@ -1,0 +1,26 @@
+# tests/hal/dbc: the DBC reader (qsmf::hal_host) and the freestanding signal decoding/encoding
+# (qsmf::hal) against python3-canmatrix, and their unit tests.
+
+# The DBC files the comparison reads: hand-written ones in the style of real vehicle and robot
+# files, one generated with every layout (make_layouts_dbc.py, reproduced byte for byte below).
+set(QSMF_DBC_TEST_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/vehicle.dbc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot.dbc
+  ${CMAKE_CURRENT_SOURCE_DIR}/generated/layouts.dbc)
+
+add_executable(qsmf_dbc_decode dbc_decode.cpp)
+target_link_libraries(qsmf_dbc_decode PRIVATE qsmf::hal_host qsmf::warnings)
+add_test(NAME hal.dbc.canmatrix_agreement
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_canmatrix.py
+          $<TARGET_FILE:qsmf_dbc_decode> ${QSMF_DBC_TEST_FILES})
+
+add_test(NAME hal.dbc.layouts_reproducible
+  COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON}
+          -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/make_layouts_dbc.py
+          -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/generated -DOUT=${CMAKE_CURRENT_BINARY_DIR}/layouts
+          -DEXT=dbc -P ${PROJECT_SOURCE_DIR}/tests/check_golden_reproducible.cmake)
+
+add_executable(qsmf_dbc_tests test_dbc_signal.cpp test_dbc_parse.cpp)
+target_link_libraries(qsmf_dbc_tests PRIVATE qsmf::hal qsmf::hal_host qsmf::warnings GTest::gtest_main)
+target_compile_definitions(qsmf_dbc_tests PRIVATE QSMF_DBC_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(qsmf_dbc_tests TEST_PREFIX "hal.dbc." DISCOVERY_TIMEOUT 30)
