@@ -41,6 +41,7 @@ endfunction()
 qsmf_fuzz_target(filter SOURCES fuzz_filter.cpp LIBS qsmf::core)
 qsmf_fuzz_target(decoders SOURCES fuzz_decoders.cpp LIBS qsmf::hal)
 qsmf_fuzz_target(candump SOURCES fuzz_candump.cpp LIBS qsmf::hal_host)
+qsmf_fuzz_target(dbc SOURCES fuzz_dbc.cpp LIBS qsmf::hal_host)
 # qsmf-filter's parsers and runner (qsmf::filter_cli: everything but its main()).
 qsmf_fuzz_target(cli SOURCES fuzz_cli.cpp LIBS qsmf::filter_cli)
 qsmf_fuzz_target(config SOURCES fuzz_config.cpp LIBS qsmf::node_lib qsmf::hal_host)

@@ -310,8 +310,39 @@ def recording_seeds():
         write(t, f"csv{i:02d}", bytes([sel]) + text.encode("latin-1"))
 
 
+def dbc_seeds():
+    t = "dbc"
+    root = os.path.dirname(os.path.dirname(HERE))
+    for name, path in (("vehicle", "tests/hal/dbc/vehicle.dbc"), ("robot", "tests/hal/dbc/robot.dbc"),
+                       ("layouts", "tests/hal/dbc/generated/layouts.dbc"), ("qsmf", "hal/qsmf.dbc")):
+        with open(os.path.join(root, path), "rb") as f:
+            write(t, name, f.read())
+    small = [
+        # one of each construct the reader acts on
+        'BO_ 100 M: 8 A\n SG_ S : 7|16@0- (0.01,-40) [-100|100] "deg" B,C\n SG_ C : 60|4@1+ (1,0) [0|15] "" B\n',
+        'BO_ 2147483748 X: 64 A\n SG_ F : 3|32@1- (1,0) [0|0] "" B\n SG_ D : 327|64@0- (2,1) [0|0] "" B\n'
+        'BA_DEF_ BO_ "VFrameFormat" ENUM "StandardCAN","ExtendedCAN","reserved","J1939PG","reserved","reserved","reserved",'
+        '"reserved","reserved","reserved","reserved","reserved","reserved","reserved","StandardCAN_FD","ExtendedCAN_FD";\n'
+        'BA_ "VFrameFormat" BO_ 2147483748 15;\nSIG_VALTYPE_ 2147483748 F : 1;\nSIG_VALTYPE_ 2147483748 D : 2;\n',
+        'BO_ 200 MX: 8 A\n SG_ Sel M : 0|8@1+ (1,0) [0|0] "" B\n SG_ A m0 : 8|16@1+ (1,0) [0|0] "" B\n'
+        ' SG_ B m1 : 8|32@1- (0.5,0) [0|0] "" B\n SG_ E m2M : 40|8@1+ (1,0) [0|0] "" B\nSG_MUL_VAL_ 200 E Sel 2-2;\n',
+        'VERSION ""\nNS_ :\n\tCM_\nBS_: 500 : 1,2\nBU_: A B\nCM_ "multi\nline ; \\" text";\n'
+        'BA_DEF_ BO_ "VFrameFormat" STRING ;\nBA_DEF_DEF_ "VFrameFormat" "StandardCAN_FD";\nBO_ 1 M: 12 A\n',
+        'BO_ 3221225472 VECTOR__INDEPENDENT_SIG_MSG: 0 Vector__XXX\n SG_ Lone : 0|8@1+ (1,0) [0|0] "" Vector__XXX\n',
+        # malformed: each refused with a line
+        'BO_ 100 M: 8 A\n SG_ S : 60|8@1+ (1,0) [0|0] "" B\n',
+        'CM_ BO_ 100 "no semicolon"\nBO_ 100 M: 8 A\n',
+        'BO_ 100 M: 12 A\n',
+        '"unterminated\n',
+        'BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] "" B\nSIG_VALTYPE_ 100 S : 1;\n',
+    ]
+    for i, text in enumerate(small):
+        write(t, f"small{i}", text.encode())
+
+
 TARGETS = {"filter": filter_seeds, "filter-regressions": filter_regressions, "decoders": decoder_seeds,
-           "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds, "recording": recording_seeds}
+           "candump": candump_seeds, "cli": cli_seeds, "config": config_seeds, "recording": recording_seeds,
+           "dbc": dbc_seeds}
 
 if __name__ == "__main__":
     for name in sys.argv[1:] or TARGETS:
