@@ -68,7 +68,8 @@ std::string unescape(std::string_view s) {
   return o;
 }
 
-bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& out, std::string& error) {
+bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& out,
+              std::string& error) {
   size_t i = 0, line = 1, line_begin = 0;
   bool at_line_start = true;
   if (s.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a UTF-8 byte-order mark, as some editors write
@@ -78,8 +79,16 @@ bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& o
   };
   while (i < s.size()) {
     const char c = s[i];
-    if (c == '\n') { ++line; at_line_start = true; line_begin = ++i; continue; }
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') { ++i; continue; }
+    if (c == '\n') {
+      ++line;
+      at_line_start = true;
+      line_begin = ++i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+      ++i;
+      continue;
+    }
     Token t;
     t.line = line;
     t.col = i - line_begin;
@@ -90,10 +99,14 @@ bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& o
       ++i;
       while (i < s.size() && s[i] != '"') {
         if (s[i] == '\\' && i + 1 < s.size()) ++i;
-        if (s[i] == '\n') { ++line; line_begin = i + 1; }
+        if (s[i] == '\n') {
+          ++line;
+          line_begin = i + 1;
+        }
         ++i;
       }
-      if (i >= s.size()) return fail(t.line, "string not closed by '\"' before the end of the file");
+      if (i >= s.size())
+        return fail(t.line, "string not closed by '\"' before the end of the file");
       t.kind = Tok::string;
       t.text = s.substr(b + 1, i - b - 1);
       ++i;
@@ -102,7 +115,8 @@ bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& o
       t.kind = Tok::ident;
       t.text = s.substr(b, i - b);
     } else if (is_digit(c) || ((c == '-' || c == '+' || c == '.') && i + 1 < s.size() &&
-                               (is_digit(s[i + 1]) || (s[i + 1] == '.' && c != '.' && i + 2 < s.size() && is_digit(s[i + 2]))))) {
+                               (is_digit(s[i + 1]) || (s[i + 1] == '.' && c != '.' &&
+                                                       i + 2 < s.size() && is_digit(s[i + 2]))))) {
       if (c == '-' || c == '+') ++i;
       while (i < s.size() && is_digit(s[i])) ++i;
       if (i < s.size() && s[i] == '.') {
@@ -128,9 +142,15 @@ bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& o
       ++i;
     } else {
       const unsigned char u = static_cast<unsigned char>(c);
-      if (u >= 0x80) return fail(line, "a byte >= 0x80 outside a string (only comments and names in quotes may use another encoding)");
+      if (u >= 0x80)
+        return fail(line,
+                    "a byte >= 0x80 outside a string (only comments and names in quotes may use "
+                    "another encoding)");
       char buf[48];
-      snprintf(buf, sizeof buf, u < 0x20 || u == 0x7F ? "unexpected control character 0x%02X" : "unexpected character '%c'", u);
+      snprintf(buf, sizeof buf,
+               u < 0x20 || u == 0x7F ? "unexpected control character 0x%02X"
+                                     : "unexpected character '%c'",
+               u);
       return fail(line, buf);
     }
     out.push_back(t);
@@ -144,12 +164,40 @@ bool tokenize(std::string_view s, const std::string& file, std::vector<Token>& o
 // Every keyword that can start a statement: BU_ ends its node list at one, and a statement that
 // is skipped up to its ';' must not run into one that starts a line.
 bool is_keyword(std::string_view k) {
-  static const char* const keywords[] = {
-      "VERSION", "NS_", "BS_", "BU_", "BO_", "SG_", "EV_", "ENVVAR_DATA_", "EV_DATA_", "CM_",
-      "BA_DEF_", "BA_DEF_DEF_", "BA_", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_",
-      "BA_DEF_SGTYPE_", "BA_SGTYPE_", "VAL_", "VAL_TABLE_", "SIG_VALTYPE_", "SIGTYPE_VALTYPE_",
-      "SIG_GROUP_", "SG_MUL_VAL_", "BO_TX_BU_", "SGTYPE_", "SGTYPE_VAL_", "SIG_TYPE_REF_",
-      "CAT_DEF_", "CAT_", "FILTER", "BU_SG_REL_", "BU_EV_REL_", "BU_BO_REL_"};
+  static const char* const keywords[] = {"VERSION",
+                                         "NS_",
+                                         "BS_",
+                                         "BU_",
+                                         "BO_",
+                                         "SG_",
+                                         "EV_",
+                                         "ENVVAR_DATA_",
+                                         "EV_DATA_",
+                                         "CM_",
+                                         "BA_DEF_",
+                                         "BA_DEF_DEF_",
+                                         "BA_",
+                                         "BA_DEF_REL_",
+                                         "BA_REL_",
+                                         "BA_DEF_DEF_REL_",
+                                         "BA_DEF_SGTYPE_",
+                                         "BA_SGTYPE_",
+                                         "VAL_",
+                                         "VAL_TABLE_",
+                                         "SIG_VALTYPE_",
+                                         "SIGTYPE_VALTYPE_",
+                                         "SIG_GROUP_",
+                                         "SG_MUL_VAL_",
+                                         "BO_TX_BU_",
+                                         "SGTYPE_",
+                                         "SGTYPE_VAL_",
+                                         "SIG_TYPE_REF_",
+                                         "CAT_DEF_",
+                                         "CAT_",
+                                         "FILTER",
+                                         "BU_SG_REL_",
+                                         "BU_EV_REL_",
+                                         "BU_BO_REL_"};
   for (const char* w : keywords)
     if (k == w) return true;
   return false;
@@ -157,11 +205,29 @@ bool is_keyword(std::string_view k) {
 
 // Statements read only up to their ';' (they change no signal's bits).
 bool is_skipped(std::string_view k) {
-  static const char* const skipped[] = {
-      "CM_", "VAL_TABLE_", "VAL_", "BO_TX_BU_", "EV_", "ENVVAR_DATA_", "EV_DATA_", "SIG_GROUP_",
-      "SIGTYPE_VALTYPE_", "SGTYPE_", "SGTYPE_VAL_", "SIG_TYPE_REF_", "CAT_DEF_", "CAT_", "FILTER",
-      "BU_SG_REL_", "BU_EV_REL_", "BU_BO_REL_", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_",
-      "BA_DEF_SGTYPE_", "BA_SGTYPE_"};
+  static const char* const skipped[] = {"CM_",
+                                        "VAL_TABLE_",
+                                        "VAL_",
+                                        "BO_TX_BU_",
+                                        "EV_",
+                                        "ENVVAR_DATA_",
+                                        "EV_DATA_",
+                                        "SIG_GROUP_",
+                                        "SIGTYPE_VALTYPE_",
+                                        "SGTYPE_",
+                                        "SGTYPE_VAL_",
+                                        "SIG_TYPE_REF_",
+                                        "CAT_DEF_",
+                                        "CAT_",
+                                        "FILTER",
+                                        "BU_SG_REL_",
+                                        "BU_EV_REL_",
+                                        "BU_BO_REL_",
+                                        "BA_DEF_REL_",
+                                        "BA_REL_",
+                                        "BA_DEF_DEF_REL_",
+                                        "BA_DEF_SGTYPE_",
+                                        "BA_SGTYPE_"};
   for (const char* w : skipped)
     if (k == w) return true;
   return false;
@@ -193,7 +259,9 @@ struct Parser {
   FrameFormatValue ff_default;
   std::vector<FrameFormatValue> ff_values;
 
-  const Token& peek(size_t ahead = 0) const { return t[k + ahead < t.size() ? k + ahead : t.size() - 1]; }
+  const Token& peek(size_t ahead = 0) const {
+    return t[k + ahead < t.size() ? k + ahead : t.size() - 1];
+  }
   const Token& next() {
     const Token& x = t[k];
     if (k + 1 < t.size()) ++k;
@@ -218,18 +286,24 @@ struct Parser {
     return true;
   }
   bool accept_punct(char c) {
-    if (peek().kind == Tok::punct && peek().text[0] == c) { next(); return true; }
+    if (peek().kind == Tok::punct && peek().text[0] == c) {
+      next();
+      return true;
+    }
     return false;
   }
   bool expect_ident(const char* in, const char* what, std::string_view& out) {
     const Token& x = peek();
-    if (x.kind != Tok::ident) return fail(x.line, std::string(in) + ": expected " + what + ", got " + describe(x));
+    if (x.kind != Tok::ident)
+      return fail(x.line, std::string(in) + ": expected " + what + ", got " + describe(x));
     out = next().text;
     return true;
   }
   bool expect_string(const char* in, const char* what, std::string& out) {
     const Token& x = peek();
-    if (x.kind != Tok::string) return fail(x.line, std::string(in) + ": expected " + what + " in quotes, got " + describe(x));
+    if (x.kind != Tok::string)
+      return fail(x.line,
+                  std::string(in) + ": expected " + what + " in quotes, got " + describe(x));
     out = unescape(next().text);
     return true;
   }
@@ -241,23 +315,32 @@ struct Parser {
       const auto r = std::from_chars(x.text.data(), x.text.data() + x.text.size(), v, 10);
       ok = r.ec == std::errc() && r.ptr == x.text.data() + x.text.size();
       if (r.ec == std::errc::result_out_of_range || (ok && v > max))
-        return fail(x.line, std::string(in) + ": " + what + " " + show(x.text) + " is above " + std::to_string(max));
+        return fail(x.line, std::string(in) + ": " + what + " " + show(x.text) + " is above " +
+                                std::to_string(max));
     }
-    if (!ok) return fail(x.line, std::string(in) + ": expected " + what + " (an unsigned integer), got " + describe(x));
+    if (!ok)
+      return fail(x.line, std::string(in) + ": expected " + what + " (an unsigned integer), got " +
+                              describe(x));
     out = v;
     next();
     return true;
   }
   bool expect_double(const char* in, const char* what, double& out) {
     const Token& x = peek();
-    if (x.kind != Tok::number) return fail(x.line, std::string(in) + ": expected " + what + " (a number), got " + describe(x));
+    if (x.kind != Tok::number)
+      return fail(x.line,
+                  std::string(in) + ": expected " + what + " (a number), got " + describe(x));
     const char* b = x.text.data();
     const char* e = b + x.text.size();
     if (*b == '+') ++b;  // from_chars refuses a leading '+'
     double v = 0;
     const auto r = std::from_chars(b, e, v);
-    if (r.ec == std::errc::result_out_of_range) return fail(x.line, std::string(in) + ": " + what + " " + show(x.text) + " is out of the range of a double");
-    if (r.ec != std::errc() || r.ptr != e) return fail(x.line, std::string(in) + ": " + what + " '" + show(x.text) + "' is not a number");
+    if (r.ec == std::errc::result_out_of_range)
+      return fail(x.line, std::string(in) + ": " + what + " " + show(x.text) +
+                              " is out of the range of a double");
+    if (r.ec != std::errc() || r.ptr != e)
+      return fail(x.line,
+                  std::string(in) + ": " + what + " '" + show(x.text) + "' is not a number");
     out = v;
     next();
     return true;
@@ -267,9 +350,12 @@ struct Parser {
   bool skip_statement(const Token& kw) {
     while (true) {
       const Token& x = peek();
-      if (x.kind == Tok::end) return fail(kw.line, std::string(kw.text) + " statement not ended by ';' before the end of the file");
+      if (x.kind == Tok::end)
+        return fail(kw.line, std::string(kw.text) +
+                                 " statement not ended by ';' before the end of the file");
       if (x.kind == Tok::ident && x.line_start && is_keyword(x.text))
-        return fail(kw.line, std::string(kw.text) + " statement not ended by ';' before the " + std::string(x.text) + " on line " + std::to_string(x.line));
+        return fail(kw.line, std::string(kw.text) + " statement not ended by ';' before the " +
+                                 std::string(x.text) + " on line " + std::to_string(x.line));
       next();
       if (x.kind == Tok::punct && x.text[0] == ';') return true;
     }
@@ -302,7 +388,10 @@ bool Parser::parse() {
   while (peek().kind != Tok::end) {
     const Token& kw = peek();
     if (kw.kind != Tok::ident)
-      return fail(kw.line, "expected a DBC keyword (BO_, SG_, CM_, BA_, ...) at the start of a statement, got " + describe(kw));
+      return fail(
+          kw.line,
+          "expected a DBC keyword (BO_, SG_, CM_, BA_, ...) at the start of a statement, got " +
+              describe(kw));
     const std::string_view w = kw.text;
     if (w == "VERSION") {
       next();
@@ -317,7 +406,9 @@ bool Parser::parse() {
     } else if (w == "BO_") {
       if (!parse_bo()) return false;
     } else if (w == "SG_") {
-      return fail(kw.line, "SG_ outside a message: a signal must follow its BO_ line (or another SG_ of it)");
+      return fail(
+          kw.line,
+          "SG_ outside a message: a signal must follow its BO_ line (or another SG_ of it)");
     } else if (w == "SIG_VALTYPE_") {
       if (!parse_sig_valtype()) return false;
     } else if (w == "BA_DEF_") {
@@ -342,8 +433,8 @@ bool Parser::parse_ns() {
   const Token& kw = next();
   if (!expect_punct(':', "NS_")) return false;
   // (BS_, BU_ and BO_ are never NS_ entries: a file indented throughout still ends the list.)
-  while (peek().kind == Tok::ident && (peek().line == kw.line || peek().col > 0) && peek().text != "BS_" &&
-         peek().text != "BU_" && peek().text != "BO_")
+  while (peek().kind == Tok::ident && (peek().line == kw.line || peek().col > 0) &&
+         peek().text != "BS_" && peek().text != "BU_" && peek().text != "BO_")
     next();
   return true;
 }
@@ -378,7 +469,8 @@ bool Parser::parse_bo() {
   if (!expect_punct(':', "BO_")) return false;
   if (!expect_uint("BO_", "the message length in bytes", 64, size)) return false;
   if (peek().kind == Tok::ident && peek().line_start && is_keyword(peek().text))
-    return fail(kw.line, "BO_ " + std::string(name) + ": the transmitting node is missing (write Vector__XXX for none)");
+    return fail(kw.line, "BO_ " + std::string(name) +
+                             ": the transmitting node is missing (write Vector__XXX for none)");
   if (!expect_ident("BO_", "the transmitting node (Vector__XXX for none)", tx)) return false;
   if (raw == independent_signals_id) {  // signals of no message: read and dropped
     while (peek().kind == Tok::ident && peek().text == "SG_")
@@ -393,18 +485,26 @@ bool Parser::parse_bo() {
   if ((raw & dbc_extended_bit) != 0) {
     const uint64_t id = raw & ~dbc_extended_bit;
     if (id > eff_mask)
-      return fail(kw.line, "BO_ " + m.name + ": identifier " + std::to_string(raw) + " has bit 31 set (29-bit) but " +
-                               std::to_string(id) + " is above 0x1FFFFFFF");
+      return fail(kw.line, "BO_ " + m.name + ": identifier " + std::to_string(raw) +
+                               " has bit 31 set (29-bit) but " + std::to_string(id) +
+                               " is above 0x1FFFFFFF");
     m.id = {uint32_t(id), true};
   } else {
     if (raw > sff_mask)
       return fail(kw.line, "BO_ " + m.name + ": identifier " + std::to_string(raw) +
-                               " is above 0x7FF for an 11-bit identifier (a 29-bit one is written with bit 31 set: 2147483648 + id)");
+                               " is above 0x7FF for an 11-bit identifier (a 29-bit one is written "
+                               "with bit 31 set: 2147483648 + id)");
     m.id = {uint32_t(raw), false};
   }
   for (const DbcMessage& o : dbc.messages) {
-    if (o.name == m.name) return fail(kw.line, "BO_ " + m.name + ": a message of this name is already defined at line " + std::to_string(o.line));
-    if (o.id == m.id) return fail(kw.line, "BO_ " + m.name + ": identifier " + std::to_string(raw) + " is already message " + o.name + " (line " + std::to_string(o.line) + ")");
+    if (o.name == m.name)
+      return fail(kw.line, "BO_ " + m.name +
+                               ": a message of this name is already defined at line " +
+                               std::to_string(o.line));
+    if (o.id == m.id)
+      return fail(kw.line, "BO_ " + m.name + ": identifier " + std::to_string(raw) +
+                               " is already message " + o.name + " (line " +
+                               std::to_string(o.line) + ")");
   }
   dbc.messages.push_back(std::move(m));
   while (peek().kind == Tok::ident && peek().text == "SG_")
@@ -433,13 +533,18 @@ bool Parser::parse_sg(DbcMessage* m) {
       while (e < x.size() && is_digit(x[e])) ++e;
       uint64_t v = 0;
       const auto r = std::from_chars(x.data() + 1, x.data() + e, v, 10);
-      if (r.ec != std::errc() || v > UINT32_MAX) return fail(kw.line, in_s + ": multiplexer value in '" + show(x) + "' is above 4294967295");
-      if (e == x.size() - 1 && x[e] == 'M') extended_mux = true;
-      else if (e != x.size()) return fail(kw.line, in_s + ": '" + show(x) + "' is not a multiplexer indicator (M, mN or mNM)");
+      if (r.ec != std::errc() || v > UINT32_MAX)
+        return fail(kw.line, in_s + ": multiplexer value in '" + show(x) + "' is above 4294967295");
+      if (e == x.size() - 1 && x[e] == 'M')
+        extended_mux = true;
+      else if (e != x.size())
+        return fail(kw.line,
+                    in_s + ": '" + show(x) + "' is not a multiplexer indicator (M, mN or mNM)");
       s.mux = MuxRole::multiplexed;
       s.mux_value = uint32_t(v);
     } else {
-      return fail(kw.line, in_s + ": '" + show(x) + "' is not a multiplexer indicator (M, mN or mNM)");
+      return fail(kw.line,
+                  in_s + ": '" + show(x) + "' is not a multiplexer indicator (M, mN or mNM)");
     }
   }
   uint64_t start = 0, length = 0, order = 0;
@@ -449,16 +554,19 @@ bool Parser::parse_sg(DbcMessage* m) {
   if (length == 0) return fail(kw.line, in_s + ": length 0 (a signal has 1 to 64 bits)");
   if (!expect_uint(in, "the byte order (0 Motorola, 1 Intel)", 1, order)) return false;
   if (peek().kind != Tok::punct || (peek().text[0] != '+' && peek().text[0] != '-'))
-    return fail(peek().line, in_s + ": expected '+' (unsigned) or '-' (signed) after the byte order, got " + describe(peek()));
+    return fail(peek().line,
+                in_s + ": expected '+' (unsigned) or '-' (signed) after the byte order, got " +
+                    describe(peek()));
   s.is_signed = next().text[0] == '-';
   s.start_bit = uint16_t(start);
   s.length = uint8_t(length);
   s.order = order == 1 ? ByteOrder::intel : ByteOrder::motorola;
-  if (!expect_punct('(', in) || !expect_double(in, "the factor", s.factor) || !expect_punct(',', in) ||
-      !expect_double(in, "the offset", s.offset) || !expect_punct(')', in))
+  if (!expect_punct('(', in) || !expect_double(in, "the factor", s.factor) ||
+      !expect_punct(',', in) || !expect_double(in, "the offset", s.offset) ||
+      !expect_punct(')', in))
     return false;
-  if (!expect_punct('[', in) || !expect_double(in, "the minimum", s.min) || !expect_punct('|', in) ||
-      !expect_double(in, "the maximum", s.max) || !expect_punct(']', in))
+  if (!expect_punct('[', in) || !expect_double(in, "the minimum", s.min) ||
+      !expect_punct('|', in) || !expect_double(in, "the maximum", s.max) || !expect_punct(']', in))
     return false;
   if (!expect_string(in, "the unit", d.unit)) return false;
   // Receivers: names on this line, or continued after a comma.
@@ -466,7 +574,8 @@ bool Parser::parse_sg(DbcMessage* m) {
   bool after_comma = false;
   while (true) {
     const Token& x = peek();
-    if (x.kind == Tok::ident && (x.line == last_line || after_comma) && !(x.line_start && is_keyword(x.text))) {
+    if (x.kind == Tok::ident && (x.line == last_line || after_comma) &&
+        !(x.line_start && is_keyword(x.text))) {
       if (x.text != "Vector__XXX") d.receivers.emplace_back(x.text);
       last_line = x.line;
       after_comma = false;
@@ -482,9 +591,12 @@ bool Parser::parse_sg(DbcMessage* m) {
   if (m == nullptr) return true;
   for (const DbcSignalDef& o : m->signals)
     if (o.name == d.name)
-      return fail(kw.line, in_s + ": message " + m->name + " already has a signal of this name (line " + std::to_string(o.line) + ")");
+      return fail(kw.line, in_s + ": message " + m->name +
+                               " already has a signal of this name (line " +
+                               std::to_string(o.line) + ")");
   if (extended_mux && m->unsupported.empty()) {
-    m->unsupported = "extended multiplexing (signal " + d.name + " is both multiplexed and a multiplexor, 'mNM')";
+    m->unsupported = "extended multiplexing (signal " + d.name +
+                     " is both multiplexed and a multiplexor, 'mNM')";
     m->unsupported_line = kw.line;
   }
   m->signals.push_back(std::move(d));
@@ -499,18 +611,24 @@ bool Parser::parse_sig_valtype() {
   if (!expect_uint("SIG_VALTYPE_", "the message identifier", UINT32_MAX, raw)) return false;
   if (!expect_ident("SIG_VALTYPE_", "the signal name", name)) return false;
   accept_punct(':');
-  if (!expect_uint("SIG_VALTYPE_", "the value type (0 integer, 1 float, 2 double)", 2, type)) return false;
+  if (!expect_uint("SIG_VALTYPE_", "the value type (0 integer, 1 float, 2 double)", 2, type))
+    return false;
   if (!end_statement("SIG_VALTYPE_")) return false;
   if (raw == independent_signals_id) return true;
   DbcMessage* m = message_by_dbc_id(raw);
-  if (m == nullptr) return fail(kw.line, "SIG_VALTYPE_ for message identifier " + std::to_string(raw) + ", which no BO_ defines");
+  if (m == nullptr)
+    return fail(kw.line, "SIG_VALTYPE_ for message identifier " + std::to_string(raw) +
+                             ", which no BO_ defines");
   for (DbcSignalDef& d : m->signals) {
     if (d.name != name) continue;
     d.signal.type = SignalType(type);
     const unsigned want = type == 1 ? 32u : 64u;
     if (type != 0 && d.signal.length != want)
-      return fail(kw.line, "SIG_VALTYPE_ " + std::string(name) + ": an IEEE " + (type == 1 ? "float" : "double") + " signal has " +
-                               std::to_string(want) + " bits, this one " + std::to_string(d.signal.length) + " (line " + std::to_string(d.line) + ")");
+      return fail(kw.line, "SIG_VALTYPE_ " + std::string(name) + ": an IEEE " +
+                               (type == 1 ? "float" : "double") + " signal has " +
+                               std::to_string(want) + " bits, this one " +
+                               std::to_string(d.signal.length) + " (line " +
+                               std::to_string(d.line) + ")");
     return true;
   }
   return fail(kw.line, "SIG_VALTYPE_: message " + m->name + " has no signal '" + show(name) + "'");
@@ -522,14 +640,18 @@ bool Parser::parse_ba_def(const Token& kw) {
   if (peek().kind == Tok::ident) {
     const std::string_view o = peek().text;
     if (o != "BU_" && o != "BO_" && o != "SG_" && o != "EV_")
-      return fail(peek().line, "BA_DEF_: expected BU_, BO_, SG_, EV_ or the attribute name in quotes, got " + describe(peek()));
+      return fail(peek().line,
+                  "BA_DEF_: expected BU_, BO_, SG_, EV_ or the attribute name in quotes, got " +
+                      describe(peek()));
     bo = o == "BO_";
     next();
   }
   std::string name;
   if (!expect_string("BA_DEF_", "the attribute name", name)) return false;
   if (!(bo && name == "VFrameFormat")) return skip_statement(kw);
-  if (ff_defined) return fail(kw.line, "BA_DEF_ \"VFrameFormat\" defined a second time (first at line " + std::to_string(ff_def_line) + ")");
+  if (ff_defined)
+    return fail(kw.line, "BA_DEF_ \"VFrameFormat\" defined a second time (first at line " +
+                             std::to_string(ff_def_line) + ")");
   ff_defined = true;
   ff_def_line = kw.line;
   std::string_view type;
@@ -545,7 +667,8 @@ bool Parser::parse_ba_def(const Token& kw) {
     return end_statement("BA_DEF_ \"VFrameFormat\"");
   }
   if (type == "STRING") return end_statement("BA_DEF_ \"VFrameFormat\"");
-  return fail(kw.line, "BA_DEF_ \"VFrameFormat\": expected type ENUM (or STRING), got '" + show(type) + "'");
+  return fail(kw.line,
+              "BA_DEF_ \"VFrameFormat\": expected type ENUM (or STRING), got '" + show(type) + "'");
 }
 
 // A VFrameFormat value: an enum index or a name.
@@ -566,26 +689,34 @@ bool Parser::parse_ba_def_def(const Token& kw) {
   if (ff_default_set) return fail(kw.line, "BA_DEF_DEF_ \"VFrameFormat\" given a second time");
   ff_default_set = true;
   ff_default.line = kw.line;
-  return read_ff_value(*this, "BA_DEF_DEF_ \"VFrameFormat\"", ff_default) && end_statement("BA_DEF_DEF_ \"VFrameFormat\"");
+  return read_ff_value(*this, "BA_DEF_DEF_ \"VFrameFormat\"", ff_default) &&
+         end_statement("BA_DEF_DEF_ \"VFrameFormat\"");
 }
 
 // BA_ "name" [BU_ n | BO_ id | SG_ id s | EV_ n] value ;  Only BO_ "VFrameFormat" is read.
 bool Parser::parse_ba(const Token& kw) {
   std::string name;
   if (!expect_string("BA_", "the attribute name", name)) return false;
-  if (name != "VFrameFormat" || peek().kind != Tok::ident || peek().text != "BO_") return skip_statement(kw);
+  if (name != "VFrameFormat" || peek().kind != Tok::ident || peek().text != "BO_")
+    return skip_statement(kw);
   next();
   uint64_t raw = 0;
-  if (!expect_uint("BA_ \"VFrameFormat\" BO_", "the message identifier", UINT32_MAX, raw)) return false;
+  if (!expect_uint("BA_ \"VFrameFormat\" BO_", "the message identifier", UINT32_MAX, raw))
+    return false;
   FrameFormatValue v;
   v.line = kw.line;
-  if (!read_ff_value(*this, "BA_ \"VFrameFormat\"", v) || !end_statement("BA_ \"VFrameFormat\"")) return false;
+  if (!read_ff_value(*this, "BA_ \"VFrameFormat\"", v) || !end_statement("BA_ \"VFrameFormat\""))
+    return false;
   if (raw == independent_signals_id) return true;
   const DbcMessage* m = message_by_dbc_id(raw);
-  if (m == nullptr) return fail(kw.line, "BA_ \"VFrameFormat\" for message identifier " + std::to_string(raw) + ", which no BO_ defines");
+  if (m == nullptr)
+    return fail(kw.line, "BA_ \"VFrameFormat\" for message identifier " + std::to_string(raw) +
+                             ", which no BO_ defines");
   v.id = m->id;
   for (const FrameFormatValue& o : ff_values)
-    if (o.id == v.id) return fail(kw.line, "BA_ \"VFrameFormat\" for message " + m->name + " given a second time (line " + std::to_string(o.line) + ")");
+    if (o.id == v.id)
+      return fail(kw.line, "BA_ \"VFrameFormat\" for message " + m->name +
+                               " given a second time (line " + std::to_string(o.line) + ")");
   ff_values.push_back(v);
   return true;
 }
@@ -596,7 +727,9 @@ bool Parser::parse_sg_mul_val(const Token& kw) {
   if (!expect_uint("SG_MUL_VAL_", "the message identifier", UINT32_MAX, raw)) return false;
   if (raw != independent_signals_id) {
     DbcMessage* m = message_by_dbc_id(raw);
-    if (m == nullptr) return fail(kw.line, "SG_MUL_VAL_ for message identifier " + std::to_string(raw) + ", which no BO_ defines");
+    if (m == nullptr)
+      return fail(kw.line, "SG_MUL_VAL_ for message identifier " + std::to_string(raw) +
+                               ", which no BO_ defines");
     if (m->unsupported.empty()) {
       m->unsupported = "extended multiplexing (SG_MUL_VAL_)";
       m->unsupported_line = kw.line;
@@ -607,11 +740,18 @@ bool Parser::parse_sg_mul_val(const Token& kw) {
 
 bool Parser::finish() {
   auto ff_name = [&](const FrameFormatValue& v, std::string& out) -> bool {
-    if (!v.by_index) { out = v.name; return true; }
+    if (!v.by_index) {
+      out = v.name;
+      return true;
+    }
     if (ff_enum.empty())
-      return fail(v.line, "VFrameFormat value " + std::to_string(v.index) + " is an enum index, but no BA_DEF_ BO_ \"VFrameFormat\" ENUM lists the formats");
+      return fail(
+          v.line,
+          "VFrameFormat value " + std::to_string(v.index) +
+              " is an enum index, but no BA_DEF_ BO_ \"VFrameFormat\" ENUM lists the formats");
     if (v.index >= ff_enum.size())
-      return fail(v.line, "VFrameFormat value " + std::to_string(v.index) + " is beyond the " + std::to_string(ff_enum.size()) + " formats its BA_DEF_ lists");
+      return fail(v.line, "VFrameFormat value " + std::to_string(v.index) + " is beyond the " +
+                              std::to_string(ff_enum.size()) + " formats its BA_DEF_ lists");
     out = ff_enum[v.index];
     return true;
   };
@@ -621,24 +761,31 @@ bool Parser::finish() {
     std::string format = default_format;
     for (const FrameFormatValue& v : ff_values)
       if (v.id == m.id && !ff_name(v, format)) return false;
-    m.fd = format.find("_FD") != std::string::npos;  // StandardCAN_FD, ExtendedCAN_FD (as canmatrix reads it)
+    m.fd = format.find("_FD") !=
+           std::string::npos;  // StandardCAN_FD, ExtendedCAN_FD (as canmatrix reads it)
     if (format == "J1939PG" && m.unsupported.empty()) {
-      m.unsupported = "a J1939 message (VFrameFormat J1939PG): its identifier is matched by PGN, which qsmf does not do";
+      m.unsupported =
+          "a J1939 message (VFrameFormat J1939PG): its identifier is matched by PGN, which qsmf "
+          "does not do";
       m.unsupported_line = m.line;
     }
     if (m.fd ? !is_fd_len(m.len) : m.len > can_max_len)
       return fail(m.line, "BO_ " + m.name + ": " + std::to_string(m.len) + " bytes is " +
                               (m.fd ? "not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)"
-                                    : "more than a classical CAN frame holds (a CAN FD message needs BA_ \"VFrameFormat\" ..._CAN_FD)"));
+                                    : "more than a classical CAN frame holds (a CAN FD message "
+                                      "needs BA_ \"VFrameFormat\" ..._CAN_FD)"));
     int muxers = 0;
     for (size_t i = 0; i < m.signals.size(); ++i) {
       const DbcSignalDef& d = m.signals[i];
       if (!layout_fits(d.signal, m.len))
         return fail(d.line, "SG_ " + d.name + ": bits " + std::to_string(d.signal.start_bit) + "|" +
-                                std::to_string(d.signal.length) + (d.signal.order == ByteOrder::intel ? "@1" : "@0") +
-                                " do not fit message " + m.name + " of " + std::to_string(m.len) + " bytes");
+                                std::to_string(d.signal.length) +
+                                (d.signal.order == ByteOrder::intel ? "@1" : "@0") +
+                                " do not fit message " + m.name + " of " + std::to_string(m.len) +
+                                " bytes");
       if (d.signal.mux == MuxRole::multiplexor) {
-        if (d.signal.type != SignalType::integer) return fail(d.line, "SG_ " + d.name + ": a multiplexor must be an integer signal");
+        if (d.signal.type != SignalType::integer)
+          return fail(d.line, "SG_ " + d.name + ": a multiplexor must be an integer signal");
         ++muxers;
         m.multiplexor = int(i);
       }
@@ -650,7 +797,9 @@ bool Parser::finish() {
     if (muxers == 0)
       for (const DbcSignalDef& d : m.signals)
         if (d.signal.mux == MuxRole::multiplexed)
-          return fail(d.line, "SG_ " + d.name + ": multiplexed (m" + std::to_string(d.signal.mux_value) + ") but message " + m.name + " has no multiplexor 'M'");
+          return fail(d.line, "SG_ " + d.name + ": multiplexed (m" +
+                                  std::to_string(d.signal.mux_value) + ") but message " + m.name +
+                                  " has no multiplexor 'M'");
   }
   return true;
 }
@@ -720,25 +869,29 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   if (m == nullptr) {
     std::vector<std::string> names;
     for (const DbcMessage& x : dbc.messages) names.push_back(x.name);
-    why = "no message '" + std::string(mname) + "' in " + dbc.file + " (messages: " + list_names(names) + ")";
+    why = "no message '" + std::string(mname) + "' in " + dbc.file +
+          " (messages: " + list_names(names) + ")";
     return false;
   }
   const std::string where = dbc.file + ":";
   if (!m->unsupported.empty()) {
-    why = where + std::to_string(m->unsupported_line) + ": message " + m->name + ": " + m->unsupported + " is not supported";
+    why = where + std::to_string(m->unsupported_line) + ": message " + m->name + ": " +
+          m->unsupported + " is not supported";
     return false;
   }
   const DbcSignalDef* s = m->find(sname);
   if (s == nullptr) {
     std::vector<std::string> names;
     for (const DbcSignalDef& x : m->signals) names.push_back(x.name);
-    why = where + std::to_string(m->line) + ": message " + m->name + " has no signal '" + std::string(sname) +
-          "' (signals: " + list_names(names) + ")";
+    why = where + std::to_string(m->line) + ": message " + m->name + " has no signal '" +
+          std::string(sname) + "' (signals: " + list_names(names) + ")";
     return false;
   }
-  const std::string sig_at = where + std::to_string(s->line) + ": signal " + m->name + "." + s->name + ": ";
+  const std::string sig_at =
+      where + std::to_string(s->line) + ": signal " + m->name + "." + s->name + ": ";
   if (s->signal.min > s->signal.max) {
-    why = sig_at + "its range [" + number(s->signal.min) + "|" + number(s->signal.max) + "] has min > max, so every value would be refused";
+    why = sig_at + "its range [" + number(s->signal.min) + "|" + number(s->signal.max) +
+          "] has min > max, so every value would be refused";
     return false;
   }
   DbcSource src;
@@ -746,11 +899,13 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   src.len = m->len;
   src.fd = m->fd;
   src.value = s->signal;
-  if (s->signal.mux == MuxRole::multiplexed) src.multiplexor = m->signals[size_t(m->multiplexor)].signal;
+  if (s->signal.mux == MuxRole::multiplexed)
+    src.multiplexor = m->signals[size_t(m->multiplexor)].signal;
   if (!counter.empty()) {
     const DbcSignalDef* c = m->find(counter);
     if (c == nullptr) {
-      why = where + std::to_string(m->line) + ": counter: message " + m->name + " has no signal '" + std::string(counter) + "'";
+      why = where + std::to_string(m->line) + ": counter: message " + m->name + " has no signal '" +
+            std::string(counter) + "'";
       return false;
     }
     if (c == s) {
@@ -761,8 +916,9 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
     src.counter = c->signal;
     if (c->signal.type != SignalType::integer || c->signal.is_signed || c->signal.length > 32 ||
         c->signal.mux == MuxRole::multiplexed) {
-      why = where + std::to_string(c->line) + ": counter " + m->name + "." + c->name +
-            ": a rolling counter must be an unsigned, not multiplexed integer signal of 1 to 32 bits";
+      why =
+          where + std::to_string(c->line) + ": counter " + m->name + "." + c->name +
+          ": a rolling counter must be an unsigned, not multiplexed integer signal of 1 to 32 bits";
       return false;
     }
   }
@@ -776,23 +932,26 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
 
 std::string format_dbc(const Dbc& dbc, const std::vector<std::string>& comments) {
   std::string o;
-  o += "VERSION \"\"\n\n\nNS_ :\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\tSIG_VALTYPE_\n\nBS_:\n\nBU_:";
+  o += "VERSION \"\"\n\n\nNS_ "
+       ":\n\tNS_DESC_\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\tSIG_VALTYPE_\n\nBS_:"
+       "\n\nBU_:";
   for (const std::string& n : dbc.nodes) o += " " + n;
   o += "\n\n";
   bool any_fd = false;
   for (const DbcMessage& m : dbc.messages) {
     if (!m.unsupported.empty()) continue;
     any_fd = any_fd || m.fd;
-    o += "\nBO_ " + std::to_string(dbc_id(m.id)) + " " + m.name + ": " + std::to_string(m.len) + " " +
-         (m.transmitter.empty() ? "Vector__XXX" : m.transmitter) + "\n";
+    o += "\nBO_ " + std::to_string(dbc_id(m.id)) + " " + m.name + ": " + std::to_string(m.len) +
+         " " + (m.transmitter.empty() ? "Vector__XXX" : m.transmitter) + "\n";
     for (const DbcSignalDef& d : m.signals) {
       const DbcSignal& s = d.signal;
       o += " SG_ " + d.name;
       if (s.mux == MuxRole::multiplexor) o += " M";
       if (s.mux == MuxRole::multiplexed) o += " m" + std::to_string(s.mux_value);
       o += " : " + std::to_string(s.start_bit) + "|" + std::to_string(s.length) + "@" +
-           (s.order == ByteOrder::intel ? "1" : "0") + (s.is_signed ? "-" : "+") + " (" + number(s.factor) + "," +
-           number(s.offset) + ") [" + number(s.min) + "|" + number(s.max) + "] " + quoted(d.unit) + " ";
+           (s.order == ByteOrder::intel ? "1" : "0") + (s.is_signed ? "-" : "+") + " (" +
+           number(s.factor) + "," + number(s.offset) + ") [" + number(s.min) + "|" + number(s.max) +
+           "] " + quoted(d.unit) + " ";
       if (d.receivers.empty()) o += "Vector__XXX";
       for (size_t i = 0; i < d.receivers.size(); ++i) o += (i ? "," : "") + d.receivers[i];
       o += "\n";
@@ -800,16 +959,20 @@ std::string format_dbc(const Dbc& dbc, const std::vector<std::string>& comments)
   }
   o += "\n\n";
   for (size_t i = 0; i < dbc.messages.size() && i < comments.size(); ++i)
-    if (!comments[i].empty() && dbc.messages[i].unsupported.empty()) o += "CM_ BO_ " + std::to_string(dbc_id(dbc.messages[i].id)) + " " + quoted(comments[i]) + ";\n";
+    if (!comments[i].empty() && dbc.messages[i].unsupported.empty())
+      o += "CM_ BO_ " + std::to_string(dbc_id(dbc.messages[i].id)) + " " + quoted(comments[i]) +
+           ";\n";
   if (any_fd) {
-    o += "BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\",\"reserved\","
-         "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\","
+    o += "BA_DEF_ BO_ \"VFrameFormat\" ENUM "
+         "\"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\",\"reserved\","
+         "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\","
+         "\"reserved\",\"reserved\","
          "\"reserved\",\"StandardCAN_FD\",\"ExtendedCAN_FD\";\n";
     o += "BA_DEF_DEF_ \"VFrameFormat\" \"StandardCAN\";\n";
     for (const DbcMessage& m : dbc.messages)
       if (m.unsupported.empty())
         o += "BA_ \"VFrameFormat\" BO_ " + std::to_string(dbc_id(m.id)) + " " +
-           (m.fd ? (m.id.extended ? "15" : "14") : (m.id.extended ? "1" : "0")) + ";\n";
+             (m.fd ? (m.id.extended ? "15" : "14") : (m.id.extended ? "1" : "0")) + ";\n";
   }
   for (const DbcMessage& m : dbc.messages)
     for (const DbcSignalDef& d : m.signals)

@@ -45,17 +45,18 @@ std::string num(double v) {
 void describe(const Dbc& dbc) {
   for (const DbcMessage& m : dbc.messages) {
     const uint64_t id = m.id.extended ? (uint64_t(m.id.id) | 0x80000000u) : m.id.id;
-    printf("M\t%s\t%" PRIu64 "\t%u\t%d\t%d\t%zu\n", m.name.c_str(), id, unsigned(m.len), m.fd ? 1 : 0,
-           m.unsupported.empty() ? 0 : 1, m.signals.size());
+    printf("M\t%s\t%" PRIu64 "\t%u\t%d\t%d\t%zu\n", m.name.c_str(), id, unsigned(m.len),
+           m.fd ? 1 : 0, m.unsupported.empty() ? 0 : 1, m.signals.size());
     for (const DbcSignalDef& d : m.signals) {
       const DbcSignal& s = d.signal;
       std::string mux = "-";
       if (s.mux == MuxRole::multiplexor) mux = "M";
       if (s.mux == MuxRole::multiplexed) mux = std::to_string(s.mux_value);
-      printf("S\t%s\t%s\t%u\t%u\t%d\t%d\t%d\t%s\t%s\t%s\t%s\t%s\t%s\n", m.name.c_str(), d.name.c_str(),
-             unsigned(s.start_bit), unsigned(s.length), s.order == ByteOrder::intel ? 1 : 0, s.is_signed ? 1 : 0,
-             int(s.type), mux.c_str(), num(s.factor).c_str(), num(s.offset).c_str(), num(s.min).c_str(),
-             num(s.max).c_str(), d.unit.c_str());
+      printf("S\t%s\t%s\t%u\t%u\t%d\t%d\t%d\t%s\t%s\t%s\t%s\t%s\t%s\n", m.name.c_str(),
+             d.name.c_str(), unsigned(s.start_bit), unsigned(s.length),
+             s.order == ByteOrder::intel ? 1 : 0, s.is_signed ? 1 : 0, int(s.type), mux.c_str(),
+             num(s.factor).c_str(), num(s.offset).c_str(), num(s.min).c_str(), num(s.max).c_str(),
+             d.unit.c_str());
     }
   }
 }
@@ -67,9 +68,12 @@ int main(int argc, char** argv) {
   const char* path = nullptr;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--describe") want_describe = true;
-    else if (a == "--format") want_format = true;
-    else path = argv[i];
+    if (a == "--describe")
+      want_describe = true;
+    else if (a == "--format")
+      want_format = true;
+    else
+      path = argv[i];
   }
   if (path == nullptr) {
     fprintf(stderr, "usage: %s [--describe | --format] FILE.dbc < frames\n", argv[0]);
@@ -109,7 +113,8 @@ int main(int argc, char** argv) {
       src.len = m->len;
       src.fd = m->fd;
       src.value = d.signal;
-      if (d.signal.mux == MuxRole::multiplexed) src.multiplexor = m->signals[size_t(m->multiplexor)].signal;
+      if (d.signal.mux == MuxRole::multiplexed)
+        src.multiplexor = m->signals[size_t(m->multiplexor)].signal;
       if (!selects(src, f)) continue;
       const uint64_t raw = extract_raw(d.signal, f.data);
       const double phys = to_physical(d.signal, raw);
@@ -118,7 +123,8 @@ int main(int argc, char** argv) {
       std::string re = "-";
       const bool integer = d.signal.type == SignalType::integer;
       const double n = raw_number(d.signal, raw);
-      if (phys == phys && d.signal.factor != 0 && (!integer || (n < 4503599627370496.0 && n > -4503599627370496.0))) {
+      if (phys == phys && d.signal.factor != 0 &&
+          (!integer || (n < 4503599627370496.0 && n > -4503599627370496.0))) {
         DbcSignal unranged = d.signal;  // the raw value back, not clamped to [min|max]
         unranged.min = unranged.max = 0;
         bool sat = false;
@@ -126,8 +132,9 @@ int main(int argc, char** argv) {
         snprintf(b, sizeof b, "%016" PRIX64, from_physical(unranged, phys, sat));
         re = b;
       }
-      printf("V\t%zu\t%s\t%016" PRIX64 "\t%s\t%d\t%s\t%s\n", index, d.name.c_str(), raw, num(phys).c_str(),
-             in_range(d.signal, phys) ? 1 : 0, hex(packed, m->len).c_str(), re.c_str());
+      printf("V\t%zu\t%s\t%016" PRIX64 "\t%s\t%d\t%s\t%s\n", index, d.name.c_str(), raw,
+             num(phys).c_str(), in_range(d.signal, phys) ? 1 : 0, hex(packed, m->len).c_str(),
+             re.c_str());
     }
     ++index;
   }

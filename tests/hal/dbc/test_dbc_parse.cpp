@@ -77,7 +77,8 @@ TEST(DbcParse, RobotFileFd) {
   EXPECT_TRUE(d.find("TOF_Ranges")->fd);
   EXPECT_EQ(d.find("TOF_Ranges")->len, 16);
   EXPECT_FALSE(d.find("Axis0_Get_Encoder_Estimates")->fd);  // the default: StandardCAN
-  EXPECT_EQ(d.find("Axis0_Get_Encoder_Estimates")->find("Vel_Estimate")->signal.type, SignalType::float32);
+  EXPECT_EQ(d.find("Axis0_Get_Encoder_Estimates")->find("Vel_Estimate")->signal.type,
+            SignalType::float32);
   EXPECT_EQ(d.find("Drive_Log")->find("Odometer")->signal.length, 63);
 }
 
@@ -106,12 +107,16 @@ struct Bad {
 const char* const head = "VERSION \"\"\nNS_ :\n\tCM_\nBS_:\nBU_: A B\n";  // 5 lines
 
 const Bad bad_cases[] = {
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nXYZ_ 1;\n", 8, "unknown DBC keyword 'XYZ_'"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" B\n", 7, "byte order (0 Motorola, 1 Intel) 2 is above 1"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nXYZ_ 1;\n", 8,
+     "unknown DBC keyword 'XYZ_'"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" B\n", 7,
+     "byte order (0 Motorola, 1 Intel) 2 is above 1"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|0@1+ (1,0) [0|0] \"\" B\n", 7, "length 0"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|65@1+ (1,0) [0|0] \"\" B\n", 7, "the length in bits 65 is above 64"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|65@1+ (1,0) [0|0] \"\" B\n", 7,
+     "the length in bits 65 is above 64"},
     {"BO_ 100 M: 8 A\n SG_ S : 60|8@1+ (1,0) [0|0] \"\" B\n", 7, "do not fit message M of 8 bytes"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ S : 8|8@1+ (1,0) [0|0] \"\" B\n", 8, "already has a signal of this name"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n SG_ S : 8|8@1+ (1,0) [0|0] \"\" B\n", 8,
+     "already has a signal of this name"},
     {"BO_ 100 M: 8 A\nBO_ 100 N: 8 A\n", 7, "is already message M"},
     {"BO_ 100 M: 8 A\nBO_ 101 M: 8 A\n", 7, "a message of this name is already defined at line 6"},
     {"BO_ 2048 M: 8 A\n", 6, "above 0x7FF for an 11-bit identifier"},
@@ -121,36 +126,51 @@ const Bad bad_cases[] = {
     {"BO_ 100 M: 8\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n", 6, "the transmitting node is missing"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0 [0|0] \"\" B\n", 7, "expected ')', got '['"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B,\n", 7, "a receiver name must follow ','"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1 (1,0) [0|0] \"\" B\n", 7, "expected '+' (unsigned) or '-' (signed)"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1 (1,0) [0|0] \"\" B\n", 7,
+     "expected '+' (unsigned) or '-' (signed)"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1e999,0) [0|0] \"\" B\n", 7, "out of the range of a double"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1.2.3,0) [0|0] \"\" B\n", 7, "malformed number"},
     {"BO_ 100 M: 8 A\n SG_ S x3 : 0|8@1+ (1,0) [0|0] \"\" B\n", 7, "not a multiplexer indicator"},
     {"BO_ 100 M: 8 A\n SG_ S m3 : 0|8@1+ (1,0) [0|0] \"\" B\n", 7, "has no multiplexor 'M'"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 8, "an IEEE float signal has 32 bits"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 T : 0;\n", 8, "has no signal 'T'"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 101 S : 0;\n", 8, "which no BO_ defines"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 3;\n", 8, "is above 2"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 0\n", 8, "expected ';', got the end of the file"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 8,
+     "an IEEE float signal has 32 bits"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 T : 0;\n", 8,
+     "has no signal 'T'"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 101 S : 0;\n", 8,
+     "which no BO_ defines"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 3;\n", 8,
+     "is above 2"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 0\n", 8,
+     "expected ';', got the end of the file"},
     {"CM_ \"never closed;\n\nBO_ 100 M: 8 A\n", 6, "string not closed"},
-    {"CM_ BO_ 100 \"comment\"\nBA_ \"X\" 1;\n", 6, "CM_ statement not ended by ';' before the BA_ on line 7"},
+    {"CM_ BO_ 100 \"comment\"\nBA_ \"X\" 1;\n", 6,
+     "CM_ statement not ended by ';' before the BA_ on line 7"},
     {"CM_ BO_ 100 \"comment\"", 6, "not ended by ';' before the end of the file"},
     {"SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n", 6, "SG_ outside a message"},
-    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xC3\xA9\" B\nBU_: N\xC3\xA9\n", 8, "a byte >= 0x80 outside a string"},
+    {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xC3\xA9\" B\nBU_: N\xC3\xA9\n", 8,
+     "a byte >= 0x80 outside a string"},
     {"BO_ 100 M: 8 A\n\x01\n", 7, "unexpected control character 0x01"},
     {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B\n= 3\n", 8, "unexpected character '='"},
-    {"BO_ 100 M: 16 A\nBA_ \"VFrameFormat\" BO_ 100 14;\n", 7, "no BA_DEF_ BO_ \"VFrameFormat\" ENUM lists the formats"},
-    {"BO_ 100 M: 16 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ \"VFrameFormat\" BO_ 100 2;\n", 8,
-     "beyond the 2 formats"},
-    {"BO_ 100 M: 8 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ \"VFrameFormat\" BO_ 101 1;\n", 8,
-     "which no BO_ defines"},
-    {"BO_ 100 M: 13 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ \"VFrameFormat\" BO_ 100 1;\n", 6,
-     "not a CAN FD length"},
-    {"BO_ 100 M: 8 A\nBA_DEF_ BO_ \"VFrameFormat\" INT 0 3;\n", 7, "expected type ENUM (or STRING)"},
+    {"BO_ 100 M: 16 A\nBA_ \"VFrameFormat\" BO_ 100 14;\n", 7,
+     "no BA_DEF_ BO_ \"VFrameFormat\" ENUM lists the formats"},
+    {"BO_ 100 M: 16 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ "
+     "\"VFrameFormat\" BO_ 100 2;\n",
+     8, "beyond the 2 formats"},
+    {"BO_ 100 M: 8 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ "
+     "\"VFrameFormat\" BO_ 101 1;\n",
+     8, "which no BO_ defines"},
+    {"BO_ 100 M: 13 A\nBA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"StandardCAN_FD\";\nBA_ "
+     "\"VFrameFormat\" BO_ 100 1;\n",
+     6, "not a CAN FD length"},
+    {"BO_ 100 M: 8 A\nBA_DEF_ BO_ \"VFrameFormat\" INT 0 3;\n", 7,
+     "expected type ENUM (or STRING)"},
     {"BO_ 100 M: 8 A\nBA_DEF_ XX_ \"Y\" INT 0 3;\n", 7, "expected BU_, BO_, SG_, EV_"},
     {"BO_ 100 M: 8 A\nSG_MUL_VAL_ 101 S M 1-1;\n", 7, "which no BO_ defines"},
     {"BS_: 500\n", 6, "BS_: expected ':'"},
-    {"BO_ 100 M: 8 A\n SG_ S M : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 8, "an IEEE float signal has 32 bits"},
-    {"BO_ 100 M: 8 A\n SG_ S M : 0|32@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 7, "a multiplexor must be an integer signal"},
+    {"BO_ 100 M: 8 A\n SG_ S M : 0|8@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 8,
+     "an IEEE float signal has 32 bits"},
+    {"BO_ 100 M: 8 A\n SG_ S M : 0|32@1+ (1,0) [0|0] \"\" B\nSIG_VALTYPE_ 100 S : 1;\n", 7,
+     "a multiplexor must be an integer signal"},
     {"42\n", 6, "expected a DBC keyword"},
 };
 
@@ -180,11 +200,14 @@ TEST(DbcParse, SkipsWhatRealFilesCarry) {
       "VERSION \"1.0\"\nNS_ : NS_DESC_ CM_\n\tBA_DEF_\nBS_: 500 : 12,34\nBU_: A B\n"
       "VAL_TABLE_ T 1 \"one\" 0 \"zero\" ;\n"
       "BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" B, A\n"
-      "BO_TX_BU_ 100 : A,B;\nEV_ E: 0 [0|1] \"\" 0 1 DUMMY_NODE_VECTOR0 Vector__XXX;\nENVVAR_DATA_ E: 4;\n"
+      "BO_TX_BU_ 100 : A,B;\nEV_ E: 0 [0|1] \"\" 0 1 DUMMY_NODE_VECTOR0 Vector__XXX;\nENVVAR_DATA_ "
+      "E: 4;\n"
       "CM_ SG_ 100 S \"a ; and \\\" quote\nover lines BO_ 7\";\nCM_ \"global\";\n"
       "BA_DEF_ SG_ \"GenSigStartValue\" INT 0 100;\nBA_DEF_DEF_ \"GenSigStartValue\" 0;\n"
-      "BA_ \"GenSigStartValue\" SG_ 100 S 5;\nBA_DEF_REL_ BU_SG_REL_ \"X\" INT 0 1;\nBA_REL_ \"X\" BU_SG_REL_ A SG_ 100 S 1;\n"
-      "VAL_ 100 S 1 \"on\" 0 \"off\" ;\nSIG_GROUP_ 100 G 1 : S;\nSGTYPE_ T : 8@1+ (1,0) [0|1] \"\" 0 , T;\n"
+      "BA_ \"GenSigStartValue\" SG_ 100 S 5;\nBA_DEF_REL_ BU_SG_REL_ \"X\" INT 0 1;\nBA_REL_ \"X\" "
+      "BU_SG_REL_ A SG_ 100 S 1;\n"
+      "VAL_ 100 S 1 \"on\" 0 \"off\" ;\nSIG_GROUP_ 100 G 1 : S;\nSGTYPE_ T : 8@1+ (1,0) [0|1] \"\" "
+      "0 , T;\n"
       "CAT_DEF_ 1 C 0 ;\nFILTER 0 ;\n";
   Dbc d;
   std::string err;
@@ -230,14 +253,19 @@ TEST(DbcResolve, SignalsAndErrors) {
     std::string says;
   } cases[] = {
       {"ABS_Status", "", "expected MESSAGE.SIGNAL, got 'ABS_Status'"},
-      {"ABS_Statu.YawRate", "", "no message 'ABS_Statu' in " + dir + " (messages: ABS_WheelSpeeds, ABS_Status,"},
-      {"ABS_Status.Yaw", "", dir + ":49: message ABS_Status has no signal 'Yaw' (signals: VehicleSpeed,"},
+      {"ABS_Statu.YawRate", "",
+       "no message 'ABS_Statu' in " + dir + " (messages: ABS_WheelSpeeds, ABS_Status,"},
+      {"ABS_Status.Yaw", "",
+       dir + ":49: message ABS_Status has no signal 'Yaw' (signals: VehicleSpeed,"},
       {"EEC2.AccelPedalPos", "", dir + ":117: message EEC2: a J1939 message"},
       {"DIAG_Extended.Value", "", ":124: message DIAG_Extended: extended multiplexing"},
       {"ABS_Status.YawRate", "Nope", ":49: counter: message ABS_Status has no signal 'Nope'"},
-      {"ABS_Status.YawRate", "LongAccel", ":54: counter ABS_Status.LongAccel: a rolling counter must be an unsigned"},
-      {"ABS_Status.YawRate", "YawRate", ":55: signal ABS_Status.YawRate: the counter cannot be the filtered signal itself"},
-      {"DIAG_Response.DiagCounter", "CoolantTemp", "a rolling counter must be an unsigned, not multiplexed"},
+      {"ABS_Status.YawRate", "LongAccel",
+       ":54: counter ABS_Status.LongAccel: a rolling counter must be an unsigned"},
+      {"ABS_Status.YawRate", "YawRate",
+       ":55: signal ABS_Status.YawRate: the counter cannot be the filtered signal itself"},
+      {"DIAG_Response.DiagCounter", "CoolantTemp",
+       "a rolling counter must be an unsigned, not multiplexed"},
   };
   for (const Case& c : cases) {
     EXPECT_FALSE(resolve_signal(d, c.signal, c.counter, s, why)) << c.signal;
@@ -245,9 +273,11 @@ TEST(DbcResolve, SignalsAndErrors) {
   }
   Dbc r;
   std::string err;
-  ASSERT_TRUE(parse_dbc("BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [10|5] \"\" B\n", "r.dbc", r, err)) << err;
+  ASSERT_TRUE(parse_dbc("BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [10|5] \"\" B\n", "r.dbc", r, err))
+      << err;
   EXPECT_FALSE(resolve_signal(r, "M.S", "", s, why));
-  EXPECT_EQ(why, "r.dbc:2: signal M.S: its range [10|5] has min > max, so every value would be refused");
+  EXPECT_EQ(why,
+            "r.dbc:2: signal M.S: its range [10|5] has min > max, so every value would be refused");
 }
 
 TEST(DbcFormat, RoundTrip) {

@@ -17,8 +17,8 @@ namespace {
 
 using namespace qsmf::hal;
 
-constexpr DbcSignal sig(unsigned start, unsigned len, ByteOrder o, bool is_signed = false, double factor = 1,
-                        double offset = 0) {
+constexpr DbcSignal sig(unsigned start, unsigned len, ByteOrder o, bool is_signed = false,
+                        double factor = 1, double offset = 0) {
   DbcSignal s;
   s.start_bit = uint16_t(start);
   s.length = uint8_t(len);
@@ -36,9 +36,9 @@ constexpr ByteOrder M = ByteOrder::motorola;
 TEST(DbcSignal, IntelLayouts) {
   const uint8_t d[9] = {0xAB, 0xCD, 0xEF, 0x01, 0x23, 0x45, 0x67, 0x89, 0xFE};
   EXPECT_EQ(extract_raw(sig(0, 8, I), d), 0xABu);
-  EXPECT_EQ(extract_raw(sig(4, 8, I), d), 0xDAu);       // high nibble of byte 0, low of byte 1
-  EXPECT_EQ(extract_raw(sig(0, 16, I), d), 0xCDABu);    // little-endian
-  EXPECT_EQ(extract_raw(sig(3, 1, I), d), 1u);          // 0xAB = 1010 1011: bit 3 is 1
+  EXPECT_EQ(extract_raw(sig(4, 8, I), d), 0xDAu);     // high nibble of byte 0, low of byte 1
+  EXPECT_EQ(extract_raw(sig(0, 16, I), d), 0xCDABu);  // little-endian
+  EXPECT_EQ(extract_raw(sig(3, 1, I), d), 1u);        // 0xAB = 1010 1011: bit 3 is 1
   EXPECT_EQ(extract_raw(sig(2, 1, I), d), 0u);
   EXPECT_EQ(extract_raw(sig(0, 64, I), d), 0x8967452301EFCDABull);
   EXPECT_EQ(extract_raw(sig(8, 64, I), d), 0xFE8967452301EFCDull);  // 9 bytes: the FD case
@@ -48,12 +48,13 @@ TEST(DbcSignal, IntelLayouts) {
 TEST(DbcSignal, MotorolaLayouts) {
   const uint8_t d[9] = {0x12, 0x34, 0x56, 0x78, 0x9A, 0xBC, 0xDE, 0xF0, 0x11};
   EXPECT_EQ(extract_raw(sig(7, 8, M), d), 0x12u);
-  EXPECT_EQ(extract_raw(sig(7, 16, M), d), 0x1234u);      // big-endian from byte 0's MSB
-  EXPECT_EQ(extract_raw(sig(3, 12, M), d), 0x234u);       // byte 0 bits 3..0, then byte 1
-  EXPECT_EQ(extract_raw(sig(11, 10, M), d), 0x115u);      // 0x4 (byte 1 bits 3..0), then 0x56 >> 2 = 0x15
+  EXPECT_EQ(extract_raw(sig(7, 16, M), d), 0x1234u);  // big-endian from byte 0's MSB
+  EXPECT_EQ(extract_raw(sig(3, 12, M), d), 0x234u);   // byte 0 bits 3..0, then byte 1
+  EXPECT_EQ(extract_raw(sig(11, 10, M), d),
+            0x115u);  // 0x4 (byte 1 bits 3..0), then 0x56 >> 2 = 0x15
   EXPECT_EQ(extract_raw(sig(7, 64, M), d), 0x123456789ABCDEF0ull);
   EXPECT_EQ(extract_raw(sig(3, 64, M), d), 0x23456789ABCDEF01ull);  // 9 bytes
-  EXPECT_EQ(extract_raw(sig(0, 1, M), d), 0u);            // 0x12: bit 0 is 0
+  EXPECT_EQ(extract_raw(sig(0, 1, M), d), 0u);                      // 0x12: bit 0 is 0
   EXPECT_EQ(extract_raw(sig(1, 1, M), d), 1u);
   EXPECT_EQ(first_bit(sig(3, 12, M)), 4u);
   EXPECT_EQ(first_bit(sig(11, 10, M)), 12u);
@@ -66,7 +67,7 @@ TEST(DbcSignal, LayoutFits) {
   EXPECT_TRUE(layout_fits(sig(0, 64, I), 8));
   EXPECT_FALSE(layout_fits(sig(1, 64, I), 8));
   EXPECT_TRUE(layout_fits(sig(7, 64, M), 8));
-  EXPECT_FALSE(layout_fits(sig(6, 64, M), 8));   // first bit 1: one bit past the end
+  EXPECT_FALSE(layout_fits(sig(6, 64, M), 8));  // first bit 1: one bit past the end
   EXPECT_TRUE(layout_fits(sig(56, 8, I), 8));
   EXPECT_FALSE(layout_fits(sig(57, 8, I), 8));
   EXPECT_TRUE(layout_fits(sig(504, 8, I), 64));
@@ -131,7 +132,8 @@ TEST(DbcSignal, InsertExtractEveryLayout) {
         ASSERT_EQ(extract_raw(s, d), v) << "start " << start << " len " << len;
         // The same bits changed as when inserting all ones into zeros marks the signal's mask.
         insert_raw(s, ~0ull, z);
-        for (int i = 0; i < 16; ++i) ASSERT_EQ(d[i] & ~z[i], base[i] & ~z[i]) << "byte " << i << " outside the signal";
+        for (int i = 0; i < 16; ++i)
+          ASSERT_EQ(d[i] & ~z[i], base[i] & ~z[i]) << "byte " << i << " outside the signal";
         int ones = 0;
         for (uint8_t b : z) ones += __builtin_popcount(b);
         ASSERT_EQ(ones, int(len));
@@ -149,7 +151,7 @@ TEST(DbcSignal, FromPhysicalRoundsAndClamps) {
   const DbcSignal u8 = sig(0, 8, I, false, 0.5, -10);
   EXPECT_EQ(from_physical(u8, -10.0, sat), 0u);
   EXPECT_EQ(from_physical(u8, 0.0, sat), 20u);
-  EXPECT_EQ(from_physical(u8, 0.26, sat), 21u);   // 20.52 rounds to 21
+  EXPECT_EQ(from_physical(u8, 0.26, sat), 21u);  // 20.52 rounds to 21
   EXPECT_EQ(from_physical(u8, 0.24, sat), 20u);
   EXPECT_EQ(from_physical(u8, 117.5, sat), 255u);
   EXPECT_FALSE(sat);
@@ -184,7 +186,8 @@ TEST(DbcSignal, FromPhysicalRoundsAndClamps) {
 
   // 64-bit signals at the edges of double.
   sat = false;
-  EXPECT_EQ(from_physical(sig(0, 64, I), 1.8446744073709552e19, sat), ~0ull);  // 2^64: above the range
+  EXPECT_EQ(from_physical(sig(0, 64, I), 1.8446744073709552e19, sat),
+            ~0ull);  // 2^64: above the range
   EXPECT_TRUE(sat);
   sat = false;
   EXPECT_EQ(from_physical(sig(0, 64, I), 1.8446744073709550e19, sat), 18446744073709549568ull);
@@ -324,7 +327,8 @@ TEST(DbcDecoder, CheckOrderAndCounts) {
   CanFrame shorter = frame(0x123, 1500, 2, 1);
   shorter.len = 7;
   EXPECT_EQ(dec.decode(shorter).reject, Reject::wrong_length);
-  EXPECT_EQ(dec.decode(frame(0x123, 1500, 2, 0)).reject, Reject::repeated);  // counter did not advance
+  EXPECT_EQ(dec.decode(frame(0x123, 1500, 2, 0)).reject,
+            Reject::repeated);  // counter did not advance
   // Another multiplexor value: accepted (the counter advances) but no reading.
   r = dec.decode(frame(0x123, 1500, 1, 1));
   EXPECT_TRUE(r.ok());

@@ -19,7 +19,7 @@
 
 namespace qsmf::hal {
 
-enum class ByteOrder : uint8_t { motorola = 0, intel = 1 };          // DBC @0 / @1
+enum class ByteOrder : uint8_t { motorola = 0, intel = 1 };                 // DBC @0 / @1
 enum class SignalType : uint8_t { integer = 0, float32 = 1, float64 = 2 };  // SIG_VALTYPE_ 0/1/2
 enum class MuxRole : uint8_t {
   none = 0,     // always present
@@ -55,7 +55,8 @@ constexpr bool finite(double x) { return x == x && x - x == 0.0; }  // NaN and +
 constexpr double fabs(double x) { return x < 0 ? -x : x; }
 // round half away from zero of q, where -2^63 < q < 2^63 (the caller clamps first).
 constexpr int64_t round_i64(double q) {
-  if (q >= 4503599627370496.0 || q <= -4503599627370496.0) return int64_t(q);  // |q| >= 2^52: integral
+  if (q >= 4503599627370496.0 || q <= -4503599627370496.0)
+    return int64_t(q);  // |q| >= 2^52: integral
   return q < 0 ? -int64_t(-q + 0.5) : int64_t(q + 0.5);
 }
 // the same for 0 <= q < 2^64.
@@ -101,7 +102,8 @@ constexpr uint64_t extract_raw(const DbcSignal& s, const uint8_t* data) {
       const unsigned off = bit % 8u;
       const unsigned avail = 8u - off;
       const unsigned take = avail < s.length - got ? avail : s.length - got;
-      const uint64_t part = (uint64_t(data[bit / 8u]) >> (avail - take)) & dbc_detail::low_mask(take);
+      const uint64_t part =
+          (uint64_t(data[bit / 8u]) >> (avail - take)) & dbc_detail::low_mask(take);
       v = (take >= 64 ? 0 : v << take) | part;
       got += take;
       bit += take;
@@ -185,7 +187,7 @@ constexpr bool in_range(const DbcSignal& s, double v) {
   double slack = 0;
   switch (s.type) {
     case SignalType::integer: slack = dbc_detail::fabs(s.factor) * 0.5; break;
-    case SignalType::float32: slack = big * (1.0 / 8388608.0); break;   // 2^-23
+    case SignalType::float32: slack = big * (1.0 / 8388608.0); break;           // 2^-23
     case SignalType::float64: slack = big * (1.0 / 4503599627370496.0); break;  // 2^-52
   }
   return v >= s.min - slack && v <= s.max + slack;
@@ -210,8 +212,14 @@ constexpr uint64_t from_physical(const DbcSignal& s, double v, bool& saturated) 
     return 0;
   }
   if (has_range(s)) {
-    if (v < s.min) { v = s.min; saturated = true; }
-    if (v > s.max) { v = s.max; saturated = true; }
+    if (v < s.min) {
+      v = s.min;
+      saturated = true;
+    }
+    if (v > s.max) {
+      v = s.max;
+      saturated = true;
+    }
   }
   double q = (v - s.offset) / s.factor;
   if (!(q == q)) {  // inf - inf, 0 / 0
@@ -221,8 +229,14 @@ constexpr uint64_t from_physical(const DbcSignal& s, double v, bool& saturated) 
   if (s.type == SignalType::float64) return __builtin_bit_cast(uint64_t, q);
   if (s.type == SignalType::float32) {
     constexpr double fmax = 3.4028234663852886e38;
-    if (q > fmax) { q = fmax; saturated = true; }
-    if (q < -fmax) { q = -fmax; saturated = true; }
+    if (q > fmax) {
+      q = fmax;
+      saturated = true;
+    }
+    if (q < -fmax) {
+      q = -fmax;
+      saturated = true;
+    }
     return __builtin_bit_cast(uint32_t, float(q));
   }
   const double lo = raw_min(s);

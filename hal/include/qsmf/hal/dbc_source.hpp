@@ -21,21 +21,23 @@ namespace qsmf::hal {
 
 struct DbcSource {
   FrameId id{};
-  uint8_t len = 8;        // the message's length (BO_ size): frames must have exactly this many bytes
-  bool fd = false;        // CAN FD (BA_ "VFrameFormat" ..._CAN_FD): frames must be FD, else classical
-  DbcSignal value{};      // the signal to read; value.mux == multiplexed needs the multiplexor
+  uint8_t len = 8;    // the message's length (BO_ size): frames must have exactly this many bytes
+  bool fd = false;    // CAN FD (BA_ "VFrameFormat" ..._CAN_FD): frames must be FD, else classical
+  DbcSignal value{};  // the signal to read; value.mux == multiplexed needs the multiplexor
   DbcSignal multiplexor{};
   bool has_counter = false;
-  DbcSignal counter{};    // an unsigned integer signal of 1..32 bits
+  DbcSignal counter{};  // an unsigned integer signal of 1..32 bits
 };
 
 // nullptr, or what is wrong with the description (the hosted parser only makes good ones; a
 // hand-written one for firmware is checked here).
 constexpr const char* setup_error(const DbcSource& s) {
   if (!s.id.id_valid_for_format()) return "identifier out of range for its format";
-  if (s.fd ? !is_fd_len(s.len) : s.len > can_max_len) return "message length is not a CAN (FD) length";
+  if (s.fd ? !is_fd_len(s.len) : s.len > can_max_len)
+    return "message length is not a CAN (FD) length";
   if (!layout_fits(s.value, s.len)) return "the signal does not fit the message";
-  if (!(s.value.factor == s.value.factor) || !(s.value.offset == s.value.offset)) return "the signal's factor or offset is NaN";
+  if (!(s.value.factor == s.value.factor) || !(s.value.offset == s.value.offset))
+    return "the signal's factor or offset is NaN";
   if (s.value.mux == MuxRole::multiplexed) {
     if (s.multiplexor.mux != MuxRole::multiplexor || s.multiplexor.type != SignalType::integer ||
         !layout_fits(s.multiplexor, s.len))
@@ -69,7 +71,8 @@ constexpr Reject check_frame(const CanFrame& f, const DbcSource& s) {
 
 // Does the frame's multiplexor select the signal? (Frame already checked.)
 constexpr bool selects(const DbcSource& s, const CanFrame& f) {
-  return s.value.mux != MuxRole::multiplexed || extract_raw(s.multiplexor, f.data) == s.value.mux_value;
+  return s.value.mux != MuxRole::multiplexed ||
+         extract_raw(s.multiplexor, f.data) == s.value.mux_value;
 }
 
 class DbcDecoder {
@@ -82,12 +85,15 @@ class DbcDecoder {
   constexpr DbcReading decode(const CanFrame& f) {
     DbcReading r;
     r.reject = check_frame(f, src_);
-    if (r.ok() && src_.has_counter && !counter_.accept(uint32_t(extract_raw(src_.counter, f.data)), r.lost))
+    if (r.ok() && src_.has_counter &&
+        !counter_.accept(uint32_t(extract_raw(src_.counter, f.data)), r.lost))
       r.reject = Reject::repeated;
     if (r.ok() && selects(src_, f)) {
       r.value = decode_physical(src_.value, f.data);
-      if (in_range(src_.value, r.value)) r.selected = true;
-      else r.reject = Reject::out_of_range;
+      if (in_range(src_.value, r.value))
+        r.selected = true;
+      else
+        r.reject = Reject::out_of_range;
     }
     counters_.count(r.reject, r.lost);
     if (r.ok() && !r.selected) not_selected_ = DecodeCounters::add_sat(not_selected_, 1);

@@ -11,7 +11,8 @@ namespace qsmf::hal {
 class RollingCounter {
  public:
   constexpr RollingCounter() = default;
-  constexpr explicit RollingCounter(unsigned bits) : mask_(bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u) {}
+  constexpr explicit RollingCounter(unsigned bits)
+      : mask_(bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u) {}
 
   // false for a repeat (nothing changes); otherwise lost is the gap (0 for the first frame).
   constexpr bool accept(uint32_t counter, uint32_t& lost) {

@@ -53,12 +53,12 @@ struct DbcSignalDef {
 struct DbcMessage {
   std::string name;
   FrameId id{};
-  uint8_t len = 0;   // BO_ size in bytes
-  bool fd = false;   // VFrameFormat is a CAN FD format
+  uint8_t len = 0;  // BO_ size in bytes
+  bool fd = false;  // VFrameFormat is a CAN FD format
   std::string transmitter;
   std::vector<DbcSignalDef> signals;
-  int multiplexor = -1;     // index into signals of the "M" signal, -1 if none
-  size_t line = 0;          // the BO_ line
+  int multiplexor = -1;  // index into signals of the "M" signal, -1 if none
+  size_t line = 0;       // the BO_ line
   // Why this message's signals cannot be read as qsmf reads them (empty: they can), and where.
   std::string unsupported;
   size_t unsupported_line = 0;
@@ -66,7 +66,7 @@ struct DbcMessage {
 };
 
 struct Dbc {
-  std::string file;  // the name used in messages
+  std::string file;                // the name used in messages
   std::vector<std::string> nodes;  // BU_
   std::vector<DbcMessage> messages;
   const DbcMessage* find(std::string_view message) const;
