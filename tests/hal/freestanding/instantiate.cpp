@@ -9,6 +9,9 @@ template class qh::Channel<qh::EncoderCodec<qsmf::q16_16>>;
 template class qh::Channel<qh::UltrasonicCodec<float>>;
 template class qh::Channel<qh::UltrasonicCodec<double>>;
 template class qh::Channel<qh::UltrasonicCodec<qsmf::q16_16>>;
+template class qh::DbcChannel<float>;
+template class qh::DbcChannel<double>;
+template class qh::DbcChannel<qsmf::q16_16>;
 
 bool qsmf_hal_freestanding_step(qh::ChannelInterface& ch, const qh::CanFrame& in,
                                 qh::CanFrame& out);

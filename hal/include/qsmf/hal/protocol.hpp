@@ -87,6 +87,8 @@ enum class OutputKind : uint8_t {
   encoder_angle = 0,     // value: angle, 0.001 deg; derivative: velocity, 0.01 deg/s
   encoder_velocity = 1,  // value: velocity, 0.01 deg/s; derivative: acceleration, 0.1 deg/s^2
   ultrasonic = 2,        // value: distance, 0.001 cm; derivative: velocity, 0.001 cm/s
+  scaled = 3,            // a DBC channel's output in this layout, at the LSBs its config sets
+  dbc_message = 4,       // a DBC channel's output in a DBC-described message (dbc_output.hpp)
 };
 
 struct OutputScale {
@@ -98,6 +100,9 @@ constexpr OutputScale output_scale(OutputKind k) {
     case OutputKind::encoder_angle: return {0.001, 0.01};
     case OutputKind::encoder_velocity: return {0.01, 0.1};
     case OutputKind::ultrasonic: return {0.001, 0.001};
+    case OutputKind::scaled:       // per channel (DbcChannel's value_lsb, derivative_lsb):
+    case OutputKind::dbc_message:  // no scale of the kind itself
+      return {0.0, 0.0};
   }
   return {1.0, 1.0};
 }
