@@ -1,9 +1,9 @@
 #!/bin/bash
 # tools/vcan/vcan-run checks itself: what the command prints and its exit status come back,
-# the caller's environment and working directory are re-established, vcan0 is live, a hung
-# command is killed at the timeout (124), a harness failure is loud (125, never 77), and no
-# process a run starts outlives it, however the run ends: exit, failure, timeout, or the caller
-# killing vcan-run with SIGTERM or SIGKILL.
+# the caller's environment and working directory are re-established, vcan0 is live and carries
+# CAN FD (MTU 72), a hung command is killed at the timeout (124), a harness failure is loud
+# (125, never 77), and no process a run starts outlives it, however the run ends: exit, failure,
+# timeout, or the caller killing vcan-run with SIGTERM or SIGKILL.
 #   test_vcan_harness.sh VCAN_RUN LAUNCHER
 set -u
 run=$1 launch=$2
@@ -53,6 +53,9 @@ echo "boot-to-exit overhead of one run: $(awk -v a="$t0" -v b="$t1" 'BEGIN { pri
 
 out=$("$run" --launcher "$launch" -- bash -c 'candump -n 1 vcan0 & sleep 0.3; cansend vcan0 123#C0FFEE; wait' 2>/dev/null)
 t "vcan0 is live: cansend -> candump" "[[ \$out == *'123   [3]  C0 FF EE'* ]]"
+
+out=$("$run" --launcher "$launch" -- bash -c 'cat /sys/class/net/vcan0/mtu; candump -n 1 vcan0 & sleep 0.3; cansend vcan0 123##1112233445566778899AABBCC; wait' 2>/dev/null)
+t "vcan0 carries CAN FD: MTU 72, a 12-byte FD frame cansend -> candump" "[[ \$out == 72$'\n'*'123  [12]  11 22 33 44 55 66 77 88 99 AA BB CC'* ]]"
 
 vrun exit0 -- true 2>/dev/null
 t "exit status 0 relayed" "[[ $? -eq 0 ]]"
