@@ -6,7 +6,7 @@
 
 #include <fstream>
 
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/host/dbc.hpp"
 
 namespace qsmf::hal {

@@ -10,8 +10,8 @@ set(QSMF_DBC_TEST_FILES
 
 add_executable(qsmf_dbc_decode dbc_decode.cpp)
 target_link_libraries(qsmf_dbc_decode PRIVATE qsmf::hal_host qsmf::warnings)
-add_test(NAME hal.dbc.canmatrix_agreement
-  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_canmatrix.py
+add_test(NAME hal.dbc.reader_vs_canmatrix
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_dbc_canmatrix.py
           $<TARGET_FILE:qsmf_dbc_decode> ${QSMF_DBC_TEST_FILES})
 
 add_test(NAME hal.dbc.layouts_reproducible

@@ -1,4 +1,4 @@
-// Driver for check_canmatrix.py: reads a DBC with qsmf's parser and prints, for the script to
+// Driver for test_dbc_canmatrix.py: reads a DBC with qsmf's parser and prints, for the script to
 // compare with python3-canmatrix,
 //   --format:    the DBC as format_dbc() writes it back (the writer's round trip through
 //     canmatrix and through this parser);
@@ -19,7 +19,7 @@
 #include <iostream>
 #include <string>
 
-#include "qsmf/hal/candump_log.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/host/dbc.hpp"
 
 namespace {

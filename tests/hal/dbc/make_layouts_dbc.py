@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes generated/layouts.dbc (committed; rerun after editing; an optional argument names another
 output directory, which the reproducibility test uses): every signal layout
-the DBC reader must decode, so that the canmatrix comparison (check_canmatrix.py) covers them
+the DBC reader must decode, so that the canmatrix comparison (test_dbc_canmatrix.py) covers them
 all, not only the layouts the hand-written files happen to use:
   - every length 1..64, Intel and Motorola, unsigned and signed, at a random start bit that
     fits, in 64-byte CAN FD messages (8 signals per message, overlapping freely: each signal is

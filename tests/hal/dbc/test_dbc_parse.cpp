@@ -1,7 +1,7 @@
 // The hosted DBC reader (qsmf/hal/host/dbc.hpp): what the test files hold, what it skips, the
 // errors it gives ("file:line: what", one table row per kind of malformed text), resolve_signal()
 // and format_dbc(). The decoded values themselves are checked against canmatrix by
-// check_canmatrix.py.
+// test_dbc_canmatrix.py.
 #include <gtest/gtest.h>
 
 #include <fstream>

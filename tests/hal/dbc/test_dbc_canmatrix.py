@@ -21,7 +21,7 @@ For each DBC file given:
      the raw value back (integers below 2^50, IEEE signals with offset 0 and a power-of-two
      factor).
 Prints one summary line per file (the figures docs/dbc.md quotes) and exits 1 on any mismatch.
-Usage: check_canmatrix.py path/to/qsmf_dbc_decode [--frames N] FILE.dbc...
+Usage: test_dbc_canmatrix.py path/to/qsmf_dbc_decode [--frames N] FILE.dbc...
 """
 import argparse
 import decimal
