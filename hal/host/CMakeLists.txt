@@ -1,13 +1,14 @@
 # hal/host: the hosted parts of the HAL (qsmf::hal_host): the candump log reader and writer, the
 # escaping of control bytes that every text reader's messages use (text_escape.hpp), the DBC
-# reader and writer, the samples of a DBC signal in a log. They use the hosted C++ library
-# (std::string, streams), so they stay out of the freestanding hal/include tree that firmware
-# compiles.
+# reader and writer, the samples of a DBC signal in a log, qsmf's frames as DBC messages. They use
+# the hosted C++ library (std::string, streams), so they stay out of the freestanding hal/include
+# tree that firmware compiles.
 add_library(qsmf_hal_host STATIC
   src/candump_log.cpp
   src/text_escape.cpp
   src/dbc.cpp
-  src/dbc_log.cpp)
+  src/dbc_log.cpp
+  src/protocol_dbc.cpp)
 add_library(qsmf::hal_host ALIAS qsmf_hal_host)
 target_include_directories(qsmf_hal_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

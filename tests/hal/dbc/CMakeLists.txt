@@ -23,5 +23,6 @@ add_test(NAME hal.dbc.layouts_reproducible
 add_executable(qsmf_dbc_tests test_dbc_signal.cpp test_dbc_parse.cpp test_dbc_channel.cpp
   test_dbc_log.cpp)
 target_link_libraries(qsmf_dbc_tests PRIVATE qsmf::hal qsmf::hal_host qsmf::warnings GTest::gtest_main)
-target_compile_definitions(qsmf_dbc_tests PRIVATE QSMF_DBC_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(qsmf_dbc_tests PRIVATE QSMF_DBC_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  QSMF_PROTOCOL_DBC="${PROJECT_SOURCE_DIR}/hal/qsmf.dbc")
 gtest_discover_tests(qsmf_dbc_tests TEST_PREFIX "hal.dbc." DISCOVERY_TIMEOUT 30)

@@ -4,11 +4,13 @@
 // test_dbc_canmatrix.py.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "qsmf/hal/host/dbc.hpp"
+#include "qsmf/hal/host/protocol_dbc.hpp"
 
 namespace {
 
@@ -289,6 +291,50 @@ TEST(DbcFormat, RoundTrip) {
     ASSERT_TRUE(parse_dbc(once, "again.dbc", again, err)) << err;
     EXPECT_EQ(format_dbc(again), once) << f;
   }
+}
+
+}  // namespace
+
+// protocol_dbc.hpp describes qsmf's frames as hal/qsmf.dbc does (that file is written by hand
+// from PROTOCOL.md; canmatrix reads it in hal.dbc_canmatrix).
+namespace {
+
+void expect_same_signals(const DbcMessage& got, const DbcMessage& want) {
+  ASSERT_EQ(got.signals.size(), want.signals.size()) << want.name;
+  EXPECT_EQ(got.len, want.len);
+  EXPECT_EQ(got.id, want.id);
+  for (size_t i = 0; i < want.signals.size(); ++i) {
+    const DbcSignalDef& a = got.signals[i];
+    const DbcSignalDef& b = want.signals[i];
+    EXPECT_EQ(a.name, b.name) << want.name;
+    EXPECT_EQ(a.unit, b.unit) << want.name << "." << b.name;
+    EXPECT_EQ(a.signal.start_bit, b.signal.start_bit) << b.name;
+    EXPECT_EQ(a.signal.length, b.signal.length) << b.name;
+    EXPECT_EQ(a.signal.order, b.signal.order) << b.name;
+    EXPECT_EQ(a.signal.is_signed, b.signal.is_signed) << b.name;
+    EXPECT_EQ(a.signal.factor, b.signal.factor) << b.name;
+    EXPECT_NEAR(a.signal.min, b.signal.min, 1e-9 * std::fabs(b.signal.min)) << b.name;
+    EXPECT_NEAR(a.signal.max, b.signal.max, 1e-9 * std::fabs(b.signal.max)) << b.name;
+    EXPECT_EQ(a.signal.mux, b.signal.mux) << b.name;
+    EXPECT_EQ(a.signal.mux_value, b.signal.mux_value) << b.name;
+  }
+}
+
+TEST(ProtocolDbc, MatchesQsmfDbc) {
+  Dbc q;
+  std::string err;
+  ASSERT_TRUE(load_dbc(QSMF_PROTOCOL_DBC, q, err)) << err;
+  expect_same_signals(output_message({"EncoderAngleOut", "Angle", "Velocity", "deg", "deg/s"},
+                                     {0x200, false}, 0.001, 0.01, "Node", "Consumer"),
+                      *q.find("EncoderAngleOut"));
+  expect_same_signals(
+      output_message({"EncoderVelocityOut", "Velocity", "Acceleration", "deg/s", "deg/s^2"},
+                     {0x201, false}, 0.01, 0.1, "Node", "Consumer"),
+      *q.find("EncoderVelocityOut"));
+  expect_same_signals(output_message({"UltrasonicOut", "Distance", "Velocity", "cm", "cm/s"},
+                                     {0x210, false}, 0.001, 0.001, "Node", "Consumer"),
+                      *q.find("UltrasonicOut"));
+  expect_same_signals(status_message({0x700, false}, "Node", "Consumer"), *q.find("NodeStatus"));
 }
 
 }  // namespace
