@@ -930,6 +930,70 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   return true;
 }
 
+bool resolve_output(const Dbc& dbc, std::string_view message, std::string_view value,
+                    std::string_view derivative, std::string_view status, std::string_view counter,
+                    DbcOutput& out, std::string& why) {
+  const DbcMessage* m = dbc.find(message);
+  if (m == nullptr) {
+    std::vector<std::string> names;
+    for (const DbcMessage& x : dbc.messages) names.push_back(x.name);
+    why = "no message '" + std::string(message) + "' in " + dbc.file +
+          " (messages: " + list_names(names) + ")";
+    return false;
+  }
+  const std::string where = dbc.file + ":";
+  if (!m->unsupported.empty()) {
+    why = where + std::to_string(m->unsupported_line) + ": message " + m->name + ": " +
+          m->unsupported + " is not supported";
+    return false;
+  }
+  DbcOutput o;
+  o.id = m->id;
+  o.len = m->len;
+  o.fd = m->fd;
+  struct Role {
+    std::string_view name;
+    const char* what;
+    bool* has;
+    DbcSignal* sig;
+  } roles[] = {{value, "value", nullptr, &o.value},
+               {derivative, "derivative", &o.has_derivative, &o.derivative},
+               {status, "status", &o.has_status, &o.status},
+               {counter, "counter", &o.has_counter, &o.counter}};
+  std::vector<const DbcSignalDef*> used;
+  for (const Role& r : roles) {
+    if (r.name.empty()) continue;
+    const DbcSignalDef* s = m->find(r.name);
+    if (s == nullptr) {
+      std::vector<std::string> names;
+      for (const DbcSignalDef& x : m->signals) names.push_back(x.name);
+      why = where + std::to_string(m->line) + ": output " + r.what + ": message " + m->name +
+            " has no signal '" + std::string(r.name) + "' (signals: " + list_names(names) + ")";
+      return false;
+    }
+    for (const DbcSignalDef* u : used)
+      if (u == s) {
+        why = where + std::to_string(s->line) + ": output " + r.what + ": signal " + m->name + "." +
+              s->name + " already receives another output";
+        return false;
+      }
+    used.push_back(s);
+    if (s->signal.min > s->signal.max) {
+      why = where + std::to_string(s->line) + ": output " + r.what + " " + m->name + "." + s->name +
+            ": its range has min > max";
+      return false;
+    }
+    *r.sig = s->signal;
+    if (r.has != nullptr) *r.has = true;
+  }
+  if (const char* e = setup_error(o)) {
+    why = where + std::to_string(m->line) + ": output message " + m->name + ": " + e;
+    return false;
+  }
+  out = o;
+  return true;
+}
+
 std::string format_dbc(const Dbc& dbc, const std::vector<std::string>& comments) {
   std::string o;
   o += "VERSION \"\"\n\n\nNS_ "

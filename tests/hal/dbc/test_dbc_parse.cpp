@@ -338,3 +338,38 @@ TEST(ProtocolDbc, MatchesQsmfDbc) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DbcResolve, Output) {
+  const Dbc d = load("robot.dbc");
+  DbcOutput o;
+  std::string why;
+  ASSERT_TRUE(resolve_output(d, "Drive_WheelSpeeds", "LeftWheelSpeed", "LeftWheelCurrent",
+                             "DriveCrc", "DriveCounter", o, why))
+      << why;
+  EXPECT_EQ(o.id, (FrameId{800, false}));
+  EXPECT_TRUE(o.fd);
+  EXPECT_EQ(o.len, 20);
+  EXPECT_TRUE(o.has_derivative && o.has_status && o.has_counter);
+  EXPECT_EQ(o.counter.length, 5);
+  ASSERT_TRUE(resolve_output(d, "Axis0_Heartbeat", "Axis_State", "", "", "", o, why)) << why;
+  EXPECT_FALSE(o.has_derivative || o.has_status || o.has_counter);
+  EXPECT_FALSE(resolve_output(d, "Nope", "X", "", "", "", o, why));
+  EXPECT_NE(why.find("no message 'Nope'"), std::string::npos) << why;
+  EXPECT_FALSE(resolve_output(d, "Drive_WheelSpeeds", "Nope", "", "", "", o, why));
+  EXPECT_NE(why.find("output value: message Drive_WheelSpeeds has no signal 'Nope'"),
+            std::string::npos)
+      << why;
+  EXPECT_FALSE(
+      resolve_output(d, "Drive_WheelSpeeds", "LeftWheelSpeed", "LeftWheelSpeed", "", "", o, why));
+  EXPECT_NE(why.find("already receives another output"), std::string::npos) << why;
+  // DriveMode has 3 bits: too few for the four status bits.
+  EXPECT_FALSE(
+      resolve_output(d, "Drive_WheelSpeeds", "LeftWheelSpeed", "", "DriveMode", "", o, why));
+  EXPECT_NE(why.find("status signal must be an unsigned integer of at least 4 bits"),
+            std::string::npos)
+      << why;
+}
+
+}  // namespace

@@ -36,6 +36,7 @@
 #include <string_view>
 #include <vector>
 
+#include "qsmf/hal/dbc_output.hpp"
 #include "qsmf/hal/dbc_signal.hpp"
 #include "qsmf/hal/dbc_source.hpp"
 #include "qsmf/hal/protocol.hpp"
@@ -84,6 +85,13 @@ bool load_dbc(const std::string& path, Dbc& out, std::string& error);
 //   "no message 'Wheel' in wheels.dbc (messages: Wheels, Status)".
 bool resolve_signal(const Dbc& dbc, std::string_view message_dot_signal, std::string_view counter,
                     DbcSource& out, std::string& why);
+
+// An output message of the DBC for DbcOutput (dbc_output.hpp): the message, the signal that
+// receives the filtered value, and optionally the ones that receive the derivative, the status
+// bits and a rolling counter (empty names: none). false with why, as resolve_signal says it.
+bool resolve_output(const Dbc& dbc, std::string_view message, std::string_view value,
+                    std::string_view derivative, std::string_view status, std::string_view counter,
+                    DbcOutput& out, std::string& why);
 
 // DBC text for dbc: VERSION, NS_, BS_, BU_, every supported BO_ with its SG_ (a message marked
 // unsupported is left out: its extended multiplexing or J1939 format is not kept), CM_ comments
