@@ -10,6 +10,6 @@ add_library(qsmf::filter_cli ALIAS qsmf_filter_cli)
 target_include_directories(qsmf_filter_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core qsmf::sim qsmf::hal_host PRIVATE qsmf::warnings)
 
-add_executable(qsmf-filter main.cpp)
+add_executable(qsmf-filter main.cpp dbc_run.cpp)
 target_link_libraries(qsmf-filter PRIVATE qsmf::filter_cli qsmf::warnings)
 install(TARGETS qsmf-filter RUNTIME DESTINATION bin)

@@ -77,42 +77,26 @@ template <class S, class Flt> class FilterRunner final : public Runner {
   }
 
   bool step(string_view token, char sep, string& out) override {
-    S u{};
     if constexpr (is_fixed<S>) {
       const std::optional<double> x = read_double(token);
       if (!x) return false;
-      if (!std::isfinite(*x)) {  // a fixed-point sample cannot hold NaN/Inf: refuse it here
-        ++rejected_;
-        return write(sep, out);
-      }
-      // Samples outside the format's range saturate (Q::from_double); count them.
-      const double scaled = std::ldexp(*x, S::frac_bits);
-      if (scaled >= double(S::raw_max) + 0.5 || scaled < double(S::raw_min) - 0.5) ++clamped_;
-      u = S::from_double(*x);
+      take_fixed(*x);
     } else {
       const std::optional<S> x = SampleIo<S>::parse(token);
       if (!x) return false;
-      u = *x;
-    }
-    if (!started_) {
-      // Start at the first sample the filter accepts, with zero derivative (reset(u0)): try it
-      // on a fresh copy so that a refused sample leaves the filter exactly as it was.
-      Flt trial = initial_;
-      trial.reset(u);
-      const uint32_t before = rejected_of(trial);
-      trial.step(u);
-      if (rejected_of(trial) == before) {
-        f_ = trial;
-        started_ = true;
-      } else {
-        ++rejected_;
-      }
-    } else {
-      const uint32_t before = rejected_of(f_);
-      f_.step(u);
-      if (rejected_of(f_) != before) ++rejected_;
+      take(*x, S(0));
     }
     return write(sep, out);
+  }
+
+  bool step_value(double u, double dt, char sep, string& out) override {
+    bool took = false;
+    if constexpr (is_fixed<S>)
+      took = take_fixed(u);
+    else
+      took = take(static_cast<S>(u), static_cast<S>(dt));
+    write(sep, out);
+    return took;
   }
 
   string summary() const override {
@@ -129,6 +113,48 @@ template <class S, class Flt> class FilterRunner final : public Runner {
   }
 
  private:
+  bool take_fixed(double x) {
+    if (!std::isfinite(x)) {  // a fixed-point sample cannot hold NaN/Inf: refuse it here
+      ++rejected_;
+      return false;
+    }
+    // Samples outside the format's range saturate (Q::from_double); count them.
+    const double scaled = std::ldexp(x, S::frac_bits);
+    if (scaled >= double(S::raw_max) + 0.5 || scaled < double(S::raw_min) - 0.5) ++clamped_;
+    return take(S::from_double(x), zero<S>());
+  }
+
+  // dt == 0: a step of the filter's period T; else a step over dt (float Filter<R> only).
+  bool take(S u, S dt) {
+    if (!started_) {
+      // Start at the first sample the filter accepts, with zero derivative (reset(u0)): try it
+      // on a fresh copy so that a refused sample leaves the filter exactly as it was.
+      Flt trial = initial_;
+      trial.reset(u);
+      const uint32_t before = rejected_of(trial);
+      trial.step(u);
+      if (rejected_of(trial) != before) {
+        ++rejected_;
+        return false;
+      }
+      f_ = trial;
+      started_ = true;
+      return true;
+    }
+    const uint32_t before = rejected_of(f_);
+    if constexpr (!is_fixed<S> && requires { f_.step(u, dt); }) {
+      if (dt != zero<S>())
+        f_.step(u, dt);
+      else
+        f_.step(u);
+    } else {
+      f_.step(u);
+    }
+    if (rejected_of(f_) == before) return true;
+    ++rejected_;
+    return false;
+  }
+
   bool write(char sep, string& out) const {
     SampleIo<S>::append(out, f_.value());
     out.push_back(sep);

@@ -1,10 +1,12 @@
-// qsmf-filter: reads one sample per line from standard input, writes "x1 x2" per sample.
+// qsmf-filter: reads one sample per line from standard input, writes "x1 x2" per sample (or,
+// with --candump, a DBC signal from a log: dbc_run.hpp).
 // See --help (options.cpp) for the whole interface.
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <string_view>
 
+#include "dbc_run.hpp"
 #include "filter_runner.hpp"
 #include "input_lines.hpp"
 #include "options.hpp"
@@ -88,6 +90,6 @@ int main(int argc, char** argv) {
       std::fputs(qsmf::cli::help_text, stdout);
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
-    return run(o);
+    return o.candump ? qsmf::cli::run_dbc(o) : run(o);
   } catch (const UsageError& e) { return fail(e.what()); }
 }

@@ -81,6 +81,35 @@ long long parse_count(string_view option, string_view v) {
   return n;
 }
 
+// --candump, --dbc, --signal: a signal from a log, not lines from standard input.
+void check_dbc_input(const Options& o) {
+  const bool any = o.candump || o.dbc || o.signal;
+  if (any && !(o.candump && o.dbc && o.signal)) {
+    std::string missing;
+    for (const auto& [given, option] : {std::pair{o.candump.has_value(), "--candump LOG"},
+                                        std::pair{o.dbc.has_value(), "--dbc FILE"},
+                                        std::pair{o.signal.has_value(), "--signal MESSAGE.SIGNAL"}})
+      if (!given) missing += std::string(missing.empty() ? "" : " and ") + option;
+    throw UsageError("--candump, --dbc and --signal go together: missing " + missing);
+  }
+  if (o.counter && !any) throw UsageError("--counter needs --candump, --dbc and --signal");
+  if (any) {
+    for (const auto& [given, option] : {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
+                                        std::pair{o.column.has_value(), "--column"}})
+      if (given)
+        throw UsageError(std::string(option) +
+                         " does not apply to --candump (the input is a candump log)");
+  }
+  if (!o.T_from_timestamps) return;
+  if (!any) throw UsageError("--T from-timestamps needs --candump (the time stamps are the log's)");
+  // Only the float sliding mode filters take a step over dt; the others have a fixed period.
+  if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be) ||
+      (o.type != SampleType::f64 && o.type != SampleType::f32))
+    throw UsageError(std::string("--T from-timestamps needs --filter qsmf or esds-be with --type "
+                                 "double or float (--filter ") +
+                     name(o.filter) + " --type " + name(o.type) + " has a fixed period)");
+}
+
 // Options that configure one filter only, with the filters they belong to.
 void check_applies(const Options& o) {
   auto refuse = [&](bool given, const char* option, const char* belongs_to) {
@@ -111,7 +140,7 @@ void check_applies(const Options& o) {
   if (k == FilterKind::qsmf) need(o.alpha.given, "--alpha (>= 1)");
   if (k == FilterKind::butterworth) need(o.cutoff.given, "--cutoff (Hz)");
   if (k == FilterKind::median) need(o.window.has_value(), "--window (an odd number of samples)");
-  need(o.T.given, "--T (the sampling period in s)");
+  need(o.T.given || o.T_from_timestamps, "--T (the sampling period in s)");
   if (!missing.empty()) {
     std::string list;
     for (std::size_t i = 0; i < missing.size(); ++i)
@@ -124,6 +153,7 @@ void check_applies(const Options& o) {
     if (n->given && !std::isfinite(n->value))
       throw UsageError(std::string(option) + " " + n->text +
                        ": the initial state must be a finite number");
+  check_dbc_input(o);
   if (o.column && !o.csv) throw UsageError("--column needs --csv");
   if (o.header && !o.csv) throw UsageError("--header needs --csv");
 }
@@ -169,9 +199,25 @@ Options parse_options(int argc, const char* const* argv) {
       set_number(o.F, opt, value());
     else if (opt == "--alpha")
       set_number(o.alpha, opt, value());
-    else if (opt == "--T")
-      set_number(o.T, opt, value());
-    else if (opt == "--x0")
+    else if (opt == "--T") {
+      const string_view v = value();
+      if (v == "from-timestamps") {
+        if (o.T_from_timestamps || o.T.given) throw UsageError("--T is given twice");
+        o.T_from_timestamps = true;
+      } else {
+        if (o.T_from_timestamps) throw UsageError("--T is given twice");
+        set_number(o.T, opt, v);
+      }
+    } else if (opt == "--candump" || opt == "--dbc" || opt == "--signal" || opt == "--counter") {
+      std::optional<std::string>& slot = opt == "--candump"  ? o.candump
+                                         : opt == "--dbc"    ? o.dbc
+                                         : opt == "--signal" ? o.signal
+                                                             : o.counter;
+      if (slot) throw UsageError(option + " is given twice");
+      const string_view v = value();
+      if (v.empty()) throw UsageError(option + " needs a value");
+      slot = std::string(v);
+    } else if (opt == "--x0")
       set_number(o.x0, opt, value());
     else if (opt == "--v0")
       set_number(o.v0, opt, value());
@@ -217,6 +263,7 @@ Usage:
   qsmf-filter --filter butterworth --cutoff HZ --T T [options] < input > output
   qsmf-filter --filter median --window N --T T [options] < input > output
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
+  qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [filter options] > output
 
 Input: one number per line on standard input (surrounding spaces and tabs are ignored, blank
 lines are skipped). "nan" and "inf" are read as numbers and refused by the filter: the output
@@ -271,6 +318,23 @@ CSV input:
                     output starts with the header line "x1,x2"
   --header          with a numbered column: the first line is a header; skip it (and print
                     the header "x1,x2")
+
+A DBC signal from a candump log (instead of standard input):
+  --candump LOG     a log as `candump -l` writes it (classic and CAN FD frames)
+  --dbc FILE        the DBC file that describes the bus
+  --signal M.S      the signal S of message M: only frames of M's identifier are decoded
+                    (for a multiplexed signal, only those whose multiplexor selects it);
+                    the output is one line "t u x1 x2" per such frame: t the log's time
+                    stamp, u the decoded physical value
+  --counter C       a rolling counter signal of M: repeated values are rejected, gaps
+                    counted as lost frames
+  --T from-timestamps  step the filter over the log's time stamps (dt since the last
+                    accepted sample; qsmf and esds-be, double or float); the median interval
+                    is the nominal T that validates the parameters
+                  A value that is NaN, infinite or outside the signal's [min|max] is refused
+                  (the output holds). Every frame read is counted, and the counts (other
+                  identifiers, rejected by reason, not selected, lost) go to standard error.
+                  An unreadable log line or DBC line stops with FILE:LINE and exit status 2.
 
   --help, -h        this text
 

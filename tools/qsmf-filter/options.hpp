@@ -41,6 +41,10 @@ struct Options {
   bool csv = false;
   bool header = false;                // --csv with a numbered column: skip the first line
   std::optional<std::string> column;  // 1-based number, or a header name
+  // A DBC signal from a candump -l log instead of standard input (all three, or none).
+  std::optional<std::string> candump, dbc, signal;  // signal: MESSAGE.SIGNAL
+  std::optional<std::string> counter;               // a rolling counter of the same message
+  bool T_from_timestamps = false;  // --T from-timestamps: dt from the log (T: the median dt)
 };
 
 // Throws UsageError naming the option and the reason.

@@ -1,0 +1,109 @@
+#include "dbc_run.hpp"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstddef>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "filter_runner.hpp"
+#include "qsmf/hal/host/dbc_log.hpp"
+#include "qsmf/sim/recording.hpp"
+
+namespace qsmf::cli {
+namespace {
+
+bool write_out(const std::string& text) {
+  return std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
+}
+
+void print_lines(const std::string& text) {  // one "qsmf-filter: ..." line per line of text
+  for (std::size_t b = 0; b < text.size();) {
+    const std::size_t e = text.find('\n', b);
+    std::fprintf(stderr, "qsmf-filter: %s\n", text.substr(b, e - b).c_str());
+    b = e == std::string::npos ? text.size() : e + 1;
+  }
+}
+
+// --T from-timestamps: the median of the intervals between samples is the nominal period that
+// validates F, alpha and T (the steps themselves use each sample's own interval).
+double median_interval(const std::vector<hal::DbcLogSample>& s) {
+  std::vector<int64_t> dt;
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (const int64_t d = s[i].micros_since(s[i - 1]); d > 0) dt.push_back(d);
+  if (dt.empty()) return 0.0;
+  const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), mid, dt.end());
+  return double(*mid) / 1e6;
+}
+
+}  // namespace
+
+int run_dbc(const Options& given) {
+  std::vector<hal::DbcLogSample> samples;
+  hal::DbcLogCounts counts;
+  std::string error;
+  const bool read_whole =
+      hal::load_dbc_samples(*given.candump, *given.dbc, *given.signal,
+                            given.counter.value_or(std::string()), samples, counts, error);
+  // A DBC or signal problem leaves no samples; a bad log line leaves the samples before it.
+  if (!read_whole && samples.empty()) throw UsageError(error);
+
+  Options o = given;
+  if (o.T_from_timestamps) {
+    const double T = median_interval(samples);
+    if (!(T > 0))
+      throw UsageError("--T from-timestamps: " + *o.candump + " has fewer than two samples of " +
+                       *o.signal + " at different times, so no period to take");
+    o.T.given = true;
+    o.T.value = T;
+    o.T.text.clear();
+    qsmf::sim::append_number(o.T.text, T);
+  }
+  const auto runner = make_runner(o);
+
+  std::string out;
+  out.reserve(1 << 16);
+  bool have_last = false;
+  hal::DbcLogSample last;  // the last sample the filter took: dt is measured from it
+  char stamp[48];
+  for (const hal::DbcLogSample& s : samples) {
+    std::snprintf(stamp, sizeof stamp, "%" PRIu64 ".%06" PRIu32 " ", s.seconds, s.micros);
+    out += stamp;
+    qsmf::sim::append_number(out, s.value);
+    out.push_back(' ');
+    // dt 0 means "a step of T" to the runner; with time stamps, an interval that is not > 0 (a
+    // repeated or earlier stamp) is passed as -1, which the filter refuses as it refuses dt <= 0.
+    double dt = 0.0;
+    if (o.T_from_timestamps && have_last) {
+      const int64_t us = s.micros_since(last);
+      dt = us > 0 ? double(us) / 1e6 : -1.0;
+    }
+    // A refused value (NaN, infinite, outside [min|max]) reaches the filter as NaN, which it
+    // refuses and counts; the line still shows the value as decoded.
+    const double u = s.refused ? std::numeric_limits<double>::quiet_NaN() : s.value;
+    if (runner->step_value(u, dt, ' ', out)) {
+      last = s;
+      have_last = true;
+    }
+    out.push_back('\n');
+    if (out.size() >= (1 << 16) - 128) {
+      if (!write_out(out)) break;
+      out.clear();
+    }
+  }
+  const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
+  if (!read_whole) throw UsageError(error);
+  print_lines(*o.candump + ": " + hal::describe(counts));
+  if (o.T_from_timestamps) print_lines("--T from-timestamps: nominal T " + o.T.text + " s");
+  print_lines(runner->summary());
+  if (!wrote) {
+    std::fprintf(stderr, "qsmf-filter: error writing standard output\n");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace qsmf::cli
