@@ -183,7 +183,7 @@ TEST(TextReaders, MessagesEscapeMalformedUtf8) {
   EXPECT_EQ(sim_error("u\n1\n\xc3\xa9\n"), "f.csv:3: column 'u': '\xc3\xa9' is not a number");
   EXPECT_EQ(config_error("[channel a]\nsensor = l\xff"
                          "dar\n"),
-            "n.conf:2: key 'sensor': expected encoder or ultrasonic, got 'l\\xffdar'");
+            "n.conf:2: key 'sensor': expected encoder, ultrasonic or dbc, got 'l\\xffdar'");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // how qsmf-tune decodes a channel's frames exactly as the node would (channel_samples.hpp).
 #include "config.hpp"
 #include "qsmf/hal/channel.hpp"
+#include "qsmf/hal/dbc_channel.hpp"
 
 namespace qsmf::node {
 
@@ -43,6 +44,25 @@ typename hal::Channel<hal::UltrasonicCodec<V>>::Config ultrasonic_config(const C
   k.codec.max_range_cm = c.max_range_cm;
   k.codec.no_echo = c.no_echo;
   return common_config<Ch>(k, c);
+}
+
+// sensor = dbc: no codec; the DbcSource the config resolved decodes the message.
+template <class V> typename hal::DbcChannel<V>::Config dbc_config(const ChannelConfig& c) {
+  typename hal::DbcChannel<V>::Config k;
+  k.in = c.dbc_in;
+  k.time = c.from_timestamps ? hal::TimeSource::receive : hal::TimeSource::nominal;
+  if (c.dbc_output_message) {
+    k.format = hal::DbcOutputFormat::dbc;
+    k.dbc_out = c.dbc_out;
+  } else {
+    k.format = hal::DbcOutputFormat::qsmf;
+    k.out = c.output;
+    k.value_lsb = c.value_lsb;
+    k.derivative_lsb = c.derivative_lsb;
+  }
+  k.params = {c.F, c.alpha, c.T};
+  k.start_at_first_sample = c.start_at_first_sample;
+  return k;
 }
 
 }  // namespace qsmf::node

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 
 namespace qsmf::node {
@@ -150,8 +151,10 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
       c.sensor = Sensor::encoder;
     else if (v == "ultrasonic")
       c.sensor = Sensor::ultrasonic;
+    else if (v == "dbc")
+      c.sensor = Sensor::dbc;
     else
-      return p.fail(key, "expected encoder or ultrasonic, got '" + hal::escape_text(v) + "'");
+      return p.fail(key, "expected encoder, ultrasonic or dbc, got '" + hal::escape_text(v) + "'");
     return true;
   }
   if (key == "input_id") return p.frame_id(key, v, c.input);
@@ -251,43 +254,172 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     c.max_echo_us = uint16_t(u);
     return true;
   }
+  if (key == "dbc") {
+    c.dbc_file = std::string(v);
+    if (c.dbc_file.front() != '/') {  // relative to the config file, as an include would be
+      const size_t slash = p.file.rfind('/');
+      if (slash != std::string::npos) c.dbc_file = p.file.substr(0, slash + 1) + c.dbc_file;
+    }
+    return true;
+  }
+  if (key == "signal") {
+    c.signal = std::string(v);
+    return true;
+  }
+  if (key == "counter") {
+    c.counter = std::string(v);
+    return true;
+  }
+  if (key == "value_lsb")
+    return p.number(key, v, c.value_lsb, 0, true, "a number > 0 (signal units per LSB)");
+  if (key == "derivative_lsb")
+    return p.number(key, v, c.derivative_lsb, 0, true, "a number > 0 (signal units/s per LSB)");
+  for (const char* k :
+       {"output_message", "output_value", "output_derivative", "output_status", "output_counter"})
+    if (key == k) return true;  // read by finish_dbc(), which needs the whole section
   return p.fail(key, "unknown key in [channel " + c.name + "]");
+}
+
+// The value of a key the section set, and its line (0: not set).
+std::string_view value_of(const Seen& seen, const std::vector<std::string>& values,
+                          const std::vector<int>& lines, std::string_view key, int& line) {
+  for (size_t i = 0; i < seen.keys.size(); ++i)
+    if (seen.keys[i] == key) {
+      line = lines[i];
+      return values[i];
+    }
+  line = 0;
+  return {};
+}
+
+// sensor = dbc: the DBC file read, the signal (and counter) resolved into the channel's
+// DbcSource, the output resolved; every error at the line of the key it concerns.
+bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen,
+                const std::vector<std::string>& values, const std::vector<int>& lines) {
+  int at = 0;
+  for (const char* k : {"dbc", "signal"})
+    if (!seen.has(k))
+      return p.fail_line(c.line,
+                         "[channel " + c.name + "]: missing key '" + k +
+                             "' (sensor = dbc needs dbc = FILE and signal = MESSAGE.SIGNAL)");
+  if (seen.has("input_id")) {
+    value_of(seen, values, lines, "input_id", at);
+    return p.fail_line(at,
+                       "key 'input_id': not for sensor = dbc (the message's identifier is "
+                       "the input)");
+  }
+  if (c.from_timestamps && !c.receive_timestamps && seen.has("timestamps")) {
+    value_of(seen, values, lines, "timestamps", at);
+    return p.fail_line(at,
+                       "key 'timestamps': a DBC signal has no sensor time field: use "
+                       "timestamps = receive");
+  }
+  c.receive_timestamps = c.from_timestamps;  // a DBC signal's time is its frame's receive time
+  value_of(seen, values, lines, "dbc", at);
+  hal::Dbc dbc;
+  std::string why;
+  if (!hal::load_dbc(c.dbc_file, dbc, why)) return p.fail_line(at, "key 'dbc': " + why);
+  value_of(seen, values, lines, seen.has("counter") ? "counter" : "signal", at);
+  if (!hal::resolve_signal(dbc, c.signal, c.counter, c.dbc_in, why))
+    return p.fail_line(
+        at, std::string("key '") + (seen.has("counter") ? "counter" : "signal") + "': " + why);
+  c.input = c.dbc_in.id;
+  const std::string_view message = value_of(seen, values, lines, "output_message", at);
+  c.dbc_output_message = at != 0;
+  if (!c.dbc_output_message) {
+    for (const char* k : {"output_value", "output_derivative", "output_status", "output_counter"})
+      if (seen.has(k)) {
+        value_of(seen, values, lines, k, at);
+        return p.fail_line(at, std::string("key '") + k + "': only with output_message");
+      }
+    if (!seen.has("output_id"))
+      return p.fail_line(c.line, "[channel " + c.name +
+                                     "]: sensor = dbc needs output_id (qsmf's output frame) or "
+                                     "output_message (a message of the DBC)");
+    return true;
+  }
+  for (const char* k : {"output_id", "value_lsb", "derivative_lsb"})
+    if (seen.has(k)) {
+      value_of(seen, values, lines, k, at);
+      return p.fail_line(
+          at, std::string("key '") + k + "': not with output_message (the DBC message says it)");
+    }
+  int line = 0;
+  const std::string_view value = value_of(seen, values, lines, "output_value", line);
+  if (line == 0)
+    return p.fail_line(at,
+                       "key 'output_message': needs output_value = SIGNAL (the signal that "
+                       "receives the filtered value)");
+  int unused = 0;
+  c.output_message = std::string(message);
+  if (!hal::resolve_output(dbc, message, value,
+                           value_of(seen, values, lines, "output_derivative", unused),
+                           value_of(seen, values, lines, "output_status", unused),
+                           value_of(seen, values, lines, "output_counter", unused), c.dbc_out, why))
+    return p.fail_line(at, "key 'output_message': " + why);
+  return true;
 }
 
 // Keys that only make sense for one sensor type.
 bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen,
                         const std::vector<int>& lines) {
-  static const char* const encoder_only[] = {"counts_per_rev", "mode", "unit", "max_abs_delta"};
-  static const char* const ultrasonic_only[] = {"temperature", "no_echo", "max_range_cm",
-                                                "max_echo_us"};
-  const auto& wrong = c.sensor == Sensor::encoder ? ultrasonic_only : encoder_only;
-  for (const char* k : wrong)
-    for (size_t i = 0; i < seen.keys.size(); ++i)
-      if (seen.keys[i] == k)
-        return p.fail_line(
-            lines[i],
-            std::string("key '") + k +
-                "': only for sensor = " + (c.sensor == Sensor::encoder ? "ultrasonic" : "encoder") +
-                ", this channel is " + (c.sensor == Sensor::encoder ? "an encoder" : "ultrasonic"));
+  struct Only {
+    Sensor sensor;
+    const char* name;  // "sensor = NAME"
+    std::vector<const char*> keys;
+  };
+  static const Only only[] = {
+      {Sensor::encoder, "encoder", {"counts_per_rev", "mode", "unit", "max_abs_delta"}},
+      {Sensor::ultrasonic, "ultrasonic", {"temperature", "no_echo", "max_range_cm", "max_echo_us"}},
+      {Sensor::dbc,
+       "dbc",
+       {"dbc", "signal", "counter", "value_lsb", "derivative_lsb", "output_message", "output_value",
+        "output_derivative", "output_status", "output_counter"}},
+  };
+  const char* is = "?";
+  for (const Only& o : only)
+    if (o.sensor == c.sensor) is = o.name;
+  for (const Only& o : only) {
+    if (o.sensor == c.sensor) continue;
+    for (const char* k : o.keys)
+      for (size_t i = 0; i < seen.keys.size(); ++i)
+        if (seen.keys[i] == k)
+          return p.fail_line(lines[i], std::string("key '") + k + "': only for sensor = " + o.name +
+                                           ", this channel is sensor = " + is);
+  }
   return true;
 }
 
-bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen, const std::vector<int>& lines) {
+bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen,
+                    const std::vector<std::string>& values, const std::vector<int>& lines) {
   for (const char* k : {"sensor", "input_id", "F", "alpha", "T"})
-    if (!seen.has(k))
+    if (!seen.has(k) && !(c.sensor == Sensor::dbc && std::string_view(k) == "input_id"))
       return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k + "'");
-  if (c.from_timestamps && !seen.has("nominal_T"))
+  if (c.from_timestamps && !seen.has("nominal_T")) {
+    if (c.sensor == Sensor::dbc)
+      return p.fail_line(c.line, "[channel " + c.name +
+                                     "]: T = from-timestamps needs nominal_T (the signal's period "
+                                     "in s) for sensor = dbc");
     c.T = c.sensor == Sensor::encoder ? 0.001 : 0.01;  // the codecs' defaults
+  }
   for (const char* k : {"nominal_T", "timestamps"})
     if (!c.from_timestamps && seen.has(k))
       for (size_t i = 0; i < seen.keys.size(); ++i)
         if (seen.keys[i] == k)
           return p.fail_line(lines[i], std::string("key '") + k +
                                            "': only with T = from-timestamps (T is the period)");
-  return sensor_specific_ok(p, c, seen, lines);
+  if (!sensor_specific_ok(p, c, seen, lines)) return false;
+  return c.sensor != Sensor::dbc || finish_dbc(p, c, seen, values, lines);
 }
 
 }  // namespace
+
+bool needs_can_fd(const NodeConfig& cfg) {
+  for (const ChannelConfig& c : cfg.channels)
+    if (c.sensor == Sensor::dbc && (c.dbc_in.fd || (c.dbc_output_message && c.dbc_out.fd)))
+      return true;
+  return false;
+}
 
 bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
   std::string_view d = v;
@@ -329,12 +461,15 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
   enum class In { nothing, node, channel } in = In::nothing;
   Seen seen;
   std::vector<int> seen_lines;
+  std::vector<std::string> seen_values;
   bool node_seen = false;
 
   auto close_section = [&]() -> bool {
-    if (in == In::channel && !finish_channel(p, n.channels.back(), seen, seen_lines)) return false;
+    if (in == In::channel && !finish_channel(p, n.channels.back(), seen, seen_values, seen_lines))
+      return false;
     seen = Seen{};
     seen_lines.clear();
+    seen_values.clear();
     return true;
   };
 
@@ -395,6 +530,7 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     if (seen.has(key)) return p.fail(key, "set twice in this section");
     seen.keys.emplace_back(key);
     seen_lines.push_back(p.line);
+    seen_values.emplace_back(value);
     if (in == In::node ? !set_node_key(p, n, key, value)
                        : !set_channel_key(p, n.channels.back(), key, value))
       return false;

@@ -12,13 +12,15 @@
 #include <string_view>
 #include <vector>
 
+#include "qsmf/hal/dbc_output.hpp"
+#include "qsmf/hal/dbc_source.hpp"
 #include "qsmf/hal/encoder_codec.hpp"
 #include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/ultrasonic_codec.hpp"
 
 namespace qsmf::node {
 
-enum class Sensor : uint8_t { encoder, ultrasonic };
+enum class Sensor : uint8_t { encoder, ultrasonic, dbc };
 enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed point
 
 struct ChannelConfig {
@@ -46,6 +48,18 @@ struct ChannelConfig {
   hal::NoEcho no_echo = hal::NoEcho::max_range;
   double max_range_cm = 80.0;
   uint16_t max_echo_us = 60000;
+  // dbc: a signal of a DBC-described message (input_id is the message's identifier), resolved
+  // from the DBC file when the section is read; the output is qsmf's output frame at output_id
+  // with value_lsb / derivative_lsb, or the DBC's output_message.
+  std::string dbc_file;  // as resolved (a relative path is taken from the config's directory)
+  std::string signal;    // MESSAGE.SIGNAL
+  std::string counter;   // a rolling counter signal of the same message, or empty
+  hal::DbcSource dbc_in{};
+  double value_lsb = 0.001;         // physical units per LSB of the int24 value
+  double derivative_lsb = 0.001;    // ... and of the derivative (units/s)
+  bool dbc_output_message = false;  // output_message set: the output is that DBC message
+  std::string output_message;
+  hal::DbcOutput dbc_out{};
 };
 
 struct NodeConfig {
@@ -61,6 +75,10 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
                   std::string& error);
 // Reads and parses a file; a file that cannot be read is an error naming it and strerror.
 bool load_config(const std::string& path, NodeConfig& out, std::string& error);
+
+// Whether a channel reads or writes CAN FD frames (a DBC message of VFrameFormat ..._CAN_FD):
+// the node's socket then enables CAN_RAW_FD_FRAMES and needs an interface with MTU 72.
+bool needs_can_fd(const NodeConfig& cfg);
 
 // "0x100" (1..3 hex digits: 11-bit) or "0x00000100" (8 hex digits: 29-bit), as candump writes
 // identifiers; the "0x" is optional. false with a reason on anything else.

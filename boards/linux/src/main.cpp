@@ -31,8 +31,9 @@ const char* const usage_text =
     R"(usage: qsmf-node --config FILE [--interface IF] [--log FILE] [options]
        qsmf-node --config FILE --replay IN.log --write OUT.log [options]
 
-Filters encoder and ultrasonic sensor frames with the quadratic sliding mode filter and publishes
-the filtered value and derivative (qsmf wire protocol, hal/PROTOCOL.md, hal/qsmf.dbc).
+Filters encoder and ultrasonic sensor frames, or any signal a DBC file describes (sensor = dbc,
+docs/dbc.md), with the quadratic sliding mode filter and publishes the filtered value and
+derivative (qsmf wire protocol, hal/PROTOCOL.md, hal/qsmf.dbc, or a message of the DBC).
 
 Live (default): reads the channels' input identifiers from a SocketCAN interface (kernel filters,
 error frames, SO_TIMESTAMPNS, SO_RXQ_OVFL), publishes output frames and a periodic node status
@@ -225,6 +226,7 @@ std::unique_ptr<sc::Bus> open_bus(const Args& a, const qsmf::node::Node& node,
   o.consume = node.input_ids();
   o.own_outputs = node.output_ids();
   o.rcvbuf_bytes = a.rcvbuf;
+  o.fd = qsmf::node::needs_can_fd(node.config());
   std::string err;
   std::unique_ptr<sc::Bus> bus = sc::Bus::open(o, err);
   if (!bus) {

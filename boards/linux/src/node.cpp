@@ -37,12 +37,17 @@ template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelC
   return std::make_unique<HolderOf<hal::Channel<hal::UltrasonicCodec<V>>>>(ultrasonic_config<V>(c));
 }
 
+template <class V> std::unique_ptr<ChannelHolder> make_dbc(const ChannelConfig& c) {
+  return std::make_unique<HolderOf<hal::DbcChannel<V>>>(dbc_config<V>(c));
+}
+
 // One channel of sensor kind c.sensor computing in V. A new sensor kind is a make_<kind>() above
 // and a case here.
 template <class V> std::unique_ptr<ChannelHolder> make_for_sensor(const ChannelConfig& c) {
   switch (c.sensor) {
     case Sensor::encoder: return make_encoder<V>(c);
     case Sensor::ultrasonic: return make_ultrasonic<V>(c);
+    case Sensor::dbc: return make_dbc<V>(c);
   }
   return nullptr;
 }
@@ -80,7 +85,8 @@ bool check_identifiers(const NodeConfig& cfg, const std::vector<hal::FrameId>& o
     if (c.input == cfg.status_id)
       return clash("input_id " + id(c.input) + " is the node's status_id");
     for (size_t j = 0; j < i; ++j)
-      if (cfg.channels[j].input == c.input)
+      if (cfg.channels[j].input == c.input &&
+          !(c.sensor == Sensor::dbc && cfg.channels[j].sensor == Sensor::dbc))
         return clash("input_id " + id(c.input) + " is already channel '" + cfg.channels[j].name +
                      "''s input");
     for (size_t j = 0; j < cfg.channels.size(); ++j) {
@@ -161,27 +167,31 @@ void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
     ++c_.bus_errors;
     return;
   }
-  ++c_.in;
-  Slot* slot = nullptr;
+  // Every channel on the frame's identifier takes it (DBC channels may share a message: one per
+  // signal); with none, a channel on the same number in the other format rejects it (its decoder
+  // says wrong_format).
+  bool routed = false;
   for (Slot& s : ch_)
     if (s.input.id == f.id && s.input.extended == f.extended) {
-      slot = &s;
-      break;
+      deliver(s, f, t_ns, out);
+      routed = true;
     }
-  if (slot == nullptr)  // same number, other format: the decoder says wrong_format
-    for (Slot& s : ch_)
-      if (s.input.id == f.id) {
-        slot = &s;
-        break;
-      }
-  if (slot == nullptr) {
-    ++c_.rejected[int(hal::Reject::wrong_id)];
-    return;
-  }
+  if (routed) return;
+  for (Slot& s : ch_)
+    if (s.input.id == f.id) {
+      deliver(s, f, t_ns, out);
+      return;
+    }
+  ++c_.in;
+  ++c_.rejected[int(hal::Reject::wrong_id)];
+}
+
+void Node::deliver(Slot& slot, const hal::CanFrame& f, int64_t t_ns, Sink& out) {
+  ++c_.in;
   hal::CanFrame o;
   // Receive time in us for TimeSource::receive channels (kernel SO_TIMESTAMPNS live, the log's
   // time in replay); others ignore it.
-  const hal::ChannelEvent ev = slot->ch->on_frame(f, uint64_t(t_ns < 0 ? 0 : t_ns / 1000), o);
+  const hal::ChannelEvent ev = slot.ch->on_frame(f, uint64_t(t_ns < 0 ? 0 : t_ns / 1000), o);
   c_.lost += ev.lost;
   if (ev.reject != hal::Reject::none) {
     ++c_.rejected[int(ev.reject)];
@@ -195,8 +205,8 @@ void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
       if (ev.filter_rejected) ++c_.filter_refused;
       break;
   }
-  slot->last_valid_ns = t_ns;
-  if (slot->stale_ns > 0) slot->next_stale_ns = t_ns + slot->stale_ns;
+  slot.last_valid_ns = t_ns;
+  if (slot.stale_ns > 0) slot.next_stale_ns = t_ns + slot.stale_ns;
   if (ev.published) {
     ++c_.outputs;
     out.emit(o, t_ns);

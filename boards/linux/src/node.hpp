@@ -4,7 +4,8 @@
 // status frames come out through a Sink; time is whatever clock the caller's timestamps use
 // (kernel CLOCK_REALTIME receive times live, the log's timestamps in replay).
 //
-// Counting, per data frame read (error frames are counted apart, as bus errors):
+// Counting, per data frame read (error frames are counted apart, as bus errors), and per channel
+// it feeds (DBC channels on signals of one message each take the frame: it counts once each):
 //   frames in = filtered + primed + held + rejected (by reason)
 //   filtered: a sample stepped a filter; primed: an accepted frame that yields no sample yet (an
 //   encoder's first frame in velocity mode); held: an accepted frame with no sample ("no echo"
@@ -135,6 +136,7 @@ class Node {
     int64_t next_stale_ns = INT64_MAX;
   };
   explicit Node(const NodeConfig& cfg);
+  void deliver(Slot& slot, const hal::CanFrame& f, int64_t t_ns, Sink& out);
   void send_status(int64_t now_ns, Sink& out);
   uint32_t status_value(hal::StatusCounter k, const CounterTable& t, int64_t now_ns) const;
 

@@ -6,6 +6,21 @@ target_compile_definitions(test_node_config PRIVATE
   QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
 gtest_discover_tests(test_node_config)
 
+# sensor = dbc in the configuration, against the worked example's DBC.
+add_executable(test_node_config_dbc test_node_config_dbc.cpp)
+target_link_libraries(test_node_config_dbc PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_config_dbc PRIVATE
+  QSMF_DIFFDRIVE_DIR="${PROJECT_SOURCE_DIR}/boards/linux/examples/diffdrive")
+gtest_discover_tests(test_node_config_dbc)
+
+# qsmf-node --replay on the worked example's log (sensor = dbc, both wheels of one message),
+# checked against canmatrix's decoding, PROTOCOL.md's output layout and (21) as written.
+add_test(NAME boards.linux.node_dbc_replay
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_node_dbc_replay.py
+          --node $<TARGET_FILE:qsmf-node> --sim $<TARGET_FILE:qsmf-sim>
+          --work ${CMAKE_CURRENT_BINARY_DIR}/node_dbc_replay)
+set_tests_properties(boards.linux.node_dbc_replay PROPERTIES TIMEOUT 300)
+
 # One counter table behind --stats, the summary and the status frames.
 add_executable(test_node_counters test_node_counters.cpp)
 target_link_libraries(test_node_counters PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)

@@ -123,7 +123,7 @@ TEST(NodeConfig, BadValuesNameFileLineAndKey) {
   EXPECT_EQ(error_of("[channel a]\nF = 1e999\n"),
             "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got '1e999'");
   EXPECT_EQ(error_of("[channel a]\nsensor = lidar\n"),
-            "n.conf:2: key 'sensor': expected encoder or ultrasonic, got 'lidar'");
+            "n.conf:2: key 'sensor': expected encoder, ultrasonic or dbc, got 'lidar'");
   EXPECT_EQ(error_of("[channel a]\ninput_id = 0x800\n"),
             "n.conf:2: key 'input_id': 11-bit identifier 0x800 is above 0x7FF");
   EXPECT_EQ(error_of("[channel a]\ninput_id = 0x3FFFFFFF\n"),
@@ -174,9 +174,9 @@ TEST(NodeConfig, StructuralErrorsNameTheLine) {
 TEST(NodeConfig, MissingAndMisplacedKeysNameTheChannelOrTheKey) {
   EXPECT_EQ(error_of("\n[channel a]\nsensor = encoder\nF = 1\nalpha = 1\nT = 0.01\n"),
             "n.conf:2: [channel a]: missing key 'input_id'");
-  EXPECT_EQ(
-      error_of(channel_head + "temperature = 20\n"),
-      "n.conf:7: key 'temperature': only for sensor = ultrasonic, this channel is an encoder");
+  EXPECT_EQ(error_of(channel_head + "temperature = 20\n"),
+            "n.conf:7: key 'temperature': only for sensor = ultrasonic, this channel is sensor = "
+            "encoder");
   EXPECT_EQ(error_of(channel_head + "nominal_T = 0.01\n"),
             "n.conf:7: key 'nominal_T': only with T = from-timestamps (T is the period)");
   EXPECT_EQ(error_of(channel_head + "timestamps = receive\n"),

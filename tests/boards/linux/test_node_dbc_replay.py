@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""qsmf-node --replay with sensor = dbc channels (the worked example's diffdrive.conf: both wheel
+speeds of one Motorola-order message with a rolling counter; the left one out as qsmf's output
+frame 0x310, the right one as the DBC's RightWheelFiltered 0x311), checked independently:
+
+- the recorded log is qsmf-sim's two wheel scenarios packed by make_log.py from the DBC's layout;
+  python3-canmatrix (Debian's, written by others) decodes it with diffdrive.dbc;
+- a model written here from the DBC and hal/PROTOCOL.md: repeated counters and values outside
+  [min|max] rejected (no output, the next output's Rejected bit), counter gaps of k frames set
+  Lost and step the filter once over (k + 1) T (as the node's other channels do), algorithm (21)
+  as the paper writes it (tests/tools/cli_reference.py) started at the first sample;
+- 0x311 decoded by canmatrix with diffdrive.dbc; 0x310 unpacked from PROTOCOL.md's output layout
+  (int24 value and derivative, status bits, 4-bit alive, CRC-8/AUTOSAR from qsmf_wire.py);
+- the node's --stats counts against the log's.
+Usage: test_node_dbc_replay.py --node qsmf-node --sim qsmf-sim --work DIR
+"""
+import argparse
+import logging
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
+sys.path.insert(0, os.path.join(ROOT, "tests", "tools"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "integration"))
+import cli_reference as ref  # noqa: E402
+import qsmf_wire  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+logging.disable(logging.WARNING)
+import canmatrix  # noqa: E402
+import canmatrix.formats  # noqa: E402
+
+EXAMPLE = os.path.join(ROOT, "boards", "linux", "examples", "diffdrive")
+DBC = os.path.join(EXAMPLE, "diffdrive.dbc")
+CONF = os.path.join(EXAMPLE, "diffdrive.conf")
+F, ALPHA, T = (float(np.float32(x)) for x in (200, 4, 0.01))  # policy = float: the float parameters
+failures = []
+
+
+def fail(msg):
+    failures.append(msg)
+    if len(failures) <= 20:
+        print("FAIL:", msg)
+
+
+def log_frames(path):
+    out = []
+    with open(path) as f:
+        for line in f:
+            stamp, _, frame = line.split()
+            ident, data = frame.split("#")
+            out.append((stamp[1:-1], int(ident, 16), bytes.fromhex(data)))
+    return out
+
+
+class Model:
+    """One channel as the DBC and PROTOCOL.md say it behaves."""
+
+    def __init__(self, signal):
+        self.signal = signal
+        self.counter = None
+        self.x = None
+        self.pending = 0
+        self.alive = 0
+
+    def on_frame(self, decoded):
+        c = decoded["Counter"][0]
+        gap = 0
+        if self.counter is not None:
+            if c == self.counter:
+                self.pending |= 1  # repeated: rejected
+                return None
+            gap = (c - self.counter - 1) % 16
+        self.counter = c
+        if gap:
+            self.pending |= 8
+        u = decoded[self.signal][1]
+        if not -20.0005 <= u <= 20.0005:
+            self.pending |= 1  # outside [min|max]: rejected, never filtered
+            return None
+        u = float(np.float32(u))
+        if self.x is None:
+            self.x = (u, 0.0)
+        else:
+            (self.x,) = ref.qsmf_paper([u], F, ALPHA, T * (gap + 1), *self.x)
+        status, self.pending = self.pending, 0
+        alive, self.alive = self.alive, self.alive + 1
+        return self.x[0], self.x[1], status, alive
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--node", required=True)
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    subprocess.run([a.sim, "--scenario", os.path.join(EXAMPLE, "wheel-left.ini") + "," +
+                    os.path.join(EXAMPLE, "wheel-right.ini"), "--out", a.work, "--quiet"], check=True,
+                   capture_output=True, timeout=120)
+    recorded = os.path.join(a.work, "recorded.log")
+    with open(recorded, "w") as out:
+        subprocess.run([sys.executable, os.path.join(EXAMPLE, "make_log.py"), a.work], stdout=out, check=True)
+    filtered, stats = os.path.join(a.work, "filtered.log"), os.path.join(a.work, "stats.txt")
+    p = subprocess.run([a.node, "--config", CONF, "--replay", recorded, "--write", filtered, "--stats", stats,
+                        "--no-status", "--quiet"], capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        sys.exit(f"qsmf-node failed ({p.returncode}): {p.stderr}")
+
+    db = canmatrix.formats.loadp_flat(DBC)
+    wheels = db.frame_by_id(canmatrix.ArbitrationId(0x120))
+    out_msg = db.frame_by_id(canmatrix.ArbitrationId(0x311))
+    models = {0x310: Model("LeftSpeed"), 0x311: Model("RightSpeed")}
+    expected = {0x310: [], 0x311: []}
+    inputs = log_frames(recorded)
+    for stamp, ident, data in inputs:
+        if ident != 0x120:
+            continue
+        decoded = {k: (v.raw_value, float(v.phys_value)) for k, v in wheels.decode(bytearray(data)).items()}
+        for oid, m in models.items():
+            r = m.on_frame(decoded)
+            if r is not None:
+                expected[oid].append((stamp, *r))
+
+    got = {0x310: [], 0x311: []}
+    for stamp, ident, data in log_frames(filtered):
+        if ident == 0x310:
+            if data[7] != qsmf_wire.crc8h2f(qsmf_wire.data_id(0x310) + data[:7]):
+                fail(f"0x310 at {stamp}: CRC")
+            v = int.from_bytes(data[0:3], "little", signed=True) * 0.0001
+            d = int.from_bytes(data[3:6], "little", signed=True) * 0.001
+            got[0x310].append((stamp, v, d, data[6] & 0x0F, data[6] >> 4))
+        elif ident == 0x311:
+            s = {k: float(v.phys_value) for k, v in out_msg.decode(bytearray(data)).items()}
+            got[0x311].append((stamp, s["Speed"], s["Accel"], int(s["Status"]), int(s["Counter"])))
+        else:
+            fail(f"unexpected output {ident:#x} at {stamp}")
+
+    # float arithmetic against (21) in double (eps 6e-8): each step's rounding feeds back through
+    # the sliding mode, as in the CLI's FloatTest (up to ~1e-5 relative there): x1 within 2e-4 +
+    # half an LSB of speeds of size ~10, x2 = dx1/T within 2/T times that.
+    lsb = {0x310: (0.0001, 0.001), 0x311: (0.0001, 0.001)}
+    worst = {}
+    for oid in (0x310, 0x311):
+        if len(got[oid]) != len(expected[oid]):
+            fail(f"{oid:#x}: {len(got[oid])} outputs, the model publishes {len(expected[oid])}")
+        e1 = e2 = 0.0
+        for (gs, g1, g2, gst, gal), (es, x1, x2, est, eal) in zip(got[oid], expected[oid]):
+            if gs != es:
+                fail(f"{oid:#x}: output at {gs}, the model's at {es}")
+                break
+            e1, e2 = max(e1, abs(g1 - x1)), max(e2, abs(g2 - x2))
+            if abs(g1 - x1) > 2e-4 + lsb[oid][0] / 2:
+                fail(f"{oid:#x} at {gs}: value {g1} vs (21) {x1}")
+            if abs(g2 - x2) > 2 / T * 2e-4 + lsb[oid][1] / 2:
+                fail(f"{oid:#x} at {gs}: derivative {g2} vs (21) {x2}")
+            if gst != est:
+                fail(f"{oid:#x} at {gs}: status {gst:#x}, the model's {est:#x}")
+            if gal != eal % 16:
+                fail(f"{oid:#x} at {gs}: alive/counter {gal}, the model's {eal % 16}")
+        worst[oid] = (e1, e2)
+        flags = [st for *_, st, _ in expected[oid]]
+        if not any(st & 1 for st in flags) or not any(st & 8 for st in flags):
+            fail(f"{oid:#x}: the log should hold rejected (out of range) and lost frames")
+
+    s = dict(line.split() for line in open(stats))
+    n120 = sum(1 for _, i, _ in inputs if i == 0x120)
+    want = {"in": n120 * 2 + sum(1 for _, i, _ in inputs if i != 0x120),
+            "rejected_id": sum(1 for _, i, _ in inputs if i != 0x120),
+            "filtered": len(expected[0x310]) + len(expected[0x311]),
+            "outputs": len(expected[0x310]) + len(expected[0x311]),
+            "balanced": 1}
+    # Both channels read the same message's counter: each counts its gaps.
+    counters = [wheels.decode(bytearray(d))["Counter"].raw_value for _, i, d in inputs if i == 0x120]
+    want["lost"] = 2 * sum((b - a - 1) % 16 for a, b in zip(counters, counters[1:]))
+    for k, v in want.items():
+        if int(s[k]) != v:
+            fail(f"--stats {k} {s[k]}, expected {v}")
+    print(f"outputs 0x310 {len(got[0x310])}, 0x311 {len(got[0x311])}; largest |x1 - (21)|, |x2 - (21)|: "
+          + ", ".join(f"{oid:#x} {w[0]:.2e} {w[1]:.2e}" for oid, w in worst.items()))
+    if failures:
+        sys.exit(f"{len(failures)} failures")
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
