@@ -23,6 +23,12 @@ foreach(case filter lost malformed recovery burst)
             --timeout ${harness_timeout})
   set_tests_properties(vcan_node_${case} PROPERTIES LABELS vcan TIMEOUT ${timeout})
 endforeach()
+# sensor = dbc on vcan0: a CAN FD message in, a CAN FD DBC message out, and a classical one.
+add_test(NAME vcan_node_dbc
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_vcan_node_dbc.py
+          --node $<TARGET_FILE:qsmf-node> --work ${QSMF_INTEGRATION_WORK}
+          --vcan-run ${QSMF_VCAN_RUN} --launcher $<TARGET_FILE:qsmf-uml-launch> --timeout 120)
+set_tests_properties(vcan_node_dbc PROPERTIES LABELS vcan TIMEOUT 150)
 endif()
 
 # The harness itself: exit status relayed, environment and cwd carried in, timeout, loud failure,

@@ -208,6 +208,22 @@ bool Bus::open_socket(std::string* error) {
     const int e = errno;
     return bad(e == ENODEV ? "no such interface (if_nametoindex)" : "if_nametoindex", e);
   }
+  if (opt_.fd) {
+    // CAN_RAW_FD_FRAMES is accepted on any interface, but an FD frame written to one whose MTU
+    // is CAN_MTU fails with EINVAL at the first send: refuse it here, naming the fix.
+    ifreq ifr{};
+    memcpy(ifr.ifr_name, name.c_str(), name.size() + 1);
+    if (ioctl(fd_, SIOCGIFMTU, &ifr) != 0) return bad("ioctl(SIOCGIFMTU)", errno);
+    if (ifr.ifr_mtu != int(CANFD_MTU)) {
+      if (error)
+        *error = name + ": MTU " + std::to_string(ifr.ifr_mtu) + " is not CAN FD's " +
+                 std::to_string(CANFD_MTU) + " (a channel needs CAN FD frames: ip link set " +
+                 name + " mtu 72)";
+      ::close(fd_);
+      fd_ = -1;
+      return false;
+    }
+  }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = int(idx);
