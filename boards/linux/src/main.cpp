@@ -14,6 +14,7 @@
 #include <string>
 
 #include "config.hpp"
+#include "emit_dbc.hpp"
 #include "node.hpp"
 #include "qsmf/hal/error_class.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
@@ -30,6 +31,7 @@ namespace sc = qsmf::hal::socketcan;
 const char* const usage_text =
     R"(usage: qsmf-node --config FILE [--interface IF] [--log FILE] [options]
        qsmf-node --config FILE --replay IN.log --write OUT.log [options]
+       qsmf-node --config FILE --emit-dbc OUT.dbc
 
 Filters encoder and ultrasonic sensor frames, or any signal a DBC file describes (sensor = dbc,
 docs/dbc.md), with the quadratic sliding mode filter and publishes the filtered value and
@@ -51,6 +53,8 @@ the node would have sent as a candump log, time-stamped with the input frames' t
   --log FILE         live: also write every frame sent to FILE as a candump log
   --replay IN.log    replay mode: read frames from a candump log
   --write OUT.log    replay mode: write the output frames here ("-" = standard output)
+  --emit-dbc OUT     write the DBC of everything the node publishes (each channel's output
+                     message, the status frame) to OUT ("-" = standard output) and exit
   --no-status        send no node status frames (overrides [node] status_period_ms)
   --stats FILE       at exit, write the counters as "key value" lines to FILE
   --ready FILE       live: write the process id to FILE once the socket is bound
@@ -75,7 +79,7 @@ int64_t realtime_ns() {
 }
 
 struct Args {
-  std::string config, interface, log, replay, write, stats, ready;
+  std::string config, interface, log, replay, write, stats, ready, emit_dbc;
   int rcvbuf = 0;
   bool no_status = false, quiet = false;
 };
@@ -132,6 +136,28 @@ void print_start(const qsmf::node::Node& n, const std::string& where) {
     fprintf(stderr, "; status %s every %d ms", frame_id_text(n.config().status_id).c_str(),
             n.config().status_period_ms);
   fprintf(stderr, "\n");
+}
+
+int emit_dbc(const Args& a, const qsmf::node::Node& node) {
+  std::string text, err;
+  if (!qsmf::node::node_dbc(node, text, err)) {
+    fprintf(stderr, "qsmf-node: --emit-dbc: %s\n", err.c_str());
+    return 1;
+  }
+  FILE* f = a.emit_dbc == "-" ? stdout : fopen(a.emit_dbc.c_str(), "wb");
+  if (f == nullptr) {
+    fprintf(stderr, "qsmf-node: --emit-dbc %s: cannot create: %s\n", a.emit_dbc.c_str(),
+            strerror(errno));
+    return 1;
+  }
+  const bool ok = fwrite(text.data(), 1, text.size(), f) == text.size() && fflush(f) == 0 &&
+                  !ferror(f) && (f == stdout || fclose(f) == 0);
+  if (!ok) {
+    fprintf(stderr, "qsmf-node: --emit-dbc %s: write failed: %s\n", a.emit_dbc.c_str(),
+            strerror(errno));
+    return 1;
+  }
+  return 0;
 }
 
 int run_replay(const Args& a, qsmf::node::Node& node) {
@@ -392,6 +418,8 @@ int main(int argc, char** argv) {
       if (!value(a.log)) return usage_error("--log needs a file");
     } else if (k == "--replay") {
       if (!value(a.replay)) return usage_error("--replay needs a file");
+    } else if (k == "--emit-dbc") {
+      if (!value(a.emit_dbc)) return usage_error("--emit-dbc needs a file");
     } else if (k == "--write") {
       if (!value(a.write)) return usage_error("--write needs a file");
     } else if (k == "--stats") {
@@ -414,6 +442,10 @@ int main(int argc, char** argv) {
       return usage_error("unknown argument '" + k + "'");
   }
   if (a.config.empty()) return usage_error("--config FILE is required");
+  if (!a.emit_dbc.empty() && (!a.replay.empty() || !a.write.empty() || !a.log.empty() ||
+                              !a.ready.empty() || !a.stats.empty() || !a.interface.empty()))
+    return usage_error(
+        "--emit-dbc writes the DBC and exits: only --config and --no-status go with it");
   if (!a.replay.empty() && a.write.empty()) return usage_error("--replay needs --write OUT.log");
   if (a.replay.empty() && !a.write.empty())
     return usage_error("--write is for --replay; live, use --log");
@@ -434,6 +466,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "qsmf-node: %s\n", err.c_str());
     return 1;
   }
+  if (!a.emit_dbc.empty()) return emit_dbc(a, *node);
   if (!a.replay.empty()) return run_replay(a, *node);
   const std::string iface = !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
   return run_live(a, *node, iface);

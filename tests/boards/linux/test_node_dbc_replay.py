@@ -11,7 +11,10 @@ frame 0x310, the right one as the DBC's RightWheelFiltered 0x311), checked indep
   as the paper writes it (tests/tools/cli_reference.py) started at the first sample;
 - 0x311 decoded by canmatrix with diffdrive.dbc; 0x310 unpacked from PROTOCOL.md's output layout
   (int24 value and derivative, status bits, 4-bit alive, CRC-8/AUTOSAR from qsmf_wire.py);
-- the node's --stats counts against the log's.
+- the node's --stats counts against the log's;
+- --emit-dbc: canmatrix reads the node's DBC; 0x310 decoded with it is what PROTOCOL.md's layout
+  gives, 0x311 is diffdrive.dbc's message, and an encoder and an ultrasonic channel's messages
+  are hal/qsmf.dbc's.
 Usage: test_node_dbc_replay.py --node qsmf-node --sim qsmf-sim --work DIR
 """
 import argparse
@@ -165,6 +168,45 @@ def main():
         flags = [st for *_, st, _ in expected[oid]]
         if not any(st & 1 for st in flags) or not any(st & 8 for st in flags):
             fail(f"{oid:#x}: the log should hold rejected (out of range) and lost frames")
+
+    # --emit-dbc: canmatrix reads the node's DBC back; 0x310 decodes with it as PROTOCOL.md says,
+    # 0x311 is the example DBC's message, 0x700 the status frame.
+    emitted = os.path.join(a.work, "filtered.dbc")
+    p = subprocess.run([a.node, "--config", CONF, "--emit-dbc", emitted], capture_output=True, text=True,
+                       timeout=60)
+    if p.returncode != 0:
+        sys.exit(f"qsmf-node --emit-dbc failed: {p.stderr}")
+    node_db = canmatrix.formats.loadp_flat(emitted)
+    ids = sorted(f.arbitration_id.id for f in node_db.frames)
+    if ids != [0x310, 0x311, 0x700]:
+        fail(f"--emit-dbc: messages {[hex(i) for i in ids]}, expected 0x310, 0x311, 0x700")
+    left_db = node_db.frame_by_id(canmatrix.ArbitrationId(0x310))
+    for (stamp, v, d, st, al), (_, data) in zip(got[0x310], ((s_, d_) for s_, i_, d_ in log_frames(filtered)
+                                                              if i_ == 0x310)):
+        dec = {k: float(x.phys_value) for k, x in left_db.decode(bytearray(data)).items()}
+        status = int(dec["Rejected"]) | int(dec["Stale"]) << 1 | int(dec["Saturated"]) << 2 | int(dec["Lost"]) << 3
+        if abs(dec["Value"] - v) > 1e-9 or abs(dec["Derivative"] - d) > 1e-9 or status != st or \
+                int(dec["Alive"]) != al:
+            fail(f"0x310 at {stamp}: the emitted DBC decodes {dec}, PROTOCOL.md {v} {d} {st} {al}")
+            break
+    right_db = node_db.frame_by_id(canmatrix.ArbitrationId(0x311))
+    if [(x.name, x.start_bit, x.size, x.factor) for x in right_db.signals] != \
+            [(x.name, x.start_bit, x.size, x.factor) for x in out_msg.signals]:
+        fail("--emit-dbc: RightWheelFiltered differs from diffdrive.dbc's")
+    # An encoder and an ultrasonic channel (the node's example config) as hal/qsmf.dbc has them.
+    p = subprocess.run([a.node, "--config", os.path.join(ROOT, "boards", "linux", "qsmf-node.example.conf"),
+                        "--emit-dbc", "-"], capture_output=True, text=True, timeout=60)
+    example_db = canmatrix.formats.loads_flat(p.stdout, "dbc") if p.returncode == 0 else None
+    protocol_db = canmatrix.formats.loadp_flat(os.path.join(ROOT, "hal", "qsmf.dbc"))
+    if example_db is None:
+        fail(f"--emit-dbc of qsmf-node.example.conf failed: {p.stderr}")
+    else:
+        for ident in (0x201, 0x210, 0x700):
+            mine, theirs = (db_.frame_by_id(canmatrix.ArbitrationId(ident)) for db_ in (example_db, protocol_db))
+            key = [(x.name, x.start_bit, x.size, x.is_signed, x.factor, x.offset, x.mux_val) for x in theirs.signals]
+            if mine is None or [(x.name, x.start_bit, x.size, x.is_signed, x.factor, x.offset, x.mux_val)
+                                for x in mine.signals] != key:
+                fail(f"--emit-dbc of the example config: {ident:#x} differs from hal/qsmf.dbc")
 
     s = dict(line.split() for line in open(stats))
     n120 = sum(1 for _, i, _ in inputs if i == 0x120)
