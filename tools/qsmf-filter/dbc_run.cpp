@@ -97,7 +97,11 @@ int run_dbc(const Options& given) {
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   if (!read_whole) throw UsageError(error);
   print_lines(*o.candump + ": " + hal::describe(counts));
-  if (o.T_from_timestamps) print_lines("--T from-timestamps: nominal T " + o.T.text + " s");
+  if (o.T_from_timestamps) {
+    char t[40];
+    std::snprintf(t, sizeof t, "%.9g", o.T.value);
+    print_lines(std::string("--T from-timestamps: nominal T ") + t + " s (the median interval)");
+  }
   print_lines(runner->summary());
   if (!wrote) {
     std::fprintf(stderr, "qsmf-filter: error writing standard output\n");

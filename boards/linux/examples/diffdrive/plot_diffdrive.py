@@ -66,7 +66,7 @@ def main():
     out = read_log(os.path.join(d, "filtered.log"), canmatrix.formats.loadp_flat(os.path.join(d, "filtered.dbc")))
     t0 = rec["WheelSpeeds"][0][0] - 0.0004  # the recording starts 0.4 ms after the sim's t = 0
     wheels = [
-        ("left", "LeftSpeed", "qsmf_left", "LeftSpeed", "wheel-left.trace.csv"),
+        ("left", "LeftSpeed", "leftOut", "Value", "wheel-left.trace.csv"),
         ("right", "RightSpeed", "RightWheelFiltered", "Speed", "wheel-right.trace.csv"),
     ]
     fig, axes = plt.subplots(2, 2, figsize=(12, 7), gridspec_kw=dict(width_ratios=[2.2, 1]))
