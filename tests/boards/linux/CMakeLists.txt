@@ -45,4 +45,6 @@ qsmf_add_vcan_test(NAME vcan_node_alloc TIMEOUT 180 COMMAND $<TARGET_FILE:test_n
 # node's hal::Channel filters.
 add_executable(test_channel_samples test_channel_samples.cpp)
 target_link_libraries(test_channel_samples PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_channel_samples PRIVATE
+  QSMF_DIFFDRIVE_DIR="${PROJECT_SOURCE_DIR}/boards/linux/examples/diffdrive")
 gtest_discover_tests(test_channel_samples)

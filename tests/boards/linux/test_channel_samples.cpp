@@ -14,6 +14,7 @@
 #include "channel_samples.hpp"
 #include "config.hpp"
 #include "qsmf/filter.hpp"
+#include "qsmf/hal/dbc_channel.hpp"
 #include "qsmf/hal/encode.hpp"
 
 namespace {
@@ -104,6 +105,49 @@ TEST(ChannelSamples, EncoderVelocityAndAngleAreWhatTheChannelFilters) {
           return m;
         });
   }
+}
+
+// sensor = dbc (the worked example's WheelSpeeds.LeftSpeed, Motorola order, 4-bit counter):
+// ChannelSamples steps a filter to the bits hal::DbcChannel does, through repeated and skipped
+// counters and values outside the signal's [-20|20].
+TEST(ChannelSamples, DbcSignalIsWhatTheChannelFilters) {
+  const node::ChannelConfig c = section(
+      std::string("[channel w]\nsensor = dbc\ndbc = ") + QSMF_DIFFDRIVE_DIR +
+      "/diffdrive.dbc\nsignal = WheelSpeeds.LeftSpeed\ncounter = Counter\noutput_id = 0x310\n"
+      "F = 200\nalpha = 4\nT = 0.01\npolicy = double\n");
+  hal::DbcChannel<double> ch{node::dbc_config<double>(c)};
+  ASSERT_TRUE(ch.ok()) << ch.setup_error();
+  std::string error;
+  const auto src = node::ChannelSamples::create(c, error);
+  ASSERT_NE(src, nullptr) << error;
+  EXPECT_EQ(src->input_id().id, 0x120u);
+  Filter<double> f{{c.F, c.alpha, c.T}};
+  bool started = false;
+  size_t samples = 0, rejects = 0, lost = 0;
+  for (size_t i = 0; i < 3000; ++i) {
+    hal::CanFrame in;
+    in.id = 0x120;
+    in.len = 8;
+    const int64_t raw = i % 31 == 0 ? 25000 : int64_t((i * 7919) % 16000) - 8000;  // 25 > 20
+    hal::insert_raw(c.dbc_in.value, uint64_t(raw), in.data);
+    const size_t counter = i % 53 == 0 ? i - 1 : (i % 61 == 0 ? i + 2 : i);  // repeated, skipped
+    hal::insert_raw(c.dbc_in.counter, counter % 16, in.data);
+    hal::CanFrame out;
+    const hal::ChannelEvent ev = ch.on_frame(in, 0, out);
+    const node::DecodedSample s = src->on_frame(in, 0);
+    ASSERT_EQ(int(s.reject), int(ev.reject)) << "frame " << i;
+    ASSERT_EQ(int(s.kind), int(ev.kind)) << "frame " << i;
+    ASSERT_EQ(s.lost, ev.lost) << "frame " << i;
+    rejects += s.reject != hal::Reject::none;
+    samples += s.kind == hal::SampleKind::sample;
+    lost += s.lost;
+    step_like_channel(f, started, s, c.T);
+    const double a = ch.value(), b = f.value();
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "frame " << i << ": " << a << " vs " << b;
+  }
+  EXPECT_GT(samples, 2500u);
+  EXPECT_GT(rejects, 100u);
+  EXPECT_GT(lost, 30u);
 }
 
 TEST(ChannelSamples, RefusesWhatTheNodeRefuses) {
