@@ -21,6 +21,7 @@
 // channel converts it with saturation (the Saturated bit says so).
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/hal/can_frame.hpp"
@@ -129,15 +130,14 @@ template <class V> class DbcChannel final : public ChannelInterface {
       }
       started_ = true;
     }
-    if (ev.filter_rejected)
-      counters_.filter_rejected = DecodeCounters::add_sat(counters_.filter_rejected, 1);
+    if (ev.filter_rejected) qsmf::detail::sat_inc(counters_.filter_rejected);
     publish(flags, out);
     ev.published = true;
     return ev;
   }
 
   void stale(CanFrame& out) override {
-    counters_.stale = DecodeCounters::add_sat(counters_.stale, 1);
+    qsmf::detail::sat_inc(counters_.stale);
     publish(out_status::stale, out);
   }
 
@@ -213,8 +213,8 @@ template <class V> class DbcChannel final : public ChannelInterface {
     }
     ++alive_;
     pending_ = 0;
-    if (sat) counters_.saturated = DecodeCounters::add_sat(counters_.saturated, 1);
-    counters_.frames_out = DecodeCounters::add_sat(counters_.frames_out, 1);
+    if (sat) qsmf::detail::sat_inc(counters_.saturated);
+    qsmf::detail::sat_inc(counters_.frames_out);
   }
 
   Config cfg_;

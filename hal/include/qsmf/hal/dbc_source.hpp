@@ -11,6 +11,7 @@
 // message, whichever signals it carries.
 #include <stdint.h>
 
+#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/hal/can_frame.hpp"
 #include "qsmf/hal/dbc_signal.hpp"
 #include "qsmf/hal/decode.hpp"
@@ -96,7 +97,7 @@ class DbcDecoder {
         r.reject = Reject::out_of_range;
     }
     counters_.count(r.reject, r.lost);
-    if (r.ok() && !r.selected) not_selected_ = DecodeCounters::add_sat(not_selected_, 1);
+    if (r.ok() && !r.selected) qsmf::detail::sat_inc(not_selected_);
     return r;
   }
 
