@@ -38,18 +38,26 @@ if(QSMF_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 
+include(cmake/install.cmake)   # qsmf_install_library/program/data (every target's own CMakeLists)
 include(cmake/warnings.cmake)
 
-add_subdirectory(core)
-add_subdirectory(hal)
+# As a subproject (add_subdirectory, FetchContent) qsmf builds only what the parent links.
+set(_qsmf_all "")
+if(NOT QSMF_TOP_LEVEL)
+  set(_qsmf_all EXCLUDE_FROM_ALL)
+endif()
+add_subdirectory(core ${_qsmf_all})
+add_subdirectory(hal ${_qsmf_all})
 # boards/ decides for itself: the node on the host, the firmware in a cross build (QSMF_HOST OFF).
-add_subdirectory(boards)
+add_subdirectory(boards ${_qsmf_all})
 if(QSMF_HOST)
-  add_subdirectory(sim)
-  add_subdirectory(tools)
+  add_subdirectory(sim ${_qsmf_all})
+  add_subdirectory(tools ${_qsmf_all})
 endif()
 
 if(QSMF_BUILD_TESTS AND QSMF_HOST)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(cmake/package.cmake)   # cpack -G DEB: the development and tools packages

@@ -4,7 +4,10 @@
 # so that its ctest builds and runs the firmware under qemu.
 if(QSMF_HOST)
   add_subdirectory(linux)
-  include(firmware_superbuild.cmake)
+  # The firmware cross builds are for qsmf's own tests: not when qsmf is a subproject.
+  if(QSMF_TOP_LEVEL)
+    include(firmware_superbuild.cmake)
+  endif()
 elseif(CMAKE_CROSSCOMPILING AND QSMF_TOP_LEVEL AND DEFINED QSMF_MCU)
   include(firmware.cmake)
 endif()

@@ -11,3 +11,4 @@ target_compile_features(qsmf_core INTERFACE cxx_std_20)
 # M4F), so every user of the core gets -ffp-contract=off (clang's default is already "on" within
 # a statement only; off makes both compilers agree).
 target_compile_options(qsmf_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
+qsmf_install_library(qsmf_core)

@@ -10,6 +10,9 @@ target_include_directories(qsmf_hal INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_hal INTERFACE qsmf::core)
 target_compile_features(qsmf_hal INTERFACE cxx_std_20)
+qsmf_install_library(qsmf_hal)
+# The wire protocol for other tools (a DBC for CAN tools, the document it is made from).
+qsmf_install_data(qsmf.dbc PROTOCOL.md DESTINATION . COMPONENT dev)
 
 if(QSMF_HOST)
   add_subdirectory(host)   # qsmf::hal_host: candump logs and DBC files (hosted C++)

@@ -17,8 +17,9 @@ add_library(qsmf::sim ALIAS qsmf_sim)
 target_include_directories(qsmf_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::tune qsmf::warnings)
 target_compile_features(qsmf_sim PUBLIC cxx_std_20)
-# Where qsmf-sim finds its scenarios and budgets when not told (the source tree).
-target_compile_definitions(qsmf_sim PUBLIC QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The source tree's scenarios and budgets, for the tests and for qsmf-sim in its build tree
+# (never exported: an installed qsmf::sim must not point into a source tree).
+target_compile_definitions(qsmf_sim PUBLIC $<BUILD_INTERFACE:QSMF_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 
 # qsmf::sim_hil: the hardware-in-the-loop driver (SocketCAN through hal/linux, qsmf-node replay).
 add_library(qsmf_sim_hil STATIC src/hil.cpp)
@@ -27,8 +28,13 @@ target_link_libraries(qsmf_sim_hil PUBLIC qsmf::sim qsmf::hal_host qsmf::hal_lin
 find_package(Threads REQUIRED)
 target_link_libraries(qsmf_sim_hil PRIVATE Threads::Threads)
 
-add_executable(qsmf-sim cli/main.cpp)
+add_executable(qsmf-sim cli/main.cpp cli/data_dir.cpp)
 target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::sim_hil qsmf::warnings)
+# An installed qsmf-sim finds its data relative to itself: bin/../share/qsmf/sim (data_dir.hpp).
+file(RELATIVE_PATH _qsmf_sim_data_rel /${CMAKE_INSTALL_BINDIR} /${QSMF_INSTALL_DATADIR}/sim)
+target_compile_definitions(qsmf-sim PRIVATE QSMF_SIM_INSTALLED_DATA="${_qsmf_sim_data_rel}")
+qsmf_install_program(qsmf-sim NAME "simulate impulsive sensor noise and score qsmf against other filters")
+qsmf_install_data(scenarios budgets.txt DESTINATION sim)
 # The HIL mode runs qsmf-node (next to qsmf-sim in <build>/bin by default).
 add_dependencies(qsmf-sim qsmf-node)
 

@@ -7,3 +7,10 @@ target_link_libraries(qsmf_node_lib PUBLIC qsmf::hal PRIVATE qsmf::hal_host qsmf
 
 add_executable(qsmf-node src/main.cpp)
 target_link_libraries(qsmf-node PRIVATE qsmf_node_lib qsmf::hal_host qsmf::hal_linux qsmf::warnings)
+
+# Installed as a service (the tools package): the man page (--help plus man/qsmf-node.h2m), the
+# example config in /etc/qsmf and the systemd template unit qsmf-node@<interface>.service.
+qsmf_install_program(qsmf-node NAME "filter CAN sensor frames from SocketCAN with the quadratic sliding mode filter"
+                     INCLUDE man/qsmf-node.h2m)
+qsmf_install_system_file(qsmf-node.example.conf KIND etc)
+qsmf_install_system_file(systemd/qsmf-node@.service.in KIND systemd RENAME qsmf-node@.service CONFIGURE)

@@ -15,3 +15,4 @@ target_include_directories(qsmf_hal_host PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_hal_host PUBLIC qsmf::hal PRIVATE qsmf::warnings)
 target_compile_features(qsmf_hal_host PUBLIC cxx_std_20)
+qsmf_install_library(qsmf_hal_host HOST)

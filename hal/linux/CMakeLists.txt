@@ -7,3 +7,4 @@ target_include_directories(qsmf_hal_linux PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_hal_linux PUBLIC qsmf::hal PRIVATE qsmf::warnings)
 target_compile_features(qsmf_hal_linux PUBLIC cxx_std_20)
+qsmf_install_library(qsmf_hal_linux HOST)

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "data_dir.hpp"
 #include "qsmf/sim/budget.hpp"
 #include "qsmf/sim/evaluate.hpp"
 #include "qsmf/sim/hil.hpp"
@@ -29,8 +30,7 @@ const char* usage =
     "usage: qsmf-sim [options]\n"
     "  (no option)              run every scenario in the scenario directory\n"
     "  --scenario NAME[,NAME]   run these (a name from --list, or a path to an .ini file)\n"
-    "  --scenarios DIR          scenario directory (default: " QSMF_SIM_DATA_DIR
-    "/scenarios)\n"
+    "  --scenarios DIR          scenario directory (default: DATA/scenarios)\n"
     "  --list                   list the scenarios and exit\n"
     "  --input FILE.csv         run a CSV (header line; columns t/time optional) through all "
     "filters\n"
@@ -45,8 +45,7 @@ const char* usage =
     "  --out DIR                write table.csv and <scenario>.trace.csv here (default: sim-out)\n"
     "  --no-traces              write only the table\n"
     "  --budget                 measure cycles per step of every filter and policy, check them\n"
-    "    --budgets FILE         budget file (default: " QSMF_SIM_DATA_DIR
-    "/budgets.txt)\n"
+    "    --budgets FILE         budget file (default: DATA/budgets.txt)\n"
     "    --samples N            steps measured per filter (default 200000)\n"
     "  --hil                    hardware in the loop: play the scenario's sensor frames onto the\n"
     "                           interface at its rate, let qsmf-node filter them, score its "
@@ -60,11 +59,13 @@ const char* usage =
     "  --check                  with --hil/--hil-replay: exit 1 unless every output frame arrived\n"
     "                           and equals the offline reference\n"
     "  --quiet                  no progress on stderr\n"
-    "  --help\n";
+    "  --help\n"
+    "DATA is ../share/qsmf/sim from the program's directory when qsmf is installed, else the\n"
+    "source tree's sim/ (a program in its build tree); --list names the directory it uses.\n";
 
 struct Options {
   std::vector<std::string> scenarios;
-  std::string scenario_dir = std::string(QSMF_SIM_DATA_DIR) + "/scenarios";
+  std::string scenario_dir = default_data_dir() + "/scenarios";
   bool list = false;
   std::string input, column, truth_column;
   double T = 0, F = 0, alpha = 0, settle = 0;  // alpha 0: not given
@@ -72,7 +73,7 @@ struct Options {
   std::string out = "sim-out";
   bool traces = true;
   bool budget = false;
-  std::string budgets = std::string(QSMF_SIM_DATA_DIR) + "/budgets.txt";
+  std::string budgets = default_data_dir() + "/budgets.txt";
   size_t samples = 200000;
   bool quiet = false;
   bool hil = false, hil_replay = false, check = false;
@@ -327,6 +328,7 @@ int main(int argc, char** argv) {
   try {
     if (o.budget) return run_budget(o);
     if (o.list) {
+      if (!o.quiet) std::fprintf(stderr, "scenarios in %s:\n", o.scenario_dir.c_str());
       for (const auto& f : scenario_files(o.scenario_dir)) {
         const Scenario s = load_scenario(f);
         std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());

@@ -12,4 +12,4 @@ target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core qsmf::sim qsmf::hal_host
 
 add_executable(qsmf-filter main.cpp dbc_run.cpp)
 target_link_libraries(qsmf-filter PRIVATE qsmf::filter_cli qsmf::warnings)
-install(TARGETS qsmf-filter RUNTIME DESTINATION bin)
+qsmf_install_program(qsmf-filter NAME "filter numbers from standard input with the quadratic sliding mode filter")
