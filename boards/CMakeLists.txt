@@ -4,8 +4,9 @@
 # so that its ctest builds and runs the firmware under qemu.
 if(QSMF_HOST)
   add_subdirectory(linux)
-  # The firmware cross builds are for qsmf's own tests: not when qsmf is a subproject.
-  if(QSMF_TOP_LEVEL)
+  # The firmware cross builds are for qsmf's own tests: not when qsmf is a subproject, nor in
+  # the arm64 Linux build (its tests are the node's and the tools', tests/arm64).
+  if(QSMF_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
     include(firmware_superbuild.cmake)
   endif()
 elseif(CMAKE_CROSSCOMPILING AND QSMF_TOP_LEVEL AND DEFINED QSMF_MCU)

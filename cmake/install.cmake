@@ -236,6 +236,7 @@ function(qsmf_install_package_files)
 
   # The toolchain files, for a user's cross build (Cortex-M firmware, arm64 Linux).
   install(FILES ${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/aarch64-linux-gnu.cmake
           DESTINATION ${QSMF_INSTALL_DATADIR}/toolchains COMPONENT dev)
 
   # pkg-config: the prefix is found from the .pc file's own directory.

@@ -1,3 +1,9 @@
+# The arm64 Linux build (preset arm64, a cross build) has its own test list, run under
+# qemu-user: tests/arm64.
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(arm64)
+  return()
+endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # Reference numerics come from Debian's python3-numpy/scipy (not the pyenv python on PATH).

@@ -9,7 +9,7 @@ target_link_libraries(qsmf-count-steps PRIVATE qsmf::core qsmf::warnings)
 # valgrind 3.19 (Debian 12) cannot read clang 14's default DWARF 5 and gives up; DWARF 4 it reads.
 target_compile_options(qsmf-count-steps PRIVATE -gdwarf-4)
 
-if(QSMF_TOP_LEVEL)
+if(QSMF_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark REQUIRED)  # libbenchmark-dev (tools/setup.sh installs it)
 else()
   find_package(benchmark QUIET)
