@@ -13,6 +13,8 @@ packages=(
   user-mode-linux kmod iproute2 can-utils             # a real vcan0 where the host kernel has no CAN
   procps                                              # pgrep: vcan-run and its tests check nothing is left
   python3 python3-numpy python3-scipy python3-matplotlib python3-can python3-canmatrix  # references, plots, DBC
+  help2man lintian systemd dpkg-dev pkgconf           # packages: man pages, lintian, systemd-analyze, pkg-config
+  g++-aarch64-linux-gnu qemu-user-static              # the arm64 Linux build, run under qemu-user
 )
 missing=()
 for p in "${packages[@]}"; do
