@@ -98,6 +98,16 @@ firmware)
   expect_line "$out"
   [[ $out == "$(cat "$hostout")" ]] || fail "firmware and host differ: '$out' vs '$(cat "$hostout")'"
   echo "ok: Cortex-M4F consumer, no heap/libm/EH/RTTI/soft-double, vsqrt.f32, no vfma: $out (= host)"
+  # The host libraries are refused to a firmware build, with the reason.
+  rm -rf "$work/host-comp" && mkdir -p "$work/host-comp"
+  printf 'cmake_minimum_required(VERSION 3.25)\nproject(h CXX)\nfind_package(qsmf CONFIG REQUIRED COMPONENTS host)\n' \
+    >"$work/host-comp/CMakeLists.txt"
+  if cmake -S "$work/host-comp" -B "$work/host-comp/build" -DCMAKE_PREFIX_PATH="$prefix" \
+       -DCMAKE_TOOLCHAIN_FILE="$prefix/share/qsmf/toolchains/arm-none-eabi.cmake" >"$work/host-comp.log" 2>&1; then
+    fail "a Cortex-M build found qsmf's host libraries"
+  fi
+  grep -q "host libraries are built for" "$work/host-comp.log" || { cat "$work/host-comp.log"; fail "no reason given for the missing host component"; }
+  echo "ok: COMPONENTS host is refused to the Cortex-M build, with the reason"
   ;;
 fetchcontent)
   source=$2 work=$3
