@@ -9,6 +9,12 @@
 #   package.consumer_pkgconfig c++ $(pkg-config --cflags qsmf) ..., and qsmf-host.pc
 #   package.deb                cpack -G DEB, contents, lintian, systemd-analyze, the packaged
 #                              programs run (check_debs.py)
+# Only in the GCC, unsanitized builds (the ci preset): the package is made from what ships. An
+# ASan build's static libraries cannot be linked by a consumer without ASan, and the clang stage
+# would only repeat the same two minutes.
+if(QSMF_SANITIZED OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  return()
+endif()
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_prefix ${_work}/prefix)
 set(_sh ${CMAKE_CURRENT_SOURCE_DIR}/test_consumer.sh)
