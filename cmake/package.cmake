@@ -39,6 +39,7 @@ foreach(script postinst prerm postrm)
                  COPYONLY)
 endforeach()
 
+set(CPACK_GENERATOR DEB)   # `cmake --build <dir> --target package` makes the .debs too
 set(CPACK_PACKAGE_NAME qsmf)
 set(CPACK_PACKAGE_VENDOR "the qsmf authors")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
