@@ -14,7 +14,8 @@ add_library(qsmf_sim STATIC
 # qsmf::hal for the sensor codecs: the sim decodes its frames exactly as the node does;
 # qsmf::hal_host for the escaping of untrusted text in the recording reader's messages.
 add_library(qsmf::sim ALIAS qsmf_sim)
-target_include_directories(qsmf_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(qsmf_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::tune qsmf::warnings)
 target_compile_features(qsmf_sim PUBLIC cxx_std_20)
 # The source tree's scenarios and budgets, for the tests and for qsmf-sim in its build tree
@@ -27,6 +28,10 @@ add_library(qsmf::sim_hil ALIAS qsmf_sim_hil)
 target_link_libraries(qsmf_sim_hil PUBLIC qsmf::sim qsmf::hal_host qsmf::hal_linux PRIVATE qsmf::warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(qsmf_sim_hil PRIVATE Threads::Threads)
+# Installed for host users: the recording reader, scenarios, metrics (qsmf::sim) and the HIL
+# driver (qsmf::sim_hil).
+qsmf_install_library(qsmf_sim HOST)
+qsmf_install_library(qsmf_sim_hil HOST DEPENDS Threads)
 
 add_executable(qsmf-sim cli/main.cpp cli/data_dir.cpp)
 target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::sim_hil qsmf::warnings)

@@ -7,9 +7,12 @@ add_library(qsmf_tune STATIC
   src/tune.cpp
   src/format.cpp)
 add_library(qsmf::tune ALIAS qsmf_tune)
-target_include_directories(qsmf_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(qsmf_tune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_tune PUBLIC qsmf::core PRIVATE qsmf::warnings)
 target_compile_features(qsmf_tune PUBLIC cxx_std_20)
+# Installed for host users, and because the installed qsmf::sim links it.
+qsmf_install_library(qsmf_tune HOST)
 
 # Recordings with known truth (the sim's signals, noise and sensors), the oracle and the old rule.
 add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp)

@@ -60,8 +60,9 @@ host)
   expect_line "$out"
   echo "$out" >"$work/host.out"
   host=$("$work/build/qsmf-consumer-host") || fail "qsmf-consumer-host exited $?: $host"
+  sim=$("$work/build/qsmf-consumer-sim") || fail "qsmf-consumer-sim exited $?: $sim"
   echo "ok: host consumer: $out"
-  echo "ok: host libraries: $host"
+  echo "ok: host libraries: $host; $sim"
   # A version from another major line is refused (SameMajorVersion).
   rm -rf "$work/v9" && mkdir -p "$work/v9"
   printf 'cmake_minimum_required(VERSION 3.25)\nproject(v9 CXX)\nfind_package(qsmf 9 CONFIG REQUIRED)\n' >"$work/v9/CMakeLists.txt"
@@ -138,7 +139,7 @@ pkgconfig)
   out=$("$work/consumer") || fail "the pkg-config consumer exited $?: $out"
   expect_line "$out"
   # shellcheck disable=SC2046
-  c++ -std=c++20 -Wall -Wextra -Werror $(pkg-config --cflags qsmf-host) "$src/host_candump.cpp" \
+  c++ -std=c++20 -Wall -Wextra -Werror $(pkg-config --cflags qsmf-host) "$src/host_libs.cpp" \
     $(pkg-config --libs qsmf-host) -o "$work/consumer-host" || fail "c++ with qsmf-host.pc did not build"
   "$work/consumer-host" >/dev/null || fail "the qsmf-host.pc consumer failed"
   echo "ok: pkg-config $(pkg-config --modversion qsmf): $cflags -> $out; qsmf-host: $(pkg-config --libs qsmf-host)"

@@ -2,7 +2,8 @@
 # consumer.cpp, built three ways:
 #   host (default):      find_package(qsmf CONFIG REQUIRED) from an installed qsmf; links
 #                        qsmf::core and qsmf::hal (qsmf-consumer) and the host libraries
-#                        (qsmf-consumer-host: qsmf::hal_host, qsmf::hal_linux);
+#                        (qsmf-consumer-host: qsmf::hal_host, qsmf::hal_linux; qsmf-consumer-sim:
+#                        qsmf::sim's recording reader);
 #   firmware:            the same with a Cortex-M toolchain file (cross build): qsmf-consumer.elf
 #                        for mps2-an386, linked with -nostdlib (no libc, libm or heap);
 #   QSMF_CONSUMER_FETCHCONTENT=ON: FetchContent_Declare(qsmf SOURCE_DIR ${QSMF_SOURCE_DIR}).
@@ -37,7 +38,12 @@ else()
   add_executable(qsmf-consumer consumer.cpp host_main.cpp)
   target_compile_options(qsmf-consumer PRIVATE ${warnings})
   target_link_libraries(qsmf-consumer PRIVATE qsmf::core qsmf::hal)
-  add_executable(qsmf-consumer-host host_candump.cpp)
+  add_executable(qsmf-consumer-host host_libs.cpp)
   target_compile_options(qsmf-consumer-host PRIVATE ${warnings})
   target_link_libraries(qsmf-consumer-host PRIVATE qsmf::hal_host qsmf::hal_linux)
+  if(NOT QSMF_CONSUMER_FETCHCONTENT)  # (from source it would build the whole simulator)
+    add_executable(qsmf-consumer-sim host_sim.cpp)
+    target_compile_options(qsmf-consumer-sim PRIVATE ${warnings})
+    target_link_libraries(qsmf-consumer-sim PRIVATE qsmf::sim)
+  endif()
 endif()

@@ -21,6 +21,7 @@ int main() {
                   rec.frame.data[1] == 0xAD && rec.interface == "vcan0";
   // The SocketCAN backend links (this kernel may have no CAN: opening is not the point here).
   printf("candump %s: %s", ok ? "ok" : "FAILED", text.str().c_str());
-  printf("socketcan error class 0: %s\n", qsmf::hal::socketcan::error_class_name(0));
+  printf("socketcan link state: %s\n",
+         qsmf::hal::socketcan::to_string(qsmf::hal::socketcan::LinkState::up));
   return ok ? 0 : 1;
 }
