@@ -14,6 +14,7 @@ packages=(
   procps                                              # pgrep: vcan-run and its tests check nothing is left
   python3 python3-numpy python3-scipy python3-matplotlib python3-can python3-canmatrix  # references, plots, DBC
   help2man lintian systemd dpkg-dev pkgconf           # packages: man pages, lintian, systemd-analyze, pkg-config
+  strace util-linux                                   # the node's sandbox check (system calls), setpriv
   g++-aarch64-linux-gnu qemu-user-static              # the arm64 Linux build, run under qemu-user
 )
 missing=()
