@@ -199,10 +199,12 @@ bool Bus::open_socket(std::string* error) {
     return bad("setsockopt(SO_RXQ_OVFL)", errno);
   if (opt_.rcvbuf_bytes > 0) {
     const int sz = opt_.rcvbuf_bytes;
-    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &sz, sizeof sz) != 0 &&
-        setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &sz, sizeof sz) != 0)
+    rcvbuf_forced_ = setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &sz, sizeof sz) == 0;
+    if (!rcvbuf_forced_ && setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &sz, sizeof sz) != 0)
       return bad("setsockopt(SO_RCVBUF)", errno);
   }
+  socklen_t got_len = sizeof rcvbuf_got_;
+  if (getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_got_, &got_len) != 0) rcvbuf_got_ = 0;
   const unsigned idx = if_nametoindex(name.c_str());
   if (idx == 0) {
     const int e = errno;
@@ -309,6 +311,29 @@ void Bus::wake() {
   [[maybe_unused]] const ssize_t n = ::write(efd_, &one, sizeof one);
 }
 
+void Bus::interrupt() {
+  interrupt_.store(true, std::memory_order_relaxed);
+  const uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(efd_, &one, sizeof one);
+}
+
+bool Bus::set_filters(const std::vector<hal::FrameId>& consume,
+                      const std::vector<hal::FrameId>& own_outputs, std::string& error) {
+  if (fd_ >= 0) {
+    std::vector<can_filter> filters;
+    filters.reserve(consume.size());
+    for (const hal::FrameId& id : consume) filters.push_back(filter_for(id));
+    if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.empty() ? nullptr : filters.data(),
+                   socklen_t(filters.size() * sizeof(can_filter))) != 0) {
+      error = opt_.interface + ": setsockopt(CAN_RAW_FILTER): " + strerror(errno);
+      return false;
+    }
+  }
+  opt_.consume = consume;
+  opt_.own_outputs = own_outputs;
+  return true;
+}
+
 Wait Bus::receive(Received& out, int timeout_ms) { return read_frame(out, timeout_ms, false); }
 
 Wait Bus::receive_queued(Received& out) { return read_frame(out, 0, true); }
@@ -326,6 +351,8 @@ Wait Bus::read_frame(Received& out, int timeout_ms, bool queued_only) {
       try_read = true;
     } else if (stop_.load(std::memory_order_relaxed)) {
       return Wait::shutdown;
+    } else if (interrupt_.exchange(false, std::memory_order_relaxed)) {
+      return Wait::interrupted;  // its eventfd count, if still there, is read by the next poll
     }
     if (!try_read) {
       const Step s = wait_readable(timeout_ms, deadline);
@@ -373,7 +400,15 @@ Bus::Step Bus::wait_readable(int timeout_ms, int64_t& deadline) {
     fail("poll", errno);
     return Step::failed;
   }
-  if ((p[0].revents & POLLIN) != 0) return Step::shutdown;  // not consumed: stays readable
+  if ((p[0].revents & POLLIN) != 0) {
+    // wake(): stop_ was set before the eventfd was written; its count stays, so every later
+    // poll() sees it too. Otherwise interrupt(): consume the count (read_frame() sees
+    // interrupt_); should this read take a wake()'s count, that wake() has set stop_ already.
+    if (stop_.load(std::memory_order_relaxed)) return Step::shutdown;
+    uint64_t count = 0;
+    [[maybe_unused]] const ssize_t c = ::read(efd_, &count, sizeof count);
+    return Step::again;
+  }
   if (r == 0 || n < 2 || p[1].revents == 0) {
     if (deadline >= 0 && monotonic_ns() >= deadline) return Step::timeout;
     return Step::again;

@@ -226,6 +226,37 @@ TEST(SocketCan, QueuedFramesAreReadAfterShutdownWithoutWaiting) {
   EXPECT_EQ(bus->receive(r, 0), sc::Wait::shutdown);  // still sticky
 }
 
+extern "C" void interrupt_handler(int) { g_bus->interrupt(); }
+
+// interrupt() (a SIGHUP's reload): an endless wait returns interrupted, once, and the next wait
+// times out as usual; set_filters() then changes what the kernel passes from now on while the
+// frames already queued stay queued, in order.
+TEST(SocketCan, InterruptEndsOneWaitAndNewFiltersKeepTheQueue) {
+  auto bus = open_bus();
+  g_bus = bus.get();
+  arm_timer(interrupt_handler, 100);
+  sc::Received r;
+  EXPECT_EQ(bus->receive(r, -1), sc::Wait::interrupted);
+  EXPECT_EQ(bus->receive(r, 50), sc::Wait::timeout);  // once per call, not sticky
+  g_bus = nullptr;
+
+  Peer p;
+  for (uint8_t k = 0; k < 3; ++k) ASSERT_TRUE(p.send(0x100, 8, uint8_t(0x10 * k)));
+  std::string err;
+  ASSERT_TRUE(bus->set_filters({{0x300, false}}, {}, err)) << err;
+  ASSERT_TRUE(p.send(0x100, 8, 0x70));  // no longer consumed
+  ASSERT_TRUE(p.send(0x300, 8, 0x80));  // newly consumed
+  for (uint8_t k = 0; k < 3; ++k) {
+    ASSERT_EQ(bus->receive(r, 1000), sc::Wait::frame) << "queued frame " << int(k);
+    EXPECT_EQ(r.frame.id, 0x100u);
+    EXPECT_EQ(r.frame.data[0], uint8_t(0x10 * k));
+  }
+  ASSERT_EQ(bus->receive(r, 1000), sc::Wait::frame);
+  EXPECT_EQ(r.frame.id, 0x300u);
+  EXPECT_EQ(bus->receive(r, 100), sc::Wait::timeout);
+  EXPECT_EQ(bus->counters().rx_frames, 4u);
+}
+
 TEST(SocketCan, EintrDoesNotEndTheWaitEarly) {
   auto bus = open_bus();
   arm_timer(noop_handler, 50);

@@ -85,10 +85,11 @@ struct Received {
 };
 
 enum class Wait : uint8_t {
-  frame,     // out holds a frame (data or error frame)
-  timeout,   // nothing within the timeout
-  shutdown,  // wake() was called (sticky)
-  failed,    // an unexpected socket error: last_error() says which; the caller should stop
+  frame,        // out holds a frame (data or error frame)
+  timeout,      // nothing within the timeout
+  shutdown,     // wake() was called (sticky)
+  failed,       // an unexpected socket error: last_error() says which; the caller should stop
+  interrupted,  // interrupt() was called (once per call): the caller has something to do
 };
 
 // State changes (link down/up, interface gone/back) are reported through this, once each, with
@@ -120,6 +121,19 @@ class Bus {
   bool send(const hal::CanFrame& f);
   // Async-signal-safe: makes the current and every later receive() return Wait::shutdown.
   void wake();
+  // Async-signal-safe: makes the current (or next) receive() return Wait::interrupted, once
+  // (a SIGHUP asks the node to reload; the socket and its queue stay as they are).
+  void interrupt();
+  // Replaces the kernel filter list and the own-output identifiers on the open socket (and for
+  // every socket made after ENODEV). Frames already queued stay queued: the kernel filters
+  // frames as they arrive. false with error naming the call if the kernel refused the list (the
+  // socket then keeps the list it had).
+  bool set_filters(const std::vector<hal::FrameId>& consume,
+                   const std::vector<hal::FrameId>& own_outputs, std::string& error);
+  // The receive buffer the kernel gave (SO_RCVBUF read back, bytes) and whether SO_RCVBUFFORCE
+  // was allowed (it needs CAP_NET_ADMIN; without it SO_RCVBUF is capped at net.core.rmem_max).
+  int rcvbuf_bytes() const { return rcvbuf_got_; }
+  bool rcvbuf_forced() const { return rcvbuf_forced_; }
 
   LinkState state() const { return state_; }
   const Counters& counters() const { return c_; }
@@ -163,7 +177,10 @@ class Bus {
   EventSink sink_ = nullptr;
   void* sink_ctx_ = nullptr;
   char last_error_[192] = {};
-  std::atomic<bool> stop_{false};  // set by wake(); the eventfd wakes a poll() in progress
+  int rcvbuf_got_ = 0;
+  bool rcvbuf_forced_ = false;
+  std::atomic<bool> stop_{false};       // set by wake(); the eventfd wakes a poll() in progress
+  std::atomic<bool> interrupt_{false};  // set by interrupt(); the same eventfd wakes the poll
   static_assert(std::atomic<bool>::is_always_lock_free, "wake() must be async-signal-safe");
 };
 
