@@ -62,7 +62,7 @@ target_compile_definitions(arm64_hal_tests PRIVATE
   QSMF_LOG2LONG="${QSMF_LOG2LONG}" QSMF_LOG2ASC="${QSMF_LOG2ASC}")
 gtest_discover_tests(arm64_hal_tests TEST_PREFIX "arm64.hal." DISCOVERY_TIMEOUT 120)
 
-foreach(t config alloc)
+foreach(t config alloc counters)
   add_executable(arm64_node_${t} ${_tests}/boards/linux/test_node_${t}.cpp)
   target_link_libraries(arm64_node_${t} PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main
                         qsmf::warnings)

@@ -258,6 +258,8 @@ CounterTable Node::counter_table() const {
   t.set(T::status, "status", c_.status);
   t.set(T::rx_overflow, "rx_overflow", ext_ ? ext_->rx_overflow : 0);
   t.set(T::tx_dropped, "tx_dropped", ext_ ? ext_->tx_dropped : 0);
+  t.set(T::reloads, "reloads", c_.reloads);
+  t.set(T::reload_refused, "reload_refused", c_.reload_refused);
   t.set(T::balanced, "balanced", c_.balanced() ? 1 : 0);
   return t;
 }
@@ -321,6 +323,9 @@ std::string Node::summary() const {
       "frames out: outputs %llu (stale %llu), status %llu, tx dropped %llu; filter refused %llu\n",
       ull(t[T::outputs]), ull(t[T::stale]), ull(t[T::status]), ull(t[T::tx_dropped]),
       ull(t[T::filter_refused]));
+  if (t[T::reloads] != 0 || t[T::reload_refused] != 0)
+    appendf(s, "config reloads (SIGHUP) %llu, refused %llu\n", ull(t[T::reloads]),
+            ull(t[T::reload_refused]));
   for (size_t i = 0; i < ch_.size(); ++i) {
     const hal::ChannelCounters k = ch_[i].ch->counters();
     appendf(s,
@@ -332,6 +337,28 @@ std::string Node::summary() const {
             owners_[i]->derivative());
   }
   return s;
+}
+
+void Node::continue_from(const Node& before, int64_t now_ns) {
+  c_ = before.c_;
+  ++c_.reloads;
+  start_ns_ = before.start_ns_;
+  status_alive_ = before.status_alive_;
+  next_status_ns_ =
+      cfg_.status_period_ms > 0 ? now_ns + int64_t(cfg_.status_period_ms) * 1000000 : INT64_MAX;
+}
+
+void Node::status_line(char* out, size_t size) const {
+  using T = CounterTable;
+  using ull = unsigned long long;
+  const CounterTable t = counter_table();
+  snprintf(out, size,
+           "in %llu filtered %llu primed %llu held %llu rejected %llu lost %llu drops %llu "
+           "out %llu tx_dropped %llu bus_errors %llu reloads %llu refused %llu",
+           ull(t[T::in]), ull(t[T::filtered]), ull(t[T::primed]), ull(t[T::held]),
+           ull(t[T::rejected]), ull(t[T::lost]), ull(t[T::rx_overflow]), ull(t[T::outputs]),
+           ull(t[T::tx_dropped]), ull(t[T::bus_errors]), ull(t[T::reloads]),
+           ull(t[T::reload_refused]));
 }
 
 std::string Node::stats() const {

@@ -47,7 +47,9 @@ struct NodeCounters {
   uint64_t bus_errors = 0;      // error frames
   uint64_t outputs = 0;         // output frames emitted (including stale)
   uint64_t stale = 0;
-  uint64_t status = 0;  // status frames emitted
+  uint64_t status = 0;          // status frames emitted
+  uint64_t reloads = 0;         // SIGHUP: configs that replaced the channels
+  uint64_t reload_refused = 0;  // SIGHUP: configs refused (the node kept the one it had)
   uint64_t rejected_total() const {
     uint64_t s = 0;
     for (int i = 1; i < hal::reject_reason_count; ++i) s += rejected[i];
@@ -81,6 +83,8 @@ struct CounterTable {
     status,
     rx_overflow,
     tx_dropped,
+    reloads,
+    reload_refused,
     balanced,
     row_count
   };
@@ -111,6 +115,12 @@ class Node {
   // When on_tick next has something to do (INT64_MAX: never).
   int64_t next_deadline_ns() const;
   void start(int64_t now_ns);  // the clock's origin (uptime, first status, stale timers)
+  // A reload (SIGHUP): this node, built from the new config, takes over from `before` at now_ns.
+  // The node's counts go on from before's (frames in stays the count of every frame read), one
+  // reload more; the uptime and the status frames' alive counter continue; the channels, their
+  // filters and their counters are the new config's, from their first frame.
+  void continue_from(const Node& before, int64_t now_ns);
+  void count_refused_reload() { ++c_.reload_refused; }
 
   void set_external(const ExternalCounters* ext) { ext_ = ext; }
   const NodeCounters& counters() const { return c_; }
@@ -126,6 +136,9 @@ class Node {
   std::string summary() const;
   // "key value" lines for scripts and tests.
   std::string stats() const;
+  // One line of the main counts for a service manager's status (sd_notify STATUS=), written
+  // into out (no allocation).
+  void status_line(char* out, size_t size) const;
 
  private:
   struct Slot {

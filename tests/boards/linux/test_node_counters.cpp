@@ -109,12 +109,28 @@ TEST(NodeCounters, StatsKeysAreTheDocumentedOnesInOrder) {
   const Planted r = run();
   std::vector<std::string> keys;
   parse_stats(r.node->stats(), keys);
-  const std::vector<std::string> want = {
-      "in",           "filtered",          "primed",          "held",
-      "rejected",     "rejected_id",       "rejected_format", "rejected_length",
-      "rejected_crc", "rejected_repeated", "rejected_range",  "filter_refused",
-      "lost",         "bus_errors",        "outputs",         "stale",
-      "status",       "rx_overflow",       "tx_dropped",      "balanced"};
+  const std::vector<std::string> want = {"in",
+                                         "filtered",
+                                         "primed",
+                                         "held",
+                                         "rejected",
+                                         "rejected_id",
+                                         "rejected_format",
+                                         "rejected_length",
+                                         "rejected_crc",
+                                         "rejected_repeated",
+                                         "rejected_range",
+                                         "filter_refused",
+                                         "lost",
+                                         "bus_errors",
+                                         "outputs",
+                                         "stale",
+                                         "status",
+                                         "rx_overflow",
+                                         "tx_dropped",
+                                         "reloads",
+                                         "reload_refused",
+                                         "balanced"};
   EXPECT_EQ(keys, want);
 }
 
@@ -152,6 +168,84 @@ TEST(NodeCounters, StatsSummaryAndStatusFramesShowThePlantedRejections) {
   EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_in], st["in"]);
   EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_out], st["outputs"]);
   EXPECT_EQ(last[qsmf::hal::StatusCounter::filter_rejected], st["held"] + st["filter_refused"]);
+}
+
+// A reload (SIGHUP): the node built from the new config takes over the old node's counts, one
+// reload more, and the status frames' alive counter and uptime go on; its channels are new (their
+// own counters start at zero) and publish on the new identifiers. A refused reload is counted.
+TEST(NodeCounters, AReloadCarriesTheCountsOnWithNewChannels) {
+  Planted before = run();
+  before.node->count_refused_reload();
+  const qsmf::node::NodeCounters c0 = before.node->counters();
+  const std::string b_config = R"([node]
+status_period_ms = 100
+[channel wheel]
+sensor = encoder
+input_id = 0x100
+output_id = 0x301
+max_abs_delta = 100
+F = 4000
+alpha = 2
+T = 0.001
+)";
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  ASSERT_TRUE(qsmf::node::parse_config(b_config, "b.conf", cfg, err)) << err;
+  std::unique_ptr<qsmf::node::Node> after = qsmf::node::Node::create(cfg, "b.conf", err);
+  ASSERT_NE(after, nullptr) << err;
+  const int64_t t = 1000000000 + 10000000000;  // well after run()'s frames
+  after->continue_from(*before.node, t);
+  const qsmf::node::NodeCounters c1 = after->counters();
+  EXPECT_EQ(c1.in, c0.in);
+  EXPECT_EQ(c1.filtered, c0.filtered);
+  EXPECT_EQ(c1.rejected_total(), c0.rejected_total());
+  EXPECT_EQ(c1.status, c0.status);
+  EXPECT_EQ(c1.reloads, c0.reloads + 1);
+  EXPECT_EQ(c1.reload_refused, 1u);
+  EXPECT_TRUE(c1.balanced());
+  EXPECT_EQ(after->channel(0).counters().decode.accepted, 0u);  // a new channel
+
+  // The next status burst continues the alive counter and the uptime of the node before.
+  Collect out;
+  after->on_tick(t + 100000000, out);
+  ASSERT_FALSE(out.frames.empty());
+  const uint8_t last_alive = before.out.frames.empty() ? 0 : [&] {
+    for (auto it = before.out.frames.rbegin(); it != before.out.frames.rend(); ++it)
+      if (it->id == qsmf::hal::default_node_status_id.id) {
+        qsmf::hal::StatusMsg m;
+        EXPECT_EQ(qsmf::hal::parse(*it, qsmf::hal::default_node_status_id, m), Reject::none);
+        return m.alive;
+      }
+    return uint8_t(0);
+  }();
+  qsmf::hal::StatusMsg first;
+  ASSERT_EQ(qsmf::hal::parse(out.frames[0], qsmf::hal::default_node_status_id, first),
+            Reject::none);
+  EXPECT_EQ(first.alive, uint8_t(last_alive + 1));
+
+  // Frames now go through the new channel, to its output identifier, on top of the old counts.
+  uint32_t count = 5000;
+  for (uint8_t k = 0; k < 10; ++k) {
+    count += 5;
+    after->on_frame(qsmf::hal::encode(qsmf::hal::default_encoder_id,
+                                      qsmf::hal::EncoderMsg{count, uint16_t(k * 1000), k}),
+                    t + 200000000 + k * 1000000, out);
+  }
+  EXPECT_EQ(after->counters().in, c0.in + 10);
+  EXPECT_TRUE(after->counters().balanced());
+  size_t on_new = 0;
+  for (const CanFrame& f : out.frames) on_new += f.id == 0x301 ? 1u : 0u;
+  EXPECT_EQ(on_new, 9u);  // the first frame primes the velocity
+  std::vector<std::string> keys;
+  auto st = parse_stats(after->stats(), keys);
+  EXPECT_EQ(st["reloads"], 1u);
+  EXPECT_EQ(st["reload_refused"], 1u);
+  EXPECT_NE(after->summary().find("config reloads (SIGHUP) 1, refused 1"), std::string::npos);
+  char line[400];
+  after->status_line(line, sizeof line);
+  EXPECT_NE(std::string(line).find("in " + std::to_string(c0.in + 10) + " "), std::string::npos)
+      << line;
+  EXPECT_NE(std::string(line).find("reloads 1 refused 1"), std::string::npos) << line;
 }
 
 }  // namespace
