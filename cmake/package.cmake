@@ -84,12 +84,15 @@ it on one interface), qsmf-filter, which filters numbers from standard input,
 and qsmf-sim, the simulator with the paper's scenarios.")
 set(CPACK_DEBIAN_TOOLS_PACKAGE_CONTROL_EXTRA
     "${_deb_gen}/tools/conffiles;${_deb_gen}/tools/postinst;${_deb_gen}/tools/prerm;${_deb_gen}/tools/postrm")
-# dpkg-shlibdeps works out libc6/libstdc++6 for the host's own architecture only; a cross build
-# (arm64) names what Debian 12's GCC 12 programs need.
+# dpkg-shlibdeps works out libc6/libstdc++6 for the host's own architecture only (CPack adds
+# them to the list below); a cross build (arm64) names what Debian 12's GCC 12 programs need.
+# procps: the unit's ExecReload= runs its /bin/kill.
+set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS "procps")
 if(NOT CMAKE_CROSSCOMPILING)
   set(CPACK_DEBIAN_TOOLS_PACKAGE_SHLIBDEPS ON)
 else()
-  set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS "libc6 (>= 2.34), libgcc-s1 (>= 3.0), libstdc++6 (>= 12)")
+  set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS
+      "libc6 (>= 2.34), libgcc-s1 (>= 3.0), libstdc++6 (>= 12), procps")
 endif()
 
 include(CPack)

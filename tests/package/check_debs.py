@@ -151,6 +151,9 @@ def main():
     r = run(["dpkg-deb", "-f", debs["qsmf-tools"], "Depends"])
     if "libc6" not in r.stdout:
         fail("qsmf-tools has no libc6 dependency (dpkg-shlibdeps): '%s'" % r.stdout.strip())
+    if "procps" not in r.stdout:
+        fail("qsmf-tools does not depend on procps (the unit's ExecReload= runs /bin/kill): '%s'"
+             % r.stdout.strip())
     ctl = os.path.join(a.work, "control-tools")
     run(["dpkg-deb", "-e", debs["qsmf-tools"], ctl])
     conffiles = open(os.path.join(ctl, "conffiles")).read().split() if os.path.exists(
@@ -192,6 +195,10 @@ def main():
                 os.symlink(os.readlink(u), dst)
             elif os.path.isfile(u):
                 shutil.copy(u, dst)
+    # The programs the unit runs from the packages qsmf-tools depends on, as they would be
+    # installed (ExecReload=/bin/kill: procps).
+    os.makedirs(os.path.join(verify_root, "bin"), exist_ok=True)
+    shutil.copy("/bin/kill", os.path.join(verify_root, "bin", "kill"))
     env = dict(os.environ, MANPATH=os.path.join(verify_root, "usr", "share", "man"))
 
     def verify(unit):

@@ -20,6 +20,7 @@
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/linux/socketcan.hpp"
+#include "service.hpp"
 
 namespace {
 
@@ -44,6 +45,15 @@ SIGINT or SIGTERM stop it; it reads the frames already queued for it (bounded), 
 its counters:
   frames in = filtered + primed + held + rejected (by reason)
 plus lost frames (alive-counter gaps), kernel drops and bus errors.
+SIGHUP re-reads the config: a valid one replaces the channels (the socket, its queued frames and
+the node's counters carry on; "reloads" counts it); an invalid one is refused with its
+"file:line: key" message and the node keeps the channels it has ("reload_refused").
+
+As a service (systemd Type=notify; boards/linux/systemd/qsmf-node@.service): with
+$NOTIFY_SOCKET set it sends READY=1 once the socket is bound, WATCHDOG=1 every half of
+$WATCHDOG_USEC, STATUS= with the frame counters, RELOADING=1/READY=1 around a reload and
+STOPPING=1 at a stop. It needs no privilege: CAN_RAW sockets need no capability; only --rcvbuf
+beyond net.core.rmem_max needs CAP_NET_ADMIN (SO_RCVBUFFORCE).
 
 Replay: reads a candump -l log (the format canplayer reads) instead of a bus and writes the frames
 the node would have sent as a candump log, time-stamped with the input frames' times.
@@ -58,18 +68,25 @@ the node would have sent as a candump log, time-stamped with the input frames' t
   --no-status        send no node status frames (overrides [node] status_period_ms)
   --stats FILE       at exit, write the counters as "key value" lines to FILE
   --ready FILE       live: write the process id to FILE once the socket is bound
-  --rcvbuf BYTES     live: socket receive buffer (SO_RCVBUFFORCE as root, else SO_RCVBUF)
+  --rcvbuf BYTES     live: socket receive buffer (SO_RCVBUFFORCE with CAP_NET_ADMIN, else
+                     SO_RCVBUF, capped at net.core.rmem_max; the node says which it got)
   --quiet            no start-up line and no counters at exit (errors are still printed)
   --help             this text
 Exit status: 0 after SIGINT/SIGTERM or at the end of a replay, 1 on errors, 2 on usage errors.
 )";
 
 volatile sig_atomic_t g_signal = 0;
+volatile sig_atomic_t g_reload = 0;  // SIGHUP: re-read the config
 sc::Bus* g_bus = nullptr;
 
 extern "C" void on_signal(int sig) {
   g_signal = sig;
   if (g_bus != nullptr) g_bus->wake();  // eventfd write: async-signal-safe
+}
+
+extern "C" void on_reload_signal(int) {
+  g_reload = 1;
+  if (g_bus != nullptr) g_bus->interrupt();  // eventfd write: async-signal-safe
 }
 
 int64_t realtime_ns() {
@@ -263,15 +280,21 @@ std::unique_ptr<sc::Bus> open_bus(const Args& a, const qsmf::node::Node& node,
   return bus;
 }
 
-// SIGINT and SIGTERM wake the bus: the loop sees Wait::shutdown.
-void stop_on_signals(sc::Bus& bus) {
-  g_bus = &bus;
+// SIGINT and SIGTERM wake the bus: the loop sees Wait::shutdown. SIGHUP interrupts its wait:
+// the loop re-reads the config. Installed before the bus is opened, so that a SIGHUP at start-up
+// is a reload asked for, not the default action (the end of the process).
+void handle_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR, and the eventfd is readable anyway
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  struct sigaction hup {};
+  hup.sa_handler = on_reload_signal;
+  sigemptyset(&hup.sa_mask);
+  hup.sa_flags = 0;
+  sigaction(SIGHUP, &hup, nullptr);
 }
 
 // --log FILE: every frame the node sends, as a candump log.
@@ -296,11 +319,14 @@ void write_ready_file(const std::string& path) {
   r << getpid() << "\n";
 }
 
-// The node with its bus: what the loop, the drain and the report share.
+// The node with its bus: what the loop, the reload, the drain and the report share.
 struct Live {
+  const Args& args;
+  const std::string& iface;
   sc::Bus& bus;
-  qsmf::node::Node& node;
+  std::unique_ptr<qsmf::node::Node> node;  // replaced by a reload
   qsmf::node::Sink& sink;
+  qsmf::node::Service& service;
   qsmf::node::ExternalCounters ext{};  // the bus's counters the node reports
   int64_t t0 = 0;                      // when the loop started (CLOCK_REALTIME)
 
@@ -309,6 +335,8 @@ struct Live {
     ext.rx_overflow = bus.counters().rx_overflow;
     ext.tx_dropped = bus.counters().tx_dropped();
   }
+  // STATUS= for the service manager: the node's counts on one line.
+  void status(char* out, size_t size) const { node->status_line(out, size); }
 };
 
 // How long to wait for a frame: until the deadline (INT64_MAX: none, -1 = forever), in whole ms
@@ -321,13 +349,63 @@ int wait_ms_until(int64_t deadline, int64_t& now) {
   return ms > INT_MAX ? INT_MAX : int(ms);
 }
 
+// The wait above, shortened to the service manager's next ping (monotonic clock).
+int wait_ms_for_service(int wait_ms, const qsmf::node::Service& svc) {
+  const int64_t due = svc.next_due_ns();
+  if (due == INT64_MAX) return wait_ms;
+  const int64_t now = qsmf::node::monotonic_coarse_ns();
+  const int64_t ms = due <= now ? 0 : (due - now + 999999) / 1000000;
+  return wait_ms < 0 || ms < wait_ms ? int(ms > INT_MAX ? INT_MAX : ms) : wait_ms;
+}
+
+// SIGHUP: the config file read again. A config that does not load, builds no node, would move
+// the node to another interface or whose filters the kernel refuses is refused with its reason;
+// the running node then goes on unchanged. Otherwise the new node takes over: the bus keeps its
+// socket (and the frames queued in it), with the new filter list.
+void reload(Live& l, int64_t now) {
+  l.service.reloading();
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  std::unique_ptr<qsmf::node::Node> next;
+  if (qsmf::node::load_config(l.args.config, cfg, err)) {
+    if (l.args.no_status) cfg.status_period_ms = 0;
+    if (l.args.interface.empty() && !cfg.interface.empty() && cfg.interface != l.iface)
+      err = l.args.config + ": [node] interface " + cfg.interface + ": the node runs on " +
+            l.iface + "; a reload cannot move it (restart it)";
+    else
+      next = qsmf::node::Node::create(cfg, l.args.config, err);
+  }
+  if (next && !l.bus.set_filters(next->input_ids(), next->output_ids(), err)) next.reset();
+  char status[400];
+  if (!next) {
+    l.node->count_refused_reload();
+    fprintf(stderr, "qsmf-node: SIGHUP: refused the new config: %s (kept the running one)\n",
+            err.c_str());
+    l.status(status, sizeof status);
+    l.service.ready(status);
+    return;
+  }
+  next->set_external(&l.ext);
+  next->continue_from(*l.node, now);
+  l.node = std::move(next);
+  if (!l.args.quiet) print_start(*l.node, l.iface + ": SIGHUP: reloaded " + l.args.config);
+  l.status(status, sizeof status);
+  l.service.ready(status);
+}
+
 // Frames and deadlines until a signal stops it (0) or the bus fails (1).
 int run_loop(Live& l) {
   int64_t now = l.t0;  // the latest time known: a frame's kernel receive time, or the clock
   sc::Received rx;
+  char status[400];
   for (;;) {
-    const int64_t due = l.node.next_deadline_ns();
-    const sc::Wait w = l.bus.receive(rx, wait_ms_until(due, now));
+    if (g_reload != 0) {
+      g_reload = 0;
+      reload(l, realtime_ns());
+    }
+    const int64_t due = l.node->next_deadline_ns();
+    const int wait_ms = wait_ms_for_service(wait_ms_until(due, now), l.service);
+    const sc::Wait w = l.bus.receive(rx, wait_ms);
     l.refresh_ext();
     if (w == sc::Wait::shutdown) return 0;
     if (w == sc::Wait::failed) {
@@ -339,11 +417,19 @@ int run_loop(Live& l) {
     // clock before waiting.
     if (w == sc::Wait::frame) {
       now = rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns();
-      l.node.on_frame(rx.frame, now, l.sink);
+      l.node->on_frame(rx.frame, now, l.sink);
     } else {
       now = realtime_ns();
     }
-    if (now >= due) l.node.on_tick(now, l.sink);
+    if (now >= due) l.node->on_tick(now, l.sink);
+    // The watchdog and STATUS=, from the loop itself: a loop that hangs stops the pings.
+    if (l.service.enabled()) {
+      const int64_t mono = qsmf::node::monotonic_coarse_ns();
+      if (l.service.due(mono)) {
+        l.status(status, sizeof status);
+        l.service.tick(mono, status);
+      }
+    }
   }
 }
 
@@ -355,7 +441,7 @@ uint64_t drain_queue(Live& l) {
   uint64_t drained = 0;
   sc::Received rx;
   while (drained < max_drain && l.bus.receive_queued(rx) == sc::Wait::frame) {
-    l.node.on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), l.sink);
+    l.node->on_frame(rx.frame, rx.kernel_ns != 0 ? rx.kernel_ns : realtime_ns(), l.sink);
     ++drained;
   }
   l.refresh_ext();
@@ -368,29 +454,51 @@ void print_live_summary(const Live& l, const std::string& iface, uint64_t draine
   fprintf(
       stderr,
       "qsmf-node: stopped by %s after %.3f s on %s; %llu frames still queued then were read\n%s",
-      why, secs, iface.c_str(), (unsigned long long)drained, l.node.summary().c_str());
+      why, secs, iface.c_str(), (unsigned long long)drained, l.node->summary().c_str());
   print_bus_summary(l.bus.counters());
 }
 
-int run_live(const Args& a, qsmf::node::Node& node, const std::string& iface) {
-  std::unique_ptr<sc::Bus> bus = open_bus(a, node, iface);
+// --rcvbuf: what the kernel gave, when it is less than asked (no CAP_NET_ADMIN).
+void report_rcvbuf(const Args& a, const sc::Bus& bus) {
+  if (a.rcvbuf <= 0 || bus.rcvbuf_forced()) return;
+  fprintf(stderr,
+          "qsmf-node: --rcvbuf %d: SO_RCVBUFFORCE refused (it needs CAP_NET_ADMIN); SO_RCVBUF "
+          "gives %d bytes (the kernel doubles the request, capped at net.core.rmem_max)\n",
+          a.rcvbuf, bus.rcvbuf_bytes());
+}
+
+int run_live(const Args& a, std::unique_ptr<qsmf::node::Node> node, const std::string& iface) {
+  qsmf::node::Service service;
+  std::string err;
+  if (!service.open_from_environment(err)) {
+    fprintf(stderr, "qsmf-node: %s\n", err.c_str());
+    return 1;
+  }
+  handle_signals();
+  std::unique_ptr<sc::Bus> bus = open_bus(a, *node, iface);
   if (!bus) return 1;
-  stop_on_signals(*bus);
+  g_bus = bus.get();
+  if (g_reload != 0) bus->interrupt();  // a SIGHUP during start-up
+  report_rcvbuf(a, *bus);
   SentLog log;
   if (!log.open(a.log)) return 1;
   LiveSink sink(*bus, log.writer.get(), iface);
-  Live l{*bus, node, sink};
-  node.set_external(&l.ext);
-  if (!a.quiet) print_start(node, iface);
+  Live l{a, iface, *bus, std::move(node), sink, service};
+  l.node->set_external(&l.ext);
+  if (!a.quiet) print_start(*l.node, iface);
   write_ready_file(a.ready);
   l.t0 = realtime_ns();
-  node.start(l.t0);
+  l.node->start(l.t0);
+  char status[400];
+  l.status(status, sizeof status);
+  service.ready(status);
   int rc = run_loop(l);
+  if (rc == 0) service.stopping();
   const uint64_t drained = rc == 0 ? drain_queue(l) : 0;
   g_bus = nullptr;
   if (log.writer) log.file.flush();
   if (!a.quiet) print_live_summary(l, iface, drained);
-  if (!write_stats(a.stats, node.stats() + bus_stats(bus->counters()) + "drained_at_stop " +
+  if (!write_stats(a.stats, l.node->stats() + bus_stats(bus->counters()) + "drained_at_stop " +
                                 std::to_string(drained) + "\n"))
     rc = 1;
   return rc;
@@ -469,5 +577,5 @@ int main(int argc, char** argv) {
   if (!a.emit_dbc.empty()) return emit_dbc(a, *node);
   if (!a.replay.empty()) return run_replay(a, *node);
   const std::string iface = !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
-  return run_live(a, *node, iface);
+  return run_live(a, std::move(node), iface);
 }

@@ -48,3 +48,21 @@ target_link_libraries(test_channel_samples PRIVATE qsmf::node_lib GTest::gtest_m
 target_compile_definitions(test_channel_samples PRIVATE
   QSMF_DIFFDRIVE_DIR="${PROJECT_SOURCE_DIR}/boards/linux/examples/diffdrive")
 gtest_discover_tests(test_channel_samples)
+
+# qsmf-node as a service, without systemd: the sd_notify messages offline (a unix datagram
+# socket as $NOTIFY_SOCKET), then the live node on vcan0: READY/WATCHDOG/STATUS/STOPPING, a
+# SIGHUP reload mid-stream with a valid and an invalid config (every frame accounted for), and
+# the node without any privilege (test_node_service.py).
+add_executable(test_node_service_notify test_node_service_notify.cpp)
+target_link_libraries(test_node_service_notify PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+gtest_discover_tests(test_node_service_notify)
+foreach(case notify reload unprivileged sandbox)
+  qsmf_add_vcan_test(NAME vcan_node_service_${case} TIMEOUT 180
+    COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_node_service.py ${case}
+            --node $<TARGET_FILE:qsmf-node> --config ${CMAKE_CURRENT_SOURCE_DIR}/service/node_a.conf
+            --config-b ${CMAKE_CURRENT_SOURCE_DIR}/service/node_b.conf
+            --config-bad ${CMAKE_CURRENT_SOURCE_DIR}/service/node_bad.conf
+            --unit ${PROJECT_SOURCE_DIR}/boards/linux/systemd/qsmf-node@.service.in
+            --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/service-${case})
+  set_tests_properties(vcan_node_service_${case} PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+endforeach()
