@@ -80,7 +80,7 @@ def main():
             manifest[kind].append(value.strip())
     libdir = manifest["libdir"][0]
     programs = manifest["program"]
-    for p in ("qsmf-node", "qsmf-filter", "qsmf-sim"):
+    for p in ("qsmf-node", "qsmf-filter", "qsmf-sim", "qsmf-tune"):
         if p not in programs:
             fail("the build registered no %s for installation" % p)
 

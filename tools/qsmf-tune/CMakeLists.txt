@@ -9,4 +9,4 @@ target_link_libraries(qsmf_tune_cli PUBLIC qsmf::tune qsmf::filter_cli qsmf::nod
 
 add_executable(qsmf-tune main.cpp)
 target_link_libraries(qsmf-tune PRIVATE qsmf_tune_cli qsmf::warnings)
-install(TARGETS qsmf-tune RUNTIME DESTINATION bin)
+qsmf_install_program(qsmf-tune NAME "pick qsmf's F and alpha from a noisy recording alone")
