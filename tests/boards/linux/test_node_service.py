@@ -33,11 +33,13 @@ import re
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+SO_TIMESTAMP = getattr(socket, "SO_TIMESTAMP", 29)  # asm-generic/socket.h (Python has no name)
 FAILS = []
 
 
@@ -58,6 +60,10 @@ class Notify:
         self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
         self.sock.bind("\0" + self.name[1:])
         self.messages = []  # (monotonic time, text)
+        # When the node sent each message (the kernel's SO_TIMESTAMP, realtime clock): the
+        # watchdog's gaps are the node's, not this process's (which may be scheduled late).
+        self.sock.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMP, 1)
+        self.sent_at = []
 
     def collect(self, seconds):
         end = time.monotonic() + seconds
@@ -67,10 +73,18 @@ class Notify:
                 return
             self.sock.settimeout(left)
             try:
-                data = self.sock.recv(4096)
+                data, anc, _, _ = self.sock.recvmsg(4096, socket.CMSG_SPACE(16))
             except socket.timeout:
                 return
+            stamp = None
+            for level, kind, raw in anc:
+                if level == socket.SOL_SOCKET and kind == SO_TIMESTAMP:
+                    sec, usec = struct.unpack("qq", raw[:16])
+                    stamp = sec + usec * 1e-6
+            if stamp is None:
+                sys.exit("FAIL: no SO_TIMESTAMP on a notify message")
             self.messages.append((time.monotonic(), data.decode()))
+            self.sent_at.append(stamp)
 
     def wait_for(self, key, seconds, after=0):
         """The first message from index `after` on with the line `key`: (time, text, index)."""
@@ -172,8 +186,8 @@ def case_notify(a):
     n.collect(1.0)
     if code != 0:
         fail("node exit status %d: %s" % (code, open(errf).read()[-300:]))
-    pings = [t for t, m in n.messages if "WATCHDOG=1" in m.split("\n")]
-    gaps = [b - a_ for a_, b in zip([got[0]] + pings, pings)]
+    pings = [n.sent_at[i] for i, (_, m) in enumerate(n.messages) if "WATCHDOG=1" in m.split("\n")]
+    gaps = [b - a_ for a_, b in zip([n.sent_at[got[2]]] + pings, pings)]
     if len(pings) < 6:
         fail("only %d WATCHDOG=1 in %.1f s (want one per 0.5 s)" % (len(pings), n.messages[-1][0] - got[0]))
     elif max(gaps) >= 1.0 or not 0.35 <= sum(gaps) / len(gaps) <= 0.65:
