@@ -15,4 +15,6 @@ target_include_directories(qsmf_hal_host PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_hal_host PUBLIC qsmf::hal PRIVATE qsmf::warnings)
 target_compile_features(qsmf_hal_host PUBLIC cxx_std_20)
+# Position-independent: the Python module (tools/python) links it into a shared object.
+set_target_properties(qsmf_hal_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 qsmf_install_library(qsmf_hal_host HOST)

@@ -66,3 +66,8 @@ foreach(group FormatTest ChoiceTest ErrorTest NodeTest)
             --node $<TARGET_FILE:qsmf-node> --workdir ${CMAKE_CURRENT_BINARY_DIR}/qsmf_tune ${group})
   set_tests_properties(tools.qsmf_tune.${group} PROPERTIES LABELS "tools" TIMEOUT 300)
 endforeach()
+
+# The Python module's tests (label "python"), where the module is built (QSMF_PYTHON_MODULE).
+if(TARGET qsmf_python_module)
+  add_subdirectory(python)
+endif()

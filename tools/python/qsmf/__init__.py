@@ -1,0 +1,101 @@
+"""qsmf: the realtime quadratic sliding mode filter (Jin, Kikuuwe and Yamamoto, algorithm (21))
+and its comparators, for numpy arrays, computed by qsmf's C++ core: the same bits as qsmf-filter,
+the node and the firmware.
+
+    import qsmf
+    x1, x2 = qsmf.filter(u, F=200, alpha=4, T=0.001)       # a whole array, one C++ loop
+    f = qsmf.Filter(200, 4, 0.001)                        # a stateful filter
+    y = f.step(0.5); x1, x2 = f(u)                        # one sample; an array, continuing
+
+Functions (u a 1-D array; they return (x1, x2): the filtered value and its derivative per second):
+    filter(u, F, alpha, T)        esds_be(u, F, T)         esds_euler(u, F, T)    esds_rk4(u, F, T)
+    butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
+each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8', 'q1_15'),
+x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter
+and esds_be in float types dt= (one period per sample). Each is its class (Filter, EsdsBe,
+EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro) called once on u.
+
+Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
+classes' .rejected); the functions then warn with RejectedSampleWarning, as qsmf-filter prints
+its summary on standard error. Invalid parameters raise ValueError naming the parameter and the
+core's reason; input that is not a 1-D array of real numbers raises TypeError.
+
+read_candump(path) reads a candump -l log into a structured array (see frame_dtype).
+The whole API, with examples and the speed table: docs/python.md in the qsmf sources.
+"""
+import warnings as _warnings
+
+from . import _qsmf
+from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status,
+                    frame_dtype, read_candump)
+
+__all__ = [
+    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
+    "RejectedSampleWarning", "butterworth", "esds_be", "esds_euler", "esds_rk4", "filter",
+    "frame_dtype", "median", "one_euro", "read_candump", "validate",
+]
+
+for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status):
+    _cls.__module__ = "qsmf"
+read_candump.__module__ = "qsmf"
+
+#: validate(F, alpha, T, *, dtype='float64') -> Status: the core's validate() (qsmf::validate,
+#: or validate_fixed for the Q formats). Status.reason is qsmf::to_string(status).
+validate = Filter.validate
+
+
+def _restore(*state):
+    """Rebuilds a pickled filter (the filters' __reduce__ names this function)."""
+    return _qsmf._restore(*state)
+
+
+class RejectedSampleWarning(UserWarning):
+    """Samples were refused by the filter (NaN, Inf or out of its range): the output held its
+    last value there. The count is in the message; the classes keep it in .rejected."""
+
+
+def _run(f, u, dt=None):
+    x1, x2 = f(u, dt)
+    if f.rejected:
+        _warnings.warn(f"{f.rejected} samples rejected (NaN, Inf or out of the filter's range): "
+                       "the output held its last value", RejectedSampleWarning, stacklevel=3)
+    if f.clamped:
+        _warnings.warn(f"{f.clamped} samples clamped to the range of {f.dtype}",
+                       RejectedSampleWarning, stacklevel=3)
+    return x1, x2
+
+
+def filter(u, F, alpha, T, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of algorithm (21) over the 1-D array u: Filter(F, alpha, T, ...)(u, dt)."""
+    return _run(Filter(F, alpha, T, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def esds_be(u, F, T, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of ESDS-BE, algorithm (22) (= filter with alpha = 1)."""
+    return _run(EsdsBe(F, T, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def esds_euler(u, F, T, *, dtype="float64", x0=None, v0=None):
+    """(x1, x2) of ESDS (1) integrated with forward Euler (float64, float32)."""
+    return _run(EsdsEuler(F, T, dtype=dtype, x0=x0, v0=v0), u)
+
+
+def esds_rk4(u, F, T, *, dtype="float64", x0=None, v0=None):
+    """(x1, x2) of ESDS (1) integrated with classical RK4 (float64, float32)."""
+    return _run(EsdsRk4(F, T, dtype=dtype, x0=x0, v0=v0), u)
+
+
+def butterworth(u, cutoff, T, *, dtype="float64", x0=None, v0=None):
+    """(x1, x2) of the 2nd-order Butterworth low-pass; x2 = (x1(k) - x1(k-1)) / T."""
+    return _run(Butterworth(cutoff, T, dtype=dtype, x0=x0, v0=v0), u)
+
+
+def median(u, window, T, *, dtype="float64", x0=None, v0=None):
+    """(x1, x2) of the causal running median of `window` samples; x2 = (x1(k) - x1(k-1)) / T."""
+    return _run(Median(window, T, dtype=dtype, x0=x0, v0=v0), u)
+
+
+def one_euro(u, T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype="float64", x0=None,
+             v0=None):
+    """(x1, x2) of the 1-euro filter; x2 = (x1(k) - x1(k-1)) / T."""
+    return _run(OneEuro(T, min_cutoff, beta, d_cutoff, dtype=dtype, x0=x0, v0=v0), u)

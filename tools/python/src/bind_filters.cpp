@@ -1,0 +1,412 @@
+// The filter classes: qsmf.Filter (algorithm (21)) and the comparators, every one with the same
+// methods (step, __call__, value, derivative, rejected, reset, state, coeffs, copy, pickle).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "bindings.hpp"
+#include "handle.hpp"
+#include "make_filter.hpp"
+#include "samples.hpp"
+
+namespace qsmf::python {
+namespace {
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+// Pickles carry this number; a change of what save() writes changes it.
+constexpr int pickle_version = 1;
+
+// ---- arguments ------------------------------------------------------------------------------
+
+// dtype= takes a name ("float64", "q16_16", ...) or what numpy.dtype() accepts (np.float32).
+Dtype dtype_of(py::handle d) {
+  if (py::isinstance<py::str>(d)) return parse_dtype(d.cast<std::string>());
+  py::object np_dtype;
+  try {
+    np_dtype = py::module_::import("numpy").attr("dtype")(d);
+  } catch (const py::error_already_set&) {
+    throw py::type_error(
+        "dtype: expected a name such as 'float64' or 'q16_16', or a numpy "
+        "float dtype, got " +
+        std::string(py::str(py::repr(d))));
+  }
+  return parse_dtype(np_dtype.attr("name").cast<std::string>());
+}
+
+void require_finite(double x, const char* what) {
+  if (!std::isfinite(x))
+    throw py::value_error(std::string(what) + "=" + shortest(x) +
+                          ": the state must be a finite number");
+}
+
+// x0/v0 as qsmf-filter's --x0/--v0: the start state; without them the first accepted sample.
+void start_at(Handle& h, const std::optional<double>& x0, const std::optional<double>& v0) {
+  if (v0 && !x0) throw py::value_error("v0 needs x0 (the state is set as a whole)");
+  if (!x0) return;
+  require_finite(*x0, "x0");
+  require_finite(v0.value_or(0.0), "v0");
+  h.impl().reset(*x0, v0.value_or(0.0));
+}
+
+template <Kind K> std::unique_ptr<Py<K>> build(std::vector<double> params, py::handle dtype,
+                                               const std::optional<double>& x0,
+                                               const std::optional<double>& v0) {
+  auto h = std::make_unique<Py<K>>(Spec{K, dtype_of(dtype), std::move(params)});
+  start_at(*h, x0, v0);
+  return h;
+}
+
+qsmf::Status validate(Kind k, std::vector<double> params, py::handle dtype) {
+  return check(Spec{k, dtype_of(dtype), std::move(params)});
+}
+
+// ---- the methods every filter class has ------------------------------------------------------
+
+void refuse_dt(Handle& h) {
+  if (!h.impl().takes_dt())
+    throw py::value_error(std::string("dt: ") + name(h.spec().kind) + " with dtype " +
+                          name(h.spec().dtype) +
+                          " has a fixed period T (a variable period is for qsmf and esds_be in "
+                          "float64 or float32)");
+}
+
+double step(Handle& h, double u, std::optional<double> dt) {
+  if (dt) refuse_dt(h);
+  Lock lock(h);
+  if (h.spec().dtype == Dtype::f32) {
+    const float uf = float(u), df = float(dt.value_or(0.0));
+    float x1 = 0, x2 = 0;
+    h.impl().run(&uf, dt ? &df : nullptr, &x1, &x2, 1);
+    return double(x1);
+  }
+  const double d = dt.value_or(0.0);
+  double x1 = 0, x2 = 0;
+  h.impl().run(&u, dt ? &d : nullptr, &x1, &x2, 1);
+  return x1;
+}
+
+template <class T> py::array empty(size_t n) { return py::array_t<T>(py::ssize_t(n)); }
+
+py::tuple call(Handle& h, py::handle u, py::handle dt) {
+  const bool f32 = h.spec().dtype == Dtype::f32;
+  const py::array uu = samples(u, f32, "u");
+  const size_t n = size_t(uu.size());
+  py::array dd;
+  if (!dt.is_none()) {
+    refuse_dt(h);
+    dd = samples(dt, f32, "dt");
+    if (size_t(dd.size()) != n)
+      throw py::value_error("dt: " + std::to_string(dd.size()) + " periods for " +
+                            std::to_string(n) + " samples (one period per sample)");
+  }
+  py::array x1 = f32 ? empty<float>(n) : empty<double>(n);
+  py::array x2 = f32 ? empty<float>(n) : empty<double>(n);
+  const void* up = uu.data();
+  const void* dp = dt.is_none() ? nullptr : dd.data();
+  void* x1p = x1.mutable_data();
+  void* x2p = x2.mutable_data();
+  {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(h.mutex());
+    h.impl().run(up, dp, x1p, x2p, n);
+  }
+  return py::make_tuple(x1, x2);
+}
+
+void reset(Handle& h, std::optional<double> x1, double x2) {
+  if (!x1) {
+    Lock lock(h);
+    h.impl().restart();
+    return;
+  }
+  require_finite(*x1, "x1");
+  require_finite(x2, "x2");
+  Lock lock(h);
+  h.impl().reset(*x1, x2);
+}
+
+py::dict params_of(const Spec& s) {
+  py::dict d;
+  const std::vector<const char*> names = param_names(s.kind);
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (s.kind == Kind::median && i == 0)
+      d[names[i]] = int64_t(s.params[i]);
+    else
+      d[names[i]] = s.params[i];
+  }
+  return d;
+}
+
+std::string repr(const Handle& h, const std::string& cls) {
+  const Spec& s = h.spec();
+  std::string r = "qsmf." + cls + "(";
+  const std::vector<const char*> names = param_names(s.kind);
+  for (size_t i = 0; i < names.size(); ++i) {
+    r += std::string(i ? ", " : "") + names[i] + "=";
+    r += s.kind == Kind::median && i == 0 ? std::to_string(int64_t(s.params[i]))
+                                          : shortest(s.params[i]);
+  }
+  return r + ", dtype='" + name(s.dtype) + "')";
+}
+
+// Pickle: (version, kind, dtype, params, the filter's bytes), rebuilt by restore() through
+// qsmf._restore (a Python function: pickle refers to functions by module and name, which a
+// pybind11 function does not carry in a form pickle reads).
+py::tuple reduce(Handle& h) {
+  std::string bytes;
+  {
+    Lock lock(h);
+    bytes = h.impl().save();
+  }
+  const Spec& s = h.spec();
+  return py::make_tuple(
+      py::module_::import("qsmf").attr("_restore"),
+      py::make_tuple(pickle_version, name(s.kind), name(s.dtype), s.params, py::bytes(bytes)));
+}
+
+std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
+  switch (k) {
+    case Kind::qsmf: return std::make_unique<Py<Kind::qsmf>>(std::move(s));
+    case Kind::esds_be: return std::make_unique<Py<Kind::esds_be>>(std::move(s));
+    case Kind::esds_euler: return std::make_unique<Py<Kind::esds_euler>>(std::move(s));
+    case Kind::esds_rk4: return std::make_unique<Py<Kind::esds_rk4>>(std::move(s));
+    case Kind::butterworth: return std::make_unique<Py<Kind::butterworth>>(std::move(s));
+    case Kind::median: return std::make_unique<Py<Kind::median>>(std::move(s));
+    case Kind::one_euro: return std::make_unique<Py<Kind::one_euro>>(std::move(s));
+  }
+  return nullptr;
+}
+
+std::unique_ptr<Handle> restore(int version, const std::string& kind, const std::string& dtype,
+                                std::vector<double> params, const py::bytes& bytes) {
+  if (version != pickle_version)
+    throw py::value_error("qsmf pickle: format " + std::to_string(version) +
+                          ", this module reads " + std::to_string(pickle_version));
+  for (Kind k : {Kind::qsmf, Kind::esds_be, Kind::esds_euler, Kind::esds_rk4, Kind::butterworth,
+                 Kind::median, Kind::one_euro}) {
+    if (kind != name(k)) continue;
+    std::unique_ptr<Handle> h = make_kind(k, Spec{k, parse_dtype(dtype), std::move(params)});
+    if (!h->impl().load(std::string(bytes)))
+      throw py::value_error("qsmf pickle: the state of this " + kind + "/" + dtype +
+                            " filter was written by another build of qsmf");
+    return h;
+  }
+  throw py::value_error("qsmf pickle: unknown filter kind '" + kind + "'");
+}
+
+const char* const call_doc =
+    "f(u, dt=None) -> (x1, x2): filter the 1-D array u, continuing from the current state "
+    "(f(u[:n]); f(u[n:]) gives what f(u) gives). Runs in one C++ loop without the GIL.";
+
+}  // namespace
+
+void bind_filters(py::module_& m) {
+  py::enum_<qsmf::Status>(m, "Status", "What setup returns: qsmf::Status (qsmf/status.hpp).")
+      .value("ok", qsmf::Status::ok)
+      .value("bad_F", qsmf::Status::bad_F)
+      .value("bad_alpha", qsmf::Status::bad_alpha)
+      .value("bad_T", qsmf::Status::bad_T)
+      .value("bad_range", qsmf::Status::bad_range)
+      .value("fixed_overflow", qsmf::Status::fixed_overflow)
+      .value("fixed_resolution", qsmf::Status::fixed_resolution)
+      .value("bad_cutoff", qsmf::Status::bad_cutoff)
+      .value("bad_window", qsmf::Status::bad_window)
+      .value("bad_param", qsmf::Status::bad_param)
+      .value("unstable_coeffs", qsmf::Status::unstable_coeffs)
+      .def_property_readonly(
+          "reason", [](qsmf::Status s) { return qsmf::to_string(s); },
+          "qsmf::to_string(status): why setup refused the parameters ('ok' if it did not)");
+
+  py::class_<Handle> base(m, "_FilterBase", "The methods every qsmf filter class has.");
+  base.def("step", &step, "u"_a, "dt"_a = py::none(),
+           "step(u, dt=None) -> x1: one sample; dt: its period (qsmf and esds_be in float "
+           "types). A refused sample (NaN, Inf, out of range) holds the output and is counted.")
+      .def("__call__", &call, "u"_a, "dt"_a = py::none(), call_doc)
+      .def("reset", &reset, "x1"_a = py::none(), "x2"_a = 0.0,
+           "reset(x1, x2=0): set the state (the core's reset); reset(): back to the filter "
+           "as constructed (not started, counters zero).")
+      .def_property_readonly(
+          "value",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().value();
+          },
+          "x1: the filtered value")
+      .def_property_readonly(
+          "derivative",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().derivative();
+          },
+          "x2: the filtered derivative, per second")
+      .def_property_readonly(
+          "rejected",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().counts().rejected;
+          },
+          "samples refused (NaN, Inf, beyond the filter's range, a bad dt): the output held")
+      .def_property_readonly(
+          "clamped",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().counts().clamped;
+          },
+          "fixed point: samples outside the format's range, saturated to it")
+      .def_property_readonly(
+          "saturated",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().counts().saturated;
+          },
+          "steps in which the filter's state saturated (the core's saturated())")
+      .def_property_readonly(
+          "started",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().started();
+          },
+          "False until the first accepted sample (or x0, or reset(x1, ...)) set the state")
+      .def_property_readonly(
+          "state",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().state();
+          },
+          "the core's state, by its C++ field names")
+      .def_property_readonly(
+          "coeffs",
+          [](Handle& h) {
+            Lock l(h);
+            return h.impl().coeffs();
+          },
+          "the core's coefficients, by their C++ field names")
+      .def_property_readonly(
+          "dtype", [](const Handle& h) { return name(h.spec().dtype); }, "the number type")
+      .def_property_readonly(
+          "params", [](const Handle& h) { return params_of(h.spec()); },
+          "the parameters the filter was built from")
+      .def("__copy__",
+           [](Handle& h) {
+             Lock l(h);
+             return h.clone();
+           })
+      .def(
+          "__deepcopy__",
+          [](Handle& h, py::handle) {
+            Lock l(h);
+            return h.clone();
+          },
+          "memo"_a)
+      .def("__reduce__", &reduce);
+
+  m.def("_restore", &restore, "Rebuilds a pickled filter (see __reduce__).");
+
+  const py::arg_v dtype = "dtype"_a = "float64";
+  const py::arg_v x0 = "x0"_a = py::none();
+  const py::arg_v v0 = "v0"_a = py::none();
+
+  py::class_<Py<Kind::qsmf>, Handle>(m, "Filter",
+                                     "Filter(F, alpha, T, *, dtype='float64', x0=None, v0=None):"
+                                     " the quadratic sliding mode filter, algorithm (21).")
+      .def(py::init([](double F, double alpha, double T, py::handle d, std::optional<double> a,
+                       std::optional<double> b) {
+             return build<Kind::qsmf>({F, alpha, T}, d, a, b);
+           }),
+           "F"_a, "alpha"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](double F, double alpha, double T, py::handle d) {
+            return validate(Kind::qsmf, {F, alpha, T}, d);
+          },
+          "F"_a, "alpha"_a, "T"_a, py::kw_only(), dtype,
+          "validate(F, alpha, T, *, dtype) -> Status: the core's validate() for this number type")
+      .def("__repr__", [](const Handle& h) { return repr(h, "Filter"); });
+
+  auto sliding = [&](auto tag, const char* cls, const char* doc) {
+    constexpr Kind K = decltype(tag)::value;
+    py::class_<Py<K>, Handle>(m, cls, doc)
+        .def(py::init([](double F, double T, py::handle d, std::optional<double> a,
+                         std::optional<double> b) {
+               return build<K>({F, T}, d, a, b);
+             }),
+             "F"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+        .def_static(
+            "validate",
+            [](double F, double T, py::handle d) {
+              return validate(K, {F, T}, d);
+            },
+            "F"_a, "T"_a, py::kw_only(), dtype)
+        .def("__repr__", [cls](const Handle& h) { return repr(h, cls); });
+  };
+  sliding(std::integral_constant<Kind, Kind::esds_be>{}, "EsdsBe",
+          "EsdsBe(F, T, *, dtype='float64', x0=None, v0=None): ESDS with backward Euler, "
+          "algorithm (22): Filter with alpha = 1.");
+  sliding(std::integral_constant<Kind, Kind::esds_euler>{}, "EsdsEuler",
+          "EsdsEuler(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with forward Euler, "
+          "the chattering baseline (float64, float32).");
+  sliding(std::integral_constant<Kind, Kind::esds_rk4>{}, "EsdsRk4",
+          "EsdsRk4(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with classical RK4 "
+          "(float64, float32).");
+
+  py::class_<Py<Kind::butterworth>, Handle>(
+      m, "Butterworth",
+      "Butterworth(cutoff, T, *, dtype='float64', x0=None, v0=None): 2nd-order Butterworth "
+      "low-pass, bilinear with pre-warping; x2 is (x1(k) - x1(k-1)) / T.")
+      .def(py::init([](double cutoff, double T, py::handle d, std::optional<double> a,
+                       std::optional<double> b) {
+             return build<Kind::butterworth>({cutoff, T}, d, a, b);
+           }),
+           "cutoff"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](double cutoff, double T, py::handle d) {
+            return validate(Kind::butterworth, {cutoff, T}, d);
+          },
+          "cutoff"_a, "T"_a, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "Butterworth"); });
+
+  py::class_<Py<Kind::median>, Handle>(
+      m, "Median",
+      "Median(window, T, *, dtype='float64', x0=None, v0=None): causal running median of the "
+      "last `window` samples (odd, at most 4095); x2 is (x1(k) - x1(k-1)) / T.")
+      .def(py::init([](long long window, double T, py::handle d, std::optional<double> a,
+                       std::optional<double> b) {
+             return build<Kind::median>({double(window), T}, d, a, b);
+           }),
+           "window"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](long long window, double T, py::handle d) {
+            return validate(Kind::median, {double(window), T}, d);
+          },
+          "window"_a, "T"_a, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "Median"); });
+
+  py::class_<Py<Kind::one_euro>, Handle>(
+      m, "OneEuro",
+      "OneEuro(T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype='float64', x0=None, "
+      "v0=None): the 1-euro filter (Casiez et al. 2012); x2 is (x1(k) - x1(k-1)) / T.")
+      .def(py::init([](double T, double min_cutoff, double beta, double d_cutoff, py::handle d,
+                       std::optional<double> a, std::optional<double> b) {
+             return build<Kind::one_euro>({T, min_cutoff, beta, d_cutoff}, d, a, b);
+           }),
+           "T"_a, "min_cutoff"_a = 1.0, "beta"_a = 0.0, "d_cutoff"_a = 1.0, py::kw_only(), dtype,
+           x0, v0)
+      .def_static(
+          "validate",
+          [](double T, double min_cutoff, double beta, double d_cutoff, py::handle d) {
+            return validate(Kind::one_euro, {T, min_cutoff, beta, d_cutoff}, d);
+          },
+          "T"_a, "min_cutoff"_a = 1.0, "beta"_a = 0.0, "d_cutoff"_a = 1.0, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "OneEuro"); });
+}
+
+}  // namespace qsmf::python

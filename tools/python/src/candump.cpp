@@ -1,0 +1,65 @@
+// qsmf.read_candump(path): a candump -l log through the HAL's own reader (qsmf::hal_host), so a
+// line the node's --replay refuses is refused here with the same reason.
+#include <Python.h>
+#include <pybind11/pybind11.h>
+
+#include <cerrno>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "frames.hpp"
+#include "qsmf/hal/host/candump_log.hpp"
+
+namespace qsmf::python {
+namespace {
+
+namespace py = pybind11;
+
+py::array read_candump(const py::object& path_like) {
+  const std::string path =
+      py::str(py::module_::import("os").attr("fspath")(path_like)).cast<std::string>();
+  std::vector<FrameRow> rows;
+  std::string error;
+  bool opened = false;
+  int open_errno = 0;
+  {
+    py::gil_scoped_release nogil;
+    errno = 0;
+    std::ifstream in(path, std::ios::binary);
+    opened = bool(in);
+    open_errno = errno;
+    if (opened) {
+      hal::LogReader reader(in);
+      hal::LogRecord rec;
+      while (reader.next(rec)) rows.push_back(to_row(rec));
+      if (!reader.error().ok())
+        error = path + ":" + std::to_string(reader.line_number()) + ":" +
+                std::to_string(reader.error().column + 1) + ": " +
+                hal::to_string(reader.error().error);
+      else if (in.bad())
+        error = path + ": read error";
+    }
+  }
+  if (!opened) {
+    errno = open_errno != 0 ? open_errno : EIO;
+    PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
+    throw py::error_already_set();
+  }
+  if (!error.empty()) throw py::value_error(error);
+  return to_array(rows);
+}
+
+}  // namespace
+
+void bind_candump(py::module_& m) {
+  m.def("read_candump", &read_candump, py::arg("path"),
+        "read_candump(path) -> numpy structured array, one row per frame of a candump -l log "
+        "(fields t, seconds, micros, interface, id, extended, rtr, error, fd, fd_flags, len, "
+        "data, direction). Empty lines and '#' comments are skipped; any other line that does "
+        "not parse raises ValueError('path:line:column: reason').");
+  m.attr("frame_dtype") = frame_dtype();
+}
+
+}  // namespace qsmf::python
