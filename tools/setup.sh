@@ -16,6 +16,7 @@ packages=(
   help2man lintian systemd dpkg-dev pkgconf           # packages: man pages, lintian, systemd-analyze, pkg-config
   strace util-linux                                   # the node's sandbox check (system calls), setpriv
   g++-aarch64-linux-gnu qemu-user-static              # the arm64 Linux build, run under qemu-user
+  python3-dev pybind11-dev python3-pybind11 python3-pytest   # the qsmf Python module (tools/python) and its tests
 )
 missing=()
 for p in "${packages[@]}"; do
