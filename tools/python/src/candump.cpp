@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -18,18 +19,25 @@ namespace {
 namespace py = pybind11;
 
 py::array read_candump(const py::object& path_like) {
+  // str, bytes or os.PathLike, as the file system spells it (os.fsencode).
   const std::string path =
-      py::str(py::module_::import("os").attr("fspath")(path_like)).cast<std::string>();
+      py::module_::import("os").attr("fsencode")(path_like).cast<py::bytes>().cast<std::string>();
   std::vector<FrameRow> rows;
   std::string error;
   bool opened = false;
-  int open_errno = 0;
+  int os_errno = 0;
   {
     py::gil_scoped_release nogil;
+    std::error_code ec;
     errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    opened = bool(in);
-    open_errno = errno;
+    std::ifstream in;
+    if (std::filesystem::is_directory(path, ec)) {
+      os_errno = EISDIR;  // an ifstream opens a directory and then fails to read it
+    } else {
+      in.open(path, std::ios::binary);
+      opened = bool(in);
+      os_errno = errno;
+    }
     if (opened) {
       hal::LogReader reader(in);
       hal::LogRecord rec;
@@ -38,12 +46,14 @@ py::array read_candump(const py::object& path_like) {
         error = path + ":" + std::to_string(reader.line_number()) + ":" +
                 std::to_string(reader.error().column + 1) + ": " +
                 hal::to_string(reader.error().error);
-      else if (in.bad())
-        error = path + ": read error";
+      else if (in.bad()) {
+        opened = false;
+        os_errno = EIO;
+      }
     }
   }
   if (!opened) {
-    errno = open_errno != 0 ? open_errno : EIO;
+    errno = os_errno != 0 ? os_errno : EIO;
     PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
     throw py::error_already_set();
   }

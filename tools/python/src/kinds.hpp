@@ -18,7 +18,7 @@ Dtype parse_dtype(std::string_view text);
 
 constexpr bool is_fixed(Dtype d) { return d != Dtype::f64 && d != Dtype::f32; }
 
-// The shortest text that reads back as x (Python's repr of a float), for messages.
+// The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.
 std::string shortest(double x);
 
 }  // namespace qsmf::python
