@@ -25,7 +25,13 @@ The whole API, with examples and the speed table: docs/python.md in the qsmf sou
 """
 import warnings as _warnings
 
-from . import _qsmf
+try:
+    from . import _qsmf
+except ImportError as e:
+    raise ImportError(
+        f"qsmf: the compiled module _qsmf is not beside {__file__} ({e}); import qsmf from the "
+        "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
+        "--install), with Debian's /usr/bin/python3") from e
 from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status,
                     frame_dtype, read_candump)
 

@@ -58,27 +58,21 @@ template <class S, class Flt> class Box final : public AnyFilter {
     size_t i = 0;
     for (; i < n && !started_; ++i) {
       first(u[i], dt != nullptr ? &dt[i] : nullptr);
-      write(x1, x2, i);
+      write(f_, x1 + i, x2 + i);
     }
-    if constexpr (has_dt) {
-      if (dt != nullptr) {
-        for (; i < n; ++i) {
-          const uint32_t before = f_.rejected();
-          f_.step(u[i], dt[i]);
-          if (f_.rejected() != before) ++counts_.rejected;
-          write(x1, x2, i);
-        }
-        return;
-      }
-    }
-    for (; i < n; ++i) {
-      S s;
-      if (sample(u[i], s)) {
-        const uint32_t before = f_.rejected();
-        f_.step(s);
-        if (f_.rejected() != before) ++counts_.rejected;
-      }
-      write(x1, x2, i);
+    if (i == n) return;
+    // The rest runs on a local copy of a small filter: for the compiler a store to x1 or x2
+    // (double*) could change the filter's own doubles, so with the filter in *this it would
+    // reload and store the state on every sample (measured: 2.3x the time of the plain loop).
+    const Io* dt_rest = dt != nullptr ? dt + i : nullptr;
+    if constexpr (sizeof(Flt) <= 256) {
+      Flt f = f_;
+      Counts c = counts_;
+      steady(f, c, u + i, dt_rest, x1 + i, x2 + i, n - i);
+      f_ = f;
+      counts_ = c;
+    } else {
+      steady(f_, counts_, u + i, dt_rest, x1 + i, x2 + i, n - i);
     }
   }
   bool takes_dt() const override { return has_dt; }
@@ -139,16 +133,41 @@ template <class S, class Flt> class Box final : public AnyFilter {
       return S(x);
   }
 
+  // The filter started: every sample steps it (or is refused by it, counted).
+  static void steady(Flt& f, Counts& c, const Io* __restrict u, const Io* __restrict dt,
+                     Io* __restrict x1, Io* __restrict x2, size_t n) {
+    if constexpr (has_dt) {
+      if (dt != nullptr) {
+        for (size_t i = 0; i < n; ++i) {
+          const uint32_t before = f.rejected();
+          f.step(u[i], dt[i]);
+          if (f.rejected() != before) ++c.rejected;
+          write(f, x1 + i, x2 + i);
+        }
+        return;
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      S s;
+      if (sample(u[i], s, c)) {
+        const uint32_t before = f.rejected();
+        f.step(s);
+        if (f.rejected() != before) ++c.rejected;
+      }
+      write(f, x1 + i, x2 + i);
+    }
+  }
+
   // The sample the filter sees; false (and counted) for a value fixed point cannot hold.
-  bool sample(Io u, S& s) {
+  static bool sample(Io u, S& s, Counts& c) {
     if constexpr (fixed) {
       if (!std::isfinite(u)) {
-        ++counts_.rejected;
+        ++c.rejected;
         return false;
       }
-      const double scaled = std::ldexp(u, S::frac_bits);
-      if (scaled >= double(S::raw_max) + 0.5 || scaled < double(S::raw_min) - 0.5)
-        ++counts_.clamped;
+      // u * 2^Frac is exact (a power of two), as qsmf-filter's ldexp and Q::from_double scale.
+      const double scaled = u * double(int64_t(1) << S::frac_bits);
+      if (scaled >= double(S::raw_max) + 0.5 || scaled < double(S::raw_min) - 0.5) ++c.clamped;
       s = S::from_double(u);
     } else {
       s = u;
@@ -158,7 +177,7 @@ template <class S, class Flt> class Box final : public AnyFilter {
 
   void first(Io u, const Io* dt) {
     S s;
-    if (!sample(u, s)) return;
+    if (!sample(u, s, counts_)) return;
     Flt trial = initial_;
     trial.reset(s);
     const uint32_t before = trial.rejected();
@@ -178,13 +197,13 @@ template <class S, class Flt> class Box final : public AnyFilter {
     }
   }
 
-  void write(Io* x1, Io* x2, size_t i) const {
+  static void write(const Flt& f, Io* x1, Io* x2) {
     if constexpr (fixed) {
-      x1[i] = f_.value().to_double();
-      x2[i] = f_.derivative().to_double();
+      *x1 = f.value().to_double();
+      *x2 = f.derivative().to_double();
     } else {
-      x1[i] = f_.value();
-      x2[i] = f_.derivative();
+      *x1 = f.value();
+      *x2 = f.derivative();
     }
   }
 
