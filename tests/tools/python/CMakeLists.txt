@@ -61,9 +61,11 @@ foreach(t IN LISTS python_tests)
     ENVIRONMENT "${env}")
 endforeach()
 
-# Instruction counts under callgrind (valgrind cannot run ASan-instrumented code).
+# Instruction counts under callgrind, in the GCC builds: valgrind cannot run ASan-instrumented
+# code, and valgrind 3.19 gives up on the module when clang 14 built it (the DWARF 5 of the
+# linked qsmf_hal_host objects).
 find_program(QSMF_VALGRIND valgrind)
-if(NOT QSMF_SANITIZED AND QSMF_VALGRIND)
+if(NOT QSMF_SANITIZED AND QSMF_VALGRIND AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_test(NAME tools.python.test_instructions
     COMMAND ${QSMF_PYTHON} -m pytest -q -s -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_instructions.py)
