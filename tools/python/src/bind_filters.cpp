@@ -26,7 +26,7 @@ constexpr int pickle_version = 1;
 // ---- arguments ------------------------------------------------------------------------------
 
 // dtype= takes a name ("float64", "q16_16", ...) or what numpy.dtype() accepts (np.float32).
-Dtype dtype_of(py::handle d) {
+Dtype dtype_of(py::object d) {
   if (py::isinstance<py::str>(d)) return parse_dtype(d.cast<std::string>());
   py::object np_dtype;
   try {
@@ -55,7 +55,7 @@ void start_at(Handle& h, const std::optional<double>& x0, const std::optional<do
   h.impl().reset(*x0, v0.value_or(0.0));
 }
 
-template <Kind K> std::unique_ptr<Py<K>> build(std::vector<double> params, py::handle dtype,
+template <Kind K> std::unique_ptr<Py<K>> build(std::vector<double> params, const py::object& dtype,
                                                const std::optional<double>& x0,
                                                const std::optional<double>& v0) {
   auto h = std::make_unique<Py<K>>(Spec{K, dtype_of(dtype), std::move(params)});
@@ -63,7 +63,7 @@ template <Kind K> std::unique_ptr<Py<K>> build(std::vector<double> params, py::h
   return h;
 }
 
-qsmf::Status validate(Kind k, std::vector<double> params, py::handle dtype) {
+qsmf::Status validate(Kind k, std::vector<double> params, const py::object& dtype) {
   return check(Spec{k, dtype_of(dtype), std::move(params)});
 }
 
@@ -316,14 +316,14 @@ void bind_filters(py::module_& m) {
   py::class_<Py<Kind::qsmf>, Handle>(m, "Filter",
                                      "Filter(F, alpha, T, *, dtype='float64', x0=None, v0=None):"
                                      " the quadratic sliding mode filter, algorithm (21).")
-      .def(py::init([](double F, double alpha, double T, py::handle d, std::optional<double> a,
+      .def(py::init([](double F, double alpha, double T, py::object d, std::optional<double> a,
                        std::optional<double> b) {
              return build<Kind::qsmf>({F, alpha, T}, d, a, b);
            }),
            "F"_a, "alpha"_a, "T"_a, py::kw_only(), dtype, x0, v0)
       .def_static(
           "validate",
-          [](double F, double alpha, double T, py::handle d) {
+          [](double F, double alpha, double T, py::object d) {
             return validate(Kind::qsmf, {F, alpha, T}, d);
           },
           "F"_a, "alpha"_a, "T"_a, py::kw_only(), dtype,
@@ -333,14 +333,14 @@ void bind_filters(py::module_& m) {
   auto sliding = [&](auto tag, const char* cls, const char* doc) {
     constexpr Kind K = decltype(tag)::value;
     py::class_<Py<K>, Handle>(m, cls, doc)
-        .def(py::init([](double F, double T, py::handle d, std::optional<double> a,
+        .def(py::init([](double F, double T, py::object d, std::optional<double> a,
                          std::optional<double> b) {
                return build<K>({F, T}, d, a, b);
              }),
              "F"_a, "T"_a, py::kw_only(), dtype, x0, v0)
         .def_static(
             "validate",
-            [](double F, double T, py::handle d) {
+            [](double F, double T, py::object d) {
               return validate(K, {F, T}, d);
             },
             "F"_a, "T"_a, py::kw_only(), dtype)
@@ -360,14 +360,14 @@ void bind_filters(py::module_& m) {
       m, "Butterworth",
       "Butterworth(cutoff, T, *, dtype='float64', x0=None, v0=None): 2nd-order Butterworth "
       "low-pass, bilinear with pre-warping; x2 is (x1(k) - x1(k-1)) / T.")
-      .def(py::init([](double cutoff, double T, py::handle d, std::optional<double> a,
+      .def(py::init([](double cutoff, double T, py::object d, std::optional<double> a,
                        std::optional<double> b) {
              return build<Kind::butterworth>({cutoff, T}, d, a, b);
            }),
            "cutoff"_a, "T"_a, py::kw_only(), dtype, x0, v0)
       .def_static(
           "validate",
-          [](double cutoff, double T, py::handle d) {
+          [](double cutoff, double T, py::object d) {
             return validate(Kind::butterworth, {cutoff, T}, d);
           },
           "cutoff"_a, "T"_a, py::kw_only(), dtype)
@@ -377,14 +377,14 @@ void bind_filters(py::module_& m) {
       m, "Median",
       "Median(window, T, *, dtype='float64', x0=None, v0=None): causal running median of the "
       "last `window` samples (odd, at most 4095); x2 is (x1(k) - x1(k-1)) / T.")
-      .def(py::init([](long long window, double T, py::handle d, std::optional<double> a,
+      .def(py::init([](long long window, double T, py::object d, std::optional<double> a,
                        std::optional<double> b) {
              return build<Kind::median>({double(window), T}, d, a, b);
            }),
            "window"_a, "T"_a, py::kw_only(), dtype, x0, v0)
       .def_static(
           "validate",
-          [](long long window, double T, py::handle d) {
+          [](long long window, double T, py::object d) {
             return validate(Kind::median, {double(window), T}, d);
           },
           "window"_a, "T"_a, py::kw_only(), dtype)
@@ -394,7 +394,7 @@ void bind_filters(py::module_& m) {
       m, "OneEuro",
       "OneEuro(T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype='float64', x0=None, "
       "v0=None): the 1-euro filter (Casiez et al. 2012); x2 is (x1(k) - x1(k-1)) / T.")
-      .def(py::init([](double T, double min_cutoff, double beta, double d_cutoff, py::handle d,
+      .def(py::init([](double T, double min_cutoff, double beta, double d_cutoff, py::object d,
                        std::optional<double> a, std::optional<double> b) {
              return build<Kind::one_euro>({T, min_cutoff, beta, d_cutoff}, d, a, b);
            }),
@@ -402,7 +402,7 @@ void bind_filters(py::module_& m) {
            x0, v0)
       .def_static(
           "validate",
-          [](double T, double min_cutoff, double beta, double d_cutoff, py::handle d) {
+          [](double T, double min_cutoff, double beta, double d_cutoff, py::object d) {
             return validate(Kind::one_euro, {T, min_cutoff, beta, d_cutoff}, d);
           },
           "T"_a, "min_cutoff"_a = 1.0, "beta"_a = 0.0, "d_cutoff"_a = 1.0, py::kw_only(), dtype)
