@@ -60,10 +60,9 @@ template <class S, class Flt> class Box final : public AnyFilter {
       first(u[i], dt != nullptr ? &dt[i] : nullptr);
       write(f_, x1 + i, x2 + i);
     }
-    if (i == n) return;
     // The rest runs on a local copy of a small filter: for the compiler a store to x1 or x2
-    // (double*) could change the filter's own doubles, so with the filter in *this it would
-    // reload and store the state on every sample (measured: 2.3x the time of the plain loop).
+    // (double*) could change the filter's own doubles in *this, so it would reload and store the
+    // state on every sample (callgrind: 55.5 instead of 46.1 instructions per sample).
     const Io* dt_rest = dt != nullptr ? dt + i : nullptr;
     if constexpr (sizeof(Flt) <= 256) {
       Flt f = f_;
@@ -71,7 +70,7 @@ template <class S, class Flt> class Box final : public AnyFilter {
       steady(f, c, u + i, dt_rest, x1 + i, x2 + i, n - i);
       f_ = f;
       counts_ = c;
-    } else {
+    } else {  // the medians (two windows of 4095 samples): not worth copying per call
       steady(f_, counts_, u + i, dt_rest, x1 + i, x2 + i, n - i);
     }
   }
@@ -134,8 +133,7 @@ template <class S, class Flt> class Box final : public AnyFilter {
   }
 
   // The filter started: every sample steps it (or is refused by it, counted).
-  static void steady(Flt& f, Counts& c, const Io* __restrict u, const Io* __restrict dt,
-                     Io* __restrict x1, Io* __restrict x2, size_t n) {
+  static void steady(Flt& f, Counts& c, const Io* u, const Io* dt, Io* x1, Io* x2, size_t n) {
     if constexpr (has_dt) {
       if (dt != nullptr) {
         for (size_t i = 0; i < n; ++i) {
