@@ -7,15 +7,16 @@
 # Debian's interpreter /usr/bin/python3, with Debian's numpy: the python3 first on PATH may be
 # another build (a pyenv one here has no numpy), and a module built for one interpreter does not
 # load into another.
+# A cross build (e.g. the arm64 preset) would find the build machine's Python headers: off there.
 find_program(QSMF_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(QSMF_PYTHON)
+if(QSMF_PYTHON AND NOT CMAKE_CROSSCOMPILING)
   set(Python3_EXECUTABLE ${QSMF_PYTHON})
   find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 endif()
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-if(pybind11_FOUND)
+if(pybind11_FOUND AND NOT CMAKE_CROSSCOMPILING)
   set(_qsmf_python_default ON)
 else()
   set(_qsmf_python_default OFF)
@@ -26,6 +27,10 @@ if(NOT QSMF_PYTHON_MODULE)
   message(STATUS "qsmf: the Python module is not built (QSMF_PYTHON_MODULE is OFF; "
                  "tools/setup.sh installs pybind11-dev)")
   return()
+endif()
+if(CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "qsmf: QSMF_PYTHON_MODULE is ON in a cross build; the module is built for "
+                      "the build machine's /usr/bin/python3 only")
 endif()
 if(NOT pybind11_FOUND)
   message(FATAL_ERROR "qsmf: QSMF_PYTHON_MODULE is ON but /usr/bin/python3 with its headers or "
