@@ -1,6 +1,7 @@
 """qsmf.read_candump against the frames a log was written from (lines formatted here, in every
 form candump and canplayer know) and against python-can's own reader of the same file; bad
-lines raise ValueError naming path:line:column and the HAL reader's reason.
+lines raise ValueError naming the path, line and column and the HAL reader's reason, as
+qsmf-node --replay does.
 """
 import pathlib
 import random
@@ -106,7 +107,7 @@ def test_agrees_with_python_can(tmp_path):
     ("(1436509053.650713) vcan0 800#00", None,
      "identifier out of range (11-bit > 0x7FF or 29-bit > 0x1FFFFFFF)"),
     ("(1436509053.650713) vcan0 123#00 X", None, "direction field must be R or T"),
-    ("(1436509053.650713) vcan0 123#00\x01", None, "non-ASCII or control character"),
+    ("(1436509053.650713) vcan0 123#00\x01", 33, "non-ASCII or control character \\x01"),
 ])
 def test_a_bad_line_names_path_line_column_and_reason(tmp_path, bad, column, reason):
     path = tmp_path / "bad.log"
@@ -115,9 +116,9 @@ def test_a_bad_line_names_path_line_column_and_reason(tmp_path, bad, column, rea
     with pytest.raises(ValueError) as e:
         qsmf.read_candump(path)
     msg = str(e.value)
-    assert msg.startswith(f"{path}:4:"), msg
+    assert msg.startswith(f"{path}: line 4, column "), msg
     if column is not None:
-        assert msg.startswith(f"{path}:4:{column}: "), msg
+        assert msg.startswith(f"{path}: line 4, column {column}: "), msg
     if reason is not None:
         assert msg.endswith(": " + reason), msg
 

@@ -42,10 +42,8 @@ py::array read_candump(const py::object& path_like) {
       hal::LogReader reader(in);
       hal::LogRecord rec;
       while (reader.next(rec)) rows.push_back(to_row(rec));
-      if (!reader.error().ok())
-        error = path + ":" + std::to_string(reader.line_number()) + ":" +
-                std::to_string(reader.error().column + 1) + ": " +
-                hal::to_string(reader.error().error);
+      if (!reader.error().ok())  // as qsmf-node --replay says it: "path: line 4, column 9: ..."
+        error = path + ": " + reader.describe_error();
       else if (in.bad()) {
         opened = false;
         os_errno = EIO;
@@ -68,7 +66,7 @@ void bind_candump(py::module_& m) {
         "read_candump(path) -> numpy structured array, one row per frame of a candump -l log "
         "(fields t, seconds, micros, interface, id, extended, rtr, error, fd, fd_flags, len, "
         "data, direction). Empty lines and '#' comments are skipped; any other line that does "
-        "not parse raises ValueError('path:line:column: reason').");
+        "not parse raises ValueError('path: line N, column M: reason').");
   m.attr("frame_dtype") = frame_dtype();
 }
 
