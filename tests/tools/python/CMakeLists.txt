@@ -17,7 +17,8 @@ set(python_env
   "QSMF_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "QSMF_BUILD_DIR=${PROJECT_BINARY_DIR}"
   "QSMF_CMAKE=${CMAKE_COMMAND}"
-  "QSMF_FILTER=$<TARGET_FILE:qsmf-filter>")
+  "QSMF_FILTER=$<TARGET_FILE:qsmf-filter>"
+  "QSMF_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}")
 
 # Under the asan preset the module is instrumented but /usr/bin/python3 is not: the sanitizer
 # runtimes must be loaded first (LD_PRELOAD), leak detection at exit is off (the interpreter
@@ -61,11 +62,11 @@ foreach(t IN LISTS python_tests)
     ENVIRONMENT "${env}")
 endforeach()
 
-# Instruction counts under callgrind, in the GCC builds: valgrind cannot run ASan-instrumented
-# code, and valgrind 3.19 gives up on the module when clang 14 built it (the DWARF 5 of the
-# linked qsmf_hal_host objects).
+# Instruction counts under callgrind, in the builds without sanitizers (valgrind cannot run
+# ASan-instrumented code). clang builds carry DWARF 4 (top-level CMakeLists.txt), which
+# valgrind 3.19 reads.
 find_program(QSMF_VALGRIND valgrind)
-if(NOT QSMF_SANITIZED AND QSMF_VALGRIND AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(NOT QSMF_SANITIZED AND QSMF_VALGRIND)
   add_test(NAME tools.python.test_instructions
     COMMAND ${QSMF_PYTHON} -m pytest -q -s -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_instructions.py)

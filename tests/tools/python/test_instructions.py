@@ -1,6 +1,6 @@
 """The speed of qsmf.filter's loop in deterministic counts: under callgrind, the module's loop
-over an array (Box<double, Filter<double>>::run) executes within 5 % of the instructions per
-sample of the plain C++ loop a user writes (_qsmf._bench_core_loop's pass(): x1[i] = f.step(u[i]);
+over an array (Box<double, Filter<double>>::run) executes within 5 % (GCC; 15 % clang) of the
+instructions per sample of the plain C++ loop a user writes (_qsmf._bench_core_loop's pass(): x1[i] = f.step(u[i]);
 x2[i] = f.derivative()). Wall-clock figures are in tools/python/bench.py (docs/python.md).
 """
 import os
@@ -46,7 +46,10 @@ def test_module_loop_costs_what_the_cpp_loop_costs(tmp_path):
     print(f"instructions per sample: C++ loop {plain / N:.2f}, module float64 {module / N:.2f}, "
           f"module float32 {module32 / N:.2f}")
     assert plain / N > 10  # the loop was counted
-    # Measured: 45.1 (C++ loop) and 46.1 (module, both types): one more instruction per sample
-    # (the refused-sample count, compared after each step), plus the call itself.
-    assert module <= plain * 1.05 + 2000
-    assert module32 <= plain * 1.05 + 2000
+    # Measured, GCC 12: 45.1 (C++ loop) and 46.1 (module, both types): one more instruction per
+    # sample (the refused-sample count, compared after each step), plus the call itself.
+    # clang 14: 58.65 and 65.4: clang keeps the core's saturating counter and the comparison
+    # with it (mov, inc, cmove, xor, cmp, setne, add: 6.7 more), which GCC folds into one.
+    ratio = 1.15 if os.environ.get("QSMF_CXX_COMPILER_ID") == "Clang" else 1.05
+    assert module <= plain * ratio + 2000
+    assert module32 <= plain * ratio + 2000
