@@ -5,6 +5,8 @@ add_library(qsmf_node_lib STATIC src/config.cpp src/node.cpp src/channel_samples
 add_library(qsmf::node_lib ALIAS qsmf_node_lib)
 target_include_directories(qsmf_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(qsmf_node_lib PUBLIC qsmf::hal PRIVATE qsmf::hal_host qsmf::warnings)
+# Position-independent: the Python module (tools/python, qsmf.decode) links it into a shared object.
+set_target_properties(qsmf_node_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(qsmf-node src/main.cpp)
 target_link_libraries(qsmf-node PRIVATE qsmf_node_lib qsmf::hal_host qsmf::hal_linux qsmf::warnings)

@@ -10,6 +10,7 @@ set(python_tests
   test_threads
   test_leaks
   test_candump
+  test_decode
   test_install)
 set(python_env
   "PYTHONPATH=${QSMF_PYTHON_BUILD_DIR}"
@@ -18,6 +19,7 @@ set(python_env
   "QSMF_BUILD_DIR=${PROJECT_BINARY_DIR}"
   "QSMF_CMAKE=${CMAKE_COMMAND}"
   "QSMF_FILTER=$<TARGET_FILE:qsmf-filter>"
+  "QSMF_NODE=$<TARGET_FILE:qsmf-node>"
   "QSMF_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}")
 
 # Under the asan preset the module is instrumented but /usr/bin/python3 is not: the sanitizer

@@ -20,7 +20,9 @@ classes' .rejected); the functions then warn with RejectedSampleWarning, as qsmf
 its summary on standard error. Invalid parameters raise ValueError naming the parameter and the
 core's reason; input that is not a 1-D array of real numbers raises TypeError.
 
-read_candump(path) reads a candump -l log into a structured array (see frame_dtype).
+read_candump(path) reads a candump -l log into a structured array (see frame_dtype);
+decode(frames, config, channel) turns one qsmf-node channel's frames into the samples its filter
+sees (u, dt) and the filter's outputs (x1, x2).
 The whole API, with examples and the speed table: docs/python.md in the qsmf sources.
 """
 import warnings as _warnings
@@ -37,7 +39,7 @@ from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, One
 
 __all__ = [
     "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
-    "RejectedSampleWarning", "butterworth", "esds_be", "esds_euler", "esds_rk4", "filter",
+    "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4", "filter",
     "frame_dtype", "median", "one_euro", "read_candump", "validate",
 ]
 
@@ -105,3 +107,38 @@ def one_euro(u, T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype="float64", x
              v0=None):
     """(x1, x2) of the 1-euro filter; x2 = (x1(k) - x1(k-1)) / T."""
     return _run(OneEuro(T, min_cutoff, beta, d_cutoff, dtype=dtype, x0=x0, v0=v0), u)
+
+
+_KINDS = ("none", "sample", "hold")
+
+
+def decode(frames, config, channel):
+    """decode(frames, config, channel) -> dict of 1-D arrays, one row per frame qsmf-node routes
+    to [channel NAME] of the qsmf-node config file `config`, through the HAL's own Channel (the
+    decoder, the sensor's codec and the filter qsmf-node runs):
+
+      frame   int64    the row's index in frames        t        float64  its time (s)
+      reject  str      why the decoder refused it ('' accepted; 'crc', 'length', ... as
+                       qsmf-node --stats names them rejected_<reason>)
+      lost    uint32   frames lost just before it (alive-counter gap)
+      kind    str      'sample', 'hold' (no sample: the filter holds) or 'none' (nothing yet,
+                       e.g. an encoder's first frame)
+      u, dt   float64  the sample the filter steps on and its period (s); NaN where none
+                       (dt is set for holds)
+      x1, x2  float64  the channel's filter after the frame, in the codec's units (deg, rad,
+                       cm) and per second
+      published bool   the node sent an output frame for it
+
+    and 'params': the channel's F, alpha, T, dtype ('float32', 'float64', 'q16_16' for the
+    policies float, double, fixed), start_at_first_sample, from_timestamps. So that
+        m = np.isin(d["kind"], ("sample", "hold"))
+        qsmf.filter(d["u"][m], p["F"], p["alpha"], p["T"], dtype=p["dtype"], dt=d["dt"][m])
+    gives d["x1"][m], d["x2"][m] (dt= only for the float dtypes; a start_at_first_sample channel).
+    frames is what read_candump returns. Errors: a config that does not parse, or has no such
+    channel, raises ValueError naming the file (and line); frames of another dtype TypeError.
+    """
+    import numpy as np
+    d = _qsmf._decode(frames, config, channel)
+    d["reject"] = np.array(_qsmf._reject_names, dtype="<U16")[d["reject"]]
+    d["kind"] = np.array(_KINDS, dtype="<U6")[d["kind"]]
+    return d

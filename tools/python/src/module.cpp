@@ -9,5 +9,6 @@ PYBIND11_MODULE(_qsmf, m) {
   m.doc() = "qsmf's C++ core for numpy arrays (see the qsmf package for the documented API)";
   qsmf::python::bind_filters(m);
   qsmf::python::bind_candump(m);
+  qsmf::python::bind_decode(m);
   qsmf::python::bind_bench(m);
 }
