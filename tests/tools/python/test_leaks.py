@@ -66,18 +66,26 @@ def logs(tmp_path_factory):
     good.write_text("".join("(1436509053.%06d) vcan0 123#%02X\n" % (i, i % 256)
                             for i in range(200)))
     bad.write_text("(1436509053.000000) vcan0 123#00\n(1436509053.000001) vcan0 123#0\n")
-    return good, bad
+    conf = d / "node.conf"
+    conf.write_text("[channel wheel]\nsensor = encoder\ninput_id = 0x123\noutput_id = 0x201\n"
+                    "F = 200\nalpha = 4\nT = 0.001\n")
+    return good, bad, conf, qsmf.read_candump(good)
 
 
-@pytest.mark.parametrize("name", list(OPS) + ["read_candump", "read_candump_error"])
+@pytest.mark.parametrize("name", list(OPS) + ["read_candump", "read_candump_error", "decode",
+                                               "decode_error"])
 def test_no_leak_over_10000_calls(name, logs):
     if name == "read_candump":
         op = lambda: qsmf.read_candump(logs[0])  # noqa: E731
     elif name == "read_candump_error":
         op = lambda: expect(ValueError, lambda: qsmf.read_candump(logs[1]))  # noqa: E731
+    elif name == "decode":  # 200 frames routed to wheel, each refused (length)
+        op = lambda: qsmf.decode(logs[3], logs[2], "wheel")  # noqa: E731
+    elif name == "decode_error":
+        op = lambda: expect(ValueError, lambda: qsmf.decode(logs[3], logs[2], "x"))  # noqa: E731
     else:
         op = OPS[name]
-    watched = [U, U_NAN, F, M, logs[0]]
+    watched = [U, U_NAN, F, M, logs[0], logs[2], logs[3]]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", qsmf.RejectedSampleWarning)
         for _ in range(200):  # warm-up: caches, interned strings, malloc arenas
