@@ -11,6 +11,8 @@ target_include_directories(qsmf_tune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:include>)
 target_link_libraries(qsmf_tune PUBLIC qsmf::core PRIVATE qsmf::warnings)
 target_compile_features(qsmf_tune PUBLIC cxx_std_20)
+# Position-independent: the Python module (tools/python, qsmf.tune) links it into a shared object.
+set_target_properties(qsmf_tune PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Installed for host users, and because the installed qsmf::sim links it.
 qsmf_install_library(qsmf_tune HOST)
 

@@ -48,12 +48,13 @@ pybind11_add_module(qsmf_python_module MODULE NO_EXTRAS
   src/frames.cpp
   src/candump.cpp
   src/decode.cpp
+  src/tune.cpp
   src/bench_loop.cpp)
 set_target_properties(qsmf_python_module PROPERTIES
   OUTPUT_NAME _qsmf
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/qsmf)
 target_link_libraries(qsmf_python_module PRIVATE qsmf::core qsmf::hal_host qsmf::node_lib
-                                                 qsmf::warnings)
+                                                 qsmf::tune qsmf::warnings)
 
 # The package in the build tree: the module beside a copy of the Python files (configure_file
 # re-runs when they change).

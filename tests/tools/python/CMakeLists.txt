@@ -11,6 +11,7 @@ set(python_tests
   test_leaks
   test_candump
   test_decode
+  test_tune
   test_install)
 set(python_env
   "PYTHONPATH=${QSMF_PYTHON_BUILD_DIR}"
@@ -20,6 +21,7 @@ set(python_env
   "QSMF_CMAKE=${CMAKE_COMMAND}"
   "QSMF_FILTER=$<TARGET_FILE:qsmf-filter>"
   "QSMF_NODE=$<TARGET_FILE:qsmf-node>"
+  "QSMF_TUNE=$<TARGET_FILE:qsmf-tune>"
   "QSMF_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}")
 
 # Under the asan preset the module is instrumented but /usr/bin/python3 is not: the sanitizer

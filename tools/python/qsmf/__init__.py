@@ -22,7 +22,8 @@ core's reason; input that is not a 1-D array of real numbers raises TypeError.
 
 read_candump(path) reads a candump -l log into a structured array (see frame_dtype);
 decode(frames, config, channel) turns one qsmf-node channel's frames into the samples its filter
-sees (u, dt) and the filter's outputs (x1, x2).
+sees (u, dt) and the filter's outputs (x1, x2); tune(u, T) chooses F and alpha from a recording
+(qsmf-tune's result).
 The whole API, with examples and the speed table: docs/python.md in the qsmf sources.
 """
 import warnings as _warnings
@@ -40,7 +41,7 @@ from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, One
 __all__ = [
     "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
     "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4", "filter",
-    "frame_dtype", "median", "one_euro", "read_candump", "validate",
+    "frame_dtype", "median", "one_euro", "read_candump", "tune", "validate",
 ]
 
 for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status):
@@ -142,3 +143,30 @@ def decode(frames, config, channel):
     d["reject"] = np.array(_qsmf._reject_names, dtype="<U16")[d["reject"]]
     d["kind"] = np.array(_KINDS, dtype="<U6")[d["kind"]]
     return d
+
+
+def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
+    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure') -> dict: qsmf's F and
+    alpha chosen from the recording u (1-D, period T seconds) alone, by the tuner qsmf-tune runs
+    (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
+    qsmf-tune --format json prints: 'F', 'alpha', 'T', 'expected_rmse', 'diagnostics' (noise,
+    impulses, the searched range, ...), 'warnings' (a list of str), and 'hold_sentinels' when
+    sentinels are given (True: feed them to the filter as NaN, the node's no_echo = no-sample).
+
+    sentinels: values that mean "no reading" (an ultrasonic sensor's 0 cm or its maximum range);
+    range=(lo, hi): plausible readings, others are impulses; alphas: the alphas to choose from
+    (default 1, 1.5, 2, 3, 4, 6, 8); score: 'sure' (Stein's unbiased risk estimate) or
+    'prediction'. NaN and Inf samples are skipped and counted. Input the tuner cannot work with
+    (T not > 0, too few samples, every sample masked, a bad option) raises ValueError saying why;
+    u that is not a 1-D array of real numbers TypeError.
+
+        r = qsmf.tune(u, 0.001)
+        x1, x2 = qsmf.filter(u, r["F"], r["alpha"], r["T"])
+    """
+    import json
+    if range is not None:
+        range = tuple(range)
+        if len(range) != 2:
+            raise ValueError(f"range: expected (lo, hi), got {range!r}")
+    return json.loads(_qsmf._tune(u, T, list(sentinels), range,
+                                  None if alphas is None else list(alphas), score))

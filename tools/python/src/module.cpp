@@ -10,5 +10,6 @@ PYBIND11_MODULE(_qsmf, m) {
   qsmf::python::bind_filters(m);
   qsmf::python::bind_candump(m);
   qsmf::python::bind_decode(m);
+  qsmf::python::bind_tune(m);
   qsmf::python::bind_bench(m);
 }

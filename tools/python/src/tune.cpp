@@ -1,0 +1,58 @@
+// qsmf.tune(u, T, ...): the tuner (qsmf::tune, sim/tune) on an array, its result as the JSON text
+// qsmf-tune --format json prints (qsmf::tune::to_json); the package's tune() parses it, so the
+// dict has the command's keys and numbers exactly.
+#include "qsmf/tune/tune.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "qsmf/tune/format.hpp"
+#include "samples.hpp"
+
+namespace qsmf::python {
+namespace {
+
+namespace py = pybind11;
+
+std::string tune(const py::object& u_in, double T, const std::vector<double>& sentinels,
+                 const std::optional<std::pair<double, double>>& range,
+                 const std::optional<std::vector<double>>& alphas, const std::string& score) {
+  qsmf::tune::Options o;
+  o.sentinels = sentinels;
+  if (range) o.range = qsmf::tune::Range{range->first, range->second};
+  if (alphas) o.alphas = *alphas;
+  if (score == "sure")
+    o.score = qsmf::tune::Score::sure;
+  else if (score == "prediction")
+    o.score = qsmf::tune::Score::prediction;
+  else
+    throw py::value_error("score: expected 'sure' or 'prediction', got '" + score + "'");
+  const py::array u = samples(u_in, false, "u");
+  const std::span<const double> s(static_cast<const double*>(u.data()), size_t(u.size()));
+  std::string json, error;
+  {
+    py::gil_scoped_release nogil;  // the search runs thousands of filter passes
+    try {
+      json = qsmf::tune::to_json(qsmf::tune::tune(s, T, o));
+    } catch (const qsmf::tune::Error& e) { error = e.what(); }
+  }
+  if (!error.empty()) throw py::value_error(error);
+  return json;
+}
+
+}  // namespace
+
+void bind_tune(py::module_& m) {
+  m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("sentinels"), py::arg("range"),
+        py::arg("alphas"), py::arg("score"));
+}
+
+}  // namespace qsmf::python
