@@ -196,6 +196,9 @@ def test_errors(logs, tmp_path):
         qsmf.decode(frames, bad, "wheel")
     with pytest.raises(ValueError, match="cannot"):
         qsmf.decode(frames, tmp_path / "missing.conf", "wheel")
+    with pytest.raises(ValueError, match=r"\[channel left\] is a sensor = dbc channel"):
+        qsmf.decode(frames, os.path.join(SRC, "boards/linux/examples/diffdrive/diffdrive.conf"),
+                    "left")
     with pytest.raises(TypeError, match="qsmf.frame_dtype"):
         qsmf.decode(np.zeros(3), conf, "wheel")
     with pytest.raises(TypeError, match="1-D"):

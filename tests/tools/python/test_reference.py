@@ -59,9 +59,13 @@ def signals(rng, channels, n):
     return u
 
 
-# Measured over the 96 channels: median 0.45 (float64) / 0.52 (float32) eps S, largest 15.0 / 12.4
-# (a step channel with F = 18 |u|/s^2 and T = 0.27 ms: a bang-bang arc of ~600 samples, whose
-# per-step roundings x1 sums). The bounds are about twice those.
+# Measured over the 96 channels, against (21) evaluated in float64: median 0.45 (float64) eps S,
+# largest 15.0 (a step channel with F = 18 |u|/s^2 and T = 0.27 ms: a bang-bang arc of ~600 samples,
+# whose per-step roundings x1 sums). The bound is about twice that. A float32 filter is judged
+# against the float64 evaluation too, and must be no less accurate than (21) evaluated literally in
+# float32 (within 2x): on slow channels (T well below a millisecond) both drift 10^4 eps S from the
+# float64 trajectory, because x1 = x1 + T x2 loses T x2's low bits every step, so a direct float32
+# against float32 comparison would only measure which rounding each happens to make.
 @pytest.mark.parametrize("dtype,bound", [(np.float64, 32.0), (np.float32, 32.0)])
 def test_filter_matches_numpy_evaluation_of_21(dtype, bound):
     rng = np.random.default_rng(21)
@@ -75,7 +79,8 @@ def test_filter_matches_numpy_evaluation_of_21(dtype, bound):
     # Rounded once to the filter's type, so that both sides see the same parameters and input.
     F, alpha, T = (p.astype(dtype).astype(np.float64) for p in (F, alpha, T))
     u = u.astype(dtype)
-    r1, r2 = reference21(u, F, alpha, T, dtype)
+    r1, r2 = reference21(u.astype(np.float64), F, alpha, T, np.float64)
+    l1, l2 = reference21(u, F, alpha, T, dtype)  # (21) literally in the filter's type
     eps = float(np.finfo(dtype).eps)
     worst1 = worst2 = 0.0
     for c in range(channels):
@@ -83,10 +88,13 @@ def test_filter_matches_numpy_evaluation_of_21(dtype, bound):
         S = max(np.abs(u[c]).max(), np.abs(r1[c]).max())
         e1 = np.abs(x1.astype(np.float64) - r1[c]).max() / (eps * S)
         e2 = np.abs(x2.astype(np.float64) - r2[c]).max() / (eps * S / T[c])
+        b1 = max(bound, 2 * np.abs(l1[c].astype(np.float64) - r1[c]).max() / (eps * S))
+        b2 = max(bound, 2 * np.abs(l2[c].astype(np.float64) - r2[c]).max() / (eps * S / T[c]))
         worst1, worst2 = max(worst1, e1), max(worst2, e2)
-        assert e1 <= bound and e2 <= bound, (
+        assert e1 <= b1 and e2 <= b2, (
             f"channel {c} (F={F[c]:.6g}, alpha={alpha[c]:.4g}, T={T[c]:.4g}): "
-            f"|x1 - ref| = {e1:.2f} eps S, |x2 - ref| = {e2:.2f} eps S / T")
+            f"|x1 - ref| = {e1:.2f} eps S (bound {b1:.1f}), "
+            f"|x2 - ref| = {e2:.2f} eps S / T (bound {b2:.1f})")
     print(f"{np.dtype(dtype).name}: max |x1 - ref| = {worst1:.2f} eps S, "
           f"max |x2 - ref| = {worst2:.2f} eps S / T over {channels} channels")
     # The comparison is not vacuous: the two evaluations do round differently somewhere.

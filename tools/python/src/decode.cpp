@@ -17,7 +17,8 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "config.hpp"  // qsmf::node_lib: qsmf-node's config parser
+#include "channel_config.hpp"  // qsmf::node_lib: how qsmf-node builds a channel
+#include "config.hpp"          // qsmf::node_lib: qsmf-node's config parser
 #include "frames.hpp"
 #include "qsmf/hal/channel.hpp"
 #include "qsmf/q.hpp"
@@ -38,37 +39,6 @@ struct Row {
   double x1 = 0, x2 = 0;  // the channel's filter after this frame, in the codec's units
   bool published = false;
 };
-
-hal::TimeSource time_of(const node::ChannelConfig& c) {
-  if (!c.from_timestamps) return hal::TimeSource::nominal;
-  return c.receive_timestamps ? hal::TimeSource::receive : hal::TimeSource::sensor;
-}
-
-// The Channel::Config qsmf-node builds from a [channel] section (boards/linux/src/node.cpp's
-// hold(), make_encoder(), make_ultrasonic(): that is the owner; test_decode checks that the two
-// give qsmf-node --replay's output frames).
-template <class Ch> typename Ch::Config channel_config(const node::ChannelConfig& c) {
-  typename Ch::Config k;
-  if constexpr (std::is_same_v<typename Ch::codec_type,
-                               hal::EncoderCodec<typename Ch::value_type>>) {
-    k.decoder.max_abs_delta = c.max_abs_delta;
-    k.codec.counts_per_rev = c.counts_per_rev;
-    k.codec.unit = c.unit;
-    k.codec.mode = c.mode;
-  } else {
-    k.decoder.max_echo_us = c.max_echo_us;
-    k.codec.temperature_c = c.temperature_c;
-    k.codec.max_range_cm = c.max_range_cm;
-    k.codec.no_echo = c.no_echo;
-  }
-  k.decoder.id = c.input;
-  k.codec.T = c.T;
-  k.codec.time = time_of(c);
-  k.out = c.output;
-  k.params = {c.F, c.alpha, c.T};
-  k.start_at_first_sample = c.start_at_first_sample;
-  return k;
-}
 
 // The period Channel::step gives the filter for sample s, in the filter's own type.
 template <class V> double period_of(const hal::Sample<V>& s, double T) {
@@ -124,11 +94,21 @@ template <class Codec> class Run {
   Codec codec_;
 };
 
+// The Channel::Config exactly as qsmf-node builds it (channel_config.hpp owns the mapping).
+template <class Codec>
+typename hal::Channel<Codec>::Config config_of(const node::ChannelConfig& c) {
+  using V = typename Codec::value_type;
+  if constexpr (std::is_same_v<Codec, hal::EncoderCodec<V>>)
+    return node::encoder_config<V>(c);
+  else
+    return node::ultrasonic_config<V>(c);
+}
+
 template <class Codec>
 std::string run_channel(const node::ChannelConfig& c, const std::vector<hal::CanFrame>& frames,
                         const std::vector<int64_t>& routed, const std::vector<uint64_t>& rx_us,
                         const std::vector<double>& t, std::vector<Row>& rows) {
-  Run<Codec> run(channel_config<hal::Channel<Codec>>(c));
+  Run<Codec> run(config_of<Codec>(c));
   if (run.setup_error() != nullptr) return run.setup_error();
   rows.resize(routed.size());
   for (size_t i = 0; i < routed.size(); ++i) {
@@ -148,7 +128,8 @@ std::string run_sensor(const node::ChannelConfig& c, const std::vector<hal::CanF
                        const std::vector<double>& t, std::vector<Row>& rows) {
   if (c.sensor == node::Sensor::encoder)
     return run_channel<hal::EncoderCodec<V>>(c, frames, routed, rx_us, t, rows);
-  return run_channel<hal::UltrasonicCodec<V>>(c, frames, routed, rx_us, t, rows);
+  return run_channel<hal::UltrasonicCodec<V>>(c, frames, routed, rx_us, t,
+                                              rows);  // dbc: refused above
 }
 
 const char* dtype_of(node::Policy p) {
@@ -191,6 +172,10 @@ py::dict decode(const py::array& frames_in, const py::object& config_path,
   if (ch == nullptr)
     throw py::value_error(path + ": no [channel " + channel + "] (the channels are " +
                           (names.empty() ? std::string("none") : names) + ")");
+  if (ch->sensor == node::Sensor::dbc)
+    throw py::value_error(path + ": [channel " + channel +
+                          "] is a sensor = dbc channel, which qsmf.decode does not run yet "
+                          "(qsmf-filter --candump LOG --dbc FILE --signal M.S does)");
 
   const py::array frames = py::array::ensure(frames_in, py::array::c_style);
   const size_t n = size_t(frames.size());
