@@ -9,6 +9,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "qsmf/hal/host/text_escape.hpp"
+
 namespace qsmf::hal {
 
 const DbcSignalDef* DbcMessage::find(std::string_view signal) const {
@@ -829,6 +831,24 @@ std::string quoted(std::string_view s) {
 
 uint64_t dbc_id(FrameId id) { return id.extended ? (uint64_t(id.id) | dbc_extended_bit) : id.id; }
 
+// The message a resolve_*() names, if the file has it and qsmf can read it; else why not.
+const DbcMessage* usable_message(const Dbc& dbc, std::string_view name, std::string& why) {
+  const DbcMessage* m = dbc.find(name);
+  if (m == nullptr) {
+    std::vector<std::string> names;
+    for (const DbcMessage& x : dbc.messages) names.push_back(x.name);
+    why = "no message '" + escape_text(name) + "' in " + dbc.file +
+          " (messages: " + list_names(names) + ")";
+    return nullptr;
+  }
+  if (!m->unsupported.empty()) {
+    why = dbc.file + ":" + std::to_string(m->unsupported_line) + ": message " + m->name + ": " +
+          m->unsupported + " is not supported";
+    return nullptr;
+  }
+  return m;
+}
+
 }  // namespace
 
 bool parse_dbc(std::string_view text, const std::string& filename, Dbc& out, std::string& error) {
@@ -861,30 +881,19 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
                     std::string& why) {
   const size_t dot = spec.find('.');
   if (dot == std::string_view::npos || dot == 0 || dot + 1 == spec.size()) {
-    why = "expected MESSAGE.SIGNAL, got '" + std::string(spec) + "'";
+    why = "expected MESSAGE.SIGNAL, got '" + escape_text(spec) + "'";
     return false;
   }
   const std::string_view mname = spec.substr(0, dot), sname = spec.substr(dot + 1);
-  const DbcMessage* m = dbc.find(mname);
-  if (m == nullptr) {
-    std::vector<std::string> names;
-    for (const DbcMessage& x : dbc.messages) names.push_back(x.name);
-    why = "no message '" + std::string(mname) + "' in " + dbc.file +
-          " (messages: " + list_names(names) + ")";
-    return false;
-  }
+  const DbcMessage* m = usable_message(dbc, mname, why);
+  if (m == nullptr) return false;
   const std::string where = dbc.file + ":";
-  if (!m->unsupported.empty()) {
-    why = where + std::to_string(m->unsupported_line) + ": message " + m->name + ": " +
-          m->unsupported + " is not supported";
-    return false;
-  }
   const DbcSignalDef* s = m->find(sname);
   if (s == nullptr) {
     std::vector<std::string> names;
     for (const DbcSignalDef& x : m->signals) names.push_back(x.name);
     why = where + std::to_string(m->line) + ": message " + m->name + " has no signal '" +
-          std::string(sname) + "' (signals: " + list_names(names) + ")";
+          escape_text(sname) + "' (signals: " + list_names(names) + ")";
     return false;
   }
   const std::string sig_at =
@@ -905,7 +914,7 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
     const DbcSignalDef* c = m->find(counter);
     if (c == nullptr) {
       why = where + std::to_string(m->line) + ": counter: message " + m->name + " has no signal '" +
-            std::string(counter) + "'";
+            escape_text(counter) + "'";
       return false;
     }
     if (c == s) {
@@ -933,20 +942,9 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
 bool resolve_output(const Dbc& dbc, std::string_view message, std::string_view value,
                     std::string_view derivative, std::string_view status, std::string_view counter,
                     DbcOutput& out, std::string& why) {
-  const DbcMessage* m = dbc.find(message);
-  if (m == nullptr) {
-    std::vector<std::string> names;
-    for (const DbcMessage& x : dbc.messages) names.push_back(x.name);
-    why = "no message '" + std::string(message) + "' in " + dbc.file +
-          " (messages: " + list_names(names) + ")";
-    return false;
-  }
+  const DbcMessage* m = usable_message(dbc, message, why);
+  if (m == nullptr) return false;
   const std::string where = dbc.file + ":";
-  if (!m->unsupported.empty()) {
-    why = where + std::to_string(m->unsupported_line) + ": message " + m->name + ": " +
-          m->unsupported + " is not supported";
-    return false;
-  }
   DbcOutput o;
   o.id = m->id;
   o.len = m->len;
@@ -968,7 +966,7 @@ bool resolve_output(const Dbc& dbc, std::string_view message, std::string_view v
       std::vector<std::string> names;
       for (const DbcSignalDef& x : m->signals) names.push_back(x.name);
       why = where + std::to_string(m->line) + ": output " + r.what + ": message " + m->name +
-            " has no signal '" + std::string(r.name) + "' (signals: " + list_names(names) + ")";
+            " has no signal '" + escape_text(r.name) + "' (signals: " + list_names(names) + ")";
       return false;
     }
     for (const DbcSignalDef* u : used)
