@@ -27,18 +27,6 @@ void print_lines(const std::string& text) {  // one "qsmf-filter: ..." line per 
   }
 }
 
-// --T from-timestamps: the median of the intervals between samples is the nominal period that
-// validates F, alpha and T (the steps themselves use each sample's own interval).
-double median_interval(const std::vector<hal::DbcLogSample>& s) {
-  std::vector<int64_t> dt;
-  for (std::size_t i = 1; i < s.size(); ++i)
-    if (const int64_t d = s[i].micros_since(s[i - 1]); d > 0) dt.push_back(d);
-  if (dt.empty()) return 0.0;
-  const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
-  std::nth_element(dt.begin(), mid, dt.end());
-  return double(*mid) / 1e6;
-}
-
 }  // namespace
 
 int run_dbc(const Options& given) {

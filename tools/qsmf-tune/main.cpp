@@ -67,7 +67,8 @@ int run(const qsmf::cli::TuneOptions& o) {
     case qsmf::cli::Format::json: out = qsmf::tune::to_json(r); break;
     case qsmf::cli::Format::ini: out = qsmf::tune::to_ini(r); break;
     case qsmf::cli::Format::text:
-      out = qsmf::tune::to_text(r, {to.sentinels, rec.filter_input, rec.filter_readable});
+      out = qsmf::tune::to_text(
+          r, {to.sentinels, rec.filter_input, rec.filter_readable, rec.filter_reads_stdin});
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       if (o.node_input()) {
         out += "config     [channel " + o.channel + "]: F = " + qsmf::tune::shortest(r.F) +

@@ -10,14 +10,17 @@
 #include "input_lines.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
+#include "qsmf/hal/host/dbc_log.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
+#include "qsmf/tune/format.hpp"
 #include "tune_options.hpp"
 
 namespace qsmf::cli {
 
 Recording read_recording(const TuneOptions& o, std::istream& in) {
   if (o.node_input()) return read_node_channel(o);
+  if (o.dbc_input()) return read_dbc_signal(o);
   return read_numbers(in, o);
 }
 
@@ -114,6 +117,45 @@ Recording read_node_channel(const TuneOptions& o) {
     r.notes.push_back(
         "[channel " + ch->name +
         "] takes dt from timestamps: tuned at its nominal T = " + std::to_string(r.T) + " s");
+  return r;
+}
+
+Recording read_dbc_signal(const TuneOptions& o) {
+  std::vector<qsmf::hal::DbcLogSample> samples;
+  qsmf::hal::DbcLogCounts counts;
+  std::string error;
+  if (!qsmf::hal::load_dbc_samples(o.candump, o.dbc, o.signal, o.counter, samples, counts, error))
+    throw UsageError(error);
+  Recording r;
+  r.filter_reads_stdin = false;
+  r.filter_input = "--candump " + o.candump + " --dbc " + o.dbc + " --signal " + o.signal +
+                   (o.counter.empty() ? std::string() : " --counter " + o.counter);
+  if (o.T) {
+    r.T = *o.T;
+  } else {
+    r.T = qsmf::hal::median_interval(samples);
+    if (!(r.T > 0))
+      throw UsageError("--candump " + o.candump + ": fewer than two frames of " +
+                       qsmf::hal::escape_text(o.signal) + " with increasing time stamps (" +
+                       qsmf::hal::describe(counts) + "); give --T");
+    r.notes.push_back("T = " + qsmf::tune::shortest(r.T) +
+                      " s, the median interval between the signal's frames (--T sets it)");
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  size_t lost = 0;
+  for (const qsmf::hal::DbcLogSample& s : samples) {
+    // Periods lost in a counter gap: held, as the node steps over them.
+    for (uint32_t k = 1; k <= s.lost; ++k) {
+      r.t.push_back(s.t() - double(s.lost + 1 - k) * r.T);
+      r.u.push_back(nan);
+    }
+    lost += s.lost;
+    r.t.push_back(s.t());
+    r.u.push_back(s.refused ? nan : s.value);
+  }
+  r.notes.push_back(o.candump + ": " + qsmf::hal::describe(counts) +
+                    (counts.refused ? "; refused values held" : "") +
+                    (lost ? "; lost periods held" : ""));
   return r;
 }
 

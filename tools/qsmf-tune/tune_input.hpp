@@ -20,6 +20,7 @@ struct Recording {
   std::string filter_input;
   std::vector<std::string> notes;  // what the source counted (frames rejected, lost, ...)
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
+  bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
 };
 
 Recording read_recording(const TuneOptions& o, std::istream& in);
@@ -32,5 +33,11 @@ Recording read_numbers(std::istream& in, const TuneOptions& o);
 // A "hold" (no echo configured as no-sample) is NaN, as are the periods lost in alive-counter
 // gaps; a no-echo value read as 0 or the maximum range is one of `sentinels`.
 Recording read_node_channel(const TuneOptions& o);
+
+// One DBC signal of a candump log (--candump, --dbc, --signal, --counter), decoded by
+// qsmf/hal/host/dbc_log.hpp as qsmf-node's sensor = dbc channel decodes it; t = the log's time.
+// Refused values (NaN, infinite, outside [min|max]) and the periods lost in rolling-counter gaps
+// are NaN (held). T is --T, or else the median interval between the signal's frames.
+Recording read_dbc_signal(const TuneOptions& o);
 
 }  // namespace qsmf::cli

@@ -133,19 +133,39 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       text(o.replay);
     } else if (opt == "--write-config") {
       text(o.write_config);
+    } else if (opt == "--candump") {
+      text(o.candump);
+    } else if (opt == "--dbc") {
+      text(o.dbc);
+    } else if (opt == "--signal") {
+      text(o.signal);
+    } else if (opt == "--counter") {
+      text(o.counter);
     } else {
       throw UsageError("unknown option '" + option + "' (see --help)");
     }
   }
   // What is missing or does not belong, all in one message.
   std::vector<std::string> missing, misplaced;
-  if (o.node_input()) {
+  const bool stdin_options = o.csv || o.header || o.column;
+  if (o.node_input() && o.dbc_input()) {
+    misplaced.push_back("--candump/--dbc/--signal with --config (one input at a time)");
+  } else if (o.dbc_input()) {
+    if (o.candump.empty()) missing.push_back("--candump LOG");
+    if (o.dbc.empty()) missing.push_back("--dbc FILE");
+    if (o.signal.empty()) missing.push_back("--signal MESSAGE.SIGNAL");
+    if (stdin_options) misplaced.push_back("--csv/--header/--column (for standard input)");
+    for (const auto& [given, name] :
+         {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
+          std::pair{!o.write_config.empty(), "--write-config"}})
+      if (given) misplaced.push_back(std::string(name) + " (needs --config)");
+  } else if (o.node_input()) {
     if (o.channel.empty()) missing.push_back("--channel NAME");
     if (o.replay.empty()) missing.push_back("--replay CANDUMP.LOG");
     if (o.T) misplaced.push_back("--T (the channel's T is used)");
-    if (o.csv || o.header || o.column)
-      misplaced.push_back("--csv/--header/--column (for standard input)");
+    if (stdin_options) misplaced.push_back("--csv/--header/--column (for standard input)");
   } else {
+    if (!o.counter.empty()) misplaced.push_back("--counter (needs --candump --dbc --signal)");
     if (!o.T) missing.push_back("--T SECONDS");
     for (const auto& [given, name] :
          {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
@@ -175,6 +195,8 @@ Usage:
             [--format text|json|ini] < recording
   qsmf-tune --config node.conf --channel NAME --replay candump.log [--write-config OUT]
             [--format text|json|ini]
+  qsmf-tune --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter SIGNAL] [--T SECONDS]
+            [--sentinel V]... [--range LO:HI] [--format text|json|ini]
 
 Input (standard input, as qsmf-filter reads it): one number per line; blank lines are skipped;
 "nan" and "inf" are skipped and counted (the filter refuses them: its output holds). Any other
@@ -191,6 +213,15 @@ configured as no-sample is held), with the channel's T.
   --replay LOG       the candump log
   --write-config OUT write the configuration to OUT with the channel's F and alpha replaced,
                      every other byte as it was
+With --candump, one signal of a candump -l log through a DBC file, decoded and checked as
+qsmf-node's sensor = dbc channel does (qsmf-filter --candump --dbc --signal reads the same):
+frames of other identifiers skipped, malformed or repeated (--counter) frames rejected and
+counted, values outside the signal's [min|max] held, periods lost in counter gaps held.
+  --candump LOG      the candump log
+  --dbc FILE         the DBC file that describes the signal
+  --signal M.S       MESSAGE.SIGNAL
+  --counter SIGNAL   a rolling-counter signal of the same message (optional)
+  --T SECONDS        the period to tune at (default: the median interval of the signal's frames)
 
 What is known about the sensor:
   --sentinel V       a value that means "no reading" (an ultrasonic sensor's 0 cm or its

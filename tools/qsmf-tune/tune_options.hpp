@@ -14,13 +14,14 @@ enum class Format { text, json, ini };
 
 struct TuneOptions {
   bool help = false;
-  // Input: one number per line (or a CSV column) on standard input, or a qsmf-node channel
-  // decoded from a candump log.
+  // Input: one number per line (or a CSV column) on standard input, a qsmf-node channel
+  // decoded from a candump log, or one DBC signal of a candump log.
   std::optional<double> T;
   std::string T_text;
   bool csv = false, header = false;
   std::optional<std::string> column;
   std::string config, channel, replay, write_config;
+  std::string candump, dbc, signal, counter;  // --candump LOG --dbc FILE --signal M.S [--counter C]
   // Tuning.
   std::vector<double> sentinels;
   std::optional<qsmf::tune::Range> range;
@@ -28,6 +29,7 @@ struct TuneOptions {
   qsmf::tune::Score score = qsmf::tune::Score::sure;
   Format format = Format::text;
   bool node_input() const { return !config.empty(); }
+  bool dbc_input() const { return !candump.empty() || !dbc.empty() || !signal.empty(); }
 };
 
 // Throws UsageError naming the option and the reason.

@@ -4,10 +4,12 @@
 #include <errno.h>
 #include <string.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "qsmf/hal/host/candump_log.hpp"
 #include "qsmf/hal/host/dbc.hpp"
+#include "qsmf/hal/host/text_escape.hpp"
 
 namespace qsmf::hal {
 
@@ -88,6 +90,16 @@ bool read_dbc_samples(std::istream& log, const std::string& log_name, const DbcS
   return true;
 }
 
+double median_interval(const std::vector<DbcLogSample>& s) {
+  std::vector<int64_t> dt;
+  for (size_t i = 1; i < s.size(); ++i)
+    if (const int64_t d = s[i].micros_since(s[i - 1]); d > 0) dt.push_back(d);
+  if (dt.empty()) return 0.0;
+  const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), mid, dt.end());
+  return double(*mid) / 1e6;
+}
+
 bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
                       const std::string& signal, const std::string& counter,
                       std::vector<DbcLogSample>& samples, DbcLogCounts& counts,
@@ -97,7 +109,7 @@ bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
   DbcSource src;
   std::string why;
   if (!resolve_signal(dbc, signal, counter, src, why)) {
-    error = "signal " + signal + ": " + why;
+    error = "signal " + escape_text(signal) + ": " + why;
     return false;
   }
   std::ifstream in(log_path, std::ios::binary);

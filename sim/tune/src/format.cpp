@@ -134,7 +134,10 @@ std::string to_text(const Result& r, const TextContext& ctx) {
   std::string cmd = "qsmf-filter " +
                     (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ") + "--F " +
                     shortest(r.F) + " --alpha " + shortest(r.alpha) + " --T " + shortest(r.T);
-  if (r.sentinels_given && r.hold_sentinels && !sentinels.empty()) {
+  if (!ctx.filter_reads_stdin) {
+    if (r.sentinels_given && r.hold_sentinels && !sentinels.empty())
+      cmd += "  (it filters the sentinel readings as values; the choice assumed them held)";
+  } else if (r.sentinels_given && r.hold_sentinels && !sentinels.empty()) {
     std::string cond;
     for (size_t i = 0; i < sentinels.size(); ++i)
       cond += (i ? " || $1 == " : "$1 == ") + shortest(sentinels[i]);

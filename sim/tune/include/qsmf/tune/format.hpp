@@ -19,9 +19,10 @@ std::string to_ini(const Result& r);
 
 // What the page's qsmf-filter command line needs to know about the input.
 struct TextContext {
-  std::vector<double> sentinels;  // turned into nan by the command when they should be held
-  std::string filter_input;       // qsmf-filter's options for the input, e.g. "--csv --column 2"
-  bool filter_command = true;     // false: the input is not one qsmf-filter reads (a CAN log)
+  std::vector<double> sentinels;   // turned into nan by the command when they should be held
+  std::string filter_input;        // qsmf-filter's options for the input, e.g. "--csv --column 2"
+  bool filter_command = true;      // false: the input is not one qsmf-filter reads (a CAN log)
+  bool filter_reads_stdin = true;  // false: filter_input names the input's files (--candump ...)
 };
 
 // The choice, the diagnostics, the warnings and a qsmf-filter command line.

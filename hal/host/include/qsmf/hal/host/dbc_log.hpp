@@ -56,6 +56,10 @@ bool read_dbc_samples(std::istream& log, const std::string& log_name, const DbcS
                       const std::function<void(const DbcLogSample&)>& on_sample,
                       DbcLogCounts& counts, std::string& error);
 
+// The median of the positive intervals between the samples' time stamps, in seconds (0 when
+// there are fewer than two): the nominal period of a signal whose sender's rate is not known.
+double median_interval(const std::vector<DbcLogSample>& samples);
+
 // All of it in one call, from file names: loads the DBC, resolves MESSAGE.SIGNAL (and the
 // optional counter signal, "" for none), reads the log. false with an error naming the file and
 // line (or the signal) on any problem.
