@@ -64,5 +64,7 @@ foreach(case notify reload unprivileged sandbox)
             --config-bad ${CMAKE_CURRENT_SOURCE_DIR}/service/node_bad.conf
             --unit ${PROJECT_SOURCE_DIR}/boards/linux/systemd/qsmf-node@.service.in
             --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/service-${case})
-  set_tests_properties(vcan_node_service_${case} PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+  if(TEST vcan_node_service_${case})  # qsmf_add_vcan_test adds none in a sanitized build
+    set_tests_properties(vcan_node_service_${case} PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+  endif()
 endforeach()
