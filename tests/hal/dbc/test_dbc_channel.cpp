@@ -14,6 +14,11 @@
 
 namespace {
 
+// A little-endian 32-bit field of a frame (each byte widened first: no int promotions).
+uint32_t le32(const uint8_t* p) {
+  return uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24);
+}
+
 using namespace qsmf::hal;
 
 // A wheel speed: Motorola 16-bit signed at 7|16, 0.01 rad/s, range +-300; a 4-bit counter in
@@ -224,8 +229,7 @@ TEST(DbcChannel, DbcOutputMessage) {
   EXPECT_TRUE(out.fd);
   EXPECT_TRUE(out.extended);
   EXPECT_EQ(out.len, 12);
-  const int32_t v = int32_t(uint32_t(out.data[0] | (out.data[1] << 8) | (out.data[2] << 16) |
-                                     (uint32_t(out.data[3]) << 24)));
+  const int32_t v = int32_t(le32(out.data));
   EXPECT_EQ(v, std::lround(ch.value() / 1e-4));
   float d;
   std::memcpy(&d, out.data + 4, 4);  // little-endian host: the Intel float's bytes as they are
@@ -235,8 +239,7 @@ TEST(DbcChannel, DbcOutputMessage) {
   // Toward 290 rad/s: beyond the output's [min|max], clamped and marked saturated.
   for (unsigned k = 2; k < 60; ++k) ch.on_frame(wheel_frame(29000, k), out);
   ASSERT_GT(ch.value(), 15.0);
-  const int32_t vmax = int32_t(uint32_t(out.data[0] | (out.data[1] << 8) | (out.data[2] << 16) |
-                                        (uint32_t(out.data[3]) << 24)));
+  const int32_t vmax = int32_t(le32(out.data));
   EXPECT_EQ(vmax, 150000);
   EXPECT_EQ(out.data[8] >> 4, out_status::saturated);
   EXPECT_GT(ch.counters().saturated, 0u);
