@@ -15,6 +15,9 @@
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 using namespace qsmf::hal;
 
 constexpr DbcSignal sig(unsigned start, unsigned len, ByteOrder o, bool is_signed = false,
@@ -110,8 +113,8 @@ TEST(DbcSignal, Ieee) {
   EXPECT_TRUE(std::isnan(decode_physical(f, nan)));
   EXPECT_FALSE(in_range(f, decode_physical(f, nan)));
   const uint8_t inf[4] = {0x00, 0x00, 0x80, 0xFF};
-  EXPECT_EQ(decode_physical(f, inf), -INFINITY);
-  EXPECT_FALSE(in_range(f, -INFINITY));
+  EXPECT_EQ(decode_physical(f, inf), -kInf);
+  EXPECT_FALSE(in_range(f, -kInf));
 }
 
 // ---- insertion: every layout in a 16-byte payload round-trips and touches only its bits --------
@@ -161,7 +164,7 @@ TEST(DbcSignal, FromPhysicalRoundsAndClamps) {
   EXPECT_EQ(from_physical(u8, -11.0, sat), 0u);
   EXPECT_TRUE(sat);
   sat = false;
-  EXPECT_EQ(from_physical(u8, NAN, sat), 0u);
+  EXPECT_EQ(from_physical(u8, kNaN, sat), 0u);
   EXPECT_TRUE(sat);
 
   const DbcSignal s12 = sig(3, 12, M, true, 1.5);
@@ -173,7 +176,7 @@ TEST(DbcSignal, FromPhysicalRoundsAndClamps) {
   EXPECT_EQ(from_physical(s12, 1e9, sat), 0x7FFu);
   EXPECT_TRUE(sat);
   sat = false;
-  EXPECT_EQ(from_physical(s12, -INFINITY, sat), 0x800u);
+  EXPECT_EQ(from_physical(s12, -kInf, sat), 0x800u);
   EXPECT_TRUE(sat);
 
   // [min|max] clamps before the raw range.
@@ -227,8 +230,8 @@ TEST(DbcSignal, FromPhysicalInvertsToPhysical) {
 TEST(DbcSignal, InRange) {
   DbcSignal s = sig(0, 16, I, false, 0.01, -67.67);
   EXPECT_TRUE(in_range(s, 1e9));  // [0|0]: no range given
-  EXPECT_FALSE(in_range(s, NAN));
-  EXPECT_FALSE(in_range(s, INFINITY));
+  EXPECT_FALSE(in_range(s, kNaN));
+  EXPECT_FALSE(in_range(s, kInf));
   s.min = 0;
   s.max = 250;
   EXPECT_TRUE(in_range(s, 0.0));
