@@ -17,6 +17,18 @@
 #include "tune_options.hpp"
 
 namespace qsmf::cli {
+namespace {
+
+// The periods lost just before a sample at t (an alive- or rolling-counter gap): the node steps
+// once over them; here the filter holds (NaN) at each, one period apart, ending a period before t.
+void hold_lost_periods(Recording& r, double t, uint32_t lost) {
+  for (uint32_t j = lost; j >= 1; --j) {
+    r.t.push_back(t - double(j) * r.T);
+    r.u.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+}  // namespace
 
 Recording read_recording(const TuneOptions& o, std::istream& in) {
   if (o.node_input()) return read_node_channel(o);
@@ -86,11 +98,7 @@ Recording read_node_channel(const TuneOptions& o) {
         r.u.push_back(std::numeric_limits<double>::quiet_NaN());
         break;
       case qsmf::hal::SampleKind::sample:
-        // Periods lost in a gap: the node steps once over them; here the filter holds for each.
-        for (uint32_t k = 1; k < s.periods; ++k) {
-          r.t.push_back(t - double(s.periods - k) * r.T);
-          r.u.push_back(std::numeric_limits<double>::quiet_NaN());
-        }
+        hold_lost_periods(r, t, s.periods > 1 ? s.periods - 1 : 0);
         r.t.push_back(t);
         r.u.push_back(s.value);
         break;
@@ -144,11 +152,7 @@ Recording read_dbc_signal(const TuneOptions& o) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   size_t lost = 0;
   for (const qsmf::hal::DbcLogSample& s : samples) {
-    // Periods lost in a counter gap: held, as the node steps over them.
-    for (uint32_t k = 1; k <= s.lost; ++k) {
-      r.t.push_back(s.t() - double(s.lost + 1 - k) * r.T);
-      r.u.push_back(nan);
-    }
+    hold_lost_periods(r, s.t(), s.lost);
     lost += s.lost;
     r.t.push_back(s.t());
     r.u.push_back(s.refused ? nan : s.value);
