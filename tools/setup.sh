@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ clang libclang-rt-14-dev      # host toolchains (clang for libFuzzer)
+  ccache                                              # every build compiles through it (cmake/ccache.cmake)
   clang-format-14                                     # tools/check-format.sh
   libgtest-dev libgmock-dev libbenchmark-dev          # tests and benchmarks
   valgrind                                            # callgrind: deterministic instruction counts
