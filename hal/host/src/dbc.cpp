@@ -570,7 +570,23 @@ bool Parser::parse_sg(DbcMessage* m) {
   if (!expect_punct('[', in) || !expect_double(in, "the minimum", s.min) ||
       !expect_punct('|', in) || !expect_double(in, "the maximum", s.max) || !expect_punct(']', in))
     return false;
+  const size_t unit_line = peek().line;
   if (!expect_string(in, "the unit", d.unit)) return false;
+  // A signal is one line (its receivers end at the line's end), so its unit may not break it;
+  // nor may any other control byte, which no tool that reads the file back would show. Comments
+  // (CM_) end at their ';' and may span lines.
+  for (const char c : d.unit) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) {
+      char buf[16];
+      snprintf(buf, sizeof buf, "0x%02X", u);
+      return fail(unit_line, in_s + ": the unit string holds " +
+                                 (c == '\n' || c == '\r' ? std::string("a line break (") + buf +
+                                                               "); a signal's line ends at it"
+                                                         : std::string("the control byte ") + buf) +
+                                 " (only comments may hold line breaks)");
+    }
+  }
   // Receivers: names on this line, or continued after a comma.
   size_t last_line = t[k - 1].line;
   bool after_comma = false;

@@ -293,6 +293,41 @@ TEST(DbcFormat, RoundTrip) {
   }
 }
 
+// Issue 24: the fuzzer's 37-byte input. A unit string that spans a line break used to be read and
+// then written back as it was, so the writer's own file broke at it. The behaviour chosen: such a
+// unit (or one with any other control byte) is refused at its line; comments may still span lines.
+TEST(DbcParse, UnitWithLineBreakIsRefusedAtItsLine) {
+  const std::string fuzz_input = "BO_ 8 X:6 A\nSG_ F:3|2@1-(1,0)[0|0]\"\n\"";
+  ASSERT_EQ(fuzz_input.size(), 37u);
+  for (const std::string& text :
+       {fuzz_input, std::string("BO_ 8 X:6 A\n SG_ F : 3|2@1- (1,0) [0|0] \"a\r\nb\" A\n"),
+        std::string("BO_ 8 X:6 A\n SG_ F : 3|2@1- (1,0) [0|0] \"a\x01\" A\n")}) {
+    Dbc d;
+    std::string err;
+    EXPECT_FALSE(parse_dbc(text, "unit.dbc", d, err));
+    EXPECT_EQ(err.rfind("unit.dbc:2: SG_ F: the unit string holds ", 0), 0u) << err;
+    EXPECT_NE(err.find("only comments may hold line breaks"), std::string::npos) << err;
+    EXPECT_TRUE(d.messages.empty());
+  }
+}
+
+TEST(DbcFormat, UnitQuotesAndCommentLineBreaksReadBackTheSame) {
+  const std::string text =
+      "BO_ 8 X:6 A\n SG_ F : 3|2@1- (1,0) [0|0] \"deg\\\"C\\\\\" A\n"
+      "CM_ BO_ 8 \"two\nlines\";\n";
+  Dbc d;
+  std::string err;
+  ASSERT_TRUE(parse_dbc(text, "in.dbc", d, err)) << err;
+  ASSERT_EQ(d.messages.size(), 1u);
+  ASSERT_EQ(d.messages[0].signals.size(), 1u);
+  EXPECT_EQ(d.messages[0].signals[0].unit, "deg\"C\\");
+  const std::string once = format_dbc(d, {"two\nlines"});
+  Dbc again;
+  ASSERT_TRUE(parse_dbc(once, "again.dbc", again, err)) << err << "\n" << once;
+  EXPECT_EQ(again.messages[0].signals[0].unit, "deg\"C\\");
+  EXPECT_EQ(format_dbc(again, {"two\nlines"}), once);
+}
+
 }  // namespace
 
 // protocol_dbc.hpp describes qsmf's frames as hal/qsmf.dbc does (that file is written by hand
