@@ -17,7 +17,14 @@ set(QSMF_FIRMWARE_MCUS cortex-m4f cortex-m3 cortex-m0 CACHE STRING "Cores the ho
 # tests/boards reads these (a sibling directory scope, hence INTERNAL cache entries).
 set(QSMF_FIRMWARE_ROOT ${CMAKE_BINARY_DIR}/firmware CACHE INTERNAL "Where the firmware builds go")
 
-if(QSMF_ARM_GCC AND QSMF_ARM_NM AND QSMF_ARM_OBJDUMP AND QSMF_ARM_SIZE)
+# OFF in the clang preset: its stage runs no qemu test (the ci stage runs them all), so building
+# the three images again there only cost time.
+option(QSMF_FIRMWARE "Build the Cortex-M firmware images and their qemu tests" ON)
+
+if(NOT QSMF_FIRMWARE)
+  set(QSMF_FIRMWARE_AVAILABLE OFF CACHE INTERNAL "The cross toolchain is here")
+  message(STATUS "qsmf: QSMF_FIRMWARE is OFF: no firmware images and no qemu tests in this build")
+elseif(QSMF_ARM_GCC AND QSMF_ARM_NM AND QSMF_ARM_OBJDUMP AND QSMF_ARM_SIZE)
   set(QSMF_FIRMWARE_AVAILABLE ON CACHE INTERNAL "The cross toolchain is here")
   foreach(mcu IN LISTS QSMF_FIRMWARE_MCUS)
     ExternalProject_Add(qsmf_firmware_${mcu}

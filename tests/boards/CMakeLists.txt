@@ -10,12 +10,15 @@
 #   boards.CanFirmware.*        test_can_firmware.cpp: output frames equal the host's Channels,
 #                               counters equal the planted faults, instructions per frame, sizes
 
+add_subdirectory(linux)  # qsmf-node's logic (host)
+if(NOT QSMF_FIRMWARE)  # a preset that turns the firmware off on purpose (clang): no qemu tests
+  return()
+endif()
 add_test(NAME boards.toolchain
   COMMAND ${CMAKE_COMMAND}
     "-DTOOLS=arm-none-eabi-gcc=${QSMF_ARM_GCC};arm-none-eabi-nm=${QSMF_ARM_NM};arm-none-eabi-objdump=${QSMF_ARM_OBJDUMP};arm-none-eabi-size=${QSMF_ARM_SIZE};qemu-system-arm=${QSMF_QEMU_ARM}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/require_tools.cmake)
 set_tests_properties(boards.toolchain PROPERTIES LABELS qemu)
-add_subdirectory(linux)  # qsmf-node's logic (host)
 
 if(NOT QSMF_FIRMWARE_AVAILABLE)
   return()

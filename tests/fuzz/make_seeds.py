@@ -277,6 +277,9 @@ def config_seeds():
     ]
     for i, text in enumerate(small):
         write(t, f"small{i}", text.encode())
+    # Issue 24, libFuzzer's minimised input: a unit string across a line break, which the writer
+    # wrote back as it was (its own reader then refused the file); now refused at line 2.
+    write(t, "regression_unit_line_break", b'BO_ 8 X:6 A\nSG_ F:3|2@1-(1,0)[0|0]"\n"')
 
 
 def recording_seeds():
@@ -338,6 +341,9 @@ def dbc_seeds():
     ]
     for i, text in enumerate(small):
         write(t, f"small{i}", text.encode())
+    # Issue 24, libFuzzer's minimised input: a unit string across a line break, which the writer
+    # wrote back as it was (its own reader then refused the file); now refused at line 2.
+    write(t, "regression_unit_line_break", b'BO_ 8 X:6 A\nSG_ F:3|2@1-(1,0)[0|0]"\n"')
 
 
 TARGETS = {"filter": filter_seeds, "filter-regressions": filter_regressions, "decoders": decoder_seeds,
