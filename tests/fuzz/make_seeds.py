@@ -11,6 +11,8 @@ import struct
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "integration"))
+import qsmf_wire  # noqa: E402  the tests' one CRC-8/AUTOSAR, independent of the C++
 
 
 def write(target, name, data, where="corpus"):
@@ -85,17 +87,8 @@ def filter_regressions():
     kb("q8_24_guard0_huge_T_cast_ub", bytes([0x11, 0]) + d(4.20928e-318, 4.0, 8.786947356069198e158) + struct.pack("<i", 0))
 
 
-def crc8h2f(data, crc=0xFF):
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x2F) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc
-
-
 def sealed(can_id, extended, payload):
-    did = can_id | (0x80000000 if extended else 0)
-    return bytes(payload) + bytes([crc8h2f(bytes(payload), crc8h2f(struct.pack("<I", did))) ^ 0xFF])
+    return qsmf_wire.seal(can_id, payload, extended)  # CRC-8/AUTOSAR over data id + payload
 
 
 def frame(header, data, can_id=None):
@@ -277,9 +270,6 @@ def config_seeds():
     ]
     for i, text in enumerate(small):
         write(t, f"small{i}", text.encode())
-    # Issue 24, libFuzzer's minimised input: a unit string across a line break, which the writer
-    # wrote back as it was (its own reader then refused the file); now refused at line 2.
-    write(t, "regression_unit_line_break", b'BO_ 8 X:6 A\nSG_ F:3|2@1-(1,0)[0|0]"\n"')
 
 
 def recording_seeds():

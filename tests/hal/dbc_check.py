@@ -6,21 +6,16 @@ CRC8H2F definition, independent of the C++ one.
 Usage: dbc_check.py path/to/dbc_frames path/to/qsmf.dbc
 """
 import logging
+import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+from qsmf_wire import crc8h2f  # noqa: E402  the tests' one CRC-8/AUTOSAR, independent of the C++
 
 logging.disable(logging.WARNING)  # canmatrix warns about formats it cannot import (ldf, ...)
 import canmatrix  # noqa: E402
 import canmatrix.formats  # noqa: E402
-
-
-def crc8h2f(data):
-    crc = 0xFF
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x2F) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
 
 
 def main():

@@ -112,12 +112,22 @@ fuzz_one() {  # name exe corpus
   if ((merge)); then
     files_before=$(ls "$corpus" | wc -l)
     before=$(coverage "$exe" "$corpus" "$build/logs/$name.cov-before.log" | tr ' ' /)
-    if ! "$exe" -merge=1 -timeout=10 -rss_limit_mb=2048 "$corpus" "$work" \
+    # The named seeds (make_seeds.py) stay; the SHA-1-named inputs of earlier merges and this
+    # run's new ones are merged afresh on top of them, so the corpus keeps only what adds
+    # coverage and does not grow with every long run.
+    local merged=$build/merged/$name old=$build/merged/$name.old
+    rm -rf "$merged" "$old"
+    mkdir -p "$merged" "$old"
+    find "$corpus" -maxdepth 1 -type f ! -regex '.*/[0-9a-f]\{40\}' -exec cp {} "$merged/" \;
+    find "$corpus" -maxdepth 1 -type f -regex '.*/[0-9a-f]\{40\}' -exec cp {} "$old/" \;
+    if ! "$exe" -merge=1 -timeout=10 -rss_limit_mb=2048 "$merged" "$old" "$work" \
         >"$build/logs/$name.merge.log" 2>&1; then
       echo "--- $name: the merge failed; see $build/logs/$name.merge.log" >&2
       echo "$n ${rate:-0} - - - - FAILED (merge)" >"$res"
       return
     fi
+    find "$corpus" -maxdepth 1 -type f -regex '.*/[0-9a-f]\{40\}' -delete
+    find "$merged" -maxdepth 1 -type f -regex '.*/[0-9a-f]\{40\}' -exec cp {} "$corpus/" \;
     files_after=$(ls "$corpus" | wc -l)
     after=$(coverage "$exe" "$corpus" "$build/logs/$name.cov-after.log" | tr ' ' /)
   fi
