@@ -1,8 +1,9 @@
 # Install and export rules (issue 12). The CMakeLists.txt that owns a target adds it to the
 # package in one line:
-#   qsmf_install_library(<target> [HOST] [DEPENDS <package>...])
+#   qsmf_install_library(<target> [HOST] [DEPENDS <package>...] [GENERATED_INCLUDE <dir>])
 #       a library exported as qsmf::<name> (the target's name less "qsmf_"), with the headers
-#       of its include/ directory. Without HOST it must be freestanding (core, hal: a firmware
+#       of its include/ directory and of GENERATED_INCLUDE (headers CMake writes in the build
+#       tree, e.g. qsmf/version.hpp). Without HOST it must be freestanding (core, hal: a firmware
 #       build can use it); HOST libraries (hosted C++, Linux) go to the host export set, which a
 #       consumer gets only when it builds for the system and processor they were built for.
 #       DEPENDS names packages the library's link interface needs (find_dependency in the
@@ -51,7 +52,7 @@ function(qsmf_install_library target)
   if(NOT QSMF_INSTALL)
     return()
   endif()
-  cmake_parse_arguments(PARSE_ARGV 1 arg "HOST" "" "DEPENDS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "HOST" "GENERATED_INCLUDE" "DEPENDS")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "qsmf_install_library(${target}): unknown arguments ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -71,6 +72,11 @@ function(qsmf_install_library target)
   if(EXISTS ${src}/include)
     install(DIRECTORY ${src}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
     set_property(GLOBAL APPEND PROPERTY QSMF_INSTALLED_HEADER_DIRS ${src}/include)
+  endif()
+  if(arg_GENERATED_INCLUDE)
+    install(DIRECTORY ${arg_GENERATED_INCLUDE}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+            COMPONENT dev)
+    set_property(GLOBAL APPEND PROPERTY QSMF_INSTALLED_HEADER_DIRS ${arg_GENERATED_INCLUDE})
   endif()
   set_property(GLOBAL APPEND PROPERTY QSMF_INSTALLED_DEPENDENCIES ${arg_DEPENDS})
 endfunction()

@@ -1,17 +1,25 @@
 # The freestanding proof of the core (issue 2, section 5).
 #
 # (a) Every header under core/include/qsmf (globbed at configure time, so a new header is covered
-#     without editing this file) is compiled on its own, twice included, as a translation unit with
-#     the host compiler and -ffreestanding -nostdinc++ -fno-exceptions -fno-rtti -Werror plus the
-#     project's warnings. -nostdinc++ removes libstdc++'s include directories, so a header that
-#     includes any C++ library header (<cmath>, <type_traits>, <cstdint>, ...) fails to build;
-#     <stdint.h> comes from the compiler itself. This is part of the normal build.
+#     without editing this file) and every one CMake writes (qsmf/version.hpp) is compiled on its
+#     own, twice included, as a translation unit with the host compiler and -ffreestanding
+#     -nostdinc++ -fno-exceptions -fno-rtti -Werror plus the project's warnings. -nostdinc++
+#     removes libstdc++'s include directories, so a header that includes any C++ library header
+#     (<cmath>, <type_traits>, <cstdint>, ...) fails to build; <stdint.h> comes from the compiler
+#     itself. This is part of the normal build.
 # (b) check_arm_objects.sh compiles arm_probe.cpp with arm-none-eabi-g++ for Cortex-M4F and
 #     Cortex-M3 and checks the objects with nm/objdump (see the script); its --self-test plants
 #     each violation once and requires every check to catch it. Both fail without the toolchain.
 get_filename_component(qsmf_core_include ${CMAKE_CURRENT_SOURCE_DIR}/../../../core/include ABSOLUTE)
 file(GLOB_RECURSE qsmf_core_headers CONFIGURE_DEPENDS RELATIVE ${qsmf_core_include}
      ${qsmf_core_include}/qsmf/*.hpp)
+file(GLOB_RECURSE qsmf_core_generated_headers RELATIVE ${QSMF_CORE_GENERATED_INCLUDE}
+     ${QSMF_CORE_GENERATED_INCLUDE}/qsmf/*.hpp)
+if(NOT "qsmf/version.hpp" IN_LIST qsmf_core_generated_headers)
+  message(FATAL_ERROR
+          "tests/core/freestanding: no qsmf/version.hpp in ${QSMF_CORE_GENERATED_INCLUDE}")
+endif()
+list(APPEND qsmf_core_headers ${qsmf_core_generated_headers})
 set(qsmf_header_tus "")
 foreach(header IN LISTS qsmf_core_headers)
   string(MAKE_C_IDENTIFIER ${header} id)
