@@ -34,7 +34,7 @@ qsmf_install_library(qsmf_sim HOST)
 qsmf_install_library(qsmf_sim_hil HOST DEPENDS Threads)
 
 add_executable(qsmf-sim cli/main.cpp cli/data_dir.cpp)
-target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::sim_hil qsmf::warnings)
+target_link_libraries(qsmf-sim PRIVATE qsmf::sim qsmf::sim_hil qsmf::program qsmf::warnings)
 # An installed qsmf-sim finds its data relative to itself: bin/../share/qsmf/sim (data_dir.hpp).
 file(RELATIVE_PATH _qsmf_sim_data_rel /${CMAKE_INSTALL_BINDIR} /${QSMF_INSTALL_DATADIR}/sim)
 target_compile_definitions(qsmf-sim PRIVATE QSMF_SIM_INSTALLED_DATA="${_qsmf_sim_data_rel}")

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "data_dir.hpp"
+#include "program.hpp"
 #include "qsmf/sim/budget.hpp"
 #include "qsmf/sim/evaluate.hpp"
 #include "qsmf/sim/hil.hpp"
@@ -59,7 +60,8 @@ const char* usage =
     "  --check                  with --hil/--hil-replay: exit 1 unless every output frame arrived\n"
     "                           and equals the offline reference\n"
     "  --quiet                  no progress on stderr\n"
-    "  --help\n"
+    "  --help                   this text\n"
+    "  --version                the version (and the git revision it was built from)\n"
     "DATA is ../share/qsmf/sim from the program's directory when qsmf is installed, else the\n"
     "source tree's sim/ (a program in its build tree); --list names the directory it uses.\n";
 
@@ -81,8 +83,10 @@ struct Options {
   double speed = 1.0;
 };
 
+// One line, ending with the pointer to --help that the shared messages (qsmf::program) carry.
 [[noreturn]] void bad(const std::string& msg) {
-  std::fprintf(stderr, "qsmf-sim: %s\n(try qsmf-sim --help)\n", msg.c_str());
+  const char* const hint = " (see --help)";
+  std::fprintf(stderr, "qsmf-sim: %s%s\n", msg.c_str(), msg.ends_with(hint) ? "" : hint);
   std::exit(2);
 }
 
@@ -91,7 +95,7 @@ Options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) bad("option " + a + " needs a value");
+      if (i + 1 >= argc) bad(qsmf::program::missing_value(a));
       return argv[++i];
     };
     auto number = [&]() {
@@ -103,6 +107,8 @@ Options parse(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::fputs(usage, stdout);
       std::exit(0);
+    } else if (a == "--version") {
+      std::exit(qsmf::program::print_version("qsmf-sim"));
     } else if (a == "--scenario") {
       for (const auto& s : split(value(), ","))
         if (!trim(s).empty()) o.scenarios.push_back(trim(s));
@@ -160,7 +166,7 @@ Options parse(int argc, char** argv) {
       o.speed = number();
       if (!(o.speed > 0 && o.speed <= 1000)) bad("--speed must be in (0, 1000]");
     } else
-      bad("unknown option '" + a + "'");
+      bad(qsmf::program::unknown_option(a));
   }
   if (!o.input.empty()) {  // every missing option in one message
     // (--F is not required: without it and without a truth column, the input is tuned.)

@@ -23,4 +23,4 @@ target_include_directories(qsmf_tune_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(qsmf_tune_validate PUBLIC qsmf::tune qsmf::sim PRIVATE qsmf::warnings)
 
 add_executable(qsmf-tune-validate validate/main.cpp)
-target_link_libraries(qsmf-tune-validate PRIVATE qsmf::tune_validate qsmf::warnings)
+target_link_libraries(qsmf-tune-validate PRIVATE qsmf::tune_validate qsmf::program qsmf::warnings)

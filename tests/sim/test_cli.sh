@@ -14,14 +14,14 @@ expect() {  # expect STATUS REGEX -- command...
   echo "ok: $*"
 }
 expect 0 'scenario NAME' -- "$sim" --help
-expect 2 "unknown option '--frobnicate'" -- "$sim" --frobnicate
-expect 2 "option --out needs a value" -- "$sim" --out
+expect 2 "^qsmf-sim: unknown option '--frobnicate' \(see --help\)$" -- "$sim" --frobnicate
+expect 2 "^qsmf-sim: --out needs a value \(see --help\)$" -- "$sim" --out
 expect 2 "no scenario 'nosuch' in .*known:.*ultrasonic-0cm" -- "$sim" --scenario nosuch
 # Every missing option of --input in one message (issue 15). --F is not one: without it (and
 # without a truth column) F and alpha are tuned from the input (issue 10).
-expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv
-expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv --F 10
-expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\)$" -- "$sim" --input x.csv --truth-column v
+expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\) \(see --help\)$" -- "$sim" --input x.csv
+expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\) \(see --help\)$" -- "$sim" --input x.csv --F 10
+expect 2 "^qsmf-sim: --input needs --T \(the sample period in seconds\) \(see --help\)$" -- "$sim" --input x.csv --truth-column v
 expect 2 "cannot open input CSV" -- "$sim" --input x.csv --T 0.001
 expect 2 "cannot open input CSV" -- "$sim" --input "$out/missing.csv" --T 0.001 --F 10
 printf 'signal = set 1; hold 1\nT = abc\n' >"$out/bad.ini"

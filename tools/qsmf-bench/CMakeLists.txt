@@ -20,7 +20,8 @@ else()
 endif()
 
 add_executable(qsmf-bench bench_filters.cpp bench_bank.cpp bench_signal.cpp)
-target_link_libraries(qsmf-bench PRIVATE qsmf::core qsmf::warnings benchmark::benchmark)
+target_link_libraries(qsmf-bench PRIVATE qsmf::core qsmf::program qsmf::warnings
+                      benchmark::benchmark)
 
 # qsmf-bench-tune: qsmf::tune on 10^5 samples, and its scoring loop per sample and candidate.
 add_executable(qsmf-bench-tune bench_tune.cpp bench_signal.cpp)
@@ -33,5 +34,6 @@ if(QSMF_BENCH_NATIVE)
   add_executable(qsmf-bench-native bench_filters.cpp bench_bank.cpp bench_signal.cpp)
   target_compile_options(qsmf-bench-native PRIVATE -march=native)
   target_compile_definitions(qsmf-bench-native PRIVATE QSMF_BENCH_NATIVE)
-  target_link_libraries(qsmf-bench-native PRIVATE qsmf::core qsmf::warnings benchmark::benchmark)
+  target_link_libraries(qsmf-bench-native PRIVATE qsmf::core qsmf::program qsmf::warnings
+                        benchmark::benchmark)
 endif()

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "bench_bank.hpp"
 #include "bench_signal.hpp"
 #include "bench_timing.hpp"
+#include "program.hpp"
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 
@@ -152,9 +154,21 @@ double tsc_ghz() {
 
 int main(int argc, char** argv) {
   register_all();
+#ifdef QSMF_BENCH_NATIVE
+  const char* const program = "qsmf-bench-native";
+#else
+  const char* const program = "qsmf-bench";
+#endif
+  // Google Benchmark takes its --benchmark_* options (and --help) out of argv; what is left is
+  // --version or a mistake, answered as every qsmf program answers them.
   benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (argc > 1) {
+    if (std::string(argv[1]) == "--version") return qsmf::program::print_version(program);
+    std::fprintf(stderr, "%s: %s\n", program, qsmf::program::unknown_option(argv[1]).c_str());
+    return 2;
+  }
   benchmark::AddCustomContext("tsc_ghz", std::to_string(tsc_ghz()));
+  benchmark::AddCustomContext("qsmf_version", qsmf::program::version_summary());
 #ifdef NDEBUG
   benchmark::AddCustomContext("qsmf_build", "optimized (NDEBUG)");
 #else

@@ -10,6 +10,7 @@
 #include "filter_runner.hpp"
 #include "input_lines.hpp"
 #include "options.hpp"
+#include "program.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 
 namespace {
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
       std::fputs(qsmf::cli::help_text, stdout);
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
+    if (o.version) return qsmf::program::print_version("qsmf-filter");
     return o.candump ? qsmf::cli::run_dbc(o) : run(o);
   } catch (const UsageError& e) { return fail(e.what()); }
 }

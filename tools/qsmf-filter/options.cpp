@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "program.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
 
@@ -169,6 +170,10 @@ Options parse_options(int argc, const char* const* argv) {
       o.help = true;
       return o;
     }
+    if (arg == "--version") {
+      o.version = true;
+      return o;
+    }
     if (arg.size() < 3 || arg.substr(0, 2) != "--")
       throw UsageError("unexpected argument '" + hal::escape_text(arg) +
                        "' (the input is read from standard input; see --help)");
@@ -188,7 +193,7 @@ Options parse_options(int argc, const char* const* argv) {
     };
     auto value = [&]() -> string_view {
       if (inline_value) return *inline_value;
-      if (i + 1 >= argc) throw UsageError(option + " needs a value");
+      if (i + 1 >= argc) throw UsageError(program::missing_value(option));
       return argv[++i];
     };
     if (opt == "--csv")
@@ -215,7 +220,7 @@ Options parse_options(int argc, const char* const* argv) {
                                                              : o.counter;
       if (slot) throw UsageError(option + " is given twice");
       const string_view v = value();
-      if (v.empty()) throw UsageError(option + " needs a value");
+      if (v.empty()) throw UsageError(program::missing_value(option));
       slot = std::string(v);
     } else if (opt == "--x0")
       set_number(o.x0, opt, value());
@@ -243,10 +248,10 @@ Options parse_options(int argc, const char* const* argv) {
     } else if (opt == "--column") {
       if (o.column) throw UsageError("--column is given twice");
       const string_view v = value();
-      if (v.empty()) throw UsageError("--column needs a value");
+      if (v.empty()) throw UsageError(program::missing_value(option));
       o.column = std::string(v);
     } else {
-      throw UsageError("unknown option '" + hal::escape_text(option) + "' (see --help)");
+      throw UsageError(program::unknown_option(option));
     }
   }
   check_applies(o);
@@ -337,6 +342,7 @@ A DBC signal from a candump log (instead of standard input):
                   An unreadable log line or DBC line stops with FILE:LINE and exit status 2.
 
   --help, -h        this text
+  --version         the version (and the git revision it was built from)
 
 Options take their value as "--F 200" or "--F=200"; each may be given once.
 

@@ -31,6 +31,7 @@ struct Number {
 
 struct Options {
   bool help = false;
+  bool version = false;
   FilterKind filter = FilterKind::qsmf;
   SampleType type = SampleType::f64;
   Number F, alpha, T;

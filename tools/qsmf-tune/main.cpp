@@ -10,6 +10,7 @@
 #include <string>
 
 #include "config.hpp"
+#include "program.hpp"
 #include "qsmf/tune/format.hpp"
 #include "qsmf/tune/tune.hpp"
 #include "tune_config.hpp"
@@ -102,6 +103,7 @@ int main(int argc, char** argv) {
       std::fputs(qsmf::cli::tune_help_text, stdout);
       return std::fflush(stdout) == 0 ? 0 : 1;
     }
+    if (o.version) return qsmf::program::print_version("qsmf-tune");
     return run(o);
   } catch (const UsageError& e) { return fail(e.what()); } catch (const std::exception& e) {
     std::fprintf(stderr, "qsmf-tune: %s\n", e.what());

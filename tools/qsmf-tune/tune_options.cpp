@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "program.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
 
@@ -45,6 +46,10 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       o.help = true;
       return o;
     }
+    if (arg == "--version") {
+      o.version = true;
+      return o;
+    }
     if (arg.size() < 3 || arg.substr(0, 2) != "--")
       throw UsageError("unexpected argument '" + qsmf::hal::escape_text(arg) +
                        "' (the recording is read from standard input; see --help)");
@@ -57,7 +62,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
     const std::string option = qsmf::hal::escape_text(opt);  // quoted in every message
     auto value = [&]() -> string_view {
       if (inline_value) return *inline_value;
-      if (i + 1 >= argc) throw UsageError(option + " needs a value");
+      if (i + 1 >= argc) throw UsageError(program::missing_value(opt));
       return argv[++i];
     };
     auto flag = [&](bool& target) {
@@ -68,7 +73,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
     auto text = [&](std::string& target) {
       once(option);
       const string_view v = value();
-      if (v.empty()) throw UsageError(option + " needs a value");
+      if (v.empty()) throw UsageError(program::missing_value(opt));
       target = std::string(v);
     };
     if (opt == "--T") {
@@ -142,7 +147,7 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
     } else if (opt == "--counter") {
       text(o.counter);
     } else {
-      throw UsageError("unknown option '" + option + "' (see --help)");
+      throw UsageError(program::unknown_option(opt));
     }
   }
   // What is missing or does not belong, all in one message.
@@ -240,6 +245,9 @@ Output:
   --score sure|prediction
                      the criterion (default sure, Stein's unbiased risk estimate; prediction,
                      the one-step prediction error, is kept for comparison, docs/tuning.md)
+
+  --help, -h         this text
+  --version          the version (and the git revision it was built from)
 
 Exit status: 0 tuned (warnings, if any, are in the output), 1 an I/O error, 2 bad options or
 input (the message names the line or the option and why).

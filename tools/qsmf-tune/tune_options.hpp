@@ -14,6 +14,7 @@ enum class Format { text, json, ini };
 
 struct TuneOptions {
   bool help = false;
+  bool version = false;
   // Input: one number per line (or a CSV column) on standard input, a qsmf-node channel
   // decoded from a candump log, or one DBC signal of a candump log.
   std::optional<double> T;

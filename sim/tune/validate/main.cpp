@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "program.hpp"
 #include "qsmf/sim/text.hpp"
 #include "recordings.hpp"
 #include "validate.hpp"
@@ -26,14 +27,19 @@ using namespace qsmf::tune::validate;
 
 constexpr double target_median = 1.05, target_worst = 1.25;
 
+const char* const usage_text =
+    "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
+    "                          [--rows FILE.csv] [--write-recordings DIR] [--json]\n"
+    "                          [--check [--max-median M] [--max-worst W]]\n"
+    "       qsmf-tune-validate --help | --version\n"
+    "qsmf::tune against the truth on generated recordings (docs/tuning.md): one row per class,\n"
+    "then the summary over the classes qsmf is recommended for. --check exits 1 unless the\n"
+    "median tuned/oracle ratio <= --max-median (1.05) and the worst <= --max-worst (1.25).\n";
+
+// One line, ending with the pointer to --help that the shared messages (qsmf::program) carry.
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(
-      stderr,
-      "qsmf-tune-validate: %s\n"
-      "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
-      "                          [--rows FILE.csv] [--write-recordings DIR] [--json]\n"
-      "                          [--check [--max-median M] [--max-worst W]]\n",
-      why.c_str());
+  const char* const hint = " (see --help)";
+  std::fprintf(stderr, "qsmf-tune-validate: %s%s\n", why.c_str(), why.ends_with(hint) ? "" : hint);
   std::exit(2);
 }
 
@@ -81,10 +87,15 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
+      if (i + 1 >= argc) usage(qsmf::program::missing_value(a));
       return argv[++i];
     };
-    if (a == "--seeds")
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage_text, stdout);
+      return 0;
+    } else if (a == "--version") {
+      return qsmf::program::print_version("qsmf-tune-validate");
+    } else if (a == "--seeds")
       seeds = std::atoi(value().c_str());
     else if (a == "--first-seed")
       first = std::strtoull(value().c_str(), nullptr, 10);
@@ -105,7 +116,7 @@ int main(int argc, char** argv) {
     else if (a == "--write-recordings")
       rec_dir = value();
     else
-      usage("unknown option '" + a + "'");
+      usage(qsmf::program::unknown_option(a));
   }
   if (seeds < 1) usage("--seeds must be >= 1");
   std::vector<const RecordingClass*> cls;
