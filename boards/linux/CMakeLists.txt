@@ -9,7 +9,8 @@ target_link_libraries(qsmf_node_lib PUBLIC qsmf::hal PRIVATE qsmf::hal_host qsmf
 set_target_properties(qsmf_node_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(qsmf-node src/main.cpp)
-target_link_libraries(qsmf-node PRIVATE qsmf_node_lib qsmf::hal_host qsmf::hal_linux qsmf::warnings)
+target_link_libraries(qsmf-node PRIVATE qsmf_node_lib qsmf::hal_host qsmf::hal_linux qsmf::program
+                      qsmf::warnings)
 
 # Installed as a service (the tools package): the man page (--help plus man/qsmf-node.h2m), the
 # example config in /etc/qsmf and the systemd template unit qsmf-node@<interface>.service.

@@ -16,6 +16,7 @@
 #include "config.hpp"
 #include "emit_dbc.hpp"
 #include "node.hpp"
+#include "program.hpp"
 #include "qsmf/hal/error_class.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
@@ -70,8 +71,10 @@ the node would have sent as a candump log, time-stamped with the input frames' t
   --ready FILE       live: write the process id to FILE once the socket is bound
   --rcvbuf BYTES     live: socket receive buffer (SO_RCVBUFFORCE with CAP_NET_ADMIN, else
                      SO_RCVBUF, capped at net.core.rmem_max; the node says which it got)
-  --quiet            no start-up line and no counters at exit (errors are still printed)
+  --quiet            no start-up lines and no counters at exit (errors are still printed)
   --help             this text
+  --version          the version (and the git revision it was built from); the node also
+                     writes it at start-up and leads its STATUS= with it
 Exit status: 0 after SIGINT/SIGTERM or at the end of a replay, 1 on errors, 2 on usage errors.
 )";
 
@@ -101,8 +104,10 @@ struct Args {
   bool no_status = false, quiet = false;
 };
 
+// One line, ending with the pointer to --help that the shared messages (qsmf::program) carry.
 int usage_error(const std::string& msg) {
-  fprintf(stderr, "qsmf-node: %s\n(see qsmf-node --help)\n", msg.c_str());
+  const char* const hint = " (see --help)";
+  fprintf(stderr, "qsmf-node: %s%s\n", msg.c_str(), msg.ends_with(hint) ? "" : hint);
   return 2;
 }
 
@@ -329,14 +334,21 @@ struct Live {
   qsmf::node::Service& service;
   qsmf::node::ExternalCounters ext{};  // the bus's counters the node reports
   int64_t t0 = 0;                      // when the loop started (CLOCK_REALTIME)
+  // Leads every STATUS=: `systemctl status` then names the build that runs, not only the one
+  // installed (they differ after an upgrade until the restart).
+  std::string status_prefix = qsmf::program::version_summary() + ": ";
 
   // The bus's counters that the node reports in its status frames and summary.
   void refresh_ext() {
     ext.rx_overflow = bus.counters().rx_overflow;
     ext.tx_dropped = bus.counters().tx_dropped();
   }
-  // STATUS= for the service manager: the node's counts on one line.
-  void status(char* out, size_t size) const { node->status_line(out, size); }
+  // STATUS= for the service manager: the version and the node's counts on one line (formatted
+  // into the caller's buffer: nothing allocates on the loop).
+  void status(char* out, size_t size) const {
+    const int n = snprintf(out, size, "%s", status_prefix.c_str());
+    if (n >= 0 && size_t(n) < size) node->status_line(out + n, size - size_t(n));
+  }
 };
 
 // How long to wait for a frame: until the deadline (INT64_MAX: none, -1 = forever), in whole ms
@@ -376,7 +388,7 @@ void reload(Live& l, int64_t now) {
       next = qsmf::node::Node::create(cfg, l.args.config, err);
   }
   if (next && !l.bus.set_filters(next->input_ids(), next->output_ids(), err)) next.reset();
-  char status[400];
+  char status[512];
   if (!next) {
     l.node->count_refused_reload();
     fprintf(stderr, "qsmf-node: SIGHUP: refused the new config: %s (kept the running one)\n",
@@ -397,7 +409,7 @@ void reload(Live& l, int64_t now) {
 int run_loop(Live& l) {
   int64_t now = l.t0;  // the latest time known: a frame's kernel receive time, or the clock
   sc::Received rx;
-  char status[400];
+  char status[512];
   for (;;) {
     if (g_reload != 0) {
       g_reload = 0;
@@ -489,7 +501,7 @@ int run_live(const Args& a, std::unique_ptr<qsmf::node::Node> node, const std::s
   write_ready_file(a.ready);
   l.t0 = realtime_ns();
   l.node->start(l.t0);
-  char status[400];
+  char status[512];
   l.status(status, sizeof status);
   service.ready(status);
   int rc = run_loop(l);
@@ -515,28 +527,31 @@ int main(int argc, char** argv) {
       dst = argv[++i];
       return true;
     };
+    auto missing = [&] { return usage_error(qsmf::program::missing_value(k)); };
     if (k == "--help" || k == "-h") {
       fputs(usage_text, stdout);
       return 0;
+    } else if (k == "--version") {
+      return qsmf::program::print_version("qsmf-node");
     } else if (k == "--config") {
-      if (!value(a.config)) return usage_error("--config needs a file");
+      if (!value(a.config)) return missing();
     } else if (k == "--interface") {
-      if (!value(a.interface)) return usage_error("--interface needs a name");
+      if (!value(a.interface)) return missing();
     } else if (k == "--log") {
-      if (!value(a.log)) return usage_error("--log needs a file");
+      if (!value(a.log)) return missing();
     } else if (k == "--replay") {
-      if (!value(a.replay)) return usage_error("--replay needs a file");
+      if (!value(a.replay)) return missing();
     } else if (k == "--emit-dbc") {
-      if (!value(a.emit_dbc)) return usage_error("--emit-dbc needs a file");
+      if (!value(a.emit_dbc)) return missing();
     } else if (k == "--write") {
-      if (!value(a.write)) return usage_error("--write needs a file");
+      if (!value(a.write)) return missing();
     } else if (k == "--stats") {
-      if (!value(a.stats)) return usage_error("--stats needs a file");
+      if (!value(a.stats)) return missing();
     } else if (k == "--ready") {
-      if (!value(a.ready)) return usage_error("--ready needs a file");
+      if (!value(a.ready)) return missing();
     } else if (k == "--rcvbuf") {
       std::string v;
-      if (!value(v)) return usage_error("--rcvbuf needs a size in bytes");
+      if (!value(v)) return missing();
       char* end = nullptr;
       const long n = strtol(v.c_str(), &end, 10);
       if (end == v.c_str() || *end != '\0' || n <= 0 || n > INT_MAX)
@@ -547,7 +562,7 @@ int main(int argc, char** argv) {
     else if (k == "--quiet")
       a.quiet = true;
     else
-      return usage_error("unknown argument '" + k + "'");
+      return usage_error(qsmf::program::unknown_option(k));
   }
   if (a.config.empty()) return usage_error("--config FILE is required");
   if (!a.emit_dbc.empty() && (!a.replay.empty() || !a.write.empty() || !a.log.empty() ||
@@ -575,6 +590,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!a.emit_dbc.empty()) return emit_dbc(a, *node);
+  // Which build runs, first in its log (a journal outlives the program that wrote it).
+  if (!a.quiet) fprintf(stderr, "qsmf-node: %s\n", qsmf::program::version_summary().c_str());
   if (!a.replay.empty()) return run_replay(a, *node);
   const std::string iface = !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
   return run_live(a, std::move(node), iface);

@@ -7,7 +7,8 @@ notify: the test binds a unix datagram socket and starts the node with NOTIFY_SO
   it and WATCHDOG_USEC = 1 s. READY=1 must come first, once the socket is bound (frames sent right
   after it are all counted); WATCHDOG=1 every ~0.5 s (every gap shorter than WATCHDOG_USEC, the
   mean within 0.35..0.65 s) while frames flow and while the bus is idle; STATUS= carries the
-  frame counters (its "in" equals the frames sent); STOPPING=1 at SIGTERM. With WATCHDOG_PID of
+  frame counters (its "in" equals the frames sent) after the version qsmf-node --version
+  names, which the start-up log names too; STOPPING=1 at SIGTERM. With WATCHDOG_PID of
   another process there is no WATCHDOG=1, but STATUS= still comes.
 reload: SIGHUP mid-stream. The node runs config A; batch 1 is sent; the node is stopped
   (SIGSTOP) while batch 2 is queued in its socket; config B (other tuning and output
@@ -210,6 +211,15 @@ def case_notify(a):
         ok("STATUS=%s" % last)
     if st.get("in") != sent:
         fail("--stats in %s != %d sent" % (st.get("in"), sent))
+    # The build that runs, as its --version names it, leads STATUS= and the start-up log.
+    v = subprocess.run([a.node, "--version"], capture_output=True, text=True).stdout.splitlines()
+    summary = "qsmf " + v[0].split(" (qsmf) ")[-1] + (" (%s)" % v[1] if len(v) > 1 else "")
+    if not last.startswith(summary + ": in "):
+        fail("STATUS= does not start with the version %r: %r" % (summary, last))
+    elif "qsmf-node: %s\n" % summary not in open(errf).read():
+        fail("the start-up log does not name the version %r: %s" % (summary, open(errf).read()[:300]))
+    else:
+        ok("STATUS= and the start-up log name %s" % summary)
     if not any("STOPPING=1" in m.split("\n") for _, m in n.messages):
         fail("no STOPPING=1 at SIGTERM")
 
