@@ -54,7 +54,7 @@ set_target_properties(qsmf_python_module PROPERTIES
   OUTPUT_NAME _qsmf
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/qsmf)
 target_link_libraries(qsmf_python_module PRIVATE qsmf::core qsmf::hal_host qsmf::node_lib
-                                                 qsmf::tune qsmf::warnings)
+                                                 qsmf::tune qsmf::program qsmf::warnings)
 
 # The package in the build tree: the module beside a copy of the Python files (configure_file
 # re-runs when they change).

@@ -24,6 +24,9 @@ read_candump(path) reads a candump -l log into a structured array (see frame_dty
 decode(frames, config, channel) turns one qsmf-node channel's frames into the samples its filter
 sees (u, dt) and the filter's outputs (x1, x2); tune(u, T) chooses F and alpha from a recording
 (qsmf-tune's result).
+
+__version__ is qsmf's version and __git_revision__ the git revision the module was built from
+(None outside a git checkout): what qsmf-filter --version and the other programs print.
 The whole API, with examples and the speed table: docs/python.md in the qsmf sources.
 """
 import warnings as _warnings
@@ -36,7 +39,7 @@ except ImportError as e:
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
 from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status,
-                    frame_dtype, read_candump)
+                    __git_revision__, __version__, frame_dtype, read_candump)
 
 __all__ = [
     "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
