@@ -77,3 +77,28 @@ endforeach()
 if(TARGET qsmf_python_module)
   add_subdirectory(python)
 endif()
+
+# Every program's --version (the project's version, the git revision), and the same message and
+# exit status for an unknown option and for an option without its value (issue 25); the Python
+# module's qsmf.__version__ where it is built. NAME=PATH@OPTION: OPTION takes a value.
+set(_conv_tools
+  --tool qsmf-filter=$<TARGET_FILE:qsmf-filter>@--F
+  --tool qsmf-tune=$<TARGET_FILE:qsmf-tune>@--T
+  --tool qsmf-sim=$<TARGET_FILE:qsmf-sim>@--out
+  --tool qsmf-node=$<TARGET_FILE:qsmf-node>@--config
+  --tool qsmf-tune-validate=$<TARGET_FILE:qsmf-tune-validate>@--seeds)
+foreach(bench qsmf-bench qsmf-bench-native)
+  if(TARGET ${bench})  # Google Benchmark answers their --help
+    list(APPEND _conv_tools --tool ${bench}=$<TARGET_FILE:${bench}> --foreign-help ${bench})
+  endif()
+endforeach()
+# (Not under sanitizers: an instrumented module loads into /usr/bin/python3 only with the
+# runtimes preloaded, tests/tools/python; the unsanitized builds check it.)
+if(TARGET qsmf_python_module AND NOT QSMF_SANITIZED)
+  list(APPEND _conv_tools --python-path ${QSMF_PYTHON_BUILD_DIR})
+endif()
+add_test(NAME tools.conventions
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_conventions.py
+          --version ${PROJECT_VERSION} --source ${PROJECT_SOURCE_DIR} ${_conv_tools})
+set_tests_properties(tools.conventions PROPERTIES LABELS "tools" TIMEOUT 120
+                     FAIL_REGULAR_EXPRESSION "FAIL:")
