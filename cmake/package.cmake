@@ -5,6 +5,9 @@
 #   qsmf-tools    qsmf-node, qsmf-filter, qsmf-sim (+ every program qsmf_install_program adds),
 #                 the sim's data, man pages, /etc/qsmf/qsmf-node.example.conf (a conffile) and
 #                 the systemd template unit qsmf-node@.service
+#   python3-qsmf  the Python module in /usr/lib/python3/dist-packages/qsmf (component
+#                 python_deb, tools/python), where it is built (QSMF_PYTHON_MODULE: not in a
+#                 cross build such as arm64, whose packages are the two above)
 # The packages install under /usr whatever CMAKE_INSTALL_PREFIX says; /etc/qsmf and
 # /lib/systemd/system follow from that (qsmf_install_system_file), and the programs find their
 # data relative to themselves, so any configured build can make them.
@@ -18,8 +21,13 @@ set(QSMF_DEB_MAINTAINER "qsmf maintainers <qsmf@example.org>" CACHE STRING
 set(_deb_gen ${CMAKE_BINARY_DIR}/qsmf-package/debian)
 find_program(QSMF_GZIP gzip)
 
+set(_qsmf_debs dev:libqsmf-dev tools:qsmf-tools)
+if(TARGET qsmf_python_module)
+  list(APPEND _qsmf_debs python_deb:python3-qsmf)
+endif()
+
 # Per package: /usr/share/doc/<package>/copyright and changelog.gz (Debian policy 12.5, 12.7).
-foreach(pair IN ITEMS dev:libqsmf-dev tools:qsmf-tools)
+foreach(pair IN LISTS _qsmf_debs)
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 comp)
   list(GET pair 1 QSMF_DEB_PACKAGE)
@@ -28,8 +36,14 @@ foreach(pair IN ITEMS dev:libqsmf-dev tools:qsmf-tools)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "cmake/package.cmake: gzip ${_deb_gen}/${comp}/changelog failed")
   endif()
+  # python_deb's files only when a component install names it (cpack does), as its module's.
+  set(only_asked "")
+  if(comp STREQUAL "python_deb")
+    set(only_asked EXCLUDE_FROM_ALL)
+  endif()
   install(FILES ${CMAKE_CURRENT_LIST_DIR}/debian/copyright ${_deb_gen}/${comp}/changelog.gz
-          DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/${QSMF_DEB_PACKAGE} COMPONENT ${comp})
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/${QSMF_DEB_PACKAGE} COMPONENT ${comp}
+          ${only_asked})
 endforeach()
 
 # Maintainer scripts and the conffile list of the tools package.
@@ -38,6 +52,12 @@ foreach(script postinst prerm postrm)
   configure_file(${CMAKE_CURRENT_LIST_DIR}/debian/tools.${script} ${_deb_gen}/tools/${script}
                  COPYONLY)
 endforeach()
+if(TARGET qsmf_python_module)
+  foreach(script postinst prerm)
+    configure_file(${CMAKE_CURRENT_LIST_DIR}/debian/python.${script}
+                   ${_deb_gen}/python_deb/${script} COPYONLY)
+  endforeach()
+endif()
 
 set(CPACK_GENERATOR DEB)   # `cmake --build <dir> --target package` makes the .debs too
 set(CPACK_PACKAGE_NAME qsmf)
@@ -48,6 +68,9 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_PACKAGE_DIRECTORY ${CMAKE_BINARY_DIR}/packages)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_COMPONENTS_ALL dev tools)
+if(TARGET qsmf_python_module)
+  list(APPEND CPACK_COMPONENTS_ALL python_deb)
+endif()
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER ${QSMF_DEB_MAINTAINER})
@@ -93,6 +116,29 @@ if(NOT CMAKE_CROSSCOMPILING)
 else()
   set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS
       "libc6 (>= 2.34), libgcc-s1 (>= 3.0), libstdc++6 (>= 12), procps")
+endif()
+
+if(TARGET qsmf_python_module)
+  set(CPACK_DEBIAN_PYTHON_DEB_PACKAGE_NAME python3-qsmf)
+  set(CPACK_DEBIAN_PYTHON_DEB_PACKAGE_SECTION python)
+  set(CPACK_DEBIAN_PYTHON_DEB_DESCRIPTION
+"realtime quadratic sliding mode filter: Python 3 module
+qsmf removes impulsive and high-frequency noise from sensor signals in real
+time and gives a smoothed derivative. This package has the Python module qsmf
+for numpy arrays: the filter and its comparators computed by qsmf's C++ core
+(the same results as qsmf-filter and the node), the tuner that chooses the
+filter's parameters from a recording, and readers of candump logs and of
+qsmf-node channels.")
+  # The extension is built for one python3 (its file name says which). pybind11 takes numpy's
+  # C API from the imported numpy at run time, not from numpy's headers at build time, so there
+  # is no python3-numpy-abiN to depend on. dpkg-shlibdeps adds the C and C++ libraries.
+  string(REGEX MATCH "^([0-9]+)\\.([0-9]+)$" _qsmf_py "${QSMF_PYTHON_VERSION}")
+  math(EXPR _qsmf_py_next "${CMAKE_MATCH_2} + 1")
+  set(CPACK_DEBIAN_PYTHON_DEB_PACKAGE_DEPENDS "python3 (>= ${QSMF_PYTHON_VERSION}), \
+python3 (<< ${CMAKE_MATCH_1}.${_qsmf_py_next}), python3-numpy")
+  set(CPACK_DEBIAN_PYTHON_DEB_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PYTHON_DEB_PACKAGE_CONTROL_EXTRA
+      "${_deb_gen}/python_deb/postinst;${_deb_gen}/python_deb/prerm")
 endif()
 
 include(CPack)

@@ -7,8 +7,9 @@
 #                              toolchain file, checked freestanding, run under qemu: same result
 #   package.consumer_fetchcontent  FetchContent_Declare(qsmf SOURCE_DIR <this tree>)
 #   package.consumer_pkgconfig c++ $(pkg-config --cflags qsmf) ..., and qsmf-host.pc
-#   package.deb                cpack -G DEB, contents, lintian, systemd-analyze, the packaged
-#                              programs run (check_debs.py)
+#   package.deb                cpack -G DEB, contents, versions, lintian, systemd-analyze, the
+#                              packaged programs run and the packaged Python module imports
+#                              (check_debs.py)
 # Only in the GCC, unsanitized builds (the ci preset): the package is made from what ships. An
 # ASan build's static libraries cannot be linked by a consumer without ASan, and the clang stage
 # would only repeat the same two minutes.
@@ -40,7 +41,7 @@ set_tests_properties(package.consumer_pkgconfig PROPERTIES FIXTURES_REQUIRED qsm
 
 add_test(NAME package.deb
   COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_debs.py --build ${CMAKE_BINARY_DIR}
-          --source ${PROJECT_SOURCE_DIR} --work ${_work}/deb)
+          --source ${PROJECT_SOURCE_DIR} --work ${_work}/deb --version ${PROJECT_VERSION})
 
 foreach(t install consumer_host consumer_fetchcontent consumer_pkgconfig deb)
   set_property(TEST package.${t} APPEND PROPERTY LABELS package)

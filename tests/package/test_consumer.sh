@@ -42,6 +42,9 @@ install)
            lib/systemd/system/qsmf-node@.service share/man/man1/qsmf-node.1.gz; do
     [[ -e $prefix/$f ]] || fail "cmake --install did not install $f"
   done
+  # The python3-qsmf package's copy of the module (component python_deb) is cpack's alone.
+  [[ ! -e $prefix/lib/python3/dist-packages && ! -e $prefix/share/doc/python3-qsmf ]] ||
+    fail "cmake --install installed the Debian package's python_deb component"
   # An installed qsmf-sim finds its scenarios in the install, not in the source tree.
   list=$("$prefix/bin/qsmf-sim" --list 2>&1) || fail "installed qsmf-sim --list failed: $list"
   grep -q "^scenarios in $prefix/share/qsmf/sim/scenarios:" <<<"$list" ||

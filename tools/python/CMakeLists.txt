@@ -73,3 +73,15 @@ set(QSMF_PYTHON_INSTALL_DIR
 install(TARGETS qsmf_python_module LIBRARY DESTINATION ${QSMF_PYTHON_INSTALL_DIR}/qsmf
         COMPONENT python)
 install(FILES ${QSMF_PYTHON_FILES} DESTINATION ${QSMF_PYTHON_INSTALL_DIR}/qsmf COMPONENT python)
+
+# The Debian package python3-qsmf (cmake/package.cmake) puts the same files where Debian's
+# policy puts a packaged module, <prefix>/lib/python3/dist-packages (the extension's file name
+# names the interpreter it is built for). A component of its own that only cpack asks for
+# (EXCLUDE_FROM_ALL): a plain cmake --install puts the package in one place only.
+install(TARGETS qsmf_python_module
+        LIBRARY DESTINATION lib/python3/dist-packages/qsmf COMPONENT python_deb EXCLUDE_FROM_ALL)
+install(FILES ${QSMF_PYTHON_FILES} DESTINATION lib/python3/dist-packages/qsmf
+        COMPONENT python_deb EXCLUDE_FROM_ALL)
+# The interpreter the module is built for, for the package's Depends.
+set(QSMF_PYTHON_VERSION "${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}" CACHE INTERNAL
+    "The python3 (major.minor) the module is built for")
