@@ -5,8 +5,19 @@
 #include <qsmf/hal/channel.hpp>
 #include <qsmf/hal/encode.hpp>
 #include <qsmf/qsmf.hpp>
+#include <qsmf/version.hpp>
 
 namespace {
+
+// The generated header reaches every way of consuming qsmf (package, firmware, FetchContent,
+// pkg-config), and with a find_package the version that package file states.
+static_assert(qsmf::version_string[0] >= '0' && qsmf::version_string[0] <= '9');
+#ifdef QSMF_CONSUMER_EXPECT_MAJOR
+static_assert(qsmf::version_major == QSMF_CONSUMER_EXPECT_MAJOR &&
+                  qsmf::version_minor == QSMF_CONSUMER_EXPECT_MINOR &&
+                  qsmf::version_patch == QSMF_CONSUMER_EXPECT_PATCH,
+              "qsmf/version.hpp differs from the version find_package(qsmf) found");
+#endif
 
 using Enc = qsmf::hal::Channel<qsmf::hal::EncoderCodec<float>>;
 constexpr Enc::Config enc_config() {
