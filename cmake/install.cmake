@@ -121,13 +121,17 @@ function(qsmf_install_program target)
     set(prog ${CMAKE_BINARY_DIR}/man/emulated/${target})
   endif()
   # SOURCE_DATE_EPOCH: the page carries a fixed date, not the build's (reproducible pages);
-  # gzip -9n as Debian wants man pages (no name, no time stamp in the header).
+  # gzip -9n as Debian wants man pages (no name, no time stamp in the header). The version is
+  # the first line of the program's --version ("<program> (qsmf) <version>": the page's footer
+  # reads "qsmf <version>"); help2man running --version itself would copy its git revision line
+  # into the page, which would then differ from commit to commit.
   add_custom_command(
     OUTPUT ${page}.gz
     COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
     COMMAND ${CMAKE_COMMAND} -E env SOURCE_DATE_EPOCH=1735689600
             ${QSMF_HELP2MAN} --no-info --section=1 --name=${arg_NAME}
-            --version-string=${PROJECT_VERSION} ${include_args} --output=${page} ${prog}
+            "--version-string=${target} (qsmf) ${PROJECT_VERSION}" ${include_args}
+            --output=${page} ${prog}
     COMMAND ${QSMF_GZIP} -9nf ${page}
     DEPENDS ${target} ${include_dep}
     VERBATIM
