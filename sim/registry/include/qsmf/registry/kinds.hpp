@@ -1,0 +1,41 @@
+#pragma once
+// The filters every host front end offers and the number types they run in. One name each:
+// qsmf-filter spells them as given here (--filter esds-be, --type q16_16); Python uses
+// identifier() (esds_be) and dtype() (float64) for the same entries.
+#include <stdint.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace qsmf::registry {
+
+enum class Kind : uint8_t { qsmf, esds_be, esds_euler, esds_rk4, butterworth, median, one_euro };
+enum class NumberType : uint8_t { f64, f32, q16_16, q8_24, q24_8, q1_15 };
+
+inline constexpr std::array<Kind, 7> all_kinds{Kind::qsmf,     Kind::esds_be,     Kind::esds_euler,
+                                               Kind::esds_rk4, Kind::butterworth, Kind::median,
+                                               Kind::one_euro};
+inline constexpr std::array<NumberType, 6> all_types{NumberType::f64,    NumberType::f32,
+                                                     NumberType::q16_16, NumberType::q8_24,
+                                                     NumberType::q24_8,  NumberType::q1_15};
+
+const char* name(Kind k);         // "qsmf", "esds-be", "esds-euler", ..., "one-euro"
+std::string identifier(Kind k);   // the name as an identifier: "esds_be", "one_euro"
+const char* name(NumberType t);   // "double", "float", "q16_16", ...
+const char* dtype(NumberType t);  // numpy's name: "float64", "float32", "q16_16", ...
+std::optional<Kind> kind_named(std::string_view name_or_identifier);
+std::optional<NumberType> type_named(std::string_view name_or_dtype);
+
+constexpr bool is_fixed(NumberType t) { return t != NumberType::f64 && t != NumberType::f32; }
+// The fraction bits of a fixed-point type (0 for the float types).
+int frac_bits(NumberType t);
+// Whether the core has the kind in the number type: the comparators without a fixed-point
+// version (ESDS-Euler, ESDS-RK4, 1€) are float only.
+bool has_version(Kind k, NumberType t);
+
+// The largest median window offered (the window lives inside the filter object).
+inline constexpr uint32_t median_capacity = 4095;
+
+}  // namespace qsmf::registry

@@ -1,0 +1,50 @@
+#pragma once
+// The one place that turns a Spec into a core filter, checked by the core's own validate()
+// functions, and the message every front end gives when one is refused.
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "qsmf/registry/any_filter.hpp"
+#include "qsmf/registry/params.hpp"
+#include "qsmf/status.hpp"
+
+namespace qsmf::registry {
+
+// The kind has no version in the number type (has_version() is false).
+class NoVersion : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// What the core's validate() says of the spec (bad_window for a median window beyond
+// median_capacity). Throws NoVersion where the kind has no version in the type.
+qsmf::Status check(const Spec& s);
+
+// The filter the spec describes, or nullptr with the status when check() is not ok (describe()
+// words it). Throws NoVersion as check() does.
+std::unique_ptr<AnyFilter> make_filter(const Spec& s, qsmf::Status* refused = nullptr);
+
+// How a front end spells a parameter in a message.
+struct Style {
+  bool options;              // qsmf-filter: "--F 200 --T 0.001"; Python: "F=200, T=0.001"
+  const char* float_suffix;  // " (as float)" / " (as float32)"
+  const char* type_label;    // "--type q16_16 with " / "dtype=q16_16 with "
+};
+inline constexpr Style cli_style{true, " (as float)", "--type "};
+inline constexpr Style python_style{false, " (as float32)", "dtype="};
+
+// "invalid parameter: <the parameter(s) at fault>: <the core's reason>". texts, when given, are
+// the values as the user typed them, one per parameter ("" for one not given, which a list
+// leaves out and a single parameter shows as its default).
+std::string describe(const Spec& s, qsmf::Status st, const Style& style,
+                     const std::vector<std::string>& texts = {});
+
+// "the kind has no fixed-point version" in the front end's words.
+std::string no_version_message(const Spec& s, const Style& style);
+
+// The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan).
+std::string shortest(double x);
+
+}  // namespace qsmf::registry

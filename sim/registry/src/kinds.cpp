@@ -1,0 +1,114 @@
+#include "qsmf/registry/kinds.hpp"
+
+#include "qsmf/registry/params.hpp"
+
+namespace qsmf::registry {
+
+const char* name(Kind k) {
+  switch (k) {
+    case Kind::qsmf: return "qsmf";
+    case Kind::esds_be: return "esds-be";
+    case Kind::esds_euler: return "esds-euler";
+    case Kind::esds_rk4: return "esds-rk4";
+    case Kind::butterworth: return "butterworth";
+    case Kind::median: return "median";
+    case Kind::one_euro: return "one-euro";
+  }
+  return "?";
+}
+
+std::string identifier(Kind k) {
+  std::string s = name(k);
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+}
+
+const char* name(NumberType t) {
+  switch (t) {
+    case NumberType::f64: return "double";
+    case NumberType::f32: return "float";
+    case NumberType::q16_16: return "q16_16";
+    case NumberType::q8_24: return "q8_24";
+    case NumberType::q24_8: return "q24_8";
+    case NumberType::q1_15: return "q1_15";
+  }
+  return "?";
+}
+
+const char* dtype(NumberType t) {
+  switch (t) {
+    case NumberType::f64: return "float64";
+    case NumberType::f32: return "float32";
+    default: return name(t);
+  }
+}
+
+std::optional<Kind> kind_named(std::string_view n) {
+  for (Kind k : all_kinds)
+    if (n == name(k) || n == identifier(k)) return k;
+  return std::nullopt;
+}
+
+std::optional<NumberType> type_named(std::string_view n) {
+  for (NumberType t : all_types)
+    if (n == name(t) || n == dtype(t)) return t;
+  return std::nullopt;
+}
+
+int frac_bits(NumberType t) {
+  switch (t) {
+    case NumberType::q16_16: return 16;
+    case NumberType::q8_24: return 24;
+    case NumberType::q24_8: return 8;
+    case NumberType::q1_15: return 15;
+    default: return 0;
+  }
+}
+
+bool has_version(Kind k, NumberType t) {
+  if (!is_fixed(t)) return true;
+  return k == Kind::qsmf || k == Kind::esds_be || k == Kind::butterworth || k == Kind::median;
+}
+
+// ---- parameters ----------------------------------------------------------------------------
+
+namespace {
+
+constexpr ParamInfo F_{"F", "the acceleration bound, input units per s^2", false, 0.0, false};
+constexpr ParamInfo T_{"T", "the sampling period in s", false, 0.0, false};
+constexpr ParamInfo qsmf_params[] = {F_, {"alpha", ">= 1", false, 0.0, false}, T_};
+constexpr ParamInfo esds_params[] = {F_, T_};
+constexpr ParamInfo butterworth_params[] = {{"cutoff", "Hz", false, 0.0, false}, T_};
+constexpr ParamInfo median_params[] = {{"window", "an odd number of samples", false, 0.0, true},
+                                       T_};
+constexpr ParamInfo one_euro_params[] = {T_,
+                                         {"min_cutoff", "Hz", true, 1.0, false},
+                                         {"beta", "s per input unit", true, 0.0, false},
+                                         {"d_cutoff", "Hz", true, 1.0, false}};
+
+}  // namespace
+
+std::span<const ParamInfo> params(Kind k) {
+  switch (k) {
+    case Kind::qsmf: return qsmf_params;
+    case Kind::esds_be:
+    case Kind::esds_euler:
+    case Kind::esds_rk4: return esds_params;
+    case Kind::butterworth: return butterworth_params;
+    case Kind::median: return median_params;
+    case Kind::one_euro: return one_euro_params;
+  }
+  return {};
+}
+
+size_t T_index(Kind k) { return k == Kind::one_euro ? 0 : params(k).size() - 1; }
+
+std::string option_name(std::string_view param_name) {
+  std::string s = "--" + std::string(param_name);
+  for (char& c : s)
+    if (c == '_') c = '-';
+  return s;
+}
+
+}  // namespace qsmf::registry

@@ -1,0 +1,123 @@
+// Spec -> core filter: the parameters in the filter's own number type, the core's validate()
+// for each, and the Box that runs it. The only place that knows which core type is which kind.
+#include "qsmf/registry/make_filter.hpp"
+
+#include <cstdint>
+
+#include "qsmf/comparators.hpp"
+#include "qsmf/qsmf.hpp"
+#include "qsmf/registry/box.hpp"
+
+namespace qsmf::registry {
+namespace {
+
+using qsmf::Status;
+
+// Float filters take their parameters rounded once to R, as a float literal in firmware is.
+template <class R> qsmf::Params<R> sliding(const Spec& s) {
+  const std::vector<double>& p = s.values;
+  const bool alpha_is_one = s.kind != Kind::qsmf;  // esds-be is (21) with alpha = 1; (1) has none
+  return alpha_is_one ? qsmf::Params<R>{R(p[0]), R(1), R(p[1])}
+                      : qsmf::Params<R>{R(p[0]), R(p[1]), R(p[2])};
+}
+
+template <class S> using MedianOf = qsmf::Median<S, median_capacity>;
+
+qsmf::MedianParams median_params(const Spec& s) {
+  const double n = s.values[0];  // a window beyond what is offered is no window: bad_window
+  return qsmf::MedianParams{n >= 1 && n <= double(median_capacity) ? uint32_t(n) : 0u, s.values[1]};
+}
+
+template <class R> qsmf::OneEuroParams<R> one_euro_params(const Spec& s) {
+  const std::vector<double>& p = s.values;  // T, min_cutoff, beta, d_cutoff
+  return qsmf::OneEuroParams<R>{R(p[1]), R(p[2]), R(p[3]), R(p[0])};
+}
+
+void require_version(const Spec& s) {
+  if (!has_version(s.kind, s.type)) throw NoVersion(no_version_message(s, python_style));
+}
+
+template <class R> Status check_float(const Spec& s) {
+  switch (s.kind) {
+    case Kind::qsmf:
+    case Kind::esds_be:
+    case Kind::esds_euler:
+    case Kind::esds_rk4: return qsmf::validate(sliding<R>(s));
+    case Kind::butterworth:
+      return qsmf::validate(qsmf::ButterworthParams<R>{R(s.values[0]), R(s.values[1])});
+    case Kind::median: return MedianOf<R>::validate(median_params(s));
+    case Kind::one_euro: return qsmf::validate(one_euro_params<R>(s));
+  }
+  return Status::bad_param;
+}
+
+template <class Qt> Status check_fixed(const Spec& s) {
+  switch (s.kind) {
+    case Kind::qsmf:
+    case Kind::esds_be: return qsmf::validate_fixed<Qt>(sliding<double>(s));
+    case Kind::butterworth: return qsmf::Butterworth<Qt>::validate({s.values[0], s.values[1]});
+    case Kind::median: return MedianOf<Qt>::validate(median_params(s));
+    default: return Status::bad_param;  // has_version() said no before this
+  }
+}
+
+template <class S, class Flt> std::unique_ptr<AnyFilter> box(const Flt& f) {
+  return std::make_unique<Box<S, Flt>>(f);
+}
+
+template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
+  switch (s.kind) {
+    case Kind::qsmf:
+    case Kind::esds_be: return box<R>(qsmf::Filter<R>{sliding<R>(s)});
+    case Kind::esds_euler: return box<R>(qsmf::EsdsEuler<R>{sliding<R>(s)});
+    case Kind::esds_rk4: return box<R>(qsmf::EsdsRk4<R>{sliding<R>(s)});
+    case Kind::butterworth: return box<R>(qsmf::Butterworth<R>{{R(s.values[0]), R(s.values[1])}});
+    case Kind::median: return box<R>(MedianOf<R>{median_params(s)});
+    case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
+  }
+  return nullptr;
+}
+
+template <class Qt> std::unique_ptr<AnyFilter> make_fixed(const Spec& s) {
+  switch (s.kind) {
+    case Kind::qsmf:
+    case Kind::esds_be: return box<Qt>(qsmf::Filter<Qt>{sliding<double>(s)});
+    case Kind::butterworth: return box<Qt>(qsmf::Butterworth<Qt>{{s.values[0], s.values[1]}});
+    case Kind::median: return box<Qt>(MedianOf<Qt>{median_params(s)});
+    default: return nullptr;  // has_version() said no before this
+  }
+}
+
+}  // namespace
+
+Status check(const Spec& s) {
+  require_version(s);
+  if (s.values.size() != params(s.kind).size()) return Status::bad_param;
+  switch (s.type) {
+    case NumberType::f64: return check_float<double>(s);
+    case NumberType::f32: return check_float<float>(s);
+    case NumberType::q16_16: return check_fixed<qsmf::q16_16>(s);
+    case NumberType::q8_24: return check_fixed<qsmf::q8_24>(s);
+    case NumberType::q24_8: return check_fixed<qsmf::q24_8>(s);
+    case NumberType::q1_15: return check_fixed<qsmf::q1_15>(s);
+  }
+  return Status::bad_param;
+}
+
+std::unique_ptr<AnyFilter> make_filter(const Spec& s, Status* refused) {
+  if (const Status st = check(s); st != Status::ok) {
+    if (refused != nullptr) *refused = st;
+    return nullptr;
+  }
+  switch (s.type) {
+    case NumberType::f64: return make_float<double>(s);
+    case NumberType::f32: return make_float<float>(s);
+    case NumberType::q16_16: return make_fixed<qsmf::q16_16>(s);
+    case NumberType::q8_24: return make_fixed<qsmf::q8_24>(s);
+    case NumberType::q24_8: return make_fixed<qsmf::q24_8>(s);
+    case NumberType::q1_15: return make_fixed<qsmf::q1_15>(s);
+  }
+  return nullptr;
+}
+
+}  // namespace qsmf::registry

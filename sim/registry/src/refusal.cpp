@@ -1,0 +1,106 @@
+// describe(): which parameter a refusal is about, in the front end's spelling, then the core's
+// reason. The choice of parameter is made once here for every front end.
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
+#include "qsmf/registry/make_filter.hpp"
+
+namespace qsmf::registry {
+
+std::string shortest(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+namespace {
+
+class Words {
+ public:
+  Words(const Spec& s, const Style& st, const std::vector<std::string>& texts)
+      : s_(s), st_(st), texts_(texts) {}
+
+  bool given(size_t i) const { return texts_.empty() || !texts_[i].empty(); }
+
+  std::string value(size_t i) const {
+    if (!texts_.empty() && !texts_[i].empty()) return texts_[i];
+    if (params(s_.kind)[i].integer) return std::to_string(int64_t(s_.values[i]));
+    return shortest(s_.values[i]);
+  }
+
+  // One parameter: "--F 0" / "F=0"; one the user did not give shows its default.
+  std::string one(size_t i) const {
+    const ParamInfo& p = params(s_.kind)[i];
+    const std::string t =
+        st_.options ? option_name(p) + " " + value(i) : std::string(p.name) + "=" + value(i);
+    return given(i) ? t : t + " (default)";
+  }
+
+  // Every parameter given: "--F 1e300 --alpha 4 --T 1e10" / "F=1e+300, alpha=4, T=1e+10".
+  std::string all() const {
+    std::string t;
+    for (size_t i = 0; i < s_.values.size(); ++i) {
+      if (!given(i)) continue;
+      if (!t.empty()) t += st_.options ? " " : ", ";
+      t += one(i);
+    }
+    return t;
+  }
+
+  std::string typed_all() const {
+    return std::string(st_.type_label) + (st_.options ? name(s_.type) : dtype(s_.type)) + " with " +
+           all();
+  }
+
+ private:
+  const Spec& s_;
+  const Style& st_;
+  const std::vector<std::string>& texts_;
+};
+
+std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
+  const size_t T = T_index(s.kind);
+  switch (st) {
+    case Status::bad_F: return w.one(0);
+    case Status::bad_alpha: return w.one(1);
+    case Status::bad_T: return w.one(T);
+    case Status::bad_range: return w.all();
+    case Status::fixed_overflow:
+    case Status::fixed_resolution: return w.typed_all();
+    case Status::bad_cutoff:
+      if (s.kind == Kind::one_euro) {
+        // Both cutoffs have the same rule, 0 < f < 1/(2T): name the one that breaks it.
+        const double nyquist = 0.5 / s.values[0];
+        const bool min_ok = s.values[1] > 0 && s.values[1] < nyquist;
+        return (min_ok ? w.one(3) : w.one(1)) + " with " + w.one(0);
+      }
+      return w.one(0) + " with " + w.one(1);
+    case Status::bad_window:
+      return w.one(0) + " (at most " + std::to_string(median_capacity) + " here)";
+    case Status::bad_param: return s.kind == Kind::one_euro ? w.one(2) : w.all();
+    case Status::unstable_coeffs: return w.one(0) + " with " + w.one(1);
+    case Status::bad_lane:  // the bank's (Bank::set), never a filter's here
+    case Status::ok: break;
+  }
+  return w.all();
+}
+
+}  // namespace
+
+std::string describe(const Spec& s, qsmf::Status st, const Style& style,
+                     const std::vector<std::string>& texts) {
+  std::string what = culprit(s, st, Words(s, style, texts));
+  if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
+  return "invalid parameter: " + what + ": " + qsmf::to_string(st);
+}
+
+std::string no_version_message(const Spec& s, const Style& style) {
+  if (style.options)
+    return std::string("--filter ") + name(s.kind) + " is not available with --type " +
+           name(s.type) + " (it has no fixed-point version; use --type double or float)";
+  return std::string("dtype ") + dtype(s.type) + ": " + identifier(s.kind) +
+         " has no fixed-point version (use float64 or float32)";
+}
+
+}  // namespace qsmf::registry
