@@ -46,4 +46,5 @@ add_dependencies(qsmf-sim qsmf-node)
 # The step driver that the callgrind budget check runs (one filter and policy per process).
 add_executable(qsmf-sim-steps cli/steps.cpp)
 target_link_libraries(qsmf-sim-steps PRIVATE qsmf::sim qsmf::warnings)
+add_subdirectory(registry)
 add_subdirectory(tune)

@@ -53,7 +53,7 @@ pybind11_add_module(qsmf_python_module MODULE NO_EXTRAS
 set_target_properties(qsmf_python_module PROPERTIES
   OUTPUT_NAME _qsmf
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/qsmf)
-target_link_libraries(qsmf_python_module PRIVATE qsmf::core qsmf::hal_host qsmf::node_lib
+target_link_libraries(qsmf_python_module PRIVATE qsmf::core qsmf::registry qsmf::hal_host qsmf::node_lib
                                                  qsmf::tune qsmf::program qsmf::warnings)
 
 # The package in the build tree: the module beside a copy of the Python files (configure_file

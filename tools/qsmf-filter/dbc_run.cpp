@@ -45,10 +45,11 @@ int run_dbc(const Options& given) {
     if (!(T > 0))
       throw UsageError("--T from-timestamps: " + *o.candump + " has fewer than two samples of " +
                        *o.signal + " at different times, so no period to take");
-    o.T.given = true;
-    o.T.value = T;
-    o.T.text.clear();
-    qsmf::sim::append_number(o.T.text, T);
+    Number& nominal = o.params["T"];
+    nominal.given = true;
+    nominal.value = T;
+    nominal.text.clear();
+    qsmf::sim::append_number(nominal.text, T);
   }
   const auto runner = make_runner(o);
 
@@ -87,7 +88,7 @@ int run_dbc(const Options& given) {
   print_lines(*o.candump + ": " + hal::describe(counts));
   if (o.T_from_timestamps) {
     char t[40];
-    std::snprintf(t, sizeof t, "%.9g", o.T.value);
+    std::snprintf(t, sizeof t, "%.9g", o.param("T").value);
     print_lines(std::string("--T from-timestamps: nominal T ") + t + " s (the median interval)");
   }
   print_lines(runner->summary());

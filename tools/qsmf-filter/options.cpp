@@ -8,33 +8,15 @@
 
 #include "program.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
+#include "qsmf/registry/params.hpp"
 #include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
 
-const char* name(FilterKind k) {
-  switch (k) {
-    case FilterKind::qsmf: return "qsmf";
-    case FilterKind::esds_be: return "esds-be";
-    case FilterKind::esds_euler: return "esds-euler";
-    case FilterKind::esds_rk4: return "esds-rk4";
-    case FilterKind::butterworth: return "butterworth";
-    case FilterKind::median: return "median";
-    case FilterKind::one_euro: return "one-euro";
-  }
-  return "?";
-}
-
-const char* name(SampleType t) {
-  switch (t) {
-    case SampleType::f64: return "double";
-    case SampleType::f32: return "float";
-    case SampleType::q16_16: return "q16_16";
-    case SampleType::q8_24: return "q8_24";
-    case SampleType::q24_8: return "q24_8";
-    case SampleType::q1_15: return "q1_15";
-  }
-  return "?";
+const Number& Options::param(std::string_view n) const {
+  static const Number none;
+  const auto it = params.find(n);
+  return it == params.end() ? none : it->second;
 }
 
 namespace {
@@ -42,21 +24,48 @@ namespace {
 using std::string_view;
 
 FilterKind parse_filter(string_view v) {
-  for (FilterKind k :
-       {FilterKind::qsmf, FilterKind::esds_be, FilterKind::esds_euler, FilterKind::esds_rk4,
-        FilterKind::butterworth, FilterKind::median, FilterKind::one_euro})
-    if (v == name(k)) return k;
-  throw UsageError(
-      "--filter: unknown filter '" + hal::escape_text(v) +
-      "' (choose qsmf, esds-be, esds-euler, esds-rk4, butterworth, median or one-euro)");
+  std::string choices;
+  for (FilterKind k : registry::all_kinds) {
+    if (v == registry::name(k)) return k;
+    choices += std::string(choices.empty()                   ? ""
+                           : k == registry::all_kinds.back() ? " or "
+                                                             : ", ") +
+               registry::name(k);
+  }
+  throw UsageError("--filter: unknown filter '" + hal::escape_text(v) + "' (choose " + choices +
+                   ")");
 }
 
 SampleType parse_type(string_view v) {
-  for (SampleType t : {SampleType::f64, SampleType::f32, SampleType::q16_16, SampleType::q8_24,
-                       SampleType::q24_8, SampleType::q1_15})
-    if (v == name(t)) return t;
-  throw UsageError("--type: unknown type '" + hal::escape_text(v) +
-                   "' (choose double, float, q16_16, q8_24, q24_8 or q1_15)");
+  std::string choices;
+  for (SampleType t : registry::all_types) {
+    if (v == registry::name(t)) return t;
+    choices += std::string(choices.empty()                   ? ""
+                           : t == registry::all_types.back() ? " or "
+                                                             : ", ") +
+               registry::name(t);
+  }
+  throw UsageError("--type: unknown type '" + hal::escape_text(v) + "' (choose " + choices + ")");
+}
+
+// The registry parameter that --option names, if any.
+const registry::ParamInfo* param_of_option(string_view option) {
+  for (FilterKind k : registry::all_kinds)
+    for (const registry::ParamInfo& p : registry::params(k))
+      if (option == registry::option_name(p)) return &p;
+  return nullptr;
+}
+
+// The kinds that have the parameter, for "it is for ..." messages.
+std::string kinds_with(const char* param) {
+  std::vector<std::string> ks;
+  for (FilterKind k : registry::all_kinds)
+    for (const registry::ParamInfo& p : registry::params(k))
+      if (std::string_view(p.name) == param) ks.push_back(registry::name(k));
+  std::string t;
+  for (std::size_t i = 0; i < ks.size(); ++i)
+    t += (i == 0 ? "" : i + 1 == ks.size() ? " and " : ", ") + ks[i];
+  return t;
 }
 
 void set_number(Number& n, string_view option, string_view v) {
@@ -108,45 +117,49 @@ void check_dbc_input(const Options& o) {
       (o.type != SampleType::f64 && o.type != SampleType::f32))
     throw UsageError(std::string("--T from-timestamps needs --filter qsmf or esds-be with --type "
                                  "double or float (--filter ") +
-                     name(o.filter) + " --type " + name(o.type) + " has a fixed period)");
+                     registry::name(o.filter) + " --type " + registry::name(o.type) +
+                     " has a fixed period)");
 }
 
-// Options that configure one filter only, with the filters they belong to.
+// Options that configure one filter only (the registry says which), and every parameter a
+// filter needs and has no default for.
 void check_applies(const Options& o) {
-  auto refuse = [&](bool given, const char* option, const char* belongs_to) {
-    if (given)
-      throw UsageError(std::string(option) + " does not apply to --filter " + name(o.filter) +
-                       " (it is for " + belongs_to + ")");
-  };
   const FilterKind k = o.filter;
-  const bool sliding = k == FilterKind::qsmf || k == FilterKind::esds_be ||
-                       k == FilterKind::esds_euler || k == FilterKind::esds_rk4;
-  refuse(!sliding && o.F.given, "--F", "qsmf, esds-be, esds-euler and esds-rk4");
-  refuse(k != FilterKind::qsmf && o.alpha.given, "--alpha",
-         k == FilterKind::esds_be                                   ? "qsmf; esds-be is alpha = 1"
-         : k == FilterKind::esds_euler || k == FilterKind::esds_rk4 ? "qsmf; ESDS (1) has no alpha"
-                                                                    : "qsmf");
-  refuse(k != FilterKind::butterworth && o.cutoff.given, "--cutoff", "butterworth");
-  refuse(k != FilterKind::median && o.window.has_value(), "--window", "median");
-  refuse(k != FilterKind::one_euro && o.min_cutoff.given, "--min-cutoff", "one-euro");
-  refuse(k != FilterKind::one_euro && o.beta.given, "--beta", "one-euro");
-  refuse(k != FilterKind::one_euro && o.d_cutoff.given, "--d-cutoff", "one-euro");
-
-  // Every missing parameter in one message, in the order of the usage lines.
-  std::vector<const char*> missing;
-  auto need = [&](bool given, const char* option) {
-    if (!given) missing.push_back(option);
+  const auto ps = registry::params(k);
+  auto has = [&](std::string_view n) {
+    for (const registry::ParamInfo& p : ps)
+      if (n == p.name) return true;
+    return false;
   };
-  if (sliding) need(o.F.given, "--F (the acceleration bound, input units per s^2)");
-  if (k == FilterKind::qsmf) need(o.alpha.given, "--alpha (>= 1)");
-  if (k == FilterKind::butterworth) need(o.cutoff.given, "--cutoff (Hz)");
-  if (k == FilterKind::median) need(o.window.has_value(), "--window (an odd number of samples)");
-  need(o.T.given || o.T_from_timestamps, "--T (the sampling period in s)");
+  for (const auto& [n, given] : o.params) {
+    if (!given.given || has(n)) continue;
+    const char* why = n != "alpha"               ? ""
+                      : k == FilterKind::esds_be ? "; esds-be is alpha = 1"
+                      : k == FilterKind::esds_euler || k == FilterKind::esds_rk4
+                          ? "; ESDS (1) has no alpha"
+                          : "";
+    throw UsageError(registry::option_name(n) + " does not apply to --filter " + registry::name(k) +
+                     " (it is for " + kinds_with(n.c_str()) + why + ")");
+  }
+
+  // Every missing parameter in one message, in the registry's order (T last).
+  std::vector<std::string> missing;
+  std::string missing_T;
+  for (const registry::ParamInfo& p : ps) {
+    if (p.has_default || o.param(p.name).given) continue;
+    const std::string what = registry::option_name(p) + " (" + p.what + ")";
+    if (std::string_view(p.name) == "T") {
+      if (!o.T_from_timestamps) missing_T = what;
+    } else {
+      missing.push_back(what);
+    }
+  }
+  if (!missing_T.empty()) missing.push_back(missing_T);
   if (!missing.empty()) {
     std::string list;
     for (std::size_t i = 0; i < missing.size(); ++i)
-      list += (i == 0 ? "" : i + 1 == missing.size() ? " and " : ", ") + std::string(missing[i]);
-    throw UsageError(std::string("--filter ") + name(k) + " needs " + list);
+      list += (i == 0 ? "" : i + 1 == missing.size() ? " and " : ", ") + missing[i];
+    throw UsageError(std::string("--filter ") + registry::name(k) + " needs " + list);
   }
   if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
   // The filters would quietly replace a non-finite state by 0; say so instead.
@@ -200,18 +213,25 @@ Options parse_options(int argc, const char* const* argv) {
       flag(csv_given, o.csv);
     else if (opt == "--header")
       flag(header_given, o.header);
-    else if (opt == "--F")
-      set_number(o.F, opt, value());
-    else if (opt == "--alpha")
-      set_number(o.alpha, opt, value());
     else if (opt == "--T") {
       const string_view v = value();
       if (v == "from-timestamps") {
-        if (o.T_from_timestamps || o.T.given) throw UsageError("--T is given twice");
+        if (o.T_from_timestamps || o.param("T").given) throw UsageError("--T is given twice");
         o.T_from_timestamps = true;
       } else {
         if (o.T_from_timestamps) throw UsageError("--T is given twice");
-        set_number(o.T, opt, v);
+        set_number(o.params["T"], opt, v);
+      }
+    } else if (const registry::ParamInfo* p = param_of_option(opt)) {
+      Number& n = o.params[p->name];
+      if (p->integer) {
+        if (n.given) throw UsageError(option + " is given twice");
+        const string_view v = value();
+        n.value = double(parse_count(opt, v));
+        n.text = std::string(v);
+        n.given = true;
+      } else {
+        set_number(n, opt, value());
       }
     } else if (opt == "--candump" || opt == "--dbc" || opt == "--signal" || opt == "--counter") {
       std::optional<std::string>& slot = opt == "--candump"  ? o.candump
@@ -226,18 +246,7 @@ Options parse_options(int argc, const char* const* argv) {
       set_number(o.x0, opt, value());
     else if (opt == "--v0")
       set_number(o.v0, opt, value());
-    else if (opt == "--cutoff")
-      set_number(o.cutoff, opt, value());
-    else if (opt == "--min-cutoff")
-      set_number(o.min_cutoff, opt, value());
-    else if (opt == "--beta")
-      set_number(o.beta, opt, value());
-    else if (opt == "--d-cutoff")
-      set_number(o.d_cutoff, opt, value());
-    else if (opt == "--window") {
-      if (o.window) throw UsageError("--window is given twice");
-      o.window = parse_count(opt, value());
-    } else if (opt == "--filter") {
+    else if (opt == "--filter") {
       if (filter_given) throw UsageError("--filter is given twice");
       filter_given = true;
       o.filter = parse_filter(value());

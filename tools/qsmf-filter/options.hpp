@@ -3,9 +3,13 @@
 // every value present and a number where a number is due, no option given twice, options that
 // belong to another filter refused). Whether the numbers make a valid filter is decided by the
 // core's validate() functions when the filter is built (filter_runner.cpp).
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+
+#include "qsmf/registry/kinds.hpp"
 
 namespace qsmf::cli {
 
@@ -15,11 +19,10 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class FilterKind { qsmf, esds_be, esds_euler, esds_rk4, butterworth, median, one_euro };
-enum class SampleType { f64, f32, q16_16, q8_24, q24_8, q1_15 };
-
-const char* name(FilterKind k);
-const char* name(SampleType t);
+// The registry's filters and number types, spelled as the registry names them (--filter
+// esds-be, --type q16_16).
+using FilterKind = registry::Kind;
+using SampleType = registry::NumberType;
 
 // A numeric option: the text as given (float filters re-parse it with strtof, so it is rounded
 // once, straight to float) and its value as a double.
@@ -30,15 +33,17 @@ struct Number {
 };
 
 struct Options {
+  // The parameter named so, or one not given.
+  const Number& param(std::string_view name) const;
+
   bool help = false;
   bool version = false;
   FilterKind filter = FilterKind::qsmf;
   SampleType type = SampleType::f64;
-  Number F, alpha, T;
+  // The filter's parameters by their registry names (F, alpha, T, cutoff, window, ...), each
+  // given as --<name> with '_' written '-'; the window is a whole number.
+  std::map<std::string, Number, std::less<>> params;
   Number x0, v0;
-  Number cutoff;                      // butterworth
-  std::optional<long long> window;    // median
-  Number min_cutoff, beta, d_cutoff;  // one-euro
   bool csv = false;
   bool header = false;                // --csv with a numbered column: skip the first line
   std::optional<std::string> column;  // 1-based number, or a header name

@@ -3,6 +3,8 @@
 #include "qsmf/registry/make_filter.hpp"
 
 #include <cstdint>
+#include <cstdlib>
+#include <type_traits>
 
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
@@ -13,12 +15,18 @@ namespace {
 
 using qsmf::Status;
 
-// Float filters take their parameters rounded once to R, as a float literal in firmware is.
+// Parameter i in the filter's float type R, rounded once: from the text where there is one.
+template <class R> R at(const Spec& s, size_t i) {
+  if constexpr (std::is_same_v<R, float>) {
+    if (i < s.texts.size() && !s.texts[i].empty()) return std::strtof(s.texts[i].c_str(), nullptr);
+  }
+  return R(s.values[i]);
+}
+
 template <class R> qsmf::Params<R> sliding(const Spec& s) {
-  const std::vector<double>& p = s.values;
   const bool alpha_is_one = s.kind != Kind::qsmf;  // esds-be is (21) with alpha = 1; (1) has none
-  return alpha_is_one ? qsmf::Params<R>{R(p[0]), R(1), R(p[1])}
-                      : qsmf::Params<R>{R(p[0]), R(p[1]), R(p[2])};
+  return alpha_is_one ? qsmf::Params<R>{at<R>(s, 0), R(1), at<R>(s, 1)}
+                      : qsmf::Params<R>{at<R>(s, 0), at<R>(s, 1), at<R>(s, 2)};
 }
 
 template <class S> using MedianOf = qsmf::Median<S, median_capacity>;
@@ -29,8 +37,12 @@ qsmf::MedianParams median_params(const Spec& s) {
 }
 
 template <class R> qsmf::OneEuroParams<R> one_euro_params(const Spec& s) {
-  const std::vector<double>& p = s.values;  // T, min_cutoff, beta, d_cutoff
-  return qsmf::OneEuroParams<R>{R(p[1]), R(p[2]), R(p[3]), R(p[0])};
+  // Spec order T, min_cutoff, beta, d_cutoff; the core's min_cutoff, beta, d_cutoff, T.
+  return qsmf::OneEuroParams<R>{at<R>(s, 1), at<R>(s, 2), at<R>(s, 3), at<R>(s, 0)};
+}
+
+template <class R> qsmf::ButterworthParams<R> butterworth_params(const Spec& s) {
+  return qsmf::ButterworthParams<R>{at<R>(s, 0), at<R>(s, 1)};
 }
 
 void require_version(const Spec& s) {
@@ -43,8 +55,7 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::esds_be:
     case Kind::esds_euler:
     case Kind::esds_rk4: return qsmf::validate(sliding<R>(s));
-    case Kind::butterworth:
-      return qsmf::validate(qsmf::ButterworthParams<R>{R(s.values[0]), R(s.values[1])});
+    case Kind::butterworth: return qsmf::validate(butterworth_params<R>(s));
     case Kind::median: return MedianOf<R>::validate(median_params(s));
     case Kind::one_euro: return qsmf::validate(one_euro_params<R>(s));
   }
@@ -71,7 +82,7 @@ template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
     case Kind::esds_be: return box<R>(qsmf::Filter<R>{sliding<R>(s)});
     case Kind::esds_euler: return box<R>(qsmf::EsdsEuler<R>{sliding<R>(s)});
     case Kind::esds_rk4: return box<R>(qsmf::EsdsRk4<R>{sliding<R>(s)});
-    case Kind::butterworth: return box<R>(qsmf::Butterworth<R>{{R(s.values[0]), R(s.values[1])}});
+    case Kind::butterworth: return box<R>(qsmf::Butterworth<R>{butterworth_params<R>(s)});
     case Kind::median: return box<R>(MedianOf<R>{median_params(s)});
     case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
   }

@@ -18,8 +18,7 @@ namespace {
 
 class Words {
  public:
-  Words(const Spec& s, const Style& st, const std::vector<std::string>& texts)
-      : s_(s), st_(st), texts_(texts) {}
+  Words(const Spec& s, const Style& st) : s_(s), st_(st), texts_(s.texts) {}
 
   bool given(size_t i) const { return texts_.empty() || !texts_[i].empty(); }
 
@@ -88,9 +87,8 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
 
 }  // namespace
 
-std::string describe(const Spec& s, qsmf::Status st, const Style& style,
-                     const std::vector<std::string>& texts) {
-  std::string what = culprit(s, st, Words(s, style, texts));
+std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
+  std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
   return "invalid parameter: " + what + ": " + qsmf::to_string(st);
 }

@@ -40,8 +40,8 @@ def test_module_loop_costs_what_the_cpp_loop_costs(tmp_path):
     a = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert a.returncode == 0, a.stderr
-    module = inclusive(a.stdout, r"qsmf::python::Box<double, qsmf::Filter<double> >::run")
-    module32 = inclusive(a.stdout, r"qsmf::python::Box<float, qsmf::Filter<float> >::run")
+    module = inclusive(a.stdout, r"qsmf::registry::Box<double, qsmf::Filter<double> >::run")
+    module32 = inclusive(a.stdout, r"qsmf::registry::Box<float, qsmf::Filter<float> >::run")
     plain = inclusive(a.stdout, r"qsmf::python::\(anonymous namespace\)::pass") / 2
     print(f"instructions per sample: C++ loop {plain / N:.2f}, module float64 {module / N:.2f}, "
           f"module float32 {module32 / N:.2f}")

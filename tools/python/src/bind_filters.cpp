@@ -71,8 +71,8 @@ qsmf::Status validate(Kind k, std::vector<double> params, const py::object& dtyp
 
 void refuse_dt(Handle& h) {
   if (!h.impl().takes_dt())
-    throw py::value_error(std::string("dt: ") + name(h.spec().kind) + " with dtype " +
-                          name(h.spec().dtype) +
+    throw py::value_error(std::string("dt: ") + py_name(h.spec().kind) + " with dtype " +
+                          py_name(h.spec().dtype) +
                           " has a fixed period T (a variable period is for qsmf and esds_be in "
                           "float64 or float32)");
 }
@@ -132,6 +132,19 @@ void reset(Handle& h, std::optional<double> x1, double x2) {
   h.impl().reset(*x1, x2);
 }
 
+// The core's state or coefficients as a dict, each field in its own Python type.
+py::dict fields(const std::vector<registry::Field>& fs) {
+  py::dict d;
+  for (const registry::Field& f : fs) {
+    switch (f.type) {
+      case registry::Field::integer: d[f.name] = f.i; break;
+      case registry::Field::real: d[f.name] = f.d; break;
+      case registry::Field::boolean: d[f.name] = f.i != 0; break;
+    }
+  }
+  return d;
+}
+
 py::dict params_of(const Spec& s) {
   py::dict d;
   const std::vector<const char*> names = param_names(s.kind);
@@ -153,7 +166,7 @@ std::string repr(const Handle& h, const std::string& cls) {
     r += s.kind == Kind::median && i == 0 ? std::to_string(int64_t(s.params[i]))
                                           : shortest(s.params[i]);
   }
-  return r + ", dtype='" + name(s.dtype) + "')";
+  return r + ", dtype='" + py_name(s.dtype) + "')";
 }
 
 // Pickle: (version, kind, dtype, params, the filter's bytes), rebuilt by restore() through
@@ -166,9 +179,9 @@ py::tuple reduce(Handle& h) {
     bytes = h.impl().save();
   }
   const Spec& s = h.spec();
-  return py::make_tuple(
-      py::module_::import("qsmf").attr("_restore"),
-      py::make_tuple(pickle_version, name(s.kind), name(s.dtype), s.params, py::bytes(bytes)));
+  return py::make_tuple(py::module_::import("qsmf").attr("_restore"),
+                        py::make_tuple(pickle_version, py_name(s.kind), py_name(s.dtype), s.params,
+                                       py::bytes(bytes)));
 }
 
 std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
@@ -189,9 +202,8 @@ std::unique_ptr<Handle> restore(int version, const std::string& kind, const std:
   if (version != pickle_version)
     throw py::value_error("qsmf pickle: format " + std::to_string(version) +
                           ", this module reads " + std::to_string(pickle_version));
-  for (Kind k : {Kind::qsmf, Kind::esds_be, Kind::esds_euler, Kind::esds_rk4, Kind::butterworth,
-                 Kind::median, Kind::one_euro}) {
-    if (kind != name(k)) continue;
+  for (Kind k : registry::all_kinds) {
+    if (kind != py_name(k)) continue;
     std::unique_ptr<Handle> h = make_kind(k, Spec{k, parse_dtype(dtype), std::move(params)});
     if (!h->impl().load(std::string(bytes)))
       throw py::value_error("qsmf pickle: the state of this " + kind + "/" + dtype +
@@ -220,6 +232,7 @@ void bind_filters(py::module_& m) {
       .value("bad_window", qsmf::Status::bad_window)
       .value("bad_param", qsmf::Status::bad_param)
       .value("unstable_coeffs", qsmf::Status::unstable_coeffs)
+      .value("bad_lane", qsmf::Status::bad_lane)
       .def_property_readonly(
           "reason", [](qsmf::Status s) { return qsmf::to_string(s); },
           "qsmf::to_string(status): why setup refused the parameters ('ok' if it did not)");
@@ -278,18 +291,18 @@ void bind_filters(py::module_& m) {
           "state",
           [](Handle& h) {
             Lock l(h);
-            return h.impl().state();
+            return fields(h.impl().state());
           },
           "the core's state, by its C++ field names")
       .def_property_readonly(
           "coeffs",
           [](Handle& h) {
             Lock l(h);
-            return h.impl().coeffs();
+            return fields(h.impl().coeffs());
           },
           "the core's coefficients, by their C++ field names")
       .def_property_readonly(
-          "dtype", [](const Handle& h) { return name(h.spec().dtype); }, "the number type")
+          "dtype", [](const Handle& h) { return py_name(h.spec().dtype); }, "the number type")
       .def_property_readonly(
           "params", [](const Handle& h) { return params_of(h.spec()); },
           "the parameters the filter was built from")

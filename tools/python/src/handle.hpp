@@ -12,8 +12,8 @@
 #include <memory>
 #include <mutex>
 
-#include "any_filter.hpp"
 #include "make_filter.hpp"
+#include "qsmf/registry/any_filter.hpp"
 
 namespace qsmf::python {
 

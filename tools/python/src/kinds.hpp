@@ -1,24 +1,25 @@
 #pragma once
-// The filters the module offers and the number types they run in, with the names Python uses
-// for them (qsmf-filter's --filter and --type, spelled as Python identifiers and numpy dtypes).
+// The filters and number types of the registry (qsmf/registry/kinds.hpp) with the names Python
+// uses for them: identifiers (esds_be) and numpy dtypes (float64).
 #include <string>
 #include <string_view>
 
+#include "qsmf/registry/kinds.hpp"
+
 namespace qsmf::python {
 
-enum class Kind { qsmf, esds_be, esds_euler, esds_rk4, butterworth, median, one_euro };
-enum class Dtype { f64, f32, q16_16, q8_24, q24_8, q1_15 };
+using Kind = registry::Kind;
+using Dtype = registry::NumberType;
 
-const char* name(Kind k);   // "qsmf", "esds_be", ...
-const char* name(Dtype d);  // "float64", "float32", "q16_16", ...
+inline std::string py_name(Kind k) { return registry::identifier(k); }  // "qsmf", "esds_be", ...
+inline const char* py_name(Dtype d) { return registry::dtype(d); }      // "float64", "q16_16"
 
 // "float64"/"double", "float32"/"float", or a fixed-point name. Throws ValueError naming the
 // choices for anything else.
 Dtype parse_dtype(std::string_view text);
 
-constexpr bool is_fixed(Dtype d) { return d != Dtype::f64 && d != Dtype::f32; }
+constexpr bool is_fixed(Dtype d) { return registry::is_fixed(d); }
 
-// The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.
-std::string shortest(double x);
+using registry::shortest;  // 200, 0.001, 1e+05, nan: for messages
 
 }  // namespace qsmf::python

@@ -1,19 +1,22 @@
 #pragma once
-// Spec: what a Python filter object was built from (kind, number type, parameters), and the
-// one place that turns it into a core filter, checked by the core's validate() functions.
+// Spec: what a Python filter object was built from (kind, number type, parameters), turned into
+// a core filter by the registry (qsmf/registry/make_filter.hpp), with its messages in Python's
+// spelling.
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "any_filter.hpp"
 #include "kinds.hpp"
+#include "qsmf/registry/any_filter.hpp"
 #include "qsmf/status.hpp"
 
 namespace qsmf::python {
 
-// Parameters in this order, as the Python constructors take them:
-//   qsmf: F, alpha, T          esds_be, esds_euler, esds_rk4: F, T
-//   butterworth: cutoff, T     median: window, T          one_euro: T, min_cutoff, beta, d_cutoff
+using registry::AnyFilter;
+
+// Parameters in the registry's order (qsmf/registry/params.hpp), as the Python constructors
+// take them: qsmf: F, alpha, T; esds_*: F, T; butterworth: cutoff, T; median: window, T;
+// one_euro: T, min_cutoff, beta, d_cutoff.
 struct Spec {
   Kind kind = Kind::qsmf;
   Dtype dtype = Dtype::f64;
@@ -22,10 +25,6 @@ struct Spec {
 
 // The parameter names of a kind, in Spec order (for messages and Python's params dict).
 std::vector<const char*> param_names(Kind k);
-
-// The largest median window offered (the window lives inside the filter object), as in
-// qsmf-filter.
-constexpr long long median_capacity = 4095;
 
 // What the core's validate() says of the spec. Throws ValueError when the kind has no version
 // in the number type (qsmf-filter refuses the same combinations).

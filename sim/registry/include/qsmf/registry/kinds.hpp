@@ -35,6 +35,9 @@ int frac_bits(NumberType t);
 // version (ESDS-Euler, ESDS-RK4, 1€) are float only.
 bool has_version(Kind k, NumberType t);
 
+// The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.
+std::string shortest(double x);
+
 // The largest median window offered (the window lives inside the filter object).
 inline constexpr uint32_t median_capacity = 4095;
 

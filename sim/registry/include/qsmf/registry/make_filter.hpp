@@ -35,16 +35,12 @@ struct Style {
 inline constexpr Style cli_style{true, " (as float)", "--type "};
 inline constexpr Style python_style{false, " (as float32)", "dtype="};
 
-// "invalid parameter: <the parameter(s) at fault>: <the core's reason>". texts, when given, are
-// the values as the user typed them, one per parameter ("" for one not given, which a list
-// leaves out and a single parameter shows as its default).
-std::string describe(const Spec& s, qsmf::Status st, const Style& style,
-                     const std::vector<std::string>& texts = {});
+// "invalid parameter: <the parameter(s) at fault>: <the core's reason>", each value as the user
+// typed it where the spec has texts (one not given is left out of a list, and shown with
+// "(default)" alone).
+std::string describe(const Spec& s, qsmf::Status st, const Style& style);
 
 // "the kind has no fixed-point version" in the front end's words.
 std::string no_version_message(const Spec& s, const Style& style);
-
-// The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan).
-std::string shortest(double x);
 
 }  // namespace qsmf::registry

@@ -25,13 +25,16 @@ std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).
 size_t T_index(Kind k);
 
-// A filter as asked for. Values are doubles; for a float filter they are rounded once to float
-// when the filter is made (a front end that reads text rounds the text itself and passes the
-// float's exact double, as qsmf-filter does).
+// A filter as asked for: one value per params(kind). A float filter takes each parameter the
+// core keeps in float rounded once to float: from its text where the front end read one (as a
+// float literal in firmware is, strtof), else from the double.
 struct Spec {
   Kind kind = Kind::qsmf;
   NumberType type = NumberType::f64;
-  std::vector<double> values;  // one per params(kind)
+  std::vector<double> values;
+  // Optional, one per value: the text the user typed ("" for a value not given, a default).
+  // Messages show it; float filters read it.
+  std::vector<std::string> texts;
 };
 
 // The option spelling of a parameter: "--min-cutoff" for min_cutoff.
