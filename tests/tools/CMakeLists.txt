@@ -102,3 +102,8 @@ add_test(NAME tools.conventions
           --version ${PROJECT_VERSION} --source ${PROJECT_SOURCE_DIR} ${_conv_tools})
 set_tests_properties(tools.conventions PROPERTIES LABELS "tools" TIMEOUT 120
                      FAIL_REGULAR_EXPRESSION "FAIL:")
+
+# The registry as JSON, for tests/tools/python/test_frontends.py (every front end offers the
+# registry's set, issue 18).
+add_executable(qsmf-registry-list registry_list.cpp)
+target_link_libraries(qsmf-registry-list PRIVATE qsmf::registry qsmf::warnings)

@@ -12,7 +12,8 @@ set(python_tests
   test_candump
   test_decode
   test_tune
-  test_install)
+  test_install
+  test_frontends)
 set(python_env
   "PYTHONPATH=${QSMF_PYTHON_BUILD_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
@@ -22,6 +23,7 @@ set(python_env
   "QSMF_FILTER=$<TARGET_FILE:qsmf-filter>"
   "QSMF_NODE=$<TARGET_FILE:qsmf-node>"
   "QSMF_TUNE=$<TARGET_FILE:qsmf-tune>"
+  "QSMF_REGISTRY_LIST=$<TARGET_FILE:qsmf-registry-list>"
   "QSMF_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}")
 
 # Under the asan preset the module is instrumented but /usr/bin/python3 is not: the sanitizer
