@@ -16,7 +16,7 @@ add_library(qsmf_sim STATIC
 add_library(qsmf::sim ALIAS qsmf_sim)
 target_include_directories(qsmf_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:include>)
-target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::tune qsmf::warnings)
+target_link_libraries(qsmf_sim PUBLIC qsmf::core qsmf::hal qsmf::hal_host PRIVATE qsmf::registry qsmf::tune qsmf::warnings)
 target_compile_features(qsmf_sim PUBLIC cxx_std_20)
 # The source tree's scenarios and budgets, for the tests and for qsmf-sim in its build tree
 # (never exported: an installed qsmf::sim must not point into a source tree).

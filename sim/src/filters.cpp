@@ -4,8 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "qsmf/comparators.hpp"
-#include "qsmf/qsmf.hpp"
+#include "qsmf/registry/make_filter.hpp"
 #include "qsmf/sim/metrics.hpp"
 #include "qsmf/sim/text.hpp"
 #include "qsmf/tune/tune.hpp"
@@ -14,35 +13,32 @@ namespace qsmf::sim {
 
 namespace {
 
-template <class Fl, class R> class FloatAdapter final : public SimFilter {
+// A registry filter (qsmf/registry) started as the paper starts it, at rest at zero (not at the
+// first accepted sample as qsmf-filter does). A fixed-point filter refuses a non-finite sample
+// and holds, as the node's decoder does; refused samples are counted either way.
+class RegistryFilter final : public SimFilter {
  public:
-  explicit FloatAdapter(const Fl& f) : f_(f) {}
-  double step(double u) override { return double(f_.step(R(u))); }
-  double derivative() const override { return double(f_.derivative()); }
-  uint64_t rejected() const override { return f_.rejected(); }
-
- private:
-  Fl f_;
-};
-
-// Fixed point takes every raw value as a sample, so a non-finite input never reaches it: the
-// caller (like the node's decoder) holds the output and counts the sample instead.
-template <class Fl> class FixedAdapter final : public SimFilter {
- public:
-  explicit FixedAdapter(const Fl& f) : f_(f) {}
-  double step(double u) override {
-    if (!std::isfinite(u)) {
-      ++rejected_;
-      return f_.value().to_double();
-    }
-    return f_.step(q16_16::from_double(u)).to_double();
+  RegistryFilter(std::unique_ptr<registry::AnyFilter> f, registry::NumberType t)
+      : f_(std::move(f)), f32_(t == registry::NumberType::f32) {
+    f_->start_as_constructed();
   }
-  double derivative() const override { return f_.derivative().to_double(); }
-  uint64_t rejected() const override { return rejected_ + f_.rejected(); }
+  double step(double u) override {
+    if (f32_) {  // the float filter's samples are floats: u rounded once, as R(u) is
+      const float uf = float(u);
+      float y = 0, dy = 0;
+      f_->run(&uf, nullptr, &y, &dy, 1);
+      return double(y);
+    }
+    double y = 0, dy = 0;
+    f_->run(&u, nullptr, &y, &dy, 1);
+    return y;
+  }
+  double derivative() const override { return f_->derivative(); }
+  uint64_t rejected() const override { return f_->counts().rejected; }
 
  private:
-  Fl f_;
-  uint64_t rejected_ = 0;
+  std::unique_ptr<registry::AnyFilter> f_;
+  bool f32_;
 };
 
 // Feeds NaN (refused: the filter holds) in place of the held values.
@@ -63,8 +59,16 @@ class HoldAdapter final : public SimFilter {
   std::vector<double> held_;
 };
 
-void check(Status s, const std::string& what) {
-  if (s != Status::ok) throw std::invalid_argument(what + ": " + to_string(s));
+// The registry's filter, checked by the core: std::invalid_argument "<row>: <reason>" if not.
+std::function<std::unique_ptr<SimFilter>()> maker(registry::Kind k, registry::NumberType t,
+                                                  std::vector<double> values,
+                                                  const std::string& row) {
+  const registry::Spec spec{k, t, std::move(values), {}};
+  if (const Status s = registry::check(spec); s != Status::ok)
+    throw std::invalid_argument(row + ": " + to_string(s));
+  return [spec]() -> std::unique_ptr<SimFilter> {
+    return std::make_unique<RegistryFilter>(registry::make_filter(spec), spec.type);
+  };
 }
 
 std::string fq(double F, double alpha) { return "F=" + fmt(F, 4) + " alpha=" + fmt(alpha, 3); }
@@ -83,75 +87,45 @@ Run run_filter(SimFilter& f, const std::vector<double>& u) {
   return r;
 }
 
+using registry::Kind;
+using registry::NumberType;
+
 FilterSpec qsmf_double(double F, double alpha, double T) {
-  const Params<double> p{F, alpha, T};
-  check(validate(p), "qsmf");
-  return {"qsmf", fq(F, alpha), [p] {
-            return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
-          }};
+  return {"qsmf", fq(F, alpha), maker(Kind::qsmf, NumberType::f64, {F, alpha, T}, "qsmf")};
 }
 FilterSpec qsmf_float(double F, double alpha, double T) {
-  const Params<float> p{float(F), float(alpha), float(T)};
-  check(validate(p), "qsmf-f32");
-  return {"qsmf-f32", fq(F, alpha),
-          [p] { return std::make_unique<FloatAdapter<Filter<float>, float>>(Filter<float>{p}); }};
+  return {"qsmf-f32", fq(F, alpha), maker(Kind::qsmf, NumberType::f32, {F, alpha, T}, "qsmf-f32")};
 }
 FilterSpec qsmf_q16(double F, double alpha, double T) {
-  const Params<double> p{F, alpha, T};
-  check(validate_fixed<q16_16>(p), "qsmf-q16");
   return {"qsmf-q16", fq(F, alpha),
-          [p] { return std::make_unique<FixedAdapter<Filter<q16_16>>>(Filter<q16_16>{p}); }};
+          maker(Kind::qsmf, NumberType::q16_16, {F, alpha, T}, "qsmf-q16")};
 }
 FilterSpec esds_be(double F, double T) {
-  const Params<double> p = esds_be_params(F, T);
-  check(validate(p), "ESDS-BE");
-  return {"ESDS-BE", "F=" + fmt(F, 4), [p] {
-            return std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
-          }};
+  return {"ESDS-BE", "F=" + fmt(F, 4), maker(Kind::esds_be, NumberType::f64, {F, T}, "ESDS-BE")};
 }
 FilterSpec esds_euler(double F, double T) {
-  const Params<double> p{F, 1.0, T};
-  check(validate(p), "ESDS-Euler");
-  return {"ESDS-Euler", "F=" + fmt(F, 4), [p] {
-            return std::make_unique<FloatAdapter<EsdsEuler<double>, double>>(EsdsEuler<double>{p});
-          }};
+  return {"ESDS-Euler", "F=" + fmt(F, 4),
+          maker(Kind::esds_euler, NumberType::f64, {F, T}, "ESDS-Euler")};
 }
 FilterSpec butterworth(double fc, double T) {
-  const ButterworthParams<double> p{fc, T};
-  check(validate(p), "BWF");
-  return {
-      "BWF", "fc=" + fmt(fc, 4) + "Hz", [p] {
-        return std::make_unique<FloatAdapter<Butterworth<double>, double>>(Butterworth<double>{p});
-      }};
+  return {"BWF", "fc=" + fmt(fc, 4) + "Hz",
+          maker(Kind::butterworth, NumberType::f64, {fc, T}, "BWF")};
 }
 FilterSpec butterworth_float(double fc, double T) {
-  const ButterworthParams<float> p{float(fc), float(T)};
-  check(validate(p), "BWF-f32");
-  return {"BWF-f32", "fc=" + fmt(fc, 4) + "Hz", [p] {
-            return std::make_unique<FloatAdapter<Butterworth<float>, float>>(Butterworth<float>{p});
-          }};
+  return {"BWF-f32", "fc=" + fmt(fc, 4) + "Hz",
+          maker(Kind::butterworth, NumberType::f32, {fc, T}, "BWF-f32")};
 }
 FilterSpec butterworth_q16(double fc, double T) {
-  const ButterworthParams<double> p{fc, T};
-  check(Butterworth<q16_16>::validate(p), "BWF-q16");
-  return {"BWF-q16", "fc=" + fmt(fc, 4) + "Hz", [p] {
-            return std::make_unique<FixedAdapter<Butterworth<q16_16>>>(Butterworth<q16_16>{p});
-          }};
+  return {"BWF-q16", "fc=" + fmt(fc, 4) + "Hz",
+          maker(Kind::butterworth, NumberType::q16_16, {fc, T}, "BWF-q16")};
 }
 FilterSpec median(uint32_t N, double T) {
-  const MedianParams p{N, T};
-  check(Median<double, 63>::validate(p), "median");
-  return {
-      "median-" + std::to_string(N), "N=" + std::to_string(N), [p] {
-        return std::make_unique<FloatAdapter<Median<double, 63>, double>>(Median<double, 63>{p});
-      }};
+  return {"median-" + std::to_string(N), "N=" + std::to_string(N),
+          maker(Kind::median, NumberType::f64, {double(N), T}, "median")};
 }
 FilterSpec one_euro(double mc, double beta, double dc, double T) {
-  const OneEuroParams<double> p{mc, beta, dc, T};
-  check(validate(p), "1euro");
-  return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3), [p] {
-            return std::make_unique<FloatAdapter<OneEuro<double>, double>>(OneEuro<double>{p});
-          }};
+  return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3),
+          maker(Kind::one_euro, NumberType::f64, {T, mc, beta, dc}, "1euro")};
 }
 
 FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
@@ -159,12 +133,10 @@ FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
   qsmf::tune::Options o;
   o.sentinels = sentinels;
   const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
-  const Params<double> p{r.F, r.alpha, T};
-  check(validate(p), "qsmf-tuned");
+  const auto make = maker(Kind::qsmf, NumberType::f64, {r.F, r.alpha, T}, "qsmf-tuned");
   const std::vector<double> held = r.hold_sentinels ? sentinels : std::vector<double>{};
-  return {"qsmf-tuned", fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [p, held] {
-            std::unique_ptr<SimFilter> f =
-                std::make_unique<FloatAdapter<Filter<double>, double>>(Filter<double>{p});
+  return {"qsmf-tuned", fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [make, held] {
+            std::unique_ptr<SimFilter> f = make();
             if (held.empty()) return f;
             return std::unique_ptr<SimFilter>(std::make_unique<HoldAdapter>(std::move(f), held));
           }};

@@ -1,5 +1,6 @@
 # qsmf::tune: picks F and alpha from a noisy recording alone (hosted C++, may allocate). Depends
-# on the core only; the validation against the truth (validate/) also uses the sim's generators.
+# on the core, and on the registry for run_filter (the chosen filter as qsmf-filter runs it); the
+# validation against the truth (validate/) also uses the sim's generators.
 add_library(qsmf_tune STATIC
   src/mask.cpp
   src/noise.cpp
@@ -9,7 +10,7 @@ add_library(qsmf_tune STATIC
 add_library(qsmf::tune ALIAS qsmf_tune)
 target_include_directories(qsmf_tune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:include>)
-target_link_libraries(qsmf_tune PUBLIC qsmf::core PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_tune PUBLIC qsmf::core PRIVATE qsmf::registry qsmf::warnings)
 target_compile_features(qsmf_tune PUBLIC cxx_std_20)
 # Position-independent: the Python module (tools/python, qsmf.tune) links it into a shared object.
 set_target_properties(qsmf_tune PROPERTIES POSITION_INDEPENDENT_CODE ON)

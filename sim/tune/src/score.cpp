@@ -6,13 +6,16 @@
 
 #include "qsmf/filter.hpp"
 #include "qsmf/gsat.hpp"
+#include "qsmf/registry/make_filter.hpp"
 
 namespace qsmf::tune {
 namespace {
 
 using Coeffs = qsmf::Coeffs<double>;
 
-// Whether the filter accepts u as a sample (qsmf-filter's start rule: the first accepted one).
+// Whether the filter accepts u as a sample: the registry's start rule (the first accepted one),
+// written out here because the scoring loop steps the core filter itself, lane by lane, with the
+// step's derivatives (run_filter below uses the registry's own filter).
 bool accepted(double u) { return std::isfinite(u) && std::fabs(u) <= qsmf::max_sample<double>; }
 
 struct Sensitivity {
@@ -175,25 +178,16 @@ double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool
 
 std::vector<double> run_filter(std::span<const double> u, std::span<const SampleClass> cls,
                                double T, const Candidate& c) {
-  const qsmf::Params<double> p{c.F, c.alpha, T};
-  if (const qsmf::Status st = qsmf::validate(p); st != qsmf::Status::ok)
+  // The registry's filter (qsmf-filter's start and refusals), fed what the candidate feeds it.
+  const registry::Spec spec{registry::Kind::qsmf, registry::NumberType::f64, {c.F, c.alpha, T}, {}};
+  qsmf::Status st = qsmf::Status::ok;
+  const std::unique_ptr<registry::AnyFilter> f = registry::make_filter(spec, &st);
+  if (!f)
     throw Error(std::string("the filter refuses F = ") + std::to_string(c.F) +
                 ", alpha = " + std::to_string(c.alpha) + ": " + qsmf::to_string(st));
-  qsmf::Filter<double> f{p};
-  std::vector<double> y(u.size());
-  bool started = false;
-  for (size_t j = 0; j < u.size(); ++j) {
-    const double x = filter_input(u[j], cls[j], c.hold_sentinels);
-    if (!started) {
-      if (accepted(x)) {
-        f.reset(x);
-        started = true;
-      }
-    } else {
-      f.step(x);
-    }
-    y[j] = f.value();
-  }
+  std::vector<double> x(u.size()), y(u.size()), dy(u.size());
+  for (size_t j = 0; j < u.size(); ++j) x[j] = filter_input(u[j], cls[j], c.hold_sentinels);
+  f->run(x.data(), nullptr, y.data(), dy.data(), x.size());
   return y;
 }
 

@@ -55,7 +55,10 @@ class AnyFilter {
   virtual Counts counts() const = 0;
 
   virtual void reset(double x1, double x2) = 0;  // the core's reset(x1, x2); finite values only
-  virtual void restart() = 0;                    // back to the filter as constructed
+  // The paper's start instead of the first accepted sample: the filter as constructed (at rest
+  // at zero) takes every sample from the first on (qsmf-sim's convention, the paper's figures).
+  virtual void start_as_constructed() = 0;
+  virtual void restart() = 0;  // back to the filter as constructed
 
   virtual std::unique_ptr<AnyFilter> clone() const = 0;
   // The whole state as bytes (the core's filter objects are trivially copyable), and back. load

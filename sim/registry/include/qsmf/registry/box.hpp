@@ -81,6 +81,7 @@ template <class S, class Flt> class Box final : public AnyFilter {
     f_.reset(from_double(x1), from_double(x2));
     started_ = true;
   }
+  void start_as_constructed() override { started_ = true; }
   void restart() override {
     f_ = initial_;
     started_ = false;
