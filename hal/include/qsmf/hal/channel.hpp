@@ -24,6 +24,7 @@
 #include "qsmf/hal/decode.hpp"
 #include "qsmf/hal/encode.hpp"
 #include "qsmf/hal/encoder_codec.hpp"
+#include "qsmf/hal/filter_stage.hpp"
 #include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/sample.hpp"
 #include "qsmf/hal/scale.hpp"
@@ -41,14 +42,6 @@ struct ChannelEvent {
   SampleKind kind = SampleKind::none;  // what the codec made of an accepted frame
   bool filter_rejected = false;        // the filter refused the sample (or held for no sample)
   bool published = false;              // out holds a frame to send
-};
-
-struct ChannelCounters {
-  DecodeCounters decode{};  // accepted, rejected by reason, lost
-  uint32_t frames_out = 0;
-  uint32_t filter_rejected = 0;  // samples the filter refused + holds (no echo as no sample)
-  uint32_t saturated = 0;        // outputs with out_status::saturated
-  uint32_t stale = 0;            // stale outputs
 };
 
 // Runtime-polymorphic view, so a node can hold channels of different codecs and policies in one
@@ -75,26 +68,6 @@ class ChannelInterface {
   ChannelInterface& operator=(const ChannelInterface&) = default;
   ~ChannelInterface() = default;
 };
-
-namespace detail {
-template <class V> struct FilterSetup {  // float, double
-  static constexpr Params<V> params(const Params<double>& p) {
-    return {V(p.F), V(p.alpha), V(p.T)};
-  }
-  static constexpr Status validate(const Params<double>& p) { return qsmf::validate(params(p)); }
-};
-template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
-  static constexpr Params<double> params(const Params<double>& p) { return p; }
-  static constexpr Status validate(const Params<double>& p) {
-    return validate_fixed<Q<Int, Frac>>(p);
-  }
-};
-
-template <class V> struct StepReal_ { using type = V; };
-template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
-template <class V> using StepReal = typename StepReal_<V>::type;
-
-}  // namespace detail
 
 template <class Codec> class Channel final : public ChannelInterface {
  public:
@@ -123,17 +96,13 @@ template <class Codec> class Channel final : public ChannelInterface {
   };
 
   constexpr explicit Channel(const Config& c)
-      : cfg_(c),
-        decoder_(c.decoder),
-        codec_(c.codec),
-        filter_(detail::FilterSetup<value_type>::params(c.params)) {
+      : cfg_(c), decoder_(c.decoder), codec_(c.codec), stage_(c.params, c.start_at_first_sample) {
     if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = Codec::default_output_id(c.codec);
     kind_ = Codec::output_kind(c.codec);
     const OutputScale os = output_scale(kind_);
     const double wpu = Codec::wire_per_unit(c.codec);
     value_out_ = output_scale_for<value_type>(wpu / os.value_lsb);
     derivative_out_ = output_scale_for<value_type>(wpu / os.derivative_lsb);
-    filter_status_ = detail::FilterSetup<value_type>::validate(c.params);
     if (!value_out_.ok() || !derivative_out_.ok()) scale_ok_ = false;
   }
 
@@ -141,13 +110,13 @@ template <class Codec> class Channel final : public ChannelInterface {
   constexpr bool ok() const { return setup_error() == nullptr; }
   constexpr const char* setup_error() const {
     if (codec_.status() != CodecStatus::ok) return to_string(codec_.status());
-    if (filter_status_ != Status::ok) return qsmf::to_string(filter_status_);
+    if (stage_.status() != Status::ok) return qsmf::to_string(stage_.status());
     if (!scale_ok_) return "the output scale does not fit the fixed-point format";
     if (!cfg_.out.id_valid_for_format()) return "output identifier out of range for its format";
     return nullptr;
   }
   constexpr CodecStatus codec_status() const { return codec_.status(); }
-  constexpr Status filter_status() const { return filter_status_; }
+  constexpr Status filter_status() const { return stage_.status(); }
 
   using ChannelInterface::on_frame;
   ChannelEvent on_frame(const CanFrame& in, uint64_t rx_time_us, CanFrame& out) override {
@@ -155,107 +124,61 @@ template <class Codec> class Channel final : public ChannelInterface {
     const auto d = decoder_.decode(in);
     ev.reject = d.reject;
     ev.lost = d.lost;
-    if (d.lost != 0) pending_ |= out_status::lost;
+    if (d.lost != 0) stage_.mark(out_status::lost);
     if (!d.ok()) {
       // An out-of-range frame is authentic (CRC and counter good): the codec follows it.
       if (d.reject == Reject::out_of_range) codec_.resync(d.msg, rx_time_us);
-      if (d.reject != Reject::wrong_id) pending_ |= out_status::rejected;
+      if (d.reject != Reject::wrong_id) stage_.mark(out_status::rejected);
       return ev;
     }
     const Sample<value_type> s = codec_.update(d.msg, d.lost, rx_time_us);
     ev.kind = s.kind;
     if (s.kind == SampleKind::none) return ev;
-    uint8_t flags = 0;
-    if (s.saturated) flags |= out_status::saturated;
+    uint8_t flags = s.saturated ? out_status::saturated : 0;
     if (s.kind == SampleKind::hold) {
       ev.filter_rejected = true;
-      flags |= out_status::rejected;
-    } else if (!started_ && cfg_.start_at_first_sample) {
-      filter_.reset(s.value);
+      flags |= stage_.hold();
     } else {
-      const uint32_t rej0 = filter_.rejected();
-      const uint32_t sat0 = filter_.saturated();
-      step(s);
-      if (filter_.rejected() != rej0) {
-        ev.filter_rejected = true;
-        flags |= out_status::rejected;
-      }
-      if (filter_.saturated() != sat0) flags |= out_status::saturated;
+      const uint8_t took = stage_.take(s.value, s.dt_us, s.periods);
+      ev.filter_rejected = (took & out_status::rejected) != 0;
+      flags |= took;
     }
-    if (s.kind == SampleKind::sample) started_ = true;
-    if (ev.filter_rejected) qsmf::detail::sat_inc(counters_.filter_rejected);
-    publish(flags, out);
+    out = stage_.publish_qsmf(cfg_.out, value_out_, derivative_out_, flags);
     ev.published = true;
     return ev;
   }
 
   void stale(CanFrame& out) override {
-    qsmf::detail::sat_inc(counters_.stale);
-    publish(out_status::stale, out);
+    stage_.count_stale();
+    out = stage_.publish_qsmf(cfg_.out, value_out_, derivative_out_, out_status::stale);
   }
 
   FrameId input_id() const override { return cfg_.decoder.id; }
   FrameId output_id() const override { return cfg_.out; }
   OutputKind output_kind() const override { return kind_; }
   ChannelCounters counters() const override {
-    ChannelCounters c = counters_;
+    ChannelCounters c = stage_.counters();
     c.decode = decoder_.counters();
     return c;
   }
   // The filtered value in the codec's unit (deg, rad, cm) and its derivative (unit/s).
-  double value() const { return double(Scale<value_type>::to_real(filter_.value())); }
-  double derivative() const { return double(Scale<value_type>::to_real(filter_.derivative())); }
+  double value() const { return double(Scale<value_type>::to_real(filter().value())); }
+  double derivative() const { return double(Scale<value_type>::to_real(filter().derivative())); }
 
-  constexpr const filter_type& filter() const { return filter_; }
+  constexpr const filter_type& filter() const { return stage_.filter(); }
   constexpr const Codec& codec() const { return codec_; }
   constexpr Codec& codec() { return codec_; }  // e.g. UltrasonicCodec::set_temperature
   constexpr const Config& config() const { return cfg_; }
 
  private:
-  void step(const Sample<value_type>& s) {
-    if constexpr (is_q<value_type>) {
-      filter_.step(s.value);  // fixed point: nominal T only (the codec refused timestamps)
-    } else {
-      using R = value_type;
-      if (s.dt_us != 0)
-        filter_.step(s.value, R(s.dt_us) * R(1e-6));
-      else if (s.periods > 1)
-        filter_.step(s.value, R(s.periods) * T_);
-      else
-        filter_.step(s.value);
-    }
-  }
-
-  void publish(uint8_t flags, CanFrame& out) {
-    bool sat = false;
-    OutputMsg m;
-    m.value = value_out_.to_int(filter_.value(), i24_min, i24_max, sat);
-    m.derivative = derivative_out_.to_int(filter_.derivative(), i24_min, i24_max, sat);
-    if (sat) flags |= out_status::saturated;
-    m.status = uint8_t(flags | pending_);
-    m.alive = alive_;
-    alive_ = uint8_t((alive_ + 1u) & 0x0Fu);
-    pending_ = 0;
-    if ((m.status & out_status::saturated) != 0) qsmf::detail::sat_inc(counters_.saturated);
-    qsmf::detail::sat_inc(counters_.frames_out);
-    out = encode(cfg_.out, m);
-  }
-
   Config cfg_;
-  // T in the filter's own type, converted once, so a lost frame costs no double->float helper.
-  detail::StepReal<value_type> T_ = detail::StepReal<value_type>(cfg_.params.T);
   decoder_type decoder_;
   Codec codec_;
-  filter_type filter_;
+  FilterStage<value_type> stage_;
   Scale<value_type> value_out_{};
   Scale<value_type> derivative_out_{};
   OutputKind kind_ = OutputKind::encoder_angle;
-  Status filter_status_ = Status::ok;
   bool scale_ok_ = true;
-  bool started_ = false;
-  uint8_t pending_ = 0;
-  uint8_t alive_ = 0;
-  ChannelCounters counters_{};
 };
 
 }  // namespace qsmf::hal

@@ -29,6 +29,7 @@
 #include "qsmf/hal/dbc_output.hpp"
 #include "qsmf/hal/dbc_source.hpp"
 #include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/filter_stage.hpp"
 #include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/sample.hpp"
 #include "qsmf/hal/scale.hpp"
@@ -61,8 +62,7 @@ template <class V> class DbcChannel final : public ChannelInterface {
   };
 
   constexpr explicit DbcChannel(const Config& c)
-      : cfg_(c), decoder_(c.in), filter_(detail::FilterSetup<V>::params(c.params)) {
-    filter_status_ = detail::FilterSetup<V>::validate(c.params);
+      : cfg_(c), decoder_(c.in), stage_(c.params, c.start_at_first_sample) {
     if (c.format == DbcOutputFormat::qsmf && c.value_lsb > 0 && c.derivative_lsb > 0) {
       value_out_ = output_scale_for<V>(1.0 / c.value_lsb);
       derivative_out_ = output_scale_for<V>(1.0 / c.derivative_lsb);
@@ -75,7 +75,7 @@ template <class V> class DbcChannel final : public ChannelInterface {
     if (cfg_.time == TimeSource::sensor)
       return "a DBC signal has no sensor time field: use the nominal T or the receive time";
     if (is_q<V> && cfg_.time != TimeSource::nominal) return to_string(CodecStatus::bad_time_source);
-    if (filter_status_ != Status::ok) return qsmf::to_string(filter_status_);
+    if (stage_.status() != Status::ok) return qsmf::to_string(stage_.status());
     if (cfg_.format == DbcOutputFormat::qsmf) {
       if (!cfg_.out.id_valid_for_format()) return "output identifier out of range for its format";
       if (!(cfg_.value_lsb > 0 && cfg_.value_lsb < 1e300) ||
@@ -95,12 +95,12 @@ template <class V> class DbcChannel final : public ChannelInterface {
     const DbcReading r = decoder_.decode(in);
     ev.reject = r.reject;
     ev.lost = r.lost;
-    if (r.lost != 0) pending_ |= out_status::lost;
+    if (r.lost != 0) stage_.mark(out_status::lost);
     if (!r.ok()) {
       // An out-of-range value came in an authentic frame: the clock follows it, as the codecs
       // resync on theirs, so the next interval is measured from this frame.
       if (r.reject == Reject::out_of_range) clock_.tick(cfg_.time, 0, rx_time_us);
-      if (r.reject != Reject::wrong_id) pending_ |= out_status::rejected;
+      if (r.reject != Reject::wrong_id) stage_.mark(out_status::rejected);
       return ev;
     }
     if (!r.selected) return ev;  // the multiplexor selects another signal
@@ -110,34 +110,23 @@ template <class V> class DbcChannel final : public ChannelInterface {
     if (cfg_.time != TimeSource::nominal && !first && dt_us == 0) {
       ev.kind = SampleKind::hold;  // no time passed: the filter cannot step
       ev.filter_rejected = true;
-      flags |= out_status::rejected;
+      flags |= stage_.hold();
     } else {
       ev.kind = SampleKind::sample;
       bool sat = false;
       const V u = to_value(r.value, sat);
       if (sat) flags |= out_status::saturated;
-      if (!started_ && cfg_.start_at_first_sample) {
-        filter_.reset(u);
-      } else {
-        const uint32_t rej0 = filter_.rejected();
-        const uint32_t sat0 = filter_.saturated();
-        step(u, dt_us, r.lost + 1u);
-        if (filter_.rejected() != rej0) {
-          ev.filter_rejected = true;
-          flags |= out_status::rejected;
-        }
-        if (filter_.saturated() != sat0) flags |= out_status::saturated;
-      }
-      started_ = true;
+      const uint8_t took = stage_.take(u, dt_us, r.lost + 1u);
+      ev.filter_rejected = (took & out_status::rejected) != 0;
+      flags |= took;
     }
-    if (ev.filter_rejected) qsmf::detail::sat_inc(counters_.filter_rejected);
     publish(flags, out);
     ev.published = true;
     return ev;
   }
 
   void stale(CanFrame& out) override {
-    qsmf::detail::sat_inc(counters_.stale);
+    stage_.count_stale();
     publish(out_status::stale, out);
   }
 
@@ -149,16 +138,16 @@ template <class V> class DbcChannel final : public ChannelInterface {
     return cfg_.format == DbcOutputFormat::qsmf ? OutputKind::scaled : OutputKind::dbc_message;
   }
   ChannelCounters counters() const override {
-    ChannelCounters c = counters_;
+    ChannelCounters c = stage_.counters();
     c.decode = decoder_.counters();
     return c;
   }
   // Accepted frames whose multiplexor selected another signal.
   constexpr uint32_t not_selected() const { return decoder_.not_selected(); }
   // The filtered value in the signal's unit and its derivative (unit/s).
-  double value() const { return double(Scale<V>::to_real(filter_.value())); }
-  double derivative() const { return double(Scale<V>::to_real(filter_.derivative())); }
-  constexpr const filter_type& filter() const { return filter_; }
+  double value() const { return double(Scale<V>::to_real(filter().value())); }
+  double derivative() const { return double(Scale<V>::to_real(filter().derivative())); }
+  constexpr const filter_type& filter() const { return stage_.filter(); }
   constexpr const Config& config() const { return cfg_; }
 
  private:
@@ -179,56 +168,27 @@ template <class V> class DbcChannel final : public ChannelInterface {
     }
   }
 
-  void step(V u, uint32_t dt_us, uint32_t periods) {
-    if constexpr (is_q<V>) {
-      filter_.step(u);  // fixed point: nominal T only (setup refused timestamps)
-    } else {
-      if (dt_us != 0)
-        filter_.step(u, V(dt_us) * V(1e-6));
-      else if (periods > 1)
-        filter_.step(u, V(periods) * T_);
-      else
-        filter_.step(u);
-    }
-  }
-
   void publish(uint8_t flags, CanFrame& out) {
-    bool sat = false;
-    const uint8_t status = uint8_t(flags | pending_);
     if (cfg_.format == DbcOutputFormat::qsmf) {
-      OutputMsg m;
-      m.value = value_out_.to_int(filter_.value(), i24_min, i24_max, sat);
-      m.derivative = derivative_out_.to_int(filter_.derivative(), i24_min, i24_max, sat);
-      m.status = uint8_t(status | (sat ? out_status::saturated : 0));
-      m.alive = uint8_t(alive_ & 0x0Fu);
-      out = encode(cfg_.out, m);
-      sat = (m.status & out_status::saturated) != 0;
-    } else {
-      // The DBC signals' own clamping decides saturation; the status signal gets it too.
-      CanFrame f = hal::encode(cfg_.dbc_out, value(), derivative(), status, alive_, sat);
-      if (sat && cfg_.dbc_out.has_status)
-        insert_raw(cfg_.dbc_out.status, uint64_t(status | out_status::saturated), f.data);
-      sat = sat || (status & out_status::saturated) != 0;
-      out = f;
+      out = stage_.publish_qsmf(cfg_.out, value_out_, derivative_out_, flags);
+      return;
     }
-    ++alive_;
-    pending_ = 0;
-    if (sat) qsmf::detail::sat_inc(counters_.saturated);
-    qsmf::detail::sat_inc(counters_.frames_out);
+    // The DBC signals' own clamping decides saturation; the status signal gets it too.
+    bool sat = false;
+    const uint8_t status = stage_.output_status(flags);
+    CanFrame f = hal::encode(cfg_.dbc_out, value(), derivative(), status, stage_.alive(), sat);
+    if (sat && cfg_.dbc_out.has_status)
+      insert_raw(cfg_.dbc_out.status, uint64_t(status | out_status::saturated), f.data);
+    stage_.published(sat || (status & out_status::saturated) != 0);
+    out = f;
   }
 
   Config cfg_;
-  detail::StepReal<V> T_ = detail::StepReal<V>(cfg_.params.T);
   DbcDecoder decoder_;
-  filter_type filter_;
+  FilterStage<V> stage_;  // the filter, its start and steps, the output's status and counters
   Scale<V> value_out_{};
   Scale<V> derivative_out_{};
   SampleClock clock_{};
-  Status filter_status_ = Status::ok;
-  bool started_ = false;
-  uint8_t pending_ = 0;
-  uint32_t alive_ = 0;  // qsmf frames use its low 4 bits; a DBC counter its low `length` bits
-  ChannelCounters counters_{};
 };
 
 }  // namespace qsmf::hal

@@ -109,7 +109,7 @@ class DbcDecoder {
 
  private:
   DbcSource src_;
-  RollingCounter counter_;
+  RollingCounter<> counter_;
   DecodeCounters counters_{};
   uint32_t not_selected_ = 0;
 };

@@ -11,6 +11,7 @@
 #include "qsmf/hal/messages.hpp"
 #include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/reject.hpp"
+#include "qsmf/hal/rolling_counter.hpp"
 
 namespace qsmf::hal {
 
@@ -62,35 +63,6 @@ constexpr Reject parse(const CanFrame& f, FrameId expect, StatusMsg& msg) {
   msg.alive = f.data[status_layout::alive];
   return Reject::none;
 }
-
-// Alive counter bookkeeping, modulus 16 or 256. step = (new - last) mod M: 0 is a repeat
-// (rejected), k >= 1 means k - 1 frames were lost. A gap of M or more frames is invisible
-// (it aliases): the sensor timestamp or the stale timeout catches those.
-template <unsigned Modulus> class AliveTracker {
-  static_assert(Modulus == 16 || Modulus == 256, "AliveTracker: modulus must be 16 or 256");
-
- public:
-  // Returns false for a repeat; otherwise sets lost (0 for the first frame ever).
-  constexpr bool accept(uint8_t counter, uint32_t& lost) {
-    const unsigned c = counter % Modulus;
-    lost = 0;
-    if (have_) {
-      const unsigned step = (c + Modulus - last_) % Modulus;
-      if (step == 0) return false;
-      lost = step - 1u;
-    }
-    last_ = c;
-    have_ = true;
-    return true;
-  }
-  constexpr void reset() { have_ = false; }
-  constexpr bool primed() const { return have_; }
-  constexpr unsigned last() const { return last_; }
-
- private:
-  unsigned last_ = 0;
-  bool have_ = false;
-};
 
 // Per-decoder counts. Counters saturate at 2^32 - 1 instead of wrapping, so "rejected" never
 // looks smaller later.
@@ -157,7 +129,7 @@ class EncoderDecoder {
 
  private:
   Config cfg_;
-  AliveTracker<256> alive_{};
+  RollingCounter<8> alive_{};
   uint32_t last_count_ = 0;
   bool have_count_ = false;
   DecodeCounters counters_{};
@@ -187,7 +159,7 @@ class UltrasonicDecoder {
 
  private:
   Config cfg_;
-  AliveTracker<256> alive_{};
+  RollingCounter<8> alive_{};
   DecodeCounters counters_{};
 };
 
@@ -206,7 +178,7 @@ class OutputDecoder {
 
  private:
   FrameId id_;
-  AliveTracker<16> alive_{};
+  RollingCounter<4> alive_{};
   DecodeCounters counters_{};
 };
 

@@ -1,0 +1,166 @@
+#pragma once
+// FilterStage<V>: the filter-and-publish stage every channel kind holds (Channel<Codec> for
+// qsmf's sensor frames, DbcChannel<V> for a DBC signal), written once: the qsmf filter in V
+// (float, double or fixed point), its start at the first sample, a sample's step over the
+// nominal T, a measured dt or several periods, refused and saturated steps turned into output
+// status bits, the bits pending for the next output (lost, rejected frames), the output
+// counters and the output's 4-bit alive counter (a DBC output uses more of its bits).
+#include <stdint.h>
+
+#include "qsmf/detail/fixed_math.hpp"
+#include "qsmf/filter.hpp"
+#include "qsmf/fixed_filter.hpp"
+#include "qsmf/hal/can_frame.hpp"
+#include "qsmf/hal/decode.hpp"
+#include "qsmf/hal/encode.hpp"
+#include "qsmf/hal/protocol.hpp"
+#include "qsmf/hal/scale.hpp"
+#include "qsmf/params.hpp"
+#include "qsmf/q.hpp"
+#include "qsmf/status.hpp"
+
+namespace qsmf::hal {
+
+struct ChannelCounters {
+  DecodeCounters decode{};  // accepted, rejected by reason, lost
+  uint32_t frames_out = 0;
+  uint32_t filter_rejected = 0;  // samples the filter refused + holds (no echo as no sample)
+  uint32_t saturated = 0;        // outputs with out_status::saturated
+  uint32_t stale = 0;            // stale outputs
+};
+
+namespace detail {
+template <class V> struct FilterSetup {  // float, double
+  static constexpr Params<V> params(const Params<double>& p) {
+    return {V(p.F), V(p.alpha), V(p.T)};
+  }
+  static constexpr Status validate(const Params<double>& p) { return qsmf::validate(params(p)); }
+};
+template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
+  static constexpr Params<double> params(const Params<double>& p) { return p; }
+  static constexpr Status validate(const Params<double>& p) {
+    return validate_fixed<Q<Int, Frac>>(p);
+  }
+};
+
+// T in a float filter's own type (a fixed-point filter steps over its nominal T only).
+template <class V> struct StepReal_ { using type = V; };
+template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
+template <class V> using StepReal = typename StepReal_<V>::type;
+}  // namespace detail
+
+template <class V> class FilterStage {
+ public:
+  using filter_type = qsmf::Filter<V>;
+
+  constexpr FilterStage(const Params<double>& p, bool start_at_first_sample)
+      : filter_(detail::FilterSetup<V>::params(p)),
+        T_(detail::StepReal<V>(p.T)),
+        status_(detail::FilterSetup<V>::validate(p)),
+        start_at_first_sample_(start_at_first_sample) {}
+
+  constexpr Status status() const { return status_; }
+
+  // What the next output reports of frames that published nothing (out_status::lost, rejected).
+  constexpr void mark(uint8_t bits) { pending_ = uint8_t(pending_ | bits); }
+
+  // One sample: the filter starts at it (first sample, if so configured) or steps over the
+  // nominal T (dt_us = 0, periods <= 1), the measured dt_us, or `periods` nominal periods. Returns
+  // the output's status bits for it: out_status::rejected exactly when the filter refused it
+  // (counted), saturated when its state saturated.
+  // Always inlined: each channel then folds it into its own on_frame() as before the stage was
+  // shared (out of line, shared by two channels, it cost the M4F 23 instructions per frame).
+  [[gnu::always_inline]] uint8_t take(V u, uint32_t dt_us, uint32_t periods) {
+    uint8_t flags = 0;
+    if (!started_ && start_at_first_sample_) {
+      filter_.reset(u);
+    } else {
+      const uint32_t rej0 = filter_.rejected();
+      const uint32_t sat0 = filter_.saturated();
+      step(u, dt_us, periods);
+      if (filter_.rejected() != rej0) {
+        flags |= out_status::rejected;
+        qsmf::detail::sat_inc(filter_rejected_);
+      }
+      if (filter_.saturated() != sat0) flags |= out_status::saturated;
+    }
+    started_ = true;
+    return flags;
+  }
+
+  // A frame with no sample to take (an ultrasonic no-echo held, no time passed): the output
+  // holds, marked rejected, and counts as a refused sample.
+  uint8_t hold() {
+    qsmf::detail::sat_inc(filter_rejected_);
+    return out_status::rejected;
+  }
+
+  // An output frame's status: its own bits and the pending ones, which it now reports.
+  uint8_t output_status(uint8_t flags) {
+    const uint8_t s = uint8_t(flags | pending_);
+    pending_ = 0;
+    return s;
+  }
+  // Counts a published output frame and advances the alive counter.
+  void published(bool saturated) {
+    if (saturated) qsmf::detail::sat_inc(saturated_);
+    qsmf::detail::sat_inc(frames_out_);
+    ++alive_;
+  }
+  void count_stale() { qsmf::detail::sat_inc(stale_); }
+
+  // qsmf's output frame (PROTOCOL.md): value and derivative through the scales, int24, the
+  // status bits (saturated also when a value did not fit), the 4-bit alive counter.
+  [[gnu::always_inline]] CanFrame publish_qsmf(FrameId id, const Scale<V>& value_out,
+                                               const Scale<V>& derivative_out, uint8_t flags) {
+    bool sat = false;
+    OutputMsg m;
+    m.value = value_out.to_int(filter_.value(), i24_min, i24_max, sat);
+    m.derivative = derivative_out.to_int(filter_.derivative(), i24_min, i24_max, sat);
+    m.status = output_status(uint8_t(flags | (sat ? out_status::saturated : 0)));
+    m.alive = uint8_t(alive_ & 0x0Fu);
+    published((m.status & out_status::saturated) != 0);
+    return encode(id, m);
+  }
+
+  constexpr uint32_t alive() const { return alive_; }
+  constexpr const filter_type& filter() const { return filter_; }
+  // The stage's counts (the decoder's are the channel's to add).
+  constexpr ChannelCounters counters() const {
+    ChannelCounters c;
+    c.frames_out = frames_out_;
+    c.filter_rejected = filter_rejected_;
+    c.saturated = saturated_;
+    c.stale = stale_;
+    return c;
+  }
+
+ private:
+  void step(V u, uint32_t dt_us, uint32_t periods) {
+    if constexpr (is_q<V>) {
+      filter_.step(u);  // fixed point: nominal T only (the channel's setup refused timestamps)
+    } else {
+      if (dt_us != 0)
+        filter_.step(u, V(dt_us) * V(1e-6));
+      else if (periods > 1)
+        filter_.step(u, V(periods) * T_);
+      else
+        filter_.step(u);
+    }
+  }
+
+  filter_type filter_;
+  // Converted once, so a lost frame costs no double->float helper.
+  detail::StepReal<V> T_;
+  Status status_;
+  bool start_at_first_sample_;
+  bool started_ = false;
+  uint8_t pending_ = 0;
+  uint32_t alive_ = 0;
+  uint32_t frames_out_ = 0;
+  uint32_t filter_rejected_ = 0;  // samples the filter refused + holds
+  uint32_t saturated_ = 0;        // outputs with out_status::saturated
+  uint32_t stale_ = 0;            // stale outputs
+};
+
+}  // namespace qsmf::hal
