@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
@@ -104,55 +107,61 @@ double quantisation_step(const std::vector<double>& v, double R) {
   return double(on) >= 0.95 * double(v.size() - 1) ? d : 0.0;
 }
 
-struct Choice {
-  double c = 0, alpha = 0;
-  bool hold = false;
-  double score = inf;
-};
-
-}  // namespace
-
-Result tune(std::span<const double> u, double T, const Options& o) {
-  check_options(T, o);
-  const size_t n = u.size();
-  Result r;
-  r.T = T;
-  r.sentinels_given = !o.sentinels.empty();
-  Diagnostics& dg = r.diag;
-  dg.samples = n;
+// Step 1's guard: the mask and the noise estimate need enough finite samples to work with.
+void require_enough_finite(std::span<const double> u, const Options& o, Diagnostics& dg) {
   for (double x : u)
     if (!std::isfinite(x)) ++dg.nonfinite;
-  if (n - dg.nonfinite < o.min_samples)
-    throw Error("too few samples: " + std::to_string(n - dg.nonfinite) +
+  if (u.size() - dg.nonfinite < o.min_samples)
+    throw Error("too few samples: " + std::to_string(u.size() - dg.nonfinite) +
                 " finite, the tuner needs at least " + std::to_string(o.min_samples));
+}
 
-  const Mask m = make_mask(u, o);
+// The mask (tune.hpp step 1) and the two views of it the later steps read.
+struct Classified {
+  Mask mask;
+  std::vector<uint8_t> keep;        // per sample: 1 for a reading
+  std::vector<double> kept_values;  // the readings, in order
+};
+
+// Masks the samples and counts each class into dg; refuses a recording with too few readings
+// left to score.
+Classified classify_samples(std::span<const double> u, double T, const Options& o,
+                            Diagnostics& dg) {
+  const size_t n = u.size();
+  Classified c{make_mask(u, o), std::vector<uint8_t>(n), {}};
+  const Mask& m = c.mask;
   dg.sentinel = m.count(SampleClass::sentinel);
   dg.out_of_range = m.count(SampleClass::out_of_range);
   dg.impulses = m.count(SampleClass::impulse);
   dg.impulse_fraction = double(dg.impulses) / double(n);
   dg.sentinel_fraction = double(dg.sentinel) / double(n);
   dg.hampel_half_window = m.half_window;
-  std::vector<uint8_t> keep(n);
-  std::vector<double> kept_values;
   size_t run = 0;
   for (size_t k = 0; k < n; ++k) {
-    keep[k] = m.cls[k] == SampleClass::kept;
-    if (keep[k]) kept_values.push_back(u[k]);
-    run = keep[k] ? 0 : run + 1;
+    c.keep[k] = m.cls[k] == SampleClass::kept;
+    if (c.keep[k]) c.kept_values.push_back(u[k]);
+    run = c.keep[k] ? 0 : run + 1;
     dg.longest_burst = std::max(dg.longest_burst, run);
   }
   dg.longest_burst_s = double(dg.longest_burst) * T;
-  if (kept_values.size() < o.min_kept)
-    throw Error("every sample is masked but " + std::to_string(kept_values.size()) + " (" +
+  if (c.kept_values.size() < o.min_kept)
+    throw Error("every sample is masked but " + std::to_string(c.kept_values.size()) + " (" +
                 std::to_string(dg.nonfinite) + " not finite, " + std::to_string(dg.sentinel) +
                 " sentinels, " + std::to_string(dg.out_of_range) + " out of range, " +
                 std::to_string(dg.impulses) + " impulses): the tuner needs at least " +
                 std::to_string(o.min_kept) + " readings");
+  return c;
+}
 
-  // The scored window: after the warm-up, and short of the last samples, where the Hampel
-  // windows have shrunk to a few samples and cannot tell an impulse.
-  const size_t edge = std::min(o.hampel_half_window, n / 4);
+// How many samples at either end the Hampel windows have shrunk to a few samples over and cannot
+// tell an impulse: the noise is estimated between the two edges, the score stops short of the
+// last.
+size_t hampel_edge(const Options& o, size_t n) { return std::min(o.hampel_half_window, n / 4); }
+
+// The scored window: after the warm-up, and short of the last edge.
+ScoreSetup scored_window(std::span<const double> u, double T, const Mask& m, const Options& o,
+                         size_t edge) {
+  const size_t n = u.size();
   ScoreSetup setup;
   setup.u = u;
   setup.T = T;
@@ -160,210 +169,320 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   setup.level = m.level;
   setup.from = std::max<size_t>(1, size_t(std::ceil(o.warmup_fraction * double(n))));
   setup.to = n - edge;
-  dg.scored = setup.to - setup.from;
+  return setup;
+}
 
-  const NoiseEstimate noise = estimate_noise(u, keep, edge, n - edge);
+// Step 2, with what dg reports of it: the noise's level, its lag-1 correlation (and whether the
+// score corrects for it) and whether it looks white.
+NoiseEstimate describe_noise(std::span<const double> u, const std::vector<uint8_t>& keep,
+                             size_t edge, double correlation_threshold, Diagnostics& dg) {
+  const NoiseEstimate noise = estimate_noise(u, keep, edge, u.size() - edge);
   dg.noise_sigma = std::sqrt(noise.gamma0);
   dg.noise_rho1 = noise.rho1();
-  dg.noise_correlated = std::fabs(dg.noise_rho1) >= o.correlation_threshold;
+  dg.noise_correlated = std::fabs(dg.noise_rho1) >= correlation_threshold;
+  // The noise looks white where its lags 2 and 3 are small and lag 1 is small or corrected.
+  const double t = correlation_threshold;
+  dg.residual_rho1 = noise.rho[1];
+  dg.residual_rho2 = noise.rho[2];
+  dg.residual_rho3 = noise.rho[3];
+  dg.residual_white = (std::fabs(noise.rho[1]) < t || dg.noise_correlated) &&
+                      std::fabs(noise.rho[2]) < t && std::fabs(noise.rho[3]) < t;
+  return noise;
+}
 
-  // The searched range of c = F T^2: from moving the signal's range R once over the whole
-  // recording (c = R / N^2) to jumping it in one sample (c = R).
+// The searched range of c = F T^2, in exponents e of c = c_hi 10^-e, 0 <= e <= decades.
+struct SearchRange {
+  double c_hi = 0, decades = 0;
+  double c_at(double e) const { return c_hi * std::pow(10.0, -e); }
+  double exponent(double c) const { return std::log10(c_hi / c); }
+  bool contains(double e) const { return e >= -1e-9 && e <= decades + 1e-9; }
+};
+
+// From moving the signal's range R once over the whole recording (c = R / N^2) to jumping it in
+// one sample (c = R). A recording without range or noise still gets one: the size of its
+// median, at least 1.
+SearchRange search_range(const std::vector<double>& kept_values, size_t n, double T,
+                         Diagnostics& dg) {
   const double R = quantile(kept_values, 0.99) - quantile(kept_values, 0.01);
   dg.signal_range = R;
   double Reff = std::max(R, 6 * dg.noise_sigma);
   if (!(Reff > 0)) Reff = std::max(1.0, std::fabs(quantile(kept_values, 0.5)));
-  const double decades = 2 * std::log10(double(n));
-  const double c_hi = Reff, c_lo = Reff * std::pow(10.0, -decades);
+  SearchRange range;
+  range.decades = 2 * std::log10(double(n));
+  range.c_hi = Reff;
+  const double c_lo = Reff * std::pow(10.0, -range.decades);
   dg.F_min = c_lo / (T * T);
-  dg.F_max = c_hi / (T * T);
+  dg.F_max = range.c_hi / (T * T);
+  return range;
+}
 
-  auto score_of = [&](const CandidateSums& s) {
-    return o.score == Score::sure ? sure_score(s, noise, dg.noise_correlated)
-                                  : prediction_score(s, noise, dg.noise_correlated);
-  };
-  std::vector<double> alphas = o.alphas;
-  std::sort(alphas.begin(), alphas.end());
-  // The coarse pass's alphas: the list's first and last and two between, evenly in log alpha
-  // ({1, 2, 4, 8} of the default list). Each alpha's best c differs (alpha = 1 wants about ten
-  // times less c than alpha = 4 on Gaussian noise), so every alpha's fine pass starts from the
-  // coarse best of the coarse alpha nearest to it.
-  std::vector<double> coarse_alphas;
-  {
-    const double l0 = std::log(alphas.front()), l1 = std::log(alphas.back());
-    for (double f : {0.0, 1.0 / 3, 2.0 / 3, 1.0}) {
-      const double want = l0 + f * (l1 - l0);
-      double pick = alphas.front();
-      for (double a : alphas)
-        if (std::fabs(std::log(a) - want) < std::fabs(std::log(pick) - want)) pick = a;
-      if (coarse_alphas.empty() || coarse_alphas.back() != pick) coarse_alphas.push_back(pick);
-    }
+// The coarse pass's alphas: the sorted list's first and last and two between, evenly in log
+// alpha ({1, 2, 4, 8} of the default list).
+std::vector<double> coarse_alphas_of(const std::vector<double>& alphas) {
+  std::vector<double> coarse;
+  const double l0 = std::log(alphas.front()), l1 = std::log(alphas.back());
+  for (double f : {0.0, 1.0 / 3, 2.0 / 3, 1.0}) {
+    const double want = l0 + f * (l1 - l0);
+    double pick = alphas.front();
+    for (double a : alphas)
+      if (std::fabs(std::log(a) - want) < std::fabs(std::log(pick) - want)) pick = a;
+    if (coarse.empty() || coarse.back() != pick) coarse.push_back(pick);
   }
-  auto nearest_coarse = [&](double a) {
-    size_t best = 0;
-    for (size_t i = 1; i < coarse_alphas.size(); ++i)
-      if (std::fabs(std::log(coarse_alphas[i] / a)) < std::fabs(std::log(coarse_alphas[best] / a)))
-        best = i;
-    return best;
-  };
-  // One candidate: exponent e (c = c_hi 10^-e), alpha, hold the sentinels.
-  struct Point {
-    double e, alpha;
-    bool hold;
-  };
-  // Scores the points in one pass over the data and returns their choices.
-  auto evaluate = [&](const std::vector<Point>& pts) {
-    std::vector<Candidate> cands;
-    for (const Point& p : pts)
-      cands.push_back({c_hi * std::pow(10.0, -p.e) / (T * T), p.alpha, p.hold});
-    std::vector<CandidateSums> sums(cands.size());
-    score_candidates(setup, cands, sums);
-    dg.candidates += cands.size();
-    std::vector<Choice> got(cands.size());
-    for (size_t i = 0; i < cands.size(); ++i)
-      got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels, score_of(sums[i])};
-    return got;
-  };
-  auto in_range = [&](double e) { return e >= -1e-9 && e <= decades + 1e-9; };
-  auto expo = [&](const Choice& ch) { return std::log10(c_hi / ch.c); };
+  return coarse;
+}
 
-  // Coarse to fine in log10(c), both ways of feeding the sentinels side by side: 3 points per
-  // decade over the whole range for the coarse alphas; then 12 per decade over +-1/4 decade for
-  // every alpha (of each way whose coarse best is within 20 % of the other's score: a way that
-  // is clearly worse is not refined); then 48 per decade over +-1/12 decade around the two
-  // best (alpha, way) pairs.
-  std::vector<bool> modes{false};
-  if (r.sentinels_given && dg.sentinel > 0) modes.push_back(true);
-  std::vector<Choice> all;
-  auto keep_all = [&](const std::vector<Choice>& v) { all.insert(all.end(), v.begin(), v.end()); };
+// Each alpha's best c differs (alpha = 1 wants about ten times less c than alpha = 4 on Gaussian
+// noise), so every alpha's fine pass starts from the coarse best of the coarse alpha nearest to
+// it in log alpha.
+double nearest_coarse_alpha(const std::vector<double>& coarse, double a) {
+  size_t best = 0;
+  for (size_t i = 1; i < coarse.size(); ++i)
+    if (std::fabs(std::log(coarse[i] / a)) < std::fabs(std::log(coarse[best] / a))) best = i;
+  return coarse[best];
+}
+
+// One candidate of the search: exponent e (c = c_hi 10^-e), alpha, hold the sentinels.
+struct Point {
+  double e, alpha;
+  bool hold;
+};
+
+struct Choice {
+  double c = 0, alpha = 0;
+  bool hold = false;
+  double score = inf;
+};
+
+// What every pass of the search scores its points against.
+struct Search {
+  const ScoreSetup& setup;
+  const NoiseEstimate& noise;
+  bool correlated;  // score with the lag-1 correction
+  Score score;
+  SearchRange range;
+  std::vector<bool> ways;      // the ways of feeding the sentinels tried: raw, and held if any
+  std::vector<double> alphas;  // sorted
+  std::vector<double> coarse_alphas;
+};
+
+// Scores the points in one pass over the data; `scored` counts the candidates.
+std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts, size_t& scored) {
+  const double T = s.setup.T;
+  std::vector<Candidate> cands;
+  for (const Point& p : pts) cands.push_back({s.range.c_at(p.e) / (T * T), p.alpha, p.hold});
+  std::vector<CandidateSums> sums(cands.size());
+  score_candidates(s.setup, cands, sums);
+  scored += cands.size();
+  std::vector<Choice> got(cands.size());
+  for (size_t i = 0; i < cands.size(); ++i) {
+    const double score = s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
+                                                : prediction_score(sums[i], s.noise, s.correlated);
+    got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels, score};
+  }
+  return got;
+}
+
+// The best of v held (or not) with alpha a (0: any alpha); score +inf where there is none.
+Choice best_of(bool hold, double a, const std::vector<Choice>& v) {
+  Choice b;
+  for (const Choice& c : v)
+    if (c.hold == hold && (a == 0 || c.alpha == a) && c.score < b.score) b = c;
+  return b;
+}
+
+// The coarse pass: 3 points per decade over the whole range for the coarse alphas.
+std::vector<Point> coarse_points(const Search& s) {
   std::vector<Point> pts;
-  for (bool h : modes)
-    for (double e = 0; e <= decades + 1e-9; e += 1.0 / 3)
-      for (double a : coarse_alphas) pts.push_back({e, a, h});
-  const std::vector<Choice> coarse = evaluate(pts);
-  keep_all(coarse);
-  auto best_of = [&](bool h, double a, const std::vector<Choice>& v) {
-    Choice b;
-    for (const Choice& c : v)
-      if (c.hold == h && (a == 0 || c.alpha == a) && c.score < b.score) b = c;
-    return b;
-  };
+  for (bool h : s.ways)
+    for (double e = 0; e <= s.range.decades + 1e-9; e += 1.0 / 3)
+      for (double a : s.coarse_alphas) pts.push_back({e, a, h});
+  return pts;
+}
+
+// The middle pass: 12 per decade over +-1/4 decade for every alpha, around the coarse best of
+// its nearest coarse alpha; only for a way of feeding the sentinels whose coarse best is within
+// 20 % of the other's score (a way that is clearly worse is not refined).
+std::vector<Point> middle_points(const Search& s, const std::vector<Choice>& coarse) {
   const double coarse_best =
       std::min(best_of(false, 0, coarse).score, best_of(true, 0, coarse).score);
   if (!std::isfinite(coarse_best))
     throw Error("no candidate (F, alpha) is valid for this T and signal range");
-  pts.clear();
-  for (bool h : modes) {
+  std::vector<Point> pts;
+  for (bool h : s.ways) {
     if (best_of(h, 0, coarse).score > 1.2 * coarse_best + 1e-300) continue;
-    for (double a : alphas) {
-      const Choice from = best_of(h, coarse_alphas[nearest_coarse(a)], coarse);
+    for (double a : s.alphas) {
+      const Choice from = best_of(h, nearest_coarse_alpha(s.coarse_alphas, a), coarse);
       if (!std::isfinite(from.score)) continue;
       for (int i = -3; i <= 3; ++i)
-        if (in_range(expo(from) + i / 12.0)) pts.push_back({expo(from) + i / 12.0, a, h});
+        if (const double e = s.range.exponent(from.c) + i / 12.0; s.range.contains(e))
+          pts.push_back({e, a, h});
     }
   }
-  const std::vector<Choice> mid = evaluate(pts);
-  keep_all(mid);
-  std::vector<Choice> pairs;  // the best of each (alpha, way) so far
-  for (bool h : modes)
-    for (double a : alphas)
-      if (const Choice b = best_of(h, a, mid); std::isfinite(b.score)) pairs.push_back(b);
+  return pts;
+}
+
+// The fine pass: 48 per decade over +-1/16 decade around the two best (alpha, way) pairs so far.
+std::vector<Point> fine_points(const Search& s, const std::vector<Choice>& middle) {
+  std::vector<Choice> pairs;  // the best of each (alpha, way)
+  for (bool h : s.ways)
+    for (double a : s.alphas)
+      if (const Choice b = best_of(h, a, middle); std::isfinite(b.score)) pairs.push_back(b);
   std::sort(pairs.begin(), pairs.end(),
             [](const Choice& x, const Choice& y) { return x.score < y.score; });
-  pts.clear();
+  std::vector<Point> pts;
   for (size_t i = 0; i < pairs.size() && i < 2; ++i)
     for (int j = -3; j <= 3; ++j)
-      if (j != 0 && in_range(expo(pairs[i]) + j / 48.0))
-        pts.push_back({expo(pairs[i]) + j / 48.0, pairs[i].alpha, pairs[i].hold});
-  keep_all(evaluate(pts));
+      if (const double e = s.range.exponent(pairs[i].c) + j / 48.0; j != 0 && s.range.contains(e))
+        pts.push_back({e, pairs[i].alpha, pairs[i].hold});
+  return pts;
+}
 
+// Steps 3 to 5: coarse to fine in log10(c), both ways of feeding the sentinels side by side.
+// Returns every choice scored.
+std::vector<Choice> search_choices(const Search& s, size_t& scored) {
+  const std::vector<Choice> coarse = score_points(s, coarse_points(s), scored);
+  const std::vector<Choice> middle = score_points(s, middle_points(s, coarse), scored);
+  const std::vector<Choice> fine = score_points(s, fine_points(s, middle), scored);
+  std::vector<Choice> all = coarse;
+  all.insert(all.end(), middle.begin(), middle.end());
+  all.insert(all.end(), fine.begin(), fine.end());
+  return all;
+}
+
+// The recommendation: the best choice of the better way (raw on a tie), into r with its
+// expected RMSE and, with sentinels, the best of each way's.
+Choice pick_choice(const std::vector<Choice>& all, bool both_ways, Result& r) {
+  Diagnostics& dg = r.diag;
   const Choice raw = best_of(false, 0, all), held = best_of(true, 0, all);
-  const bool hold = modes.size() > 1 && held.score < raw.score;
+  const bool hold = both_ways && held.score < raw.score;
   if (r.sentinels_given) {
     dg.expected_rmse_raw = std::sqrt(std::max(0.0, raw.score));
     // No sentinel occurs: holding them is the same filter.
-    dg.expected_rmse_held =
-        modes.size() > 1 ? std::sqrt(std::max(0.0, held.score)) : dg.expected_rmse_raw;
+    dg.expected_rmse_held = both_ways ? std::sqrt(std::max(0.0, held.score)) : dg.expected_rmse_raw;
   }
   const Choice& ch = hold ? held : raw;
   // Four significant digits: the search's resolution is 1/24 decade (10 %), so more would only
   // make every format print a long tail.
-  r.F = std::strtod(num(ch.c / (T * T), 4).c_str(), nullptr);
+  r.F = std::strtod(num(ch.c / (r.T * r.T), 4).c_str(), nullptr);
   r.alpha = ch.alpha;
   r.hold_sentinels = hold;
   dg.expected_rmse = std::sqrt(std::max(0.0, ch.score));
+  return ch;
+}
 
-  // The choice's own trajectory: residual whiteness and lag.
-  const std::vector<double> y = run_filter(u, m.cls, T, {r.F, r.alpha, hold});
-  {
-    // The noise looks white where its lags 2 and 3 are small and lag 1 is small or corrected.
-    const double t = o.correlation_threshold;
-    dg.residual_rho1 = noise.rho[1];
-    dg.residual_rho2 = noise.rho[2];
-    dg.residual_rho3 = noise.rho[3];
-    dg.residual_white = (std::fabs(noise.rho[1]) < t || dg.noise_correlated) &&
-                        std::fabs(noise.rho[2]) < t && std::fabs(noise.rho[3]) < t;
-  }
-  dg.expected_lag_s =
-      lag_behind(y, m.level, setup.from, setup.to, std::min<size_t>(2000, setup.to / 4), T);
+// The delay of the recommended filter's own trajectory behind the level, over the scored window.
+double lag_of_choice(std::span<const double> u, const Mask& m, const ScoreSetup& setup,
+                     const Result& r) {
+  const std::vector<double> y = run_filter(u, m.cls, r.T, {r.F, r.alpha, r.hold_sentinels});
+  return lag_behind(y, m.level, setup.from, setup.to, std::min<size_t>(2000, setup.to / 4), r.T);
+}
 
-  // Warnings: where the recording cannot support a good choice.
-  auto warn = [&](const std::string& w) { r.warnings.push_back(w); };
-  const size_t kept_scored =
-      size_t(std::count(keep.begin() + std::ptrdiff_t(setup.from),
-                        keep.begin() + std::ptrdiff_t(setup.to), uint8_t(1)));
-  if (kept_scored < 1000)
-    warn("short recording: " + std::to_string(kept_scored) +
-         " readings scored; record at least a few thousand samples of the motion the filter must "
-         "follow");
-  if (dg.noise_correlated)
-    warn("the noise is correlated at lag 1 (rho1 = " + num(dg.noise_rho1, 2) +
-         "; an encoder's differenced velocity gives about -0.5): the score was corrected for it");
-  if (!dg.residual_white)
-    warn("the noise is correlated beyond lag 1 (residual autocorrelation at lags 1, 2, 3: " +
-         num(dg.residual_rho1, 2) + ", " + num(dg.residual_rho2, 2) + ", " +
-         num(dg.residual_rho3, 2) +
-         "; a sensor that filters before it sends?): the score corrects lag 1 only, so F may come "
-         "out too "
-         "high; check the choice on a plot");
-  // How far the level (the truth's estimate) moves: a still signal under noise spans about 4.7
-  // sigma in its raw samples, but its level hardly moves.
+// How many distinct values the readings take, and the lattice they lie on (0: none).
+struct Lattice {
+  size_t distinct = 0;
+  double step = 0;
+};
+
+Lattice lattice_of(std::vector<double> kept_values, double R) {
+  std::sort(kept_values.begin(), kept_values.end());
+  kept_values.erase(std::unique(kept_values.begin(), kept_values.end()), kept_values.end());
+  return {kept_values.size(), quantisation_step(kept_values, R)};
+}
+
+// How far the level (the truth's estimate) moves over the readings: a still signal under noise
+// spans about 4.7 sigma in its raw samples, but its level hardly moves.
+double level_range(const Classified& c) {
   std::vector<double> kept_level;
-  for (size_t k = 0; k < n; ++k)
-    if (keep[k]) kept_level.push_back(m.level[k]);
-  const double level_range = quantile(kept_level, 0.99) - quantile(kept_level, 0.01);
-  if (level_range < 3 * dg.noise_sigma)
-    warn("the signal hardly moves (its level spans " + num(level_range) + " against noise " +
-         num(dg.noise_sigma) +
-         "): the data do not determine F; record the motion the filter must follow");
-  if (dg.impulse_fraction + dg.sentinel_fraction + double(dg.out_of_range) / double(n) > 0.3)
-    warn(
+  for (size_t k = 0; k < c.keep.size(); ++k)
+    if (c.keep[k]) kept_level.push_back(c.mask.level[k]);
+  return quantile(kept_level, 0.99) - quantile(kept_level, 0.01);
+}
+
+// Where the recording cannot support a good choice. e_best is the choice's exponent.
+std::vector<std::string> warnings_for(const Result& r, const Classified& c, const ScoreSetup& setup,
+                                      size_t distinct, double e_best, double decades) {
+  const Diagnostics& dg = r.diag;
+  std::vector<std::string> w;
+  const size_t kept_scored =
+      size_t(std::count(c.keep.begin() + std::ptrdiff_t(setup.from),
+                        c.keep.begin() + std::ptrdiff_t(setup.to), uint8_t(1)));
+  if (kept_scored < 1000)
+    w.push_back("short recording: " + std::to_string(kept_scored) +
+                " readings scored; record at least a few thousand samples of the motion the "
+                "filter must follow");
+  if (dg.noise_correlated)
+    w.push_back("the noise is correlated at lag 1 (rho1 = " + num(dg.noise_rho1, 2) +
+                "; an encoder's differenced velocity gives about -0.5): the score was corrected "
+                "for it");
+  if (!dg.residual_white)
+    w.push_back("the noise is correlated beyond lag 1 (residual autocorrelation at lags 1, 2, 3: " +
+                num(dg.residual_rho1, 2) + ", " + num(dg.residual_rho2, 2) + ", " +
+                num(dg.residual_rho3, 2) +
+                "; a sensor that filters before it sends?): the score corrects lag 1 only, so F "
+                "may come out too high; check the choice on a plot");
+  if (const double lr = level_range(c); lr < 3 * dg.noise_sigma)
+    w.push_back("the signal hardly moves (its level spans " + num(lr) + " against noise " +
+                num(dg.noise_sigma) +
+                "): the data do not determine F; record the motion the filter must follow");
+  if (dg.impulse_fraction + dg.sentinel_fraction + double(dg.out_of_range) / double(dg.samples) >
+      0.3)
+    w.push_back(
         "more than 30 % of the samples are masked: impulses this dense can outvote the signal in "
-        "the median "
-        "windows, and the filter itself is biased by them");
-  {
-    std::vector<double> v = kept_values;
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    const size_t distinct = v.size();
-    dg.quantisation_step = quantisation_step(v, R);
-    if (distinct < 32)
-      warn("the input takes only " + std::to_string(distinct) +
-           " distinct values: quantisation steps as large as the noise make qsmf's output a "
-           "staircase; filter the undifferentiated quantity or use a finer sensor");
-    else if (dg.quantisation_step >= 0.5 * dg.noise_sigma && dg.noise_sigma > 0)
-      warn("the input moves in steps of " + num(dg.quantisation_step) +
-           " (an encoder's count per sample?), not much smaller than its noise " +
-           num(dg.noise_sigma) +
-           ": the score assumes smoothly distributed noise and can be off; in the validation the "
-           "worst such "
-           "recording was 1.26 times the best RMSE");
-  }
-  const double e_best = std::log10(c_hi / ch.c);
+        "the median windows, and the filter itself is biased by them");
+  if (distinct < 32)
+    w.push_back("the input takes only " + std::to_string(distinct) +
+                " distinct values: quantisation steps as large as the noise make qsmf's output a "
+                "staircase; filter the undifferentiated quantity or use a finer sensor");
+  else if (dg.quantisation_step >= 0.5 * dg.noise_sigma && dg.noise_sigma > 0)
+    w.push_back("the input moves in steps of " + num(dg.quantisation_step) +
+                " (an encoder's count per sample?), not much smaller than its noise " +
+                num(dg.noise_sigma) +
+                ": the score assumes smoothly distributed noise and can be off; in the "
+                "validation the worst such recording was 1.26 times the best RMSE");
   if (e_best < 0.25 || e_best > decades - 0.25)
-    warn("the best F lies on the edge of the searched range [" + num(dg.F_min) + ", " +
-         num(dg.F_max) + "]: the recording does not pin it down");
-  if (r.sentinels_given && dg.sentinel == 0) warn("no sample equals a sentinel: nothing to hold");
+    w.push_back("the best F lies on the edge of the searched range [" + num(dg.F_min) + ", " +
+                num(dg.F_max) + "]: the recording does not pin it down");
+  if (r.sentinels_given && dg.sentinel == 0)
+    w.push_back("no sample equals a sentinel: nothing to hold");
+  return w;
+}
+
+}  // namespace
+
+Result tune(std::span<const double> u, double T, const Options& o) {
+  check_options(T, o);
+  Result r;
+  r.T = T;
+  r.sentinels_given = !o.sentinels.empty();
+  Diagnostics& dg = r.diag;
+  dg.samples = u.size();
+  require_enough_finite(u, o, dg);
+  const Classified c = classify_samples(u, T, o, dg);
+  const size_t edge = hampel_edge(o, u.size());
+  const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
+  dg.scored = setup.to - setup.from;
+  const NoiseEstimate noise = describe_noise(u, c.keep, edge, o.correlation_threshold, dg);
+
+  const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
+  std::vector<bool> ways{false};
+  if (r.sentinels_given && dg.sentinel > 0) ways.push_back(true);
+  std::vector<double> alphas = o.alphas;
+  std::sort(alphas.begin(), alphas.end());
+  std::vector<double> coarse_alphas = coarse_alphas_of(alphas);
+  const Search s{.setup = setup,
+                 .noise = noise,
+                 .correlated = dg.noise_correlated,
+                 .score = o.score,
+                 .range = range,
+                 .ways = std::move(ways),
+                 .alphas = std::move(alphas),
+                 .coarse_alphas = std::move(coarse_alphas)};
+  const Choice ch = pick_choice(search_choices(s, dg.candidates), s.ways.size() > 1, r);
+
+  dg.expected_lag_s = lag_of_choice(u, c.mask, setup, r);
+  const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
+  dg.quantisation_step = lattice.step;
+  r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades);
   return r;
 }
 
