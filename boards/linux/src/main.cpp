@@ -265,6 +265,29 @@ void print_bus_summary(const sc::Counters& c) {
 
 void print_event(void*, const char* msg) { fprintf(stderr, "qsmf-node: %s\n", msg); }
 
+// The config read, --no-status applied and the node built: the start-up's sequence and every
+// SIGHUP's, so that a reload reads the file exactly as a start does. A reload passes the
+// interface the node runs on (nullptr at start-up): a config that names another is refused
+// before a node is built, since the bus cannot move.
+std::unique_ptr<qsmf::node::Node> load_node(const Args& a, const std::string* running_on,
+                                            std::string& err) {
+  qsmf::node::NodeConfig cfg;
+  if (!qsmf::node::load_config(a.config, cfg, err)) return nullptr;
+  if (a.no_status) cfg.status_period_ms = 0;
+  if (running_on != nullptr && a.interface.empty() && !cfg.interface.empty() &&
+      cfg.interface != *running_on) {
+    err = a.config + ": [node] interface " + cfg.interface + ": the node runs on " + *running_on +
+          "; a reload cannot move it (restart it)";
+    return nullptr;
+  }
+  return qsmf::node::Node::create(cfg, a.config, err);
+}
+
+// Live: --interface, else the config's [node] interface, else vcan0.
+std::string live_interface(const Args& a, const qsmf::node::NodeConfig& cfg) {
+  return !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
+}
+
 // ---- live: the steps of run_live ---------------------------------------------------------------
 
 std::unique_ptr<sc::Bus> open_bus(const Args& a, const qsmf::node::Node& node,
@@ -376,17 +399,8 @@ int wait_ms_for_service(int wait_ms, const qsmf::node::Service& svc) {
 // socket (and the frames queued in it), with the new filter list.
 void reload(Live& l, int64_t now) {
   l.service.reloading();
-  qsmf::node::NodeConfig cfg;
   std::string err;
-  std::unique_ptr<qsmf::node::Node> next;
-  if (qsmf::node::load_config(l.args.config, cfg, err)) {
-    if (l.args.no_status) cfg.status_period_ms = 0;
-    if (l.args.interface.empty() && !cfg.interface.empty() && cfg.interface != l.iface)
-      err = l.args.config + ": [node] interface " + cfg.interface + ": the node runs on " +
-            l.iface + "; a reload cannot move it (restart it)";
-    else
-      next = qsmf::node::Node::create(cfg, l.args.config, err);
-  }
+  std::unique_ptr<qsmf::node::Node> next = load_node(l.args, &l.iface, err);
   if (next && !l.bus.set_filters(next->input_ids(), next->output_ids(), err)) next.reset();
   char status[512];
   if (!next) {
@@ -577,14 +591,8 @@ int main(int argc, char** argv) {
     return usage_error(
         "--interface, --log, --ready and --rcvbuf are for the live mode, not --replay");
 
-  qsmf::node::NodeConfig cfg;
   std::string err;
-  if (!qsmf::node::load_config(a.config, cfg, err)) {
-    fprintf(stderr, "qsmf-node: %s\n", err.c_str());
-    return 1;
-  }
-  if (a.no_status) cfg.status_period_ms = 0;
-  std::unique_ptr<qsmf::node::Node> node = qsmf::node::Node::create(cfg, a.config, err);
+  std::unique_ptr<qsmf::node::Node> node = load_node(a, nullptr, err);
   if (!node) {
     fprintf(stderr, "qsmf-node: %s\n", err.c_str());
     return 1;
@@ -593,6 +601,6 @@ int main(int argc, char** argv) {
   // Which build runs, first in its log (a journal outlives the program that wrote it).
   if (!a.quiet) fprintf(stderr, "qsmf-node: %s\n", qsmf::program::version_summary().c_str());
   if (!a.replay.empty()) return run_replay(a, *node);
-  const std::string iface = !a.interface.empty() ? a.interface : !cfg.interface.empty() ? cfg.interface : "vcan0";
+  const std::string iface = live_interface(a, node->config());
   return run_live(a, std::move(node), iface);
 }
