@@ -247,6 +247,60 @@ TEST(DbcSignal, InRange) {
   EXPECT_FALSE(in_range(f, 3.4001));
 }
 
+// A range override (issue 18): only min and max change, and NaN and infinities stay refused
+// however the range is set.
+TEST(DbcSignal, RangeOverride) {
+  DbcSignal s = sig(7, 12, M, true, 0.03125);  // a signed speed declared [0|127.5]
+  s.min = 0;
+  s.max = 127.5;
+  EXPECT_FALSE(in_range(s, -20.0));
+
+  const DbcSignal kept = with_range(s, DbcRange{});
+  EXPECT_EQ(kept.min, 0.0);
+  EXPECT_EQ(kept.max, 127.5);
+
+  const DbcSignal off = with_range(s, DbcRange{DbcRange::Kind::off, 5, 6});  // bounds ignored
+  EXPECT_FALSE(has_range(off));
+  for (double v : {-64.0, -20.0, 0.0, 63.96875, 1e300, -1e300}) EXPECT_TRUE(in_range(off, v)) << v;
+  for (double v : {kNaN, kInf, -kInf}) EXPECT_FALSE(in_range(off, v));
+
+  const DbcSignal given = with_range(s, DbcRange{DbcRange::Kind::bounds, -55, 55});
+  EXPECT_EQ(given.min, -55.0);
+  EXPECT_EQ(given.max, 55.0);
+  EXPECT_TRUE(in_range(given, -20.0));
+  EXPECT_TRUE(in_range(given, -55.015625));  // half a raw step (0.03125 / 2) beyond the bound
+  EXPECT_FALSE(in_range(given, -55.03125));
+  EXPECT_FALSE(in_range(given, 56.0));
+  EXPECT_FALSE(in_range(given, kNaN));
+  // Everything else about the signal is as the DBC says.
+  EXPECT_EQ(given.length, s.length);
+  EXPECT_EQ(given.factor, s.factor);
+  EXPECT_EQ(given.is_signed, s.is_signed);
+
+  DbcSignal f = sig(0, 32, I);
+  f.type = SignalType::float32;
+  f.min = -1;
+  f.max = 1;
+  const DbcSignal f_off = with_range(f, DbcRange{DbcRange::Kind::off});
+  EXPECT_TRUE(in_range(f_off, 3e38));
+  EXPECT_FALSE(in_range(f_off, kInf));
+  EXPECT_FALSE(in_range(f_off, kNaN));
+
+  EXPECT_TRUE(valid_range(DbcRange{}));
+  EXPECT_TRUE(valid_range(DbcRange{DbcRange::Kind::off}));
+  EXPECT_TRUE(valid_range(DbcRange{DbcRange::Kind::bounds, -1, 1}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, 5, 1}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, 1, 1}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, 0, 0}));  // would read as no range
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, kNaN, 1}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, 0, kNaN}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, -kInf, 1}));
+  EXPECT_FALSE(valid_range(DbcRange{DbcRange::Kind::bounds, 0, kInf}));
+}
+
+static_assert(with_range(DbcSignal{}, DbcRange{DbcRange::Kind::bounds, -2, 3}).max == 3.0,
+              "set at compile time in firmware");
+
 constexpr uint8_t be16[2] = {0x12, 0x34};
 static_assert(extract_raw(sig(7, 16, M), be16) == 0x1234, "usable in constant expressions");
 
@@ -378,6 +432,37 @@ TEST(DbcDecoder, SetupErrors) {
   s = wheel_source();
   s.id = {0x800, false};
   EXPECT_NE(setup_error(s), nullptr);
+  // A hand-set range no value could pass.
+  s = wheel_source();
+  s.value.min = 40;
+  EXPECT_STREQ(setup_error(s), "the signal's range has min > max or a NaN bound");
+  s.value.min = kNaN;
+  EXPECT_NE(setup_error(s), nullptr);
+  s = wheel_source();
+  s.value.max = kNaN;
+  EXPECT_NE(setup_error(s), nullptr);
+}
+
+// The decoder with an overridden range: the same frames, other verdicts, the same counters.
+TEST(DbcDecoder, RangeOverride) {
+  auto decode_all = [](const DbcSource& src, const int16_t* raws, size_t n) {
+    DbcDecoder dec(src);
+    EXPECT_EQ(dec.setup_error(), nullptr);
+    for (size_t i = 0; i < n; ++i) dec.decode(frame(0x123, raws[i], 2, unsigned(i % 16)));
+    return dec.counters();
+  };
+  const int16_t raws[] = {1500, -29000, 31000, -32768, 32767, 0};  // wheel_source: [-30|30]
+  DbcSource s = wheel_source();
+  DecodeCounters c = decode_all(s, raws, 6);
+  EXPECT_EQ(c.rejected_by(Reject::out_of_range), 3u);
+  s.value = with_range(s.value, DbcRange{DbcRange::Kind::bounds, -1, 2});
+  c = decode_all(s, raws, 6);
+  EXPECT_EQ(c.accepted, 2u);  // 1.5 and 0
+  EXPECT_EQ(c.rejected_by(Reject::out_of_range), 4u);
+  s.value = with_range(s.value, DbcRange{DbcRange::Kind::off});
+  c = decode_all(s, raws, 6);
+  EXPECT_EQ(c.accepted, 6u);
+  EXPECT_EQ(c.rejected_by(Reject::out_of_range), 0u);
 }
 
 }  // namespace

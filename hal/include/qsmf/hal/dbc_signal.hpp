@@ -193,6 +193,44 @@ constexpr bool in_range(const DbcSignal& s, double v) {
   return v >= s.min - slack && v <= s.max + slack;
 }
 
+// What replaces a signal's DBC [min|max] in the range check, chosen once at setup. Real DBC
+// files are often loose about ranges (a signed speed declared [0|127.5] refuses every negative
+// reading), so the user may give the range (bounds) or turn it off. The override only rewrites
+// min and max (with_range), so the per-frame check costs what it did.
+struct DbcRange {
+  enum class Kind : uint8_t {
+    dbc = 0,  // the DBC's own [min|max]
+    off,      // none: only NaN and infinities are refused
+    bounds,   // [min, max] as given, met with the same resolution slack as a DBC range
+  };
+  Kind kind = Kind::dbc;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+// bounds must be finite with min < max: [0|0] would read as "no range", and NaN would make
+// every comparison false, so that nothing (or, reversed, everything) passed unnoticed.
+constexpr bool valid_range(const DbcRange& r) {
+  if (r.kind != DbcRange::Kind::bounds) return true;
+  return dbc_detail::finite(r.min) && dbc_detail::finite(r.max) && r.min < r.max;
+}
+
+// The signal with its range replaced. off writes [0|0], the DBC's own "no range given", so that
+// the check takes the path a range-less signal always took (infinite bounds would also pass
+// every finite value, but make the slack infinite for IEEE signals and print as [-inf|inf]).
+// Precondition: valid_range(r).
+constexpr DbcSignal with_range(DbcSignal s, const DbcRange& r) {
+  switch (r.kind) {
+    case DbcRange::Kind::dbc: break;
+    case DbcRange::Kind::off: s.min = s.max = 0.0; break;
+    case DbcRange::Kind::bounds:
+      s.min = r.min;
+      s.max = r.max;
+      break;
+  }
+  return s;
+}
+
 // The raw integer range of an integer signal, as doubles (2^64 - 1 reads as 2^64).
 constexpr double raw_min(const DbcSignal& s) {
   return s.is_signed ? -dbc_detail::pow2(s.length - 1u) : 0.0;

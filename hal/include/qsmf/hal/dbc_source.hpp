@@ -39,6 +39,8 @@ constexpr const char* setup_error(const DbcSource& s) {
   if (!layout_fits(s.value, s.len)) return "the signal does not fit the message";
   if (!(s.value.factor == s.value.factor) || !(s.value.offset == s.value.offset))
     return "the signal's factor or offset is NaN";
+  // A hand-set range (DbcRange, or firmware's own) that no value could pass.
+  if (!(s.value.min <= s.value.max)) return "the signal's range has min > max or a NaN bound";
   if (s.value.mux == MuxRole::multiplexed) {
     if (s.multiplexor.mux != MuxRole::multiplexor || s.multiplexor.type != SignalType::integer ||
         !layout_fits(s.multiplexor, s.len))
