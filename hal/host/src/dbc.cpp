@@ -895,6 +895,16 @@ bool load_dbc(const std::string& path, Dbc& out, std::string& error) {
 
 bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view counter, DbcSource& out,
                     std::string& why) {
+  return resolve_signal(dbc, spec, counter, DbcRange{}, out, why);
+}
+
+bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view counter,
+                    const DbcRange& range, DbcSource& out, std::string& why) {
+  if (!valid_range(range)) {
+    why = "the range [" + number(range.min) + "|" + number(range.max) +
+          "] given for it needs finite min < max";
+    return false;
+  }
   const size_t dot = spec.find('.');
   if (dot == std::string_view::npos || dot == 0 || dot + 1 == spec.size()) {
     why = "expected MESSAGE.SIGNAL, got '" + escape_text(spec) + "'";
@@ -914,7 +924,7 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   }
   const std::string sig_at =
       where + std::to_string(s->line) + ": signal " + m->name + "." + s->name + ": ";
-  if (s->signal.min > s->signal.max) {
+  if (range.kind == DbcRange::Kind::dbc && s->signal.min > s->signal.max) {
     why = sig_at + "its range [" + number(s->signal.min) + "|" + number(s->signal.max) +
           "] has min > max, so every value would be refused";
     return false;
@@ -923,7 +933,7 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   src.id = m->id;
   src.len = m->len;
   src.fd = m->fd;
-  src.value = s->signal;
+  src.value = with_range(s->signal, range);
   if (s->signal.mux == MuxRole::multiplexed)
     src.multiplexor = m->signals[size_t(m->multiplexor)].signal;
   if (!counter.empty()) {
@@ -953,6 +963,45 @@ bool resolve_signal(const Dbc& dbc, std::string_view spec, std::string_view coun
   }
   out = src;
   return true;
+}
+
+bool parse_range(std::string_view text, DbcRange& out, std::string& why) {
+  if (text == "off") {
+    out = DbcRange{DbcRange::Kind::off, 0.0, 0.0};
+    return true;
+  }
+  const std::string shown = "'" + escape_text(text) + "'";
+  const size_t colon = text.find(':');
+  if (colon == std::string_view::npos) {
+    why = shown + " is not LO:HI or off";
+    return false;
+  }
+  // One number reader for the three front ends, so that a range the node takes qsmf-filter takes
+  // too: the config's form (from_chars, a leading '+' allowed), and "nan" and "inf" are read so
+  // that the message below can say what is wrong with them.
+  auto read = [](std::string_view v, double& x) {
+    const char* b = v.data();
+    const char* e = b + v.size();
+    if (b != e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, x);
+    return b != e && r.ec == std::errc() && r.ptr == e;
+  };
+  DbcRange r{DbcRange::Kind::bounds, 0.0, 0.0};
+  if (!read(text.substr(0, colon), r.min) || !read(text.substr(colon + 1), r.max)) {
+    why = shown + " is not LO:HI or off (LO and HI numbers, such as -40:40)";
+    return false;
+  }
+  if (!valid_range(r)) {
+    why = shown + " needs finite LO < HI (or off: no range)";
+    return false;
+  }
+  out = r;
+  return true;
+}
+
+std::string range_text(const DbcSignal& s) {
+  if (!has_range(s)) return "no range";
+  return "[" + number(s.min) + "|" + number(s.max) + "]";
 }
 
 bool resolve_output(const Dbc& dbc, std::string_view message, std::string_view value,

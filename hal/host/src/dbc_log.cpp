@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "qsmf/hal/host/candump_log.hpp"
@@ -42,7 +43,14 @@ std::string describe(const DbcLogCounts& c) {
                   std::to_string(c.other_id) + ", not selected by the multiplexor " +
                   std::to_string(c.not_selected) + ", rejected " + std::to_string(rejected);
   if (!by.empty()) s += " (" + by + ")";
-  return s + ", lost " + std::to_string(c.lost);
+  s += ", lost " + std::to_string(c.lost);
+  // Apart, because the two need different fixes: a range override for the first, the sender
+  // for the second.
+  if (c.refused != 0)
+    s += "; refused for range " + std::to_string(c.refused_range) + " (" +
+         (has_range(c.checked) ? "outside " : "") + range_text(c.checked) + "), NaN or infinite " +
+         std::to_string(c.refused - c.refused_range);
+  return s;
 }
 
 bool read_dbc_samples(std::istream& log, const std::string& log_name, const DbcSource& source,
@@ -53,6 +61,7 @@ bool read_dbc_samples(std::istream& log, const std::string& log_name, const DbcS
     error = log_name + ": " + e;
     return false;
   }
+  counts.checked = source.value;
   LogReader reader(log);
   LogRecord rec;
   while (reader.next(rec)) {
@@ -79,7 +88,10 @@ bool read_dbc_samples(std::istream& log, const std::string& log_name, const DbcS
     s.lost = r.lost;
     s.line = reader.line_number();
     ++counts.samples;
-    if (s.refused) ++counts.refused;
+    if (s.refused) {
+      ++counts.refused;
+      if (std::isfinite(r.value)) ++counts.refused_range;
+    }
     on_sample(s);
   }
   if (!reader.error().ok()) {
@@ -104,11 +116,18 @@ bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
                       const std::string& signal, const std::string& counter,
                       std::vector<DbcLogSample>& samples, DbcLogCounts& counts,
                       std::string& error) {
+  return load_dbc_samples(log_path, dbc_path, signal, counter, DbcRange{}, samples, counts, error);
+}
+
+bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
+                      const std::string& signal, const std::string& counter, const DbcRange& range,
+                      std::vector<DbcLogSample>& samples, DbcLogCounts& counts,
+                      std::string& error) {
   Dbc dbc;
   if (!load_dbc(dbc_path, dbc, error)) return false;
   DbcSource src;
   std::string why;
-  if (!resolve_signal(dbc, signal, counter, src, why)) {
+  if (!resolve_signal(dbc, signal, counter, range, src, why)) {
     error = "signal " + escape_text(signal) + ": " + why;
     return false;
   }

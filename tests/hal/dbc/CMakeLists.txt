@@ -20,6 +20,14 @@ add_test(NAME hal.dbc.layouts_reproducible
           -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/generated -DOUT=${CMAKE_CURRENT_BINARY_DIR}/layouts
           -DEXT=dbc -P ${PROJECT_SOURCE_DIR}/tests/check_golden_reproducible.cmake)
 
+# radar/: a DBC whose declared range is too tight for its signal, and a log of it
+# (make_radar_log.py), for the range override of the decoder and the three front ends.
+add_test(NAME hal.dbc.radar_log_reproducible
+  COMMAND ${CMAKE_COMMAND} -DPYTHON=${QSMF_PYTHON}
+          -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/make_radar_log.py
+          -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/radar -DOUT=${CMAKE_CURRENT_BINARY_DIR}/radar
+          -DEXT=log -P ${PROJECT_SOURCE_DIR}/tests/check_golden_reproducible.cmake)
+
 add_executable(qsmf_dbc_tests test_dbc_signal.cpp test_dbc_parse.cpp test_dbc_channel.cpp
   test_dbc_log.cpp)
 target_link_libraries(qsmf_dbc_tests PRIVATE qsmf::hal qsmf::hal_host qsmf::warnings GTest::gtest_main)

@@ -105,6 +105,95 @@ TEST(DbcLog, RefusedAndMultiplexed) {
   EXPECT_EQ(c.refused, 2u);
 }
 
+// radar/radar.dbc declares the signed RelSpeed [0|127.5]: every approach (a negative speed) is
+// refused unless a range replaces it. The counts are python3-canmatrix's decoding of
+// radar/radar.log (make_radar_log.py): 400 RadarTrack frames, 203 negative speeds, 4 impulses of
+// -62 m/s beyond [-55|55], 40 RadarStatus frames.
+TEST(DbcLog, RangeOverride) {
+  const std::string dir = std::string(QSMF_DBC_DIR) + "/radar/";
+  struct Case {
+    DbcRange range;
+    uint64_t refused;
+    std::string tail;  // describe()'s words after "lost 0"
+  } cases[] = {
+      {DbcRange{}, 203, "; refused for range 203 (outside [0|127.5]), NaN or infinite 0"},
+      {DbcRange{DbcRange::Kind::bounds, -55, 55}, 4,
+       "; refused for range 4 (outside [-55|55]), NaN or infinite 0"},
+      {DbcRange{DbcRange::Kind::off}, 0, ""},
+  };
+  for (const Case& c : cases) {
+    std::vector<DbcLogSample> got;
+    DbcLogCounts n;
+    std::string err;
+    ASSERT_TRUE(load_dbc_samples(dir + "radar.log", dir + "radar.dbc", "RadarTrack.RelSpeed",
+                                 "Counter", c.range, got, n, err))
+        << err;
+    ASSERT_EQ(got.size(), 400u);
+    EXPECT_EQ(n.other_id, 40u);
+    EXPECT_EQ(n.refused, c.refused);
+    EXPECT_EQ(n.refused_range, c.refused);
+    EXPECT_EQ(describe(n), "frames 440: samples 400 (refused " + std::to_string(c.refused) +
+                               "), other identifiers 40, not selected by the multiplexor 0, "
+                               "rejected 0, lost 0" +
+                               c.tail);
+    size_t negative = 0;
+    for (const DbcLogSample& s : got) {
+      negative += s.value < 0;
+      const bool inside =
+          c.range.kind == DbcRange::Kind::off ||
+          (c.range.kind == DbcRange::Kind::dbc ? s.value >= 0 : std::fabs(s.value) <= 55);
+      EXPECT_EQ(s.refused, !inside) << s.value << " at line " << s.line;
+    }
+    EXPECT_EQ(negative, 203u);  // the values are the same whatever the range
+  }
+  // The old call is the DBC's range.
+  std::vector<DbcLogSample> got;
+  DbcLogCounts n;
+  std::string err;
+  ASSERT_TRUE(load_dbc_samples(dir + "radar.log", dir + "radar.dbc", "RadarTrack.RelSpeed", "", got,
+                               n, err));
+  EXPECT_EQ(n.refused_range, 203u);
+}
+
+// With the range off, NaN and infinities are still refused, counted apart from the range.
+TEST(DbcLog, RangeOffStillRefusesNaN) {
+  Dbc dbc;
+  std::string err;
+  ASSERT_TRUE(
+      parse_dbc("BO_ 256 M: 8 A\n SG_ V : 0|32@1- (1,0) [-10|10] \"\" B\n"
+                "SIG_VALTYPE_ 256 V : 1;\n",
+                "f.dbc", dbc, err))
+      << err;
+  const std::string log =
+      "(0.000001) can0 100#0000803F00000000\n"   // 1.0f
+      "(0.000002) can0 100#0000C07F00000000\n"   // NaN
+      "(0.000003) can0 100#0000807F00000000\n"   // +Inf
+      "(0.000004) can0 100#0000A0C100000000\n";  // -20.0f: outside [-10|10]
+  for (const bool off : {false, true}) {
+    DbcSource src;
+    ASSERT_TRUE(resolve_signal(dbc, "M.V", "",
+                               DbcRange{off ? DbcRange::Kind::off : DbcRange::Kind::dbc}, src, err))
+        << err;
+    std::istringstream in(log);
+    std::vector<DbcLogSample> got;
+    DbcLogCounts c;
+    ASSERT_TRUE(read_dbc_samples(
+        in, "f.log", src, [&](const DbcLogSample& s) { got.push_back(s); }, c, err));
+    ASSERT_EQ(got.size(), 4u);
+    EXPECT_FALSE(got[0].refused);
+    EXPECT_TRUE(got[1].refused);
+    EXPECT_TRUE(got[2].refused);
+    EXPECT_EQ(got[3].refused, !off);
+    EXPECT_EQ(got[3].value, -20.0);
+    EXPECT_EQ(c.refused, off ? 2u : 3u);
+    EXPECT_EQ(c.refused_range, off ? 0u : 1u);
+    EXPECT_NE(describe(c).find(off ? "; refused for range 0 (no range), NaN or infinite 2"
+                                   : "; refused for range 1 (outside [-10|10]), NaN or infinite 2"),
+              std::string::npos)
+        << describe(c);
+  }
+}
+
 TEST(DbcLog, Errors) {
   std::vector<DbcLogSample> got;
   DbcLogCounts c;

@@ -282,6 +282,83 @@ TEST(DbcResolve, SignalsAndErrors) {
             "r.dbc:2: signal M.S: its range [10|5] has min > max, so every value would be refused");
 }
 
+// A range override (--range, the node's range key) as every front end reads it.
+TEST(DbcRangeText, ParseAndErrors) {
+  DbcRange r;
+  std::string why;
+  ASSERT_TRUE(parse_range("off", r, why)) << why;
+  EXPECT_EQ(r.kind, DbcRange::Kind::off);
+  ASSERT_TRUE(parse_range("-55:55", r, why)) << why;
+  EXPECT_EQ(r.kind, DbcRange::Kind::bounds);
+  EXPECT_EQ(r.min, -55.0);
+  EXPECT_EQ(r.max, 55.0);
+  ASSERT_TRUE(parse_range("+1e-3:2.5E2", r, why)) << why;
+  EXPECT_EQ(r.min, 1e-3);
+  EXPECT_EQ(r.max, 250.0);
+  struct Case {
+    const char* text;
+    const char* says;
+  } cases[] = {
+      {"5:1", "'5:1' needs finite LO < HI (or off: no range)"},
+      {"1:1", "'1:1' needs finite LO < HI (or off: no range)"},
+      {"0:0", "'0:0' needs finite LO < HI (or off: no range)"},
+      {"nan:5", "'nan:5' needs finite LO < HI (or off: no range)"},
+      {"0:nan", "'0:nan' needs finite LO < HI (or off: no range)"},
+      {"-inf:5", "'-inf:5' needs finite LO < HI (or off: no range)"},
+      {"abc", "'abc' is not LO:HI or off"},
+      {"5", "'5' is not LO:HI or off"},
+      {"Off", "'Off' is not LO:HI or off"},
+      {"", "'' is not LO:HI or off"},
+      {"1:", "'1:' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+      {":1", "':1' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+      {"1:2:3", "'1:2:3' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+      {"1 :2", "'1 :2' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+      {"a:b", "'a:b' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+      {"1e999:2", "'1e999:2' is not LO:HI or off (LO and HI numbers, such as -40:40)"},
+  };
+  for (const Case& c : cases) {
+    r = DbcRange{DbcRange::Kind::off};
+    EXPECT_FALSE(parse_range(c.text, r, why)) << c.text;
+    EXPECT_EQ(why, c.says);
+    EXPECT_EQ(r.kind, DbcRange::Kind::off) << "left as it was: " << c.text;
+  }
+  EXPECT_FALSE(parse_range(std::string_view("1:\x01"
+                                            "2",
+                                            4),
+                           r, why));
+  EXPECT_EQ(why.find('\x01'), std::string::npos) << "control bytes are escaped";
+}
+
+TEST(DbcResolve, RangeOverride) {
+  Dbc d;
+  std::string err;
+  ASSERT_TRUE(
+      parse_dbc("BO_ 1621 T: 8 A\n SG_ V : 23|12@0- (0.03125,0) [0|127.5] \"\" B\n"
+                " SG_ W : 7|8@0+ (1,0) [10|5] \"\" B\n",
+                "t.dbc", d, err))
+      << err;
+  DbcSource s;
+  std::string why;
+  ASSERT_TRUE(resolve_signal(d, "T.V", "", s, why)) << why;
+  EXPECT_EQ(range_text(s.value), "[0|127.5]");
+  ASSERT_TRUE(resolve_signal(d, "T.V", "", DbcRange{DbcRange::Kind::bounds, -55, 55}, s, why));
+  EXPECT_EQ(range_text(s.value), "[-55|55]");
+  EXPECT_EQ(s.value.length, 12);
+  ASSERT_TRUE(resolve_signal(d, "T.V", "", DbcRange{DbcRange::Kind::off}, s, why));
+  EXPECT_EQ(range_text(s.value), "no range");
+  // A DBC range with min > max is refused as it was, unless a range replaces it.
+  EXPECT_FALSE(resolve_signal(d, "T.W", "", DbcRange{}, s, why));
+  EXPECT_EQ(why,
+            "t.dbc:3: signal T.W: its range [10|5] has min > max, so every value would be "
+            "refused");
+  ASSERT_TRUE(resolve_signal(d, "T.W", "", DbcRange{DbcRange::Kind::off}, s, why)) << why;
+  ASSERT_TRUE(resolve_signal(d, "T.W", "", DbcRange{DbcRange::Kind::bounds, 0, 200}, s, why));
+  EXPECT_EQ(range_text(s.value), "[0|200]");
+  // A hand-made override that parse_range would not have made.
+  EXPECT_FALSE(resolve_signal(d, "T.V", "", DbcRange{DbcRange::Kind::bounds, 5, 1}, s, why));
+  EXPECT_EQ(why, "the range [5|1] given for it needs finite min < max");
+}
+
 TEST(DbcFormat, RoundTrip) {
   for (const char* f : {"vehicle.dbc", "robot.dbc"}) {
     const Dbc d = load(f);

@@ -85,6 +85,18 @@ bool load_dbc(const std::string& path, Dbc& out, std::string& error);
 //   "no message 'Wheel' in wheels.dbc (messages: Wheels, Status)".
 bool resolve_signal(const Dbc& dbc, std::string_view message_dot_signal, std::string_view counter,
                     DbcSource& out, std::string& why);
+// The same with the signal's [min|max] replaced by range (DbcRange::Kind::dbc: kept). A range
+// that replaces the DBC's also makes a signal whose [min|max] has min > max usable.
+bool resolve_signal(const Dbc& dbc, std::string_view message_dot_signal, std::string_view counter,
+                    const DbcRange& range, DbcSource& out, std::string& why);
+
+// A range override as every front end takes it (qsmf-filter and qsmf-tune --range, the node's
+// range key): "LO:HI" (two numbers, finite, LO < HI) or "off". false with why, which quotes the
+// text, e.g. "'5:1' needs finite LO < HI (or off: no range)"; the caller names the option or key.
+bool parse_range(std::string_view text, DbcRange& out, std::string& why);
+
+// "[-20|20]", as a DBC writes it, or "no range" for [0|0]: the range a signal is checked against.
+std::string range_text(const DbcSignal& s);
 
 // An output message of the DBC for DbcOutput (dbc_output.hpp): the message, the signal that
 // receives the filtered value, and optionally the ones that receive the derivative, the status

@@ -43,10 +43,13 @@ struct DbcLogCounts {
   uint64_t lost = 0;                            // rolling-counter gaps
   uint64_t samples = 0;                         // handed to the callback, refused ones included
   uint64_t refused = 0;                         // of samples: NaN, infinite or out of range
+  uint64_t refused_range = 0;  // of refused: finite but outside the range (the rest: NaN, Inf)
+  DbcSignal checked{};         // the signal as decoded: min and max are the range checked
 };
 
 // "frames 1200: samples 600 (refused 2), other identifiers 590, not selected 0, rejected 8
-// (length 3, repeated 5), lost 4" for a tool's summary on standard error.
+// (length 3, repeated 5), lost 4" for a tool's summary on standard error; when values were
+// refused, "; refused for range 2 (outside [-20|20]), NaN or infinite 0" follows.
 std::string describe(const DbcLogCounts& c);
 
 // Reads the log to its end and calls on_sample for every frame that carries the signal. false on
@@ -65,6 +68,10 @@ double median_interval(const std::vector<DbcLogSample>& samples);
 // line (or the signal) on any problem.
 bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
                       const std::string& signal, const std::string& counter,
+                      std::vector<DbcLogSample>& samples, DbcLogCounts& counts, std::string& error);
+// The same with the signal's [min|max] replaced by range (resolve_signal in dbc.hpp).
+bool load_dbc_samples(const std::string& log_path, const std::string& dbc_path,
+                      const std::string& signal, const std::string& counter, const DbcRange& range,
                       std::vector<DbcLogSample>& samples, DbcLogCounts& counts, std::string& error);
 
 }  // namespace qsmf::hal
