@@ -12,7 +12,10 @@ qsmf's encoder). Then:
 - the counts on standard error are the ones counted here from the log (other identifiers,
   out-of-range values, rolling-counter gaps);
 - the filtered speed is closer to the scenario's truth than the recorded one;
-- errors name FILE:LINE (log, DBC) or the option, with exit status 2.
+- errors name FILE:LINE (log, DBC) or the option, with exit status 2;
+- --range (issue 18): on tests/hal/dbc/radar, whose signed RelSpeed is declared [0|127.5], the
+  DBC's range refuses every negative speed and says so, --range LO:HI refuses outside LO:HI
+  only, --range off nothing finite; x1 and x2 are (21) on canmatrix's values, held where refused.
 Usage: test_qsmf_filter_dbc.py --binary qsmf-filter --sim qsmf-sim --work DIR [unittest args]
 """
 import argparse
@@ -35,6 +38,8 @@ import canmatrix.formats  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXAMPLE = os.path.join(ROOT, "boards", "linux", "examples", "diffdrive")
 DBC = os.path.join(EXAMPLE, "diffdrive.dbc")
+RADAR = os.path.join(ROOT, "tests", "hal", "dbc", "radar")
+RADAR_DBC, RADAR_LOG = os.path.join(RADAR, "radar.dbc"), os.path.join(RADAR, "radar.log")
 BINARY = SIM = WORK = LOG = None
 QSMF = ["--F", "200", "--alpha", "4"]
 
@@ -194,6 +199,92 @@ class DbcSignalTest(unittest.TestCase):
                 filt += (float(g[2]) - tr[k]) ** 2
             raw, filt = math.sqrt(raw / len(got)), math.sqrt(filt / len(got))
             self.assertLess(filt, 0.5 * raw, f"{signal}: RMS error filtered {filt:.4f}, recorded {raw:.4f}")
+
+
+def radar_speeds():
+    """canmatrix's RelSpeed of every RadarTrack frame of radar.log, in log order."""
+    db = canmatrix.formats.loadp_flat(RADAR_DBC)
+    track = db.frame_by_id(canmatrix.ArbitrationId(0x655))
+    out = []
+    with open(RADAR_LOG) as f:
+        for line in f:
+            stamp, _, frame = line.split()
+            ident, data = frame.split("#")
+            if int(ident, 16) == 0x655:
+                out.append((stamp[1:-1], float(track.decode(bytearray.fromhex(data))["RelSpeed"].phys_value)))
+    return out
+
+
+class RangeOverrideTest(unittest.TestCase):
+    """The DBC's range, --range LO:HI and --range off on a signal whose DBC range is too tight."""
+    HALF_STEP = 0.03125 / 2  # a bound is met within half a raw step
+    X1_TOL, X2_TOL = 1e-10, 1e-7  # speeds of size ~50: five times the wheels' tolerances
+
+    @classmethod
+    def setUpClass(cls):
+        cls.speeds = radar_speeds()
+
+    def check(self, extra, inside):
+        rc, out, err = run(["--candump", RADAR_LOG, "--dbc", RADAR_DBC, "--signal", "RadarTrack.RelSpeed",
+                            "--counter", "Counter", "--F", "6000", "--alpha", "2", "--T", "0.02", *extra])
+        self.assertEqual(rc, 0, err)
+        got = [line.split() for line in out.splitlines()]
+        self.assertEqual(len(got), len(self.speeds))
+        us = [v if inside(v) else math.nan for _, v in self.speeds]
+        expected = ref.qsmf_paper(us, 6000.0, 2.0, 0.02, us[0], 0.0)
+        for k, (g, (stamp, v), (e1, e2)) in enumerate(zip(got, self.speeds, expected)):
+            self.assertEqual(g[0], stamp)
+            self.assertLessEqual(abs(float(g[1]) - v), 1e-12, f"u at {stamp}")  # shown even when refused
+            self.assertLessEqual(abs(float(g[2]) - e1), self.X1_TOL, f"x1 at sample {k + 1}")
+            self.assertLessEqual(abs(float(g[3]) - e2), self.X2_TOL, f"x2 at sample {k + 1}")
+        refused = sum(1 for u in us if math.isnan(u))
+        c = counts(err)
+        self.assertEqual(c["refused"], refused)
+        self.assertEqual(c["other"], 40)
+        return refused, err
+
+    def test_the_dbcs_range_refuses_every_approach_and_says_how_to_override_it(self):
+        refused, err = self.check([], lambda v: v >= -self.HALF_STEP)
+        self.assertEqual(refused, sum(1 for _, v in self.speeds if v < 0))
+        self.assertGreater(refused, len(self.speeds) // 3, "the track closes in for half the log")
+        self.assertIn(f"; refused for range {refused} (outside [0|127.5]), NaN or infinite 0", err)
+        self.assertIn(f"qsmf-filter: {refused} values of RadarTrack.RelSpeed outside the DBC's [0|127.5] "
+                      "refused: --range LO:HI checks another range, --range off none", err)
+        self.assertIn(f"qsmf-filter: {refused} samples rejected", err)
+
+    def test_range_lo_hi_refuses_outside_the_given_bounds_only(self):
+        refused, err = self.check(["--range", "-55:55"], lambda v: abs(v) <= 55 + self.HALF_STEP)
+        self.assertEqual(refused, 4, "the log's four impulses of -62 m/s")
+        self.assertIn("; refused for range 4 (outside [-55|55]), NaN or infinite 0", err)
+        self.assertNotIn("outside the DBC's", err)
+        # A narrower range than the DBC's is an override too (and --range=... is the same option).
+        refused, err = self.check(["--range=10:20"], lambda v: 10 - self.HALF_STEP <= v <= 20 + self.HALF_STEP)
+        self.assertEqual(refused, sum(1 for _, v in self.speeds if not 10 <= v <= 20))
+        self.assertIn(f"; refused for range {refused} (outside [10|20])", err)
+
+    def test_range_off_takes_every_finite_value(self):
+        refused, err = self.check(["--range", "off"], lambda v: True)
+        self.assertEqual(refused, 0)
+        self.assertNotIn("refused for range", err)
+        self.assertNotIn("samples rejected", err)
+
+    def test_bad_ranges_are_usage_errors(self):
+        base = ["--candump", RADAR_LOG, "--dbc", RADAR_DBC, "--signal", "RadarTrack.RelSpeed", *QSMF, "--T", "0.02"]
+        for value, says in (("5:1", "--range: '5:1' needs finite LO < HI (or off: no range)"),
+                            ("1:1", "--range: '1:1' needs finite LO < HI"),
+                            ("nan:5", "--range: 'nan:5' needs finite LO < HI"),
+                            ("-inf:0", "--range: '-inf:0' needs finite LO < HI"),
+                            ("abc", "--range: 'abc' is not LO:HI or off"),
+                            ("1:x", "--range: '1:x' is not LO:HI or off")):
+            rc, out, err = run([*base, "--range", value])
+            self.assertEqual((rc, out), (2, ""), err)
+            self.assertIn(says, err)
+        for args, says in (([*base, "--range", "off", "--range", "off"], "--range is given twice"),
+                           ([*base, "--range"], "--range needs a value"),
+                           ([*QSMF, "--T", "0.02", "--range", "off"], "--range needs --candump, --dbc and --signal")):
+            rc, out, err = run(args)
+            self.assertEqual((rc, out), (2, ""), err)
+            self.assertIn(says, err)
 
 
 class DbcErrorTest(unittest.TestCase):

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "filter_runner.hpp"
+#include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/dbc_log.hpp"
 #include "qsmf/sim/recording.hpp"
 
@@ -33,9 +34,9 @@ int run_dbc(const Options& given) {
   std::vector<hal::DbcLogSample> samples;
   hal::DbcLogCounts counts;
   std::string error;
-  const bool read_whole =
-      hal::load_dbc_samples(*given.candump, *given.dbc, *given.signal,
-                            given.counter.value_or(std::string()), samples, counts, error);
+  const bool read_whole = hal::load_dbc_samples(*given.candump, *given.dbc, *given.signal,
+                                                given.counter.value_or(std::string()),
+                                                given.dbc_range, samples, counts, error);
   // A DBC or signal problem leaves no samples; a bad log line leaves the samples before it.
   if (!read_whole && samples.empty()) throw UsageError(error);
 
@@ -86,6 +87,12 @@ int run_dbc(const Options& given) {
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   if (!read_whole) throw UsageError(error);
   print_lines(*o.candump + ": " + hal::describe(counts));
+  // The DBC's own range refused readings: say how to override it, since loose ranges in real
+  // files are common and the refusal otherwise looks like a sensor fault.
+  if (counts.refused_range != 0 && o.dbc_range.kind == hal::DbcRange::Kind::dbc)
+    print_lines(std::to_string(counts.refused_range) + " values of " + *o.signal +
+                " outside the DBC's " + hal::range_text(counts.checked) +
+                " refused: --range LO:HI checks another range, --range off none");
   if (o.T_from_timestamps) {
     char t[40];
     std::snprintf(t, sizeof t, "%.9g", o.param("T").value);

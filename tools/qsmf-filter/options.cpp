@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "program.hpp"
+#include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/registry/params.hpp"
 #include "qsmf/sim/recording.hpp"
@@ -103,6 +104,9 @@ void check_dbc_input(const Options& o) {
     throw UsageError("--candump, --dbc and --signal go together: missing " + missing);
   }
   if (o.counter && !any) throw UsageError("--counter needs --candump, --dbc and --signal");
+  if (o.range && !any)
+    throw UsageError(
+        "--range needs --candump, --dbc and --signal (it replaces the signal's [min|max])");
   if (any) {
     for (const auto& [given, option] : {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
                                         std::pair{o.column.has_value(), "--column"}})
@@ -242,6 +246,12 @@ Options parse_options(int argc, const char* const* argv) {
       const string_view v = value();
       if (v.empty()) throw UsageError(program::missing_value(option));
       slot = std::string(v);
+    } else if (opt == "--range") {
+      if (o.range) throw UsageError("--range is given twice");
+      const string_view v = value();
+      std::string why;
+      if (!hal::parse_range(v, o.dbc_range, why)) throw UsageError("--range: " + why);
+      o.range = std::string(v);
     } else if (opt == "--x0")
       set_number(o.x0, opt, value());
     else if (opt == "--v0")
@@ -277,7 +287,8 @@ Usage:
   qsmf-filter --filter butterworth --cutoff HZ --T T [options] < input > output
   qsmf-filter --filter median --window N --T T [options] < input > output
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
-  qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [filter options] > output
+  qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter C] [--range LO:HI|off]
+              [filter options] > output
 
 Input: one number per line on standard input (surrounding spaces and tabs are ignored, blank
 lines are skipped). "nan" and "inf" are read as numbers and refused by the filter: the output
@@ -342,12 +353,17 @@ A DBC signal from a candump log (instead of standard input):
                     stamp, u the decoded physical value
   --counter C       a rolling counter signal of M: repeated values are rejected, gaps
                     counted as lost frames
+  --range LO:HI     check the values against [LO, HI] instead of the signal's [min|max]
+                    (finite, LO < HI; met within half a raw step, as the DBC's range is)
+  --range off       no range check: every finite value is taken (for a DBC whose range is
+                    wrong, e.g. a signed signal declared [0|127.5])
   --T from-timestamps  step the filter over the log's time stamps (dt since the last
                     accepted sample; qsmf and esds-be, double or float); the median interval
                     is the nominal T that validates the parameters
-                  A value that is NaN, infinite or outside the signal's [min|max] is refused
-                  (the output holds). Every frame read is counted, and the counts (other
-                  identifiers, rejected by reason, not selected, lost) go to standard error.
+                  A value that is NaN, infinite or outside the signal's [min|max] (or
+                  --range) is refused (the output holds). Every frame read is counted, and
+                  the counts (other identifiers, rejected by reason, not selected, lost,
+                  refused for range) go to standard error.
                   An unreadable log line or DBC line stops with FILE:LINE and exit status 2.
 
   --help, -h        this text

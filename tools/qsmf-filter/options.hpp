@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "qsmf/hal/dbc_signal.hpp"
 #include "qsmf/registry/kinds.hpp"
 
 namespace qsmf::cli {
@@ -50,6 +51,8 @@ struct Options {
   // A DBC signal from a candump -l log instead of standard input (all three, or none).
   std::optional<std::string> candump, dbc, signal;  // signal: MESSAGE.SIGNAL
   std::optional<std::string> counter;               // a rolling counter of the same message
+  std::optional<std::string> range;                 // --range as given: LO:HI or off
+  hal::DbcRange dbc_range{};                        // ... read (Kind::dbc: the DBC's [min|max])
   bool T_from_timestamps = false;  // --T from-timestamps: dt from the log (T: the median dt)
 };
 
