@@ -7,6 +7,10 @@ per line, "nan" where qsmf holds (a value outside the signal's [min|max], each p
 rolling-counter gap), repeats of the counter dropped, and the same tuner reads them from standard
 input. Both must choose the same F, alpha and T, so the DBC path reads exactly canmatrix's values
 and holds exactly where the node would. T defaults to the median interval between the frames.
+--range (issue 18), on tests/hal/dbc/radar (a signed speed declared [0|127.5]): the DBC's range
+leaves too few samples and qsmf-tune says why; --range LO:HI and --range off choose what the tuner
+chooses on canmatrix's values held outside LO:HI (or nowhere), and the printed qsmf-filter
+command carries the range.
 Usage: test_qsmf_tune_dbc.py --binary qsmf-tune --sim qsmf-sim --work DIR [unittest args]
 """
 import argparse
@@ -110,6 +114,68 @@ class TuneDbcTest(unittest.TestCase):
             f.write("(1718000000.000100) can0 120#0010002000000000\n")
         self.assert_usage(["--candump", one, "--dbc", example.DBC, "--signal", SIGNAL],
                           "fewer than two frames", "give --T")
+
+
+class TuneRangeTest(unittest.TestCase):
+    HALF_STEP = 0.03125 / 2
+
+    @classmethod
+    def setUpClass(cls):
+        cls.speeds = [v for _, v in example.radar_speeds()]
+        cls.base = ["--candump", example.RADAR_LOG, "--dbc", example.RADAR_DBC, "--signal", "RadarTrack.RelSpeed",
+                    "--counter", "Counter"]
+
+    def same_as_on_standard_input(self, extra, inside):
+        rc, out, err = run([*self.base, *extra, "--format", "json"])
+        self.assertEqual(rc, 0, err)
+        got = json.loads(out)
+        self.assertEqual(got["T"], 0.02)  # the log's period
+        lines = "".join((repr(v) if inside(v) else "nan") + "\n" for v in self.speeds)
+        rc, out, _ = run(["--T", "0.02", "--format", "json"], lines)
+        want = json.loads(out)
+        for key in ("F", "alpha", "T"):
+            self.assertEqual(got[key], want[key], key)
+        self.assertEqual(got["diagnostics"]["nonfinite"], sum(1 for v in self.speeds if not inside(v)))
+        rc, text, _ = run([*self.base, *extra])
+        self.assertEqual(rc, 0)
+        return err, text
+
+    def test_the_dbcs_range_is_reported_with_the_way_out(self):
+        rc, out, err = run(self.base)
+        self.assertEqual((rc, out), (2, ""), err)
+        negative = sum(1 for v in self.speeds if v < 0)
+        self.assertIn(f"qsmf-tune: {example.RADAR_LOG}: {negative} values refused for range (outside the DBC's "
+                      "[0|127.5]): held; --range LO:HI checks another range, --range off none", err)
+        self.assertIn("too few samples", err)
+
+    def test_range_lo_hi(self):
+        err, text = self.same_as_on_standard_input(["--range", "-55:55"], lambda v: abs(v) <= 55 + self.HALF_STEP)
+        self.assertIn(f"qsmf-tune: {example.RADAR_LOG}: 4 values refused for range (outside [-55|55]): held\n",
+                      err)
+        self.assertIn("refused for range 4 (outside [-55|55]), NaN or infinite 0", text)
+        command = [line for line in text.splitlines() if line.startswith("command")]
+        self.assertEqual(len(command), 1, text)
+        self.assertIn("--signal RadarTrack.RelSpeed --counter Counter --range -55:55 --F ", command[0])
+        self.assertIn("0 out of range", text)  # the tuner's own mask is not applied on top
+
+    def test_range_off(self):
+        err, text = self.same_as_on_standard_input(["--range", "off"], lambda v: True)
+        self.assertNotIn("refused for range", err + text)
+        self.assertIn("--counter Counter --range off --F ", text)
+
+    def test_range_errors(self):
+        for args, says in ((["--range", "5:1"], "--range: '5:1' needs finite LO < HI"),
+                           (["--range", "abc"], "--range: 'abc' is not LO:HI or off"),
+                           (["--range", "0:nan"], "--range: '0:nan' needs finite LO < HI")):
+            rc, out, err = run([*self.base, *args])
+            self.assertEqual((rc, out), (2, ""), err)
+            self.assertIn(says, err)
+        rc, out, err = run(["--T", "0.01", "--range", "off"], "1\n")
+        self.assertEqual(rc, 2, err)
+        self.assertIn("not applicable: --range off (needs --candump --dbc --signal)", err)
+        rc, out, err = run(["--config", "x.conf", "--channel", "a", "--replay", "x.log", "--range", "off"])
+        self.assertEqual(rc, 2, err)
+        self.assertIn("--range off (a sensor = dbc channel's range key says it)", err)
 
 
 if __name__ == "__main__":

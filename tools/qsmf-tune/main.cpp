@@ -50,12 +50,16 @@ void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) 
 int run(const qsmf::cli::TuneOptions& o) {
   std::ios::sync_with_stdio(false);
   const qsmf::cli::Recording rec = qsmf::cli::read_recording(o, std::cin);
+  // Before tuning, so that it is said also when too little is left to tune.
+  for (const std::string& d : rec.dropped) std::fprintf(stderr, "qsmf-tune: %s\n", d.c_str());
   qsmf::tune::Options to;
   to.sentinels = o.sentinels;
   for (double s : rec.sentinels)
     if (std::find(to.sentinels.begin(), to.sentinels.end(), s) == to.sentinels.end())
       to.sentinels.push_back(s);
-  to.range = o.range;
+  // With a DBC signal the range was the decoder's: what it held is NaN here already, and the
+  // mask's own bounds (without the decoder's half-step slack) would judge the edge differently.
+  if (!o.dbc_input()) to.range = o.range;
   if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
   qsmf::tune::Result r;

@@ -10,6 +10,7 @@
 #include "input_lines.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
+#include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/dbc_log.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
@@ -132,12 +133,14 @@ Recording read_dbc_signal(const TuneOptions& o) {
   std::vector<qsmf::hal::DbcLogSample> samples;
   qsmf::hal::DbcLogCounts counts;
   std::string error;
-  if (!qsmf::hal::load_dbc_samples(o.candump, o.dbc, o.signal, o.counter, samples, counts, error))
+  if (!qsmf::hal::load_dbc_samples(o.candump, o.dbc, o.signal, o.counter, o.dbc_range, samples,
+                                   counts, error))
     throw UsageError(error);
   Recording r;
   r.filter_reads_stdin = false;
   r.filter_input = "--candump " + o.candump + " --dbc " + o.dbc + " --signal " + o.signal +
-                   (o.counter.empty() ? std::string() : " --counter " + o.counter);
+                   (o.counter.empty() ? std::string() : " --counter " + o.counter) +
+                   (o.range_text.empty() ? std::string() : " --range " + o.range_text);
   if (o.T) {
     r.T = *o.T;
   } else {
@@ -160,6 +163,14 @@ Recording read_dbc_signal(const TuneOptions& o) {
   r.notes.push_back(o.candump + ": " + qsmf::hal::describe(counts) +
                     (counts.refused ? "; refused values held" : "") +
                     (lost ? "; lost periods held" : ""));
+  if (counts.refused_range != 0)
+    r.dropped.push_back(o.candump + ": " + std::to_string(counts.refused_range) +
+                        " values refused for range (outside " +
+                        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc ? "the DBC's " : "") +
+                        qsmf::hal::range_text(counts.checked) + "): held" +
+                        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc
+                             ? "; --range LO:HI checks another range, --range off none"
+                             : ""));
   return r;
 }
 

@@ -19,6 +19,9 @@ struct Recording {
   // How qsmf-filter would read the same input (for the command line in the text output).
   std::string filter_input;
   std::vector<std::string> notes;  // what the source counted (frames rejected, lost, ...)
+  // What the source dropped that the user may want to undo, for standard error whatever the
+  // format (values refused for the DBC's range).
+  std::vector<std::string> dropped;
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
 };

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "program.hpp"
+#include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
 
@@ -17,17 +18,6 @@ double number(string_view option, string_view v) {
   if (!x)
     throw UsageError(std::string(option) + ": '" + qsmf::hal::escape_text(v) + "' is not a number");
   return *x;
-}
-
-qsmf::tune::Range parse_range(string_view v) {
-  const size_t colon = v.find(':');
-  if (colon == string_view::npos)
-    throw UsageError("--range: '" + qsmf::hal::escape_text(v) + "' is not LO:HI");
-  const double lo = number("--range", v.substr(0, colon)),
-               hi = number("--range", v.substr(colon + 1));
-  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
-    throw UsageError("--range " + qsmf::hal::escape_text(v) + ": needs finite LO < HI");
-  return {lo, hi};
 }
 
 }  // namespace
@@ -101,7 +91,13 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       }
     } else if (opt == "--range") {
       once(option);
-      o.range = parse_range(value());
+      // qsmf-filter's and the node's reader: one syntax and one message for the three.
+      const string_view v = value();
+      std::string why;
+      if (!qsmf::hal::parse_range(v, o.dbc_range, why)) throw UsageError("--range: " + why);
+      o.range_text = std::string(v);
+      if (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::bounds)
+        o.range = qsmf::tune::Range{o.dbc_range.min, o.dbc_range.max};
     } else if (opt == "--csv") {
       flag(o.csv);
     } else if (opt == "--header") {
@@ -169,8 +165,12 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
     if (o.replay.empty()) missing.push_back("--replay CANDUMP.LOG");
     if (o.T) misplaced.push_back("--T (the channel's T is used)");
     if (stdin_options) misplaced.push_back("--csv/--header/--column (for standard input)");
+    if (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::off)
+      misplaced.push_back("--range off (a sensor = dbc channel's range key says it)");
   } else {
     if (!o.counter.empty()) misplaced.push_back("--counter (needs --candump --dbc --signal)");
+    if (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::off)
+      misplaced.push_back("--range off (needs --candump --dbc --signal)");
     if (!o.T) missing.push_back("--T SECONDS");
     for (const auto& [given, name] :
          {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
@@ -201,7 +201,7 @@ Usage:
   qsmf-tune --config node.conf --channel NAME --replay candump.log [--write-config OUT]
             [--format text|json|ini]
   qsmf-tune --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter SIGNAL] [--T SECONDS]
-            [--sentinel V]... [--range LO:HI] [--format text|json|ini]
+            [--sentinel V]... [--range LO:HI|off] [--format text|json|ini]
 
 Input (standard input, as qsmf-filter reads it): one number per line; blank lines are skipped;
 "nan" and "inf" are skipped and counted (the filter refuses them: its output holds). Any other
@@ -222,6 +222,7 @@ With --candump, one signal of a candump -l log through a DBC file, decoded and c
 qsmf-node's sensor = dbc channel does (qsmf-filter --candump --dbc --signal reads the same):
 frames of other identifiers skipped, malformed or repeated (--counter) frames rejected and
 counted, values outside the signal's [min|max] held, periods lost in counter gaps held.
+The text output says how many values were refused for range.
   --candump LOG      the candump log
   --dbc FILE         the DBC file that describes the signal
   --signal M.S       MESSAGE.SIGNAL
@@ -233,7 +234,11 @@ What is known about the sensor:
                      maximum range); repeatable. The tuner scores both ways of feeding them
                      (as values, and held: refused like nan) and recommends the better one
                      ("hold_sentinels")
-  --range LO:HI      plausible readings; samples outside are taken as impulses
+  --range LO:HI      plausible readings; samples outside are taken as impulses. With
+                     --candump, the range replaces the signal's [min|max]: values outside
+                     are held, as by the printed qsmf-filter command, which carries it
+  --range off        with --candump: no range (the DBC's [min|max] is not checked; NaN and
+                     infinities are still held)
   --alpha A[,A...]   the alphas to choose from (default 1,1.5,2,3,4,6,8); --alpha 4 tunes F
                      alone (a larger alpha is smoother and overshoots less, see docs/tuning.md)
 

@@ -25,8 +25,13 @@ struct TuneOptions {
   std::string candump, dbc, signal, counter;  // --candump LOG --dbc FILE --signal M.S [--counter C]
   // Tuning.
   std::vector<double> sentinels;
+  // --range LO:HI or off. With --candump it replaces the DBC signal's [min|max] in the decoder
+  // (values outside are held, as the printed qsmf-filter --range command holds them), and the
+  // tuner's mask is not applied on top; otherwise LO:HI is the tuner's mask (range).
   std::optional<qsmf::tune::Range> range;
-  std::vector<double> alphas;  // empty: the tuner's default list
+  std::string range_text;           // as given, for the printed command
+  qsmf::hal::DbcRange dbc_range{};  // Kind::dbc: not given
+  std::vector<double> alphas;       // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
   Format format = Format::text;
   bool node_input() const { return !config.empty(); }
