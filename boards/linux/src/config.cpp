@@ -270,6 +270,11 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
     c.counter = std::string(v);
     return true;
   }
+  if (key == "range") {
+    std::string why;
+    if (!hal::parse_range(v, c.range, why)) return p.fail(key, why);
+    return true;
+  }
   if (key == "value_lsb")
     return p.number(key, v, c.value_lsb, 0, true, "a number > 0 (signal units per LSB)");
   if (key == "derivative_lsb")
@@ -320,7 +325,7 @@ bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen,
   std::string why;
   if (!hal::load_dbc(c.dbc_file, dbc, why)) return p.fail_line(at, "key 'dbc': " + why);
   value_of(seen, values, lines, seen.has("counter") ? "counter" : "signal", at);
-  if (!hal::resolve_signal(dbc, c.signal, c.counter, c.dbc_in, why))
+  if (!hal::resolve_signal(dbc, c.signal, c.counter, c.range, c.dbc_in, why))
     return p.fail_line(
         at, std::string("key '") + (seen.has("counter") ? "counter" : "signal") + "': " + why);
   c.input = c.dbc_in.id;
@@ -373,8 +378,8 @@ bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen,
       {Sensor::ultrasonic, "ultrasonic", {"temperature", "no_echo", "max_range_cm", "max_echo_us"}},
       {Sensor::dbc,
        "dbc",
-       {"dbc", "signal", "counter", "value_lsb", "derivative_lsb", "output_message", "output_value",
-        "output_derivative", "output_status", "output_counter"}},
+       {"dbc", "signal", "counter", "range", "value_lsb", "derivative_lsb", "output_message",
+        "output_value", "output_derivative", "output_status", "output_counter"}},
   };
   const char* is = "?";
   for (const Only& o : only)

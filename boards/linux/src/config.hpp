@@ -51,9 +51,10 @@ struct ChannelConfig {
   // dbc: a signal of a DBC-described message (input_id is the message's identifier), resolved
   // from the DBC file when the section is read; the output is qsmf's output frame at output_id
   // with value_lsb / derivative_lsb, or the DBC's output_message.
-  std::string dbc_file;  // as resolved (a relative path is taken from the config's directory)
-  std::string signal;    // MESSAGE.SIGNAL
-  std::string counter;   // a rolling counter signal of the same message, or empty
+  std::string dbc_file;   // as resolved (a relative path is taken from the config's directory)
+  std::string signal;     // MESSAGE.SIGNAL
+  std::string counter;    // a rolling counter signal of the same message, or empty
+  hal::DbcRange range{};  // range = LO:HI | off: replaces the signal's [min|max] in dbc_in
   hal::DbcSource dbc_in{};
   double value_lsb = 0.001;         // physical units per LSB of the int24 value
   double derivative_lsb = 0.001;    // ... and of the derivative (units/s)

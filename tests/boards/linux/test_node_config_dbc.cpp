@@ -143,6 +143,39 @@ TEST(NodeConfigDbc, ErrorsNameTheLineAndKey) {
                 "receive");
 }
 
+// range = LO:HI | off replaces LeftSpeed's [-20|20] in the channel's decoder (issue 18).
+TEST(NodeConfigDbc, RangeReplacesTheSignalsRange) {
+  struct Case {
+    const char* line;
+    double min, max;
+  } cases[] = {{"", -20, 20}, {"range = -55:55\n", -55, 55}, {"range = off\n", 0, 0}};
+  for (const Case& k : cases) {
+    NodeConfig c;
+    std::string err;
+    ASSERT_TRUE(parse_config(channel(std::string("output_id = 0x310\n") + k.line), conf, c, err))
+        << err;
+    const auto& ch = c.channels.at(0);
+    EXPECT_EQ(ch.dbc_in.value.min, k.min) << k.line;
+    EXPECT_EQ(ch.dbc_in.value.max, k.max) << k.line;
+    EXPECT_EQ(ch.dbc_in.value.length, 16u);  // the rest is the DBC's
+    ASSERT_TRUE(qsmf::node::Node::create(c, conf, err)) << err;
+  }
+}
+
+TEST(NodeConfigDbc, RangeErrorsNameTheLine) {
+  EXPECT_EQ(error_of(channel("output_id = 0x310\nrange = 5:1\n")),
+            conf + ":9: key 'range': '5:1' needs finite LO < HI (or off: no range)");
+  EXPECT_EQ(error_of(channel("output_id = 0x310\nrange = abc\n")),
+            conf + ":9: key 'range': 'abc' is not LO:HI or off");
+  EXPECT_EQ(error_of(channel("range = nan:1\noutput_id = 0x310\n")),
+            conf + ":8: key 'range': 'nan:1' needs finite LO < HI (or off: no range)");
+  EXPECT_EQ(error_of(channel("output_id = 0x310\nrange = -1:inf\n")),
+            conf + ":9: key 'range': '-1:inf' needs finite LO < HI (or off: no range)");
+  EXPECT_EQ(error_of("[channel a]\nsensor = encoder\ninput_id = 0x100\nF = 1\nalpha = 1\n"
+                     "T = 0.001\nrange = off\n"),
+            conf + ":7: key 'range': only for sensor = dbc, this channel is sensor = encoder");
+}
+
 TEST(NodeConfigDbc, ABadDbcLineIsQuotedWithItsFileAndLine) {
   // The DBC is read when the section ends; its error keeps the DBC's own file:line.
   const std::string bad = std::string(QSMF_DIFFDRIVE_DIR) + "/diffdrive.conf";  // not a DBC

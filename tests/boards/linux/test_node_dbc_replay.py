@@ -14,7 +14,11 @@ frame 0x310, the right one as the DBC's RightWheelFiltered 0x311), checked indep
 - the node's --stats counts against the log's;
 - --emit-dbc: canmatrix reads the node's DBC; 0x310 decoded with it is what PROTOCOL.md's layout
   gives, 0x311 is diffdrive.dbc's message, and an encoder and an ultrasonic channel's messages
-  are hal/qsmf.dbc's.
+  are hal/qsmf.dbc's;
+- the range key (issue 18), on tests/hal/dbc/radar (a signed speed declared [0|127.5]): without
+  it every negative speed is rejected_range (--stats, the summary's "range"), with range = LO:HI
+  only those outside LO:HI, with range = off none; the outputs are (21) on canmatrix's values of
+  the frames not rejected; a bad range is refused naming the config's file:line.
 Usage: test_node_dbc_replay.py --node qsmf-node --sim qsmf-sim --work DIR
 """
 import argparse
@@ -92,6 +96,79 @@ class Model:
         status, self.pending = self.pending, 0
         alive, self.alive = self.alive, self.alive + 1
         return self.x[0], self.x[1], status, alive
+
+
+RADAR = os.path.join(ROOT, "tests", "hal", "dbc", "radar")
+HALF_STEP = 0.03125 / 2  # RelSpeed's bound is met within half a raw step
+
+
+def check_range_key(node, work):
+    db = canmatrix.formats.loadp_flat(os.path.join(RADAR, "radar.dbc"))
+    track = db.frame_by_id(canmatrix.ArbitrationId(0x655))
+    log = os.path.join(RADAR, "radar.log")
+    frames = log_frames(log)
+    speeds = [(stamp, float(track.decode(bytearray(d))["RelSpeed"].phys_value)) for stamp, i, d in frames
+              if i == 0x655]
+    cases = (("", lambda v: v >= -HALF_STEP),
+             ("range = -55:55\n", lambda v: abs(v) <= 55 + HALF_STEP),
+             ("range = off\n", lambda v: True))
+    seen = set()
+    for key, inside in cases:
+        conf = os.path.join(work, "radar.conf")
+        with open(conf, "w") as f:
+            f.write("[node]\nstatus_period_ms = 0\n[channel speed]\nsensor = dbc\n"
+                    f"dbc = {os.path.join(RADAR, 'radar.dbc')}\nsignal = RadarTrack.RelSpeed\ncounter = Counter\n"
+                    f"{key}output_id = 0x310\nvalue_lsb = 0.001\nderivative_lsb = 0.01\nF = 6000\nalpha = 2\n"
+                    "T = 0.02\npolicy = double\n")
+        out, stats = os.path.join(work, "radar-out.log"), os.path.join(work, "radar-stats.txt")
+        p = subprocess.run([node, "--config", conf, "--replay", log, "--write", out, "--stats", stats],
+                           capture_output=True, text=True, timeout=60)
+        name = key.strip() or "the DBC's range"
+        if p.returncode != 0:
+            fail(f"{name}: qsmf-node failed ({p.returncode}): {p.stderr}")
+            continue
+        expected, x, pending = [], None, 0
+        for stamp, v in speeds:
+            if not inside(v):
+                pending |= 1  # rejected: the next output's Rejected bit
+                continue
+            x = (v, 0.0) if x is None else ref.qsmf_paper([v], 6000.0, 2.0, 0.02, *x)[0]
+            expected.append((stamp, *x, pending))
+            pending = 0
+        got = [(stamp, int.from_bytes(d[0:3], "little", signed=True) * 0.001,
+                int.from_bytes(d[3:6], "little", signed=True) * 0.01, d[6] & 0x0F)
+               for stamp, i, d in log_frames(out) if i == 0x310]
+        if len(got) != len(expected):
+            fail(f"{name}: {len(got)} outputs, {len(expected)} frames inside the range")
+        for (gs, g1, g2, gst), (es, x1, x2, est) in zip(got, expected):
+            if gs != es or abs(g1 - x1) > 0.0005 + 1e-9 or abs(g2 - x2) > 0.005 + 1e-9 or gst != est:
+                fail(f"{name}: output at {gs} ({g1}, {g2}, status {gst}), (21) at {es} ({x1}, {x2}, status {est})")
+                break
+        refused = len(speeds) - len(expected)
+        st = dict(line.split() for line in open(stats))
+        want = {"rejected_range": refused, "filtered": len(expected), "rejected_id": len(frames) - len(speeds),
+                "balanced": 1}
+        for k, v in want.items():
+            if int(st[k]) != v:
+                fail(f"{name}: --stats {k} {st[k]}, expected {v}")
+        if f"rejected by reason: id {len(frames) - len(speeds)} format 0 length 0 crc 0 repeated 0 range {refused}\n" \
+                not in p.stderr:
+            fail(f"{name}: the summary does not say range {refused}: {p.stderr}")
+        seen.add(refused)
+    if seen != {203, 4, 0}:
+        fail(f"range key: rejected_range {sorted(seen)}, expected 203 (the DBC's), 4 (-55:55) and 0 (off)")
+    for value, says in (("5:1", "key 'range': '5:1' needs finite LO < HI (or off: no range)"),
+                        ("abc", "key 'range': 'abc' is not LO:HI or off"),
+                        ("nan:0", "key 'range': 'nan:0' needs finite LO < HI")):
+        conf = os.path.join(work, "radar-bad.conf")
+        with open(conf, "w") as f:
+            f.write(f"[channel speed]\nsensor = dbc\ndbc = {os.path.join(RADAR, 'radar.dbc')}\n"
+                    f"signal = RadarTrack.RelSpeed\nrange = {value}\noutput_id = 0x310\nF = 1\nalpha = 1\nT = 0.02\n")
+        p = subprocess.run([node, "--config", conf, "--replay", log, "--write", os.path.join(work, "x.log")],
+                           capture_output=True, text=True, timeout=60)
+        if p.returncode == 0 or f"{conf}:5: {says}" not in p.stderr:
+            fail(f"range = {value}: exit {p.returncode}, {p.stderr!r}; expected {conf}:5: {says}")
+    print(f"range key: rejected_range {sorted(seen, reverse=True)} (the DBC's, -55:55, off)")
 
 
 def main():
@@ -221,6 +298,7 @@ def main():
     for k, v in want.items():
         if int(s[k]) != v:
             fail(f"--stats {k} {s[k]}, expected {v}")
+    check_range_key(a.node, a.work)
     print(f"outputs 0x310 {len(got[0x310])}, 0x311 {len(got[0x311])}; largest |x1 - (21)|, |x2 - (21)|: "
           + ", ".join(f"{oid:#x} {w[0]:.2e} {w[1]:.2e}" for oid, w in worst.items()))
     if failures:
