@@ -249,7 +249,7 @@ class RangeOverrideTest(unittest.TestCase):
         self.assertGreater(refused, len(self.speeds) // 3, "the track closes in for half the log")
         self.assertIn(f"; refused for range {refused} (outside [0|127.5]), NaN or infinite 0", err)
         self.assertIn(f"qsmf-filter: {refused} values of RadarTrack.RelSpeed outside the DBC's [0|127.5] "
-                      "refused: --range LO:HI checks another range, --range off none", err)
+                      "refused (if that range is wrong: --range LO:HI or --range off)", err)
         self.assertIn(f"qsmf-filter: {refused} samples rejected", err)
 
     def test_range_lo_hi_refuses_outside_the_given_bounds_only(self):

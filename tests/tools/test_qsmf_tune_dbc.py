@@ -145,7 +145,7 @@ class TuneRangeTest(unittest.TestCase):
         self.assertEqual((rc, out), (2, ""), err)
         negative = sum(1 for v in self.speeds if v < 0)
         self.assertIn(f"qsmf-tune: {example.RADAR_LOG}: {negative} values refused for range (outside the DBC's "
-                      "[0|127.5]): held; --range LO:HI checks another range, --range off none", err)
+                      "[0|127.5]): held (if that range is wrong: --range LO:HI or --range off)", err)
         self.assertIn("too few samples", err)
 
     def test_range_lo_hi(self):

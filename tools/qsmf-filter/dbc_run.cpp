@@ -92,7 +92,7 @@ int run_dbc(const Options& given) {
   if (counts.refused_range != 0 && o.dbc_range.kind == hal::DbcRange::Kind::dbc)
     print_lines(std::to_string(counts.refused_range) + " values of " + *o.signal +
                 " outside the DBC's " + hal::range_text(counts.checked) +
-                " refused: --range LO:HI checks another range, --range off none");
+                " refused (if that range is wrong: --range LO:HI or --range off)");
   if (o.T_from_timestamps) {
     char t[40];
     std::snprintf(t, sizeof t, "%.9g", o.param("T").value);

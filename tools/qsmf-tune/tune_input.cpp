@@ -169,7 +169,7 @@ Recording read_dbc_signal(const TuneOptions& o) {
                         (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc ? "the DBC's " : "") +
                         qsmf::hal::range_text(counts.checked) + "): held" +
                         (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc
-                             ? "; --range LO:HI checks another range, --range off none"
+                             ? " (if that range is wrong: --range LO:HI or --range off)"
                              : ""));
   return r;
 }
