@@ -239,6 +239,13 @@ def cli_seeds():
         ["--help"],
         ["--F"],
         ["--v0", "1", "--F", "200", "--alpha", "4", "--T", "0.001"],
+        # --range (issue 18): parsed even when the option check then refuses it
+        ["--candump", "x.log", "--dbc", "x.dbc", "--signal", "M.S", "--range", "-55:55", "--F", "200",
+         "--alpha", "4", "--T", "0.01"],
+        ["--candump", "x.log", "--dbc", "x.dbc", "--signal", "M.S", "--range=off", "--F", "200", "--alpha",
+         "4", "--T", "0.01"],
+        ["--range", "5:1", "--F", "200", "--alpha", "4", "--T", "0.001"],
+        ["--range", "nan:1e999", "--F", "200", "--alpha", "4", "--T", "0.001"],
     ]
     for k, a in enumerate(argvs):
         write(t, f"argv{k:02d}", bytes([0x80]) + b"\0".join(x.encode() for x in a))
@@ -267,6 +274,10 @@ def config_seeds():
         "[chan\x00nel a]\n",
         "[channel a]  # \x1b[31m red\n",
         "[channel a]\r\nsensor = encoder\r\ninput_id = 0x100\r\nF = 200\r\nalpha = 4\r\nT = 0.001\r\n",
+        # range (issue 18): only for sensor = dbc, and its value's errors
+        "[channel a]\nsensor = encoder\ninput_id = 0x100\nF = 200\nalpha = 4\nT = 0.001\nrange = -1:1\n",
+        "[channel a]\nsensor = dbc\nsignal = M.S\nrange = 5:1\n",
+        "[channel a]\nsensor = dbc\nrange = off\nrange = off\n",
     ]
     for i, text in enumerate(small):
         write(t, f"small{i}", text.encode())
