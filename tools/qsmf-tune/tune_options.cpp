@@ -222,7 +222,7 @@ With --candump, one signal of a candump -l log through a DBC file, decoded and c
 qsmf-node's sensor = dbc channel does (qsmf-filter --candump --dbc --signal reads the same):
 frames of other identifiers skipped, malformed or repeated (--counter) frames rejected and
 counted, values outside the signal's [min|max] held, periods lost in counter gaps held.
-The text output says how many values were refused for range.
+How many values the range refused goes to standard error (and --range, below, changes it).
   --candump LOG      the candump log
   --dbc FILE         the DBC file that describes the signal
   --signal M.S       MESSAGE.SIGNAL
