@@ -4,13 +4,15 @@
     tools/test-times.py [BUILD_DIR] [--title TEXT] > docs/test-times.md
 
 Reads BUILD_DIR/test-times.tsv (stage, build seconds, test seconds, what ran; tools/test.sh writes
-it) and each stage's ctest JUnit file BUILD_DIR/<stage>/ctest-junit.xml, and prints: one row per
+it), each stage's ctest JUnit file BUILD_DIR/<stage>/ctest-junit.xml and its test list with labels
+BUILD_DIR/<stage>/ctest-tests.json, and prints: one row per
 stage with its build and test time, then each ctest stage's ten slowest tests and the share of its
 test time by label (a test's time counted once under each of its labels; "-" for none), so that a
 new capability's cost shows where it lands. BUILD_DIR defaults to build/.
 """
 import argparse
 import csv
+import json
 import os
 import sys
 import xml.etree.ElementTree as ET
@@ -25,15 +27,27 @@ def read_stages(build):
         sys.exit(f"test-times: cannot read {path} ({e.strerror}): run tools/test.sh first")
 
 
-def read_junit(path):
+def read_labels(path):
+    """Each test's labels, from `ctest --show-only=json-v1` (tools/test.sh writes it)."""
+    try:
+        with open(path) as f:
+            tests = json.load(f)["tests"]
+    except OSError:
+        return {}
+    labels = {}
+    for t in tests:
+        for p in t.get("properties", []):
+            if p["name"] == "LABELS":
+                labels[t["name"]] = list(p["value"])
+    return labels
+
+
+def read_junit(path, labels):
     """(name, seconds, labels, status) per test case of a ctest --output-junit file."""
     tests = []
     for case in ET.parse(path).getroot().iter("testcase"):
-        labels = []
-        for prop in case.iter("property"):
-            if prop.get("name") == "cmake_labels":
-                labels = [x for x in (prop.get("value") or "").split(";") if x]
-        tests.append((case.get("name"), float(case.get("time") or 0), labels,
+        name = case.get("name")
+        tests.append((name, float(case.get("time") or 0), labels.get(name, []),
                       case.get("status") or ""))
     return tests
 
@@ -53,18 +67,20 @@ def main():
            "`build/test-times.tsv` and each stage's `ctest --output-junit` file). Times are wall "
            "clock seconds on the 2-core machine the run used; ctest runs `-j 2`, so a stage's test "
            "time is less than the sum of its tests' times.", "",
-           "| stage | build s | tests s | ran |", "|---|---:|---:|---|"]
+           "| stage | build s | tests s | stage s | ran |", "|---|---:|---:|---:|---|"]
     total = 0
     for s in stages:
         b, t = s["build_s"], s["test_s"]
-        total += sum(int(x) for x in (b, t) if x not in ("-", ""))
-        out.append(f"| {s['stage']} | {seconds(b)} | {seconds(t)} | {s['tests']} |")
-    out.append(f"| **all** | | **{total}** | |")
+        both = sum(int(x) for x in (b, t) if x not in ("-", ""))
+        total += both
+        out.append(f"| {s['stage']} | {seconds(b)} | {seconds(t)} | {both} | {s['tests']} |")
+    out.append(f"| **all** | | | **{total}** ({total / 60:.1f} min) | |")
     for s in stages:
         junit = os.path.join(a.build, s["stage"], "ctest-junit.xml")
         if not os.path.exists(junit):
             continue
-        tests = read_junit(junit)
+        tests = read_junit(junit, read_labels(os.path.join(a.build, s["stage"],
+                                                           "ctest-tests.json")))
         run = sum(t[1] for t in tests)
         out += ["", f"## {s['stage']}: {len(tests)} tests, {run:.0f} s of test time", "",
                 "| slowest tests | s | labels |", "|---|---:|---|"]

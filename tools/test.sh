@@ -67,6 +67,8 @@ stage() {  # preset [ctest arguments]
   local t1=$SECONDS
   local junit=$PWD/build/$preset/ctest-junit.xml
   rm -f "$junit"
+  # Each test's labels, for tools/test-times.py (ctest's JUnit file does not carry them).
+  ctest --preset "$preset" --show-only=json-v1 >"build/$preset/ctest-tests.json"
   ctest --preset "$preset" -j "$jobs" --output-junit "$junit" "$@" | tee "build/$preset/ctest.out"
   local n
   n=$(sed -n 's/.*tests passed, [0-9]* tests failed out of \([0-9]*\).*/\1/p' "build/$preset/ctest.out" | tail -n1)
