@@ -33,16 +33,8 @@ import shutil
 import subprocess
 import sys
 
-FAILS = []
-
-
-def fail(msg):
-    FAILS.append(msg)
-    print("FAIL: " + msg, flush=True)
-
-
-def ok(msg):
-    print("ok: " + msg, flush=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import FAILS, fail, ok  # noqa: E402
 
 
 def run(cmd, **kw):

@@ -41,16 +41,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SO_TIMESTAMP = getattr(socket, "SO_TIMESTAMP", 29)  # asm-generic/socket.h (Python has no name)
-FAILS = []
-
-
-def fail(msg):
-    FAILS.append(msg)
-    print("FAIL: " + msg, flush=True)
-
-
-def ok(msg):
-    print("ok: " + msg, flush=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+from checks import FAILS, fail, ok  # noqa: E402
 
 
 class Notify:
