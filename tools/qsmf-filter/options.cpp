@@ -1,5 +1,6 @@
 #include "options.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string_view>
@@ -24,29 +25,24 @@ namespace {
 
 using std::string_view;
 
-FilterKind parse_filter(string_view v) {
-  std::string choices;
-  for (FilterKind k : registry::all_kinds) {
-    if (v == registry::name(k)) return k;
-    choices += std::string(choices.empty()                   ? ""
-                           : k == registry::all_kinds.back() ? " or "
-                                                             : ", ") +
-               registry::name(k);
-  }
-  throw UsageError("--filter: unknown filter '" + hal::escape_text(v) + "' (choose " + choices +
-                   ")");
+// "a, b and c" (or "a, b or c"), for the messages that list choices or parameters.
+std::string listed(const std::vector<std::string>& items, const char* last) {
+  std::string t;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    t += (i == 0 ? "" : i + 1 == items.size() ? std::string(" ") + last + " " : ", ") + items[i];
+  return t;
 }
 
-SampleType parse_type(string_view v) {
-  std::string choices;
-  for (SampleType t : registry::all_types) {
-    if (v == registry::name(t)) return t;
-    choices += std::string(choices.empty()                   ? ""
-                           : t == registry::all_types.back() ? " or "
-                                                             : ", ") +
-               registry::name(t);
+// The registry entry (a kind or a number type) named v, or a usage error listing the choices.
+template <class T, std::size_t N>
+T parse_named(const std::array<T, N>& all, string_view v, const char* option, const char* what) {
+  std::vector<std::string> names;
+  for (T x : all) {
+    if (v == registry::name(x)) return x;
+    names.emplace_back(registry::name(x));
   }
-  throw UsageError("--type: unknown type '" + hal::escape_text(v) + "' (choose " + choices + ")");
+  throw UsageError(std::string(option) + ": unknown " + what + " '" + hal::escape_text(v) +
+                   "' (choose " + listed(names, "or") + ")");
 }
 
 // The registry parameter that --option names, if any.
@@ -63,10 +59,7 @@ std::string kinds_with(const char* param) {
   for (FilterKind k : registry::all_kinds)
     for (const registry::ParamInfo& p : registry::params(k))
       if (std::string_view(p.name) == param) ks.push_back(registry::name(k));
-  std::string t;
-  for (std::size_t i = 0; i < ks.size(); ++i)
-    t += (i == 0 ? "" : i + 1 == ks.size() ? " and " : ", ") + ks[i];
-  return t;
+  return listed(ks, "and");
 }
 
 void set_number(Number& n, string_view option, string_view v) {
@@ -146,25 +139,17 @@ void check_applies(const Options& o) {
                      " (it is for " + kinds_with(n.c_str()) + why + ")");
   }
 
-  // Every missing parameter in one message, in the registry's order (T last).
+  // Every missing parameter in one message, in the registry's order (T is last among the ones
+  // without a default in every kind).
   std::vector<std::string> missing;
-  std::string missing_T;
   for (const registry::ParamInfo& p : ps) {
     if (p.has_default || o.param(p.name).given) continue;
-    const std::string what = registry::option_name(p) + " (" + p.what + ")";
-    if (std::string_view(p.name) == "T") {
-      if (!o.T_from_timestamps) missing_T = what;
-    } else {
-      missing.push_back(what);
-    }
+    if (std::string_view(p.name) == "T" && o.T_from_timestamps) continue;
+    missing.push_back(registry::option_name(p) + " (" + p.what + ")");
   }
-  if (!missing_T.empty()) missing.push_back(missing_T);
-  if (!missing.empty()) {
-    std::string list;
-    for (std::size_t i = 0; i < missing.size(); ++i)
-      list += (i == 0 ? "" : i + 1 == missing.size() ? " and " : ", ") + missing[i];
-    throw UsageError(std::string("--filter ") + registry::name(k) + " needs " + list);
-  }
+  if (!missing.empty())
+    throw UsageError(std::string("--filter ") + registry::name(k) + " needs " +
+                     listed(missing, "and"));
   if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
   // The filters would quietly replace a non-finite state by 0; say so instead.
   for (const auto& [n, option] : {std::pair{&o.x0, "--x0"}, std::pair{&o.v0, "--v0"}})
@@ -259,11 +244,11 @@ Options parse_options(int argc, const char* const* argv) {
     else if (opt == "--filter") {
       if (filter_given) throw UsageError("--filter is given twice");
       filter_given = true;
-      o.filter = parse_filter(value());
+      o.filter = parse_named(registry::all_kinds, value(), "--filter", "filter");
     } else if (opt == "--type") {
       if (type_given) throw UsageError("--type is given twice");
       type_given = true;
-      o.type = parse_type(value());
+      o.type = parse_named(registry::all_types, value(), "--type", "type");
     } else if (opt == "--column") {
       if (o.column) throw UsageError("--column is given twice");
       const string_view v = value();

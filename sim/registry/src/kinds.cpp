@@ -44,12 +44,6 @@ const char* dtype(NumberType t) {
   }
 }
 
-std::optional<Kind> kind_named(std::string_view n) {
-  for (Kind k : all_kinds)
-    if (n == name(k) || n == identifier(k)) return k;
-  return std::nullopt;
-}
-
 std::optional<NumberType> type_named(std::string_view n) {
   for (NumberType t : all_types)
     if (n == name(t) || n == dtype(t)) return t;

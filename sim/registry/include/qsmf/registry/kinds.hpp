@@ -25,7 +25,6 @@ const char* name(Kind k);         // "qsmf", "esds-be", "esds-euler", ..., "one-
 std::string identifier(Kind k);   // the name as an identifier: "esds_be", "one_euro"
 const char* name(NumberType t);   // "double", "float", "q16_16", ...
 const char* dtype(NumberType t);  // numpy's name: "float64", "float32", "q16_16", ...
-std::optional<Kind> kind_named(std::string_view name_or_identifier);
 std::optional<NumberType> type_named(std::string_view name_or_dtype);
 
 constexpr bool is_fixed(NumberType t) { return t != NumberType::f64 && t != NumberType::f32; }
