@@ -38,7 +38,7 @@ if(QSMF_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 
-include(cmake/ccache.cmake)    # QSMF_LAUNCHER: every compile through ccache when it is there
+include(cmake/ccache.cmake)    # every compile through ccache when it is there
 include(cmake/install.cmake)   # qsmf_install_library/program/data (every target's own CMakeLists)
 include(cmake/warnings.cmake)
 

@@ -16,7 +16,6 @@
 // input_id(); a frame on another identifier is counted as wrong_id and changes nothing else.
 #include <stdint.h>
 
-#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/hal/can_frame.hpp"

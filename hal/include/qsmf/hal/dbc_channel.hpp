@@ -21,7 +21,6 @@
 // channel converts it with saturation (the Saturated bit says so).
 #include <stdint.h>
 
-#include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/hal/can_frame.hpp"
