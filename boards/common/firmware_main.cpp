@@ -43,7 +43,7 @@ struct Policy {
   static constexpr Setup setup(const qsmf_scenarios::Scenario<Raw>& s) {
     return Setup{qsmf::Params<double>{s.F, s.alpha, s.T}};
   }
-  static constexpr bool ok(const Setup& k) { return k.status == qsmf::Status::ok; }
+  static constexpr bool ok(const Setup& k) { return k.status() == qsmf::Status::ok; }
   static Sample sample(Raw r) { return Sample::from_raw(r); }
   static Filter make(const Setup& k, Raw x0) {
     Filter f{k};
@@ -66,7 +66,7 @@ struct Policy {
   static constexpr Setup setup(const qsmf_scenarios::Scenario<Raw>& s) {
     return Setup{float(s.F), float(s.alpha), float(s.T)};
   }
-  static constexpr bool ok(const Setup& p) { return qsmf::validate(p) == qsmf::Status::ok; }
+  static constexpr bool ok(const Setup& p) { return qsmf::check(p) == qsmf::Status::ok; }
   static Sample sample(Raw r) { return r; }
   static Filter make(const Setup& p, Raw x0) {
     Filter f{p};
@@ -90,8 +90,9 @@ constexpr auto setups = make_setups(std::make_index_sequence<n_scenarios>{});
 template <size_t... I> constexpr bool all_ok(std::index_sequence<I...>) {
   return (Policy::ok(setups[I]) && ...);
 }
-static_assert(all_ok(std::make_index_sequence<n_scenarios>{}),
-              "a scenario's parameters do not validate for this policy (see gen_scenarios.py)");
+static_assert(
+    all_ok(std::make_index_sequence<n_scenarios>{}),
+    "a scenario's parameters are refused by this policy's check() (see gen_scenarios.py)");
 static_assert(sizeof(Policy::State) <= 16, "per-channel state must stay within 16 bytes");
 
 // The emulated sensor: a volatile read per sample, as from a peripheral's data register.

@@ -15,7 +15,7 @@ namespace {
 
 #if QSMF_FW_FIXED
 constexpr qsmf::FixedCoeffs<qsmf::q16_16> coeffs{qsmf::Params<double>{200.0, 4.0, 0.001}};
-static_assert(coeffs.status == qsmf::Status::ok, "the tuning does not fit q16_16");
+static_assert(coeffs.status() == qsmf::Status::ok, "the tuning does not fit q16_16");
 constinit qsmf::Filter<qsmf::q16_16> filter{coeffs};
 inline qsmf::q16_16 read(qsmf::board::SyntheticSensor& s) {
   return qsmf::q16_16::from_raw(s.read_q16());
@@ -23,7 +23,7 @@ inline qsmf::q16_16 read(qsmf::board::SyntheticSensor& s) {
 inline uint32_t bits(qsmf::q16_16 y) { return uint32_t(y.raw); }
 #else
 constinit qsmf::Filter<float> filter{qsmf::Params<float>{200.0f, 4.0f, 0.001f}};
-static_assert(qsmf::validate(qsmf::Params<float>{200.0f, 4.0f, 0.001f}) == qsmf::Status::ok);
+static_assert(qsmf::Filter<float>::check({200.0f, 4.0f, 0.001f}) == qsmf::Status::ok);
 inline float read(qsmf::board::SyntheticSensor& s) { return s.read_float(); }
 inline uint32_t bits(float y) { return __builtin_bit_cast(uint32_t, y); }
 #endif

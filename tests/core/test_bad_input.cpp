@@ -104,12 +104,11 @@ TYPED_TEST(BadInput, InvalidPeriodIsRejected) {
     EXPECT_EQ(f.rejected(), n) << "dt=" << dt;
   }
   // Found by the fuzz target: with F = max/2 a denormal dt has F dt^2 > 0 but 1/dt = Inf, which
-  // would make x2 infinite; it is refused like the same T in validate().
+  // would make x2 infinite; it is refused like the same T in check().
   qsmf::Filter<R> g{{L::max() / R(2), R(1), R(1e-20)}};
-  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), R(1e-20)}), qsmf::Status::ok);
+  EXPECT_EQ(qsmf::check(qsmf::Params<R>{L::max() / R(2), R(1), R(1e-20)}), qsmf::Status::ok);
   const R tiny_dt = L::denorm_min() * R(16);
-  EXPECT_EQ(qsmf::validate(qsmf::Params<R>{L::max() / R(2), R(1), tiny_dt}),
-            qsmf::Status::bad_range);
+  EXPECT_EQ(qsmf::check(qsmf::Params<R>{L::max() / R(2), R(1), tiny_dt}), qsmf::Status::bad_range);
   g.step(R(1), tiny_dt);
   EXPECT_EQ(g.rejected(), 1u);
   EXPECT_TRUE(std::isfinite(g.derivative()));
@@ -130,7 +129,7 @@ TYPED_TEST(BadInput, ExtremeValidInputsKeepStateFinite) {
                                     {L::min() * R(1e6), R(1), R(1)}, {L::max() / R(8), R(1), R(1)},
                                     {L::max() / R(21), R(4), R(1)}};
   for (const auto& p : params) {
-    ASSERT_EQ(qsmf::validate(p), qsmf::Status::ok) << p.F;
+    ASSERT_EQ(qsmf::check(p), qsmf::Status::ok) << p.F;
     for (int pattern = 0; pattern < 4; ++pattern) {
       qsmf::Filter<R> f{p};
       for (int k = 0; k < 12000; ++k) {
@@ -161,7 +160,7 @@ TYPED_TEST(BadInput, HugeResetVelocityCannotOverflowTheState) {
     for (const R x2 :
          {R(-4.69e32), std::numeric_limits<R>::max(), -std::numeric_limits<R>::max()}) {
       qsmf::Filter<R> f{{R(200), R(4), T}};
-      ASSERT_EQ(qsmf::validate(qsmf::Params<R>{R(200), R(4), T}), qsmf::Status::ok);
+      ASSERT_EQ(qsmf::check(qsmf::Params<R>{R(200), R(4), T}), qsmf::Status::ok);
       f.reset(M, x2);
       for (int k = 0; k < 12000; ++k) {
         f.step((k / 1000) % 2 ? M : -M);

@@ -29,7 +29,7 @@ using FloatTypes = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(BankTest, FloatTypes);
 
 // A lane's tuning: mostly ordinary (F over 8 decades, T from 10 us to 0.1 s, alpha 1..8), some at
-// the edges validate() allows: c = F T^2 just inside (alpha + 1) c <= max/4, and c tiny.
+// the edges check() allows: c = F T^2 just inside (alpha + 1) c <= max/4, and c tiny.
 template <class R> qsmf::Params<R> lane_params(std::mt19937_64& rng, size_t i) {
   std::uniform_real_distribution<double> logF(-2.0, 6.0), alpha(1.0, 8.0), logT(-5.0, -1.0);
   qsmf::Params<R> p{R(std::pow(10.0, logF(rng))), R(alpha(rng)), R(std::pow(10.0, logT(rng)))};
@@ -37,7 +37,7 @@ template <class R> qsmf::Params<R> lane_params(std::mt19937_64& rng, size_t i) {
   if (i % 17 == 9) p = {std::numeric_limits<R>::min() * R(64), R(2), R(0.5)};  // c tiny
   if (i % 17 == 11) p.alpha = R(1);                                            // ESDS-BE
   if (i % 17 == 13) p = {std::numeric_limits<R>::min() / R(4), R(3), R(1)};    // c subnormal
-  return qsmf::validate(p) == qsmf::Status::ok ? p : qsmf::Params<R>{R(200), R(4), R(0.001)};
+  return qsmf::check(p) == qsmf::Status::ok ? p : qsmf::Params<R>{R(200), R(4), R(0.001)};
 }
 
 // Sample k of lane i: a piecewise signal whose pieces are each chosen to reach one part of the
@@ -178,7 +178,7 @@ TYPED_TEST(BankTest, RefusedSamplesHoldTheLaneAndCount) {
   }
 }
 
-// set() refuses what validate() refuses and leaves the lane as it was; out-of-range lanes are
+// set() refuses what check() refuses and leaves the lane as it was; out-of-range lanes are
 // ignored by every call and read as 0.
 TYPED_TEST(BankTest, SetRefusesBadParamsAndLaneIndices) {
   using R = TypeParam;

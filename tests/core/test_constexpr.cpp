@@ -16,9 +16,9 @@ template <class R, size_t N> constexpr std::array<R, N> run_steps(R u, qsmf::Par
 }
 
 constexpr qsmf::Params<double> kP{200.0, 4.0, 0.001};
-static_assert(qsmf::validate(kP) == qsmf::Status::ok);
-static_assert(qsmf::validate(qsmf::Params<double>{0.0, 4.0, 0.001}) == qsmf::Status::bad_F);
-static_assert(qsmf::validate(qsmf::Params<float>{200.0f, 0.5f, 0.001f}) == qsmf::Status::bad_alpha);
+static_assert(qsmf::check(kP) == qsmf::Status::ok);
+static_assert(qsmf::check(qsmf::Params<double>{0.0, 4.0, 0.001}) == qsmf::Status::bad_F);
+static_assert(qsmf::check(qsmf::Params<float>{200.0f, 0.5f, 0.001f}) == qsmf::Status::bad_alpha);
 
 // A unit step from rest settles on (1, 0) exactly, at compile time.
 constexpr double settled_after(int n) {
@@ -42,7 +42,7 @@ static_assert(rejects_nan());
 // Fixed point at compile time: coefficients (firmware builds them this way, no double at run time)
 // and steps; a step to 1.0 from rest lands on it exactly.
 constexpr qsmf::FixedCoeffs<qsmf::q16_16> kFixed{kP};
-static_assert(kFixed.status == qsmf::Status::ok);
+static_assert(kFixed.status() == qsmf::Status::ok);
 static_assert(kFixed.c > 16);
 constexpr bool fixed_settles() {
   qsmf::Filter<qsmf::q16_16> f{kP};

@@ -108,7 +108,7 @@ struct Errors {
 template <class F> Errors compare(const Signal& s, bool effective) {
   using Qt = decltype(F{s.p}.value());
   F f{s.p};
-  EXPECT_EQ(f.coeffs().status, qsmf::Status::ok) << s.name;
+  EXPECT_EQ(f.coeffs().status(), qsmf::Status::ok) << s.name;
   const int S = F::coeffs_type::scale;
   const double one_s = std::ldexp(1.0, S);
   qsmf::Params<double> pd = s.p;
@@ -277,7 +277,7 @@ template <class Qt> void check_extremes(qsmf::Params<double> p, bool expect_satu
   uint32_t total_saturated = 0;
   for (int pattern = 0; pattern < 5; ++pattern) {
     qsmf::Filter<Qt> f{p};
-    ASSERT_EQ(f.coeffs().status, qsmf::Status::ok);
+    ASSERT_EQ(f.coeffs().status(), qsmf::Status::ok);
     for (int k = 0; k < 12000; ++k) {
       const raw r = pattern == 0   ? Qt::raw_max
                     : pattern == 1 ? Qt::raw_min
@@ -393,25 +393,25 @@ TEST(FixedCoeffs, StatusTable) {
   };
   for (const Row& r : rows) {
     const qsmf::Params<double> p{r.F, r.alpha, r.T};
-    EXPECT_EQ(qsmf::validate_fixed<q16_16>(p), r.q16)
+    EXPECT_EQ(qsmf::FixedFilter<q16_16>::check(p), r.q16)
         << r.F << " " << r.alpha << " " << r.T << ": "
-        << qsmf::to_string(qsmf::validate_fixed<q16_16>(p));
-    EXPECT_EQ(qsmf::validate_fixed<q8_24>(p), r.q8) << r.F << " " << r.alpha << " " << r.T;
-    EXPECT_EQ(qsmf::validate_fixed<q24_8>(p), r.q24) << r.F << " " << r.alpha << " " << r.T;
-    EXPECT_EQ(qsmf::FixedCoeffs<q16_16>{p}.status, qsmf::validate_fixed<q16_16>(p));
+        << qsmf::to_string(qsmf::FixedFilter<q16_16>::check(p));
+    EXPECT_EQ(qsmf::FixedFilter<q8_24>::check(p), r.q8) << r.F << " " << r.alpha << " " << r.T;
+    EXPECT_EQ(qsmf::FixedFilter<q24_8>::check(p), r.q24) << r.F << " " << r.alpha << " " << r.T;
+    EXPECT_EQ(qsmf::FixedCoeffs<q16_16>{p}.status(), qsmf::FixedFilter<q16_16>::check(p));
   }
 }
 
 // Guard 0 with a huge T: setup refuses it without undefined behaviour (UBSan in the asan preset).
 TEST(FixedCoeffs, HugePeriodWithoutGuardBits) {
   // The fuzz input: F = 4.2e-318 (denormal), T = 8.8e158 s, so c = F T^2 = 3.3 is in range.
-  EXPECT_EQ(qsmf::validate(qsmf::Params<double>{4.2e-318, 4.0, 8.8e158}), qsmf::Status::ok);
-  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({4.2e-318, 4.0, 8.8e158})),
+  EXPECT_EQ(qsmf::check(qsmf::Params<double>{4.2e-318, 4.0, 8.8e158}), qsmf::Status::ok);
+  EXPECT_EQ((qsmf::FixedFilter<q8_24, 0>::check({4.2e-318, 4.0, 8.8e158})),
             qsmf::Status::fixed_overflow);
-  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>(
+  EXPECT_EQ((qsmf::FixedFilter<q8_24, 0>::check(
                 {1e-3 / (4294967296.0 * 4294967296.0) * 1e6, 4.0, 4294967296.0})),
             qsmf::Status::fixed_overflow);
-  EXPECT_EQ((qsmf::validate_fixed<q8_24, 0>({200.0, 4.0, 0.001})), qsmf::Status::ok);
+  EXPECT_EQ((qsmf::FixedFilter<q8_24, 0>::check({200.0, 4.0, 0.001})), qsmf::Status::ok);
 }
 
 // Q conversions: round to nearest, saturate, NaN to 0; to_double is exact.

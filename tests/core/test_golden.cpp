@@ -54,7 +54,7 @@ double min_dt(const GoldenCase& c) {
 
 template <class R> Worst run_case(const GoldenCase& c, Mode mode, double K1, double K2) {
   const qsmf::Params<R> p{R(c.F), R(c.alpha), R(c.T)};
-  EXPECT_EQ(qsmf::validate(p), qsmf::Status::ok);
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::ok);
   qsmf::Filter<R> f{p};
   f.reset(R(c.x1_0), R(c.x2_0));
   const double eps = double(std::numeric_limits<R>::epsilon());

@@ -280,7 +280,7 @@ TYPED_TEST(Properties, StepWithPeriodEqualsStepBitForBit) {
   for (int trial = 0; trial < 300; ++trial) {
     const qsmf::Params<R> p{R(std::pow(10.0, logF(rng))), R(alpha(rng)),
                             R(std::pow(10.0, logT(rng)))};
-    ASSERT_EQ(qsmf::validate(p), qsmf::Status::ok);
+    ASSERT_EQ(qsmf::check(p), qsmf::Status::ok);
     qsmf::Filter<R> a{p}, b{p};
     const double scale = std::pow(10.0, double(trial % 7) - 3.0);
     for (int k = 0; k < 1000; ++k) {

@@ -9,10 +9,10 @@
 //   then   : [reset x1, x2], then samples (raw bits of the sample type) [and dt] to the end.
 //
 // Invariants checked after every step:
-//   float/double: validate(p) == ok  =>  x1 and x2 stay finite (never NaN or Inf); step()
+//   float/double: check(p) == ok  =>  x1 and x2 stay finite (never NaN or Inf); step()
 //     returns value(); a refused sample (NaN, Inf, |u| > max/4, or a bad dt) leaves the state
 //     bit-identical and counts one rejection; an accepted one does not count.
-//   fixed: validate_fixed(p) == ok  =>  validate(p) == ok; the internal state stays within the
+//   fixed: FixedFilter::check(p) == ok  =>  check(p) == ok; the internal state stays within the
 //     bounds the "Scaling and overflow" comment states (|x1| <= sample range << Guard,
 //     |v| <= 2^31 - 1); value() and derivative() agree with a 128-bit recomputation; UBSan and
 //     ASan see nothing (every narrowing is an explicit saturation).
@@ -39,11 +39,28 @@ template <class R> void check_state(const qsmf::State<R>& s, const char* what) {
 
 template <class R> bool acceptable_sample(R u) { return std::fabs(u) <= qsmf::max_sample<R>; }
 
+// Refused params give an inert filter (qsmf/status.hpp): whatever it is fed or reset to, its
+// output and derivative stay 0 and it reports the refusal.
+template <class X> void fuzz_inert(X f, ByteReader& in, bool with_reset, qsmf::Status st) {
+  using V = decltype(f.value());
+  FUZZ_CHECK(f.status() == st, "status() %d, check() said %d", int(f.status()), int(st));
+  if (with_reset) {
+    const V x1 = in.take<V>();
+    const V x2 = in.take<V>();
+    f.reset(x1, x2);
+  }
+  while (!in.empty()) {
+    f.step(in.take<V>());
+    FUZZ_CHECK(f.value() == V{} && f.derivative() == V{}, "an inert filter left 0 (%s)",
+               qsmf::to_string(st));
+  }
+}
+
 template <class R> void fuzz_float(ByteReader& in, bool with_reset) {
   const qsmf::Params<R> p{in.take<R>(), in.take<R>(), in.take<R>()};
-  const qsmf::Status st = qsmf::validate(p);
+  const qsmf::Status st = qsmf::check(p);
   FUZZ_CHECK(qsmf::to_string(st) != nullptr, "to_string returned null");
-  if (st != qsmf::Status::ok) return;  // refused: nothing the step must handle
+  if (st != qsmf::Status::ok) return fuzz_inert(qsmf::Filter<R>{p}, in, with_reset, st);
   qsmf::Filter<R> f{p};
   if (with_reset) {
     const R x1 = in.take<R>();  // two statements: argument evaluation order is unspecified
@@ -74,7 +91,7 @@ template <class R> void fuzz_float(ByteReader& in, bool with_reset) {
 // The free step on shared coefficients with a per-sample dt (variable period from timestamps).
 template <class R> void fuzz_float_dt(ByteReader& in) {
   const qsmf::Params<R> p{in.take<R>(), in.take<R>(), in.take<R>()};
-  if (qsmf::validate(p) != qsmf::Status::ok) return;
+  if (qsmf::check(p) != qsmf::Status::ok) return;
   const qsmf::Coeffs<R> k{p};
   qsmf::State<R> s{};
   qsmf::State<R> twin{};  // stepped with step(k, s, u) wherever dt == T, to check bit equality
@@ -84,9 +101,9 @@ template <class R> void fuzz_float_dt(ByteReader& in) {
     const R dt = in.take<R>();
     const qsmf::State<R> before = s;
     qsmf::step(k, s, u, dt);
-    // A dt is usable exactly when the parameters with T = dt would pass validate(): the same
+    // A dt is usable exactly when the parameters with T = dt would pass check(): the same
     // rule for a fixed and a measured period.
-    const bool dt_ok = qsmf::validate(qsmf::Params<R>{k.F, k.alpha, dt}) == qsmf::Status::ok;
+    const bool dt_ok = qsmf::check(qsmf::Params<R>{k.F, k.alpha, dt}) == qsmf::Status::ok;
     if (!dt_ok || !acceptable_sample(u)) {
       FUZZ_CHECK(same_bits(s.x1, before.x1) && same_bits(s.v, before.v),
                  "refused (u %a, dt %a) changed the state", double(u), double(dt));
@@ -138,10 +155,9 @@ template <class Qt, int G> void check_fixed_outputs(const qsmf::FixedFilter<Qt, 
 template <class Qt, int G = qsmf::default_guard(Qt::frac_bits)>
 void fuzz_fixed(ByteReader& in, bool with_reset) {
   const qsmf::Params<double> p{in.take<double>(), in.take<double>(), in.take<double>()};
-  const qsmf::Status st = qsmf::validate_fixed<Qt, G>(p);
-  if (st != qsmf::Status::ok) return;
-  FUZZ_CHECK(qsmf::validate(p) == qsmf::Status::ok,
-             "validate_fixed accepted what validate refuses");
+  const qsmf::Status st = qsmf::FixedFilter<Qt, G>::check(p);
+  if (st != qsmf::Status::ok) return fuzz_inert(qsmf::FixedFilter<Qt, G>{p}, in, with_reset, st);
+  FUZZ_CHECK(qsmf::check(p) == qsmf::Status::ok, "FixedFilter::check accepted what check refuses");
   qsmf::FixedFilter<Qt, G> f{p};
   using raw = typename Qt::raw_type;
   if (with_reset) {

@@ -1,8 +1,8 @@
-// Bad-input table: parameters, through every validator a user reaches: validate() for double and
-// float, validate_fixed<>() for each fixed format, the comparators' validate(), and a HAL
+// Bad-input table: parameters, through every validator a user reaches: Filter<R>::check() for double and
+// float, FixedFilter<>::check() for each fixed format, the comparators' check(), and a HAL
 // Channel's setup_error(). Each row states what every validator must answer; a second test runs
 // every row that a validator ACCEPTS on extreme inputs and requires a finite, bounded state
-// (what "validate() refuses what the step cannot handle" means).
+// (what "check() refuses what the step cannot handle" means).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -179,22 +179,21 @@ void expect_status(Status got, Status want, const char* who, const ParamRow& r) 
 
 TEST_P(BadParams, EveryValidatorAnswersAsTheTableSays) {
   const ParamRow& r = GetParam();
-  expect_status(qsmf::validate(qsmf::Params<double>{r.F, r.alpha, r.T}), r.dbl, "validate<double>",
-                r);
-  expect_status(qsmf::validate(qsmf::Params<float>{float(r.F), float(r.alpha), float(r.T)}), r.flt,
-                "validate<float>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q16_16>({r.F, r.alpha, r.T}), r.q16_16,
-                "validate_fixed<q16_16>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q8_24>({r.F, r.alpha, r.T}), r.q8_24,
-                "validate_fixed<q8_24>", r);
-  expect_status(qsmf::validate_fixed<qsmf::q24_8>({r.F, r.alpha, r.T}), r.q24_8,
-                "validate_fixed<q24_8>", r);
+  expect_status(qsmf::check(qsmf::Params<double>{r.F, r.alpha, r.T}), r.dbl, "check<double>", r);
+  expect_status(qsmf::check(qsmf::Params<float>{float(r.F), float(r.alpha), float(r.T)}), r.flt,
+                "check<float>", r);
+  expect_status(qsmf::FixedFilter<qsmf::q16_16>::check({r.F, r.alpha, r.T}), r.q16_16,
+                "FixedFilter<q16_16>::check", r);
+  expect_status(qsmf::FixedFilter<qsmf::q8_24>::check({r.F, r.alpha, r.T}), r.q8_24,
+                "FixedFilter<q8_24>::check", r);
+  expect_status(qsmf::FixedFilter<qsmf::q24_8>::check({r.F, r.alpha, r.T}), r.q24_8,
+                "FixedFilter<q24_8>::check", r);
 }
 
 // The message a refused row produces names the parameter (what the CLI and the node print).
 TEST_P(BadParams, RefusalsNameTheParameter) {
   const ParamRow& r = GetParam();
-  const Status s = qsmf::validate(qsmf::Params<double>{r.F, r.alpha, r.T});
+  const Status s = qsmf::check(qsmf::Params<double>{r.F, r.alpha, r.T});
   const std::string msg = qsmf::to_string(s);
   switch (s) {
     case Status::bad_F: EXPECT_NE(msg.find('F'), std::string::npos) << msg; break;
@@ -216,7 +215,7 @@ template <class R> std::vector<R> extreme_inputs(R m) {
 
 template <class R> void run_float_safety(const ParamRow& r) {
   const qsmf::Params<R> p{R(r.F), R(r.alpha), R(r.T)};
-  if (qsmf::validate(p) != Status::ok) return;
+  if (qsmf::check(p) != Status::ok) return;
   qsmf::Filter<R> f{p};
   const R m = qsmf::max_sample<R>;
   size_t k = 0;
@@ -224,7 +223,7 @@ template <class R> void run_float_safety(const ParamRow& r) {
     f.step(u);
     ASSERT_TRUE(std::isfinite(f.value()) && std::isfinite(f.derivative()))
         << r.name << " (" << (sizeof(R) == 4 ? "float" : "double")
-        << "): validate() accepted, but after " << k << " extreme samples x1 = " << f.value()
+        << "): check() accepted, but after " << k << " extreme samples x1 = " << f.value()
         << ", x2 = " << f.derivative() << " (see tests/fuzz/README.md, bugs found)";
     ++k;
   }
@@ -238,7 +237,7 @@ template <class R> void run_float_safety(const ParamRow& r) {
 // has moved up.
 template <class Qt> void run_fixed_safety(const ParamRow& r) {
   const qsmf::Params<double> p{r.F, r.alpha, r.T};
-  if (qsmf::validate_fixed<Qt>(p) != Status::ok) return;
+  if (qsmf::FixedFilter<Qt>::check(p) != Status::ok) return;
   qsmf::Filter<Qt> f{p};
   constexpr int G = qsmf::default_guard(Qt::frac_bits);
   const int64_t x1_max = int64_t(Qt::raw_max) * (int64_t(1) << G);
@@ -309,13 +308,13 @@ class BadComparatorParams : public ::testing::TestWithParam<ComparatorRow> {};
 
 TEST_P(BadComparatorParams, ValidateAnswersAsTheTableSays) {
   const ComparatorRow& r = GetParam();
-  const Status bw = qsmf::Butterworth<double>::validate({r.a, r.T});
+  const Status bw = qsmf::Butterworth<double>::check({r.a, r.T});
   EXPECT_EQ(int(bw), int(r.butterworth)) << "Butterworth: " << qsmf::to_string(bw);
-  const Status bwq = qsmf::Butterworth<qsmf::q16_16>::validate({r.a, r.T});
+  const Status bwq = qsmf::Butterworth<qsmf::q16_16>::check({r.a, r.T});
   EXPECT_EQ(int(bwq), int(r.butterworth)) << "Butterworth<q16_16>: " << qsmf::to_string(bwq);
-  const Status md = qsmf::Median<double, 21>::validate({r.n, r.T});
+  const Status md = qsmf::Median<double, 21>::check({r.n, r.T});
   EXPECT_EQ(int(md), int(r.median)) << "Median: " << qsmf::to_string(md);
-  const Status oe = qsmf::validate(qsmf::OneEuroParams<double>{r.a, r.b, r.d, r.T});
+  const Status oe = qsmf::check(qsmf::OneEuroParams<double>{r.a, r.b, r.d, r.T});
   EXPECT_EQ(int(oe), int(r.one_euro)) << "OneEuro: " << qsmf::to_string(oe);
 }
 

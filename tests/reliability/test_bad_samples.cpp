@@ -135,7 +135,7 @@ template <class Qt> void check_fixed(const FixedRow& row) {
   using Raw = typename Qt::raw_type;
   // c = F*T^2 = 1 unit/sample^2: (1 + alpha)*c stays below 2^(30 - S) for every S <= 28.
   const qsmf::Params<double> p{1e6, 1.5, 0.001};
-  ASSERT_EQ(qsmf::validate_fixed<Qt>(p), qsmf::Status::ok);
+  ASSERT_EQ(qsmf::FixedFilter<Qt>::check(p), qsmf::Status::ok);
   qsmf::Filter<Qt> f{p};
   constexpr int G = qsmf::default_guard(Qt::frac_bits);
   const int64_t x1_max = int64_t(Qt::raw_max) * (int64_t(1) << G);

@@ -24,7 +24,7 @@ class Runner {
 };
 
 // Builds the filter the options describe. Throws UsageError naming the option and the reason
-// (the core's validate() status) when the parameters do not make a valid filter.
+// (the core's check() status) when the parameters do not make a valid filter.
 std::unique_ptr<Runner> make_runner(const Options& options);
 
 }  // namespace qsmf::cli

@@ -2,7 +2,7 @@
 // qsmf-filter's command line: what the user asked for, checked for form (every option known,
 // every value present and a number where a number is due, no option given twice, options that
 // belong to another filter refused). Whether the numbers make a valid filter is decided by the
-// core's validate() functions when the filter is built (filter_runner.cpp).
+// core's check() functions when the filter is built (filter_runner.cpp).
 #include <map>
 #include <optional>
 #include <stdexcept>

@@ -44,27 +44,34 @@ template <class R, size_t N> class Bank {
   static constexpr U counter_max = 0xFFFFFFFFu;        // rejected() saturates as Filter's does
 
  public:
-  // Every lane is Filter<R>{p}. p must pass validate(), as for Filter.
+  using params_type = Params<R>;
+
+  // Every lane is Filter<R>{p}: params that check() refuses give N inert lanes (status.hpp).
   constexpr explicit Bank(const Params<R>& p) {
     const Coeffs<R> k{p};
+    status_ = k.status();
     for (size_t i = 0; i < N; ++i) put(i, k);
   }
+
+  static constexpr Status check(const Params<R>& p) { return qsmf::check(p); }
+  // What check() said of the constructor's params; set() reports each lane's own.
+  constexpr Status status() const { return status_; }
 
   static constexpr size_t size() { return N; }
 
   // Lane i becomes Filter<R>{p}: its own F, alpha and T, at rest at zero, nothing rejected.
-  // Parameters that validate() refuses, or i >= N, leave every lane as it was.
+  // Parameters that check() refuses, or i >= N, leave every lane as it was.
   constexpr Status set(size_t i, const Params<R>& p) {
-    const Status s = validate(p);
+    const Status s = check(p);
     if (s != Status::ok) return s;
     if (i >= N) return Status::bad_lane;
     put(i, Coeffs<R>{p});
     return Status::ok;
   }
 
-  // As Filter::reset(x1, x2) and reset(u0) on lane i (i >= N: nothing happens).
+  // As Filter::reset(x1, x2) and reset(u0) on lane i (i >= N or an inert lane: nothing happens).
   constexpr void reset(size_t i, R x1, R x2) {
-    if (i >= N) return;
+    if (i >= N || !(c_[i] > R(0))) return;
     State<R> s{};
     detail::reset_state(terms(i), s, x1, x2);
     x1_[i] = s.x1;
@@ -194,6 +201,7 @@ template <class R, size_t N> class Bank {
   // Cold: derivative(), reset() and the scalar lanes.
   R T_[N]{};
   R inv_T_[N]{};
+  Status status_ = Status::ok;
 };
 
 }  // namespace qsmf

@@ -1,5 +1,5 @@
 #pragma once
-// The filters qsmf is measured against, with qsmf's interface (validate, step, value, derivative,
+// The filters qsmf is measured against, with qsmf's interface (check, step, value, derivative,
 // reset, rejected, saturated) and its bad-sample policy. Not part of the product: firmware that
 // only filters includes qsmf/qsmf.hpp.
 #include "qsmf/comparators/butterworth.hpp"

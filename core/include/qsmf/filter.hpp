@@ -34,6 +34,7 @@ template <class R> struct PeriodTerms {
   R ac;       // alpha*c
   R inv_T;    // 1/T
 };
+// (A value-initialised PeriodTerms, all 0, is the inert filter's: see Coeffs.)
 
 template <class R> constexpr PeriodTerms<R> period_terms(R F, R alpha, R T) {
   const R c = F * T * T;
@@ -44,12 +45,27 @@ template <class R> constexpr PeriodTerms<R> period_terms(R F, R alpha, R T) {
 }  // namespace detail
 
 // What the step needs, derived once from Params. Shared by every channel with the same tuning.
+// Params that check() refuses give inert coefficients (status.hpp): every term 0. With c = 0 the
+// step's v* is 0 and its clamp [v - c, v + ac] is [0, 0] from rest, so the state stays (0, 0)
+// whatever the samples, and nothing is computed from a NaN or an Inf parameter.
+// The refusal's Status is kept in alpha, as -code (alpha >= 1 whenever the params are good, and
+// the step reads only ac): a field of its own made the struct one word longer, and GCC then no
+// longer kept a copied filter's state in registers (callgrind, the Python module's loop: 39.5 ->
+// 42.3 instructions per sample).
 template <class R> struct Coeffs : detail::PeriodTerms<R> {
   R F;
   R alpha;
 
-  constexpr explicit Coeffs(const Params<R>& p)
-      : detail::PeriodTerms<R>(detail::period_terms(p.F, p.alpha, p.T)), F(p.F), alpha(p.alpha) {}
+  constexpr explicit Coeffs(const Params<R>& p) : Coeffs(p, check(p)) {}
+
+  constexpr Status status() const { return alpha >= R(1) ? Status::ok : Status(uint8_t(-alpha)); }
+
+ private:
+  constexpr Coeffs(const Params<R>& p, Status s)
+      : detail::PeriodTerms<R>(s == Status::ok ? detail::period_terms(p.F, p.alpha, p.T)
+                                               : detail::PeriodTerms<R>{}),
+        F(s == Status::ok ? p.F : R(0)),
+        alpha(s == Status::ok ? p.alpha : -R(uint8_t(s))) {}
 };
 
 // Per-channel state: the paper's x1 (filtered value) and v = T*x2 (its derivative in input units
@@ -62,7 +78,7 @@ template <class R> struct State {
 };
 
 // Samples beyond +-max/4 are refused like NaN. With that margin, and (alpha + 1) c <= max/4
-// (validate()), d = x1 - u, c/2 + |d| and x1 + v' stay finite whatever the input does.
+// (check()), d = x1 - u, c/2 + |d| and x1 + v' stay finite whatever the input does.
 template <class R> inline constexpr R max_sample = detail::max_sample_of<R>();
 
 namespace detail {
@@ -152,11 +168,12 @@ template <class R> constexpr R derivative(const Coeffs<R>& k, const State<R>& s)
 }
 
 // A step over dt seconds (from timestamps). dt == T is step(k, s, u), bit for bit. A dt that
-// validate() would refuse as T (not finite and > 0, F dt^2 underflowing to 0, (alpha + 1) F dt^2
+// check() would refuse as T (not finite and > 0, F dt^2 underflowing to 0, (alpha + 1) F dt^2
 // beyond max/4, 1/dt not finite) refuses the sample (counted in rejected), as a NaN sample does.
 // Otherwise the step runs with the period's own terms on v scaled to dt (x2 * dt) and back.
 template <class R> constexpr R step(const Coeffs<R>& k, State<R>& s, R u, R dt) {
   if (dt == k.T) return step(k, s, u);
+  if (!(k.F > R(0))) return s.x1;  // inert (F = 0, status.hpp): stays at 0, counts nothing
   if (!detail::period_in_range(k.F, k.alpha, dt) || !detail::within(u, max_sample<R>))
     return detail::refuse(s);
   const detail::PeriodTerms<R> p = detail::period_terms(k.F, k.alpha, dt);
@@ -184,8 +201,14 @@ template <class R> class Filter {
       "qsmf::Filter<R>: R must be float, double or a qsmf::Q<Int, Frac> fixed-point type");
 
  public:
-  // Starts at rest at zero (x1 = x2 = 0), as in the paper. Params must pass validate().
+  using params_type = Params<R>;
+
+  // Starts at rest at zero (x1 = x2 = 0), as in the paper. Params that check() refuses give an
+  // inert filter (status.hpp): it stays at 0 whatever it is fed.
   constexpr explicit Filter(const Params<R>& p) : k_(p) {}
+
+  static constexpr Status check(const Params<R>& p) { return qsmf::check(p); }
+  constexpr Status status() const { return k_.status(); }
 
   constexpr R step(R u) { return qsmf::step(k_, s_, u); }
   constexpr R step(R u, R dt) { return qsmf::step(k_, s_, u, dt); }
@@ -201,7 +224,9 @@ template <class R> class Filter {
   // could carry x1 past the largest float before the step brakes it. Far beyond any real signal
   // (F = 200, T = 1 ms: |x2| <= 9e154 in double, 1e20 in float). The state keeps v = x2 T, so
   // derivative() returns x2 T / T, which can differ from x2 in the last bit.
-  constexpr void reset(R x1, R x2) { detail::reset_state(k_, s_, x1, x2); }
+  constexpr void reset(R x1, R x2) {
+    if (k_.F > R(0)) detail::reset_state(k_, s_, x1, x2);  // inert: stays at 0
+  }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
   constexpr const Coeffs<R>& coeffs() const { return k_; }

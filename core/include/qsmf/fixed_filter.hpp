@@ -56,32 +56,46 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
   static constexpr int guard = Guard;
   static constexpr int scale = Qt::frac_bits + Guard;
 
-  Status status = Status::ok;
-  int32_t c = 0;       // F*T^2 at scale S
-  int32_t ac = 0;      // alpha*F*T^2 at scale S
-  uint64_t c2 = 0;     // c^2 (scale 2S)
-  uint64_t two_c = 0;  // 2c
-  uint64_t dmax = 0;   // |d| clamp, see "Scaling and overflow"
-  uint32_t inv_T = 0;  // round(2^inv_T_shift / T)
-  uint32_t T_raw = 0;  // round(T * 2^T_shift), for reset(x1, x2)
+  Status status_code = Status::ok;  // read it as status(), as Coeffs<R>::status()
+  int32_t c = 0;                    // F*T^2 at scale S
+  int32_t ac = 0;                   // alpha*F*T^2 at scale S
+  uint64_t c2 = 0;                  // c^2 (scale 2S)
+  uint64_t two_c = 0;               // 2c
+  uint64_t dmax = 0;                // |d| clamp, see "Scaling and overflow"
+  uint32_t inv_T = 0;               // round(2^inv_T_shift / T)
+  uint32_t T_raw = 0;               // round(T * 2^T_shift), for reset(x1, x2)
   int8_t inv_T_shift = 0;
   int8_t T_shift = 0;
 
+  constexpr Status status() const { return status_code; }
+
   // Setup from the physical parameters. constexpr: build the coefficients at compile time in
   // firmware (constexpr FixedCoeffs<q16_16> k{{200.0, 4.0, 0.001}};) and no double arithmetic
-  // reaches the binary. Check .status (static_assert it in firmware).
+  // reaches the binary. Check status() (static_assert it in firmware). Refused params leave every
+  // coefficient 0: the step's root is then 0 = c, v* = 0 and its clamp [v - c, v + ac] is [0, 0]
+  // from rest, so a filter on them stays at 0 (inert, status.hpp).
   constexpr explicit FixedCoeffs(const Params<double>& p) {
-    status = validate(p);
-    if (status != Status::ok) return;
+    status_code = check(p);
+    if (status_code != Status::ok) return;
     const double one_s = double(int64_t(1) << scale);
     const double cr = p.F * p.T * p.T * one_s;
     const double acr = p.alpha * cr;
     if (!(cr + acr < double(1 << 30))) {
-      status = Status::fixed_overflow;
+      status_code = Status::fixed_overflow;
       return;
     }
     if (!(cr >= 15.5)) {
-      status = Status::fixed_resolution;
+      status_code = Status::fixed_resolution;
+      return;
+    }
+    // 1/T and T with as many bits as fit below 2^31 - 1 (they multiply the int32 v, so each
+    // product stays below 2^62); derivative() shifts by Guard + inv_T_shift, reset() by
+    // T_shift - Guard, so both must be in 0..62. Checked before any coefficient is set, so that
+    // a refusal leaves them all 0.
+    const detail::FixedRateOf<0x7FFFFFFFu, -62> rate{p.T};
+    if (!rate.ok || Guard + rate.inv_T_shift < 0 || Guard + rate.inv_T_shift > 62 ||
+        rate.T_shift < Guard) {
+      status_code = Status::fixed_overflow;
       return;
     }
     c = int32_t(cr + 0.5);
@@ -90,26 +104,12 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> struct FixedCoeffs
     two_c = 2u * uint64_t(c);
     const uint64_t w = uint64_t(0x7FFFFFFF) + uint64_t(ac) + uint64_t(c);
     dmax = (w * w - c2 + two_c - 1u) / two_c;
-    // 1/T and T with as many bits as fit below 2^31 - 1 (they multiply the int32 v, so each
-    // product stays below 2^62); derivative() shifts by Guard + inv_T_shift, reset() by
-    // T_shift - Guard, so both must be in 0..62.
-    const detail::FixedRateOf<0x7FFFFFFFu, -62> rate{p.T};
-    if (!rate.ok || Guard + rate.inv_T_shift < 0 || Guard + rate.inv_T_shift > 62 ||
-        rate.T_shift < Guard) {
-      status = Status::fixed_overflow;
-      return;
-    }
     inv_T = rate.inv_T;
     inv_T_shift = rate.inv_T_shift;
     T_raw = rate.T_raw;
     T_shift = rate.T_shift;
   }
 };
-
-template <class Qt, int Guard = default_guard(Qt::frac_bits)>
-constexpr Status validate_fixed(const Params<double>& p) {
-  return FixedCoeffs<Qt, Guard>{p}.status;
-}
 
 // Per-channel state: 12 bytes of data (16 with alignment).
 struct FixedState {
@@ -176,9 +176,16 @@ constexpr Qt step(const FixedCoeffs<Qt, Guard>& k, FixedState& s, Qt u) {
 template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter {
  public:
   using coeffs_type = FixedCoeffs<Qt, Guard>;
+  using params_type = Params<double>;
 
+  // Params that check() refuses give an inert filter (status.hpp): it stays at 0.
   constexpr explicit FixedFilter(const coeffs_type& k) : k_(k) {}
   constexpr explicit FixedFilter(const Params<double>& p) : k_(p) {}
+
+  // The float check, then what this format can hold: c at least 16 LSB, (alpha + 1) c and 1/T
+  // within the internal format.
+  static constexpr Status check(const Params<double>& p) { return coeffs_type{p}.status(); }
+  constexpr Status status() const { return k_.status(); }
 
   constexpr Qt step(Qt u) { return qsmf::step(k_, s_, u); }
 
@@ -194,6 +201,7 @@ template <class Qt, int Guard = default_guard(Qt::frac_bits)> class FixedFilter 
   constexpr uint32_t saturated() const { return s_.saturated; }
 
   constexpr void reset(Qt x1, Qt x2) {
+    if (k_.status() != Status::ok) return;  // inert
     s_.x1 = detail::shift_left(x1.raw, Guard);
     const int64_t v = detail::round_shr(int64_t(x2.raw) * int64_t(k_.T_raw), k_.T_shift - Guard);
     s_.v = int32_t(detail::sat(v, -0x7FFFFFFF, 0x7FFFFFFF));

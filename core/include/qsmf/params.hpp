@@ -33,7 +33,8 @@ template <class R> constexpr bool period_in_range(R F, R alpha, R T) {
 }  // namespace detail
 
 // Refuses what the step cannot handle. The checks are written so that NaN fails every one.
-template <class R> constexpr Status validate(const Params<R>& p) {
+// Filter<R>::check, EsdsEuler<R>::check, EsdsRk4<R>::check and Bank<R, N>::check are this.
+template <class R> constexpr Status check(const Params<R>& p) {
   using detail::float_limits;
   if (!(p.F > R(0) && p.F <= float_limits<R>::max)) return Status::bad_F;
   if (!(p.alpha >= R(1) && p.alpha <= float_limits<R>::max)) return Status::bad_alpha;

@@ -1,6 +1,24 @@
 #pragma once
 // Status: what setup returns. Only setup can fail; the per-sample step never fails, it degrades
 // safely (a rejected sample is counted and the output holds), as CMSIS-DSP's arm_status does.
+//
+// The setup contract, the same for every filter and comparator, float and fixed point (Filter,
+// FixedFilter, Bank, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro):
+//   X::params_type                          the parameters, in physical units (s, Hz, units/s^2)
+//   static constexpr Status X::check(p)     the one check of them; constexpr, so that a firmware
+//                                           can static_assert(X::check(p) == qsmf::Status::ok)
+//   constexpr explicit X(const params_type&) runs check() and never misbehaves, whatever p holds
+//   constexpr Status X::status() const      what check() said at construction
+// A refused filter (status() != ok) is inert: its output and derivative are 0 and stay 0
+// whatever it is fed, and reset() leaves it there. It counts in rejected() only the samples
+// every filter of its kind refuses (NaN, +-Inf, out of range), and saturates nothing. Nothing
+// is computed from the refused parameters, so no NaN or Inf parameter reaches the state. The
+// refusal costs the step nothing where the coefficients can carry it (zero gains hold the state at rest: Filter,
+// FixedFilter, Bank, the ESDS integrators, 1 euro, fixed-point Butterworth); where the input
+// reaches the output directly it is a sample bound that every sample fails (float
+// Butterworth: the bound is loaded either way) or one compare per sample (Median, whose window
+// passes samples through). The host's front ends never run one: sim/registry refuses the
+// parameters first, with to_string(status) and the parameter's name.
 #include <stdint.h>
 
 namespace qsmf {

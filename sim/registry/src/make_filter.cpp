@@ -1,4 +1,4 @@
-// Spec -> core filter: the parameters in the filter's own number type, the core's validate()
+// Spec -> core filter: the parameters in the filter's own number type, the core's check()
 // for each, and the Box that runs it. The only place that knows which core type is which kind.
 #include "qsmf/registry/make_filter.hpp"
 
@@ -54,10 +54,10 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::qsmf:
     case Kind::esds_be:
     case Kind::esds_euler:
-    case Kind::esds_rk4: return qsmf::validate(sliding<R>(s));
-    case Kind::butterworth: return qsmf::validate(butterworth_params<R>(s));
-    case Kind::median: return MedianOf<R>::validate(median_params(s));
-    case Kind::one_euro: return qsmf::validate(one_euro_params<R>(s));
+    case Kind::esds_rk4: return qsmf::Filter<R>::check(sliding<R>(s));
+    case Kind::butterworth: return qsmf::Butterworth<R>::check(butterworth_params<R>(s));
+    case Kind::median: return MedianOf<R>::check(median_params(s));
+    case Kind::one_euro: return qsmf::OneEuro<R>::check(one_euro_params<R>(s));
   }
   return Status::bad_param;
 }
@@ -65,9 +65,9 @@ template <class R> Status check_float(const Spec& s) {
 template <class Qt> Status check_fixed(const Spec& s) {
   switch (s.kind) {
     case Kind::qsmf:
-    case Kind::esds_be: return qsmf::validate_fixed<Qt>(sliding<double>(s));
-    case Kind::butterworth: return qsmf::Butterworth<Qt>::validate({s.values[0], s.values[1]});
-    case Kind::median: return MedianOf<Qt>::validate(median_params(s));
+    case Kind::esds_be: return qsmf::FixedFilter<Qt>::check(sliding<double>(s));
+    case Kind::butterworth: return qsmf::Butterworth<Qt>::check({s.values[0], s.values[1]});
+    case Kind::median: return MedianOf<Qt>::check(median_params(s));
     default: return Status::bad_param;  // has_version() said no before this
   }
 }

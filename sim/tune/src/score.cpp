@@ -133,7 +133,7 @@ void score_candidates(const ScoreSetup& s, std::span<const Candidate> cands,
   for (size_t i = 0; i < cands.size(); ++i) {
     out[i] = CandidateSums{};
     const qsmf::Params<double> p{cands[i].F, cands[i].alpha, s.T};
-    if (qsmf::validate(p) != qsmf::Status::ok) continue;
+    if (qsmf::check(p) != qsmf::Status::ok) continue;
     lanes.push_back({qsmf::Filter<double>{p}, cands[i].hold_sentinels, false, 0.0});
     index.push_back(i);
   }

@@ -270,28 +270,32 @@ TEST(Butterworth, ValidateTable) {
       {600.0, 1e-3, Status::bad_cutoff}, {1e-300, 1e-300, Status::bad_cutoff},
   };
   for (const auto& r : rows) {
-    EXPECT_EQ(qsmf::validate(ButterworthParams<double>{r.fc, r.T}), r.want)
+    EXPECT_EQ(qsmf::check(ButterworthParams<double>{r.fc, r.T}), r.want)
         << r.fc << " Hz, T " << r.T;
     EXPECT_NE(std::string(qsmf::to_string(r.want)), "unknown status");
   }
   // The same cutoff is fine in double, but float's rounded a1 = -2 puts a pole outside the unit
   // circle, and Q3.29 holds out a little longer.
-  EXPECT_EQ(qsmf::validate(ButterworthParams<double>{0.001, 1e-3}), Status::ok);
-  EXPECT_EQ(qsmf::validate(ButterworthParams<float>{0.001f, 1e-3f}), Status::unstable_coeffs);
-  EXPECT_EQ(Butterworth<qsmf::q16_16>::validate({0.001, 1e-3}), Status::unstable_coeffs);
-  EXPECT_EQ(Butterworth<qsmf::q16_16>::validate({0.1, 1e-3}), Status::ok);
-  EXPECT_EQ(Butterworth<qsmf::q16_16>::validate({10.0, 1e-10}), Status::fixed_overflow);
-  EXPECT_EQ(Butterworth<qsmf::q16_16>::validate({10.0, 0.0}), Status::bad_T);
-  EXPECT_EQ(Butterworth<qsmf::q16_16>::validate({600.0, 1e-3}), Status::bad_cutoff);
+  EXPECT_EQ(qsmf::check(ButterworthParams<double>{0.001, 1e-3}), Status::ok);
+  EXPECT_EQ(qsmf::check(ButterworthParams<float>{0.001f, 1e-3f}), Status::unstable_coeffs);
+  EXPECT_EQ(Butterworth<qsmf::q16_16>::check({0.001, 1e-3}), Status::unstable_coeffs);
+  EXPECT_EQ(Butterworth<qsmf::q16_16>::check({0.1, 1e-3}), Status::ok);
+  EXPECT_EQ(Butterworth<qsmf::q16_16>::check({10.0, 1e-10}), Status::fixed_overflow);
+  EXPECT_EQ(Butterworth<qsmf::q16_16>::check({10.0, 0.0}), Status::bad_T);
+  EXPECT_EQ(Butterworth<qsmf::q16_16>::check({600.0, 1e-3}), Status::bad_cutoff);
 }
 
-TEST(Butterworth, InvalidParamsPassThroughAndSayWhy) {
+// Refused params give an inert filter (qsmf/status.hpp; until 0.1 a Butterworth passed its
+// input through): it stays at 0 and says why. tests/core/test_setup_contract.cpp checks the same
+// for every filter kind.
+TEST(Butterworth, InvalidParamsGiveAnInertFilterAndSayWhy) {
   Butterworth<double> d{{600.0, 1e-3}};
   EXPECT_EQ(d.status(), Status::bad_cutoff);
-  EXPECT_EQ(d.step(0.75), 0.75);
+  EXPECT_EQ(d.step(0.75), 0.0);
+  EXPECT_EQ(d.rejected(), 0u);
   Butterworth<qsmf::q16_16> q{{10.0, -1.0}};
   EXPECT_EQ(q.status(), Status::bad_T);
-  EXPECT_EQ(q.step(qsmf::q16_16::from_raw(12345)).raw, 12345);
+  EXPECT_EQ(q.step(qsmf::q16_16::from_raw(12345)).raw, 0);
 }
 
 TEST(Butterworth, RejectsNonFiniteSamplesAndHolds) {

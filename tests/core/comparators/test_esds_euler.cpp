@@ -96,7 +96,7 @@ TEST(EsdsEuler, ChattersAtRestWhereTheBackwardEulerFilterDoesNot) {
 TEST(EsdsEuler, EsdsBeParamsAreAlphaOne) {
   constexpr Params<double> p = qsmf::esds_be_params(200.0, 0.001);
   static_assert(p.F == 200.0 && p.alpha == 1.0 && p.T == 0.001);
-  EXPECT_EQ(qsmf::validate(p), qsmf::Status::ok);
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::ok);
 }
 
 TEST(EsdsEuler, RejectsNonFiniteSamplesAndHolds) {

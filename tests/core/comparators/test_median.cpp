@@ -157,19 +157,23 @@ TEST(Median, ValidateTable) {
       {5, nan, Status::bad_T},        {5, std::numeric_limits<double>::infinity(), Status::bad_T},
   };
   for (const auto& r : rows) {
-    EXPECT_EQ((Median<float, 21>::validate({r.N, r.T})), r.want) << "N " << r.N << " T " << r.T;
+    EXPECT_EQ((Median<float, 21>::check({r.N, r.T})), r.want) << "N " << r.N << " T " << r.T;
   }
   // Without the capacity, only the domain: 23 is a fine window for a bigger filter.
-  EXPECT_EQ(qsmf::validate(MedianParams{23, 1e-3}), Status::ok);
-  EXPECT_EQ(qsmf::validate(MedianParams{24, 1e-3}), Status::bad_window);
+  EXPECT_EQ(qsmf::check(MedianParams{23, 1e-3}), Status::ok);
+  EXPECT_EQ(qsmf::check(MedianParams{24, 1e-3}), Status::bad_window);
 }
 
-TEST(Median, InvalidParamsPassThroughAndSayWhy) {
+// Refused params give an inert filter (qsmf/status.hpp; until 0.1 a median passed its input
+// through with window 1): it stays at 0 and says why. tests/core/test_setup_contract.cpp checks
+// the same for every filter kind.
+TEST(Median, InvalidParamsGiveAnInertFilterAndSayWhy) {
   Median<double, 5> m{{7, 1e-3}};  // above the capacity: never touches memory beyond it
   EXPECT_EQ(m.status(), Status::bad_window);
-  EXPECT_EQ(m.window(), 1u);
-  EXPECT_EQ(m.step(4.5), 4.5);
-  EXPECT_EQ(m.step(-1.0), -1.0);
+  EXPECT_EQ(m.window(), 0u);
+  EXPECT_EQ(m.step(4.5), 0.0);
+  EXPECT_EQ(m.step(-1.0), 0.0);
+  EXPECT_EQ(m.rejected(), 0u);
 }
 
 TEST(Median, RejectsNonFiniteSamplesAndHolds) {

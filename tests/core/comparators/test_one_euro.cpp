@@ -29,7 +29,7 @@ template <class R>
 void check_golden(int i, double rel_value, double rel_speed, double rel_derivative) {
   const auto g = load_golden("one_euro_" + std::to_string(i) + ".txt");
   const OneEuroParams<R> p{R(g.params[0]), R(g.params[1]), R(g.params[2]), R(g.params[3])};
-  ASSERT_EQ(qsmf::validate(p), Status::ok);
+  ASSERT_EQ(qsmf::check(p), Status::ok);
   OneEuro<R> f{p};
   f.reset(R(g.rows[0][0]));  // the paper's first sample: x = u, dx = 0
   const double T = g.params[3];
@@ -106,10 +106,10 @@ TEST(OneEuro, ValidateTable) {
       {1.0, nan, 1.0, 1e-3, Status::bad_param},      {1.0, inf, 1.0, 1e-3, Status::bad_param},
   };
   for (const auto& r : rows) {
-    EXPECT_EQ(qsmf::validate(OneEuroParams<double>{r.mc, r.beta, r.dc, r.T}), r.want)
+    EXPECT_EQ(qsmf::check(OneEuroParams<double>{r.mc, r.beta, r.dc, r.T}), r.want)
         << r.mc << " " << r.beta << " " << r.dc << " " << r.T;
   }
-  EXPECT_EQ(qsmf::validate(OneEuroParams<float>{1.0f, 0.007f, 1.0f, 1e-3f}), Status::ok);
+  EXPECT_EQ(qsmf::check(OneEuroParams<float>{1.0f, 0.007f, 1.0f, 1e-3f}), Status::ok);
 }
 
 TEST(OneEuro, RejectsNonFiniteSamplesAndHolds) {

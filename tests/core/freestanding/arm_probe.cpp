@@ -5,7 +5,7 @@
 
 // Firmware builds the fixed coefficients at compile time: no double arithmetic in the binary.
 constexpr qsmf::FixedCoeffs<qsmf::q16_16> kFixed{{200.0, 4.0, 0.001}};
-static_assert(kFixed.status == qsmf::Status::ok, "probe coefficients must be valid");
+static_assert(kFixed.status() == qsmf::Status::ok, "probe coefficients must be valid");
 
 extern "C" {
 
@@ -33,7 +33,7 @@ __attribute__((noinline)) float qsmf_probe_float_step_dt(qsmf::Filter<float>* f,
   return f->step(u, dt);
 }
 __attribute__((noinline)) uint32_t qsmf_probe_float_validate(float F, float alpha, float T) {
-  return uint32_t(qsmf::validate(qsmf::Params<float>{F, alpha, T}));
+  return uint32_t(qsmf::check(qsmf::Params<float>{F, alpha, T}));
 }
 #endif
 }

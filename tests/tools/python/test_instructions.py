@@ -46,7 +46,7 @@ def test_module_loop_costs_what_the_cpp_loop_costs(tmp_path):
     print(f"instructions per sample: C++ loop {plain / N:.2f}, module float64 {module / N:.2f}, "
           f"module float32 {module32 / N:.2f}")
     assert plain / N > 10  # the loop was counted
-    # Measured, GCC 12: 45.1 (C++ loop) and 46.1 (module, both types): one more instruction per
+    # Measured, GCC 12: 38.5 (C++ loop) and 39.5 (module, both types): one more instruction per
     # sample (the refused-sample count, compared after each step), plus the call itself.
     # clang 14: 58.65 and 65.4: clang keeps the core's saturating counter and the comparison
     # with it (mov, inc, cmove, xor, cmp, setne, add: 6.7 more), which GCC folds into one.

@@ -42,8 +42,7 @@ double seconds_of(auto&& fn) {
 
 py::tuple bench_core_loop(const Array& u, double F, double alpha, double T, int repeats) {
   const qsmf::Params<double> p{F, alpha, T};
-  if (qsmf::validate(p) != qsmf::Status::ok)
-    throw py::value_error(qsmf::to_string(qsmf::validate(p)));
+  if (qsmf::check(p) != qsmf::Status::ok) throw py::value_error(qsmf::to_string(qsmf::check(p)));
   if (u.ndim() != 1) throw py::type_error("u: expected a 1-D array");
   const size_t n = size_t(u.size());
   Array x1{py::ssize_t(n)}, x2{py::ssize_t(n)};

@@ -88,7 +88,7 @@ constexpr bool biquad_usable(double a1, double a2, double dc_design) {
 
 }  // namespace detail
 
-template <class R> constexpr Status validate(const ButterworthParams<R>& p) {
+template <class R> constexpr Status check(const ButterworthParams<R>& p) {
   const Status s = detail::butterworth_domain(double(p.cutoff_hz), double(p.T));
   if (s != Status::ok) return s;
   const BiquadCoeffs<double> d = detail::butterworth_design(double(p.cutoff_hz), double(p.T));
@@ -108,10 +108,16 @@ template <class R> class Butterworth {
   // |g1| max/8 + (|a1| + |a2|) 3 max/16 <= 11 max/16: nothing in the step can overflow to Inf.
   static constexpr R max_sample = detail::float_limits<R>::max / R(16);
 
-  // Starts at rest at zero. Params that fail validate() give a filter that passes its input
-  // through unchanged (G = 0), and status() says why.
-  constexpr explicit Butterworth(const ButterworthParams<R>& p) : status_(validate(p)) {
-    if (status_ != Status::ok) return;
+  using params_type = ButterworthParams<R>;
+
+  // Starts at rest at zero. Params that check() refuses give an inert filter (status.hpp): its
+  // sample bound is then -1, which every sample fails, so the output holds at 0 (the input would
+  // otherwise reach it directly, y = u + w).
+  constexpr explicit Butterworth(const ButterworthParams<R>& p) : status_(check(p)) {
+    if (status_ != Status::ok) {
+      max_u_ = R(-1);
+      return;
+    }
     const detail::IncrementCoeffs d =
         detail::butterworth_increments(double(p.cutoff_hz), double(p.T));
     g0_ = R(d.g0);
@@ -122,11 +128,11 @@ template <class R> class Butterworth {
     inv_T_ = R(1.0 / double(p.T));
   }
 
-  static constexpr Status validate(const ButterworthParams<R>& p) { return qsmf::validate(p); }
+  static constexpr Status check(const ButterworthParams<R>& p) { return qsmf::check(p); }
 
   constexpr R step(R u) {
-    if (!detail::within(u, max_sample)) {  // NaN, +-Inf or out of range: hold the output, count
-      detail::sat_inc(rejected_);
+    if (!detail::within(u, max_u_)) {  // NaN, +-Inf or out of range: hold the output, count
+      if (!detail::within(u, max_sample)) detail::sat_inc(rejected_);  // not what inert holds
       return y_;
     }
     const R du = u - u_prev_;
@@ -151,6 +157,7 @@ template <class R> class Butterworth {
   // previous sample and x1 now: value() == x1, derivative() == x2, and reset(u0) is the steady
   // state for a constant input u0 (all increment states 0). Non-finite values become 0.
   constexpr void reset(R x1, R x2) {
+    if (status_ != Status::ok) return;  // inert
     if (!detail::within(x1, max_sample)) x1 = R(0);
     R du = detail::within(x2, detail::float_limits<R>::max) ? x2 * T_ : R(0);
     if (!detail::within(du, max_sample) || !detail::within(x1 - du, max_sample)) du = R(0);
@@ -177,8 +184,9 @@ template <class R> class Butterworth {
 
  private:
   Status status_;
-  R g0_ = R(0);  // b0 - 1
-  R g1_ = R(0);  // a2 - b2
+  R max_u_ = max_sample;  // -1 when inert
+  R g0_ = R(0);           // b0 - 1
+  R g1_ = R(0);           // a2 - b2
   R a1_ = R(0);
   R a2_ = R(0);
   R T_ = R(1);

@@ -43,16 +43,19 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
 
   // Setup in double, constexpr: build the filter at compile time in firmware
   // (constexpr qsmf::Butterworth<qsmf::q16_16> f{{10.0, 0.001}};) and no double arithmetic
-  // reaches the binary. Params that fail validate() give a pass-through filter; see status().
+  // reaches the binary. Params that check() refuses give an inert filter (status.hpp): every
+  // coefficient 0, so the output stays 0.
+  using params_type = ButterworthParams<double>;
+
   constexpr explicit Butterworth(const ButterworthParams<double>& p)
-      : status_(validate(p)), rate_(p.T) {
+      : status_(check(p)), rate_(p.T) {
     if (status_ != Status::ok) return;
     k_ = quantize(detail::butterworth_design(p.cutoff_hz, p.T));
   }
 
   // Domain, stability of the Q3.29 coefficients, and 1/T and T representable for derivative()
   // and reset(x1, x2).
-  static constexpr Status validate(const ButterworthParams<double>& p) {
+  static constexpr Status check(const ButterworthParams<double>& p) {
     const Status s = detail::butterworth_domain(p.cutoff_hz, p.T);
     if (s != Status::ok) return s;
     if (!detail::FixedRate(p.T).ok) return Status::fixed_overflow;
@@ -97,6 +100,7 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
 
   // As Butterworth<R>::reset: input and output both x1 - x2 T at the previous sample, x1 now.
   constexpr void reset(sample_type x1, sample_type x2) {
+    if (status_ != Status::ok) return;  // inert
     const int64_t y = x1.raw;
     const int64_t prev =
         detail::sat(y - rate_.times_T(x2.raw), sample_type::raw_min, sample_type::raw_max);
@@ -128,7 +132,7 @@ template <class Int, int Frac> class Butterworth<Q<Int, Frac>> {
 
   Status status_;
   detail::FixedRate rate_;
-  BiquadCoeffs<int32_t> k_{int32_t(1) << coeff_frac, 0, 0, 0, 0};
+  BiquadCoeffs<int32_t> k_{0, 0, 0, 0, 0};  // all 0 when inert
   int64_t s1_ = 0;
   int64_t s2_ = 0;
   int32_t e1_ = 0;  // rounding remainders of the last two outputs, |e| <= 2^28

@@ -25,16 +25,21 @@ namespace qsmf {
 // Params for ESDS-BE, algorithm (22): qsmf::Filter<R> f{qsmf::esds_be_params(200.0, 0.001)};
 template <class R> constexpr Params<R> esds_be_params(R F, R T) { return Params<R>{F, R(1), T}; }
 
-// EsdsEuler takes the same Params<R> as Filter and is checked by the same validate(); alpha is
+// EsdsEuler takes the same Params<R> as Filter and is checked by the same check(); alpha is
 // ignored (system (1) has no alpha) but must still be valid (>= 1), so one Params value can
 // configure every sliding mode filter.
 template <class R> class EsdsEuler : public detail::EsdsState<R, 1> {
   static_assert(detail::is_floating<R>, "qsmf::EsdsEuler<R>: R must be float or double");
 
  public:
-  // Starts at rest at zero (x1 = x2 = 0), as Filter does. Params must pass validate().
+  using params_type = Params<R>;
+
+  // Starts at rest at zero (x1 = x2 = 0), as Filter does. Params that check() refuses give an
+  // inert integrator (status.hpp): it keeps F = T = 0 and stays at 0.
   constexpr explicit EsdsEuler(const Params<R>& p)
-      : F_(p.F), T_(p.T), two_F_(R(2) * p.F), TF_(p.T * p.F) {}
+      : EsdsEuler(detail::EsdsState<R, 1>::kept(p), check(p)) {}
+
+  static constexpr Status check(const Params<R>& p) { return qsmf::check(p); }
 
   constexpr R step(R u) {
     if (this->refuse(u)) return x1_;  // NaN, +-Inf or beyond max/4: hold, count
@@ -56,6 +61,9 @@ template <class R> class EsdsEuler : public detail::EsdsState<R, 1> {
  private:
   using detail::EsdsState<R, 1>::x1_;
   using detail::EsdsState<R, 1>::x2_;
+
+  constexpr EsdsEuler(const Params<R>& p, Status s)
+      : detail::EsdsState<R, 1>(s), F_(p.F), T_(p.T), two_F_(R(2) * p.F), TF_(p.T * p.F) {}
 
   R F_;
   R T_;

@@ -21,9 +21,14 @@ template <class R> class EsdsRk4 : public detail::EsdsState<R, 8> {
   static_assert(detail::is_floating<R>, "qsmf::EsdsRk4<R>: R must be float or double");
 
  public:
-  // Starts at rest at zero (x1 = x2 = 0), as Filter does. Params must pass validate().
+  using params_type = Params<R>;
+
+  // Starts at rest at zero (x1 = x2 = 0), as Filter does. Params that check() refuses give an
+  // inert integrator (status.hpp): it keeps F = T = 0 and stays at 0.
   constexpr explicit EsdsRk4(const Params<R>& p)
-      : F_(p.F), T_(p.T), half_T_(p.T / R(2)), sixth_T_(p.T / R(6)), two_F_(R(2) * p.F) {}
+      : EsdsRk4(detail::EsdsState<R, 8>::kept(p), check(p)) {}
+
+  static constexpr Status check(const Params<R>& p) { return qsmf::check(p); }
 
   constexpr R step(R u) {
     if (this->refuse(u)) return x1_;  // NaN, +-Inf or beyond max/4: hold, count
@@ -52,6 +57,14 @@ template <class R> class EsdsRk4 : public detail::EsdsState<R, 8> {
     const R sigma = two_F_ * (x1 - u) + detail::abs(x2) * x2;
     return sigma > R(0) ? -F_ : (sigma < R(0) ? F_ : R(0));
   }
+
+  constexpr EsdsRk4(const Params<R>& p, Status s)
+      : detail::EsdsState<R, 8>(s),
+        F_(p.F),
+        T_(p.T),
+        half_T_(p.T / R(2)),
+        sixth_T_(p.T / R(6)),
+        two_F_(R(2) * p.F) {}
 
   R F_;
   R T_;

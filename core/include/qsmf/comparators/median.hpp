@@ -30,8 +30,8 @@ struct MedianParams {
   double T;    // sampling period in s (only for derivative() and reset(x1, x2))
 };
 
-// The domain without the capacity; Median<R, NMax>::validate(p) also checks N <= NMax.
-constexpr Status validate(const MedianParams& p) {
+// The domain without the capacity; Median<R, NMax>::check(p) also checks N <= NMax.
+constexpr Status check(const MedianParams& p) {
   if (p.N % 2u != 1u) return Status::bad_window;
   if (!(p.T > 0.0 && p.T <= 1.0e30)) return Status::bad_T;
   return Status::ok;
@@ -92,23 +92,25 @@ template <class R, uint32_t NMax> class Median {
 
  public:
   static constexpr uint32_t capacity = NMax;
+  using params_type = MedianParams;
 
-  // Starts with a window of zeros. Params that fail validate() give N = 1 (the filter passes
-  // its input through) and status() says why; the window never exceeds NMax.
-  constexpr explicit Median(const MedianParams& p) : status_(validate(p)), rate_(p.T) {
-    n_ = status_ == Status::ok ? p.N : 1u;
-    reset(zero());
+  // Starts with a window of zeros. Params that check() refuses give an inert filter (status.hpp):
+  // window 0, which the step tests (one compare: a window passes its samples through, so no
+  // coefficient can hold the output), and the output stays 0. The window never exceeds NMax.
+  constexpr explicit Median(const MedianParams& p) : status_(check(p)), rate_(p.T) {
+    n_ = status_ == Status::ok ? p.N : 0u;
+    reset_window(zero(), zero());
   }
 
-  static constexpr Status validate(const MedianParams& p) {
-    const Status s = qsmf::validate(p);
+  static constexpr Status check(const MedianParams& p) {
+    const Status s = qsmf::check(p);
     if (s != Status::ok) return s;
     return p.N <= NMax ? Status::ok : Status::bad_window;
   }
 
   constexpr R step(R u) {
-    if (!traits::valid(u)) {  // NaN/Inf (float): hold the output, count
-      detail::sat_inc(rejected_);
+    if (!traits::valid(u) || n_ == 0u) {  // NaN/Inf (float): hold the output, count; or inert
+      if (!traits::valid(u)) detail::sat_inc(rejected_);
       return y_;
     }
     const R old = ring_[head_];
@@ -130,6 +132,15 @@ template <class R, uint32_t NMax> class Median {
   // next step (a median has no velocity state): the previous output is taken as x1 - x2 T.
   // An invalid x1 (NaN, Inf) becomes 0.
   constexpr void reset(R x1, R x2) {
+    if (n_ != 0u) reset_window(x1, x2);  // an inert filter stays at 0
+  }
+  constexpr void reset(R u0) { reset(u0, zero()); }
+
+  constexpr uint32_t window() const { return n_; }
+  constexpr Status status() const { return status_; }
+
+ private:
+  constexpr void reset_window(R x1, R x2) {
     if (!traits::valid(x1)) x1 = zero();
     for (uint32_t i = 0; i < n_; ++i) {
       ring_[i] = x1;
@@ -139,12 +150,7 @@ template <class R, uint32_t NMax> class Median {
     y_ = x1;
     y_prev_ = rate_.minus_times_T(x1, x2);
   }
-  constexpr void reset(R u0) { reset(u0, zero()); }
 
-  constexpr uint32_t window() const { return n_; }
-  constexpr Status status() const { return status_; }
-
- private:
   static constexpr R zero() {
     if constexpr (is_q<R>) {
       return R::from_raw(0);
@@ -184,7 +190,7 @@ template <class R, uint32_t NMax> class Median {
 
   Status status_;
   typename traits::rate rate_;
-  uint32_t n_ = 1;
+  uint32_t n_ = 1;     // 0 when inert
   uint32_t head_ = 0;  // ring_[head_] is the oldest sample, the next to leave
   R y_{};
   R y_prev_{};

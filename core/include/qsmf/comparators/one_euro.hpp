@@ -34,7 +34,7 @@ template <class R> struct OneEuroParams {
   R T;           // sampling period in s
 };
 
-template <class R> constexpr Status validate(const OneEuroParams<R>& p) {
+template <class R> constexpr Status check(const OneEuroParams<R>& p) {
   using detail::float_limits;
   if (!(p.T > R(0) && p.T <= float_limits<R>::max)) return Status::bad_T;
   const R nyquist = R(0.5) / p.T;
@@ -49,14 +49,15 @@ template <class R> class OneEuro {
   static_assert(detail::is_floating<R>, "qsmf::OneEuro<R>: R must be float or double");
 
  public:
-  // Starts at rest at zero. Params must pass validate().
+  using params_type = OneEuroParams<R>;
+
+  // Starts at rest at zero. Params that check() refuses give an inert filter (status.hpp): every
+  // coefficient 0, so both smoothers' gains alpha_of(0) are 0 and the state stays at 0.
   constexpr explicit OneEuro(const OneEuroParams<R>& p)
-      : min_cutoff_(p.min_cutoff),
-        beta_(p.beta),
-        T_(p.T),
-        inv_T_(R(1) / p.T),
-        two_pi_T_(R(2.0 * detail::pi) * p.T),
-        alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)) {}
+      : OneEuro(check(p) == Status::ok ? p : OneEuroParams<R>{}, check(p)) {}
+
+  static constexpr Status check(const OneEuroParams<R>& p) { return qsmf::check(p); }
+  constexpr Status status() const { return status_; }
 
   constexpr R step(R u) {
     if (!detail::within(u, max_sample<R>)) {  // NaN, +-Inf or beyond max/4: hold, count
@@ -90,6 +91,7 @@ template <class R> class OneEuro {
   // taken as x1 - x2 T) and the speed signal dx^ = x2. Invalid values become 0. reset(u0) is the
   // paper's first sample (x = u0, dx^ = 0).
   constexpr void reset(R x1, R x2) {
+    if (status_ != Status::ok) return;  // inert
     x_ = detail::within(x1, max_sample<R>) ? x1 : R(0);
     dx_ = detail::within(x2, max_sample<R>) ? x2 : R(0);
     const R prev = x_ - dx_ * T_;
@@ -103,6 +105,16 @@ template <class R> class OneEuro {
   // instead of Inf/Inf.
   static constexpr R alpha_of(R r) { return r < R(1e30) ? r / (R(1) + r) : R(1); }
 
+  // p is all 0 when refused: then inv_T is 0 too, not 1/0.
+  constexpr OneEuro(const OneEuroParams<R>& p, Status s)
+      : min_cutoff_(p.min_cutoff),
+        beta_(p.beta),
+        T_(p.T),
+        inv_T_(s == Status::ok ? R(1) / p.T : R(0)),
+        two_pi_T_(R(2.0 * detail::pi) * p.T),
+        alpha_d_(alpha_of(two_pi_T_ * p.d_cutoff)),
+        status_(s) {}
+
   R min_cutoff_;
   R beta_;
   R T_;
@@ -114,6 +126,7 @@ template <class R> class OneEuro {
   R dx_ = R(0);
   uint32_t rejected_ = 0;
   uint32_t saturated_ = 0;
+  Status status_;
 };
 
 }  // namespace qsmf

@@ -30,17 +30,14 @@ struct ChannelCounters {
 };
 
 namespace detail {
+// The filter's own params_type from the configuration's doubles.
 template <class V> struct FilterSetup {  // float, double
   static constexpr Params<V> params(const Params<double>& p) {
     return {V(p.F), V(p.alpha), V(p.T)};
   }
-  static constexpr Status validate(const Params<double>& p) { return qsmf::validate(params(p)); }
 };
 template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
   static constexpr Params<double> params(const Params<double>& p) { return p; }
-  static constexpr Status validate(const Params<double>& p) {
-    return validate_fixed<Q<Int, Frac>>(p);
-  }
 };
 
 // T in a float filter's own type (a fixed-point filter steps over its nominal T only).
@@ -56,7 +53,7 @@ template <class V> class FilterStage {
   constexpr FilterStage(const Params<double>& p, bool start_at_first_sample)
       : filter_(detail::FilterSetup<V>::params(p)),
         T_(detail::StepReal<V>(p.T)),
-        status_(detail::FilterSetup<V>::validate(p)),
+        status_(filter_type::check(detail::FilterSetup<V>::params(p))),
         start_at_first_sample_(start_at_first_sample) {}
 
   constexpr Status status() const { return status_; }

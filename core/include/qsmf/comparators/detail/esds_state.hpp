@@ -21,8 +21,12 @@ template <class R, unsigned X2Div> class EsdsState {
   // Steps in which x1 (at +-max/4) or x2 (at +-max/X2Div) had to be clamped: only absurd inputs.
   constexpr uint32_t saturated() const { return saturated_; }
 
-  // Sets the state; a non-finite or out-of-range value is replaced by 0, as in Filter.
+  constexpr Status status() const { return status_; }
+
+  // Sets the state; a non-finite or out-of-range value is replaced by 0, as in Filter. An inert
+  // integrator (status.hpp) stays at 0.
   constexpr void reset(R x1, R x2) {
+    if (status_ != Status::ok) return;
     x1_ = within(x1, qsmf::max_sample<R>) ? x1 : R(0);
     x2_ = within(x2, x2_max) ? x2 : R(0);
   }
@@ -30,6 +34,13 @@ template <class R, unsigned X2Div> class EsdsState {
 
  protected:
   static constexpr R x2_max = float_limits<R>::max / R(X2Div);
+
+  constexpr explicit EsdsState(Status s) : status_(s) {}
+  // The params the integrator keeps: p itself, or all 0 when refused (F = T = 0 make every
+  // slope and increment 0, so the state stays at 0: inert without a test per step).
+  static constexpr Params<R> kept(const Params<R>& p) {
+    return check(p) == Status::ok ? p : Params<R>{R(0), R(0), R(0)};
+  }
 
   // True (and counted) for NaN, +-Inf or beyond max/4: the caller holds its output.
   constexpr bool refuse(R u) {
@@ -55,6 +66,7 @@ template <class R, unsigned X2Div> class EsdsState {
 
   uint32_t rejected_ = 0;
   uint32_t saturated_ = 0;
+  Status status_;
 };
 
 }  // namespace qsmf::detail

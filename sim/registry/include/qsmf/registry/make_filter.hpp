@@ -1,5 +1,5 @@
 #pragma once
-// The one place that turns a Spec into a core filter, checked by the core's own validate()
+// The one place that turns a Spec into a core filter, checked by the core's own check()
 // functions, and the message every front end gives when one is refused.
 #include <memory>
 #include <stdexcept>
@@ -18,7 +18,7 @@ class NoVersion : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// What the core's validate() says of the spec (bad_window for a median window beyond
+// What the core's check() says of the spec (bad_window for a median window beyond
 // median_capacity). Throws NoVersion where the kind has no version in the type.
 qsmf::Status check(const Spec& s);
 
