@@ -10,6 +10,7 @@ add_executable(qsmf_core_tests
   test_bad_input.cpp
   test_constexpr.cpp
   test_setup_contract.cpp
+  test_auto_filter.cpp
   test_isqrt.cpp
   test_fixed.cpp)
 target_link_libraries(qsmf_core_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)

@@ -115,12 +115,12 @@ template <class V> double to_double(V x) {
 }
 
 template <class X> class SetupContract : public ::testing::Test {};
-using Kinds = ::testing::Types<qsmf::Filter<float>, qsmf::Filter<double>, qsmf::Filter<qsmf::q16_16>,
-                               qsmf::FixedFilter<qsmf::q8_24, 0>, qsmf::EsdsEuler<double>,
-                               qsmf::EsdsRk4<float>, qsmf::Butterworth<float>,
-                               qsmf::Butterworth<double>, qsmf::Butterworth<qsmf::q16_16>,
-                               qsmf::Median<double, 7>, qsmf::Median<qsmf::q16_16, 7>,
-                               qsmf::OneEuro<float>, qsmf::OneEuro<double>>;
+using Kinds =
+    ::testing::Types<qsmf::Filter<float>, qsmf::Filter<double>, qsmf::Filter<qsmf::q16_16>,
+                     qsmf::FixedFilter<qsmf::q8_24, 0>, qsmf::EsdsEuler<double>,
+                     qsmf::EsdsRk4<float>, qsmf::Butterworth<float>, qsmf::Butterworth<double>,
+                     qsmf::Butterworth<qsmf::q16_16>, qsmf::Median<double, 7>,
+                     qsmf::Median<qsmf::q16_16, 7>, qsmf::OneEuro<float>, qsmf::OneEuro<double>>;
 TYPED_TEST_SUITE(SetupContract, Kinds);
 
 // The sample type a filter steps: what value() returns.
@@ -143,8 +143,8 @@ TYPED_TEST(SetupContract, ARefusedFilterStaysAtZeroWhateverItIsFed) {
   using X = TypeParam;
   using V = SampleOf<X>;
   constexpr bool floating = !qsmf::is_q<V>;
-  const std::vector<double> feed = {1.0,  -3.5, 250.0, 1e6, -1e6, 0.25,
-                                    1e30, nan,  inf,   -inf, 7.0, 7.0};
+  const std::vector<double> feed = {1.0,  -3.5, 250.0, 1e6,  -1e6, 0.25,
+                                    1e30, nan,  inf,   -inf, 7.0,  7.0};
   for (const auto& [p, want] : Case<X>::bad()) {
     X f{p};
     ASSERT_EQ(f.status(), want);

@@ -1,0 +1,210 @@
+// AutoFilter against the truth it never sees, with a truth-seeing grid of fixed filters as the
+// reference: on a sine under Gaussian noise, started 100 times too high and too low in F, it must
+// reach the grid's best F and filter about as well as that best fixed filter; in each regime of a
+// recording whose noise or speed changes half-way it must come within 15 % of that regime's own
+// best fixed filter (and beat the best single fixed tuning of the whole recording where the best
+// F moves); a switch must not make the output jump; bad samples are refused and counted; the
+// setup contract holds (qsmf/status.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "qsmf/auto_filter.hpp"
+#include "qsmf/filter.hpp"
+
+namespace {
+
+constexpr double kT = 0.001;
+
+struct Recording {
+  std::vector<double> truth, u;
+};
+
+// A sine of amplitude 10 and frequency hz under white Gaussian noise of sd sigma; from sample
+// `change` on (when change != 0) the noise is sigma2 and the frequency hz2, the phase continuing.
+Recording sine(size_t n, double sigma, uint32_t seed, size_t change = 0, double sigma2 = 0,
+               double hz = 0.5, double hz2 = 0.5) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Recording r;
+  double phase = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const bool after = change != 0 && k >= change;
+    r.truth.push_back(10.0 * std::sin(phase));
+    r.u.push_back(r.truth.back() + (after ? sigma2 : sigma) * g(rng));
+    phase += 2.0 * M_PI * (after ? hz2 : hz) * kT;
+  }
+  return r;
+}
+
+double rmse(const std::vector<double>& y, const std::vector<double>& truth, size_t from,
+            size_t to) {
+  double s = 0;
+  for (size_t k = from; k < to; ++k) s += (y[k] - truth[k]) * (y[k] - truth[k]);
+  return std::sqrt(s / double(to - from));
+}
+
+// The reference: fixed filters on a log grid of F (12 per decade), started at the first sample
+// as qsmf-filter starts them; the best RMSE over [from, to) and its F.
+struct Best {
+  double F, rmse;
+};
+Best best_fixed(const Recording& r, double alpha, size_t from, size_t to) {
+  Best b{0, std::numeric_limits<double>::infinity()};
+  for (double e = 0.0; e <= 7.0; e += 1.0 / 12.0) {
+    const double F = std::pow(10.0, e);
+    qsmf::Filter<double> f{{F, alpha, kT}};
+    f.reset(r.u[0]);
+    std::vector<double> y(r.u.size());
+    for (size_t k = 0; k < r.u.size(); ++k) y[k] = f.step(r.u[k]);
+    const double e2 = rmse(y, r.truth, from, to);
+    if (e2 < b.rmse) b = {F, e2};
+  }
+  return b;
+}
+
+qsmf::AutoParams<double> auto_params(double F0) {
+  qsmf::AutoParams<double> p{{F0, 4.0, kT}, 1.0, 1e7};
+  p.memory_s = 4.0;
+  return p;
+}
+
+std::vector<double> run(qsmf::AutoFilter<double, 4>& a, const std::vector<double>& u) {
+  std::vector<double> y(u.size());
+  a.reset(u[0]);
+  for (size_t k = 0; k < u.size(); ++k) y[k] = a.step(u[k]);
+  return y;
+}
+
+TEST(AutoFilter, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
+  const size_t n = 60000;  // 60 s; judged over the last 20
+  for (uint32_t seed : {1u, 2u}) {
+    const Recording r = sine(n, 0.2, seed);
+    const Best b = best_fixed(r, 4.0, 40000, n);
+    for (double start : {b.F * 100.0, b.F / 100.0}) {
+      qsmf::AutoFilter<double, 4> a{auto_params(start)};
+      ASSERT_EQ(a.status(), qsmf::Status::ok);
+      const std::vector<double> y = run(a, r.u);
+      const double got = rmse(y, r.truth, 40000, n);
+      std::printf("seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
+                  "%u switches\n",
+                  seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+      EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
+      EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
+      EXPECT_GE(a.switches(), 3u);
+    }
+  }
+}
+
+// For a sine the best F is set by its acceleration more than by the noise: ten times the noise
+// moves it little, and a self-tuning filter must not wander off it either.
+TEST(AutoFilter, StaysAtTheBestWhenTheNoiseGrows) {
+  const size_t n = 80000;
+  const Recording r = sine(n, 0.05, 7, 40000, 0.5);  // ten times the noise from 40 s on
+  // Each regime's own best fixed tuning (fed that regime's noise from the start).
+  const Best quiet = best_fixed(sine(40000, 0.05, 7), 4.0, 20000, 40000);
+  const Best noisy = best_fixed(sine(n, 0.5, 7), 4.0, 60000, n);
+  qsmf::AutoFilter<double, 4> a{auto_params(quiet.F)};
+  std::vector<double> y(n);
+  a.reset(r.u[0]);
+  double F_quiet = 0;
+  for (size_t k = 0; k < n; ++k) {
+    y[k] = a.step(r.u[k]);
+    if (k == 39999) F_quiet = a.params().F;
+  }
+  const double got = rmse(y, r.truth, 60000, n);
+  std::printf("quiet: F %.4g (its best %.4g); noisy: F %.4g (its best %.4g), RMSE %.4g / %.4g = "
+              "%.3f\n",
+              F_quiet, quiet.F, a.params().F, noisy.F, got, noisy.rmse, got / noisy.rmse);
+  EXPECT_LT(std::fabs(std::log(a.params().F / noisy.F)), std::log(3.0));
+  EXPECT_LT(got / noisy.rmse, 1.15);
+}
+
+// The acceleration bound a sine needs grows with the square of its frequency: 0.2 Hz then 2 Hz
+// moves the best F about a hundredfold, which a fixed tuning cannot serve both sides of.
+TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
+  const size_t n = 80000;
+  const Recording r = sine(n, 0.2, 11, 40000, 0.2, 0.2, 2.0);
+  const Best slow = best_fixed(sine(40000, 0.2, 11, 0, 0, 0.2, 0.2), 4.0, 20000, 40000);
+  const Best fast = best_fixed(sine(n, 0.2, 11, 0, 0, 2.0, 2.0), 4.0, 60000, n);
+  const Best whole = best_fixed(r, 4.0, 20000, n);  // the best single tuning for both
+  qsmf::AutoFilter<double, 4> a{auto_params(slow.F)};
+  std::vector<double> y(n);
+  a.reset(r.u[0]);
+  double F_slow = 0;
+  for (size_t k = 0; k < n; ++k) {
+    y[k] = a.step(r.u[k]);
+    if (k == 39999) F_slow = a.params().F;
+  }
+  const double slow_ratio = rmse(y, r.truth, 20000, 40000) / slow.rmse;
+  const double fast_ratio = rmse(y, r.truth, 60000, n) / fast.rmse;
+  qsmf::Filter<double> single{{whole.F, 4.0, kT}};
+  single.reset(r.u[0]);
+  std::vector<double> ys(n);
+  for (size_t k = 0; k < n; ++k) ys[k] = single.step(r.u[k]);
+  const double single_worst = std::max(rmse(ys, r.truth, 20000, 40000) / slow.rmse,
+                                       rmse(ys, r.truth, 60000, n) / fast.rmse);
+  std::printf("slow: F %.4g (its best %.4g) ratio %.3f; fast: F %.4g (its best %.4g) ratio %.3f; "
+              "best single fixed F %.4g, worst regime ratio %.3f\n",
+              F_slow, slow.F, slow_ratio, a.params().F, fast.F, fast_ratio, whole.F, single_worst);
+  EXPECT_LT(std::max(slow_ratio, fast_ratio), 1.15);
+  EXPECT_LT(std::max(slow_ratio, fast_ratio), single_worst);
+}
+
+// Every step of (21) moves x1 by v' with |v'| <= |v| + alpha c (the outer gsat of (21b)); a
+// bumpless switch keeps that bound with the new c, where a restart at rest or at u would not.
+TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
+  const Recording r = sine(30000, 0.2, 3);
+  qsmf::AutoFilter<double, 4> a{auto_params(1e6)};
+  a.reset(r.u[0]);
+  uint32_t seen = 0;
+  for (size_t k = 0; k < r.u.size(); ++k) {
+    const double x1 = a.value(), v = a.derivative() * kT;
+    const uint32_t before = a.switches();
+    a.step(r.u[k]);
+    const double c = a.params().F * kT * kT, bound = std::fabs(v) + 4.0 * c;
+    EXPECT_LE(std::fabs(a.value() - x1), bound * (1 + 1e-12)) << "step " << k;
+    if (a.switches() != before) ++seen;
+  }
+  EXPECT_GE(seen, 3u);
+}
+
+TEST(AutoFilter, RefusesBadSamplesAndHolds) {
+  qsmf::AutoFilter<double, 4> a{auto_params(100.0)};
+  a.reset(1.0);
+  a.step(1.5);
+  const double x1 = a.value();
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity(), 1e308})
+    EXPECT_EQ(a.step(bad), x1);
+  EXPECT_EQ(a.rejected(), 3u);
+}
+
+TEST(AutoFilter, FollowsTheSetupContract) {
+  using A = qsmf::AutoFilter<float, 8>;
+  constexpr qsmf::AutoParams<float> good{{100.0f, 4.0f, 0.001f}, 1.0f, 1e5f};
+  static_assert(A::check(good) == qsmf::Status::ok);
+  qsmf::AutoParams<float> bad = good;
+  bad.F_min = 200.0f;  // above the start
+  EXPECT_EQ(A::check(bad), qsmf::Status::bad_F);
+  bad = good;
+  bad.ratio = 1.0f;
+  EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
+  bad = good;
+  bad.memory_s = 0.001f;
+  EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
+  bad = good;
+  bad.start.alpha = 0.5f;
+  EXPECT_EQ(A::check(bad), qsmf::Status::bad_alpha);
+  A inert{bad};
+  EXPECT_EQ(inert.status(), qsmf::Status::bad_alpha);
+  inert.reset(3.0f);
+  for (float u : {1.0f, 2.0f, 5.0f}) EXPECT_EQ(inert.step(u), 0.0f);
+  EXPECT_EQ(inert.derivative(), 0.0f);
+  EXPECT_EQ(inert.switches(), 0u);
+}
+
+}  // namespace
