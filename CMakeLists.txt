@@ -48,6 +48,15 @@ if(NOT QSMF_TOP_LEVEL)
   set(_qsmf_all EXCLUDE_FROM_ALL)
 endif()
 add_subdirectory(core ${_qsmf_all})
+if(EMSCRIPTEN)
+  # The browser playground (preset wasm): the core, the registry, the tuner and the readers
+  # compiled to WebAssembly, and the page; nothing of the node, the firmware or the tests.
+  set(QSMF_HOST OFF)
+  enable_testing()
+  add_subdirectory(hal)
+  add_subdirectory(tools/web)
+  return()
+endif()
 add_subdirectory(hal ${_qsmf_all})
 # boards/ decides for itself: the node on the host, the firmware in a cross build (QSMF_HOST OFF).
 add_subdirectory(boards ${_qsmf_all})

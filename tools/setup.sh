@@ -18,6 +18,7 @@ packages=(
   strace util-linux                                   # the node's sandbox check (system calls), setpriv
   g++-aarch64-linux-gnu qemu-user-static              # the arm64 Linux build, run under qemu-user
   python3-dev pybind11-dev python3-pybind11 python3-pytest   # the qsmf Python module (tools/python) and its tests
+  emscripten chromium chromium-driver python3-selenium        # the browser playground (tools/web) and its test
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -34,4 +35,14 @@ if ((${#missing[@]})); then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 else
   echo "setup: all ${#packages[@]} packages present"
+fi
+# npm fetches the playground's one script library (tools/web/package-lock.json). Debian's npm
+# package only where no npm is installed: a NodeSource nodejs brings its own, and Debian's would
+# conflict with it.
+if ! command -v npm >/dev/null; then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup: npm is missing; run this script as root (or sudo) to install it" >&2
+    exit 1
+  fi
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends npm
 fi

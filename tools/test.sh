@@ -4,7 +4,7 @@
 #   tools/test.sh                 every stage below (the README's test command; CI runs it)
 #   tools/test.sh --quick         format, the ci build, and every ci test without the labels
 #                                 vcan, qemu, package, arm64 and fuzz: the tier for a change
-#   tools/test.sh --stage NAME    one stage (repeatable): format ci arm64 asan clang fuzz
+#   tools/test.sh --stage NAME    one stage (repeatable): format ci wasm arm64 asan clang fuzz
 #   tools/test.sh --help
 #
 # Stages:
@@ -12,6 +12,8 @@
 #   ci:     GCC 12, warnings as errors, the whole ctest suite: unit and golden tests, the vcan
 #           tests (inside user-mode Linux where the kernel has no CAN), the Cortex-M firmware
 #           under qemu, callgrind budgets, the packages;
+#   wasm:   the browser playground (emscripten): the page in headless Chromium against the ci
+#           build's qsmf-filter and qsmf-tune (tests/web/test_playground.py, label browser);
 #   arm64:  the arm64 Linux build (aarch64-linux-gnu cross compiler): the node, the CLI tools and
 #           their tests under qemu-aarch64-static, outputs byte-identical to the ci build's;
 #   asan:   the suite again under ASan + UBSan, no recovery (no vcan tests, which ASan cannot run
@@ -26,7 +28,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 start=$SECONDS
-all_stages=(format ci arm64 asan clang fuzz)
+all_stages=(format ci wasm arm64 asan clang fuzz)
 stages=()
 quick=0
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; }
@@ -69,7 +71,8 @@ stage() {  # preset [ctest arguments]
   rm -f "$junit"
   # Each test's labels, for tools/test-times.py (ctest's JUnit file does not carry them).
   ctest --preset "$preset" --show-only=json-v1 >"build/$preset/ctest-tests.json"
-  ctest --preset "$preset" -j "$jobs" --output-junit "$junit" "$@" | tee "build/$preset/ctest.out"
+  ctest --preset "$preset" -j "$jobs" --no-tests=error --output-junit "$junit" "$@" |
+    tee "build/$preset/ctest.out"
   local n
   n=$(sed -n 's/.*tests passed, [0-9]* tests failed out of \([0-9]*\).*/\1/p' "build/$preset/ctest.out" | tail -n1)
   record "$preset" $((t1 - t0)) $((SECONDS - t1)) "${n:-?} tests"
@@ -90,6 +93,7 @@ for s in "${stages[@]}"; do
         stage ci
       fi
       ;;
+    wasm) stage wasm ;;  # after ci: the browser test compares with build/ci/bin's tools
     arm64) stage arm64 ;;
     asan) stage asan ;;
     clang) stage clang -LE 'vcan|qemu' ;;

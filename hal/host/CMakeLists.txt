@@ -8,7 +8,8 @@ add_library(qsmf_hal_host STATIC
   src/text_escape.cpp
   src/dbc.cpp
   src/dbc_log.cpp
-  src/protocol_dbc.cpp)
+  src/protocol_dbc.cpp
+  src/number_text.cpp)
 add_library(qsmf::hal_host ALIAS qsmf_hal_host)
 target_include_directories(qsmf_hal_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -7,7 +7,7 @@ add_library(qsmf_registry STATIC src/kinds.cpp src/refusal.cpp src/make_filter.c
 add_library(qsmf::registry ALIAS qsmf_registry)
 target_include_directories(qsmf_registry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:include>)
-target_link_libraries(qsmf_registry PUBLIC qsmf::core PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_registry PUBLIC qsmf::core PRIVATE qsmf::hal_host qsmf::warnings)
 target_compile_features(qsmf_registry PUBLIC cxx_std_20)
 # Position-independent: the Python module links it into a shared object.
 set_target_properties(qsmf_registry PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -17,6 +17,10 @@ set_target_properties(qsmf_tune PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Installed for host users, and because the installed qsmf::sim links it.
 qsmf_install_library(qsmf_tune HOST)
 
+if(EMSCRIPTEN)  # the browser playground takes the tuner alone (tools/web)
+  return()
+endif()
+
 # Recordings with known truth (the sim's signals, noise and sensors), the oracle and the old rule.
 add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp)
 add_library(qsmf::tune_validate ALIAS qsmf_tune_validate)

@@ -89,9 +89,10 @@ TEST(AutoFilter, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
       ASSERT_EQ(a.status(), qsmf::Status::ok);
       const std::vector<double> y = run(a, r.u);
       const double got = rmse(y, r.truth, 40000, n);
-      std::printf("seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
-                  "%u switches\n",
-                  seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+      std::printf(
+          "seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
+          "%u switches\n",
+          seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
       EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
       EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
       EXPECT_GE(a.switches(), 3u);
@@ -116,9 +117,10 @@ TEST(AutoFilter, StaysAtTheBestWhenTheNoiseGrows) {
     if (k == 39999) F_quiet = a.params().F;
   }
   const double got = rmse(y, r.truth, 60000, n);
-  std::printf("quiet: F %.4g (its best %.4g); noisy: F %.4g (its best %.4g), RMSE %.4g / %.4g = "
-              "%.3f\n",
-              F_quiet, quiet.F, a.params().F, noisy.F, got, noisy.rmse, got / noisy.rmse);
+  std::printf(
+      "quiet: F %.4g (its best %.4g); noisy: F %.4g (its best %.4g), RMSE %.4g / %.4g = "
+      "%.3f\n",
+      F_quiet, quiet.F, a.params().F, noisy.F, got, noisy.rmse, got / noisy.rmse);
   EXPECT_LT(std::fabs(std::log(a.params().F / noisy.F)), std::log(3.0));
   EXPECT_LT(got / noisy.rmse, 1.15);
 }
@@ -147,9 +149,10 @@ TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
   for (size_t k = 0; k < n; ++k) ys[k] = single.step(r.u[k]);
   const double single_worst = std::max(rmse(ys, r.truth, 20000, 40000) / slow.rmse,
                                        rmse(ys, r.truth, 60000, n) / fast.rmse);
-  std::printf("slow: F %.4g (its best %.4g) ratio %.3f; fast: F %.4g (its best %.4g) ratio %.3f; "
-              "best single fixed F %.4g, worst regime ratio %.3f\n",
-              F_slow, slow.F, slow_ratio, a.params().F, fast.F, fast_ratio, whole.F, single_worst);
+  std::printf(
+      "slow: F %.4g (its best %.4g) ratio %.3f; fast: F %.4g (its best %.4g) ratio %.3f; "
+      "best single fixed F %.4g, worst regime ratio %.3f\n",
+      F_slow, slow.F, slow_ratio, a.params().F, fast.F, fast_ratio, whole.F, single_worst);
   EXPECT_LT(std::max(slow_ratio, fast_ratio), 1.15);
   EXPECT_LT(std::max(slow_ratio, fast_ratio), single_worst);
 }
@@ -177,8 +180,8 @@ TEST(AutoFilter, RefusesBadSamplesAndHolds) {
   a.reset(1.0);
   a.step(1.5);
   const double x1 = a.value();
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(), 1e308})
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e308})
     EXPECT_EQ(a.step(bad), x1);
   EXPECT_EQ(a.rejected(), 3u);
 }

@@ -103,7 +103,7 @@ class FilterRunner final : public Runner {
 
 }  // namespace
 
-std::unique_ptr<Runner> make_runner(const Options& o) {
+std::unique_ptr<registry::AnyFilter> make_filter(const Options& o) {
   registry::Spec spec{o.filter, o.type, {}, {}};
   for (const registry::ParamInfo& p : registry::params(o.filter)) {
     const Number& n = o.param(p.name);
@@ -116,7 +116,11 @@ std::unique_ptr<Runner> make_runner(const Options& o) {
   std::unique_ptr<registry::AnyFilter> f = registry::make_filter(spec, &refused);
   if (!f) throw UsageError(registry::describe(spec, refused, registry::cli_style));
   if (o.x0.given) f->reset(as_type(o.x0, o.type), o.v0.given ? as_type(o.v0, o.type) : 0.0);
-  return std::make_unique<FilterRunner>(std::move(f), o.type);
+  return f;
+}
+
+std::unique_ptr<Runner> make_runner(const Options& o) {
+  return std::make_unique<FilterRunner>(make_filter(o), o.type);
 }
 
 }  // namespace qsmf::cli

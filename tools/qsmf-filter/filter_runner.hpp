@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "options.hpp"
+#include "qsmf/registry/any_filter.hpp"
 
 namespace qsmf::cli {
 
@@ -26,5 +27,9 @@ class Runner {
 // Builds the filter the options describe. Throws UsageError naming the option and the reason
 // (the core's check() status) when the parameters do not make a valid filter.
 std::unique_ptr<Runner> make_runner(const Options& options);
+
+// The registry filter itself, as make_runner builds it (start state from --x0/--v0 included),
+// for a front end that steps arrays (the browser playground, tools/web).
+std::unique_ptr<registry::AnyFilter> make_filter(const Options& options);
 
 }  // namespace qsmf::cli

@@ -47,9 +47,9 @@ template <class R> struct AutoParams {
   Params<R> start;  // the first live tuning (F, alpha, T); alpha and T stay
   R F_min;          // the range the live F may take, 0 < F_min <= start.F <= F_max
   R F_max;
-  R ratio = R(4);       // the ladder's step in F, > 1
-  R memory_s = R(10);   // the scores' time constant in s, at least 8 T
-  R margin = R(0.05);   // a candidate must be this much better (0 <= margin < 1)
+  R ratio = R(4);      // the ladder's step in F, > 1
+  R memory_s = R(10);  // the scores' time constant in s, at least 8 T
+  R margin = R(0.05);  // a candidate must be this much better (0 <= margin < 1)
 };
 
 template <class R> constexpr Status check(const AutoParams<R>& p) {
@@ -63,7 +63,8 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
       check(Params<R>{p.F_max, p.start.alpha, p.start.T}) != Status::ok)
     return Status::bad_range;
   if (!(p.ratio > R(1) && p.ratio <= R(1e6))) return Status::bad_param;
-  if (!(p.memory_s >= R(8) * p.start.T && p.memory_s / p.start.T <= R(1e9))) return Status::bad_param;
+  if (!(p.memory_s >= R(8) * p.start.T && p.memory_s / p.start.T <= R(1e9)))
+    return Status::bad_param;
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
   return Status::ok;
 }
@@ -145,9 +146,7 @@ template <class R, size_t K> class AutoFilter {
 
   // The lane's estimated mean square error: its score as a mean (the forgetting sum started at 0,
   // so divided by the weight it has gathered) less the noise variance.
-  constexpr R error(const Lane& l) const {
-    return weight_ > R(0) ? l.score / weight_ - s2_ : R(0);
-  }
+  constexpr R error(const Lane& l) const { return weight_ > R(0) ? l.score / weight_ - s2_ : R(0); }
 
   // The noise estimate and the mask, from the sample and the live filter's prediction; true when
   // the sample is scored.

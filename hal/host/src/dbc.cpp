@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "qsmf/hal/host/number_text.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 
 namespace qsmf::hal {
@@ -336,7 +337,7 @@ struct Parser {
     const char* e = b + x.text.size();
     if (*b == '+') ++b;  // from_chars refuses a leading '+'
     double v = 0;
-    const auto r = std::from_chars(b, e, v);
+    const auto r = read_double_text(b, e, v);
     if (r.ec == std::errc::result_out_of_range)
       return fail(x.line, std::string(in) + ": " + what + " " + show(x.text) +
                               " is out of the range of a double");
@@ -770,7 +771,7 @@ bool Parser::finish() {
     if (v.index >= ff_enum.size())
       return fail(v.line, "VFrameFormat value " + std::to_string(v.index) + " is beyond the " +
                               std::to_string(ff_enum.size()) + " formats its BA_DEF_ lists");
-    out = ff_enum[v.index];
+    out = ff_enum[size_t(v.index)];  // below size(): fits size_t
     return true;
   };
   std::string default_format;
@@ -830,13 +831,9 @@ std::string list_names(const std::vector<std::string>& names) {
 }
 
 // Shortest text that reads back as the same double (std::to_chars without a precision).
-std::string number(double v) {
-  char b[64];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
+std::string number(double v) { return shortest_double_text(v); }
 
-std::string quoted(std::string_view s) {
+std::string quoted_text(std::string_view s) {
   std::string o = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') o += '\\';
@@ -983,7 +980,7 @@ bool parse_range(std::string_view text, DbcRange& out, std::string& why) {
     const char* b = v.data();
     const char* e = b + v.size();
     if (b != e && *b == '+') ++b;
-    const auto r = std::from_chars(b, e, x);
+    const auto r = read_double_text(b, e, x);
     return b != e && r.ec == std::errc() && r.ptr == e;
   };
   DbcRange r{DbcRange::Kind::bounds, 0.0, 0.0};
@@ -1078,7 +1075,7 @@ std::string format_dbc(const Dbc& dbc, const std::vector<std::string>& comments)
       o += " : " + std::to_string(s.start_bit) + "|" + std::to_string(s.length) + "@" +
            (s.order == ByteOrder::intel ? "1" : "0") + (s.is_signed ? "-" : "+") + " (" +
            number(s.factor) + "," + number(s.offset) + ") [" + number(s.min) + "|" + number(s.max) +
-           "] " + quoted(d.unit) + " ";
+           "] " + quoted_text(d.unit) + " ";
       if (d.receivers.empty()) o += "Vector__XXX";
       for (size_t i = 0; i < d.receivers.size(); ++i) o += (i ? "," : "") + d.receivers[i];
       o += "\n";
@@ -1087,8 +1084,8 @@ std::string format_dbc(const Dbc& dbc, const std::vector<std::string>& comments)
   o += "\n\n";
   for (size_t i = 0; i < dbc.messages.size() && i < comments.size(); ++i)
     if (!comments[i].empty() && dbc.messages[i].unsupported.empty())
-      o += "CM_ BO_ " + std::to_string(dbc_id(dbc.messages[i].id)) + " " + quoted(comments[i]) +
-           ";\n";
+      o += "CM_ BO_ " + std::to_string(dbc_id(dbc.messages[i].id)) + " " +
+           quoted_text(comments[i]) + ";\n";
   if (any_fd) {
     o += "BA_DEF_ BO_ \"VFrameFormat\" ENUM "
          "\"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\",\"reserved\","

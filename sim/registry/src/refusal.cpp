@@ -1,18 +1,14 @@
 // describe(): which parameter a refusal is about, in the front end's spelling, then the core's
 // reason. The choice of parameter is made once here for every front end.
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 
+#include "qsmf/hal/host/number_text.hpp"
 #include "qsmf/registry/make_filter.hpp"
 
 namespace qsmf::registry {
 
-std::string shortest(double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+std::string shortest(double x) { return hal::shortest_double_text(x); }
 
 namespace {
 
