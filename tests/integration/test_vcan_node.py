@@ -100,9 +100,9 @@ def write_log(path, frames):
 
 def balanced(s, what):
     total = s["filtered"] + s["primed"] + s["held"] + s["rejected"]
-    check(s["in"] == total and s["balanced"] == 1,
+    check(s["frames_in"] == total and s["balanced"] == 1,
           "%s: in %d = filtered %d + primed %d + held %d + rejected %d"
-          % (what, s["in"], s["filtered"], s["primed"], s["held"], s["rejected"]))
+          % (what, s["frames_in"], s["filtered"], s["primed"], s["held"], s["rejected"]))
 
 
 def outputs(frames, cid):
@@ -162,10 +162,10 @@ def case_filter(args, work):
     balanced(st, "live")
     ins = [f for f in seen if f[2] in (0x100, 0x110)]
     check(len(ins) == len(lines), "candump saw all %d sensor frames (%d)" % (len(lines), len(ins)))
-    check(st["in"] == len(lines) and st["rejected"] == 0 and st["lost"] == 0 and st["rx_overflow"] == 0,
-          "node read all %d frames, none rejected or lost (in %d)" % (len(lines), st["in"]))
+    check(st["frames_in"] == len(lines) and st["rejected"] == 0 and st["lost"] == 0 and st["rx_overflow"] == 0,
+          "node read all %d frames, none rejected or lost (in %d)" % (len(lines), st["frames_in"]))
     live_out = [f for f in seen if f[2] in (0x201, 0x210)]
-    check(st["outputs"] == len(live_out), "candump saw every output frame the node counted (%d/%d)" % (len(live_out), st["outputs"]))
+    check(st["frames_out"] == len(live_out), "candump saw every output frame the node counted (%d/%d)" % (len(live_out), st["frames_out"]))
     # Replay of exactly what candump saw (kernel timestamps) gives the same bytes.
     cap = os.path.join(work, "captured-inputs.log")
     write_log(cap, ins)
@@ -181,7 +181,7 @@ def case_filter(args, work):
     db = canmatrix.formats.loadp_flat(args.dbc)
     fs = db.frame_by_id(canmatrix.ArbitrationId(0x700))
     last_in = [int(fs.decode(d)["FramesIn"].raw_value) for _, _, _, d in status if d[0] == 0]
-    check(bool(last_in) and last_in == sorted(last_in) and last_in[-1] <= st["in"],
+    check(bool(last_in) and last_in == sorted(last_in) and last_in[-1] <= st["frames_in"],
           "NodeStatus FramesIn (DBC-decoded) grows and stays <= frames in: %s" % last_in[-3:])
 
 
@@ -232,7 +232,7 @@ def case_malformed(args, work):
     st = node_stats(work)
     seen = read_log(os.path.join(work, "candump.log"))
     live = [k for _, k, _ in frames]
-    check(st["filtered"] == 0 and st["outputs"] == 0, "nothing filtered, nothing published (filtered %d, outputs %d)" % (st["filtered"], st["outputs"]))
+    check(st["filtered"] == 0 and st["frames_out"] == 0, "nothing filtered, nothing published (filtered %d, outputs %d)" % (st["filtered"], st["frames_out"]))
     check(not outputs(seen, 0x201) and not outputs(seen, 0x210), "candump saw no output frame")
     for key in ("length", "crc", "repeated"):
         check(st["rejected_" + key] == live.count(key), "live: rejected_%s = %d (expected %d)" % (key, st["rejected_" + key], live.count(key)))
@@ -243,7 +243,7 @@ def case_malformed(args, work):
           st["bus_error_class_bus-off"] == 1 and st["bus_error_class_bus-error"] == 1 and
           st["bus_error_class_tx-timeout"] == 0,
           "live: error classes decoded bit by bit (controller 1, protocol 1, bus-off 1, bus-error 1)")
-    check(st["rejected_id"] == 0 and st["rejected_format"] == 0 and st["in"] == live.count("primed") + st["rejected"],
+    check(st["rejected_id"] == 0 and st["rejected_format"] == 0 and st["frames_in"] == live.count("primed") + st["rejected"],
           "live: unknown id, RTR and 29-bit frames never reach the node (kernel CAN_RAW_FILTER)")
     check(len([f for f in seen if f[2] in (0x123,)]) == 1, "candump did see the unknown-id frame on the bus")
     balanced(st, "live")
@@ -271,7 +271,7 @@ def case_recovery(args, work):
     phases = [read_log(os.path.join(work, "candump%d.log" % i)) for i in range(3)]
     check(open(os.path.join(work, "alive-after-delete")).read().strip() == "1", "node still running with the interface deleted")
     n = len(lines)
-    check(st["in"] == n, "node read every frame of the three chunks (%d of %d)" % (st["in"], n))
+    check(st["frames_in"] == n, "node read every frame of the three chunks (%d of %d)" % (st["frames_in"], n))
     check(st["bus_link_down"] >= 1 and st["bus_link_up"] >= 1, "link down seen and recovered (down %d, up %d)" % (st["bus_link_down"], st["bus_link_up"]))
     check(st["bus_gone"] == 1 and st["bus_reopened"] == 1, "interface deletion seen, socket re-created (gone %d, reopened %d)" % (st["bus_gone"], st["bus_reopened"]))
     names = ("before the link went down", "after the link came back", "on the re-created interface")
@@ -293,8 +293,8 @@ def case_burst(args, work):
     print("burst: %d frames sent by canplayer -t -g 0 in %.2f s (%.0f frames/s), then 1 trailer frame"
           % (sent - 1, t1 - t0, (sent - 1) / (t1 - t0)))
     check(sent >= 100000, "burst has at least 100 000 frames (%d)" % sent)
-    check(sent == st["in"] + st["rx_overflow"],
-          "sent %d = in %d + dropped by the kernel (SO_RXQ_OVFL) %d" % (sent, st["in"], st["rx_overflow"]))
+    check(sent == st["frames_in"] + st["rx_overflow"],
+          "sent %d = in %d + dropped by the kernel (SO_RXQ_OVFL) %d" % (sent, st["frames_in"], st["rx_overflow"]))
     balanced(st, "burst")
     check(st["lost"] <= st["rx_overflow"] and (st["rx_overflow"] > 0 or st["lost"] == 0),
           "alive-counter losses %d consistent with kernel drops %d" % (st["lost"], st["rx_overflow"]))

@@ -63,7 +63,7 @@ finish() {  # EXPECT: "gaps" (sent = in + lost) or "overflow" (sent = in + rx_ov
   stop_stream
   stop_node node
   local rc sent in filtered primed held rejected lost ovfl bal
-  rc=$(cat node.rc) sent=$(stat stream.stats sent) in=$(stat node.stats in)
+  rc=$(cat node.rc) sent=$(stat stream.stats sent) in=$(stat node.stats frames_in)
   filtered=$(stat node.stats filtered) primed=$(stat node.stats primed) held=$(stat node.stats held)
   rejected=$(stat node.stats rejected) lost=$(stat node.stats lost) ovfl=$(stat node.stats rx_overflow)
   bal=$(stat node.stats balanced)
@@ -171,7 +171,7 @@ case $case_name in
     kill -TERM "$node_pid"
     kill -CONT "$node_pid"
     wait "$node_pid"
-    rc=$? sent=$(stat stream.stats sent) in=$(stat node.stats in) drained=$(stat node.stats drained_at_stop)
+    rc=$? sent=$(stat stream.stats sent) in=$(stat node.stats frames_in) drained=$(stat node.stats drained_at_stop)
     check "rc == 0" "qsmf-node exits 0 after SIGTERM (rc $rc)"
     check "sent == 500 && in == sent" "all $sent frames sent while it was stopped were read: in $in"
     check "drained > 0 && drained <= in" "$drained of them after the stop request (drained_at_stop)"
@@ -238,7 +238,7 @@ ROWS
     wait "$stream_pid" || die "the stream sender failed: $(cat stream.err)"
     rss2=$(awk '/^VmRSS/ { print $2 }' "/proc/$node_pid/status") fd2=$(ls "/proc/$node_pid/fd" | wc -l)
     stop_node node
-    sent=$(stat stream.stats sent) in=$(stat node.stats in) lost=$(stat node.stats lost) ovfl=$(stat node.stats rx_overflow)
+    sent=$(stat stream.stats sent) in=$(stat node.stats frames_in) lost=$(stat node.stats lost) ovfl=$(stat node.stats rx_overflow)
     ms=$(stat stream.stats elapsed_ms)
     check "$(cat node.rc) == 0" "qsmf-node exits 0 after the soak"
     check "$(stat node.stats balanced) == 1" "in $in = filtered $(stat node.stats filtered) + primed $(stat node.stats primed) + held $(stat node.stats held) + rejected $(stat node.stats rejected)"

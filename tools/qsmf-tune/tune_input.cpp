@@ -60,8 +60,9 @@ Recording read_node_channel(const TuneOptions& o) {
   r.T = ch->T;  // nominal (with T = from-timestamps, nominal_T)
   r.filter_readable = false;
   if (ch->sensor == qsmf::node::Sensor::ultrasonic) {
-    if (ch->no_echo == qsmf::hal::NoEcho::zero) r.sentinels.push_back(0.0);
-    if (ch->no_echo == qsmf::hal::NoEcho::max_range) r.sentinels.push_back(ch->max_range_cm);
+    if (ch->ultrasonic.codec.no_echo == qsmf::hal::NoEcho::zero) r.sentinels.push_back(0.0);
+    if (ch->ultrasonic.codec.no_echo == qsmf::hal::NoEcho::max_range)
+      r.sentinels.push_back(ch->ultrasonic.codec.max_range_cm);
   }
   const qsmf::hal::FrameId id = src->input_id();
   // Routed as the node routes: this channel's identifier in its format, or the same number in

@@ -35,7 +35,7 @@ stat() { awk -v k="$2" '$1 == k { print $2; found = 1 } END { if (!found) print 
 [[ -f $work/node.stats && -f $work/stream.stats && -f $work/node.samples ]] ||
   { echo "soak: the run left no results in $work (vcan-run exit $rc)" >&2; exit 1; }
 sent=$(stat "$work/stream.stats" sent) ms=$(stat "$work/stream.stats" elapsed_ms)
-in=$(stat "$work/node.stats" in) ovfl=$(stat "$work/node.stats" rx_overflow) lost=$(stat "$work/node.stats" lost)
+in=$(stat "$work/node.stats" frames_in) ovfl=$(stat "$work/node.stats" rx_overflow) lost=$(stat "$work/node.stats" lost)
 read -r rss1 rss_max fd1 fd_max n < <(awk 'NR == 1 { r = $2; f = $3 } { if ($2 > m) m = $2; if ($3 > fm) fm = $3 }
   END { print r, m, f, fm, NR }' "$work/node.samples")
 fails=0

@@ -90,7 +90,7 @@ std::unique_ptr<ChannelSamples> ChannelSamples::create(const ChannelConfig& c, s
       return make<hal::UltrasonicCodec<double>>(ultrasonic_config<double>(c), c, error);
     case Sensor::dbc: break;
   }
-  const hal::DbcChannel<double>::Config k = dbc_config<double>(c);
+  const hal::DbcChannelConfig k = dbc_config(c);
   const hal::DbcChannel<double> check{k};  // the node's own setup checks
   if (const char* e = check.setup_error()) {
     error = "[channel " + c.name + "]: " + e;

@@ -7,8 +7,10 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
+#include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/text_escape.hpp"
 
@@ -55,17 +57,63 @@ bool parse_bool(std::string_view v, bool& out) {
   return false;
 }
 
+// The shortest text that reads back as x (20, 0.001), as a config would write it.
+std::string number_text(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+// ---- The words a setting takes ------------------------------------------------------------------
+// One list per setting: it reads the value, words the message that refuses another ("expected
+// a, b or c") and names the default in the reference.
+template <class T> struct Choice {
+  const char* word;
+  T value;
+};
+
+constexpr Choice<Sensor> sensors[] = {
+    {"encoder", Sensor::encoder}, {"ultrasonic", Sensor::ultrasonic}, {"dbc", Sensor::dbc}};
+constexpr Choice<Policy> policies[] = {
+    {"float", Policy::f32}, {"double", Policy::f64}, {"fixed", Policy::fixed}};
+constexpr Choice<bool> time_fields[] = {{"sensor", false},
+                                        {"receive", true}};  // receive_timestamps
+constexpr Choice<hal::EncoderMode> modes[] = {{"velocity", hal::EncoderMode::velocity},
+                                              {"angle", hal::EncoderMode::angle}};
+constexpr Choice<hal::AngleUnit> units[] = {{"deg", hal::AngleUnit::degrees},
+                                            {"rad", hal::AngleUnit::radians}};
+constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
+                                             {"max-range", hal::NoEcho::max_range},
+                                             {"no-sample", hal::NoEcho::no_sample}};
+constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
+
+template <class T, size_t N> std::string word_of(const Choice<T> (&c)[N], T v) {
+  for (const Choice<T>& x : c)
+    if (x.value == v) return x.word;
+  return "?";
+}
+
+// "a, b or c"
+template <class T, size_t N> std::string words(const Choice<T> (&c)[N]) {
+  std::string s;
+  for (size_t i = 0; i < N; ++i)
+    s += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + c[i].word;
+  return s;
+}
+
 struct Parser {
   const std::string& file;
   std::string& error;
   int line = 0;
+  std::string_view key;  // the key whose value is being read
 
-  bool fail(std::string_view key, const std::string& msg) {
+  bool fail(std::string_view k, const std::string& msg) {
     error = file + ":" + std::to_string(line) + ": ";
-    if (!key.empty()) error += "key '" + hal::escape_text(key) + "': ";
+    if (!k.empty()) error += "key '" + hal::escape_text(k) + "': ";
     error += msg;
     return false;
   }
+  bool fail(const std::string& msg) { return fail(key, msg); }
   bool fail_line(int at, const std::string& msg) {
     error = file + ":" + std::to_string(at) + ": " + msg;
     return false;
@@ -80,348 +128,491 @@ struct Parser {
     };
     const std::string_view code = body.substr(0, body.find('#'));
     const size_t eq = code.find('=');
-    std::string_view key, shown = blanks_off(body);
+    std::string_view k, shown = blanks_off(body);
     if (at < code.size() && eq != std::string_view::npos && at > eq) {
-      key = blanks_off(code.substr(0, eq));
+      k = blanks_off(code.substr(0, eq));
       shown = blanks_off(code.substr(eq + 1));
     }
     error = file + ":" + std::to_string(line) + ":" + std::to_string(at + 1) + ": ";
-    if (!key.empty()) error += "key '" + hal::escape_text(key) + "': ";
+    if (!k.empty()) error += "key '" + hal::escape_text(k) + "': ";
     error += "control character " + hal::escape_byte(static_cast<unsigned char>(body[at])) +
              " in '" + hal::escape_text(shown) + "'";
     return false;
   }
-  bool number(std::string_view key, std::string_view v, double& out, double lo, bool lo_open,
-              const char* what) {
+
+  // The kinds of value a key takes; each writes out only when the value is good.
+  bool number(std::string_view v, double& out, double lo, bool lo_open, const char* what) {
     double x = 0;
     if (!parse_double(v, x))
-      return fail(key, std::string("expected ") + what + ", got '" + hal::escape_text(v) + "'");
+      return fail(std::string("expected ") + what + ", got '" + hal::escape_text(v) + "'");
     if (lo_open ? !(x > lo) : !(x >= lo))
-      return fail(key, std::string("expected ") + what + ", got " + hal::escape_text(v));
+      return fail(std::string("expected ") + what + ", got " + hal::escape_text(v));
     out = x;
     return true;
   }
-  bool integer(std::string_view key, std::string_view v, uint64_t& out, uint64_t lo, uint64_t hi) {
+  template <class U> bool integer(std::string_view v, U& out, uint64_t lo, uint64_t hi) {
     uint64_t x = 0;
     if (!parse_u64(v, x) || x < lo || x > hi)
-      return fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                           "], got '" + hal::escape_text(v) + "'");
-    out = x;
+      return fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got '" + hal::escape_text(v) + "'");
+    out = U(x);
     return true;
   }
-  bool frame_id(std::string_view key, std::string_view v, hal::FrameId& out) {
+  bool frame_id(std::string_view v, hal::FrameId& out) {
     std::string why;
-    if (!parse_frame_id(v, out, why)) return fail(key, why);
+    if (!parse_frame_id(v, out, why)) return fail(why);
     return true;
+  }
+  template <class T, size_t N> bool choice(std::string_view v, const Choice<T> (&c)[N], T& out) {
+    for (const Choice<T>& x : c)
+      if (v == x.word) {
+        out = x.value;
+        return true;
+      }
+    return fail("expected " + words(c) + ", got '" + hal::escape_text(v) + "'");
+  }
+  bool yes_or_no(std::string_view v, bool& out) {
+    if (parse_bool(v, out)) return true;
+    return fail("expected " + words(yes_no) + ", got '" + hal::escape_text(v) + "'");
   }
 };
 
-// Which keys a section has set, to find the missing and the repeated ones.
+// ---- The keys -------------------------------------------------------------------------------
+// Every key of the file is one row of `keys` below: its name, where it may stand, whether a
+// channel needs it, what it sets and how it reads its value, and its default (read back from a
+// default NodeConfig/ChannelConfig, whose sensor fields are the HAL's own configs). The parser,
+// its checks and messages, and the reference (key_reference(), docs/node-keys.md) all read it; the
+// code below names a key by its K, never by its spelling.
+
+enum class K : uint8_t {
+  interface,
+  status_id,
+  status_period_ms,  // [node]
+  sensor,
+  input_id,
+  output_id,
+  F,
+  alpha,
+  T,
+  nominal_T,
+  timestamps,
+  policy,
+  start_at_first_sample,
+  stale_timeout_ms,  // [channel], every sensor
+  counts_per_rev,
+  mode,
+  unit,
+  max_abs_delta,  // sensor = encoder
+  temperature,
+  no_echo,
+  max_range_cm,
+  max_echo_us,  // sensor = ultrasonic
+  dbc,
+  signal,
+  counter,
+  range,
+  value_lsb,
+  derivative_lsb,
+  output_message,
+  output_value,
+  output_derivative,
+  output_status,
+  output_counter,  // sensor = dbc
+  count
+};
+constexpr size_t key_count = size_t(K::count);
+
+enum class Where : uint8_t { node, channel, encoder, ultrasonic, dbc };  // channel: every sensor
+enum class Need : uint8_t {
+  optional,
+  required,         // every [channel] (of its sensor) sets it; input_id: but sensor = dbc's
+  from_timestamps,  // only with T = from-timestamps
+};
+
+struct Key {
+  K id;
+  const char* name;
+  Where where;
+  Need need;
+  // Reads the value into the config (false: p.error says why). nullptr: read when the section
+  // ends, with the keys it goes with (finish_dbc).
+  bool (*set)(Parser& p, NodeConfig& n, ChannelConfig& c, std::string_view v);
+  // The key's value in a config, as the file writes it: given the default configs, its default.
+  // nullptr: none (a required key, or one without which nothing is set).
+  std::string (*value)(const NodeConfig& n, const ChannelConfig& c);
+  const char* sets;  // what it sets, for people (Markdown)
+};
+
+using NC = NodeConfig;
+using CC = ChannelConfig;
+using SV = std::string_view;
+
+constexpr Key keys[] = {
+    {K::interface, "interface", Where::node, Need::optional,
+     [](Parser& p, NC& n, CC&, SV v) {
+       if (v.empty() || v.size() > 15)
+         return p.fail("expected an interface name of 1 to 15 characters, got '" +
+                       hal::escape_text(v) + "'");
+       n.interface = std::string(v);
+       return true;
+     },
+     nullptr, "the SocketCAN interface without `--interface` (without either: vcan0)"},
+    {K::status_id, "status_id", Where::node, Need::optional,
+     [](Parser& p, NC& n, CC&, SV v) { return p.frame_id(v, n.status_id); },
+     [](const NC& n, const CC&) { return std::string(hal::frame_id_text(n.status_id).c_str()); },
+     "the identifier of the NodeStatus frames (`hal::default_node_status_id`)"},
+    {K::status_period_ms, "status_period_ms", Where::node, Need::optional,
+     [](Parser& p, NC& n, CC&, SV v) { return p.integer(v, n.status_period_ms, 0, 3600000); },
+     [](const NC& n, const CC&) { return std::to_string(n.status_period_ms); },
+     "ms between two bursts of status frames (16 multiplexed counters); 0: none"},
+
+    {K::sensor, "sensor", Where::channel, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, sensors, c.sensor); }, nullptr,
+     "what the channel reads: `encoder` or `ultrasonic` frames (hal/PROTOCOL.md) or a DBC "
+     "signal"},
+    {K::input_id, "input_id", Where::channel, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) { return p.frame_id(v, c.input); }, nullptr,
+     "the sensor frames' identifier (the decoder's `id`); not with sensor = dbc, whose "
+     "message's identifier it is"},
+    {K::output_id, "output_id", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.frame_id(v, c.output); },
+     [](const NC&, const CC&) {
+       return std::string("the protocol's: ") +
+              hal::frame_id_text(hal::default_encoder_velocity_out_id).c_str() +
+              " (encoder velocity), " +
+              hal::frame_id_text(hal::default_encoder_angle_out_id).c_str() + " (angle), " +
+              hal::frame_id_text(hal::default_ultrasonic_out_id).c_str() +
+              " (ultrasonic); sensor = dbc: this or output_message";
+     },
+     "the identifier of qsmf's output frame (`Channel::Config::out`)"},
+    {K::F, "F", Where::channel, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.F, 0, true, "a number > 0 (input units/s^2)");
+     },
+     nullptr, "the filter's F, the acceleration bound (input units/s²)"},
+    {K::alpha, "alpha", Where::channel, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) { return p.number(v, c.alpha, 1, false, "a number >= 1"); },
+     nullptr, "the filter's α (1: ESDS-BE)"},
+    {K::T, "T", Where::channel, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) {
+       if (v == "from-timestamps") {
+         c.from_timestamps = true;
+         return true;
+       }
+       return p.number(v, c.T, 0, true, "a period in seconds > 0, or from-timestamps");
+     },
+     nullptr,
+     "the sample period in s (the filter's and the codec's T), or `from-timestamps`: each "
+     "step's dt from the frames' times"},
+    {K::nominal_T, "nominal_T", Where::channel, Need::from_timestamps,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.T, 0, true, "a period in seconds > 0");
+     },
+     [](const NC&, const CC& c) {
+       return number_text(c.encoder.codec.T) + " (encoder), " + number_text(c.ultrasonic.codec.T) +
+              " (ultrasonic): the codecs' T; sensor = dbc: required";
+     },
+     "with T = from-timestamps, the period to assume (after lost frames, and as the filter's T)"},
+    {K::timestamps, "timestamps", Where::channel, Need::from_timestamps,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, time_fields, c.receive_timestamps); },
+     [](const NC&, const CC& c) { return word_of(time_fields, c.receive_timestamps); },
+     "with T = from-timestamps, whose time: the frame's own field (`sensor`) or the kernel's "
+     "receive time, the log's in a replay (`receive`, the only one for sensor = dbc)"},
+    {K::policy, "policy", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, policies, c.policy); },
+     [](const NC&, const CC& c) { return word_of(policies, c.policy); },
+     "the filter's number type: `float`, `double` or `fixed` (Q16.16)"},
+    {K::start_at_first_sample, "start_at_first_sample", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.yes_or_no(v, c.start_at_first_sample); },
+     [](const NC&, const CC& c) { return word_of(yes_no, c.start_at_first_sample); },
+     "start the filter at the first sample, at rest (no: at rest at 0, as the paper)"},
+    {K::stale_timeout_ms, "stale_timeout_ms", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.integer(v, c.stale_timeout_ms, 0, 3600000); },
+     [](const NC&, const CC& c) { return std::to_string(c.stale_timeout_ms); },
+     "ms without an accepted frame after which a Stale output is published, and again every "
+     "as long; 0: never"},
+
+    {K::counts_per_rev, "counts_per_rev", Where::encoder, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.integer(v, c.encoder.codec.counts_per_rev, 1, 0xFFFFFFFFu);
+     },
+     [](const NC&, const CC& c) { return std::to_string(c.encoder.codec.counts_per_rev); },
+     "`EncoderCodecConfig::counts_per_rev`: counts per revolution, after quadrature ×4 decoding"},
+    {K::mode, "mode", Where::encoder, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, modes, c.encoder.codec.mode); },
+     [](const NC&, const CC& c) { return word_of(modes, c.encoder.codec.mode); },
+     "`EncoderCodecConfig::mode`: filter the differentiated `velocity` or the `angle` (x2 is "
+     "then the velocity)"},
+    {K::unit, "unit", Where::encoder, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, units, c.encoder.codec.unit); },
+     [](const NC&, const CC& c) { return word_of(units, c.encoder.codec.unit); },
+     "`EncoderCodecConfig::unit`: the filter's unit, `deg` or `rad` (the wire is in degrees)"},
+    {K::max_abs_delta, "max_abs_delta", Where::encoder, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.integer(v, c.encoder.decoder.max_abs_delta, 1, 0x7FFFFFFFu);
+     },
+     [](const NC&, const CC& c) { return std::to_string(c.encoder.decoder.max_abs_delta); },
+     "`EncoderDecoder::Config::max_abs_delta`: counts per frame beyond which a jump is "
+     "rejected as out of range (the default: any)"},
+
+    {K::temperature, "temperature", Where::ultrasonic, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       double t = 0;
+       if (!parse_double(v, t) || !(hal::speed_of_sound(t) > 0))
+         return p.fail("expected an air temperature in degC above -546, got '" +
+                       hal::escape_text(v) + "'");
+       c.ultrasonic.codec.temperature_c = t;
+       return true;
+     },
+     [](const NC&, const CC& c) { return number_text(c.ultrasonic.codec.temperature_c); },
+     "`UltrasonicCodecConfig::temperature_c`: the air temperature in °C (c = 331.3 + 0.606 θ "
+     "m/s)"},
+    {K::no_echo, "no_echo", Where::ultrasonic, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, no_echoes, c.ultrasonic.codec.no_echo); },
+     [](const NC&, const CC& c) { return word_of(no_echoes, c.ultrasonic.codec.no_echo); },
+     "`UltrasonicCodecConfig::no_echo`: a missing echo read as `zero`, as `max-range`, or "
+     "`no-sample` (the filter holds)"},
+    {K::max_range_cm, "max_range_cm", Where::ultrasonic, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.ultrasonic.codec.max_range_cm, 0, true, "a distance in cm > 0");
+     },
+     [](const NC&, const CC& c) { return number_text(c.ultrasonic.codec.max_range_cm); },
+     "`UltrasonicCodecConfig::max_range_cm`: what no_echo = max-range reads, cm"},
+    {K::max_echo_us, "max_echo_us", Where::ultrasonic, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.integer(v, c.ultrasonic.decoder.max_echo_us, 1, 0xFFFE);
+     },
+     [](const NC&, const CC& c) { return std::to_string(c.ultrasonic.decoder.max_echo_us); },
+     "`UltrasonicDecoder::Config::max_echo_us`: a longer echo time (but \"no echo\") is "
+     "rejected as out of range"},
+
+    {K::dbc, "dbc", Where::dbc, Need::required,
+     [](Parser& p, NC&, CC& c, SV v) {
+       c.dbc.file = std::string(v);
+       if (c.dbc.file.front() != '/') {  // relative to the config file, as an include would be
+         const size_t slash = p.file.rfind('/');
+         if (slash != std::string::npos) c.dbc.file = p.file.substr(0, slash + 1) + c.dbc.file;
+       }
+       return true;
+     },
+     nullptr, "the DBC file (a relative path: from the config file's directory)"},
+    {K::signal, "signal", Where::dbc, Need::required,
+     [](Parser&, NC&, CC& c, SV v) {
+       c.dbc.signal = std::string(v);
+       return true;
+     },
+     nullptr, "the signal filtered, `MESSAGE.SIGNAL` (the message's identifier is the input)"},
+    {K::counter, "counter", Where::dbc, Need::optional,
+     [](Parser&, NC&, CC& c, SV v) {
+       c.dbc.counter = std::string(v);
+       return true;
+     },
+     nullptr, "a rolling counter signal of the same message: gaps counted lost, repeats rejected"},
+    {K::range, "range", Where::dbc, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       std::string why;
+       if (!hal::parse_range(v, c.dbc.range, why)) return p.fail(why);
+       return true;
+     },
+     [](const NC&, const CC&) { return std::string("the DBC's [min|max]"); },
+     "`LO:HI`: the values accepted instead of the signal's [min|max]; `off`: any (NaN and "
+     "infinities are still refused)"},
+    {K::value_lsb, "value_lsb", Where::dbc, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.dbc.channel.value_lsb, 0, true,
+                       "a number > 0 (signal units per LSB)");
+     },
+     [](const NC&, const CC& c) { return number_text(c.dbc.channel.value_lsb); },
+     "`DbcChannelConfig::value_lsb`: signal units per LSB of the output frame's value"},
+    {K::derivative_lsb, "derivative_lsb", Where::dbc, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.dbc.channel.derivative_lsb, 0, true,
+                       "a number > 0 (signal units/s per LSB)");
+     },
+     [](const NC&, const CC& c) { return number_text(c.dbc.channel.derivative_lsb); },
+     "`DbcChannelConfig::derivative_lsb`: signal units/s per LSB of its derivative"},
+    {K::output_message, "output_message", Where::dbc, Need::optional, nullptr, nullptr,
+     "instead of output_id and the LSBs: the output is this message of the DBC"},
+    {K::output_value, "output_value", Where::dbc, Need::optional, nullptr, nullptr,
+     "with output_message (required): the signal that receives the filtered value"},
+    {K::output_derivative, "output_derivative", Where::dbc, Need::optional, nullptr, nullptr,
+     "with output_message: the signal that receives the derivative"},
+    {K::output_status, "output_status", Where::dbc, Need::optional, nullptr, nullptr,
+     "with output_message: the signal that receives the status bits (Rejected 1, Stale 2, "
+     "Saturated 4, Lost 8)"},
+    {K::output_counter, "output_counter", Where::dbc, Need::optional, nullptr, nullptr,
+     "with output_message: a rolling counter signal, +1 per output"},
+};
+
+constexpr bool keys_in_order() {
+  for (size_t i = 0; i < key_count; ++i)
+    if (size_t(keys[i].id) != i) return false;
+  return true;
+}
+static_assert(std::size(keys) == key_count && keys_in_order(), "keys: row i must be K(i)");
+
+const Key& key(K k) { return keys[size_t(k)]; }
+std::string name(K k) { return key(k).name; }
+
+// The row of a key that may stand in a section ([node] or [channel]), or nullptr.
+const Key* find_key(std::string_view name, bool in_node) {
+  for (const Key& k : keys)
+    if (name == k.name && (k.where == Where::node) == in_node) return &k;
+  return nullptr;
+}
+
+// The sensor a key is only for (where is encoder, ultrasonic or dbc).
+Sensor sensor_of(Where w) {
+  return w == Where::encoder      ? Sensor::encoder
+         : w == Where::ultrasonic ? Sensor::ultrasonic
+                                  : Sensor::dbc;
+}
+bool for_one_sensor(Where w) { return w != Where::node && w != Where::channel; }
+
+// The keys a section has set: the line of each (0: not set) and its value (a view of the text).
 struct Seen {
-  std::vector<std::string> keys;
-  bool has(std::string_view k) const {
-    for (const auto& s : keys)
-      if (s == k) return true;
-    return false;
-  }
+  int line[key_count] = {};
+  std::string_view value[key_count];
+  bool has(K k) const { return line[size_t(k)] != 0; }
+  int at(K k) const { return line[size_t(k)]; }
+  std::string_view of(K k) const { return value[size_t(k)]; }
 };
-
-bool set_node_key(Parser& p, NodeConfig& n, std::string_view key, std::string_view v) {
-  if (key == "interface") {
-    if (v.empty() || v.size() > 15)
-      return p.fail(key, "expected an interface name of 1 to 15 characters, got '" +
-                             hal::escape_text(v) + "'");
-    n.interface = std::string(v);
-    return true;
-  }
-  if (key == "status_id") return p.frame_id(key, v, n.status_id);
-  if (key == "status_period_ms") {
-    uint64_t x = 0;
-    if (!p.integer(key, v, x, 0, 3600000)) return false;
-    n.status_period_ms = int(x);
-    return true;
-  }
-  return p.fail(key, "unknown key in [node] (known: interface, status_id, status_period_ms)");
-}
-
-bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::string_view v) {
-  uint64_t u = 0;
-  if (key == "sensor") {
-    if (v == "encoder")
-      c.sensor = Sensor::encoder;
-    else if (v == "ultrasonic")
-      c.sensor = Sensor::ultrasonic;
-    else if (v == "dbc")
-      c.sensor = Sensor::dbc;
-    else
-      return p.fail(key, "expected encoder, ultrasonic or dbc, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "input_id") return p.frame_id(key, v, c.input);
-  if (key == "output_id") return p.frame_id(key, v, c.output);
-  if (key == "F") return p.number(key, v, c.F, 0, true, "a number > 0 (input units/s^2)");
-  if (key == "alpha") return p.number(key, v, c.alpha, 1, false, "a number >= 1");
-  if (key == "T") {
-    if (v == "from-timestamps") {
-      c.from_timestamps = true;
-      return true;
-    }
-    return p.number(key, v, c.T, 0, true, "a period in seconds > 0, or from-timestamps");
-  }
-  if (key == "timestamps") {
-    if (v == "sensor")
-      c.receive_timestamps = false;
-    else if (v == "receive")
-      c.receive_timestamps = true;
-    else
-      return p.fail(key, "expected sensor or receive, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "nominal_T") return p.number(key, v, c.T, 0, true, "a period in seconds > 0");
-  if (key == "policy") {
-    if (v == "float")
-      c.policy = Policy::f32;
-    else if (v == "double")
-      c.policy = Policy::f64;
-    else if (v == "fixed")
-      c.policy = Policy::fixed;
-    else
-      return p.fail(key, "expected float, double or fixed, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "start_at_first_sample") {
-    if (!parse_bool(v, c.start_at_first_sample))
-      return p.fail(key, "expected yes or no, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "stale_timeout_ms") {
-    if (!p.integer(key, v, u, 0, 3600000)) return false;
-    c.stale_timeout_ms = int(u);
-    return true;
-  }
-  if (key == "counts_per_rev") {
-    if (!p.integer(key, v, u, 1, 0xFFFFFFFFu)) return false;
-    c.counts_per_rev = uint32_t(u);
-    return true;
-  }
-  if (key == "mode") {
-    if (v == "velocity")
-      c.mode = hal::EncoderMode::velocity;
-    else if (v == "angle")
-      c.mode = hal::EncoderMode::angle;
-    else
-      return p.fail(key, "expected velocity or angle, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "unit") {
-    if (v == "deg")
-      c.unit = hal::AngleUnit::degrees;
-    else if (v == "rad")
-      c.unit = hal::AngleUnit::radians;
-    else
-      return p.fail(key, "expected deg or rad, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "max_abs_delta") {
-    if (!p.integer(key, v, u, 1, 0x7FFFFFFFu)) return false;
-    c.max_abs_delta = uint32_t(u);
-    return true;
-  }
-  if (key == "temperature") {
-    double t = 0;
-    if (!parse_double(v, t) || !(hal::speed_of_sound(t) > 0))
-      return p.fail(
-          key, "expected an air temperature in degC above -546, got '" + hal::escape_text(v) + "'");
-    c.temperature_c = t;
-    return true;
-  }
-  if (key == "no_echo") {
-    if (v == "zero")
-      c.no_echo = hal::NoEcho::zero;
-    else if (v == "max-range")
-      c.no_echo = hal::NoEcho::max_range;
-    else if (v == "no-sample")
-      c.no_echo = hal::NoEcho::no_sample;
-    else
-      return p.fail(key,
-                    "expected zero, max-range or no-sample, got '" + hal::escape_text(v) + "'");
-    return true;
-  }
-  if (key == "max_range_cm")
-    return p.number(key, v, c.max_range_cm, 0, true, "a distance in cm > 0");
-  if (key == "max_echo_us") {
-    if (!p.integer(key, v, u, 1, 0xFFFE)) return false;
-    c.max_echo_us = uint16_t(u);
-    return true;
-  }
-  if (key == "dbc") {
-    c.dbc_file = std::string(v);
-    if (c.dbc_file.front() != '/') {  // relative to the config file, as an include would be
-      const size_t slash = p.file.rfind('/');
-      if (slash != std::string::npos) c.dbc_file = p.file.substr(0, slash + 1) + c.dbc_file;
-    }
-    return true;
-  }
-  if (key == "signal") {
-    c.signal = std::string(v);
-    return true;
-  }
-  if (key == "counter") {
-    c.counter = std::string(v);
-    return true;
-  }
-  if (key == "range") {
-    std::string why;
-    if (!hal::parse_range(v, c.range, why)) return p.fail(key, why);
-    return true;
-  }
-  if (key == "value_lsb")
-    return p.number(key, v, c.value_lsb, 0, true, "a number > 0 (signal units per LSB)");
-  if (key == "derivative_lsb")
-    return p.number(key, v, c.derivative_lsb, 0, true, "a number > 0 (signal units/s per LSB)");
-  for (const char* k :
-       {"output_message", "output_value", "output_derivative", "output_status", "output_counter"})
-    if (key == k) return true;  // read by finish_dbc(), which needs the whole section
-  return p.fail(key, "unknown key in [channel " + c.name + "]");
-}
-
-// The value of a key the section set, and its line (0: not set).
-std::string_view value_of(const Seen& seen, const std::vector<std::string>& values,
-                          const std::vector<int>& lines, std::string_view key, int& line) {
-  for (size_t i = 0; i < seen.keys.size(); ++i)
-    if (seen.keys[i] == key) {
-      line = lines[i];
-      return values[i];
-    }
-  line = 0;
-  return {};
-}
 
 // sensor = dbc: the DBC file read, the signal (and counter) resolved into the channel's
 // DbcSource, the output resolved; every error at the line of the key it concerns.
-bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen,
-                const std::vector<std::string>& values, const std::vector<int>& lines) {
-  int at = 0;
-  for (const char* k : {"dbc", "signal"})
-    if (!seen.has(k))
-      return p.fail_line(c.line,
-                         "[channel " + c.name + "]: missing key '" + k +
-                             "' (sensor = dbc needs dbc = FILE and signal = MESSAGE.SIGNAL)");
-  if (seen.has("input_id")) {
-    value_of(seen, values, lines, "input_id", at);
-    return p.fail_line(at,
-                       "key 'input_id': not for sensor = dbc (the message's identifier is "
-                       "the input)");
-  }
-  if (c.from_timestamps && !c.receive_timestamps && seen.has("timestamps")) {
-    value_of(seen, values, lines, "timestamps", at);
-    return p.fail_line(at,
-                       "key 'timestamps': a DBC signal has no sensor time field: use "
-                       "timestamps = receive");
-  }
+bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen) {
+  const auto at_key = [&](K k, const std::string& why) {
+    return p.fail_line(seen.at(k), "key '" + name(k) + "': " + why);
+  };
+  for (const Key& k : keys)
+    if (k.where == Where::dbc && k.need == Need::required && !seen.has(k.id))
+      return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k.name +
+                                     "' (sensor = dbc needs " + name(K::dbc) + " = FILE and " +
+                                     name(K::signal) + " = MESSAGE.SIGNAL)");
+  if (seen.has(K::input_id))
+    return at_key(K::input_id, "not for sensor = dbc (the message's identifier is the input)");
+  if (c.from_timestamps && !c.receive_timestamps && seen.has(K::timestamps))
+    return at_key(K::timestamps, "a DBC signal has no sensor time field: use " +
+                                     name(K::timestamps) + " = " + word_of(time_fields, true));
   c.receive_timestamps = c.from_timestamps;  // a DBC signal's time is its frame's receive time
-  value_of(seen, values, lines, "dbc", at);
   hal::Dbc dbc;
   std::string why;
-  if (!hal::load_dbc(c.dbc_file, dbc, why)) return p.fail_line(at, "key 'dbc': " + why);
-  value_of(seen, values, lines, seen.has("counter") ? "counter" : "signal", at);
-  if (!hal::resolve_signal(dbc, c.signal, c.counter, c.range, c.dbc_in, why))
-    return p.fail_line(
-        at, std::string("key '") + (seen.has("counter") ? "counter" : "signal") + "': " + why);
-  c.input = c.dbc_in.id;
-  const std::string_view message = value_of(seen, values, lines, "output_message", at);
-  c.dbc_output_message = at != 0;
-  if (!c.dbc_output_message) {
-    for (const char* k : {"output_value", "output_derivative", "output_status", "output_counter"})
-      if (seen.has(k)) {
-        value_of(seen, values, lines, k, at);
-        return p.fail_line(at, std::string("key '") + k + "': only with output_message");
-      }
-    if (!seen.has("output_id"))
-      return p.fail_line(c.line, "[channel " + c.name +
-                                     "]: sensor = dbc needs output_id (qsmf's output frame) or "
-                                     "output_message (a message of the DBC)");
+  if (!hal::load_dbc(c.dbc.file, dbc, why)) return at_key(K::dbc, why);
+  hal::DbcChannelConfig& k = c.dbc.channel;
+  if (!hal::resolve_signal(dbc, c.dbc.signal, c.dbc.counter, c.dbc.range, k.in, why))
+    return at_key(seen.has(K::counter) ? K::counter : K::signal, why);
+  c.input = k.in.id;
+  if (!seen.has(K::output_message)) {
+    k.format = hal::DbcOutputFormat::qsmf;
+    for (K o : {K::output_value, K::output_derivative, K::output_status, K::output_counter})
+      if (seen.has(o)) return at_key(o, "only with " + name(K::output_message));
+    if (!seen.has(K::output_id))
+      return p.fail_line(c.line, "[channel " + c.name + "]: sensor = dbc needs " +
+                                     name(K::output_id) + " (qsmf's output frame) or " +
+                                     name(K::output_message) + " (a message of the DBC)");
     return true;
   }
-  for (const char* k : {"output_id", "value_lsb", "derivative_lsb"})
-    if (seen.has(k)) {
-      value_of(seen, values, lines, k, at);
-      return p.fail_line(
-          at, std::string("key '") + k + "': not with output_message (the DBC message says it)");
-    }
-  int line = 0;
-  const std::string_view value = value_of(seen, values, lines, "output_value", line);
-  if (line == 0)
-    return p.fail_line(at,
-                       "key 'output_message': needs output_value = SIGNAL (the signal that "
-                       "receives the filtered value)");
-  int unused = 0;
-  c.output_message = std::string(message);
-  if (!hal::resolve_output(dbc, message, value,
-                           value_of(seen, values, lines, "output_derivative", unused),
-                           value_of(seen, values, lines, "output_status", unused),
-                           value_of(seen, values, lines, "output_counter", unused), c.dbc_out, why))
-    return p.fail_line(at, "key 'output_message': " + why);
+  for (K o : {K::output_id, K::value_lsb, K::derivative_lsb})
+    if (seen.has(o))
+      return at_key(o, "not with " + name(K::output_message) + " (the DBC message says it)");
+  if (!seen.has(K::output_value))
+    return at_key(K::output_message, "needs " + name(K::output_value) +
+                                         " = SIGNAL (the signal that receives the filtered "
+                                         "value)");
+  k.format = hal::DbcOutputFormat::dbc;
+  c.dbc.output_message = std::string(seen.of(K::output_message));
+  if (!hal::resolve_output(dbc, seen.of(K::output_message), seen.of(K::output_value),
+                           seen.of(K::output_derivative), seen.of(K::output_status),
+                           seen.of(K::output_counter), k.dbc_out, why))
+    return at_key(K::output_message, why);
   return true;
 }
 
-// Keys that only make sense for one sensor type.
-bool sensor_specific_ok(Parser& p, const ChannelConfig& c, const Seen& seen,
-                        const std::vector<int>& lines) {
-  struct Only {
-    Sensor sensor;
-    const char* name;  // "sensor = NAME"
-    std::vector<const char*> keys;
-  };
-  static const Only only[] = {
-      {Sensor::encoder, "encoder", {"counts_per_rev", "mode", "unit", "max_abs_delta"}},
-      {Sensor::ultrasonic, "ultrasonic", {"temperature", "no_echo", "max_range_cm", "max_echo_us"}},
-      {Sensor::dbc,
-       "dbc",
-       {"dbc", "signal", "counter", "range", "value_lsb", "derivative_lsb", "output_message",
-        "output_value", "output_derivative", "output_status", "output_counter"}},
-  };
-  const char* is = "?";
-  for (const Only& o : only)
-    if (o.sensor == c.sensor) is = o.name;
-  for (const Only& o : only) {
-    if (o.sensor == c.sensor) continue;
-    for (const char* k : o.keys)
-      for (size_t i = 0; i < seen.keys.size(); ++i)
-        if (seen.keys[i] == k)
-          return p.fail_line(lines[i], std::string("key '") + k + "': only for sensor = " + o.name +
-                                           ", this channel is sensor = " + is);
-  }
-  return true;
-}
-
-bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen,
-                    const std::vector<std::string>& values, const std::vector<int>& lines) {
-  for (const char* k : {"sensor", "input_id", "F", "alpha", "T"})
-    if (!seen.has(k) && !(c.sensor == Sensor::dbc && std::string_view(k) == "input_id"))
-      return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k + "'");
-  if (c.from_timestamps && !seen.has("nominal_T")) {
+bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
+  for (const Key& k : keys)
+    if (k.where == Where::channel && k.need == Need::required && !seen.has(k.id) &&
+        !(c.sensor == Sensor::dbc && k.id == K::input_id))
+      return p.fail_line(c.line, "[channel " + c.name + "]: missing key '" + k.name + "'");
+  if (c.from_timestamps && !seen.has(K::nominal_T)) {
     if (c.sensor == Sensor::dbc)
-      return p.fail_line(c.line, "[channel " + c.name +
-                                     "]: T = from-timestamps needs nominal_T (the signal's period "
-                                     "in s) for sensor = dbc");
-    c.T = c.sensor == Sensor::encoder ? 0.001 : 0.01;  // the codecs' defaults
+      return p.fail_line(c.line, "[channel " + c.name + "]: T = from-timestamps needs " +
+                                     name(K::nominal_T) +
+                                     " (the signal's period in s) for sensor = dbc");
+    // The codec's own nominal period.
+    c.T = c.sensor == Sensor::encoder ? c.encoder.codec.T : c.ultrasonic.codec.T;
   }
-  for (const char* k : {"nominal_T", "timestamps"})
-    if (!c.from_timestamps && seen.has(k))
-      for (size_t i = 0; i < seen.keys.size(); ++i)
-        if (seen.keys[i] == k)
-          return p.fail_line(lines[i], std::string("key '") + k +
-                                           "': only with T = from-timestamps (T is the period)");
-  if (!sensor_specific_ok(p, c, seen, lines)) return false;
-  return c.sensor != Sensor::dbc || finish_dbc(p, c, seen, values, lines);
+  for (const Key& k : keys)
+    if (k.need == Need::from_timestamps && !c.from_timestamps && seen.has(k.id))
+      return p.fail_line(seen.at(k.id), std::string("key '") + k.name +
+                                            "': only with T = from-timestamps (T is the period)");
+  // Keys that only make sense for one sensor type.
+  for (const Key& k : keys)
+    if (for_one_sensor(k.where) && sensor_of(k.where) != c.sensor && seen.has(k.id))
+      return p.fail_line(seen.at(k.id),
+                         std::string("key '") + k.name +
+                             "': only for sensor = " + word_of(sensors, sensor_of(k.where)) +
+                             ", this channel is sensor = " + word_of(sensors, c.sensor));
+  return c.sensor != Sensor::dbc || finish_dbc(p, c, seen);
+}
+
+}  // namespace
+
+std::string key_reference() {
+  const NodeConfig n{};
+  const ChannelConfig c{};
+  std::string s =
+      "| key | in | default | what it sets |\n"
+      "|---|---|---|---|\n";
+  for (const Key& k : keys) {
+    const char* in = k.where == Where::node         ? "[node]"
+                     : k.where == Where::channel    ? "[channel]"
+                     : k.where == Where::encoder    ? "sensor = encoder"
+                     : k.where == Where::ultrasonic ? "sensor = ultrasonic"
+                                                    : "sensor = dbc";
+    const std::string def = k.need == Need::required ? "required"
+                            : k.value != nullptr     ? k.value(n, c)
+                                                     : "–";
+    const auto cell = [](std::string_view t) {  // a '|' in a Markdown table's cell is "\|"
+      std::string e;
+      for (char ch : t) e += ch == '|' ? std::string("\\|") : std::string(1, ch);
+      return e;
+    };
+    s += std::string("| `") + k.name + "` | " + in + " | " + cell(def) + " | " + cell(k.sets) +
+         " |\n";
+  }
+  return s;
+}
+
+namespace {
+
+// A line "key = value" of a section: its key read into the config, or an error.
+bool read_key(Parser& p, NodeConfig& n, bool in_node, std::string_view key, std::string_view value,
+              Seen& seen) {
+  const Key* k = find_key(key, in_node);
+  if (k == nullptr) {
+    if (!in_node) return p.fail(key, "unknown key in [channel " + n.channels.back().name + "]");
+    std::string known;
+    for (const Key& r : keys)
+      if (r.where == Where::node) known += std::string(known.empty() ? "" : ", ") + r.name;
+    return p.fail(key, "unknown key in [node] (known: " + known + ")");
+  }
+  if (seen.has(k->id)) return p.fail(key, "set twice in this section");
+  seen.line[size_t(k->id)] = p.line;
+  seen.value[size_t(k->id)] = value;
+  if (k->set == nullptr) return true;  // read when the section ends
+  p.key = key;
+  if (!in_node) return k->set(p, n, n.channels.back(), value);
+  ChannelConfig none;  // a [node] key sets nothing of a channel
+  return k->set(p, n, none, value);
 }
 
 }  // namespace
 
 bool needs_can_fd(const NodeConfig& cfg) {
   for (const ChannelConfig& c : cfg.channels)
-    if (c.sensor == Sensor::dbc && (c.dbc_in.fd || (c.dbc_output_message && c.dbc_out.fd)))
+    if (c.sensor == Sensor::dbc &&
+        (c.dbc.channel.in.fd ||
+         (c.dbc.channel.format == hal::DbcOutputFormat::dbc && c.dbc.channel.dbc_out.fd)))
       return true;
   return false;
 }
@@ -461,20 +652,15 @@ bool parse_frame_id(std::string_view v, hal::FrameId& out, std::string& why) {
 
 bool parse_config(std::string_view text, const std::string& filename, NodeConfig& out,
                   std::string& error) {
-  Parser p{filename, error};
+  Parser p{filename, error, 0, {}};
   NodeConfig n;
   enum class In { nothing, node, channel } in = In::nothing;
   Seen seen;
-  std::vector<int> seen_lines;
-  std::vector<std::string> seen_values;
   bool node_seen = false;
 
   auto close_section = [&]() -> bool {
-    if (in == In::channel && !finish_channel(p, n.channels.back(), seen, seen_values, seen_lines))
-      return false;
+    if (in == In::channel && !finish_channel(p, n.channels.back(), seen)) return false;
     seen = Seen{};
-    seen_lines.clear();
-    seen_values.clear();
     return true;
   };
 
@@ -532,13 +718,7 @@ bool parse_config(std::string_view text, const std::string& filename, NodeConfig
     if (in == In::nothing)
       return p.fail(key, "outside a section: put it under [node] or [channel NAME]");
     if (value.empty()) return p.fail(key, "missing value");
-    if (seen.has(key)) return p.fail(key, "set twice in this section");
-    seen.keys.emplace_back(key);
-    seen_lines.push_back(p.line);
-    seen_values.emplace_back(value);
-    if (in == In::node ? !set_node_key(p, n, key, value)
-                       : !set_channel_key(p, n.channels.back(), key, value))
-      return false;
+    if (!read_key(p, n, in == In::node, key, value, seen)) return false;
   }
   ++p.line;
   if (!close_section()) return false;

@@ -12,8 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "qsmf/hal/dbc_output.hpp"
+#include "qsmf/hal/channel.hpp"
+#include "qsmf/hal/dbc_channel.hpp"
 #include "qsmf/hal/dbc_source.hpp"
+#include "qsmf/hal/decode.hpp"
 #include "qsmf/hal/encoder_codec.hpp"
 #include "qsmf/hal/protocol.hpp"
 #include "qsmf/hal/ultrasonic_codec.hpp"
@@ -23,9 +25,13 @@ namespace qsmf::node {
 enum class Sensor : uint8_t { encoder, ultrasonic, dbc };
 enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed point
 
+// A [channel NAME] section. Every key writes one field below (config.cpp's key table says which,
+// and docs/node-keys.md lists them); a key not set leaves its field's default, which for every
+// sensor's own keys is the HAL's: they are written into the HAL's own configs.
 struct ChannelConfig {
   std::string name;
   int line = 0;  // the [channel NAME] line, for errors found after the section is read
+  // The keys of every sensor.
   Sensor sensor = Sensor::encoder;
   hal::FrameId input{};
   hal::FrameId output{};  // {0, false}: the protocol default for the sensor and mode
@@ -36,31 +42,31 @@ struct ChannelConfig {
   bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or
                                     // the log's (replay) instead of the sensor's own field
   Policy policy = Policy::f32;
-  bool start_at_first_sample = true;
+  bool start_at_first_sample =
+      hal::Channel<hal::EncoderCodec<double>>::Config{}.start_at_first_sample;
   int stale_timeout_ms = 0;  // 0: no stale outputs
-  // encoder
-  uint32_t counts_per_rev = 4096;
-  hal::EncoderMode mode = hal::EncoderMode::velocity;
-  hal::AngleUnit unit = hal::AngleUnit::degrees;
-  uint32_t max_abs_delta = 0x7FFFFFFFu;
-  // ultrasonic
-  double temperature_c = 20.0;
-  hal::NoEcho no_echo = hal::NoEcho::max_range;
-  double max_range_cm = 80.0;
-  uint16_t max_echo_us = 60000;
-  // dbc: a signal of a DBC-described message (input_id is the message's identifier), resolved
-  // from the DBC file when the section is read; the output is qsmf's output frame at output_id
-  // with value_lsb / derivative_lsb, or the DBC's output_message.
-  std::string dbc_file;   // as resolved (a relative path is taken from the config's directory)
-  std::string signal;     // MESSAGE.SIGNAL
-  std::string counter;    // a rolling counter signal of the same message, or empty
-  hal::DbcRange range{};  // range = LO:HI | off: replaces the signal's [min|max] in dbc_in
-  hal::DbcSource dbc_in{};
-  double value_lsb = 0.001;         // physical units per LSB of the int24 value
-  double derivative_lsb = 0.001;    // ... and of the derivative (units/s)
-  bool dbc_output_message = false;  // output_message set: the output is that DBC message
-  std::string output_message;
-  hal::DbcOutput dbc_out{};
+  // Each sensor's own keys, in the HAL's configs. Their identifier, T and time source are the
+  // keys above, which channel_config.hpp sets when it builds the channel.
+  struct Encoder {
+    hal::EncoderDecoder::Config decoder{};  // max_abs_delta
+    hal::EncoderCodecConfig codec{};        // counts_per_rev, unit, mode
+  } encoder;
+  struct Ultrasonic {
+    hal::UltrasonicDecoder::Config decoder{};  // max_echo_us
+    hal::UltrasonicCodecConfig codec{};        // temperature, no_echo, max_range_cm
+  } ultrasonic;
+  // sensor = dbc: a signal of a DBC-described message, resolved from the DBC file when the
+  // section is read into dbc.channel.in (its identifier is then also input); the output is
+  // qsmf's output frame at output with dbc.channel's value_lsb and derivative_lsb, or the DBC's
+  // message output_message (dbc.channel.format dbc, dbc.channel.dbc_out).
+  struct Dbc {
+    std::string file;       // as resolved (a relative path is taken from the config's directory)
+    std::string signal;     // MESSAGE.SIGNAL
+    std::string counter;    // a rolling counter signal of the same message, or empty
+    hal::DbcRange range{};  // range = LO:HI | off: replaces the signal's [min|max] in channel.in
+    std::string output_message;  // empty: qsmf's output frame
+    hal::DbcChannelConfig channel{};
+  } dbc;
 };
 
 struct NodeConfig {
@@ -69,6 +75,10 @@ struct NodeConfig {
   int status_period_ms = 1000;  // 0: no status frames
   std::vector<ChannelConfig> channels;
 };
+
+// Every key of the file, one row each, from the table the parser reads: as Markdown, the
+// reference docs/node-keys.md holds (its defaults are read from the configs above, so the HAL's).
+std::string key_reference();
 
 // Parses text read from filename (used in messages only). On error returns false and error is
 // "filename:line: ..." naming the key where there is one.

@@ -58,30 +58,32 @@ bool node_dbc(const Node& node, std::string& text, std::string& error) {
     if (kind == hal::OutputKind::dbc_message) {
       hal::Dbc file;
       std::string why;
-      if (!hal::load_dbc(c.dbc_file, file, why)) {
+      if (!hal::load_dbc(c.dbc.file, file, why)) {
         error = "channel '" + c.name + "': " + why;
         return false;
       }
-      const hal::DbcMessage* found = file.find(c.output_message);
+      const hal::DbcMessage* found = file.find(c.dbc.output_message);
       if (found == nullptr) {
-        error = "channel '" + c.name + "': no message '" + c.output_message + "' in " + c.dbc_file;
+        error =
+            "channel '" + c.name + "': no message '" + c.dbc.output_message + "' in " + c.dbc.file;
         return false;
       }
       m = *found;
       m.transmitter = node_name;
-      comment += ": " + c.signal + " filtered, as " + c.dbc_file + " describes the message";
+      comment += ": " + c.dbc.signal + " filtered, as " + c.dbc.file + " describes the message";
     } else {
       std::string unit;
       hal::OutputScale scale = hal::output_scale(kind);
       if (kind == hal::OutputKind::scaled) {
-        scale = {c.value_lsb, c.derivative_lsb};
+        scale = {c.dbc.channel.value_lsb, c.dbc.channel.derivative_lsb};
         hal::Dbc file;
         std::string why;
-        if (hal::load_dbc(c.dbc_file, file, why))
-          if (const hal::DbcMessage* in = file.find(c.dbc_in.id))
-            if (const hal::DbcSignalDef* s = in->find(c.signal.substr(c.signal.find('.') + 1)))
+        if (hal::load_dbc(c.dbc.file, file, why))
+          if (const hal::DbcMessage* in = file.find(c.dbc.channel.in.id))
+            if (const hal::DbcSignalDef* s =
+                    in->find(c.dbc.signal.substr(c.dbc.signal.find('.') + 1)))
               unit = s->unit;
-        comment += ": " + c.signal + " filtered";
+        comment += ": " + c.dbc.signal + " filtered";
       }
       m = hal::output_message(names_for(kind, c.name, unit), ch.output_id(), scale.value_lsb,
                               scale.derivative_lsb, node_name, consumer);

@@ -44,8 +44,9 @@ error frames, SO_TIMESTAMPNS, SO_RXQ_OVFL), publishes output frames and a period
 frame, and survives the link going down and the interface being deleted and re-created.
 SIGINT or SIGTERM stop it; it reads the frames already queued for it (bounded), then prints
 its counters:
-  frames in = filtered + primed + held + rejected (by reason)
-plus lost frames (alive-counter gaps), kernel drops and bus errors.
+  frames_in = filtered + primed + held + rejected (by reason)
+plus lost frames (alive-counter gaps), kernel drops (rx_overflow) and bus_errors; each count
+has one name, in the summary, --stats, STATUS= and the status frames (docs/node.md).
 SIGHUP re-reads the config: a valid one replaces the channels (the socket, its queued frames and
 the node's counters carry on; "reloads" counts it); an invalid one is refused with its
 "file:line: key" message and the node keeps the channels it has ("reload_refused").
@@ -229,38 +230,61 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
   return write_stats(a.stats, node.stats()) ? 0 : 1;
 }
 
+// The bus's counts, each by its one name: its --stats key and its word in the summary's bus line.
+// The error classes (bus_error_class_<name>) follow bus_rx_error_frames.
+struct BusCount {
+  const char* key;
+  uint64_t sc::Counters::*count;
+};
+constexpr BusCount bus_counts[] = {
+    {"bus_rx_frames", &sc::Counters::rx_frames},
+    {"bus_rx_error_frames", &sc::Counters::rx_error_frames},
+    {"bus_rx_bad_size", &sc::Counters::rx_bad_size},
+    {"bus_rx_own", &sc::Counters::rx_own},
+    {"bus_tx_frames", &sc::Counters::tx_frames},
+    {"bus_tx_retries", &sc::Counters::tx_retries},
+    {"bus_tx_dropped_nobufs", &sc::Counters::tx_dropped_nobufs},
+    {"bus_tx_dropped_down", &sc::Counters::tx_dropped_down},
+    {"bus_tx_dropped_nodev", &sc::Counters::tx_dropped_nodev},
+    {"bus_tx_dropped_other", &sc::Counters::tx_dropped_other},
+    {"bus_link_down", &sc::Counters::link_down},
+    {"bus_link_up", &sc::Counters::link_up},
+    {"bus_gone", &sc::Counters::gone},
+    {"bus_reopened", &sc::Counters::reopened},
+};
+std::string error_class_key(uint8_t b) {
+  return std::string("bus_error_class_") + qsmf::hal::error_classes[b].name;
+}
+
 std::string bus_stats(const sc::Counters& c) {
   std::string s;
   auto kv = [&](const std::string& k, uint64_t v) { s += k + " " + std::to_string(v) + "\n"; };
-  kv("bus_rx_frames", c.rx_frames);
-  kv("bus_rx_error_frames", c.rx_error_frames);
-  for (uint8_t b = 0; b < qsmf::hal::error_class_count; ++b)
-    kv(std::string("bus_error_class_") + qsmf::hal::error_classes[b].name, c.error_class[b]);
-  kv("bus_rx_bad_size", c.rx_bad_size);
-  kv("bus_rx_own", c.rx_own);
-  kv("bus_tx_frames", c.tx_frames);
-  kv("bus_tx_retries", c.tx_retries);
-  kv("bus_tx_dropped_nobufs", c.tx_dropped_nobufs);
-  kv("bus_tx_dropped_down", c.tx_dropped_down);
-  kv("bus_tx_dropped_nodev", c.tx_dropped_nodev);
-  kv("bus_link_down", c.link_down);
-  kv("bus_link_up", c.link_up);
-  kv("bus_gone", c.gone);
-  kv("bus_reopened", c.reopened);
+  for (const BusCount& b : bus_counts) {
+    kv(b.key, c.*b.count);
+    if (b.count == &sc::Counters::rx_error_frames)
+      for (uint8_t e = 0; e < qsmf::hal::error_class_count; ++e)
+        kv(error_class_key(e), c.error_class[e]);
+  }
   return s;
 }
 
-// The bus's line of the report at exit: error frames by class (those seen), link events, sends.
+// The bus's line of the report at exit: error frames (by class, those seen), link events, sends.
 void print_bus_summary(const sc::Counters& c) {
-  fprintf(stderr, "bus: error frames %llu", (unsigned long long)c.rx_error_frames);
-  for (uint8_t b = 0; b < qsmf::hal::error_class_count; ++b)
-    if (c.error_class[b])
-      fprintf(stderr, " %s=%llu", qsmf::hal::error_classes[b].name,
-              (unsigned long long)c.error_class[b]);
-  fprintf(stderr, "; link down %llu, up %llu, gone %llu, reopened %llu; tx %llu (retries %llu)\n",
-          (unsigned long long)c.link_down, (unsigned long long)c.link_up,
-          (unsigned long long)c.gone, (unsigned long long)c.reopened,
-          (unsigned long long)c.tx_frames, (unsigned long long)c.tx_retries);
+  const auto kv = [&](uint64_t sc::Counters::*count) {
+    for (const BusCount& b : bus_counts)
+      if (b.count == count) return std::string(b.key) + " " + std::to_string(c.*count);
+    return std::string();
+  };
+  std::string classes;
+  for (uint8_t e = 0; e < qsmf::hal::error_class_count; ++e)
+    if (c.error_class[e])
+      classes += (classes.empty() ? " (" : ", ") + error_class_key(e) + " " +
+                 std::to_string(c.error_class[e]);
+  fprintf(stderr, "%s%s; %s, %s, %s, %s; %s (%s)\n", kv(&sc::Counters::rx_error_frames).c_str(),
+          classes.empty() ? "" : (classes + ")").c_str(), kv(&sc::Counters::link_down).c_str(),
+          kv(&sc::Counters::link_up).c_str(), kv(&sc::Counters::gone).c_str(),
+          kv(&sc::Counters::reopened).c_str(), kv(&sc::Counters::tx_frames).c_str(),
+          kv(&sc::Counters::tx_retries).c_str());
 }
 
 void print_event(void*, const char* msg) { fprintf(stderr, "qsmf-node: %s\n", msg); }

@@ -3,6 +3,8 @@
 
 #include <stdio.h>
 
+#include <iterator>
+
 #include "channel_config.hpp"
 #include "qsmf/hal/encode.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
@@ -38,7 +40,7 @@ template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelC
 }
 
 template <class V> std::unique_ptr<ChannelHolder> make_dbc(const ChannelConfig& c) {
-  return std::make_unique<HolderOf<hal::DbcChannel<V>>>(dbc_config<V>(c));
+  return std::make_unique<HolderOf<hal::DbcChannel<V>>>(dbc_config(c));
 }
 
 // One channel of sensor kind c.sensor computing in V. A new sensor kind is a make_<kind>() above
@@ -154,6 +156,7 @@ std::vector<hal::FrameId> Node::output_ids() const {
 
 void Node::start(int64_t now_ns) {
   start_ns_ = now_ns;
+  latest_ns_ = now_ns;
   next_status_ns_ =
       cfg_.status_period_ms > 0 ? now_ns + int64_t(cfg_.status_period_ms) * 1000000 : INT64_MAX;
   for (Slot& s : ch_) {
@@ -163,6 +166,7 @@ void Node::start(int64_t now_ns) {
 }
 
 void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
+  if (t_ns > latest_ns_) latest_ns_ = t_ns;
   if (f.error) {  // its id holds error classes, not an identifier: never routed to a channel
     ++c_.bus_errors;
     return;
@@ -182,12 +186,12 @@ void Node::on_frame(const hal::CanFrame& f, int64_t t_ns, Sink& out) {
       deliver(s, f, t_ns, out);
       return;
     }
-  ++c_.in;
+  ++c_.frames_in;
   ++c_.rejected[int(hal::Reject::wrong_id)];
 }
 
 void Node::deliver(Slot& slot, const hal::CanFrame& f, int64_t t_ns, Sink& out) {
-  ++c_.in;
+  ++c_.frames_in;
   hal::CanFrame o;
   // Receive time in us for TimeSource::receive channels (kernel SO_TIMESTAMPNS live, the log's
   // time in replay); others ignore it.
@@ -208,7 +212,7 @@ void Node::deliver(Slot& slot, const hal::CanFrame& f, int64_t t_ns, Sink& out) 
   slot.last_valid_ns = t_ns;
   if (slot.stale_ns > 0) slot.next_stale_ns = t_ns + slot.stale_ns;
   if (ev.published) {
-    ++c_.outputs;
+    ++c_.frames_out;
     out.emit(o, t_ns);
   }
 }
@@ -221,12 +225,13 @@ int64_t Node::next_deadline_ns() const {
 }
 
 void Node::on_tick(int64_t now_ns, Sink& out) {
+  if (now_ns > latest_ns_) latest_ns_ = now_ns;
   for (Slot& s : ch_) {
     if (s.stale_ns <= 0 || now_ns < s.next_stale_ns) continue;
     hal::CanFrame o;
     s.ch->stale(o);
     ++c_.stale;
-    ++c_.outputs;
+    ++c_.frames_out;
     out.emit(o, now_ns);
     // Once per timeout while it lasts; after a long pause, not one per missed period.
     s.next_stale_ns += s.stale_ns;
@@ -240,64 +245,127 @@ void Node::on_tick(int64_t now_ns, Sink& out) {
   }
 }
 
-CounterTable Node::counter_table() const {
-  using T = CounterTable;
+namespace {
+
+// Each row's one name: its own key, or (key nullptr) the name of the status counter it sends.
+// The rejected_<reason> rows are not here: the reasons' table names them (reject_reasons).
+using T = CounterTable;
+constexpr uint8_t no_counter = 0xFF;
+struct RowName {
+  T::Row row;
+  const char* key;  // nullptr: to_string(counter)
+  uint8_t counter;  // a hal::StatusCounter, or no_counter
+};
+constexpr RowName row_names[] = {
+    {T::frames_in, nullptr, uint8_t(hal::StatusCounter::frames_in)},
+    {T::filtered, "filtered", no_counter},
+    {T::primed, "primed", no_counter},
+    {T::held, "held", no_counter},
+    {T::rejected, "rejected", no_counter},
+    {T::filter_refused, "filter_refused", no_counter},
+    {T::filter_rejected, nullptr, uint8_t(hal::StatusCounter::filter_rejected)},
+    {T::lost, nullptr, uint8_t(hal::StatusCounter::lost)},
+    {T::bus_errors, nullptr, uint8_t(hal::StatusCounter::bus_errors)},
+    {T::frames_out, nullptr, uint8_t(hal::StatusCounter::frames_out)},
+    {T::stale, nullptr, uint8_t(hal::StatusCounter::stale)},
+    {T::saturated, nullptr, uint8_t(hal::StatusCounter::saturated)},
+    {T::status, "status", no_counter},
+    {T::rx_overflow, nullptr, uint8_t(hal::StatusCounter::rx_overflow)},
+    {T::tx_dropped, nullptr, uint8_t(hal::StatusCounter::tx_dropped)},
+    {T::reloads, "reloads", no_counter},
+    {T::reload_refused, "reload_refused", no_counter},
+    {T::uptime_s, nullptr, uint8_t(hal::StatusCounter::uptime_s)},
+    {T::balanced, "balanced", no_counter},
+};
+
+constexpr bool is_reason_row(T::Row r) {
+  return r >= T::rejected_first && r < T::rejected_first + hal::reject_reason_count - 1;
+}
+constexpr const hal::RejectReason& reason_of(T::Row r) {
+  return hal::reject_reasons[r - T::rejected_first];
+}
+
+// Each row named once (row_names in Row order, the reasons' rows aside), and each status counter
+// sent from exactly one row.
+constexpr bool rows_named_in_order() {
+  size_t i = 0;
+  for (uint8_t r = 0; r < T::row_count; ++r) {
+    if (is_reason_row(T::Row(r))) continue;
+    if (i >= std::size(row_names) || row_names[i].row != r) return false;
+    ++i;
+  }
+  return i == std::size(row_names);
+}
+static_assert(rows_named_in_order(), "row_names: one row each, in CounterTable::Row's order");
+constexpr bool every_status_counter_has_one_row() {
+  for (uint8_t k = 0; k < hal::status_counter_count; ++k) {
+    int n = 0;
+    for (const RowName& r : row_names) n += r.counter == k ? 1 : 0;
+    for (const hal::RejectReason& r : hal::reject_reasons) n += uint8_t(r.counter) == k ? 1 : 0;
+    if (n != 1) return false;
+  }
+  return true;
+}
+static_assert(every_status_counter_has_one_row(), "every status counter is one row's");
+
+constexpr const RowName* name_of(T::Row r) {
+  for (const RowName& n : row_names)
+    if (n.row == r) return &n;
+  return nullptr;
+}
+
+}  // namespace
+
+const char* CounterTable::key(Row r) {
+  if (is_reason_row(r)) return hal::to_string(reason_of(r).counter);  // "rejected_crc"
+  const RowName* n = name_of(r);
+  if (n == nullptr) return "?";
+  return n->key != nullptr ? n->key : hal::to_string(hal::StatusCounter(n->counter));
+}
+
+CounterTable::Row CounterTable::row_of(hal::StatusCounter c) {
+  if (const hal::Reject r = hal::reject_counted_by(c); r != hal::Reject::none)
+    return rejected_row(r);
+  for (const RowName& n : row_names)
+    if (n.counter == uint8_t(c)) return n.row;
+  return balanced;  // not reached: every status counter has its row (static_assert above)
+}
+
+CounterTable Node::counter_table(int64_t now_ns) const {
   CounterTable t;
-  t.set(T::in, "in", c_.in);
-  t.set(T::filtered, "filtered", c_.filtered);
-  t.set(T::primed, "primed", c_.primed);
-  t.set(T::held, "held", c_.held);
-  t.set(T::rejected, "rejected", c_.rejected_total());
-  for (const hal::RejectReason& r : hal::reject_reasons)  // "rejected_crc": the status counter
-    t.set(T::rejected_row(r.value), hal::to_string(r.counter), c_.rejected[uint8_t(r.value)]);
-  t.set(T::filter_refused, "filter_refused", c_.filter_refused);
-  t.set(T::lost, "lost", c_.lost);
-  t.set(T::bus_errors, "bus_errors", c_.bus_errors);
-  t.set(T::outputs, "outputs", c_.outputs);
-  t.set(T::stale, "stale", c_.stale);
-  t.set(T::status, "status", c_.status);
-  t.set(T::rx_overflow, "rx_overflow", ext_ ? ext_->rx_overflow : 0);
-  t.set(T::tx_dropped, "tx_dropped", ext_ ? ext_->tx_dropped : 0);
-  t.set(T::reloads, "reloads", c_.reloads);
-  t.set(T::reload_refused, "reload_refused", c_.reload_refused);
-  t.set(T::balanced, "balanced", c_.balanced() ? 1 : 0);
+  uint64_t* v = t.values;
+  v[T::frames_in] = c_.frames_in;
+  v[T::filtered] = c_.filtered;
+  v[T::primed] = c_.primed;
+  v[T::held] = c_.held;
+  v[T::rejected] = c_.rejected_total();
+  for (const hal::RejectReason& r : hal::reject_reasons)
+    v[T::rejected_row(r.value)] = c_.rejected[uint8_t(r.value)];
+  v[T::filter_refused] = c_.filter_refused;
+  v[T::filter_rejected] = c_.held + c_.filter_refused;
+  v[T::lost] = c_.lost;
+  v[T::bus_errors] = c_.bus_errors;
+  v[T::frames_out] = c_.frames_out;
+  v[T::stale] = c_.stale;
+  for (const Slot& s : ch_) v[T::saturated] += s.ch->counters().saturated;
+  v[T::status] = c_.status;
+  v[T::rx_overflow] = ext_ ? ext_->rx_overflow : 0;
+  v[T::tx_dropped] = ext_ ? ext_->tx_dropped : 0;
+  v[T::reloads] = c_.reloads;
+  v[T::reload_refused] = c_.reload_refused;
+  v[T::uptime_s] = now_ns > start_ns_ ? uint64_t((now_ns - start_ns_) / 1000000000) : 0;
+  v[T::balanced] = c_.balanced() ? 1 : 0;
   return t;
 }
 
-uint32_t Node::status_value(hal::StatusCounter k, const CounterTable& t, int64_t now_ns) const {
-  using K = hal::StatusCounter;
-  using T = CounterTable;
-  uint64_t v = 0;
-  switch (k) {
-    case K::frames_in: v = t[T::in]; break;
-    case K::frames_out: v = t[T::outputs]; break;
-    case K::rejected_id:
-    case K::rejected_format:
-    case K::rejected_length:
-    case K::rejected_crc:
-    case K::rejected_repeated:
-    case K::rejected_range: v = t[T::rejected_row(hal::reject_counted_by(k))]; break;
-    case K::lost: v = t[T::lost]; break;
-    case K::bus_errors: v = t[T::bus_errors]; break;
-    case K::rx_overflow: v = t[T::rx_overflow]; break;
-    case K::tx_dropped: v = t[T::tx_dropped]; break;
-    case K::filter_rejected: v = t[T::held] + t[T::filter_refused]; break;
-    case K::saturated:
-      for (const Slot& s : ch_) v += s.ch->counters().saturated;
-      break;
-    case K::stale: v = t[T::stale]; break;
-    case K::uptime_s: v = uint64_t((now_ns - start_ns_) / 1000000000); break;
-  }
-  return uint32_t(v & 0xFFFFFFFFu);  // the wire value wraps; consumers take differences
-}
-
 void Node::send_status(int64_t now_ns, Sink& out) {
-  const CounterTable t = counter_table();  // the counts as they were when the burst began
+  const CounterTable t = counter_table(now_ns);  // the counts as they were when the burst began
   for (uint8_t i = 0; i < hal::status_counter_count; ++i) {
     hal::StatusMsg m;
     m.counter = hal::StatusCounter(i);
     m.channel = hal::status_channel_node;
-    m.value = status_value(m.counter, t, now_ns);
+    // The wire value wraps; consumers take differences.
+    m.value = uint32_t(t[CounterTable::row_of(m.counter)] & 0xFFFFFFFFu);
     m.alive = status_alive_++;
     out.emit(hal::encode(cfg_.status_id, m), now_ns);
     ++c_.status;
@@ -305,31 +373,26 @@ void Node::send_status(int64_t now_ns, Sink& out) {
 }
 
 std::string Node::summary() const {
-  using T = CounterTable;
-  using ull = unsigned long long;
   const CounterTable t = counter_table();
-  std::string s;
-  appendf(s, "frames in %llu = filtered %llu + primed %llu + held %llu + rejected %llu%s\n",
-          ull(t[T::in]), ull(t[T::filtered]), ull(t[T::primed]), ull(t[T::held]),
-          ull(t[T::rejected]), t[T::balanced] ? "" : "  (UNBALANCED: a bug)");
-  s += "rejected by reason:";
+  // "key value": every count by its one name.
+  const auto kv = [&](T::Row r) { return std::string(T::key(r)) + " " + std::to_string(t[r]); };
+  std::string s = kv(T::frames_in) + " = " + kv(T::filtered) + " + " + kv(T::primed) + " + " +
+                  kv(T::held) + " + " + kv(T::rejected) +
+                  (t[T::balanced] ? "" : "  (UNBALANCED: a bug)") + "\n";
+  s += "rejected by reason:";  // each reason by its name, the suffix of its row's key
   for (const hal::RejectReason& r : hal::reject_reasons)
-    appendf(s, " %s %llu", r.key, ull(t[T::rejected_row(r.value)]));
+    s += std::string(" ") + r.key + " " + std::to_string(t[T::rejected_row(r.value)]);
   s += "\n";
-  appendf(s, "lost (alive-counter gaps) %llu, kernel drops (SO_RXQ_OVFL) %llu, bus errors %llu\n",
-          ull(t[T::lost]), ull(t[T::rx_overflow]), ull(t[T::bus_errors]));
-  appendf(
-      s,
-      "frames out: outputs %llu (stale %llu), status %llu, tx dropped %llu; filter refused %llu\n",
-      ull(t[T::outputs]), ull(t[T::stale]), ull(t[T::status]), ull(t[T::tx_dropped]),
-      ull(t[T::filter_refused]));
+  s += kv(T::lost) + " (alive-counter gaps), " + kv(T::rx_overflow) + " (kernel drops), " +
+       kv(T::bus_errors) + "\n";
+  s += kv(T::frames_out) + " (" + kv(T::stale) + ", " + kv(T::saturated) + "), " + kv(T::status) +
+       ", " + kv(T::tx_dropped) + "; " + kv(T::filter_refused) + "\n";
   if (t[T::reloads] != 0 || t[T::reload_refused] != 0)
-    appendf(s, "config reloads (SIGHUP) %llu, refused %llu\n", ull(t[T::reloads]),
-            ull(t[T::reload_refused]));
+    s += kv(T::reloads) + ", " + kv(T::reload_refused) + " (SIGHUP)\n";
   for (size_t i = 0; i < ch_.size(); ++i) {
     const hal::ChannelCounters k = ch_[i].ch->counters();
     appendf(s,
-            "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, out %u, value %.6g, "
+            "channel %s (%s -> %s): accepted %u, rejected %u, lost %u, frames_out %u, value %.6g, "
             "derivative %.6g\n",
             cfg_.channels[i].name.c_str(), hal::frame_id_text(ch_[i].input).c_str(),
             hal::frame_id_text(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
@@ -343,28 +406,34 @@ void Node::continue_from(const Node& before, int64_t now_ns) {
   c_ = before.c_;
   ++c_.reloads;
   start_ns_ = before.start_ns_;
+  latest_ns_ = now_ns > before.latest_ns_ ? now_ns : before.latest_ns_;
   status_alive_ = before.status_alive_;
   next_status_ns_ =
       cfg_.status_period_ms > 0 ? now_ns + int64_t(cfg_.status_period_ms) * 1000000 : INT64_MAX;
 }
 
 void Node::status_line(char* out, size_t size) const {
-  using T = CounterTable;
-  using ull = unsigned long long;
+  // The main counts, each by its one name (formatted in place: no allocation on the loop).
+  static constexpr T::Row shown[] = {
+      T::frames_in,   T::filtered,   T::primed,     T::held,       T::rejected, T::lost,
+      T::rx_overflow, T::frames_out, T::tx_dropped, T::bus_errors, T::reloads,  T::reload_refused};
   const CounterTable t = counter_table();
-  snprintf(out, size,
-           "in %llu filtered %llu primed %llu held %llu rejected %llu lost %llu drops %llu "
-           "out %llu tx_dropped %llu bus_errors %llu reloads %llu refused %llu",
-           ull(t[T::in]), ull(t[T::filtered]), ull(t[T::primed]), ull(t[T::held]),
-           ull(t[T::rejected]), ull(t[T::lost]), ull(t[T::rx_overflow]), ull(t[T::outputs]),
-           ull(t[T::tx_dropped]), ull(t[T::bus_errors]), ull(t[T::reloads]),
-           ull(t[T::reload_refused]));
+  size_t n = 0;
+  if (size != 0) out[0] = '\0';
+  for (T::Row r : shown) {
+    if (n >= size) break;
+    const int w =
+        snprintf(out + n, size - n, "%s%s %llu", n ? " " : "", T::key(r), (unsigned long long)t[r]);
+    if (w < 0) break;
+    n += size_t(w);
+  }
 }
 
 std::string Node::stats() const {
   std::string s;
-  for (const CounterTable::Entry& e : counter_table().rows)
-    appendf(s, "%s %llu\n", e.key, (unsigned long long)e.value);
+  const CounterTable t = counter_table();
+  for (uint8_t r = 0; r < T::row_count; ++r)
+    appendf(s, "%s %llu\n", T::key(T::Row(r)), (unsigned long long)t[T::Row(r)]);
   return s;
 }
 

@@ -6,7 +6,7 @@
 //
 // Counting, per data frame read (error frames are counted apart, as bus errors), and per channel
 // it feeds (DBC channels on signals of one message each take the frame: it counts once each):
-//   frames in = filtered + primed + held + rejected (by reason)
+//   frames_in = filtered + primed + held + rejected (by reason)
 //   filtered: a sample stepped a filter; primed: an accepted frame that yields no sample yet (an
 //   encoder's first frame in velocity mode); held: an accepted frame with no sample ("no echo"
 //   configured as no-sample, or no sensor time elapsed) - the filter holds and says so. Frames
@@ -37,15 +37,15 @@ class Sink {
 };
 
 struct NodeCounters {
-  uint64_t in = 0;        // data frames read
-  uint64_t filtered = 0;  // samples that stepped a filter
+  uint64_t frames_in = 0;  // data frames read
+  uint64_t filtered = 0;   // samples that stepped a filter
   uint64_t primed = 0;
   uint64_t held = 0;
   uint64_t rejected[hal::reject_reason_count] = {};  // by hal::Reject; [0] unused
   uint64_t filter_refused = 0;  // of filtered: samples the filter itself refused (output held)
   uint64_t lost = 0;            // alive-counter gaps
   uint64_t bus_errors = 0;      // error frames
-  uint64_t outputs = 0;         // output frames emitted (including stale)
+  uint64_t frames_out = 0;      // output frames emitted (including stale)
   uint64_t stale = 0;
   uint64_t status = 0;          // status frames emitted
   uint64_t reloads = 0;         // SIGHUP: configs that replaced the channels
@@ -55,7 +55,7 @@ struct NodeCounters {
     for (int i = 1; i < hal::reject_reason_count; ++i) s += rejected[i];
     return s;
   }
-  bool balanced() const { return in == filtered + primed + held + rejected_total(); }
+  bool balanced() const { return frames_in == filtered + primed + held + rejected_total(); }
 };
 
 // Counters the node reports but does not keep (the bus backend keeps them).
@@ -64,39 +64,42 @@ struct ExternalCounters {
   uint64_t tx_dropped = 0;
 };
 
-// Every count the node reports, one key and value per row, in the order --stats writes them as
-// "key value" lines. The summary and the status frames read the same rows: each count has one
-// source, and each key is written once (Node::counter_table()).
+// Every count the node reports, one row each, in the order --stats writes them as "key value"
+// lines. A count has one name, its row's key(): the --stats key, the word before its value in
+// the summary and in STATUS=, and for the 16 counts the status frames carry, the status counter's
+// own name (hal::status_counter_names; hal/qsmf.dbc spells it CamelCase). Node::counter_table()
+// fills the values once; --stats, the summary, STATUS= and the status frames all read them.
 struct CounterTable {
   enum Row : uint8_t {
-    in,
+    frames_in,  // status counter frames_in
     filtered,
     primed,
     held,
     rejected,
-    rejected_first,  // one row per hal::Reject reason from here, in the reasons' order
+    rejected_first,  // one row per hal::Reject reason from here, in the reasons' order:
+                     // rejected_<reason>, each its status counter
     filter_refused = rejected_first + hal::reject_reason_count - 1,
-    lost,
+    filter_rejected,  // held + filter_refused: status counter filter_rejected
+    lost,             // status counter lost, and so on for the rows below that have one
     bus_errors,
-    outputs,
+    frames_out,
     stale,
+    saturated,  // the channels' outputs with the Saturated bit
     status,
     rx_overflow,
     tx_dropped,
     reloads,
     reload_refused,
-    balanced,
+    uptime_s,
+    balanced,  // 1 when frames_in = filtered + primed + held + rejected
     row_count
   };
-  struct Entry {
-    const char* key = nullptr;
-    uint64_t value = 0;
-  };
-  Entry rows[row_count];
+  uint64_t values[row_count] = {};
 
+  static const char* key(Row r);
+  static Row row_of(hal::StatusCounter c);  // the row a status frame sends
   static constexpr Row rejected_row(hal::Reject r) { return Row(rejected_first + uint8_t(r) - 1); }
-  uint64_t operator[](Row r) const { return rows[r].value; }
-  void set(Row r, const char* key, uint64_t value) { rows[r] = {key, value}; }
+  uint64_t operator[](Row r) const { return values[r]; }
 };
 
 class Node {
@@ -116,7 +119,7 @@ class Node {
   int64_t next_deadline_ns() const;
   void start(int64_t now_ns);  // the clock's origin (uptime, first status, stale timers)
   // A reload (SIGHUP): this node, built from the new config, takes over from `before` at now_ns.
-  // The node's counts go on from before's (frames in stays the count of every frame read), one
+  // The node's counts go on from before's (frames_in stays the count of every frame read), one
   // reload more; the uptime and the status frames' alive counter continue; the channels, their
   // filters and their counters are the new config's, from their first frame.
   void continue_from(const Node& before, int64_t now_ns);
@@ -124,7 +127,8 @@ class Node {
 
   void set_external(const ExternalCounters* ext) { ext_ = ext; }
   const NodeCounters& counters() const { return c_; }
-  CounterTable counter_table() const;
+  // The counts as of the latest time the node was given (a frame's, a tick's): uptime_s from it.
+  CounterTable counter_table() const { return counter_table(latest_ns_); }
   const NodeConfig& config() const { return cfg_; }
   size_t channel_count() const { return ch_.size(); }
   const hal::ChannelInterface& channel(size_t i) const { return *ch_[i].ch; }
@@ -151,7 +155,7 @@ class Node {
   explicit Node(const NodeConfig& cfg);
   void deliver(Slot& slot, const hal::CanFrame& f, int64_t t_ns, Sink& out);
   void send_status(int64_t now_ns, Sink& out);
-  uint32_t status_value(hal::StatusCounter k, const CounterTable& t, int64_t now_ns) const;
+  CounterTable counter_table(int64_t now_ns) const;
 
   NodeConfig cfg_;
   std::vector<std::unique_ptr<ChannelHolder>> owners_;
@@ -159,6 +163,7 @@ class Node {
   NodeCounters c_{};
   const ExternalCounters* ext_ = nullptr;
   int64_t start_ns_ = 0;
+  int64_t latest_ns_ = 0;  // the latest time on_frame or on_tick was given
   int64_t next_status_ns_ = INT64_MAX;
   uint8_t status_alive_ = 0;
 };

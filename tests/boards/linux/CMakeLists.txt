@@ -6,6 +6,14 @@ target_compile_definitions(test_node_config PRIVATE
   QSMF_EXAMPLE_CONF="${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf")
 gtest_discover_tests(test_node_config)
 
+# docs/node-keys.md is what qsmf-node-keys writes from the parser's key table.
+add_executable(qsmf-node-keys node_keys.cpp)
+target_link_libraries(qsmf-node-keys PRIVATE qsmf::node_lib qsmf::warnings)
+add_test(NAME boards.linux.node_keys_documented
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:qsmf-node-keys>
+          -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/node-keys.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_output.cmake)
+
 # sensor = dbc in the configuration, against the worked example's DBC.
 add_executable(test_node_config_dbc test_node_config_dbc.cpp)
 target_link_libraries(test_node_config_dbc PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)

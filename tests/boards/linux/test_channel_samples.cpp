@@ -115,7 +115,7 @@ TEST(ChannelSamples, DbcSignalIsWhatTheChannelFilters) {
       std::string("[channel w]\nsensor = dbc\ndbc = ") + QSMF_DIFFDRIVE_DIR +
       "/diffdrive.dbc\nsignal = WheelSpeeds.LeftSpeed\ncounter = Counter\noutput_id = 0x310\n"
       "F = 200\nalpha = 4\nT = 0.01\npolicy = double\n");
-  hal::DbcChannel<double> ch{node::dbc_config<double>(c)};
+  hal::DbcChannel<double> ch{node::dbc_config(c)};
   ASSERT_TRUE(ch.ok()) << ch.setup_error();
   std::string error;
   const auto src = node::ChannelSamples::create(c, error);
@@ -129,9 +129,9 @@ TEST(ChannelSamples, DbcSignalIsWhatTheChannelFilters) {
     in.id = 0x120;
     in.len = 8;
     const int64_t raw = i % 31 == 0 ? 25000 : int64_t((i * 7919) % 16000) - 8000;  // 25 > 20
-    hal::insert_raw(c.dbc_in.value, uint64_t(raw), in.data);
+    hal::insert_raw(c.dbc.channel.in.value, uint64_t(raw), in.data);
     const size_t counter = i % 53 == 0 ? i - 1 : (i % 61 == 0 ? i + 2 : i);  // repeated, skipped
-    hal::insert_raw(c.dbc_in.counter, counter % 16, in.data);
+    hal::insert_raw(c.dbc.channel.in.counter, counter % 16, in.data);
     hal::CanFrame out;
     const hal::ChannelEvent ev = ch.on_frame(in, 0, out);
     const node::DecodedSample s = src->on_frame(in, 0);

@@ -2,6 +2,9 @@
 // is refused with "file:line: key 'k': why".
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include "config.hpp"
@@ -75,10 +78,10 @@ TEST(NodeConfig, ParsesEveryKey) {
   EXPECT_EQ(w.input.id, 0x100u);
   EXPECT_FALSE(w.input.extended);
   EXPECT_EQ(w.output.id, 0x201u);
-  EXPECT_EQ(w.mode, qsmf::hal::EncoderMode::angle);
-  EXPECT_EQ(w.counts_per_rev, 1024u);
-  EXPECT_EQ(w.unit, qsmf::hal::AngleUnit::radians);
-  EXPECT_EQ(w.max_abs_delta, 50u);
+  EXPECT_EQ(w.encoder.codec.mode, qsmf::hal::EncoderMode::angle);
+  EXPECT_EQ(w.encoder.codec.counts_per_rev, 1024u);
+  EXPECT_EQ(w.encoder.codec.unit, qsmf::hal::AngleUnit::radians);
+  EXPECT_EQ(w.encoder.decoder.max_abs_delta, 50u);
   EXPECT_EQ(w.F, 2000.5);
   EXPECT_EQ(w.alpha, 4.0);
   EXPECT_EQ(w.T, 0.002);
@@ -90,10 +93,10 @@ TEST(NodeConfig, ParsesEveryKey) {
   EXPECT_EQ(s.sensor, qsmf::node::Sensor::ultrasonic);
   EXPECT_EQ(s.input.id, 0x1ABCDEF0u);
   EXPECT_TRUE(s.input.extended);
-  EXPECT_EQ(s.temperature_c, -10.5);
-  EXPECT_EQ(s.no_echo, qsmf::hal::NoEcho::no_sample);
-  EXPECT_EQ(s.max_range_cm, 120.0);
-  EXPECT_EQ(s.max_echo_us, 30000u);
+  EXPECT_EQ(s.ultrasonic.codec.temperature_c, -10.5);
+  EXPECT_EQ(s.ultrasonic.codec.no_echo, qsmf::hal::NoEcho::no_sample);
+  EXPECT_EQ(s.ultrasonic.codec.max_range_cm, 120.0);
+  EXPECT_EQ(s.ultrasonic.decoder.max_echo_us, 30000u);
   EXPECT_TRUE(s.from_timestamps);
   EXPECT_TRUE(s.receive_timestamps);
   EXPECT_EQ(s.T, 0.02);
@@ -107,6 +110,23 @@ TEST(NodeConfig, TheExampleFileParsesAndBuildsANode) {
   auto n = qsmf::node::Node::create(c, QSMF_EXAMPLE_CONF, err);
   ASSERT_NE(n, nullptr) << err;
   EXPECT_EQ(n->channel_count(), 2u);
+}
+
+// The example file shows every key of the parser's table (docs/node-keys.md, key_reference()).
+TEST(NodeConfig, TheExampleFileShowsEveryKey) {
+  std::ifstream f(QSMF_EXAMPLE_CONF);
+  std::stringstream example;
+  example << f.rdbuf();
+  std::istringstream ref(qsmf::node::key_reference());
+  size_t keys = 0;
+  for (std::string row; std::getline(ref, row);) {
+    if (row.rfind("| `", 0) != 0) continue;
+    const std::string key = row.substr(3, row.find('`', 3) - 3);
+    ++keys;
+    EXPECT_TRUE(std::regex_search(example.str(), std::regex("(^|[^A-Za-z_])" + key + " = ")))
+        << key;
+  }
+  EXPECT_EQ(keys, 33u);
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {

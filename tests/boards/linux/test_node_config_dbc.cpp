@@ -39,16 +39,16 @@ TEST(NodeConfigDbc, ResolvesTheSignalAndAQsmfOutput) {
   const auto& ch = c.channels.at(0);
   EXPECT_EQ(ch.sensor, qsmf::node::Sensor::dbc);
   EXPECT_EQ(ch.input.id, 0x120u);  // WheelSpeeds, BO_ 288
-  EXPECT_EQ(ch.dbc_in.id.id, 0x120u);
-  EXPECT_EQ(ch.dbc_in.value.start_bit, 7u);  // LeftSpeed : 7|16@0-
-  EXPECT_EQ(ch.dbc_in.value.length, 16u);
-  EXPECT_EQ(ch.dbc_in.value.order, qsmf::hal::ByteOrder::motorola);
-  EXPECT_TRUE(ch.dbc_in.has_counter);
-  EXPECT_FALSE(ch.dbc_output_message);
+  EXPECT_EQ(ch.dbc.channel.in.id.id, 0x120u);
+  EXPECT_EQ(ch.dbc.channel.in.value.start_bit, 7u);  // LeftSpeed : 7|16@0-
+  EXPECT_EQ(ch.dbc.channel.in.value.length, 16u);
+  EXPECT_EQ(ch.dbc.channel.in.value.order, qsmf::hal::ByteOrder::motorola);
+  EXPECT_TRUE(ch.dbc.channel.in.has_counter);
+  EXPECT_EQ(ch.dbc.channel.format, qsmf::hal::DbcOutputFormat::qsmf);  // no output_message
   EXPECT_EQ(ch.output.id, 0x310u);
-  EXPECT_DOUBLE_EQ(ch.value_lsb, 0.0001);
-  EXPECT_DOUBLE_EQ(ch.derivative_lsb, 0.01);
-  EXPECT_EQ(ch.dbc_file, std::string(QSMF_DIFFDRIVE_DIR) + "/diffdrive.dbc");
+  EXPECT_DOUBLE_EQ(ch.dbc.channel.value_lsb, 0.0001);
+  EXPECT_DOUBLE_EQ(ch.dbc.channel.derivative_lsb, 0.01);
+  EXPECT_EQ(ch.dbc.file, std::string(QSMF_DIFFDRIVE_DIR) + "/diffdrive.dbc");
   auto node = qsmf::node::Node::create(c, conf, err);
   ASSERT_TRUE(node) << err;
   EXPECT_EQ(node->channel(0).output_id().id, 0x310u);
@@ -63,9 +63,10 @@ TEST(NodeConfigDbc, ResolvesADbcOutputMessage) {
                            conf, c, err))
       << err;
   const auto& ch = c.channels.at(0);
-  EXPECT_TRUE(ch.dbc_output_message);
-  EXPECT_EQ(ch.dbc_out.id.id, 0x311u);
-  EXPECT_TRUE(ch.dbc_out.has_derivative && ch.dbc_out.has_status && ch.dbc_out.has_counter);
+  EXPECT_EQ(ch.dbc.channel.format, qsmf::hal::DbcOutputFormat::dbc);  // output_message
+  EXPECT_EQ(ch.dbc.channel.dbc_out.id.id, 0x311u);
+  EXPECT_TRUE(ch.dbc.channel.dbc_out.has_derivative && ch.dbc.channel.dbc_out.has_status &&
+              ch.dbc.channel.dbc_out.has_counter);
   auto node = qsmf::node::Node::create(c, conf, err);
   ASSERT_TRUE(node) << err;
   EXPECT_EQ(node->channel(0).output_id().id, 0x311u);
@@ -155,9 +156,9 @@ TEST(NodeConfigDbc, RangeReplacesTheSignalsRange) {
     ASSERT_TRUE(parse_config(channel(std::string("output_id = 0x310\n") + k.line), conf, c, err))
         << err;
     const auto& ch = c.channels.at(0);
-    EXPECT_EQ(ch.dbc_in.value.min, k.min) << k.line;
-    EXPECT_EQ(ch.dbc_in.value.max, k.max) << k.line;
-    EXPECT_EQ(ch.dbc_in.value.length, 16u);  // the rest is the DBC's
+    EXPECT_EQ(ch.dbc.channel.in.value.min, k.min) << k.line;
+    EXPECT_EQ(ch.dbc.channel.in.value.max, k.max) << k.line;
+    EXPECT_EQ(ch.dbc.channel.in.value.length, 16u);  // the rest is the DBC's
     ASSERT_TRUE(qsmf::node::Node::create(c, conf, err)) << err;
   }
 }

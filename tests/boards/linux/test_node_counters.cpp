@@ -109,28 +109,12 @@ TEST(NodeCounters, StatsKeysAreTheDocumentedOnesInOrder) {
   const Planted r = run();
   std::vector<std::string> keys;
   parse_stats(r.node->stats(), keys);
-  const std::vector<std::string> want = {"in",
-                                         "filtered",
-                                         "primed",
-                                         "held",
-                                         "rejected",
-                                         "rejected_id",
-                                         "rejected_format",
-                                         "rejected_length",
-                                         "rejected_crc",
-                                         "rejected_repeated",
-                                         "rejected_range",
-                                         "filter_refused",
-                                         "lost",
-                                         "bus_errors",
-                                         "outputs",
-                                         "stale",
-                                         "status",
-                                         "rx_overflow",
-                                         "tx_dropped",
-                                         "reloads",
-                                         "reload_refused",
-                                         "balanced"};
+  const std::vector<std::string> want = {
+      "frames_in",      "filtered",        "primed",          "held",         "rejected",
+      "rejected_id",    "rejected_format", "rejected_length", "rejected_crc", "rejected_repeated",
+      "rejected_range", "filter_refused",  "filter_rejected", "lost",         "bus_errors",
+      "frames_out",     "stale",           "saturated",       "status",       "rx_overflow",
+      "tx_dropped",     "reloads",         "reload_refused",  "uptime_s",     "balanced"};
   EXPECT_EQ(keys, want);
 }
 
@@ -150,7 +134,7 @@ TEST(NodeCounters, StatsSummaryAndStatusFramesShowThePlantedRejections) {
   EXPECT_EQ(st["rejected"], rejected);
   const std::string summary = r.node->summary();
   EXPECT_NE(summary.find(by_reason + "\n"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("frames in " + std::to_string(st["in"]) + " = filtered " +
+  EXPECT_NE(summary.find("frames_in " + std::to_string(st["frames_in"]) + " = filtered " +
                          std::to_string(st["filtered"])),
             std::string::npos)
       << summary;
@@ -165,9 +149,17 @@ TEST(NodeCounters, StatsSummaryAndStatusFramesShowThePlantedRejections) {
   ASSERT_EQ(last.size(), size_t(qsmf::hal::status_counter_count));
   for (const qsmf::hal::RejectReason& reason : qsmf::hal::reject_reasons)
     EXPECT_EQ(last[reason.counter], r.planted[uint8_t(reason.value)]) << reason.key;
-  EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_in], st["in"]);
-  EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_out], st["outputs"]);
+  EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_in], st["frames_in"]);
+  EXPECT_EQ(last[qsmf::hal::StatusCounter::frames_out], st["frames_out"]);
   EXPECT_EQ(last[qsmf::hal::StatusCounter::filter_rejected], st["held"] + st["filter_refused"]);
+  // One name from the frame to the stats file: every status counter is the --stats key of the
+  // same name, with the same value.
+  for (uint8_t i = 0; i < qsmf::hal::status_counter_count; ++i) {
+    const auto k = qsmf::hal::StatusCounter(i);
+    ASSERT_EQ(st.count(qsmf::hal::to_string(k)), 1u) << qsmf::hal::to_string(k);
+    EXPECT_EQ(last[k], st[qsmf::hal::to_string(k)]) << qsmf::hal::to_string(k);
+  }
+  EXPECT_EQ(st["uptime_s"], 1u);  // the last status frames went 1.089 s after the start
 }
 
 // A reload (SIGHUP): the node built from the new config takes over the old node's counts, one
@@ -196,7 +188,7 @@ T = 0.001
   const int64_t t = 1000000000 + 10000000000;  // well after run()'s frames
   after->continue_from(*before.node, t);
   const qsmf::node::NodeCounters c1 = after->counters();
-  EXPECT_EQ(c1.in, c0.in);
+  EXPECT_EQ(c1.frames_in, c0.frames_in);
   EXPECT_EQ(c1.filtered, c0.filtered);
   EXPECT_EQ(c1.rejected_total(), c0.rejected_total());
   EXPECT_EQ(c1.status, c0.status);
@@ -231,7 +223,7 @@ T = 0.001
                                       qsmf::hal::EncoderMsg{count, uint16_t(k * 1000), k}),
                     t + 200000000 + k * 1000000, out);
   }
-  EXPECT_EQ(after->counters().in, c0.in + 10);
+  EXPECT_EQ(after->counters().frames_in, c0.frames_in + 10);
   EXPECT_TRUE(after->counters().balanced());
   size_t on_new = 0;
   for (const CanFrame& f : out.frames) on_new += f.id == 0x301 ? 1u : 0u;
@@ -240,12 +232,13 @@ T = 0.001
   auto st = parse_stats(after->stats(), keys);
   EXPECT_EQ(st["reloads"], 1u);
   EXPECT_EQ(st["reload_refused"], 1u);
-  EXPECT_NE(after->summary().find("config reloads (SIGHUP) 1, refused 1"), std::string::npos);
+  EXPECT_NE(after->summary().find("reloads 1, reload_refused 1 (SIGHUP)"), std::string::npos);
   char line[400];
   after->status_line(line, sizeof line);
-  EXPECT_NE(std::string(line).find("in " + std::to_string(c0.in + 10) + " "), std::string::npos)
+  EXPECT_NE(std::string(line).find("frames_in " + std::to_string(c0.frames_in + 10) + " "),
+            std::string::npos)
       << line;
-  EXPECT_NE(std::string(line).find("reloads 1 refused 1"), std::string::npos) << line;
+  EXPECT_NE(std::string(line).find("reloads 1 reload_refused 1"), std::string::npos) << line;
 }
 
 }  // namespace

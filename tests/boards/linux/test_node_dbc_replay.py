@@ -287,10 +287,10 @@ def main():
 
     s = dict(line.split() for line in open(stats))
     n120 = sum(1 for _, i, _ in inputs if i == 0x120)
-    want = {"in": n120 * 2 + sum(1 for _, i, _ in inputs if i != 0x120),
+    want = {"frames_in": n120 * 2 + sum(1 for _, i, _ in inputs if i != 0x120),
             "rejected_id": sum(1 for _, i, _ in inputs if i != 0x120),
             "filtered": len(expected[0x310]) + len(expected[0x311]),
-            "outputs": len(expected[0x310]) + len(expected[0x311]),
+            "frames_out": len(expected[0x310]) + len(expected[0x311]),
             "balanced": 1}
     # Both channels read the same message's counter: each counts its gaps.
     counters = [wheels.decode(bytearray(d))["Counter"].raw_value for _, i, d in inputs if i == 0x120]

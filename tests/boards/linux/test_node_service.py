@@ -7,7 +7,7 @@ notify: the test binds a unix datagram socket and starts the node with NOTIFY_SO
   it and WATCHDOG_USEC = 1 s. READY=1 must come first, once the socket is bound (frames sent right
   after it are all counted); WATCHDOG=1 every ~0.5 s (every gap shorter than WATCHDOG_USEC, the
   mean within 0.35..0.65 s) while frames flow and while the bus is idle; STATUS= carries the
-  frame counters (its "in" equals the frames sent) after the version qsmf-node --version
+  frame counters (its frames_in equals the frames sent) after the version qsmf-node --version
   names, which the start-up log names too; STOPPING=1 at SIGTERM. With WATCHDOG_PID of
   another process there is no WATCHDOG=1, but STATUS= still comes.
 reload: SIGHUP mid-stream. The node runs config A; batch 1 is sent; the node is stopped
@@ -196,17 +196,17 @@ def case_notify(a):
         for line in m.split("\n"):
             if line.startswith("STATUS=") and not last:
                 last = line[7:]
-    if status_value(last, "in") != sent:
+    if status_value(last, "frames_in") != sent:
         fail("the last STATUS= before the stop says in %s, %d frames were sent: %r" % (
-            status_value(last, "in"), sent, last))
+            status_value(last, "frames_in"), sent, last))
     else:
         ok("STATUS=%s" % last)
-    if st.get("in") != sent:
-        fail("--stats in %s != %d sent" % (st.get("in"), sent))
+    if st.get("frames_in") != sent:
+        fail("--stats in %s != %d sent" % (st.get("frames_in"), sent))
     # The build that runs, as its --version names it, leads STATUS= and the start-up log.
     v = subprocess.run([a.node, "--version"], capture_output=True, text=True).stdout.splitlines()
     summary = "qsmf " + v[0].split(" (qsmf) ")[-1] + (" (%s)" % v[1] if len(v) > 1 else "")
-    if not last.startswith(summary + ": in "):
+    if not last.startswith(summary + ": frames_in "):
         fail("STATUS= does not start with the version %r: %r" % (summary, last))
     elif "qsmf-node: %s\n" % summary not in open(errf).read():
         fail("the start-up log does not name the version %r: %s" % (summary, open(errf).read()[:300]))
@@ -284,9 +284,9 @@ def case_reload(a):
         fail("node exit status %d: %s" % (code, err[-400:]))
     st = read_stats(stats)
     sent = len(lines)
-    got = st.get("in", -1) + st.get("rx_overflow", 0)
-    if st.get("in") != sent or st.get("rx_overflow", 0) != 0:
-        fail("frames in %s + kernel drops %s != %d sent" % (st.get("in"), st.get("rx_overflow"), sent))
+    got = st.get("frames_in", -1) + st.get("rx_overflow", 0)
+    if st.get("frames_in") != sent or st.get("rx_overflow", 0) != 0:
+        fail("frames in %s + kernel drops %s != %d sent" % (st.get("frames_in"), st.get("rx_overflow"), sent))
     else:
         ok("every frame accounted for: %d sent = %d in (kept across the reload), 0 kernel drops; "
            "%d were queued while the node was stopped and read after the reload" % (
@@ -356,14 +356,14 @@ def case_unprivileged(a):
         fail("unprivileged node exit %d: %s" % (code, text[-300:]))
         return
     st = read_stats(stats)
-    if (st.get("in", 0) + st.get("rx_overflow", 0) != len(lines) or st.get("in", 0) < len(lines) // 2
-            or st.get("outputs", 0) < st.get("in", 0) - 2 or st.get("bus_tx_frames", 0) < st.get("outputs", 0)):
+    if (st.get("frames_in", 0) + st.get("rx_overflow", 0) != len(lines) or st.get("frames_in", 0) < len(lines) // 2
+            or st.get("frames_out", 0) < st.get("frames_in", 0) - 2 or st.get("bus_tx_frames", 0) < st.get("frames_out", 0)):
         fail("unprivileged: in %s + kernel drops %s, outputs %s, tx %s for %d frames sent" % (
-            st.get("in"), st.get("rx_overflow"), st.get("outputs"), st.get("bus_tx_frames"), len(lines)))
+            st.get("frames_in"), st.get("rx_overflow"), st.get("frames_out"), st.get("bus_tx_frames"), len(lines)))
     else:
         ok("unprivileged (%s): %d sent = %d in + %d kernel drops; %d outputs sent, %d frames on the bus" % (
-            " ".join("%s %s" % kv for kv in sorted(caps.items())), len(lines), st["in"],
-            st.get("rx_overflow", 0), st["outputs"], st["bus_tx_frames"]))
+            " ".join("%s %s" % kv for kv in sorted(caps.items())), len(lines), st["frames_in"],
+            st.get("rx_overflow", 0), st["frames_out"], st["bus_tx_frames"]))
     if "SO_RCVBUFFORCE" not in text:
         fail("no word of the refused SO_RCVBUFFORCE on stderr: %s" % text[-300:])
     else:

@@ -43,22 +43,24 @@ enum class DbcOutputFormat : uint8_t {
   dbc = 1,   // a DBC-described message (DbcOutput)
 };
 
+// A DbcChannel's setup, whatever its V (so a host can hold one and build the channel later).
+struct DbcChannelConfig {
+  DbcSource in{};
+  TimeSource time = TimeSource::nominal;  // nominal or receive (a DBC signal has no sensor time)
+  DbcOutputFormat format = DbcOutputFormat::qsmf;
+  FrameId out{0x300, false};      // qsmf format: the output identifier
+  double value_lsb = 0.001;       // qsmf format: physical units per LSB of the int24 value
+  double derivative_lsb = 0.001;  // ... and of the derivative (units/s)
+  DbcOutput dbc_out{};            // dbc format
+  Params<double> params{100.0, 2.0, 0.01};  // F, alpha, T (the nominal period, s)
+  bool start_at_first_sample = true;
+};
+
 template <class V> class DbcChannel final : public ChannelInterface {
  public:
   using value_type = V;
   using filter_type = qsmf::Filter<V>;
-
-  struct Config {
-    DbcSource in{};
-    TimeSource time = TimeSource::nominal;  // nominal or receive (a DBC signal has no sensor time)
-    DbcOutputFormat format = DbcOutputFormat::qsmf;
-    FrameId out{0x300, false};      // qsmf format: the output identifier
-    double value_lsb = 0.001;       // qsmf format: physical units per LSB of the int24 value
-    double derivative_lsb = 0.001;  // ... and of the derivative (units/s)
-    DbcOutput dbc_out{};            // dbc format
-    Params<double> params{100.0, 2.0, 0.01};  // F, alpha, T (the nominal period, s)
-    bool start_at_first_sample = true;
-  };
+  using Config = DbcChannelConfig;
 
   constexpr explicit DbcChannel(const Config& c)
       : cfg_(c), decoder_(c.in), stage_(c.params, c.start_at_first_sample) {

@@ -1,0 +1,10 @@
+# Runs PROGRAM and fails unless its standard output equals the file EXPECTED byte for byte.
+execute_process(COMMAND ${PROGRAM} OUTPUT_VARIABLE generated RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${PROGRAM} failed (${rc})")
+endif()
+file(READ ${EXPECTED} committed)
+if(NOT generated STREQUAL committed)
+  get_filename_component(name ${PROGRAM} NAME)
+  message(FATAL_ERROR "${EXPECTED} is not what ${name} writes; regenerate it with: ${PROGRAM} > ${EXPECTED}")
+endif()
