@@ -2,7 +2,8 @@
 # The hardware-in-the-loop demo: builds qsmf-sim, qsmf-node and the UML launcher, makes a vcan0
 # (on the host kernel if it has vcan, else inside user-mode Linux, through tools/vcan/vcan-run),
 # plays the ultrasonic and encoder scenarios' sensor frames onto it at their sample rates, lets
-# qsmf-node filter them, scores the node's output frames against the truth exactly as offline,
+# qsmf-node filter them with the F and alpha of the headline qsmf row (qsmf-tune's choice from the
+# noisy input), scores the node's output frames against the truth exactly as offline,
 # prints the table and writes the plots.
 #   sim/hil-demo.sh [OUT_DIR] [extra qsmf-sim options, e.g. --speed 5]
 # QSMF_BUILD_DIR picks the build directory (default build/default, the default preset's).

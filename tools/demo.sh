@@ -4,7 +4,8 @@
 #      use, and run qsmf-filter on the built-in example (a noisy step);
 #   2. the hardware-in-the-loop demo: start a real vcan0 (user-mode Linux where the host kernel has
 #      no CAN), play the paper's ultrasonic and encoder scenarios onto it as sensor frames,
-#      let qsmf-node filter them, score its output frames against the truth exactly as offline,
+#      let qsmf-node filter them with the headline row's F and alpha (qsmf-tune's choice from the
+#      noisy input), score its output frames against the truth exactly as offline,
 #      print the comparison table and write the plots (sim-out/*.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -38,9 +38,10 @@ const char* usage =
     "    --column NAME          its input column (default: the first that is not time or truth)\n"
     "    --truth-column NAME    its truth column, to score against (optional)\n"
     "    --T SECONDS            sample period (required with --input)\n"
-    "    --F VALUE --alpha A    qsmf's parameters (alpha 4); without --F: from the truth column's\n"
-    "                           acceleration (F rule), or without one tuned from the input alone\n"
-    "                           (qsmf-tune's method; alpha too, unless --alpha is given)\n"
+    "    --F VALUE --alpha A    qsmf's parameters (alpha 4); without --F tuned from the input\n"
+    "                           alone (qsmf-tune's method; alpha too, unless --alpha is given),\n"
+    "                           and with a truth column the comparators get qsmf-truthF (F = 10\n"
+    "                           x the truth's largest acceleration)\n"
     "    --settle SECONDS       score from this time on (default 0)\n"
     "    --burst L              longest impulse burst expected, for the median rule N = 2L+1 (1)\n"
     "  --out DIR                write table.csv and <scenario>.trace.csv here (default: sim-out)\n"
@@ -49,9 +50,9 @@ const char* usage =
     "    --budgets FILE         budget file (default: DATA/budgets.txt)\n"
     "    --samples N            steps measured per filter (default 200000)\n"
     "  --hil                    hardware in the loop: play the scenario's sensor frames onto the\n"
-    "                           interface at its rate, let qsmf-node filter them, score its "
-    "output\n"
-    "                           frames exactly as offline (needs a sensor scenario and a vcan0:\n"
+    "                           interface at its rate, let qsmf-node filter them with the\n"
+    "                           headline qsmf's F and alpha, score its output frames exactly as\n"
+    "                           offline (needs a sensor scenario and a vcan0:\n"
     "                           tools/vcan/vcan-run -- qsmf-sim --hil ...)\n"
     "    --interface IF         SocketCAN interface (default vcan0)\n"
     "    --node PATH            qsmf-node (default: beside qsmf-sim)\n"
@@ -291,7 +292,10 @@ bool run_hil(const Options& o, const Scenario& s, ScenarioResult& r) {
     got = run_replay(o.node, frames, w, s.T, r.trace.size(), work);
   }
   const HilComparison c = compare(r, ref, got);
-  FilterResult wire{qsmf_double(r.F, r.alpha, r.trace.T), {ref.y, ref.dy, 0}, c.offline};
+  const FilterResult* headline = r.find("qsmf");  // what the node runs (offline_wire's reference)
+  FilterResult wire{qsmf_double(r.F, r.alpha, r.trace.T),
+                    {ref.y, ref.dy, headline ? headline->run.rejected : 0},
+                    c.offline};
   wire.spec.name = "qsmf-wire";
   wire.spec.tuning = "offline, wire LSB";
   FilterResult hil{

@@ -22,6 +22,8 @@ import numpy as np  # noqa: E402
 # One style per filter, so every figure reads the same way.
 STYLE = {
     "qsmf": dict(color="#d62728", lw=1.6, zorder=5),
+    "qsmf-truthF": dict(color="#d62728", lw=1.0, ls="--"),  # the comparators' qsmf, alpha = 4
+    "qsmf-tuned": dict(color="#e377c2", lw=1.0),  # beside a scenario's own F
     "ESDS-BE": dict(color="#1f77b4", lw=1.0),
     "ESDS-Euler": dict(color="#9467bd", lw=1.0),
     "BWF": dict(color="#2ca02c", lw=1.0),
@@ -32,7 +34,7 @@ STYLE = {
 SKIP = ("qsmf-f32", "qsmf-q16", "qsmf-wire")  # identical to qsmf at plot resolution
 # Derivative panel: the filters whose derivative is a state of the filter, plus BWF for reference
 # (median's and 1-euro's are differences of their outputs and would cover everything).
-DERIV = ("qsmf", "ESDS-BE", "ESDS-Euler", "BWF", "qsmf-HIL", "qsmf-replay")
+DERIV = ("qsmf", "qsmf-truthF", "ESDS-BE", "ESDS-Euler", "BWF", "qsmf-HIL", "qsmf-replay")
 
 
 def style(name):
@@ -102,7 +104,9 @@ def plot_one(name, d, meta, png, small):
     ax[0].set_ylim(lo - pad, hi + pad)
     ax[0].set_title(f"{name}: input, truth and outputs" + (f" [{units}]" if units else ""), fontsize=10)
     handles, labels = ax[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 10), fontsize=7, frameon=False)
+    ncol = min(len(labels), 6 if small else 8)  # more entries: more legend rows, not a wider one
+    legend_rows = -(-len(labels) // ncol)
+    fig.legend(handles, labels, loc="upper center", ncol=ncol, fontsize=7, frameon=False)
     draw(ax[1], z0, z1)
     sel = (t >= z0) & (t <= z1)
     zc = np.concatenate([v[sel] for v in ([truth] if has_truth else []) + [d["y_qsmf"], d["y_BWF"]] if v is not None])
@@ -129,7 +133,8 @@ def plot_one(name, d, meta, png, small):
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
         a.set_title("phase portrait x1-x2 in the zoom window", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96 if not small else 0.95))
+    top = (0.96 if not small else 0.95) - (0.02 if not small else 0.03) * (legend_rows - 1)
+    fig.tight_layout(rect=(0, 0, 1, top))
     fig.savefig(png, dpi=80 if small else 110)
     plt.close(fig)
 

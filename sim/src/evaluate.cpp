@@ -14,7 +14,9 @@ namespace qsmf::sim {
 
 const FilterResult* ScenarioResult::find(const std::string& filter) const {
   for (const auto& r : results)
-    if (r.spec.name == filter || r.spec.name.rfind(filter + "-", 0) == 0) return &r;
+    if (r.spec.name == filter) return &r;
+  for (const auto& r : results)  // "median": median-N
+    if (r.spec.name.rfind(filter + "-", 0) == 0) return &r;
   return nullptr;
 }
 
@@ -47,10 +49,18 @@ std::vector<double> sentinels_of(const Scenario& s) {
 
 namespace {
 
-ScenarioResult run_all(ScenarioResult r, uint32_t longest_burst) {
+ScenarioResult run_all(ScenarioResult r, TuneInput in) {
   const Trace& tr = r.trace;
   const size_t from = std::min(tr.size(), size_t(std::ceil(r.windows.settle / tr.T - 1e-9)));
-  r.bank = make_bank({&tr.u, tr.T, r.F, r.alpha, from, longest_burst, r.sentinels});
+  in.u = &tr.u;
+  in.T = tr.T;
+  in.eval_from = from;
+  in.sentinels = r.sentinels;
+  r.F = in.qsmf.F;
+  r.alpha = in.qsmf.alpha;
+  r.held = in.qsmf.held;
+  r.reference = in.reference_name.empty() ? in.qsmf : in.reference;
+  r.bank = make_bank(in);
   for (const FilterSpec& spec : r.bank.filters) {
     auto f = spec.make();
     FilterResult fr{spec, run_filter(*f, tr.u), {}};
@@ -68,6 +78,32 @@ ScenarioResult run_all(ScenarioResult r, uint32_t longest_burst) {
   return r;
 }
 
+// The headline qsmf as qsmf::tune chooses it from the input (and the sensor's "no reading"
+// values); how describes it for the table's header. `what` names the input in the message of a
+// std::invalid_argument when it cannot be tuned.
+QsmfChoice tuned_headline(const Trace& tr, const std::vector<double>& sentinels, double alpha,
+                          const std::string& what, std::string& how) {
+  qsmf::tune::Options o;
+  o.sentinels = sentinels;
+  if (alpha > 0) o.alphas = {alpha};
+  try {
+    const qsmf::tune::Result t = qsmf::tune::tune(tr.u, tr.T, o);
+    how = "F = " + fmt(t.F, 4) + " (qsmf-tune, from the input alone), alpha = " + fmt(t.alpha, 3) +
+          (t.hold_sentinels ? ", no-reading values held" : "");
+    return {t.F, t.alpha, t.hold_sentinels ? sentinels : std::vector<double>{}};
+  } catch (const qsmf::tune::Error& e) {
+    throw std::invalid_argument(what + ", and the input cannot be tuned: " + e.what());
+  }
+}
+
+// The comparators' own qsmf where the headline is tuned: F from the truth (a rule that reads
+// it, hence the row's name), F = margin x max |truth''|, at the given alpha.
+constexpr const char* truth_rule_row = "qsmf-truthF";
+std::string truth_rule_text(double margin, double F, double alpha) {
+  return std::string("; the comparators' ") + truth_rule_row + ": F = " + fmt(margin, 3) +
+         " x max|d2 truth/dt2| = " + fmt(F, 4) + ", alpha = " + fmt(alpha, 3);
+}
+
 }  // namespace
 
 ScenarioResult evaluate(Scenario& s) {
@@ -75,50 +111,53 @@ ScenarioResult evaluate(Scenario& s) {
   r.trace = build_trace(s);
   r.name = s.name;
   r.units = s.units;
-  r.F = s.F();
-  r.alpha = s.alpha;
-  r.F_rule = s.F_fixed > 0
-                 ? "F = " + fmt(s.F_fixed, 6) + " (scenario)"
-                 : "F = " + fmt(s.F_margin, 3) + " x max|d2 truth/dt2| = " + fmt(s.F_auto, 4);
   r.windows = {s.T, s.settle, s.max_lag, s.settle_band, 0.2, 0.0};
   r.zoom_t0 = s.zoom_t0;
   r.zoom_t1 = s.zoom_t1;
   r.sentinels = sentinels_of(s);
-  return run_all(std::move(r), burst_rule_length(s));
+  TuneInput in{};
+  if (s.F_fixed > 0) {  // the scenario's F: the headline's, and the comparators' too
+    in.qsmf = {s.F_fixed, s.alpha, {}};
+    in.tuned_row = true;
+    r.F_rule = "F = " + fmt(s.F_fixed, 6) + " (scenario), alpha = " + fmt(s.alpha, 3);
+  } else {
+    in.qsmf = tuned_headline(r.trace, r.sentinels, 0, s.name + ": F = auto", r.F_rule);
+    in.reference_name = truth_rule_row;
+    in.reference = {s.F_auto, s.alpha, {}};
+    r.F_rule += truth_rule_text(s.F_margin, s.F_auto, s.alpha);
+  }
+  in.longest_burst = burst_rule_length(s);
+  return run_all(std::move(r), std::move(in));
 }
 
 ScenarioResult evaluate_trace(const std::string& name, Trace tr, double F, double alpha,
                               double settle, uint32_t longest_burst) {
   ScenarioResult r;
   r.name = name;
-  r.alpha = alpha > 0 ? alpha : 4;
+  TuneInput in{};
+  in.longest_burst = longest_burst;
   if (F > 0) {
-    r.F = F;
-    r.F_rule = "F = " + fmt(F, 6) + " (--F)";
-  } else if (!tr.has_truth()) {
-    // Neither F nor a truth: the tuner chooses from the input alone (alpha too, unless given).
-    qsmf::tune::Options o;
-    if (alpha > 0) o.alphas = {alpha};
-    try {
-      const qsmf::tune::Result t = qsmf::tune::tune(tr.u, tr.T, o);
-      r.F = t.F;
-      r.alpha = t.alpha;
-    } catch (const qsmf::tune::Error& e) {
-      throw std::invalid_argument(
-          std::string("no truth column and no --F, and the input cannot be tuned: ") + e.what());
-    }
-    r.F_rule = "F = " + fmt(r.F, 4) + " (qsmf-tune, from the input alone)";
+    in.qsmf = {F, alpha > 0 ? alpha : 4, {}};
+    in.tuned_row = true;
+    r.F_rule = "F = " + fmt(F, 6) + " (--F), alpha = " + fmt(in.qsmf.alpha, 3);
   } else {
-    double amax = 0;
-    for (double a : tr.truth_dd)
-      if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));
-    if (!(amax > 0)) throw std::invalid_argument("the truth column has no acceleration: give --F");
-    r.F = 10 * amax;
-    r.F_rule = "F = 10 x max|d2 truth/dt2| = " + fmt(r.F, 4);
+    // No F: the tuner chooses from the input alone (alpha too, unless given). With a truth, the
+    // comparators get their own qsmf at F = 10 x max|truth''| (alpha 4 unless given).
+    in.qsmf = tuned_headline(tr, {}, alpha, "no --F", r.F_rule);
+    if (tr.has_truth()) {
+      double amax = 0;
+      for (double a : tr.truth_dd)
+        if (std::isfinite(a)) amax = std::fmax(amax, std::fabs(a));
+      if (amax > 0) {
+        in.reference_name = truth_rule_row;
+        in.reference = {10 * amax, alpha > 0 ? alpha : 4, {}};
+        r.F_rule += truth_rule_text(10, in.reference.F, in.reference.alpha);
+      }
+    }
   }
   r.windows = {tr.T, settle, 0.25, 0.05, 0.2, 0.0};
   r.trace = std::move(tr);
-  return run_all(std::move(r), longest_burst);
+  return run_all(std::move(r), std::move(in));
 }
 
 std::string table_csv_header() {
@@ -140,8 +179,8 @@ std::string table_csv_rows(const ScenarioResult& r) {
 }
 
 std::string table_text(const ScenarioResult& r) {
-  std::string out = "== " + r.name + "  (" + r.F_rule + ", alpha = " + fmt(r.alpha, 3) +
-                    ", T = " + fmt(r.trace.T, 4) + " s, " + std::to_string(r.trace.size()) +
+  std::string out = "== " + r.name + "  (" + r.F_rule + "; T = " + fmt(r.trace.T, 4) + " s, " +
+                    std::to_string(r.trace.size()) +
                     " samples, scored from t = " + fmt(r.windows.settle, 4) + " s" +
                     (r.units.empty() ? "" : ", units " + r.units) + ")\n";
   char buf[512];

@@ -128,18 +128,31 @@ FilterSpec one_euro(double mc, double beta, double dc, double T) {
           maker(Kind::one_euro, NumberType::f64, {T, mc, beta, dc}, "1euro")};
 }
 
-FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
-                      const std::vector<double>& sentinels) {
+QsmfChoice tuned_choice(const std::vector<double>& u, double T,
+                        const std::vector<double>& sentinels) {
   qsmf::tune::Options o;
   o.sentinels = sentinels;
   const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
-  const auto make = maker(Kind::qsmf, NumberType::f64, {r.F, r.alpha, T}, "qsmf-tuned");
-  const std::vector<double> held = r.hold_sentinels ? sentinels : std::vector<double>{};
-  return {"qsmf-tuned", fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [make, held] {
+  return {r.F, r.alpha, r.hold_sentinels ? sentinels : std::vector<double>{}};
+}
+
+namespace {
+
+// A qsmf row in number type t: the registry's filter, its held values fed as NaN.
+FilterSpec qsmf_in(const std::string& name, NumberType t, const QsmfChoice& q, double T) {
+  const auto make = maker(Kind::qsmf, t, {q.F, q.alpha, T}, name);
+  const std::vector<double> held = q.held;
+  return {name, fq(q.F, q.alpha) + (held.empty() ? "" : " held"), [make, held] {
             std::unique_ptr<SimFilter> f = make();
             if (held.empty()) return f;
             return std::unique_ptr<SimFilter>(std::make_unique<HoldAdapter>(std::move(f), held));
           }};
+}
+
+}  // namespace
+
+FilterSpec qsmf_row(const std::string& name, const QsmfChoice& q, double T) {
+  return qsmf_in(name, NumberType::f64, q, T);
 }
 
 namespace {
@@ -189,16 +202,21 @@ Bank make_bank(const TuneInput& in) {
   Bank b;
   const double T = in.T;
   const auto& u = *in.u;
-  b.filters.push_back(qsmf_double(in.F, in.alpha, T));
-  b.filters.push_back(qsmf_float(in.F, in.alpha, T));
-  b.filters.push_back(qsmf_q16(in.F, in.alpha, T));
-  b.filters.push_back(esds_be(in.F, T));
-  b.filters.push_back(esds_euler(in.F, T));
+  b.filters.push_back(qsmf_in("qsmf", NumberType::f64, in.qsmf, T));
+  b.filters.push_back(qsmf_in("qsmf-f32", NumberType::f32, in.qsmf, T));
+  b.filters.push_back(qsmf_in("qsmf-q16", NumberType::q16_16, in.qsmf, T));
+  // The comparators' qsmf: the headline, or its own row.
+  const bool own_reference = !in.reference_name.empty();
+  const QsmfChoice& q = own_reference ? in.reference : in.qsmf;
+  if (own_reference) b.filters.push_back(qsmf_in(in.reference_name, NumberType::f64, q, T));
+  const size_t reference_row = own_reference ? b.filters.size() - 1 : 0;
+  b.filters.push_back(esds_be(q.F, T));
+  b.filters.push_back(esds_euler(q.F, T));
 
-  // The reference everything is matched to: qsmf's own output.
+  // The reference everything is matched to: that qsmf's output.
   std::vector<double> ref;
   {
-    auto f = b.filters[0].make();
+    auto f = b.filters[reference_row].make();
     ref = run_filter(*f, u).y;
   }
   const double fmax = 0.45 / T, fmin = 0.01;
@@ -258,11 +276,13 @@ Bank make_bank(const TuneInput& in) {
     }
   }
   b.filters.push_back(one_euro(b.euro_min_cutoff, b.euro_beta, 1.0, T));
-  try {
-    b.filters.push_back(qsmf_tuned(u, T, in.sentinels));
-  } catch (const qsmf::tune::Error&
-               e) {  // too short, all masked: the table says so by the row's absence
-    std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
+  if (in.tuned_row) {
+    try {
+      b.filters.push_back(qsmf_row("qsmf-tuned", tuned_choice(u, T, in.sentinels), T));
+    } catch (const qsmf::tune::Error&
+                 e) {  // too short, all masked: the table says so by the row's absence
+      std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
+    }
   }
   return b;
 }

@@ -116,8 +116,12 @@ WireSetup wire_setup(const Scenario& s, const ScenarioResult& r) {
     w.input_id = hal::default_ultrasonic_id;
     w.output_id = hal::default_ultrasonic_out_id;
     kind = hal::OutputKind::ultrasonic;
-    ch = "sensor = ultrasonic\ntemperature = " + g17(s.temperature_c) +
-         "\nno_echo = " + (s.no_echo == NoEcho::max ? "max-range" : "zero") +
+    // The missing echoes read as the sensor does, or held where the headline qsmf holds them
+    // (the tuner's advice: they are its "no reading" value).
+    const char* no_echo = !r.held.empty()            ? "no-sample"
+                          : s.no_echo == NoEcho::max ? "max-range"
+                                                     : "zero";
+    ch = "sensor = ultrasonic\ntemperature = " + g17(s.temperature_c) + "\nno_echo = " + no_echo +
          "\nmax_range_cm = " + g17(s.range_max) + "\nmax_echo_us = 65534\n";
   } else if (s.sensor == SensorKind::encoder) {
     const bool vel = s.encoder_output == EncoderOutput::velocity;

@@ -36,10 +36,13 @@ awk 'BEGIN { print "t,reading,true"; for (k = 0; k < 2000; ++k) { t = k * 0.001;
 expect 0 '^qsmf +F=400' -- "$sim" --quiet --input "$out/user.csv" --column reading --truth-column true --T 0.001 --F 400 --out "$out/user"
 # Without a truth column and without --F, F and alpha come from the input alone (qsmf-tune).
 expect 0 'F = [0-9.e+]+ \(qsmf-tune, from the input alone\)' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
-grep -q '^user,qsmf-tuned,' "$out/user2/table.csv" || { echo "FAIL: table.csv has no qsmf-tuned row"; fail=1; }
+# The headline row is the tuner's choice then (no separate qsmf-tuned row).
+grep -q '^user,qsmf,' "$out/user2/table.csv" || { echo "FAIL: table.csv has no qsmf row"; fail=1; }
+grep -q '^user,qsmf-tuned,' "$out/user2/table.csv" && { echo "FAIL: a qsmf-tuned row beside the tuned qsmf"; fail=1; }
 head -101 "$out/user.csv" >"$out/short.csv"
 expect 2 'no --F, and the input cannot be tuned: too few samples' -- "$sim" --quiet --input "$out/short.csv" --column reading --T 0.001 --out "$out/user4"
 expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
+grep -q '^user,qsmf-tuned,' "$out/user3/table.csv" || { echo "FAIL: with --F, no qsmf-tuned row"; fail=1; }
 expect 2 "no column named 'nope'" -- "$sim" --input "$out/user.csv" --column nope --T 0.001 --F 1
 # A NUL or control byte in a recording is refused naming file, line, column and the byte, escaped
 # (issue 15: the cell "2<NUL>3" was read as 2 and scored).

@@ -38,13 +38,19 @@ std::vector<qsmf::hal::CanFrame> encode_outputs(const WireRun& ref, const WireSe
 
 TEST(Hil, NodeConfigCarriesTheExactParameters) {
   Fixture f("ultrasonic-80cm");
-  EXPECT_NE(f.w.node_config.find("no_echo = max-range"), std::string::npos);
+  // The headline qsmf is the tuner's choice, which holds the missing echoes (80 cm): the node
+  // holds them too.
+  ASSERT_EQ(f.r.held, std::vector<double>{80.0});
+  EXPECT_NE(f.w.node_config.find("no_echo = no-sample"), std::string::npos);
   EXPECT_NE(f.w.node_config.find("start_at_first_sample = no"), std::string::npos);
   EXPECT_NE(f.w.node_config.find("policy = double"), std::string::npos);
   // F round-trips: 17 significant digits.
   const size_t at = f.w.node_config.find("\nF = ");
   ASSERT_NE(at, std::string::npos);
   EXPECT_EQ(std::stod(f.w.node_config.substr(at + 5)), f.r.F);
+  const size_t alpha_at = f.w.node_config.find("\nalpha = ");
+  ASSERT_NE(alpha_at, std::string::npos);
+  EXPECT_EQ(std::stod(f.w.node_config.substr(alpha_at + 9)), f.r.alpha);
   EXPECT_EQ(sensor_frames(f.r.trace, f.w).size(), f.r.trace.size());
   Fixture e("encoder");
   EXPECT_EQ(sensor_frames(e.r.trace, e.w).size(), e.r.trace.size() + 1);  // the priming frame

@@ -278,13 +278,13 @@ class NodeTest(unittest.TestCase):
             raise RuntimeError("qsmf-sim --hil-replay failed: " + p.stderr)
         cls.log = os.path.join(cls.dir, "hil-ultrasonic-80cm", "sensor.log")
         with open(os.path.join(cls.dir, "table.csv")) as f:
-            cls.sim_row = [line.split(",") for line in f if line.startswith("ultrasonic-80cm,qsmf-tuned,")][0]
+            cls.sim_row = [line.split(",") for line in f if line.startswith("ultrasonic-80cm,qsmf,")][0]
 
     def tune(self, *extra):
         return run(["--config", CONFIG, "--channel", "range", "--replay", self.log, *extra])
 
     def test_decodes_what_the_sim_filtered(self):
-        # The sim's own qsmf-tuned row tuned the samples its HAL codec decoded; the candump path
+        # The sim's headline qsmf row tuned the samples its HAL codec decoded; the candump path
         # decodes the frames with the node's decoder and codec: the same samples, the same choice.
         rc, out, err = self.tune("--format", "json")
         self.assertEqual(rc, 0, err)

@@ -1,6 +1,7 @@
-// qsmf-sim's qsmf-tuned row: in every scenario's table, its parameters from the noisy input
-// alone (and the sensor's "no reading" value), and on the scenarios the README recommends qsmf
-// for, closer to the truth than the sim's own F rule.
+// qsmf::tune's choice in qsmf-sim's tables: in every scenario's table, the headline qsmf row
+// where the scenario gives no F (qsmf-tuned beside the scenario's F), its parameters from the
+// noisy input alone (and the sensor's "no reading" value), and on the scenarios the README
+// recommends qsmf for, closer to the truth than the truth-based rule of the row qsmf-truthF.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -21,10 +22,19 @@ TEST(SimRow, EveryScenarioHasATunedRowAndTheSentinelsItKnows) {
   for (const std::string& f : scenario_files(std::string(QSMF_SIM_DATA_DIR) + "/scenarios")) {
     Scenario s = load_scenario(f);
     const ScenarioResult r = evaluate(s);
-    const FilterResult* t = r.find("qsmf-tuned");
+    const std::string row = s.F_fixed > 0 ? "qsmf-tuned" : "qsmf";
+    const FilterResult* t = r.find(row);
     ASSERT_NE(t, nullptr) << s.name;
-    EXPECT_EQ(t->spec.name, "qsmf-tuned");
+    EXPECT_EQ(t->spec.name, row);
     EXPECT_EQ(t->run.y.size(), r.trace.size()) << s.name;
+    const QsmfChoice c = tuned_choice(r.trace.u, r.trace.T, r.sentinels);
+    EXPECT_EQ(t->spec.tuning.rfind(qsmf_row("x", c, r.trace.T).tuning, 0), 0u) << s.name;
+    if (s.F_fixed <= 0) {  // the headline is the tuner's: the HIL node runs it
+      EXPECT_EQ(r.F, c.F) << s.name;
+      EXPECT_EQ(r.alpha, c.alpha) << s.name;
+      EXPECT_EQ(r.held, c.held) << s.name;
+      EXPECT_EQ(r.find("qsmf-tuned"), nullptr) << s.name;
+    }
   }
   EXPECT_EQ(sentinels_of(
                 load_scenario(std::string(QSMF_SIM_DATA_DIR) + "/scenarios/ultrasonic-80cm.ini")),
@@ -39,15 +49,15 @@ TEST(SimRow, BeatsTheTruthRuleWhereQsmfIsRecommended) {
   for (const char* name :
        {"ultrasonic-0cm", "ultrasonic-80cm", "bursts-dense", "dropouts", "encoder"}) {
     const ScenarioResult r = run(name);
-    const FilterResult* rule = r.find("qsmf");
-    const FilterResult* tuned = r.find("qsmf-tuned");
+    const FilterResult* rule = r.find("qsmf-truthF");
+    const FilterResult* tuned = r.find("qsmf");
     ASSERT_TRUE(rule && tuned) << name;
     EXPECT_LT(tuned->m.rmse, rule->m.rmse) << name;
   }
   // The missing echoes are held (the node's no_echo = no-sample): the row's filter refused them.
   const ScenarioResult us = run("ultrasonic-0cm");
-  EXPECT_NE(us.find("qsmf-tuned")->spec.tuning.find("held"), std::string::npos);
-  EXPECT_GT(us.find("qsmf-tuned")->run.rejected, 100u);
+  EXPECT_NE(us.find("qsmf")->spec.tuning.find("held"), std::string::npos);
+  EXPECT_GT(us.find("qsmf")->run.rejected, 100u);
 }
 
 }  // namespace

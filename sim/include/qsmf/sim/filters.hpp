@@ -2,25 +2,32 @@
 // The filters the sim compares, behind one small interface, and the rules that tune them.
 //
 // Tuning rules (none of them looks at a score against the truth):
-//   qsmf        F from the scenario (a number, or F_margin * max |d^2 truth/dt^2|), alpha = 4
-//               unless the scenario says otherwise. Variants: double, float, q16.16 fixed point.
-//   ESDS-BE     qsmf::Filter with the same F and alpha = 1 (the paper's (22)).
+//   qsmf        the headline: F and alpha as a user gets them. A scenario that gives F (the
+//               paper's F = 200 for its own figures) runs that F and its alpha; otherwise qsmf
+//               runs qsmf::tune's choice from the noisy input alone (docs/tuning.md), given only
+//               what a user knows about the sensor: its "no reading" values (the ultrasonic
+//               no-echo value, a dropout's value), held (fed as NaN, refused) where the tuner
+//               recommends it. The HIL node runs the same. Variants: double, float (qsmf-f32)
+//               and q16.16 fixed point (qsmf-q16).
+//   qsmf-truthF where the headline is tuned and the scenario has a truth: the comparators' own
+//               qsmf, F = F_margin * max |d^2 truth/dt^2| (a rule that reads the truth, named
+//               so) with the scenario's alpha (4). Where the headline is not tuned, the
+//               comparators' qsmf is the headline.
+//   ESDS-BE     qsmf::Filter with the comparators' qsmf's F and alpha = 1 (the paper's (22)).
 //   ESDS-Euler  qsmf::EsdsEuler with the same F (forward Euler; the paper's FCM stands in).
 //   BWF         2nd-order Butterworth whose cutoff makes its output as close as possible to
-//               qsmf's: minimum RMS difference to the qsmf (double) output over the evaluation
-//               window, over a log grid of 60 cutoffs from 0.01 Hz to 0.45/T, then refined by
-//               golden-section search between the grid neighbours (the paper's own criterion).
+//               the comparators' qsmf's: minimum RMS difference to its output over the
+//               evaluation window, over a log grid of 60 cutoffs from 0.01 Hz to 0.45/T, then
+//               refined by golden-section search between the grid neighbours (the paper's own
+//               criterion).
 //   BWF-s       the same filter with its cutoff matched on smoothness instead: the cutoff at which
-//               its output's roughness (RMS second difference, no truth needed) equals qsmf's,
-//               by bisection in log(cutoff) (the comparison "lag at matched smoothness").
+//               its output's roughness (RMS second difference, no truth needed) equals that
+//               qsmf's, by bisection in log(cutoff) (the comparison "lag at matched smoothness").
 //   median-N    N = 2L + 1, L = the 95th percentile of the longest burst (impulse or dropout)
 //               length the scenario's noise can produce (1 when it has none), at most 63.
 //   1euro       d_cutoff = 1 Hz (its authors' default); min_cutoff and beta minimise the RMS
-//               difference to qsmf's output like BWF's cutoff (24 x 13 grid).
-//   qsmf-tuned  qsmf with F and alpha from qsmf::tune on the noisy input alone (docs/tuning.md),
-//               given only what a user knows about the sensor: its "no reading" values (the
-//               ultrasonic no-echo value, a dropout's value); those samples are held (fed as
-//               NaN) where the tuner recommends it.
+//               difference to that qsmf's output like BWF's cutoff (24 x 13 grid).
+//   qsmf-tuned  where the headline is the scenario's F: qsmf with qsmf::tune's choice, as above.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,7 +45,8 @@ class SimFilter {
 };
 
 struct FilterSpec {
-  std::string name;    // qsmf, qsmf-f32, qsmf-q16, ESDS-BE, ESDS-Euler, BWF, median-N, 1euro
+  std::string
+      name;  // qsmf, qsmf-f32, qsmf-q16, qsmf-truthF, ESDS-BE, ESDS-Euler, BWF, median-N, ...
   std::string tuning;  // the parameters as chosen, for the table
   std::function<std::unique_ptr<SimFilter>()> make;
 };
@@ -61,13 +69,28 @@ FilterSpec butterworth_float(double cutoff_hz, double T);
 FilterSpec butterworth_q16(double cutoff_hz, double T);
 FilterSpec median(uint32_t N, double T);
 FilterSpec one_euro(double min_cutoff, double beta, double d_cutoff, double T);
-// qsmf-tuned (above). Throws qsmf::tune::Error where the tuner cannot work with the input.
-FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels);
+// A qsmf row's parameters: F, alpha, and the input values it holds (refused, as the node's
+// no_echo = no-sample does) instead of filtering them.
+struct QsmfChoice {
+  double F = 0, alpha = 4;
+  std::vector<double> held;
+};
+// qsmf::tune's choice from the noisy input alone, given the sensor's "no reading" values (held
+// where the tuner recommends it). Throws qsmf::tune::Error where the tuner cannot work with it.
+QsmfChoice tuned_choice(const std::vector<double>& u, double T,
+                        const std::vector<double>& sentinels);
+// A qsmf row in double with these parameters (its held values fed as NaN), named `name`.
+FilterSpec qsmf_row(const std::string& name, const QsmfChoice& q, double T);
 
 struct TuneInput {
   const std::vector<double>* u;
   double T;
-  double F, alpha;
+  QsmfChoice qsmf;  // the headline row qsmf and its float and fixed-point rows
+  // The comparators' qsmf (ESDS at its F, BWF, BWF-s and 1euro matched to its output): the
+  // headline (reference_name empty), or its own row of that name with these parameters.
+  std::string reference_name;
+  QsmfChoice reference;
+  bool tuned_row = false;  // add qsmf-tuned (the headline is not the tuner's choice)
   size_t eval_from;        // evaluation window start (sample index)
   uint32_t longest_burst;  // 95th percentile burst length of the noise (0: no impulsive noise)
   std::vector<double> sentinels;  // the sensor's "no reading" values, for qsmf-tuned

@@ -4,10 +4,12 @@
 // and scores them against the truth exactly as offline. The same frames also go through
 // qsmf-node --replay (no bus) for a check that needs no vcan.
 //
-// "Exactly as offline": the offline reference for the node is qsmf::Filter<double> with the
-// scenario's F, alpha and T, started at rest at 0, fed the same decoded samples (the HAL's codec)
-// and quantized by the wire's output scale (hal::output_scale); the HIL output must equal it
-// sample for sample, and then every metric is equal too.
+// "Exactly as offline": the offline reference for the node is the table's headline qsmf row,
+// qsmf::Filter<double> with its F, alpha and T (the scenario's F, else qsmf::tune's choice from
+// the noisy input), started at rest at 0, fed the same decoded samples (the HAL's codec), the
+// missing echoes held where that row holds them (the node's no_echo = no-sample), and quantized
+// by the wire's output scale (hal::output_scale); the HIL output must equal it sample for
+// sample, and then every metric is equal too.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -33,7 +33,9 @@ struct Scenario {
   EncoderOutput encoder_output = EncoderOutput::velocity;
   std::vector<NoiseModel> noise;        // on the physical quantity, before the sensor
   std::vector<NoiseModel> input_noise;  // on the filter's input, after the sensor
-  // qsmf tuning rule: F = F_fixed if given, else F_margin * max |d^2 truth / dt^2|.
+  // F = F_fixed if given: the headline qsmf's and the comparators'. Else (F = auto) the headline
+  // runs qsmf::tune's choice and the comparators' qsmf-truthF F_margin * max |d^2 truth / dt^2|
+  // (F_auto), at alpha.
   double F_fixed = 0;
   double F_margin = 10;
   double alpha = 4;
