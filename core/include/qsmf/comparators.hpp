@@ -6,5 +6,6 @@
 #include "qsmf/comparators/butterworth_fixed.hpp"
 #include "qsmf/comparators/esds_euler.hpp"
 #include "qsmf/comparators/esds_rk4.hpp"
+#include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/comparators/median.hpp"
 #include "qsmf/comparators/one_euro.hpp"

@@ -1,5 +1,5 @@
 # tests/core/comparators: the comparison filters (EsdsEuler, Butterworth float and fixed, Median,
-# OneEuro) against independent references and their defining properties.
+# OneEuro, KalmanCV) against independent references and their defining properties.
 # make_golden.py (Debian python3 + numpy/scipy) writes golden/*.txt; both are committed, and
 # core.comparators.golden_reproducible proves the committed files are what the script makes.
 set(QSMF_COMPARATORS_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
@@ -8,7 +8,8 @@ add_executable(qsmf_comparator_tests
   test_butterworth.cpp
   test_esds_euler.cpp
   test_median.cpp
-  test_one_euro.cpp)
+  test_one_euro.cpp
+  test_kalman_cv.cpp)
 target_link_libraries(qsmf_comparator_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_comparator_tests PRIVATE
   QSMF_COMPARATORS_GOLDEN_DIR="${QSMF_COMPARATORS_GOLDEN_DIR}")

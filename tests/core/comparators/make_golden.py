@@ -10,6 +10,11 @@ esds_euler.hpp), computed by references that share no code with the C++:
                            Vogel (CHI 2012): LowPassFilter with hatxprev, alpha = 1/(1 + tau/Te)
   esds_euler_*.txt         forward-Euler integration of ESDS (1)-(2), written out plainly
   esds_rk4_*.txt           classical RK4 integration of ESDS (1)-(2), the sample held over the step
+  kalman_cv_*.txt          the constant-velocity Kalman filter in matrix form, its steady-state gain
+                           from scipy.linalg.solve_discrete_are (not from Kalata's closed form, which
+                           the C++ uses; the script asserts the two agree)
+  kalman_cv_bounds.txt     the largest sums of |impulse response| of the alpha-beta closed loop over
+                           a grid of the gain domain kalman_cv.hpp allows (its overflow argument)
 
 Run with Debian's python3 (numpy, scipy):  /usr/bin/python3 make_golden.py [outdir]
 Every file is plain text: lines starting with '#' are comments, the first non-comment line holds
@@ -20,7 +25,7 @@ import os
 import sys
 
 import numpy as np
-from scipy import signal
+from scipy import linalg, signal
 
 OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "golden")
 
@@ -269,6 +274,98 @@ def esds_rk4():
               [g(F), g(T)], rows)
 
 
+# ---------------------------------------------------------------- Kalman filter, constant velocity
+def cv_steady_gain(ratio, T):
+    """The steady-state Kalman gain (alpha, beta = K[1] T) of the discrete white-noise-acceleration
+    CV model: x' = A x + G w, G = (T^2/2, T), w ~ N(0, sigma_a^2); u = H x + n, n ~ N(0, sigma_n^2),
+    sigma_a / sigma_n = ratio (sigma_n = 1). P is the prediction covariance of the DARE."""
+    A = np.array([[1.0, T], [0.0, 1.0]])
+    G = np.array([[T * T / 2.0], [T]])
+    Q = (ratio ** 2) * (G @ G.T)
+    H = np.array([[1.0, 0.0]])
+    P = linalg.solve_discrete_are(A.T, H.T, Q, np.array([[1.0]]))
+    K = (P @ H.T) / (H @ P @ H.T + 1.0)
+    alpha, beta = K[0, 0], K[1, 0] * T
+    # Kalata's tracking index: beta^2 / (1 - alpha) = Lambda^2 and the closed form agree.
+    lam = ratio * T * T
+    r = (4.0 + lam - math.sqrt(lam * lam + 8.0 * lam)) / 4.0
+    assert abs(alpha - (1.0 - r * r)) <= 1e-9 * alpha, (ratio, T, alpha, 1.0 - r * r)
+    assert abs(beta - (2.0 * (2.0 - alpha) - 4.0 * math.sqrt(1.0 - alpha))) <= 1e-7 * beta, (ratio, T)
+    return alpha, beta
+
+
+def kalman_run(u, dts, T, gain_of):
+    """The Kalman filter in matrix form: predict x = A(dt) x, update with the gain of dt."""
+    x = np.zeros(2)
+    rows = []
+    for uk, dt in zip(u, dts):
+        A = np.array([[1.0, dt], [0.0, 1.0]])
+        alpha, beta = gain_of(dt)
+        K = np.array([alpha, beta / dt])
+        xp = A @ x
+        x = xp + K * (uk - xp[0])
+        rows.append([g(uk), g(dt), g(x[0]), g(x[1])])
+    return rows
+
+
+# (ratio [1/s^2], T, dt pattern): ratio mode, at the period or over a mix of dts (the gains of
+# each dt then are the DARE's at that dt); then gains given directly (Benedict-Bordner,
+# beta = alpha^2 / (2 - alpha); critically damped, alpha = 1 - th^2, beta = (1 - th)^2; the corner
+# of the domain).
+KALMAN_RATIO_CASES = [(1e3, 1e-3, None), (1e5, 1e-3, None), (10.0, 1e-2, None), (3e7, 1e-3, None),
+                      (1e3, 1e-3, [1.0, 1.0, 2.0, 1.0, 0.5, 3.0])]
+KALMAN_GAIN_CASES = [(0.3, 0.09 / 1.7, 1e-3), (0.19, 0.01, 1e-2), (1.0, 2.0 - 2.0 ** -10, 1e-3)]
+
+
+def kalman_cv():
+    i = 0
+    for ratio, T, pattern in KALMAN_RATIO_CASES:
+        u = test_signal(2000, T, 800 + i)
+        dts = [T] * len(u) if pattern is None else [T * pattern[k % len(pattern)] for k in range(len(u))]
+        alpha, beta = cv_steady_gain(ratio, T)
+        cache = {}
+
+        def gain_of(dt):
+            if dt not in cache:
+                cache[dt] = cv_steady_gain(ratio, dt)
+            return cache[dt]
+
+        write("kalman_cv_%d.txt" % i,
+              "ratio alpha beta T | per sample: u dt x1 x2  (CV Kalman, DARE steady-state gains, from rest at 0)",
+              [g(ratio), g(alpha), g(beta), g(T)], kalman_run(u, dts, T, gain_of))
+        i += 1
+    for alpha, beta, T in KALMAN_GAIN_CASES:
+        u = test_signal(2000, T, 800 + i)
+        write("kalman_cv_%d.txt" % i,
+              "ratio alpha beta T | per sample: u dt x1 x2  (alpha-beta tracker, gains given, from rest at 0)",
+              [g(0.0), g(alpha), g(beta), g(T)], kalman_run(u, [T] * len(u), T, lambda dt: (alpha, beta)))
+        i += 1
+
+
+def kalman_cv_bounds():
+    """sum_k |h_x1(k)| and sum_k |h_v(k)| of x(k) = M x(k-1) + K u(k), M = [[1-a, 1-a], [-b, 1-b]],
+    K = (a, b), over a grid of 1e-4 <= a <= 1, 0 < b <= min(4 (1 - sqrt(1 - a))^2, 2 - 2^-10), every
+    grid point at once, for 10^6 steps (50 time constants of the slowest, a = 1e-4). Below a = 1e-4
+    the loop approaches its continuous-time limit, a second-order system of fixed damping."""
+    a_grid = np.concatenate([10.0 ** np.arange(-4, -1, 0.25), np.linspace(0.1, 1.0, 19)])
+    fr = np.array([1e-6, 1e-3, 0.01, 0.1, 0.25, 0.5, 0.7, 0.9, 0.99, 1.0])
+    a, f = np.meshgrid(a_grid, fr)
+    a = a.ravel()
+    b = np.minimum(f.ravel() * 4.0 * (1.0 - np.sqrt(1.0 - a)) ** 2, 2.0 - 2.0 ** -10)
+    x1, v = a.copy(), b.copy()
+    s1, sv = np.abs(x1), np.abs(v)
+    for _ in range(1000000):
+        x1, v = (1 - a) * (x1 + v), -b * x1 + (1 - b) * v
+        s1 += np.abs(x1)
+        sv += np.abs(v)
+    k1, kv = int(np.argmax(s1)), int(np.argmax(sv))
+    os.makedirs(OUT, exist_ok=True)
+    with open(os.path.join(OUT, "kalman_cv_bounds.txt"), "w") as out:
+        out.write("# grid points, steps | then: worst sum |h_x1|, its alpha beta; worst sum |h_v|, its alpha beta\n")
+        out.write("%d 1000000\n" % a.size)
+        out.write(" ".join(g(x) for x in [s1[k1], a[k1], b[k1], sv[kv], a[kv], b[kv]]) + "\n")
+
+
 if __name__ == "__main__":
     butterworth()
     butterworth_fixed()
@@ -276,3 +373,5 @@ if __name__ == "__main__":
     one_euro()
     esds_euler()
     esds_rk4()
+    kalman_cv()
+    kalman_cv_bounds()
