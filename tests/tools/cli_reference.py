@@ -6,7 +6,8 @@ documented scaling, not from the CLI's output).
 - nearest_float32: correct rounding of a decimal string to float, as strtof does.
 - QFormat:         Q<bits, frac> rounding and saturation of a double (Q::from_double's rule).
 - comparators:     ESDS with forward Euler and with RK4 from (1)-(2), scipy's Butterworth, numpy's median,
-                   and the 1-euro filter as its paper writes it.
+                   the 1-euro filter as its paper writes it, and the constant-velocity Kalman
+                   filter in matrix form with scipy's steady-state Riccati gain.
 The C++ core rearranges (21) for speed and precision, so the CLI's output agrees with these
 within rounding (tolerances are in the tests); what the CLI itself must get exactly right (the
 digits it prints, the exact decimal of a fixed-point value, starting and holding) is checked
@@ -143,4 +144,23 @@ def one_euro(us, min_cutoff, beta, d_cutoff, T):
         x_prev = x
         x = x + alpha(min_cutoff + beta * abs(dx)) * (u - x)
         out.append((x, (x - x_prev) / T))
+    return out
+
+
+def kalman_cv(us, ratio, T, u0):
+    """The constant-velocity Kalman filter (white acceleration of sigma_a = ratio sigma_n held over
+    each period) with its steady-state gain from scipy.linalg.solve_discrete_are, started at
+    (u0, 0): the first sample then leaves it there. Returns (position, velocity) per sample."""
+    from scipy import linalg
+    A = np.array([[1.0, T], [0.0, 1.0]])
+    G = np.array([[T * T / 2.0], [T]])
+    H = np.array([[1.0, 0.0]])
+    P = linalg.solve_discrete_are(A.T, H.T, ratio ** 2 * (G @ G.T), np.array([[1.0]]))
+    K = ((P @ H.T) / (H @ P @ H.T + 1.0)).ravel()
+    x = np.array([u0, 0.0])
+    out = []
+    for u in us:
+        xp = A @ x
+        x = xp + K * (u - xp[0])
+        out.append((x[0], x[1]))
     return out

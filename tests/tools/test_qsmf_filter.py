@@ -348,6 +348,16 @@ class ComparatorTest(unittest.TestCase):
             # x2 is a difference of outputs over T: rounding of x (~1e-16) times 1/T.
             self.assert_close(got, ref.one_euro(self.us, *p, 0.001), rtol=1e-9, atol=1e-9, atol2=1e-9)
 
+    def test_kalman_against_the_riccati_solution(self):
+        for ratio in (1e3, 3e4, 1e6):
+            got = self.output(["--filter", "kalman", "--ratio", repr(ratio), "--T", "0.001"])
+            # x2 sums beta r / T over the run: rounding (~1e-16 of the signal) times 1/T and a few.
+            self.assert_close(got, ref.kalman_cv(self.us, ratio, 0.001, self.us[0]), rtol=1e-9,
+                              atol=1e-12, atol2=1e-9)
+        got = self.output(["--filter", "kalman", "--ratio", "3e4", "--T", "0.001", "--type", "float"])
+        self.assert_close(got, ref.kalman_cv(self.us, 3e4, 0.001, self.us[0]), rtol=0.0, atol=1e-5,
+                          atol2=1e-2)
+
     def test_comparator_errors(self):
         bad = [
             (["--filter", "median", "--window", "4", "--T", "0.001"], "--window 4", "odd"),
@@ -361,6 +371,11 @@ class ComparatorTest(unittest.TestCase):
             (["--filter", "one-euro", "--T", "0.001", "--d-cutoff", "0"], "--d-cutoff 0"),
             (["--filter", "one-euro", "--T", "0.001", "--min-cutoff", "600"], "--min-cutoff 600"),
             (["--filter", "one-euro", "--T", "0.001", "--type", "q16_16"], "one-euro", "q16_16"),
+            (["--filter", "kalman", "--ratio", "0", "--T", "0.001"], "--ratio 0 --T 0.001"),
+            (["--filter", "kalman", "--ratio", "2e9", "--T", "0.001"], "--ratio 2e9 --T 0.001"),
+            (["--filter", "kalman", "--ratio", "1e3", "--T", "0"], "--T 0"),
+            (["--filter", "kalman", "--ratio", "1e3", "--T", "0.001", "--type", "q16_16"], "kalman", "q16_16"),
+            (["--filter", "kalman", "--T", "0.001"], "--ratio"),
             (["--filter", "esds-euler", "--F", "200", "--T", "0.001", "--type", "q16_16"], "esds-euler"),
             (["--filter", "esds-rk4", "--F", "200", "--T", "0.001", "--type", "q16_16"], "esds-rk4"),
             (["--filter", "esds-rk4", "--F", "200", "--alpha", "4", "--T", "0.001"], "--alpha"),
@@ -486,7 +501,7 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(QSMF + ["--x0", "0", "--v0", "-inf"], "", "--v0 -inf", "finite")
         self.assert_usage_error(QSMF + ["--column", "2"], "", "--column", "--csv")
         self.assert_usage_error(QSMF + ["--type", "int"], "", "--type", "'int'")
-        self.assert_usage_error(QSMF + ["--filter", "kalman"], "", "--filter", "'kalman'")
+        self.assert_usage_error(QSMF + ["--filter", "no-such-filter"], "", "--filter", "'no-such-filter'")
         self.assert_usage_error(["--filter", "esds-be", *QSMF], "", "--alpha", "esds-be")
         self.assert_usage_error(QSMF + ["--cutoff", "5"], "", "--cutoff", "butterworth")
         self.assert_usage_error(QSMF + ["--window", "5"], "", "--window", "median")
@@ -497,8 +512,9 @@ class ErrorTest(unittest.TestCase):
         rc, out, err = run(["--help"], "")
         self.assertEqual((rc, err), (0, ""))
         for opt in ["--filter", "--F", "--alpha", "--T", "--type", "--x0", "--v0", "--cutoff", "--window",
-                    "--min-cutoff", "--beta", "--d-cutoff", "--csv", "--column", "--header", "--help",
-                    "qsmf", "esds-be", "esds-euler", "esds-rk4", "butterworth", "median", "one-euro",
+                    "--min-cutoff", "--beta", "--d-cutoff", "--ratio", "--csv", "--column", "--header",
+                    "--help", "qsmf", "esds-be", "esds-euler", "esds-rk4", "butterworth", "median",
+                    "one-euro", "kalman",
                     "double", "float", "q16_16", "q8_24", "q24_8", "q1_15", "Exit status", "example.txt"]:
             self.assertIn(opt, out)
         self.assertEqual(run(["-h"], "")[:2], (0, out))

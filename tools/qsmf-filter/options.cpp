@@ -109,11 +109,13 @@ void check_dbc_input(const Options& o) {
   }
   if (!o.T_from_timestamps) return;
   if (!any) throw UsageError("--T from-timestamps needs --candump (the time stamps are the log's)");
-  // Only the float sliding mode filters take a step over dt; the others have a fixed period.
-  if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be) ||
+  // Only the float sliding mode filters and the Kalman filter take a step over dt; the others
+  // have a fixed period.
+  if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be &&
+       o.filter != FilterKind::kalman) ||
       (o.type != SampleType::f64 && o.type != SampleType::f32))
-    throw UsageError(std::string("--T from-timestamps needs --filter qsmf or esds-be with --type "
-                                 "double or float (--filter ") +
+    throw UsageError(std::string("--T from-timestamps needs --filter qsmf, esds-be or kalman with "
+                                 "--type double or float (--filter ") +
                      registry::name(o.filter) + " --type " + registry::name(o.type) +
                      " has a fixed period)");
 }
@@ -272,6 +274,7 @@ Usage:
   qsmf-filter --filter butterworth --cutoff HZ --T T [options] < input > output
   qsmf-filter --filter median --window N --T T [options] < input > output
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
+  qsmf-filter --filter kalman --ratio R --T T [options] < input > output
   qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter C] [--range LO:HI|off]
               [filter options] > output
 
@@ -296,9 +299,11 @@ Filter:
                                  needs --cutoff, --T
                     median: causal running median of the last N samples; needs --window, --T
                     one-euro: the 1-euro filter (Casiez et al. 2012); needs --T
-                  x2 is each filter's derivative: the sliding mode filters' velocity state
-                  x2; for butterworth, median and one-euro the backward difference of the
-                  output, (x1(k) - x1(k-1)) / T.
+                    kalman: the constant-velocity Kalman filter in steady state (the alpha-beta
+                            tracker with Kalata's gains); needs --ratio, --T
+                  x2 is each filter's derivative: the sliding mode filters' and the Kalman
+                  filter's velocity state x2; for butterworth, median and one-euro the
+                  backward difference of the output, (x1(k) - x1(k-1)) / T.
   --F F             acceleration bound of the sliding mode, input units per s^2, > 0
                     (qsmf, esds-be, esds-euler, esds-rk4)
   --alpha ALPHA     gain on the attracting side of the sliding surface, >= 1
@@ -308,6 +313,9 @@ Filter:
   --min-cutoff HZ   one-euro minimum cutoff in Hz (default 1)
   --beta B          one-euro speed coefficient, >= 0 (default 0)
   --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
+  --ratio R         kalman: sigma_a / sigma_n in 1/s^2, the white acceleration's standard
+                    deviation over the measurement noise's; R T^2 is Kalata's tracking index
+                    (1e-20 to 1000). Larger follows faster, smaller smooths more
   --type TYPE       number type of the filter: double (default), float, or the fixed-point
                     formats q16_16, q8_24, q24_8 (32-bit) and q1_15 (16-bit, [-1, 1))
                     (Q<integer bits, fraction bits>: samples are
@@ -343,8 +351,8 @@ A DBC signal from a candump log (instead of standard input):
   --range off       no range check: every finite value is taken (for a DBC whose range is
                     wrong, e.g. a signed signal declared [0|127.5])
   --T from-timestamps  step the filter over the log's time stamps (dt since the last
-                    accepted sample; qsmf and esds-be, double or float); the median interval
-                    is the nominal T that validates the parameters
+                    accepted sample; qsmf, esds-be and kalman, double or float); the median
+                    interval is the nominal T that validates the parameters
                   A value that is NaN, infinite or outside the signal's [min|max] (or
                   --range) is refused (the output holds). Every frame read is counted, and
                   the counts (other identifiers, rejected by reason, not selected, lost,

@@ -13,6 +13,7 @@ const char* name(Kind k) {
     case Kind::butterworth: return "butterworth";
     case Kind::median: return "median";
     case Kind::one_euro: return "one-euro";
+    case Kind::kalman: return "kalman";
   }
   return "?";
 }
@@ -80,6 +81,8 @@ constexpr ParamInfo one_euro_params[] = {T_,
                                          {"min_cutoff", "Hz", true, 1.0, false},
                                          {"beta", "s per input unit", true, 0.0, false},
                                          {"d_cutoff", "Hz", true, 1.0, false}};
+constexpr ParamInfo kalman_params[] = {
+    {"ratio", "sigma_a / sigma_n in 1/s^2, the tracking index over T^2", false, 0.0, false}, T_};
 
 }  // namespace
 
@@ -92,6 +95,7 @@ std::span<const ParamInfo> params(Kind k) {
     case Kind::butterworth: return butterworth_params;
     case Kind::median: return median_params;
     case Kind::one_euro: return one_euro_params;
+    case Kind::kalman: return kalman_params;
   }
   return {};
 }

@@ -41,6 +41,10 @@ template <class R> qsmf::OneEuroParams<R> one_euro_params(const Spec& s) {
   return qsmf::OneEuroParams<R>{at<R>(s, 1), at<R>(s, 2), at<R>(s, 3), at<R>(s, 0)};
 }
 
+template <class R> qsmf::KalmanCVParams<R> kalman_params(const Spec& s) {
+  return qsmf::KalmanCVParams<R>::from_ratio(at<R>(s, 0), at<R>(s, 1));
+}
+
 template <class R> qsmf::ButterworthParams<R> butterworth_params(const Spec& s) {
   return qsmf::ButterworthParams<R>{at<R>(s, 0), at<R>(s, 1)};
 }
@@ -58,6 +62,7 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::butterworth: return qsmf::validate(butterworth_params<R>(s));
     case Kind::median: return MedianOf<R>::validate(median_params(s));
     case Kind::one_euro: return qsmf::validate(one_euro_params<R>(s));
+    case Kind::kalman: return qsmf::KalmanCV<R>::check(kalman_params<R>(s));
   }
   return Status::bad_param;
 }
@@ -85,6 +90,7 @@ template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
     case Kind::butterworth: return box<R>(qsmf::Butterworth<R>{butterworth_params<R>(s)});
     case Kind::median: return box<R>(MedianOf<R>{median_params(s)});
     case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
+    case Kind::kalman: return box<R>(qsmf::KalmanCV<R>{kalman_params<R>(s)});
   }
   return nullptr;
 }

@@ -88,6 +88,9 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
 }  // namespace
 
 std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
+  if (s.values.size() != params(s.kind).size())  // check() says bad_param; name no parameter
+    return "invalid parameters: " + std::to_string(s.values.size()) + " values for " +
+           name(s.kind) + ", which takes " + std::to_string(params(s.kind).size());
   std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
   return "invalid parameter: " + what + ": " + qsmf::to_string(st);

@@ -36,6 +36,8 @@ FILTERS = [
     ("one-euro", ["--filter", "one-euro", "--T", "0.001", "--min-cutoff", "2", "--beta", "0.05",
                   "--d-cutoff", "1.5"],
      lambda u, **k: qsmf.one_euro(u, 0.001, min_cutoff=2, beta=0.05, d_cutoff=1.5, **k), FLOAT),
+    ("kalman", ["--filter", "kalman", "--ratio", "3e4", "--T", "0.001"],
+     lambda u, **k: qsmf.kalman(u, 3e4, 0.001, **k), FLOAT),
 ]
 
 CASES = [(name, opts, fn, dt) for name, opts, fn, dts in FILTERS for dt in dts]
@@ -123,7 +125,8 @@ def test_counters_match_the_summary(cli, name, opts, fn, dtype):
            "esds-rk4": lambda d: qsmf.EsdsRk4(200, 0.001, dtype=d),
            "butterworth": lambda d: qsmf.Butterworth(10, 0.001, dtype=d),
            "median": lambda d: qsmf.Median(9, 0.001, dtype=d),
-           "one-euro": lambda d: qsmf.OneEuro(0.001, 2, 0.05, 1.5, dtype=d)}[name](dtype)
+           "one-euro": lambda d: qsmf.OneEuro(0.001, 2, 0.05, 1.5, dtype=d),
+           "kalman": lambda d: qsmf.Kalman(3e4, 0.001, dtype=d)}[name](dtype)
     f = cls
     f(u)
     assert f.rejected == summary_count(err, "samples rejected")

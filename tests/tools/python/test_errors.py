@@ -194,7 +194,9 @@ def test_pickles_from_elsewhere_are_refused():
         qsmf._restore(version, kind, dtype, params, blob[:-1])
     with pytest.raises(ValueError, match="written by another build"):
         qsmf._restore(version, "median", dtype, [9, 0.001], blob)
-    with pytest.raises(ValueError, match="unknown filter kind 'kalman'"):
+    with pytest.raises(ValueError, match="unknown filter kind 'no_such_kind'"):
+        qsmf._restore(version, "no_such_kind", dtype, params, blob)
+    with pytest.raises(ValueError, match="3 parameters for kalman, which takes 2"):
         qsmf._restore(version, "kalman", dtype, params, blob)
     with pytest.raises(ValueError, match="alpha=0.5"):
         qsmf._restore(version, kind, dtype, [200, 0.5, 0.001], blob)

@@ -19,7 +19,7 @@ from test_cli import bits, parse, samples, text_of
 
 # A valid value for every parameter name the registry has (a new name must be added here).
 EXAMPLE = {"F": 200.0, "alpha": 4.0, "T": 0.001, "cutoff": 20.0, "window": 7,
-           "min_cutoff": 2.0, "beta": 0.05, "d_cutoff": 1.5}
+           "min_cutoff": 2.0, "beta": 0.05, "d_cutoff": 1.5, "ratio": 3e4}
 
 
 def registry():
@@ -46,7 +46,7 @@ def test_python_offers_exactly_the_registry_kinds():
 
 
 def test_qsmf_filter_offers_exactly_the_registry_kinds_and_types(cli):
-    rc, _, err = cli(["--filter", "kalman", "--T", "0.001"], "")
+    rc, _, err = cli(["--filter", "no-such-filter", "--T", "0.001"], "")
     assert rc == 2
     listed = re.search(r"\(choose (.*)\)", err).group(1)
     assert re.split(r", | or ", listed) == [k["name"] for k in KINDS]

@@ -10,10 +10,11 @@ the node and the firmware.
 Functions (u a 1-D array; they return (x1, x2): the filtered value and its derivative per second):
     filter(u, F, alpha, T)        esds_be(u, F, T)         esds_euler(u, F, T)    esds_rk4(u, F, T)
     butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
+    kalman(u, ratio, T)
 each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8', 'q1_15'),
-x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter
-and esds_be in float types dt= (one period per sample). Each is its class (Filter, EsdsBe,
-EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro) called once on u.
+x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter,
+esds_be and kalman in float types dt= (one period per sample). Each is its class (Filter, EsdsBe,
+EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman) called once on u.
 
 Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
 classes' .rejected); the functions then warn with RejectedSampleWarning, as qsmf-filter prints
@@ -38,16 +39,16 @@ except ImportError as e:
         f"qsmf: the compiled module _qsmf is not beside {__file__} ({e}); import qsmf from the "
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
-from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status,
-                    __git_revision__, __version__, frame_dtype, read_candump)
+from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
+                    Status, __git_revision__, __version__, frame_dtype, read_candump)
 
 __all__ = [
-    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
-    "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4", "filter",
-    "frame_dtype", "median", "one_euro", "read_candump", "tune", "validate",
+    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
+    "Status", "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4",
+    "filter", "frame_dtype", "kalman", "median", "one_euro", "read_candump", "tune", "validate",
 ]
 
-for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status):
+for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status):
     _cls.__module__ = "qsmf"
 read_candump.__module__ = "qsmf"
 
@@ -111,6 +112,12 @@ def one_euro(u, T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype="float64", x
              v0=None):
     """(x1, x2) of the 1-euro filter; x2 = (x1(k) - x1(k-1)) / T."""
     return _run(OneEuro(T, min_cutoff, beta, d_cutoff, dtype=dtype, x0=x0, v0=v0), u)
+
+
+def kalman(u, ratio, T, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of the constant-velocity Kalman filter in steady state (float64, float32); x2 is
+    its velocity state. ratio = sigma_a / sigma_n in 1/s^2 (Kalata's tracking index / T^2)."""
+    return _run(Kalman(ratio, T, dtype=dtype, x0=x0, v0=v0), u, dt)
 
 
 _KINDS = ("none", "sample", "hold")

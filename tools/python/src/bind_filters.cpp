@@ -193,6 +193,7 @@ std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
     case Kind::butterworth: return std::make_unique<Py<Kind::butterworth>>(std::move(s));
     case Kind::median: return std::make_unique<Py<Kind::median>>(std::move(s));
     case Kind::one_euro: return std::make_unique<Py<Kind::one_euro>>(std::move(s));
+    case Kind::kalman: return std::make_unique<Py<Kind::kalman>>(std::move(s));
   }
   return nullptr;
 }
@@ -204,6 +205,9 @@ std::unique_ptr<Handle> restore(int version, const std::string& kind, const std:
                           ", this module reads " + std::to_string(pickle_version));
   for (Kind k : registry::all_kinds) {
     if (kind != py_name(k)) continue;
+    if (params.size() != param_names(k).size())
+      throw py::value_error("qsmf pickle: " + std::to_string(params.size()) + " parameters for " +
+                            kind + ", which takes " + std::to_string(param_names(k).size()));
     std::unique_ptr<Handle> h = make_kind(k, Spec{k, parse_dtype(dtype), std::move(params)});
     if (!h->impl().load(std::string(bytes)))
       throw py::value_error("qsmf pickle: the state of this " + kind + "/" + dtype +
@@ -239,8 +243,9 @@ void bind_filters(py::module_& m) {
 
   py::class_<Handle> base(m, "_FilterBase", "The methods every qsmf filter class has.");
   base.def("step", &step, "u"_a, "dt"_a = py::none(),
-           "step(u, dt=None) -> x1: one sample; dt: its period (qsmf and esds_be in float "
-           "types). A refused sample (NaN, Inf, out of range) holds the output and is counted.")
+           "step(u, dt=None) -> x1: one sample; dt: its period (qsmf, esds_be and kalman in "
+           "float types). A refused sample (NaN, Inf, out of range) holds the output and is "
+           "counted.")
       .def("__call__", &call, "u"_a, "dt"_a = py::none(), call_doc)
       .def("reset", &reset, "x1"_a = py::none(), "x2"_a = 0.0,
            "reset(x1, x2=0): set the state (the core's reset); reset(): back to the filter "
@@ -420,6 +425,24 @@ void bind_filters(py::module_& m) {
           },
           "T"_a, "min_cutoff"_a = 1.0, "beta"_a = 0.0, "d_cutoff"_a = 1.0, py::kw_only(), dtype)
       .def("__repr__", [](const Handle& h) { return repr(h, "OneEuro"); });
+
+  py::class_<Py<Kind::kalman>, Handle>(
+      m, "Kalman",
+      "Kalman(ratio, T, *, dtype='float64', x0=None, v0=None): the constant-velocity Kalman "
+      "filter in steady state (alpha-beta with Kalata's gains; ratio = sigma_a / sigma_n in "
+      "1/s^2); x2 is its velocity state; dt= in float types.")
+      .def(py::init([](double ratio, double T, py::object d, std::optional<double> a,
+                       std::optional<double> b) {
+             return build<Kind::kalman>({ratio, T}, d, a, b);
+           }),
+           "ratio"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](double ratio, double T, py::object d) {
+            return validate(Kind::kalman, {ratio, T}, d);
+          },
+          "ratio"_a, "T"_a, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "Kalman"); });
 }
 
 }  // namespace qsmf::python

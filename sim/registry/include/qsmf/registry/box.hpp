@@ -280,6 +280,11 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::coeffs() const {
     d.push_back(field("a2", k.a2));
   } else if constexpr (requires { f_.window(); }) {
     d.push_back(field("window", f_.window()));
+  } else if constexpr (requires { f_.gains(); }) {  // KalmanCV
+    d.push_back(field("ratio", double(f_.ratio())));
+    d.push_back(field("alpha", double(f_.gains().alpha)));
+    d.push_back(field("beta", double(f_.gains().beta)));
+    d.push_back(field("T", double(f_.period())));
   } else if constexpr (requires { f_.F(); }) {
     d.push_back(field("F", double(f_.F())));
     d.push_back(field("T", double(f_.T())));
