@@ -10,7 +10,8 @@ add_executable(qsmf_core_tests
   test_bad_input.cpp
   test_constexpr.cpp
   test_isqrt.cpp
-  test_fixed.cpp)
+  test_fixed.cpp
+  test_velocity_stage.cpp)
 target_link_libraries(qsmf_core_tests PRIVATE qsmf::core qsmf::warnings GTest::gtest_main)
 target_compile_definitions(qsmf_core_tests PRIVATE QSMF_GOLDEN_DIR="${QSMF_CORE_GOLDEN_DIR}")
 gtest_discover_tests(qsmf_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,7 @@
 #pragma once
 // qsmf: the realtime quadratic sliding mode filter. One include for the product: the float and
-// fixed-point filters, the channel bank, their parameters and setup status. The filters it is compared against
+// fixed-point filters, the velocity stage (qsmf then a CV Kalman filter), the channel bank, their
+// parameters and setup status. The filters it is compared against
 // (Butterworth, median, 1-euro, ESDS) are in qsmf/comparators.hpp.
 #include "qsmf/bank.hpp"
 #include "qsmf/filter.hpp"
@@ -10,3 +11,4 @@
 #include "qsmf/params.hpp"
 #include "qsmf/q.hpp"
 #include "qsmf/status.hpp"
+#include "qsmf/velocity_stage.hpp"
