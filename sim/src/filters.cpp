@@ -7,6 +7,8 @@
 #include "qsmf/registry/make_filter.hpp"
 #include "qsmf/sim/metrics.hpp"
 #include "qsmf/sim/text.hpp"
+#include "qsmf/tune/kalman_ratio.hpp"
+#include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/tune.hpp"
 
 namespace qsmf::sim {
@@ -126,6 +128,41 @@ FilterSpec median(uint32_t N, double T) {
 FilterSpec one_euro(double mc, double beta, double dc, double T) {
   return {"1euro", "fmin=" + fmt(mc, 3) + "Hz beta=" + fmt(beta, 3),
           maker(Kind::one_euro, NumberType::f64, {T, mc, beta, dc}, "1euro")};
+}
+
+FilterSpec kalman(double ratio, double T) {
+  return {"kalman", "ratio=" + fmt(ratio, 3),
+          maker(Kind::kalman, NumberType::f64, {ratio, T}, "kalman")};
+}
+FilterSpec velocity_stage(double F, double alpha, double T, double ratio) {
+  return {"qsmf+kalman", fq(F, alpha) + " ratio=" + fmt(ratio, 3),
+          maker(Kind::velocity_stage, NumberType::f64, {F, alpha, ratio, T}, "qsmf+kalman")};
+}
+
+namespace {
+
+// The spec with the "no reading" values fed as NaN (refused: the filter holds).
+FilterSpec holding(FilterSpec s, const std::vector<double>& held) {
+  if (held.empty()) return s;
+  auto make = s.make;
+  s.tuning += " held";
+  s.make = [make, held] {
+    return std::unique_ptr<SimFilter>(std::make_unique<HoldAdapter>(make(), held));
+  };
+  return s;
+}
+
+}  // namespace
+
+std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
+                                     const std::vector<double>& sentinels) {
+  qsmf::tune::Options o;
+  o.sentinels = sentinels;
+  const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
+  const double ratio = qsmf::tune::kalman_ratio(u, T, qsmf::tune::make_mask(u, o)).ratio;
+  return {holding(kalman(ratio, T), sentinels),
+          holding(velocity_stage(r.F, r.alpha, T, ratio),
+                  r.hold_sentinels ? sentinels : std::vector<double>{})};
 }
 
 FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
@@ -263,6 +300,11 @@ Bank make_bank(const TuneInput& in) {
   } catch (const qsmf::tune::Error&
                e) {  // too short, all masked: the table says so by the row's absence
     std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
+  }
+  try {
+    for (FilterSpec& s : kalman_tuned(u, T, in.sentinels)) b.filters.push_back(std::move(s));
+  } catch (const qsmf::tune::Error& e) {
+    std::fprintf(stderr, "qsmf-sim: no kalman and qsmf+kalman rows: %s\n", e.what());
   }
   return b;
 }

@@ -6,7 +6,8 @@ add_library(qsmf_tune STATIC
   src/noise.cpp
   src/score.cpp
   src/tune.cpp
-  src/format.cpp)
+  src/format.cpp
+  src/kalman_ratio.cpp)
 add_library(qsmf::tune ALIAS qsmf_tune)
 target_include_directories(qsmf_tune PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:include>)

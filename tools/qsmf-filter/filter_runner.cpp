@@ -114,7 +114,13 @@ std::unique_ptr<Runner> make_runner(const Options& o) {
     throw UsageError(registry::no_version_message(spec, registry::cli_style));
   qsmf::Status refused = qsmf::Status::ok;
   std::unique_ptr<registry::AnyFilter> f = registry::make_filter(spec, &refused);
-  if (!f) throw UsageError(registry::describe(spec, refused, registry::cli_style));
+  if (!f) {
+    std::string why = registry::describe(spec, refused, registry::cli_style);
+    if (o.velocity_stage.given)  // the user gave the ratio as --velocity-stage
+      if (const size_t at = why.find("--ratio "); at != string::npos)
+        why.replace(at, 8, "--velocity-stage ");
+    throw UsageError(why);
+  }
   if (o.x0.given) f->reset(as_type(o.x0, o.type), o.v0.given ? as_type(o.v0, o.type) : 0.0);
   return std::make_unique<FilterRunner>(std::move(f), o.type);
 }

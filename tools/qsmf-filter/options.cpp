@@ -112,10 +112,10 @@ void check_dbc_input(const Options& o) {
   // Only the float sliding mode filters and the Kalman filter take a step over dt; the others
   // have a fixed period.
   if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be &&
-       o.filter != FilterKind::kalman) ||
+       o.filter != FilterKind::kalman && o.filter != FilterKind::velocity_stage) ||
       (o.type != SampleType::f64 && o.type != SampleType::f32))
-    throw UsageError(std::string("--T from-timestamps needs --filter qsmf, esds-be or kalman with "
-                                 "--type double or float (--filter ") +
+    throw UsageError(std::string("--T from-timestamps needs --filter qsmf, esds-be, kalman or "
+                                 "velocity-stage with --type double or float (--filter ") +
                      registry::name(o.filter) + " --type " + registry::name(o.type) +
                      " has a fixed period)");
 }
@@ -243,6 +243,8 @@ Options parse_options(int argc, const char* const* argv) {
       set_number(o.x0, opt, value());
     else if (opt == "--v0")
       set_number(o.v0, opt, value());
+    else if (opt == "--velocity-stage")
+      set_number(o.velocity_stage, opt, value());
     else if (opt == "--filter") {
       if (filter_given) throw UsageError("--filter is given twice");
       filter_given = true;
@@ -260,6 +262,16 @@ Options parse_options(int argc, const char* const* argv) {
       throw UsageError(program::unknown_option(option));
     }
   }
+  if (o.velocity_stage.given) {
+    if (o.filter != FilterKind::qsmf)
+      throw UsageError(std::string("--velocity-stage needs --filter qsmf (the Kalman filter runs "
+                                   "on qsmf's x1), not --filter ") +
+                       registry::name(o.filter));
+    if (o.param("ratio").given)
+      throw UsageError("--velocity-stage RATIO and --ratio are the same parameter: give one");
+    o.filter = FilterKind::velocity_stage;
+    o.params["ratio"] = o.velocity_stage;
+  }
   check_applies(o);
   return o;
 }
@@ -275,6 +287,7 @@ Usage:
   qsmf-filter --filter median --window N --T T [options] < input > output
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
   qsmf-filter --filter kalman --ratio R --T T [options] < input > output
+  qsmf-filter --F F --alpha ALPHA --T T --velocity-stage RATIO [options] < input > output
   qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter C] [--range LO:HI|off]
               [filter options] > output
 
@@ -301,6 +314,9 @@ Filter:
                     one-euro: the 1-euro filter (Casiez et al. 2012); needs --T
                     kalman: the constant-velocity Kalman filter in steady state (the alpha-beta
                             tracker with Kalata's gains); needs --ratio, --T
+                    velocity-stage: qsmf, then the kalman filter on qsmf's x1: x1 is qsmf's,
+                            x2 the Kalman filter's velocity; needs --F, --alpha, --ratio, --T
+                            (what --velocity-stage RATIO with qsmf's options gives)
                   x2 is each filter's derivative: the sliding mode filters' and the Kalman
                   filter's velocity state x2; for butterworth, median and one-euro the
                   backward difference of the output, (x1(k) - x1(k-1)) / T.
@@ -313,9 +329,14 @@ Filter:
   --min-cutoff HZ   one-euro minimum cutoff in Hz (default 1)
   --beta B          one-euro speed coefficient, >= 0 (default 0)
   --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
-  --ratio R         kalman: sigma_a / sigma_n in 1/s^2, the white acceleration's standard
-                    deviation over the measurement noise's; R T^2 is Kalata's tracking index
-                    (1e-20 to 1000). Larger follows faster, smaller smooths more
+  --ratio R         kalman, velocity-stage: sigma_a / sigma_n in 1/s^2, the white
+                    acceleration's standard deviation over the measurement noise's; R T^2 is
+                    Kalata's tracking index (1e-20 to 1000). Larger follows faster, smaller
+                    smooths more
+  --velocity-stage R  with qsmf: print as x2 the velocity of a constant-velocity Kalman filter
+                    (--ratio R) run on qsmf's x1 instead of qsmf's own x2; x1 is unchanged.
+                    Better where the bad samples are refused or removed by qsmf and the rest is
+                    noise (docs/velocity.md)
   --type TYPE       number type of the filter: double (default), float, or the fixed-point
                     formats q16_16, q8_24, q24_8 (32-bit) and q1_15 (16-bit, [-1, 1))
                     (Q<integer bits, fraction bits>: samples are
@@ -351,8 +372,8 @@ A DBC signal from a candump log (instead of standard input):
   --range off       no range check: every finite value is taken (for a DBC whose range is
                     wrong, e.g. a signed signal declared [0|127.5])
   --T from-timestamps  step the filter over the log's time stamps (dt since the last
-                    accepted sample; qsmf, esds-be and kalman, double or float); the median
-                    interval is the nominal T that validates the parameters
+                    accepted sample; qsmf, esds-be, kalman and velocity-stage, double or
+                    float); the median interval is the nominal T that validates the parameters
                   A value that is NaN, infinite or outside the signal's [min|max] (or
                   --range) is refused (the output holds). Every frame read is counted, and
                   the counts (other identifiers, rejected by reason, not selected, lost,

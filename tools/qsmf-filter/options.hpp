@@ -45,6 +45,9 @@ struct Options {
   // given as --<name> with '_' written '-'; the window is a whole number.
   std::map<std::string, Number, std::less<>> params;
   Number x0, v0;
+  // --velocity-stage RATIO: qsmf's x1 with the velocity of a Kalman filter on it; parse_options()
+  // turns it into filter = velocity_stage with params["ratio"].
+  Number velocity_stage;
   bool csv = false;
   bool header = false;                // --csv with a numbered column: skip the first line
   std::optional<std::string> column;  // 1-based number, or a header name

@@ -14,6 +14,7 @@ const char* name(Kind k) {
     case Kind::median: return "median";
     case Kind::one_euro: return "one-euro";
     case Kind::kalman: return "kalman";
+    case Kind::velocity_stage: return "velocity-stage";
   }
   return "?";
 }
@@ -81,8 +82,11 @@ constexpr ParamInfo one_euro_params[] = {T_,
                                          {"min_cutoff", "Hz", true, 1.0, false},
                                          {"beta", "s per input unit", true, 0.0, false},
                                          {"d_cutoff", "Hz", true, 1.0, false}};
-constexpr ParamInfo kalman_params[] = {
-    {"ratio", "sigma_a / sigma_n in 1/s^2, the tracking index over T^2", false, 0.0, false}, T_};
+constexpr ParamInfo ratio_{"ratio", "sigma_a / sigma_n in 1/s^2, the tracking index over T^2",
+                           false, 0.0, false};
+constexpr ParamInfo kalman_params[] = {ratio_, T_};
+// qsmf, then the Kalman filter on its x1 (qsmf/velocity_stage.hpp).
+constexpr ParamInfo velocity_stage_params[] = {F_, qsmf_params[1], ratio_, T_};
 
 }  // namespace
 
@@ -96,6 +100,7 @@ std::span<const ParamInfo> params(Kind k) {
     case Kind::median: return median_params;
     case Kind::one_euro: return one_euro_params;
     case Kind::kalman: return kalman_params;
+    case Kind::velocity_stage: return velocity_stage_params;
   }
   return {};
 }

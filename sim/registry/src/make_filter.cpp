@@ -45,6 +45,10 @@ template <class R> qsmf::KalmanCVParams<R> kalman_params(const Spec& s) {
   return qsmf::KalmanCVParams<R>::from_ratio(at<R>(s, 0), at<R>(s, 1));
 }
 
+template <class R> qsmf::VelocityStageParams<R> stage_params(const Spec& s) {
+  return qsmf::VelocityStageParams<R>{{at<R>(s, 0), at<R>(s, 1), at<R>(s, 3)}, at<R>(s, 2)};
+}
+
 template <class R> qsmf::ButterworthParams<R> butterworth_params(const Spec& s) {
   return qsmf::ButterworthParams<R>{at<R>(s, 0), at<R>(s, 1)};
 }
@@ -63,6 +67,7 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::median: return MedianOf<R>::validate(median_params(s));
     case Kind::one_euro: return qsmf::validate(one_euro_params<R>(s));
     case Kind::kalman: return qsmf::KalmanCV<R>::check(kalman_params<R>(s));
+    case Kind::velocity_stage: return qsmf::VelocityStage<R>::check(stage_params<R>(s));
   }
   return Status::bad_param;
 }
@@ -91,6 +96,7 @@ template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
     case Kind::median: return box<R>(MedianOf<R>{median_params(s)});
     case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
     case Kind::kalman: return box<R>(qsmf::KalmanCV<R>{kalman_params<R>(s)});
+    case Kind::velocity_stage: return box<R>(qsmf::VelocityStage<R>{stage_params<R>(s)});
   }
   return nullptr;
 }

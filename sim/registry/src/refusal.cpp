@@ -77,7 +77,9 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
       return w.one(0) + " with " + w.one(1);
     case Status::bad_window:
       return w.one(0) + " (at most " + std::to_string(median_capacity) + " here)";
-    case Status::bad_param: return s.kind == Kind::one_euro ? w.one(2) : w.all();
+    case Status::bad_param:
+      if (s.kind == Kind::velocity_stage) return w.one(2) + " with " + w.one(3);  // ratio, T
+      return s.kind == Kind::one_euro ? w.one(2) : w.all();
     case Status::unstable_coeffs: return w.one(0) + " with " + w.one(1);
     case Status::bad_lane:  // the bank's (Bank::set), never a filter's here
     case Status::ok: break;

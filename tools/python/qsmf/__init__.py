@@ -10,11 +10,13 @@ the node and the firmware.
 Functions (u a 1-D array; they return (x1, x2): the filtered value and its derivative per second):
     filter(u, F, alpha, T)        esds_be(u, F, T)         esds_euler(u, F, T)    esds_rk4(u, F, T)
     butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
-    kalman(u, ratio, T)
+    kalman(u, ratio, T)           velocity_stage(u, F, alpha, T, ratio): x1 of filter, x2 of a
+                                  kalman on that x1
 each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8', 'q1_15'),
 x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter,
-esds_be and kalman in float types dt= (one period per sample). Each is its class (Filter, EsdsBe,
-EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman) called once on u.
+esds_be, kalman and velocity_stage in float types dt= (one period per sample). Each is its class
+(Filter, EsdsBe, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman, VelocityStage) called
+once on u.
 
 Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
 classes' .rejected); the functions then warn with RejectedSampleWarning, as qsmf-filter prints
@@ -40,15 +42,18 @@ except ImportError as e:
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
 from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
-                    Status, __git_revision__, __version__, frame_dtype, read_candump)
+                    Status, VelocityStage, __git_revision__, __version__, frame_dtype,
+                    read_candump)
 
 __all__ = [
     "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
-    "Status", "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4",
-    "filter", "frame_dtype", "kalman", "median", "one_euro", "read_candump", "tune", "validate",
+    "Status", "VelocityStage", "RejectedSampleWarning", "butterworth", "decode", "esds_be",
+    "esds_euler", "esds_rk4", "filter", "frame_dtype", "kalman", "median", "one_euro",
+    "read_candump", "tune", "validate", "velocity_stage",
 ]
 
-for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status):
+for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status,
+             VelocityStage):
     _cls.__module__ = "qsmf"
 read_candump.__module__ = "qsmf"
 
@@ -118,6 +123,12 @@ def kalman(u, ratio, T, *, dtype="float64", x0=None, v0=None, dt=None):
     """(x1, x2) of the constant-velocity Kalman filter in steady state (float64, float32); x2 is
     its velocity state. ratio = sigma_a / sigma_n in 1/s^2 (Kalata's tracking index / T^2)."""
     return _run(Kalman(ratio, T, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def velocity_stage(u, F, alpha, T, ratio, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of the velocity stage (float64, float32): x1 of algorithm (21), x2 the velocity
+    of a constant-velocity Kalman filter with this ratio on that x1 (qsmf-filter --velocity-stage)."""
+    return _run(VelocityStage(F, alpha, T, ratio, dtype=dtype, x0=x0, v0=v0), u, dt)
 
 
 _KINDS = ("none", "sample", "hold")

@@ -194,6 +194,7 @@ std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
     case Kind::median: return std::make_unique<Py<Kind::median>>(std::move(s));
     case Kind::one_euro: return std::make_unique<Py<Kind::one_euro>>(std::move(s));
     case Kind::kalman: return std::make_unique<Py<Kind::kalman>>(std::move(s));
+    case Kind::velocity_stage: return std::make_unique<Py<Kind::velocity_stage>>(std::move(s));
   }
   return nullptr;
 }
@@ -243,8 +244,9 @@ void bind_filters(py::module_& m) {
 
   py::class_<Handle> base(m, "_FilterBase", "The methods every qsmf filter class has.");
   base.def("step", &step, "u"_a, "dt"_a = py::none(),
-           "step(u, dt=None) -> x1: one sample; dt: its period (qsmf, esds_be and kalman in "
-           "float types). A refused sample (NaN, Inf, out of range) holds the output and is "
+           "step(u, dt=None) -> x1: one sample; dt: its period (qsmf, esds_be, kalman and "
+           "velocity_stage in float types). A refused sample (NaN, Inf, out of range) holds the "
+           "output and is "
            "counted.")
       .def("__call__", &call, "u"_a, "dt"_a = py::none(), call_doc)
       .def("reset", &reset, "x1"_a = py::none(), "x2"_a = 0.0,
@@ -443,6 +445,24 @@ void bind_filters(py::module_& m) {
           },
           "ratio"_a, "T"_a, py::kw_only(), dtype)
       .def("__repr__", [](const Handle& h) { return repr(h, "Kalman"); });
+
+  py::class_<Py<Kind::velocity_stage>, Handle>(
+      m, "VelocityStage",
+      "VelocityStage(F, alpha, T, ratio, *, dtype='float64', x0=None, v0=None): qsmf's filter "
+      "(21), then the constant-velocity Kalman filter with this ratio on its x1; x1 is qsmf's, "
+      "x2 the Kalman filter's velocity; dt= in float types.")
+      .def(py::init([](double F, double alpha, double T, double ratio, py::object d,
+                       std::optional<double> a, std::optional<double> b) {
+             return build<Kind::velocity_stage>({F, alpha, ratio, T}, d, a, b);
+           }),
+           "F"_a, "alpha"_a, "T"_a, "ratio"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](double F, double alpha, double T, double ratio, py::object d) {
+            return validate(Kind::velocity_stage, {F, alpha, ratio, T}, d);
+          },
+          "F"_a, "alpha"_a, "T"_a, "ratio"_a, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "VelocityStage"); });
 }
 
 }  // namespace qsmf::python

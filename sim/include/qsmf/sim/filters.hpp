@@ -21,6 +21,11 @@
 //               given only what a user knows about the sensor: its "no reading" values (the
 //               ultrasonic no-echo value, a dropout's value); those samples are held (fed as
 //               NaN) where the tuner recommends it.
+//   kalman      the constant-velocity Kalman filter on the input, its ratio from the input alone
+//               (qsmf::tune::kalman_ratio: the innovations' likelihood over the samples the
+//               tuner's mask keeps); the "no reading" values are held (fed as NaN).
+//   qsmf+kalman the velocity stage (qsmf/velocity_stage.hpp): qsmf-tuned, then the Kalman filter
+//               with that ratio on its x1; its derivative is the Kalman filter's velocity.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -61,8 +66,13 @@ FilterSpec butterworth_float(double cutoff_hz, double T);
 FilterSpec butterworth_q16(double cutoff_hz, double T);
 FilterSpec median(uint32_t N, double T);
 FilterSpec one_euro(double min_cutoff, double beta, double d_cutoff, double T);
+FilterSpec kalman(double ratio, double T);
+FilterSpec velocity_stage(double F, double alpha, double T, double ratio);
 // qsmf-tuned (above). Throws qsmf::tune::Error where the tuner cannot work with the input.
 FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels);
+// kalman and qsmf+kalman (above), in that order. Throws qsmf::tune::Error as qsmf_tuned does.
+std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
+                                     const std::vector<double>& sentinels);
 
 struct TuneInput {
   const std::vector<double>* u;

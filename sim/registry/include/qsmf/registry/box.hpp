@@ -232,6 +232,12 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::state() const {
     d.push_back(field("scale", qsmf::FixedFilter<S>::coeffs_type::scale));
     d.push_back(field("x1", value()));
     d.push_back(field("x2", derivative()));
+  } else if constexpr (requires { f_.kalman(); }) {  // VelocityStage: both filters' states
+    d.push_back(field("x1", value()));
+    d.push_back(field("x2", derivative()));  // the Kalman filter's velocity
+    d.push_back(field("qsmf_x2", double(f_.qsmf().derivative())));
+    d.push_back(field("kalman_x1", double(f_.kalman().value())));
+    d.push_back(field("rejected", f_.rejected()));
   } else {
     // The comparators keep their internals private: what they show.
     d.push_back(field("x1", value()));
@@ -280,6 +286,14 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::coeffs() const {
     d.push_back(field("a2", k.a2));
   } else if constexpr (requires { f_.window(); }) {
     d.push_back(field("window", f_.window()));
+  } else if constexpr (requires { f_.kalman(); }) {  // VelocityStage
+    const qsmf::Coeffs<S>& k = f_.qsmf().coeffs();
+    d.push_back(field("F", double(k.F)));
+    d.push_back(field("alpha", double(k.alpha)));
+    d.push_back(field("T", double(k.T)));
+    d.push_back(field("ratio", double(f_.kalman().ratio())));
+    d.push_back(field("kalman_alpha", double(f_.kalman().gains().alpha)));
+    d.push_back(field("kalman_beta", double(f_.kalman().gains().beta)));
   } else if constexpr (requires { f_.gains(); }) {  // KalmanCV
     d.push_back(field("ratio", double(f_.ratio())));
     d.push_back(field("alpha", double(f_.gains().alpha)));

@@ -19,20 +19,21 @@ enum class Kind : uint8_t {
   butterworth,
   median,
   one_euro,
-  kalman
+  kalman,
+  velocity_stage
 };
 enum class NumberType : uint8_t { f64, f32, q16_16, q8_24, q24_8, q1_15 };
 
-inline constexpr std::array<Kind, 8> all_kinds{Kind::qsmf,     Kind::esds_be,     Kind::esds_euler,
-                                               Kind::esds_rk4, Kind::butterworth, Kind::median,
-                                               Kind::one_euro, Kind::kalman};
+inline constexpr std::array<Kind, 9> all_kinds{
+    Kind::qsmf,   Kind::esds_be,  Kind::esds_euler, Kind::esds_rk4,      Kind::butterworth,
+    Kind::median, Kind::one_euro, Kind::kalman,     Kind::velocity_stage};
 inline constexpr std::array<NumberType, 6> all_types{NumberType::f64,    NumberType::f32,
                                                      NumberType::q16_16, NumberType::q8_24,
                                                      NumberType::q24_8,  NumberType::q1_15};
 
-const char* name(Kind k);         // "qsmf", "esds-be", "esds-euler", ..., "one-euro", "kalman"
-std::string identifier(Kind k);   // the name as an identifier: "esds_be", "one_euro"
-const char* name(NumberType t);   // "double", "float", "q16_16", ...
+const char* name(Kind k);        // "qsmf", "esds-be", "esds-euler", ..., "kalman", "velocity-stage"
+std::string identifier(Kind k);  // the name as an identifier: "esds_be", "one_euro"
+const char* name(NumberType t);  // "double", "float", "q16_16", ...
 const char* dtype(NumberType t);  // numpy's name: "float64", "float32", "q16_16", ...
 std::optional<NumberType> type_named(std::string_view name_or_dtype);
 
@@ -40,7 +41,7 @@ constexpr bool is_fixed(NumberType t) { return t != NumberType::f64 && t != Numb
 // The fraction bits of a fixed-point type (0 for the float types).
 int frac_bits(NumberType t);
 // Whether the core has the kind in the number type: the comparators without a fixed-point
-// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman) are float only.
+// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman, the velocity stage) are float only.
 bool has_version(Kind k, NumberType t);
 
 // The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.

@@ -21,6 +21,7 @@ struct ParamInfo {
 // Spec order:  qsmf: F, alpha, T                 esds-be, esds-euler, esds-rk4: F, T
 //              butterworth: cutoff, T            median: window, T
 //              one-euro: T, min_cutoff, beta, d_cutoff   kalman: ratio, T
+//              velocity-stage: F, alpha, ratio, T
 std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).
 size_t T_index(Kind k);
