@@ -358,6 +358,23 @@ class ComparatorTest(unittest.TestCase):
         self.assert_close(got, ref.kalman_cv(self.us, 3e4, 0.001, self.us[0]), rtol=0.0, atol=1e-5,
                           atol2=1e-2)
 
+    def test_velocity_stage_is_qsmf_then_the_kalman_filter(self):
+        plain = self.output(QSMF)
+        got = self.output([*QSMF, "--velocity-stage", "3e4"])
+        self.assertEqual(got, self.output(["--filter", "velocity-stage", "--F", "200", "--alpha", "4",
+                                           "--ratio", "3e4", "--T", "0.001"]))
+        self.assertEqual([g[0] for g in got], [p[0] for p in plain])  # x1 is qsmf's, bit for bit
+        x1 = [p[0] for p in plain]
+        self.assert_close(got, [(a, k[1]) for a, k in zip(x1, ref.kalman_cv(x1, 3e4, 0.001, x1[0]))],
+                          rtol=1e-9, atol=0.0, atol2=1e-9)
+        for args, needle in (([*QSMF, "--velocity-stage", "0"], "--velocity-stage 0 with --T 0.001"),
+                             ([*QSMF, "--velocity-stage", "1", "--ratio", "1"], "same parameter"),
+                             (["--filter", "esds-be", "--F", "1", "--T", "1", "--velocity-stage", "1"],
+                              "--velocity-stage needs --filter qsmf")):
+            rc, out, err = run(args, "1\n")
+            self.assertEqual((rc, out), (2, ""), args)
+            self.assertIn(needle, err)
+
     def test_comparator_errors(self):
         bad = [
             (["--filter", "median", "--window", "4", "--T", "0.001"], "--window 4", "odd"),
@@ -512,7 +529,7 @@ class ErrorTest(unittest.TestCase):
         rc, out, err = run(["--help"], "")
         self.assertEqual((rc, err), (0, ""))
         for opt in ["--filter", "--F", "--alpha", "--T", "--type", "--x0", "--v0", "--cutoff", "--window",
-                    "--min-cutoff", "--beta", "--d-cutoff", "--ratio", "--csv", "--column", "--header",
+                    "--min-cutoff", "--beta", "--d-cutoff", "--ratio", "--velocity-stage", "--csv", "--column", "--header",
                     "--help", "qsmf", "esds-be", "esds-euler", "esds-rk4", "butterworth", "median",
                     "one-euro", "kalman",
                     "double", "float", "q16_16", "q8_24", "q24_8", "q1_15", "Exit status", "example.txt"]:
