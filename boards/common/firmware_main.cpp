@@ -139,6 +139,32 @@ __attribute__((noipa)) Sample empty_fn(Filter&, Sample u) { return u; }
   sh::exit(2);
 }
 
+#if !QSMF_FW_FIXED
+// The velocity stage (qsmf/velocity_stage.hpp) on the same scenarios: its step against qsmf's
+// alone, sample by sample (the stage's qsmf sees the same samples from the same state). The
+// Kalman filter's step has no data-dependent branch, so the ratio does not change the count.
+using Stage = qsmf::VelocityStage<float>;
+constexpr float stage_ratio = 1e4f;
+__attribute__((noipa)) Sample stage_step_fn(Stage& s, Sample u) { return s.step(u); }
+__attribute__((noipa)) Sample stage_empty_fn(Stage&, Sample u) { return u; }
+// Built at compile time (the Kalman filter's gains are designed in double: no double arithmetic
+// may reach the M4F image, whose FPU is single precision).
+template <size_t... I> constexpr auto make_stages(std::index_sequence<I...>) {
+  return std::array<Stage, sizeof...(I)>{Stage{{setups[I], stage_ratio}}...};
+}
+constexpr auto stages = make_stages(std::make_index_sequence<n_scenarios>{});
+template <size_t... I> constexpr bool stages_ok(std::index_sequence<I...>) {
+  return ((stages[I].status() == qsmf::Status::ok) && ...);
+}
+static_assert(stages_ok(std::make_index_sequence<n_scenarios>{}),
+              "the velocity stage does not validate for a scenario");
+Stage make_stage(size_t i) {
+  Stage s = stages[i];
+  s.reset(Policy::scenarios[i].x0);
+  return s;
+}
+#endif
+
 struct Totals {
   uint32_t min = 0xFFFFFFFFu, max = 0;
   uint64_t sum = 0, n = 0;
@@ -242,6 +268,52 @@ void run_counts(size_t i, int counts_handle, uint32_t loop_fnv,
       .emit();
 }
 
+#if !QSMF_FW_FIXED
+struct StageTotals {
+  Totals stage;
+  int32_t added_min = 0x7FFFFFFF, added_max = -0x7FFFFFFF;
+  int64_t added_sum = 0;
+  uint64_t n = 0;          // steps compared
+  uint32_t diverged = 0;   // steps after a sample the stage refuses and qsmf takes (not compared)
+  bool same_value = true;  // the stage's value is qsmf's, bit for bit, where compared
+};
+
+// The stage's exact per-step counts, and what it adds to qsmf's count of the same step. Once a
+// scenario has had a sample the stage refuses and qsmf takes (beyond the stage's max/2^32, the
+// extreme scenario), the two states differ and so may their paths: those steps are counted for
+// the stage but not compared.
+void run_stage_counts(size_t i, qsmf::board::StepCounter<Filter, Sample>& counter,
+                      qsmf::board::StepCounter<Stage, Sample>& stage_counter, StageTotals& all) {
+  const auto& sc = Policy::scenarios[i];
+  Filter work = make_filter(i);
+  Filter saved = work;
+  Stage swork = make_stage(i);
+  Stage ssaved = swork;
+  Sample sink{};
+  bool diverged = false;
+  for (uint32_t k = 0; k < sc.n; ++k) {
+    const Sample u = Policy::sample(sc.samples[k]);
+    saved = work;
+    ssaved = swork;
+    const uint32_t c = counter.count(step_fn, &work, &saved, u, &sink);
+    const uint32_t cs = stage_counter.count(stage_step_fn, &swork, &ssaved, u, &sink);
+    all.stage.add(cs);
+    const float a = u < 0 ? -u : u;
+    if (!(a <= Stage::max_sample) && a <= qsmf::max_sample<float>) diverged = true;
+    if (diverged) {
+      ++all.diverged;
+      continue;
+    }
+    const int32_t d = int32_t(cs) - int32_t(c);
+    all.added_min = d < all.added_min ? d : all.added_min;
+    all.added_max = d > all.added_max ? d : all.added_max;
+    all.added_sum += d;
+    ++all.n;
+    if (Policy::bits(swork.value()) != Policy::bits(work.value())) all.same_value = false;
+  }
+}
+#endif
+
 }  // namespace
 
 int main() {
@@ -274,6 +346,35 @@ int main() {
   }
   sh::close(out);
   sh::close(counts);
+#if !QSMF_FW_FIXED
+  {
+    qsmf::board::StepCounter<Stage, Sample> stage_counter{board};
+    Stage work = make_stage(0);
+    const Stage saved = work;
+    Sample sink{};
+    stage_counter.calibrate(stage_empty_fn, &work, &saved,
+                            Policy::sample(Policy::scenarios[0].samples[0]), &sink);
+    StageTotals st_all;
+    for (size_t i = 0; i < n_scenarios; ++i) run_stage_counts(i, counter, stage_counter, st_all);
+    const int64_t mean100 =
+        st_all.n == 0 ? 0 : (st_all.added_sum * 100 + int64_t(st_all.n / 2)) / int64_t(st_all.n);
+    Line{}
+        .str("QSMF-STAGE-STEPS")
+        .kv("min", st_all.stage.min)
+        .centi("mean", st_all.stage.mean100())
+        .kv("max", st_all.stage.max)
+        .kv("added_min", uint32_t(st_all.added_min < 0 ? 0 : st_all.added_min))
+        .kv("added_negative", st_all.added_min < 0)
+        .centi("added_mean", uint64_t(mean100 < 0 ? 0 : mean100))
+        .kv("added_max", uint32_t(st_all.added_max < 0 ? 0 : st_all.added_max))
+        .kv("same_value", st_all.same_value)
+        .kv("compared", uint32_t(st_all.n))
+        .kv("not_compared", st_all.diverged)
+        .kv("exact", stage_counter.residual_ok)
+        .kv("sizeof_stage", uint32_t(sizeof(Stage)))
+        .emit();
+  }
+#endif
   Line{}
       .str("QSMF-STEPS-ALL")
       .kv("min", all.min)

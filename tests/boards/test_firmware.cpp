@@ -27,6 +27,9 @@ using qsmf::test::Report;
 // they were 59, 200 and 794 before it).
 constexpr uint32_t float_step_budget_m4f = 47;
 constexpr uint32_t fixed_step_budget_m3 = 168;
+// The velocity stage (qsmf then the Kalman filter on its x1) over qsmf's own float step, per
+// sample (issue 23).
+constexpr uint32_t stage_added_budget_m4f = 15;
 constexpr uint32_t fixed_step_budget_m0 = 492;
 
 std::string run_dir(const std::string& mcu) { return std::string(QSMF_BOARDS_RUN_DIR) + "/" + mcu; }
@@ -166,6 +169,19 @@ StepFigures check_counts(const std::string& mcu, uint32_t budget) {
 TEST(Firmware, M4fFloatStepWithinBudget) { check_counts("cortex-m4f", float_step_budget_m4f); }
 TEST(Firmware, M3FixedStepWithinBudget) { check_counts("cortex-m3", fixed_step_budget_m3); }
 TEST(Firmware, M0FixedStepWithinBudget) { check_counts("cortex-m0", fixed_step_budget_m0); }
+
+// The stage's count of every step against qsmf's count of the same step (the firmware counts
+// both, exactly, on the same samples from the same states).
+TEST(Firmware, M4fVelocityStageAddsAtMost15Instructions) {
+  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
+  EXPECT_EQ(r.num("QSMF-STAGE-STEPS", "exact"), 1u) << "stage counts were not integral";
+  EXPECT_EQ(r.num("QSMF-STAGE-STEPS", "same_value"), 1u) << "the stage's x1 is not qsmf's";
+  const uint64_t added = r.num("QSMF-STAGE-STEPS", "added_max");
+  EXPECT_LE(added, stage_added_budget_m4f)
+      << "the velocity stage adds " << added << " instructions to a float step, over the budget";
+  std::cout << "cortex-m4f velocity stage: max " << r.num("QSMF-STAGE-STEPS", "max")
+            << " instructions per step, adds at most " << added << " to qsmf's float step\n";
+}
 
 TEST(Firmware, StatePerChannelAtMost16Bytes) {
   for (const char* mcu : {"cortex-m4f", "cortex-m3", "cortex-m0"}) {

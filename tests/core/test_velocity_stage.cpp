@@ -135,7 +135,7 @@ TEST(VelocityStage, ResetSetsValueAndDerivative) {
   s.reset(1.5, -0.25);
   EXPECT_EQ(s.value(), 1.5);
   EXPECT_NEAR(s.derivative(), -0.25, 1e-15);
-  EXPECT_NEAR(s.qsmf().derivative(), -0.25, 1e-15);
+  EXPECT_NEAR(s.qsmf_derivative(), -0.25, 1e-15);
   s.reset(2.0);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(s.step(2.0), 2.0);
   EXPECT_EQ(s.derivative(), 0.0);
@@ -172,7 +172,7 @@ TEST(VelocityStage, ItsVelocityBeatsQsmfsX2OnNoisyImpulsiveData) {
     const double truth = 0.5 * 2.0 * M_PI * 1.5 * std::cos(2.0 * M_PI * 1.5 * double(k) * 1e-3);
     if (k < 1000) continue;
     e_stage += std::pow(s.derivative() - truth, 2);
-    e_qsmf += std::pow(s.qsmf().derivative() - truth, 2);
+    e_qsmf += std::pow(s.qsmf_derivative() - truth, 2);
     e_smooth += std::pow(smooth.derivative() - truth, 2);
   }
   std::printf("velocity RMSE: stage %.4g, qsmf x2 %.4g, qsmf x2 at F = 120 %.4g\n",

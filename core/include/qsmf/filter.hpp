@@ -129,8 +129,13 @@ constexpr V next_v_mirrored(V d, V m, V v, const K& k, NegateUnless negate_unles
   return negate_unless(d, vn) + V{};
 }
 
-template <class R> constexpr R step_with(State<R>& s, const R u, const PeriodTerms<R>& k) {
-  if (!within(u, max_sample<R>)) return refuse(s);  // NaN, +-Inf, or out of range
+// Check = false is the step of a sample already checked (|u| <= max_sample<R>), for the velocity
+// stage, which checks its samples against a narrower range once for both of its filters.
+template <class R, bool Check = true>
+constexpr R step_with(State<R>& s, const R u, const PeriodTerms<R>& k) {
+  if constexpr (Check) {
+    if (!within(u, max_sample<R>)) return refuse(s);  // NaN, +-Inf, or out of range
+  }
   const R d = s.x1 - u;
   const R ad = abs(d);
   const R vn = next_v(d, neg_vstar_magnitude(ad, sqrt(k.half_c + ad), k), s.v, k);

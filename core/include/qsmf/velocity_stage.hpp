@@ -7,11 +7,14 @@
 // bang-bang state whose steps are the acceleration bound F T.
 //
 // One sample is checked once, against the Kalman filter's range (|u| <= max/2^32, NaN and +-Inf
-// refused, counted, both states hold), which lies inside qsmf's (max/4). qsmf's x1 then stays
-// within twice that range (it passes its input by at most its braking distance v^2/2c, and
-// reset() limits the velocity so that this is at most half the range), inside what
-// KalmanCV::update() takes, so the Kalman filter runs without a check of its own: the stage
-// adds the Kalman filter's two multiply-adds, an add and a subtract to qsmf's step.
+// refused, counted, both states hold), which lies inside qsmf's (max/4), so qsmf's step runs
+// without its own check (detail::step_with<R, false>, Filter's step without it). qsmf's x1 then
+// stays within twice that range (it passes its input by at most its braking distance v^2/2c,
+// and reset() limits the velocity so that this is at most half the range), inside what
+// KalmanCV::update() takes, so the Kalman filter runs without a check either: the stage adds
+// the Kalman filter's two multiplies, three adds and its state's loads and stores to qsmf's step
+// (12 instructions on a Cortex-M4F, docs/velocity.md). Samples between max/2^32 and max/4,
+// which Filter takes, the stage refuses.
 // step(u, dt) steps both over dt (qsmf's step over dt, the Kalman filter's prediction over dt
 // with the gains of that period); a dt either refuses (qsmf's rule, or outside T/2^16 .. 2^16 T)
 // refuses the sample, counted.
@@ -50,13 +53,14 @@ template <class R> class VelocityStage {
   // refused (counted), the output and the derivative stay 0, and status() says why.
   constexpr explicit VelocityStage(const params_type& p)
       : status_(check(p)),
-        f_(status_ == Status::ok ? p.qsmf : Params<R>{R(1), R(1), R(1)}),
+        c_(status_ == Status::ok ? p.qsmf : Params<R>{R(1), R(1), R(1)}),
         k_(KalmanCVParams<R>::from_ratio(status_ == Status::ok ? p.ratio : R(0), p.qsmf.T)),
         limit_(status_ == Status::ok ? max_sample : R(-1)) {}
 
   constexpr R step(R u) {
     if (!detail::within(u, limit_)) return refuse();
-    const R y = f_.step(u);  // takes u: |u| <= max/2^32 < max/4
+    // Filter's step without its check: |u| <= max/2^32 < max/4.
+    const R y = detail::step_with<R, false>(s_, u, static_cast<const detail::PeriodTerms<R>&>(c_));
     k_.update(y);
     return y;
   }
@@ -64,19 +68,20 @@ template <class R> class VelocityStage {
   // A step over dt seconds; dt == T is step(u), bit for bit.
   constexpr R step(R u, R dt) {
     if (!detail::within(u, limit_) || !k_.period_ok(dt)) return refuse();
-    const uint32_t before = f_.rejected();
-    const R y = f_.step(u, dt);
-    if (f_.rejected() != before) return y;  // qsmf refused the dt (counted there): both hold
-    if (dt == f_.coeffs().T)
+    const uint32_t before = s_.rejected;
+    const R y = qsmf::step(c_, s_, u, dt);
+    if (s_.rejected != before) return y;  // qsmf refused the dt (counted there): both hold
+    if (dt == c_.T)
       k_.update(y);
     else
       k_.update(y, dt);
     return y;
   }
 
-  constexpr R value() const { return f_.value(); }
+  constexpr R value() const { return s_.x1; }
   constexpr R derivative() const { return k_.derivative(); }
-  constexpr uint32_t rejected() const { return detail::sat_add(rejected_, f_.rejected()); }
+  constexpr R qsmf_derivative() const { return qsmf::derivative(c_, s_); }  // qsmf's own x2
+  constexpr uint32_t rejected() const { return detail::sat_add(rejected_, s_.rejected); }
   static constexpr uint32_t saturated() { return 0; }
 
   // Sets both filters' state: value() == x1, derivative() == x2 (the Kalman filter's; qsmf's x2
@@ -86,24 +91,26 @@ template <class R> class VelocityStage {
   constexpr void reset(R x1, R x2) {
     if (status_ != Status::ok) return;
     k_.reset(x1, x2);
-    const R lim = detail::sqrt(f_.coeffs().c * max_sample) * f_.coeffs().inv_T;
+    const R lim = detail::sqrt(c_.c * max_sample) * c_.inv_T;
     const R v = k_.derivative();
-    f_.reset(k_.value(), v > lim ? lim : (v < -lim ? -lim : v));
+    detail::reset_state(c_, s_, k_.value(), v > lim ? lim : (v < -lim ? -lim : v));
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
   constexpr Status status() const { return status_; }
-  constexpr const Filter<R>& qsmf() const { return f_; }
+  constexpr const Coeffs<R>& coeffs() const { return c_; }  // qsmf's
+  constexpr const State<R>& state() const { return s_; }    // qsmf's
   constexpr const KalmanCV<R>& kalman() const { return k_; }
 
  private:
   constexpr R refuse() {
     detail::sat_inc(rejected_);
-    return f_.value();
+    return s_.x1;
   }
 
   Status status_;
-  Filter<R> f_;
+  Coeffs<R> c_;
+  State<R> s_{};
   KalmanCV<R> k_;
   R limit_;
   uint32_t rejected_ = 0;

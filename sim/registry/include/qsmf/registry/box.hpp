@@ -235,7 +235,7 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::state() const {
   } else if constexpr (requires { f_.kalman(); }) {  // VelocityStage: both filters' states
     d.push_back(field("x1", value()));
     d.push_back(field("x2", derivative()));  // the Kalman filter's velocity
-    d.push_back(field("qsmf_x2", double(f_.qsmf().derivative())));
+    d.push_back(field("qsmf_x2", double(f_.qsmf_derivative())));
     d.push_back(field("kalman_x1", double(f_.kalman().value())));
     d.push_back(field("rejected", f_.rejected()));
   } else {
@@ -287,7 +287,7 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::coeffs() const {
   } else if constexpr (requires { f_.window(); }) {
     d.push_back(field("window", f_.window()));
   } else if constexpr (requires { f_.kalman(); }) {  // VelocityStage
-    const qsmf::Coeffs<S>& k = f_.qsmf().coeffs();
+    const qsmf::Coeffs<S>& k = f_.coeffs();
     d.push_back(field("F", double(k.F)));
     d.push_back(field("alpha", double(k.alpha)));
     d.push_back(field("T", double(k.T)));
