@@ -350,48 +350,39 @@ void bind_filters(py::module_& m) {
           "validate(F, alpha, T, *, dtype) -> Status: the core's validate() for this number type")
       .def("__repr__", [](const Handle& h) { return repr(h, "Filter"); });
 
-  auto sliding = [&](auto tag, const char* cls, const char* doc) {
+  // The kinds with two real parameters, the second T: (F, T), (cutoff, T), (ratio, T).
+  auto two_params = [&](auto tag, const char* cls, const char* first, const char* doc) {
     constexpr Kind K = decltype(tag)::value;
     py::class_<Py<K>, Handle>(m, cls, doc)
-        .def(py::init([](double F, double T, py::object d, std::optional<double> a,
+        .def(py::init([](double p, double T, py::object d, std::optional<double> a,
                          std::optional<double> b) {
-               return build<K>({F, T}, d, a, b);
+               return build<K>({p, T}, d, a, b);
              }),
-             "F"_a, "T"_a, py::kw_only(), dtype, x0, v0)
+             py::arg(first), "T"_a, py::kw_only(), dtype, x0, v0)
         .def_static(
             "validate",
-            [](double F, double T, py::object d) {
-              return validate(K, {F, T}, d);
+            [](double p, double T, py::object d) {
+              return validate(K, {p, T}, d);
             },
-            "F"_a, "T"_a, py::kw_only(), dtype)
+            py::arg(first), "T"_a, py::kw_only(), dtype)
         .def("__repr__", [cls](const Handle& h) { return repr(h, cls); });
   };
-  sliding(std::integral_constant<Kind, Kind::esds_be>{}, "EsdsBe",
-          "EsdsBe(F, T, *, dtype='float64', x0=None, v0=None): ESDS with backward Euler, "
-          "algorithm (22): Filter with alpha = 1.");
-  sliding(std::integral_constant<Kind, Kind::esds_euler>{}, "EsdsEuler",
-          "EsdsEuler(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with forward Euler, "
-          "the chattering baseline (float64, float32).");
-  sliding(std::integral_constant<Kind, Kind::esds_rk4>{}, "EsdsRk4",
-          "EsdsRk4(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with classical RK4 "
-          "(float64, float32).");
-
-  py::class_<Py<Kind::butterworth>, Handle>(
-      m, "Butterworth",
-      "Butterworth(cutoff, T, *, dtype='float64', x0=None, v0=None): 2nd-order Butterworth "
-      "low-pass, bilinear with pre-warping; x2 is (x1(k) - x1(k-1)) / T.")
-      .def(py::init([](double cutoff, double T, py::object d, std::optional<double> a,
-                       std::optional<double> b) {
-             return build<Kind::butterworth>({cutoff, T}, d, a, b);
-           }),
-           "cutoff"_a, "T"_a, py::kw_only(), dtype, x0, v0)
-      .def_static(
-          "validate",
-          [](double cutoff, double T, py::object d) {
-            return validate(Kind::butterworth, {cutoff, T}, d);
-          },
-          "cutoff"_a, "T"_a, py::kw_only(), dtype)
-      .def("__repr__", [](const Handle& h) { return repr(h, "Butterworth"); });
+  two_params(std::integral_constant<Kind, Kind::esds_be>{}, "EsdsBe", "F",
+             "EsdsBe(F, T, *, dtype='float64', x0=None, v0=None): ESDS with backward Euler, "
+             "algorithm (22): Filter with alpha = 1.");
+  two_params(std::integral_constant<Kind, Kind::esds_euler>{}, "EsdsEuler", "F",
+             "EsdsEuler(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with forward "
+             "Euler, the chattering baseline (float64, float32).");
+  two_params(std::integral_constant<Kind, Kind::esds_rk4>{}, "EsdsRk4", "F",
+             "EsdsRk4(F, T, *, dtype='float64', x0=None, v0=None): ESDS (1) with classical RK4 "
+             "(float64, float32).");
+  two_params(std::integral_constant<Kind, Kind::butterworth>{}, "Butterworth", "cutoff",
+             "Butterworth(cutoff, T, *, dtype='float64', x0=None, v0=None): 2nd-order "
+             "Butterworth low-pass, bilinear with pre-warping; x2 is (x1(k) - x1(k-1)) / T.");
+  two_params(std::integral_constant<Kind, Kind::kalman>{}, "Kalman", "ratio",
+             "Kalman(ratio, T, *, dtype='float64', x0=None, v0=None): the constant-velocity "
+             "Kalman filter in steady state (alpha-beta with Kalata's gains; ratio = sigma_a / "
+             "sigma_n in 1/s^2); x2 is its velocity state; dt= in float types.");
 
   py::class_<Py<Kind::median>, Handle>(
       m, "Median",
@@ -427,24 +418,6 @@ void bind_filters(py::module_& m) {
           },
           "T"_a, "min_cutoff"_a = 1.0, "beta"_a = 0.0, "d_cutoff"_a = 1.0, py::kw_only(), dtype)
       .def("__repr__", [](const Handle& h) { return repr(h, "OneEuro"); });
-
-  py::class_<Py<Kind::kalman>, Handle>(
-      m, "Kalman",
-      "Kalman(ratio, T, *, dtype='float64', x0=None, v0=None): the constant-velocity Kalman "
-      "filter in steady state (alpha-beta with Kalata's gains; ratio = sigma_a / sigma_n in "
-      "1/s^2); x2 is its velocity state; dt= in float types.")
-      .def(py::init([](double ratio, double T, py::object d, std::optional<double> a,
-                       std::optional<double> b) {
-             return build<Kind::kalman>({ratio, T}, d, a, b);
-           }),
-           "ratio"_a, "T"_a, py::kw_only(), dtype, x0, v0)
-      .def_static(
-          "validate",
-          [](double ratio, double T, py::object d) {
-            return validate(Kind::kalman, {ratio, T}, d);
-          },
-          "ratio"_a, "T"_a, py::kw_only(), dtype)
-      .def("__repr__", [](const Handle& h) { return repr(h, "Kalman"); });
 
   py::class_<Py<Kind::velocity_stage>, Handle>(
       m, "VelocityStage",
