@@ -62,10 +62,11 @@ else()
   message(WARNING "qsmf: valgrind not found, tools.qsmf_bench.callgrind_smoke is not run (tools/setup.sh installs it)")
 endif()
 
-# qsmf-tune: formats, its choice through qsmf-filter against a grid that sees the truth, bad input.
+# qsmf-tune: formats, its choice through qsmf-filter against a grid that sees the truth, the
+# velocity estimator of --objective derivative, bad input.
 set(tune_cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_tune.py)
 # NodeTest: the candump path on the example node configuration, from the log qsmf-sim writes.
-foreach(group FormatTest ChoiceTest ErrorTest NodeTest)
+foreach(group FormatTest ChoiceTest DerivativeTest ErrorTest NodeTest)
   add_test(NAME tools.qsmf_tune.${group}
     COMMAND ${QSMF_PYTHON} ${tune_cli_test} --binary $<TARGET_FILE:qsmf-tune> --filter $<TARGET_FILE:qsmf-filter>
             --config ${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf --sim $<TARGET_FILE:qsmf-sim>

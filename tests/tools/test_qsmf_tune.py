@@ -189,6 +189,69 @@ class ChoiceTest(unittest.TestCase):
             self.assertIn(json.loads(out)["alpha"], allowed)
 
 
+def false_echo_recording(seed, n=20000, T=0.001):
+    """A slow sine (cm) at 1 kHz with Gaussian noise and 4 % false echoes (short readings, 30 to
+    70 % of the distance): impulses that cannot be told by a value. Returns u and the truth's
+    derivative."""
+    rng = random.Random(seed)
+    u, velocity = [], []
+    for k in range(n):
+        t = k * T
+        x = 50 + 10 * math.sin(2 * math.pi * 0.3 * t)
+        velocity.append(10 * 2 * math.pi * 0.3 * math.cos(2 * math.pi * 0.3 * t))
+        u.append(x * rng.uniform(0.3, 0.7) if rng.random() < 0.04 else x + rng.gauss(0.0, 0.3))
+    return u, velocity
+
+
+def x2_rmse(args, u, velocity, skip):
+    p = subprocess.run([FILTER, *args], input=lines(u), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    x2 = [float(ln.split()[1]) for ln in p.stdout.splitlines()]
+    return math.sqrt(sum((a - b) ** 2 for a, b in zip(x2[skip:], velocity[skip:])) / (len(u) - skip))
+
+
+class DerivativeTest(unittest.TestCase):
+    """--objective derivative: the velocity estimator chosen without the truth, and the
+    qsmf-filter arguments that reproduce it (issue 23)."""
+
+    def test_false_echoes_choose_the_stage_and_its_args_give_that_velocity(self):
+        u, velocity = false_echo_recording(3)
+        rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], lines(u))
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        self.assertEqual(j["velocity"]["estimator"], "stage")
+        args = j["qsmf_filter_args"]
+        self.assertEqual(args[0:6:2], ["--F", "--alpha", "--T"])
+        self.assertEqual([float(x) for x in args[1:6:2]], [j["F"], j["alpha"], 0.001])
+        self.assertEqual(args[6], "--velocity-stage")
+        self.assertEqual(float(args[7]), j["velocity"]["ratio"])
+        stage = x2_rmse(args, u, velocity, 2000)
+        plain = x2_rmse(args[:6], u, velocity, 2000)
+        self.assertLess(stage, 0.5 * plain, (stage, plain))  # measured: 2.1 against 7.6
+        # The text output's command line is the same arguments.
+        rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
+        self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
+        self.assertIn("velocity   the velocity stage", text)
+
+    def test_a_step_keeps_qsmfs_x2(self):
+        rng = random.Random(4)
+        u = [(0.0 if k < 1000 else 1.0) + rng.gauss(0.0, 1e-4) for k in range(3000)]
+        rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], lines(u))
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        self.assertEqual(j["velocity"]["estimator"], "x2")
+        self.assertGreater(j["velocity"]["tracking_index"], 0.2)
+        self.assertEqual(len(j["qsmf_filter_args"]), 6)
+
+    def test_the_value_objective_has_the_args_and_no_velocity(self):
+        u, _ = impulsive_sine(2)
+        rc, out, err = run(["--T", "0.001", "--format", "json"], lines(u))
+        j = json.loads(out)
+        self.assertNotIn("velocity", j)
+        self.assertEqual(j["qsmf_filter_args"][0::2], ["--F", "--alpha", "--T"])
+        self.assertEqual([float(x) for x in j["qsmf_filter_args"][1::2]], [j["F"], j["alpha"], 0.001])
+
+
 class ErrorTest(unittest.TestCase):
     def assert_usage_error(self, args, text, *needles):
         rc, out, err = run(args, text)
@@ -245,6 +308,7 @@ class ErrorTest(unittest.TestCase):
         self.assert_usage_error(["--T", "0.001", "--range", "5:1"], "", "--range", "LO < HI")
         self.assert_usage_error(["--T", "0.001", "--range", "5"], "", "--range", "LO:HI")
         self.assert_usage_error(["--T", "0.001", "--format", "xml"], "", "--format", "'xml'")
+        self.assert_usage_error(["--T", "0.001", "--objective", "speed"], "", "--objective", "'speed'")
         self.assert_usage_error(["--T", "0.001", "--column", "2"], "", "--column (needs --csv)")
         self.assert_usage_error(["--T", "0.001", "--alpha", "0.5"], "", "--alpha", ">= 1")
         self.assert_usage_error(["--T", "0.001", "--alpha", "2,x"], "", "--alpha", "'x'")
@@ -257,7 +321,7 @@ class ErrorTest(unittest.TestCase):
     def test_help(self):
         rc, out, err = run(["--help"])
         self.assertEqual(rc, 0)
-        for word in ("--sentinel", "--range", "--config", "--write-config", "--format"):
+        for word in ("--sentinel", "--range", "--config", "--write-config", "--format", "--objective"):
             self.assertIn(word, out)
 
 

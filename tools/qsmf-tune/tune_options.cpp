@@ -117,6 +117,14 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
         o.format = Format::ini;
       else
         throw UsageError("--format: '" + qsmf::hal::escape_text(v) + "' is not text, json or ini");
+    } else if (opt == "--objective") {
+      once(option);
+      const string_view v = value();
+      if (v == "value" || v == "derivative")
+        o.derivative = v == "derivative";
+      else
+        throw UsageError("--objective: '" + qsmf::hal::escape_text(v) +
+                         "' is not value or derivative");
     } else if (opt == "--score") {
       once(option);
       const string_view v = value();
@@ -245,8 +253,14 @@ What is known about the sensor:
 Output:
   --format text      (default) the choice, the diagnostics, a ready qsmf-filter command
   --format json      one JSON object: "F", "alpha", "T", "hold_sentinels" (with --sentinel),
-                     "expected_rmse", "diagnostics", "warnings"
+                     "expected_rmse", "velocity" (with --objective derivative),
+                     "qsmf_filter_args" (the qsmf-filter options of the choice),
+                     "diagnostics", "warnings"
   --format ini       the F, alpha and T lines of a qsmf-node [channel] section
+  --objective value|derivative
+                     value (default): F and alpha for x1; derivative: also choose the velocity,
+                     qsmf's x2 or the velocity stage (a Kalman filter on x1) and its ratio,
+                     without the truth (qsmf-filter --velocity-stage, docs/velocity.md)
   --score sure|prediction
                      the criterion (default sure, Stein's unbiased risk estimate; prediction,
                      the one-step prediction error, is kept for comparison, docs/tuning.md)

@@ -34,6 +34,7 @@ struct TuneOptions {
   std::vector<double> alphas;       // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
   Format format = Format::text;
+  bool derivative = false;  // --objective derivative
   bool node_input() const { return !config.empty(); }
   bool dbc_input() const { return !candump.empty() || !dbc.empty() || !signal.empty(); }
 };

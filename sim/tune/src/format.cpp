@@ -49,12 +49,30 @@ std::string shortest(double x) {
   return g(x, 17);
 }
 
+std::vector<std::string> qsmf_filter_args(const Result& r) {
+  std::vector<std::string> a{"--F", shortest(r.F), "--alpha", shortest(r.alpha),
+                             "--T", shortest(r.T)};
+  if (r.velocity.chosen && r.velocity.stage) {
+    a.push_back("--velocity-stage");
+    a.push_back(shortest(r.velocity.ratio));
+  }
+  return a;
+}
+
 std::string to_json(const Result& r) {
   const Diagnostics& d = r.diag;
   std::string o =
       "{\"F\": " + jnum(r.F) + ", \"alpha\": " + jnum(r.alpha) + ", \"T\": " + jnum(r.T);
   if (r.sentinels_given) o += ", \"hold_sentinels\": " + jbool(r.hold_sentinels);
   o += ", \"expected_rmse\": " + jnum(d.expected_rmse);
+  if (r.velocity.chosen)
+    o += ", \"velocity\": {\"estimator\": " + jstr(r.velocity.stage ? "stage" : "x2") +
+         ", \"ratio\": " + jnum(r.velocity.ratio) +
+         ", \"tracking_index\": " + jnum(r.velocity.tracking_index) + "}";
+  o += ", \"qsmf_filter_args\": [";
+  const std::vector<std::string> args = qsmf_filter_args(r);
+  for (size_t i = 0; i < args.size(); ++i) o += (i ? ", " : "") + jstr(args[i]);
+  o += "]";
   o += ", \"diagnostics\": {";
   auto field = [&](const char* k, const std::string& v, bool first = false) {
     if (!first) o += ", ";
@@ -131,9 +149,19 @@ std::string to_text(const Result& r, const TextContext& ctx) {
          (r.hold_sentinels ? "hold them" : "filter them as values") + "\n";
   o += "searched   F in [" + g(d.F_min, 3) + ", " + g(d.F_max, 3) + "], " +
        std::to_string(d.candidates) + " candidates\n";
-  std::string cmd = "qsmf-filter " +
-                    (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ") + "--F " +
-                    shortest(r.F) + " --alpha " + shortest(r.alpha) + " --T " + shortest(r.T);
+  if (r.velocity.chosen)
+    o += "velocity   " +
+         (r.velocity.stage
+              ? "the velocity stage: a Kalman filter of ratio " + g(r.velocity.ratio, 3) +
+                    " 1/s^2 on x1 (tracking index " + g(r.velocity.tracking_index, 2) + ")\n"
+              : "qsmf's x2 (the Kalman filter's best tracking index " +
+                    g(r.velocity.tracking_index, 2) + " is above 0.2: it would smooth little)\n");
+  std::string cmd =
+      "qsmf-filter " + (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ");
+  {
+    const std::vector<std::string> args = qsmf_filter_args(r);
+    for (size_t i = 0; i < args.size(); ++i) cmd += (i ? " " : "") + args[i];
+  }
   if (!ctx.filter_reads_stdin) {
     if (r.sentinels_given && r.hold_sentinels && !sentinels.empty())
       cmd += "  (it filters the sentinel readings as values; the choice assumed them held)";

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "qsmf/tune/kalman_ratio.hpp"
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
 #include "qsmf/tune/score.hpp"
@@ -483,6 +484,11 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
   dg.quantisation_step = lattice.step;
   r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades);
+  if (o.derivative) {
+    const KalmanRatio k = kalman_ratio(u, T, c.mask);
+    const double index = k.ratio * T * T;
+    r.velocity = {true, index <= VelocityChoice::stage_max_index, k.ratio, index};
+  }
   return r;
 }
 

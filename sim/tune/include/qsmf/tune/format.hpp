@@ -9,9 +9,15 @@
 namespace qsmf::tune {
 
 // One JSON object: "F", "alpha", "T" (numbers), "hold_sentinels" (a boolean, only when
-// sentinels were given), "expected_rmse", "diagnostics" (an object), "warnings" (strings).
-// Non-finite numbers are written as null. Ends with a newline.
+// sentinels were given), "expected_rmse", "velocity" (an object, only with Options::derivative:
+// "estimator" "stage" or "x2", "ratio", "tracking_index"), "qsmf_filter_args" (strings: the
+// qsmf-filter options that reproduce the choice, qsmf_filter_args()), "diagnostics" (an object),
+// "warnings" (strings). Non-finite numbers are written as null. Ends with a newline.
 std::string to_json(const Result& r);
+
+// --F F --alpha A --T T, and --velocity-stage RATIO where the stage was chosen: the choice as
+// qsmf-filter takes it (how to feed it the input, and held sentinels as nan, is the caller's).
+std::vector<std::string> qsmf_filter_args(const Result& r);
 
 // "F = ...\nalpha = ...\nT = ...\n" after a comment line; with hold_sentinels a comment says
 // to set the channel's no_echo = no-sample.

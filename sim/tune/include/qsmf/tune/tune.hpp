@@ -84,6 +84,9 @@ struct Options {
   size_t min_samples = 200;            // fewer is an Error
   size_t min_kept = 100;               // fewer unmasked samples is an Error
   Score score = Score::sure;
+  // Also choose the velocity estimator: qsmf's x2 or the velocity stage, and the stage's ratio
+  // (qsmf/velocity_stage.hpp; Result::velocity).
+  bool derivative = false;
 };
 
 struct Diagnostics {
@@ -118,11 +121,26 @@ struct Diagnostics {
   size_t candidates = 0;        // (F, alpha) pairs scored
 };
 
+// The velocity estimator, chosen without the truth (Options::derivative): the Kalman filter's
+// ratio by its innovations' likelihood over the kept samples (kalman_ratio.hpp), and the stage
+// where the tracking index ratio T^2 it finds is at most stage_max_index. Above it the CV model
+// fits the readings best by following them almost sample by sample (alpha >= 0.47): the Kalman
+// filter smooths little there, and it is where the model fails (steps) or the readings are
+// already clean, so qsmf's own x2 is kept (docs/velocity.md: the measurements behind 0.2).
+struct VelocityChoice {
+  static constexpr double stage_max_index = 0.2;
+  bool chosen = false;        // Options::derivative was set
+  bool stage = false;         // the velocity stage (else qsmf's x2)
+  double ratio = 0;           // the Kalman filter's, 1/s^2 (also when x2 is chosen: what was found)
+  double tracking_index = 0;  // ratio T^2
+};
+
 struct Result {
   double F = 0, alpha = 0, T = 0;
   bool sentinels_given = false;
   bool hold_sentinels = false;  // meaningful when sentinels_given
   Diagnostics diag;
+  VelocityChoice velocity;
   std::vector<std::string> warnings;
 };
 
