@@ -233,15 +233,18 @@ class DerivativeTest(unittest.TestCase):
         self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
         self.assertIn("velocity   the velocity stage", text)
 
-    def test_a_step_keeps_qsmfs_x2(self):
+    def test_a_signal_the_kalman_filter_would_pass_through_keeps_qsmfs_x2(self):
+        # A clean 200 Hz sine at 1 kHz: the CV model fits it best at a tracking index near 300.
         rng = random.Random(4)
-        u = [(0.0 if k < 1000 else 1.0) + rng.gauss(0.0, 1e-4) for k in range(3000)]
+        u = [math.sin(2 * math.pi * 200 * k * 0.001) + rng.gauss(0.0, 1e-4) for k in range(4000)]
         rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], lines(u))
         self.assertEqual(rc, 0, err)
         j = json.loads(out)
         self.assertEqual(j["velocity"]["estimator"], "x2")
-        self.assertGreater(j["velocity"]["tracking_index"], 0.2)
+        self.assertGreater(j["velocity"]["tracking_index"], 100)
         self.assertEqual(len(j["qsmf_filter_args"]), 6)
+        rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
+        self.assertIn("velocity   qsmf's x2", text)
 
     def test_the_value_objective_has_the_args_and_no_velocity(self):
         u, _ = impulsive_sine(2)

@@ -155,7 +155,8 @@ std::string to_text(const Result& r, const TextContext& ctx) {
               ? "the velocity stage: a Kalman filter of ratio " + g(r.velocity.ratio, 3) +
                     " 1/s^2 on x1 (tracking index " + g(r.velocity.tracking_index, 2) + ")\n"
               : "qsmf's x2 (the Kalman filter's best tracking index " +
-                    g(r.velocity.tracking_index, 2) + " is above 0.2: it would smooth little)\n");
+                    g(r.velocity.tracking_index, 3) +
+                    " is above 100: it would pass the readings through)\n");
   std::string cmd =
       "qsmf-filter " + (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ");
   {

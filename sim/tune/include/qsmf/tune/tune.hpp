@@ -122,13 +122,15 @@ struct Diagnostics {
 };
 
 // The velocity estimator, chosen without the truth (Options::derivative): the Kalman filter's
-// ratio by its innovations' likelihood over the kept samples (kalman_ratio.hpp), and the stage
-// where the tracking index ratio T^2 it finds is at most stage_max_index. Above it the CV model
-// fits the readings best by following them almost sample by sample (alpha >= 0.47): the Kalman
-// filter smooths little there, and it is where the model fails (steps) or the readings are
-// already clean, so qsmf's own x2 is kept (docs/velocity.md: the measurements behind 0.2).
+// ratio by its innovations' likelihood over the kept samples (kalman_ratio.hpp), and the velocity
+// stage unless the tracking index ratio T^2 it finds exceeds stage_max_index, where the Kalman
+// filter passes its readings through (alpha > 0.9996) with a two-point derivative: qsmf's own x2
+// is kept there. On the sim's twelve scenarios, with qsmf-tune's F and alpha, the stage's
+// velocity beats x2 on eleven and is 4-7 % worse on the clean sine; two other truth-free
+// rules that were tried (a threshold of 0.2 on the index; the readings' h-step prediction
+// error of x1 + h T v, h = 1 to 50) chose right on only nine (docs/velocity.md).
 struct VelocityChoice {
-  static constexpr double stage_max_index = 0.2;
+  static constexpr double stage_max_index = 100;
   bool chosen = false;        // Options::derivative was set
   bool stage = false;         // the velocity stage (else qsmf's x2)
   double ratio = 0;           // the Kalman filter's, 1/s^2 (also when x2 is chosen: what was found)
