@@ -2,13 +2,13 @@
 // qsmf::KalmanCV<R>, R = float or double: the steady-state Kalman filter of the constant-velocity
 // model, the alpha-beta tracker, the estimator an engineer reaches for when a velocity is wanted.
 //
-// Model (discrete white-noise acceleration, Bar-Shalom, Li and Kirubarajan, "Estimation with
-// Applications to Tracking and Navigation", 6.3.3): position p and velocity p', a white
+// Model (discrete white-noise acceleration, as in Bar-Shalom, Li and Kirubarajan, "Estimation
+// with Applications to Tracking and Navigation"): position p and velocity p', a white
 // acceleration of standard deviation sigma_a held over each period T, and measurements
 // u = p + n with white n of standard deviation sigma_n. Its steady-state Kalman gain for the
 // updated state is (alpha, beta / T), set by the tracking index (Kalata 1984)
 //   Lambda = sigma_a T^2 / sigma_n = ratio * T^2,       ratio = sigma_a / sigma_n  [1/s^2],
-// in closed form (the textbook's 6.5.3, rewritten without cancellation):
+// in closed form (Kalata's, rewritten without cancellation):
 //   s = 2 Lambda / (sqrt(Lambda^2 + 8 Lambda) + Lambda),   alpha = s (2 - s),   beta = 2 s^2,
 // so that beta^2 / (1 - alpha) = Lambda^2 (Kalata's relation). tests/core/comparators/
 // make_golden.py checks these gains against scipy's solution of the discrete Riccati equation.
@@ -16,7 +16,7 @@
 //
 // One step, the state x1 (position) and v = T x2 (velocity in input units per sample):
 //   p = x1 + v,  r = u - p,  x1 = p + alpha r,  v = v + beta r
-// Two multiply-adds, an add and a subtract; derivative() = v / T.
+// Two multiplies and three adds; derivative() = v / T.
 // step(u, dt) predicts over dt instead (p = x1 + v dt/T) and, with a ratio, uses the gains of
 // Lambda = ratio dt^2 (computed in the step: one square root and one division); with gains given
 // directly they stay as given, beta then per dt.
@@ -30,7 +30,8 @@
 // domain). Samples beyond max/2^32 are refused like NaN, so |x1| stays below max/2^30 and |v|
 // below max/2^20 (below max/2^18 for update(), which takes |u| up to 4 max/2^32); step(u, dt)
 // takes dt from T/2^16 to 2^16 T (others are refused as a bad dt), so v dt/T stays below max/4.
-// Nothing in a step reaches Inf.
+// Nothing in a step reaches Inf. (The sums are those of the fixed period; for a mix of periods
+// the argument is not a proof: ExtremeSamplesKeepTheStateFinite tests it at the extremes.)
 #include <stdint.h>
 
 #include "qsmf/detail/fixed_math.hpp"
