@@ -122,3 +122,31 @@ def test_errors_say_why():
         qsmf.tune(u.reshape(2, -1), 0.001)
     with pytest.raises(TypeError, match="real numbers"):
         qsmf.tune(np.array(["1", "2"]), 0.001)
+
+
+def test_the_derivative_objective_is_qsmf_tunes_and_its_stage_runs():
+    rng = np.random.RandomState(3)
+    t = np.arange(20000) * 0.001
+    u = 50 + 10 * np.sin(2 * np.pi * 0.3 * t) + 0.3 * rng.randn(t.size)
+    echo = rng.rand(t.size) < 0.04
+    u[echo] *= rng.uniform(0.3, 0.7, echo.sum())  # false echoes
+    r = qsmf.tune(u, 0.001, objective="derivative")
+    assert r["velocity"]["estimator"] == "stage"
+    assert r["qsmf_filter_args"][-2:] == ["--velocity-stage", qsmf_tune_shortest(r["velocity"]["ratio"])]
+    truth = 10 * 2 * np.pi * 0.3 * np.cos(2 * np.pi * 0.3 * t)
+    _, x2 = qsmf.filter(u, r["F"], r["alpha"], 0.001)
+    _, v = qsmf.velocity_stage(u, r["F"], r["alpha"], 0.001, r["velocity"]["ratio"])
+    rmse = lambda d: float(np.sqrt(np.mean((d[2000:] - truth[2000:]) ** 2)))
+    assert rmse(v) < 0.5 * rmse(x2)
+    assert "velocity" not in qsmf.tune(u, 0.001)
+    with pytest.raises(ValueError, match="objective"):
+        qsmf.tune(u, 0.001, objective="speed")
+
+
+def qsmf_tune_shortest(x):
+    """The shortest text that reads back as x, as qsmf-tune writes its numbers."""
+    for d in range(1, 18):
+        s = "%.*g" % (d, x)
+        if float(s) == x:
+            return s
+    return repr(x)

@@ -166,8 +166,9 @@ def decode(frames, config, channel):
     return d
 
 
-def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
-    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure') -> dict: qsmf's F and
+def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective="value"):
+    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure', objective='value') ->
+    dict: qsmf's F and
     alpha chosen from the recording u (1-D, period T seconds) alone, by the tuner qsmf-tune runs
     (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
     qsmf-tune --format json prints: 'F', 'alpha', 'T', 'expected_rmse', 'diagnostics' (noise,
@@ -177,7 +178,11 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
     sentinels: values that mean "no reading" (an ultrasonic sensor's 0 cm or its maximum range);
     range=(lo, hi): plausible readings, others are impulses; alphas: the alphas to choose from
     (default 1, 1.5, 2, 3, 4, 6, 8); score: 'sure' (Stein's unbiased risk estimate) or
-    'prediction'. NaN and Inf samples are skipped and counted. Input the tuner cannot work with
+    'prediction'; objective: 'value', or 'derivative' to choose the velocity too (the dict's
+    'velocity': 'estimator' 'stage' or 'x2' and the stage's 'ratio', as qsmf-tune --objective
+    derivative; 'qsmf_filter_args' are the qsmf-filter options of the choice, and
+    velocity_stage(u, F, alpha, T, ratio) gives its velocity). NaN and Inf samples are skipped and
+    counted. Input the tuner cannot work with
     (T not > 0, too few samples, every sample masked, a bad option) raises ValueError saying why;
     u that is not a 1-D array of real numbers TypeError.
 
@@ -190,4 +195,4 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
         if len(range) != 2:
             raise ValueError(f"range: expected (lo, hi), got {range!r}")
     return json.loads(_qsmf._tune(u, T, list(sentinels), range,
-                                  None if alphas is None else list(alphas), score))
+                                  None if alphas is None else list(alphas), score, objective))

@@ -24,8 +24,12 @@ namespace py = pybind11;
 
 std::string tune(const py::object& u_in, double T, const std::vector<double>& sentinels,
                  const std::optional<std::pair<double, double>>& range,
-                 const std::optional<std::vector<double>>& alphas, const std::string& score) {
+                 const std::optional<std::vector<double>>& alphas, const std::string& score,
+                 const std::string& objective) {
   qsmf::tune::Options o;
+  if (objective != "value" && objective != "derivative")
+    throw py::value_error("objective: expected 'value' or 'derivative', got '" + objective + "'");
+  o.derivative = objective == "derivative";
   o.sentinels = sentinels;
   if (range) o.range = qsmf::tune::Range{range->first, range->second};
   if (alphas) o.alphas = *alphas;
@@ -52,7 +56,7 @@ std::string tune(const py::object& u_in, double T, const std::vector<double>& se
 
 void bind_tune(py::module_& m) {
   m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("sentinels"), py::arg("range"),
-        py::arg("alphas"), py::arg("score"));
+        py::arg("alphas"), py::arg("score"), py::arg("objective"));
 }
 
 }  // namespace qsmf::python
