@@ -12,7 +12,9 @@
 
 #include "qsmf/bank.hpp"
 #include "qsmf/comparators.hpp"
+#include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/qsmf.hpp"
+#include "qsmf/velocity_stage.hpp"
 
 namespace {
 
@@ -99,6 +101,27 @@ template <class R> struct Case<qsmf::OneEuro<R>> {
   }
 };
 
+template <class R> struct Case<qsmf::KalmanCV<R>> {
+  using P = qsmf::KalmanCVParams<R>;
+  static constexpr P good = P::from_ratio(R(1000), R(0.001));
+  static std::vector<std::pair<P, Status>> bad() {
+    return {{P::from_ratio(R(-1), R(0.001)), Status::bad_param},
+            {P::from_ratio(R(1e12), R(0.001)), Status::bad_param},
+            {P::from_gains(R(1.5), R(0.1), R(0.001)), Status::bad_param},
+            {P::from_ratio(R(1000), R(nan)), Status::bad_T}};
+  }
+};
+
+template <class R> struct Case<qsmf::VelocityStage<R>> {
+  using P = qsmf::VelocityStageParams<R>;
+  static constexpr P good{{R(200), R(4), R(0.001)}, R(1000)};
+  static std::vector<std::pair<P, Status>> bad() {
+    return {{{{R(0), R(4), R(0.001)}, R(1000)}, Status::bad_F},
+            {{{R(200), R(0.5), R(0.001)}, R(1000)}, Status::bad_alpha},
+            {{{R(200), R(4), R(0.001)}, R(-1)}, Status::bad_param}};
+  }
+};
+
 template <class V> V sample(double x) {
   if constexpr (qsmf::is_q<V>) {
     return V::from_double(x);
@@ -120,7 +143,9 @@ using Kinds =
                      qsmf::FixedFilter<qsmf::q8_24, 0>, qsmf::EsdsEuler<double>,
                      qsmf::EsdsRk4<float>, qsmf::Butterworth<float>, qsmf::Butterworth<double>,
                      qsmf::Butterworth<qsmf::q16_16>, qsmf::Median<double, 7>,
-                     qsmf::Median<qsmf::q16_16, 7>, qsmf::OneEuro<float>, qsmf::OneEuro<double>>;
+                     qsmf::Median<qsmf::q16_16, 7>, qsmf::OneEuro<float>, qsmf::OneEuro<double>,
+                     qsmf::KalmanCV<float>, qsmf::KalmanCV<double>, qsmf::VelocityStage<float>,
+                     qsmf::VelocityStage<double>>;
 TYPED_TEST_SUITE(SetupContract, Kinds);
 
 // The sample type a filter steps: what value() returns.
@@ -147,21 +172,24 @@ TYPED_TEST(SetupContract, ARefusedFilterStaysAtZeroWhateverItIsFed) {
                                     1e30, nan,  inf,   -inf, 7.0,  7.0};
   for (const auto& [p, want] : Case<X>::bad()) {
     X f{p};
+    X working{Case<X>::good};  // what a filter of this kind refuses anyway
     ASSERT_EQ(f.status(), want);
-    uint32_t nonfinite = 0;
     for (size_t k = 0; k < feed.size(); ++k) {
       const double u = feed[k];
       if (!floating && !std::isfinite(u)) continue;  // a fixed-point sample is always a number
       if (!floating && std::abs(u) > 1e3) continue;  // and within its format
       if (k == 5) f.reset(sample<V>(5.0), sample<V>(2.0));  // ignored: the filter stays inert
-      nonfinite += std::isfinite(u) ? 0u : 1u;
+      working.step(sample<V>(u));
       EXPECT_EQ(to_double(f.step(sample<V>(u))), 0.0) << qsmf::to_string(want) << ", sample " << k;
       EXPECT_EQ(to_double(f.value()), 0.0);
       EXPECT_EQ(to_double(f.derivative()), 0.0);
     }
-    // A float filter counts what any filter of its kind refuses (NaN, +-Inf; 1e30 is within
-    // every float bound), nothing else; fixed point refuses no raw value. Nothing saturates.
-    EXPECT_EQ(f.rejected(), floating ? nonfinite : 0u) << qsmf::to_string(want);
+    // It counts what a working filter of its kind refuses (NaN, +-Inf, beyond its bound),
+    // nothing else; fixed point refuses no raw value. Nothing saturates.
+    EXPECT_EQ(f.rejected(), working.rejected()) << qsmf::to_string(want);
+    if (floating) {
+      EXPECT_GE(working.rejected(), 3u);  // the feed's NaN and infinities
+    }
     EXPECT_EQ(f.saturated(), 0u);
   }
 }

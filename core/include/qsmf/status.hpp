@@ -3,7 +3,7 @@
 // safely (a rejected sample is counted and the output holds), as CMSIS-DSP's arm_status does.
 //
 // The setup contract, the same for every filter and comparator, float and fixed point (Filter,
-// FixedFilter, Bank, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro):
+// FixedFilter, Bank, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, KalmanCV, VelocityStage):
 //   X::params_type                          the parameters, in physical units (s, Hz, units/s^2)
 //   static constexpr Status X::check(p)     the one check of them; constexpr, so that a firmware
 //                                           can static_assert(X::check(p) == qsmf::Status::ok)

@@ -73,7 +73,9 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
       return w.one(0) + " with " + w.one(1);
     case Status::bad_window:
       return w.one(0) + " (at most " + std::to_string(median_capacity) + " here)";
-    case Status::bad_param: return s.kind == Kind::one_euro ? w.one(2) : w.all();
+    case Status::bad_param:
+      if (s.kind == Kind::velocity_stage) return w.one(2) + " with " + w.one(3);  // ratio, T
+      return s.kind == Kind::one_euro ? w.one(2) : w.all();
     case Status::unstable_coeffs: return w.one(0) + " with " + w.one(1);
     case Status::bad_lane:  // the bank's (Bank::set), never a filter's here
     case Status::ok: break;
@@ -84,6 +86,9 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
 }  // namespace
 
 std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
+  if (s.values.size() != params(s.kind).size())  // check() says bad_param; name no parameter
+    return "invalid parameters: " + std::to_string(s.values.size()) + " values for " +
+           name(s.kind) + ", which takes " + std::to_string(params(s.kind).size());
   std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
   return "invalid parameter: " + what + ": " + qsmf::to_string(st);

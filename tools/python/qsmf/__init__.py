@@ -10,10 +10,13 @@ the node and the firmware.
 Functions (u a 1-D array; they return (x1, x2): the filtered value and its derivative per second):
     filter(u, F, alpha, T)        esds_be(u, F, T)         esds_euler(u, F, T)    esds_rk4(u, F, T)
     butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
+    kalman(u, ratio, T)           velocity_stage(u, F, alpha, T, ratio): x1 of filter, x2 of a
+                                  kalman on that x1
 each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8', 'q1_15'),
-x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter
-and esds_be in float types dt= (one period per sample). Each is its class (Filter, EsdsBe,
-EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro) called once on u.
+x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter,
+esds_be, kalman and velocity_stage in float types dt= (one period per sample). Each is its class
+(Filter, EsdsBe, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman, VelocityStage) called
+once on u.
 
 Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
 classes' .rejected); the functions then warn with RejectedSampleWarning, as qsmf-filter prints
@@ -38,16 +41,19 @@ except ImportError as e:
         f"qsmf: the compiled module _qsmf is not beside {__file__} ({e}); import qsmf from the "
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
-from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status,
-                    __git_revision__, __version__, frame_dtype, read_candump)
+from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
+                    Status, VelocityStage, __git_revision__, __version__, frame_dtype,
+                    read_candump)
 
 __all__ = [
-    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Median", "OneEuro", "Status",
-    "RejectedSampleWarning", "butterworth", "decode", "esds_be", "esds_euler", "esds_rk4", "filter",
-    "frame_dtype", "median", "one_euro", "read_candump", "tune", "validate",
+    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
+    "Status", "VelocityStage", "RejectedSampleWarning", "butterworth", "decode", "esds_be",
+    "esds_euler", "esds_rk4", "filter", "frame_dtype", "kalman", "median", "one_euro",
+    "read_candump", "tune", "validate", "velocity_stage",
 ]
 
-for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Median, OneEuro, Status):
+for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status,
+             VelocityStage):
     _cls.__module__ = "qsmf"
 read_candump.__module__ = "qsmf"
 
@@ -113,6 +119,18 @@ def one_euro(u, T, min_cutoff=1.0, beta=0.0, d_cutoff=1.0, *, dtype="float64", x
     return _run(OneEuro(T, min_cutoff, beta, d_cutoff, dtype=dtype, x0=x0, v0=v0), u)
 
 
+def kalman(u, ratio, T, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of the constant-velocity Kalman filter in steady state (float64, float32); x2 is
+    its velocity state. ratio = sigma_a / sigma_n in 1/s^2 (Kalata's tracking index / T^2)."""
+    return _run(Kalman(ratio, T, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def velocity_stage(u, F, alpha, T, ratio, *, dtype="float64", x0=None, v0=None, dt=None):
+    """(x1, x2) of the velocity stage (float64, float32): x1 of algorithm (21), x2 the velocity
+    of a constant-velocity Kalman filter with this ratio on that x1 (qsmf-filter --velocity-stage)."""
+    return _run(VelocityStage(F, alpha, T, ratio, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
 _KINDS = ("none", "sample", "hold")
 
 
@@ -148,8 +166,9 @@ def decode(frames, config, channel):
     return d
 
 
-def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
-    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure') -> dict: qsmf's F and
+def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective="value"):
+    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure', objective='value') ->
+    dict: qsmf's F and
     alpha chosen from the recording u (1-D, period T seconds) alone, by the tuner qsmf-tune runs
     (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
     qsmf-tune --format json prints: 'F', 'alpha', 'T', 'expected_rmse', 'diagnostics' (noise,
@@ -159,7 +178,11 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
     sentinels: values that mean "no reading" (an ultrasonic sensor's 0 cm or its maximum range);
     range=(lo, hi): plausible readings, others are impulses; alphas: the alphas to choose from
     (default 1, 1.5, 2, 3, 4, 6, 8); score: 'sure' (Stein's unbiased risk estimate) or
-    'prediction'. NaN and Inf samples are skipped and counted. Input the tuner cannot work with
+    'prediction'; objective: 'value', or 'derivative' to choose the velocity too (the dict's
+    'velocity': 'estimator' 'stage' or 'x2' and the stage's 'ratio', as qsmf-tune --objective
+    derivative; 'qsmf_filter_args' are the qsmf-filter options of the choice, and
+    velocity_stage(u, F, alpha, T, ratio) gives its velocity). NaN and Inf samples are skipped and
+    counted. Input the tuner cannot work with
     (T not > 0, too few samples, every sample masked, a bad option) raises ValueError saying why;
     u that is not a 1-D array of real numbers TypeError.
 
@@ -172,4 +195,4 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
         if len(range) != 2:
             raise ValueError(f"range: expected (lo, hi), got {range!r}")
     return json.loads(_qsmf._tune(u, T, list(sentinels), range,
-                                  None if alphas is None else list(alphas), score))
+                                  None if alphas is None else list(alphas), score, objective))

@@ -28,6 +28,11 @@
 //   1euro       d_cutoff = 1 Hz (its authors' default); min_cutoff and beta minimise the RMS
 //               difference to that qsmf's output like BWF's cutoff (24 x 13 grid).
 //   qsmf-tuned  where the headline is the scenario's F: qsmf with qsmf::tune's choice, as above.
+//   kalman      the constant-velocity Kalman filter on the input, its ratio from the input alone
+//               (qsmf::tune::kalman_ratio: the innovations' likelihood over the samples the
+//               tuner's mask keeps); the "no reading" values are held (fed as NaN).
+//   qsmf+kalman the velocity stage (qsmf/velocity_stage.hpp): the tuner's qsmf, then the Kalman
+//               filter with that ratio on its x1; its derivative is the Kalman filter's velocity.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -81,6 +86,11 @@ QsmfChoice tuned_choice(const std::vector<double>& u, double T,
                         const std::vector<double>& sentinels);
 // A qsmf row in double with these parameters (its held values fed as NaN), named `name`.
 FilterSpec qsmf_row(const std::string& name, const QsmfChoice& q, double T);
+FilterSpec kalman(double ratio, double T);
+FilterSpec velocity_stage(double F, double alpha, double T, double ratio);
+// kalman and qsmf+kalman (above), in that order. Throws qsmf::tune::Error as tuned_choice does.
+std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
+                                     const std::vector<double>& sentinels);
 
 struct TuneInput {
   const std::vector<double>* u;
