@@ -5,6 +5,7 @@ add_library(qsmf_tune STATIC
   src/mask.cpp
   src/noise.cpp
   src/score.cpp
+  src/reference.cpp
   src/tune.cpp
   src/format.cpp)
 add_library(qsmf::tune ALIAS qsmf_tune)

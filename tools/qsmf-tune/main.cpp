@@ -62,6 +62,7 @@ int run(const qsmf::cli::TuneOptions& o) {
   if (!o.dbc_input()) to.range = o.range;
   if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
+  to.objective = o.objective.value_or(rec.objective);
   qsmf::tune::Result r;
   try {
     r = qsmf::tune::tune(rec.u, rec.T, to);

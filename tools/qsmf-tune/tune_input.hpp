@@ -22,6 +22,8 @@ struct Recording {
   // What the source dropped that the user may want to undo, for standard error whatever the
   // format (values refused for the DBC's range).
   std::vector<std::string> dropped;
+  // The objective the source asks for (a node channel's tune_for), where --objective is not given.
+  qsmf::tune::Objective objective = qsmf::tune::Objective::value;
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
 };

@@ -126,6 +126,18 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
         o.score = qsmf::tune::Score::prediction;
       else
         throw UsageError("--score: '" + qsmf::hal::escape_text(v) + "' is not sure or prediction");
+    } else if (opt == "--objective") {
+      once(option);
+      const string_view v = value();
+      if (v == "value")
+        o.objective = qsmf::tune::Objective::value;
+      else if (v == "derivative")
+        o.objective = qsmf::tune::Objective::derivative;
+      else if (v == "both")
+        o.objective = qsmf::tune::Objective::both;
+      else
+        throw UsageError("--objective: '" + qsmf::hal::escape_text(v) +
+                         "' is not value, derivative or both");
     } else if (opt == "--config") {
       text(o.config);
     } else if (opt == "--channel") {
@@ -242,10 +254,19 @@ What is known about the sensor:
   --alpha A[,A...]   the alphas to choose from (default 1,1.5,2,3,4,6,8); --alpha 4 tunes F
                      alone (a larger alpha is smoother and overshoots less, see docs/tuning.md)
 
+What to minimise:
+  --objective value  (default) the error of x1, the filtered value
+  --objective derivative
+                     the error of x2, the filtered derivative (a velocity from an angle or
+                     encoder counts): a much lower F than the value's
+  --objective both   one (F, alpha) that keeps x1 and x2 each close to its own best; where none
+                     does, it says so and gives each objective's own choice too
+
 Output:
   --format text      (default) the choice, the diagnostics, a ready qsmf-filter command
   --format json      one JSON object: "F", "alpha", "T", "hold_sentinels" (with --sentinel),
-                     "expected_rmse", "diagnostics", "warnings"
+                     "objective", "expected_rmse" (x1), "expected_rmse_x2", "expected_lag_s",
+                     "both" (with --objective both), "diagnostics", "warnings"
   --format ini       the F, alpha and T lines of a qsmf-node [channel] section
   --score sure|prediction
                      the criterion (default sure, Stein's unbiased risk estimate; prediction,

@@ -33,6 +33,7 @@ struct TuneOptions {
   qsmf::hal::DbcRange dbc_range{};  // Kind::dbc: not given
   std::vector<double> alphas;       // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
+  std::optional<qsmf::tune::Objective> objective;  // not given: value (or the channel's tune_for)
   Format format = Format::text;
   bool node_input() const { return !config.empty(); }
   bool dbc_input() const { return !candump.empty() || !dbc.empty() || !signal.empty(); }

@@ -49,12 +49,27 @@ std::string shortest(double x) {
   return g(x, 17);
 }
 
+std::string setting_json(const Pick& s, bool sentinels) {
+  std::string o = "{\"F\": " + jnum(s.F) + ", \"alpha\": " + jnum(s.alpha);
+  if (sentinels) o += ", \"hold_sentinels\": " + jbool(s.hold_sentinels);
+  return o + ", \"expected_rmse\": " + jnum(s.expected_rmse_x1) +
+         ", \"expected_rmse_x2\": " + jnum(s.expected_rmse_x2) + "}";
+}
+
 std::string to_json(const Result& r) {
   const Diagnostics& d = r.diag;
   std::string o =
       "{\"F\": " + jnum(r.F) + ", \"alpha\": " + jnum(r.alpha) + ", \"T\": " + jnum(r.T);
   if (r.sentinels_given) o += ", \"hold_sentinels\": " + jbool(r.hold_sentinels);
+  o += ", \"objective\": " + jstr(to_string(r.objective));
   o += ", \"expected_rmse\": " + jnum(d.expected_rmse);
+  o += ", \"expected_rmse_x2\": " + jnum(d.expected_rmse_x2);
+  o += ", \"expected_lag_s\": " + jnum(d.expected_lag_s);
+  if (r.objective == Objective::both)
+    o += ", \"both\": {\"served\": " + jbool(r.both.served) +
+         ", \"x1_ratio\": " + jnum(r.both.x1_ratio) + ", \"x2_ratio\": " + jnum(r.both.x2_ratio) +
+         ", \"value\": " + setting_json(r.both.value, r.sentinels_given) +
+         ", \"derivative\": " + setting_json(r.both.derivative, r.sentinels_given) + "}";
   o += ", \"diagnostics\": {";
   auto field = [&](const char* k, const std::string& v, bool first = false) {
     if (!first) o += ", ";
@@ -86,6 +101,10 @@ std::string to_json(const Result& r) {
   }
   field("signal_range", jnum(d.signal_range));
   field("quantisation_step", jnum(d.quantisation_step));
+  field("lattice_score", jbool(d.lattice_score));
+  field("value_window", count(d.value_window));
+  field("derivative_window", count(d.derivative_window));
+  field("reference_rmse", jnum(d.reference_rmse));
   field("F_min", jnum(d.F_min));
   field("F_max", jnum(d.F_max));
   field("candidates", count(d.candidates));
@@ -95,12 +114,33 @@ std::string to_json(const Result& r) {
 }
 
 std::string to_ini(const Result& r) {
-  std::string o = "# qsmf-tune: expected rmse " + g(r.diag.expected_rmse, 3) + ", noise sigma " +
-                  g(r.diag.noise_sigma, 3) + ", lag " + g(r.diag.expected_lag_s, 3) + " s\n";
+  const Diagnostics& d = r.diag;
+  std::string o = std::string("# qsmf-tune, objective ") + to_string(r.objective) +
+                  ": expected rmse x1 " + g(d.expected_rmse, 3) + ", x2 " +
+                  g(d.expected_rmse_x2, 3) + " /s, noise sigma " + g(d.noise_sigma, 3) + ", lag " +
+                  g(d.expected_lag_s, 3) + " s\n";
+  if (r.objective == Objective::both) {
+    o += "# " + both_verdict(r) + "\n";
+    if (!r.both.served)
+      for (const auto& [name, s] :
+           {std::pair{"value", &r.both.value}, std::pair{"derivative", &r.both.derivative}})
+        o += std::string("# the ") + name + "'s own choice: F = " + shortest(s->F) +
+             ", alpha = " + shortest(s->alpha) + " (x1 " + g(s->expected_rmse_x1, 3) + ", x2 " +
+             g(s->expected_rmse_x2, 3) + " /s)\n";
+  }
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
   o += "F = " + shortest(r.F) + "\nalpha = " + shortest(r.alpha) + "\nT = " + shortest(r.T) + "\n";
   return o;
+}
+
+std::string both_verdict(const Result& r) {
+  const Both& b = r.both;
+  const std::string ratios =
+      "x1 " + g(b.x1_ratio, 3) + " and x2 " + g(b.x2_ratio, 3) + " times their own best";
+  return b.served ? "one choice serves both: " + ratios
+                  : "no single (F, alpha) serves both (" + ratios +
+                        " at the best compromise): each output's own choice is given";
 }
 
 std::string to_text(const Result& r, const TextContext& ctx) {
@@ -113,8 +153,22 @@ std::string to_text(const Result& r, const TextContext& ctx) {
   if (r.sentinels_given)
     o += r.hold_sentinels ? ", sentinels held" : ", sentinels filtered as values";
   o += "\n";
-  o += "expected   rmse " + g(d.expected_rmse, 3) +
-       " against the truth (the tuner's estimate), lag " + g(d.expected_lag_s * 1e3, 3) + " ms\n";
+  o += std::string("objective  ") + to_string(r.objective) +
+       (r.objective == Objective::value        ? " (the error of x1, the value)"
+        : r.objective == Objective::derivative ? " (the error of x2, the derivative)"
+                                               : " (x1 and x2 each close to its own best)") +
+       "\n";
+  o += "expected   rmse x1 " + g(d.expected_rmse, 3) + ", x2 " + g(d.expected_rmse_x2, 3) +
+       " /s against the truth (the tuner's estimates), lag " + g(d.expected_lag_s * 1e3, 3) +
+       " ms\n";
+  if (r.objective == Objective::both) {
+    o += "both       " + both_verdict(r) + "\n";
+    for (const auto& [name, s] :
+         {std::pair{"value", &r.both.value}, std::pair{"derivative", &r.both.derivative}})
+      o += std::string("both       the ") + name + "'s own choice: F = " + shortest(s->F) +
+           ", alpha = " + shortest(s->alpha) + " (expected rmse x1 " + g(s->expected_rmse_x1, 3) +
+           ", x2 " + g(s->expected_rmse_x2, 3) + " /s)\n";
+  }
   o += "noise      sigma " + g(d.noise_sigma, 3) + ", lag-1 correlation " + g(d.noise_rho1, 2) +
        (d.noise_correlated ? " (correlated: corrected for)" : "") +
        "; residual autocorrelation at lags 1-3: " + g(d.residual_rho1, 2) + " " +

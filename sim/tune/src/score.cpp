@@ -1,6 +1,7 @@
 #include "qsmf/tune/score.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -19,8 +20,10 @@ using Coeffs = qsmf::Coeffs<double>;
 bool accepted(double u) { return std::isfinite(u) && std::fabs(u) <= qsmf::max_sample<double>; }
 
 struct Sensitivity {
-  double D;      // dx1(k)/du(k)
-  double carry;  // dx1(k)/dx1(k-1) + dx1(k)/dv(k-1)
+  double D;    // dx1(k)/du(k)
+  double J11;  // dx1(k)/dx1(k-1)
+  double J12;  // dx1(k)/dv(k-1) (clamped: also dv(k)/dv(k-1))
+  bool linear;
 };
 
 // The step's derivatives (score.hpp), from the filter's state v = T*x2 before the step (v) and
@@ -35,14 +38,14 @@ struct Sensitivity {
   const double hi = forward ? qsmf::gsat(k.c, v, k.ac) : k.c;
   if (vn == v - lo) {
     const bool passes_v = !forward && v > -k.ac && v < -k.c;
-    return {0.0, passes_v ? 1.0 : 2.0};
+    return {0.0, 1.0, passes_v ? 0.0 : 1.0, false};
   }
   if (vn == v - hi) {
     const bool passes_v = forward && v > k.c && v < k.ac;
-    return {0.0, passes_v ? 1.0 : 2.0};
+    return {0.0, 1.0, passes_v ? 0.0 : 1.0, false};
   }
   const double D = k.c / (k.c + std::fabs(vn));
-  return {D, 1.0 - D};
+  return {D, 1.0 - D, 0.0, true};
 }
 
 }  // namespace
@@ -58,21 +61,37 @@ struct Lane {
   qsmf::Filter<double> f;
   bool hold = false;     // holds the sentinel samples
   bool started = false;  // has accepted its first sample (reset there)
-  double Dprev = 0;      // dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
+  double Dprev = 0;      // D(k-1) = dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
+  double t1 = 0, tv = 0; // x2's tangent (score.hpp): sum_i lambda^i d(x1, v)(k)/du(k-i)
+  bool wild = false;     // the tangent grew beyond SampleView::tangent_limit
+};
+
+// What the samples tell every lane alike: the flags of lane_step's template, and these.
+struct SampleView {
+  double u;        // the sample
+  double level;    // the level (the truth's estimate) there
+  double dref;     // the reference for x2 (kX2 only)
+  double lambda;   // the reference's past ratio (kX2 only)
+  double tangent_limit;
+  bool kept;       // a reading (its noise is the noise of the score's Stein terms)
+  bool scored2;    // x2 is scored here (kX2 only)
 };
 
 // One sample through one lane: the filter's step and the sums of its score. x is what the lane
 // is fed; the flags say what the sample is (the same for every lane).
-template <bool kScored, bool kKept, bool kDifferentiate>
+template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
 [[gnu::always_inline]] inline void lane_step(Lane& l, CandidateSums& a, double x, bool steps,
-                                             double uj, double lv) {
-  double D = 0, carry = 1;  // a refused sample: the state holds, dx1(k)/dx1(k-1) = 1
+                                             const SampleView& sv) {
+  // A refused sample: the state holds, dx1(k)/dx1(k-1) = 1, dx1(k)/dv(k-1) = 0.
+  Sensitivity se{0.0, 1.0, 0.0, false};
   double x1p, x2p = 0;
+  bool reset = false, stepped = false;
   if (!l.started) {
     // qsmf-filter's start: the first sample it accepts sets x1 = u, x2 = 0 (D = 0).
     if (steps) {
       l.f.reset(x);
       l.started = true;
+      reset = true;
     }
     x1p = l.f.value();
   } else {
@@ -80,43 +99,96 @@ template <bool kScored, bool kKept, bool kDifferentiate>
     x2p = l.f.derivative();
     const double vp = l.f.state().v;
     l.f.step(x);
-    if (kDifferentiate && steps) {
-      const Sensitivity sv = sensitivity(l.f.coeffs(), vp, l.f.state().v);
-      D = sv.D;
-      carry = sv.carry;
+    stepped = steps;
+    if ((kDifferentiate || kX2) && steps) se = sensitivity(l.f.coeffs(), vp, l.f.state().v);
+  }
+  if constexpr (kX2) {
+    // The tangent through this step: b + lambda J t (score.hpp).
+    const double lam = sv.lambda;
+    const double b = sv.kept ? se.D : 0.0;
+    if (reset) {
+      l.t1 = sv.kept ? 1.0 : 0.0;
+      l.tv = 0;
+    } else if (stepped && se.linear) {
+      const double t1 = l.t1;
+      l.t1 = b + lam * (1 - se.D) * t1;
+      l.tv = b - lam * se.D * t1;
+    } else if (stepped) {
+      l.t1 = lam * (l.t1 + se.J12 * l.tv);
+      l.tv = lam * se.J12 * l.tv;
+    } else {
+      l.t1 *= lam;
+      l.tv *= lam;
+    }
+    l.wild = l.wild || std::fabs(l.tv) > sv.tangent_limit || std::fabs(l.t1) > sv.tangent_limit;
+    if (sv.scored2) {
+      const double r2 = l.f.derivative() - sv.dref;
+      ++a.n2;
+      a.fit2 += r2 * r2;
+      a.tv += l.tv;
+      a.dk += b;
     }
   }
+  if constexpr (!kDifferentiate) se = Sensitivity{0.0, 1.0, 0.0, false};
+  const double E = l.Dprev * (se.J11 + se.J12);  // dx1(k)/du(k-1)
   if constexpr (kScored) {
     const double x1 = l.f.value();
+    const double uj = sv.u;
     if constexpr (kKept) {
       const double pr = uj - (x1p + l.f.coeffs().T * x2p);
       ++a.kept;
       a.fit += (x1 - uj) * (x1 - uj);
-      a.d += D;
-      a.e += l.Dprev * carry;
+      a.d += se.D;
+      a.e += E;
       a.pred += pr * pr;
       a.dprev += l.Dprev;
     } else {
       ++a.masked;
-      a.off += (x1 - lv) * (x1 - lv);
+      a.off += (x1 - sv.level) * (x1 - sv.level);
     }
   }
   // What this sample passes on to the next one's dx1/du(k-1): D of a stepped kept sample (a
   // masked sample's noise is not the kept samples' noise: it passes nothing on).
-  l.Dprev = kDifferentiate && steps ? D : 0.0;
+  l.Dprev = kDifferentiate && steps ? se.D : 0.0;
 }
 
-template <bool kScored, bool kKept, bool kDifferentiate>
-void all_lanes(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, bool sentinel, double uj,
-               double lv) {
+template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
+void all_lanes(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, bool sentinel,
+               const SampleView& sv) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const bool steps_raw = accepted(uj);
+  const bool steps_raw = accepted(sv.u);
   for (size_t i = 0; i < lanes.size(); ++i) {
     Lane& l = lanes[i];
     const bool held = sentinel && l.hold;
-    lane_step<kScored, kKept, kDifferentiate>(l, acc[i], held ? nan : uj, steps_raw && !held, uj,
-                                              lv);
+    lane_step<kScored, kKept, kDifferentiate, kX2>(l, acc[i], held ? nan : sv.u,
+                                                   steps_raw && !held, sv);
   }
+}
+
+// One sample through every lane, with the flags that sample sets.
+template <bool kX2>
+void sample_step(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, const ScoreSetup& s,
+                 size_t j) {
+  const bool kept = s.cls[j] == SampleClass::kept;
+  SampleView sv{s.u[j], s.level[j], 0.0, 0.0, 0.0, kept, false};
+  if constexpr (kX2) {
+    sv.dref = s.dref[j];
+    sv.lambda = s.stein ? s.lambda : 0.0;
+    sv.tangent_limit = s.stein ? std::max(20.0, 2 / (1 - s.lambda)) : 0.0;
+    sv.scored2 = j >= s.from && j < s.to2;
+  }
+  const bool scored = j >= s.from;
+  const bool sentinel = s.cls[j] == SampleClass::sentinel;
+  // A kept sample is differentiated for the score of this sample or of the next one.
+  const bool differentiate = kept && j + 1 >= s.from;
+  if (scored && kept)
+    all_lanes<true, true, true, kX2>(lanes, acc, sentinel, sv);
+  else if (scored)
+    all_lanes<true, false, false, kX2>(lanes, acc, sentinel, sv);
+  else if (differentiate)
+    all_lanes<false, true, true, kX2>(lanes, acc, sentinel, sv);
+  else
+    all_lanes<false, false, false, kX2>(lanes, acc, sentinel, sv);
 }
 
 }  // namespace
@@ -138,24 +210,17 @@ void score_candidates(const ScoreSetup& s, std::span<const Candidate> cands,
     index.push_back(i);
   }
   std::vector<CandidateSums> acc(lanes.size());
-  for (size_t j = 0; j < n; ++j) {
-    const double uj = s.u[j], lv = s.level[j];
-    const bool scored = j >= s.from;
-    const bool kept = s.cls[j] == SampleClass::kept;
-    const bool sentinel = s.cls[j] == SampleClass::sentinel;
-    // A kept sample is differentiated (for the score of this sample or of the next one).
-    const bool differentiate = kept && j + 1 >= s.from;
-    if (scored && kept)
-      all_lanes<true, true, true>(lanes, acc, sentinel, uj, lv);
-    else if (scored)
-      all_lanes<true, false, false>(lanes, acc, sentinel, uj, lv);
-    else if (differentiate)
-      all_lanes<false, true, true>(lanes, acc, sentinel, uj, lv);
+  const bool x2 = !s.dref.empty();
+  const size_t n_all = x2 ? std::max(n, std::min(s.to2, s.u.size())) : n;
+  for (size_t j = 0; j < n_all; ++j) {
+    if (x2)
+      sample_step<true>(lanes, acc, s, j);
     else
-      all_lanes<false, false, false>(lanes, acc, sentinel, uj, lv);
+      sample_step<false>(lanes, acc, s, j);
   }
   for (size_t i = 0; i < lanes.size(); ++i) {
     acc[i].valid = true;
+    acc[i].x2_unstable = x2 && s.stein && lanes[i].wild;
     out[index[i]] = acc[i];
   }
 }
@@ -168,6 +233,19 @@ double sure_score(const CandidateSums& s, const NoiseEstimate& noise, bool corre
   return (kept + s.off) / double(n);
 }
 
+double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool correlated, double T,
+                    const DerivativeKernel& k) {
+  if (!s.valid || s.n2 == 0 || s.x2_unstable) return std::numeric_limits<double>::infinity();
+  const double g0 = noise.gamma0, g1 = correlated ? noise.gamma1 : 0.0, T2 = T * T;
+  const double lam = k.lambda > 0 ? k.lambda : 1.0;
+  const double q1 = k.q.empty() ? 0.0 : k.q[0];
+  // 2 E[x2 nu]: the past's a (g0 S + g1 ((S - J) / lambda + lambda S)) and the future's q1 g1 J.
+  const double stein =
+      k.a * (g0 * s.tv + g1 * ((s.tv - s.dk) / lam + lam * s.tv)) + q1 * g1 * s.dk;
+  const double var = (g0 * k.var0 + g1 * k.var1) / T2;
+  return (s.fit2 + 2 * stein / T2) / double(s.n2) - var;
+}
+
 double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool correlated) {
   const size_t n = s.kept + s.masked;
   if (!s.valid || n == 0) return std::numeric_limits<double>::infinity();
@@ -177,7 +255,7 @@ double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool
 }
 
 std::vector<double> run_filter(std::span<const double> u, std::span<const SampleClass> cls,
-                               double T, const Candidate& c) {
+                               double T, const Candidate& c, std::vector<double>* x2) {
   // The registry's filter (qsmf-filter's start and refusals), fed what the candidate feeds it.
   const registry::Spec spec{registry::Kind::qsmf, registry::NumberType::f64, {c.F, c.alpha, T}, {}};
   qsmf::Status st = qsmf::Status::ok;
@@ -188,6 +266,7 @@ std::vector<double> run_filter(std::span<const double> u, std::span<const Sample
   std::vector<double> x(u.size()), y(u.size()), dy(u.size());
   for (size_t j = 0; j < u.size(); ++j) x[j] = filter_input(u[j], cls[j], c.hold_sentinels);
   f->run(x.data(), nullptr, y.data(), dy.data(), x.size());
+  if (x2) *x2 = std::move(dy);
   return y;
 }
 

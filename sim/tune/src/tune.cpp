@@ -155,8 +155,13 @@ Classified classify_samples(std::span<const double> u, double T, const Options& 
 
 // How many samples at either end the Hampel windows have shrunk to a few samples over and cannot
 // tell an impulse: the noise is estimated between the two edges, the score stops short of the
-// last.
-size_t hampel_edge(const Options& o, size_t n) { return std::min(o.hampel_half_window, n / 4); }
+// last. The wide median's half window is the one the mask settled on, which grows beyond
+// Options::hampel_half_window under dense bursts (until issue 20 the edge was the option's, and
+// the score took the unmasked impulses of the last window for readings: bursts-dense seed 101 of
+// the validation came out at 2.1 times the oracle).
+size_t hampel_edge(const Options& o, const Mask& m, size_t n) {
+  return std::min(std::max(o.hampel_half_window, m.half_window), n / 4);
+}
 
 // The scored window: after the warm-up, and short of the last edge.
 ScoreSetup scored_window(std::span<const double> u, double T, const Mask& m, const Options& o,
@@ -188,6 +193,15 @@ NoiseEstimate describe_noise(std::span<const double> u, const std::vector<uint8_
   dg.residual_white = (std::fabs(noise.rho[1]) < t || dg.noise_correlated) &&
                       std::fabs(noise.rho[2]) < t && std::fabs(noise.rho[3]) < t;
   return noise;
+}
+
+double sqr(double x) { return x * x; }
+
+// What the references read (reference.hpp): the sample where kept, the level where masked.
+std::vector<double> readings_or_level(std::span<const double> u, const Classified& c) {
+  std::vector<double> y(u.size());
+  for (size_t k = 0; k < u.size(); ++k) y[k] = c.keep[k] ? u[k] : c.mask.level[k];
+  return y;
 }
 
 // The searched range of c = F T^2, in exponents e of c = c_hi 10^-e, 0 <= e <= decades.
@@ -250,7 +264,9 @@ struct Point {
 struct Choice {
   double c = 0, alpha = 0;
   bool hold = false;
-  double score = inf;
+  double score = inf;     // what the search ranks by (the objective's)
+  double s1 = inf;        // the estimate of x1's mean square error
+  double s2 = inf;        // of x2's (inf where x2 was not scored)
 };
 
 // What every pass of the search scores its points against.
@@ -259,6 +275,9 @@ struct Search {
   const NoiseEstimate& noise;
   bool correlated;  // score with the lag-1 correction
   Score score;
+  Objective objective;  // value or derivative: what `score` ranks (both runs one search of each)
+  const DerivativeKernel* kernel;  // x2's reference (with setup.dref)
+  double s1_offset;                // subtracted from x1's score (the lattice reference's noise)
   SearchRange range;
   std::vector<bool> ways;      // the ways of feeding the sentinels tried: raw, and held if any
   std::vector<double> alphas;  // sorted
@@ -275,9 +294,12 @@ std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts,
   scored += cands.size();
   std::vector<Choice> got(cands.size());
   for (size_t i = 0; i < cands.size(); ++i) {
-    const double score = s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
-                                                : prediction_score(sums[i], s.noise, s.correlated);
-    got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels, score};
+    const double s1 = (s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
+                                              : prediction_score(sums[i], s.noise, s.correlated)) -
+                      s.s1_offset;
+    const double s2 = s.setup.dref.empty() ? inf : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
+    got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels,
+              s.objective == Objective::derivative ? s2 : s1, s1, s2};
   }
   return got;
 }
@@ -349,25 +371,72 @@ std::vector<Choice> search_choices(const Search& s, size_t& scored) {
   return all;
 }
 
+// F as the result gives it: four significant digits (the search's resolution is 1/48 decade,
+// 5 %, so more would only make every format print a long tail).
+double rounded_F(double c, double T) { return std::strtod(num(c / (T * T), 4).c_str(), nullptr); }
+
+double root(double ms) { return std::sqrt(std::max(0.0, ms)); }
+
+Pick setting_of(const Choice& ch, double T) {
+  return {rounded_F(ch.c, T), ch.alpha, ch.hold, root(ch.s1), root(ch.s2)};
+}
+
 // The recommendation: the best choice of the better way (raw on a tie), into r with its
-// expected RMSE and, with sentinels, the best of each way's.
+// expected RMSEs and, with sentinels, the best of each way's (in the objective's output: x2 for
+// the objective derivative, x1 otherwise).
 Choice pick_choice(const std::vector<Choice>& all, bool both_ways, Result& r) {
   Diagnostics& dg = r.diag;
   const Choice raw = best_of(false, 0, all), held = best_of(true, 0, all);
   const bool hold = both_ways && held.score < raw.score;
+  const bool x2 = r.objective == Objective::derivative;
   if (r.sentinels_given) {
-    dg.expected_rmse_raw = std::sqrt(std::max(0.0, raw.score));
+    dg.expected_rmse_raw = root(x2 ? raw.s2 : raw.s1);
     // No sentinel occurs: holding them is the same filter.
-    dg.expected_rmse_held = both_ways ? std::sqrt(std::max(0.0, held.score)) : dg.expected_rmse_raw;
+    dg.expected_rmse_held = both_ways ? root(x2 ? held.s2 : held.s1) : dg.expected_rmse_raw;
   }
   const Choice& ch = hold ? held : raw;
-  // Four significant digits: the search's resolution is 1/24 decade (10 %), so more would only
-  // make every format print a long tail.
-  r.F = std::strtod(num(ch.c / (r.T * r.T), 4).c_str(), nullptr);
+  r.F = rounded_F(ch.c, r.T);
   r.alpha = ch.alpha;
   r.hold_sentinels = hold;
-  dg.expected_rmse = std::sqrt(std::max(0.0, ch.score));
+  dg.expected_rmse = root(ch.s1);
+  dg.expected_rmse_x2 = root(ch.s2);
   return ch;
+}
+
+// The objective both: every choice of the two searches (each scored for x1 and x2) ranked by
+// the larger of its two mean square errors over each output's own best, the compromise refined
+// by a fine pass around it, and both objectives' own choices kept for the result.
+std::vector<Choice> compromise_choices(const Search& value, const Search& derivative,
+                                       size_t& scored, Result& r) {
+  std::vector<Choice> all = search_choices(value, scored);
+  const std::vector<Choice> d = search_choices(derivative, scored);
+  all.insert(all.end(), d.begin(), d.end());
+  Choice b1, b2;
+  for (const Choice& c : all) {
+    if (c.s1 < b1.s1) b1 = c;
+    if (c.s2 < b2.s2) b2 = c;
+  }
+  auto rank = [&](std::vector<Choice>& v) {
+    for (Choice& c : v) c.score = std::max(c.s1 / b1.s1, c.s2 / b2.s2);
+  };
+  rank(all);
+  // Between the two, at every alpha: the compromise lies between the objectives' own c.
+  std::vector<Point> pts;
+  for (bool h : value.ways)
+    for (double a : value.alphas) {
+      const Choice v = best_of(h, a, all);
+      if (!std::isfinite(v.score)) continue;
+      const double e = value.range.exponent(v.c);
+      for (int j = -4; j <= 4; ++j)
+        if (const double ej = e + j / 48.0; j != 0 && value.range.contains(ej))
+          pts.push_back({ej, a, h});
+    }
+  std::vector<Choice> fine = score_points(value, pts, scored);
+  rank(fine);
+  all.insert(all.end(), fine.begin(), fine.end());
+  r.both.value = setting_of(b1, r.T);
+  r.both.derivative = setting_of(b2, r.T);
+  return all;
 }
 
 // The delay of the recommended filter's own trajectory behind the level, over the scored window.
@@ -433,12 +502,17 @@ std::vector<std::string> warnings_for(const Result& r, const Classified& c, cons
     w.push_back("the input takes only " + std::to_string(distinct) +
                 " distinct values: quantisation steps as large as the noise make qsmf's output a "
                 "staircase; filter the undifferentiated quantity or use a finer sensor");
-  else if (dg.quantisation_step >= 0.5 * dg.noise_sigma && dg.noise_sigma > 0)
+  else if (dg.lattice_score)
     w.push_back("the input moves in steps of " + num(dg.quantisation_step) +
-                " (an encoder's count per sample?), not much smaller than its noise " +
-                num(dg.noise_sigma) +
-                ": the score assumes smoothly distributed noise and can be off; in the "
-                "validation the worst such recording was 1.26 times the best RMSE");
+                " (an encoder's count?), not much smaller than its noise " + num(dg.noise_sigma) +
+                ": Stein's identity needs smoothly distributed noise, so x1 was scored against "
+                "a line through the readings ahead instead (docs/tuning.md)");
+  if (r.objective == Objective::both && !r.both.served)
+    w.push_back("no single (F, alpha) keeps both x1 and x2 close to their own best (x1 " +
+                num(r.both.x1_ratio) + ", x2 " + num(r.both.x2_ratio) +
+                " times at the best compromise): for the value F = " + num(r.both.value.F, 4) +
+                ", alpha = " + num(r.both.value.alpha) + "; for the derivative F = " +
+                num(r.both.derivative.F, 4) + ", alpha = " + num(r.both.derivative.alpha));
   if (e_best < 0.25 || e_best > decades - 0.25)
     w.push_back("the best F lies on the edge of the searched range [" + num(dg.F_min) + ", " +
                 num(dg.F_max) + "]: the recording does not pin it down");
@@ -449,39 +523,120 @@ std::vector<std::string> warnings_for(const Result& r, const Classified& c, cons
 
 }  // namespace
 
+const char* to_string(Objective o) {
+  switch (o) {
+    case Objective::value: return "value";
+    case Objective::derivative: return "derivative";
+    case Objective::both: return "both";
+  }
+  return "?";
+}
+
 Result tune(std::span<const double> u, double T, const Options& o) {
   check_options(T, o);
   Result r;
   r.T = T;
+  r.objective = o.objective;
   r.sentinels_given = !o.sentinels.empty();
   Diagnostics& dg = r.diag;
   dg.samples = u.size();
   require_enough_finite(u, o, dg);
   const Classified c = classify_samples(u, T, o, dg);
-  const size_t edge = hampel_edge(o, u.size());
+  const size_t edge = hampel_edge(o, c.mask, u.size());
   const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
   dg.scored = setup.to - setup.from;
   const NoiseEstimate noise = describe_noise(u, c.keep, edge, o.correlation_threshold, dg);
-
+  // The references must not reach into the last Hampel window (hampel_edge).
+  const size_t ref_to = u.size() - std::min(u.size() / 4, c.mask.half_window);
+  const std::vector<double> y = readings_or_level(u, c);
+  const double g1 = dg.noise_correlated ? noise.gamma1 : 0.0;
+  // x2's reference (every objective reports x2's expected error).
+  const Width wd =
+      choose_width(ReferenceKind::derivative, y, T, noise.gamma0, g1, setup.from, ref_to);
+  const DerivativeKernel dkernel = derivative_kernel(wd.h);
+  const std::vector<double> dref = derivative_reference(y, T, dkernel);
+  dg.derivative_window = wd.h;
+  dg.reference_rmse = wd.rmse;
+  ScoreSetup setup_d = setup;
+  setup_d.dref = dref;
+  setup_d.to2 = std::min(setup.to, ref_to > wd.h + 1 ? ref_to - wd.h - 1 : 0);
+  setup_d.stein = true;
+  setup_d.lambda = dkernel.lambda;
   const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
   std::vector<bool> ways{false};
   if (r.sentinels_given && dg.sentinel > 0) ways.push_back(true);
   std::vector<double> alphas = o.alphas;
   std::sort(alphas.begin(), alphas.end());
   std::vector<double> coarse_alphas = coarse_alphas_of(alphas);
-  const Search s{.setup = setup,
-                 .noise = noise,
-                 .correlated = dg.noise_correlated,
-                 .score = o.score,
-                 .range = range,
-                 .ways = std::move(ways),
-                 .alphas = std::move(alphas),
-                 .coarse_alphas = std::move(coarse_alphas)};
-  const Choice ch = pick_choice(search_choices(s, dg.candidates), s.ways.size() > 1, r);
-
-  dg.expected_lag_s = lag_of_choice(u, c.mask, setup, r);
+  // On a lattice (steps not much smaller than the noise) x1 is scored against the reference of
+  // the readings ahead instead of by Stein's identity (reference.hpp, docs/tuning.md).
   const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
   dg.quantisation_step = lattice.step;
+  dg.lattice_score = o.score == Score::sure && lattice.step > 0 && dg.noise_sigma > 0 &&
+                     lattice.step >= 0.5 * dg.noise_sigma;
+  std::vector<double> vref;
+  std::vector<SampleClass> vcls;
+  double vref_var = 0;
+  ScoreSetup setup_v = setup;
+  if (dg.lattice_score) {
+    const Width wv = choose_width(ReferenceKind::value, y, T, noise.gamma0, g1, setup.from, ref_to);
+    const ValueKernel vk = value_kernel(wv.h);
+    vref = value_reference(y, vk);
+    vref_var = noise.gamma0 * vk.var0 + g1 * vk.var1;
+    dg.value_window = wv.h;
+    // Every sample is scored against the reference as the masked ones are against the level
+    // (the sentinels stay sentinels: they are held or fed as the candidate says).
+    vcls.assign(c.mask.cls.begin(), c.mask.cls.end());
+    for (SampleClass& x : vcls)
+      if (x != SampleClass::sentinel) x = SampleClass::impulse;
+    setup_v.cls = vcls;
+    setup_v.level = vref;
+    const size_t reach = vk.gap + vk.w.size();
+    setup_v.to = std::min(setup.to, ref_to > reach ? ref_to - reach : 0);
+  }
+  auto search = [&](const ScoreSetup& st, Objective ob) {
+    return Search{.setup = st,
+                  .noise = noise,
+                  .correlated = dg.noise_correlated,
+                  .score = o.score,
+                  .objective = ob,
+                  .kernel = &dkernel,
+                  .s1_offset = dg.lattice_score ? vref_var : 0.0,
+                  .range = range,
+                  .ways = ways,
+                  .alphas = alphas,
+                  .coarse_alphas = coarse_alphas};
+  };
+  // Scoring x2 needs the reference; the lattice score replaces x1's setup (its x2 sums are the
+  // same either way: the filter is fed the same samples).
+  ScoreSetup setup_vd = setup_d;
+  setup_vd.cls = setup_v.cls;
+  setup_vd.level = setup_v.level;
+  setup_vd.to = setup_v.to;
+  const Search s = o.objective == Objective::value        ? search(setup_v, Objective::value)
+                   : o.objective == Objective::derivative ? search(setup_d, Objective::derivative)
+                                                          : search(setup_vd, Objective::value);
+  std::vector<Choice> all;
+  if (o.objective == Objective::both)
+    all = compromise_choices(s, search(setup_vd, Objective::derivative), dg.candidates, r);
+  else
+    all = search_choices(s, dg.candidates);
+  Choice ch = pick_choice(all, s.ways.size() > 1, r);
+  if (o.objective == Objective::value) {
+    // The expected error of x2 at the choice: the choice once more, with x2 scored.
+    size_t extra = 0;
+    const Choice with_x2 = score_points(search(setup_vd, Objective::value),
+                                        {{range.exponent(ch.c), ch.alpha, ch.hold}}, extra)
+                               .front();
+    dg.expected_rmse_x2 = root(with_x2.s2);
+  }
+  if (o.objective == Objective::both) {
+    r.both.x1_ratio = root(ch.s1 / std::min(ch.s1, sqr(r.both.value.expected_rmse_x1)));
+    r.both.x2_ratio = root(ch.s2 / std::min(ch.s2, sqr(r.both.derivative.expected_rmse_x2)));
+    r.both.served = std::max(r.both.x1_ratio, r.both.x2_ratio) <= o.both_tolerance;
+  }
+
+  dg.expected_lag_s = lag_of_choice(u, c.mask, setup, r);
   r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades);
   return r;
 }

@@ -1,11 +1,15 @@
 // qsmf-tune-validate: the tuner against the truth on generated recordings (validate.hpp).
 //   qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]
-//                      [--rows FILE.csv] [--write-recordings DIR] [--check]
-// Prints one row per class (the tuned/oracle ratio's median and worst, the same for the
-// prediction score and the old rule) and the summary over the classes the README recommends
-// qsmf for, against the targets of issue 10 (median ratio <= 1.05, worst <= 1.25). --check exits
-// 1 unless the median <= --max-median and the worst <= --max-worst (default: the targets).
-// Deterministic: the recordings depend only on class and seed.
+//                      [--objective value|derivative|both|all] [--rows FILE.csv]
+//                      [--write-recordings DIR] [--check ...]
+// Prints two tables, one row per class: the objective value (x1 against the x1 oracle, the
+// prediction score, the old rule) and the objectives derivative and both (x2 against the x2
+// oracle; both: x1 and x2 against theirs), then the summaries over the classes the README
+// recommends qsmf for, against the targets of issues 10 and 20 (value: median x1/x1-oracle
+// <= 1.05, worst <= 1.25; derivative: median x2/x2-oracle <= 1.05, worst <= 1.30). --check exits
+// 1 unless the medians and worsts are within --max-median/--max-worst (value) and
+// --max-median-d/--max-worst-d (derivative), default the targets. Deterministic: the recordings
+// depend only on class and seed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,16 +29,23 @@ namespace {
 
 using namespace qsmf::tune::validate;
 
-constexpr double target_median = 1.05, target_worst = 1.25;
+constexpr double target_median = 1.05, target_worst = 1.25;      // issue 10: the value
+constexpr double target_median_d = 1.05, target_worst_d = 1.30;  // issue 20: the derivative
 
 const char* const usage_text =
     "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
-    "                          [--rows FILE.csv] [--write-recordings DIR] [--json]\n"
-    "                          [--check [--max-median M] [--max-worst W]]\n"
+    "                          [--objective value|derivative|both|all] [--rows FILE.csv]\n"
+    "                          [--write-recordings DIR] [--json]\n"
+    "                          [--check [--max-median M] [--max-worst W] [--max-median-d M]\n"
+    "                                   [--max-worst-d W] [--max-both B]]\n"
     "       qsmf-tune-validate --help | --version\n"
-    "qsmf::tune against the truth on generated recordings (docs/tuning.md): one row per class,\n"
-    "then the summary over the classes qsmf is recommended for. --check exits 1 unless the\n"
-    "median tuned/oracle ratio <= --max-median (1.05) and the worst <= --max-worst (1.25).\n";
+    "qsmf::tune against the truth on generated recordings (docs/tuning.md): one row per class\n"
+    "for the objective value (x1 / x1-oracle) and one for derivative and both (x2 / x2-oracle),\n"
+    "then the summaries over the classes qsmf is recommended for. --check exits 1 unless, over\n"
+    "those, the median x1 ratio <= --max-median (1.05), the worst <= --max-worst (1.25), the\n"
+    "median x2 ratio of the objective derivative <= --max-median-d (1.05) and its worst <=\n"
+    "--max-worst-d (1.30), and (with --max-both) the median of both's larger ratio over the\n"
+    "best compromise's <= B (each for the objectives --objective runs).\n";
 
 // One line, ending with the pointer to --help that the shared messages (qsmf::program) carry.
 [[noreturn]] void usage(const std::string& why) {
@@ -68,11 +79,65 @@ void write_recording(const Recording& r, const std::string& dir) {
   std::ofstream ini(base + ".ini");
   ini << r.scenario_text;
   std::ofstream csv(base + ".csv");
-  csv << "t,u,truth\n";
+  csv << "t,u,truth,truth_d\n";
   for (size_t k = 0; k < r.trace.size(); ++k)
     csv << qsmf::sim::fmt(r.trace.t[k], 10) << "," << qsmf::sim::fmt(r.trace.u[k], 17) << ","
-        << qsmf::sim::fmt(r.trace.truth[k], 17) << "\n";
+        << qsmf::sim::fmt(r.trace.truth[k], 17) << "," << qsmf::sim::fmt(r.trace.truth_d[k], 17)
+        << "\n";
   if (!csv || !ini) throw std::runtime_error(base + ": cannot write");
+}
+
+// The ratios of one class (or of the recommended classes together).
+struct Ratios {
+  std::vector<double> value, prediction, old_rule, value_x2, derivative, derivative_x1, both1,
+      both2, both_vs_oracle, oracle_both, held_gain;
+  int held = 0, served = 0;
+  std::vector<double> seconds, seconds_d, seconds_b;
+  void add(const Row& row, bool sentinels) {
+    value.push_back(row.ratio());
+    prediction.push_back(row.predicted.rmse / row.oracle.rmse);
+    old_rule.push_back(row.old_rule.rmse / row.oracle.rmse);
+    value_x2.push_back(row.ratio_value_x2());
+    derivative.push_back(row.ratio_d());
+    derivative_x1.push_back(row.tuned_d.rmse / row.oracle.rmse);
+    both1.push_back(row.ratio_b1());
+    both2.push_back(row.ratio_b2());
+    both_vs_oracle.push_back(row.ratio_b());
+    oracle_both.push_back(row.oracle_both);
+    held += row.tuned.hold ? 1 : 0;
+    served += row.both_served ? 1 : 0;
+    // What holding the sentinels buys at the best tuning: the oracle over both ways against
+    // the oracle with the sentinels filtered as values.
+    if (sentinels) held_gain.push_back(row.oracle.rmse / row.oracle_raw.rmse);
+    seconds.push_back(row.tune_seconds);
+    seconds_d.push_back(row.tune_seconds_d);
+    seconds_b.push_back(row.tune_seconds_b);
+  }
+};
+
+std::string mw(const std::vector<double>& v) { return f3(median(v)) + " | " + f3(worst(v)); }
+
+void write_row(std::ofstream& rows, const Row& row) {
+  std::string w;
+  for (const auto& x : row.warnings) w += (w.empty() ? "" : " | ") + x;
+  for (char& ch : w)
+    if (ch == '"') ch = '\'';
+  using qsmf::sim::fmt;
+  auto setting = [&](const Setting& s) {
+    rows << fmt(s.F, 6) << "," << s.alpha << "," << s.hold << "," << fmt(s.rmse, 6) << ","
+         << fmt(s.rmse2, 6) << ",";
+  };
+  rows << row.cls << "," << row.seed << "," << row.recommended << "," << row.samples << ","
+       << row.T << ",";
+  for (const Setting* s : {&row.tuned, &row.tuned_d, &row.tuned_b, &row.oracle, &row.oracle2})
+    setting(*s);
+  rows << fmt(row.oracle_raw.rmse, 6) << "," << fmt(row.predicted.rmse, 6) << ","
+       << fmt(row.old_rule.F, 6) << "," << fmt(row.old_rule.rmse, 6) << "," << fmt(row.ratio(), 5)
+       << "," << fmt(row.ratio_d(), 5) << "," << fmt(row.ratio_b1(), 5) << ","
+       << fmt(row.ratio_b2(), 5) << "," << fmt(row.ratio_value_x2(), 5) << ","
+       << fmt(row.oracle_both, 5) << "," << row.both_served << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.expected_rmse2, 6)
+       << "," << fmt(row.tune_seconds, 4) << "," << fmt(row.tune_seconds_d, 4) << ","
+       << fmt(row.tune_seconds_b, 4) << ",\"" << w << "\"\n";
 }
 
 }  // namespace
@@ -83,7 +148,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   bool markdown = false, check = false, json = false;
   double max_median = target_median, max_worst = target_worst;
+  double max_median_d = target_median_d, max_worst_d = target_worst_d;
+  double max_both = 0;  // 0: not checked
   std::string rows_path, rec_dir;
+  Which which;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -101,7 +169,15 @@ int main(int argc, char** argv) {
       first = std::strtoull(value().c_str(), nullptr, 10);
     else if (a == "--class")
       for (const auto& n : qsmf::sim::split(value(), ",")) names.push_back(n);
-    else if (a == "--markdown")
+    else if (a == "--objective") {
+      const std::string v = value();
+      if (v == "all")
+        which = Which{};
+      else if (v == "value" || v == "derivative" || v == "both")
+        which = Which{v == "value", v == "derivative", v == "both", v == "value"};
+      else
+        usage("--objective: '" + v + "' is not value, derivative, both or all");
+    } else if (a == "--markdown")
       markdown = true;
     else if (a == "--check")
       check = true;
@@ -111,6 +187,12 @@ int main(int argc, char** argv) {
       max_median = std::atof(value().c_str());
     else if (a == "--max-worst")
       max_worst = std::atof(value().c_str());
+    else if (a == "--max-median-d")
+      max_median_d = std::atof(value().c_str());
+    else if (a == "--max-worst-d")
+      max_worst_d = std::atof(value().c_str());
+    else if (a == "--max-both")
+      max_both = std::atof(value().c_str());
     else if (a == "--rows")
       rows_path = value();
     else if (a == "--write-recordings")
@@ -132,109 +214,163 @@ int main(int argc, char** argv) {
   std::ofstream rows;
   if (!rows_path.empty()) {
     rows.open(rows_path);
-    rows
-        << "class,seed,recommended,samples,T,tuned_F,tuned_alpha,tuned_hold,tuned_rmse,oracle_F,"
-           "oracle_alpha,"
-           "oracle_hold,oracle_rmse,oracle_raw_rmse,prediction_rmse,old_rule_F,old_rule_rmse,ratio,"
-           "prediction_ratio,old_rule_ratio,expected_rmse,tune_seconds,warnings\n";
+    rows << "class,seed,recommended,samples,T";
+    for (const char* s : {"tuned", "tuned_d", "tuned_b", "oracle", "oracle2"})
+      for (const char* f : {"F", "alpha", "hold", "rmse", "rmse2"}) rows << "," << s << "_" << f;
+    rows << ",oracle_raw_rmse,prediction_rmse,old_rule_F,old_rule_rmse,ratio,ratio_d,ratio_b1,"
+            "ratio_b2,ratio_value_x2,oracle_both,both_served,expected_rmse,expected_rmse2,tune_seconds,"
+            "tune_seconds_d,tune_seconds_b,warnings\n";
   }
-  std::vector<double> rec_ratio, rec_pred, rec_old;
-  std::vector<std::string> lines;
+  Ratios rec;  // the recommended classes
+  std::vector<std::string> table1, table2;
   if (markdown) {
-    lines.push_back(
+    table1.push_back(
         "| class | qsmf recommended | recordings | tuned / oracle median | worst | prediction "
-        "score median | "
-        "worst | old rule median | worst | sentinels held | best held / best as values |");
-    lines.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        "score median | worst | old rule median | worst | sentinels held | best held / best as "
+        "values |");
+    table1.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    table2.push_back(
+        "| class | qsmf recommended | recordings | derivative: x2 / x2-oracle median | worst | "
+        "its x1 / x1-oracle median | value's choice: x2 / x2-oracle median | worst | both: x1 / "
+        "x1-oracle median | worst | x2 / x2-oracle median | worst | best compromise median | "
+        "both / best compromise median | worst | one choice serves both |");
+    table2.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
   } else {
     char b[256];
     std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-15s %-6s %s", "class", "rec", "n",
                   "tuned/oracle", "prediction", "old rule", "held", "held/raw");
-    lines.push_back(b);
-    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-7s %-7s %-7s %-7s %-7s %-7s", "", "", "",
-                  "median", "worst", "median", "worst", "median", "worst");
-    lines.push_back(b);
+    table1.push_back(b);
+    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-7s %-15s %-15s %-15s %-7s %-15s %s", "",
+                  "", "", "derivative x2", "its x1", "value's x2", "both x1", "both x2", "best",
+                  "both/best", "served");
+    table2.push_back(b);
   }
   for (const RecordingClass* c : cls) {
-    std::vector<double> ratio, pred, old, held_gain;
-    int held = 0;
+    Ratios r;
     for (int s = 0; s < seeds; ++s) {
-      const Recording r = make_recording(*c, first + uint64_t(s));
-      if (!rec_dir.empty()) write_recording(r, rec_dir);
-      const Row row = validate(r);
+      const Recording recd = make_recording(*c, first + uint64_t(s));
+      if (!rec_dir.empty()) write_recording(recd, rec_dir);
+      const Row row = validate(recd, which);
       if (json)
-        std::fprintf(stderr, "%s-%llu: %s", c->name.c_str(), (unsigned long long)r.seed,
+        std::fprintf(stderr, "%s-%llu: %s", c->name.c_str(), (unsigned long long)recd.seed,
                      row.tuned_json.c_str());
-      ratio.push_back(row.ratio());
-      pred.push_back(row.predicted.rmse / row.oracle.rmse);
-      old.push_back(row.old_rule.rmse / row.oracle.rmse);
-      held += row.tuned.hold ? 1 : 0;
-      // What holding the sentinels buys at the best tuning: the oracle over both ways against
-      // the oracle with the sentinels filtered as values.
-      if (!c->sentinels.empty()) held_gain.push_back(row.oracle.rmse / row.oracle_raw.rmse);
-      if (row.recommended) {
-        rec_ratio.push_back(ratio.back());
-        rec_pred.push_back(pred.back());
-        if (std::isfinite(old.back())) rec_old.push_back(old.back());
-      }
-      if (rows) {
-        std::string w;
-        for (const auto& x : row.warnings) w += (w.empty() ? "" : " | ") + x;
-        for (char& ch : w)
-          if (ch == '"') ch = '\'';
-        using qsmf::sim::fmt;
-        rows << row.cls << "," << row.seed << "," << row.recommended << "," << row.samples << ","
-             << row.T << "," << fmt(row.tuned.F, 6) << "," << row.tuned.alpha << ","
-             << row.tuned.hold << "," << fmt(row.tuned.rmse, 6) << "," << fmt(row.oracle.F, 6)
-             << "," << row.oracle.alpha << "," << row.oracle.hold << "," << fmt(row.oracle.rmse, 6)
-             << "," << fmt(row.oracle_raw.rmse, 6) << "," << fmt(row.predicted.rmse, 6) << ","
-             << fmt(row.old_rule.F, 6) << "," << fmt(row.old_rule.rmse, 6) << ","
-             << fmt(row.ratio(), 5) << "," << fmt(pred.back(), 5) << "," << fmt(old.back(), 5)
-             << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.tune_seconds, 4) << ",\"" << w
-             << "\"\n";
-      }
+      r.add(row, !c->sentinels.empty());
+      if (row.recommended) rec.add(row, !c->sentinels.empty());
+      if (rows) write_row(rows, row);
     }
-    char b[512];
+    char b[768];
     const std::string held_s =
-        c->sentinels.empty() ? "-" : std::to_string(held) + "/" + std::to_string(seeds);
-    const std::string gain_s = c->sentinels.empty() ? "-" : f3(median(held_gain));
-    if (markdown)
+        c->sentinels.empty() ? "-" : std::to_string(r.held) + "/" + std::to_string(seeds);
+    const std::string gain_s = c->sentinels.empty() ? "-" : f3(median(r.held_gain));
+    const std::string served_s = std::to_string(r.served) + "/" + std::to_string(seeds);
+    const char* yes = c->recommended ? "yes" : "no";
+    if (markdown) {
+      std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s |", c->name.c_str(), yes,
+                    seeds, mw(r.value).c_str(), mw(r.prediction).c_str(), mw(r.old_rule).c_str(),
+                    held_s.c_str(), gain_s.c_str());
+      table1.push_back(b);
       std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s |",
-                    c->name.c_str(), c->recommended ? "yes" : "no", seeds,
-                    f3(median(ratio)).c_str(), f3(worst(ratio)).c_str(), f3(median(pred)).c_str(),
-                    f3(worst(pred)).c_str(), f3(median(old)).c_str(), f3(worst(old)).c_str(),
-                    held_s.c_str(), gain_s.c_str());
-    else
+                    c->name.c_str(), yes, seeds, mw(r.derivative).c_str(),
+                    f3(median(r.derivative_x1)).c_str(), mw(r.value_x2).c_str(),
+                    mw(r.both1).c_str(), mw(r.both2).c_str(), f3(median(r.oracle_both)).c_str(),
+                    mw(r.both_vs_oracle).c_str(), served_s.c_str());
+      table2.push_back(b);
+    } else {
       std::snprintf(b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-6s %s",
-                    c->name.c_str(), c->recommended ? "yes" : "no", seeds,
-                    f3(median(ratio)).c_str(), f3(worst(ratio)).c_str(), f3(median(pred)).c_str(),
-                    f3(worst(pred)).c_str(), f3(median(old)).c_str(), f3(worst(old)).c_str(),
-                    held_s.c_str(), gain_s.c_str());
-    lines.push_back(b);
+                    c->name.c_str(), yes, seeds, f3(median(r.value)).c_str(),
+                    f3(worst(r.value)).c_str(), f3(median(r.prediction)).c_str(),
+                    f3(worst(r.prediction)).c_str(), f3(median(r.old_rule)).c_str(),
+                    f3(worst(r.old_rule)).c_str(), held_s.c_str(), gain_s.c_str());
+      table1.push_back(b);
+      std::snprintf(
+          b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %s",
+          c->name.c_str(), yes, seeds, f3(median(r.derivative)).c_str(),
+          f3(worst(r.derivative)).c_str(), f3(median(r.derivative_x1)).c_str(),
+          f3(median(r.value_x2)).c_str(), f3(worst(r.value_x2)).c_str(),
+          f3(median(r.both1)).c_str(), f3(worst(r.both1)).c_str(), f3(median(r.both2)).c_str(),
+          f3(worst(r.both2)).c_str(), f3(median(r.oracle_both)).c_str(),
+          f3(median(r.both_vs_oracle)).c_str(), f3(worst(r.both_vs_oracle)).c_str(),
+          served_s.c_str());
+      table2.push_back(b);
+    }
     std::fprintf(stderr, "%s done\n", c->name.c_str());
   }
-  for (const auto& l : lines) std::printf("%s\n", l.c_str());
-  const double med = median(rec_ratio), wst = worst(rec_ratio);
-  std::printf(
-      "\nrecommended classes (%zu recordings): tuned/oracle median %s, worst %s (targets <= %.2f, "
-      "<= %.2f); "
-      "prediction score median %s, worst %s; old rule median %s, worst %s\n",
-      rec_ratio.size(), f3(med).c_str(), f3(wst).c_str(), target_median, target_worst,
-      f3(median(rec_pred)).c_str(), f3(worst(rec_pred)).c_str(), f3(median(rec_old)).c_str(),
-      f3(worst(rec_old)).c_str());
-  std::printf("issue 10's targets: median %s, worst %s\n", med <= target_median ? "met" : "MISSED",
-              wst <= target_worst ? "met" : "MISSED");
+  if (which.value) {
+    for (const auto& l : table1) std::printf("%s\n", l.c_str());
+    std::printf("\n");
+  }
+  if (which.derivative || which.both) {
+    for (const auto& l : table2) std::printf("%s\n", l.c_str());
+    std::printf("\n");
+  }
+  std::vector<double> rec_old;
+  for (double x : rec.old_rule)
+    if (std::isfinite(x)) rec_old.push_back(x);
+  const double med = median(rec.value), wst = worst(rec.value);
+  const double med_d = median(rec.derivative), wst_d = worst(rec.derivative);
+  const size_t n = rec.value.size();
+  if (which.value) {
+    std::printf(
+        "recommended classes (%zu recordings), objective value: x1/x1-oracle median %s, worst %s "
+        "(targets <= %.2f, <= %.2f); prediction score median %s, worst %s; old rule median %s, "
+        "worst %s; x2/x2-oracle at the value's choice median %s, worst %s\n",
+        n, f3(med).c_str(), f3(wst).c_str(), target_median, target_worst,
+        f3(median(rec.prediction)).c_str(), f3(worst(rec.prediction)).c_str(),
+        f3(median(rec_old)).c_str(), f3(worst(rec_old)).c_str(), f3(median(rec.value_x2)).c_str(),
+        f3(worst(rec.value_x2)).c_str());
+    std::printf("issue 10's targets: median %s, worst %s\n",
+                med <= target_median ? "met" : "MISSED", wst <= target_worst ? "met" : "MISSED");
+  }
+  if (which.derivative) {
+    std::printf(
+        "recommended classes (%zu recordings), objective derivative: x2/x2-oracle median %s, "
+        "worst %s (targets <= %.2f, <= %.2f); its x1/x1-oracle median %s\n",
+        n, f3(med_d).c_str(), f3(wst_d).c_str(), target_median_d, target_worst_d,
+        f3(median(rec.derivative_x1)).c_str());
+    std::printf("issue 20's targets: median %s, worst %s\n",
+                med_d <= target_median_d ? "met" : "MISSED",
+                wst_d <= target_worst_d ? "met" : "MISSED");
+  }
+  if (which.both)
+    std::printf(
+        "recommended classes (%zu recordings), objective both: x1/x1-oracle median %s, worst %s; "
+        "x2/x2-oracle median %s, worst %s; the best compromise (truth-seeing) median %s; the "
+        "choice's larger ratio over the best compromise's median %s, worst %s; one choice serves "
+        "both (the tuner's own verdict) on %d\n",
+        n, f3(median(rec.both1)).c_str(), f3(worst(rec.both1)).c_str(),
+        f3(median(rec.both2)).c_str(), f3(worst(rec.both2)).c_str(),
+        f3(median(rec.oracle_both)).c_str(), f3(median(rec.both_vs_oracle)).c_str(),
+        f3(worst(rec.both_vs_oracle)).c_str(), rec.served);
+  std::printf("tuning time (wall, median per recording): value %.3f s, derivative %.3f s, both %.3f s\n",
+              median(rec.seconds), median(rec.seconds_d), median(rec.seconds_b));
   if (check) {
-    if (rec_ratio.empty()) {
+    if (n == 0) {
       std::fprintf(stderr, "qsmf-tune-validate: --check needs at least one recommended class\n");
       return 1;
     }
-    if (!(med <= max_median) || !(wst <= max_worst)) {
-      std::fprintf(stderr, "qsmf-tune-validate: FAILED: median %s (<= %.2f), worst %s (<= %.2f)\n",
+    bool ok = true;
+    if (which.value && (!(med <= max_median) || !(wst <= max_worst))) {
+      std::fprintf(stderr,
+                   "qsmf-tune-validate: FAILED: value: median %s (<= %.2f), worst %s (<= %.2f)\n",
                    f3(med).c_str(), max_median, f3(wst).c_str(), max_worst);
-      return 1;
+      ok = false;
     }
-    std::printf("check: passed (median <= %.2f, worst <= %.2f)\n", max_median, max_worst);
+    if (which.derivative && (!(med_d <= max_median_d) || !(wst_d <= max_worst_d))) {
+      std::fprintf(
+          stderr,
+          "qsmf-tune-validate: FAILED: derivative: median %s (<= %.2f), worst %s (<= %.2f)\n",
+          f3(med_d).c_str(), max_median_d, f3(wst_d).c_str(), max_worst_d);
+      ok = false;
+    }
+    if (which.both && max_both > 0 && !(median(rec.both_vs_oracle) <= max_both)) {
+      std::fprintf(stderr,
+                   "qsmf-tune-validate: FAILED: both: median ratio to the best compromise %s "
+                   "(<= %.2f)\n",
+                   f3(median(rec.both_vs_oracle)).c_str(), max_both);
+      ok = false;
+    }
+    if (!ok) return 1;
+    std::printf("check: passed\n");
   }
   return 0;
 }

@@ -110,6 +110,31 @@ std::string encoder_coarse(uint64_t seed) {
   return s;
 }
 
+// Filtering the angle and reading x2 as the velocity (the sliding mode differentiator's classic
+// use; issue 20): counts of 10^4 to 10^6 per revolution (log-uniform), read every 1, 2, 5 or
+// 10 ms, as the angle in degrees. Four minimum-jerk moves of 60-300 deg in 0.8-3 s with rests
+// between them, so that even at 10 ms a recording has several hundred samples; the only noise
+// besides the counts' own quantisation is a vibration of 0.05-0.5 counts (Gaussian, on the
+// angle before the encoder).
+std::string encoder_counts(uint64_t seed) {
+  Draw d(seed);
+  static const char* const periods[] = {"0.001", "0.002", "0.005", "0.01"};
+  const std::string T = periods[d.pick(4)];
+  const double cpr = std::round(std::pow(10.0, d.u(4, 6)));
+  double at = d.u(-60, 60);
+  std::string sig = "signal = set " + fmt(at, 4) + "; hold " + d.s(0.2, 0.6);
+  for (int i = 0; i < 4; ++i) {
+    const double sign = d.coin() ? 1 : -1, by = d.u(60, 300);
+    at += sign * by;
+    const std::string dur = d.s(0.8, 3), rest = d.s(0.2, 1);
+    sig += "; minjerk " + fmt(at, 6) + " " + dur + "; hold " + rest;
+  }
+  std::string s = header(seed, T) + "units = deg\n" + sig + "\n";
+  s += "sensor = encoder\nencoder_output = angle\ncounts_per_rev = " + fmt(cpr, 8) + "\n";
+  s += "noise = gaussian sigma=" + fmt(d.u(0.05, 0.5) * 360.0 / cpr, 4) + "\n";
+  return s;
+}
+
 std::string sine_20(Draw& d, double duration) {
   const std::string amp = d.s(5, 15), freq = d.s(0.3, 1.0), phase = d.s(0, 360);
   return "signal = set 20; sine " + amp + " " + freq + " " + fmt(duration, 3) + " " + phase + "\n";
@@ -222,6 +247,12 @@ const std::vector<RecordingClass>& classes() {
        false,
        {},
        encoder_coarse},
+      // Added by issue 20; last, so that every earlier class keeps its seeds (make_recording).
+      {"encoder-counts",
+       "the angle from 1e4-1e6 counts/rev read every 1-10 ms (x2: the velocity)",
+       true,
+       {},
+       encoder_counts},
   };
   return all;
 }

@@ -4,6 +4,7 @@
 // and the sim's old rule (F = 10 max |truth''|, alpha = 4). Every filter starts as qsmf-filter
 // does (at the first accepted sample, at rest) and the first tenth of the recording is left out
 // of every RMSE (warm-up).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,8 @@ namespace qsmf::tune::validate {
 struct Setting {
   double F = 0, alpha = 0;
   bool hold = false;
-  double rmse = 0;
+  double rmse = 0;   // x1 against the truth
+  double rmse2 = 0;  // x2 against the truth's derivative
 };
 
 struct Row {
@@ -24,21 +26,40 @@ struct Row {
   bool recommended = false;
   size_t samples = 0;
   double T = 0;
-  Setting tuned;       // qsmf::tune with its default (SURE) score
+  Setting tuned;       // qsmf::tune with its default (SURE) score, objective value
+  Setting tuned_d;     // objective derivative
+  Setting tuned_b;     // objective both
+  bool both_served = false;  // the tuner said one (F, alpha) serves both
   Setting predicted;   // qsmf::tune with the one-step prediction score (the comparison)
-  Setting oracle;      // the best over the grid, both ways of feeding sentinels
-  Setting oracle_raw;  // the best with the sentinels filtered as values
+  Setting oracle;      // the best x1 over the grid, both ways of feeding sentinels
+  Setting oracle_raw;  // the best x1 with the sentinels filtered as values
+  Setting oracle2;     // the best x2 over the grid, both ways
+  double oracle_both = 0;  // the grid's least max(x1 / x1-oracle, x2 / x2-oracle)
   Setting old_rule;    // rmse NaN where the truth has no acceleration (steps)
   double ratio() const { return tuned.rmse / oracle.rmse; }
+  double ratio_d() const { return tuned_d.rmse2 / oracle2.rmse2; }
+  double ratio_b1() const { return tuned_b.rmse / oracle.rmse; }
+  double ratio_b2() const { return tuned_b.rmse2 / oracle2.rmse2; }
+  // both's larger ratio against the best compromise's.
+  double ratio_b() const { return std::fmax(ratio_b1(), ratio_b2()) / oracle_both; }
+  // x2 at the value's choice against the x2 oracle (what issue 20 measured: 3.2 median).
+  double ratio_value_x2() const { return tuned.rmse2 / oracle2.rmse2; }
   std::vector<std::string> warnings;
   std::string tuned_json;    // qsmf::tune::to_json of the tuned result
   double expected_rmse = 0;  // the tuner's own estimate of tuned.rmse
+  double expected_rmse2 = 0; // ... of tuned_d.rmse2
   double tune_seconds = 0;   // wall time of the tuner (reported only, never asserted)
+  double tune_seconds_d = 0, tune_seconds_b = 0;
 };
 
 // RMSE against the truth over the samples from ceil(N / 10) on.
 double rmse_after_warmup(const std::vector<double>& y, const std::vector<double>& truth);
 
-Row validate(const Recording& r);
+// Which objectives validate() tunes with (the prediction score only with value).
+struct Which {
+  bool value = true, derivative = true, both = true, prediction = true;
+};
+
+Row validate(const Recording& r, const Which& which = {});
 
 }  // namespace qsmf::tune::validate

@@ -12,13 +12,12 @@ add_test(NAME tune.golden_are_current
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.cmake)
 set_tests_properties(tune.golden_are_current PROPERTIES LABELS "sim;tune")
 
-# The validation against the truth on a fixed seed set (deterministic): the tuned/oracle ratio
-# over the classes the README recommends qsmf for. Issue 10's targets are median <= 1.05 and
-# worst <= 1.25; the median is met (1.006 over the full table), the worst is missed by one
-# recording, encoder-velocity seed 1 (1.260: a differenced 10^5 counts/rev encoder whose count
-# per sample, 3.6 deg/s, exceeds the noise, so the input lives on a lattice and Stein's identity
-# does not hold; docs/tuning.md), which is in this seed set. The check guards against a
-# regression at 1.30 instead of hiding that recording. The full table: sim/tune/validate/validate.sh.
+# The validation against the truth on a fixed seed set (deterministic), over the classes the
+# README recommends qsmf for: the objective value's x1/x1-oracle ratio (issue 10's targets: median
+# <= 1.05, worst <= 1.25), the objective derivative's x2/x2-oracle (issue 20's: median <= 1.05,
+# worst <= 1.30) and the objective both's larger ratio over the best compromise a truth-seeing grid
+# finds (median <= 1.05). Seeds 1-3 of every class, about 7 s; the full table of docs/tuning.md
+# (seeds 1-12) is sim/tune/validate/validate.sh.
 add_test(NAME tune.validation COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 3 --check --max-median 1.05
-                                      --max-worst 1.30)
+                                      --max-worst 1.25 --max-median-d 1.05 --max-worst-d 1.30 --max-both 1.05)
 set_tests_properties(tune.validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)

@@ -148,13 +148,19 @@ def decode(frames, config, channel):
     return d
 
 
-def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
-    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure') -> dict: qsmf's F and
-    alpha chosen from the recording u (1-D, period T seconds) alone, by the tuner qsmf-tune runs
-    (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
-    qsmf-tune --format json prints: 'F', 'alpha', 'T', 'expected_rmse', 'diagnostics' (noise,
-    impulses, the searched range, ...), 'warnings' (a list of str), and 'hold_sentinels' when
-    sentinels are given (True: feed them to the filter as NaN, the node's no_echo = no-sample).
+def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective="value"):
+    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure', objective='value')
+    -> dict: qsmf's F and alpha chosen from the recording u (1-D, period T seconds) alone, by the
+    tuner qsmf-tune runs (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
+    qsmf-tune --format json prints: 'F', 'alpha', 'T', 'objective', 'expected_rmse' (x1's),
+    'expected_rmse_x2' (x2's, per second), 'expected_lag_s', 'diagnostics' (noise, impulses, the
+    searched range, ...), 'warnings' (a list of str), 'hold_sentinels' when sentinels are given
+    (True: feed them to the filter as NaN, the node's no_echo = no-sample), and with
+    objective='both' 'both' (whether one choice serves both outputs, how close it got, and each
+    objective's own choice).
+
+    objective: 'value' minimises the error of x1, 'derivative' that of x2 (a velocity from an
+    angle or encoder counts), 'both' keeps each close to its own best.
 
     sentinels: values that mean "no reading" (an ultrasonic sensor's 0 cm or its maximum range);
     range=(lo, hi): plausible readings, others are impulses; alphas: the alphas to choose from
@@ -172,4 +178,4 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure"):
         if len(range) != 2:
             raise ValueError(f"range: expected (lo, hi), got {range!r}")
     return json.loads(_qsmf._tune(u, T, list(sentinels), range,
-                                  None if alphas is None else list(alphas), score))
+                                  None if alphas is None else list(alphas), score, objective))

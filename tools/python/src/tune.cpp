@@ -24,7 +24,8 @@ namespace py = pybind11;
 
 std::string tune(const py::object& u_in, double T, const std::vector<double>& sentinels,
                  const std::optional<std::pair<double, double>>& range,
-                 const std::optional<std::vector<double>>& alphas, const std::string& score) {
+                 const std::optional<std::vector<double>>& alphas, const std::string& score,
+                 const std::string& objective) {
   qsmf::tune::Options o;
   o.sentinels = sentinels;
   if (range) o.range = qsmf::tune::Range{range->first, range->second};
@@ -35,6 +36,15 @@ std::string tune(const py::object& u_in, double T, const std::vector<double>& se
     o.score = qsmf::tune::Score::prediction;
   else
     throw py::value_error("score: expected 'sure' or 'prediction', got '" + score + "'");
+  if (objective == "value")
+    o.objective = qsmf::tune::Objective::value;
+  else if (objective == "derivative")
+    o.objective = qsmf::tune::Objective::derivative;
+  else if (objective == "both")
+    o.objective = qsmf::tune::Objective::both;
+  else
+    throw py::value_error("objective: expected 'value', 'derivative' or 'both', got '" + objective +
+                          "'");
   const py::array u = samples(u_in, false, "u");
   const std::span<const double> s(static_cast<const double*>(u.data()), size_t(u.size()));
   std::string json, error;
@@ -52,7 +62,7 @@ std::string tune(const py::object& u_in, double T, const std::vector<double>& se
 
 void bind_tune(py::module_& m) {
   m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("sentinels"), py::arg("range"),
-        py::arg("alphas"), py::arg("score"));
+        py::arg("alphas"), py::arg("score"), py::arg("objective"));
 }
 
 }  // namespace qsmf::python

@@ -9,8 +9,12 @@
 namespace qsmf::tune {
 
 // One JSON object: "F", "alpha", "T" (numbers), "hold_sentinels" (a boolean, only when
-// sentinels were given), "expected_rmse", "diagnostics" (an object), "warnings" (strings).
-// Non-finite numbers are written as null. Ends with a newline.
+// sentinels were given), "objective" ("value", "derivative" or "both"), "expected_rmse" (x1's),
+// "expected_rmse_x2" (x2's, per second), "expected_lag_s", for the objective both "both"
+// ({"served", "x1_ratio", "x2_ratio", "value": {...}, "derivative": {...}}: each objective's own
+// choice with "F", "alpha", ["hold_sentinels",] "expected_rmse", "expected_rmse_x2"),
+// "diagnostics" (an object), "warnings" (strings). Non-finite numbers are written as null. Ends
+// with a newline.
 std::string to_json(const Result& r);
 
 // "F = ...\nalpha = ...\nT = ...\n" after a comment line; with hold_sentinels a comment says
@@ -24,6 +28,9 @@ struct TextContext {
   bool filter_command = true;      // false: the input is not one qsmf-filter reads (a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the input's files (--candump ...)
 };
+
+// For the objective both: whether one choice serves both outputs, and how close it got.
+std::string both_verdict(const Result& r);
 
 // The choice, the diagnostics, the warnings and a qsmf-filter command line.
 std::string to_text(const Result& r, const TextContext& context = {});

@@ -67,6 +67,11 @@ class Error : public std::runtime_error {
 
 enum class Score : uint8_t { sure, prediction };
 
+// What the choice minimises: the error of x1 (value), of x2 (derivative), or keeps both close to
+// their own best (both).
+enum class Objective : uint8_t { value, derivative, both };
+const char* to_string(Objective o);
+
 struct Range {
   double lo, hi;  // plausible readings: [lo, hi]
 };
@@ -84,6 +89,10 @@ struct Options {
   size_t min_samples = 200;            // fewer is an Error
   size_t min_kept = 100;               // fewer unmasked samples is an Error
   Score score = Score::sure;
+  Objective objective = Objective::value;
+  // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
+  // counts as serving both (above it, Result::both.served is false and both choices are given).
+  double both_tolerance = 1.10;
 };
 
 struct Diagnostics {
@@ -106,7 +115,8 @@ struct Diagnostics {
   // and 3 are below correlation_threshold and lag 1 is too or is corrected for.
   double residual_rho1 = 0, residual_rho2 = 0, residual_rho3 = 0;
   bool residual_white = false;
-  double expected_rmse = 0;      // sqrt of the chosen score: the tuner's estimate against truth
+  double expected_rmse = 0;      // x1's RMSE against the truth as the tuner estimates it
+  double expected_rmse_x2 = 0;   // x2's (input units/s) against the truth's derivative
   double expected_rmse_raw = 0;  // with sentinels: the best of each way to feed them
   double expected_rmse_held = 0;
   double expected_lag_s = 0;  // delay of x1 behind the level estimate at the choice
@@ -114,12 +124,37 @@ struct Diagnostics {
   // The input's quantisation step: the kept values lie on a lattice of this spacing (an
   // encoder's counts differenced, a sensor's LSB); 0 where none is found.
   double quantisation_step = 0;
+  // x2's reference (score.hpp): its width in periods and its estimated RMSE against the truth's
+  // derivative.
+  size_t derivative_window = 0;
+  double reference_rmse = 0;
+  // The input is on a lattice (quantisation_step >= noise_sigma / 2): x1 was scored against the
+  // reference of the readings ahead (reference.hpp), of this width, instead of by Stein's identity.
+  bool lattice_score = false;
+  size_t value_window = 0;
   double F_min = 0, F_max = 0;  // the searched range
   size_t candidates = 0;        // (F, alpha) pairs scored
 };
 
+// One (F, alpha) and what the tuner expects of it.
+struct Pick {
+  double F = 0, alpha = 0;
+  bool hold_sentinels = false;
+  double expected_rmse_x1 = 0, expected_rmse_x2 = 0;
+};
+
+// The objective `both`: the compromise against each output's own best.
+struct Both {
+  Pick value, derivative;  // the choices of the objectives value and derivative
+  double x1_ratio = 0;        // the choice's expected x1 RMSE / value's (>= 1)
+  double x2_ratio = 0;        // the choice's expected x2 RMSE / derivative's (>= 1)
+  bool served = false;        // both ratios <= Options::both_tolerance
+};
+
 struct Result {
   double F = 0, alpha = 0, T = 0;
+  Objective objective = Objective::value;
+  Both both;  // objective both only
   bool sentinels_given = false;
   bool hold_sentinels = false;  // meaningful when sentinels_given
   Diagnostics diag;
