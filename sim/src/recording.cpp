@@ -1,6 +1,8 @@
 // Recordings as text: see recording.hpp for the rules.
 #include "qsmf/sim/recording.hpp"
 
+#include <cmath>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -118,6 +120,47 @@ std::optional<double> read_double(std::string_view field) {
 
 std::optional<float> read_float(std::string_view field) {
   return parse_whole<float>(field, [](const char* s, char** e) { return std::strtof(s, e); });
+}
+
+bool is_clock_time(std::string_view field) { return field.find(':') != std::string_view::npos; }
+
+std::optional<double> read_time(std::string_view field, TimeUnit unit) {
+  if (!is_clock_time(field)) {
+    const std::optional<double> x = read_double(field);
+    if (!x || !std::isfinite(*x)) return std::nullopt;
+    return unit == TimeUnit::ms ? *x / 1000 : *x;
+  }
+  // [h]h:mm:ss[.fff] or mm:ss[.fff]: two or three parts, every one but the last whole digits.
+  std::vector<std::string_view> parts;
+  for (std::size_t b = 0;;) {
+    const std::size_t e = field.find(':', b);
+    parts.push_back(field.substr(b, e == std::string_view::npos ? std::string_view::npos : e - b));
+    if (e == std::string_view::npos) break;
+    b = e + 1;
+  }
+  if (parts.size() < 2 || parts.size() > 3) return std::nullopt;
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string_view p = parts[i];
+    if (p.empty() || p.size() > 2 + (i == 0 ? 4 : 0)) return std::nullopt;
+    double v = 0;
+    for (char c : p) {
+      if (c < '0' || c > '9') return std::nullopt;
+      v = v * 10 + (c - '0');
+    }
+    if (i > 0 && v >= 60) return std::nullopt;  // minutes
+    total = total * 60 + v;
+  }
+  const std::string_view sec = parts.back();
+  // Seconds: two digits and an optional fraction, below 60.
+  if (sec.size() < 2 || sec[0] < '0' || sec[0] > '9' || sec[1] < '0' || sec[1] > '9' ||
+      (sec.size() > 2 && sec[2] != '.'))
+    return std::nullopt;
+  for (std::size_t i = 3; i < sec.size(); ++i)
+    if (sec[i] < '0' || sec[i] > '9') return std::nullopt;
+  const std::optional<double> s = read_double(sec);
+  if (!s || !(*s < 60)) return std::nullopt;
+  return total * 60 + *s;
 }
 
 void append_number(std::string& out, double x) {

@@ -50,9 +50,11 @@ double filter_pass_seconds(const std::vector<double>& u) {
   return cpu_seconds() - t0;
 }
 
-void tune_bench(benchmark::State& st, bool dropouts) {
+void tune_bench(benchmark::State& st, bool dropouts,
+                qsmf::tune::Objective objective = qsmf::tune::Objective::value) {
   const std::vector<double> u = recording(size_t(st.range(0)), dropouts);
   qsmf::tune::Options o;
+  o.objective = objective;
   if (dropouts) o.sentinels = {sentinel};
   double tune_s = 0, pass_s = 0;
   size_t candidates = 0;
@@ -93,6 +95,17 @@ void filter_bench(benchmark::State& st) {
 
 BENCHMARK_CAPTURE(tune_bench, raw, false)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tune_bench, sentinels, true)->Arg(100000)->Unit(benchmark::kMillisecond);
+// The objectives derivative and both (issue 20): x2's reference and its width are chosen once,
+// then the same search scores x2 (both runs the two searches and a fine pass between them).
+BENCHMARK_CAPTURE(tune_bench, derivative, false, qsmf::tune::Objective::derivative)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tune_bench, derivative_sentinels, true, qsmf::tune::Objective::derivative)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tune_bench, both, false, qsmf::tune::Objective::both)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(score_bench)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(filter_bench)->Arg(100000)->Unit(benchmark::kMicrosecond);
 

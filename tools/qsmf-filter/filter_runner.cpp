@@ -33,17 +33,21 @@ class FilterRunner final : public Runner {
   FilterRunner(std::unique_ptr<registry::AnyFilter> f, SampleType t)
       : f_(std::move(f)), type_(t), frac_(registry::frac_bits(t)) {}
 
-  bool step(string_view token, char sep, string& out) override {
+  bool step(string_view token, char sep, string& out, double dt, bool* accepted) override {
+    const uint64_t before = f_->counts().rejected;
+    const bool with_dt = dt > 0 && f_->takes_dt();
     if (type_ == SampleType::f32) {
       const std::optional<float> x = read_float(token);
       if (!x) return false;
-      run_float(*x, nullptr);
+      const float d = float(dt);
+      run_float(*x, with_dt ? &d : nullptr);
     } else {
       const std::optional<double> x = read_double(token);
       if (!x) return false;
-      run_double(*x, nullptr);
+      run_double(*x, with_dt ? &dt : nullptr);
     }
     write(sep, out);
+    if (accepted) *accepted = f_->counts().rejected == before;
     return true;
   }
 

@@ -23,7 +23,15 @@ InputLines::InputLines(const Options& o) : o_(o) {
       --column_;
     }
   }
-  expect_header_ = o.csv && (column_by_name_ || o.header);
+  if (o.csv && o.time_column) {
+    time_by_name_ = !rec::is_column_number(*o.time_column);
+    if (!time_by_name_) {
+      time_column_ = rec::column_number(*o.time_column);
+      if (time_column_ == 0) throw UsageError("--time-column: columns are counted from 1");
+      --time_column_;
+    }
+  }
+  expect_header_ = o.csv && (column_by_name_ || time_by_name_ || o.header);
 }
 
 std::string InputLines::where() const {
@@ -54,8 +62,8 @@ InputLines::Line InputLines::read(std::string_view line) {
   if (!o_.csv) return {Kind::sample, text};
   if (expect_header_) {
     expect_header_ = false;
-    if (column_by_name_) {
-      const auto at = rec::find_column(text, *o_.column);
+    auto look_up = [&](const std::string& name) {
+      const auto at = rec::find_column(text, name);
       if (!at) {
         std::string names;
         for (std::string_view f : rec::csv_fields(text)) {
@@ -63,18 +71,52 @@ InputLines::Line InputLines::read(std::string_view line) {
           names += hal::escape_text(f);
         }
         throw UsageError("line " + std::to_string(line_no_) + ": the header has no column '" +
-                         hal::escape_text(*o_.column) + "' (it has: " + names + ")");
+                         hal::escape_text(name) + "' (it has: " + names + ")");
       }
-      column_ = *at;
-    }
-    return {Kind::header, {}};
+      return *at;
+    };
+    if (column_by_name_) column_ = look_up(*o_.column);
+    if (time_by_name_) time_column_ = look_up(*o_.time_column);
+    return {Kind::header, {}, {}};
   }
   const auto field = rec::csv_field(text, column_);
   if (!field)
     throw UsageError("line " + std::to_string(line_no_) + ": has " +
                      std::to_string(rec::csv_fields(text).size()) +
                      " columns, --column asks for column " + std::to_string(column_ + 1));
-  return {Kind::sample, *field};
+  if (!o_.time_column) return {Kind::sample, *field, {}};
+  const auto time = rec::csv_field(text, time_column_);
+  if (!time)
+    throw UsageError("line " + std::to_string(line_no_) + ": has " +
+                     std::to_string(rec::csv_fields(text).size()) +
+                     " columns, --time-column asks for column " + std::to_string(time_column_ + 1));
+  return {Kind::sample, *field, *time};
+}
+
+double InputLines::time_of(const Line& l) {
+  const std::string at =
+      "line " + std::to_string(line_no_) + ", column " + std::to_string(time_column_ + 1);
+  const std::optional<double> t = rec::read_time(l.time, o_.time_unit);
+  if (!t)
+    throw UsageError(at + ": '" + shown_text(l.time) +
+                     "' is not a time (seconds, milliseconds with --time-unit ms, or a clock time "
+                     "hh:mm:ss.fff)" +
+                     (line_no_ == 1 && !o_.header && !column_by_name_ && !time_by_name_
+                          ? " (a header line? use --header, or --time-column NAME)"
+                          : ""));
+  double now = *t + day_;
+  if (have_time_ && rec::is_clock_time(l.time) && now < last_time_ - 43200) {
+    day_ += 86400;  // past midnight
+    now += 86400;
+  }
+  if (have_time_ && !(now > last_time_))
+    throw UsageError(at + ": time '" + shown_text(l.time) +
+                     "' is not after the previous sample's (line " +
+                     std::to_string(last_time_line_) + "): the times must increase");
+  have_time_ = true;
+  last_time_ = now;
+  last_time_line_ = line_no_;
+  return now;
 }
 
 std::string InputLines::not_a_number(std::string_view sample) const {

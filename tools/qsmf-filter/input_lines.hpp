@@ -19,7 +19,8 @@ class InputLines {
   enum class Kind { blank, header, sample };
   struct Line {
     Kind kind = Kind::blank;
-    std::string_view sample;  // for Kind::sample: the text to parse (a view into the line)
+    std::string_view sample{};  // for Kind::sample: the text to parse (a view into the line)
+    std::string_view time{};    // with --time-column: the time stamp's text
   };
 
   // One input line without its '\n'. Throws UsageError naming the line (and column) if the line
@@ -28,6 +29,11 @@ class InputLines {
 
   // The message for a sample the filter cannot parse, naming its line (and column).
   std::string not_a_number(std::string_view sample) const;
+
+  // With --time-column: the line's time in seconds (read_time; a clock time that goes back by
+  // more than 12 hours has passed midnight). Throws UsageError naming the line and column if it
+  // is not a time or not after the previous line's.
+  double time_of(const Line& l);
 
   // At the end of the input: the --column NAME header never came (the input was blank).
   bool header_missing() const { return expect_header_; }
@@ -38,6 +44,11 @@ class InputLines {
   const Options& o_;
   std::size_t column_ = 0;  // 0-based
   bool column_by_name_ = false;
+  std::size_t time_column_ = 0;  // 0-based
+  bool time_by_name_ = false;
+  bool have_time_ = false;
+  double last_time_ = 0, day_ = 0;  // day_: 86400 per midnight passed (clock times)
+  unsigned long long last_time_line_ = 0;
   bool expect_header_ = false;
   unsigned long long line_no_ = 0;
 };

@@ -62,6 +62,16 @@ std::string kinds_with(const char* param) {
   return listed(ks, "and");
 }
 
+}  // namespace
+
+qsmf::sim::TimeUnit parse_time_unit(string_view v, const char* option) {
+  if (v == "s") return qsmf::sim::TimeUnit::s;
+  if (v == "ms") return qsmf::sim::TimeUnit::ms;
+  throw UsageError(std::string(option) + ": '" + hal::escape_text(v) + "' is not s or ms");
+}
+
+namespace {
+
 void set_number(Number& n, string_view option, string_view v) {
   if (n.given) throw UsageError(std::string(option) + " is given twice");
   const auto x = qsmf::sim::read_double(v);
@@ -85,7 +95,8 @@ long long parse_count(string_view option, string_view v) {
   return n;
 }
 
-// --candump, --dbc, --signal: a signal from a log, not lines from standard input.
+// --candump, --dbc, --signal: a signal from a log, not lines from standard input (and the
+// checks of --time-column, which is the other source of time stamps).
 void check_dbc_input(const Options& o) {
   const bool any = o.candump || o.dbc || o.signal;
   if (any && !(o.candump && o.dbc && o.signal)) {
@@ -101,19 +112,27 @@ void check_dbc_input(const Options& o) {
     throw UsageError(
         "--range needs --candump, --dbc and --signal (it replaces the signal's [min|max])");
   if (any) {
-    for (const auto& [given, option] : {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
-                                        std::pair{o.column.has_value(), "--column"}})
+    for (const auto& [given, option] :
+         {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
+          std::pair{o.column.has_value(), "--column"},
+          std::pair{o.time_column.has_value(), "--time-column"}})
       if (given)
         throw UsageError(std::string(option) +
                          " does not apply to --candump (the input is a candump log)");
   }
-  if (!o.T_from_timestamps) return;
-  if (!any) throw UsageError("--T from-timestamps needs --candump (the time stamps are the log's)");
+  if (o.time_unit_given && !o.time_column) throw UsageError("--time-unit needs --time-column");
+  if (o.time_column && !o.csv) throw UsageError("--time-column needs --csv");
+  if (!o.T_from_timestamps && !o.time_column) return;
+  if (o.T_from_timestamps && !any && !o.time_column)
+    throw UsageError(
+        "--T from-timestamps needs --candump or --csv --time-column (the time stamps are the "
+        "input's)");
   // Only the float sliding mode filters take a step over dt; the others have a fixed period.
+  const char* what = o.time_column ? "--time-column" : "--T from-timestamps";
   if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be) ||
       (o.type != SampleType::f64 && o.type != SampleType::f32))
-    throw UsageError(std::string("--T from-timestamps needs --filter qsmf or esds-be with --type "
-                                 "double or float (--filter ") +
+    throw UsageError(std::string(what) +
+                     " needs --filter qsmf or esds-be with --type double or float (--filter " +
                      registry::name(o.filter) + " --type " + registry::name(o.type) +
                      " has a fixed period)");
 }
@@ -144,7 +163,7 @@ void check_applies(const Options& o) {
   std::vector<std::string> missing;
   for (const registry::ParamInfo& p : ps) {
     if (p.has_default || o.param(p.name).given) continue;
-    if (std::string_view(p.name) == "T" && o.T_from_timestamps) continue;
+    if (std::string_view(p.name) == "T" && (o.T_from_timestamps || o.time_column)) continue;
     missing.push_back(registry::option_name(p) + " (" + p.what + ")");
   }
   if (!missing.empty())
@@ -254,11 +273,22 @@ Options parse_options(int argc, const char* const* argv) {
       const string_view v = value();
       if (v.empty()) throw UsageError(program::missing_value(option));
       o.column = std::string(v);
+    } else if (opt == "--time-column") {
+      if (o.time_column) throw UsageError("--time-column is given twice");
+      const string_view v = value();
+      if (v.empty()) throw UsageError(program::missing_value(option));
+      o.time_column = std::string(v);
+    } else if (opt == "--time-unit") {
+      if (o.time_unit_given) throw UsageError("--time-unit is given twice");
+      o.time_unit_given = true;
+      o.time_unit = parse_time_unit(value(), "--time-unit");
     } else {
       throw UsageError(program::unknown_option(option));
     }
   }
   check_applies(o);
+  // With time stamps and no --T, the nominal period is their median interval.
+  if (o.time_column && !o.param("T").given) o.T_from_timestamps = true;
   return o;
 }
 
@@ -328,6 +358,17 @@ CSV input:
                     output starts with the header line "x1,x2"
   --header          with a numbered column: the first line is a header; skip it (and print
                     the header "x1,x2")
+  --time-column N|NAME
+                    the column of each line's time stamp: the filter steps over the measured
+                    interval since the last sample it took (qsmf and esds-be, double or float;
+                    --T is the nominal period that validates the parameters; without it, or
+                    with --T from-timestamps, the median interval, the input then read whole
+                    first).
+                    A time is a number of seconds, or of milliseconds with --time-unit ms, or a
+                    clock time hh:mm:ss.fff (a day's wrap past midnight is followed). A time
+                    that is not after the one before, or not a time, stops with its line number
+                    and exit status 2
+  --time-unit s|ms  the unit of numeric time stamps (default s)
 
 A DBC signal from a candump log (instead of standard input):
   --candump LOG     a log as `candump -l` writes it (classic and CAN FD frames)
@@ -344,7 +385,7 @@ A DBC signal from a candump log (instead of standard input):
                     wrong, e.g. a signed signal declared [0|127.5])
   --T from-timestamps  step the filter over the log's time stamps (dt since the last
                     accepted sample; qsmf and esds-be, double or float); the median interval
-                    is the nominal T that validates the parameters
+                    is the nominal T that validates the parameters (also with --time-column)
                   A value that is NaN, infinite or outside the signal's [min|max] (or
                   --range) is refused (the output holds). Every frame read is counted, and
                   the counts (other identifiers, rejected by reason, not selected, lost,

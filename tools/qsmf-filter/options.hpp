@@ -11,6 +11,7 @@
 
 #include "qsmf/hal/dbc_signal.hpp"
 #include "qsmf/registry/kinds.hpp"
+#include "qsmf/sim/recording.hpp"
 
 namespace qsmf::cli {
 
@@ -48,16 +49,25 @@ struct Options {
   bool csv = false;
   bool header = false;                // --csv with a numbered column: skip the first line
   std::optional<std::string> column;  // 1-based number, or a header name
+  // --csv --time-column N|NAME: each line's time stamp (seconds, ms with --time-unit ms, or a
+  // clock time hh:mm:ss.fff); the filter steps over the measured dt (the float sliding mode
+  // filters).
+  std::optional<std::string> time_column;
+  qsmf::sim::TimeUnit time_unit = qsmf::sim::TimeUnit::s;
+  bool time_unit_given = false;
   // A DBC signal from a candump -l log instead of standard input (all three, or none).
   std::optional<std::string> candump, dbc, signal;  // signal: MESSAGE.SIGNAL
   std::optional<std::string> counter;               // a rolling counter of the same message
   std::optional<std::string> range;                 // --range as given: LO:HI or off
   hal::DbcRange dbc_range{};                        // ... read (Kind::dbc: the DBC's [min|max])
-  bool T_from_timestamps = false;  // --T from-timestamps: dt from the log (T: the median dt)
+  bool T_from_timestamps = false;  // --T from-timestamps: T is the median dt of the log / CSV
 };
 
 // Throws UsageError naming the option and the reason.
 Options parse_options(int argc, const char* const* argv);
+
+// "s" or "ms"; a UsageError naming `option` otherwise (qsmf-tune reads --time-unit too).
+qsmf::sim::TimeUnit parse_time_unit(std::string_view v, const char* option);
 
 extern const char* const help_text;
 

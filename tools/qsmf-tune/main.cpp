@@ -12,6 +12,7 @@
 #include "config.hpp"
 #include "program.hpp"
 #include "qsmf/tune/format.hpp"
+#include "qsmf/tune/timestamps.hpp"
 #include "qsmf/tune/tune.hpp"
 #include "tune_config.hpp"
 #include "tune_input.hpp"
@@ -65,7 +66,8 @@ int run(const qsmf::cli::TuneOptions& o) {
   to.objective = o.objective.value_or(rec.objective);
   qsmf::tune::Result r;
   try {
-    r = qsmf::tune::tune(rec.u, rec.T, to);
+    r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)
+                  : qsmf::tune::tune(rec.u, rec.T, to);
   } catch (const qsmf::tune::Error& e) { return fail(e.what()); }
   if (!o.write_config.empty()) write_config(o, r);
   std::string out;

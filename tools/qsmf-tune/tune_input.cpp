@@ -176,16 +176,23 @@ Recording read_dbc_signal(const TuneOptions& o) {
 
 Recording read_numbers(std::istream& in, const TuneOptions& o) {
   Recording r;
-  r.T = *o.T;
+  r.timed = o.time_column.has_value();
+  if (o.T) r.T_given = *o.T;
+  r.T = o.T.value_or(0.0);
   r.filter_input = o.csv ? "--csv" + (o.column ? " --column " + *o.column : std::string()) +
                                (o.header ? " --header" : "")
                          : std::string();
+  if (o.time_column)
+    r.filter_input += " --time-column " + *o.time_column +
+                      (o.time_unit == qsmf::sim::TimeUnit::ms ? " --time-unit ms" : "");
   // qsmf-filter's own reader of its input lines (tools/qsmf-filter/input_lines.hpp, over the
   // shared recording reader): the same text is taken, and refused with the same messages.
   Options fo;
   fo.csv = o.csv;
   fo.header = o.header;
   fo.column = o.column;
+  fo.time_column = o.time_column;
+  fo.time_unit = o.time_unit;
   InputLines lines(fo);
   std::string line;
   while (std::getline(in, line)) {
@@ -193,7 +200,7 @@ Recording read_numbers(std::istream& in, const TuneOptions& o) {
     if (l.kind != InputLines::Kind::sample) continue;
     const std::optional<double> x = qsmf::sim::read_double(l.sample);
     if (!x) throw UsageError(lines.not_a_number(l.sample));
-    r.t.push_back(double(r.u.size()) * r.T);
+    r.t.push_back(r.timed ? lines.time_of(l) : double(r.u.size()) * r.T);
     r.u.push_back(*x);
   }
   if (in.bad()) throw std::runtime_error("error reading standard input");

@@ -3,6 +3,7 @@
 // read_recording() picks the source the options name, so a new source (a candump log decoded
 // through a DBC file, say) is one more function here and one more branch there.
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@ namespace qsmf::cli {
 struct Recording {
   std::vector<double> t, u;  // u: NaN where the source has no sample (held by the filter)
   double T = 0;
+  // --time-column: t is the input's own time stamps, to be put onto one period
+  // (qsmf/tune/timestamps.hpp) at T_given or else their median interval.
+  bool timed = false;
+  std::optional<double> T_given;
   // "No reading" values the source itself knows of (a channel's no-echo value), besides the
   // user's --sentinel values.
   std::vector<double> sentinels;

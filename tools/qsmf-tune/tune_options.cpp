@@ -106,6 +106,14 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
       std::string c;
       text(c);
       o.column = c;
+    } else if (opt == "--time-column") {
+      std::string c;
+      text(c);
+      o.time_column = c;
+    } else if (opt == "--time-unit") {
+      once(option);
+      o.time_unit = parse_time_unit(value(), "--time-unit");
+      o.time_unit_given = true;
     } else if (opt == "--format") {
       once(option);
       const string_view v = value();
@@ -160,14 +168,15 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
   }
   // What is missing or does not belong, all in one message.
   std::vector<std::string> missing, misplaced;
-  const bool stdin_options = o.csv || o.header || o.column;
+  const bool stdin_options = o.csv || o.header || o.column || o.time_column;
   if (o.node_input() && o.dbc_input()) {
     misplaced.push_back("--candump/--dbc/--signal with --config (one input at a time)");
   } else if (o.dbc_input()) {
     if (o.candump.empty()) missing.push_back("--candump LOG");
     if (o.dbc.empty()) missing.push_back("--dbc FILE");
     if (o.signal.empty()) missing.push_back("--signal MESSAGE.SIGNAL");
-    if (stdin_options) misplaced.push_back("--csv/--header/--column (for standard input)");
+    if (stdin_options)
+      misplaced.push_back("--csv/--header/--column/--time-column (for standard input)");
     for (const auto& [given, name] :
          {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
           std::pair{!o.write_config.empty(), "--write-config"}})
@@ -176,20 +185,25 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
     if (o.channel.empty()) missing.push_back("--channel NAME");
     if (o.replay.empty()) missing.push_back("--replay CANDUMP.LOG");
     if (o.T) misplaced.push_back("--T (the channel's T is used)");
-    if (stdin_options) misplaced.push_back("--csv/--header/--column (for standard input)");
+    if (stdin_options)
+      misplaced.push_back("--csv/--header/--column/--time-column (for standard input)");
     if (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::off)
       misplaced.push_back("--range off (a sensor = dbc channel's range key says it)");
   } else {
     if (!o.counter.empty()) misplaced.push_back("--counter (needs --candump --dbc --signal)");
     if (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::off)
       misplaced.push_back("--range off (needs --candump --dbc --signal)");
-    if (!o.T) missing.push_back("--T SECONDS");
+    if (!o.T && !o.time_column) missing.push_back("--T SECONDS (or --csv --time-column)");
     for (const auto& [given, name] :
          {std::pair{!o.channel.empty(), "--channel"}, std::pair{!o.replay.empty(), "--replay"},
           std::pair{!o.write_config.empty(), "--write-config"}})
       if (given) misplaced.push_back(std::string(name) + " (needs --config)");
     if (o.column && !o.csv) misplaced.push_back("--column (needs --csv)");
     if (o.header && !o.csv) misplaced.push_back("--header (needs --csv)");
+    if (o.time_column && !o.csv) misplaced.push_back("--time-column (needs --csv)");
+  }
+  if (o.time_unit_given && !o.time_column) {
+    misplaced.push_back("--time-unit (needs --time-column)");
   }
   std::string msg;
   auto list = [](const std::vector<std::string>& v) {
@@ -209,7 +223,8 @@ const char* const tune_help_text =
 
 Usage:
   qsmf-tune --T SECONDS [--sentinel V]... [--range LO:HI] [--csv --column N|NAME [--header]]
-            [--format text|json|ini] < recording
+            [--objective value|derivative|both] [--format text|json|ini] < recording
+  qsmf-tune --csv --column N|NAME --time-column N|NAME [--time-unit s|ms] [--T SECONDS] ...
   qsmf-tune --config node.conf --channel NAME --replay candump.log [--write-config OUT]
             [--format text|json|ini]
   qsmf-tune --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter SIGNAL] [--T SECONDS]
@@ -221,6 +236,14 @@ text that is not a number stops with its line number and exit status 2.
   --T SECONDS        sampling period, > 0
   --csv              comma-separated input; --column N (from 1, default 1) or NAME (a header
                      name); --header skips a header line when the column is a number
+  --time-column N|NAME
+                     each line's time stamp (seconds, milliseconds with --time-unit ms, or a
+                     clock time hh:mm:ss.fff, as qsmf-filter --time-column reads it): T is the
+                     median interval unless --T says otherwise, periods missing in gaps of 1.5 T
+                     or more are held, and the intervals' jitter is reported (the tuner scores
+                     at one period; qsmf-filter --time-column steps over the measured dt). A
+                     time that is not after the one before, or not a time: exit status 2 with
+                     its line number
 With --config, the channel's raw frames are decoded from a candump -l log through the same HAL
 decoder and codec as qsmf-node (encoder counts to velocity or angle, echo times to cm with the
 channel's no_echo policy; a missing echo read as 0 or the maximum range is a sentinel, one

@@ -21,6 +21,9 @@ struct TuneOptions {
   std::string T_text;
   bool csv = false, header = false;
   std::optional<std::string> column;
+  std::optional<std::string> time_column;  // --csv --time-column N|NAME
+  qsmf::sim::TimeUnit time_unit = qsmf::sim::TimeUnit::s;
+  bool time_unit_given = false;
   std::string config, channel, replay, write_config;
   std::string candump, dbc, signal, counter;  // --candump LOG --dbc FILE --signal M.S [--counter C]
   // Tuning.

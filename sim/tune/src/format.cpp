@@ -70,6 +70,14 @@ std::string to_json(const Result& r) {
          ", \"x1_ratio\": " + jnum(r.both.x1_ratio) + ", \"x2_ratio\": " + jnum(r.both.x2_ratio) +
          ", \"value\": " + setting_json(r.both.value, r.sentinels_given) +
          ", \"derivative\": " + setting_json(r.both.derivative, r.sentinels_given) + "}";
+  if (r.timing) {
+    const Timing& t = *r.timing;
+    o += ", \"timestamps\": {\"T_is_median\": " + jbool(t.T_is_median) +
+         ", \"intervals\": " + std::to_string(t.intervals) + ", \"median\": " + jnum(t.median) +
+         ", \"p05\": " + jnum(t.p05) + ", \"p95\": " + jnum(t.p95) + ", \"max\": " + jnum(t.max) +
+         ", \"jitter\": " + jnum(t.jitter) + ", \"gaps\": " + std::to_string(t.gaps) +
+         ", \"held\": " + std::to_string(t.held) + "}";
+  }
   o += ", \"diagnostics\": {";
   auto field = [&](const char* k, const std::string& v, bool first = false) {
     if (!first) o += ", ";
@@ -168,6 +176,17 @@ std::string to_text(const Result& r, const TextContext& ctx) {
       o += std::string("both       the ") + name + "'s own choice: F = " + shortest(s->F) +
            ", alpha = " + shortest(s->alpha) + " (expected rmse x1 " + g(s->expected_rmse_x1, 3) +
            ", x2 " + g(s->expected_rmse_x2, 3) + " /s)\n";
+  }
+  if (r.timing) {
+    const Timing& t = *r.timing;
+    o += "timestamps " + std::to_string(t.intervals) + " intervals, median " +
+         g(t.median * 1e3, 4) + " ms (5-95 %: " + g(t.p05 * 1e3, 4) + "-" + g(t.p95 * 1e3, 4) +
+         " ms, longest " + g(t.max * 1e3, 4) + " ms), jitter +-" + g(100 * t.jitter, 2) + " %; " +
+         (t.T_is_median ? "tuned at T = the median" : "tuned at the given T") +
+         (t.held ? "; " + std::to_string(t.held) + " periods held in " + std::to_string(t.gaps) +
+                       " gaps"
+                 : std::string()) +
+         "\n";
   }
   o += "noise      sigma " + g(d.noise_sigma, 3) + ", lag-1 correlation " + g(d.noise_rho1, 2) +
        (d.noise_correlated ? " (correlated: corrected for)" : "") +

@@ -73,6 +73,8 @@ struct SampleView {
   double dref;     // the reference for x2 (kX2 only)
   double lambda;   // the reference's past ratio (kX2 only)
   double tangent_limit;
+  double u_ahead;  // u(k+m) where kept (ScoreSetup::ahead), else NaN
+  double mT;       // m T
   bool kept;       // a reading (its noise is the noise of the score's Stein terms)
   bool scored2;    // x2 is scored here (kX2 only)
 };
@@ -127,6 +129,11 @@ template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
       a.fit2 += r2 * r2;
       a.tv += l.tv;
       a.dk += b;
+      if (std::isfinite(sv.u_ahead)) {
+        const double p = sv.u_ahead - l.f.value() - sv.mT * l.f.derivative();
+        ++a.n_ahead;
+        a.ahead += p * p;
+      }
     }
   }
   if constexpr (!kDifferentiate) se = Sensitivity{0.0, 1.0, 0.0, false};
@@ -170,14 +177,21 @@ template <bool kX2>
 void sample_step(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, const ScoreSetup& s,
                  size_t j) {
   const bool kept = s.cls[j] == SampleClass::kept;
-  SampleView sv{s.u[j], s.level[j], 0.0, 0.0, 0.0, kept, false};
+  SampleView sv{s.u[j], s.level[j], 0.0, 0.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0,
+                kept, false};
   if constexpr (kX2) {
+    if (!s.cls2.empty()) sv.kept = s.cls2[j] == SampleClass::kept;
     sv.dref = s.dref[j];
     sv.lambda = s.stein ? s.lambda : 0.0;
     sv.tangent_limit = s.stein ? std::max(20.0, 2 / (1 - s.lambda)) : 0.0;
     sv.scored2 = j >= s.from && j < s.to2;
+    const std::span<const SampleClass> c2 = s.cls2.empty() ? s.cls : s.cls2;
+    if (s.ahead > 0 && j + s.ahead < s.u.size() && c2[j + s.ahead] == SampleClass::kept) {
+      sv.u_ahead = s.u[j + s.ahead];
+      sv.mT = double(s.ahead) * s.T;
+    }
   }
-  const bool scored = j >= s.from;
+  const bool scored = j >= s.from && j < s.to;  // x1 (x2 may run on to s.to2)
   const bool sentinel = s.cls[j] == SampleClass::sentinel;
   // A kept sample is differentiated for the score of this sample or of the next one.
   const bool differentiate = kept && j + 1 >= s.from;
@@ -244,6 +258,11 @@ double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool cor
       k.a * (g0 * s.tv + g1 * ((s.tv - s.dk) / lam + lam * s.tv)) + q1 * g1 * s.dk;
   const double var = (g0 * k.var0 + g1 * k.var1) / T2;
   return (s.fit2 + 2 * stein / T2) / double(s.n2) - var;
+}
+
+double ahead_score(const CandidateSums& s) {
+  if (!s.valid || s.n_ahead == 0) return std::numeric_limits<double>::infinity();
+  return s.ahead / double(s.n_ahead);
 }
 
 double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool correlated) {

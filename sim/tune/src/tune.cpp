@@ -107,13 +107,22 @@ double quantisation_step(const std::vector<double>& v, double R) {
   return double(on) >= 0.95 * double(v.size() - 1) ? d : 0.0;
 }
 
+// "0.4 s" for n samples at T.
+std::string seconds(size_t n, double T) { return num(double(n) * T, 3) + " s"; }
+
 // Step 1's guard: the mask and the noise estimate need enough finite samples to work with.
-void require_enough_finite(std::span<const double> u, const Options& o, Diagnostics& dg) {
+void require_enough_finite(std::span<const double> u, double T, const Options& o,
+                           Diagnostics& dg) {
   for (double x : u)
     if (!std::isfinite(x)) ++dg.nonfinite;
-  if (u.size() - dg.nonfinite < o.min_samples)
-    throw Error("too few samples: " + std::to_string(u.size() - dg.nonfinite) +
-                " finite, the tuner needs at least " + std::to_string(o.min_samples));
+  const size_t finite = u.size() - dg.nonfinite;
+  if (finite < o.min_samples)
+    throw Error("too few samples: " + std::to_string(finite) + " finite (" + seconds(finite, T) +
+                " at T = " + num(T, 4) + " s), the tuner needs at least " +
+                std::to_string(o.min_samples) + ": record at least " +
+                seconds(o.min_samples - finite, T) + " more, and " +
+                seconds(o.short_readings, T) + " (" + std::to_string(o.short_readings) +
+                " samples) of the motion the filter must follow for a choice to rely on");
 }
 
 // The mask (tune.hpp step 1) and the two views of it the later steps read.
@@ -149,7 +158,8 @@ Classified classify_samples(std::span<const double> u, double T, const Options& 
                 std::to_string(dg.nonfinite) + " not finite, " + std::to_string(dg.sentinel) +
                 " sentinels, " + std::to_string(dg.out_of_range) + " out of range, " +
                 std::to_string(dg.impulses) + " impulses): the tuner needs at least " +
-                std::to_string(o.min_kept) + " readings");
+                std::to_string(o.min_kept) + " readings (at this rate, " +
+                seconds(o.min_kept, T) + " of them)");
   return c;
 }
 
@@ -297,7 +307,9 @@ std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts,
     const double s1 = (s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
                                               : prediction_score(sums[i], s.noise, s.correlated)) -
                       s.s1_offset;
-    const double s2 = s.setup.dref.empty() ? inf : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
+    const double s2 = s.setup.dref.empty()          ? inf
+                      : s.score == Score::prediction ? ahead_score(sums[i])
+                                                     : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
     got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels,
               s.objective == Objective::derivative ? s2 : s1, s1, s2};
   }
@@ -395,6 +407,9 @@ Choice pick_choice(const std::vector<Choice>& all, bool both_ways, Result& r) {
     dg.expected_rmse_held = both_ways ? root(x2 ? held.s2 : held.s1) : dg.expected_rmse_raw;
   }
   const Choice& ch = hold ? held : raw;
+  if (!std::isfinite(ch.score) || !(ch.c > 0))
+    throw Error("no candidate (F, alpha) could be scored on this recording (too short for " +
+                std::string(to_string(r.objective)) + "'s score?)");
   r.F = rounded_F(ch.c, r.T);
   r.alpha = ch.alpha;
   r.hold_sentinels = hold;
@@ -416,8 +431,14 @@ std::vector<Choice> compromise_choices(const Search& value, const Search& deriva
     if (c.s1 < b1.s1) b1 = c;
     if (c.s2 < b2.s2) b2 = c;
   }
+  // The estimates can come out at or below 0 where the truth is nearly reached (a short or noise-
+  // free recording): ratios are taken above a floor of a millionth of the noise's own variance.
+  const double g0 = value.noise.gamma0, T = r.T;
+  const double f1 = std::max(1e-6 * g0, 1e-300), f2 = std::max(1e-6 * g0 / (T * T), 1e-300);
   auto rank = [&](std::vector<Choice>& v) {
-    for (Choice& c : v) c.score = std::max(c.s1 / b1.s1, c.s2 / b2.s2);
+    for (Choice& c : v)
+      c.score = std::max(std::max(c.s1, f1) / std::max(b1.s1, f1),
+                         std::max(c.s2, f2) / std::max(b2.s2, f2));
   };
   rank(all);
   // Between the two, at every alpha: the compromise lies between the objectives' own c.
@@ -469,16 +490,25 @@ double level_range(const Classified& c) {
 
 // Where the recording cannot support a good choice. e_best is the choice's exponent.
 std::vector<std::string> warnings_for(const Result& r, const Classified& c, const ScoreSetup& setup,
-                                      size_t distinct, double e_best, double decades) {
+                                      size_t distinct, double e_best, double decades,
+                                      size_t short_readings) {
   const Diagnostics& dg = r.diag;
   std::vector<std::string> w;
   const size_t kept_scored =
       size_t(std::count(c.keep.begin() + std::ptrdiff_t(setup.from),
                         c.keep.begin() + std::ptrdiff_t(setup.to), uint8_t(1)));
-  if (kept_scored < 1000)
-    w.push_back("short recording: " + std::to_string(kept_scored) +
-                " readings scored; record at least a few thousand samples of the motion the "
-                "filter must follow");
+  if (kept_scored < short_readings) {
+    // Of a longer recording about 0.85 of the samples are scored (its first tenth is the
+    // warm-up, the masked ones and the edges are not readings scored).
+    const size_t more = size_t(std::ceil(double(short_readings - kept_scored) / 0.85));
+    w.push_back("short recording: " + std::to_string(dg.samples) + " samples (" +
+                num(double(dg.samples) * r.T, 3) + " s at T = " + num(r.T, 4) + " s), " +
+                std::to_string(kept_scored) + " readings scored: record about " +
+                num(double(more) * r.T, 3) + " s more of the motion the filter must follow (" +
+                std::to_string(short_readings) +
+                " readings); in the validation, 100 samples around the fastest motion gave 1.03 "
+                "times the best RMSE (median) but up to 1.7 (x1) and 10 (x2)");
+  }
   if (dg.noise_correlated)
     w.push_back("the noise is correlated at lag 1 (rho1 = " + num(dg.noise_rho1, 2) +
                 "; an encoder's differenced velocity gives about -0.5): the score was corrected "
@@ -540,7 +570,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   r.sentinels_given = !o.sentinels.empty();
   Diagnostics& dg = r.diag;
   dg.samples = u.size();
-  require_enough_finite(u, o, dg);
+  require_enough_finite(u, T, o, dg);
   const Classified c = classify_samples(u, T, o, dg);
   const size_t edge = hampel_edge(o, c.mask, u.size());
   const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
@@ -562,6 +592,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   setup_d.to2 = std::min(setup.to, ref_to > wd.h + 1 ? ref_to - wd.h - 1 : 0);
   setup_d.stein = true;
   setup_d.lambda = dkernel.lambda;
+  if (o.score == Score::prediction) setup_d.ahead = 30;
   const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
   std::vector<bool> ways{false};
   if (r.sentinels_given && dg.sentinel > 0) ways.push_back(true);
@@ -607,9 +638,10 @@ Result tune(std::span<const double> u, double T, const Options& o) {
                   .alphas = alphas,
                   .coarse_alphas = coarse_alphas};
   };
-  // Scoring x2 needs the reference; the lattice score replaces x1's setup (its x2 sums are the
-  // same either way: the filter is fed the same samples).
+  // Scoring x2 needs the reference; the lattice score replaces x1's setup (x2's Stein terms keep
+  // the mask's readings: cls2).
   ScoreSetup setup_vd = setup_d;
+  setup_vd.cls2 = setup.cls;
   setup_vd.cls = setup_v.cls;
   setup_vd.level = setup_v.level;
   setup_vd.to = setup_v.to;
@@ -631,13 +663,17 @@ Result tune(std::span<const double> u, double T, const Options& o) {
     dg.expected_rmse_x2 = root(with_x2.s2);
   }
   if (o.objective == Objective::both) {
-    r.both.x1_ratio = root(ch.s1 / std::min(ch.s1, sqr(r.both.value.expected_rmse_x1)));
-    r.both.x2_ratio = root(ch.s2 / std::min(ch.s2, sqr(r.both.derivative.expected_rmse_x2)));
+    // As ranked (compromise_choices): above a floor of a millionth of the noise's variance.
+    const double f1 = std::max(1e-6 * noise.gamma0, 1e-300), f2 = f1 / (T * T);
+    r.both.x1_ratio = root(std::max(ch.s1, f1) / std::max(sqr(r.both.value.expected_rmse_x1), f1));
+    r.both.x2_ratio =
+        root(std::max(ch.s2, f2) / std::max(sqr(r.both.derivative.expected_rmse_x2), f2));
     r.both.served = std::max(r.both.x1_ratio, r.both.x2_ratio) <= o.both_tolerance;
   }
 
   dg.expected_lag_s = lag_of_choice(u, c.mask, setup, r);
-  r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades);
+  r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades,
+                            o.short_readings);
   return r;
 }
 

@@ -35,7 +35,7 @@ constexpr double target_median_d = 1.05, target_worst_d = 1.30;  // issue 20: th
 const char* const usage_text =
     "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
     "                          [--objective value|derivative|both|all] [--rows FILE.csv]\n"
-    "                          [--write-recordings DIR] [--json]\n"
+    "                          [--write-recordings DIR] [--json] [--samples N]\n"
     "                          [--check [--max-median M] [--max-worst W] [--max-median-d M]\n"
     "                                   [--max-worst-d W] [--max-both B]]\n"
     "       qsmf-tune-validate --help | --version\n"
@@ -89,7 +89,8 @@ void write_recording(const Recording& r, const std::string& dir) {
 
 // The ratios of one class (or of the recommended classes together).
 struct Ratios {
-  std::vector<double> value, prediction, old_rule, value_x2, derivative, derivative_x1, both1,
+  std::vector<double> value, prediction, old_rule, value_x2, derivative, prediction_d,
+      derivative_x1, both1,
       both2, both_vs_oracle, oracle_both, held_gain;
   int held = 0, served = 0;
   std::vector<double> seconds, seconds_d, seconds_b;
@@ -99,6 +100,7 @@ struct Ratios {
     old_rule.push_back(row.old_rule.rmse / row.oracle.rmse);
     value_x2.push_back(row.ratio_value_x2());
     derivative.push_back(row.ratio_d());
+    prediction_d.push_back(row.predicted_d.rmse2 / row.oracle2.rmse2);
     derivative_x1.push_back(row.tuned_d.rmse / row.oracle.rmse);
     both1.push_back(row.ratio_b1());
     both2.push_back(row.ratio_b2());
@@ -114,6 +116,30 @@ struct Ratios {
     seconds_b.push_back(row.tune_seconds_b);
   }
 };
+
+// N samples of a recording around its fastest motion (the truth's largest |derivative|): a short
+// recording of the motion the filter must follow (--samples).
+Recording middle_of(const Recording& r, size_t n) {
+  Recording m = r;
+  const auto& tr = r.trace;
+  if (n >= tr.size()) return m;
+  size_t at = 0;
+  for (size_t k = 0; k < tr.size(); ++k)
+    if (std::fabs(tr.truth_d[k]) > std::fabs(tr.truth_d[at])) at = k;
+  const size_t b = std::min(tr.size() - n, at > n / 2 ? at - n / 2 : 0);
+  auto cut = [&](const std::vector<double>& v) {
+    return v.size() == tr.size() ? std::vector<double>(v.begin() + std::ptrdiff_t(b),
+                                                       v.begin() + std::ptrdiff_t(b + n))
+                                 : v;
+  };
+  m.trace.t = cut(tr.t);
+  m.trace.u = cut(tr.u);
+  m.trace.truth = cut(tr.truth);
+  m.trace.truth_d = cut(tr.truth_d);
+  m.trace.truth_dd = cut(tr.truth_dd);
+  m.trace.raw.clear();
+  return m;
+}
 
 std::string mw(const std::vector<double>& v) { return f3(median(v)) + " | " + f3(worst(v)); }
 
@@ -132,6 +158,7 @@ void write_row(std::ofstream& rows, const Row& row) {
   for (const Setting* s : {&row.tuned, &row.tuned_d, &row.tuned_b, &row.oracle, &row.oracle2})
     setting(*s);
   rows << fmt(row.oracle_raw.rmse, 6) << "," << fmt(row.predicted.rmse, 6) << ","
+       << fmt(row.predicted_d.rmse2, 6) << ","
        << fmt(row.old_rule.F, 6) << "," << fmt(row.old_rule.rmse, 6) << "," << fmt(row.ratio(), 5)
        << "," << fmt(row.ratio_d(), 5) << "," << fmt(row.ratio_b1(), 5) << ","
        << fmt(row.ratio_b2(), 5) << "," << fmt(row.ratio_value_x2(), 5) << ","
@@ -152,6 +179,7 @@ int main(int argc, char** argv) {
   double max_both = 0;  // 0: not checked
   std::string rows_path, rec_dir;
   Which which;
+  size_t window = 0;  // --samples N: N samples from the middle of each recording
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -174,7 +202,7 @@ int main(int argc, char** argv) {
       if (v == "all")
         which = Which{};
       else if (v == "value" || v == "derivative" || v == "both")
-        which = Which{v == "value", v == "derivative", v == "both", v == "value"};
+        which = Which{v == "value", v == "derivative", v == "both", v != "both"};
       else
         usage("--objective: '" + v + "' is not value, derivative, both or all");
     } else if (a == "--markdown")
@@ -195,6 +223,8 @@ int main(int argc, char** argv) {
       max_both = std::atof(value().c_str());
     else if (a == "--rows")
       rows_path = value();
+    else if (a == "--samples")  // N samples around the fastest motion
+      window = size_t(std::atoll(value().c_str()));
     else if (a == "--write-recordings")
       rec_dir = value();
     else
@@ -217,7 +247,7 @@ int main(int argc, char** argv) {
     rows << "class,seed,recommended,samples,T";
     for (const char* s : {"tuned", "tuned_d", "tuned_b", "oracle", "oracle2"})
       for (const char* f : {"F", "alpha", "hold", "rmse", "rmse2"}) rows << "," << s << "_" << f;
-    rows << ",oracle_raw_rmse,prediction_rmse,old_rule_F,old_rule_rmse,ratio,ratio_d,ratio_b1,"
+    rows << ",oracle_raw_rmse,prediction_rmse,prediction_d_rmse2,old_rule_F,old_rule_rmse,ratio,ratio_d,ratio_b1,"
             "ratio_b2,ratio_value_x2,oracle_both,both_served,expected_rmse,expected_rmse2,tune_seconds,"
             "tune_seconds_d,tune_seconds_b,warnings\n";
   }
@@ -231,24 +261,26 @@ int main(int argc, char** argv) {
     table1.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     table2.push_back(
         "| class | qsmf recommended | recordings | derivative: x2 / x2-oracle median | worst | "
-        "its x1 / x1-oracle median | value's choice: x2 / x2-oracle median | worst | both: x1 / "
+        "30-step prediction score median | worst | its x1 / x1-oracle median | value's choice: x2 / x2-oracle median | worst | both: x1 / "
         "x1-oracle median | worst | x2 / x2-oracle median | worst | best compromise median | "
         "both / best compromise median | worst | one choice serves both |");
-    table2.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    table2.push_back(
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
   } else {
     char b[256];
     std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-15s %-6s %s", "class", "rec", "n",
                   "tuned/oracle", "prediction", "old rule", "held", "held/raw");
     table1.push_back(b);
-    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-7s %-15s %-15s %-15s %-7s %-15s %s", "",
-                  "", "", "derivative x2", "its x1", "value's x2", "both x1", "both x2", "best",
-                  "both/best", "served");
+    std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-7s %-15s %-15s %-15s %-7s %-15s %s",
+                  "", "", "", "derivative x2", "30-step pred.", "its x1", "value's x2", "both x1",
+                  "both x2", "best", "both/best", "served");
     table2.push_back(b);
   }
   for (const RecordingClass* c : cls) {
     Ratios r;
     for (int s = 0; s < seeds; ++s) {
-      const Recording recd = make_recording(*c, first + uint64_t(s));
+      Recording recd = make_recording(*c, first + uint64_t(s));
+      if (window > 0) recd = middle_of(recd, window);
       if (!rec_dir.empty()) write_recording(recd, rec_dir);
       const Row row = validate(recd, which);
       if (json)
@@ -269,8 +301,9 @@ int main(int argc, char** argv) {
                     seeds, mw(r.value).c_str(), mw(r.prediction).c_str(), mw(r.old_rule).c_str(),
                     held_s.c_str(), gain_s.c_str());
       table1.push_back(b);
-      std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s |",
+      std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |",
                     c->name.c_str(), yes, seeds, mw(r.derivative).c_str(),
+                    mw(r.prediction_d).c_str(),
                     f3(median(r.derivative_x1)).c_str(), mw(r.value_x2).c_str(),
                     mw(r.both1).c_str(), mw(r.both2).c_str(), f3(median(r.oracle_both)).c_str(),
                     mw(r.both_vs_oracle).c_str(), served_s.c_str());
@@ -283,9 +316,11 @@ int main(int argc, char** argv) {
                     f3(worst(r.old_rule)).c_str(), held_s.c_str(), gain_s.c_str());
       table1.push_back(b);
       std::snprintf(
-          b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %s",
+          b, sizeof b,
+          "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %s",
           c->name.c_str(), yes, seeds, f3(median(r.derivative)).c_str(),
-          f3(worst(r.derivative)).c_str(), f3(median(r.derivative_x1)).c_str(),
+          f3(worst(r.derivative)).c_str(), f3(median(r.prediction_d)).c_str(),
+          f3(worst(r.prediction_d)).c_str(), f3(median(r.derivative_x1)).c_str(),
           f3(median(r.value_x2)).c_str(), f3(worst(r.value_x2)).c_str(),
           f3(median(r.both1)).c_str(), f3(worst(r.both1)).c_str(), f3(median(r.both2)).c_str(),
           f3(worst(r.both2)).c_str(), f3(median(r.oracle_both)).c_str(),
@@ -324,8 +359,10 @@ int main(int argc, char** argv) {
   if (which.derivative) {
     std::printf(
         "recommended classes (%zu recordings), objective derivative: x2/x2-oracle median %s, "
-        "worst %s (targets <= %.2f, <= %.2f); its x1/x1-oracle median %s\n",
+        "worst %s (targets <= %.2f, <= %.2f); 30-step prediction score median %s, worst %s; its "
+        "x1/x1-oracle median %s\n",
         n, f3(med_d).c_str(), f3(wst_d).c_str(), target_median_d, target_worst_d,
+        f3(median(rec.prediction_d)).c_str(), f3(worst(rec.prediction_d)).c_str(),
         f3(median(rec.derivative_x1)).c_str());
     std::printf("issue 20's targets: median %s, worst %s\n",
                 med_d <= target_median_d ? "met" : "MISSED",

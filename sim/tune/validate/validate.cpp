@@ -141,7 +141,7 @@ Row validate(const Recording& r, const Which& which) {
   row.T = r.trace.T;
   const std::vector<SampleClass> cls = sentinel_classes(r.trace.u, r.cls->sentinels);
   const Setting none{nan, nan, false, nan, nan};
-  row.tuned = row.tuned_d = row.tuned_b = row.predicted = none;
+  row.tuned = row.tuned_d = row.tuned_b = row.predicted = row.predicted_d = none;
   if (which.value) {
     const Tuned t = tuned_with(r, Score::sure, Objective::value);
     row.tuned = t.setting;
@@ -165,6 +165,8 @@ Row validate(const Recording& r, const Which& which) {
   }
   if (which.prediction && which.value)
     row.predicted = tuned_with(r, Score::prediction, Objective::value).setting;
+  if (which.prediction && which.derivative)
+    row.predicted_d = tuned_with(r, Score::prediction, Objective::derivative).setting;
   const Oracles raw = oracle(r, cls, false);
   row.oracle_raw = raw.x1;
   row.oracle = raw.x1;

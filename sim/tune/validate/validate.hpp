@@ -31,6 +31,7 @@ struct Row {
   Setting tuned_b;     // objective both
   bool both_served = false;  // the tuner said one (F, alpha) serves both
   Setting predicted;   // qsmf::tune with the one-step prediction score (the comparison)
+  Setting predicted_d; // the objective derivative with the 30-step prediction score
   Setting oracle;      // the best x1 over the grid, both ways of feeding sentinels
   Setting oracle_raw;  // the best x1 with the sentinels filtered as values
   Setting oracle2;     // the best x2 over the grid, both ways

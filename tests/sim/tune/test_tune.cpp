@@ -46,13 +46,14 @@ TEST(Tune, RefusesWhatItCannotWorkWith) {
   EXPECT_NE(error_of(u, -1).find("T must"), std::string::npos);
   EXPECT_NE(error_of(u, std::nan("")).find("T must"), std::string::npos);
   EXPECT_NE(error_of(u, std::numeric_limits<double>::infinity()).find("T must"), std::string::npos);
-  EXPECT_NE(
-      error_of(std::vector<double>(u.begin(), u.begin() + 150), 0.001).find("too few samples: 150"),
-      std::string::npos);
+  // Below the floor it says how much more to record, in seconds at the recording's rate.
+  const std::string few = error_of(std::vector<double>(u.begin(), u.begin() + 40), 0.01);
+  EXPECT_NE(few.find("too few samples: 40 finite (0.4 s at T = 0.01 s)"), std::string::npos) << few;
+  EXPECT_NE(few.find("record at least 0.1 s more"), std::string::npos) << few;
   std::vector<double> nans(u);
   for (size_t k = 0; k < nans.size(); k += 2) nans[k] = std::nan("");
-  for (size_t k = 1; k < 1900; k += 2) nans[k] = std::numeric_limits<double>::infinity();
-  EXPECT_NE(error_of(nans, 0.001).find("too few samples: 50 finite"), std::string::npos);
+  for (size_t k = 1; k < 1920; k += 2) nans[k] = std::numeric_limits<double>::infinity();
+  EXPECT_NE(error_of(nans, 0.001).find("too few samples: 40 finite"), std::string::npos);
   Options o;
   o.sentinels = {0};
   EXPECT_NE(error_of(std::vector<double>(1000, 0.0), 0.001, o).find("every sample is masked"),
@@ -63,6 +64,19 @@ TEST(Tune, RefusesWhatItCannotWorkWith) {
   o.alphas = {1, 2};
   o.range = Range{5, 1};
   EXPECT_NE(error_of(u, 0.001, o).find("range"), std::string::npos);
+}
+
+TEST(Tune, ChoosesOnAShortRecordingWithAWarningInSeconds) {
+  // 110 samples of an HC-SR04 at 10 ms (issue 20): a choice, and how much more to record.
+  const std::vector<double> u = sine_noise(110, 0.3, 2);
+  for (Objective ob : {Objective::value, Objective::derivative, Objective::both}) {
+    Options o;
+    o.objective = ob;
+    const Result r = tune(u, 0.01, o);
+    EXPECT_GT(r.F, 0);
+    EXPECT_TRUE(has_warning(r, "short recording: 110 samples (1.1 s at T = 0.01 s)"));
+    EXPECT_TRUE(has_warning(r, "s more of the motion the filter must follow"));
+  }
 }
 
 TEST(Tune, CountsNonFiniteSamplesAndTunesAroundThem) {

@@ -77,13 +77,49 @@ def _run(f, u, dt=None):
     return x1, x2
 
 
-def filter(u, F, alpha, T, *, dtype="float64", x0=None, v0=None, dt=None):
-    """(x1, x2) of algorithm (21) over the 1-D array u: Filter(F, alpha, T, ...)(u, dt)."""
+def _dt_of(u, t, T, dt):
+    """The periods of time stamps t (s), as qsmf-filter --time-column steps: from the last sample
+    the filter took (a NaN or infinite one is refused and holds), T for the first."""
+    import numpy as np
+    if dt is not None:
+        raise ValueError("t and dt: give one of them (t: time stamps; dt: one period per sample)")
+    t = np.asarray(t, dtype=np.float64)
+    u = np.asarray(u)
+    if t.ndim != 1 or t.shape != u.shape:
+        raise ValueError(f"t: {t.shape} time stamps for {u.shape} samples (one per sample)")
+    bad = ~np.isfinite(t)
+    if bad.any():
+        raise ValueError(f"t[{int(np.argmax(bad))}] is not a finite number")
+    if t.size > 1:
+        step = np.diff(t)
+        if (step <= 0).any():
+            k = int(np.argmax(step <= 0)) + 1
+            raise ValueError(f"t[{k}] = {t[k]!r} is not after t[{k - 1}] = {t[k - 1]!r}: the times "
+                             "must increase")
+    taken = np.isfinite(u.astype(np.float64, copy=False))
+    last = np.where(taken, t, -np.inf)
+    last = np.maximum.accumulate(last)  # the time of the last sample taken, up to k
+    out = np.empty(t.size)
+    if t.size:
+        out[0] = T
+        prev = np.concatenate(([-np.inf], last[:-1]))
+        out[1:] = np.where(np.isfinite(prev[1:]), t[1:] - prev[1:], T)
+    return out
+
+
+def filter(u, F, alpha, T, *, dtype="float64", x0=None, v0=None, dt=None, t=None):
+    """(x1, x2) of algorithm (21) over the 1-D array u: Filter(F, alpha, T, ...)(u, dt). With
+    t= (time stamps in s, increasing), each sample steps over the interval since the last one
+    the filter took, as qsmf-filter --time-column does (float types)."""
+    if t is not None:
+        dt = _dt_of(u, t, T, dt)
     return _run(Filter(F, alpha, T, dtype=dtype, x0=x0, v0=v0), u, dt)
 
 
-def esds_be(u, F, T, *, dtype="float64", x0=None, v0=None, dt=None):
-    """(x1, x2) of ESDS-BE, algorithm (22) (= filter with alpha = 1)."""
+def esds_be(u, F, T, *, dtype="float64", x0=None, v0=None, dt=None, t=None):
+    """(x1, x2) of ESDS-BE, algorithm (22) (= filter with alpha = 1); t= as for filter()."""
+    if t is not None:
+        dt = _dt_of(u, t, T, dt)
     return _run(EsdsBe(F, T, dtype=dtype, x0=x0, v0=v0), u, dt)
 
 
@@ -148,9 +184,11 @@ def decode(frames, config, channel):
     return d
 
 
-def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective="value"):
-    """tune(u, T, *, sentinels=(), range=None, alphas=None, score='sure', objective='value')
-    -> dict: qsmf's F and alpha chosen from the recording u (1-D, period T seconds) alone, by the
+def tune(u, T=None, *, t=None, sentinels=(), range=None, alphas=None, score="sure",
+         objective="value"):
+    """tune(u, T=None, *, t=None, sentinels=(), range=None, alphas=None, score='sure',
+    objective='value') -> dict: qsmf's F and alpha chosen from the recording u (1-D, period T
+    seconds, or time stamps t in seconds, one per sample) alone, by the
     tuner qsmf-tune runs (qsmf::tune; the method and its limits: docs/tuning.md). The dict is what
     qsmf-tune --format json prints: 'F', 'alpha', 'T', 'objective', 'expected_rmse' (x1's),
     'expected_rmse_x2' (x2's, per second), 'expected_lag_s', 'diagnostics' (noise, impulses, the
@@ -161,6 +199,9 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective
 
     objective: 'value' minimises the error of x1, 'derivative' that of x2 (a velocity from an
     angle or encoder counts), 'both' keeps each close to its own best.
+    t: the samples' time stamps (s, increasing; a logger's jittered ones): T is their median
+    interval unless given, the readings are put onto that one period as qsmf-tune
+    --time-column puts them, and the dict's 'timestamps' says how much the intervals jitter.
 
     sentinels: values that mean "no reading" (an ultrasonic sensor's 0 cm or its maximum range);
     range=(lo, hi): plausible readings, others are impulses; alphas: the alphas to choose from
@@ -177,5 +218,5 @@ def tune(u, T, *, sentinels=(), range=None, alphas=None, score="sure", objective
         range = tuple(range)
         if len(range) != 2:
             raise ValueError(f"range: expected (lo, hi), got {range!r}")
-    return json.loads(_qsmf._tune(u, T, list(sentinels), range,
+    return json.loads(_qsmf._tune(u, T, t, list(sentinels), range,
                                   None if alphas is None else list(alphas), score, objective))

@@ -15,6 +15,7 @@
 
 #include "bindings.hpp"
 #include "qsmf/tune/format.hpp"
+#include "qsmf/tune/timestamps.hpp"
 #include "samples.hpp"
 
 namespace qsmf::python {
@@ -22,7 +23,8 @@ namespace {
 
 namespace py = pybind11;
 
-std::string tune(const py::object& u_in, double T, const std::vector<double>& sentinels,
+std::string tune(const py::object& u_in, std::optional<double> T, const py::object& t_in,
+                 const std::vector<double>& sentinels,
                  const std::optional<std::pair<double, double>>& range,
                  const std::optional<std::vector<double>>& alphas, const std::string& score,
                  const std::string& objective) {
@@ -47,11 +49,20 @@ std::string tune(const py::object& u_in, double T, const std::vector<double>& se
                           "'");
   const py::array u = samples(u_in, false, "u");
   const std::span<const double> s(static_cast<const double*>(u.data()), size_t(u.size()));
+  py::array t;
+  std::span<const double> ts;
+  if (!t_in.is_none()) {
+    t = samples(t_in, false, "t");
+    ts = {static_cast<const double*>(t.data()), size_t(t.size())};
+  } else if (!T) {
+    throw py::value_error("T: give the sampling period, or the time stamps t=");
+  }
   std::string json, error;
   {
     py::gil_scoped_release nogil;  // the search runs thousands of filter passes
     try {
-      json = qsmf::tune::to_json(qsmf::tune::tune(s, T, o));
+      json = qsmf::tune::to_json(t_in.is_none() ? qsmf::tune::tune(s, *T, o)
+                                                : qsmf::tune::tune(ts, s, T, o));
     } catch (const qsmf::tune::Error& e) { error = e.what(); }
   }
   if (!error.empty()) throw py::value_error(error);
@@ -61,7 +72,8 @@ std::string tune(const py::object& u_in, double T, const std::vector<double>& se
 }  // namespace
 
 void bind_tune(py::module_& m) {
-  m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("sentinels"), py::arg("range"),
+  m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("t"), py::arg("sentinels"),
+        py::arg("range"),
         py::arg("alphas"), py::arg("score"), py::arg("objective"));
 }
 

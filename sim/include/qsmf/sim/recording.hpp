@@ -55,6 +55,17 @@ std::optional<std::size_t> find_column(std::string_view header, std::string_view
 std::optional<double> read_double(std::string_view field);
 std::optional<float> read_float(std::string_view field);
 
+// ---- times ------------------------------------------------------------------------------------
+
+enum class TimeUnit : unsigned char { s, ms };
+
+// A time stamp in seconds: a finite number in `unit` ("12.5", "24364"), or a clock time
+// [h]h:mm:ss[.fff] or mm:ss[.fff] (seconds since midnight; minutes and seconds below 60; the unit
+// does not apply), as an Arduino or ESP32 logger writes them ("22:58:21.896"). nullopt otherwise.
+std::optional<double> read_time(std::string_view field, TimeUnit unit);
+// Whether the field is written as a clock time (holds a ':').
+bool is_clock_time(std::string_view field);
+
 // Writing numbers so that reading them back gives the same bits: %.17g for double, %.9g for float.
 void append_number(std::string& out, double x);
 void append_number(std::string& out, float x);

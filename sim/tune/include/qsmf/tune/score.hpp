@@ -62,9 +62,15 @@ struct ScoreSetup {
   // [from, to2); stein: with the Stein terms of the kernel's past (false for the validation's
   // oracle, whose reference is the truth's derivative).
   std::span<const double> dref{};
+  // Which samples are readings for x2's Stein terms (empty: cls); x1's lattice score marks every
+  // sample as scored against its reference, but their noise is still the readings' noise.
+  std::span<const SampleClass> cls2{};
   size_t to2 = 0;
   bool stein = false;
   double lambda = 0;  // the kernel's past ratio (DerivativeKernel::lambda)
+  // With ahead > 0: the m-step prediction error (u(k+m) - x1(k) - m T x2(k))^2 over the samples
+  // whose u(k+m) is kept, m = ahead (issue 20's starting point, kept for docs/tuning.md).
+  size_t ahead = 0;
 };
 
 struct CandidateSums {
@@ -82,6 +88,8 @@ struct CandidateSums {
   double fit2 = 0;  // sum of (x2(k) - dref(k))^2
   double tv = 0;    // sum of the tangent's v part, sum_i lambda^i dv(k)/du(k-i)
   double dk = 0;    // sum over kept k of dv(k)/du(k) (= D(k))
+  size_t n_ahead = 0;
+  double ahead = 0;  // sum of (u(k+m) - x1(k) - m T x2(k))^2 (ScoreSetup::ahead)
   // The tangent grew beyond max(20, 2 / (1 - lambda)) somewhere: the candidate's linearised
   // dynamics expand (alpha = 1 chattering between its bounds at a high F), so the Stein terms
   // are no estimate; sure_score_d gives +inf.
@@ -100,6 +108,8 @@ double sure_score(const CandidateSums& s, const NoiseEstimate& noise, bool corre
 // invalid candidate or one scored without x2.
 double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool correlated, double T,
                     const DerivativeKernel& kernel);
+// The m-step prediction error per sample (ScoreSetup::ahead); +inf without it.
+double ahead_score(const CandidateSums& s);
 // The one-step prediction error (the noise variance subtracted so that it is on the same
 // scale), with the lag-1 correction 4 gamma1 D(k-1) when `correlated`.
 double prediction_score(const CandidateSums& s, const NoiseEstimate& noise, bool correlated);

@@ -86,8 +86,13 @@ struct Options {
   size_t hampel_max_half_window = 100;
   size_t hampel_level_half_window = 5;
   double correlation_threshold = 0.2;  // |rho1| from which the lag-1 correction is applied
-  size_t min_samples = 200;            // fewer is an Error
-  size_t min_kept = 100;               // fewer unmasked samples is an Error
+  // Short recordings: below min_samples finite samples or min_kept readings left after masking
+  // the tuner refuses (Error), saying how many seconds more to record at the recording's T;
+  // below short_readings scored readings it chooses, with a warning that says the same
+  // (docs/tuning.md measures what short recordings give).
+  size_t min_samples = 50;
+  size_t min_kept = 30;
+  size_t short_readings = 1000;
   Score score = Score::sure;
   Objective objective = Objective::value;
   // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
@@ -151,6 +156,17 @@ struct Both {
   bool served = false;        // both ratios <= Options::both_tolerance
 };
 
+// A recording's time stamps as the tuner took them (timestamps.hpp).
+struct Timing {
+  double T = 0;                // the period tuned at, s
+  bool T_is_median = false;    // T was not given: it is the median interval
+  size_t intervals = 0;
+  double median = 0, p05 = 0, p95 = 0, max = 0;  // of the intervals, s
+  double jitter = 0;           // (p95 - p05) / (2 T): the intervals' spread about T
+  size_t gaps = 0;             // intervals of 1.5 T or more
+  size_t held = 0;             // grid points held (NaN) in those gaps
+};
+
 struct Result {
   double F = 0, alpha = 0, T = 0;
   Objective objective = Objective::value;
@@ -158,6 +174,7 @@ struct Result {
   bool sentinels_given = false;
   bool hold_sentinels = false;  // meaningful when sentinels_given
   Diagnostics diag;
+  std::optional<Timing> timing;  // tuned from time stamps (timestamps.hpp)
   std::vector<std::string> warnings;
 };
 
