@@ -128,14 +128,16 @@ FilterSpec one_euro(double mc, double beta, double dc, double T) {
           maker(Kind::one_euro, NumberType::f64, {T, mc, beta, dc}, "1euro")};
 }
 
-FilterSpec qsmf_tuned(const std::vector<double>& u, double T,
-                      const std::vector<double>& sentinels) {
+FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels,
+                      bool for_derivative) {
   qsmf::tune::Options o;
   o.sentinels = sentinels;
+  o.objective = for_derivative ? qsmf::tune::Objective::derivative : qsmf::tune::Objective::value;
   const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
-  const auto make = maker(Kind::qsmf, NumberType::f64, {r.F, r.alpha, T}, "qsmf-tuned");
+  const std::string name = for_derivative ? "qsmf-tuned-d" : "qsmf-tuned";
+  const auto make = maker(Kind::qsmf, NumberType::f64, {r.F, r.alpha, T}, name.c_str());
   const std::vector<double> held = r.hold_sentinels ? sentinels : std::vector<double>{};
-  return {"qsmf-tuned", fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [make, held] {
+  return {name, fq(r.F, r.alpha) + (r.hold_sentinels ? " held" : ""), [make, held] {
             std::unique_ptr<SimFilter> f = make();
             if (held.empty()) return f;
             return std::unique_ptr<SimFilter>(std::make_unique<HoldAdapter>(std::move(f), held));
@@ -258,11 +260,14 @@ Bank make_bank(const TuneInput& in) {
     }
   }
   b.filters.push_back(one_euro(b.euro_min_cutoff, b.euro_beta, 1.0, T));
-  try {
-    b.filters.push_back(qsmf_tuned(u, T, in.sentinels));
-  } catch (const qsmf::tune::Error&
-               e) {  // too short, all masked: the table says so by the row's absence
-    std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
+  for (const bool for_derivative : {false, true}) {
+    try {
+      b.filters.push_back(qsmf_tuned(u, T, in.sentinels, for_derivative));
+    } catch (const qsmf::tune::Error&
+                 e) {  // too short, all masked: the table says so by the row's absence
+      std::fprintf(stderr, "qsmf-sim: no %s row: %s\n",
+                   for_derivative ? "qsmf-tuned-d" : "qsmf-tuned", e.what());
+    }
   }
   return b;
 }

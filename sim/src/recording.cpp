@@ -1,9 +1,8 @@
 // Recordings as text: see recording.hpp for the rules.
 #include "qsmf/sim/recording.hpp"
 
-#include <cmath>
-
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 

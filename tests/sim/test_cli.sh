@@ -37,7 +37,7 @@ expect 0 '^qsmf +F=400' -- "$sim" --quiet --input "$out/user.csv" --column readi
 # Without a truth column and without --F, F and alpha come from the input alone (qsmf-tune).
 expect 0 'F = [0-9.e+]+ \(qsmf-tune, from the input alone\)' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --out "$out/user2"
 grep -q '^user,qsmf-tuned,' "$out/user2/table.csv" || { echo "FAIL: table.csv has no qsmf-tuned row"; fail=1; }
-head -101 "$out/user.csv" >"$out/short.csv"
+head -41 "$out/user.csv" >"$out/short.csv"  # 40 samples: below the tuner's floor of 50
 expect 2 'no --F, and the input cannot be tuned: too few samples' -- "$sim" --quiet --input "$out/short.csv" --column reading --T 0.001 --out "$out/user4"
 expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
 expect 2 "no column named 'nope'" -- "$sim" --input "$out/user.csv" --column nope --T 0.001 --F 1

@@ -2,7 +2,7 @@
 # (cli_reference.py: algorithm (21) as written and rewritten, float32 via numpy, exact integers
 # for the fixed-point formats).
 set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_filter.py)
-foreach(group DoubleTest FloatTest FixedTest ComparatorTest ErrorTest CsvTest)
+foreach(group DoubleTest FloatTest FixedTest ComparatorTest ErrorTest CsvTest TimeTest)
   add_test(NAME tools.qsmf_filter.${group}
     COMMAND ${QSMF_PYTHON} ${cli_test} --binary $<TARGET_FILE:qsmf-filter>
             --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt ${group})
@@ -65,7 +65,7 @@ endif()
 # qsmf-tune: formats, its choice through qsmf-filter against a grid that sees the truth, bad input.
 set(tune_cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_tune.py)
 # NodeTest: the candump path on the example node configuration, from the log qsmf-sim writes.
-foreach(group FormatTest ChoiceTest ErrorTest NodeTest)
+foreach(group FormatTest ChoiceTest ErrorTest NodeTest ObjectiveTest TimeTest)
   add_test(NAME tools.qsmf_tune.${group}
     COMMAND ${QSMF_PYTHON} ${tune_cli_test} --binary $<TARGET_FILE:qsmf-tune> --filter $<TARGET_FILE:qsmf-filter>
             --config ${PROJECT_SOURCE_DIR}/boards/linux/qsmf-node.example.conf --sim $<TARGET_FILE:qsmf-sim>

@@ -569,6 +569,113 @@ class CsvTest(unittest.TestCase):
         self.assertEqual(p.stdout, run(QSMF, "1\n2\n")[1].replace(" ", ",").encode())
 
 
+def qsmf_variable_period(us, F, alpha, Ts):
+    """(21) as the paper writes it, sample k at its own period Ts[k] (x2 the state, in units/s):
+    what step(u, dt) computes, to rounding. Starts at the first sample, at rest."""
+    out, x1, x2 = [], None, 0.0
+    for u, T in zip(us, Ts):
+        if x1 is None:
+            x1 = u
+            out.append((x1, 0.0))
+            continue
+        d = x1 - u
+        x2s = ref.sgn(d) * (F * T - math.sqrt(F * F * T * T + 2 * F * abs(d)))
+        x2 = x2 - ref.gsat(ref.gsat(-alpha * T * F, x2, -T * F), x2 - x2s, ref.gsat(T * F, x2, alpha * T * F))
+        x1 = T * x2 + x1
+        out.append((x1, x2))
+    return out
+
+
+class TimeTest(unittest.TestCase):
+    """--csv --time-column (issue 20): the filter steps over each line's measured interval."""
+
+    def setUp(self):
+        self.us = noisy_impulsive(300, seed=4)
+
+    def test_regular_stamps_give_the_plain_output(self):
+        T = 0.0078125  # 2^-7 s: every stamp and interval exact, so dt == T bit for bit
+        text = "".join(f"{k * T!r},{u!r}\n" for k, u in enumerate(self.us))
+        rc, out, err = run(["--F", "200", "--alpha", "4", "--T", repr(T), "--csv", "--column", "2",
+                            "--time-column", "1"], text)
+        self.assertEqual((rc, err), (0, ""))
+        rc, plain, _ = run(["--F", "200", "--alpha", "4", "--T", repr(T)], "".join(f"{u!r}\n" for u in self.us))
+        self.assertEqual(out, plain.replace(" ", ","))
+
+    def test_jittered_stamps_step_over_the_measured_interval(self):
+        rng = random.Random(3)
+        ms = [0]
+        for _ in self.us[1:]:
+            ms.append(ms[-1] + rng.choice((4, 5, 5, 6, 7)))
+        text = "ms,u\n" + "".join(f"{m},{u!r}\n" for m, u in zip(ms, self.us))
+        rc, out, err = run(["--F", "200", "--alpha", "4", "--T", "0.005", "--csv", "--column", "u",
+                            "--time-column", "ms", "--time-unit", "ms"], text)
+        self.assertEqual(rc, 0, err)
+        got = [tuple(map(float, line.split(","))) for line in out.splitlines()[1:]]
+        Ts = [0.005] + [(b - a) / 1000 for a, b in zip(ms, ms[1:])]
+        want = qsmf_variable_period(self.us, 200.0, 4.0, Ts)
+        self.assertEqual(len(got), len(want))
+        for (a1, a2), (b1, b2) in zip(got, want):
+            self.assertAlmostEqual(a1, b1, delta=1e-9 * (1 + abs(b1)))
+            self.assertAlmostEqual(a2, b2, delta=1e-6 * (1 + abs(b2)))
+        # Without --T the nominal period is the median interval.
+        rc, out2, err = run(["--F", "200", "--alpha", "4", "--csv", "--column", "u", "--time-column", "ms",
+                             "--time-unit", "ms"], text)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("--time-column: nominal T 0.005 s (the median interval)", err)
+        self.assertEqual(out2, out)
+
+    def test_a_refused_sample_is_not_a_step(self):
+        # dt is measured from the last sample the filter took: a NaN line between holds.
+        text = "0,1\n0.01,2\n0.02,nan\n0.03,3\n"
+        rc, out, err = run(["--F", "500", "--alpha", "2", "--T", "0.01", "--csv", "--column", "2",
+                            "--time-column", "1"], text)
+        self.assertEqual(rc, 0, err)
+        got = [tuple(map(float, line.split(","))) for line in out.splitlines()]
+        want = qsmf_variable_period([1.0, 2.0, 3.0], 500.0, 2.0, [0.01, 0.01, 0.02])
+        self.assertEqual(got[2], got[1])  # held
+        for a, b in zip([got[0], got[1], got[3]], want):
+            self.assertAlmostEqual(a[0], b[0], delta=1e-9)
+            self.assertAlmostEqual(a[1], b[1], delta=1e-6)
+
+    def test_clock_times_and_midnight(self):
+        clock = "23:59:59.990,1\n23:59:59.995,2\n00:00:00.002,3\n00:00:00.010,2.5\n"
+        secs = "0,1\n0.005,2\n0.012,3\n0.02,2.5\n"
+        args = ["--F", "500", "--alpha", "2", "--T", "0.005", "--csv", "--column", "2", "--time-column", "1"]
+        rc, a, err = run(args, clock)
+        self.assertEqual(rc, 0, err)
+        rc, b, err = run(args, secs)
+        self.assertEqual(rc, 0, err)
+        for la, lb in zip(a.splitlines(), b.splitlines()):
+            for x, y in zip(la.split(","), lb.split(",")):
+                self.assertAlmostEqual(float(x), float(y), delta=1e-6 * (1 + abs(float(y))))
+
+    def test_bad_times_exit_2_naming_the_line(self):
+        args = ["--F", "500", "--alpha", "2", "--T", "0.01", "--csv", "--column", "2", "--time-column", "1"]
+        for text, lines_out, needle in [
+                ("0,1\n0.01,2\n0.01,3\n", 2, "line 3, column 1: time '0.01' is not after the previous sample's (line 2)"),
+                ("0,1\n0.02,2\n0.01,3\n", 2, "line 3, column 1: time '0.01' is not after"),
+                ("0,1\n1e,2\n", 1, "line 2, column 1: '1e' is not a time"),
+                ("0,1\n12:61:00,2\n", 1, "line 2, column 1: '12:61:00' is not a time"),
+                ("0,1\nnan,2\n", 1, "line 2, column 1: 'nan' is not a time"),
+                ("t,u\n0,1\n", 0, "(a header line? use --header, or --time-column NAME)"),
+                ("0,1\n0.01\n", 1, "line 2: has 1 columns, --column asks for column 2")]:
+            rc, out, err = run(args, text)
+            self.assertEqual(rc, 2, text)
+            self.assertIn(needle, err, text)
+            self.assertEqual(len(out.splitlines()), lines_out, text)
+        for extra, needle in [(["--time-column", "1"], "--time-column needs --csv"),
+                              (["--csv", "--time-unit", "ms"], "--time-unit needs --time-column"),
+                              (["--csv", "--time-column", "1", "--time-unit", "us"], "--time-unit: 'us' is not s or ms"),
+                              (["--csv", "--time-column", "1", "--time-column", "2"], "--time-column is given twice"),
+                              (["--csv", "--time-column", "0"], "--time-column: columns are counted from 1")]:
+            rc, out, err = run(["--F", "500", "--alpha", "2", "--T", "0.01", *extra], "0,1\n")
+            self.assertEqual(rc, 2, extra)
+            self.assertIn(needle, err, extra)
+        rc, out, err = run(["--filter", "butterworth", "--cutoff", "5", "--T", "0.01", "--csv", "--time-column", "1"], "0,1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("--time-column needs --filter qsmf or esds-be", err)
+
+
 def main():
     global BINARY, EXAMPLE
     parser = argparse.ArgumentParser()

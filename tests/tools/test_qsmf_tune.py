@@ -215,7 +215,8 @@ class ErrorTest(unittest.TestCase):
             self.assert_usage_error(["--T", T], "1\n", "--T")
 
     def test_too_few_samples_and_everything_masked(self):
-        self.assert_usage_error(["--T", "0.001"], lines([1.0] * 150), "too few samples: 150")
+        self.assert_usage_error(["--T", "0.001"], lines([1.0] * 40), "too few samples: 40",
+                                "record at least 0.01 s more")
         self.assert_usage_error(["--T", "0.001", "--sentinel", "0"], lines([0.0] * 500), "every sample is masked")
         self.assert_usage_error(["--T", "0.001", "--range", "5:6"], lines([1.0] * 500), "every sample is masked")
         self.assert_usage_error(["--T", "0.001"], "nan\ninf\n-inf\n" * 100, "too few samples: 0 finite")
@@ -259,6 +260,211 @@ class ErrorTest(unittest.TestCase):
         self.assertEqual(rc, 0)
         for word in ("--sentinel", "--range", "--config", "--write-config", "--format"):
             self.assertIn(word, out)
+
+
+def encoder_counts(seed, T=0.005, cpr=360, seconds=20.0):
+    """A small robot wheel's encoder counts read every T (90 lines x4): rests and moves of half a
+    turn to two turns in 1-3 s (minimum jerk), the count the floor of the angle, so a few counts
+    per sample (a staircase); the truth is the velocity in counts/s."""
+    rng = random.Random(seed)
+    segments, t = [], 0.0
+    pos = 0.0
+    while t < seconds:
+        rest = rng.uniform(0.3, 1.0)
+        dur = rng.uniform(1.0, 3.0)
+        by = rng.choice((-1, 1)) * rng.uniform(0.5, 2.0) * cpr
+        segments.append((t + rest, dur, pos, by))
+        t += rest + dur
+        pos += by
+    counts, vel = [], []
+    for k in range(int(seconds / T)):
+        tk = k * T
+        p, v = 0.0, 0.0
+        for t0, dur, p0, by in segments:
+            if tk >= t0 + dur:
+                p = p0 + by
+            elif tk >= t0:
+                s = (tk - t0) / dur
+                p = p0 + by * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+                v = by / dur * (30 * s ** 2 - 60 * s ** 3 + 30 * s ** 4)
+                break
+            else:
+                p = p0
+                break
+        counts.append(math.floor(p + rng.gauss(0.0, 0.1)))
+        vel.append(v)
+    return counts, vel
+
+
+def x2_rmse(args, text, truth):
+    rc, out, err = run(args, text, FILTER)
+    assert rc == 0, err
+    rows = [line.split(",") for line in out.splitlines() if line[0] != "x"]
+    x2 = [float(r[1]) for r in rows]
+    k0 = len(x2) // 10
+    return math.sqrt(sum((a - b) ** 2 for a, b in zip(x2[k0:], truth[k0:])) / (len(x2) - k0))
+
+
+class ObjectiveTest(unittest.TestCase):
+    """--objective value|derivative|both (issue 20)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.counts, cls.vel = encoder_counts(1)
+        cls.csv = "".join("%d,%d\n" % (k * 5, c) for k, c in enumerate(cls.counts))
+
+    def tune(self, *args, text=None):
+        rc, out, err = run(["--T", "0.005", "--csv", "--column", "2", "--format", "json", *args],
+                           text or self.csv)
+        self.assertEqual(rc, 0, err)
+        return json.loads(out)
+
+    def test_counts_in_velocity_out(self):
+        # Issue 20's "done when": on a counts column, an F inside its range, and qsmf-filter's x2
+        # on it a velocity close to the best a grid that sees the truth finds.
+        j = self.tune("--objective", "derivative")
+        self.assertEqual(j["objective"], "derivative")
+        d = j["diagnostics"]
+        self.assertGreater(j["F"], 10 * d["F_min"])
+        self.assertLess(j["F"], d["F_max"] / 10)
+        self.assertFalse([w for w in j["warnings"] if "edge of the searched range" in w])
+        base = ["--csv", "--column", "2", "--T", "0.005"]
+        tuned = x2_rmse(base + ["--F", repr(j["F"]), "--alpha", repr(j["alpha"])], self.csv, self.vel)
+        best = min(x2_rmse(base + ["--F", repr(j["F"] * 10 ** (i / 6)), "--alpha", repr(a)], self.csv, self.vel)
+                   for i in range(-6, 7) for a in (1.0, 2.0, 4.0))
+        self.assertLess(tuned, 1.15 * best, (j["F"], j["alpha"], tuned, best))
+        # The value's choice is far higher (nearly no filtering: x2 the counts' staircase) and its
+        # x2 worse.
+        v = self.tune()
+        self.assertEqual(v["objective"], "value")
+        self.assertGreater(v["F"], 10 * j["F"])
+        self.assertGreater(x2_rmse(base + ["--F", repr(v["F"]), "--alpha", repr(v["alpha"])], self.csv,
+                                   self.vel), 1.2 * tuned)
+        self.assertLess(j["expected_rmse_x2"], v["expected_rmse_x2"])
+
+    def test_every_format_names_the_objective_and_both_errors(self):
+        j = self.tune("--objective", "derivative")
+        for key in ("expected_rmse", "expected_rmse_x2", "expected_lag_s"):
+            self.assertIsInstance(j[key], (int, float), key)
+        rc, ini, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "derivative", "--format",
+                            "ini"], self.csv)
+        self.assertEqual(rc, 0, err)
+        self.assertTrue(ini.startswith("# qsmf-tune, objective derivative: expected rmse x1 "), ini)
+        self.assertIn(" /s, noise sigma ", ini)
+        self.assertIn("\nF = ", ini)
+        rc, text, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "derivative"], self.csv)
+        self.assertIn("objective  derivative (the error of x2, the derivative)", text)
+        self.assertIn("expected   rmse x1 ", text)
+        self.assertIn("qsmf-filter --csv --column 2 --F %s" % ini.split("F = ")[1].split("\n")[0], text)
+
+    def test_both(self):
+        b = self.tune("--objective", "both")
+        v, d = self.tune(), self.tune("--objective", "derivative")
+        self.assertEqual(b["objective"], "both")
+        both = b["both"]
+        self.assertGreaterEqual(both["x1_ratio"], 1.0)
+        self.assertGreaterEqual(both["x2_ratio"], 1.0)
+        self.assertEqual(both["served"], max(both["x1_ratio"], both["x2_ratio"]) <= 1.10)
+        self.assertLessEqual(d["F"] * 0.99, b["F"])
+        self.assertLessEqual(b["F"], v["F"] * 1.01)
+        for own in (both["value"], both["derivative"]):
+            for key in ("F", "alpha", "expected_rmse", "expected_rmse_x2"):
+                self.assertIn(key, own)
+        if not both["served"]:
+            self.assertTrue([w for w in b["warnings"] if w.startswith("no single (F, alpha)")])
+        rc, text, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "both"], self.csv)
+        self.assertIn("both       the value's own choice: F = ", text)
+        self.assertIn("both       the derivative's own choice: F = ", text)
+
+    def test_bad_objective(self):
+        rc, out, err = run(["--T", "0.005", "--objective", "x2"], "1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("--objective: 'x2' is not value, derivative or both", err)
+        rc, out, err = run(["--T", "0.005", "--objective", "value", "--objective", "both"], "1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("--objective is given twice", err)
+
+    def test_short_recordings(self):
+        u, _ = dropout_recording(11, n=110)
+        for objective in ("value", "derivative"):
+            rc, out, err = run(["--T", "0.01", "--sentinel", "0", "--objective", objective, "--format", "json"], lines(u))
+            self.assertEqual(rc, 0, err)
+            j = json.loads(out)
+            self.assertTrue([w for w in j["warnings"] if w.startswith("short recording: 110 samples (1.1 s at T = 0.01 s)")],
+                            j["warnings"])
+        rc, out, err = run(["--T", "0.01"], lines(u[:40]))
+        self.assertEqual(rc, 2)
+        self.assertIn("too few samples: 40 finite (0.4 s at T = 0.01 s)", err)
+        self.assertIn("record at least 0.1 s more", err)
+
+
+class TimeTest(unittest.TestCase):
+    """--csv --time-column: a logger's jittered time stamps (issue 20)."""
+
+    @classmethod
+    def setUpClass(cls):
+        counts, vel = encoder_counts(2, T=0.001, seconds=20.0)
+        rng = random.Random(5)
+        cls.rows, cls.vel = [], []
+        k = 0
+        t = 24.364
+        while k < len(counts):  # read every 5 +- 1.5 ms: the count at that time
+            cls.rows.append((t, counts[k]))
+            cls.vel.append(vel[k])
+            step = 0.005 + rng.uniform(-0.0015, 0.0015)
+            t += step
+            k = int(round((t - 24.364) / 0.001))
+        cls.ms = "".join("%d, %d\n" % (round(1000 * a), c) for a, c in cls.rows)
+
+    def test_tunes_at_the_median_interval_and_says_how_much_they_jitter(self):
+        args = ["--csv", "--column", "2", "--time-column", "1", "--time-unit", "ms", "--objective", "derivative"]
+        rc, out, err = run(args + ["--format", "json"], self.ms)
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        ts = j["timestamps"]
+        self.assertEqual(j["T"], 0.005)
+        self.assertIs(ts["T_is_median"], True)
+        self.assertAlmostEqual(ts["jitter"], 0.2, delta=0.05)
+        self.assertEqual(ts["intervals"], len(self.rows) - 1)
+        self.assertTrue([w for w in j["warnings"] if w.startswith("the intervals jitter by +-")])
+        # The printed command steps over the measured intervals; its x2 follows the motion.
+        rc, text, err = run(args, self.ms)
+        cmd = [ln for ln in text.splitlines() if ln.startswith("command")][0].split()
+        self.assertIn("--time-column", cmd)
+        filt = cmd[cmd.index("qsmf-filter") + 1:cmd.index("<")]
+        tuned = x2_rmse(filt, self.ms, self.vel)
+        raw = x2_rmse(["--csv", "--column", "2", "--time-column", "1", "--time-unit", "ms", "--F", "1e12",
+                       "--alpha", "1"], self.ms, self.vel)
+        self.assertLess(tuned, raw / 1.2)
+        # --T given: tuned at it.
+        rc, out, err = run(args + ["--T", "0.004", "--format", "json"], self.ms)
+        self.assertEqual(json.loads(out)["T"], 0.004)
+
+    def test_gaps_are_held_and_clock_times_read(self):
+        rows = self.rows[:300] + self.rows[340:]
+        clock = "".join("%02d:%02d:%06.3f,%d\n" % (int(a // 3600), int(a % 3600 // 60), a % 60, c) for a, c in rows)
+        rc, out, err = run(["--csv", "--column", "2", "--time-column", "1", "--format", "json"], clock)
+        self.assertEqual(rc, 0, err)
+        ts = json.loads(out)["timestamps"]
+        self.assertEqual(ts["gaps"], 1)
+        self.assertGreater(ts["held"], 30)
+
+    def test_bad_times_exit_2_naming_the_line(self):
+        args = ["--csv", "--column", "2", "--time-column", "1"]
+        text = "".join("%r,%d\n" % (0.01 * k, k) for k in range(300))
+        for bad, needle in [(text + "2.99,4\n", "line 301, column 1: time '2.99' is not after the previous sample's (line 300)"),
+                            (text + "x,4\n", "line 301, column 1: 'x' is not a time"),
+                            (text.replace("0.5,", "0.5.1,", 1), "line 51, column 1: '0.5.1' is not a time")]:
+            rc, out, err = run(args, bad)
+            self.assertEqual(rc, 2, needle)
+            self.assertIn(needle, err)
+            self.assertEqual(out, "")
+        for extra, needle in [(["--T", "0.01", "--time-column", "1"], "--time-column (needs --csv)"),
+                              (["--T", "0.01", "--time-unit", "ms"], "--time-unit (needs --time-column)"),
+                              (["--csv", "--time-column", "1", "--time-unit", "h"], "--time-unit: 'h' is not s or ms")]:
+            rc, out, err = run(extra, "1\n")
+            self.assertEqual(rc, 2, extra)
+            self.assertIn(needle, err, extra)
 
 
 class NodeTest(unittest.TestCase):
@@ -324,6 +530,40 @@ class NodeTest(unittest.TestCase):
         p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write",
                             os.path.join(self.dir, "out.log"), "--quiet"], capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_tune_for_derivative(self):
+        # The channel's tune_for says which objective --write-config tunes for; --objective wins.
+        with open(CONFIG) as f:
+            text = f.read()
+        self.assertIn("tune_for = value", text)
+        conf = os.path.join(self.dir, "tune_for.conf")
+        with open(conf, "w") as f:
+            f.write(text.replace("[channel range]\n", "[channel range]\ntune_for = derivative\n"))
+        out_conf = os.path.join(self.dir, "tuned_d.conf")
+        rc, out, err = run(["--config", conf, "--channel", "range", "--replay", self.log, "--format", "json",
+                            "--write-config", out_conf])
+        self.assertEqual(rc, 0, err)
+        d = json.loads(out)
+        self.assertEqual(d["objective"], "derivative")
+        rc, out, err = self.tune("--format", "json")
+        v = json.loads(out)
+        self.assertEqual(v["objective"], "value")
+        self.assertLess(d["F"], v["F"])
+        with open(out_conf) as f:
+            written = [line.split("#")[0].split("=") for line in f.read().split("[channel range]")[1].splitlines()]
+        self.assertIn(d["F"], [float(v) for k, v in (kv for kv in written if len(kv) == 2) if k.strip() == "F"])
+        rc, out, err = run(["--config", conf, "--channel", "range", "--replay", self.log, "--format", "json",
+                            "--objective", "value"])
+        self.assertEqual(json.loads(out)["F"], v["F"])
+        rc, page, err = run(["--config", conf, "--channel", "range", "--replay", self.log])
+        self.assertIn("for the derivative (the channel's tune_for)", page)
+        bad = os.path.join(self.dir, "bad_tune_for.conf")
+        with open(bad, "w") as f:
+            f.write(text.replace("tune_for = value", "tune_for = speed"))
+        rc, out, err = run(["--config", bad, "--channel", "range", "--replay", self.log])
+        self.assertEqual(rc, 2)
+        self.assertIn("tune_for", err)
+        self.assertIn("expected value or derivative, got 'speed'", err)
 
     def test_errors(self):
         rc, out, err = run(["--config", CONFIG, "--channel", "nosuch", "--replay", self.log])

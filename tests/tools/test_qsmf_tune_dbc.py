@@ -102,7 +102,7 @@ class TuneDbcTest(unittest.TestCase):
 
     def test_errors(self):
         self.assert_usage(["--candump", example.LOG, "--signal", SIGNAL], "missing --dbc FILE")
-        self.assert_usage([*self.base, "--csv"], "--csv/--header/--column (for standard input)")
+        self.assert_usage([*self.base, "--csv"], "--csv/--header/--column/--time-column (for standard input)")
         self.assert_usage(["--T", "0.01", "--counter", "Counter"], "--counter (needs --candump")
         self.assert_usage([*self.base, "--config", "x.conf"], "one input at a time")
         self.assert_usage(["--candump", example.LOG, "--dbc", example.DBC, "--signal", "Wheel.Left"],
@@ -141,12 +141,19 @@ class TuneRangeTest(unittest.TestCase):
         return err, text
 
     def test_the_dbcs_range_is_reported_with_the_way_out(self):
+        # Most of the log's values are outside the DBC's range: what is left is a short recording,
+        # tuned with a warning (below the tuner's floor it would exit 2); either way standard error
+        # says what the range refused and how to undo it.
         rc, out, err = run(self.base)
-        self.assertEqual((rc, out), (2, ""), err)
         negative = sum(1 for v in self.speeds if v < 0)
         self.assertIn(f"qsmf-tune: {example.RADAR_LOG}: {negative} values refused for range (outside the DBC's "
                       "[0|127.5]): held (if that range is wrong: --range LO:HI or --range off)", err)
-        self.assertIn("too few samples", err)
+        if len(self.speeds) - negative >= 50:
+            self.assertEqual(rc, 0, err)
+            self.assertIn("warning    short recording", out)
+        else:
+            self.assertEqual((rc, out), (2, ""), err)
+            self.assertIn("too few samples", err)
 
     def test_range_lo_hi(self):
         err, text = self.same_as_on_standard_input(["--range", "-55:55"], lambda v: abs(v) <= 55 + self.HALF_STEP)

@@ -3,10 +3,11 @@
 // See --help (options.cpp) for the whole interface.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
-#include <vector>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "dbc_run.hpp"
 #include "filter_runner.hpp"
@@ -42,10 +43,15 @@ double median_interval(const qsmf::cli::Options& o, const std::vector<std::strin
   std::vector<double> d;
   for (size_t k = 1; k < t.size(); ++k) d.push_back(t[k] - t[k - 1]);
   if (d.empty())
-    throw UsageError("--time-column: fewer than two samples, so no interval to take as T "
-                     "(give --T)");
+    throw UsageError(
+        "--time-column: fewer than two samples, so no interval to take as T "
+        "(give --T)");
   std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
-  return d[d.size() / 2];
+  // To 9 significant digits, as qsmf-tune takes it: the median of intervals in milliseconds
+  // carries their rounding to seconds in its last bits.
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", d[d.size() / 2]);
+  return std::strtod(b, nullptr);
 }
 
 int run(const qsmf::cli::Options& given) {

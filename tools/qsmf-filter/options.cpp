@@ -112,10 +112,9 @@ void check_dbc_input(const Options& o) {
     throw UsageError(
         "--range needs --candump, --dbc and --signal (it replaces the signal's [min|max])");
   if (any) {
-    for (const auto& [given, option] :
-         {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
-          std::pair{o.column.has_value(), "--column"},
-          std::pair{o.time_column.has_value(), "--time-column"}})
+    for (const auto& [given, option] : {std::pair{o.csv, "--csv"}, std::pair{o.header, "--header"},
+                                        std::pair{o.column.has_value(), "--column"},
+                                        std::pair{o.time_column.has_value(), "--time-column"}})
       if (given)
         throw UsageError(std::string(option) +
                          " does not apply to --candump (the input is a candump log)");

@@ -80,7 +80,9 @@ int run(const qsmf::cli::TuneOptions& o) {
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       if (o.node_input()) {
         out += "config     [channel " + o.channel + "]: F = " + qsmf::tune::shortest(r.F) +
-               ", alpha = " + qsmf::tune::shortest(r.alpha) +
+               ", alpha = " + qsmf::tune::shortest(r.alpha) + " for the " +
+               qsmf::tune::to_string(r.objective) +
+               (o.objective ? " (--objective)" : " (the channel's tune_for)") +
                (o.write_config.empty() ? " (--write-config OUT writes them)"
                                        : " written to " + o.write_config) +
                "\n";

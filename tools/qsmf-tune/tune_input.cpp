@@ -58,6 +58,8 @@ Recording read_node_channel(const TuneOptions& o) {
 
   Recording r;
   r.T = ch->T;  // nominal (with T = from-timestamps, nominal_T)
+  r.objective = ch->tune_for == qsmf::node::TuneFor::derivative ? qsmf::tune::Objective::derivative
+                                                                : qsmf::tune::Objective::value;
   r.filter_readable = false;
   if (ch->sensor == qsmf::node::Sensor::ultrasonic) {
     if (ch->no_echo == qsmf::hal::NoEcho::zero) r.sentinels.push_back(0.0);

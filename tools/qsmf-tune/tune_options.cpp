@@ -292,8 +292,10 @@ Output:
                      "both" (with --objective both), "diagnostics", "warnings"
   --format ini       the F, alpha and T lines of a qsmf-node [channel] section
   --score sure|prediction
-                     the criterion (default sure, Stein's unbiased risk estimate; prediction,
-                     the one-step prediction error, is kept for comparison, docs/tuning.md)
+                     the criterion (default sure, Stein's unbiased risk estimate, and for x2 a
+                     reference of the readings around each sample; prediction, the one-step
+                     prediction error for x1 and the 30-step one for x2, is kept for
+                     comparison, docs/tuning.md)
 
   --help, -h         this text
   --version          the version (and the git revision it was built from)

@@ -194,6 +194,15 @@ bool set_channel_key(Parser& p, ChannelConfig& c, std::string_view key, std::str
       return p.fail(key, "expected yes or no, got '" + hal::escape_text(v) + "'");
     return true;
   }
+  if (key == "tune_for") {
+    if (v == "value")
+      c.tune_for = TuneFor::value;
+    else if (v == "derivative")
+      c.tune_for = TuneFor::derivative;
+    else
+      return p.fail(key, "expected value or derivative, got '" + hal::escape_text(v) + "'");
+    return true;
+  }
   if (key == "stale_timeout_ms") {
     if (!p.integer(key, v, u, 0, 3600000)) return false;
     c.stale_timeout_ms = int(u);

@@ -22,6 +22,9 @@ namespace qsmf::node {
 
 enum class Sensor : uint8_t { encoder, ultrasonic, dbc };
 enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed point
+// What qsmf-tune --config ... --write-config chooses F and alpha for: the channel's value x1 or
+// its derivative x2 (the node itself filters the same either way).
+enum class TuneFor : uint8_t { value, derivative };
 
 struct ChannelConfig {
   std::string name;
@@ -38,6 +41,7 @@ struct ChannelConfig {
   Policy policy = Policy::f32;
   bool start_at_first_sample = true;
   int stale_timeout_ms = 0;  // 0: no stale outputs
+  TuneFor tune_for = TuneFor::value;
   // encoder
   uint32_t counts_per_rev = 4096;
   hal::EncoderMode mode = hal::EncoderMode::velocity;

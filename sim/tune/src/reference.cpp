@@ -23,8 +23,8 @@ struct Taps {
 // of the difference of two references' noise, under MA(1) noise.
 double variance(const Taps& a, const Taps* b, double g0, double g1) {
   const std::ptrdiff_t lo = std::min(a.lo, b ? b->lo : a.lo);
-  const std::ptrdiff_t hi = std::max(a.lo + std::ptrdiff_t(a.w.size()),
-                                     b ? b->lo + std::ptrdiff_t(b->w.size()) : 0);
+  const std::ptrdiff_t hi =
+      std::max(a.lo + std::ptrdiff_t(a.w.size()), b ? b->lo + std::ptrdiff_t(b->w.size()) : 0);
   auto at = [](const Taps& k, std::ptrdiff_t t) {
     const std::ptrdiff_t i = t - k.lo;
     return i >= 0 && i < std::ptrdiff_t(k.w.size()) ? k.w[size_t(i)] : 0.0;

@@ -59,19 +59,19 @@ namespace {
 
 struct Lane {
   qsmf::Filter<double> f;
-  bool hold = false;     // holds the sentinel samples
-  bool started = false;  // has accepted its first sample (reset there)
-  double Dprev = 0;      // D(k-1) = dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
-  double t1 = 0, tv = 0; // x2's tangent (score.hpp): sum_i lambda^i d(x1, v)(k)/du(k-i)
-  bool wild = false;     // the tangent grew beyond SampleView::tangent_limit
+  bool hold = false;      // holds the sentinel samples
+  bool started = false;   // has accepted its first sample (reset there)
+  double Dprev = 0;       // D(k-1) = dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
+  double t1 = 0, tv = 0;  // x2's tangent (score.hpp): sum_i lambda^i d(x1, v)(k)/du(k-i)
+  bool wild = false;      // the tangent grew beyond SampleView::tangent_limit
 };
 
 // What the samples tell every lane alike: the flags of lane_step's template, and these.
 struct SampleView {
-  double u;        // the sample
-  double level;    // the level (the truth's estimate) there
-  double dref;     // the reference for x2 (kX2 only)
-  double lambda;   // the reference's past ratio (kX2 only)
+  double u;       // the sample
+  double level;   // the level (the truth's estimate) there
+  double dref;    // the reference for x2 (kX2 only)
+  double lambda;  // the reference's past ratio (kX2 only)
   double tangent_limit;
   double u_ahead;  // u(k+m) where kept (ScoreSetup::ahead), else NaN
   double mT;       // m T
@@ -167,18 +167,17 @@ void all_lanes(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, bool s
   for (size_t i = 0; i < lanes.size(); ++i) {
     Lane& l = lanes[i];
     const bool held = sentinel && l.hold;
-    lane_step<kScored, kKept, kDifferentiate, kX2>(l, acc[i], held ? nan : sv.u,
-                                                   steps_raw && !held, sv);
+    lane_step<kScored, kKept, kDifferentiate, kX2>(l, acc[i], held ? nan : sv.u, steps_raw && !held,
+                                                   sv);
   }
 }
 
 // One sample through every lane, with the flags that sample sets.
-template <bool kX2>
-void sample_step(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc, const ScoreSetup& s,
-                 size_t j) {
+template <bool kX2> void sample_step(std::vector<Lane>& lanes, std::vector<CandidateSums>& acc,
+                                     const ScoreSetup& s, size_t j) {
   const bool kept = s.cls[j] == SampleClass::kept;
-  SampleView sv{s.u[j], s.level[j], 0.0, 0.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0,
-                kept, false};
+  SampleView sv{s.u[j], s.level[j], 0.0,  0.0, 0.0, std::numeric_limits<double>::quiet_NaN(),
+                0.0,    kept,       false};
   if constexpr (kX2) {
     if (!s.cls2.empty()) sv.kept = s.cls2[j] == SampleClass::kept;
     sv.dref = s.dref[j];
@@ -254,8 +253,7 @@ double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool cor
   const double lam = k.lambda > 0 ? k.lambda : 1.0;
   const double q1 = k.q.empty() ? 0.0 : k.q[0];
   // 2 E[x2 nu]: the past's a (g0 S + g1 ((S - J) / lambda + lambda S)) and the future's q1 g1 J.
-  const double stein =
-      k.a * (g0 * s.tv + g1 * ((s.tv - s.dk) / lam + lam * s.tv)) + q1 * g1 * s.dk;
+  const double stein = k.a * (g0 * s.tv + g1 * ((s.tv - s.dk) / lam + lam * s.tv)) + q1 * g1 * s.dk;
   const double var = (g0 * k.var0 + g1 * k.var1) / T2;
   return (s.fit2 + 2 * stein / T2) / double(s.n2) - var;
 }

@@ -111,8 +111,7 @@ double quantisation_step(const std::vector<double>& v, double R) {
 std::string seconds(size_t n, double T) { return num(double(n) * T, 3) + " s"; }
 
 // Step 1's guard: the mask and the noise estimate need enough finite samples to work with.
-void require_enough_finite(std::span<const double> u, double T, const Options& o,
-                           Diagnostics& dg) {
+void require_enough_finite(std::span<const double> u, double T, const Options& o, Diagnostics& dg) {
   for (double x : u)
     if (!std::isfinite(x)) ++dg.nonfinite;
   const size_t finite = u.size() - dg.nonfinite;
@@ -120,8 +119,8 @@ void require_enough_finite(std::span<const double> u, double T, const Options& o
     throw Error("too few samples: " + std::to_string(finite) + " finite (" + seconds(finite, T) +
                 " at T = " + num(T, 4) + " s), the tuner needs at least " +
                 std::to_string(o.min_samples) + ": record at least " +
-                seconds(o.min_samples - finite, T) + " more, and " +
-                seconds(o.short_readings, T) + " (" + std::to_string(o.short_readings) +
+                seconds(o.min_samples - finite, T) + " more, and " + seconds(o.short_readings, T) +
+                " (" + std::to_string(o.short_readings) +
                 " samples) of the motion the filter must follow for a choice to rely on");
 }
 
@@ -158,8 +157,8 @@ Classified classify_samples(std::span<const double> u, double T, const Options& 
                 std::to_string(dg.nonfinite) + " not finite, " + std::to_string(dg.sentinel) +
                 " sentinels, " + std::to_string(dg.out_of_range) + " out of range, " +
                 std::to_string(dg.impulses) + " impulses): the tuner needs at least " +
-                std::to_string(o.min_kept) + " readings (at this rate, " +
-                seconds(o.min_kept, T) + " of them)");
+                std::to_string(o.min_kept) + " readings (at this rate, " + seconds(o.min_kept, T) +
+                " of them)");
   return c;
 }
 
@@ -274,9 +273,9 @@ struct Point {
 struct Choice {
   double c = 0, alpha = 0;
   bool hold = false;
-  double score = inf;     // what the search ranks by (the objective's)
-  double s1 = inf;        // the estimate of x1's mean square error
-  double s2 = inf;        // of x2's (inf where x2 was not scored)
+  double score = inf;  // what the search ranks by (the objective's)
+  double s1 = inf;     // the estimate of x1's mean square error
+  double s2 = inf;     // of x2's (inf where x2 was not scored)
 };
 
 // What every pass of the search scores its points against.
@@ -307,11 +306,16 @@ std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts,
     const double s1 = (s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
                                               : prediction_score(sums[i], s.noise, s.correlated)) -
                       s.s1_offset;
-    const double s2 = s.setup.dref.empty()          ? inf
-                      : s.score == Score::prediction ? ahead_score(sums[i])
-                                                     : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
-    got[i] = {cands[i].F * T * T, cands[i].alpha, cands[i].hold_sentinels,
-              s.objective == Objective::derivative ? s2 : s1, s1, s2};
+    const double s2 = s.setup.dref.empty() ? inf
+                      : s.score == Score::prediction
+                          ? ahead_score(sums[i])
+                          : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
+    got[i] = {cands[i].F * T * T,
+              cands[i].alpha,
+              cands[i].hold_sentinels,
+              s.objective == Objective::derivative ? s2 : s1,
+              s1,
+              s2};
   }
   return got;
 }

@@ -90,8 +90,7 @@ void write_recording(const Recording& r, const std::string& dir) {
 // The ratios of one class (or of the recommended classes together).
 struct Ratios {
   std::vector<double> value, prediction, old_rule, value_x2, derivative, prediction_d,
-      derivative_x1, both1,
-      both2, both_vs_oracle, oracle_both, held_gain;
+      derivative_x1, both1, both2, both_vs_oracle, oracle_both, held_gain;
   int held = 0, served = 0;
   std::vector<double> seconds, seconds_d, seconds_b;
   void add(const Row& row, bool sentinels) {
@@ -153,17 +152,17 @@ void write_row(std::ofstream& rows, const Row& row) {
     rows << fmt(s.F, 6) << "," << s.alpha << "," << s.hold << "," << fmt(s.rmse, 6) << ","
          << fmt(s.rmse2, 6) << ",";
   };
-  rows << row.cls << "," << row.seed << "," << row.recommended << "," << row.samples << ","
-       << row.T << ",";
+  rows << row.cls << "," << row.seed << "," << row.recommended << "," << row.samples << "," << row.T
+       << ",";
   for (const Setting* s : {&row.tuned, &row.tuned_d, &row.tuned_b, &row.oracle, &row.oracle2})
     setting(*s);
   rows << fmt(row.oracle_raw.rmse, 6) << "," << fmt(row.predicted.rmse, 6) << ","
-       << fmt(row.predicted_d.rmse2, 6) << ","
-       << fmt(row.old_rule.F, 6) << "," << fmt(row.old_rule.rmse, 6) << "," << fmt(row.ratio(), 5)
-       << "," << fmt(row.ratio_d(), 5) << "," << fmt(row.ratio_b1(), 5) << ","
-       << fmt(row.ratio_b2(), 5) << "," << fmt(row.ratio_value_x2(), 5) << ","
-       << fmt(row.oracle_both, 5) << "," << row.both_served << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.expected_rmse2, 6)
-       << "," << fmt(row.tune_seconds, 4) << "," << fmt(row.tune_seconds_d, 4) << ","
+       << fmt(row.predicted_d.rmse2, 6) << "," << fmt(row.old_rule.F, 6) << ","
+       << fmt(row.old_rule.rmse, 6) << "," << fmt(row.ratio(), 5) << "," << fmt(row.ratio_d(), 5)
+       << "," << fmt(row.ratio_b1(), 5) << "," << fmt(row.ratio_b2(), 5) << ","
+       << fmt(row.ratio_value_x2(), 5) << "," << fmt(row.oracle_both, 5) << "," << row.both_served
+       << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.expected_rmse2, 6) << ","
+       << fmt(row.tune_seconds, 4) << "," << fmt(row.tune_seconds_d, 4) << ","
        << fmt(row.tune_seconds_b, 4) << ",\"" << w << "\"\n";
 }
 
@@ -247,8 +246,10 @@ int main(int argc, char** argv) {
     rows << "class,seed,recommended,samples,T";
     for (const char* s : {"tuned", "tuned_d", "tuned_b", "oracle", "oracle2"})
       for (const char* f : {"F", "alpha", "hold", "rmse", "rmse2"}) rows << "," << s << "_" << f;
-    rows << ",oracle_raw_rmse,prediction_rmse,prediction_d_rmse2,old_rule_F,old_rule_rmse,ratio,ratio_d,ratio_b1,"
-            "ratio_b2,ratio_value_x2,oracle_both,both_served,expected_rmse,expected_rmse2,tune_seconds,"
+    rows << ",oracle_raw_rmse,prediction_rmse,prediction_d_rmse2,old_rule_F,old_rule_rmse,ratio,"
+            "ratio_d,ratio_b1,"
+            "ratio_b2,ratio_value_x2,oracle_both,both_served,expected_rmse,expected_rmse2,tune_"
+            "seconds,"
             "tune_seconds_d,tune_seconds_b,warnings\n";
   }
   Ratios rec;  // the recommended classes
@@ -261,11 +262,13 @@ int main(int argc, char** argv) {
     table1.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     table2.push_back(
         "| class | qsmf recommended | recordings | derivative: x2 / x2-oracle median | worst | "
-        "30-step prediction score median | worst | its x1 / x1-oracle median | value's choice: x2 / x2-oracle median | worst | both: x1 / "
+        "30-step prediction score median | worst | its x1 / x1-oracle median | value's choice: x2 "
+        "/ x2-oracle median | worst | both: x1 / "
         "x1-oracle median | worst | x2 / x2-oracle median | worst | best compromise median | "
         "both / best compromise median | worst | one choice serves both |");
     table2.push_back(
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:"
+        "|");
   } else {
     char b[256];
     std::snprintf(b, sizeof b, "%-17s %-4s %4s  %-15s %-15s %-15s %-6s %s", "class", "rec", "n",
@@ -303,10 +306,10 @@ int main(int argc, char** argv) {
       table1.push_back(b);
       std::snprintf(b, sizeof b, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |",
                     c->name.c_str(), yes, seeds, mw(r.derivative).c_str(),
-                    mw(r.prediction_d).c_str(),
-                    f3(median(r.derivative_x1)).c_str(), mw(r.value_x2).c_str(),
-                    mw(r.both1).c_str(), mw(r.both2).c_str(), f3(median(r.oracle_both)).c_str(),
-                    mw(r.both_vs_oracle).c_str(), served_s.c_str());
+                    mw(r.prediction_d).c_str(), f3(median(r.derivative_x1)).c_str(),
+                    mw(r.value_x2).c_str(), mw(r.both1).c_str(), mw(r.both2).c_str(),
+                    f3(median(r.oracle_both)).c_str(), mw(r.both_vs_oracle).c_str(),
+                    served_s.c_str());
       table2.push_back(b);
     } else {
       std::snprintf(b, sizeof b, "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-6s %s",
@@ -315,17 +318,17 @@ int main(int argc, char** argv) {
                     f3(worst(r.prediction)).c_str(), f3(median(r.old_rule)).c_str(),
                     f3(worst(r.old_rule)).c_str(), held_s.c_str(), gain_s.c_str());
       table1.push_back(b);
-      std::snprintf(
-          b, sizeof b,
-          "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %s",
-          c->name.c_str(), yes, seeds, f3(median(r.derivative)).c_str(),
-          f3(worst(r.derivative)).c_str(), f3(median(r.prediction_d)).c_str(),
-          f3(worst(r.prediction_d)).c_str(), f3(median(r.derivative_x1)).c_str(),
-          f3(median(r.value_x2)).c_str(), f3(worst(r.value_x2)).c_str(),
-          f3(median(r.both1)).c_str(), f3(worst(r.both1)).c_str(), f3(median(r.both2)).c_str(),
-          f3(worst(r.both2)).c_str(), f3(median(r.oracle_both)).c_str(),
-          f3(median(r.both_vs_oracle)).c_str(), f3(worst(r.both_vs_oracle)).c_str(),
-          served_s.c_str());
+      std::snprintf(b, sizeof b,
+                    "%-17s %-4s %4d  %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s %-7s "
+                    "%-7s %-7s %s",
+                    c->name.c_str(), yes, seeds, f3(median(r.derivative)).c_str(),
+                    f3(worst(r.derivative)).c_str(), f3(median(r.prediction_d)).c_str(),
+                    f3(worst(r.prediction_d)).c_str(), f3(median(r.derivative_x1)).c_str(),
+                    f3(median(r.value_x2)).c_str(), f3(worst(r.value_x2)).c_str(),
+                    f3(median(r.both1)).c_str(), f3(worst(r.both1)).c_str(),
+                    f3(median(r.both2)).c_str(), f3(worst(r.both2)).c_str(),
+                    f3(median(r.oracle_both)).c_str(), f3(median(r.both_vs_oracle)).c_str(),
+                    f3(worst(r.both_vs_oracle)).c_str(), served_s.c_str());
       table2.push_back(b);
     }
     std::fprintf(stderr, "%s done\n", c->name.c_str());
@@ -378,8 +381,9 @@ int main(int argc, char** argv) {
         f3(median(rec.both2)).c_str(), f3(worst(rec.both2)).c_str(),
         f3(median(rec.oracle_both)).c_str(), f3(median(rec.both_vs_oracle)).c_str(),
         f3(worst(rec.both_vs_oracle)).c_str(), rec.served);
-  std::printf("tuning time (wall, median per recording): value %.3f s, derivative %.3f s, both %.3f s\n",
-              median(rec.seconds), median(rec.seconds_d), median(rec.seconds_b));
+  std::printf(
+      "tuning time (wall, median per recording): value %.3f s, derivative %.3f s, both %.3f s\n",
+      median(rec.seconds), median(rec.seconds_d), median(rec.seconds_b));
   if (check) {
     if (n == 0) {
       std::fprintf(stderr, "qsmf-tune-validate: --check needs at least one recommended class\n");

@@ -181,8 +181,8 @@ Row validate(const Recording& r, const Which& which) {
   // The best compromise that sees the truth: the least of max(x1 / x1-oracle, x2 / x2-oracle).
   row.oracle_both = std::numeric_limits<double>::infinity();
   for (const auto& [a, b] : all)
-    row.oracle_both = std::fmin(row.oracle_both,
-                                std::fmax(a / row.oracle.rmse, b / row.oracle2.rmse2));
+    row.oracle_both =
+        std::fmin(row.oracle_both, std::fmax(a / row.oracle.rmse, b / row.oracle2.rmse2));
   double amax = 0;
   for (double a : r.trace.truth_dd) amax = std::fmax(amax, std::fabs(a));
   if (amax > 0)

@@ -26,17 +26,17 @@ struct Row {
   bool recommended = false;
   size_t samples = 0;
   double T = 0;
-  Setting tuned;       // qsmf::tune with its default (SURE) score, objective value
-  Setting tuned_d;     // objective derivative
-  Setting tuned_b;     // objective both
+  Setting tuned;             // qsmf::tune with its default (SURE) score, objective value
+  Setting tuned_d;           // objective derivative
+  Setting tuned_b;           // objective both
   bool both_served = false;  // the tuner said one (F, alpha) serves both
-  Setting predicted;   // qsmf::tune with the one-step prediction score (the comparison)
-  Setting predicted_d; // the objective derivative with the 30-step prediction score
-  Setting oracle;      // the best x1 over the grid, both ways of feeding sentinels
-  Setting oracle_raw;  // the best x1 with the sentinels filtered as values
-  Setting oracle2;     // the best x2 over the grid, both ways
-  double oracle_both = 0;  // the grid's least max(x1 / x1-oracle, x2 / x2-oracle)
-  Setting old_rule;    // rmse NaN where the truth has no acceleration (steps)
+  Setting predicted;         // qsmf::tune with the one-step prediction score (the comparison)
+  Setting predicted_d;       // the objective derivative with the 30-step prediction score
+  Setting oracle;            // the best x1 over the grid, both ways of feeding sentinels
+  Setting oracle_raw;        // the best x1 with the sentinels filtered as values
+  Setting oracle2;           // the best x2 over the grid, both ways
+  double oracle_both = 0;    // the grid's least max(x1 / x1-oracle, x2 / x2-oracle)
+  Setting old_rule;          // rmse NaN where the truth has no acceleration (steps)
   double ratio() const { return tuned.rmse / oracle.rmse; }
   double ratio_d() const { return tuned_d.rmse2 / oracle2.rmse2; }
   double ratio_b1() const { return tuned_b.rmse / oracle.rmse; }
@@ -46,10 +46,10 @@ struct Row {
   // x2 at the value's choice against the x2 oracle (what issue 20 measured: 3.2 median).
   double ratio_value_x2() const { return tuned.rmse2 / oracle2.rmse2; }
   std::vector<std::string> warnings;
-  std::string tuned_json;    // qsmf::tune::to_json of the tuned result
-  double expected_rmse = 0;  // the tuner's own estimate of tuned.rmse
-  double expected_rmse2 = 0; // ... of tuned_d.rmse2
-  double tune_seconds = 0;   // wall time of the tuner (reported only, never asserted)
+  std::string tuned_json;     // qsmf::tune::to_json of the tuned result
+  double expected_rmse = 0;   // the tuner's own estimate of tuned.rmse
+  double expected_rmse2 = 0;  // ... of tuned_d.rmse2
+  double tune_seconds = 0;    // wall time of the tuner (reported only, never asserted)
   double tune_seconds_d = 0, tune_seconds_b = 0;
 };
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The full validation table of docs/tuning.md: qsmf::tune against the truth on 12 recordings of
-# every class (seeds 1-12; the ctest tune.validation checks seeds 1-3), as markdown, and one CSV
-# row per recording (tuned, oracle and old-rule settings and RMSEs, the tuner's warnings).
+# The full validation tables of docs/tuning.md: qsmf::tune against the truth on 12 recordings of
+# every class (seeds 1-12; the ctest tune.validation checks seeds 1-3) with each objective (value:
+# x1 against the x1 oracle; derivative: x2 against the x2 oracle; both: both, and against the best
+# compromise), as markdown, and one CSV row per recording (every tuning's and oracle's settings
+# and RMSEs, the old rule, the tuner's warnings and its time per objective).
 #   sim/tune/validate/validate.sh [BUILD_DIR] [OUT_DIR]     (defaults: build/default, tune-out)
 set -euo pipefail
 build=${1:-build/default}

@@ -87,7 +87,8 @@ TEST(DerivativeScore, TheTangentIsTheFiltersOwnDerivative) {
   const std::vector<SampleClass> cls(n, SampleClass::kept);
   const std::vector<double> level(u), dref(n, 0.0);
   const double lambda = 0.9;
-  for (const auto& [F, alpha] : {std::pair{300.0, 2.0}, std::pair{3000.0, 4.0}, std::pair{50.0, 1.5}}) {
+  for (const auto& [F, alpha] :
+       {std::pair{300.0, 2.0}, std::pair{3000.0, 4.0}, std::pair{50.0, 1.5}}) {
     ScoreSetup s{u, T, cls, level, 40, n};
     s.dref = dref;
     s.to2 = n;
@@ -188,7 +189,8 @@ Bias derivative_bias(bool ma1, bool stein, double F, double alpha) {
 
 TEST(DerivativeScore, IsUnbiasedForWhiteAndDifferencedNoise) {
   for (bool ma1 : {false, true})
-    for (const auto& [F, alpha] : {std::pair{60.0, 2.0}, std::pair{600.0, 1.5}, std::pair{6000.0, 4.0}}) {
+    for (const auto& [F, alpha] :
+         {std::pair{60.0, 2.0}, std::pair{600.0, 1.5}, std::pair{6000.0, 4.0}}) {
       const Bias b = derivative_bias(ma1, true, F, alpha);
       EXPECT_LT(std::fabs(b.z), 3.5) << (ma1 ? "MA(1)" : "white") << " F " << F << " mean diff "
                                      << b.mean_diff << " mse " << b.mean_mse;

@@ -1,6 +1,7 @@
-// qsmf-sim's qsmf-tuned row: in every scenario's table, its parameters from the noisy input
-// alone (and the sensor's "no reading" value), and on the scenarios the README recommends qsmf
-// for, closer to the truth than the sim's own F rule.
+// qsmf-sim's qsmf-tuned and qsmf-tuned-d rows: in every scenario's table, their parameters from
+// the noisy input alone (and the sensor's "no reading" value), and on the scenarios the README
+// recommends qsmf for, closer to the truth (x1, and x2 for qsmf-tuned-d) than the sim's own F
+// rule.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -25,6 +26,9 @@ TEST(SimRow, EveryScenarioHasATunedRowAndTheSentinelsItKnows) {
     ASSERT_NE(t, nullptr) << s.name;
     EXPECT_EQ(t->spec.name, "qsmf-tuned");
     EXPECT_EQ(t->run.y.size(), r.trace.size()) << s.name;
+    const FilterResult* d = r.find("qsmf-tuned-d");  // the objective derivative (issue 20)
+    ASSERT_NE(d, nullptr) << s.name;
+    EXPECT_EQ(d->run.y.size(), r.trace.size()) << s.name;
   }
   EXPECT_EQ(sentinels_of(
                 load_scenario(std::string(QSMF_SIM_DATA_DIR) + "/scenarios/ultrasonic-80cm.ini")),
@@ -43,6 +47,18 @@ TEST(SimRow, BeatsTheTruthRuleWhereQsmfIsRecommended) {
     const FilterResult* tuned = r.find("qsmf-tuned");
     ASSERT_TRUE(rule && tuned) << name;
     EXPECT_LT(tuned->m.rmse, rule->m.rmse) << name;
+  }
+  // The objective derivative's row: x2 closer to the truth's derivative than the value's row and
+  // than the rule, where qsmf is recommended (docs/tuning.md, the qsmf-sim table).
+  for (const char* name : {"ultrasonic-0cm", "ultrasonic-80cm", "bursts-dense", "dropouts",
+                           "encoder", "encoder-angle"}) {
+    const ScenarioResult r = run(name);
+    const FilterResult* rule = r.find("qsmf");
+    const FilterResult* tuned = r.find("qsmf-tuned");
+    const FilterResult* d = r.find("qsmf-tuned-d");
+    ASSERT_TRUE(rule && tuned && d) << name;
+    EXPECT_LT(d->m.deriv_rmse, tuned->m.deriv_rmse) << name;
+    EXPECT_LT(d->m.deriv_rmse, rule->m.deriv_rmse) << name;
   }
   // The missing echoes are held (the node's no_echo = no-sample): the row's filter refused them.
   const ScenarioResult us = run("ultrasonic-0cm");

@@ -52,6 +52,10 @@ CASES = {
                    ["--score", "prediction"]),
     "nan": (lambda: np.where(np.arange(2500) % 97 == 5, np.nan, noisy_impulsive(2500, 10)),
             0.001, {}, []),
+    "derivative": (lambda: sine_with_truth(4000, 0.001, 4)[0], 0.001, {"objective": "derivative"},
+                   ["--objective", "derivative"]),
+    "both": (lambda: ultrasonic_like(2000, 7), 0.01, {"objective": "both", "sentinels": [80.0]},
+             ["--objective", "both", "--sentinel", "80"]),
 }
 
 
@@ -97,7 +101,7 @@ def test_errors_say_why():
     for T in (0.0, -1.0, math.nan, math.inf):
         with pytest.raises(ValueError, match="T must be finite and > 0"):
             qsmf.tune(u, T)
-    short = u[:50]
+    short = u[:40]
     with pytest.raises(ValueError, match="too few samples") as e:
         qsmf.tune(short, 0.001)
     rc, _, err = tune_cli(short, ["--T", "0.001"])
@@ -122,3 +126,83 @@ def test_errors_say_why():
         qsmf.tune(u.reshape(2, -1), 0.001)
     with pytest.raises(TypeError, match="real numbers"):
         qsmf.tune(np.array(["1", "2"]), 0.001)
+
+
+def test_objective_derivative_chooses_for_x2():
+    T = 0.001
+    u, truth = sine_with_truth(6000, T, 12)
+    d = np.gradient(truth, T)
+    r = qsmf.tune(u, T, objective="derivative")
+    v = qsmf.tune(u, T)
+    assert r["objective"] == "derivative" and v["objective"] == "value"
+    skip = len(u) // 10
+
+    def rmse2(F, alpha):
+        _, x2 = qsmf.filter(u, F, alpha, T)
+        return float(np.sqrt(np.mean((x2[skip:] - d[skip:]) ** 2)))
+
+    chosen = rmse2(r["F"], r["alpha"])
+    best = min(rmse2(F, a) for F in np.geomspace(r["F"] / 30, r["F"] * 30, 41) for a in (1, 2, 4))
+    assert chosen <= 1.15 * best, (chosen, best)
+    assert rmse2(v["F"], v["alpha"]) > 1.5 * chosen
+    assert 0.5 * chosen <= r["expected_rmse_x2"] <= 2 * chosen
+    with pytest.raises(ValueError, match="objective: expected 'value', 'derivative' or 'both'"):
+        qsmf.tune(u, T, objective="x2")
+
+
+def jittered(seed, n=3000):
+    """A sine read at jittered instants (5 ms +- 1.5 ms), the stamps in s."""
+    rng = np.random.default_rng(seed)
+    t = 10.0 + np.cumsum(0.005 + rng.uniform(-0.0015, 0.0015, n))
+    u = 20 + 5 * np.sin(2 * np.pi * 0.4 * t) + rng.normal(0, 0.05, n)
+    return t, u
+
+
+def test_time_stamps_as_qsmf_tune_and_qsmf_filter_take_them():
+    t, u = jittered(3)
+    text = "".join("%r,%r\n" % (a, b) for a, b in zip(t, u))
+    for objective in ("value", "derivative"):
+        p = subprocess.run([env_path("QSMF_TUNE"), "--csv", "--column", "2", "--time-column", "1",
+                            "--objective", objective, "--format", "json"], input=text,
+                           capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr
+        want = json.loads(p.stdout)
+        got = qsmf.tune(u, t=t, objective=objective)
+        assert got == want
+        assert got["timestamps"]["T_is_median"] and got["timestamps"]["jitter"] > 0.1
+    # qsmf.filter(t=...) steps as qsmf-filter --time-column does, to the bit.
+    F, alpha, T = got["F"], got["alpha"], got["T"]
+    x1, x2 = qsmf.filter(u, F, alpha, T, t=t)
+    p = subprocess.run([env_path("QSMF_FILTER"), "--csv", "--column", "2", "--time-column", "1",
+                        "--F", repr(F), "--alpha", repr(alpha), "--T", repr(T)], input=text,
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    cli = np.array([[float(x) for x in line.split(",")] for line in p.stdout.splitlines()])
+    assert np.array_equal(cli[:, 0], x1) and np.array_equal(cli[:, 1], x2)
+    # A refused sample is not a step: the next dt runs from the last one taken.
+    un = u.copy()
+    un[100] = np.nan
+    y1, _ = qsmf.filter(un, F, alpha, T, t=t)
+    p = subprocess.run([env_path("QSMF_FILTER"), "--csv", "--column", "2", "--time-column", "1",
+                        "--F", repr(F), "--alpha", repr(alpha), "--T", repr(T)],
+                       input="".join("%r,%s\n" % (a, "nan" if np.isnan(b) else repr(b))
+                                     for a, b in zip(t, un)),
+                       capture_output=True, text=True, timeout=60)
+    cli = np.array([float(line.split(",")[0]) for line in p.stdout.splitlines()])
+    assert np.array_equal(cli, y1)
+
+
+def test_time_stamp_errors():
+    t, u = jittered(4, n=500)
+    bad = t.copy()
+    bad[7] = bad[6]
+    with pytest.raises(ValueError, match=r"t\[7\] = .* is not after t\[6\]"):
+        qsmf.filter(u, 100, 2, 0.005, t=bad)
+    with pytest.raises(ValueError, match="time 7 \\(from 0\\).* is not after the one before"):
+        qsmf.tune(u, t=bad)
+    with pytest.raises(ValueError, match="t: .* time stamps for"):
+        qsmf.filter(u, 100, 2, 0.005, t=t[:-1])
+    with pytest.raises(ValueError, match="t and dt"):
+        qsmf.filter(u, 100, 2, 0.005, t=t, dt=np.full(len(u), 0.005))
+    with pytest.raises(ValueError, match="give the sampling period, or the time stamps"):
+        qsmf.tune(u)

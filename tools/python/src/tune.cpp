@@ -73,8 +73,7 @@ std::string tune(const py::object& u_in, std::optional<double> T, const py::obje
 
 void bind_tune(py::module_& m) {
   m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("t"), py::arg("sentinels"),
-        py::arg("range"),
-        py::arg("alphas"), py::arg("score"), py::arg("objective"));
+        py::arg("range"), py::arg("alphas"), py::arg("score"), py::arg("objective"));
 }
 
 }  // namespace qsmf::python

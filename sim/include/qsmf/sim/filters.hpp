@@ -21,6 +21,7 @@
 //               given only what a user knows about the sensor: its "no reading" values (the
 //               ultrasonic no-echo value, a dropout's value); those samples are held (fed as
 //               NaN) where the tuner recommends it.
+//   qsmf-tuned-d the same with the objective derivative: F and alpha for x2 (its d_rmse).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -61,8 +62,10 @@ FilterSpec butterworth_float(double cutoff_hz, double T);
 FilterSpec butterworth_q16(double cutoff_hz, double T);
 FilterSpec median(uint32_t N, double T);
 FilterSpec one_euro(double min_cutoff, double beta, double d_cutoff, double T);
-// qsmf-tuned (above). Throws qsmf::tune::Error where the tuner cannot work with the input.
-FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels);
+// qsmf-tuned (above), or qsmf-tuned-d with the objective derivative. Throws qsmf::tune::Error
+// where the tuner cannot work with the input.
+FilterSpec qsmf_tuned(const std::vector<double>& u, double T, const std::vector<double>& sentinels,
+                      bool for_derivative = false);
 
 struct TuneInput {
   const std::vector<double>* u;

@@ -27,8 +27,7 @@ struct OnPeriod {
 // Throws Error naming the sample (from 0) where t is not finite or not after the one before, or
 // if fewer than two samples leave no interval and no T is given.
 OnPeriod on_period(std::span<const double> t, std::span<const double> u,
-                   std::optional<double> T = std::nullopt,
-                   std::span<const double> sentinels = {});
+                   std::optional<double> T = std::nullopt, std::span<const double> sentinels = {});
 
 // on_period, then tune(); the result's timing is set, and a warning says how much the intervals
 // jitter where they do (more than 5 %) and how many periods the gaps held.

@@ -20,16 +20,26 @@
 //     white noise, or noise differenced once, as the velocity from an encoder is, rho1 near
 //     -0.5), from the residuals of the kept samples about local fits of their neighbours
 //     (noise.hpp).
-//  3. Score every candidate (F, alpha) by Stein's unbiased risk estimate of the filter's mean
-//     square error against the truth, run through qsmf::Filter<double> exactly as qsmf-filter
-//     runs it (starting at the first accepted sample, at rest). For a kept sample k,
+//  3. Score every candidate (F, alpha) for the objective, run through qsmf::Filter<double>
+//     exactly as qsmf-filter runs it (starting at the first accepted sample, at rest). The first
+//     `warmup_fraction` of the recording is not scored.
+//     value: Stein's unbiased risk estimate of x1's mean square error against the truth. For a
+//     kept sample k,
 //         (x1(k) - u(k))^2 - gamma0 + 2 gamma0 dx1(k)/du(k) + 2 gamma1 dx1(k)/du(k-1)
 //     is an unbiased estimate of (x1(k) - truth(k))^2 for Gaussian noise; the derivatives of the
 //     step (21) are closed-form (score.hpp). The last term is the correction for correlated
 //     noise and is used only when |gamma1 / gamma0| >= correlation_threshold. A masked sample
-//     scores (x1(k) - level(k))^2. The first `warmup_fraction` of the recording is not scored.
-//     Options::score = prediction scores the one-step prediction error instead (kept for the
-//     comparison in docs/tuning.md).
+//     scores (x1(k) - level(k))^2. On a lattice (the kept values' quantisation step at least half
+//     the noise's sigma), where Stein's identity fails, x1 is scored against a straight line
+//     through the readings 2..h+1 ahead instead (reference.hpp).
+//     derivative: x2 against a reference of the readings around k (an exponential past and h
+//     samples ahead, exact for quadratics, its width chosen from the data), with Stein's
+//     identity for the noise its past shares with x2, through one tangent per candidate
+//     (score.hpp, reference.hpp).
+//     both: each candidate scored for x1 and x2, ranked by the larger of its two scores over
+//     their own best (Result::both).
+//     Options::score = prediction scores the one-step prediction error instead for x1, the
+//     30-step one for x2 (kept for the comparisons in docs/tuning.md).
 //  4. Search c = F T^2 on log grids from c = R / N^2 to R (R the range of the kept samples, N
 //     their number): 3 points per decade for alpha in {1, 2, 4, 8} (of the alpha list), then 12
 //     per decade over +-1/4 decade for every alpha (each from the best c of its nearest coarse
@@ -41,7 +51,7 @@
 // Assumptions: the noise is roughly Gaussian, with a smooth density, after the impulses are
 // masked, and correlated at lag 1 at most; the truth is smooth compared with the sample rate
 // (the level is a median of 11 kept samples); the recording shows the motion the filter must
-// follow. What is minimised is the RMSE of x1: not smoothness, not the derivative x2.
+// follow. What is minimised is the RMSE of the objective's output: not smoothness.
 // Failure modes (each reported in Result::warnings): too short a recording; noise correlated
 // beyond lag 1 (e.g. already low-pass filtered); impulses so dense that more than half of a
 // window is impulsive; a signal that never moves (any small F is as good as another); a
@@ -151,20 +161,20 @@ struct Pick {
 // The objective `both`: the compromise against each output's own best.
 struct Both {
   Pick value, derivative;  // the choices of the objectives value and derivative
-  double x1_ratio = 0;        // the choice's expected x1 RMSE / value's (>= 1)
-  double x2_ratio = 0;        // the choice's expected x2 RMSE / derivative's (>= 1)
-  bool served = false;        // both ratios <= Options::both_tolerance
+  double x1_ratio = 0;     // the choice's expected x1 RMSE / value's (>= 1)
+  double x2_ratio = 0;     // the choice's expected x2 RMSE / derivative's (>= 1)
+  bool served = false;     // both ratios <= Options::both_tolerance
 };
 
 // A recording's time stamps as the tuner took them (timestamps.hpp).
 struct Timing {
-  double T = 0;                // the period tuned at, s
-  bool T_is_median = false;    // T was not given: it is the median interval
+  double T = 0;              // the period tuned at, s
+  bool T_is_median = false;  // T was not given: it is the median interval
   size_t intervals = 0;
   double median = 0, p05 = 0, p95 = 0, max = 0;  // of the intervals, s
-  double jitter = 0;           // (p95 - p05) / (2 T): the intervals' spread about T
-  size_t gaps = 0;             // intervals of 1.5 T or more
-  size_t held = 0;             // grid points held (NaN) in those gaps
+  double jitter = 0;  // (p95 - p05) / (2 T): the intervals' spread about T
+  size_t gaps = 0;    // intervals of 1.5 T or more
+  size_t held = 0;    // grid points held (NaN) in those gaps
 };
 
 struct Result {
