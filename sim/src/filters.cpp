@@ -156,7 +156,7 @@ FilterSpec holding(FilterSpec s, const std::vector<double>& held) {
 
 std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
                                      const std::vector<double>& sentinels) {
-  qsmf::tune::Options o;
+  qsmf::tune::Options o;  // the stage runs on x1: qsmf tuned for the value
   o.sentinels = sentinels;
   const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
   const double ratio = qsmf::tune::kalman_ratio(u, T, qsmf::tune::make_mask(u, o)).ratio;
@@ -166,9 +166,10 @@ std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
 }
 
 QsmfChoice tuned_choice(const std::vector<double>& u, double T,
-                        const std::vector<double>& sentinels) {
+                        const std::vector<double>& sentinels, bool for_derivative) {
   qsmf::tune::Options o;
   o.sentinels = sentinels;
+  o.objective = for_derivative ? qsmf::tune::Objective::derivative : qsmf::tune::Objective::value;
   const qsmf::tune::Result r = qsmf::tune::tune(u, T, o);
   return {r.F, r.alpha, r.hold_sentinels ? sentinels : std::vector<double>{}};
 }
@@ -320,6 +321,11 @@ Bank make_bank(const TuneInput& in) {
                  e) {  // too short, all masked: the table says so by the row's absence
       std::fprintf(stderr, "qsmf-sim: no qsmf-tuned row: %s\n", e.what());
     }
+  }
+  try {
+    b.filters.push_back(qsmf_row("qsmf-tuned-d", tuned_choice(u, T, in.sentinels, true), T));
+  } catch (const qsmf::tune::Error& e) {
+    std::fprintf(stderr, "qsmf-sim: no qsmf-tuned-d row: %s\n", e.what());
   }
   try {
     for (FilterSpec& s : kalman_tuned(u, T, in.sentinels)) b.filters.push_back(std::move(s));

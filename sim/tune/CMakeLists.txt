@@ -5,6 +5,8 @@ add_library(qsmf_tune STATIC
   src/mask.cpp
   src/noise.cpp
   src/score.cpp
+  src/reference.cpp
+  src/timestamps.cpp
   src/tune.cpp
   src/format.cpp
   src/kalman_ratio.cpp)

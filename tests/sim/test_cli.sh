@@ -39,7 +39,7 @@ expect 0 'F = [0-9.e+]+ \(qsmf-tune, from the input alone\)' -- "$sim" --quiet -
 # The headline row is the tuner's choice then (no separate qsmf-tuned row).
 grep -q '^user,qsmf,' "$out/user2/table.csv" || { echo "FAIL: table.csv has no qsmf row"; fail=1; }
 grep -q '^user,qsmf-tuned,' "$out/user2/table.csv" && { echo "FAIL: a qsmf-tuned row beside the tuned qsmf"; fail=1; }
-head -101 "$out/user.csv" >"$out/short.csv"
+head -41 "$out/user.csv" >"$out/short.csv"  # 40 samples: below the tuner's floor of 50
 expect 2 'no --F, and the input cannot be tuned: too few samples' -- "$sim" --quiet --input "$out/short.csv" --column reading --T 0.001 --out "$out/user4"
 expect 0 '^median-3' -- "$sim" --quiet --input "$out/user.csv" --column reading --T 0.001 --F 400 --out "$out/user3"
 grep -q '^user,qsmf-tuned,' "$out/user3/table.csv" || { echo "FAIL: with --F, no qsmf-tuned row"; fail=1; }

@@ -12,6 +12,7 @@
 #include "config.hpp"
 #include "program.hpp"
 #include "qsmf/tune/format.hpp"
+#include "qsmf/tune/timestamps.hpp"
 #include "qsmf/tune/tune.hpp"
 #include "tune_config.hpp"
 #include "tune_input.hpp"
@@ -62,10 +63,11 @@ int run(const qsmf::cli::TuneOptions& o) {
   if (!o.dbc_input()) to.range = o.range;
   if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
-  to.derivative = o.derivative;
+  to.objective = o.objective.value_or(rec.objective);
   qsmf::tune::Result r;
   try {
-    r = qsmf::tune::tune(rec.u, rec.T, to);
+    r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)
+                  : qsmf::tune::tune(rec.u, rec.T, to);
   } catch (const qsmf::tune::Error& e) { return fail(e.what()); }
   if (!o.write_config.empty()) write_config(o, r);
   std::string out;
@@ -78,7 +80,9 @@ int run(const qsmf::cli::TuneOptions& o) {
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       if (o.node_input()) {
         out += "config     [channel " + o.channel + "]: F = " + qsmf::tune::shortest(r.F) +
-               ", alpha = " + qsmf::tune::shortest(r.alpha) +
+               ", alpha = " + qsmf::tune::shortest(r.alpha) + " for the " +
+               qsmf::tune::to_string(r.objective) +
+               (o.objective ? " (--objective)" : " (the channel's tune_for)") +
                (o.write_config.empty() ? " (--write-config OUT writes them)"
                                        : " written to " + o.write_config) +
                "\n";

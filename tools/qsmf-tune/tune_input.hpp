@@ -3,6 +3,7 @@
 // read_recording() picks the source the options name, so a new source (a candump log decoded
 // through a DBC file, say) is one more function here and one more branch there.
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@ namespace qsmf::cli {
 struct Recording {
   std::vector<double> t, u;  // u: NaN where the source has no sample (held by the filter)
   double T = 0;
+  // --time-column: t is the input's own time stamps, to be put onto one period
+  // (qsmf/tune/timestamps.hpp) at T_given or else their median interval.
+  bool timed = false;
+  std::optional<double> T_given;
   // "No reading" values the source itself knows of (a channel's no-echo value), besides the
   // user's --sentinel values.
   std::vector<double> sentinels;
@@ -22,6 +27,8 @@ struct Recording {
   // What the source dropped that the user may want to undo, for standard error whatever the
   // format (values refused for the DBC's range).
   std::vector<std::string> dropped;
+  // The objective the source asks for (a node channel's tune_for), where --objective is not given.
+  qsmf::tune::Objective objective = qsmf::tune::Objective::value;
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
 };

@@ -21,6 +21,9 @@ struct TuneOptions {
   std::string T_text;
   bool csv = false, header = false;
   std::optional<std::string> column;
+  std::optional<std::string> time_column;  // --csv --time-column N|NAME
+  qsmf::sim::TimeUnit time_unit = qsmf::sim::TimeUnit::s;
+  bool time_unit_given = false;
   std::string config, channel, replay, write_config;
   std::string candump, dbc, signal, counter;  // --candump LOG --dbc FILE --signal M.S [--counter C]
   // Tuning.
@@ -33,8 +36,8 @@ struct TuneOptions {
   qsmf::hal::DbcRange dbc_range{};  // Kind::dbc: not given
   std::vector<double> alphas;       // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
+  std::optional<qsmf::tune::Objective> objective;  // not given: value (or the channel's tune_for)
   Format format = Format::text;
-  bool derivative = false;  // --objective derivative
   bool node_input() const { return !config.empty(); }
   bool dbc_input() const { return !candump.empty() || !dbc.empty() || !signal.empty(); }
 };

@@ -86,6 +86,8 @@ constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
                                              {"max-range", hal::NoEcho::max_range},
                                              {"no-sample", hal::NoEcho::no_sample}};
 constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
+constexpr Choice<TuneFor> tune_fors[] = {{"value", TuneFor::value},
+                                         {"derivative", TuneFor::derivative}};
 
 template <class T, size_t N> std::string word_of(const Choice<T> (&c)[N], T v) {
   for (const Choice<T>& x : c)
@@ -198,6 +200,7 @@ enum class K : uint8_t {
   timestamps,
   policy,
   start_at_first_sample,
+  tune_for,
   stale_timeout_ms,  // [channel], every sensor
   counts_per_rev,
   mode,
@@ -326,6 +329,11 @@ constexpr Key keys[] = {
      [](Parser& p, NC&, CC& c, SV v) { return p.yes_or_no(v, c.start_at_first_sample); },
      [](const NC&, const CC& c) { return word_of(yes_no, c.start_at_first_sample); },
      "start the filter at the first sample, at rest (no: at rest at 0, as the paper)"},
+    {K::tune_for, "tune_for", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, tune_fors, c.tune_for); },
+     [](const NC&, const CC& c) { return word_of(tune_fors, c.tune_for); },
+     "what `qsmf-tune --config` chooses F and alpha for: `value` (x1) or `derivative` (x2, a "
+     "velocity); the node itself does not read it"},
     {K::stale_timeout_ms, "stale_timeout_ms", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) { return p.integer(v, c.stale_timeout_ms, 0, 3600000); },
      [](const NC&, const CC& c) { return std::to_string(c.stale_timeout_ms); },

@@ -24,6 +24,9 @@ namespace qsmf::node {
 
 enum class Sensor : uint8_t { encoder, ultrasonic, dbc };
 enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed point
+// What qsmf-tune --config ... --write-config chooses F and alpha for: the channel's value x1 or
+// its derivative x2 (the node itself filters the same either way).
+enum class TuneFor : uint8_t { value, derivative };
 
 // A [channel NAME] section. Every key writes one field below (config.cpp's key table says which,
 // and docs/node-keys.md lists them); a key not set leaves its field's default, which for every
@@ -44,7 +47,8 @@ struct ChannelConfig {
   Policy policy = Policy::f32;
   bool start_at_first_sample =
       hal::Channel<hal::EncoderCodec<double>>::Config{}.start_at_first_sample;
-  int stale_timeout_ms = 0;  // 0: no stale outputs
+  int stale_timeout_ms = 0;           // 0: no stale outputs
+  TuneFor tune_for = TuneFor::value;  // read by qsmf-tune --config only
   // Each sensor's own keys, in the HAL's configs. Their identifier, T and time source are the
   // keys above, which channel_config.hpp sets when it builds the channel.
   struct Encoder {

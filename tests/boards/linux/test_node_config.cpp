@@ -126,7 +126,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     EXPECT_TRUE(std::regex_search(example.str(), std::regex("(^|[^A-Za-z_])" + key + " = ")))
         << key;
   }
-  EXPECT_EQ(keys, 33u);
+  EXPECT_EQ(keys, 34u);
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {

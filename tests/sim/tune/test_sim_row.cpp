@@ -1,7 +1,8 @@
 // qsmf::tune's choice in qsmf-sim's tables: in every scenario's table, the headline qsmf row
 // where the scenario gives no F (qsmf-tuned beside the scenario's F), its parameters from the
 // noisy input alone (and the sensor's "no reading" value), and on the scenarios the README
-// recommends qsmf for, closer to the truth than the truth-based rule of the row qsmf-truthF.
+// recommends qsmf for, closer to the truth than the truth-based rule of the row qsmf-truthF;
+// and the qsmf-tuned-d row (the objective derivative), closer in x2.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -33,8 +34,12 @@ TEST(SimRow, EveryScenarioHasATunedRowAndTheSentinelsItKnows) {
       EXPECT_EQ(r.F, c.F) << s.name;
       EXPECT_EQ(r.alpha, c.alpha) << s.name;
       EXPECT_EQ(r.held, c.held) << s.name;
-      EXPECT_EQ(r.find("qsmf-tuned"), nullptr) << s.name;
+      // No row named qsmf-tuned itself (find() would also take qsmf-tuned-d for it).
+      for (const FilterResult& x : r.results) EXPECT_NE(x.spec.name, "qsmf-tuned") << s.name;
     }
+    const FilterResult* d = r.find("qsmf-tuned-d");  // the objective derivative (issue 20)
+    ASSERT_NE(d, nullptr) << s.name;
+    EXPECT_EQ(d->run.y.size(), r.trace.size()) << s.name;
   }
   EXPECT_EQ(sentinels_of(
                 load_scenario(std::string(QSMF_SIM_DATA_DIR) + "/scenarios/ultrasonic-80cm.ini")),
@@ -53,6 +58,26 @@ TEST(SimRow, BeatsTheTruthRuleWhereQsmfIsRecommended) {
     const FilterResult* tuned = r.find("qsmf");
     ASSERT_TRUE(rule && tuned) << name;
     EXPECT_LT(tuned->m.rmse, rule->m.rmse) << name;
+  }
+  // The objective derivative's row: x2 closer to the truth's derivative than the value's row and
+  // than the rule, where qsmf is recommended (docs/tuning.md, the qsmf-sim table).
+  for (const char* name : {"ultrasonic-0cm", "ultrasonic-80cm", "bursts-dense", "dropouts",
+                           "encoder", "encoder-angle"}) {
+    const ScenarioResult r = run(name);
+    auto exact = [&r](const char* a, const char* b) -> const FilterResult* {
+      for (const char* n : {a, b})
+        for (const FilterResult& x : r.results)
+          if (x.spec.name == n) return &x;
+      return nullptr;
+    };
+    // The rule's row (qsmf-truthF where the headline is tuned, else the headline) and the value
+    // objective's (qsmf-tuned beside a scenario's own F, else the headline).
+    const FilterResult* rule = exact("qsmf-truthF", "qsmf");
+    const FilterResult* tuned = exact("qsmf-tuned", "qsmf");
+    const FilterResult* d = exact("qsmf-tuned-d", "qsmf-tuned-d");
+    ASSERT_TRUE(rule && tuned && d) << name;
+    EXPECT_LT(d->m.deriv_rmse, tuned->m.deriv_rmse) << name;
+    EXPECT_LT(d->m.deriv_rmse, rule->m.deriv_rmse) << name;
   }
   // The missing echoes are held (the node's no_echo = no-sample): the row's filter refused them.
   const ScenarioResult us = run("ultrasonic-0cm");

@@ -33,6 +33,7 @@
 //               tuner's mask keeps); the "no reading" values are held (fed as NaN).
 //   qsmf+kalman the velocity stage (qsmf/velocity_stage.hpp): the tuner's qsmf, then the Kalman
 //               filter with that ratio on its x1; its derivative is the Kalman filter's velocity.
+//   qsmf-tuned-d qsmf with the tuner's choice for the objective derivative: F and alpha for x2.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -82,8 +83,9 @@ struct QsmfChoice {
 };
 // qsmf::tune's choice from the noisy input alone, given the sensor's "no reading" values (held
 // where the tuner recommends it). Throws qsmf::tune::Error where the tuner cannot work with it.
+// With for_derivative, the choice for the objective derivative (F and alpha for x2).
 QsmfChoice tuned_choice(const std::vector<double>& u, double T,
-                        const std::vector<double>& sentinels);
+                        const std::vector<double>& sentinels, bool for_derivative = false);
 // A qsmf row in double with these parameters (its held values fed as NaN), named `name`.
 FilterSpec qsmf_row(const std::string& name, const QsmfChoice& q, double T);
 FilterSpec kalman(double ratio, double T);

@@ -20,16 +20,26 @@
 //     white noise, or noise differenced once, as the velocity from an encoder is, rho1 near
 //     -0.5), from the residuals of the kept samples about local fits of their neighbours
 //     (noise.hpp).
-//  3. Score every candidate (F, alpha) by Stein's unbiased risk estimate of the filter's mean
-//     square error against the truth, run through qsmf::Filter<double> exactly as qsmf-filter
-//     runs it (starting at the first accepted sample, at rest). For a kept sample k,
+//  3. Score every candidate (F, alpha) for the objective, run through qsmf::Filter<double>
+//     exactly as qsmf-filter runs it (starting at the first accepted sample, at rest). The first
+//     `warmup_fraction` of the recording is not scored.
+//     value: Stein's unbiased risk estimate of x1's mean square error against the truth. For a
+//     kept sample k,
 //         (x1(k) - u(k))^2 - gamma0 + 2 gamma0 dx1(k)/du(k) + 2 gamma1 dx1(k)/du(k-1)
 //     is an unbiased estimate of (x1(k) - truth(k))^2 for Gaussian noise; the derivatives of the
 //     step (21) are closed-form (score.hpp). The last term is the correction for correlated
 //     noise and is used only when |gamma1 / gamma0| >= correlation_threshold. A masked sample
-//     scores (x1(k) - level(k))^2. The first `warmup_fraction` of the recording is not scored.
-//     Options::score = prediction scores the one-step prediction error instead (kept for the
-//     comparison in docs/tuning.md).
+//     scores (x1(k) - level(k))^2. On a lattice (the kept values' quantisation step at least half
+//     the noise's sigma), where Stein's identity fails, x1 is scored against a straight line
+//     through the readings 2..h+1 ahead instead (reference.hpp).
+//     derivative: x2 against a reference of the readings around k (an exponential past and h
+//     samples ahead, exact for quadratics, its width chosen from the data), with Stein's
+//     identity for the noise its past shares with x2, through one tangent per candidate
+//     (score.hpp, reference.hpp).
+//     both: each candidate scored for x1 and x2, ranked by the larger of its two scores over
+//     their own best (Result::both).
+//     Options::score = prediction scores the one-step prediction error instead for x1, the
+//     30-step one for x2 (kept for the comparisons in docs/tuning.md).
 //  4. Search c = F T^2 on log grids from c = R / N^2 to R (R the range of the kept samples, N
 //     their number): 3 points per decade for alpha in {1, 2, 4, 8} (of the alpha list), then 12
 //     per decade over +-1/4 decade for every alpha (each from the best c of its nearest coarse
@@ -41,7 +51,7 @@
 // Assumptions: the noise is roughly Gaussian, with a smooth density, after the impulses are
 // masked, and correlated at lag 1 at most; the truth is smooth compared with the sample rate
 // (the level is a median of 11 kept samples); the recording shows the motion the filter must
-// follow. What is minimised is the RMSE of x1: not smoothness, not the derivative x2.
+// follow. What is minimised is the RMSE of the objective's output: not smoothness.
 // Failure modes (each reported in Result::warnings): too short a recording; noise correlated
 // beyond lag 1 (e.g. already low-pass filtered); impulses so dense that more than half of a
 // window is impulsive; a signal that never moves (any small F is as good as another); a
@@ -67,6 +77,11 @@ class Error : public std::runtime_error {
 
 enum class Score : uint8_t { sure, prediction };
 
+// What the choice minimises: the error of x1 (value), of x2 (derivative), or keeps both close to
+// their own best (both).
+enum class Objective : uint8_t { value, derivative, both };
+const char* to_string(Objective o);
+
 struct Range {
   double lo, hi;  // plausible readings: [lo, hi]
 };
@@ -81,12 +96,18 @@ struct Options {
   size_t hampel_max_half_window = 100;
   size_t hampel_level_half_window = 5;
   double correlation_threshold = 0.2;  // |rho1| from which the lag-1 correction is applied
-  size_t min_samples = 200;            // fewer is an Error
-  size_t min_kept = 100;               // fewer unmasked samples is an Error
+  // Short recordings: below min_samples finite samples or min_kept readings left after masking
+  // the tuner refuses (Error), saying how many seconds more to record at the recording's T;
+  // below short_readings scored readings it chooses, with a warning that says the same
+  // (docs/tuning.md measures what short recordings give).
+  size_t min_samples = 50;
+  size_t min_kept = 30;
+  size_t short_readings = 1000;
   Score score = Score::sure;
-  // Also choose the velocity estimator: qsmf's x2 or the velocity stage, and the stage's ratio
-  // (qsmf/velocity_stage.hpp; Result::velocity).
-  bool derivative = false;
+  Objective objective = Objective::value;
+  // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
+  // counts as serving both (above it, Result::both.served is false and both choices are given).
+  double both_tolerance = 1.10;
 };
 
 struct Diagnostics {
@@ -109,7 +130,8 @@ struct Diagnostics {
   // and 3 are below correlation_threshold and lag 1 is too or is corrected for.
   double residual_rho1 = 0, residual_rho2 = 0, residual_rho3 = 0;
   bool residual_white = false;
-  double expected_rmse = 0;      // sqrt of the chosen score: the tuner's estimate against truth
+  double expected_rmse = 0;      // x1's RMSE against the truth as the tuner estimates it
+  double expected_rmse_x2 = 0;   // x2's (input units/s) against the truth's derivative
   double expected_rmse_raw = 0;  // with sentinels: the best of each way to feed them
   double expected_rmse_held = 0;
   double expected_lag_s = 0;  // delay of x1 behind the level estimate at the choice
@@ -117,11 +139,19 @@ struct Diagnostics {
   // The input's quantisation step: the kept values lie on a lattice of this spacing (an
   // encoder's counts differenced, a sensor's LSB); 0 where none is found.
   double quantisation_step = 0;
+  // x2's reference (score.hpp): its width in periods and its estimated RMSE against the truth's
+  // derivative.
+  size_t derivative_window = 0;
+  double reference_rmse = 0;
+  // The input is on a lattice (quantisation_step >= noise_sigma / 2): x1 was scored against the
+  // reference of the readings ahead (reference.hpp), of this width, instead of by Stein's identity.
+  bool lattice_score = false;
+  size_t value_window = 0;
   double F_min = 0, F_max = 0;  // the searched range
   size_t candidates = 0;        // (F, alpha) pairs scored
 };
 
-// The velocity estimator, chosen without the truth (Options::derivative): the Kalman filter's
+// The velocity estimator, chosen without the truth (objective derivative): the Kalman filter's
 // ratio by its innovations' likelihood over the kept samples (kalman_ratio.hpp), and the velocity
 // stage unless the tracking index ratio T^2 it finds exceeds stage_max_index, where the Kalman
 // filter passes its readings through (alpha > 0.9996) with a two-point derivative: qsmf's own x2
@@ -131,18 +161,47 @@ struct Diagnostics {
 // error of x1 + h T v, h = 1 to 50) chose right on only nine (docs/velocity.md).
 struct VelocityChoice {
   static constexpr double stage_max_index = 100;
-  bool chosen = false;        // Options::derivative was set
+  bool chosen = false;        // the objective was derivative
   bool stage = false;         // the velocity stage (else qsmf's x2)
   double ratio = 0;           // the Kalman filter's, 1/s^2 (also when x2 is chosen: what was found)
   double tracking_index = 0;  // ratio T^2
 };
 
+// One (F, alpha) and what the tuner expects of it.
+struct Pick {
+  double F = 0, alpha = 0;
+  bool hold_sentinels = false;
+  double expected_rmse_x1 = 0, expected_rmse_x2 = 0;
+};
+
+// The objective `both`: the compromise against each output's own best.
+struct Both {
+  Pick value, derivative;  // the choices of the objectives value and derivative
+  double x1_ratio = 0;     // the choice's expected x1 RMSE / value's (>= 1)
+  double x2_ratio = 0;     // the choice's expected x2 RMSE / derivative's (>= 1)
+  bool served = false;     // both ratios <= Options::both_tolerance
+};
+
+// A recording's time stamps as the tuner took them (timestamps.hpp).
+struct Timing {
+  double T = 0;              // the period tuned at, s
+  bool T_is_median = false;  // T was not given: it is the median interval
+  size_t intervals = 0;
+  double median = 0, p05 = 0, p95 = 0, max = 0;  // of the intervals, s
+  double jitter = 0;  // (p95 - p05) / (2 T): the intervals' spread about T
+  size_t gaps = 0;    // intervals of 1.5 T or more
+  size_t held = 0;    // grid points held (NaN) in those gaps
+};
+
 struct Result {
   double F = 0, alpha = 0, T = 0;
+  Objective objective = Objective::value;
+  Both both;  // objective both only
   bool sentinels_given = false;
   bool hold_sentinels = false;  // meaningful when sentinels_given
   Diagnostics diag;
   VelocityChoice velocity;
+  std::optional<Timing> timing;  // tuned from time stamps (timestamps.hpp)
   std::vector<std::string> warnings;
 };
 
