@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -113,6 +112,20 @@ TEST(NodeConfig, TheExampleFileParsesAndBuildsANode) {
 }
 
 // The example file shows every key of the parser's table (docs/node-keys.md, key_reference()).
+// Whether text has "key = " with no identifier character just before the key (so that T is not
+// found in nominal_T). A plain search: std::regex trips GCC 12's -Wmaybe-uninitialized under
+// the asan preset's -O1.
+bool sets_key(const std::string& text, const std::string& key) {
+  const std::string pattern = key + " = ";
+  for (size_t at = text.find(pattern); at != std::string::npos; at = text.find(pattern, at + 1)) {
+    const char before = at == 0 ? '\n' : text[at - 1];
+    const bool ident =
+        (before >= 'A' && before <= 'Z') || (before >= 'a' && before <= 'z') || before == '_';
+    if (!ident) return true;
+  }
+  return false;
+}
+
 TEST(NodeConfig, TheExampleFileShowsEveryKey) {
   std::ifstream f(QSMF_EXAMPLE_CONF);
   std::stringstream example;
@@ -123,8 +136,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     if (row.rfind("| `", 0) != 0) continue;
     const std::string key = row.substr(3, row.find('`', 3) - 3);
     ++keys;
-    EXPECT_TRUE(std::regex_search(example.str(), std::regex("(^|[^A-Za-z_])" + key + " = ")))
-        << key;
+    EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
   EXPECT_EQ(keys, 34u);
 }
