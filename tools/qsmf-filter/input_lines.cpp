@@ -119,6 +119,12 @@ double InputLines::time_of(const Line& l) {
   return now;
 }
 
+std::string InputLines::header_missing_message() const {
+  return "the input is empty: no header line" +
+         (o_.column ? " with the column '" + qsmf::hal::escape_text(*o_.column) + "'"
+                    : std::string());
+}
+
 std::string InputLines::not_a_number(std::string_view sample) const {
   std::string msg = where() + ": '" + shown_text(sample) + "' is not a number";
   if (o_.csv && line_no_ == 1 && !o_.header && !column_by_name_)

@@ -37,6 +37,8 @@ class InputLines {
 
   // At the end of the input: the --column NAME header never came (the input was blank).
   bool header_missing() const { return expect_header_; }
+  // What to say then (qsmf-filter, qsmf-tune and the playground say the same).
+  std::string header_missing_message() const;
 
  private:
   std::string where() const;  // "line 4" or, with --csv, "line 4, column 2"

@@ -14,7 +14,6 @@
 #include "input_lines.hpp"
 #include "options.hpp"
 #include "program.hpp"
-#include "qsmf/hal/host/text_escape.hpp"
 #include "qsmf/sim/recording.hpp"
 
 namespace {
@@ -127,10 +126,7 @@ int run(const qsmf::cli::Options& given) {
     std::fprintf(stderr, "qsmf-filter: error reading standard input\n");
     return 1;
   }
-  if (input.header_missing())
-    return fail("the input is empty: no header line" +
-                (o.column ? " with the column '" + qsmf::hal::escape_text(*o.column) + "'"
-                          : std::string()));
+  if (input.header_missing()) return fail(input.header_missing_message());
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   std::string summary = runner->summary();
   if (buffer) {

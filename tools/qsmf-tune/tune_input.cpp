@@ -207,10 +207,7 @@ Recording read_numbers(std::istream& in, const TuneOptions& o) {
     r.u.push_back(*x);
   }
   if (in.bad()) throw std::runtime_error("error reading standard input");
-  if (lines.header_missing())
-    throw UsageError("the input is empty: no header line" +
-                     (o.column ? " with the column '" + qsmf::hal::escape_text(*o.column) + "'"
-                               : std::string()));
+  if (lines.header_missing()) throw UsageError(lines.header_missing_message());
   return r;
 }
 

@@ -73,7 +73,7 @@ val read_samples(const val& args_in, const std::string& text) {
       values.push_back(*x);
     }
     if (input.header_missing())
-      return result_error("qsmf-filter: the input is empty: no header line");
+      return result_error("qsmf-filter: " + input.header_missing_message());
   } catch (const qsmf::cli::UsageError& e) {
     return result_error(std::string("qsmf-filter: ") + e.what());
   }
