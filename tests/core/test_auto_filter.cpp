@@ -72,10 +72,16 @@ qsmf::AutoParams<double> auto_params(double F0) {
   return p;
 }
 
-std::vector<double> run(qsmf::AutoFilter<double, 4>& a, const std::vector<double>& u) {
+// The filter started at the first sample and stepped over u; with F_at, the live F after
+// sample `at` too (the end of a recording's first regime).
+std::vector<double> run(qsmf::AutoFilter<double, 4>& a, const std::vector<double>& u, size_t at = 0,
+                        double* F_at = nullptr) {
   std::vector<double> y(u.size());
   a.reset(u[0]);
-  for (size_t k = 0; k < u.size(); ++k) y[k] = a.step(u[k]);
+  for (size_t k = 0; k < u.size(); ++k) {
+    y[k] = a.step(u[k]);
+    if (F_at != nullptr && k == at) *F_at = a.params().F;
+  }
   return y;
 }
 
@@ -109,13 +115,8 @@ TEST(AutoFilter, StaysAtTheBestWhenTheNoiseGrows) {
   const Best quiet = best_fixed(sine(40000, 0.05, 7), 4.0, 20000, 40000);
   const Best noisy = best_fixed(sine(n, 0.5, 7), 4.0, 60000, n);
   qsmf::AutoFilter<double, 4> a{auto_params(quiet.F)};
-  std::vector<double> y(n);
-  a.reset(r.u[0]);
   double F_quiet = 0;
-  for (size_t k = 0; k < n; ++k) {
-    y[k] = a.step(r.u[k]);
-    if (k == 39999) F_quiet = a.params().F;
-  }
+  const std::vector<double> y = run(a, r.u, 39999, &F_quiet);
   const double got = rmse(y, r.truth, 60000, n);
   std::printf(
       "quiet: F %.4g (its best %.4g); noisy: F %.4g (its best %.4g), RMSE %.4g / %.4g = "
@@ -134,13 +135,8 @@ TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
   const Best fast = best_fixed(sine(n, 0.2, 11, 0, 0, 2.0, 2.0), 4.0, 60000, n);
   const Best whole = best_fixed(r, 4.0, 20000, n);  // the best single tuning for both
   qsmf::AutoFilter<double, 4> a{auto_params(slow.F)};
-  std::vector<double> y(n);
-  a.reset(r.u[0]);
   double F_slow = 0;
-  for (size_t k = 0; k < n; ++k) {
-    y[k] = a.step(r.u[k]);
-    if (k == 39999) F_slow = a.params().F;
-  }
+  const std::vector<double> y = run(a, r.u, 39999, &F_slow);
   const double slow_ratio = rmse(y, r.truth, 20000, 40000) / slow.rmse;
   const double fast_ratio = rmse(y, r.truth, 60000, n) / fast.rmse;
   qsmf::Filter<double> single{{whole.F, 4.0, kT}};
