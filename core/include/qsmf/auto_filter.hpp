@@ -42,6 +42,9 @@
 
 namespace qsmf {
 
+// What the scores estimate: the error of the value x1, or of the derivative x2.
+enum class AutoObjective : uint8_t { value, derivative };
+
 template <class R> struct AutoParams {
   static_assert(detail::is_floating<R>, "qsmf::AutoParams<R>: R must be float or double");
   Params<R> start;  // the first live tuning (F, alpha, T); alpha and T stay
@@ -50,6 +53,8 @@ template <class R> struct AutoParams {
   R ratio = R(4);      // the ladder's step in F, > 1
   R memory_s = R(10);  // the scores' time constant in s, at least 8 T
   R margin = R(0.05);  // a candidate must be this much better (0 <= margin < 1)
+  AutoObjective objective = AutoObjective::value;
+  bool adapt_alpha = false;  // also choose alpha (else it stays as start.alpha)
 };
 
 template <class R> constexpr Status check(const AutoParams<R>& p) {
@@ -66,6 +71,8 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
   if (!(p.memory_s >= R(8) * p.start.T && p.memory_s / p.start.T <= R(1e9)))
     return Status::bad_param;
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
+  // Not built yet: refused rather than silently scored for the value.
+  if (p.objective != AutoObjective::value || p.adapt_alpha) return Status::bad_param;
   return Status::ok;
 }
 
