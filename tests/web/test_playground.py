@@ -9,10 +9,17 @@ series, tuning, export and error messages against the command-line tools on the 
    and the tuned F and alpha are qsmf-tune's;
 2. the F slider moved: qsmf is filtered again, and again equals qsmf-filter with the new F;
 3. the export names that command line, the node's lines and the firmware's Params;
-4. a CSV with a value and a truth column, picked by name: the same check, with the RMSE shown;
-5. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
-6. 10^6 samples: the time a slider move takes to filter them all, printed (a figure, not
-   asserted: the machines are shared).
+4. a CSV with jittered time stamps, a value and a truth column, picked by name: qsmf steps over
+   the measured dt (its series is qsmf-filter --time-column's, without --T, and not the fixed
+   period's), the comparators are qsmf-filter's at the median period, the tuning is qsmf-tune
+   --time-column's, for the objective value and then derivative, and the RMSE is shown;
+5. a candump -l log with its DBC (tests/hal/dbc/radar, its time stamps jittered and some frames
+   left out here, so that dt varies and the rolling counter has gaps): the series are
+   qsmf-filter --candump --dbc --signal --counter --T from-timestamps's, the tuning qsmf-tune's on
+   the same files; a DBC that does not describe the signal gets qsmf-filter's own message;
+6. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
+7. 10^6 samples: a progress bar while the page reads, tunes and filters, and the time a slider
+   move takes to filter them all, printed (a figure, not asserted: the machines are shared).
 """
 import argparse
 import functools
@@ -21,6 +28,7 @@ import json
 import math
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -31,8 +39,11 @@ from selenium import webdriver
 from selenium.webdriver.chrome.options import Options
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import Select
 
 FAILURES = []
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+WORK = None  # where the page's files are, for the tools that read them by name
 
 
 def check(cond, what):
@@ -75,15 +86,20 @@ def idle(d):
     wait_for(d, "return window.playground && !window.playground.state.busy", "the page to finish")
 
 
-def open_file(d, path):
+def open_file(d, path, field="file"):
     d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
-    d.find_element(By.ID, "file").send_keys(path)
+    d.find_element(By.ID, field).send_keys(path)
     wait_for(d, "const s = window.playground.state; return !s.busy && "
                 "(s.series.qsmf !== undefined || document.getElementById('error').textContent)",
              "the recording to be filtered")
 
 
 def tool(bin_dir, name, args, path):
+    """The tool on the file as standard input (path), or on the files its options name (path
+    None: run in their directory, as the page names them)."""
+    if path is None:
+        return subprocess.run([os.path.abspath(os.path.join(bin_dir, name))] + args, cwd=WORK,
+                              capture_output=True)
     with open(path, "rb") as f:
         p = subprocess.run([os.path.join(bin_dir, name)] + args, stdin=f, capture_output=True)
     return p
@@ -94,7 +110,8 @@ def filter_output(bin_dir, args, path):
     assert p.returncode == 0, p.stderr.decode()
     rows = [line.replace(",", " ").split() for line in p.stdout.decode().splitlines()]
     rows = [r for r in rows if r and r[0] != "x1"]
-    return [float(r[0]) for r in rows], [float(r[1]) for r in rows]
+    xs = 2 if "--candump" in args else 0  # a log's lines are "t u x1 x2"
+    return [float(r[xs]) for r in rows], [float(r[xs + 1]) for r in rows]
 
 
 def same_bits(a, b):
@@ -108,24 +125,71 @@ def page_series(d):
         "return o;")
 
 
-def check_series(d, bin_dir, path, extra_args, label):
+def check_series(d, bin_dir, path, label):
+    """Every plotted series against qsmf-filter run with the page's own command line for it."""
     series = page_series(d)
     check(set(series) >= {"qsmf", "median", "butterworth"}, label + ": qsmf and the comparators plotted")
     for name, s in series.items():
-        x1, x2 = filter_output(bin_dir, s["args"] + extra_args, path)
+        x1, x2 = filter_output(bin_dir, s["args"], path)
         check(same_bits(s["x1"], x1) and same_bits(s["x2"], x2),
-              f"{label}: {name}'s x1 and x2 are qsmf-filter {' '.join(s['args'] + extra_args)}'s, bit for bit")
+              f"{label}: {name}'s x1 and x2 are qsmf-filter {' '.join(s['args'])}'s, bit for bit")
+    return series
+
+
+def check_tuned(d, bin_dir, args, path, label):
+    p = tool(bin_dir, "qsmf-tune", args + ["--format", "json"], path)
+    assert p.returncode == 0, p.stderr.decode()
+    tuned = json.loads(p.stdout)
+    page = d.execute_script("return window.playground.state.tuned")
+    check(page["F"] == tuned["F"] and page["alpha"] == tuned["alpha"] and page["T"] == tuned["T"] and
+          page.get("velocity") == tuned.get("velocity"),
+          f"{label}: the page's tuning (F {page['F']}, alpha {page['alpha']}, T {page['T']}, velocity "
+          f"{page.get('velocity')}) is qsmf-tune {' '.join(args)}'s (F {tuned['F']}, alpha "
+          f"{tuned['alpha']}, T {tuned['T']}, velocity {tuned.get('velocity')})")
+    qargs = page_series(d)["qsmf"]["args"]
+    check(float(qargs[1]) == tuned["F"] and float(qargs[3]) == tuned["alpha"],
+          f"{label}: qsmf is filtered with the tuned F and alpha exactly ({qargs})")
+    return tuned
+
+
+def set_field(d, field, text):
+    e = d.find_element(By.ID, field)
+    e.clear()
+    if text:
+        e.send_keys(text)
 
 
 def recording(path, n, seed, csv=False):
+    """A sine with noise and impulses; as a CSV, at jittered times (10 ms +- 3 ms), with the truth."""
     rng = random.Random(seed)
     with open(path, "w") as f:
         if csv:
             f.write("time,distance,truth\n")
         for k in range(n):
-            x = 10 * math.sin(2 * math.pi * 0.3 * k * 0.01)
+            t = k * 0.01 + (rng.uniform(-0.003, 0.003) if csv else 0)
+            x = 10 * math.sin(2 * math.pi * 0.3 * t)
             u = x + rng.gauss(0, 0.2) + (rng.choice([-8, 8]) if rng.random() < 0.03 else 0)
-            f.write(f"{k * 0.01:.2f},{u!r},{x!r}\n" if csv else f"{u!r}\n")
+            f.write(f"{t:.6f},{u!r},{x!r}\n" if csv else f"{u!r}\n")
+
+
+def candump_fixture(work):
+    """tests/hal/dbc/radar's log with its time stamps jittered (20 ms +- 4 ms, in whole us) and
+    every 37th RadarTrack frame left out (rolling-counter gaps), and its DBC, into work."""
+    rng = random.Random(5)
+    radar = os.path.join(ROOT, "tests", "hal", "dbc", "radar")
+    shutil.copy(os.path.join(radar, "radar.dbc"), work)
+    shutil.copy(os.path.join(ROOT, "tests", "hal", "dbc", "robot.dbc"), os.path.join(work, "other.dbc"))
+    out = []
+    with open(os.path.join(radar, "radar.log")) as f:
+        lines = f.read().splitlines()
+    for k, line in enumerate(lines):
+        stamp, rest = line.split(" ", 1)
+        us = round(float(stamp[1:-1]) * 1e6) + rng.randint(-4000, 4000)
+        if rest.split()[1].startswith("655#") and k % 37 == 5:
+            continue
+        out.append(f"({us // 1000000}.{us % 1000000:06d}) {rest}")
+    with open(os.path.join(work, "radar.log"), "w") as f:
+        f.write("\n".join(out) + "\n")
 
 
 def main():
@@ -152,19 +216,11 @@ def main():
         # 1. a plain column
         plain = os.path.join(tmp, "plain.txt")
         recording(plain, 3000, 1)
-        d.find_element(By.ID, "T").clear()
-        d.find_element(By.ID, "T").send_keys("0.01")
+        set_field(d, "T", "0.01")
         open_file(d, plain)
         check(d.find_element(By.ID, "error").text == "", "no error for a good recording")
-        check_series(d, a.bin, plain, [], "plain column")
-        tuned = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--format", "json"], plain).stdout)
-        page_tuned = d.execute_script("return window.playground.state.tuned")
-        check(page_tuned["F"] == tuned["F"] and page_tuned["alpha"] == tuned["alpha"],
-              f"the page's tuning (F {page_tuned['F']}, alpha {page_tuned['alpha']}) is qsmf-tune's "
-              f"(F {tuned['F']}, alpha {tuned['alpha']})")
-        qargs = page_series(d)["qsmf"]["args"]
-        check(float(qargs[1]) == tuned["F"] and float(qargs[3]) == tuned["alpha"],
-              f"qsmf is filtered with the tuned F and alpha exactly ({qargs})")
+        check_series(d, a.bin, plain, "plain column")
+        check_tuned(d, a.bin, ["--T", "0.01"], plain, "plain column")
         check(d.find_element(By.ID, "hint").text != "", "a 'when to use it' hint is shown")
 
         # 2. the F slider
@@ -174,7 +230,7 @@ def main():
         idle(d)
         after = page_series(d)["qsmf"]["args"]
         check(after != before, f"the slider changed the command line ({before} -> {after})")
-        check_series(d, a.bin, plain, [], "after the slider")
+        check_series(d, a.bin, plain, "after the slider")
 
         # 3. the export
         text = d.find_element(By.ID, "export").text
@@ -185,54 +241,127 @@ def main():
         check(f"qsmf::Params<float> params{{{p['F']}f, {p['alpha']}f, {p['T']}f}}" in text,
               "the export has the firmware's Params line")
 
-        # 4. a CSV with the value and the truth picked by name
+        # 4. a CSV with jittered time stamps, the value, time and truth columns picked by name
         csv = os.path.join(tmp, "log.csv")
         recording(csv, 2000, 2, csv=True)
-        d.find_element(By.ID, "column").send_keys("distance")
-        d.find_element(By.ID, "truth").send_keys("truth")
+        set_field(d, "column", "distance")
+        set_field(d, "time-column", "time")
+        set_field(d, "truth", "truth")
         open_file(d, csv)
-        check(d.find_element(By.ID, "error").text == "", "no error for the CSV")
-        check_series(d, a.bin, csv, ["--csv", "--column", "distance"], "CSV column by name")
+        check(d.find_element(By.ID, "error").text == "", "no error for the CSV: " + d.find_element(By.ID, "error").text)
+        series = check_series(d, a.bin, csv, "CSV with a time column")
+        want = ["--csv", "--column", "distance", "--time-column", "time"]
+        check(series["qsmf"]["args"][4:] == want,
+              f"qsmf steps over the time column without --T, as qsmf-filter {' '.join(want)}: "
+              f"{series['qsmf']['args']}")
+        median_T = series["median"]["args"][5]  # the comparators' fixed period
+        fixed = filter_output(a.bin, series["qsmf"]["args"][:4] + ["--T", median_T] + want[:3], csv)
+        check(not same_bits(series["qsmf"]["x1"], fixed[0]),
+              "the measured dt matters: qsmf at the fixed median period differs")
+        check_tuned(d, a.bin, want, csv, "CSV with a time column")
         if a.screenshot:
             d.save_screenshot(a.screenshot)
         rows = d.execute_script("return window.playground.state.metrics")
         check(all(r["rmse"] > 0 for r in rows), "an RMSE against the truth column for every filter")
+        # the derivative objective
+        d.execute_script("window.playground.state.busy = true;")
+        Select(d.find_element(By.ID, "objective")).select_by_value("derivative")
+        idle(d)
+        check(d.find_element(By.ID, "error").text == "", "no error tuning for the derivative")
+        tuned = check_tuned(d, a.bin, want + ["--objective", "derivative"], csv, "derivative objective")
+        series = check_series(d, a.bin, csv, "derivative objective")
+        stage = tuned["velocity"]["estimator"] == "stage"
+        check(("velocity-stage" in series) == stage,
+              f"the tuner's velocity estimator ({tuned['velocity']['estimator']}) is plotted")
+        Select(d.find_element(By.ID, "objective")).select_by_value("value")
+        idle(d)
 
-        # 5. bad input: the tool's own message, and the page still works
+        # 5. a candump log with its DBC, the signal and its rolling counter picked
+        global WORK
+        WORK = tmp
+        candump_fixture(tmp)
+        set_field(d, "signal", "RadarTrack.Distance")
+        set_field(d, "counter", "Counter")
+        d.find_element(By.ID, "dbc-file").send_keys(os.path.join(tmp, "radar.dbc"))
+        wait_for(d, "return document.getElementById('dbc-name').textContent === 'radar.dbc'", "the DBC")
+        open_file(d, os.path.join(tmp, "radar.log"))
+        check(d.find_element(By.ID, "error").text == "", "no error for the candump log: " +
+              d.find_element(By.ID, "error").text)
+        series = check_series(d, a.bin, None, "candump log")
+        want = ["--T", "from-timestamps", "--candump", "radar.log", "--dbc", "radar.dbc", "--signal",
+                "RadarTrack.Distance", "--counter", "Counter"]
+        check(series["qsmf"]["args"][4:] == want, f"qsmf reads the log as qsmf-filter {' '.join(want)}: "
+              f"{series['qsmf']['args']}")
+        fixed = filter_output(a.bin, series["qsmf"]["args"][:4] + ["--T", series["median"]["args"][5]] +
+                              want[2:], None)
+        check(not same_bits(series["qsmf"]["x1"], fixed[0]),
+              "the log's measured dt matters: qsmf at the fixed median period differs")
+        check_tuned(d, a.bin, want[2:], None, "candump log")
+        status = d.find_element(By.ID, "status").text
+        check("radar.log: frames" in status and "lost" in status,
+              "the log's counts are shown as qsmf-filter gives them: " + status)
+        # a DBC that does not describe the signal
+        open_file(d, os.path.join(tmp, "other.dbc"), "dbc-file")
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:5] + ["other.dbc"] +
+                        want[6:], None).stderr.decode().strip()
+        got = d.find_element(By.ID, "error").text
+        check(got == want_err and want_err, f"a DBC without the signal gets qsmf-filter's message: "
+              f"page '{got}', tool '{want_err}'")
+
+        # 6. bad input: the tool's own message, and the page still works
         bad = os.path.join(tmp, "bad.csv")
         with open(bad, "w") as f:
             f.write("time,distance,truth\n0,1,1\n0.01,abc,1\n")
+        set_field(d, "time-column", "")
         open_file(d, bad)
-        want = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1", "--T", "0.01", "--csv",
-                                           "--column", "distance"], bad).stderr.decode().strip()
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1", "--T", "0.01", "--csv",
+                                               "--column", "distance"], bad).stderr.decode().strip()
         got = d.find_element(By.ID, "error").text
-        check(got == want, f"a bad line gets qsmf-filter's message: page '{got}', tool '{want}'")
-        d.find_element(By.ID, "column").clear()
-        d.find_element(By.ID, "column").send_keys("speed")
+        check(got == want_err, f"a bad line gets qsmf-filter's message: page '{got}', tool '{want_err}'")
+        set_field(d, "column", "speed")
         open_file(d, csv)
         check("speed" in d.find_element(By.ID, "error").text,
               "a missing column is named: " + d.find_element(By.ID, "error").text)
-        d.find_element(By.ID, "column").clear()
-        d.find_element(By.ID, "column").send_keys("distance")
+        set_field(d, "column", "distance")
         open_file(d, csv)
         check(d.find_element(By.ID, "error").text == "" and page_series(d).get("qsmf"),
               "after bad files a good one is filtered again")
 
-        # 6. 10^6 samples: the time of one slider move (every filter shown), a figure
+        # 7. 10^6 samples: a progress bar, and the time of a slider move (every filter shown)
         big = os.path.join(tmp, "big.txt")
         recording(big, 1_000_000, 3)
-        d.find_element(By.ID, "csv").click()  # plain column again
-        d.find_element(By.ID, "truth").clear()
-        open_file(d, big)
-        check(d.find_element(By.ID, "error").text == "", "10^6 samples read")
-        d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.1;"
-                         "s.dispatchEvent(new Event('input'));")
+        d.execute_script("document.getElementById('csv').checked = false;")  # a plain column again
+        set_field(d, "truth", "")
+        d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
+        d.find_element(By.ID, "file").send_keys(big)
+        seen = set()
+        end = time.time() + 120
+        while time.time() < end:
+            shown, busy, status = d.execute_script(
+                "const s = window.playground.state; return [!document.getElementById('progress').hidden,"
+                " s.busy && s.series.qsmf === undefined, document.getElementById('status').textContent];")
+            if shown and "step" in status:
+                seen.add(status.split(" (step")[0].split(" ")[0])
+            if not busy:
+                break
+            time.sleep(0.02)
         idle(d)
-        t = d.execute_script("return window.playground.state.timings")
-        print(f"figure: 10^6 samples, one slider move filters qsmf and "
-              f"{len(page_series(d)) - 1} comparators in {t['filter']:.0f} ms, and with the "
-              f"metrics and both charts redrawn takes {t['refresh']:.0f} ms; reading took "
-              f"{t['read']:.0f} ms, tuning {t.get('tune', float('nan')):.0f} ms")
+        check(d.find_element(By.ID, "error").text == "", "10^6 samples read")
+        check(len(seen) >= 2, f"a progress bar and the step shown while 10^6 samples load: {sorted(seen)}")
+        check(d.execute_script("return document.getElementById('progress').hidden"),
+              "the progress bar is gone when done")
+        filt, total = [], []
+        for k in range(5):
+            d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.02;"
+                             "s.dispatchEvent(new Event('input'));")
+            idle(d)
+            t = d.execute_script("return window.playground.state.timings")
+            filt.append(t["filter"])
+            total.append(t["refresh"])
+        print(f"figure: 10^6 samples, a slider move (5 moves) filters qsmf and "
+              f"{len(page_series(d)) - 1} comparators in {min(filt):.0f}-{max(filt):.0f} ms, and with "
+              f"the metrics and both charts redrawn takes {min(total):.0f}-{max(total):.0f} ms; reading "
+              f"took {t['read']:.0f} ms, tuning {t.get('tune', float('nan')):.0f} ms")
     finally:
         d.quit()
         httpd.shutdown()

@@ -5,9 +5,27 @@
 
 const $ = (id) => document.getElementById(id);
 const state = {
-  module: null, name: "", text: "", u: null, truth: null, tuned: null,
+  module: null, name: "", text: "", kind: "text", dbc: null, u: null, truth: null, tuned: null,
+  times: null, perSecond: 1, nominalT: NaN, tuneU: null, counts: "",
   series: {}, timings: {}, plots: [], busy: false,
 };
+
+// A candump -l log: "(1718100000.000000) can0 655#A0001DD000000000" lines.
+function isCandump(text) {
+  return /^\s*\(\d+\.\d+\)\s+\S+\s+[0-9A-Fa-f]+#/.test(text.slice(0, 200));
+}
+
+// The recording has time stamps (a candump log, a CSV with a time column) and T is taken from
+// them: the median interval, as qsmf-filter and qsmf-tune take it when --T is not given.
+function timeColumn() {
+  return $("csv").checked ? $("time-column").value.trim() : "";
+}
+function hasStamps() {
+  return state.kind === "candump" || timeColumn() !== "";
+}
+function TFromStamps() {
+  return hasStamps() && $("T-stamps").checked;
+}
 
 // The shortest decimal that JavaScript reads back as x (as the tools print parameters).
 function fmt(x) {
@@ -21,35 +39,64 @@ function fmt(x) {
 // F and alpha as the tuner chose them until a slider moves (a slider's position would round
 // them), then as the sliders say: F to 4 significant digits, as the tuner rounds it.
 function readParams() {
-  const T = $("T").value.trim();
+  let T = $("T").value.trim();
+  if (TFromStamps()) {  // the log's median interval; a CSV's, as the tuner found it
+    const t = state.kind === "candump" ? state.nominalT : state.tuned && state.tuned.T;
+    T = t > 0 ? fmt(t) : "";
+  }
   const F = state.F !== undefined ? fmt(state.F)
                                   : fmt(Number(Math.pow(10, Number($("logF").value)).toPrecision(4)));
   const alpha = state.alpha !== undefined ? fmt(state.alpha) : fmt(Number($("alpha").value));
   return { T, F, alpha };
 }
 
-function inputArgs() {
+// The options that make qsmf-filter read this recording; timed: for a filter that steps over
+// the time stamps (qsmf), else the time column is left out (the comparators have a fixed period).
+function inputArgs(timed) {
   const a = [];
-  if ($("csv").checked) {
+  if (state.kind === "candump") {
+    a.push("--candump", state.name, "--dbc", state.dbc.name, "--signal", $("signal").value);
+    if ($("counter").value.trim()) a.push("--counter", $("counter").value.trim());
+    if ($("range").value.trim()) a.push("--range", $("range").value.trim());
+  } else if ($("csv").checked) {
     a.push("--csv");
     if ($("column").value.trim()) a.push("--column", $("column").value.trim());
+    if (timed) a.push(...timeArgs());
   }
   return a;
 }
 
-// qsmf-filter's command line for each filter shown (without the program name).
+function timeArgs() {
+  if (!timeColumn()) return [];
+  return ["--time-column", timeColumn()].concat($("time-unit").value === "ms" ? ["--time-unit", "ms"] : []);
+}
+
+// qsmf's --T: with the time stamps, qsmf-filter's own rule (a log: --T from-timestamps; a time
+// column: no --T, the median interval); else the period.
+function qsmfT(p) {
+  if (!TFromStamps()) return ["--T", p.T];
+  return state.kind === "candump" ? ["--T", "from-timestamps"] : [];
+}
+
+// qsmf-filter's whole command line for each filter shown (without the program name).
 function filterArgs() {
   const p = readParams();
-  const out = { qsmf: ["--F", p.F, "--alpha", p.alpha, "--T", p.T] };
+  const fixed = inputArgs(false);
+  const qsmf = ["--F", p.F, "--alpha", p.alpha].concat(qsmfT(p));
+  const out = { qsmf: qsmf.concat(inputArgs(true)) };
+  const v = state.tuned && state.tuned.velocity;
+  if (v && v.estimator === "stage")  // the tuner's velocity for the derivative objective
+    out["velocity-stage"] = qsmf.concat(["--velocity-stage", fmt(v.ratio)], inputArgs(true));
   if ($("use-median").checked)
-    out.median = ["--filter", "median", "--window", $("median-window").value.trim(), "--T", p.T];
+    out.median = ["--filter", "median", "--window", $("median-window").value.trim(), "--T", p.T]
+                     .concat(fixed);
   if ($("use-butterworth").checked)
     out.butterworth = ["--filter", "butterworth", "--cutoff", $("butterworth-cutoff").value.trim(),
-                       "--T", p.T];
+                       "--T", p.T].concat(fixed);
   if ($("use-one-euro").checked)
     out["one-euro"] = ["--filter", "one-euro", "--min-cutoff",
                        $("one-euro-min-cutoff").value.trim(), "--beta",
-                       $("one-euro-beta").value.trim(), "--T", p.T];
+                       $("one-euro-beta").value.trim(), "--T", p.T].concat(fixed);
   return out;
 }
 
@@ -61,18 +108,40 @@ function setStatus(message) {
   $("status").textContent = message;
 }
 
-// Reads the recording's text as qsmf-filter would (its option parser and line reader).
+// Reads the recording's text as qsmf-filter would (its option parser and line reader, or its
+// candump and DBC readers).
 function readRecording() {
   const p = readParams();
-  const base = ["--F", p.F, "--alpha", p.alpha, "--T", p.T];
-  const r = state.module.readSamples(base.concat(inputArgs()), state.text);
+  const base = ["--F", p.F, "--alpha", p.alpha].concat(qsmfT(p));
+  state.u = null;
+  state.truth = null;
+  state.times = null;
+  state.counts = "";
+  if (state.kind === "candump") {
+    if (!state.dbc) throw new Error("a candump log: open its DBC file too (and pick the signal)");
+    const r = state.module.readCandump(base.concat(inputArgs(true)), state.text, state.dbc.text);
+    if (r.error) throw new Error(r.error);
+    state.u = r.values;
+    state.times = r.micros;  // whole microseconds since the first sample
+    state.perSecond = 1e6;
+    state.nominalT = r.T;
+    state.tuneU = r.tuneValues;
+    state.counts = state.name + ": " + r.counts;
+    return;
+  }
+  const r = state.module.readSamples(base.concat(inputArgs(true)), state.text);
   if (r.error) throw new Error(r.error);
   state.u = r.values;
-  state.truth = null;
+  state.tuneU = r.values;
+  if (r.times) {
+    state.times = r.times;  // seconds
+    state.perSecond = 1;
+  }
   const truthCol = $("truth").value.trim();
   if (truthCol) {
     if (!$("csv").checked) throw new Error("a truth column needs a CSV recording (tick CSV)");
-    const t = state.module.readSamples(base.concat(["--csv", "--column", truthCol]), state.text);
+    const t = state.module.readSamples(base.concat(["--csv", "--column", truthCol], timeArgs()),
+                                       state.text);
     if (t.error) throw new Error(t.error);
     state.truth = t.values;
   }
@@ -93,8 +162,17 @@ function tune() {
   }
   if (sentinels.some((x) => !Number.isFinite(x)))
     throw new Error("qsmf-tune: --sentinel: not a number in '" + $("sentinels").value + "'");
+  const objective = $("objective").value;
   const t0 = performance.now();
-  const r = state.module.tune(state.u, Number(p.T), sentinels, range);
+  // As qsmf-tune takes each source: a time column onto its median period (or the given T), a
+  // log's samples one a period with the lost ones held, a plain column at T.
+  let r;
+  if (state.kind === "text" && state.times)
+    r = state.module.tuneTimed(state.times, state.u, TFromStamps() ? null : Number(p.T), sentinels,
+                               range, objective);
+  else
+    r = state.module.tune(state.tuneU, Number(p.T), sentinels,
+                          state.kind === "candump" ? null : range, objective);
   state.timings.tune = performance.now() - t0;
   if (r.error) throw new Error(r.error);
   state.tuned = JSON.parse(r.json);
@@ -127,8 +205,10 @@ function filterAll() {
   const args = filterArgs();
   const t0 = performance.now();
   const series = {};
+  const clock = state.times ? { t: state.times, perSecond: state.perSecond,
+                                nominalT: Number(readParams().T) } : null;
   for (const [name, a] of Object.entries(args)) {
-    const r = state.module.filter(a, state.u);
+    const r = state.module.filter(a, state.u, clock);
     if (r.error) throw new Error(r.error);
     series[name] = { x1: r.x1, x2: r.x2, rejected: r.rejected, args: a };
   }
@@ -195,25 +275,34 @@ function metrics() {
 
 function exportText() {
   const p = readParams();
-  const args = state.series.qsmf.args.concat(inputArgs());
+  const args = state.series.qsmf.args;
+  const stdin = state.kind === "candump" ? "" : " < " + (state.name || "recording.txt");
   const lines = [
     "# qsmf-filter",
-    "qsmf-filter " + args.join(" ") + " < " + (state.name || "recording.txt"),
+    "qsmf-filter " + args.join(" ") + stdin,
+  ];
+  if (state.series["velocity-stage"])
+    lines.push("qsmf-filter " + state.series["velocity-stage"].args.join(" ") + stdin +
+               "   # the tuner's velocity");
+  lines.push(
     "",
     "# qsmf-node: the channel's filter lines",
     "F = " + p.F,
-    "alpha = " + p.alpha,
-    "T = " + p.T,
+    "alpha = " + p.alpha);
+  if (state.kind === "candump" && TFromStamps())
+    lines.push("T = from-timestamps", "nominal_T = " + p.T);
+  else
+    lines.push("T = " + p.T);
+  lines.push(
     "",
     "// firmware (C++)",
-    "constexpr qsmf::Params<float> params{" + p.F + "f, " + p.alpha + "f, " + p.T + "f};",
-  ];
+    "constexpr qsmf::Params<float> params{" + p.F + "f, " + p.alpha + "f, " + p.T + "f};");
   $("export").textContent = lines.join("\n");
   return $("export").textContent;
 }
 
 const colours = { input: "#bbb", truth: "#000", qsmf: "#d62728", median: "#1f77b4",
-                  butterworth: "#2ca02c", "one-euro": "#9467bd" };
+                  butterworth: "#2ca02c", "one-euro": "#9467bd", "velocity-stage": "#ff7f0e" };
 
 function draw() {
   for (const p of state.plots) p.destroy();
@@ -221,7 +310,8 @@ function draw() {
   const T = Number(readParams().T);
   const n = state.u.length;
   const t = new Float64Array(n);
-  for (let k = 0; k < n; ++k) t[k] = k * T;
+  for (let k = 0; k < n; ++k)
+    t[k] = state.times ? state.times[k] / state.perSecond : k * T;
   const width = Math.max(400, $("plots").clientWidth - 10);
   const sync = uPlot.sync("qsmf");
   const linked = (u) => {  // zooming one chart zooms the other
@@ -265,61 +355,134 @@ function refresh() {
     draw();
     state.timings.refresh = performance.now() - t0;
     setStatus(state.u.length + " samples; filtered in " + state.timings.filter.toFixed(1) + " ms" +
-              (state.timings.tune !== undefined ? ", tuned in " + state.timings.tune.toFixed(0) + " ms" : ""));
+              (state.timings.tune !== undefined ? ", tuned in " + state.timings.tune.toFixed(0) + " ms" : "") +
+              (TFromStamps() ? "; T " + p.T + " s, the median interval" : "") +
+              (state.counts ? "\n" + state.counts : ""));
   } catch (e) {
     showError(e.message);
   }
 }
 
-// Long work runs after the browser has painted the status line.
-function later(message, work) {
-  setStatus(message);
+// Long work in steps, each after the browser has painted the status line and the progress bar:
+// the module's calls are synchronous, and reading, tuning and filtering 10^6 samples take
+// seconds together.
+function inSteps(steps) {
   state.busy = true;
-  setTimeout(() => {
-    try { work(); } catch (e) { showError(e.message); }
-    state.busy = false;
-  }, 20);
+  const bar = $("progress");
+  bar.hidden = false;
+  let i = 0;
+  const next = () => {
+    if (i >= steps.length) {
+      bar.hidden = true;
+      state.busy = false;
+      return;
+    }
+    const [what, work] = steps[i];
+    const message = typeof what === "function" ? what() : what;
+    setStatus(message + " (step " + (i + 1) + " of " + steps.length + ")");
+    bar.value = i / steps.length;
+    ++i;
+    setTimeout(() => {
+      try {
+        work();
+      } catch (e) {
+        showError(e.message);
+        setStatus("");
+        i = steps.length;
+      }
+      next();
+    }, 20);
+  };
+  next();
 }
 
 function load(text, name) {
   state.text = text;
   state.name = name;
+  state.kind = isCandump(text) ? "candump" : "text";
   state.tuned = null;
+  state.series = {};
   state.timings = {};
-  if (/,/.test(text.slice(0, 200))) $("csv").checked = true;
-  later("reading " + name + " ...", () => {
-    showError("");
-    const t0 = performance.now();
-    readRecording();
-    state.timings.read = performance.now() - t0;
-    setStatus("tuning " + state.u.length + " samples ...");
-    tune();
-    refresh();
-  });
+  showError("");
+  if (state.kind === "text" && /,/.test(text.slice(0, 200))) $("csv").checked = true;
+  if (state.kind === "candump" && !state.dbc) {
+    setStatus(name + " is a candump log: open its DBC file and pick the signal");
+    return;
+  }
+  inSteps([
+    ["reading " + name, () => {
+      const t0 = performance.now();
+      readRecording();
+      state.timings.read = performance.now() - t0;
+    }],
+    [() => "tuning " + (state.u ? state.u.length : "the") + " samples", () => tune()],
+    ["filtering and drawing", () => refresh()],
+  ]);
 }
 
-function openFile(file) {
+// A DBC file: its signals offered for the signal field (which keeps what it holds, so that a
+// DBC without that signal gets qsmf-filter's message), and a candump log read again with it.
+function setDbc(text, name) {
+  const r = state.module.dbcSignals(name, text);
+  if (r.error) {
+    showError(r.error);
+    return;
+  }
+  state.dbc = { name, text };
+  $("dbc-name").textContent = name;
+  const list = $("signals");
+  list.textContent = "";
+  const signals = r.signals.split("\n").filter((x) => x.length);
+  for (const sg of signals) {
+    const o = document.createElement("option");
+    o.value = sg;
+    list.append(o);
+  }
+  if (!$("signal").value.trim() && signals.length) $("signal").value = signals[0];
+  if (state.kind === "candump" && state.text) load(state.text, state.name);
+}
+
+function isDbc(name, text) {
+  return /\.dbc$/i.test(name) || /^BO_ \d+/m.test(text.slice(0, 20000));
+}
+
+function openFile(file, asDbc) {
   const reader = new FileReader();
-  reader.onload = () => load(String(reader.result), file.name);
+  reader.onload = () => {
+    const text = String(reader.result);
+    if (asDbc || isDbc(file.name, text)) setDbc(text, file.name);
+    else load(text, file.name);
+  };
   reader.onerror = () => showError("could not read " + file.name);
   reader.readAsText(file);
 }
 
+function reload() {
+  if (state.text) load(state.text, state.name);
+}
+
 function wire() {
-  $("file").addEventListener("change", (e) => {
-    if (e.target.files[0]) openFile(e.target.files[0]);
+  const picked = (asDbc) => (e) => {
+    for (const f of e.target.files) openFile(f, asDbc);
     e.target.value = "";  // so that choosing the same file again (edited, or after an error) reads it
-  });
+  };
+  $("file").addEventListener("change", picked(false));
+  $("dbc-file").addEventListener("change", picked(true));
   const drop = $("drop");
   drop.addEventListener("dragover", (e) => { e.preventDefault(); drop.classList.add("over"); });
   drop.addEventListener("dragleave", () => drop.classList.remove("over"));
   drop.addEventListener("drop", (e) => {
     e.preventDefault();
     drop.classList.remove("over");
-    if (e.dataTransfer.files[0]) openFile(e.dataTransfer.files[0]);
+    for (const f of e.dataTransfer.files) openFile(f, false);
   });
-  $("load").addEventListener("click", () => { if (state.text) load(state.text, state.name); });
-  $("tune").addEventListener("click", () => later("tuning ...", () => { tune(); refresh(); }));
+  $("load").addEventListener("click", reload);
+  $("tune").addEventListener("click", () => inSteps([["tuning", () => { tune(); refresh(); }]]));
+  $("objective").addEventListener("change", () => {
+    if (state.u) inSteps([["tuning for the " + $("objective").value, () => { tune(); refresh(); }]]);
+  });
+  for (const id of ["signal", "counter", "T-stamps"])
+    $(id).addEventListener("change", () => { if (state.kind === "candump" || id === "T-stamps") reload(); });
   $("logF").addEventListener("input", () => { state.F = undefined; refresh(); });
   $("alpha").addEventListener("input", () => { state.alpha = undefined; refresh(); });
   for (const id of ["use-median", "median-window", "use-butterworth", "butterworth-cutoff",
