@@ -6,7 +6,9 @@ series, tuning, export and error messages against the command-line tools on the 
 
 1. a recording (sine, noise, impulses) opened with the file picker: the plotted x1 and x2 of qsmf
    and of each comparator are bit for bit qsmf-filter's output for the page's own command line,
-   and the tuned F and alpha are qsmf-tune's;
+   and the tuned F and alpha are qsmf-tune's; then a distance sensor's readings with missing
+   readings (0) and false echoes, the sentinel and a range given: the tuning is qsmf-tune
+   --sentinel --range's, and the readings are held (written nan for qsmf-filter) as it says;
 2. the F slider moved: qsmf is filtered again, and again equals qsmf-filter with the new F;
 3. the export names that command line, the node's lines and the firmware's Params;
 4. a CSV with jittered time stamps, a value and a truth column, picked by name: qsmf steps over
@@ -19,7 +21,8 @@ series, tuning, export and error messages against the command-line tools on the 
    the same files; a DBC that does not describe the signal gets qsmf-filter's own message;
 6. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
 7. 10^6 samples: a progress bar while the page reads, tunes and filters, and the time a slider
-   move takes to filter them all, printed (a figure, not asserted: the machines are shared).
+   move takes to filter them all, printed (a figure, not asserted: the machines are shared); the
+   same for 10^6 lines of a CSV with a time column.
 """
 import argparse
 import functools
@@ -121,16 +124,25 @@ def same_bits(a, b):
 def page_series(d):
     return d.execute_script(
         "const s = window.playground.state.series; const o = {};"
-        "for (const k in s) o[k] = {x1: Array.from(s[k].x1), x2: Array.from(s[k].x2), args: s[k].args};"
+        "for (const k in s) o[k] = {x1: Array.from(s[k].x1), x2: Array.from(s[k].x2), args: s[k].args,"
+        " held: s[k].held};"
         "return o;")
 
 
 def check_series(d, bin_dir, path, label):
-    """Every plotted series against qsmf-filter run with the page's own command line for it."""
+    """Every plotted series against qsmf-filter run with the page's own command line for it (on
+    the recording with the sentinel readings written nan where the page holds them)."""
     series = page_series(d)
     check(set(series) >= {"qsmf", "median", "butterworth"}, label + ": qsmf and the comparators plotted")
     for name, s in series.items():
-        x1, x2 = filter_output(bin_dir, s["args"], path)
+        given = path
+        if s["held"]:
+            with open(path) as f:
+                lines = f.read().splitlines()
+            given = path + ".held"
+            with open(given, "w") as f:
+                f.write("".join(("nan" if float(x) in s["held"] else x) + "\n" for x in lines))
+        x1, x2 = filter_output(bin_dir, s["args"], given)
         check(same_bits(s["x1"], x1) and same_bits(s["x2"], x2),
               f"{label}: {name}'s x1 and x2 are qsmf-filter {' '.join(s['args'])}'s, bit for bit")
     return series
@@ -170,6 +182,33 @@ def recording(path, n, seed, csv=False):
             x = 10 * math.sin(2 * math.pi * 0.3 * t)
             u = x + rng.gauss(0, 0.2) + (rng.choice([-8, 8]) if rng.random() < 0.03 else 0)
             f.write(f"{t:.6f},{u!r},{x!r}\n" if csv else f"{u!r}\n")
+
+
+def slider_figure(d, what):
+    """Five F slider moves: the time each took to filter every series, and with the redraw."""
+    filt, total = [], []
+    for k in range(5):
+        d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.02;"
+                         "s.dispatchEvent(new Event('input'));")
+        idle(d)
+        t = d.execute_script("return window.playground.state.timings")
+        filt.append(t["filter"])
+        total.append(t["refresh"])
+    print(f"figure: {what}, a slider move (5 moves) filters qsmf and {len(page_series(d)) - 1} "
+          f"comparators in {min(filt):.0f}-{max(filt):.0f} ms, and with the metrics and both charts "
+          f"redrawn takes {min(total):.0f}-{max(total):.0f} ms; reading took {t['read']:.0f} ms, "
+          f"tuning {t.get('tune', float('nan')):.0f} ms")
+
+
+def echo_recording(path, n, seed):
+    """A distance sensor's readings: a slow sine, 4 % missing readings (0) and 3 % false echoes."""
+    rng = random.Random(seed)
+    with open(path, "w") as f:
+        for k in range(n):
+            x = 50 + 20 * math.sin(2 * math.pi * 0.2 * k * 0.01)
+            r = rng.random()
+            u = 0.0 if r < 0.04 else (rng.uniform(5, 30) if r < 0.07 else x + rng.gauss(0, 0.3))
+            f.write(f"{u!r}\n")
 
 
 def candump_fixture(work):
@@ -222,6 +261,32 @@ def main():
         check_series(d, a.bin, plain, "plain column")
         check_tuned(d, a.bin, ["--T", "0.01"], plain, "plain column")
         check(d.find_element(By.ID, "hint").text != "", "a 'when to use it' hint is shown")
+
+        # 1b. a plain column with missing readings (0) and false echoes, the sentinel and a range
+        # given: the tuning is qsmf-tune --sentinel --range's, the readings held where it says
+        echoes = os.path.join(tmp, "echoes.txt")
+        echo_recording(echoes, 3000, 1)
+        set_field(d, "sentinels", "0")
+        set_field(d, "range", "35:75")
+        open_file(d, echoes)
+        check(d.find_element(By.ID, "error").text == "", "no error with sentinels and a range")
+        tuned = check_tuned(d, a.bin, ["--T", "0.01", "--sentinel", "0", "--range", "35:75"], echoes,
+                            "sentinels and range")
+        plain_tune = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--sentinel", "0", "--format", "json"],
+                                     echoes).stdout)
+        check(plain_tune["F"] != tuned["F"], f"the range mattered (F {plain_tune['F']} without it)")
+        page = d.execute_script("return window.playground.state.tuned")
+        check(page.get("hold_sentinels") == tuned.get("hold_sentinels") is True and
+              d.find_element(By.ID, "hold").is_selected(),
+              f"the tuner holds the sentinels (hold_sentinels {tuned.get('hold_sentinels')}), the page too")
+        series = check_series(d, a.bin, echoes, "sentinels held")
+        check(series["qsmf"]["held"] == [0], "the page filtered with the sentinel readings held")
+        text = d.find_element(By.ID, "export").text
+        check("awk '{ print ($1 == 0) ? \"nan\" : $1 }' echoes.txt | qsmf-filter" in text,
+              "the export writes the held readings nan for qsmf-filter, as qsmf-tune does")
+        set_field(d, "sentinels", "")
+        set_field(d, "range", "")
+        open_file(d, plain)
 
         # 2. the F slider
         before = page_series(d)["qsmf"]["args"]
@@ -350,18 +415,16 @@ def main():
         check(len(seen) >= 2, f"a progress bar and the step shown while 10^6 samples load: {sorted(seen)}")
         check(d.execute_script("return document.getElementById('progress').hidden"),
               "the progress bar is gone when done")
-        filt, total = [], []
-        for k in range(5):
-            d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.02;"
-                             "s.dispatchEvent(new Event('input'));")
-            idle(d)
-            t = d.execute_script("return window.playground.state.timings")
-            filt.append(t["filter"])
-            total.append(t["refresh"])
-        print(f"figure: 10^6 samples, a slider move (5 moves) filters qsmf and "
-              f"{len(page_series(d)) - 1} comparators in {min(filt):.0f}-{max(filt):.0f} ms, and with "
-              f"the metrics and both charts redrawn takes {min(total):.0f}-{max(total):.0f} ms; reading "
-              f"took {t['read']:.0f} ms, tuning {t.get('tune', float('nan')):.0f} ms")
+        slider_figure(d, "10^6 samples")
+        # and 10^6 lines of a CSV with jittered time stamps: qsmf steps over each dt
+        big_csv = os.path.join(tmp, "big.csv")
+        recording(big_csv, 1_000_000, 4, csv=True)
+        set_field(d, "column", "distance")
+        set_field(d, "time-column", "time")
+        open_file(d, big_csv)
+        check(d.find_element(By.ID, "error").text == "", "10^6 time-stamped lines read")
+        check("--time-column" in page_series(d)["qsmf"]["args"], "qsmf steps over the time column")
+        slider_figure(d, "10^6 time-stamped CSV lines")
     finally:
         d.quit()
         httpd.shutdown()

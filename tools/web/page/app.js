@@ -180,7 +180,16 @@ function tune() {
   state.alpha = state.tuned.alpha;
   $("logF").value = Math.log10(state.tuned.F);
   $("alpha").value = state.tuned.alpha;
+  // The tuner scored the sentinel readings both as values and held (refused, as NaN) and says
+  // which is better; qsmf-filter holds them when they are written nan (a log's it cannot).
+  $("hold").checked = state.kind !== "candump" && state.tuned.hold_sentinels === true;
+  $("hold").disabled = state.kind === "candump";
   hint();
+}
+
+// The sentinel values the filters hold (take as NaN), if the hold box is ticked.
+function heldSentinels() {
+  return $("hold").checked && state.kind !== "candump" ? parseList($("sentinels").value) : [];
 }
 
 // "When to use it", from the tuner's diagnostics (the README's rule of thumb).
@@ -207,10 +216,15 @@ function filterAll() {
   const series = {};
   const clock = state.times ? { t: state.times, perSecond: state.perSecond,
                                 nominalT: Number(readParams().T) } : null;
+  const held = heldSentinels();
+  let u = state.u;
+  if (held.length) {
+    u = Float64Array.from(state.u, (x) => (held.includes(x) ? NaN : x));
+  }
   for (const [name, a] of Object.entries(args)) {
-    const r = state.module.filter(a, state.u, clock);
+    const r = state.module.filter(a, u, clock);
     if (r.error) throw new Error(r.error);
-    series[name] = { x1: r.x1, x2: r.x2, rejected: r.rejected, args: a };
+    series[name] = { x1: r.x1, x2: r.x2, rejected: r.rejected, args: a, held };
   }
   state.timings.filter = performance.now() - t0;
   state.series = series;
@@ -276,13 +290,22 @@ function metrics() {
 function exportText() {
   const p = readParams();
   const args = state.series.qsmf.args;
-  const stdin = state.kind === "candump" ? "" : " < " + (state.name || "recording.txt");
+  let stdin = state.kind === "candump" ? "" : " < " + (state.name || "recording.txt");
+  let pipe = "";
+  const held = heldSentinels();
+  if (held.length && !$("csv").checked) {  // as qsmf-tune writes it
+    const cond = held.map((x) => "$1 == " + fmt(x)).join(" || ");
+    pipe = "awk '{ print (" + cond + ") ? \"nan\" : $1 }' " + (state.name || "recording.txt") + " | ";
+    stdin = "";
+  } else if (held.length) {
+    stdin += "  (with the sentinel readings replaced by nan)";
+  }
   const lines = [
     "# qsmf-filter",
-    "qsmf-filter " + args.join(" ") + stdin,
+    pipe + "qsmf-filter " + args.join(" ") + stdin,
   ];
   if (state.series["velocity-stage"])
-    lines.push("qsmf-filter " + state.series["velocity-stage"].args.join(" ") + stdin +
+    lines.push(pipe + "qsmf-filter " + state.series["velocity-stage"].args.join(" ") + stdin +
                "   # the tuner's velocity");
   lines.push(
     "",
@@ -483,6 +506,7 @@ function wire() {
   });
   for (const id of ["signal", "counter", "T-stamps"])
     $(id).addEventListener("change", () => { if (state.kind === "candump" || id === "T-stamps") reload(); });
+  $("hold").addEventListener("change", refresh);
   $("logF").addEventListener("input", () => { state.F = undefined; refresh(); });
   $("alpha").addEventListener("input", () => { state.alpha = undefined; refresh(); });
   for (const id of ["use-median", "median-window", "use-butterworth", "butterworth-cutoff",

@@ -60,9 +60,8 @@ qsmf::cli::Options options_of(const std::vector<std::string>& args) {
 }
 
 val float64_array(const std::vector<double>& v) {
-  return val::global("Float64Array")
-      .new_(emscripten::typed_memory_view(v.size(), v.data()))
-      .call<val>("slice");  // a copy: the view would die with v
+  // new Float64Array(view) copies: the view would die with v.
+  return val::global("Float64Array").new_(emscripten::typed_memory_view(v.size(), v.data()));
 }
 
 val result_error(const std::string& message) {
