@@ -194,7 +194,8 @@ def slider_figure(d, what):
         t = d.execute_script("return window.playground.state.timings")
         filt.append(t["filter"])
         total.append(t["refresh"])
-    print(f"figure: {what}, a slider move (5 moves) filters qsmf and {len(page_series(d)) - 1} "
+    names = d.execute_script("return Object.keys(window.playground.state.series)")  # not 10^6 values
+    print(f"figure: {what}, a slider move (5 moves) filters qsmf and {len(names) - 1} "
           f"comparators in {min(filt):.0f}-{max(filt):.0f} ms, and with the metrics and both charts "
           f"redrawn takes {min(total):.0f}-{max(total):.0f} ms; reading took {t['read']:.0f} ms, "
           f"tuning {t.get('tune', float('nan')):.0f} ms")
@@ -423,7 +424,8 @@ def main():
         set_field(d, "time-column", "time")
         open_file(d, big_csv)
         check(d.find_element(By.ID, "error").text == "", "10^6 time-stamped lines read")
-        check("--time-column" in page_series(d)["qsmf"]["args"], "qsmf steps over the time column")
+        check("--time-column" in d.execute_script("return window.playground.state.series.qsmf.args"),
+              "qsmf steps over the time column")
         slider_figure(d, "10^6 time-stamped CSV lines")
     finally:
         d.quit()

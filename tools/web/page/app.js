@@ -355,7 +355,9 @@ function draw() {
     sync.sub(u);
     state.plots.push(u);
   };
-  const value = [["input", state.u]];
+  // uPlot draws a gap at null, not at NaN (a refused or lost reading).
+  const gaps = (y) => (y.some(Number.isNaN) ? Array.from(y, (x) => (Number.isNaN(x) ? null : x)) : y);
+  const value = [["input", gaps(state.u)]];
   if (state.truth) value.push(["truth", state.truth]);
   for (const [name, s] of Object.entries(state.series)) value.push([name, s.x1]);
   make("value x1", value, $("plot-value"));
