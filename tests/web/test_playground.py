@@ -339,6 +339,14 @@ def main():
         stage = tuned["velocity"]["estimator"] == "stage"
         check(("velocity-stage" in series) == stage,
               f"the tuner's velocity estimator ({tuned['velocity']['estimator']}) is plotted")
+        # where the tuner chooses the velocity stage (none of these recordings makes it), the
+        # page plots it: the choice put in by hand, the series against qsmf-filter --velocity-stage
+        d.execute_script("const s = window.playground.state;"
+                         "s.tuned.velocity = {estimator: 'stage', ratio: 826.4}; window.playground.refresh();")
+        series = check_series(d, a.bin, csv, "velocity stage")
+        check("velocity-stage" in series and series["velocity-stage"]["args"][4:8] ==
+              ["--velocity-stage", "826.4", "--csv", "--column"],
+              "the velocity stage is plotted: " + str(series.get("velocity-stage", {}).get("args")))
         Select(d.find_element(By.ID, "objective")).select_by_value("value")
         idle(d)
 
