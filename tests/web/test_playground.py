@@ -339,6 +339,22 @@ def main():
         stage = tuned["velocity"]["estimator"] == "stage"
         check(("velocity-stage" in series) == stage,
               f"the tuner's velocity estimator ({tuned['velocity']['estimator']}) is plotted")
+        # the same recording with its times in ms (--time-unit ms)
+        csv_ms = os.path.join(tmp, "log-ms.csv")
+        with open(csv) as f, open(csv_ms, "w") as g:
+            g.write(f.readline())
+            for line in f:
+                t, rest = line.split(",", 1)
+                g.write(f"{float(t) * 1000:.3f},{rest}")
+        Select(d.find_element(By.ID, "time-unit")).select_by_value("ms")
+        open_file(d, csv_ms)
+        series = check_series(d, a.bin, csv_ms, "time column in ms")
+        check(series["qsmf"]["args"][-2:] == ["--time-unit", "ms"], "qsmf-filter --time-unit ms")
+        check_tuned(d, a.bin, want + ["--time-unit", "ms", "--objective", "derivative"], csv_ms,
+                    "time column in ms")
+        Select(d.find_element(By.ID, "time-unit")).select_by_value("s")
+        open_file(d, csv)
+
         # where the tuner chooses the velocity stage (none of these recordings makes it), the
         # page plots it: the choice put in by hand, the series against qsmf-filter --velocity-stage
         d.execute_script("const s = window.playground.state;"
@@ -374,6 +390,29 @@ def main():
         status = d.find_element(By.ID, "status").text
         check("radar.log: frames" in status and "lost" in status,
               "the log's counts are shown as qsmf-filter gives them: " + status)
+        # a signal whose DBC range refuses half its values (held; qsmf-filter's advice shown),
+        # and the same with --range off
+        set_field(d, "signal", "RadarTrack.RelSpeed")
+        set_field(d, "counter", "")
+        for rng in ("", "off"):
+            set_field(d, "range", rng)
+            d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
+            d.find_element(By.ID, "load").click()
+            wait_for(d, "const s = window.playground.state; return !s.busy && "
+                        "(s.series.qsmf !== undefined || document.getElementById('error').textContent)",
+                     "the log to be read again")
+            label = "RelSpeed" + (" --range off" if rng else ", the DBC's range")
+            check(d.find_element(By.ID, "error").text == "", label + ": no error")
+            series = check_series(d, a.bin, None, label)
+            check_tuned(d, a.bin, series["qsmf"]["args"][6:], None, label)
+            status = d.find_element(By.ID, "status").text
+            advice = "outside the DBC's [0|127.5] refused (if that range is wrong: --range LO:HI or --range off)"
+            check((advice in status) == (rng == ""), f"{label}: qsmf-filter's advice on the range "
+                  f"{'shown' if rng == '' else 'not shown'}: {status}")
+        set_field(d, "range", "")
+        set_field(d, "signal", "RadarTrack.Distance")
+        set_field(d, "counter", "Counter")
+
         # a DBC that does not describe the signal
         open_file(d, os.path.join(tmp, "other.dbc"), "dbc-file")
         want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:5] + ["other.dbc"] +

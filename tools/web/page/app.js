@@ -154,8 +154,8 @@ function parseList(text) {
 function tune() {
   const p = readParams();
   const sentinels = parseList($("sentinels").value);
-  let range = null;
-  if ($("range").value.trim()) {
+  let range = null;  // a log's range is its decoder's (--range in inputArgs), not the tuner's
+  if ($("range").value.trim() && state.kind !== "candump") {
     range = $("range").value.split(":").map(Number);
     if (range.length !== 2 || range.some((x) => !Number.isFinite(x)))
       throw new Error("qsmf-tune: --range: expected LO:HI, got '" + $("range").value + "'");
@@ -171,8 +171,7 @@ function tune() {
     r = state.module.tuneTimed(state.times, state.u, TFromStamps() ? null : Number(p.T), sentinels,
                                range, objective);
   else
-    r = state.module.tune(state.tuneU, Number(p.T), sentinels,
-                          state.kind === "candump" ? null : range, objective);
+    r = state.module.tune(state.tuneU, Number(p.T), sentinels, range, objective);
   state.timings.tune = performance.now() - t0;
   if (r.error) throw new Error(r.error);
   state.tuned = JSON.parse(r.json);

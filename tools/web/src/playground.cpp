@@ -138,7 +138,8 @@ val dbc_signals(const std::string& name, const std::string& text) {
 val read_candump(const val& args_in, const std::string& log_text, const std::string& dbc_text) {
   std::vector<qsmf::hal::DbcLogSample> samples;
   qsmf::hal::DbcLogCounts counts;
-  std::string error;
+  std::string error, signal;
+  qsmf::hal::DbcRange::Kind dbc_range_kind{};
   try {
     const qsmf::cli::Options o = options_of(strings_of(args_in));
     if (!o.candump)
@@ -149,6 +150,8 @@ val read_candump(const val& args_in, const std::string& log_text, const std::str
                                      o.counter.value_or(std::string()), o.dbc_range, samples,
                                      counts, error))
       return result_error("qsmf-filter: " + error);
+    signal = *o.signal;
+    dbc_range_kind = o.dbc_range.kind;
   } catch (const qsmf::cli::UsageError& e) {
     return result_error(std::string("qsmf-filter: ") + e.what());
   }
@@ -167,7 +170,13 @@ val read_candump(const val& args_in, const std::string& log_text, const std::str
   r.set("micros", float64_array(micros));
   r.set("tuneValues", float64_array(tune_values));
   r.set("T", qsmf::hal::median_interval(samples));
-  r.set("counts", qsmf::hal::describe(counts));
+  std::string counts_text = qsmf::hal::describe(counts);
+  // As qsmf-filter says it, since a wrong range in a real DBC otherwise looks like a sensor fault.
+  if (counts.refused_range != 0 && dbc_range_kind == qsmf::hal::DbcRange::Kind::dbc)
+    counts_text += "\n" + std::to_string(counts.refused_range) + " values of " + signal +
+                   " outside the DBC's " + qsmf::hal::range_text(counts.checked) +
+                   " refused (if that range is wrong: --range LO:HI or --range off)";
+  r.set("counts", counts_text);
   r.set("error", std::string());
   return r;
 }
