@@ -18,7 +18,9 @@ series, tuning, export and error messages against the command-line tools on the 
 5. a candump -l log with its DBC (tests/hal/dbc/radar, its time stamps jittered and some frames
    left out here, so that dt varies and the rolling counter has gaps): the series are
    qsmf-filter --candump --dbc --signal --counter --T from-timestamps's, the tuning qsmf-tune's on
-   the same files; a DBC that does not describe the signal gets qsmf-filter's own message;
+   the same files; the same for a signal whose DBC range refuses half its values, and with
+   --range off; a DBC that does not describe the signal, and a log line that does not parse, get
+   qsmf-filter's own message;
 6. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
 7. 10^6 samples: a progress bar while the page reads, tunes and filters, and the time a slider
    move takes to filter them all, printed (a figure, not asserted: the machines are shared); the
@@ -412,6 +414,17 @@ def main():
         set_field(d, "range", "")
         set_field(d, "signal", "RadarTrack.Distance")
         set_field(d, "counter", "Counter")
+
+        # a log line that does not parse
+        with open(os.path.join(tmp, "radar.log")) as f, open(os.path.join(tmp, "bad.log"), "w") as g:
+            g.write("".join(f.readlines()[:60]) + "(1718100001.300000) can0 655#XYZ\n")
+        open_file(d, os.path.join(tmp, "bad.log"))
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:2] + ["--candump", "bad.log"] +
+                        want[4:], None).stderr.decode().strip()
+        got = d.find_element(By.ID, "error").text
+        check(got == want_err and "bad.log:61" in got,
+              f"a bad log line gets qsmf-filter's message: page '{got}', tool '{want_err}'")
+        open_file(d, os.path.join(tmp, "radar.log"))
 
         # a DBC that does not describe the signal
         open_file(d, os.path.join(tmp, "other.dbc"), "dbc-file")
