@@ -88,7 +88,8 @@ def wait_for(d, script, what, timeout=120):
 
 
 def idle(d):
-    wait_for(d, "return window.playground && !window.playground.state.busy", "the page to finish")
+    wait_for(d, "const s = window.playground && window.playground.state; return s && !s.busy && !s.pending",
+             "the page to finish")
 
 
 def open_file(d, path, field="file"):
@@ -477,6 +478,17 @@ def main():
         check(d.execute_script("return document.getElementById('progress').hidden"),
               "the progress bar is gone when done")
         slider_figure(d, "10^6 samples")
+        # a drag: ten input events before the page gets to re-filter make one re-filter, at the
+        # slider's last position
+        before = d.execute_script("return window.playground.state.refreshes")
+        d.execute_script("const s = document.getElementById('logF');"
+                         "for (let k = 0; k < 10; ++k) { s.value = Number(s.value) + 0.01;"
+                         " s.dispatchEvent(new Event('input')); }")
+        idle(d)
+        after, qargs, p = d.execute_script("const s = window.playground.state; return [s.refreshes,"
+                                           " s.series.qsmf.args, window.playground.readParams()];")
+        check(after - before == 1 and qargs[1] == p["F"],
+              f"a drag of ten input events re-filters once ({after - before}), at the last F ({qargs[1]})")
         # and 10^6 lines of a CSV with jittered time stamps: qsmf steps over each dt
         big_csv = os.path.join(tmp, "big.csv")
         recording(big_csv, 1_000_000, 4, csv=True)

@@ -7,7 +7,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   module: null, name: "", text: "", kind: "text", dbc: null, u: null, truth: null, tuned: null,
   times: null, perSecond: 1, nominalT: NaN, tuneU: null, counts: "",
-  series: {}, timings: {}, plots: [], busy: false,
+  series: {}, timings: {}, plots: [], busy: false, pending: false,
 };
 
 // A candump -l log: "(1718100000.000000) can0 655#A0001DD000000000" lines.
@@ -367,6 +367,7 @@ function draw() {
 // Filter, measure and draw again; what a slider move does.
 function refresh() {
   if (!state.u) return;
+  state.refreshes = (state.refreshes || 0) + 1;
   const t0 = performance.now();
   try {
     showError("");
@@ -385,6 +386,17 @@ function refresh() {
   } catch (e) {
     showError(e.message);
   }
+}
+
+// A dragged slider sends input events faster than 10^6 samples re-filter: the ones that arrive
+// while a re-filter is due make that one re-filter, at the slider's latest position.
+function refreshSoon() {
+  if (state.pending) return;
+  state.pending = true;
+  setTimeout(() => {
+    state.pending = false;
+    refresh();
+  }, 0);
 }
 
 // Long work in steps, each after the browser has painted the status line and the progress bar:
@@ -508,8 +520,8 @@ function wire() {
   for (const id of ["signal", "counter", "T-stamps"])
     $(id).addEventListener("change", () => { if (state.kind === "candump" || id === "T-stamps") reload(); });
   $("hold").addEventListener("change", refresh);
-  $("logF").addEventListener("input", () => { state.F = undefined; refresh(); });
-  $("alpha").addEventListener("input", () => { state.alpha = undefined; refresh(); });
+  $("logF").addEventListener("input", () => { state.F = undefined; refreshSoon(); });
+  $("alpha").addEventListener("input", () => { state.alpha = undefined; refreshSoon(); });
   for (const id of ["use-median", "median-window", "use-butterworth", "butterworth-cutoff",
                     "use-one-euro", "one-euro-min-cutoff", "one-euro-beta", "T"])
     $(id).addEventListener("change", refresh);
