@@ -167,6 +167,22 @@ def check_tuned(d, bin_dir, args, path, label):
     return tuned
 
 
+def check_params_line(text, p):
+    """The export's firmware line compiles against the core's params.hpp and holds the page's F,
+    alpha and T as float literals."""
+    line = [x for x in text.splitlines() if x.startswith("constexpr qsmf::Params<float>")]
+    check(len(line) == 1, "the export has the firmware's Params line")
+    if len(line) != 1:
+        return
+    src = "#include \"qsmf/params.hpp\"\n" + line[0] + "\n" + "".join(
+        f"static_assert(params.{k} == float({p[k]}));\n" for k in ("F", "alpha", "T"))
+    c = subprocess.run([shutil.which("g++") or "c++", "-std=c++20", "-fsyntax-only", "-Werror",
+                        "-I", os.path.join(ROOT, "core", "include"), "-x", "c++", "-"],
+                       input=src, capture_output=True, text=True)
+    check(c.returncode == 0, f"the Params line compiles with F, alpha and T the page's: {line[0]} "
+          + c.stderr.strip()[:300])
+
+
 def set_field(d, field, text):
     e = d.find_element(By.ID, field)
     e.clear()
@@ -307,8 +323,7 @@ def main():
         p = d.execute_script("return window.playground.readParams()")
         check(f"F = {p['F']}" in text and f"alpha = {p['alpha']}" in text and f"T = {p['T']}" in text,
               "the export has the node's F, alpha and T lines")
-        check(f"qsmf::Params<float> params{{{p['F']}f, {p['alpha']}f, {p['T']}f}}" in text,
-              "the export has the firmware's Params line")
+        check_params_line(text, p)
 
         # 4. a CSV with jittered time stamps, the value, time and truth columns picked by name
         csv = os.path.join(tmp, "log.csv")
@@ -391,6 +406,8 @@ def main():
               "the log's measured dt matters: qsmf at the fixed median period differs")
         check_tuned(d, a.bin, want[2:], None, "candump log")
         status = d.find_element(By.ID, "status").text
+        check_params_line(d.find_element(By.ID, "export").text,
+                          d.execute_script("return window.playground.readParams()"))
         check("radar.log: frames" in status and "lost" in status,
               "the log's counts are shown as qsmf-filter gives them: " + status)
         # a signal whose DBC range refuses half its values (held; qsmf-filter's advice shown),

@@ -286,6 +286,11 @@ function metrics() {
   }
 }
 
+// A number as a C++ float literal: "3" is "3.0f" ("3f" does not compile), "1e-05" "1e-05f".
+function floatLiteral(text) {
+  return /[.eE]/.test(text) ? text + "f" : text + ".0f";
+}
+
 function exportText() {
   const p = readParams();
   const args = state.series.qsmf.args;
@@ -318,7 +323,8 @@ function exportText() {
   lines.push(
     "",
     "// firmware (C++)",
-    "constexpr qsmf::Params<float> params{" + p.F + "f, " + p.alpha + "f, " + p.T + "f};");
+    "constexpr qsmf::Params<float> params{" + [p.F, p.alpha, p.T].map(floatLiteral).join(", ") +
+        "};");
   $("export").textContent = lines.join("\n");
   return $("export").textContent;
 }
