@@ -292,8 +292,8 @@ def main():
         check(d.find_element(By.ID, "error").text == "", "no error with sentinels and a range")
         tuned = check_tuned(d, a.bin, ["--T", "0.01", "--sentinel", "0", "--range", "35:75"], echoes,
                             "sentinels and range")
-        plain_tune = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--sentinel", "0", "--format", "json"],
-                                     echoes).stdout)
+        plain_tune = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--sentinel", "0", "--format",
+                                                          "json"], echoes).stdout)
         check(plain_tune["F"] != tuned["F"], f"the range mattered (F {plain_tune['F']} without it)")
         page = d.execute_script("return window.playground.state.tuned")
         check(page.get("hold_sentinels") == tuned.get("hold_sentinels") is True and
@@ -332,7 +332,8 @@ def main():
         set_field(d, "time-column", "time")
         set_field(d, "truth", "truth")
         open_file(d, csv)
-        check(d.find_element(By.ID, "error").text == "", "no error for the CSV: " + d.find_element(By.ID, "error").text)
+        error = d.find_element(By.ID, "error").text
+        check(error == "", "no error for the CSV: " + error)
         series = check_series(d, a.bin, csv, "CSV with a time column")
         want = ["--csv", "--column", "distance", "--time-column", "time"]
         check(series["qsmf"]["args"][4:] == want,
@@ -376,7 +377,8 @@ def main():
         # where the tuner chooses the velocity stage (none of these recordings makes it), the
         # page plots it: the choice put in by hand, the series against qsmf-filter --velocity-stage
         d.execute_script("const s = window.playground.state;"
-                         "s.tuned.velocity = {estimator: 'stage', ratio: 826.4}; window.playground.refresh();")
+                         "s.tuned.velocity = {estimator: 'stage', ratio: 826.4};"
+                         "window.playground.refresh();")
         series = check_series(d, a.bin, csv, "velocity stage")
         check("velocity-stage" in series and series["velocity-stage"]["args"][4:8] ==
               ["--velocity-stage", "826.4", "--csv", "--column"],
@@ -426,7 +428,8 @@ def main():
             series = check_series(d, a.bin, None, label)
             check_tuned(d, a.bin, series["qsmf"]["args"][6:], None, label)
             status = d.find_element(By.ID, "status").text
-            advice = "outside the DBC's [0|127.5] refused (if that range is wrong: --range LO:HI or --range off)"
+            advice = ("outside the DBC's [0|127.5] refused (if that range is wrong: --range LO:HI or "
+                      "--range off)")
             check((advice in status) == (rng == ""), f"{label}: qsmf-filter's advice on the range "
                   f"{'shown' if rng == '' else 'not shown'}: {status}")
         set_field(d, "range", "")
@@ -437,8 +440,8 @@ def main():
         with open(os.path.join(tmp, "radar.log")) as f, open(os.path.join(tmp, "bad.log"), "w") as g:
             g.write("".join(f.readlines()[:60]) + "(1718100001.300000) can0 655#XYZ\n")
         open_file(d, os.path.join(tmp, "bad.log"))
-        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:2] + ["--candump", "bad.log"] +
-                        want[4:], None).stderr.decode().strip()
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:2] +
+                        ["--candump", "bad.log"] + want[4:], None).stderr.decode().strip()
         got = d.find_element(By.ID, "error").text
         check(got == want_err and "bad.log:61" in got,
               f"a bad log line gets qsmf-filter's message: page '{got}', tool '{want_err}'")
