@@ -378,6 +378,7 @@ function refresh() {
   try {
     showError("");
     const p = readParams();
+    $("T").disabled = TFromStamps();  // the time stamps' T is in the status line
     $("Fout").textContent = p.F;
     $("alphaout").textContent = p.alpha;
     filterAll();
