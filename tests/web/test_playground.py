@@ -6,13 +6,25 @@ series, tuning, export and error messages against the command-line tools on the 
 
 1. a recording (sine, noise, impulses) opened with the file picker: the plotted x1 and x2 of qsmf
    and of each comparator are bit for bit qsmf-filter's output for the page's own command line,
-   and the tuned F and alpha are qsmf-tune's;
+   and the tuned F and alpha are qsmf-tune's; then a distance sensor's readings with missing
+   readings (0) and false echoes, the sentinel and a range given: the tuning is qsmf-tune
+   --sentinel --range's, and the readings are held (written nan for qsmf-filter) as it says;
 2. the F slider moved: qsmf is filtered again, and again equals qsmf-filter with the new F;
 3. the export names that command line, the node's lines and the firmware's Params;
-4. a CSV with a value and a truth column, picked by name: the same check, with the RMSE shown;
-5. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
-6. 10^6 samples: the time a slider move takes to filter them all, printed (a figure, not
-   asserted: the machines are shared).
+4. a CSV with jittered time stamps, a value and a truth column, picked by name: qsmf steps over
+   the measured dt (its series is qsmf-filter --time-column's, without --T, and not the fixed
+   period's), the comparators are qsmf-filter's at the median period, the tuning is qsmf-tune
+   --time-column's, for the objective value and then derivative, and the RMSE is shown;
+5. a candump -l log with its DBC (tests/hal/dbc/radar, its time stamps jittered and some frames
+   left out here, so that dt varies and the rolling counter has gaps): the series are
+   qsmf-filter --candump --dbc --signal --counter --T from-timestamps's, the tuning qsmf-tune's on
+   the same files; the same for a signal whose DBC range refuses half its values, and with
+   --range off; a DBC that does not describe the signal, and a log line that does not parse, get
+   qsmf-filter's own message;
+6. a bad file: the page shows qsmf-filter's own message, and a good file afterwards works;
+7. 10^6 samples: a progress bar while the page reads, tunes and filters, and the time a slider
+   move takes to filter them all, printed (a figure, not asserted: the machines are shared); the
+   same for 10^6 lines of a CSV with a time column.
 """
 import argparse
 import functools
@@ -21,6 +33,7 @@ import json
 import math
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -31,8 +44,11 @@ from selenium import webdriver
 from selenium.webdriver.chrome.options import Options
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import Select
 
 FAILURES = []
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+WORK = None  # where the page's files are, for the tools that read them by name
 
 
 def check(cond, what):
@@ -72,18 +88,24 @@ def wait_for(d, script, what, timeout=120):
 
 
 def idle(d):
-    wait_for(d, "return window.playground && !window.playground.state.busy", "the page to finish")
+    wait_for(d, "const s = window.playground && window.playground.state; return s && !s.busy && !s.pending",
+             "the page to finish")
 
 
-def open_file(d, path):
+def open_file(d, path, field="file"):
     d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
-    d.find_element(By.ID, "file").send_keys(path)
+    d.find_element(By.ID, field).send_keys(path)
     wait_for(d, "const s = window.playground.state; return !s.busy && "
                 "(s.series.qsmf !== undefined || document.getElementById('error').textContent)",
              "the recording to be filtered")
 
 
 def tool(bin_dir, name, args, path):
+    """The tool on the file as standard input (path), or on the files its options name (path
+    None: run in their directory, as the page names them)."""
+    if path is None:
+        return subprocess.run([os.path.abspath(os.path.join(bin_dir, name))] + args, cwd=WORK,
+                              capture_output=True)
     with open(path, "rb") as f:
         p = subprocess.run([os.path.join(bin_dir, name)] + args, stdin=f, capture_output=True)
     return p
@@ -94,7 +116,8 @@ def filter_output(bin_dir, args, path):
     assert p.returncode == 0, p.stderr.decode()
     rows = [line.replace(",", " ").split() for line in p.stdout.decode().splitlines()]
     rows = [r for r in rows if r and r[0] != "x1"]
-    return [float(r[0]) for r in rows], [float(r[1]) for r in rows]
+    xs = 2 if "--candump" in args else 0  # a log's lines are "t u x1 x2"
+    return [float(r[xs]) for r in rows], [float(r[xs + 1]) for r in rows]
 
 
 def same_bits(a, b):
@@ -104,28 +127,128 @@ def same_bits(a, b):
 def page_series(d):
     return d.execute_script(
         "const s = window.playground.state.series; const o = {};"
-        "for (const k in s) o[k] = {x1: Array.from(s[k].x1), x2: Array.from(s[k].x2), args: s[k].args};"
+        "for (const k in s) o[k] = {x1: Array.from(s[k].x1), x2: Array.from(s[k].x2), args: s[k].args,"
+        " held: s[k].held};"
         "return o;")
 
 
-def check_series(d, bin_dir, path, extra_args, label):
+def check_series(d, bin_dir, path, label):
+    """Every plotted series against qsmf-filter run with the page's own command line for it (on
+    the recording with the sentinel readings written nan where the page holds them)."""
     series = page_series(d)
     check(set(series) >= {"qsmf", "median", "butterworth"}, label + ": qsmf and the comparators plotted")
     for name, s in series.items():
-        x1, x2 = filter_output(bin_dir, s["args"] + extra_args, path)
+        given = path
+        if s["held"]:
+            with open(path) as f:
+                lines = f.read().splitlines()
+            given = path + ".held"
+            with open(given, "w") as f:
+                f.write("".join(("nan" if float(x) in s["held"] else x) + "\n" for x in lines))
+        x1, x2 = filter_output(bin_dir, s["args"], given)
         check(same_bits(s["x1"], x1) and same_bits(s["x2"], x2),
-              f"{label}: {name}'s x1 and x2 are qsmf-filter {' '.join(s['args'] + extra_args)}'s, bit for bit")
+              f"{label}: {name}'s x1 and x2 are qsmf-filter {' '.join(s['args'])}'s, bit for bit")
+    return series
+
+
+def check_tuned(d, bin_dir, args, path, label):
+    p = tool(bin_dir, "qsmf-tune", args + ["--format", "json"], path)
+    assert p.returncode == 0, p.stderr.decode()
+    tuned = json.loads(p.stdout)
+    page = d.execute_script("return window.playground.state.tuned")
+    check(page["F"] == tuned["F"] and page["alpha"] == tuned["alpha"] and page["T"] == tuned["T"] and
+          page.get("velocity") == tuned.get("velocity"),
+          f"{label}: the page's tuning (F {page['F']}, alpha {page['alpha']}, T {page['T']}, velocity "
+          f"{page.get('velocity')}) is qsmf-tune {' '.join(args)}'s (F {tuned['F']}, alpha "
+          f"{tuned['alpha']}, T {tuned['T']}, velocity {tuned.get('velocity')})")
+    qargs = page_series(d)["qsmf"]["args"]
+    check(float(qargs[1]) == tuned["F"] and float(qargs[3]) == tuned["alpha"],
+          f"{label}: qsmf is filtered with the tuned F and alpha exactly ({qargs})")
+    return tuned
+
+
+def check_params_line(text, p):
+    """The export's firmware line compiles against the core's params.hpp and holds the page's F,
+    alpha and T as float literals."""
+    line = [x for x in text.splitlines() if x.startswith("constexpr qsmf::Params<float>")]
+    check(len(line) == 1, "the export has the firmware's Params line")
+    if len(line) != 1:
+        return
+    src = "#include \"qsmf/params.hpp\"\n" + line[0] + "\n" + "".join(
+        f"static_assert(params.{k} == float({p[k]}));\n" for k in ("F", "alpha", "T"))
+    c = subprocess.run([shutil.which("g++") or "c++", "-std=c++20", "-fsyntax-only", "-Werror",
+                        "-I", os.path.join(ROOT, "core", "include"), "-x", "c++", "-"],
+                       input=src, capture_output=True, text=True)
+    check(c.returncode == 0, f"the Params line compiles with F, alpha and T the page's: {line[0]} "
+          + c.stderr.strip()[:300])
+
+
+def set_field(d, field, text):
+    e = d.find_element(By.ID, field)
+    e.clear()
+    if text:
+        e.send_keys(text)
 
 
 def recording(path, n, seed, csv=False):
+    """A sine with noise and impulses; as a CSV, at jittered times (10 ms +- 3 ms), with the truth."""
     rng = random.Random(seed)
     with open(path, "w") as f:
         if csv:
             f.write("time,distance,truth\n")
         for k in range(n):
-            x = 10 * math.sin(2 * math.pi * 0.3 * k * 0.01)
+            t = k * 0.01 + (rng.uniform(-0.003, 0.003) if csv else 0)
+            x = 10 * math.sin(2 * math.pi * 0.3 * t)
             u = x + rng.gauss(0, 0.2) + (rng.choice([-8, 8]) if rng.random() < 0.03 else 0)
-            f.write(f"{k * 0.01:.2f},{u!r},{x!r}\n" if csv else f"{u!r}\n")
+            f.write(f"{t:.6f},{u!r},{x!r}\n" if csv else f"{u!r}\n")
+
+
+def slider_figure(d, what):
+    """Five F slider moves: the time each took to filter every series, and with the redraw."""
+    filt, total = [], []
+    for k in range(5):
+        d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.02;"
+                         "s.dispatchEvent(new Event('input'));")
+        idle(d)
+        t = d.execute_script("return window.playground.state.timings")
+        filt.append(t["filter"])
+        total.append(t["refresh"])
+    names = d.execute_script("return Object.keys(window.playground.state.series)")  # not 10^6 values
+    print(f"figure: {what}, a slider move (5 moves) filters qsmf and {len(names) - 1} "
+          f"comparators in {min(filt):.0f}-{max(filt):.0f} ms, and with the metrics and both charts "
+          f"redrawn takes {min(total):.0f}-{max(total):.0f} ms; reading took {t['read']:.0f} ms, "
+          f"tuning {t.get('tune', float('nan')):.0f} ms")
+
+
+def echo_recording(path, n, seed):
+    """A distance sensor's readings: a slow sine, 4 % missing readings (0) and 3 % false echoes."""
+    rng = random.Random(seed)
+    with open(path, "w") as f:
+        for k in range(n):
+            x = 50 + 20 * math.sin(2 * math.pi * 0.2 * k * 0.01)
+            r = rng.random()
+            u = 0.0 if r < 0.04 else (rng.uniform(5, 30) if r < 0.07 else x + rng.gauss(0, 0.3))
+            f.write(f"{u!r}\n")
+
+
+def candump_fixture(work):
+    """tests/hal/dbc/radar's log with its time stamps jittered (20 ms +- 4 ms, in whole us) and
+    every 37th RadarTrack frame left out (rolling-counter gaps), and its DBC, into work."""
+    rng = random.Random(5)
+    radar = os.path.join(ROOT, "tests", "hal", "dbc", "radar")
+    shutil.copy(os.path.join(radar, "radar.dbc"), work)
+    shutil.copy(os.path.join(ROOT, "tests", "hal", "dbc", "robot.dbc"), os.path.join(work, "other.dbc"))
+    out = []
+    with open(os.path.join(radar, "radar.log")) as f:
+        lines = f.read().splitlines()
+    for k, line in enumerate(lines):
+        stamp, rest = line.split(" ", 1)
+        us = round(float(stamp[1:-1]) * 1e6) + rng.randint(-4000, 4000)
+        if rest.split()[1].startswith("655#") and k % 37 == 5:
+            continue
+        out.append(f"({us // 1000000}.{us % 1000000:06d}) {rest}")
+    with open(os.path.join(work, "radar.log"), "w") as f:
+        f.write("\n".join(out) + "\n")
 
 
 def main():
@@ -152,20 +275,38 @@ def main():
         # 1. a plain column
         plain = os.path.join(tmp, "plain.txt")
         recording(plain, 3000, 1)
-        d.find_element(By.ID, "T").clear()
-        d.find_element(By.ID, "T").send_keys("0.01")
+        set_field(d, "T", "0.01")
         open_file(d, plain)
         check(d.find_element(By.ID, "error").text == "", "no error for a good recording")
-        check_series(d, a.bin, plain, [], "plain column")
-        tuned = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--format", "json"], plain).stdout)
-        page_tuned = d.execute_script("return window.playground.state.tuned")
-        check(page_tuned["F"] == tuned["F"] and page_tuned["alpha"] == tuned["alpha"],
-              f"the page's tuning (F {page_tuned['F']}, alpha {page_tuned['alpha']}) is qsmf-tune's "
-              f"(F {tuned['F']}, alpha {tuned['alpha']})")
-        qargs = page_series(d)["qsmf"]["args"]
-        check(float(qargs[1]) == tuned["F"] and float(qargs[3]) == tuned["alpha"],
-              f"qsmf is filtered with the tuned F and alpha exactly ({qargs})")
+        check_series(d, a.bin, plain, "plain column")
+        check_tuned(d, a.bin, ["--T", "0.01"], plain, "plain column")
         check(d.find_element(By.ID, "hint").text != "", "a 'when to use it' hint is shown")
+
+        # 1b. a plain column with missing readings (0) and false echoes, the sentinel and a range
+        # given: the tuning is qsmf-tune --sentinel --range's, the readings held where it says
+        echoes = os.path.join(tmp, "echoes.txt")
+        echo_recording(echoes, 3000, 1)
+        set_field(d, "sentinels", "0")
+        set_field(d, "range", "35:75")
+        open_file(d, echoes)
+        check(d.find_element(By.ID, "error").text == "", "no error with sentinels and a range")
+        tuned = check_tuned(d, a.bin, ["--T", "0.01", "--sentinel", "0", "--range", "35:75"], echoes,
+                            "sentinels and range")
+        plain_tune = json.loads(tool(a.bin, "qsmf-tune", ["--T", "0.01", "--sentinel", "0", "--format",
+                                                          "json"], echoes).stdout)
+        check(plain_tune["F"] != tuned["F"], f"the range mattered (F {plain_tune['F']} without it)")
+        page = d.execute_script("return window.playground.state.tuned")
+        check(page.get("hold_sentinels") == tuned.get("hold_sentinels") is True and
+              d.find_element(By.ID, "hold").is_selected(),
+              f"the tuner holds the sentinels (hold_sentinels {tuned.get('hold_sentinels')}), the page too")
+        series = check_series(d, a.bin, echoes, "sentinels held")
+        check(series["qsmf"]["held"] == [0], "the page filtered with the sentinel readings held")
+        text = d.find_element(By.ID, "export").text
+        check("awk '{ print ($1 == 0) ? \"nan\" : $1 }' echoes.txt | qsmf-filter" in text,
+              "the export writes the held readings nan for qsmf-filter, as qsmf-tune does")
+        set_field(d, "sentinels", "")
+        set_field(d, "range", "")
+        open_file(d, plain)
 
         # 2. the F slider
         before = page_series(d)["qsmf"]["args"]
@@ -174,7 +315,7 @@ def main():
         idle(d)
         after = page_series(d)["qsmf"]["args"]
         check(after != before, f"the slider changed the command line ({before} -> {after})")
-        check_series(d, a.bin, plain, [], "after the slider")
+        check_series(d, a.bin, plain, "after the slider")
 
         # 3. the export
         text = d.find_element(By.ID, "export").text
@@ -182,57 +323,202 @@ def main():
         p = d.execute_script("return window.playground.readParams()")
         check(f"F = {p['F']}" in text and f"alpha = {p['alpha']}" in text and f"T = {p['T']}" in text,
               "the export has the node's F, alpha and T lines")
-        check(f"qsmf::Params<float> params{{{p['F']}f, {p['alpha']}f, {p['T']}f}}" in text,
-              "the export has the firmware's Params line")
+        check_params_line(text, p)
 
-        # 4. a CSV with the value and the truth picked by name
+        # 4. a CSV with jittered time stamps, the value, time and truth columns picked by name
         csv = os.path.join(tmp, "log.csv")
         recording(csv, 2000, 2, csv=True)
-        d.find_element(By.ID, "column").send_keys("distance")
-        d.find_element(By.ID, "truth").send_keys("truth")
+        set_field(d, "column", "distance")
+        set_field(d, "time-column", "time")
+        set_field(d, "truth", "truth")
         open_file(d, csv)
-        check(d.find_element(By.ID, "error").text == "", "no error for the CSV")
-        check_series(d, a.bin, csv, ["--csv", "--column", "distance"], "CSV column by name")
+        error = d.find_element(By.ID, "error").text
+        check(error == "", "no error for the CSV: " + error)
+        series = check_series(d, a.bin, csv, "CSV with a time column")
+        want = ["--csv", "--column", "distance", "--time-column", "time"]
+        check(series["qsmf"]["args"][4:] == want,
+              f"qsmf steps over the time column without --T, as qsmf-filter {' '.join(want)}: "
+              f"{series['qsmf']['args']}")
+        median_T = series["median"]["args"][5]  # the comparators' fixed period
+        fixed = filter_output(a.bin, series["qsmf"]["args"][:4] + ["--T", median_T] + want[:3], csv)
+        check(not same_bits(series["qsmf"]["x1"], fixed[0]),
+              "the measured dt matters: qsmf at the fixed median period differs")
+        check_tuned(d, a.bin, want, csv, "CSV with a time column")
         if a.screenshot:
             d.save_screenshot(a.screenshot)
         rows = d.execute_script("return window.playground.state.metrics")
         check(all(r["rmse"] > 0 for r in rows), "an RMSE against the truth column for every filter")
+        # the derivative objective
+        d.execute_script("window.playground.state.busy = true;")
+        Select(d.find_element(By.ID, "objective")).select_by_value("derivative")
+        idle(d)
+        check(d.find_element(By.ID, "error").text == "", "no error tuning for the derivative")
+        tuned = check_tuned(d, a.bin, want + ["--objective", "derivative"], csv, "derivative objective")
+        series = check_series(d, a.bin, csv, "derivative objective")
+        stage = tuned["velocity"]["estimator"] == "stage"
+        check(("velocity-stage" in series) == stage,
+              f"the tuner's velocity estimator ({tuned['velocity']['estimator']}) is plotted")
+        # the same recording with its times in ms (--time-unit ms)
+        csv_ms = os.path.join(tmp, "log-ms.csv")
+        with open(csv) as f, open(csv_ms, "w") as g:
+            g.write(f.readline())
+            for line in f:
+                t, rest = line.split(",", 1)
+                g.write(f"{float(t) * 1000:.3f},{rest}")
+        Select(d.find_element(By.ID, "time-unit")).select_by_value("ms")
+        open_file(d, csv_ms)
+        series = check_series(d, a.bin, csv_ms, "time column in ms")
+        check(series["qsmf"]["args"][-2:] == ["--time-unit", "ms"], "qsmf-filter --time-unit ms")
+        check_tuned(d, a.bin, want + ["--time-unit", "ms", "--objective", "derivative"], csv_ms,
+                    "time column in ms")
+        Select(d.find_element(By.ID, "time-unit")).select_by_value("s")
+        open_file(d, csv)
 
-        # 5. bad input: the tool's own message, and the page still works
+        # where the tuner chooses the velocity stage (none of these recordings makes it), the
+        # page plots it: the choice put in by hand, the series against qsmf-filter --velocity-stage
+        d.execute_script("const s = window.playground.state;"
+                         "s.tuned.velocity = {estimator: 'stage', ratio: 826.4};"
+                         "window.playground.refresh();")
+        series = check_series(d, a.bin, csv, "velocity stage")
+        check("velocity-stage" in series and series["velocity-stage"]["args"][4:8] ==
+              ["--velocity-stage", "826.4", "--csv", "--column"],
+              "the velocity stage is plotted: " + str(series.get("velocity-stage", {}).get("args")))
+        Select(d.find_element(By.ID, "objective")).select_by_value("value")
+        idle(d)
+
+        # 5. a candump log with its DBC, the signal and its rolling counter picked
+        global WORK
+        WORK = tmp
+        candump_fixture(tmp)
+        set_field(d, "signal", "RadarTrack.Distance")
+        set_field(d, "counter", "Counter")
+        d.find_element(By.ID, "dbc-file").send_keys(os.path.join(tmp, "radar.dbc"))
+        wait_for(d, "return document.getElementById('dbc-name').textContent === 'radar.dbc'", "the DBC")
+        open_file(d, os.path.join(tmp, "radar.log"))
+        check(d.find_element(By.ID, "error").text == "", "no error for the candump log: " +
+              d.find_element(By.ID, "error").text)
+        series = check_series(d, a.bin, None, "candump log")
+        want = ["--T", "from-timestamps", "--candump", "radar.log", "--dbc", "radar.dbc", "--signal",
+                "RadarTrack.Distance", "--counter", "Counter"]
+        check(series["qsmf"]["args"][4:] == want, f"qsmf reads the log as qsmf-filter {' '.join(want)}: "
+              f"{series['qsmf']['args']}")
+        fixed = filter_output(a.bin, series["qsmf"]["args"][:4] + ["--T", series["median"]["args"][5]] +
+                              want[2:], None)
+        check(not same_bits(series["qsmf"]["x1"], fixed[0]),
+              "the log's measured dt matters: qsmf at the fixed median period differs")
+        check_tuned(d, a.bin, want[2:], None, "candump log")
+        status = d.find_element(By.ID, "status").text
+        check_params_line(d.find_element(By.ID, "export").text,
+                          d.execute_script("return window.playground.readParams()"))
+        check("radar.log: frames" in status and "lost" in status,
+              "the log's counts are shown as qsmf-filter gives them: " + status)
+        # a signal whose DBC range refuses half its values (held; qsmf-filter's advice shown),
+        # and the same with --range off
+        set_field(d, "signal", "RadarTrack.RelSpeed")
+        set_field(d, "counter", "")
+        for rng in ("", "off"):
+            set_field(d, "range", rng)
+            d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
+            d.find_element(By.ID, "load").click()
+            wait_for(d, "const s = window.playground.state; return !s.busy && "
+                        "(s.series.qsmf !== undefined || document.getElementById('error').textContent)",
+                     "the log to be read again")
+            label = "RelSpeed" + (" --range off" if rng else ", the DBC's range")
+            check(d.find_element(By.ID, "error").text == "", label + ": no error")
+            series = check_series(d, a.bin, None, label)
+            check_tuned(d, a.bin, series["qsmf"]["args"][6:], None, label)
+            status = d.find_element(By.ID, "status").text
+            advice = ("outside the DBC's [0|127.5] refused (if that range is wrong: --range LO:HI or "
+                      "--range off)")
+            check((advice in status) == (rng == ""), f"{label}: qsmf-filter's advice on the range "
+                  f"{'shown' if rng == '' else 'not shown'}: {status}")
+        set_field(d, "range", "")
+        set_field(d, "signal", "RadarTrack.Distance")
+        set_field(d, "counter", "Counter")
+
+        # a log line that does not parse
+        with open(os.path.join(tmp, "radar.log")) as f, open(os.path.join(tmp, "bad.log"), "w") as g:
+            g.write("".join(f.readlines()[:60]) + "(1718100001.300000) can0 655#XYZ\n")
+        open_file(d, os.path.join(tmp, "bad.log"))
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:2] +
+                        ["--candump", "bad.log"] + want[4:], None).stderr.decode().strip()
+        got = d.find_element(By.ID, "error").text
+        check(got == want_err and "bad.log:61" in got,
+              f"a bad log line gets qsmf-filter's message: page '{got}', tool '{want_err}'")
+        open_file(d, os.path.join(tmp, "radar.log"))
+
+        # a DBC that does not describe the signal
+        open_file(d, os.path.join(tmp, "other.dbc"), "dbc-file")
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1"] + want[:5] + ["other.dbc"] +
+                        want[6:], None).stderr.decode().strip()
+        got = d.find_element(By.ID, "error").text
+        check(got == want_err and want_err, f"a DBC without the signal gets qsmf-filter's message: "
+              f"page '{got}', tool '{want_err}'")
+
+        # 6. bad input: the tool's own message, and the page still works
         bad = os.path.join(tmp, "bad.csv")
         with open(bad, "w") as f:
             f.write("time,distance,truth\n0,1,1\n0.01,abc,1\n")
+        set_field(d, "time-column", "")
         open_file(d, bad)
-        want = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1", "--T", "0.01", "--csv",
-                                           "--column", "distance"], bad).stderr.decode().strip()
+        want_err = tool(a.bin, "qsmf-filter", ["--F", "1", "--alpha", "1", "--T", "0.01", "--csv",
+                                               "--column", "distance"], bad).stderr.decode().strip()
         got = d.find_element(By.ID, "error").text
-        check(got == want, f"a bad line gets qsmf-filter's message: page '{got}', tool '{want}'")
-        d.find_element(By.ID, "column").clear()
-        d.find_element(By.ID, "column").send_keys("speed")
+        check(got == want_err, f"a bad line gets qsmf-filter's message: page '{got}', tool '{want_err}'")
+        set_field(d, "column", "speed")
         open_file(d, csv)
         check("speed" in d.find_element(By.ID, "error").text,
               "a missing column is named: " + d.find_element(By.ID, "error").text)
-        d.find_element(By.ID, "column").clear()
-        d.find_element(By.ID, "column").send_keys("distance")
+        set_field(d, "column", "distance")
         open_file(d, csv)
         check(d.find_element(By.ID, "error").text == "" and page_series(d).get("qsmf"),
               "after bad files a good one is filtered again")
 
-        # 6. 10^6 samples: the time of one slider move (every filter shown), a figure
+        # 7. 10^6 samples: a progress bar, and the time of a slider move (every filter shown)
         big = os.path.join(tmp, "big.txt")
         recording(big, 1_000_000, 3)
-        d.find_element(By.ID, "csv").click()  # plain column again
-        d.find_element(By.ID, "truth").clear()
-        open_file(d, big)
-        check(d.find_element(By.ID, "error").text == "", "10^6 samples read")
-        d.execute_script("const s = document.getElementById('logF'); s.value = Number(s.value) + 0.1;"
-                         "s.dispatchEvent(new Event('input'));")
+        d.execute_script("document.getElementById('csv').checked = false;")  # a plain column again
+        set_field(d, "truth", "")
+        d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
+        d.find_element(By.ID, "file").send_keys(big)
+        seen = set()
+        end = time.time() + 120
+        while time.time() < end:
+            shown, busy, status = d.execute_script(
+                "const s = window.playground.state; return [!document.getElementById('progress').hidden,"
+                " s.busy && s.series.qsmf === undefined, document.getElementById('status').textContent];")
+            if shown and "step" in status:
+                seen.add(status.split(" (step")[0].split(" ")[0])
+            if not busy:
+                break
+            time.sleep(0.02)
         idle(d)
-        t = d.execute_script("return window.playground.state.timings")
-        print(f"figure: 10^6 samples, one slider move filters qsmf and "
-              f"{len(page_series(d)) - 1} comparators in {t['filter']:.0f} ms, and with the "
-              f"metrics and both charts redrawn takes {t['refresh']:.0f} ms; reading took "
-              f"{t['read']:.0f} ms, tuning {t.get('tune', float('nan')):.0f} ms")
+        check(d.find_element(By.ID, "error").text == "", "10^6 samples read")
+        check(len(seen) >= 2, f"a progress bar and the step shown while 10^6 samples load: {sorted(seen)}")
+        check(d.execute_script("return document.getElementById('progress').hidden"),
+              "the progress bar is gone when done")
+        slider_figure(d, "10^6 samples")
+        # a drag: ten input events before the page gets to re-filter make one re-filter, at the
+        # slider's last position
+        before = d.execute_script("return window.playground.state.refreshes")
+        d.execute_script("const s = document.getElementById('logF');"
+                         "for (let k = 0; k < 10; ++k) { s.value = Number(s.value) + 0.01;"
+                         " s.dispatchEvent(new Event('input')); }")
+        idle(d)
+        after, qargs, p = d.execute_script("const s = window.playground.state; return [s.refreshes,"
+                                           " s.series.qsmf.args, window.playground.readParams()];")
+        check(after - before == 1 and qargs[1] == p["F"],
+              f"a drag of ten input events re-filters once ({after - before}), at the last F ({qargs[1]})")
+        # and 10^6 lines of a CSV with jittered time stamps: qsmf steps over each dt
+        big_csv = os.path.join(tmp, "big.csv")
+        recording(big_csv, 1_000_000, 4, csv=True)
+        set_field(d, "column", "distance")
+        set_field(d, "time-column", "time")
+        open_file(d, big_csv)
+        check(d.find_element(By.ID, "error").text == "", "10^6 time-stamped lines read")
+        check("--time-column" in d.execute_script("return window.playground.state.series.qsmf.args"),
+              "qsmf steps over the time column")
+        slider_figure(d, "10^6 time-stamped CSV lines")
     finally:
         d.quit()
         httpd.shutdown()
