@@ -15,10 +15,14 @@ int main() {
            "\",\"params\":[";
     bool first = true;
     for (const ParamInfo& p : params(k)) {
-      out += std::string(first ? "" : ",") + "{\"name\":\"" + p.name + "\",\"option\":\"" +
-             option_name(p) +
-             "\",\"default\":" + (p.has_default ? shortest(p.default_value) : "null") +
-             ",\"integer\":" + (p.integer ? "true" : "false") + "}";
+      out +=
+          std::string(first ? "" : ",") + "{\"name\":\"" + p.name + "\",\"option\":\"" +
+          option_name(p) +
+          "\",\"default\":" + (p.has_default ? shortest(p.default_value) : "null") +
+          ",\"integer\":" + (p.integer ? "true" : "false") + ",\"choice\":" +
+          (p.choice[0] != nullptr ? std::string("[\"") + p.choice[0] + "\",\"" + p.choice[1] + "\"]"
+                                  : std::string("null")) +
+          "}";
       first = false;
     }
     out += "],\"types\":[";

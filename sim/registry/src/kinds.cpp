@@ -15,6 +15,7 @@ const char* name(Kind k) {
     case Kind::one_euro: return "one-euro";
     case Kind::kalman: return "kalman";
     case Kind::velocity_stage: return "velocity-stage";
+    case Kind::auto_: return "auto";
   }
   return "?";
 }
@@ -64,6 +65,7 @@ int frac_bits(NumberType t) {
 
 bool has_version(Kind k, NumberType t) {
   if (!is_fixed(t)) return true;
+  // qsmf::AutoFilter<R, K> is float and double for now (auto_filter.hpp).
   return k == Kind::qsmf || k == Kind::esds_be || k == Kind::butterworth || k == Kind::median;
 }
 
@@ -87,6 +89,25 @@ constexpr ParamInfo ratio_{"ratio", "sigma_a / sigma_n in 1/s^2, the tracking in
 constexpr ParamInfo kalman_params[] = {ratio_, T_};
 // qsmf, then the Kalman filter on its x1 (qsmf/velocity_stage.hpp).
 constexpr ParamInfo velocity_stage_params[] = {F_, qsmf_params[1], ratio_, T_};
+// qsmf::AutoParams, in auto_param's order. alpha has a default so that `--F auto --T S` is a
+// whole command: 4, the paper's; F_min and F_max have none here because the front ends that
+// read a whole recording take them from it (qsmf::tune::searched_F_range).
+constexpr ParamInfo auto_params[] = {
+    {"F_start", "the first live F; 0: the geometric middle of [F_min, F_max]", true, 0.0, false},
+    {"alpha", ">= 1", true, 4.0, false},
+    T_,
+    {"F_min", "the least F the filter may choose", false, 0.0, false},
+    {"F_max", "the largest F the filter may choose", false, 0.0, false},
+    {"ladder", "the candidates' step in F, > 1", true, 4.0, false},
+    {"memory_s", "the scores' time constant in s, >= 8 T", true, 10.0, false},
+    {"margin", "how much better a candidate must be to take over, 0 to < 1", true, 0.05, false},
+    {"objective",
+     "what the scores estimate the error of",
+     true,
+     0.0,
+     true,
+     {"value", "derivative"}},
+    {"adapt_alpha", "also choose alpha", true, 0.0, true, {"no", "yes"}}};
 
 }  // namespace
 
@@ -101,11 +122,16 @@ std::span<const ParamInfo> params(Kind k) {
     case Kind::one_euro: return one_euro_params;
     case Kind::kalman: return kalman_params;
     case Kind::velocity_stage: return velocity_stage_params;
+    case Kind::auto_: return auto_params;
   }
   return {};
 }
 
-size_t T_index(Kind k) { return k == Kind::one_euro ? 0 : params(k).size() - 1; }
+size_t T_index(Kind k) {
+  if (k == Kind::one_euro) return 0;
+  if (k == Kind::auto_) return auto_param::T;
+  return params(k).size() - 1;
+}
 
 std::string option_name(std::string_view param_name) {
   std::string s = "--" + std::string(param_name);

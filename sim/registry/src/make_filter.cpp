@@ -2,6 +2,7 @@
 // for each, and the Box that runs it. The only place that knows which core type is which kind.
 #include "qsmf/registry/make_filter.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <type_traits>
@@ -49,6 +50,33 @@ template <class R> qsmf::VelocityStageParams<R> stage_params(const Spec& s) {
   return qsmf::VelocityStageParams<R>{{at<R>(s, 0), at<R>(s, 1), at<R>(s, 3)}, at<R>(s, 2)};
 }
 
+template <class R> using AutoOf = qsmf::AutoFilter<R, auto_candidates>;
+
+// The parameters in auto_param's order; F_start 0 (its default) is the geometric middle of the
+// range, where the ladder reaches both ends soonest.
+template <class R> qsmf::AutoParams<R> auto_params(const Spec& s) {
+  using namespace auto_param;
+  qsmf::AutoParams<R> p{
+      {at<R>(s, F_start), at<R>(s, alpha), at<R>(s, T)}, at<R>(s, F_min), at<R>(s, F_max)};
+  if (s.values[F_start] == 0 && s.values[F_min] > 0 && s.values[F_max] > 0)
+    p.start.F = R(std::sqrt(s.values[F_min] * s.values[F_max]));
+  p.ratio = at<R>(s, ladder);
+  p.memory_s = at<R>(s, memory_s);
+  p.margin = at<R>(s, margin);
+  p.objective =
+      s.values[objective] == 1 ? qsmf::AutoObjective::derivative : qsmf::AutoObjective::value;
+  p.adapt_alpha = s.values[adapt_alpha] == 1;
+  return p;
+}
+
+// A choice (objective, adapt_alpha) is 0 or 1; anything else is no choice.
+bool choices_ok(const Spec& s) {
+  for (size_t i = 0; i < s.values.size(); ++i)
+    if (params(s.kind)[i].choice[0] != nullptr && s.values[i] != 0 && s.values[i] != 1)
+      return false;
+  return true;
+}
+
 template <class R> qsmf::ButterworthParams<R> butterworth_params(const Spec& s) {
   return qsmf::ButterworthParams<R>{at<R>(s, 0), at<R>(s, 1)};
 }
@@ -68,6 +96,7 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::one_euro: return qsmf::OneEuro<R>::check(one_euro_params<R>(s));
     case Kind::kalman: return qsmf::KalmanCV<R>::check(kalman_params<R>(s));
     case Kind::velocity_stage: return qsmf::VelocityStage<R>::check(stage_params<R>(s));
+    case Kind::auto_: return AutoOf<R>::check(auto_params<R>(s));
   }
   return Status::bad_param;
 }
@@ -97,6 +126,7 @@ template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
     case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
     case Kind::kalman: return box<R>(qsmf::KalmanCV<R>{kalman_params<R>(s)});
     case Kind::velocity_stage: return box<R>(qsmf::VelocityStage<R>{stage_params<R>(s)});
+    case Kind::auto_: return box<R>(AutoOf<R>{auto_params<R>(s)});
   }
   return nullptr;
 }
@@ -115,7 +145,7 @@ template <class Qt> std::unique_ptr<AnyFilter> make_fixed(const Spec& s) {
 
 Status check(const Spec& s) {
   require_version(s);
-  if (s.values.size() != params(s.kind).size()) return Status::bad_param;
+  if (s.values.size() != params(s.kind).size() || !choices_ok(s)) return Status::bad_param;
   switch (s.type) {
     case NumberType::f64: return check_float<double>(s);
     case NumberType::f32: return check_float<float>(s);

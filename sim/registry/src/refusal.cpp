@@ -2,6 +2,7 @@
 // reason. The choice of parameter is made once here for every front end.
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 
 #include "qsmf/hal/host/number_text.hpp"
 #include "qsmf/registry/make_filter.hpp"
@@ -19,6 +20,9 @@ class Words {
   bool given(size_t i) const { return texts_.empty() || !texts_[i].empty(); }
 
   std::string value(size_t i) const {
+    const ParamInfo& p = params(s_.kind)[i];
+    if (p.choice[0] != nullptr && (s_.values[i] == 0 || s_.values[i] == 1))
+      return p.choice[s_.values[i] == 1 ? 1 : 0];
     if (!texts_.empty() && !texts_[i].empty()) return texts_[i];
     if (params(s_.kind)[i].integer) return std::to_string(int64_t(s_.values[i]));
     return shortest(s_.values[i]);
@@ -54,7 +58,30 @@ class Words {
   const std::vector<std::string>& texts_;
 };
 
+// Kind auto: the parameters each status is about (auto_param's indices).
+std::string auto_culprit(const Spec& s, qsmf::Status st, const Words& w) {
+  using namespace auto_param;
+  auto some = [&](std::initializer_list<size_t> is) {
+    std::string t;
+    for (size_t i : is) {
+      if (!w.given(i) && i != F_start) continue;
+      if (i == F_start && s.values[F_start] == 0) continue;  // the middle of the range
+      t += (t.empty() ? "" : " with ") + w.one(i);
+    }
+    return t;
+  };
+  switch (st) {
+    case Status::bad_F:  // the core's reason is F's alone: say the order too
+      return some({F_start, F_min, F_max}) + " (0 < F_min <= F_start <= F_max)";
+    case Status::bad_range: return some({F_min, F_max, alpha, T});
+    case Status::bad_param: return some({ladder, memory_s, margin, objective, adapt_alpha, T});
+    default: return "";
+  }
+}
+
 std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
+  if (s.kind == Kind::auto_)
+    if (std::string t = auto_culprit(s, st, w); !t.empty()) return t;
   const size_t T = T_index(s.kind);
   switch (st) {
     case Status::bad_F: return w.one(0);
@@ -89,6 +116,23 @@ std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
   if (s.values.size() != params(s.kind).size())  // check() says bad_param; name no parameter
     return "invalid parameters: " + std::to_string(s.values.size()) + " values for " +
            name(s.kind) + ", which takes " + std::to_string(params(s.kind).size());
+  if (s.kind == Kind::auto_ && st == Status::bad_param) {
+    // The options the core has in its API but does not do yet: say so, not "out of its domain".
+    Spec plain = s;
+    plain.values[auto_param::objective] = 0;
+    plain.values[auto_param::adapt_alpha] = 0;
+    const Words w(s, style);
+    const bool asked =
+        s.values[auto_param::objective] == 1 || s.values[auto_param::adapt_alpha] == 1;
+    if (asked && check(plain) == Status::ok) {
+      std::string what;
+      for (size_t i : {size_t(auto_param::objective), size_t(auto_param::adapt_alpha)})
+        if (s.values[i] == 1) what += (what.empty() ? "" : " with ") + w.one(i);
+      return "invalid parameter: " + what +
+             ": not in this build's qsmf::AutoFilter yet (it scores x1's error, with alpha as "
+             "given; its check() refuses the choice)";
+    }
+  }
   std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
   return "invalid parameter: " + what + ": " + qsmf::to_string(st);

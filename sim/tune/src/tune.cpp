@@ -692,4 +692,16 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   return r;
 }
 
+FRange searched_F_range(std::span<const double> u, double T, const Options& o) {
+  check_options(T, o);
+  Diagnostics dg;
+  dg.samples = u.size();
+  require_enough_finite(u, T, o, dg);
+  const Classified c = classify_samples(u, T, o, dg);
+  const size_t edge = hampel_edge(o, c.mask, u.size());
+  describe_noise(u, c.keep, edge, o.correlation_threshold, dg);  // dg.noise_sigma, for R
+  search_range(c.kept_values, u.size(), T, dg);
+  return FRange{dg.F_min, dg.F_max};
+}
+
 }  // namespace qsmf::tune

@@ -2,6 +2,7 @@
 // is good where the truth is known (the full comparison is the tune.validation test).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -186,6 +187,28 @@ TEST(Tune, WarnsWhereTheRecordingCannotSupportAChoice) {
   const Result rar = tune(ar, 0.001);
   EXPECT_FALSE(rar.diag.residual_white);
   EXPECT_TRUE(has_warning(rar, "beyond lag 1"));
+}
+
+// searched_F_range (qsmf-filter --F auto's range): the range tune() searches, exactly, without the
+// search; and that range is what tune.hpp's step 4 says: c = F T^2 from R / N^2 to R, with R
+// the signal's 1st-to-99th percentile spread (here, with no impulse, of every sample).
+TEST(Tune, SearchedFRangeIsTheRangeTuneSearches) {
+  for (const uint64_t seed : {3u, 4u}) {
+    const std::vector<double> u = sine_noise(4000, 0.05, seed);
+    const double T = 0.001;
+    const FRange r = searched_F_range(u, T);
+    const Result full = tune(u, T);
+    EXPECT_EQ(r.F_min, full.diag.F_min);
+    EXPECT_EQ(r.F_max, full.diag.F_max);
+    EXPECT_NEAR(r.F_max / r.F_min, 4000.0 * 4000.0, 1e-6 * 4000.0 * 4000.0);
+    std::vector<double> s = u;
+    std::sort(s.begin(), s.end());
+    const double R =
+        s[size_t(0.99 * double(s.size() - 1))] - s[size_t(0.01 * double(s.size() - 1))];
+    EXPECT_NEAR(r.F_max * T * T, R, 0.01 * R);
+  }
+  const std::vector<double> few(10, 1.0);
+  EXPECT_THROW(searched_F_range(few, 0.001), Error);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <stdint.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,13 @@ struct Field {
   double d;   // real
 };
 
+// Kind auto's live tuning (qsmf::AutoFilter::params() and switches()); the other kinds have
+// none.
+struct Tuning {
+  double F = 0, alpha = 0;
+  uint32_t switches = 0;
+};
+
 class AnyFilter {
  public:
   virtual ~AnyFilter() = default;
@@ -53,6 +61,8 @@ class AnyFilter {
   // True once a sample was accepted or the state was set.
   virtual bool started() const = 0;
   virtual Counts counts() const = 0;
+  // The live F and alpha and the switches so far, for kind auto; nullopt for the others.
+  virtual std::optional<Tuning> tuning() const = 0;
 
   virtual void reset(double x1, double x2) = 0;  // the core's reset(x1, x2); finite values only
   // The paper's start instead of the first accepted sample: the filter as constructed (at rest

@@ -3,15 +3,18 @@
 // behind AnyFilter, with the conventions any_filter.hpp states. Only make_filter.cpp makes them.
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "qsmf/auto_filter.hpp"
 #include "qsmf/comparators.hpp"
 #include "qsmf/qsmf.hpp"
 #include "qsmf/registry/any_filter.hpp"
+#include "qsmf/registry/kinds.hpp"
 
 namespace qsmf::registry {
 
@@ -30,6 +33,11 @@ template <class S, class Flt> constexpr bool is_fixed_qsmf() {
     return std::is_base_of_v<qsmf::FixedFilter<S>, Flt>;
   else
     return false;
+}
+
+// Flt is kind auto's qsmf::AutoFilter.
+template <class Flt> constexpr bool is_auto() {
+  return requires(const Flt& f) { f.switches(); };
 }
 
 template <class S, class Flt> class Box final : public AnyFilter {
@@ -75,6 +83,15 @@ template <class S, class Flt> class Box final : public AnyFilter {
     Counts c = counts_;
     c.saturated = f_.saturated();
     return c;
+  }
+
+  std::optional<Tuning> tuning() const override {
+    if constexpr (is_auto<Flt>()) {
+      const auto p = f_.params();
+      return Tuning{double(p.F), double(p.alpha), f_.switches()};
+    } else {
+      return std::nullopt;
+    }
   }
 
   void reset(double x1, double x2) override {
@@ -232,6 +249,13 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::state() const {
     d.push_back(field("scale", qsmf::FixedFilter<S>::coeffs_type::scale));
     d.push_back(field("x1", value()));
     d.push_back(field("x2", derivative()));
+  } else if constexpr (is_auto<Flt>()) {  // AutoFilter: the live filter and its estimates
+    d.push_back(field("x1", value()));
+    d.push_back(field("x2", derivative()));
+    d.push_back(field("switches", f_.switches()));
+    d.push_back(field("noise_variance", double(f_.noise_variance())));
+    d.push_back(field("live_error", double(f_.live_error())));
+    d.push_back(field("rejected", f_.rejected()));
   } else if constexpr (requires { f_.kalman(); }) {  // VelocityStage: both filters' states
     d.push_back(field("x1", value()));
     d.push_back(field("x2", derivative()));  // the Kalman filter's velocity
@@ -253,7 +277,17 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::state() const {
 
 template <class S, class Flt> std::vector<Field> Box<S, Flt>::coeffs() const {
   std::vector<Field> d;
-  if constexpr (is_float_qsmf<S, Flt>()) {
+  if constexpr (is_auto<Flt>()) {  // the live tuning and the candidates' F now
+    static constexpr const char* names[] = {"candidate_F0", "candidate_F1", "candidate_F2",
+                                            "candidate_F3", "candidate_F4", "candidate_F5",
+                                            "candidate_F6", "candidate_F7"};
+    static_assert(std::size(names) == auto_candidates);
+    const auto p = f_.params();
+    d.push_back(field("F", double(p.F)));
+    d.push_back(field("alpha", double(p.alpha)));
+    d.push_back(field("T", double(p.T)));
+    for (size_t j = 0; j < auto_candidates; ++j) d.push_back(field(names[j], f_.candidate_F(j)));
+  } else if constexpr (is_float_qsmf<S, Flt>()) {
     const qsmf::Coeffs<S>& k = f_.coeffs();
     d.push_back(field("F", double(k.F)));
     d.push_back(field("alpha", double(k.alpha)));

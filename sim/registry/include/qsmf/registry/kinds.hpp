@@ -2,6 +2,7 @@
 // The filters every host front end offers and the number types they run in. One name each:
 // qsmf-filter spells them as given here (--filter esds-be, --type q16_16); Python uses
 // identifier() (esds_be) and dtype() (float64) for the same entries.
+#include <stddef.h>
 #include <stdint.h>
 
 #include <array>
@@ -20,13 +21,14 @@ enum class Kind : uint8_t {
   median,
   one_euro,
   kalman,
-  velocity_stage
+  velocity_stage,
+  auto_  // qsmf::AutoFilter: qsmf that chooses its own F while it runs ("auto")
 };
 enum class NumberType : uint8_t { f64, f32, q16_16, q8_24, q24_8, q1_15 };
 
-inline constexpr std::array<Kind, 9> all_kinds{
-    Kind::qsmf,   Kind::esds_be,  Kind::esds_euler, Kind::esds_rk4,      Kind::butterworth,
-    Kind::median, Kind::one_euro, Kind::kalman,     Kind::velocity_stage};
+inline constexpr std::array<Kind, 10> all_kinds{
+    Kind::qsmf,   Kind::esds_be,  Kind::esds_euler, Kind::esds_rk4,       Kind::butterworth,
+    Kind::median, Kind::one_euro, Kind::kalman,     Kind::velocity_stage, Kind::auto_};
 inline constexpr std::array<NumberType, 6> all_types{NumberType::f64,    NumberType::f32,
                                                      NumberType::q16_16, NumberType::q8_24,
                                                      NumberType::q24_8,  NumberType::q1_15};
@@ -41,7 +43,8 @@ constexpr bool is_fixed(NumberType t) { return t != NumberType::f64 && t != Numb
 // The fraction bits of a fixed-point type (0 for the float types).
 int frac_bits(NumberType t);
 // Whether the core has the kind in the number type: the comparators without a fixed-point
-// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman, the velocity stage) are float only.
+// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman, the velocity stage) are float only, and so
+// is auto while qsmf::AutoFilter is (float and double).
 bool has_version(Kind k, NumberType t);
 
 // The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.
@@ -49,5 +52,11 @@ std::string shortest(double x);
 
 // The largest median window offered (the window lives inside the filter object).
 inline constexpr uint32_t median_capacity = 4095;
+
+// Kind auto's candidates: qsmf::AutoFilter<R, auto_candidates>. Eight, the firmware
+// target on the M4F, so that a host front end computes what that firmware computes; with the
+// ladder's default step 4 they span 4^7, about four decades around the live F, so a start far
+// off is corrected in a switch or two.
+inline constexpr size_t auto_candidates = 8;
 
 }  // namespace qsmf::registry

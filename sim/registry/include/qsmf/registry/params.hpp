@@ -15,16 +15,26 @@ struct ParamInfo {
   const char* what;  // for messages: "the acceleration bound, input units per s^2"
   bool has_default;  // optional, with this default (the 1€ filter's three)
   double default_value;
-  bool integer;  // the median window
+  bool integer;  // the median window; a choice
+  // A choice (kind auto's objective and adapt_alpha): the names of the values 0 and 1, which
+  // qsmf-filter and Python take instead of the number; nullptr for a number.
+  const char* choice[2] = {nullptr, nullptr};
 };
 
 // Spec order:  qsmf: F, alpha, T                 esds-be, esds-euler, esds-rk4: F, T
 //              butterworth: cutoff, T            median: window, T
 //              one-euro: T, min_cutoff, beta, d_cutoff   kalman: ratio, T
 //              velocity-stage: F, alpha, ratio, T
+//              auto: F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective,
+//                    adapt_alpha (qsmf::AutoParams; F_start 0 is the geometric middle of
+//                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1)
 std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).
 size_t T_index(Kind k);
+// Kind auto's parameters by their index in the Spec.
+namespace auto_param {
+enum : size_t { F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective, adapt_alpha };
+}
 
 // A filter as asked for: one value per params(kind). A float filter takes each parameter the
 // core keeps in float rounded once to float: from its text where the front end read one (as a

@@ -208,4 +208,13 @@ struct Result {
 // Throws Error (T, too few samples, all masked, bad options).
 Result tune(std::span<const double> samples, double T, const Options& options = {});
 
+// The range of F that tune() would search on this recording (step 4: c = R / N^2 to R), from
+// its mask and noise estimate alone, without the search: what qsmf::AutoFilter is given as
+// [F_min, F_max] by the front ends that read a whole recording (qsmf-filter --F auto, Python).
+// Throws Error as tune() does.
+struct FRange {
+  double F_min = 0, F_max = 0;
+};
+FRange searched_F_range(std::span<const double> samples, double T, const Options& options = {});
+
 }  // namespace qsmf::tune
