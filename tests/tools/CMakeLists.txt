@@ -2,7 +2,7 @@
 # (cli_reference.py: algorithm (21) as written and rewritten, float32 via numpy, exact integers
 # for the fixed-point formats).
 set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_filter.py)
-foreach(group DoubleTest FloatTest FixedTest ComparatorTest ErrorTest CsvTest TimeTest)
+foreach(group DoubleTest FloatTest FixedTest ComparatorTest ErrorTest CsvTest TimeTest AutoTest)
   add_test(NAME tools.qsmf_filter.${group}
     COMMAND ${QSMF_PYTHON} ${cli_test} --binary $<TARGET_FILE:qsmf-filter>
             --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt ${group})

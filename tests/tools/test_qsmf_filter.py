@@ -10,6 +10,7 @@ from fractions import Fraction
 import math
 import os
 import random
+import re
 import subprocess
 import sys
 import unittest
@@ -531,7 +532,8 @@ class ErrorTest(unittest.TestCase):
         for opt in ["--filter", "--F", "--alpha", "--T", "--type", "--x0", "--v0", "--cutoff", "--window",
                     "--min-cutoff", "--beta", "--d-cutoff", "--ratio", "--velocity-stage", "--csv", "--column", "--header",
                     "--help", "qsmf", "esds-be", "esds-euler", "esds-rk4", "butterworth", "median",
-                    "one-euro", "kalman",
+                    "one-euro", "kalman", "auto", "--F-min", "--F-max", "--F-start", "--ladder",
+                    "--memory-s", "--margin", "--objective", "--adapt-alpha", "--trace-params",
                     "double", "float", "q16_16", "q8_24", "q24_8", "q1_15", "Exit status", "example.txt"]:
             self.assertIn(opt, out)
         self.assertEqual(run(["-h"], "")[:2], (0, out))
@@ -706,7 +708,122 @@ class TimeTest(unittest.TestCase):
             self.assertIn(needle, err, extra)
         rc, out, err = run(["--filter", "butterworth", "--cutoff", "5", "--T", "0.01", "--csv", "--time-column", "1"], "0,1\n")
         self.assertEqual(rc, 2)
-        self.assertIn("--time-column needs --filter qsmf, esds-be, kalman or velocity-stage", err)
+        self.assertIn("--time-column needs --filter qsmf, esds-be, kalman, velocity-stage or auto", err)
+
+
+def qsmf_switching(us, F_at, alpha, T):
+    """(21) as written, started at the first sample at rest, with F changed after sample k to
+    F_at[k] where F_at has k (a switch: the state x1, x2 carries over, as AutoFilter's bumpless
+    switch does); F_at[-1] is the first F."""
+    F = F_at[-1]
+    out, x1, x2 = [], us[0], 0.0
+    for k, u in enumerate(us):
+        if k > 0:
+            d = x1 - u
+            x2s = ref.sgn(d) * (F * T - math.sqrt(F * F * T * T + 2 * F * abs(d)))
+            x2 = x2 - ref.gsat(ref.gsat(-alpha * T * F, x2, -T * F), x2 - x2s,
+                               ref.gsat(T * F, x2, alpha * T * F))
+            x1 = T * x2 + x1
+        out.append((x1, x2))
+        F = F_at.get(k, F)
+    return out
+
+
+def noisy_sine(n, T, sigma, seed, hz=0.5):
+    rng = random.Random(seed)
+    return [10 * math.sin(2 * math.pi * hz * k * T) + rng.gauss(0.0, sigma) for k in range(n)]
+
+
+class AutoTest(unittest.TestCase):
+    """--F auto (issue 21): qsmf::AutoFilter through the registry's kind auto. Between switches
+    its output is (21) at the F --trace-params reports, so the two are checked together against
+    (21) as written; the range without --F-min/--F-max is qsmf-tune's (tests/sim/tune checks
+    searched_F_range against tune()'s own), the first F its geometric middle."""
+
+    T = 0.001
+
+    def run_auto(self, us, extra, trace=True):
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"qsmf-trace-{os.getpid()}.txt")
+        args = ["--F", "auto", "--T", repr(self.T), *extra] + (["--trace-params", path] if trace else [])
+        rc, out, err = run(args, "".join(f"{u!r}\n" for u in us))
+        self.assertEqual(rc, 0, err)
+        rows = []
+        if trace:
+            with open(path) as f:
+                rows = [tuple(float(x) for x in line.split()) for line in f]
+            os.unlink(path)
+        return [tuple(float(x) for x in line.split()) for line in out.splitlines()], rows, err
+
+    def test_output_is_21_at_the_traced_F(self):
+        # Started about 100 times too high on a slow sine (fixed filters: RMSE 0.049 at F = 4e6,
+        # 0.037 to 0.039 at 4e4 to 1e5): it must switch down, and every output must be (21) at the
+        # F the trace says, switching after the traced sample.
+        us = noisy_sine(8000, self.T, 0.05, seed=11)
+        got, rows, _ = self.run_auto(us, ["--F-min", "1", "--F-max", "1e7", "--F-start", "4e6",
+                                          "--memory-s", "0.5"])
+        self.assertEqual(len(got), len(us))
+        self.assertEqual(rows[0], (0.0, 4e6, 4.0))  # the start: t, F, alpha
+        self.assertGreaterEqual(len(rows), 2, "no switch on a start 100x too high")
+        self.assertLess(rows[-1][1], 4e6 / 10)
+        F_at = {-1: rows[0][1]}
+        for t, F, alpha in rows[1:]:
+            self.assertEqual(alpha, 4.0)
+            k = round(t / self.T)
+            self.assertAlmostEqual(k * self.T, t, delta=1e-9)
+            F_at[k] = F
+        want = qsmf_switching(us, F_at, 4.0, self.T)
+        for k, ((g1, g2), (e1, e2)) in enumerate(zip(got, want)):
+            self.assertLessEqual(abs(g1 - e1), 1e-9, f"x1 at sample {k}")
+            self.assertLessEqual(abs(g2 - e2), 1e-6, f"x2 at sample {k}")
+        self.assertEqual(got[0], (us[0], 0.0))
+
+    def test_range_from_the_input_and_its_middle(self):
+        us = noisy_sine(3000, self.T, 0.05, seed=12)
+        _, rows, err = self.run_auto(us, [])
+        m = re.search(r"--F auto: F in \[(\S+), (\S+)\] \(the range qsmf-tune searches", err)
+        self.assertIsNotNone(m, err)
+        lo, hi = float(m.group(1)), float(m.group(2))
+        self.assertLess(lo, hi)
+        self.assertAlmostEqual(rows[0][1], math.sqrt(lo * hi), delta=1e-12 * rows[0][1])
+
+    def test_the_readme_command(self):
+        rc, out, err = run(["--F", "auto", "--T", "0.01"], read_example())
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(len(out.splitlines()), len(read_example().split()))
+
+    def test_float_type_and_time_stamps(self):
+        us = noisy_sine(500, self.T, 0.05, seed=13)
+        for extra in (["--type", "float"], ["--csv", "--time-column", "1", "--column", "2"]):
+            text = "".join(f"{k * self.T!r},{u!r}\n" if "--csv" in extra else f"{u!r}\n"
+                           for k, u in enumerate(us))
+            rc, out, err = run(["--F", "auto", "--T", repr(self.T), "--F-min", "10", "--F-max", "1e5",
+                                *extra], text)
+            self.assertEqual(rc, 0, err)
+            self.assertEqual(len(out.splitlines()), len(us))
+
+    def test_not_yet_and_errors(self):
+        ok = ["--F-min", "1", "--F-max", "1e4"]
+        for extra, needles in [
+                (ok + ["--objective", "derivative"], ["--objective derivative", "not in this build's qsmf::AutoFilter yet"]),
+                (ok + ["--alpha", "auto"], ["--alpha auto", "not in this build's qsmf::AutoFilter yet"]),
+                (ok + ["--objective", "speed"], ["--objective", "'speed' is not value or derivative"]),
+                (["--F-min", "10"], ["--F-max"]),
+                (["--F-min", "100", "--F-max", "10"], ["--F-min 100", "--F-max 10", "F must be"]),
+                (["--F-min", "1", "--F-max", "10", "--ladder", "1"], ["--ladder 1"]),
+                (ok + ["--filter", "butterworth"], ["--F auto is --filter auto"])]:
+            rc, out, err = run(["--F", "auto", "--T", "0.01", *extra], "1\n")
+            self.assertEqual((rc, out), (2, ""), extra)
+            for n in needles:
+                self.assertIn(n, err, extra)
+        rc, _, err = run(QSMF + ["--trace-params", "/dev/null"], "1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("--trace-params needs --F auto", err)
+        rc, _, err = run(["--F", "200", "--alpha", "auto", "--T", "0.01"], "1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("--alpha auto needs --F auto", err)
+        rc, _, err = run(["--F", "auto", "--T", "0.01"], "1\n2\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("give --F-min and --F-max", err)
 
 
 def main():

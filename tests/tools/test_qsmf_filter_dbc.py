@@ -330,9 +330,9 @@ class DbcErrorTest(unittest.TestCase):
         self.assert_fails([*base, *QSMF, "--T", "0.01", "--csv"], "--csv does not apply to --candump")
         self.assert_fails([*QSMF, "--T", "from-timestamps"], "--T from-timestamps needs --candump")
         self.assert_fails([*base, "--filter", "butterworth", "--cutoff", "5", "--T", "from-timestamps"],
-                          "--T from-timestamps needs --filter qsmf, esds-be, kalman or velocity-stage")
+                          "--T from-timestamps needs --filter qsmf, esds-be, kalman, velocity-stage or auto")
         self.assert_fails([*base, *QSMF, "--T", "from-timestamps", "--type", "q16_16"],
-                          "--T from-timestamps needs --filter qsmf, esds-be, kalman or velocity-stage")
+                          "--T from-timestamps needs --filter qsmf, esds-be, kalman, velocity-stage or auto")
         self.assert_fails([*base, *QSMF, "--T", "0.01", "--T", "from-timestamps"], "--T is given twice")
         self.assert_fails([*QSMF, "--T", "0.01", "--counter", "Counter"], "--counter needs --candump")
         self.assert_fails([*base, *QSMF, "--T", "0.01", "--counter", "Nope"], "signal WheelSpeeds.LeftSpeed:")

@@ -5,11 +5,12 @@
 add_library(qsmf_filter_cli STATIC
   options.cpp
   filter_runner.cpp
+  auto_tuning.cpp
   input_lines.cpp)
 add_library(qsmf::filter_cli ALIAS qsmf_filter_cli)
 target_include_directories(qsmf_filter_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qsmf_filter_cli PUBLIC qsmf::core qsmf::registry qsmf::sim qsmf::hal_host
-                      PRIVATE qsmf::program qsmf::warnings)
+                      PRIVATE qsmf::tune qsmf::program qsmf::warnings)
 
 add_executable(qsmf-filter main.cpp dbc_run.cpp)
 target_link_libraries(qsmf-filter PRIVATE qsmf::filter_cli qsmf::program qsmf::warnings)

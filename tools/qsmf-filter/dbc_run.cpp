@@ -5,9 +5,11 @@
 #include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "auto_tuning.hpp"
 #include "filter_runner.hpp"
 #include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/dbc_log.hpp"
@@ -52,7 +54,16 @@ int run_dbc(const Options& given) {
     nominal.text.clear();
     qsmf::sim::append_number(nominal.text, T);
   }
+  std::string range_note;
+  if (o.F_range_from_input) {
+    std::vector<double> u;
+    for (const hal::DbcLogSample& s : samples)
+      u.push_back(s.refused ? std::numeric_limits<double>::quiet_NaN() : s.value);
+    range_note = set_F_range_from(o, u);
+  }
   const auto runner = make_runner(o);
+  std::optional<ParamTrace> trace;
+  if (o.trace_params) trace.emplace(*o.trace_params);
 
   std::string out;
   out.reserve(1 << 16);
@@ -78,6 +89,7 @@ int run_dbc(const Options& given) {
       last = s;
       have_last = true;
     }
+    if (trace) trace->after(*runner, double(s.seconds) + double(s.micros) / 1e6);  // the log's t
     out.push_back('\n');
     if (out.size() >= (1 << 16) - 128) {
       if (!write_out(out)) break;
@@ -98,7 +110,13 @@ int run_dbc(const Options& given) {
     std::snprintf(t, sizeof t, "%.9g", o.param("T").value);
     print_lines(std::string("--T from-timestamps: nominal T ") + t + " s (the median interval)");
   }
+  if (!range_note.empty()) print_lines(range_note);
   print_lines(runner->summary());
+  if (trace && !trace->close()) {
+    std::fprintf(stderr, "qsmf-filter: --trace-params %s: error writing the file\n",
+                 o.trace_params->c_str());
+    return 1;
+  }
   if (!wrote) {
     std::fprintf(stderr, "qsmf-filter: error writing standard output\n");
     return 1;

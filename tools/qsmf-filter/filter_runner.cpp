@@ -64,6 +64,8 @@ class FilterRunner final : public Runner {
     return f_->counts().rejected == before;
   }
 
+  std::optional<registry::Tuning> tuning() const override { return f_->tuning(); }
+
   string summary() const override {
     const registry::Counts c = f_->counts();
     string s;
@@ -123,6 +125,9 @@ std::unique_ptr<registry::AnyFilter> make_filter(const Options& o) {
     if (o.velocity_stage.given)  // the user gave the ratio as --velocity-stage
       if (const size_t at = why.find("--ratio "); at != string::npos)
         why.replace(at, 8, "--velocity-stage ");
+    if (o.param("adapt_alpha").text == "yes" && o.param("adapt_alpha").given)
+      if (const size_t at = why.find("--adapt-alpha yes"); at != string::npos)
+        why.replace(at, 17, "--alpha auto");  // as the user wrote it (--alpha auto)
     throw UsageError(why);
   }
   if (o.x0.given) f->reset(as_type(o.x0, o.type), o.v0.given ? as_type(o.v0, o.type) : 0.0);

@@ -1,6 +1,7 @@
 #pragma once
 // One filter of the user's choice (kind x number type) behind one interface: text in, text out.
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,6 +25,8 @@ class Runner {
   virtual bool step_value(double u, double dt, char sep, std::string& out) = 0;
   // What standard error should hear at the end (rejected, clamped, saturated samples); may be empty.
   virtual std::string summary() const = 0;
+  // Kind auto's live tuning (F, alpha, switches); nullopt for the other kinds.
+  virtual std::optional<registry::Tuning> tuning() const = 0;
 };
 
 // Builds the filter the options describe. Throws UsageError naming the option and the reason

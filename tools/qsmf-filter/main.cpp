@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "auto_tuning.hpp"
 #include "dbc_run.hpp"
 #include "filter_runner.hpp"
 #include "input_lines.hpp"
@@ -53,13 +55,32 @@ double median_interval(const qsmf::cli::Options& o, const std::vector<std::strin
   return std::strtod(b, nullptr);
 }
 
+// The numbers of the sample lines (a line that is not a number is left for the run to report at
+// its line), for the range --F auto takes from the input.
+std::vector<double> samples_of(const qsmf::cli::Options& o, const std::vector<std::string>& text) {
+  using qsmf::cli::InputLines;
+  InputLines input(o);
+  std::vector<double> u;
+  for (const std::string& line : text) {
+    try {
+      const InputLines::Line l = input.read(line);
+      if (l.kind != InputLines::Kind::sample) continue;
+      if (const auto x = qsmf::sim::read_double(l.sample)) u.push_back(*x);
+    } catch (const UsageError&) {
+      break;  // the run stops at this line and says why
+    }
+  }
+  return u;
+}
+
 int run(const qsmf::cli::Options& given) {
   using qsmf::cli::InputLines;
   std::ios::sync_with_stdio(false);
   qsmf::cli::Options o = given;
   // With --T from-timestamps the whole input is read first (its median interval is T).
   std::vector<std::string> buffered;
-  const bool buffer = o.time_column && o.T_from_timestamps;
+  const bool buffer = (o.time_column && o.T_from_timestamps) || o.F_range_from_input;
+  std::string range_note;
   if (buffer) {
     std::string line;
     while (std::getline(std::cin, line)) buffered.push_back(line);
@@ -67,13 +88,19 @@ int run(const qsmf::cli::Options& given) {
       std::fprintf(stderr, "qsmf-filter: error reading standard input\n");
       return 1;
     }
+  }
+  if (o.time_column && o.T_from_timestamps) {
     qsmf::cli::Number& nominal = o.params["T"];
     nominal.given = true;
     nominal.value = median_interval(o, buffered);
     nominal.text.clear();
     qsmf::sim::append_number(nominal.text, nominal.value);
   }
+  if (o.F_range_from_input) range_note = qsmf::cli::set_F_range_from(o, samples_of(o, buffered));
   const auto runner = qsmf::cli::make_runner(o);
+  std::optional<qsmf::cli::ParamTrace> trace;
+  if (o.trace_params) trace.emplace(*o.trace_params);
+  size_t index = 0;  // of the sample: its time is index T without time stamps
   const char sep = o.csv ? ',' : ' ';
   InputLines input(o);
 
@@ -116,6 +143,8 @@ int run(const qsmf::cli::Options& given) {
       have_last = true;
       last_t = t;
     }
+    if (trace) trace->after(*runner, o.time_column ? t : double(index) * o.param("T").value);
+    ++index;
     out.push_back('\n');
     if (out.size() >= (1 << 16) - 128) {
       if (!write_out(out)) break;
@@ -129,7 +158,13 @@ int run(const qsmf::cli::Options& given) {
   if (input.header_missing()) return fail(input.header_missing_message());
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   std::string summary = runner->summary();
-  if (buffer) {
+  if (!range_note.empty()) summary = range_note + "\n" + summary;
+  if (trace && !trace->close()) {
+    std::fprintf(stderr, "qsmf-filter: --trace-params %s: error writing the file\n",
+                 o.trace_params->c_str());
+    return 1;
+  }
+  if (o.time_column && o.T_from_timestamps) {
     char b[64];
     std::snprintf(b, sizeof b, "%.9g", o.param("T").value);
     summary += std::string("--time-column: nominal T ") + b + " s (the median interval)\n";

@@ -130,11 +130,12 @@ void check_dbc_input(const Options& o) {
   // have a fixed period.
   const char* what = o.time_column ? "--time-column" : "--T from-timestamps";
   if ((o.filter != FilterKind::qsmf && o.filter != FilterKind::esds_be &&
-       o.filter != FilterKind::kalman && o.filter != FilterKind::velocity_stage) ||
+       o.filter != FilterKind::kalman && o.filter != FilterKind::velocity_stage &&
+       o.filter != FilterKind::auto_) ||
       (o.type != SampleType::f64 && o.type != SampleType::f32))
     throw UsageError(std::string(what) +
-                     " needs --filter qsmf, esds-be, kalman or velocity-stage with --type double "
-                     "or float (--filter " +
+                     " needs --filter qsmf, esds-be, kalman, velocity-stage or auto with --type "
+                     "double or float (--filter " +
                      registry::name(o.filter) + " --type " + registry::name(o.type) +
                      " has a fixed period)");
 }
@@ -166,11 +167,16 @@ void check_applies(const Options& o) {
   for (const registry::ParamInfo& p : ps) {
     if (p.has_default || o.param(p.name).given) continue;
     if (std::string_view(p.name) == "T" && (o.T_from_timestamps || o.time_column)) continue;
+    if (k == FilterKind::auto_ && !o.param("F_min").given && !o.param("F_max").given &&
+        (std::string_view(p.name) == "F_min" || std::string_view(p.name) == "F_max"))
+      continue;  // the range qsmf-tune would search on the input
     missing.push_back(registry::option_name(p) + " (" + p.what + ")");
   }
   if (!missing.empty())
     throw UsageError(std::string("--filter ") + registry::name(k) + " needs " +
                      listed(missing, "and"));
+  if (o.trace_params && k != FilterKind::auto_)
+    throw UsageError("--trace-params needs --F auto (it writes the F the filter chooses)");
   if (o.v0.given && !o.x0.given) throw UsageError("--v0 needs --x0 (the state is set as a whole)");
   // The filters would quietly replace a non-finite state by 0; say so instead.
   for (const auto& [n, option] : {std::pair{&o.x0, "--x0"}, std::pair{&o.v0, "--v0"}})
@@ -187,6 +193,7 @@ void check_applies(const Options& o) {
 Options parse_options(int argc, const char* const* argv) {
   Options o;
   bool filter_given = false, type_given = false, csv_given = false, header_given = false;
+  bool F_auto = false, alpha_auto = false;
   for (int i = 1; i < argc; ++i) {
     string_view arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -219,6 +226,10 @@ Options parse_options(int argc, const char* const* argv) {
       if (i + 1 >= argc) throw UsageError(program::missing_value(option));
       return argv[++i];
     };
+    auto peek_value = [&]() -> string_view {
+      if (inline_value) return *inline_value;
+      return i + 1 < argc ? string_view(argv[i + 1]) : string_view();
+    };
     if (opt == "--csv")
       flag(csv_given, o.csv);
     else if (opt == "--header")
@@ -232,9 +243,28 @@ Options parse_options(int argc, const char* const* argv) {
         if (o.T_from_timestamps) throw UsageError("--T is given twice");
         set_number(o.params["T"], opt, v);
       }
+    } else if (opt == "--F" && peek_value() == "auto") {
+      // --F auto: kind auto, whose F is its own; --filter may say auto too, nothing else.
+      if (F_auto || o.param("F").given) throw UsageError("--F is given twice");
+      value();
+      F_auto = true;
+    } else if (opt == "--alpha" && peek_value() == "auto") {
+      // --alpha auto: kind auto's adapt_alpha, alpha then starting at its default.
+      Number& n = o.params["adapt_alpha"];
+      if (n.given) throw UsageError("--alpha auto and --adapt-alpha are the same choice: give one");
+      value();
+      n = Number{true, "yes", 1.0};
+      alpha_auto = true;
     } else if (const registry::ParamInfo* p = param_of_option(opt)) {
       Number& n = o.params[p->name];
-      if (p->integer) {
+      if (p->choice[0] != nullptr) {  // a choice: one of its two names
+        if (n.given) throw UsageError(option + " is given twice");
+        const string_view v = value();
+        if (v != p->choice[0] && v != p->choice[1])
+          throw UsageError(option + ": '" + hal::escape_text(v) + "' is not " + p->choice[0] +
+                           " or " + p->choice[1]);
+        n = Number{true, std::string(v), v == p->choice[1] ? 1.0 : 0.0};
+      } else if (p->integer) {
         if (n.given) throw UsageError(option + " is given twice");
         const string_view v = value();
         n.value = double(parse_count(opt, v));
@@ -282,6 +312,11 @@ Options parse_options(int argc, const char* const* argv) {
       const string_view v = value();
       if (v.empty()) throw UsageError(program::missing_value(option));
       o.time_column = std::string(v);
+    } else if (opt == "--trace-params") {
+      if (o.trace_params) throw UsageError("--trace-params is given twice");
+      const string_view v = value();
+      if (v.empty()) throw UsageError(program::missing_value(option));
+      o.trace_params = std::string(v);
     } else if (opt == "--time-unit") {
       if (o.time_unit_given) throw UsageError("--time-unit is given twice");
       o.time_unit_given = true;
@@ -300,7 +335,19 @@ Options parse_options(int argc, const char* const* argv) {
     o.filter = FilterKind::velocity_stage;
     o.params["ratio"] = o.velocity_stage;
   }
+  if (F_auto) {
+    if (filter_given && o.filter != FilterKind::auto_)
+      throw UsageError(
+          std::string("--F auto is --filter auto (qsmf choosing its own F), not --filter ") +
+          registry::name(o.filter));
+    o.filter = FilterKind::auto_;
+  }
+  if (alpha_auto && o.filter != FilterKind::auto_)
+    throw UsageError("--alpha auto needs --F auto (alpha is chosen beside F)");
+  if (o.filter == FilterKind::auto_ && alpha_auto && o.param("alpha").given)
+    throw UsageError("--alpha is given twice");
   check_applies(o);
+  if (o.filter == FilterKind::auto_ && !o.param("F_min").given) o.F_range_from_input = true;
   // With time stamps and no --T, the nominal period is their median interval.
   if (o.time_column && !o.param("T").given) o.T_from_timestamps = true;
   return o;
@@ -318,6 +365,8 @@ Usage:
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
   qsmf-filter --filter kalman --ratio R --T T [options] < input > output
   qsmf-filter --F F --alpha ALPHA --T T --velocity-stage RATIO [options] < input > output
+  qsmf-filter --F auto [--alpha A|auto] --T T [--F-min LO --F-max HI] [--objective value|derivative]
+              [--trace-params FILE] [options] < input > output
   qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter C] [--range LO:HI|off]
               [filter options] > output
 
@@ -347,6 +396,24 @@ Filter:
                     velocity-stage: qsmf, then the kalman filter on qsmf's x1: x1 is qsmf's,
                             x2 the Kalman filter's velocity; needs --F, --alpha, --ratio, --T
                             (what --velocity-stage RATIO with qsmf's options gives)
+                    auto (or --F auto): qsmf choosing and re-choosing its own F while it runs
+                            (qsmf::AutoFilter, 8 candidates); needs --T. Its options:
+                            --F-min LO --F-max HI  the range F may take; without them, the range
+                                qsmf-tune would search on this input (the input is then read
+                                whole first; give them to filter a stream)
+                            --F-start F  the first F (default: the geometric middle of the range)
+                            --alpha A    alpha (default 4); --alpha auto chooses it too
+                                (the same as --adapt-alpha yes; default no)
+                            --objective value|derivative  the error its scores estimate, of x1
+                                (default) or of x2
+                            --ladder R   the candidates' step in F (default 4)
+                            --memory-s S the scores' time constant in s (default 10, >= 8 T)
+                            --margin M   how much better a candidate must score to take over
+                                (default 0.05)
+                            --trace-params FILE  one line "t F alpha" for the start and for each
+                                switch: t in s (the sample's time stamp, or its index times T)
+                            A choice this build's AutoFilter does not do yet (--objective
+                            derivative, --alpha auto) is refused with exit status 2
                   x2 is each filter's derivative: the sliding mode filters' and the Kalman
                   filter's velocity state x2; for butterworth, median and one-euro the
                   backward difference of the output, (x1(k) - x1(k-1)) / T.

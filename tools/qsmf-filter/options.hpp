@@ -64,6 +64,10 @@ struct Options {
   std::optional<std::string> range;                 // --range as given: LO:HI or off
   hal::DbcRange dbc_range{};                        // ... read (Kind::dbc: the DBC's [min|max])
   bool T_from_timestamps = false;  // --T from-timestamps: T is the median dt of the log / CSV
+  // --F auto (filter = auto) without --F-min and --F-max: the range is the one qsmf-tune would
+  // search on the input (qsmf::tune::searched_F_range), the input then read whole first.
+  bool F_range_from_input = false;
+  std::optional<std::string> trace_params;  // --trace-params FILE: the live F and alpha per switch
 };
 
 // Throws UsageError naming the option and the reason.
