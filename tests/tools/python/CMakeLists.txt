@@ -13,7 +13,8 @@ set(python_tests
   test_decode
   test_tune
   test_install
-  test_frontends)
+  test_frontends
+  test_auto)
 set(python_env
   "PYTHONPATH=${QSMF_PYTHON_BUILD_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"

@@ -19,7 +19,13 @@ from test_cli import bits, parse, samples, text_of
 
 # A valid value for every parameter name the registry has (a new name must be added here).
 EXAMPLE = {"F": 200.0, "alpha": 4.0, "T": 0.001, "cutoff": 20.0, "window": 7,
-           "min_cutoff": 2.0, "beta": 0.05, "d_cutoff": 1.5, "ratio": 3e4}
+           "min_cutoff": 2.0, "beta": 0.05, "d_cutoff": 1.5, "ratio": 3e4, "F_start": 200.0,
+           "F_min": 20.0, "F_max": 2e4, "ladder": 2.0, "memory_s": 0.05, "margin": 0.1,
+           "objective": 0, "adapt_alpha": 0}
+# A choice (the registry's "choice": the names of 0 and 1) as Python takes it: a name, or for a
+# yes/no choice a bool.
+def python_choice(p, v):
+    return bool(v) if p["choice"] == ["no", "yes"] else p["choice"][v]
 
 
 def registry():
@@ -70,6 +76,10 @@ def test_every_kind_and_type_in_both_front_ends(cli, kind, ntype):
     keywords = {}
     for p in kind["params"]:
         v = EXAMPLE[p["name"]]
+        if p["choice"]:
+            options += [p["option"], p["choice"][v]]
+            keywords[p["name"]] = python_choice(p, v)
+            continue
         options += [p["option"], str(int(v)) if p["integer"] else repr(v)]
         keywords[p["name"]] = v
     u = samples(ntype["dtype"])

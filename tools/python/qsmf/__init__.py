@@ -12,10 +12,14 @@ Functions (u a 1-D array; they return (x1, x2): the filtered value and its deriv
     butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
     kalman(u, ratio, T)           velocity_stage(u, F, alpha, T, ratio): x1 of filter, x2 of a
                                   kalman on that x1
+    auto(u, T, F_min=None, F_max=None, ...) or filter(u, "auto", T=T, ...): qsmf choosing its
+                                  own F while it runs (AutoFilter); the range, when not given,
+                                  is the one tune() searches on u
 each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8', 'q1_15'),
 x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter,
 esds_be, kalman and velocity_stage in float types dt= (one period per sample). Each is its class
-(Filter, EsdsBe, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman, VelocityStage) called
+(Filter, EsdsBe, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman, VelocityStage,
+AutoFilter) called
 once on u.
 
 Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
@@ -41,18 +45,18 @@ except ImportError as e:
         f"qsmf: the compiled module _qsmf is not beside {__file__} ({e}); import qsmf from the "
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
-from ._qsmf import (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
+from ._qsmf import (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
                     Status, VelocityStage, __git_revision__, __version__, frame_dtype,
                     read_candump)
 
 __all__ = [
-    "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
+    "AutoFilter", "auto", "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
     "Status", "VelocityStage", "RejectedSampleWarning", "butterworth", "decode", "esds_be",
     "esds_euler", "esds_rk4", "filter", "frame_dtype", "kalman", "median", "one_euro",
     "read_candump", "tune", "validate", "velocity_stage",
 ]
 
-for _cls in (Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status,
+for _cls in (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status,
              VelocityStage):
     _cls.__module__ = "qsmf"
 read_candump.__module__ = "qsmf"
@@ -113,10 +117,25 @@ def _dt_of(u, t, T, dt):
     return out
 
 
-def filter(u, F, alpha, T, *, dtype="float64", x0=None, v0=None, dt=None, t=None):
+def filter(u, F, alpha=None, T=None, *, dtype="float64", x0=None, v0=None, dt=None, t=None,
+           **auto_options):
     """(x1, x2) of algorithm (21) over the 1-D array u: Filter(F, alpha, T, ...)(u, dt). With
     t= (time stamps in s, increasing), each sample steps over the interval since the last one
-    the filter took, as qsmf-filter --time-column does (float types)."""
+    the filter took, as qsmf-filter --time-column does (float types).
+
+    F='auto' is auto(u, T, alpha=..., ...): qsmf choosing its own F (alpha='auto' chooses alpha
+    too, adapt_alpha=True), as qsmf-filter --F auto [--alpha auto]; auto_options are auto()'s."""
+    if isinstance(F, str) and F == "auto":
+        if isinstance(alpha, str) and alpha == "auto":
+            auto_options["adapt_alpha"] = True
+        elif alpha is not None:
+            auto_options["alpha"] = alpha
+        return auto(u, T, dtype=dtype, x0=x0, v0=v0, dt=dt, t=t, **auto_options)
+    if auto_options:
+        raise TypeError(f"filter(): unexpected keyword {next(iter(auto_options))!r} (it is for "
+                        "F='auto')")
+    if alpha is None or T is None:
+        raise TypeError("filter(u, F, alpha, T): alpha and T are needed (or F='auto')")
     if t is not None:
         dt = _dt_of(u, t, T, dt)
     return _run(Filter(F, alpha, T, dtype=dtype, x0=x0, v0=v0), u, dt)
@@ -165,6 +184,26 @@ def velocity_stage(u, F, alpha, T, ratio, *, dtype="float64", x0=None, v0=None, 
     """(x1, x2) of the velocity stage (float64, float32): x1 of algorithm (21), x2 the velocity
     of a constant-velocity Kalman filter with this ratio on that x1 (qsmf-filter --velocity-stage)."""
     return _run(VelocityStage(F, alpha, T, ratio, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def auto(u, T, F_min=None, F_max=None, *, F_start=0.0, alpha=4.0, ladder=4.0, memory_s=10.0,
+         margin=0.05, objective="value", adapt_alpha=False, dtype="float64", x0=None, v0=None,
+         dt=None, t=None):
+    """(x1, x2) of qsmf::AutoFilter over u: AutoFilter(T, F_min, F_max, ...)(u, dt), qsmf choosing
+    and re-choosing its own F in [F_min, F_max] while it runs (float64, float32). Without F_min
+    and F_max the range is the one tune(u, T) searches (qsmf-filter --F auto takes the same).
+    objective='derivative' and adapt_alpha=True are refused with ValueError until the core's
+    AutoFilter does them. For the F it chose over time, run AutoFilter sample by sample
+    (f.step(u); f.F, f.alpha, f.switches)."""
+    if (F_min is None) != (F_max is None):
+        raise ValueError("F_min and F_max: give both, or neither (the range tune() searches on u)")
+    if F_min is None:
+        F_min, F_max = _qsmf._searched_F_range(u, T)
+    if t is not None:
+        dt = _dt_of(u, t, T, dt)
+    return _run(AutoFilter(T, F_min, F_max, F_start=F_start, alpha=alpha, ladder=ladder,
+                           memory_s=memory_s, margin=margin, objective=objective,
+                           adapt_alpha=adapt_alpha, dtype=dtype, x0=x0, v0=v0), u, dt)
 
 
 _KINDS = ("none", "sample", "hold")

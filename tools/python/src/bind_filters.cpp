@@ -8,10 +8,12 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "bindings.hpp"
 #include "handle.hpp"
 #include "make_filter.hpp"
+#include "qsmf/registry/params.hpp"
 #include "samples.hpp"
 
 namespace qsmf::python {
@@ -145,12 +147,27 @@ py::dict fields(const std::vector<registry::Field>& fs) {
   return d;
 }
 
+// A choice's name (kind auto's objective), or nullptr for a number.
+const char* choice_name(const Spec& s, size_t i) {
+  const registry::ParamInfo& p = registry::params(s.kind)[i];
+  return p.choice[0] == nullptr ? nullptr : p.choice[s.params[i] == 1 ? 1 : 0];
+}
+
+// A choice as Python takes it: objective='value', adapt_alpha=False.
+py::object choice_value(const Spec& s, size_t i) {
+  if (std::string_view(registry::params(s.kind)[i].name) == "adapt_alpha")
+    return py::bool_(s.params[i] == 1);
+  return py::str(choice_name(s, i));
+}
+
 py::dict params_of(const Spec& s) {
   py::dict d;
   const std::vector<const char*> names = param_names(s.kind);
   for (size_t i = 0; i < names.size(); ++i) {
     if (s.kind == Kind::median && i == 0)
       d[names[i]] = int64_t(s.params[i]);
+    else if (choice_name(s, i) != nullptr)
+      d[names[i]] = choice_value(s, i);
     else
       d[names[i]] = s.params[i];
   }
@@ -163,8 +180,11 @@ std::string repr(const Handle& h, const std::string& cls) {
   const std::vector<const char*> names = param_names(s.kind);
   for (size_t i = 0; i < names.size(); ++i) {
     r += std::string(i ? ", " : "") + names[i] + "=";
-    r += s.kind == Kind::median && i == 0 ? std::to_string(int64_t(s.params[i]))
-                                          : shortest(s.params[i]);
+    if (choice_name(s, i) != nullptr)
+      r += std::string(py::str(py::repr(choice_value(s, i))));
+    else
+      r += s.kind == Kind::median && i == 0 ? std::to_string(int64_t(s.params[i]))
+                                            : shortest(s.params[i]);
   }
   return r + ", dtype='" + py_name(s.dtype) + "')";
 }
@@ -195,6 +215,7 @@ std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
     case Kind::one_euro: return std::make_unique<Py<Kind::one_euro>>(std::move(s));
     case Kind::kalman: return std::make_unique<Py<Kind::kalman>>(std::move(s));
     case Kind::velocity_stage: return std::make_unique<Py<Kind::velocity_stage>>(std::move(s));
+    case Kind::auto_: return std::make_unique<Py<Kind::auto_>>(std::move(s));
   }
   return nullptr;
 }
@@ -216,6 +237,82 @@ std::unique_ptr<Handle> restore(int version, const std::string& kind, const std:
     return h;
   }
   throw py::value_error("qsmf pickle: unknown filter kind '" + kind + "'");
+}
+
+// objective='value' | 'derivative' as the registry's choice 0 | 1.
+double objective_of(const std::string& o) {
+  const registry::ParamInfo& p = registry::params(Kind::auto_)[registry::auto_param::objective];
+  if (o == p.choice[0]) return 0.0;
+  if (o == p.choice[1]) return 1.0;
+  throw py::value_error("objective: expected 'value' or 'derivative', got '" + o + "'");
+}
+
+// The live tuning of an AutoFilter (kind auto always has one).
+registry::Tuning tuning_of(Handle& h) {
+  Lock l(h);
+  return h.impl().tuning().value_or(registry::Tuning{});
+}
+
+// AutoFilter: the registry's kind auto; its keyword defaults are the registry's.
+void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, const py::arg_v& v0) {
+  namespace ap = registry::auto_param;
+  const auto def = [](size_t i) { return registry::params(Kind::auto_)[i].default_value; };
+  auto params = [](double T, double F_min, double F_max, double F_start, double alpha,
+                   double ladder, double memory_s, double margin, const std::string& objective,
+                   bool adapt_alpha) {
+    return std::vector<double>{F_start,
+                               alpha,
+                               T,
+                               F_min,
+                               F_max,
+                               ladder,
+                               memory_s,
+                               margin,
+                               objective_of(objective),
+                               adapt_alpha ? 1.0 : 0.0};
+  };
+  py::class_<Py<Kind::auto_>, Handle>(
+      m, "AutoFilter",
+      "AutoFilter(T, F_min, F_max, *, F_start=0, alpha=4, ladder=4, memory_s=10, margin=0.05, "
+      "objective='value', adapt_alpha=False, dtype='float64', x0=None, v0=None): qsmf choosing "
+      "and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter, 8 "
+      "candidates on a ladder of step `ladder`, scored over `memory_s` seconds); F_start 0 is the "
+      "geometric middle of the range. .F, .alpha: the live tuning; .switches: how often it "
+      "changed. float64, float32; dt= in both.")
+      .def(py::init([params](double T, double F_min, double F_max, double F_start, double alpha,
+                             double ladder, double memory_s, double margin,
+                             const std::string& objective, bool adapt_alpha, py::object d,
+                             std::optional<double> a, std::optional<double> b) {
+             return build<Kind::auto_>(params(T, F_min, F_max, F_start, alpha, ladder, memory_s,
+                                              margin, objective, adapt_alpha),
+                                       d, a, b);
+           }),
+           "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
+           "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
+           "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
+           "adapt_alpha"_a = false, dtype, x0, v0)
+      .def_static(
+          "validate",
+          [params](double T, double F_min, double F_max, double F_start, double alpha,
+                   double ladder, double memory_s, double margin, const std::string& objective,
+                   bool adapt_alpha, py::object d) {
+            return validate(Kind::auto_,
+                            params(T, F_min, F_max, F_start, alpha, ladder, memory_s, margin,
+                                   objective, adapt_alpha),
+                            d);
+          },
+          "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
+          "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
+          "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
+          "adapt_alpha"_a = false, dtype)
+      .def_property_readonly(
+          "F", [](Handle& h) { return tuning_of(h).F; }, "the live F, as chosen now")
+      .def_property_readonly(
+          "alpha", [](Handle& h) { return tuning_of(h).alpha; }, "the live alpha")
+      .def_property_readonly(
+          "switches", [](Handle& h) { return tuning_of(h).switches; },
+          "how many times the live F changed")
+      .def("__repr__", [](const Handle& h) { return repr(h, "AutoFilter"); });
 }
 
 const char* const call_doc =
@@ -436,6 +533,8 @@ void bind_filters(py::module_& m) {
           },
           "F"_a, "alpha"_a, "T"_a, "ratio"_a, py::kw_only(), dtype)
       .def("__repr__", [](const Handle& h) { return repr(h, "VelocityStage"); });
+
+  bind_auto(m, dtype, x0, v0);
 }
 
 }  // namespace qsmf::python

@@ -69,9 +69,24 @@ std::string tune(const py::object& u_in, std::optional<double> T, const py::obje
   return json;
 }
 
+// qsmf.auto's range without F_min and F_max: the one qsmf-tune searches on u (what qsmf-filter
+// --F auto takes from its input).
+std::pair<double, double> searched_F_range(const py::object& u_in, double T) {
+  const py::array u = samples(u_in, false, "u");
+  const std::span<const double> s(static_cast<const double*>(u.data()), size_t(u.size()));
+  try {
+    const qsmf::tune::FRange r = qsmf::tune::searched_F_range(s, T);
+    return {r.F_min, r.F_max};
+  } catch (const qsmf::tune::Error& e) {
+    throw py::value_error(std::string("F_min, F_max: no range of F from u (") + e.what() +
+                          "); give F_min and F_max");
+  }
+}
+
 }  // namespace
 
 void bind_tune(py::module_& m) {
+  m.def("_searched_F_range", &searched_F_range, py::arg("u"), py::arg("T"));
   m.def("_tune", &tune, py::arg("u"), py::arg("T"), py::arg("t"), py::arg("sentinels"),
         py::arg("range"), py::arg("alphas"), py::arg("score"), py::arg("objective"));
 }

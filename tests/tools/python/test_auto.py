@@ -1,0 +1,111 @@
+"""qsmf.auto / qsmf.filter(u, "auto", ...) / qsmf.AutoFilter (issue 21): qsmf::AutoFilter through
+the registry's kind auto. Between switches its output is (21) at the live F it reports, so the
+two are checked together against (21) as written (an independent loop here); the functions give
+qsmf-filter --F auto's bits, and their default range is the one qsmf-tune searches.
+"""
+import copy
+import math
+import pickle
+import re
+
+import numpy as np
+import pytest
+
+import qsmf
+
+T = 0.001
+
+
+def noisy_sine(n, sigma, seed):
+    rng = np.random.default_rng(seed)
+    k = np.arange(n)
+    return 10 * np.sin(2 * np.pi * 0.5 * k * T) + sigma * rng.standard_normal(n)
+
+
+def gsat(a, z, b):
+    return b if z > b else (a if z < a else z)
+
+
+def qsmf_switching(u, Fs, alpha):
+    """(21) as written, from the first sample at rest; sample k steps with Fs[k - 1] (the live F
+    after sample k - 1: a switch takes effect on the next sample, the state carried over)."""
+    x1, x2 = float(u[0]), 0.0
+    out = [(x1, x2)]
+    for k in range(1, len(u)):
+        F = Fs[k - 1]
+        d = x1 - u[k]
+        x2s = math.copysign(1.0, d) * (F * T - math.sqrt(F * F * T * T + 2 * F * abs(d))) if d else 0.0
+        x2 = x2 - gsat(gsat(-alpha * T * F, x2, -T * F), x2 - x2s, gsat(T * F, x2, alpha * T * F))
+        x1 = T * x2 + x1
+        out.append((x1, x2))
+    return np.array(out)
+
+
+def test_output_is_21_at_the_live_F():
+    # Started about 100 times too high: it switches down, and each sample is (21) at the F it
+    # reported after the sample before.
+    u = noisy_sine(8000, 0.05, seed=21)
+    f = qsmf.AutoFilter(T, 1.0, 1e7, F_start=4e6, memory_s=0.5)
+    x1, Fs = [], []
+    for s in u:
+        x1.append(f.step(s))
+        Fs.append(f.F)
+    assert f.switches >= 1 and Fs[-1] < 4e5
+    assert f.alpha == 4.0
+    assert len(set(Fs)) >= 2
+    want = qsmf_switching(u, Fs, 4.0)
+    assert np.max(np.abs(np.array(x1) - want[:, 0])) < 1e-9
+
+
+def test_functions_and_cli_agree_bit_for_bit(cli):
+    u = noisy_sine(3000, 0.05, seed=22)
+    a1, a2 = qsmf.auto(u, T)
+    b1, b2 = qsmf.filter(u, "auto", T=T)
+    assert np.array_equal(a1, b1) and np.array_equal(a2, b2)
+    rc, out, err = cli(["--F", "auto", "--T", repr(T)], "".join(f"{x!r}\n" for x in u))
+    assert rc == 0, err
+    got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
+    assert np.array_equal(got[:, 0], a1) and np.array_equal(got[:, 1], a2)
+    # The range both took: the one qsmf-tune searches, the start its geometric middle.
+    lo, hi = (float(x) for x in re.search(r"F in \[(\S+), (\S+)\]", err).groups())
+    f = qsmf.AutoFilter(T, lo, hi)
+    assert f.F == pytest.approx(math.sqrt(lo * hi), rel=1e-12)
+    c1, _ = f(u)
+    assert np.array_equal(c1, a1)
+
+
+def test_float32_and_dt():
+    u = noisy_sine(1000, 0.05, seed=23)
+    x1, _ = qsmf.auto(u, T, 10.0, 1e5, dtype="float32")
+    assert x1.dtype == np.float32
+    y1, _ = qsmf.auto(u, T, 10.0, 1e5, dt=np.full(u.size, T))  # dt == T is step(u)
+    z1, _ = qsmf.auto(u, T, 10.0, 1e5)
+    assert np.array_equal(y1, z1)
+
+
+def test_copy_and_pickle_continue_the_same():
+    u = noisy_sine(4000, 0.05, seed=24)
+    f = qsmf.AutoFilter(T, 1.0, 1e7, F_start=4e6, memory_s=0.5)
+    f(u[:2000])
+    g, h = copy.copy(f), pickle.loads(pickle.dumps(f))
+    want = f(u[2000:])[0]
+    assert np.array_equal(g(u[2000:])[0], want) and np.array_equal(h(u[2000:])[0], want)
+    assert f.params["objective"] == "value" and f.params["adapt_alpha"] is False
+
+
+def test_refusals_say_why():
+    u = noisy_sine(1000, 0.05, seed=25)
+    with pytest.raises(ValueError, match="objective=derivative: not in this build's qsmf::AutoFilter yet"):
+        qsmf.auto(u, T, 1.0, 1e4, objective="derivative")
+    with pytest.raises(ValueError, match="adapt_alpha=yes: not in this build's qsmf::AutoFilter yet"):
+        qsmf.filter(u, "auto", "auto", T, F_min=1.0, F_max=1e4)
+    with pytest.raises(ValueError, match="objective: expected 'value' or 'derivative'"):
+        qsmf.auto(u, T, 1.0, 1e4, objective="speed")
+    with pytest.raises(ValueError, match="F_min and F_max: give both"):
+        qsmf.auto(u, T, 1.0)
+    with pytest.raises(ValueError, match=r"F_min=100 with F_max=10 \(0 < F_min <= F_start <= F_max\): F must be"):
+        qsmf.auto(u, T, 100.0, 10.0)
+    with pytest.raises(ValueError, match="give F_min and F_max"):
+        qsmf.auto(u[:10], T)
+    with pytest.raises(TypeError, match="it is for F='auto'"):
+        qsmf.filter(u, 200.0, 4.0, T, F_min=1.0)
