@@ -1,5 +1,6 @@
 #include "qsmf/registry/kinds.hpp"
 
+#include "qsmf/auto_filter.hpp"
 #include "qsmf/registry/params.hpp"
 
 namespace qsmf::registry {
@@ -89,18 +90,20 @@ constexpr ParamInfo ratio_{"ratio", "sigma_a / sigma_n in 1/s^2, the tracking in
 constexpr ParamInfo kalman_params[] = {ratio_, T_};
 // qsmf, then the Kalman filter on its x1 (qsmf/velocity_stage.hpp).
 constexpr ParamInfo velocity_stage_params[] = {F_, qsmf_params[1], ratio_, T_};
-// qsmf::AutoParams, in auto_param's order. alpha has a default so that `--F auto --T S` is a
-// whole command: 4, the paper's; F_min and F_max have none here because the front ends that
-// read a whole recording take them from it (qsmf::tune::searched_F_range).
+// qsmf::AutoParams, in auto_param's order, with the core's defaults. alpha has a default so that
+// `--F auto --T S` is a whole command: 4, the paper's; F_min and F_max have none here because
+// the front ends that read a whole recording take them from it (qsmf::tune::searched_F_range).
+constexpr qsmf::AutoParams<double> auto_core{};
 constexpr ParamInfo auto_params[] = {
     {"F_start", "the first live F; 0: the geometric middle of [F_min, F_max]", true, 0.0, false},
     {"alpha", ">= 1", true, 4.0, false},
     T_,
     {"F_min", "the least F the filter may choose", false, 0.0, false},
     {"F_max", "the largest F the filter may choose", false, 0.0, false},
-    {"ladder", "the candidates' step in F, > 1", true, 4.0, false},
-    {"memory_s", "the scores' time constant in s, >= 8 T", true, 10.0, false},
-    {"margin", "how much better a candidate must be to take over, 0 to < 1", true, 0.05, false},
+    {"ladder", "the candidates' step in F, > 1", true, auto_core.ratio, false},
+    {"memory_s", "the scores' time constant in s, >= 8 T", true, auto_core.memory_s, false},
+    {"margin", "how much better a candidate must be to take over, 0 to < 1", true, auto_core.margin,
+     false},
     {"objective",
      "what the scores estimate the error of",
      true,
