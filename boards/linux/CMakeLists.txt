@@ -1,6 +1,7 @@
 # boards/linux: qsmf-node, the SocketCAN node. qsmf_node_lib holds the config parser and the node
 # logic (no I/O) so the tests drive exactly the code the executable runs.
 add_library(qsmf_node_lib STATIC src/config.cpp src/node.cpp src/channel_samples.cpp src/emit_dbc.cpp
+                          src/learned_config.cpp
                           src/service.cpp)
 add_library(qsmf::node_lib ALIAS qsmf_node_lib)
 target_include_directories(qsmf_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@
 // sensor's own keys are already in the HAL's configs (ChannelConfig::encoder, ultrasonic, dbc);
 // this adds the keys every sensor has.
 #include "config.hpp"
+#include "qsmf/auto_filter.hpp"
 #include "qsmf/hal/channel.hpp"
 #include "qsmf/hal/dbc_channel.hpp"
 
@@ -20,6 +21,14 @@ inline hal::TimeSource time_of(const ChannelConfig& c) {
   return c.receive_timestamps ? hal::TimeSource::receive : hal::TimeSource::sensor;
 }
 
+// F = auto's filter: qsmf::AutoFilter with as many candidates as the host front ends' kind auto
+// (the registry's auto_candidates; the node does not link the registry), started at c.F.
+inline constexpr size_t auto_candidates = 8;
+template <class V> using AutoFilterOf = qsmf::AutoFilter<V, auto_candidates>;
+inline AutoParams<double> auto_params(const ChannelConfig& c) {
+  return AutoParams<double>{{c.F, c.alpha, c.T}, c.F_min, c.F_max};
+}
+
 // A sensor's HAL configs (decoder and codec) with the keys every sensor has.
 template <class Ch, class Keys>
 typename Ch::Config channel_config(const Keys& sensor, const ChannelConfig& c) {
@@ -30,19 +39,24 @@ typename Ch::Config channel_config(const Keys& sensor, const ChannelConfig& c) {
   k.codec.T = c.T;
   k.codec.time = time_of(c);
   k.out = c.output;
-  k.params = {c.F, c.alpha, c.T};
+  if constexpr (requires { k.params.F_min; })
+    k.params = auto_params(c);  // Ch's filter is an AutoFilter
+  else
+    k.params = {c.F, c.alpha, c.T};
   k.start_at_first_sample = c.start_at_first_sample;
   return k;
 }
 
-template <class V>
-typename hal::Channel<hal::EncoderCodec<V>>::Config encoder_config(const ChannelConfig& c) {
-  return channel_config<hal::Channel<hal::EncoderCodec<V>>>(c.encoder, c);
+// Flt: the channel's filter, qsmf::Filter<V> or (F = auto) AutoFilterOf<V>.
+template <class V, class Flt = qsmf::Filter<V>>
+typename hal::Channel<hal::EncoderCodec<V>, Flt>::Config encoder_config(const ChannelConfig& c) {
+  return channel_config<hal::Channel<hal::EncoderCodec<V>, Flt>>(c.encoder, c);
 }
 
-template <class V>
-typename hal::Channel<hal::UltrasonicCodec<V>>::Config ultrasonic_config(const ChannelConfig& c) {
-  return channel_config<hal::Channel<hal::UltrasonicCodec<V>>>(c.ultrasonic, c);
+template <class V, class Flt = qsmf::Filter<V>>
+typename hal::Channel<hal::UltrasonicCodec<V>, Flt>::Config ultrasonic_config(
+    const ChannelConfig& c) {
+  return channel_config<hal::Channel<hal::UltrasonicCodec<V>, Flt>>(c.ultrasonic, c);
 }
 
 // sensor = dbc: no codec; the DbcSource the config resolved decodes the message, and the output

@@ -221,6 +221,8 @@ enum class K : uint8_t {
   output_derivative,
   output_status,
   output_counter,  // sensor = dbc
+  F_min,
+  F_max,  // [channel] with F = auto
   count
 };
 constexpr size_t key_count = size_t(K::count);
@@ -290,9 +292,15 @@ constexpr Key keys[] = {
      "the identifier of qsmf's output frame (`Channel::Config::out`)"},
     {K::F, "F", Where::channel, Need::required,
      [](Parser& p, NC&, CC& c, SV v) {
-       return p.number(v, c.F, 0, true, "a number > 0 (input units/s^2)");
+       if (v == "auto") {
+         c.F_auto = true;
+         return true;
+       }
+       return p.number(v, c.F, 0, true, "a number > 0 (input units/s^2), or auto");
      },
-     nullptr, "the filter's F, the acceleration bound (input units/s²)"},
+     nullptr,
+     "the filter's F, the acceleration bound (input units/s²); `auto`: chosen while the node "
+     "runs, in [F_min, F_max] (`qsmf::AutoFilter`, policy float or double)"},
     {K::alpha, "alpha", Where::channel, Need::required,
      [](Parser& p, NC&, CC& c, SV v) { return p.number(v, c.alpha, 1, false, "a number >= 1"); },
      nullptr, "the filter's α (1: ESDS-BE)"},
@@ -450,6 +458,19 @@ constexpr Key keys[] = {
      "Saturated 4, Lost 8)"},
     {K::output_counter, "output_counter", Where::dbc, Need::optional, nullptr, nullptr,
      "with output_message: a rolling counter signal, +1 per output"},
+    {K::F_min, "F_min", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.F_min, 0, true, "a number > 0 (input units/s^2)");
+     },
+     [](const NC&, const CC&) { return std::string("with F = auto: required"); },
+     "with F = auto: the least F the filter may choose (it starts at the geometric middle of "
+     "[F_min, F_max])"},
+    {K::F_max, "F_max", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.F_max, 0, true, "a number > 0 (input units/s^2)");
+     },
+     [](const NC&, const CC&) { return std::string("with F = auto: required"); },
+     "with F = auto: the largest F the filter may choose"},
 };
 
 constexpr bool keys_in_order() {
@@ -536,6 +557,32 @@ bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen) {
   return true;
 }
 
+// F = auto: its range, both keys, 0 < F_min <= F_max, a float policy; F is then the first F,
+// the range's geometric middle (what the registry's kind auto starts at). F_min and F_max
+// without F = auto are refused, as a key of another sensor is.
+bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
+  const std::string section = "[channel " + c.name + "]: ";
+  if (!c.F_auto) {
+    for (K k : {K::F_min, K::F_max})
+      if (seen.has(k)) return p.fail_line(seen.at(k), "key '" + name(k) + "': only with F = auto");
+    return true;
+  }
+  for (K k : {K::F_min, K::F_max})
+    if (!seen.has(k))
+      return p.fail_line(seen.at(K::F), section +
+                                            "F = auto needs F_min and F_max (the range "
+                                            "the filter may choose F in)");
+  if (!(c.F_min <= c.F_max))
+    return p.fail_line(seen.at(K::F_max), "key 'F_max': " + number_text(c.F_max) +
+                                              " is below F_min " + number_text(c.F_min));
+  if (c.policy == Policy::fixed)
+    return p.fail_line(seen.at(K::F), section +
+                                          "F = auto needs policy float or double (qsmf::AutoFilter "
+                                          "has no fixed-point version yet)");
+  c.F = std::sqrt(c.F_min * c.F_max);
+  return true;
+}
+
 bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
   for (const Key& k : keys)
     if (k.where == Where::channel && k.need == Need::required && !seen.has(k.id) &&
@@ -549,6 +596,7 @@ bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
     // The codec's own nominal period.
     c.T = c.sensor == Sensor::encoder ? c.encoder.codec.T : c.ultrasonic.codec.T;
   }
+  if (!finish_F_auto(p, c, seen)) return false;
   for (const Key& k : keys)
     if (k.need == Need::from_timestamps && !c.from_timestamps && seen.has(k.id))
       return p.fail_line(seen.at(k.id), std::string("key '") + k.name +

@@ -38,8 +38,11 @@ struct ChannelConfig {
   Sensor sensor = Sensor::encoder;
   hal::FrameId input{};
   hal::FrameId output{};  // {0, false}: the protocol default for the sensor and mode
-  double F = 0;
+  double F = 0;           // with F = auto: the first F, the geometric middle of [F_min, F_max]
   double alpha = 0;
+  // F = auto: qsmf::AutoFilter chooses F in [F_min, F_max] while the node runs (float, double).
+  bool F_auto = false;
+  double F_min = 0, F_max = 0;
   double T = 0;                  // nominal period, s
   bool from_timestamps = false;  // dt from timestamps instead of T (T is then the nominal period)
   bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or

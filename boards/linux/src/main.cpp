@@ -11,10 +11,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "config.hpp"
 #include "emit_dbc.hpp"
+#include "learned_config.hpp"
 #include "node.hpp"
 #include "program.hpp"
 #include "qsmf/hal/error_class.hpp"
@@ -68,7 +70,11 @@ the node would have sent as a candump log, time-stamped with the input frames' t
   --emit-dbc OUT     write the DBC of everything the node publishes (each channel's output
                      message, the status frame) to OUT ("-" = standard output) and exit
   --no-status        send no node status frames (overrides [node] status_period_ms)
-  --stats FILE       at exit, write the counters as "key value" lines to FILE
+  --stats FILE       at exit, write the counters as "key value" lines to FILE (and for each
+                     F = auto channel NAME: channel.NAME.F, .alpha and .switches)
+  --write-config OUT at exit and at each SIGHUP (before the config is read again), write the
+                     config file to OUT with each F = auto channel's learned F and alpha in
+                     place of `F = auto` and its alpha, its F_min and F_max commented out
   --ready FILE       live: write the process id to FILE once the socket is bound
   --rcvbuf BYTES     live: socket receive buffer (SO_RCVBUFFORCE with CAP_NET_ADMIN, else
                      SO_RCVBUF, capped at net.core.rmem_max; the node says which it got)
@@ -100,7 +106,7 @@ int64_t realtime_ns() {
 }
 
 struct Args {
-  std::string config, interface, log, replay, write, stats, ready, emit_dbc;
+  std::string config, interface, log, replay, write, stats, ready, emit_dbc, write_config;
   int rcvbuf = 0;
   bool no_status = false, quiet = false;
 };
@@ -137,6 +143,30 @@ struct ReplaySink final : qsmf::node::Sink {
   explicit ReplaySink(LogWriter& o) : out(o) {}
   void emit(const CanFrame& f, int64_t t_ns) override { write_log(out, iface, f, t_ns); }
 };
+
+// --write-config: the config file as it is now, with what the running node's F = auto channels
+// learned (learned_config.hpp); written whole to OUT.tmp, then renamed over OUT.
+bool write_learned_config(const Args& a, const qsmf::node::Node& node) {
+  if (a.write_config.empty()) return true;
+  std::ifstream in(a.config, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string tmp = a.write_config + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << qsmf::node::with_learned_tuning(text.str(), node);
+    if (!in || !f) {
+      fprintf(stderr, "qsmf-node: --write-config %s: cannot write it from %s: %s\n",
+              a.write_config.c_str(), a.config.c_str(), strerror(errno));
+      return false;
+    }
+  }
+  if (rename(tmp.c_str(), a.write_config.c_str()) != 0) {
+    fprintf(stderr, "qsmf-node: --write-config %s: %s\n", a.write_config.c_str(), strerror(errno));
+    return false;
+  }
+  return true;
+}
 
 bool write_stats(const std::string& path, const std::string& text) {
   if (path.empty()) return true;
@@ -227,7 +257,8 @@ int run_replay(const Args& a, qsmf::node::Node& node) {
   }
   if (!a.quiet)
     fprintf(stderr, "qsmf-node: end of %s\n%s", a.replay.c_str(), node.summary().c_str());
-  return write_stats(a.stats, node.stats()) ? 0 : 1;
+  const bool wrote = write_learned_config(a, node);
+  return write_stats(a.stats, node.stats()) && wrote ? 0 : 1;
 }
 
 // The bus's counts, each by its one name: its --stats key and its word in the summary's bus line.
@@ -423,6 +454,7 @@ int wait_ms_for_service(int wait_ms, const qsmf::node::Service& svc) {
 // socket (and the frames queued in it), with the new filter list.
 void reload(Live& l, int64_t now) {
   l.service.reloading();
+  write_learned_config(l.args, *l.node);  // what the running channels learned, before they go
   std::string err;
   std::unique_ptr<qsmf::node::Node> next = load_node(l.args, &l.iface, err);
   if (next && !l.bus.set_filters(next->input_ids(), next->output_ids(), err)) next.reset();
@@ -548,6 +580,7 @@ int run_live(const Args& a, std::unique_ptr<qsmf::node::Node> node, const std::s
   g_bus = nullptr;
   if (log.writer) log.file.flush();
   if (!a.quiet) print_live_summary(l, iface, drained);
+  if (!write_learned_config(a, *l.node)) rc = 1;
   if (!write_stats(a.stats, l.node->stats() + bus_stats(bus->counters()) + "drained_at_stop " +
                                 std::to_string(drained) + "\n"))
     rc = 1;
@@ -585,6 +618,8 @@ int main(int argc, char** argv) {
       if (!value(a.write)) return missing();
     } else if (k == "--stats") {
       if (!value(a.stats)) return missing();
+    } else if (k == "--write-config") {
+      if (!value(a.write_config)) return missing();
     } else if (k == "--ready") {
       if (!value(a.ready)) return missing();
     } else if (k == "--rcvbuf") {
@@ -603,8 +638,9 @@ int main(int argc, char** argv) {
       return usage_error(qsmf::program::unknown_option(k));
   }
   if (a.config.empty()) return usage_error("--config FILE is required");
-  if (!a.emit_dbc.empty() && (!a.replay.empty() || !a.write.empty() || !a.log.empty() ||
-                              !a.ready.empty() || !a.stats.empty() || !a.interface.empty()))
+  if (!a.emit_dbc.empty() &&
+      (!a.replay.empty() || !a.write.empty() || !a.log.empty() || !a.ready.empty() ||
+       !a.stats.empty() || !a.interface.empty() || !a.write_config.empty()))
     return usage_error(
         "--emit-dbc writes the DBC and exits: only --config and --no-status go with it");
   if (!a.replay.empty() && a.write.empty()) return usage_error("--replay needs --write OUT.log");

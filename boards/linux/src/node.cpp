@@ -18,46 +18,66 @@ struct ChannelHolder {
   virtual const char* setup_error() const = 0;
   virtual double value() const = 0;  // the concrete Channel's (not virtual in hal: see channel.hpp)
   virtual double derivative() const = 0;
+  virtual ChannelTuning tuning() const = 0;
 };
 
 namespace {
 
 template <class C> struct HolderOf final : ChannelHolder {
   C ch;
-  explicit HolderOf(const typename C::Config& c) : ch(c) {}
+  template <class... Config> explicit HolderOf(const Config&... c) : ch(c...) {}
   hal::ChannelInterface& get() override { return ch; }
   const char* setup_error() const override { return ch.setup_error(); }
   double value() const override { return ch.value(); }
   double derivative() const override { return ch.derivative(); }
+  ChannelTuning tuning() const override {
+    if constexpr (requires { ch.filter().switches(); }) {  // F = auto
+      const auto p = ch.filter().params();
+      return ChannelTuning{true, double(p.F), double(p.alpha), ch.filter().switches()};
+    } else {
+      return ChannelTuning{};
+    }
+  }
 };
 
-template <class V> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
-  return std::make_unique<HolderOf<hal::Channel<hal::EncoderCodec<V>>>>(encoder_config<V>(c));
+template <class V, class Flt> std::unique_ptr<ChannelHolder> make_encoder(const ChannelConfig& c) {
+  return std::make_unique<HolderOf<hal::Channel<hal::EncoderCodec<V>, Flt>>>(
+      encoder_config<V, Flt>(c));
 }
 
-template <class V> std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelConfig& c) {
-  return std::make_unique<HolderOf<hal::Channel<hal::UltrasonicCodec<V>>>>(ultrasonic_config<V>(c));
+template <class V, class Flt>
+std::unique_ptr<ChannelHolder> make_ultrasonic(const ChannelConfig& c) {
+  return std::make_unique<HolderOf<hal::Channel<hal::UltrasonicCodec<V>, Flt>>>(
+      ultrasonic_config<V, Flt>(c));
 }
 
-template <class V> std::unique_ptr<ChannelHolder> make_dbc(const ChannelConfig& c) {
-  return std::make_unique<HolderOf<hal::DbcChannel<V>>>(dbc_config(c));
+template <class V, class Flt> std::unique_ptr<ChannelHolder> make_dbc(const ChannelConfig& c) {
+  if constexpr (requires(const Flt& f) { f.switches(); })  // an AutoFilter: its own params
+    return std::make_unique<HolderOf<hal::DbcChannel<V, Flt>>>(dbc_config(c), auto_params(c));
+  else
+    return std::make_unique<HolderOf<hal::DbcChannel<V, Flt>>>(dbc_config(c));
 }
 
-// One channel of sensor kind c.sensor computing in V. A new sensor kind is a make_<kind>() above
-// and a case here.
-template <class V> std::unique_ptr<ChannelHolder> make_for_sensor(const ChannelConfig& c) {
+// One channel of sensor kind c.sensor computing in V with the filter Flt. A new sensor kind is
+// a make_<kind>() above and a case here.
+template <class V, class Flt = qsmf::Filter<V>>
+std::unique_ptr<ChannelHolder> make_for_sensor(const ChannelConfig& c) {
   switch (c.sensor) {
-    case Sensor::encoder: return make_encoder<V>(c);
-    case Sensor::ultrasonic: return make_ultrasonic<V>(c);
-    case Sensor::dbc: return make_dbc<V>(c);
+    case Sensor::encoder: return make_encoder<V, Flt>(c);
+    case Sensor::ultrasonic: return make_ultrasonic<V, Flt>(c);
+    case Sensor::dbc: return make_dbc<V, Flt>(c);
   }
   return nullptr;
 }
 
+// F = auto: an AutoFilter, float or double (the config refused policy fixed).
 std::unique_ptr<ChannelHolder> make_channel(const ChannelConfig& c) {
   switch (c.policy) {
-    case Policy::f32: return make_for_sensor<float>(c);
-    case Policy::f64: return make_for_sensor<double>(c);
+    case Policy::f32:
+      return c.F_auto ? make_for_sensor<float, AutoFilterOf<float>>(c) : make_for_sensor<float>(c);
+    case Policy::f64:
+      return c.F_auto ? make_for_sensor<double, AutoFilterOf<double>>(c)
+                      : make_for_sensor<double>(c);
     case Policy::fixed: return make_for_sensor<q16_16>(c);
   }
   return nullptr;
@@ -398,9 +418,14 @@ std::string Node::summary() const {
             hal::frame_id_text(ch_[i].ch->output_id()).c_str(), k.decode.accepted,
             k.decode.rejected_total(), k.decode.lost, k.frames_out, owners_[i]->value(),
             owners_[i]->derivative());
+    if (const ChannelTuning a = tuning(i); a.is_auto)
+      appendf(s, "channel %s: F = auto: F %.9g, alpha %.9g, switches %u\n",
+              cfg_.channels[i].name.c_str(), a.F, a.alpha, a.switches);
   }
   return s;
 }
+
+ChannelTuning Node::tuning(size_t i) const { return owners_[i]->tuning(); }
 
 void Node::continue_from(const Node& before, int64_t now_ns) {
   c_ = before.c_;
@@ -427,6 +452,15 @@ void Node::status_line(char* out, size_t size) const {
     if (w < 0) break;
     n += size_t(w);
   }
+  // F = auto channels: the live tuning, "; NAME F 123.4 alpha 4 switches 2".
+  for (size_t i = 0; i < ch_.size() && n < size; ++i) {
+    const ChannelTuning a = owners_[i]->tuning();
+    if (!a.is_auto) continue;
+    const int w = snprintf(out + n, size - n, "; %s F %.6g alpha %.6g switches %u",
+                           cfg_.channels[i].name.c_str(), a.F, a.alpha, a.switches);
+    if (w < 0) break;
+    n += size_t(w);
+  }
 }
 
 std::string Node::stats() const {
@@ -434,6 +468,14 @@ std::string Node::stats() const {
   const CounterTable t = counter_table();
   for (uint8_t r = 0; r < T::row_count; ++r)
     appendf(s, "%s %llu\n", T::key(T::Row(r)), (unsigned long long)t[T::Row(r)]);
+  // F = auto channels: "channel.NAME.F 123.4" (%.17g: the F itself), .alpha, .switches.
+  for (size_t i = 0; i < ch_.size(); ++i) {
+    const ChannelTuning a = owners_[i]->tuning();
+    if (!a.is_auto) continue;
+    const char* n = cfg_.channels[i].name.c_str();
+    appendf(s, "channel.%s.F %.17g\nchannel.%s.alpha %.17g\nchannel.%s.switches %u\n", n, a.F, n,
+            a.alpha, n, a.switches);
+  }
   return s;
 }
 

@@ -28,6 +28,14 @@ namespace qsmf::node {
 
 struct ChannelHolder;  // owns one concrete hal::Channel<Codec> (node.cpp)
 
+// A channel's live tuning: for F = auto the F and alpha its AutoFilter has chosen and how often
+// it switched; is_auto false for a channel with a fixed F.
+struct ChannelTuning {
+  bool is_auto = false;
+  double F = 0, alpha = 0;
+  uint32_t switches = 0;
+};
+
 class Sink {
  public:
   virtual void emit(const hal::CanFrame& f, int64_t t_ns) = 0;
@@ -133,15 +141,17 @@ class Node {
   size_t channel_count() const { return ch_.size(); }
   const hal::ChannelInterface& channel(size_t i) const { return *ch_[i].ch; }
   const std::string& channel_name(size_t i) const { return cfg_.channels[i].name; }
+  ChannelTuning tuning(size_t i) const;
   std::vector<hal::FrameId> input_ids() const;
   std::vector<hal::FrameId> output_ids() const;  // channel outputs and the status id
 
   // The multi-line summary printed at exit: the identity, rejections by reason, per channel.
   std::string summary() const;
-  // "key value" lines for scripts and tests.
+  // "key value" lines for scripts and tests (counts; and for each F = auto channel NAME,
+  // channel.NAME.F, .alpha and .switches).
   std::string stats() const;
   // One line of the main counts for a service manager's status (sd_notify STATUS=), written
-  // into out (no allocation).
+  // into out (no allocation); then "; NAME F x alpha y switches n" per F = auto channel.
   void status_line(char* out, size_t size) const;
 
  private:

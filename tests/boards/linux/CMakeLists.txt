@@ -34,6 +34,11 @@ add_executable(test_node_counters test_node_counters.cpp)
 target_link_libraries(test_node_counters PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
 gtest_discover_tests(test_node_counters)
 
+# F = auto: the live tuning reported, the fixed channel until the first switch, --write-config.
+add_executable(test_node_auto test_node_auto.cpp)
+target_link_libraries(test_node_auto PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+gtest_discover_tests(test_node_auto)
+
 add_executable(test_node_alloc test_node_alloc.cpp)
 target_link_libraries(test_node_alloc PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main qsmf::warnings)
 target_compile_definitions(test_node_alloc PRIVATE

@@ -138,22 +138,47 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     ++keys;
     EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
-  EXPECT_EQ(keys, 34u);
+  EXPECT_EQ(keys, 36u);
+}
+
+// F = auto: the range is required, ordered and only with F = auto; the first F is its geometric
+// middle; policy fixed is refused (AutoFilter is float and double).
+TEST(NodeConfig, FAutoTakesItsRange) {
+  const std::string head =
+      "[channel a]\nsensor = encoder\ninput_id = 0x100\nalpha = 2\nT = 0.001\n";
+  NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(parse_config(head + "F = auto\nF_min = 10\nF_max = 1000\n", "n.conf", c, err)) << err;
+  EXPECT_TRUE(c.channels[0].F_auto);
+  EXPECT_EQ(c.channels[0].F_min, 10.0);
+  EXPECT_EQ(c.channels[0].F_max, 1000.0);
+  EXPECT_DOUBLE_EQ(c.channels[0].F, 100.0);
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\n"),
+            "n.conf:6: [channel a]: F = auto needs F_min and F_max (the range the filter may "
+            "choose F in)");
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 1\n"),
+            "n.conf:8: key 'F_max': 1 is below F_min 10");
+  EXPECT_EQ(error_of(head + "F = 10\nF_min = 10\n"), "n.conf:7: key 'F_min': only with F = auto");
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\npolicy = fixed\n"),
+            "n.conf:6: [channel a]: F = auto needs policy float or double (qsmf::AutoFilter has "
+            "no fixed-point version yet)");
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 0\n"),
+            "n.conf:7: key 'F_min': expected a number > 0 (input units/s^2), got 0");
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {
   EXPECT_EQ(error_of(channel_head + "policy = quad\n"),
             "n.conf:7: key 'policy': expected float, double or fixed, got 'quad'");
   EXPECT_EQ(error_of("[channel a]\nsensor = encoder\ninput_id = 0x100\nF = fast\n"),
-            "n.conf:4: key 'F': expected a number > 0 (input units/s^2), got 'fast'");
+            "n.conf:4: key 'F': expected a number > 0 (input units/s^2), or auto, got 'fast'");
   EXPECT_EQ(error_of("[channel a]\nF = -1\n"),
-            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got -1");
+            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), or auto, got -1");
   EXPECT_EQ(error_of("[channel a]\nalpha = 0.5\n"),
             "n.conf:2: key 'alpha': expected a number >= 1, got 0.5");
   EXPECT_EQ(error_of("[channel a]\nT = nan\n"),
             "n.conf:2: key 'T': expected a period in seconds > 0, or from-timestamps, got 'nan'");
   EXPECT_EQ(error_of("[channel a]\nF = 1e999\n"),
-            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), got '1e999'");
+            "n.conf:2: key 'F': expected a number > 0 (input units/s^2), or auto, got '1e999'");
   EXPECT_EQ(error_of("[channel a]\nsensor = lidar\n"),
             "n.conf:2: key 'sensor': expected encoder, ultrasonic or dbc, got 'lidar'");
   EXPECT_EQ(error_of("[channel a]\ninput_id = 0x800\n"),

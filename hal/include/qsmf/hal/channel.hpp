@@ -68,12 +68,15 @@ class ChannelInterface {
   ~ChannelInterface() = default;
 };
 
-template <class Codec> class Channel final : public ChannelInterface {
+// Flt: qsmf::Filter<V> (F, alpha, T), or qsmf::AutoFilter<V, K> for a filter that chooses its
+// own F (the node's F = auto); Config::params is then its AutoParams.
+template <class Codec, class Flt = qsmf::Filter<typename Codec::value_type>> class Channel final
+    : public ChannelInterface {
  public:
   using codec_type = Codec;
   using value_type = typename Codec::value_type;
   using decoder_type = typename Codec::decoder_type;
-  using filter_type = qsmf::Filter<value_type>;
+  using filter_type = Flt;
   // What a codec brings besides decoding: what it publishes. Adding a codec is a local change.
   static_assert(
       requires(const typename Codec::config_type& c) {
@@ -87,8 +90,9 @@ template <class Codec> class Channel final : public ChannelInterface {
   struct Config {
     typename decoder_type::Config decoder{};  // input identifier and plausibility limits
     typename Codec::config_type codec{};
-    FrameId out{0, false};                     // {0, false}: the protocol default for the kind
-    Params<double> params{100.0, 2.0, 0.001};  // F, alpha, T (T should equal codec.T)
+    FrameId out{0, false};  // {0, false}: the protocol default for the kind
+    // F, alpha, T (T should equal codec.T); an AutoFilter's AutoParams.
+    typename StageSetup<Flt>::config params = StageSetup<Flt>::default_config();
     // Start the filter at the first sample (x1 = u0, x2 = 0) instead of at rest at 0, so the
     // output does not ramp from 0 to the sensor's first reading.
     bool start_at_first_sample = true;
@@ -173,7 +177,7 @@ template <class Codec> class Channel final : public ChannelInterface {
   Config cfg_;
   decoder_type decoder_;
   Codec codec_;
-  FilterStage<value_type> stage_;
+  FilterStage<value_type, Flt> stage_;
   Scale<value_type> value_out_{};
   Scale<value_type> derivative_out_{};
   OutputKind kind_ = OutputKind::encoder_angle;

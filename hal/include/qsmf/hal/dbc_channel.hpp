@@ -56,14 +56,17 @@ struct DbcChannelConfig {
   bool start_at_first_sample = true;
 };
 
-template <class V> class DbcChannel final : public ChannelInterface {
+// Flt: qsmf::Filter<V> set up from Config::params, or qsmf::AutoFilter<V, K> (the node's
+// F = auto) from the AutoParams the two-argument constructor takes instead.
+template <class V, class Flt = qsmf::Filter<V>> class DbcChannel final : public ChannelInterface {
  public:
   using value_type = V;
-  using filter_type = qsmf::Filter<V>;
+  using filter_type = Flt;
   using Config = DbcChannelConfig;
 
-  constexpr explicit DbcChannel(const Config& c)
-      : cfg_(c), decoder_(c.in), stage_(c.params, c.start_at_first_sample) {
+  constexpr explicit DbcChannel(const Config& c) : DbcChannel(c, c.params) {}
+  constexpr DbcChannel(const Config& c, const typename StageSetup<Flt>::config& filter)
+      : cfg_(c), decoder_(c.in), stage_(filter, c.start_at_first_sample) {
     if (c.format == DbcOutputFormat::qsmf && c.value_lsb > 0 && c.derivative_lsb > 0) {
       value_out_ = output_scale_for<V>(1.0 / c.value_lsb);
       derivative_out_ = output_scale_for<V>(1.0 / c.derivative_lsb);
@@ -186,7 +189,7 @@ template <class V> class DbcChannel final : public ChannelInterface {
 
   Config cfg_;
   DbcDecoder decoder_;
-  FilterStage<V> stage_;  // the filter, its start and steps, the output's status and counters
+  FilterStage<V, Flt> stage_;  // the filter, its start and steps, the output's status and counters
   Scale<V> value_out_{};
   Scale<V> derivative_out_{};
   SampleClock clock_{};

@@ -5,8 +5,12 @@
 // nominal T, a measured dt or several periods, refused and saturated steps turned into output
 // status bits, the bits pending for the next output (lost, rejected frames), the output
 // counters and the output's 4-bit alive counter (a DBC output uses more of its bits).
+// FilterStage<V, Flt>: the filter is Flt, qsmf::Filter<V> unless a channel asks for
+// qsmf::AutoFilter<V, K> (F = auto in the node), set up from StageSetup<Flt>::config.
+#include <stddef.h>
 #include <stdint.h>
 
+#include "qsmf/auto_filter.hpp"
 #include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
@@ -46,14 +50,39 @@ template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = dou
 template <class V> using StepReal = typename StepReal_<V>::type;
 }  // namespace detail
 
-template <class V> class FilterStage {
- public:
-  using filter_type = qsmf::Filter<V>;
+// What a channel's configuration gives the filter: qsmf's Params in double (every filter type's
+// setup takes them), or an AutoFilter's AutoParams in double, converted once to its own type.
+template <class Flt> struct StageSetup;
+template <class V> struct StageSetup<qsmf::Filter<V>> {
+  using config = Params<double>;
+  static constexpr config default_config() { return {100.0, 2.0, 0.001}; }
+  static constexpr auto params(const config& p) { return detail::FilterSetup<V>::params(p); }
+  static constexpr double T(const config& p) { return p.T; }
+};
+template <class V, size_t K> struct StageSetup<qsmf::AutoFilter<V, K>> {
+  using config = AutoParams<double>;
+  static constexpr config default_config() { return {{100.0, 2.0, 0.001}, 1.0, 1e4}; }
+  static constexpr AutoParams<V> params(const config& p) {
+    AutoParams<V> a{{V(p.start.F), V(p.start.alpha), V(p.start.T)}, V(p.F_min), V(p.F_max)};
+    a.ratio = V(p.ratio);
+    a.memory_s = V(p.memory_s);
+    a.margin = V(p.margin);
+    a.objective = p.objective;
+    a.adapt_alpha = p.adapt_alpha;
+    return a;
+  }
+  static constexpr double T(const config& p) { return p.start.T; }
+};
 
-  constexpr FilterStage(const Params<double>& p, bool start_at_first_sample)
-      : filter_(detail::FilterSetup<V>::params(p)),
-        T_(detail::StepReal<V>(p.T)),
-        status_(filter_type::check(detail::FilterSetup<V>::params(p))),
+template <class V, class Flt = qsmf::Filter<V>> class FilterStage {
+ public:
+  using filter_type = Flt;
+  using setup = StageSetup<Flt>;
+
+  constexpr FilterStage(const typename setup::config& p, bool start_at_first_sample)
+      : filter_(setup::params(p)),
+        T_(detail::StepReal<V>(setup::T(p))),
+        status_(filter_type::check(setup::params(p))),
         start_at_first_sample_(start_at_first_sample) {}
 
   constexpr Status status() const { return status_; }

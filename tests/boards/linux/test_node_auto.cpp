@@ -1,0 +1,131 @@
+// qsmf-node's F = auto channel, offline: it runs qsmf::AutoFilter (started at the range's
+// geometric middle it re-chooses F on a constant speed under noise), reports the live tuning in
+// --stats, the summary and STATUS= with the values Node::tuning() has, its outputs until the
+// first switch are the fixed-F channel's at the start F, bit for bit, and --write-config's text
+// is a fixed-tuning config with the learned F and alpha exactly.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "learned_config.hpp"
+#include "node.hpp"
+#include "qsmf/hal/encode.hpp"
+
+namespace {
+
+using qsmf::hal::CanFrame;
+
+struct Collect final : qsmf::node::Sink {
+  std::vector<CanFrame> frames;
+  void emit(const CanFrame& f, int64_t) override {
+    if (f.id == 0x201) frames.push_back(f);
+  }
+};
+
+const std::string head = R"([node]
+status_period_ms = 0
+[channel wheel]
+sensor = encoder
+input_id = 0x100
+output_id = 0x201
+mode = velocity
+alpha = 4
+T = 0.001
+policy = double
+)";
+const std::string auto_conf = head + "F = auto\nF_min = 1\nF_max = 1e8\n";
+
+std::unique_ptr<qsmf::node::Node> node_of(const std::string& text) {
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  EXPECT_TRUE(qsmf::node::parse_config(text, "t.conf", cfg, err)) << err;
+  auto n = qsmf::node::Node::create(cfg, "t.conf", err);
+  EXPECT_NE(n, nullptr) << err;
+  return n;
+}
+
+// n frames of an encoder turning at 5 counts per ms with +-2 counts of noise per frame.
+Collect run(qsmf::node::Node& node, int n) {
+  Collect out;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> noise(-2, 2);
+  int64_t t = 1000000000;
+  node.start(t);
+  uint32_t count = 1000;
+  uint8_t alive = 0;
+  for (int i = 0; i < n; ++i) {
+    count += uint32_t(5 + noise(rng));
+    t += 1000000;
+    node.on_frame(qsmf::hal::encode(qsmf::hal::default_encoder_id,
+                                    qsmf::hal::EncoderMsg{count, uint16_t(t / 1000), alive++}),
+                  t, out);
+  }
+  return out;
+}
+
+TEST(NodeAuto, ReportsItsLiveTuning) {
+  auto node = node_of(auto_conf);
+  run(*node, 20000);
+  const qsmf::node::ChannelTuning k = node->tuning(0);
+  ASSERT_TRUE(k.is_auto);
+  EXPECT_GE(k.switches, 1u);
+  EXPECT_NE(k.F, 1e4);  // moved from the start, sqrt(1 * 1e8)
+  EXPECT_EQ(k.alpha, 4.0);
+  char F[40];
+  snprintf(F, sizeof F, "%.17g", k.F);
+  const std::string stats = node->stats();
+  EXPECT_NE(stats.find(std::string("channel.wheel.F ") + F + "\n"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("channel.wheel.alpha 4\n"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("channel.wheel.switches " + std::to_string(k.switches) + "\n"),
+            std::string::npos);
+  char line[512];
+  node->status_line(line, sizeof line);
+  snprintf(F, sizeof F, "%.6g", k.F);
+  EXPECT_NE(std::string(line).find(std::string("; wheel F ") + F + " alpha 4 switches " +
+                                   std::to_string(k.switches)),
+            std::string::npos)
+      << line;
+  EXPECT_NE(node->summary().find("channel wheel: F = auto: F "), std::string::npos);
+  // A fixed-F channel reports no tuning.
+  EXPECT_FALSE(node_of(head + "F = 100\n")->tuning(0).is_auto);
+}
+
+TEST(NodeAuto, UntilItsFirstSwitchItIsTheFixedChannelAtTheStartF) {
+  auto a = node_of(auto_conf);
+  auto f = node_of(head + "F = 10000\n");
+  const int n = 2000;  // the first epoch decides nothing: no switch before 2.5 s
+  const Collect oa = run(*a, n), of = run(*f, n);
+  ASSERT_EQ(a->tuning(0).switches, 0u);
+  ASSERT_EQ(oa.frames.size(), of.frames.size());
+  ASSERT_GT(oa.frames.size(), 1000u);
+  for (size_t i = 0; i < oa.frames.size(); ++i)
+    ASSERT_TRUE(
+        oa.frames[i].len == of.frames[i].len &&
+        std::equal(oa.frames[i].data, oa.frames[i].data + oa.frames[i].len, of.frames[i].data))
+        << "output frame " << i;
+}
+
+TEST(NodeAuto, WriteConfigKeepsTheLearnedTuning) {
+  auto node = node_of(auto_conf + "# a comment\n");
+  run(*node, 20000);
+  const qsmf::node::ChannelTuning k = node->tuning(0);
+  const std::string text = qsmf::node::with_learned_tuning(auto_conf + "# a comment\n", *node);
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  ASSERT_TRUE(qsmf::node::parse_config(text, "learned.conf", cfg, err)) << err << "\n" << text;
+  EXPECT_FALSE(cfg.channels[0].F_auto);
+  EXPECT_EQ(cfg.channels[0].F, k.F);
+  EXPECT_EQ(cfg.channels[0].alpha, k.alpha);
+  EXPECT_NE(text.find("# F_min = 1  # F = auto's range"), std::string::npos) << text;
+  EXPECT_NE(text.find("# a comment\n"), std::string::npos);
+  EXPECT_EQ(text.substr(0, head.size()), head);
+  // A config without F = auto comes back as it was.
+  auto fixed = node_of(head + "F = 100\n");
+  EXPECT_EQ(qsmf::node::with_learned_tuning(head + "F = 100\n", *fixed), head + "F = 100\n");
+}
+
+}  // namespace
