@@ -81,3 +81,11 @@ foreach(case notify reload unprivileged sandbox)
     set_tests_properties(vcan_node_service_${case} PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
   endif()
 endforeach()
+# F = auto on vcan0: its live tuning in STATUS=, --stats and --write-config, as a replay computes.
+qsmf_add_vcan_test(NAME vcan_node_service_auto TIMEOUT 180
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_node_service.py auto
+          --node $<TARGET_FILE:qsmf-node> --config ${CMAKE_CURRENT_SOURCE_DIR}/service/node_auto.conf
+          --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/service-auto)
+if(TEST vcan_node_service_auto)
+  set_tests_properties(vcan_node_service_auto PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+endif()

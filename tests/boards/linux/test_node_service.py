@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """qsmf-node as a service, without systemd, on a live vcan0 (run inside tools/vcan/vcan-run).
 
-  test_node_service.py notify|reload --node NODE --config CONF --work DIR
+  test_node_service.py notify|reload|unprivileged|sandbox|auto --node NODE --config CONF --work DIR
 
 notify: the test binds a unix datagram socket and starts the node with NOTIFY_SOCKET pointing at
   it and WATCHDOG_USEC = 1 s. READY=1 must come first, once the socket is bound (frames sent right
@@ -26,6 +26,7 @@ sandbox: the unit's sandbox against what the node really does, without systemd: 
   a stop) and every system call it made must pass the unit's SystemCallFilter= lines (expanded
   by systemd-analyze syscall-filter) and every socket it opened must be of a family in its
   RestrictAddressFamilies= (both read from the unit file, --unit).
+auto: a channel with F = auto (case_auto).
 Prints FAIL: lines and exits 1 on any failure.
 """
 import argparse
@@ -125,7 +126,7 @@ def read_stats(path):
     out = {}
     for line in open(path):
         k, v = line.split()
-        out[k] = int(v)
+        out[k] = float(v) if k.endswith(".F") or k.endswith(".alpha") else int(v)
     return out
 
 
@@ -473,9 +474,92 @@ def case_sandbox(a):
             " ".join(sorted(fams)), " ".join(sorted(families))))
 
 
+def case_auto(a):
+    """A channel with F = auto (--config: service/node_auto.conf) on vcan0: STATUS=, --stats and
+    --write-config report the live F, alpha and switches, consistently, and they are what a replay
+    of the same frames computes (the live node ran the same filter on every frame). --write-config
+    is written at SIGHUP (from the channels before the reload, which then start afresh) and at
+    exit; the config it writes loads, with the learned F."""
+    lines = make_log(a, 16000)
+    batches = [lines[i:i + 4400] for i in range(0, len(lines), 4400)]  # 4000 encoder frames each
+    hup = 2  # batches before the SIGHUP
+    n = Notify("auto")
+    stats = os.path.join(a.work, "auto.stats")
+    learned = os.path.join(a.work, "learned.conf")
+    p, errf = start_node(a, a.config, {"NOTIFY_SOCKET": n.name}, stats,
+                         ["--write-config", learned])
+    if n.wait_for("READY=1", 15) is None:
+        fail("no READY=1 within 15 s (stderr: %s)" % open(errf).read()[-300:])
+        p.kill()
+        return
+    for k, b in enumerate(batches):
+        if k == hup:
+            p.send_signal(signal.SIGHUP)  # --write-config now, from the running channels
+            if n.wait_for("READY=1", 10, after=len(n.messages)) is None:
+                fail("no READY=1 after the SIGHUP")
+            at_hup = open(learned).read() if os.path.exists(learned) else ""
+        send(write_batch(a, b, "a%d.log" % k))
+        n.collect(1.0)
+    n.collect(1.0)
+    status = n.status()
+    code = stop(p)
+    if code != 0:
+        fail("node exit status %d: %s" % (code, open(errf).read()[-300:]))
+        return
+    st = read_stats(stats)
+    sent = sum(1 for l in lines if " 100#" in l)  # the kernel filter passes the channel's input
+    if st.get("frames_in") != sent or st.get("rx_overflow") != 0:
+        fail("frames_in %s, rx_overflow %s: %d frames were sent" % (
+            st.get("frames_in"), st.get("rx_overflow"), sent))
+    F, alpha, switches = (st.get("channel.wheel." + k) for k in ("F", "alpha", "switches"))
+    if F is None or not 1e4 <= F <= 1e10 or alpha != 4 or switches is None:
+        fail("--stats: channel.wheel.F %s, .alpha %s, .switches %s" % (F, alpha, switches))
+        return
+    ok("--stats: channel.wheel.F %r alpha %r switches %d" % (F, alpha, switches))
+    m = re.search(r"; wheel F (\S+) alpha (\S+) switches (\d+)", status)
+    if not m or float(m.group(1)) != float("%.6g" % F) or int(m.group(3)) != switches:
+        fail("STATUS= does not carry the live tuning of --stats: %r" % status)
+    else:
+        ok("STATUS=...%s" % m.group(0))
+
+    def replay(part, name):
+        log = write_batch(a, part, name + ".log")
+        out = os.path.join(a.work, name + ".stats")
+        r = subprocess.run([a.node, "--config", a.config, "--replay", log, "--write", os.devnull,
+                            "--stats", out, "--quiet"], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail("replay %s: %s" % (name, r.stderr))
+            return {}
+        return read_stats(out)
+
+    def learned_F(text):
+        m = re.search(r"^F = (\S+)$", text, re.M)
+        return float(m.group(1)) if m else None
+
+    before = replay([l for b in batches[:hup] for l in b], "before_hup")
+    after = replay([l for b in batches[hup:] for l in b], "after_hup")
+    if (after.get("channel.wheel.F"), after.get("channel.wheel.switches")) != (F, switches):
+        fail("replay of the frames after the reload: F %s switches %s; live: %r %d" % (
+            after.get("channel.wheel.F"), after.get("channel.wheel.switches"), F, switches))
+    else:
+        ok("live = replay after the reload: F %r in %d switches" % (F, switches))
+    text = open(learned).read()
+    if learned_F(text) != F or "# F_min = 1e4" not in text:
+        fail("--write-config at exit: %r" % text)
+    elif learned_F(at_hup) != before.get("channel.wheel.F") or "# F_max = 1e10" not in at_hup:
+        fail("--write-config at SIGHUP: F %s, a replay of the frames before it: %s (%r)" % (
+            learned_F(at_hup), before.get("channel.wheel.F"), at_hup))
+    else:
+        ok("--write-config: F %r at SIGHUP (as its replay), %r at exit" % (learned_F(at_hup), F))
+    r = subprocess.run([a.node, "--config", learned, "--replay", write_batch(a, lines, "all.log"),
+                        "--write", os.devnull, "--quiet"], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail("the written config does not load: %s" % r.stderr)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["notify", "reload", "unprivileged", "sandbox"])
+    ap.add_argument("case", choices=["notify", "reload", "unprivileged", "sandbox", "auto"])
     ap.add_argument("--unit", help="the systemd unit file (sandbox)")
     ap.add_argument("--node", required=True)
     ap.add_argument("--config", required=True)
@@ -492,7 +576,7 @@ def main():
     shutil.rmtree(a.work, ignore_errors=True)
     os.makedirs(a.work)
     {"notify": case_notify, "reload": case_reload, "unprivileged": case_unprivileged,
-     "sandbox": case_sandbox}[a.case](a)
+     "sandbox": case_sandbox, "auto": case_auto}[a.case](a)
     if FAILS:
         return 1
     print("PASS: " + a.case)
