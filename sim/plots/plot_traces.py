@@ -6,7 +6,9 @@ usage: plot_traces.py OUT_DIR_OF_QSMF_SIM [--png-dir DIR] [--scenario NAME ...] 
 For every <name>.trace.csv: <name>.png with (a) the input, the truth and every filter's output,
 (b) a zoomed view (the scenario's zoom window, read from table-free metadata: the zoom.csv that
 qsmf-sim writes, else the middle tenth), (c) the derivative outputs against the true derivative,
-and for step-like scenarios (d) the x1-x2 phase portrait of qsmf, ESDS-BE and ESDS-Euler.
+for step-like scenarios (d) the x1-x2 phase portrait of qsmf, ESDS-BE and ESDS-Euler, and, where
+the trace has a filter that chooses its own F (qsmf-auto's column F_qsmf-auto), (e) that F over
+time.
 """
 import argparse
 import csv
@@ -30,6 +32,7 @@ STYLE = {
     "BWF-s": dict(color="#2ca02c", lw=1.0, ls="--"),
     "median": dict(color="#ff7f0e", lw=0.7, alpha=0.7),
     "1euro": dict(color="#8c564b", lw=0.8, alpha=0.8),
+    "qsmf-auto": dict(color="#17becf", lw=1.0),
 }
 SKIP = ("qsmf-f32", "qsmf-q16", "qsmf-wire")  # identical to qsmf at plot resolution
 # Derivative panel: the filters whose derivative is a state of the filter, plus BWF for reference
@@ -77,7 +80,8 @@ def plot_one(name, d, meta, png, small):
         z0, z1 = t[0] + 0.45 * (t[-1] - t[0]), t[0] + 0.55 * (t[-1] - t[0])
     units = m.get("units", "")
     step_like = name in ("step", "disturbed-steps")
-    rows = 4 if step_like else 3
+    tuned = [k[2:] for k in d if k.startswith("F_")]  # the filters that choose their own F
+    rows = (4 if step_like else 3) + (1 if tuned else 0)
     fig, ax = plt.subplots(rows, 1, figsize=(9, 2.6 * rows) if not small else (7, 2.0 * rows))
     fl = filters(d)
 
@@ -122,7 +126,7 @@ def plot_one(name, d, meta, png, small):
     dp = 0.5 * (dh - dl if dh > dl else 1.0)
     ax[2].set_ylim(dl - dp, dh + dp)
     ax[2].set_title("derivative outputs (qsmf/ESDS: x2; BWF: difference) in the zoom window", fontsize=10)
-    ax[-1 if not step_like else 2].set_xlabel("t [s]")
+    ax[2].set_xlabel("t [s]")
     if step_like:
         a = ax[3]
         for f in ("qsmf", "ESDS-BE", "ESDS-Euler"):
@@ -133,6 +137,14 @@ def plot_one(name, d, meta, png, small):
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
         a.set_title("phase portrait x1-x2 in the zoom window", fontsize=10)
+    if tuned:
+        a = ax[-1]
+        for f in tuned:
+            a.semilogy(t, d["F_" + f], label=f, **style(f))
+        a.set_xlim(t[0], t[-1])
+        a.set_xlabel("t [s]")
+        a.grid(alpha=0.3, which="both")
+        a.set_title("the F it chooses over time (" + ", ".join(tuned) + ")", fontsize=10)
     top = (0.96 if not small else 0.95) - (0.02 if not small else 0.03) * (legend_rows - 1)
     fig.tight_layout(rect=(0, 0, 1, top))
     fig.savefig(png, dpi=80 if small else 110)

@@ -206,6 +206,8 @@ void write_trace_csv(const ScenarioResult& r, const std::string& path) {
   const Trace& tr = r.trace;
   f << "t,u,truth,truth_d";
   for (const auto& fr : r.results) f << ",y_" << fr.spec.name << ",dy_" << fr.spec.name;
+  for (const auto& fr : r.results)  // the live F of a filter that chooses it (qsmf-auto)
+    if (!fr.run.F.empty()) f << ",F_" << fr.spec.name;
   f << "\n";
   for (size_t k = 0; k < tr.size(); ++k) {
     f << fmt(tr.t[k], 10) << "," << fmt(tr.u[k], 10) << ","
@@ -213,6 +215,8 @@ void write_trace_csv(const ScenarioResult& r, const std::string& path) {
       << (tr.has_truth_d() ? fmt(tr.truth_d[k], 10) : "");
     for (const auto& fr : r.results)
       f << "," << fmt(fr.run.y[k], 10) << "," << fmt(fr.run.dy[k], 10);
+    for (const auto& fr : r.results)
+      if (!fr.run.F.empty()) f << "," << fmt(fr.run.F[k], 10);
     f << "\n";
   }
   if (!f) throw std::runtime_error(path + ": write failed");

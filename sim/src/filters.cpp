@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "qsmf/registry/make_filter.hpp"
+#include "qsmf/registry/params.hpp"
 #include "qsmf/sim/metrics.hpp"
 #include "qsmf/sim/text.hpp"
 #include "qsmf/tune/kalman_ratio.hpp"
@@ -37,6 +39,10 @@ class RegistryFilter final : public SimFilter {
   }
   double derivative() const override { return f_->derivative(); }
   uint64_t rejected() const override { return f_->counts().rejected; }
+  double live_F() const override {
+    const std::optional<registry::Tuning> k = f_->tuning();
+    return k ? k->F : 0.0;
+  }
 
  private:
   std::unique_ptr<registry::AnyFilter> f_;
@@ -55,6 +61,7 @@ class HoldAdapter final : public SimFilter {
   }
   double derivative() const override { return f_->derivative(); }
   uint64_t rejected() const override { return f_->rejected(); }
+  double live_F() const override { return f_->live_F(); }
 
  private:
   std::unique_ptr<SimFilter> f_;
@@ -84,6 +91,10 @@ Run run_filter(SimFilter& f, const std::vector<double>& u) {
   for (size_t k = 0; k < u.size(); ++k) {
     r.y[k] = f.step(u[k]);
     r.dy[k] = f.derivative();
+    if (const double F = f.live_F(); F > 0) {
+      if (r.F.empty()) r.F.resize(u.size());
+      r.F[k] = F;
+    }
   }
   r.rejected = f.rejected();
   return r;
@@ -137,6 +148,20 @@ FilterSpec kalman(double ratio, double T) {
 FilterSpec velocity_stage(double F, double alpha, double T, double ratio) {
   return {"qsmf+kalman", fq(F, alpha) + " ratio=" + fmt(ratio, 3),
           maker(Kind::velocity_stage, NumberType::f64, {F, alpha, ratio, T}, "qsmf+kalman")};
+}
+
+FilterSpec auto_row(const std::vector<double>& u, double T) {
+  const qsmf::tune::FRange range = qsmf::tune::searched_F_range(u, T);
+  namespace ap = registry::auto_param;
+  std::vector<double> v;  // the registry's defaults but for T and the range
+  for (const registry::ParamInfo& p : registry::params(Kind::auto_)) v.push_back(p.default_value);
+  v[ap::T] = T;
+  v[ap::F_min] = range.F_min;
+  v[ap::F_max] = range.F_max;
+  return {"qsmf-auto",
+          "F in [" + fmt(range.F_min, 3) + ", " + fmt(range.F_max, 3) +
+              "] alpha=" + fmt(v[ap::alpha], 3),
+          maker(Kind::auto_, NumberType::f64, v, "qsmf-auto")};
 }
 
 namespace {
@@ -326,6 +351,11 @@ Bank make_bank(const TuneInput& in) {
     b.filters.push_back(qsmf_row("qsmf-tuned-d", tuned_choice(u, T, in.sentinels, true), T));
   } catch (const qsmf::tune::Error& e) {
     std::fprintf(stderr, "qsmf-sim: no qsmf-tuned-d row: %s\n", e.what());
+  }
+  try {
+    b.filters.push_back(auto_row(u, T));
+  } catch (const qsmf::tune::Error& e) {
+    std::fprintf(stderr, "qsmf-sim: no qsmf-auto row: %s\n", e.what());
   }
   try {
     for (FilterSpec& s : kalman_tuned(u, T, in.sentinels)) b.filters.push_back(std::move(s));

@@ -5,10 +5,13 @@
 // and the qsmf-tuned-d row (the objective derivative), closer in x2.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
+#include "qsmf/filter.hpp"
 #include "qsmf/sim/evaluate.hpp"
 #include "qsmf/sim/scenario.hpp"
+#include "qsmf/tune/tune.hpp"
 
 namespace {
 
@@ -83,6 +86,33 @@ TEST(SimRow, BeatsTheTruthRuleWhereQsmfIsRecommended) {
   const ScenarioResult us = run("ultrasonic-0cm");
   EXPECT_NE(us.find("qsmf")->spec.tuning.find("held"), std::string::npos);
   EXPECT_GT(us.find("qsmf")->run.rejected, 100u);
+}
+
+// The qsmf-auto row (issue 21) in every scenario: its range the tuner's searched range of the
+// input, its F over time (Run::F) inside it and starting at its geometric middle, and until its
+// first switch its output is qsmf::Filter's at that F, started as the sim starts every row (at
+// rest at zero), sample for sample.
+TEST(SimRow, EveryScenarioHasAnAutoRowWithItsFOverTime) {
+  for (const std::string& f : scenario_files(std::string(QSMF_SIM_DATA_DIR) + "/scenarios")) {
+    Scenario s = load_scenario(f);
+    const ScenarioResult r = evaluate(s);
+    const FilterResult* a = r.find("qsmf-auto");
+    ASSERT_NE(a, nullptr) << s.name;
+    const qsmf::tune::FRange range = qsmf::tune::searched_F_range(r.trace.u, r.trace.T);
+    const double F0 = std::sqrt(range.F_min * range.F_max);
+    ASSERT_EQ(a->run.F.size(), r.trace.size()) << s.name;
+    size_t first_switch = a->run.F.size();
+    for (size_t k = 0; k < a->run.F.size(); ++k) {
+      EXPECT_TRUE(a->run.F[k] >= range.F_min && a->run.F[k] <= range.F_max) << s.name << " " << k;
+      if (a->run.F[k] != a->run.F[0] && first_switch == a->run.F.size()) first_switch = k;
+    }
+    EXPECT_DOUBLE_EQ(a->run.F[0], F0) << s.name;
+    qsmf::Filter<double> fixed{{a->run.F[0], 4.0, r.trace.T}};
+    for (size_t k = 0; k <= first_switch && k < r.trace.size(); ++k) {
+      fixed.step(r.trace.u[k]);
+      ASSERT_EQ(a->run.y[k], fixed.value()) << s.name << " sample " << k;
+    }
+  }
 }
 
 }  // namespace

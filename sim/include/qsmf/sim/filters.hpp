@@ -34,6 +34,10 @@
 //   qsmf+kalman the velocity stage (qsmf/velocity_stage.hpp): the tuner's qsmf, then the Kalman
 //               filter with that ratio on its x1; its derivative is the Kalman filter's velocity.
 //   qsmf-tuned-d qsmf with the tuner's choice for the objective derivative: F and alpha for x2.
+//   qsmf-auto   qsmf::AutoFilter (the registry's kind auto, as qsmf-filter --F auto runs it): F
+//               chosen while it runs, in the range qsmf::tune would search on the input
+//               (searched_F_range), from its geometric middle, alpha 4; the input fed raw.
+//               Its F over time is Run::F (the trace CSV's F_qsmf-auto, plotted).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -48,6 +52,8 @@ class SimFilter {
   virtual double step(double u) = 0;
   virtual double derivative() const = 0;
   virtual uint64_t rejected() const = 0;
+  // The F the filter runs at now where it chooses its own (qsmf-auto), else 0.
+  virtual double live_F() const { return 0; }
 };
 
 struct FilterSpec {
@@ -60,6 +66,8 @@ struct FilterSpec {
 struct Run {
   std::vector<double> y, dy;
   uint64_t rejected = 0;
+  std::vector<double>
+      F{};  // the live F after each sample, for a filter that chooses it; else empty
 };
 
 Run run_filter(SimFilter& f, const std::vector<double>& u);
@@ -90,6 +98,8 @@ QsmfChoice tuned_choice(const std::vector<double>& u, double T,
 FilterSpec qsmf_row(const std::string& name, const QsmfChoice& q, double T);
 FilterSpec kalman(double ratio, double T);
 FilterSpec velocity_stage(double F, double alpha, double T, double ratio);
+// qsmf-auto (above). Throws qsmf::tune::Error where the tuner reads no range from u.
+FilterSpec auto_row(const std::vector<double>& u, double T);
 // kalman and qsmf+kalman (above), in that order. Throws qsmf::tune::Error as tuned_choice does.
 std::vector<FilterSpec> kalman_tuned(const std::vector<double>& u, double T,
                                      const std::vector<double>& sentinels);
