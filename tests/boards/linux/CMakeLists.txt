@@ -37,6 +37,8 @@ gtest_discover_tests(test_node_counters)
 # F = auto: the live tuning reported, the fixed channel until the first switch, --write-config.
 add_executable(test_node_auto test_node_auto.cpp)
 target_link_libraries(test_node_auto PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_auto PRIVATE
+  QSMF_DIFFDRIVE_DIR="${PROJECT_SOURCE_DIR}/boards/linux/examples/diffdrive")
 gtest_discover_tests(test_node_auto)
 
 add_executable(test_node_alloc test_node_alloc.cpp)

@@ -128,4 +128,20 @@ TEST(NodeAuto, WriteConfigKeepsTheLearnedTuning) {
   EXPECT_EQ(qsmf::node::with_learned_tuning(head + "F = 100\n", *fixed), head + "F = 100\n");
 }
 
+// sensor = dbc takes F = auto too (DbcChannel<V, AutoFilter>): the diffdrive example's left
+// wheel, in float, builds and reports its start.
+TEST(NodeAuto, ADbcChannelTakesFAuto) {
+  const std::string dir = QSMF_DIFFDRIVE_DIR;
+  const std::string text =
+      "[channel left]\nsensor = dbc\ndbc = " + dir +
+      "/diffdrive.dbc\nsignal = WheelSpeeds.LeftSpeed\noutput_id = 0x310\n"
+      "F = auto\nF_min = 1\nF_max = 1e4\nalpha = 4\nT = 0.01\npolicy = float\n";
+  auto node = node_of(text);
+  ASSERT_NE(node, nullptr);
+  const qsmf::node::ChannelTuning k = node->tuning(0);
+  EXPECT_TRUE(k.is_auto);
+  EXPECT_EQ(k.F, double(float(100.0)));  // sqrt(1 * 1e4), as float
+  EXPECT_EQ(k.switches, 0u);
+}
+
 }  // namespace
