@@ -109,3 +109,28 @@ def test_refusals_say_why():
         qsmf.auto(u[:10], T)
     with pytest.raises(TypeError, match="it is for F='auto'"):
         qsmf.filter(u, 200.0, 4.0, T, F_min=1.0)
+
+
+def test_decode_of_an_F_auto_channel_is_qsmf_auto(tmp_path, source_dir):
+    # qsmf.decode runs the node's own channel (an AutoFilter for F = auto); qsmf.auto on the
+    # samples it decodes, with the channel's params, gives its outputs bit for bit (both start
+    # at the first sample by reset alone, as the node does).
+    import subprocess
+    import sys
+    log = tmp_path / "s.log"
+    subprocess.run([sys.executable, f"{source_dir}/tests/integration/make_sensor_log.py", str(log),
+                    "--frames", "12000"], check=True, capture_output=True)
+    conf = tmp_path / "auto.conf"
+    conf.write_text("[channel wheel]\nsensor = encoder\ninput_id = 0x100\nmode = velocity\n"
+                    "max_abs_delta = 100000\nF = auto\nF_min = 100\nF_max = 1e9\nalpha = 4\n"
+                    "T = 0.001\npolicy = float\n")
+    d = qsmf.decode(qsmf.read_candump(str(log)), str(conf), "wheel")
+    p = d["params"]
+    assert p["F_auto"] and (p["F_min"], p["F_max"]) == (100.0, 1e9)
+    m = np.isin(d["kind"], ("sample", "hold"))
+    f = qsmf.AutoFilter(p["T"], p["F_min"], p["F_max"], F_start=p["F"], alpha=p["alpha"],
+                        dtype=p["dtype"])
+    x1, x2 = f(d["u"][m].astype(np.float32), d["dt"][m].astype(np.float32))
+    assert np.array_equal(x1, d["x1"][m].astype(np.float32))
+    assert np.array_equal(x2, d["x2"][m].astype(np.float32))
+    assert f.switches >= 1  # it did re-choose F on the way

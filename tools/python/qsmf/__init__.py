@@ -231,6 +231,9 @@ def decode(frames, config, channel):
         m = np.isin(d["kind"], ("sample", "hold"))
         qsmf.filter(d["u"][m], p["F"], p["alpha"], p["T"], dtype=p["dtype"], dt=d["dt"][m])
     gives d["x1"][m], d["x2"][m] (dt= only for the float dtypes; a start_at_first_sample channel).
+    A channel with F = auto runs its AutoFilter: params then has F_auto True, F_min and F_max (F is
+    the first F), and AutoFilter(p["T"], p["F_min"], p["F_max"], F_start=p["F"],
+    alpha=p["alpha"], dtype=p["dtype"])(u, dt) gives its outputs (F_auto is False otherwise).
     frames is what read_candump returns. Errors: a config that does not parse, or has no such
     channel, raises ValueError naming the file (and line); frames of another dtype TypeError.
     """

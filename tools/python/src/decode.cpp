@@ -51,9 +51,10 @@ template <class V> double period_of(const hal::Sample<V>& s, double T) {
   }
 }
 
-// One routed frame through the Channel and through its mirror.
-template <class Codec> class Run {
-  using Ch = hal::Channel<Codec>;
+// One routed frame through the Channel and through its mirror. Flt: the channel's filter,
+// qsmf::Filter<V>, or its AutoFilter for F = auto.
+template <class Codec, class Flt> class Run {
+  using Ch = hal::Channel<Codec, Flt>;
   using V = typename Codec::value_type;
 
  public:
@@ -72,9 +73,9 @@ template <class Codec> class Run {
       kind = s.kind;
       if (s.kind == hal::SampleKind::sample) {
         r.u = double(hal::Scale<V>::to_real(s.value));  // as Channel::value()
-        r.dt = period_of(s, k_.params.T);
+        r.dt = period_of(s, k_.codec.T);
       } else if (s.kind == hal::SampleKind::hold) {
-        r.dt = period_of(s, k_.params.T);
+        r.dt = period_of(s, k_.codec.T);
       }
     }
     if (ev.reject != d.reject || ev.kind != kind || ev.lost != d.lost) return false;
@@ -95,20 +96,20 @@ template <class Codec> class Run {
 };
 
 // The Channel::Config exactly as qsmf-node builds it (channel_config.hpp owns the mapping).
-template <class Codec>
-typename hal::Channel<Codec>::Config config_of(const node::ChannelConfig& c) {
+template <class Codec, class Flt>
+typename hal::Channel<Codec, Flt>::Config config_of(const node::ChannelConfig& c) {
   using V = typename Codec::value_type;
   if constexpr (std::is_same_v<Codec, hal::EncoderCodec<V>>)
-    return node::encoder_config<V>(c);
+    return node::encoder_config<V, Flt>(c);
   else
-    return node::ultrasonic_config<V>(c);
+    return node::ultrasonic_config<V, Flt>(c);
 }
 
-template <class Codec>
+template <class Codec, class Flt>
 std::string run_channel(const node::ChannelConfig& c, const std::vector<hal::CanFrame>& frames,
                         const std::vector<int64_t>& routed, const std::vector<uint64_t>& rx_us,
                         const std::vector<double>& t, std::vector<Row>& rows) {
-  Run<Codec> run(config_of<Codec>(c));
+  Run<Codec, Flt> run(config_of<Codec, Flt>(c));
   if (run.setup_error() != nullptr) return run.setup_error();
   rows.resize(routed.size());
   for (size_t i = 0; i < routed.size(); ++i) {
@@ -122,14 +123,24 @@ std::string run_channel(const node::ChannelConfig& c, const std::vector<hal::Can
   return {};
 }
 
-template <class V>
+template <class V, class Flt>
 std::string run_sensor(const node::ChannelConfig& c, const std::vector<hal::CanFrame>& frames,
                        const std::vector<int64_t>& routed, const std::vector<uint64_t>& rx_us,
                        const std::vector<double>& t, std::vector<Row>& rows) {
   if (c.sensor == node::Sensor::encoder)
-    return run_channel<hal::EncoderCodec<V>>(c, frames, routed, rx_us, t, rows);
-  return run_channel<hal::UltrasonicCodec<V>>(c, frames, routed, rx_us, t,
-                                              rows);  // dbc: refused above
+    return run_channel<hal::EncoderCodec<V>, Flt>(c, frames, routed, rx_us, t, rows);
+  return run_channel<hal::UltrasonicCodec<V>, Flt>(c, frames, routed, rx_us, t,
+                                                   rows);  // dbc: refused above
+}
+
+// The node's filter for the channel: F = auto's AutoFilter (float, double) or qsmf::Filter.
+template <class V>
+std::string run_policy(const node::ChannelConfig& c, const std::vector<hal::CanFrame>& frames,
+                       const std::vector<int64_t>& routed, const std::vector<uint64_t>& rx_us,
+                       const std::vector<double>& t, std::vector<Row>& rows) {
+  if constexpr (!is_q<V>)
+    if (c.F_auto) return run_sensor<V, node::AutoFilterOf<V>>(c, frames, routed, rx_us, t, rows);
+  return run_sensor<V, qsmf::Filter<V>>(c, frames, routed, rx_us, t, rows);
 }
 
 const char* dtype_of(node::Policy p) {
@@ -220,9 +231,9 @@ py::dict decode(const py::array& frames_in, const py::object& config_path,
       if (to == ch) routed.push_back(int64_t(i));
     }
     switch (ch->policy) {
-      case node::Policy::f32: error = run_sensor<float>(*ch, cf, routed, rx_us, t, rows); break;
-      case node::Policy::f64: error = run_sensor<double>(*ch, cf, routed, rx_us, t, rows); break;
-      case node::Policy::fixed: error = run_sensor<q16_16>(*ch, cf, routed, rx_us, t, rows); break;
+      case node::Policy::f32: error = run_policy<float>(*ch, cf, routed, rx_us, t, rows); break;
+      case node::Policy::f64: error = run_policy<double>(*ch, cf, routed, rx_us, t, rows); break;
+      case node::Policy::fixed: error = run_policy<q16_16>(*ch, cf, routed, rx_us, t, rows); break;
     }
   }
   if (!error.empty())
@@ -247,6 +258,11 @@ py::dict decode(const py::array& frames_in, const py::object& config_path,
   params["dtype"] = dtype_of(ch->policy);
   params["start_at_first_sample"] = ch->start_at_first_sample;
   params["from_timestamps"] = ch->from_timestamps;
+  params["F_auto"] = ch->F_auto;  // F is then the first F; the range:
+  if (ch->F_auto) {
+    params["F_min"] = ch->F_min;
+    params["F_max"] = ch->F_max;
+  }
   d["params"] = params;
   return d;
 }

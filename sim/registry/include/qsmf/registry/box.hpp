@@ -188,17 +188,24 @@ template <class S, class Flt> class Box final : public AnyFilter {
     if (!sample(u, s, counts_)) return;
     Flt trial = initial_;
     trial.reset(s);
-    const uint32_t before = trial.rejected();
+    Flt stepped = trial;
+    const uint32_t before = stepped.rejected();
     if constexpr (has_dt) {
       if (dt != nullptr)
-        trial.step(s, *dt);
+        stepped.step(s, *dt);
       else
-        trial.step(s);
+        stepped.step(s);
     } else {
-      trial.step(s);
+      stepped.step(s);
     }
-    if (trial.rejected() == before) {
-      f_ = trial;
+    if (stepped.rejected() == before) {
+      // AutoFilter keeps the reset alone, as the node's channel starts (hal::FilterStage::take):
+      // its step would count the first sample twice in its running estimates. For the others
+      // that step from (u0, 0) at u0 is the convention (for qsmf it changes nothing).
+      if constexpr (is_auto<Flt>())
+        f_ = trial;
+      else
+        f_ = stepped;
       started_ = true;
     } else {
       ++counts_.rejected;
