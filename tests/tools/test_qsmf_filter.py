@@ -810,11 +810,15 @@ class AutoTest(unittest.TestCase):
                 (["--F-min", "10"], ["--F-max"]),
                 (["--F-min", "100", "--F-max", "10"], ["--F-min 100", "--F-max 10", "F must be"]),
                 (["--F-min", "1", "--F-max", "10", "--ladder", "1"], ["--ladder 1"]),
-                (ok + ["--filter", "butterworth"], ["--F auto is --filter auto"])]:
+                (ok + ["--filter", "butterworth"], ["--F auto is --filter auto"]),
+                (ok + ["--F", "3"], ["--F is given twice"])]:
             rc, out, err = run(["--F", "auto", "--T", "0.01", *extra], "1\n")
             self.assertEqual((rc, out), (2, ""), extra)
             for n in needles:
                 self.assertIn(n, err, extra)
+        rc, _, err = run(["--filter", "auto", "--F", "200", "--T", "0.01"], "1\n")
+        self.assertEqual(rc, 2)
+        self.assertIn("its first F is --F-start", err)
         rc, _, err = run(QSMF + ["--trace-params", "/dev/null"], "1\n")
         self.assertEqual(rc, 2)
         self.assertIn("--trace-params needs --F auto", err)

@@ -152,11 +152,13 @@ void check_applies(const Options& o) {
   };
   for (const auto& [n, given] : o.params) {
     if (!given.given || has(n)) continue;
-    const char* why = n != "alpha"               ? ""
+    std::string why = n != "alpha"               ? ""
                       : k == FilterKind::esds_be ? "; esds-be is alpha = 1"
                       : k == FilterKind::esds_euler || k == FilterKind::esds_rk4
                           ? "; ESDS (1) has no alpha"
                           : "";
+    if (k == FilterKind::auto_ && n == "F")
+      why = "; auto chooses F: its first F is --F-start, its range --F-min and --F-max";
     throw UsageError(registry::option_name(n) + " does not apply to --filter " + registry::name(k) +
                      " (it is for " + kinds_with(n.c_str()) + why + ")");
   }
@@ -256,6 +258,7 @@ Options parse_options(int argc, const char* const* argv) {
       n = Number{true, "yes", 1.0};
       alpha_auto = true;
     } else if (const registry::ParamInfo* p = param_of_option(opt)) {
+      if (opt == "--F" && F_auto) throw UsageError("--F is given twice");
       Number& n = o.params[p->name];
       if (p->choice[0] != nullptr) {  // a choice: one of its two names
         if (n.given) throw UsageError(option + " is given twice");
