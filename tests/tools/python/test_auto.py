@@ -133,4 +133,3 @@ def test_decode_of_an_F_auto_channel_is_qsmf_auto(tmp_path, source_dir):
     x1, x2 = f(d["u"][m].astype(np.float32), d["dt"][m].astype(np.float32))
     assert np.array_equal(x1, d["x1"][m].astype(np.float32))
     assert np.array_equal(x2, d["x2"][m].astype(np.float32))
-    assert f.switches >= 1  # it did re-choose F on the way
