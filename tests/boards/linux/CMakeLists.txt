@@ -34,6 +34,13 @@ add_executable(test_node_counters test_node_counters.cpp)
 target_link_libraries(test_node_counters PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
 gtest_discover_tests(test_node_counters)
 
+# F = auto: the live tuning reported, the fixed channel until the first switch, --write-config.
+add_executable(test_node_auto test_node_auto.cpp)
+target_link_libraries(test_node_auto PRIVATE qsmf::node_lib GTest::gtest_main qsmf::warnings)
+target_compile_definitions(test_node_auto PRIVATE
+  QSMF_DIFFDRIVE_DIR="${PROJECT_SOURCE_DIR}/boards/linux/examples/diffdrive")
+gtest_discover_tests(test_node_auto)
+
 add_executable(test_node_alloc test_node_alloc.cpp)
 target_link_libraries(test_node_alloc PRIVATE qsmf::node_lib qsmf::hal_host GTest::gtest_main qsmf::warnings)
 target_compile_definitions(test_node_alloc PRIVATE
@@ -76,3 +83,11 @@ foreach(case notify reload unprivileged sandbox)
     set_tests_properties(vcan_node_service_${case} PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
   endif()
 endforeach()
+# F = auto on vcan0: its live tuning in STATUS=, --stats and --write-config, as a replay computes.
+qsmf_add_vcan_test(NAME vcan_node_service_auto TIMEOUT 180
+  COMMAND ${QSMF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_node_service.py auto
+          --node $<TARGET_FILE:qsmf-node> --config ${CMAKE_CURRENT_SOURCE_DIR}/service/node_auto.conf
+          --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/service-auto)
+if(TEST vcan_node_service_auto)
+  set_tests_properties(vcan_node_service_auto PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:")
+endif()
