@@ -188,6 +188,34 @@ class DbcSignalTest(unittest.TestCase):
         jitter = {b - a for a, b in zip(micros, micros[1:])}
         self.assertGreater(len(jitter), 10, "the log's intervals vary, so this differs from a fixed T")
 
+    def test_a_repeated_stamp_is_refused_not_stepped_with_T(self):
+        # The 40th frame carrying the signal gets its predecessor's stamp: no time passed, so the
+        # filter refuses it (step_clock.hpp) and the next one steps over the whole interval.
+        with open(LOG) as f:
+            lines = f.read().splitlines()
+        wheel = [i for i, line in enumerate(lines) if line.split()[2].startswith("120#")]
+        k = wheel[40]
+        lines[k] = lines[wheel[39]].split()[0] + " " + " ".join(lines[k].split()[1:])
+        log = os.path.join(WORK, "repeated-stamp.log")
+        with open(log, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        rc, out, err = run(["--candump", log, "--dbc", DBC, "--signal", "WheelSpeeds.RightSpeed", *QSMF,
+                            "--T", "from-timestamps"])
+        self.assertEqual(rc, 0, err)
+        got = [line.split() for line in out.splitlines()]
+        self.assertEqual(got[40][2:], got[39][2:], "the repeated stamp's sample is held")
+        stamps = [line.split()[0][1:-1] for i, line in enumerate(lines) if i in set(wheel)]
+        micros = [int(s.split(".")[0]) * 1000000 + int(s.split(".")[1]) for s in stamps]
+        us = [v if in_range(v) else math.nan for _, v in self.samples("RightSpeed")]
+        x1, x2, last = us[0], 0.0, None
+        for j, (g, u, t) in enumerate(zip(got, us, micros)):
+            (x1, x2, took), = paper_dt([u], [None if last is None else (t - last) / 1e6], 200.0, 4.0, x1, x2)
+            if took:
+                last = t
+            self.assertLessEqual(abs(float(g[2]) - x1), self.X1_TOL, f"x1 at sample {j + 1}")
+        refused_by_range = sum(1 for v in us if not math.isfinite(v))
+        self.assertIn(f"qsmf-filter: {refused_by_range + 1} samples rejected", err)
+
     def test_closer_to_the_truth_than_the_recording(self):
         for signal, trace in (("LeftSpeed", "wheel-left.trace.csv"), ("RightSpeed", "wheel-right.trace.csv")):
             got, _ = self.filtered(signal, "--T", "0.01")

@@ -6,6 +6,7 @@ add_library(qsmf_filter_cli STATIC
   options.cpp
   filter_runner.cpp
   auto_tuning.cpp
+  dbc_range_note.cpp
   input_lines.cpp)
 add_library(qsmf::filter_cli ALIAS qsmf_filter_cli)
 target_include_directories(qsmf_filter_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

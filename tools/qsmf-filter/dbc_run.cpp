@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "auto_tuning.hpp"
+#include "dbc_range_note.hpp"
 #include "filter_runner.hpp"
 #include "qsmf/hal/host/dbc.hpp"
 #include "qsmf/hal/host/dbc_log.hpp"
 #include "qsmf/sim/recording.hpp"
+#include "step_clock.hpp"
 
 namespace qsmf::cli {
 namespace {
@@ -67,28 +69,19 @@ int run_dbc(const Options& given) {
 
   std::string out;
   out.reserve(1 << 16);
-  bool have_last = false;
-  hal::DbcLogSample last;  // the last sample the filter took: dt is measured from it
+  StepClock clock(1e6);  // whole microseconds since the first sample
   char stamp[48];
   for (const hal::DbcLogSample& s : samples) {
     std::snprintf(stamp, sizeof stamp, "%" PRIu64 ".%06" PRIu32 " ", s.seconds, s.micros);
     out += stamp;
     qsmf::sim::append_number(out, s.value);
     out.push_back(' ');
-    // dt 0 means "a step of T" to the runner; with time stamps, an interval that is not > 0 (a
-    // repeated or earlier stamp) is passed as -1, which the filter refuses as it refuses dt <= 0.
-    double dt = 0.0;
-    if (o.T_from_timestamps && have_last) {
-      const int64_t us = s.micros_since(last);
-      dt = us > 0 ? double(us) / 1e6 : -1.0;
-    }
+    const double us = double(s.micros_since(samples.front()));
+    const double dt = o.T_from_timestamps ? clock.dt(us) : 0.0;
     // A refused value (NaN, infinite, outside [min|max]) reaches the filter as NaN, which it
     // refuses and counts; the line still shows the value as decoded.
     const double u = s.refused ? std::numeric_limits<double>::quiet_NaN() : s.value;
-    if (runner->step_value(u, dt, ' ', out)) {
-      last = s;
-      have_last = true;
-    }
+    if (runner->step_value(u, dt, ' ', out)) clock.taken(us);
     if (trace) trace->after(*runner, double(s.seconds) + double(s.micros) / 1e6);  // the log's t
     out.push_back('\n');
     if (out.size() >= (1 << 16) - 128) {
@@ -99,12 +92,8 @@ int run_dbc(const Options& given) {
   const bool wrote = write_out(out) && std::fflush(stdout) == 0 && !std::ferror(stdout);
   if (!read_whole) throw UsageError(error);
   print_lines(*o.candump + ": " + hal::describe(counts));
-  // The DBC's own range refused readings: say how to override it, since loose ranges in real
-  // files are common and the refusal otherwise looks like a sensor fault.
-  if (counts.refused_range != 0 && o.dbc_range.kind == hal::DbcRange::Kind::dbc)
-    print_lines(std::to_string(counts.refused_range) + " values of " + *o.signal +
-                " outside the DBC's " + hal::range_text(counts.checked) +
-                " refused (if that range is wrong: --range LO:HI or --range off)");
+  const std::string note = dbc_range_note(counts, *o.signal, o.dbc_range.kind);
+  if (!note.empty()) print_lines(note);
   if (o.T_from_timestamps) {
     char t[40];
     std::snprintf(t, sizeof t, "%.9g", o.param("T").value);

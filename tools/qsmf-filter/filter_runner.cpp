@@ -35,7 +35,7 @@ class FilterRunner final : public Runner {
 
   bool step(string_view token, char sep, string& out, double dt, bool* accepted) override {
     const uint64_t before = f_->counts().rejected;
-    const bool with_dt = dt > 0 && f_->takes_dt();
+    const bool with_dt = dt != 0 && f_->takes_dt();
     if (type_ == SampleType::f32) {
       const std::optional<float> x = read_float(token);
       if (!x) return false;
@@ -53,7 +53,7 @@ class FilterRunner final : public Runner {
 
   bool step_value(double u, double dt, char sep, string& out) override {
     const uint64_t before = f_->counts().rejected;
-    const bool with_dt = dt > 0 && f_->takes_dt();
+    const bool with_dt = dt != 0 && f_->takes_dt();
     if (type_ == SampleType::f32) {
       const float d = float(dt);
       run_float(float(u), with_dt ? &d : nullptr);

@@ -14,14 +14,15 @@ class Runner {
  public:
   virtual ~Runner() = default;
   // Filters the sample written in `token` (trimmed) and appends "x1<sep>x2" to out. Returns false,
-  // appending nothing and leaving the filter as it was, if the token is not a number. dt > 0
+  // appending nothing and leaving the filter as it was, if the token is not a number. dt != 0
   // steps over dt seconds (as step_value); *accepted (if given) says whether the filter took it.
   virtual bool step(std::string_view token, char sep, std::string& out, double dt = 0,
                     bool* accepted = nullptr) = 0;
   // Filters u (a decoded physical value, rounded once to the filter's type; NaN for a sample to
-  // refuse) and appends "x1<sep>x2". dt > 0 steps over dt seconds instead of T (only the options
-  // check_dbc_input() lets through: the float sliding mode filters). Returns whether the filter
-  // took the sample (false: refused, the output held).
+  // refuse) and appends "x1<sep>x2". dt 0 is a step of T; any other dt is a step over dt seconds
+  // (only the options check_dbc_input() lets through: the float sliding mode filters), which the
+  // filter refuses where dt <= 0 (step_clock.hpp). Returns whether the filter took the sample
+  // (false: refused, the output held).
   virtual bool step_value(double u, double dt, char sep, std::string& out) = 0;
   // What standard error should hear at the end (rejected, clamped, saturated samples); may be empty.
   virtual std::string summary() const = 0;

@@ -17,9 +17,11 @@
 #include "options.hpp"
 #include "program.hpp"
 #include "qsmf/sim/recording.hpp"
+#include "step_clock.hpp"
 
 namespace {
 
+using qsmf::cli::StepClock;
 using qsmf::cli::UsageError;
 
 int fail(const std::string& message) {
@@ -113,8 +115,7 @@ int run(const qsmf::cli::Options& given) {
     l = std::move(buffered[next++]);
     return true;
   };
-  bool have_last = false;
-  double last_t = 0;  // the time of the last sample the filter took: dt is measured from it
+  StepClock clock;  // seconds
   while (next_line(line)) {
     InputLines::Line l;
     double t = 0;
@@ -131,18 +132,14 @@ int run(const qsmf::cli::Options& given) {
       out += "x1,x2\n";
       continue;
     }
-    // The first sample steps with T (the filter starts there); then dt since the last one taken.
-    const double dt = o.time_column && have_last ? t - last_t : 0.0;
+    const double dt = o.time_column ? clock.dt(t) : 0.0;
     bool accepted = false;
     if (!runner->step(l.sample, sep, out, dt, &accepted)) {
       if (!write_out(out)) return 1;  // what came before the bad line is still valid output
       std::fflush(stdout);
       return fail(input.not_a_number(l.sample));
     }
-    if (accepted) {
-      have_last = true;
-      last_t = t;
-    }
+    if (accepted) clock.taken(t);
     if (trace) trace->after(*runner, o.time_column ? t : double(index) * o.param("T").value);
     ++index;
     out.push_back('\n');

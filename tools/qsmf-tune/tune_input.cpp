@@ -7,6 +7,7 @@
 
 #include "channel_samples.hpp"
 #include "config.hpp"
+#include "dbc_range_note.hpp"
 #include "input_lines.hpp"
 #include "qsmf/hal/frame_id_text.hpp"
 #include "qsmf/hal/host/candump_log.hpp"
@@ -167,13 +168,12 @@ Recording read_dbc_signal(const TuneOptions& o) {
                     (counts.refused ? "; refused values held" : "") +
                     (lost ? "; lost periods held" : ""));
   if (counts.refused_range != 0)
-    r.dropped.push_back(o.candump + ": " + std::to_string(counts.refused_range) +
-                        " values refused for range (outside " +
-                        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc ? "the DBC's " : "") +
-                        qsmf::hal::range_text(counts.checked) + "): held" +
-                        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc
-                             ? " (if that range is wrong: --range LO:HI or --range off)"
-                             : ""));
+    r.dropped.push_back(
+        o.candump + ": " + std::to_string(counts.refused_range) +
+        " values refused for range (outside " +
+        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc ? "the DBC's " : "") +
+        qsmf::hal::range_text(counts.checked) + "): held" +
+        (o.dbc_range.kind == qsmf::hal::DbcRange::Kind::dbc ? qsmf::cli::dbc_range_advice : ""));
   return r;
 }
 

@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dbc_range_note.hpp"
 #include "filter_runner.hpp"
 #include "input_lines.hpp"
 #include "options.hpp"
@@ -44,6 +45,7 @@
 #include "qsmf/tune/format.hpp"
 #include "qsmf/tune/timestamps.hpp"
 #include "qsmf/tune/tune.hpp"
+#include "step_clock.hpp"
 
 namespace {
 
@@ -171,35 +173,24 @@ val read_candump(const val& args_in, const std::string& log_text, const std::str
   r.set("tuneValues", float64_array(tune_values));
   r.set("T", qsmf::hal::median_interval(samples));
   std::string counts_text = qsmf::hal::describe(counts);
-  // As qsmf-filter says it, since a wrong range in a real DBC otherwise looks like a sensor fault.
-  if (counts.refused_range != 0 && dbc_range_kind == qsmf::hal::DbcRange::Kind::dbc)
-    counts_text += "\n" + std::to_string(counts.refused_range) + " values of " + signal +
-                   " outside the DBC's " + qsmf::hal::range_text(counts.checked) +
-                   " refused (if that range is wrong: --range LO:HI or --range off)";
+  const std::string note = qsmf::cli::dbc_range_note(counts, signal, dbc_range_kind);
+  if (!note.empty()) counts_text += "\n" + note;
   r.set("counts", counts_text);
   r.set("error", std::string());
   return r;
 }
 
-// With time stamps, qsmf-filter's rule (main.cpp for --time-column, dbc_run.cpp for --candump
-// --T from-timestamps): the first sample the filter takes steps with T, each later one over the
-// time since the last sample it took; an interval that is not > 0 steps with T as well (the
-// runner's dt > 0 test). t counts perSecond ticks a second: seconds for a CSV's time column
-// (t[k] - t[j] is qsmf-filter's difference), whole microseconds for a log (qsmf-filter's integer
-// interval divided by 1e6).
+// With time stamps, qsmf-filter's clock (step_clock.hpp): t counts perSecond ticks a second,
+// seconds for a CSV's time column, whole microseconds for a log.
 void run_timed(qsmf::registry::AnyFilter& f, const std::vector<double>& u,
                const std::vector<double>& t, double per_second, double* x1, double* x2) {
-  bool have_last = false;
-  double last = 0;
+  qsmf::cli::StepClock clock(per_second);
   for (size_t k = 0; k < u.size(); ++k) {
-    const double dt = have_last ? (t[k] - last) / per_second : 0.0;
-    const bool with_dt = dt > 0 && f.takes_dt();
+    const double dt = clock.dt(t[k]);
+    const bool with_dt = dt != 0 && f.takes_dt();
     const uint64_t before = f.counts().rejected;
     f.run(&u[k], with_dt ? &dt : nullptr, &x1[k], &x2[k], 1);
-    if (f.counts().rejected == before) {
-      have_last = true;
-      last = t[k];
-    }
+    if (f.counts().rejected == before) clock.taken(t[k]);
   }
 }
 
