@@ -203,51 +203,106 @@ def false_echo_recording(seed, n=20000, T=0.001):
     return u, velocity
 
 
-def stage_x2_rmse(args, u, velocity, skip):
-    p = subprocess.run([FILTER, *args], input=lines(u), capture_output=True, text=True, timeout=60)
+def held_dropout_recording(seed, n=6000, T=0.01):
+    """A range finder's distance (cm) at 100 Hz, a slow sine with Gaussian noise, 5 % of the
+    samples in bursts of 1-6 missing echoes that read 0 (held with --sentinel 0). Returns u and
+    the truth's derivative."""
+    rng = random.Random(seed)
+    u, velocity, missing = [], [], 0
+    for k in range(n):
+        t = k * T
+        velocity.append(15 * 2 * math.pi * 0.2 * math.cos(2 * math.pi * 0.2 * t))
+        if missing == 0 and rng.random() < 0.05 / 3.5:
+            missing = rng.randint(1, 6)
+        x = 40 + 15 * math.sin(2 * math.pi * 0.2 * t) + rng.gauss(0.0, 0.3)
+        u.append(0.0 if missing > 0 else x)
+        missing = max(0, missing - 1)
+    return u, velocity
+
+
+def held(u):
+    """The recording as qsmf-filter is fed it with the sentinel 0 held (the tuner's choice)."""
+    return "".join("nan\n" if x == 0.0 else repr(x) + "\n" for x in u)
+
+
+def estimator_rmse(args, text, velocity, skip):
+    p = subprocess.run([FILTER, *args], input=text, capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
     x2 = [float(ln.split()[1]) for ln in p.stdout.splitlines()]
-    return math.sqrt(sum((a - b) ** 2 for a, b in zip(x2[skip:], velocity[skip:])) / (len(u) - skip))
+    return math.sqrt(sum((a - b) ** 2 for a, b in zip(x2[skip:], velocity[skip:])) / (len(x2) - skip))
+
+
+def estimator_args(j, T):
+    """qsmf-filter's arguments for qsmf's x2 and for the stage, as the JSON gives them."""
+    st = j["velocity"]["stage"]
+    x2 = ["--F", repr(j["F"]), "--alpha", repr(j["alpha"]), "--T", T]
+    stage = ["--F", repr(st["F"]), "--alpha", repr(st["alpha"]), "--T", T,
+             "--velocity-stage", repr(st["ratio"])]
+    return x2, stage
 
 
 class DerivativeTest(unittest.TestCase):
-    """--objective derivative: the velocity estimator chosen without the truth, and the
-    qsmf-filter arguments that reproduce it (issue 23)."""
+    """--objective derivative: the velocity estimator chosen without the truth (qsmf's x2 or the
+    velocity stage, each at its own F and alpha, scored the same way), and the qsmf-filter
+    arguments that reproduce it (issue 23)."""
 
-    def test_false_echoes_keep_x2_at_the_derivative_objectives_F_and_its_args_give_it(self):
-        # With F and alpha chosen for x2 (issue 20), qsmf's own x2 beats the velocity stage on
-        # false echoes, where the stage won against x2 at the value's F (7.6): so the tuner keeps
-        # x2 and reports the Kalman ratio it found for --velocity-stage.
-        u, velocity = false_echo_recording(3)
-        rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], lines(u))
+    def test_false_echoes_get_the_better_of_x2_and_the_stage_and_its_args_give_it(self):
+        for seed in (3, 4):
+            u, velocity = false_echo_recording(seed)
+            rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"],
+                               lines(u))
+            self.assertEqual(rc, 0, err)
+            j = json.loads(out)
+            v = j["velocity"]
+            self.assertIn(v["estimator"], ("x2", "stage"))
+            a_x2, a_stage = estimator_args(j, "0.001")
+            x2 = estimator_rmse(a_x2, lines(u), velocity, 2000)
+            stage = estimator_rmse(a_stage, lines(u), velocity, 2000)
+            chosen, other = (stage, x2) if v["estimator"] == "stage" else (x2, stage)
+            # Against the truth, the choice is the better one (a near tie may go either way:
+            # 2 % is about the estimate's own scatter between the two).
+            self.assertLessEqual(chosen, 1.02 * other, (seed, v["estimator"], x2, stage))
+            args = j["qsmf_filter_args"]
+            want = a_stage if v["estimator"] == "stage" else a_x2
+            self.assertEqual(args[0::2], want[0::2])
+            self.assertEqual([float(x) for x in args[1::2]], [float(x) for x in want[1::2]])
+            self.assertEqual(estimator_rmse(args, lines(u), velocity, 2000), chosen)
+            # The text output's command line is the same arguments.
+            rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
+            self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
+            self.assertIn("velocity   " + ("the velocity stage" if v["estimator"] == "stage"
+                                           else "qsmf's x2"), text)
+
+    def test_on_held_dropouts_the_velocity_is_within_1_05_of_the_kalman_oracle(self):
+        # Issue 23's done-when: where the bad samples are known and held, a Kalman filter on the
+        # input is the alternative to beat; its oracle is the best ratio of a grid that sees the
+        # truth (Lambda = ratio T^2 at 4 per decade from 1e-8 to 1000).
+        u, velocity = held_dropout_recording(1)
+        rc, out, err = run(["--T", "0.01", "--objective", "derivative", "--sentinel", "0",
+                            "--format", "json"], lines(u))
         self.assertEqual(rc, 0, err)
         j = json.loads(out)
-        self.assertEqual(j["velocity"]["estimator"], "x2")
-        self.assertGreater(j["velocity"]["ratio"], 0)
-        args = j["qsmf_filter_args"]
-        self.assertEqual(args[0:6:2], ["--F", "--alpha", "--T"])
-        self.assertEqual([float(x) for x in args[1:6:2]], [j["F"], j["alpha"], 0.001])
-        self.assertEqual(len(args), 6)
-        plain = stage_x2_rmse(args, u, velocity, 2000)
-        stage = stage_x2_rmse(args + ["--velocity-stage", repr(j["velocity"]["ratio"])], u,
-                              velocity, 2000)
-        self.assertLess(plain, stage, (plain, stage))  # measured: 1.49 against 2.19
-        # The text output's command line is the same arguments.
-        rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
-        self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
+        text = held(u) if j["hold_sentinels"] else lines(u)
+        got = estimator_rmse(j["qsmf_filter_args"], text, velocity, 600)
+        oracle = min(estimator_rmse(["--filter", "kalman", "--ratio", repr(10 ** (i / 4) / 1e-4),
+                              "--T", "0.01"], held(u), velocity, 600) for i in range(-32, 12))
+        self.assertLessEqual(got, 1.05 * oracle, (j["velocity"], got, oracle))
 
-    def test_a_signal_the_kalman_filter_would_pass_through_keeps_qsmfs_x2(self):
-        # A clean 200 Hz sine at 1 kHz: the CV model fits it best at a tracking index near 300.
+    def test_a_clean_fast_sine_gets_the_better_of_the_two_too(self):
+        # A 200 Hz sine at 1 kHz with almost no noise: the CV model fits it only at a tracking
+        # index near 300, where the Kalman filter passes its readings through.
         rng = random.Random(4)
-        u = [math.sin(2 * math.pi * 200 * k * 0.001) + rng.gauss(0.0, 1e-4) for k in range(4000)]
+        w = 2 * math.pi * 200
+        u = [math.sin(w * k * 0.001) + rng.gauss(0.0, 1e-4) for k in range(4000)]
+        velocity = [w * math.cos(w * k * 0.001) for k in range(4000)]
         rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], lines(u))
         self.assertEqual(rc, 0, err)
         j = json.loads(out)
-        self.assertEqual(j["velocity"]["estimator"], "x2")
-        self.assertGreater(j["velocity"]["tracking_index"], 100)
-        self.assertEqual(len(j["qsmf_filter_args"]), 6)
-        rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
-        self.assertIn("velocity   qsmf's x2", text)
+        a_x2, a_stage = estimator_args(j, "0.001")
+        x2 = estimator_rmse(a_x2, lines(u), velocity, 400)
+        stage = estimator_rmse(a_stage, lines(u), velocity, 400)
+        chosen, other = (stage, x2) if j["velocity"]["estimator"] == "stage" else (x2, stage)
+        self.assertLessEqual(chosen, 1.02 * other, (j["velocity"], x2, stage))
 
     def test_the_value_objective_has_the_args_and_no_velocity(self):
         u, _ = impulsive_sine(2)
@@ -425,7 +480,13 @@ class ObjectiveTest(unittest.TestCase):
         rc, text, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "derivative"], self.csv)
         self.assertIn("objective  derivative (the error of x2, the derivative)", text)
         self.assertIn("expected   rmse x1 ", text)
-        self.assertIn("qsmf-filter --csv --column 2 --F %s" % ini.split("F = ")[1].split("\n")[0], text)
+        # The command is the velocity's (x2's F, or the stage's settings where the stage is chosen).
+        self.assertIn("qsmf-filter --csv --column 2 " + " ".join(j["qsmf_filter_args"]), text)
+        if j["velocity"]["estimator"] == "x2":
+            self.assertIn("--F %s " % ini.split("F = ")[1].split("\n")[0], text)
+        else:
+            self.assertIn("\n# for the velocity: the velocity stage, qsmf-filter " +
+                          " ".join(j["qsmf_filter_args"]) + "\n", ini)
 
     def test_both(self):
         b = self.tune("--objective", "both")

@@ -50,9 +50,10 @@ std::string shortest(double x) {
 }
 
 std::vector<std::string> qsmf_filter_args(const Result& r) {
-  std::vector<std::string> a{"--F", shortest(r.F), "--alpha", shortest(r.alpha),
-                             "--T", shortest(r.T)};
-  if (r.velocity.chosen && r.velocity.stage) {
+  const bool stage = r.velocity.chosen && r.velocity.stage;
+  const double F = stage ? r.velocity.F : r.F, alpha = stage ? r.velocity.alpha : r.alpha;
+  std::vector<std::string> a{"--F", shortest(F), "--alpha", shortest(alpha), "--T", shortest(r.T)};
+  if (stage) {
     a.push_back("--velocity-stage");
     a.push_back(shortest(r.velocity.ratio));
   }
@@ -90,8 +91,13 @@ std::string to_json(const Result& r) {
   }
   if (r.velocity.chosen)
     o += ", \"velocity\": {\"estimator\": " + jstr(r.velocity.stage ? "stage" : "x2") +
+         ", \"stage\": {\"F\": " + jnum(r.velocity.F) + ", \"alpha\": " + jnum(r.velocity.alpha) +
          ", \"ratio\": " + jnum(r.velocity.ratio) +
-         ", \"tracking_index\": " + jnum(r.velocity.tracking_index) + "}";
+         ", \"tracking_index\": " + jnum(r.velocity.tracking_index) +
+         ", \"expected_rmse\": " + jnum(r.velocity.expected_rmse_x1) +
+         ", \"expected_rmse_x2\": " + jnum(r.velocity.expected_rmse) +
+         "}, \"x2\": {\"F\": " + jnum(r.F) + ", \"alpha\": " + jnum(r.alpha) +
+         ", \"expected_rmse_x2\": " + jnum(d.expected_rmse_x2) + "}}";
   o += ", \"qsmf_filter_args\": [";
   const std::vector<std::string> args = qsmf_filter_args(r);
   for (size_t i = 0; i < args.size(); ++i) o += (i ? ", " : "") + jstr(args[i]);
@@ -156,6 +162,12 @@ std::string to_ini(const Result& r) {
   }
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
+  if (r.velocity.chosen && r.velocity.stage) {
+    // F and alpha below are qsmf's x2's; the stage runs at its own.
+    o += "# for the velocity: the velocity stage, qsmf-filter";
+    for (const std::string& a : qsmf_filter_args(r)) o += " " + a;
+    o += "\n";
+  }
   o += "F = " + shortest(r.F) + "\nalpha = " + shortest(r.alpha) + "\nT = " + shortest(r.T) + "\n";
   return o;
 }
@@ -222,14 +234,20 @@ std::string to_text(const Result& r, const TextContext& ctx) {
          (r.hold_sentinels ? "hold them" : "filter them as values") + "\n";
   o += "searched   F in [" + g(d.F_min, 3) + ", " + g(d.F_max, 3) + "], " +
        std::to_string(d.candidates) + " candidates\n";
-  if (r.velocity.chosen)
-    o += "velocity   " +
-         (r.velocity.stage
-              ? "the velocity stage: a Kalman filter of ratio " + g(r.velocity.ratio, 3) +
-                    " 1/s^2 on x1 (tracking index " + g(r.velocity.tracking_index, 2) + ")\n"
-              : "qsmf's x2 (the Kalman filter's best tracking index " +
-                    g(r.velocity.tracking_index, 3) +
-                    " is above 100: it would pass the readings through)\n");
+  if (r.velocity.chosen) {
+    const VelocityChoice& v = r.velocity;
+    const std::string stage = "the velocity stage (F = " + g(v.F, 4) +
+                              ", alpha = " + g(v.alpha, 3) + ", a Kalman filter of ratio " +
+                              g(v.ratio, 4) + " 1/s^2 on x1)";
+    const std::string x2 = "qsmf's x2 (F = " + g(r.F, 4) + ", alpha = " + g(r.alpha, 3) + ")";
+    o += "velocity   " + (v.stage ? stage : x2) + ": expected rmse " +
+         g(v.stage ? v.expected_rmse : d.expected_rmse_x2, 3) + " against " +
+         g(v.stage ? d.expected_rmse_x2 : v.expected_rmse, 3) + " for " +
+         (v.stage       ? x2
+          : v.ratio > 0 ? stage
+                        : std::string("the stage (none scored)")) +
+         "\n";
+  }
   std::string cmd =
       "qsmf-filter " + (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ");
   {

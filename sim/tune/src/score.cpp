@@ -5,9 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "qsmf/comparators/kalman_cv.hpp"
+#include "qsmf/detail/step_sensitivity.hpp"
 #include "qsmf/filter.hpp"
-#include "qsmf/gsat.hpp"
 #include "qsmf/registry/make_filter.hpp"
+#include "qsmf/velocity_stage.hpp"
 
 namespace qsmf::tune {
 namespace {
@@ -26,26 +28,14 @@ struct Sensitivity {
   bool linear;
 };
 
-// The step's derivatives (score.hpp), from the filter's state v = T*x2 before the step (v) and
-// after it (vn), as the filter computed them. Which branch of (21b) the step took is read off
-// its result without repeating its square root: a clamped step sets v' = v - b for the bound b,
-// so vn == v - b with the bits the filter produced (the same expressions on the same
-// coefficients give the same bits; the state's v, not x2 * T, which can differ in the last bit);
-// any other step is linear, with v' = v* and so sqrt(c^2 + 2c|d|) = c + |v*|, D = c / (c + |v'|).
+// The step's derivatives (score.hpp) from the core's (qsmf/detail/step_sensitivity.hpp, which
+// AutoFilter scores its candidates with), which gives D and carry = J11 + J12: a linear step
+// has D = c / (c + |v'|) > 0, J11 = 1 - D = carry, J12 = 0; a clamped one D = 0, J11 = 1 and
+// J12 = carry - 1 (0 or 1, exact).
 [[gnu::always_inline]] inline Sensitivity sensitivity(const Coeffs& k, double v, double vn) {
-  const bool forward = v >= 0;
-  const double lo = forward ? -k.c : qsmf::gsat(-k.ac, v, -k.c);
-  const double hi = forward ? qsmf::gsat(k.c, v, k.ac) : k.c;
-  if (vn == v - lo) {
-    const bool passes_v = !forward && v > -k.ac && v < -k.c;
-    return {0.0, 1.0, passes_v ? 0.0 : 1.0, false};
-  }
-  if (vn == v - hi) {
-    const bool passes_v = forward && v > k.c && v < k.ac;
-    return {0.0, 1.0, passes_v ? 0.0 : 1.0, false};
-  }
-  const double D = k.c / (k.c + std::fabs(vn));
-  return {D, 1.0 - D, 0.0, true};
+  const qsmf::detail::StepSensitivity<double> s = qsmf::detail::step_sensitivity(k, v, vn);
+  if (s.D > 0) return {s.D, s.carry, 0.0, true};
+  return {0.0, 1.0, s.carry - 1.0, false};
 }
 
 }  // namespace
@@ -64,6 +54,10 @@ struct Lane {
   double Dprev = 0;       // D(k-1) = dx1(k-1)/du(k-1): 0 when sample k-1 was not differentiated
   double t1 = 0, tv = 0;  // x2's tangent (score.hpp): sum_i lambda^i d(x1, v)(k)/du(k-i)
   bool wild = false;      // the tangent grew beyond SampleView::tangent_limit
+  // The velocity stage (Candidate::ratio > 0): the Kalman filter on x1 and its tangent.
+  bool stage = false;
+  qsmf::KalmanCV<double> k{qsmf::KalmanCVParams<double>::from_ratio(0, 1)};
+  double kx = 0, kv = 0;
 };
 
 // What the samples tell every lane alike: the flags of lane_step's template, and these.
@@ -123,6 +117,30 @@ template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
       l.tv *= lam;
     }
     l.wild = l.wild || std::fabs(l.tv) > sv.tangent_limit || std::fabs(l.t1) > sv.tangent_limit;
+    if (l.stage) {
+      // The Kalman filter steps on x1 where qsmf stepped (VelocityStage); its tangent through
+      // x' = (1 - a)(x + v) + a x1, v' = v - b (x + v) + b x1 (v per sample).
+      const qsmf::AlphaBeta<double> g = l.k.gains();
+      if (reset) {
+        l.k.reset(l.f.value());
+        l.kx = l.t1;
+        l.kv = 0;
+      } else if (stepped) {
+        l.k.update(l.f.value());
+        const double s = l.kx + l.kv;
+        l.kx = lam * (1 - g.alpha) * s + g.alpha * l.t1;
+        l.kv = lam * (l.kv - g.beta * s) + g.beta * l.t1;
+      } else {
+        l.kx *= lam;
+        l.kv *= lam;
+      }
+      if (sv.scored2) {
+        const double rs = l.k.derivative() - sv.dref;
+        a.stage.fit2 += rs * rs;
+        a.stage.tv += l.kv;
+        a.stage.dk += g.beta * b;
+      }
+    }
     if (sv.scored2) {
       const double r2 = l.f.derivative() - sv.dref;
       ++a.n2;
@@ -219,7 +237,15 @@ void score_candidates(const ScoreSetup& s, std::span<const Candidate> cands,
     out[i] = CandidateSums{};
     const qsmf::Params<double> p{cands[i].F, cands[i].alpha, s.T};
     if (qsmf::check(p) != qsmf::Status::ok) continue;
-    lanes.push_back({qsmf::Filter<double>{p}, cands[i].hold_sentinels, false, 0.0});
+    const bool stage = cands[i].ratio > 0;
+    if (stage && qsmf::VelocityStage<double>::check({p, cands[i].ratio}) != qsmf::Status::ok)
+      continue;
+    Lane l{qsmf::Filter<double>{p}, cands[i].hold_sentinels, false, 0.0};
+    if (stage) {
+      l.stage = true;
+      l.k = qsmf::KalmanCV<double>{qsmf::KalmanCVParams<double>::from_ratio(cands[i].ratio, s.T)};
+    }
+    lanes.push_back(l);
     index.push_back(i);
   }
   std::vector<CandidateSums> acc(lanes.size());
@@ -258,6 +284,15 @@ double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool cor
   return (s.fit2 + 2 * stein / T2) / double(s.n2) - var;
 }
 
+double sure_score_stage(const CandidateSums& s, const NoiseEstimate& noise, bool correlated,
+                        double T, const DerivativeKernel& k) {
+  CandidateSums v = s;
+  v.fit2 = s.stage.fit2;
+  v.tv = s.stage.tv;
+  v.dk = s.stage.dk;
+  return sure_score_d(v, noise, correlated, T, k);
+}
+
 double ahead_score(const CandidateSums& s) {
   if (!s.valid || s.n_ahead == 0) return std::numeric_limits<double>::infinity();
   return s.ahead / double(s.n_ahead);
@@ -284,6 +319,23 @@ std::vector<double> run_filter(std::span<const double> u, std::span<const Sample
   for (size_t j = 0; j < u.size(); ++j) x[j] = filter_input(u[j], cls[j], c.hold_sentinels);
   f->run(x.data(), nullptr, y.data(), dy.data(), x.size());
   if (x2) *x2 = std::move(dy);
+  return y;
+}
+
+std::vector<double> run_stage(std::span<const double> u, std::span<const SampleClass> cls, double T,
+                              const Candidate& c, std::vector<double>* x2) {
+  const registry::Spec spec{
+      registry::Kind::velocity_stage, registry::NumberType::f64, {c.F, c.alpha, c.ratio, T}, {}};
+  qsmf::Status st = qsmf::Status::ok;
+  const std::unique_ptr<registry::AnyFilter> f = registry::make_filter(spec, &st);
+  if (!f)
+    throw Error(std::string("the velocity stage refuses F = ") + std::to_string(c.F) +
+                ", alpha = " + std::to_string(c.alpha) + ", ratio = " + std::to_string(c.ratio) +
+                ": " + qsmf::to_string(st));
+  std::vector<double> x(u.size()), y(u.size()), dy(u.size());
+  for (size_t j = 0; j < u.size(); ++j) x[j] = filter_input(u[j], cls[j], c.hold_sentinels);
+  f->run(x.data(), nullptr, y.data(), dy.data(), x.size());
+  *x2 = std::move(dy);
   return y;
 }
 

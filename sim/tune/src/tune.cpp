@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include "qsmf/tune/kalman_ratio.hpp"
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
 #include "qsmf/tune/score.hpp"
@@ -269,6 +268,7 @@ double nearest_coarse_alpha(const std::vector<double>& coarse, double a) {
 struct Point {
   double e, alpha;
   bool hold;
+  double ratio = 0;  // > 0: the velocity stage with this Kalman ratio, scored for its velocity
 };
 
 struct Choice {
@@ -276,7 +276,8 @@ struct Choice {
   bool hold = false;
   double score = inf;  // what the search ranks by (the objective's)
   double s1 = inf;     // the estimate of x1's mean square error
-  double s2 = inf;     // of x2's (inf where x2 was not scored)
+  double s2 = inf;     // of x2's (inf where x2 was not scored); the stage's velocity's with ratio
+  double ratio = 0;    // the velocity stage's Kalman ratio (0: qsmf's own x2)
 };
 
 // What every pass of the search scores its points against.
@@ -298,7 +299,8 @@ struct Search {
 std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts, size_t& scored) {
   const double T = s.setup.T;
   std::vector<Candidate> cands;
-  for (const Point& p : pts) cands.push_back({s.range.c_at(p.e) / (T * T), p.alpha, p.hold});
+  for (const Point& p : pts)
+    cands.push_back({s.range.c_at(p.e) / (T * T), p.alpha, p.hold, p.ratio});
   std::vector<CandidateSums> sums(cands.size());
   score_candidates(s.setup, cands, sums);
   scored += cands.size();
@@ -307,16 +309,18 @@ std::vector<Choice> score_points(const Search& s, const std::vector<Point>& pts,
     const double s1 = (s.score == Score::sure ? sure_score(sums[i], s.noise, s.correlated)
                                               : prediction_score(sums[i], s.noise, s.correlated)) -
                       s.s1_offset;
-    const double s2 = s.setup.dref.empty() ? inf
-                      : s.score == Score::prediction
-                          ? ahead_score(sums[i])
+    const double s2 = s.setup.dref.empty()           ? inf
+                      : s.score == Score::prediction ? ahead_score(sums[i])
+                      : cands[i].ratio > 0
+                          ? sure_score_stage(sums[i], s.noise, s.correlated, T, *s.kernel)
                           : sure_score_d(sums[i], s.noise, s.correlated, T, *s.kernel);
     got[i] = {cands[i].F * T * T,
               cands[i].alpha,
               cands[i].hold_sentinels,
               s.objective == Objective::derivative ? s2 : s1,
               s1,
-              s2};
+              s2,
+              cands[i].ratio};
   }
   return got;
 }
@@ -386,6 +390,53 @@ std::vector<Choice> search_choices(const Search& s, size_t& scored) {
   all.insert(all.end(), middle.begin(), middle.end());
   all.insert(all.end(), fine.begin(), fine.end());
   return all;
+}
+
+// The velocity stage's search (objective derivative): the stage's velocity scored as x2 is
+// (score.hpp: the same reference, the Stein terms through the Kalman filter's tangent), over the
+// Kalman ratio, as Kalata's index Lambda = ratio T^2, and over qsmf's c and alpha, the sentinels
+// fed as x2's choice feeds them (so that one qsmf-filter command serves either). Coordinate-wise
+// from x2's choice: Lambda from 1e-8 to 1000 at 2 per decade at x2's c and at 10 and 100 times
+// it; at the best Lambda, c at 3 per decade from 10 times below x2's to 1000 times above for the
+// coarse alphas (qsmf before a Kalman filter need only keep the impulses out, so its best c lies
+// above x2's); then Lambda +-1/2 decade at 8 per decade and c +-1/4 decade at 12 per decade for
+// every alpha; then Lambda +-1/8 decade at 32 and c +-1/16 decade at 48 per decade.
+Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
+  const double T2 = s.setup.T * s.setup.T;
+  constexpr double l_lo = -8, l_hi = 3 - 1e-9;  // log10 Lambda (kalman_cv.hpp's domain)
+  auto ratio_of = [&](double l) { return std::pow(10.0, l) / T2; };
+  auto improve = [&](const std::vector<Point>& pts, Choice b) {
+    for (const Choice& c : score_points(s, pts, scored))
+      if (c.score < b.score) b = c;
+    return b;
+  };
+  const double e0 = s.range.exponent(x2.c);
+  std::vector<Point> pts;
+  for (double de : {0.0, -1.0, -2.0})
+    if (s.range.contains(e0 + de))
+      for (double l = l_lo; l <= l_hi; l += 0.5)
+        pts.push_back({e0 + de, x2.alpha, x2.hold, ratio_of(l)});
+  Choice b = improve(pts, Choice{});
+  if (!std::isfinite(b.score)) return b;
+  pts.clear();
+  for (double e = e0 - 3; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
+    if (s.range.contains(e))
+      for (double a : s.coarse_alphas) pts.push_back({e, a, x2.hold, b.ratio});
+  b = improve(pts, b);
+  for (const auto& [dl, de] : {std::pair{1.0 / 8, 1.0 / 12}, std::pair{1.0 / 32, 1.0 / 48}}) {
+    const double eb = s.range.exponent(b.c), lb = std::log10(b.ratio * T2);
+    pts.clear();
+    for (int i = -4; i <= 4; ++i)
+      if (const double l = lb + i * dl; i != 0 && l >= l_lo && l <= l_hi)
+        pts.push_back({eb, b.alpha, x2.hold, ratio_of(l)});
+    const bool every_alpha = dl > 0.1;
+    for (double a : every_alpha ? s.alphas : std::vector<double>{b.alpha})
+      for (int i = -3; i <= 3; ++i)
+        if (const double e = eb + i * de; (i != 0 || a != b.alpha) && s.range.contains(e))
+          pts.push_back({e, a, x2.hold, b.ratio});
+    b = improve(pts, b);
+  }
+  return b;
 }
 
 // F as the result gives it: four significant digits (the search's resolution is 1/48 decade,
@@ -680,14 +731,22 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades,
                             o.short_readings);
   if (o.objective == Objective::derivative) {
-    // The Kalman filter's ratio is reported, the stage is not chosen: with F and alpha chosen
-    // for x2 (above), qsmf's own x2 beat the stage on the recordings where the stage's rule
-    // (stage_max_index) was measured, false echoes included (tests/tools/test_qsmf_tune.py,
-    // DerivativeTest: x2 1.5 against the stage's 2.2, where x2 at the value's F was 7.6). A
-    // truth-free comparison of the two velocities is still to be built (issue 23).
-    const KalmanRatio k = kalman_ratio(u, T, c.mask);
-    const double index = k.ratio * T * T;
-    r.velocity = {true, false, k.ratio, index};
+    // The velocity: qsmf's x2 or the velocity stage, whichever the same score expects to be
+    // closer to the truth's derivative (VelocityChoice). The prediction score has no stage.
+    VelocityChoice& v = r.velocity;
+    v.chosen = true;
+    if (o.score == Score::sure) {
+      const Choice st = search_stage(s, ch, dg.candidates);
+      if (std::isfinite(st.score)) {
+        v.F = rounded_F(st.c, T);
+        v.alpha = st.alpha;
+        v.ratio = std::strtod(num(st.ratio, 4).c_str(), nullptr);
+        v.tracking_index = v.ratio * T * T;
+        v.expected_rmse_x1 = root(st.s1);
+        v.expected_rmse = root(st.s2);
+        v.stage = st.score < ch.score;
+      }
+    }
   }
   return r;
 }

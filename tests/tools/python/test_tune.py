@@ -128,22 +128,29 @@ def test_errors_say_why():
         qsmf.tune(np.array(["1", "2"]), 0.001)
 
 
-def test_the_derivative_objective_is_qsmf_tunes_and_keeps_x2():
+def test_the_derivative_objective_chooses_the_better_of_x2_and_the_stage():
     rng = np.random.RandomState(3)
     t = np.arange(20000) * 0.001
     u = 50 + 10 * np.sin(2 * np.pi * 0.3 * t) + 0.3 * rng.randn(t.size)
     echo = rng.rand(t.size) < 0.04
     u[echo] *= rng.uniform(0.3, 0.7, echo.sum())  # false echoes
     r = qsmf.tune(u, 0.001, objective="derivative")
-    # At the F chosen for x2, qsmf's x2 beats the stage here (qsmf-tune's DerivativeTest).
-    assert r["velocity"]["estimator"] == "x2"
-    assert r["qsmf_filter_args"] == ["--F", qsmf_tune_shortest(r["F"]), "--alpha",
-                                     qsmf_tune_shortest(r["alpha"]), "--T", "0.001"]
+    v = r["velocity"]
+    st = v["stage"]
+    assert v["x2"]["F"] == r["F"] and v["x2"]["alpha"] == r["alpha"]
     truth = 10 * 2 * np.pi * 0.3 * np.cos(2 * np.pi * 0.3 * t)
     _, x2 = qsmf.filter(u, r["F"], r["alpha"], 0.001)
-    _, v = qsmf.velocity_stage(u, r["F"], r["alpha"], 0.001, r["velocity"]["ratio"])
+    _, vs = qsmf.velocity_stage(u, st["F"], st["alpha"], 0.001, st["ratio"])
     rmse = lambda d: float(np.sqrt(np.mean((d[2000:] - truth[2000:]) ** 2)))
-    assert rmse(x2) < rmse(v)
+    # Against the truth the choice is the better of the two (within 2 %, the estimates' scatter).
+    chosen, other = (rmse(vs), rmse(x2)) if v["estimator"] == "stage" else (rmse(x2), rmse(vs))
+    assert chosen <= 1.02 * other
+    F, alpha = (st["F"], st["alpha"]) if v["estimator"] == "stage" else (r["F"], r["alpha"])
+    want = ["--F", F, "--alpha", alpha, "--T", 0.001]
+    if v["estimator"] == "stage":
+        want += ["--velocity-stage", st["ratio"]]
+    args = r["qsmf_filter_args"]
+    assert args[0::2] == want[0::2] and [float(a) for a in args[1::2]] == want[1::2]
     assert "velocity" not in qsmf.tune(u, 0.001)
     with pytest.raises(ValueError, match="objective"):
         qsmf.tune(u, 0.001, objective="speed")

@@ -50,6 +50,9 @@ namespace qsmf::tune {
 struct Candidate {
   double F = 0, alpha = 0;
   bool hold_sentinels = false;  // sentinel samples are refused (held) instead of filtered
+  // > 0: the velocity stage too (qsmf/velocity_stage.hpp), a Kalman filter of this ratio (1/s^2)
+  // on the candidate's x1, its velocity scored as x2 is (CandidateSums::stage).
+  double ratio = 0;
 };
 
 struct ScoreSetup {
@@ -90,6 +93,12 @@ struct CandidateSums {
   double dk = 0;    // sum over kept k of dv(k)/du(k) (= D(k))
   size_t n_ahead = 0;
   double ahead = 0;  // sum of (u(k+m) - x1(k) - m T x2(k))^2 (ScoreSetup::ahead)
+  // The velocity stage's velocity (Candidate::ratio > 0, with x2), over the samples x2 is scored
+  // on, summed as fit2, tv and dk are for x2: its tangent follows the Kalman filter's update on
+  // x1's tangent, t_K(k) = lambda A t_K(k-1) + g t1(k), with the update's matrix A and gains g.
+  struct Stage {
+    double fit2 = 0, tv = 0, dk = 0;
+  } stage;
   // The tangent grew beyond max(20, 2 / (1 - lambda)) somewhere: the candidate's linearised
   // dynamics expand (alpha = 1 chattering between its bounds at a high F), so the Stein terms
   // are no estimate; sure_score_d gives +inf.
@@ -108,6 +117,9 @@ double sure_score(const CandidateSums& s, const NoiseEstimate& noise, bool corre
 // invalid candidate or one scored without x2.
 double sure_score_d(const CandidateSums& s, const NoiseEstimate& noise, bool correlated, double T,
                     const DerivativeKernel& kernel);
+// The same for the velocity stage's velocity (CandidateSums::stage); +inf without it.
+double sure_score_stage(const CandidateSums& s, const NoiseEstimate& noise, bool correlated,
+                        double T, const DerivativeKernel& kernel);
 // The m-step prediction error per sample (ScoreSetup::ahead); +inf without it.
 double ahead_score(const CandidateSums& s);
 // The one-step prediction error (the noise variance subtracted so that it is on the same
@@ -124,5 +136,9 @@ double filter_input(double u, SampleClass c, bool hold_sentinels);
 // With x2: x2 for every sample too.
 std::vector<double> run_filter(std::span<const double> u, std::span<const SampleClass> cls,
                                double T, const Candidate& c, std::vector<double>* x2 = nullptr);
+// The same through the registry's velocity stage with c.ratio (qsmf-filter --velocity-stage):
+// x1 is qsmf's, *x2 the stage's velocity.
+std::vector<double> run_stage(std::span<const double> u, std::span<const SampleClass> cls, double T,
+                              const Candidate& c, std::vector<double>* x2);
 
 }  // namespace qsmf::tune

@@ -151,20 +151,21 @@ struct Diagnostics {
   size_t candidates = 0;        // (F, alpha) pairs scored
 };
 
-// The velocity estimator, chosen without the truth (objective derivative): the Kalman filter's
-// ratio by its innovations' likelihood over the kept samples (kalman_ratio.hpp), and the velocity
-// stage unless the tracking index ratio T^2 it finds exceeds stage_max_index, where the Kalman
-// filter passes its readings through (alpha > 0.9996) with a two-point derivative: qsmf's own x2
-// is kept there. On the sim's twelve scenarios, with qsmf-tune's F and alpha, the stage's
-// velocity beats x2 on eleven and is 4-7 % worse on the clean sine; two other truth-free
-// rules that were tried (a threshold of 0.2 on the index; the readings' h-step prediction
-// error of x1 + h T v, h = 1 to 50) chose right on only nine (docs/velocity.md).
+// The velocity estimator, chosen without the truth (objective derivative, SURE score): qsmf's
+// own x2 at the objective's (F, alpha), or the velocity stage (qsmf/velocity_stage.hpp) at its
+// own (F, alpha) and Kalman ratio, whichever x2's score (tune.hpp step 3: the same reference and
+// Stein terms, through the stage's own tangent) expects to be closer to the truth's derivative.
+// The stage is searched from x2's choice (tune.cpp, search_stage); its qsmf F is typically
+// higher than x2's, since qsmf before a Kalman filter need only keep the impulses out.
+// docs/velocity.md has the measurements behind the rule.
 struct VelocityChoice {
-  static constexpr double stage_max_index = 100;
-  bool chosen = false;        // the objective was derivative
-  bool stage = false;         // the velocity stage (else qsmf's x2)
-  double ratio = 0;           // the Kalman filter's, 1/s^2 (also when x2 is chosen: what was found)
-  double tracking_index = 0;  // ratio T^2
+  bool chosen = false;          // the objective was derivative
+  bool stage = false;           // the velocity stage (else qsmf's x2 at Result::F, alpha)
+  double F = 0, alpha = 0;      // the stage's qsmf (also when x2 is chosen: the stage's best)
+  double ratio = 0;             // the stage's Kalman ratio, 1/s^2 (0: no stage could be scored)
+  double tracking_index = 0;    // ratio T^2
+  double expected_rmse = 0;     // the stage's velocity's RMSE as the score estimates it
+  double expected_rmse_x1 = 0;  // its x1's (qsmf's x1 at the stage's F, alpha)
 };
 
 // One (F, alpha) and what the tuner expects of it.
