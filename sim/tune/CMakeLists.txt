@@ -28,7 +28,7 @@ endif()
 add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp)
 add_library(qsmf::tune_validate ALIAS qsmf_tune_validate)
 target_include_directories(qsmf_tune_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/validate)
-target_link_libraries(qsmf_tune_validate PUBLIC qsmf::tune qsmf::sim PRIVATE qsmf::warnings)
+target_link_libraries(qsmf_tune_validate PUBLIC qsmf::tune qsmf::sim PRIVATE qsmf::registry qsmf::warnings)
 
 add_executable(qsmf-tune-validate validate/main.cpp)
 target_link_libraries(qsmf-tune-validate PRIVATE qsmf::tune_validate qsmf::program qsmf::warnings)

@@ -1,7 +1,8 @@
 // qsmf-tune-validate: the tuner against the truth on generated recordings (validate.hpp).
 //   qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]
 //                      [--objective value|derivative|both|all] [--rows FILE.csv]
-//                      [--write-recordings DIR] [--check ...]
+//                      [--write-recordings DIR] [--estimators | --velocity-estimators]
+//                      [--check ...]
 // Prints two tables, one row per class: the objective value (x1 against the x1 oracle, the
 // prediction score, the old rule) and the objectives derivative and both (x2 against the x2
 // oracle; both: x1 and x2 against theirs), then the summaries over the classes the README
@@ -36,8 +37,9 @@ const char* const usage_text =
     "usage: qsmf-tune-validate [--seeds N] [--first-seed S] [--class NAME[,NAME]] [--markdown]\n"
     "                          [--objective value|derivative|both|all] [--rows FILE.csv]\n"
     "                          [--write-recordings DIR] [--json] [--samples N]\n"
+    "                          [--estimators | --velocity-estimators]\n"
     "                          [--check [--max-median M] [--max-worst W] [--max-median-d M]\n"
-    "                                   [--max-worst-d W] [--max-both B]]\n"
+    "                                   [--max-worst-d W] [--max-both B] [--max-velocity V]]\n"
     "       qsmf-tune-validate --help | --version\n"
     "qsmf::tune against the truth on generated recordings (docs/tuning.md): one row per class\n"
     "for the objective value (x1 / x1-oracle) and one for derivative and both (x2 / x2-oracle),\n"
@@ -45,7 +47,12 @@ const char* const usage_text =
     "those, the median x1 ratio <= --max-median (1.05), the worst <= --max-worst (1.25), the\n"
     "median x2 ratio of the objective derivative <= --max-median-d (1.05) and its worst <=\n"
     "--max-worst-d (1.30), and (with --max-both) the median of both's larger ratio over the\n"
-    "best compromise's <= B (each for the objectives --objective runs).\n";
+    "best compromise's <= B (each for the objectives --objective runs). --estimators adds the\n"
+    "velocity's estimators (qsmf's x2, the Kalman filter on the input, the velocity stage, each\n"
+    "at its oracle and tuned, over the better of the x2 and Kalman oracles) and the value's\n"
+    "comparators at their own best (median, Butterworth, 1-euro, Kalman); --velocity-estimators\n"
+    "the first alone. With --max-velocity, --check also needs every class's median of the\n"
+    "chosen velocity over the better oracle <= V.\n";
 
 // One line, ending with the pointer to --help that the shared messages (qsmf::program) carry.
 [[noreturn]] void usage(const std::string& why) {
@@ -93,7 +100,31 @@ struct Ratios {
       derivative_x1, both1, both2, both_vs_oracle, oracle_both, held_gain;
   int held = 0, served = 0;
   std::vector<double> seconds, seconds_d, seconds_b;
+  // --estimators: the derivative's estimators over the better of the qsmf-x2 and Kalman oracles
+  // (issue 23), and the value's comparators at their best against qsmf at the tuner's choice.
+  std::vector<double> d_x2_oracle, d_kalman_oracle, d_stage_oracle, d_x2_tuned, d_kalman_tuned,
+      d_stage_tuned, d_chosen, v_qsmf_oracle, v_median, v_butterworth, v_one_euro, v_kalman,
+      v_kalman_tuned;
+  int stage_chosen = 0;
+  void add_estimators(const Row& row) {
+    const double b = row.best_x2_or_kalman(), q = row.tuned.rmse;
+    d_x2_oracle.push_back(row.oracle2.rmse2 / b);
+    d_kalman_oracle.push_back(row.oracle_kalman2.rmse2 / b);
+    d_stage_oracle.push_back(row.oracle_stage.rmse2 / b);
+    d_x2_tuned.push_back(row.tuned_d.rmse2 / b);
+    d_kalman_tuned.push_back(row.kalman_tuned.rmse2 / b);
+    d_stage_tuned.push_back(row.tuned_stage.rmse2 / b);
+    d_chosen.push_back(row.tuned_velocity.rmse2 / b);
+    stage_chosen += row.stage_chosen ? 1 : 0;
+    v_qsmf_oracle.push_back(row.oracle.rmse / q);
+    v_median.push_back(row.oracle_median / q);
+    v_butterworth.push_back(row.oracle_butterworth / q);
+    v_one_euro.push_back(row.oracle_one_euro / q);
+    v_kalman.push_back(row.oracle_kalman1.rmse / q);
+    v_kalman_tuned.push_back(row.kalman_tuned.rmse / q);
+  }
   void add(const Row& row, bool sentinels) {
+    if (std::isfinite(row.oracle_stage.rmse2)) add_estimators(row);
     value.push_back(row.ratio());
     prediction.push_back(row.predicted.rmse / row.oracle.rmse);
     old_rule.push_back(row.old_rule.rmse / row.oracle.rmse);
@@ -163,7 +194,16 @@ void write_row(std::ofstream& rows, const Row& row) {
        << fmt(row.ratio_value_x2(), 5) << "," << fmt(row.oracle_both, 5) << "," << row.both_served
        << "," << fmt(row.expected_rmse, 6) << "," << fmt(row.expected_rmse2, 6) << ","
        << fmt(row.tune_seconds, 4) << "," << fmt(row.tune_seconds_d, 4) << ","
-       << fmt(row.tune_seconds_b, 4) << ",\"" << w << "\"\n";
+       << fmt(row.tune_seconds_b, 4) << "," << row.stage_chosen << ","
+       << fmt(row.tuned_velocity.rmse2, 6) << "," << fmt(row.tuned_stage.F, 6) << ","
+       << row.tuned_stage.alpha << "," << fmt(row.stage_ratio, 6) << ","
+       << fmt(row.tuned_stage.rmse2, 6) << "," << fmt(row.kalman_ratio, 6) << ","
+       << fmt(row.kalman_tuned.rmse, 6) << "," << fmt(row.kalman_tuned.rmse2, 6) << ","
+       << fmt(row.oracle_stage.F, 6) << "," << row.oracle_stage.alpha << ","
+       << fmt(row.oracle_stage.ratio, 6) << "," << fmt(row.oracle_stage.rmse2, 6) << ","
+       << fmt(row.oracle_kalman1.rmse, 6) << "," << fmt(row.oracle_kalman2.rmse2, 6) << ","
+       << fmt(row.oracle_median, 6) << "," << fmt(row.oracle_butterworth, 6) << ","
+       << fmt(row.oracle_one_euro, 6) << ",\"" << w << "\"\n";
 }
 
 }  // namespace
@@ -173,11 +213,15 @@ int main(int argc, char** argv) {
   uint64_t first = 1;
   std::vector<std::string> names;
   bool markdown = false, check = false, json = false;
+  double max_velocity = 0;  // --max-velocity V: every class's median chosen / best <= V
   double max_median = target_median, max_worst = target_worst;
   double max_median_d = target_median_d, max_worst_d = target_worst_d;
   double max_both = 0;  // 0: not checked
   std::string rows_path, rec_dir;
   Which which;
+  // --estimators: issue 23's velocity estimators and issue 20's comparators; --velocity-estimators:
+  // the velocity's alone (the ctest's subset).
+  bool estimators = false, comparators = false;
   size_t window = 0;  // --samples N: N samples from the middle of each recording
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -218,6 +262,12 @@ int main(int argc, char** argv) {
       max_median_d = std::atof(value().c_str());
     else if (a == "--max-worst-d")
       max_worst_d = std::atof(value().c_str());
+    else if (a == "--estimators")
+      estimators = comparators = true;
+    else if (a == "--velocity-estimators")
+      estimators = true;
+    else if (a == "--max-velocity")
+      max_velocity = std::atof(value().c_str());
     else if (a == "--max-both")
       max_both = std::atof(value().c_str());
     else if (a == "--rows")
@@ -230,6 +280,8 @@ int main(int argc, char** argv) {
       usage(qsmf::program::unknown_option(a));
   }
   if (seeds < 1) usage("--seeds must be >= 1");
+  which.estimators = estimators;
+  which.comparators = comparators;
   std::vector<const RecordingClass*> cls;
   if (names.empty())
     for (const auto& c : classes()) cls.push_back(&c);
@@ -250,10 +302,24 @@ int main(int argc, char** argv) {
             "ratio_d,ratio_b1,"
             "ratio_b2,ratio_value_x2,oracle_both,both_served,expected_rmse,expected_rmse2,tune_"
             "seconds,"
-            "tune_seconds_d,tune_seconds_b,warnings\n";
+            "tune_seconds_d,tune_seconds_b,stage_chosen,velocity_rmse2,stage_F,stage_alpha,"
+            "stage_ratio,stage_rmse2,kalman_ratio,kalman_rmse,kalman_rmse2,oracle_stage_F,"
+            "oracle_stage_alpha,oracle_stage_ratio,oracle_stage_rmse2,oracle_kalman_rmse,"
+            "oracle_kalman_rmse2,oracle_median_rmse,oracle_butterworth_rmse,oracle_one_euro_rmse,"
+            "warnings\n";
   }
   Ratios rec;  // the recommended classes
-  std::vector<std::string> table1, table2;
+  std::vector<std::string> table1, table2, table3, table4;
+  table3.push_back(
+      "| class | qsmf recommended | recordings | qsmf x2 oracle | Kalman oracle | stage oracle | "
+      "qsmf x2 tuned | Kalman tuned | stage tuned | chosen (tuned) | worst | stage chosen |");
+  table3.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+  table4.push_back(
+      "| class | qsmf recommended | recordings | qsmf oracle | median best | Butterworth best | "
+      "1-euro best | Kalman best | Kalman tuned |");
+  table4.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|");
+  bool velocity_ok = true;
+  std::string velocity_misses;
   if (markdown) {
     table1.push_back(
         "| class | qsmf recommended | recordings | tuned / oracle median | worst | prediction "
@@ -331,6 +397,26 @@ int main(int argc, char** argv) {
                     f3(worst(r.both_vs_oracle)).c_str(), served_s.c_str());
       table2.push_back(b);
     }
+    if (estimators) {
+      char e[512];
+      const std::string chosen_s = std::to_string(r.stage_chosen) + "/" + std::to_string(seeds);
+      std::snprintf(e, sizeof e, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |",
+                    c->name.c_str(), yes, seeds, f3(median(r.d_x2_oracle)).c_str(),
+                    f3(median(r.d_kalman_oracle)).c_str(), f3(median(r.d_stage_oracle)).c_str(),
+                    f3(median(r.d_x2_tuned)).c_str(), f3(median(r.d_kalman_tuned)).c_str(),
+                    f3(median(r.d_stage_tuned)).c_str(), f3(median(r.d_chosen)).c_str(),
+                    f3(worst(r.d_chosen)).c_str(), chosen_s.c_str());
+      table3.push_back(e);
+      std::snprintf(e, sizeof e, "| %s | %s | %d | %s | %s | %s | %s | %s | %s |", c->name.c_str(),
+                    yes, seeds, f3(median(r.v_qsmf_oracle)).c_str(), f3(median(r.v_median)).c_str(),
+                    f3(median(r.v_butterworth)).c_str(), f3(median(r.v_one_euro)).c_str(),
+                    f3(median(r.v_kalman)).c_str(), f3(median(r.v_kalman_tuned)).c_str());
+      table4.push_back(e);
+      if (max_velocity > 0 && !(median(r.d_chosen) <= max_velocity)) {
+        velocity_ok = false;
+        velocity_misses += " " + c->name + " " + f3(median(r.d_chosen));
+      }
+    }
     std::fprintf(stderr, "%s done\n", c->name.c_str());
   }
   if (which.value) {
@@ -339,6 +425,20 @@ int main(int argc, char** argv) {
   }
   if (which.derivative || which.both) {
     for (const auto& l : table2) std::printf("%s\n", l.c_str());
+    std::printf("\n");
+  }
+  if (estimators) {
+    std::printf(
+        "The derivative's estimators (x2 RMSE over the better of the qsmf-x2 oracle and the Kalman "
+        "oracle, median per class; chosen: qsmf-tune --objective derivative's velocity):\n\n");
+    for (const auto& l : table3) std::printf("%s\n", l.c_str());
+    if (comparators) {
+      std::printf(
+          "\nThe value's comparators at their own best (x1 RMSE of each truth-seeing grid's best "
+          "over qsmf's at qsmf-tune's choice, median per class; above 1: qsmf-tune's choice is "
+          "better):\n\n");
+      for (const auto& l : table4) std::printf("%s\n", l.c_str());
+    }
     std::printf("\n");
   }
   std::vector<double> rec_old;
@@ -408,6 +508,13 @@ int main(int argc, char** argv) {
                    "qsmf-tune-validate: FAILED: both: median ratio to the best compromise %s "
                    "(<= %.2f)\n",
                    f3(median(rec.both_vs_oracle)).c_str(), max_both);
+      ok = false;
+    }
+    if (max_velocity > 0 && !velocity_ok) {
+      std::fprintf(stderr,
+                   "qsmf-tune-validate: FAILED: velocity: chosen / best oracle median above %.2f "
+                   "on:%s\n",
+                   max_velocity, velocity_misses.c_str());
       ok = false;
     }
     if (!ok) return 1;

@@ -18,6 +18,7 @@ struct Setting {
   bool hold = false;
   double rmse = 0;   // x1 against the truth
   double rmse2 = 0;  // x2 against the truth's derivative
+  double ratio = 0;  // the velocity stage's Kalman ratio (0: qsmf alone)
 };
 
 struct Row {
@@ -45,6 +46,20 @@ struct Row {
   double ratio_b() const { return std::fmax(ratio_b1(), ratio_b2()) / oracle_both; }
   // x2 at the value's choice against the x2 oracle (what issue 20 measured: 3.2 median).
   double ratio_value_x2() const { return tuned.rmse2 / oracle2.rmse2; }
+  // Issue 23's velocity estimators and issue 20's comparators at their own best
+  // (Which::estimators; NaN otherwise). The velocity the objective derivative chose (x2 or the
+  // stage) and the stage at the tuner's stage settings whichever was chosen:
+  Setting tuned_velocity, tuned_stage;
+  bool stage_chosen = false;
+  double stage_ratio = 0;   // the tuner's stage ratio
+  Setting kalman_tuned;     // the Kalman filter on the input, its ratio by kalman_ratio
+  double kalman_ratio = 0;  // (F, alpha unused)
+  // Truth-seeing grids: the stage over (F, alpha, ratio) for x2; the Kalman filter on the input
+  // over its ratio, for x2 and for x1; the value's comparators for x1 (sentinels both ways).
+  Setting oracle_stage, oracle_kalman2, oracle_kalman1;
+  double oracle_median = 0, oracle_butterworth = 0, oracle_one_euro = 0;  // x1 RMSEs
+  // The better of the qsmf-x2 and Kalman oracles, the issue-23 target's denominator.
+  double best_x2_or_kalman() const { return std::fmin(oracle2.rmse2, oracle_kalman2.rmse2); }
   std::vector<std::string> warnings;
   std::string tuned_json;     // qsmf::tune::to_json of the tuned result
   double expected_rmse = 0;   // the tuner's own estimate of tuned.rmse
@@ -59,6 +74,8 @@ double rmse_after_warmup(const std::vector<double>& y, const std::vector<double>
 // Which objectives validate() tunes with (the prediction score only with value).
 struct Which {
   bool value = true, derivative = true, both = true, prediction = true;
+  bool estimators = false;   // the velocity stage, the Kalman filter on the input, their oracles
+  bool comparators = false;  // the value's comparators' oracles (median, Butterworth, 1-euro)
 };
 
 Row validate(const Recording& r, const Which& which = {});
