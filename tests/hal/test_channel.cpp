@@ -6,6 +6,7 @@
 
 #include "qsmf/filter.hpp"
 #include "qsmf/hal/channel.hpp"
+#include "qsmf/velocity_stage.hpp"
 
 namespace {
 using namespace qsmf::hal;
@@ -57,6 +58,50 @@ TEST(Channel, MatchesHandComposedPipeline) {
     EXPECT_NEAR(d.msg.derivative, dv, 0.5 + 1e-6 * std::fabs(dv)) << k;
   }
   EXPECT_EQ(ch.counters().frames_out, 500u);
+}
+
+// velocity_ratio > 0 (the node's velocity = stage): the published derivative is the velocity
+// stage's, bit for bit qsmf::VelocityStage<float> on the same samples (a lost frame: both step
+// over the two periods), the value still qsmf's; fixed point refuses it.
+TEST(Channel, VelocityStagePublishesTheStagesVelocity) {
+  EncF::Config cfg = angle_cfg();
+  cfg.velocity_ratio = 3e4;
+  EncF ch{cfg};
+  ASSERT_TRUE(ch.ok()) << ch.setup_error();
+  qsmf::VelocityStage<float> ref{{{2000.0f, 4.0f, 0.001f}, 3e4f}};
+  qsmf::Filter<float> plain{qsmf::Params<float>{2000.0f, 4.0f, 0.001f}};
+  OutputDecoder od{default_encoder_angle_out_id};
+  bool differs = false;
+  for (int k = 0; k < 400; ++k) {
+    if (k == 200) continue;  // a lost frame
+    const uint32_t count = uint32_t(int32_t(400.0 * std::sin(0.01 * k)) + (k % 13 == 0 ? 90 : 0));
+    CanFrame out;
+    ASSERT_TRUE(
+        ch.on_frame(encode(default_encoder_id, EncoderMsg{count, 0, uint8_t(k)}), out).published);
+    const float u = float(qsmf::hal::count_delta(count, 0)) * float(360.0 / 4000.0);
+    if (k == 0) {
+      ref.reset(u);
+      plain.reset(u);
+    } else if (k == 201) {
+      ref.step(u, 2.0f * 0.001f);
+      plain.step(u, 2.0f * 0.001f);
+    } else {
+      ref.step(u);
+      plain.step(u);
+    }
+    ASSERT_EQ(ch.value(), double(ref.value())) << k;
+    ASSERT_EQ(ch.derivative(), double(ref.derivative())) << k;
+    differs = differs || ref.derivative() != plain.derivative();
+    const auto d = od.decode(out);
+    ASSERT_TRUE(d.ok());
+    const double dv = double(ref.derivative()) / 0.01;
+    EXPECT_NEAR(d.msg.derivative, dv, 0.5 + 1e-6 * std::fabs(dv)) << k;
+  }
+  EXPECT_TRUE(differs);  // the stage's velocity is not qsmf's x2
+  UsQ::Config q;
+  q.params = {200.0, 4.0, 0.01};
+  q.velocity_ratio = 3e4;
+  EXPECT_FALSE(UsQ{q}.ok());
 }
 
 TEST(Channel, StartsAtFirstSample) {

@@ -24,6 +24,7 @@ Cases:
              (SO_RXQ_OVFL): sent = in + rx_overflow, in = filtered + primed + held + rejected.
 """
 import argparse
+import math
 import os
 import shutil
 import subprocess
@@ -185,6 +186,66 @@ def case_filter(args, work):
           "NodeStatus FramesIn (DBC-decoded) grows and stays <= frames in: %s" % last_in[-3:])
 
 
+def stage_reference(values, ratio, T):
+    """The velocity stage's velocity on qsmf's x1 (values, one per filtered frame): the
+    steady-state constant-velocity Kalman filter with Kalata's gains for Lambda = ratio T^2,
+    started at the first x1 at rest (qsmf/comparators/kalman_cv.hpp, written out)."""
+    lam = ratio * T * T
+    s = 2 * lam / (math.sqrt(lam * lam + 8 * lam) + lam)
+    a, b = s * (2 - s), 2 * s * s
+    x, v, out = None, 0.0, []
+    for y in values:
+        if x is None:
+            x = y
+        else:
+            p = x + v
+            r = y - p
+            x, v = p + a * r, v + b * r
+        out.append(v / T)
+    return out
+
+
+def case_stage(args, work):
+    # velocity = stage on the wheel channel (node_stage.conf): live on vcan0, its published
+    # derivative is the stage's on qsmf's x1 (the Python reference of (21), then the Kalman
+    # filter), not qsmf's x2, and the replay gives the same bytes.
+    args.config = os.path.join(HERE, "node_stage.conf")
+    lines = make_log(os.path.join(work, "in.log"), "--frames", "2000")
+    bus(args, work, "lost")  # the bus half: candump, the node, canplayer -I in.log
+    st = node_stats(work)
+    balanced(st, "live")
+    seen = read_log(os.path.join(work, "candump.log"))
+    ins = [f for f in seen if f[2] in (0x100, 0x110)]
+    check(st["frames_in"] == len(lines) and st["rejected"] == 0 and st["lost"] == 0,
+          "node read all %d frames, none rejected or lost (in %d)" % (len(lines), st["frames_in"]))
+    import canmatrix
+    import canmatrix.formats
+    db = canmatrix.formats.loadp_flat(args.dbc)
+    enc = w.EncoderVelocityChannel(F=20000, alpha=4, T=0.001, counts_per_rev=4096)
+    ref = [r for r in (enc.on_frame(int.from_bytes(d[0:4], "little"), d[6])
+                       for _, _, cid, d in ins if cid == 0x100 and len(d) == 8) if r is not None]
+    stage = stage_reference([r[0] for r in ref], 1e5, 0.001)
+    fe = db.frame_by_id(canmatrix.ArbitrationId(0x201))
+    got = [fe.decode(d) for _, _, _, d in outputs(seen, 0x201)]
+    check(len(got) == len(ref) and len(got) > 0,
+          "%d EncoderVelocityOut frames, reference has %d" % (len(got), len(ref)))
+    acc = [float(g["Acceleration"].phys_value) for g in got]
+    vel = [float(g["Velocity"].phys_value) for g in got]
+    worst_v = max((abs(g - r[0]) for g, r in zip(vel, ref)), default=1)
+    worst_s = max((abs(g - r) for g, r in zip(acc, stage)), default=1)
+    off_x2 = max((abs(g - r[1]) for g, r in zip(acc, ref)), default=0)
+    check(worst_v <= 0.01 * 0.5 + 1e-6, "Velocity (qsmf's x1) vs reference (21): worst %.6f deg/s" % worst_v)
+    check(worst_s <= 0.1 * 0.5 + 1e-4,
+          "Acceleration is the stage's: worst %.6f deg/s^2 from the reference (LSB 0.1)" % worst_s)
+    check(off_x2 > 10, "... and not qsmf's x2 (up to %.1f deg/s^2 apart)" % off_x2)
+    cap = os.path.join(work, "captured-inputs.log")
+    write_log(cap, ins)
+    rep, _ = replay(args, work, cap, "replay", ["--no-status"])
+    live_out = [f for f in seen if f[2] in (0x201, 0x210)]
+    check([(c, d) for _, _, c, d in live_out] == [(c, d) for _, _, c, d in rep],
+          "live output == --replay output, frame for frame (%d frames)" % len(rep))
+
+
 def case_lost(args, work):
     skip = [500, 1000, 1001, 1002, 1003, 1004, 2000]  # encoder frames; 500, 1000, 2000 also ultrasonic
     make_log(os.path.join(work, "in.log"), "--frames", "2500", "--skip", ",".join(map(str, skip)))
@@ -308,7 +369,7 @@ def case_burst(args, work):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["filter", "lost", "malformed", "recovery", "burst"])
+    ap.add_argument("case", choices=["filter", "lost", "malformed", "recovery", "burst", "stage"])
     ap.add_argument("--node", required=True)
     ap.add_argument("--dbc", required=True)
     ap.add_argument("--config", required=True)

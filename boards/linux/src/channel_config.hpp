@@ -32,6 +32,7 @@ typename Ch::Config channel_config(const Keys& sensor, const ChannelConfig& c) {
   k.out = c.output;
   k.params = {c.F, c.alpha, c.T};
   k.start_at_first_sample = c.start_at_first_sample;
+  k.velocity_ratio = c.velocity == Velocity::stage ? c.velocity_ratio : 0;
   return k;
 }
 
@@ -53,6 +54,7 @@ inline hal::DbcChannelConfig dbc_config(const ChannelConfig& c) {
   if (k.format == hal::DbcOutputFormat::qsmf) k.out = c.output;
   k.params = {c.F, c.alpha, c.T};
   k.start_at_first_sample = c.start_at_first_sample;
+  k.velocity_ratio = c.velocity == Velocity::stage ? c.velocity_ratio : 0;
   return k;
 }
 

@@ -88,6 +88,7 @@ constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
 constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
 constexpr Choice<TuneFor> tune_fors[] = {{"value", TuneFor::value},
                                          {"derivative", TuneFor::derivative}};
+constexpr Choice<Velocity> velocities[] = {{"x2", Velocity::x2}, {"stage", Velocity::stage}};
 
 template <class T, size_t N> std::string word_of(const Choice<T> (&c)[N], T v) {
   for (const Choice<T>& x : c)
@@ -201,6 +202,8 @@ enum class K : uint8_t {
   policy,
   start_at_first_sample,
   tune_for,
+  velocity,
+  velocity_ratio,
   stale_timeout_ms,  // [channel], every sensor
   counts_per_rev,
   mode,
@@ -334,6 +337,19 @@ constexpr Key keys[] = {
      [](const NC&, const CC& c) { return word_of(tune_fors, c.tune_for); },
      "what `qsmf-tune --config` chooses F and alpha for: `value` (x1) or `derivative` (x2, a "
      "velocity); the node itself does not read it"},
+    {K::velocity, "velocity", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, velocities, c.velocity); },
+     [](const NC&, const CC& c) { return word_of(velocities, c.velocity); },
+     "the derivative the output publishes: `x2` (qsmf's) or `stage` (the velocity stage's: a "
+     "constant-velocity Kalman filter on x1, what `qsmf-tune --objective derivative` may choose; "
+     "float and double policies)"},
+    {K::velocity_ratio, "velocity_ratio", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.velocity_ratio, 0, true, "a ratio > 0 (1/s^2)");
+     },
+     nullptr,
+     "with velocity = stage, the Kalman filter's ratio sigma_a/sigma_n in 1/s² (ratio T² from "
+     "1e-20 to 1000)"},
     {K::stale_timeout_ms, "stale_timeout_ms", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) { return p.integer(v, c.stale_timeout_ms, 0, 3600000); },
      [](const NC&, const CC& c) { return std::to_string(c.stale_timeout_ms); },
@@ -560,6 +576,17 @@ bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
                          std::string("key '") + k.name +
                              "': only for sensor = " + word_of(sensors, sensor_of(k.where)) +
                              ", this channel is sensor = " + word_of(sensors, c.sensor));
+  if (c.velocity == Velocity::stage && !seen.has(K::velocity_ratio))
+    return p.fail_line(seen.at(K::velocity), "[channel " + c.name + "]: velocity = stage needs " +
+                                                 name(K::velocity_ratio));
+  if (c.velocity != Velocity::stage && seen.has(K::velocity_ratio))
+    return p.fail_line(seen.at(K::velocity_ratio),
+                       "key '" + name(K::velocity_ratio) + "': only with velocity = stage");
+  if (c.velocity == Velocity::stage && c.policy == Policy::fixed)
+    return p.fail_line(
+        seen.at(K::velocity),
+        "key '" + name(K::velocity) +
+            "': stage needs policy = float or double (the stage has no fixed point)");
   return c.sensor != Sensor::dbc || finish_dbc(p, c, seen);
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "channel_config.hpp"
 #include "config.hpp"
 #include "node.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 
 using qsmf::node::NodeConfig;
 using qsmf::node::parse_config;
+using qsmf::node::Velocity;
 
 const char* const good = R"(# comment
 [node]
@@ -138,7 +140,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     ++keys;
     EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
-  EXPECT_EQ(keys, 34u);
+  EXPECT_EQ(keys, 36u);
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {
@@ -283,6 +285,39 @@ TEST(NodeConfig, LoadNamesAMissingFile) {
   EXPECT_FALSE(qsmf::node::load_config("/nonexistent/q.conf", c, err));
   EXPECT_EQ(err,
             "/nonexistent/q.conf: cannot open the configuration file: No such file or directory");
+}
+
+}  // namespace
+
+namespace {
+
+// velocity = stage with its ratio reaches the channel's HAL config (the published derivative is
+// the stage's: tests/hal/test_channel.cpp); the ratio is needed with stage and only there, and
+// the fixed-point policy refuses the stage.
+TEST(NodeConfig, VelocityStageAndItsRatio) {
+  NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(
+      parse_config(channel_head + "velocity = stage\nvelocity_ratio = 3e4\n", "n.conf", c, err))
+      << err;
+  ASSERT_EQ(c.channels.size(), 1u);
+  EXPECT_EQ(c.channels[0].velocity, Velocity::stage);
+  EXPECT_EQ(c.channels[0].velocity_ratio, 3e4);
+  EXPECT_EQ(qsmf::node::encoder_config<float>(c.channels[0]).velocity_ratio, 3e4);
+  ASSERT_TRUE(parse_config(channel_head, "n.conf", c, err)) << err;
+  EXPECT_EQ(c.channels[0].velocity, Velocity::x2);
+  EXPECT_EQ(qsmf::node::encoder_config<float>(c.channels[0]).velocity_ratio, 0.0);
+  EXPECT_EQ(error_of(channel_head + "velocity = stage\n"),
+            "n.conf:7: [channel a]: velocity = stage needs velocity_ratio");
+  EXPECT_EQ(error_of(channel_head + "velocity_ratio = 3e4\n"),
+            "n.conf:7: key 'velocity_ratio': only with velocity = stage");
+  EXPECT_EQ(error_of(channel_head + "velocity = stage\nvelocity_ratio = 3e4\npolicy = fixed\n"),
+            "n.conf:7: key 'velocity': stage needs policy = float or double (the stage has no "
+            "fixed point)");
+  EXPECT_EQ(error_of(channel_head + "velocity = kalman\n"),
+            "n.conf:7: key 'velocity': expected x2 or stage, got 'kalman'");
+  EXPECT_EQ(error_of(channel_head + "velocity = stage\nvelocity_ratio = 0\n"),
+            "n.conf:8: key 'velocity_ratio': expected a ratio > 0 (1/s^2), got 0");
 }
 
 }  // namespace

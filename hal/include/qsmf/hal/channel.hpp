@@ -92,10 +92,16 @@ template <class Codec> class Channel final : public ChannelInterface {
     // Start the filter at the first sample (x1 = u0, x2 = 0) instead of at rest at 0, so the
     // output does not ramp from 0 to the sensor's first reading.
     bool start_at_first_sample = true;
+    // > 0: the output's derivative is the velocity stage's (a Kalman filter of this ratio, 1/s^2,
+    // on x1; filter_stage.hpp), not qsmf's x2. Float and double only.
+    double velocity_ratio = 0;
   };
 
   constexpr explicit Channel(const Config& c)
-      : cfg_(c), decoder_(c.decoder), codec_(c.codec), stage_(c.params, c.start_at_first_sample) {
+      : cfg_(c),
+        decoder_(c.decoder),
+        codec_(c.codec),
+        stage_(c.params, c.start_at_first_sample, c.velocity_ratio) {
     if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = Codec::default_output_id(c.codec);
     kind_ = Codec::output_kind(c.codec);
     const OutputScale os = output_scale(kind_);
@@ -160,9 +166,10 @@ template <class Codec> class Channel final : public ChannelInterface {
     c.decode = decoder_.counters();
     return c;
   }
-  // The filtered value in the codec's unit (deg, rad, cm) and its derivative (unit/s).
+  // The filtered value in the codec's unit (deg, rad, cm) and its derivative (unit/s): the one
+  // the output publishes (qsmf's x2, or the velocity stage's).
   double value() const { return double(Scale<value_type>::to_real(filter().value())); }
-  double derivative() const { return double(Scale<value_type>::to_real(filter().derivative())); }
+  double derivative() const { return double(Scale<value_type>::to_real(stage_.velocity())); }
 
   constexpr const filter_type& filter() const { return stage_.filter(); }
   constexpr const Codec& codec() const { return codec_; }

@@ -54,6 +54,7 @@ struct DbcChannelConfig {
   DbcOutput dbc_out{};            // dbc format
   Params<double> params{100.0, 2.0, 0.01};  // F, alpha, T (the nominal period, s)
   bool start_at_first_sample = true;
+  double velocity_ratio = 0;  // > 0: the velocity stage's velocity is published (channel.hpp)
 };
 
 template <class V> class DbcChannel final : public ChannelInterface {
@@ -63,7 +64,7 @@ template <class V> class DbcChannel final : public ChannelInterface {
   using Config = DbcChannelConfig;
 
   constexpr explicit DbcChannel(const Config& c)
-      : cfg_(c), decoder_(c.in), stage_(c.params, c.start_at_first_sample) {
+      : cfg_(c), decoder_(c.in), stage_(c.params, c.start_at_first_sample, c.velocity_ratio) {
     if (c.format == DbcOutputFormat::qsmf && c.value_lsb > 0 && c.derivative_lsb > 0) {
       value_out_ = output_scale_for<V>(1.0 / c.value_lsb);
       derivative_out_ = output_scale_for<V>(1.0 / c.derivative_lsb);
@@ -145,9 +146,9 @@ template <class V> class DbcChannel final : public ChannelInterface {
   }
   // Accepted frames whose multiplexor selected another signal.
   constexpr uint32_t not_selected() const { return decoder_.not_selected(); }
-  // The filtered value in the signal's unit and its derivative (unit/s).
+  // The filtered value in the signal's unit and its derivative (unit/s): the one published.
   double value() const { return double(Scale<V>::to_real(filter().value())); }
-  double derivative() const { return double(Scale<V>::to_real(filter().derivative())); }
+  double derivative() const { return double(Scale<V>::to_real(stage_.velocity())); }
   constexpr const filter_type& filter() const { return stage_.filter(); }
   constexpr const Config& config() const { return cfg_; }
 

@@ -4,9 +4,13 @@
 // (float, double or fixed point), its start at the first sample, a sample's step over the
 // nominal T, a measured dt or several periods, refused and saturated steps turned into output
 // status bits, the bits pending for the next output (lost, rejected frames), the output
-// counters and the output's 4-bit alive counter (a DBC output uses more of its bits).
+// counters and the output's 4-bit alive counter (a DBC output uses more of its bits). With a
+// velocity ratio > 0 (a node channel's `velocity = stage`) the velocity it publishes is the
+// velocity stage's (qsmf/velocity_stage.hpp): a constant-velocity Kalman filter on x1, stepped
+// where qsmf steps, over the same dt; float and double only (fixed point refuses it: bad_param).
 #include <stdint.h>
 
+#include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
@@ -44,16 +48,62 @@ template <class Int, int Frac> struct FilterSetup<Q<Int, Frac>> {
 template <class V> struct StepReal_ { using type = V; };
 template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
 template <class V> using StepReal = typename StepReal_<V>::type;
+
+// The velocity stage's Kalman filter on x1 (ratio > 0), or none (ratio 0: qsmf's own x2).
+template <class V> class StageKalman {
+ public:
+  constexpr StageKalman(double ratio, double T)
+      : on_(ratio > 0),
+        k_(KalmanCVParams<V>::from_ratio(on_ ? V(ratio) : V(0), on_ ? V(T) : V(1))) {}
+  constexpr Status status() const { return on_ ? k_.status() : Status::ok; }
+  constexpr void reset(V x1) {
+    if (on_) k_.reset(x1);
+  }
+  // After a step qsmf took, over what it stepped: dt_us (its dt), else `periods` of T, else T
+  // (FilterStage::step). The Kalman filter holds where the dt is outside its range.
+  constexpr void update(V x1, uint32_t dt_us, uint32_t periods, V T) {
+    if (!on_) return;
+    if (dt_us == 0 && periods <= 1) {
+      k_.update(x1);
+      return;
+    }
+    const V dt = dt_us != 0 ? V(dt_us) * V(1e-6) : V(periods) * T;
+    if (dt == T)  // as VelocityStage::step(u, dt) does
+      k_.update(x1);
+    else if (k_.period_ok(dt))
+      k_.update(x1, dt);
+  }
+  constexpr V velocity(V x2) const { return on_ ? k_.derivative() : x2; }
+
+ private:
+  bool on_;
+  KalmanCV<V> k_;
+};
+template <class Int, int Frac> class StageKalman<Q<Int, Frac>> {
+ public:
+  constexpr StageKalman(double ratio, double) : refused_(ratio > 0) {}
+  constexpr Status status() const { return refused_ ? Status::bad_param : Status::ok; }
+  constexpr void reset(Q<Int, Frac>) {}
+  constexpr void update(Q<Int, Frac>, uint32_t, uint32_t, double) {}
+  constexpr Q<Int, Frac> velocity(Q<Int, Frac> x2) const { return x2; }
+
+ private:
+  bool refused_;
+};
 }  // namespace detail
 
 template <class V> class FilterStage {
  public:
   using filter_type = qsmf::Filter<V>;
 
-  constexpr FilterStage(const Params<double>& p, bool start_at_first_sample)
+  constexpr FilterStage(const Params<double>& p, bool start_at_first_sample,
+                        double velocity_ratio = 0)
       : filter_(detail::FilterSetup<V>::params(p)),
+        kalman_(velocity_ratio, p.T),
         T_(detail::StepReal<V>(p.T)),
-        status_(filter_type::check(detail::FilterSetup<V>::params(p))),
+        status_(filter_type::check(detail::FilterSetup<V>::params(p)) != Status::ok
+                    ? filter_type::check(detail::FilterSetup<V>::params(p))
+                    : kalman_.status()),
         start_at_first_sample_(start_at_first_sample) {}
 
   constexpr Status status() const { return status_; }
@@ -71,6 +121,7 @@ template <class V> class FilterStage {
     uint8_t flags = 0;
     if (!started_ && start_at_first_sample_) {
       filter_.reset(u);
+      kalman_.reset(filter_.value());
     } else {
       const uint32_t rej0 = filter_.rejected();
       const uint32_t sat0 = filter_.saturated();
@@ -78,6 +129,8 @@ template <class V> class FilterStage {
       if (filter_.rejected() != rej0) {
         flags |= out_status::rejected;
         qsmf::detail::sat_inc(filter_rejected_);
+      } else {
+        kalman_.update(filter_.value(), dt_us, periods, T_);
       }
       if (filter_.saturated() != sat0) flags |= out_status::saturated;
     }
@@ -91,6 +144,9 @@ template <class V> class FilterStage {
     qsmf::detail::sat_inc(filter_rejected_);
     return out_status::rejected;
   }
+
+  // The velocity the output publishes: qsmf's x2, or the velocity stage's.
+  constexpr V velocity() const { return kalman_.velocity(filter_.derivative()); }
 
   // An output frame's status: its own bits and the pending ones, which it now reports.
   uint8_t output_status(uint8_t flags) {
@@ -113,7 +169,7 @@ template <class V> class FilterStage {
     bool sat = false;
     OutputMsg m;
     m.value = value_out.to_int(filter_.value(), i24_min, i24_max, sat);
-    m.derivative = derivative_out.to_int(filter_.derivative(), i24_min, i24_max, sat);
+    m.derivative = derivative_out.to_int(velocity(), i24_min, i24_max, sat);
     m.status = output_status(uint8_t(flags | (sat ? out_status::saturated : 0)));
     m.alive = uint8_t(alive_ & 0x0Fu);
     published((m.status & out_status::saturated) != 0);
@@ -147,6 +203,7 @@ template <class V> class FilterStage {
   }
 
   filter_type filter_;
+  detail::StageKalman<V> kalman_;  // velocity = stage: the Kalman filter on x1
   // Converted once, so a lost frame costs no double->float helper.
   detail::StepReal<V> T_;
   Status status_;
