@@ -14,6 +14,7 @@ import json
 import math
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -682,7 +683,33 @@ class NodeTest(unittest.TestCase):
         self.assertLess(d["F"], v["F"])
         with open(out_conf) as f:
             written = [line.split("#")[0].split("=") for line in f.read().split("[channel range]")[1].splitlines()]
-        self.assertIn(d["F"], [float(v) for k, v in (kv for kv in written if len(kv) == 2) if k.strip() == "F"])
+        keys = {k.strip(): v.strip() for k, v in (kv for kv in written if len(kv) == 2)}
+        # The velocity it chose: x2's F and alpha, or the stage's with velocity = stage and its
+        # ratio (qsmf_filter_args has the same settings), and qsmf-node reads the result.
+        args = d["qsmf_filter_args"]
+        self.assertEqual(float(keys["F"]), float(args[1]))
+        self.assertEqual(float(keys["alpha"]), float(args[3]))
+        self.assertEqual(keys["velocity"], d["velocity"]["estimator"])
+        if d["velocity"]["estimator"] == "stage":
+            self.assertEqual(float(keys["velocity_ratio"]), d["velocity"]["stage"]["ratio"])
+        else:
+            self.assertEqual(float(keys["F"]), d["F"])
+            self.assertNotIn("velocity_ratio", keys)
+        p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write",
+                            os.path.join(self.dir, "out_d.log"), "--quiet"], capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # A fixed-point channel has no stage: there the velocity is x2.
+        fixed = os.path.join(self.dir, "tune_for_fixed.conf")
+        head, tail = text.split("[channel range]\n", 1)
+        tail = re.sub(r"^policy = .*$", "policy = fixed", tail, count=1, flags=re.M)
+        if "policy = fixed" not in tail:
+            tail = "policy = fixed\n" + tail
+        with open(fixed, "w") as f:
+            f.write(head + "[channel range]\ntune_for = derivative\n" + tail)
+        rc, out, err = run(["--config", fixed, "--channel", "range", "--replay", self.log, "--format", "json"])
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(json.loads(out)["velocity"]["estimator"], "x2")
         rc, out, err = run(["--config", conf, "--channel", "range", "--replay", self.log, "--format", "json",
                             "--objective", "value"])
         self.assertEqual(json.loads(out)["F"], v["F"])

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "config.hpp"
 #include "program.hpp"
@@ -27,15 +28,27 @@ int fail(const std::string& message) {
   return 2;
 }
 
-// --write-config: the configuration with the channel's F and alpha replaced, checked by the
-// node's own parser before it is written.
+// --write-config: the configuration with the channel's F and alpha replaced (and, with the
+// objective derivative, its velocity keys), checked by the node's own parser before it is written.
 void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) {
   std::ifstream in(o.config, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   if (!in) throw UsageError("--config " + o.config + ": cannot read: " + std::strerror(errno));
-  const std::string text = qsmf::cli::with_channel_params(
-      ss.str(), o.channel, qsmf::tune::shortest(r.F), qsmf::tune::shortest(r.alpha), o.config);
+  // With the objective derivative, the velocity it chose: the stage's F, alpha and
+  // velocity = stage with its ratio, or x2's F and alpha and velocity = x2 (its ratio dropped).
+  using qsmf::tune::shortest;
+  const qsmf::tune::VelocityChoice& v = r.velocity;
+  const bool stage = v.chosen && v.stage;
+  std::vector<qsmf::cli::KeyValue> set{{"F", shortest(stage ? v.F : r.F)},
+                                       {"alpha", shortest(stage ? v.alpha : r.alpha)}};
+  std::vector<std::string> drop;
+  if (v.chosen) set.push_back({"velocity", stage ? "stage" : "x2"});
+  if (stage)
+    set.push_back({"velocity_ratio", shortest(v.ratio)});
+  else if (v.chosen)
+    drop.push_back("velocity_ratio");
+  const std::string text = qsmf::cli::with_channel_keys(ss.str(), o.channel, set, drop, o.config);
   qsmf::node::NodeConfig check;
   std::string error;
   if (!qsmf::node::parse_config(text, o.write_config, check, error))
@@ -64,6 +77,7 @@ int run(const qsmf::cli::TuneOptions& o) {
   if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
   to.objective = o.objective.value_or(rec.objective);
+  to.velocity_stage = rec.stage_allowed;
   qsmf::tune::Result r;
   try {
     r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)

@@ -15,12 +15,19 @@ void trim_span(std::string_view s, size_t& b, size_t& e) {
 
 }  // namespace
 
-std::string with_channel_params(std::string_view text, const std::string& channel,
-                                const std::string& F, const std::string& alpha,
-                                const std::string& filename) {
+std::string with_channel_keys(std::string_view text, const std::string& channel,
+                              const std::vector<KeyValue>& set,
+                              const std::vector<std::string>& drop, const std::string& filename) {
   std::string out;
-  out.reserve(text.size() + 32);
-  bool in_section = false, found_section = false, found_F = false, found_alpha = false;
+  out.reserve(text.size() + 64);
+  bool in_section = false, found_section = false, inserted = false;
+  std::vector<bool> found(set.size(), false);
+  // The keys of `set` past F and alpha that the section lacks go after its alpha line.
+  auto insert_missing = [&](const std::string& eol) {
+    for (size_t i = 2; i < set.size(); ++i)
+      if (!found[i]) out += set[i].key + " = " + set[i].value + eol;
+    inserted = true;
+  };
   size_t pos = 0;
   while (pos < text.size()) {
     size_t eol = text.find('\n', pos);
@@ -31,6 +38,7 @@ std::string with_channel_params(std::string_view text, const std::string& channe
     if (e == std::string_view::npos) e = line.size();
     trim_span(line, b, e);
     std::string replaced;
+    bool dropped = false, after_alpha = false;
     if (b < e && line[b] == '[') {
       std::string_view name = line.substr(b + 1, e - b - 2);
       size_t nb = 0, ne = name.size();
@@ -51,26 +59,39 @@ std::string with_channel_params(std::string_view text, const std::string& channe
         trim_span(line, kb, ke);
         trim_span(line, vb, ve);
         const std::string_view key = line.substr(kb, ke - kb);
-        const std::string* value = key == "F" ? &F : key == "alpha" ? &alpha : nullptr;
-        if (value) {
-          (key == "F" ? found_F : found_alpha) = true;
-          replaced = std::string(line.substr(0, vb)) + *value + std::string(line.substr(ve));
-        }
+        for (size_t i = 0; i < set.size(); ++i)
+          if (key == set[i].key) {
+            found[i] = true;
+            replaced =
+                std::string(line.substr(0, vb)) + set[i].value + std::string(line.substr(ve));
+            after_alpha = i == 1;
+          }
+        for (const std::string& d : drop) dropped = dropped || key == d;
       }
     }
-    if (!replaced.empty())
-      out += replaced;
-    else
-      out += line;
-    if (eol < text.size()) out += '\n';
+    const std::string ending = eol < text.size() ? (line.ends_with('\r') ? "\r\n" : "\n") : "";
+    if (!dropped) {
+      if (!replaced.empty())
+        out += replaced;
+      else
+        out += line;
+      if (eol < text.size()) out += '\n';
+    }
+    if (after_alpha && !inserted) insert_missing(ending.empty() ? "\n" : ending);
     pos = next;
   }
   if (!found_section)
     throw UsageError(filename + ": no [channel " + channel + "] to write F and alpha into");
-  if (!found_F || !found_alpha)
-    throw UsageError(filename + ": [channel " + channel + "] has no '" + (found_F ? "alpha" : "F") +
-                     "' line to replace");
+  if (!found[0] || !found[1])
+    throw UsageError(filename + ": [channel " + channel + "] has no '" +
+                     (found[0] ? "alpha" : "F") + "' line to replace");
   return out;
+}
+
+std::string with_channel_params(std::string_view text, const std::string& channel,
+                                const std::string& F, const std::string& alpha,
+                                const std::string& filename) {
+  return with_channel_keys(text, channel, {{"F", F}, {"alpha", alpha}}, {}, filename);
 }
 
 }  // namespace qsmf::cli

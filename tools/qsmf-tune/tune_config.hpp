@@ -3,6 +3,7 @@
 // other byte as it was (comments, spacing, line endings, the other sections).
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace qsmf::cli {
 
@@ -13,5 +14,15 @@ namespace qsmf::cli {
 std::string with_channel_params(std::string_view text, const std::string& channel,
                                 const std::string& F, const std::string& alpha,
                                 const std::string& filename);
+
+struct KeyValue {
+  std::string key, value;
+};
+// The same for the keys of `set`, whose first two are F and alpha (required, as above); a later
+// key the section lacks is added after its alpha line, and the lines of the keys in `drop` are
+// left out (qsmf-tune's velocity choice: velocity and velocity_ratio).
+std::string with_channel_keys(std::string_view text, const std::string& channel,
+                              const std::vector<KeyValue>& set,
+                              const std::vector<std::string>& drop, const std::string& filename);
 
 }  // namespace qsmf::cli

@@ -29,6 +29,7 @@ struct Recording {
   std::vector<std::string> dropped;
   // The objective the source asks for (a node channel's tune_for), where --objective is not given.
   qsmf::tune::Objective objective = qsmf::tune::Objective::value;
+  bool stage_allowed = true;       // the velocity stage may be chosen (not a fixed-point channel)
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
 };

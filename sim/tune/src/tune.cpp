@@ -735,7 +735,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
     // closer to the truth's derivative (VelocityChoice). The prediction score has no stage.
     VelocityChoice& v = r.velocity;
     v.chosen = true;
-    if (o.score == Score::sure) {
+    if (o.score == Score::sure && o.velocity_stage) {
       const Choice st = search_stage(s, ch, dg.candidates);
       if (std::isfinite(st.score)) {
         v.F = rounded_F(st.c, T);

@@ -105,6 +105,9 @@ struct Options {
   size_t short_readings = 1000;
   Score score = Score::sure;
   Objective objective = Objective::value;
+  // Objective derivative: also search the velocity stage (VelocityChoice); false: qsmf's x2 only
+  // (a node channel in fixed point, which has no stage).
+  bool velocity_stage = true;
   // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
   // counts as serving both (above it, Result::both.served is false and both choices are given).
   double both_tolerance = 1.10;
