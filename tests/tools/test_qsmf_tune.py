@@ -481,13 +481,13 @@ class ObjectiveTest(unittest.TestCase):
         rc, text, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "derivative"], self.csv)
         self.assertIn("objective  derivative (the error of x2, the derivative)", text)
         self.assertIn("expected   rmse x1 ", text)
-        # The command is the velocity's (x2's F, or the stage's settings where the stage is chosen).
+        # The command and the ini's node keys are the velocity's (x2's, or the stage's F, alpha and
+        # velocity = stage with its ratio).
         self.assertIn("qsmf-filter --csv --column 2 " + " ".join(j["qsmf_filter_args"]), text)
-        if j["velocity"]["estimator"] == "x2":
-            self.assertIn("--F %s " % ini.split("F = ")[1].split("\n")[0], text)
-        else:
-            self.assertIn("\n# for the velocity: the velocity stage, qsmf-filter " +
-                          " ".join(j["qsmf_filter_args"]) + "\n", ini)
+        self.assertIn("qsmf-filter --csv --column 2 --F %s " % ini.split("\nF = ")[1].split("\n")[0], text)
+        self.assertIn("\nvelocity = %s\n" % j["velocity"]["estimator"], ini)
+        if j["velocity"]["estimator"] == "stage":
+            self.assertIn("\nvelocity_ratio = %s\n" % j["qsmf_filter_args"][-1], ini)
 
     def test_both(self):
         b = self.tune("--objective", "both")

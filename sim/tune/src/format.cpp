@@ -163,11 +163,15 @@ std::string to_ini(const Result& r) {
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
   if (r.velocity.chosen && r.velocity.stage) {
-    // F and alpha below are qsmf's x2's; the stage runs at its own.
-    o += "# for the velocity: the velocity stage, qsmf-filter";
-    for (const std::string& a : qsmf_filter_args(r)) o += " " + a;
-    o += "\n";
+    // The node's keys of the velocity stage (its own F and alpha); x2's choice in the comment.
+    o += "# the velocity stage (qsmf's x2 alone: F = " + shortest(r.F) +
+         ", alpha = " + shortest(r.alpha) + ")\n";
+    o += "F = " + shortest(r.velocity.F) + "\nalpha = " + shortest(r.velocity.alpha) +
+         "\nT = " + shortest(r.T) +
+         "\nvelocity = stage\nvelocity_ratio = " + shortest(r.velocity.ratio) + "\n";
+    return o;
   }
+  if (r.velocity.chosen) o += "velocity = x2\n";
   o += "F = " + shortest(r.F) + "\nalpha = " + shortest(r.alpha) + "\nT = " + shortest(r.T) + "\n";
   return o;
 }
