@@ -156,15 +156,6 @@ def test_the_derivative_objective_chooses_the_better_of_x2_and_the_stage():
         qsmf.tune(u, 0.001, objective="speed")
 
 
-def qsmf_tune_shortest(x):
-    """The shortest text that reads back as x, as qsmf-tune writes its numbers."""
-    for d in range(1, 18):
-        s = "%.*g" % (d, x)
-        if float(s) == x:
-            return s
-    return repr(x)
-
-
 def test_objective_derivative_chooses_for_x2():
     T = 0.001
     u, truth = sine_with_truth(6000, T, 12)
