@@ -374,14 +374,15 @@ def main():
         Select(d.find_element(By.ID, "time-unit")).select_by_value("s")
         open_file(d, csv)
 
-        # where the tuner chooses the velocity stage (none of these recordings makes it), the
-        # page plots it: the choice put in by hand, the series against qsmf-filter --velocity-stage
+        # the stage at its own tuning (qsmf-tune's "velocity": {"stage": {F, alpha, ratio}}), put
+        # in by hand so that it differs from x2's; the series against qsmf-filter --velocity-stage
         d.execute_script("const s = window.playground.state;"
-                         "s.tuned.velocity = {estimator: 'stage', ratio: 826.4};"
+                         "s.tuned.velocity = {estimator: 'stage',"
+                         "                    stage: {F: 200, alpha: 4, ratio: 826.4}};"
                          "window.playground.refresh();")
         series = check_series(d, a.bin, csv, "velocity stage")
-        check("velocity-stage" in series and series["velocity-stage"]["args"][4:8] ==
-              ["--velocity-stage", "826.4", "--csv", "--column"],
+        check("velocity-stage" in series and series["velocity-stage"]["args"][:8] ==
+              ["--F", "200", "--alpha", "4", "--velocity-stage", "826.4", "--csv", "--column"],
               "the velocity stage is plotted: " + str(series.get("velocity-stage", {}).get("args")))
         Select(d.find_element(By.ID, "objective")).select_by_value("value")
         idle(d)

@@ -14,7 +14,8 @@ add_library(qsmf_web_readers STATIC
   ${PROJECT_SOURCE_DIR}/sim/src/text.cpp
   ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/options.cpp
   ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/input_lines.cpp
-  ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/filter_runner.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/filter_runner.cpp
+  ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/dbc_range_note.cpp)
 target_include_directories(qsmf_web_readers PUBLIC ${PROJECT_SOURCE_DIR}/sim/include
                            ${PROJECT_SOURCE_DIR}/tools/qsmf-filter)
 target_link_libraries(qsmf_web_readers PUBLIC qsmf::core qsmf::registry qsmf::hal_host

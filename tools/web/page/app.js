@@ -85,8 +85,10 @@ function filterArgs() {
   const qsmf = ["--F", p.F, "--alpha", p.alpha].concat(qsmfT(p));
   const out = { qsmf: qsmf.concat(inputArgs(true)) };
   const v = state.tuned && state.tuned.velocity;
-  if (v && v.estimator === "stage")  // the tuner's velocity for the derivative objective
-    out["velocity-stage"] = qsmf.concat(["--velocity-stage", fmt(v.ratio)], inputArgs(true));
+  if (v && v.estimator === "stage" && v.stage)  // the tuner's velocity, at the stage's own tuning
+    out["velocity-stage"] = ["--F", fmt(v.stage.F), "--alpha", fmt(v.stage.alpha)]
+                                .concat(qsmfT(p), ["--velocity-stage", fmt(v.stage.ratio)],
+                                        inputArgs(true));
   if ($("use-median").checked)
     out.median = ["--filter", "median", "--window", $("median-window").value.trim(), "--T", p.T]
                      .concat(fixed);
