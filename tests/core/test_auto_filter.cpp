@@ -74,8 +74,9 @@ qsmf::AutoParams<double> auto_params(double F0) {
 
 // The filter started at the first sample and stepped over u; with F_at, the live F after
 // sample `at` too (the end of a recording's first regime).
-std::vector<double> run(qsmf::AutoFilter<double, 4>& a, const std::vector<double>& u, size_t at = 0,
-                        double* F_at = nullptr) {
+template <size_t K> std::vector<double> run(qsmf::AutoFilter<double, K>& a,
+                                            const std::vector<double>& u, size_t at = 0,
+                                            double* F_at = nullptr) {
   std::vector<double> y(u.size());
   a.reset(u[0]);
   for (size_t k = 0; k < u.size(); ++k) {
@@ -85,25 +86,34 @@ std::vector<double> run(qsmf::AutoFilter<double, 4>& a, const std::vector<double
   return y;
 }
 
-TEST(AutoFilter, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
+// K = 4 on a ladder of ratio 4 (rungs F/8 .. 8F) and K = 8 on a ladder of ratio 2 (F/11 .. 11F).
+template <size_t K> void reaches_the_best(double ratio) {
   const size_t n = 60000;  // 60 s; judged over the last 20
   for (uint32_t seed : {1u, 2u}) {
     const Recording r = sine(n, 0.2, seed);
     const Best b = best_fixed(r, 4.0, 40000, n);
     for (double start : {b.F * 100.0, b.F / 100.0}) {
-      qsmf::AutoFilter<double, 4> a{auto_params(start)};
+      qsmf::AutoParams<double> p = auto_params(start);
+      p.ratio = ratio;
+      qsmf::AutoFilter<double, K> a{p};
       ASSERT_EQ(a.status(), qsmf::Status::ok);
       const std::vector<double> y = run(a, r.u);
       const double got = rmse(y, r.truth, 40000, n);
       std::printf(
-          "seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
+          "K %zu seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
           "%u switches\n",
-          seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+          K, seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
       EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
       EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
-      EXPECT_GE(a.switches(), 3u);
+      // 100 times off is more than one switch away: the outer rungs are 8 and 11 times off.
+      EXPECT_GE(a.switches(), 2u);
     }
   }
+}
+
+TEST(AutoFilter, ReachesTheBestFixedTuningFromFarAboveAndBelow) { reaches_the_best<4>(4.0); }
+TEST(AutoFilter, EightCandidatesReachTheBestFixedTuningFromFarAboveAndBelow) {
+  reaches_the_best<8>(2.0);
 }
 
 // For a sine the best F is set by its acceleration more than by the noise: ten times the noise
@@ -157,7 +167,8 @@ TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
 // bumpless switch keeps that bound with the new c, where a restart at rest or at u would not.
 TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   const Recording r = sine(30000, 0.2, 3);
-  qsmf::AutoFilter<double, 4> a{auto_params(1e6)};
+  qsmf::AutoFilter<double, 4> a{auto_params(1e7)};  // 250 times the best F: several switches
+  ASSERT_EQ(a.status(), qsmf::Status::ok);
   a.reset(r.u[0]);
   uint32_t seen = 0;
   for (size_t k = 0; k < r.u.size(); ++k) {
