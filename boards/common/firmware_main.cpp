@@ -5,6 +5,8 @@
 //   stdout           the report, one "QSMF-..." line per fact (tests/boards parses it)
 //   qsmf-out.bin     per step: value and derivative as raw 32-bit words (float bits or Q raw)
 //   qsmf-counts.bin  per step: instructions of that step (uint16), from step_counter.hpp
+//   qsmf-auto.bin    (float images) per step of the auto-tuned channel, K = 4 then K = 8 over
+//                    every scenario: value and derivative as float bits
 // The policy (float or q16_16) is chosen by QSMF_FW_FIXED, set per MCU by boards/firmware.cmake.
 #include <stddef.h>
 #include <stdint.h>
@@ -12,6 +14,7 @@
 #include <array>
 #include <utility>
 
+#include "auto_channel.hpp"
 #include "board.hpp"
 #include "fnv.hpp"
 #include "qsmf/qsmf.hpp"
@@ -315,6 +318,96 @@ void run_stage_counts(size_t i, qsmf::board::StepCounter<Filter, Sample>& counte
 }
 #endif
 
+#if !QSMF_FW_FIXED
+// The auto-tuned channel (qsmf/auto_filter.hpp, parameters in auto_channel.hpp) for K = 4 and
+// K = 8 on the same scenarios: a real loop, then every step counted exactly (the counting replays
+// each step from a saved copy, as run_counts does), its outputs written for the host to recompute.
+template <size_t K> using Auto = qsmf::AutoFilter<float, K>;
+template <size_t K, size_t... I> constexpr auto make_autos(std::index_sequence<I...>) {
+  return std::array<Auto<K>, sizeof...(I)>{
+      Auto<K>{qsmf::board::auto_channel_params<K>(setups[I])}...};
+}
+// Built at compile time: no float setup (a square root, divisions) at run time either.
+template <size_t K> constexpr auto autos = make_autos<K>(std::make_index_sequence<n_scenarios>{});
+template <size_t K, size_t... I> constexpr bool autos_ok(std::index_sequence<I...>) {
+  return ((autos<K>[I].status() == qsmf::Status::ok) && ...);
+}
+static_assert(autos_ok<4>(std::make_index_sequence<n_scenarios>{}) &&
+                  autos_ok<8>(std::make_index_sequence<n_scenarios>{}),
+              "the auto-tuned channel's parameters are refused for a scenario");
+static_assert(sizeof(Auto<8>) <= 1024, "the auto-tuned channel's state must fit 1 KiB");
+template <size_t K> Auto<K> make_auto(size_t i) {
+  Auto<K> a = autos<K>[i];
+  a.reset(Policy::scenarios[i].x0);
+  return a;
+}
+template <size_t K> __attribute__((noipa)) Sample auto_step_fn(Auto<K>& a, Sample u) {
+  return a.step(u);
+}
+template <size_t K> __attribute__((noipa)) Sample auto_empty_fn(Auto<K>&, Sample u) { return u; }
+
+template <size_t K> void run_auto(int out_handle) {
+  qsmf::board::StepCounter<Auto<K>, Sample> counter{board};
+  {
+    Auto<K> work = make_auto<K>(0);
+    const Auto<K> saved = work;
+    Sample sink{};
+    counter.calibrate(auto_empty_fn<K>, &work, &saved,
+                      Policy::sample(Policy::scenarios[0].samples[0]), &sink);
+  }
+  Totals all;
+  uint32_t switches = 0;
+  for (size_t i = 0; i < n_scenarios; ++i) {
+    const auto& sc = Policy::scenarios[i];
+    Auto<K> loop = make_auto<K>(i);
+    Fnv loop_fnv;
+    for (uint32_t k = 0; k < sc.n; ++k) {
+      loop_fnv.add(Policy::bits(loop.step(Policy::sample(sc.samples[k]))));
+      loop_fnv.add(Policy::bits(loop.derivative()));
+    }
+    Auto<K> work = make_auto<K>(i);
+    Auto<K> saved = work;
+    Sample sink{};
+    Sink out{out_handle};
+    Totals t;
+    for (uint32_t k = 0; k < sc.n; ++k) {
+      saved = work;
+      const uint32_t c =
+          counter.count(auto_step_fn<K>, &work, &saved, Policy::sample(sc.samples[k]), &sink);
+      t.add(c);
+      all.add(c);
+      out.put(Policy::bits(work.value()), Policy::bits(work.derivative()));
+    }
+    out.flush();
+    if (!out.ok) fail("semihosting write to qsmf-auto.bin failed");
+    switches += work.switches();
+    Line{}
+        .str("QSMF-AUTO")
+        .ks("name", sc.name)
+        .str(K == 4 ? "-k4" : "-k8")
+        .kv("min", t.min)
+        .centi("mean", t.mean100())
+        .kv("max", t.max)
+        .kv("switches", work.switches())
+        .kv("rejected", work.rejected())
+        .kx("F", Policy::bits(work.params().F))
+        .kx("output_fnv", out.fnv.h)
+        .kv("replay_matches_loop", out.fnv.h == loop_fnv.h)
+        .emit();
+  }
+  Line{}
+      .str("QSMF-AUTO-STEPS")
+      .ks("name", K == 4 ? "k4" : "k8")
+      .kv("min", all.min)
+      .centi("mean", all.mean100())
+      .kv("max", all.max)
+      .kv("switches", switches)
+      .kv("exact", counter.residual_ok)
+      .kv("sizeof_auto", uint32_t(sizeof(Auto<K>)))
+      .emit();
+}
+#endif
+
 }  // namespace
 
 int main() {
@@ -348,6 +441,13 @@ int main() {
   sh::close(out);
   sh::close(counts);
 #if !QSMF_FW_FIXED
+  {
+    const int auto_out = sh::open_write("qsmf-auto.bin");
+    if (auto_out < 0) fail("cannot open qsmf-auto.bin over semihosting");
+    run_auto<4>(auto_out);
+    run_auto<8>(auto_out);
+    sh::close(auto_out);
+  }
   {
     qsmf::board::StepCounter<Stage, Sample> stage_counter{board};
     Stage work = make_stage(0);

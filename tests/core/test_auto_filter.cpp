@@ -172,10 +172,11 @@ TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   a.reset(r.u[0]);
   uint32_t seen = 0;
   for (size_t k = 0; k < r.u.size(); ++k) {
-    const double x1 = a.value(), v = a.derivative() * kT;
+    // The F this step runs with: a switch takes effect after a step, for the next one.
+    const double x1 = a.value(), v = a.derivative() * kT, c = a.params().F * kT * kT;
     const uint32_t before = a.switches();
     a.step(r.u[k]);
-    const double c = a.params().F * kT * kT, bound = std::fabs(v) + 4.0 * c;
+    const double bound = std::fabs(v) + 4.0 * c;
     EXPECT_LE(std::fabs(a.value() - x1), bound * (1 + 1e-12)) << "step " << k;
     if (a.switches() != before) ++seen;
   }

@@ -17,37 +17,42 @@
 // filter's one-step prediction x1 + T x2, for at most 8 samples in a row (a longer run is a real
 // change of level).
 //
-// Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 8
-// in about 5 plain steps, docs/budgets.md): only `lanes` = 2 candidate filters run at a time.
-// Each runs one rung for a window of memory_s / 8, starting from the live state (x1, x2), and
-// gathers its t less the live filter's t on the same samples over the window's second half: the
-// first half lets it forget the live state, which otherwise flatters every candidate (it starts
-// with the live filter's lag or its smoothing and takes a while to show its own; measured: with
-// no burn-in a ladder of 2x steps toggled between its two middle rungs every 2 s). What a rung
-// should gain over the live filter if it took over now is then a forgetting mean over its last
-// ~8 windows (found_). The lanes take the rungs in turn and their windows are staggered, so no
-// two windows end on one sample.
+// Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 4
+// and K = 8 alike in at most 301 instructions a sample, 7.4 plain float steps; docs/budgets.md):
+// only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
+// memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
+// state is handed over as it is), and gathers its t less the live filter's t on the same samples
+// over the window's second half: the first half lets it forget the live state, which otherwise
+// flatters every candidate (it starts with the live filter's lag or its smoothing and takes a
+// while to show its own; measured: with no burn-in a ladder of 2x steps toggled between its two
+// middle rungs every 2 s). What a rung should gain over the live filter if it took over now is
+// then a forgetting mean over its last ~8 windows (found_). The lanes take the rungs in turn.
 //
-// After each round of the K rungs (K / lanes windows; memory_s / 4 for K = 4), half-way between
-// two window ends, the rung with the largest gain is compared with the live filter: if it is
-// better by more than margin times the live error in two rounds in a row, the live filter takes
-// its F (a switch) and the ladder is re-centred on it. A switch is bumpless: the new live filter
-// starts from the old one's state (x1, x2), so the output does not jump (its next step moves by
-// at most |T x2| + alpha c, as any step of (21) does); what was found for the old ladder and the
-// windows still running are dropped, and the live error is gathered again, so that a rung must
-// win again on the new F.
+// Every sample steps all three filters; the scores (the noise estimate, the mask, the t terms)
+// are computed on the even samples only, and the bookkeeping on the odd ones: a window's end and
+// the next one's start, the judgement (one rung per odd sample) and a switch, each on an odd
+// sample of its own. So no sample pays for two of them (K = 8's judgement would otherwise cost
+// about 70 instructions on top of a scored sample). Half the samples scored costs little
+// accuracy: neighbouring samples' terms are strongly correlated through the filters' states.
+//
+// After each round of the K rungs (K / lanes windows; memory_s / 4 for K = 4) the rung with the
+// largest gain is compared with the live filter: if it is better by more than margin times the
+// live error in two rounds in a row, the live filter takes its F (a switch) and the ladder is
+// re-centred on it. A switch is bumpless: the live state stays and only the step's terms change,
+// so the output does not jump (the next step moves by at most |T x2| + alpha c, as any step of
+// (21) does); what was found for the old ladder and the windows still running are dropped, and
+// the live error is gathered again, so that a rung must win again on the new F.
 //
 // Assumptions and limits: the noise is white (the offline tuner's lag-1 correction for correlated
 // noise is not made here), alpha stays as given, the ladder cannot leave [F_min, F_max], and the
-// first epoch (memory_s / 4) scores nothing (the noise estimate settles). Cost per sample: 3
-// filter steps (live and 2 lanes), 3 score terms, the noise estimate; a window's start builds one
-// Filter, a switch another. step(u, dt) with dt != T steps every filter over dt and scores nothing.
+// first epoch (memory_s / 4) scores nothing (the noise estimate settles). A switch takes effect
+// after the sample that made it. step(u, dt) with dt != T steps every filter over dt and scores
+// nothing (with jittered timestamps on every sample it never adapts).
 #include <stddef.h>
 #include <stdint.h>
 
 #include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
-#include "qsmf/detail/step_sensitivity.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/params.hpp"
 #include "qsmf/status.hpp"
@@ -102,17 +107,23 @@ template <class R, size_t K> class AutoFilter {
   constexpr explicit AutoFilter(const AutoParams<R>& p) : p_(p), status_(check(p)) {
     if (status_ != Status::ok) return;
     F_ = p.start.F;
-    live_ = Filter<R>{p.start};
-    gain_ = p.start.T / p.memory_s;
+    live_.k = terms(F_);
+    gain_ = R(2) * p.start.T / p.memory_s;  // per scored sample, every other one
     epoch_ = uint32_t(p.memory_s / p.start.T / R(4));
     // Windows of an eighth of the memory (half an epoch), a lane's window ending every part_
-    // samples: a round of the K rungs takes K / lanes windows.
-    part_ = epoch_ / uint32_t(2 * lanes) > 0u ? epoch_ / uint32_t(2 * lanes) : 1u;
-    mid_ = (part_ + 1u) / 2u;
-    burn_ = part_ * lanes / 2u;
-    inv_window_ = R(1) / R(part_ * lanes);
-    half_step_ = detail::sqrt(p.ratio);
-    recentre();
+    // odd samples: a round of the K rungs takes K / lanes windows. Half a window is burn-in; the
+    // other half has part_ lanes / 2 scored samples at most.
+    part_ = epoch_ / uint32_t(4 * lanes) > 0u ? epoch_ / uint32_t(4 * lanes) : 1u;
+    burn_ = part_ * lanes;
+    inv_window_ = R(2) / R(part_ * lanes);
+    // Rung j's F is F x ratio^(j - (K-1)/2): the factors once, so that a rung costs one multiply.
+    const R half_step = detail::sqrt(p.ratio);
+    R f = R(1);
+    for (size_t i = 0; i + 1 < K; ++i) f = f / half_step;
+    for (size_t j = 0; j < K; ++j) {
+      rung_factor_[j] = f;
+      f = f * half_step * half_step;
+    }
     for (size_t i = 0; i < lanes; ++i) start_window(lanes_[i]);
   }
 
@@ -122,44 +133,53 @@ template <class R, size_t K> class AutoFilter {
   constexpr R step(R u) {
     if (!detail::within(u, max_sample<R>) || status_ != Status::ok) {
       if (!detail::within(u, max_sample<R>)) detail::sat_inc(rejected_);
-      return live_.value();
+      return live_.s.x1;
     }
-    const bool scored = observe(u);
-    const R v = live_.state().v;
-    live_.step(u);
-    R t_live = R(0);
+    // Scores on every other sample and the windows' bookkeeping on the others, so that the two
+    // costs never add up on one sample.
+    odd_ = !odd_;
+    const bool scored = !odd_ && observe(u);
+    u2_ = u1_;
+    u1_ = u;
+    if (have_ < 2u) ++have_;
+    if (seen_ < epoch_) ++seen_;
+    const R t_live = step_scored(live_, u, scored);
     if (scored) {
-      t_live = sure_term(live_, v, u);
       weight_ += gain_ * (R(1) - weight_);
       score_ += gain_ * (t_live - score_);
     }
     for (size_t i = 0; i < lanes; ++i) {
       Lane& l = lanes_[i];
-      const R vl = l.f.state().v;
-      l.f.step(u);
-      if (scored && ++l.age > burn_) {
-        l.diff += sure_term(l.f, vl, u) - t_live;
+      const bool judged = scored && l.age > burn_;
+      ++l.age;
+      const R t = step_scored(l.t, u, judged);
+      if (judged) {
+        l.diff += t - t_live;
         ++l.scored;
       }
     }
-    schedule();
-    return live_.value();
+    if (odd_) schedule();
+    return live_.s.x1;
   }
 
-  // A step over dt seconds (timestamps): every filter steps over dt; dt == T is step(u).
+  // A step over dt seconds (timestamps): every filter steps over dt (as Filter::step(u, dt),
+  // which refuses a dt its check would refuse); dt == T is step(u).
   constexpr R step(R u, R dt) {
     if (dt == p_.start.T) return step(u);
-    if (status_ != Status::ok) return live_.value();
-    const uint32_t before = live_.rejected();
-    live_.step(u, dt);
-    if (live_.rejected() != before) detail::sat_inc(rejected_);
-    for (size_t i = 0; i < lanes; ++i) lanes_[i].f.step(u, dt);
+    if (status_ != Status::ok) return live_.s.x1;
+    const uint32_t before = live_.s.rejected;
+    qsmf::step(Coeffs<R>{params()}, live_.s, u, dt);
+    if (live_.s.rejected != before) detail::sat_inc(rejected_);
+    for (size_t i = 0; i < lanes; ++i) {
+      Lane& l = lanes_[i];
+      qsmf::step(Coeffs<R>{Params<R>{rung_F(l.rung), p_.start.alpha, p_.start.T}}, l.t.s, u, dt);
+    }
     have_ = 0;  // the second difference needs equal periods: start it again
-    return live_.value();
+    return live_.s.x1;
   }
 
-  constexpr R value() const { return live_.value(); }
-  constexpr R derivative() const { return live_.derivative(); }
+  constexpr R value() const { return live_.s.x1; }
+  constexpr R derivative() const { return live_.s.v * live_.k.inv_T; }
   constexpr uint32_t rejected() const { return rejected_; }
   static constexpr uint32_t saturated() { return 0; }
   constexpr uint32_t switches() const { return switches_; }
@@ -167,7 +187,7 @@ template <class R, size_t K> class AutoFilter {
   constexpr Params<R> params() const { return Params<R>{F_, p_.start.alpha, p_.start.T}; }
   // Candidate j's F now (j < K), for reports.
   constexpr R candidate_F(size_t j) const {
-    return j < K && status_ == Status::ok ? rung_[j] : R(0);
+    return j < K && status_ == Status::ok ? rung_F(j) : R(0);
   }
   // The running estimates, for reports: the noise variance s2 and the live filter's error.
   constexpr R noise_variance() const { return s2_; }
@@ -176,92 +196,125 @@ template <class R, size_t K> class AutoFilter {
   // As Filter::reset: every filter takes (x1, x2); the tuning and the scores stay.
   constexpr void reset(R x1, R x2) {
     if (status_ != Status::ok) return;
-    live_.reset(x1, x2);
-    for (size_t i = 0; i < lanes; ++i) lanes_[i].f.reset(live_.value(), live_.derivative());
+    detail::reset_state(live_.k, live_.s, x1, x2);
+    for (size_t i = 0; i < lanes; ++i) take_live_state(lanes_[i].t);
     have_ = 0;
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
  private:
+  // One filter of (21): its period terms and state. Every filter here has the same T, so v =
+  // T x2 means the same for all of them and a state is handed over as it is.
+  struct Track {
+    detail::PeriodTerms<R> k{};
+    State<R> s{};
+  };
   // A candidate filter in its evaluation window: it started from the live state at the window's
   // start and gathers its SURE terms less the live filter's on the same samples.
   struct Lane {
-    Filter<R> f{Params<R>{}};  // inert until set
+    Track t{};
     R diff = R(0);
     uint32_t scored = 0;  // samples scored in this window
     uint32_t age = 0;     // samples since the window started
     uint32_t rung = 0;    // which candidate
     uint32_t ladder = 0;  // the ladder it belongs to: a switch makes running windows void
   };
-  // What the windows found for one rung: a forgetting mean, per scored sample, of its SURE terms
-  // less the live filter's (the mean is sum / weight; both start at 0).
+  // What the windows found for one rung of one ladder: a forgetting mean, per scored sample, of
+  // its SURE terms less the live filter's (the mean is sum / weight; both start at 0), and that
+  // mean (its gain over the live filter if negative). A switch starts a new ladder: Found of an
+  // older one counts as empty, so that a switch need not clear K of them.
   struct Found {
     R sum = R(0);
     R weight = R(0);
+    R mean = R(0);
+    uint32_t ladder = 0xFFFFFFFFu;
   };
 
-  // Stein's unbiased risk estimate of the step just taken, less its constant -s2.
-  constexpr R sure_term(const Filter<R>& f, R v_before, R u) const {
-    const R d = f.value() - u;
-    const R D = detail::step_sensitivity(f.coeffs(), v_before, f.state().v).D;
-    return d * d + R(2) * s2_ * D;
+  // The terms of a step at this F (within [F_min, F_max], which check() has accepted: c and
+  // (alpha + 1) c grow with F, so every F between passes too).
+  constexpr detail::PeriodTerms<R> terms(R F) const {
+    return detail::period_terms(F, p_.start.alpha, p_.start.T);
   }
 
-  // The noise estimate and the mask, from the sample and the live filter's prediction; true when
-  // the sample is scored.
+  // One step (21) of a checked sample, the expressions of Filter's step (filter.hpp, step_with)
+  // and so its bits; when `score`, also Stein's unbiased risk estimate of it, less its constant
+  // -s2: (x1 - u)^2 + 2 s2 dx1/du. The step is linear in u unless the outer clamp of (21b) acts,
+  // and then v' = v* = sgn(d) |v*| exactly, with dx1/du = c / (c + |v'|); a clamped step does not
+  // depend on u (dx1/du = 0). (The offline tuner reads the same derivative off the step's result
+  // instead: detail/step_sensitivity.hpp.)
+  constexpr R step_scored(Track& f, R u, bool score) const {
+    const R d = f.s.x1 - u;
+    const R ad = detail::abs(d);
+    const R m = detail::neg_vstar_magnitude(ad, detail::sqrt(f.k.half_c + ad), f.k);
+    const R vn = detail::next_v(d, m, f.s.v, f.k);
+    f.s.x1 = f.s.x1 + vn;
+    f.s.v = vn;
+    if (!score) return R(0);
+    const R e = f.s.x1 - u;
+    const R vstar = d > R(0) ? m : R(0) - m;
+    const R D = vn == vstar ? f.k.c / (f.k.c + detail::abs(vn)) : R(0);
+    return e * e + two_s2_ * D;
+  }
+
+  constexpr void take_live_state(Track& t) const {
+    t.s.x1 = live_.s.x1;
+    t.s.v = live_.s.v;
+  }
+
+  // The noise estimate and the mask, from the sample and the live filter's prediction, on the
+  // scored (even) samples; true when the sample is scored.
   constexpr bool observe(R u) {
-    const R pred = live_.value() + live_.state().v;
+    if (have_ < 2) return false;  // no second difference yet (after the start or a dt step)
+    const R pred = live_.s.x1 + live_.s.v;
     const R r = detail::abs(u - pred);
-    bool masked = false;
-    if (have_ >= 2) {
-      // Forgetting means of |e| and |r|, each clipped at 3 times its mean so far so that an
-      // impulse moves it little; the sums start at 0, so each mean is its sum over the weight
-      // gathered (w -> 1), which keeps the first seconds unbiased (a clip against a mean still
-      // rising from 0 would hold it near 0 for tens of seconds).
-      w_obs_ += gain_ * (R(1) - w_obs_);
-      const R mean_e = acc_e_ / w_obs_, mean_r = acc_r_ / w_obs_;  // of the samples before
-      const R e = detail::abs(u - R(2) * u1_ + u2_);
-      acc_e_ += gain_ * ((e < R(3) * mean_e || have_ < 3 ? e : R(3) * mean_e) - acc_e_);
-      // E|e| = sqrt(2/pi) sd(e) for Gaussian e, and Var(e) = 6 s2.
-      const R sd_e = acc_e_ / w_obs_ * R(1.2533141373155003);
-      s2_ = sd_e * sd_e / R(6);
-      masked = have_ >= 3 && r > R(5) * mean_r && masked_run_ < 8u;
-      // Updated on masked samples too (clipped), so that it follows noise that grows: it would
-      // otherwise mask the new noise for good.
-      acc_r_ += gain_ * ((r < R(3) * mean_r || have_ < 3 ? r : R(3) * mean_r) - acc_r_);
-      have_ = 3;
-    } else {
-      ++have_;
-    }
-    masked_run_ = masked ? masked_run_ + 1u : 0u;
-    u2_ = u1_;
-    u1_ = u;
-    if (seen_ < epoch_) {  // the first epoch: the noise estimate settles, nothing is scored
-      ++seen_;
-      return false;
-    }
-    return !masked;
+    // Forgetting means of |e| and |r|, each clipped at 3 times its mean so far (from the second
+    // observation on) so that an impulse moves it little; the sums start at 0, so each mean is
+    // its sum over the weight gathered (w -> 1), which keeps the first seconds unbiased (a clip
+    // against a mean still rising from 0 would hold it near 0 for tens of seconds).
+    const bool first = !(w_obs_ > R(0));
+    w_obs_ += gain_ * (R(1) - w_obs_);
+    const R inv_w = R(1) / w_obs_;
+    const R mean_e = acc_e_ * inv_w, mean_r = acc_r_ * inv_w;  // of the samples before
+    const R e = detail::abs(u - R(2) * u1_ + u2_);
+    acc_e_ += gain_ * ((e < R(3) * mean_e || first ? e : R(3) * mean_e) - acc_e_);
+    // E|e| = sqrt(2/pi) sd(e) for Gaussian e, and Var(e) = 6 s2: s2 = (pi/2) E|e|^2 / 6.
+    const R mean_e_now = acc_e_ * inv_w;
+    s2_ = mean_e_now * mean_e_now * R(0.26179938779914941);
+    two_s2_ = R(2) * s2_;
+    const bool masked = !first && r > R(5) * mean_r && masked_run_ < 8u;
+    // Updated on masked samples too (clipped), so that it follows noise that grows: it would
+    // otherwise mask the new noise for good.
+    acc_r_ += gain_ * ((r < R(3) * mean_r || first ? r : R(3) * mean_r) - acc_r_);
+    masked_run_ = masked ? masked_run_ + 1u : 0u;  // scored samples: 16 samples at most
+    return !masked && seen_ >= epoch_;             // the first epoch: the noise estimate settles
   }
 
-  // The sample clock of the windows. Every part_ samples one lane's window ends (the lanes take
-  // turns, so each window is lanes * part_ samples long and no two end on the same sample), and
-  // every K window ends (an epoch) the candidates are judged, half-way between two window ends:
-  // the costly samples never coincide.
+  // The sample clock of the windows, on the odd samples (the even ones score). Every part_ odd
+  // samples one lane's window ends (the lanes take turns, so each window is 2 lanes part_
+  // samples long and no two end on the same sample), and every K window ends (a round) the
+  // candidates are judged half-way between two window ends, and a switch made on the odd sample
+  // after: the costly samples never coincide.
   constexpr void schedule() {
     ++tick_;
-    if (tick_ == mid_ && judge_) {
-      judge_ = false;
-      decide();
+    const bool ends = tick_ >= part_;
+    if (!ends || part_ < 3u) {  // (with windows this short, the samples cannot be kept apart)
+      if (switch_to_ < K) {
+        switch_to(switch_to_);
+        switch_to_ = K;
+      } else if (scan_ < K) {
+        scan_one();
+      }
     }
-    if (tick_ < part_) return;
+    if (!ends) return;
     tick_ = 0;
     Lane& l = lanes_[turn_];
     turn_ = turn_ + 1u == lanes ? 0u : turn_ + 1u;
     end_window(l);
     start_window(l);
-    if (++ends_ >= K) {
+    if (++ends_ >= K) {  // a round: judge it over the next K odd samples
       ends_ = 0;
-      judge_ = true;
+      scan_ = 0;
+      scan_best_ = K;
     }
   }
 
@@ -270,32 +323,35 @@ template <class R, size_t K> class AutoFilter {
     // Forgetting over about 8 windows of each rung (a quarter of memory_s / T scored samples;
     // it spans K / 4 times memory_s).
     Found& f = found_[l.rung];
+    if (f.ladder != ladder_) f = Found{R(0), R(0), R(0), ladder_};
     f.sum += R(0.125) * (l.diff * inv_window_ - f.sum);
     f.weight += R(0.125) * (R(l.scored) * inv_window_ - f.weight);
+    f.mean = f.sum / f.weight;
   }
 
   constexpr void start_window(Lane& l) {
     l.rung = next_;
     next_ = next_ + 1u == K ? 0u : next_ + 1u;
-    l.f = Filter<R>{Params<R>{rung_[l.rung], p_.start.alpha, p_.start.T}};
-    l.f.reset(live_.value(), live_.derivative());
+    l.t.k = terms(rung_F(l.rung));
+    take_live_state(l.t);
     l.diff = R(0);
     l.scored = 0;
     l.age = 0;
     l.ladder = ladder_;
   }
 
-  constexpr void decide() {
-    size_t best = K;
-    R best_gain = R(0);
-    for (size_t j = 0; j < K; ++j) {
-      if (!(found_[j].weight > R(0))) continue;
-      const R g = found_[j].sum / found_[j].weight;  // its error less the live one's
-      if (best == K || g < best_gain) {
-        best = j;
-        best_gain = g;
-      }
+  // One rung of the judgement: the rung with the largest gain so far (its error less the live
+  // one's is most negative), one rung per odd sample so that K = 8 costs no more than K = 4.
+  constexpr void scan_one() {
+    const Found& f = found_[scan_];
+    if (f.ladder == ladder_ && (scan_best_ == K || f.mean < scan_gain_)) {
+      scan_best_ = scan_;
+      scan_gain_ = f.mean;
     }
+    if (++scan_ == K) decide(scan_best_, scan_gain_);
+  }
+
+  constexpr void decide(size_t best, R best_gain) {
     const R live_mse = live_error();
     const bool wins = best < K && live_mse > R(0) && best_gain < -p_.margin * live_mse;
     if (!wins) {
@@ -307,45 +363,40 @@ template <class R, size_t K> class AutoFilter {
       streak_index_ = best;
       return;
     }
-    // Two epochs in a row: switch, bumplessly.
-    const R x1 = live_.value(), x2 = live_.derivative();
-    F_ = rung_[best];
-    live_ = Filter<R>{Params<R>{F_, p_.start.alpha, p_.start.T}};
-    live_.reset(x1, x2);
+    streak_ = 0;
+    switch_to_ = best;  // two rounds in a row: switch, on the next odd sample
+  }
+
+  // A switch, bumpless: the state stays; only the terms change.
+  constexpr void switch_to(size_t best) {
+    F_ = rung_F(best);
+    live_.k = terms(F_);
     score_ = R(0);  // the live error is gathered again, for the new F
     weight_ = R(0);
     detail::sat_inc(switches_);
-    streak_ = 0;
-    ++ladder_;
-    recentre();
+    ++ladder_;  // the ladder is re-centred on the new F; what was found for the old is dropped
+    next_ = 0;
   }
 
-  // The ladder around the live F: rung j at F x ratio^(j - (K-1)/2), within [F_min, F_max]; what
-  // was found for the old ladder is forgotten, so that a rung must win again.
-  constexpr void recentre() {
-    R f = F_;
-    for (size_t i = 0; i + 1 < K; ++i) f = f / half_step_;  // F ratio^(-(K-1)/2)
-    for (size_t j = 0; j < K; ++j) {
-      rung_[j] = f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
-      f = f * half_step_ * half_step_;
-      found_[j] = Found{};
-    }
-    next_ = 0;
+  // Rung j of the ladder around the live F: F x ratio^(j - (K-1)/2), within [F_min, F_max].
+  constexpr R rung_F(size_t j) const {
+    const R f = F_ * rung_factor_[j];
+    return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
   }
 
   AutoParams<R> p_;
   Status status_;
-  Filter<R> live_{Params<R>{}};
+  Track live_{};
   Lane lanes_[lanes] = {};
-  R rung_[K] = {};
+  R rung_factor_[K] = {};
   Found found_[K] = {};
   R score_ = R(0);   // the live filter's forgetting sum of SURE terms (without -s2)
   R weight_ = R(0);  // the weight score_ has gathered: 1 - (1 - g)^(scored samples)
   R F_ = R(0);
   R gain_ = R(0);
-  R half_step_ = R(1);
   R inv_window_ = R(0);
   R s2_ = R(0);
+  R two_s2_ = R(0);
   R acc_e_ = R(0);  // forgetting sums of the clipped |e| and |r|; their means are acc / w_obs_
   R acc_r_ = R(0);
   R w_obs_ = R(0);
@@ -353,13 +404,12 @@ template <class R, size_t K> class AutoFilter {
   R u2_ = R(0);
   uint32_t epoch_ = 1;
   uint32_t part_ = 1;
-  uint32_t mid_ = 1;
   uint32_t burn_ = 0;
   uint32_t tick_ = 0;
   uint32_t turn_ = 0;
   uint32_t ends_ = 0;
   uint32_t next_ = 0;
-  uint32_t ladder_ = 0;
+  uint32_t ladder_ = 0;  // wraps after 2^32 switches: harmless, a Found tag then only repeats
   uint32_t seen_ = 0;
   uint32_t have_ = 0;
   uint32_t masked_run_ = 0;
@@ -367,7 +417,11 @@ template <class R, size_t K> class AutoFilter {
   size_t streak_index_ = 0;
   uint32_t switches_ = 0;
   uint32_t rejected_ = 0;
-  bool judge_ = false;
+  size_t switch_to_ = K;  // a rung to switch to on the next odd sample, K for none
+  uint32_t scan_ = K;     // the next rung to judge, K when not judging
+  size_t scan_best_ = K;
+  R scan_gain_ = R(0);
+  bool odd_ = true;  // the last sample was odd: the first is even, scored
 };
 
 }  // namespace qsmf

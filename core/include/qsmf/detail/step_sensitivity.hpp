@@ -1,8 +1,8 @@
 #pragma once
 // The derivatives of one step (21) that Stein's unbiased risk estimate needs: D = dx1(k)/du(k)
 // and carry = dx1(k)/dx1(k-1) + dx1(k)/dv(k-1), from the state v = T*x2 before the step (v) and
-// after it (vn), as the filter computed them. Used by the offline tuner (sim/tune) and by
-// AutoFilter, which scores its candidates the same way while it runs.
+// after it (vn), as the filter computed them. Used by the offline tuner (sim/tune). AutoFilter
+// scores the same D while it steps, from v* which it has at hand (auto_filter.hpp, step_scored).
 //
 // Which branch of (21b) the step took is read off its result without repeating its square root:
 // a clamped step sets v' = v - b for the bound b, so vn == v - b with the bits the filter produced

@@ -1,0 +1,22 @@
+#pragma once
+// The auto-tuned channel of the scenario firmware (qsmf/auto_filter.hpp): its parameters from a
+// scenario's, in one place for the firmware and for the host test that recomputes its outputs.
+// It starts 16 times above the scenario's F, so that it must switch within the scenario (the
+// counts then include the samples that judge and switch), in a range of 1000 either way. A
+// memory of 400 periods: an epoch of 100 samples, windows of 50, so the 2000-sample scenarios
+// see about 20 rounds (K = 4) or 10 (K = 8). K = 4 on a ladder of ratio 4, K = 8 of ratio 2, as
+// tests/core/test_auto_filter.cpp runs them.
+#include <stddef.h>
+
+#include "qsmf/auto_filter.hpp"
+
+namespace qsmf::board {
+
+template <size_t K> constexpr AutoParams<float> auto_channel_params(const Params<float>& p) {
+  AutoParams<float> a{{16.0f * p.F, p.alpha, p.T}, p.F / 1000.0f, p.F * 1000.0f};
+  a.ratio = K == 4 ? 4.0f : 2.0f;
+  a.memory_s = 400.0f * p.T;
+  return a;
+}
+
+}  // namespace qsmf::board
