@@ -22,10 +22,11 @@
 // only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
 // memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
 // state is handed over as it is), and gathers its t less the live filter's t on the same samples
-// over the window's second half: the first half lets it forget the live state, which otherwise
-// flatters every candidate (it starts with the live filter's lag or its smoothing and takes a
-// while to show its own; measured: with no burn-in a ladder of 2x steps toggled between its two
-// middle rungs every 2 s). What a rung should gain over the live filter if it took over now is
+// over the window's last three quarters: the first quarter lets it forget the live state, which
+// otherwise flatters every candidate (it starts with the live filter's lag or its smoothing and
+// takes a while to show its own; measured: with no burn-in a ladder of 2x steps toggled between
+// its two middle rungs every 2 s; with half a window of burn-in K = 8 reached 1.107 of the best
+// fixed F's RMSE at worst in test_auto_filter.cpp, with a quarter 1.066). What a rung should gain over the live filter if it took over now is
 // then a forgetting mean over its last ~8 windows (found_). The lanes take the rungs in turn.
 //
 // Every sample steps all three filters; the scores (the noise estimate, the mask, the t terms)
@@ -111,11 +112,11 @@ template <class R, size_t K> class AutoFilter {
     gain_ = R(2) * p.start.T / p.memory_s;  // per scored sample, every other one
     epoch_ = uint32_t(p.memory_s / p.start.T / R(4));
     // Windows of an eighth of the memory (half an epoch), a lane's window ending every part_
-    // odd samples: a round of the K rungs takes K / lanes windows. Half a window is burn-in; the
-    // other half has part_ lanes / 2 scored samples at most.
+    // odd samples: a round of the K rungs takes K / lanes windows. A window is 4 part_ samples;
+    // a quarter of it is burn-in, and the rest has 3 part_ / 2 scored samples at most.
     part_ = epoch_ / uint32_t(4 * lanes) > 0u ? epoch_ / uint32_t(4 * lanes) : 1u;
-    burn_ = part_ * lanes;
-    inv_window_ = R(2) / R(part_ * lanes);
+    burn_ = part_;
+    inv_window_ = R(2) / R(3u * part_);
     // Rung j's F is F x ratio^(j - (K-1)/2): the factors once, so that a rung costs one multiply.
     const R half_step = detail::sqrt(p.ratio);
     R f = R(1);
@@ -271,20 +272,20 @@ template <class R, size_t K> class AutoFilter {
     // observation on) so that an impulse moves it little; the sums start at 0, so each mean is
     // its sum over the weight gathered (w -> 1), which keeps the first seconds unbiased (a clip
     // against a mean still rising from 0 would hold it near 0 for tens of seconds).
-    const bool first = !(w_obs_ > R(0));
     w_obs_ += gain_ * (R(1) - w_obs_);
     const R inv_w = R(1) / w_obs_;
     const R mean_e = acc_e_ * inv_w, mean_r = acc_r_ * inv_w;  // of the samples before
     const R e = detail::abs(u - R(2) * u1_ + u2_);
-    acc_e_ += gain_ * ((e < R(3) * mean_e || first ? e : R(3) * mean_e) - acc_e_);
+    // (A mean of exactly 0, a quantised input at rest, clips nothing: it could never grow.)
+    acc_e_ += gain_ * ((e < R(3) * mean_e || !(mean_e > R(0)) ? e : R(3) * mean_e) - acc_e_);
     // E|e| = sqrt(2/pi) sd(e) for Gaussian e, and Var(e) = 6 s2: s2 = (pi/2) E|e|^2 / 6.
     const R mean_e_now = acc_e_ * inv_w;
     s2_ = mean_e_now * mean_e_now * R(0.26179938779914941);
     two_s2_ = R(2) * s2_;
-    const bool masked = !first && r > R(5) * mean_r && masked_run_ < 8u;
+    const bool masked = mean_r > R(0) && r > R(5) * mean_r && masked_run_ < 8u;
     // Updated on masked samples too (clipped), so that it follows noise that grows: it would
     // otherwise mask the new noise for good.
-    acc_r_ += gain_ * ((r < R(3) * mean_r || first ? r : R(3) * mean_r) - acc_r_);
+    acc_r_ += gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
     masked_run_ = masked ? masked_run_ + 1u : 0u;  // scored samples: 16 samples at most
     return !masked && seen_ >= epoch_;             // the first epoch: the noise estimate settles
   }
