@@ -9,6 +9,8 @@
 #include <stddef.h>
 
 #include "qsmf/auto_filter.hpp"
+#include "qsmf/fixed_auto_filter.hpp"
+#include "qsmf/fixed_filter.hpp"
 
 namespace qsmf::board {
 
@@ -16,6 +18,22 @@ template <size_t K> constexpr AutoParams<float> auto_channel_params(const Params
   AutoParams<float> a{{16.0f * p.F, p.alpha, p.T}, p.F / 1000.0f, p.F * 1000.0f};
   a.ratio = K == 4 ? 4.0f : 2.0f;
   a.memory_s = 400.0f * p.T;
+  return a;
+}
+
+// The fixed-point channel (qsmf/fixed_auto_filter.hpp, q16_16): the same, within what q16_16
+// holds at the scenario's T ((alpha + 1) F T^2 below 4 units: the extreme scenario, at 3 units
+// already, starts at its F and may only go down) and a range of 32 either way, which the grid's
+// 24 levels hold for both ladders.
+template <size_t K>
+constexpr AutoParams<double> fixed_auto_channel_params(const Params<double>& p) {
+  double F_max = 32.0 * p.F;
+  while (F_max > p.F &&
+         FixedCoeffs<q16_16>{Params<double>{F_max, p.alpha, p.T}}.status() != Status::ok)
+    F_max = F_max / 2.0;
+  AutoParams<double> a{{16.0 * p.F < F_max ? 16.0 * p.F : F_max, p.alpha, p.T}, p.F / 32.0, F_max};
+  a.ratio = K == 4 ? 4.0 : 2.0;
+  a.memory_s = 400.0 * p.T;
   return a;
 }
 

@@ -5,8 +5,8 @@
 //   stdout           the report, one "QSMF-..." line per fact (tests/boards parses it)
 //   qsmf-out.bin     per step: value and derivative as raw 32-bit words (float bits or Q raw)
 //   qsmf-counts.bin  per step: instructions of that step (uint16), from step_counter.hpp
-//   qsmf-auto.bin    (float images) per step of the auto-tuned channel, K = 4 then K = 8 over
-//                    every scenario: value and derivative as float bits
+//   qsmf-auto.bin    per step of the auto-tuned channel, K = 4 then K = 8 over every
+//                    scenario: value and derivative as raw 32-bit words
 // The policy (float or q16_16) is chosen by QSMF_FW_FIXED, set per MCU by boards/firmware.cmake.
 #include <stddef.h>
 #include <stdint.h>
@@ -318,16 +318,31 @@ void run_stage_counts(size_t i, qsmf::board::StepCounter<Filter, Sample>& counte
 }
 #endif
 
-#if !QSMF_FW_FIXED
-// The auto-tuned channel (qsmf/auto_filter.hpp, parameters in auto_channel.hpp) for K = 4 and
-// K = 8 on the same scenarios: a real loop, then every step counted exactly (the counting replays
-// each step from a saved copy, as run_counts does), its outputs written for the host to recompute.
-template <size_t K> using Auto = qsmf::AutoFilter<float, K>;
-template <size_t K, size_t... I> constexpr auto make_autos(std::index_sequence<I...>) {
-  return std::array<Auto<K>, sizeof...(I)>{
-      Auto<K>{qsmf::board::auto_channel_params<K>(setups[I])}...};
+// The auto-tuned channel for K = 4 and K = 8 on the same scenarios: qsmf/auto_filter.hpp on the
+// float image, qsmf/fixed_auto_filter.hpp (q16_16) on the fixed ones, parameters in
+// auto_channel.hpp. A real loop, then every step counted exactly (the counting replays each step
+// from a saved copy, as run_counts does), its outputs written for the host to recompute.
+#if QSMF_FW_FIXED
+template <size_t K> using Auto = qsmf::FixedAutoFilter<qsmf::q16_16, K>;
+template <size_t K> constexpr Auto<K> make_auto_at(size_t i) {
+  const auto& s = Policy::scenarios[i];
+  return Auto<K>{qsmf::board::fixed_auto_channel_params<K>({s.F, s.alpha, s.T})};
 }
-// Built at compile time: no float setup (a square root, divisions) at run time either.
+template <size_t K> uint32_t live_tuning(const Auto<K>& a) { return uint32_t(a.live_c()); }
+constexpr const char* live_tuning_name = "c";
+#else
+template <size_t K> using Auto = qsmf::AutoFilter<float, K>;
+template <size_t K> constexpr Auto<K> make_auto_at(size_t i) {
+  return Auto<K>{qsmf::board::auto_channel_params<K>(setups[i])};
+}
+template <size_t K> uint32_t live_tuning(const Auto<K>& a) { return Policy::bits(a.params().F); }
+constexpr const char* live_tuning_name = "F";
+#endif
+template <size_t K, size_t... I> constexpr auto make_autos(std::index_sequence<I...>) {
+  return std::array<Auto<K>, sizeof...(I)>{make_auto_at<K>(I)...};
+}
+// Built at compile time: no setup arithmetic (square roots, divisions, the fixed grid's double
+// arithmetic) at run time.
 template <size_t K> constexpr auto autos = make_autos<K>(std::make_index_sequence<n_scenarios>{});
 template <size_t K, size_t... I> constexpr bool autos_ok(std::index_sequence<I...>) {
   return ((autos<K>[I].status() == qsmf::Status::ok) && ...);
@@ -336,10 +351,13 @@ static_assert(autos_ok<4>(std::make_index_sequence<n_scenarios>{}) &&
                   autos_ok<8>(std::make_index_sequence<n_scenarios>{}),
               "the auto-tuned channel's parameters are refused for a scenario");
 static_assert(sizeof(Auto<8>) <= 1024, "the auto-tuned channel's state must fit 1 KiB");
-template <size_t K> Auto<K> make_auto(size_t i) {
-  Auto<K> a = autos<K>[i];
-  a.reset(Policy::scenarios[i].x0);
-  return a;
+// The working copies in static storage, not on the stack: the copies a count needs of a filter
+// of up to 1 KiB would overflow the M0's 4 KiB stack.
+template <size_t K> Auto<K> auto_work = autos<K>[0];
+template <size_t K> Auto<K> auto_saved = autos<K>[0];
+template <size_t K> void load_auto(Auto<K>& a, size_t i) {
+  a = autos<K>[i];
+  a.reset(Policy::sample(Policy::scenarios[i].x0));
 }
 template <size_t K> __attribute__((noipa)) Sample auto_step_fn(Auto<K>& a, Sample u) {
   return a.step(u);
@@ -348,9 +366,11 @@ template <size_t K> __attribute__((noipa)) Sample auto_empty_fn(Auto<K>&, Sample
 
 template <size_t K> void run_auto(int out_handle) {
   qsmf::board::StepCounter<Auto<K>, Sample> counter{board};
+  Auto<K>& work = auto_work<K>;
+  Auto<K>& saved = auto_saved<K>;
   {
-    Auto<K> work = make_auto<K>(0);
-    const Auto<K> saved = work;
+    load_auto<K>(work, 0);
+    saved = work;
     Sample sink{};
     counter.calibrate(auto_empty_fn<K>, &work, &saved,
                       Policy::sample(Policy::scenarios[0].samples[0]), &sink);
@@ -359,14 +379,13 @@ template <size_t K> void run_auto(int out_handle) {
   uint32_t switches = 0;
   for (size_t i = 0; i < n_scenarios; ++i) {
     const auto& sc = Policy::scenarios[i];
-    Auto<K> loop = make_auto<K>(i);
+    load_auto<K>(work, i);
     Fnv loop_fnv;
     for (uint32_t k = 0; k < sc.n; ++k) {
-      loop_fnv.add(Policy::bits(loop.step(Policy::sample(sc.samples[k]))));
-      loop_fnv.add(Policy::bits(loop.derivative()));
+      loop_fnv.add(Policy::bits(work.step(Policy::sample(sc.samples[k]))));
+      loop_fnv.add(Policy::bits(work.derivative()));
     }
-    Auto<K> work = make_auto<K>(i);
-    Auto<K> saved = work;
+    load_auto<K>(work, i);
     Sample sink{};
     Sink out{out_handle};
     Totals t;
@@ -390,7 +409,7 @@ template <size_t K> void run_auto(int out_handle) {
         .kv("max", t.max)
         .kv("switches", work.switches())
         .kv("rejected", work.rejected())
-        .kx("F", Policy::bits(work.params().F))
+        .kx(live_tuning_name, live_tuning<K>(work))
         .kx("output_fnv", out.fnv.h)
         .kv("replay_matches_loop", out.fnv.h == loop_fnv.h)
         .emit();
@@ -406,7 +425,6 @@ template <size_t K> void run_auto(int out_handle) {
       .kv("sizeof_auto", uint32_t(sizeof(Auto<K>)))
       .emit();
 }
-#endif
 
 }  // namespace
 
@@ -440,7 +458,6 @@ int main() {
   }
   sh::close(out);
   sh::close(counts);
-#if !QSMF_FW_FIXED
   {
     const int auto_out = sh::open_write("qsmf-auto.bin");
     if (auto_out < 0) fail("cannot open qsmf-auto.bin over semihosting");
@@ -448,6 +465,7 @@ int main() {
     run_auto<8>(auto_out);
     sh::close(auto_out);
   }
+#if !QSMF_FW_FIXED
   {
     qsmf::board::StepCounter<Stage, Sample> stage_counter{board};
     Stage work = make_stage(0);

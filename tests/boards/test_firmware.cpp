@@ -33,12 +33,20 @@ constexpr uint32_t fixed_step_budget_m3 = 168;
 // sample (issue 23).
 constexpr uint32_t stage_added_budget_m4f = 15;
 constexpr uint32_t fixed_step_budget_m0 = 492;
-// The auto-tuned float channel (qsmf::AutoFilter<float, K>, boards/common/auto_channel.hpp), per
-// sample, max and mean over every step of the three float scenarios, about 1.1x measured (issue
-// 21: K = 4 max 301 mean 226.17, K = 8 max 301 mean 225.98; the cost does not grow with K). The
-// issue's target is K = 8 within 350, about 8 plain float steps.
-constexpr uint32_t auto_max_budget_m4f = 331;
-constexpr uint32_t auto_mean_budget_m4f = 249;
+// The auto-tuned channel (boards/common/auto_channel.hpp: qsmf::AutoFilter<float, K> on the
+// M4F, qsmf::FixedAutoFilter<q16_16, K> on the M3 and M0), per sample, max and mean over every
+// step of the three scenarios, about 1.1x measured (issue 21; the cost does not grow with K):
+//   M4F K = 4 max 317 mean 239.34, K = 8 max 318 mean 239.07 (the issue's target: K = 8
+//       within about 350, 8 plain float steps)
+//   M3  K = 4 max 990 mean 720.50, K = 8 max 992 mean 720.38
+//   M0  K = 4 max 2914 mean 1995.11, K = 8 max 2914 mean 1992.75 (no divide, clz or long
+//       multiply: libgcc does them)
+struct AutoBudget {
+  const char* mcu;
+  uint32_t max, mean;
+};
+constexpr AutoBudget auto_budgets[] = {
+    {"cortex-m4f", 350, 263}, {"cortex-m3", 1090, 795}, {"cortex-m0", 3210, 2200}};
 
 std::string run_dir(const std::string& mcu) { return std::string(QSMF_BOARDS_RUN_DIR) + "/" + mcu; }
 std::string image(const std::string& mcu, const std::string& kind) {
@@ -191,40 +199,53 @@ TEST(Firmware, M4fVelocityStageAddsAtMost15Instructions) {
             << " instructions per step, adds at most " << added << " to qsmf's float step\n";
 }
 
-// The auto-tuned channel, K = 4 then K = 8 over every float scenario, recomputed here from the
-// same parameters and samples: the same bits at every step, the same switches.
+// The auto-tuned channel, K = 4 then K = 8 over every scenario, recomputed here from the same
+// parameters and samples: the same bits at every step, the same switches and final tuning.
+template <size_t K, class Scen, class Make, class ToSample, class Tuning>
+void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make make,
+                         ToSample to_sample, Tuning tuning, const char* tuning_key,
+                         const std::vector<uint32_t>& out, size_t& at, uint32_t& switches) {
+  const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
+  for (const auto& sc : scenarios) {
+    SCOPED_TRACE(mcu + " K " + std::to_string(K) + " scenario " + sc.name);
+    auto a = make(sc);
+    ASSERT_EQ(a.status(), qsmf::Status::ok);
+    a.reset(to_sample(sc.x0));
+    ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-auto.bin is shorter than the runs";
+    Fnv host;
+    uint32_t mismatches = 0;
+    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
+      const uint32_t y = bits(a.step(to_sample(sc.samples[k]))), dy = bits(a.derivative());
+      host.add(y);
+      host.add(dy);
+      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
+        ADD_FAILURE() << "step " << k << ": firmware " << hex(out[at]) << " " << hex(out[at + 1])
+                      << ", host " << hex(y) << " " << hex(dy);
+    }
+    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+    const std::string key = std::string("QSMF-AUTO ") + sc.name + (K == 4 ? "-k4" : "-k8");
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    EXPECT_EQ(r.num(key, "switches"), a.switches());
+    EXPECT_EQ(r.get(key, tuning_key), hex(tuning(a)));
+    EXPECT_EQ(r.get(key, "replay_matches_loop"), "1") << "replayed outputs differ";
+    switches += a.switches();
+  }
+}
+
 TEST(Firmware, M4fAutoFilterOutputsEqualHostBitForBit) {
-  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
   const auto out = qsmf::test::read_words<uint32_t>(run_dir("cortex-m4f") + "/qsmf-auto.bin");
   size_t at = 0;
   uint32_t switches = 0;
   auto run = [&](auto tag) {
     constexpr size_t K = decltype(tag)::value;
-    for (const auto& sc : qsmf_scenarios::f32_scenarios) {
-      SCOPED_TRACE("K " + std::to_string(K) + " scenario " + sc.name);
-      qsmf::AutoFilter<float, K> a{qsmf::board::auto_channel_params<K>(
-          qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)})};
-      ASSERT_EQ(a.status(), qsmf::Status::ok);
-      a.reset(sc.x0);
-      ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-auto.bin is shorter than the runs";
-      Fnv host;
-      uint32_t mismatches = 0;
-      for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
-        const uint32_t y = bits(a.step(sc.samples[k])), dy = bits(a.derivative());
-        host.add(y);
-        host.add(dy);
-        if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
-          ADD_FAILURE() << "step " << k << ": firmware " << hex(out[at]) << " " << hex(out[at + 1])
-                        << ", host " << hex(y) << " " << hex(dy);
-      }
-      EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
-      const std::string key = std::string("QSMF-AUTO ") + sc.name + (K == 4 ? "-k4" : "-k8");
-      EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
-      EXPECT_EQ(r.num(key, "switches"), a.switches());
-      EXPECT_EQ(r.get(key, "F"), hex(bits(a.params().F)));
-      EXPECT_EQ(r.get(key, "replay_matches_loop"), "1") << "replayed outputs differ";
-      switches += a.switches();
-    }
+    expect_auto_matches<K>(
+        "cortex-m4f", qsmf_scenarios::f32_scenarios,
+        [](const auto& sc) {
+          return qsmf::AutoFilter<float, K>{qsmf::board::auto_channel_params<K>(
+              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)})};
+        },
+        [](float u) { return u; }, [](const auto& a) { return bits(a.params().F); }, "F", out, at,
+        switches);
   };
   run(std::integral_constant<size_t, 4>{});
   run(std::integral_constant<size_t, 8>{});
@@ -232,20 +253,50 @@ TEST(Firmware, M4fAutoFilterOutputsEqualHostBitForBit) {
   EXPECT_GT(switches, 0u) << "no switch: the counts did not see a judgement act";
 }
 
-TEST(Firmware, M4fAutoFilterWithinBudget) {
-  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
-  for (const char* k : {"k4", "k8"}) {
-    const std::string key = std::string("QSMF-AUTO-STEPS ") + k;
-    EXPECT_EQ(r.num(key, "exact"), 1u) << key << ": counts were not integral";
-    const uint64_t max = r.num(key, "max");
-    const double mean = std::stod(r.get(key, "mean"));
-    EXPECT_LE(max, auto_max_budget_m4f) << key << ": the slowest sample, over the budget";
-    EXPECT_LE(mean, double(auto_mean_budget_m4f)) << key << ": the mean, over the budget";
-    EXPECT_LE(r.num(key, "sizeof_auto"), 1024u) << key << ": state beyond 1 KiB";
-    std::cout << "cortex-m4f AutoFilter " << k << ": instructions per sample min "
-              << r.num(key, "min") << " mean " << mean << " max " << max << " (budgets "
-              << auto_mean_budget_m4f << ", " << auto_max_budget_m4f << "), state "
-              << r.num(key, "sizeof_auto") << " bytes, " << r.num(key, "switches") << " switches\n";
+void expect_fixed_auto_matches(const std::string& mcu) {
+  const auto out = qsmf::test::read_words<uint32_t>(run_dir(mcu) + "/qsmf-auto.bin");
+  size_t at = 0;
+  uint32_t switches = 0;
+  auto run = [&](auto tag) {
+    constexpr size_t K = decltype(tag)::value;
+    expect_auto_matches<K>(
+        mcu, qsmf_scenarios::q16_scenarios,
+        [](const auto& sc) {
+          return qsmf::FixedAutoFilter<qsmf::q16_16, K>{
+              qsmf::board::fixed_auto_channel_params<K>({sc.F, sc.alpha, sc.T})};
+        },
+        [](int32_t raw) { return qsmf::q16_16::from_raw(raw); },
+        [](const auto& a) { return uint32_t(a.live_c()); }, "c", out, at, switches);
+  };
+  run(std::integral_constant<size_t, 4>{});
+  run(std::integral_constant<size_t, 8>{});
+  EXPECT_EQ(at, out.size()) << "qsmf-auto.bin holds more records than the runs";
+  EXPECT_GT(switches, 0u) << "no switch: the counts did not see a judgement act";
+}
+TEST(Firmware, M3FixedAutoFilterOutputsEqualHostBitForBit) {
+  expect_fixed_auto_matches("cortex-m3");
+}
+TEST(Firmware, M0FixedAutoFilterOutputsEqualHostBitForBit) {
+  expect_fixed_auto_matches("cortex-m0");
+}
+
+TEST(Firmware, AutoFilterWithinBudget) {
+  for (const AutoBudget& b : auto_budgets) {
+    const Report r = qsmf::test::read_report(run_dir(b.mcu) + "/report.txt");
+    for (const char* k : {"k4", "k8"}) {
+      const std::string key = std::string("QSMF-AUTO-STEPS ") + k;
+      SCOPED_TRACE(std::string(b.mcu) + " " + key);
+      EXPECT_EQ(r.num(key, "exact"), 1u) << "counts were not integral";
+      const uint64_t max = r.num(key, "max");
+      const double mean = std::stod(r.get(key, "mean"));
+      EXPECT_LE(max, b.max) << "the slowest sample, over the budget";
+      EXPECT_LE(mean, double(b.mean)) << "the mean, over the budget";
+      EXPECT_LE(r.num(key, "sizeof_auto"), 1024u) << "state beyond 1 KiB";
+      std::cout << b.mcu << " AutoFilter " << k << ": instructions per sample min "
+                << r.num(key, "min") << " mean " << mean << " max " << max << " (budgets " << b.mean
+                << ", " << b.max << "), state " << r.num(key, "sizeof_auto") << " bytes, "
+                << r.num(key, "switches") << " switches\n";
+    }
   }
 }
 
