@@ -18,7 +18,7 @@
 // change of level).
 //
 // Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 4
-// and K = 8 alike in at most 301 instructions a sample, 7.4 plain float steps; docs/budgets.md):
+// and K = 8 alike in at most 318 instructions a sample, 7.4 plain float steps; docs/budgets.md):
 // only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
 // memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
 // state is handed over as it is), and gathers its t less the live filter's t on the same samples
@@ -33,8 +33,10 @@
 // are computed on the even samples only, and the bookkeeping on the odd ones: a window's end and
 // the next one's start, the judgement (one rung per odd sample) and a switch, each on an odd
 // sample of its own. So no sample pays for two of them (K = 8's judgement would otherwise cost
-// about 70 instructions on top of a scored sample). Half the samples scored costs little
-// accuracy: neighbouring samples' terms are strongly correlated through the filters' states.
+// about 70 instructions on top of a scored sample). Scoring half the samples costs accuracy where
+// the ladder is fine: K = 8 at ratio 2 in test_auto_filter.cpp reached 1.034 of the best fixed
+// F's RMSE at worst scoring every sample (half a window of burn-in), 1.107 scoring every other,
+// 1.066 with the burn-in a quarter; K = 4 at ratio 4 stayed at 1.043.
 //
 // After each round of the K rungs (K / lanes windows; memory_s / 4 for K = 4) the rung with the
 // largest gain is compared with the live filter: if it is better by more than margin times the
