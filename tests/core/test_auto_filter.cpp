@@ -183,6 +183,26 @@ TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   EXPECT_GE(seen, 3u);
 }
 
+// step(u, dt): dt == T is step(u), bit for bit; another dt steps the live filter as Filter's
+// step(u, dt) does (nothing is scored, so nothing switches), and a dt that Filter refuses is
+// counted in rejected().
+TEST(AutoFilter, StepsOverTimestampsAsFilterDoes) {
+  const Recording r = sine(6000, 0.2, 9);
+  qsmf::AutoFilter<double, 4> a{auto_params(4e4)}, b{auto_params(4e4)};
+  a.reset(r.u[0]);
+  b.reset(r.u[0]);
+  for (size_t k = 0; k < 3000; ++k) ASSERT_EQ(a.step(r.u[k], kT), b.step(r.u[k])) << k;
+  qsmf::Filter<double> f{a.params()};
+  f.reset(a.value(), a.derivative());
+  for (size_t k = 3000; k < r.u.size(); ++k) {
+    const double dt = k % 2 == 0 ? 0.5 * kT : 1.5 * kT;
+    ASSERT_EQ(a.step(r.u[k], dt), f.step(r.u[k], dt)) << k;
+  }
+  EXPECT_EQ(a.switches(), b.switches());
+  a.step(1.0, -1.0);
+  EXPECT_EQ(a.rejected(), 1u);
+}
+
 TEST(AutoFilter, RefusesBadSamplesAndHolds) {
   qsmf::AutoFilter<double, 4> a{auto_params(100.0)};
   a.reset(1.0);
