@@ -25,10 +25,15 @@ if(EMSCRIPTEN)  # the browser playground takes the tuner alone (tools/web)
 endif()
 
 # Recordings with known truth (the sim's signals, noise and sensors), the oracle and the old rule.
-add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp)
+add_library(qsmf_tune_validate STATIC validate/recordings.cpp validate/validate.cpp
+                                      validate/auto_recordings.cpp validate/auto_validate.cpp)
 add_library(qsmf::tune_validate ALIAS qsmf_tune_validate)
 target_include_directories(qsmf_tune_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/validate)
 target_link_libraries(qsmf_tune_validate PUBLIC qsmf::tune qsmf::sim PRIVATE qsmf::warnings)
 
 add_executable(qsmf-tune-validate validate/main.cpp)
 target_link_libraries(qsmf-tune-validate PRIVATE qsmf::tune_validate qsmf::program qsmf::warnings)
+
+# qsmf::AutoFilter against the truth on changing and stationary recordings (issue 21).
+add_executable(qsmf-auto-validate validate/auto_main.cpp)
+target_link_libraries(qsmf-auto-validate PRIVATE qsmf::tune_validate qsmf::program qsmf::warnings)
