@@ -1,14 +1,17 @@
 // qsmf-auto-validate: qsmf::AutoFilter against the truth (auto_validate.hpp, docs/tuning.md
 // "Self-tuning").
 //   qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]
-//                      [--memory S] [--settle FRACTION] [--markdown] [--trace FILE.csv] [--check]
-//                      [--detail]
+//                      [--memory S | --memory-fraction F] [--start FRACTION]
+//                      [--settle FRACTION] [--markdown] [--trace FILE.csv] [--detail]
+//                      [--check [--max-changing M] [--max-median M] [--max-worst W]
+//                               [--no-beat-single]]
 // Prints, per class, the median and worst of a recording's figure: on the changing classes its
 // worst regime's RMSE over that regime's own best fixed (F, alpha), beside the same for the best
 // single fixed (F, alpha) of the recording; on the stationary classes its RMSE over the offline
 // tuner's and the times it takes from 100 x too high and too low. --check exits 1 unless issue
-// 21's targets hold: changing median <= 1.15 and each changing class's median below the best
-// single fixed's; stationary median <= 1.10 and worst <= 1.30 over the recommended classes.
+// 21's targets hold (or the limits given): changing median <= 1.15 and each changing class's
+// median below the best single fixed's; stationary median <= 1.10 and worst <= 1.30 over the
+// recommended classes.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,18 +30,24 @@ namespace {
 
 using namespace qsmf::tune::validate;
 
-constexpr double target_changing = 1.15;
-constexpr double target_median = 1.10, target_worst = 1.30;
+constexpr double target_changing = 1.15;                     // issue 21: per regime
+constexpr double target_median = 1.10, target_worst = 1.30;  // issue 21: stationary
 
 const char* const usage_text =
     "usage: qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]\n"
-    "                          [--memory S] [--settle FRACTION] [--markdown] [--trace FILE.csv]\n"
-    "                          [--check] [--detail]\n"
+    "                          [--memory S | --memory-fraction F] [--start FRACTION]\n"
+    "                          [--settle FRACTION] [--markdown] [--trace FILE.csv] [--detail]\n"
+    "                          [--check [--max-changing M] [--max-median M] [--max-worst W]\n"
+    "                                   [--no-beat-single]]\n"
     "       qsmf-auto-validate --help | --version\n"
-    "qsmf::AutoFilter<double, 8> against the truth (docs/tuning.md, \"Self-tuning\"): per class of\n"
+    "qsmf::AutoFilter<double, 8> against the truth (docs/tuning.md, \"Self-tuning\"): per class "
+    "of\n"
     "changing recordings the worst regime's RMSE over that regime's best fixed (F, alpha), beside\n"
     "the best single fixed (F, alpha); per stationary class the RMSE over the offline tuner's and\n"
-    "the time to converge from 100 x too high and too low. --check: issue 21's targets.\n";
+    "the time to converge from 100 x too high and too low. --check exits 1 unless the changing\n"
+    "median <= --max-changing (1.15) and, unless --no-beat-single, every changing class's median\n"
+    "is below the best single fixed's; and the recommended stationary median <= --max-median\n"
+    "(1.10) and worst <= --max-worst (1.30): issue 21's targets by default.\n";
 
 [[noreturn]] void usage(const std::string& why) {
   const char* const hint = " (see --help)";
@@ -58,6 +67,8 @@ int main(int argc, char** argv) {
   std::string part = "all", trace_path;
   bool markdown = false, check = false, detail = false;
   AutoOptions opt;
+  double max_changing = target_changing, max_median = target_median, max_worst = target_worst;
+  bool beat_single = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -87,6 +98,8 @@ int main(int argc, char** argv) {
         usage("--part: '" + part + "' is not changing, stationary or all");
     } else if (a == "--memory")
       opt.memory_s = number(0);
+    else if (a == "--memory-fraction")
+      opt.memory_fraction = number(0);
     else if (a == "--start")
       opt.start = number(-1e-9);
     else if (a == "--settle")
@@ -97,6 +110,14 @@ int main(int argc, char** argv) {
       trace_path = value();
     else if (a == "--check")
       check = true;
+    else if (a == "--max-changing")
+      max_changing = number(0);
+    else if (a == "--max-median")
+      max_median = number(0);
+    else if (a == "--max-worst")
+      max_worst = number(0);
+    else if (a == "--no-beat-single")
+      beat_single = false;
     else if (a == "--detail")
       detail = true;
     else
@@ -138,24 +159,26 @@ int main(int argc, char** argv) {
         }
       }
       all_auto.insert(all_auto.end(), a.begin(), a.end());
-      if (!(median(a) < median(s))) ok = false;
+      if (beat_single && !(median(a) < median(s))) ok = false;
       std::printf(markdown ? "| %s | %d | %s | %s | %s |\n" : "%-24s %2d  %s  %s  %s\n",
                   c.name.c_str(), seeds, mw(a, markdown).c_str(), mw(s, markdown).c_str(),
                   qsmf::sim::fmt(median(sw), 3).c_str());
       std::fflush(stdout);
     }
     const double med = median(all_auto);
-    std::printf("\nchanging classes: AutoFilter's worst regime over its own best fixed, median %s "
-                "(target <= %.2f), worst %s\n\n",
-                f3(med).c_str(), target_changing, f3(worst(all_auto)).c_str());
-    if (!(med <= target_changing)) ok = false;
+    std::printf(
+        "\nchanging classes: AutoFilter's worst regime over its own best fixed, median %s "
+        "(target <= %.2f), worst %s\n\n",
+        f3(med).c_str(), target_changing, f3(worst(all_auto)).c_str());
+    if (!(med <= max_changing)) ok = false;
   }
   if (part != "changing") {
-    std::printf(markdown ? "| class | recommended | recordings | AutoFilter / tuner median | worst | "
-                           "from 100x high (s, median) | from 100x low (s, median) | length (s) "
-                           "|\n|---|---|---|---|---|---|---|---|\n"
-                         : "stationary class   rec  n  auto/tuner med/worst  from-high s  from-low s  "
-                           "length s\n");
+    std::printf(markdown
+                    ? "| class | recommended | recordings | AutoFilter / tuner median | worst | "
+                      "from 100x high (s, median) | from 100x low (s, median) | length (s) "
+                      "|\n|---|---|---|---|---|---|---|---|\n"
+                    : "stationary class   rec  n  auto/tuner med/worst  from-high s  from-low s  "
+                      "length s\n");
     std::vector<double> rec;
     for (const auto& c : classes()) {
       std::vector<double> r, hi, lo, len;
@@ -167,17 +190,18 @@ int main(int argc, char** argv) {
         len.push_back(row.seconds);
       }
       if (c.recommended) rec.insert(rec.end(), r.begin(), r.end());
-      std::printf(markdown ? "| %s | %s | %d | %s | %s | %s | %s |\n"
-                           : "%-18s %-4s %2d  %s  %s  %s  %s\n",
-                  c.name.c_str(), c.recommended ? "yes" : "no", seeds, mw(r, markdown).c_str(),
-                  f3(median(hi)).c_str(), f3(median(lo)).c_str(), f3(median(len)).c_str());
+      std::printf(
+          markdown ? "| %s | %s | %d | %s | %s | %s | %s |\n" : "%-18s %-4s %2d  %s  %s  %s  %s\n",
+          c.name.c_str(), c.recommended ? "yes" : "no", seeds, mw(r, markdown).c_str(),
+          f3(median(hi)).c_str(), f3(median(lo)).c_str(), f3(median(len)).c_str());
       std::fflush(stdout);
     }
     const double med = median(rec), wst = worst(rec);
-    std::printf("\nrecommended stationary classes: AutoFilter / offline tuner median %s (target "
-                "<= %.2f), worst %s (target <= %.2f)\n",
-                f3(med).c_str(), target_median, f3(wst).c_str(), target_worst);
-    if (!(med <= target_median) || !(wst <= target_worst)) ok = false;
+    std::printf(
+        "\nrecommended stationary classes: AutoFilter / offline tuner median %s (target "
+        "<= %.2f), worst %s (target <= %.2f)\n",
+        f3(med).c_str(), target_median, f3(wst).c_str(), target_worst);
+    if (!(med <= max_median) || !(wst <= max_worst)) ok = false;
   }
   if (check) {
     if (!ok) {

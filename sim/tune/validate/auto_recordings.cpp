@@ -102,9 +102,10 @@ ChangingRecording bursts_onset(uint64_t seed) {
   const double lo = amp * 0.3, hi = amp * 1.0;
   const std::string base = sig + "noise = gaussian sigma=" + fmt(sigma, 4) + "\n";
   const auto a = trace_of(base, "bursts-onset");
-  const auto b = trace_of(base + "noise = impulse p=" + fmt(p, 4) + " len=geometric:3 amp=uniform:" +
-                              fmt(lo, 4) + ":" + fmt(hi, 4) + " pol=+-\n",
-                          "bursts-onset");
+  const auto b =
+      trace_of(base + "noise = impulse p=" + fmt(p, 4) +
+                   " len=geometric:3 amp=uniform:" + fmt(lo, 4) + ":" + fmt(hi, 4) + " pol=+-\n",
+               "bursts-onset");
   const size_t at = N * 2 / 5;
   return recording("bursts-onset", seed, splice(a, b, at), {at});
 }
@@ -127,9 +128,9 @@ ChangingRecording ultrasonic_late_dropouts(uint64_t seed) {
                            fmt(d.u(0.15, 0.5), 4) + "\n";
   const double p = d.u(0.03, 0.08);
   const auto a = trace_of(base, "ultrasonic-late-dropouts");
-  const auto b = trace_of(
-      base + "noise = dropout p=" + fmt(p, 4) + " len=geometric:2 value=missing\n",
-      "ultrasonic-late-dropouts");
+  const auto b =
+      trace_of(base + "noise = dropout p=" + fmt(p, 4) + " len=geometric:2 value=missing\n",
+               "ultrasonic-late-dropouts");
   return recording("ultrasonic-late-dropouts", seed, splice(a, b, N / 2), {N / 2}, {0.0});
 }
 

@@ -167,19 +167,26 @@ StationaryRow validate_stationary(const Recording& r, const AutoOptions& o) {
   std::vector<SampleClass> cls(tr.size(), SampleClass::kept);
   if (off.hold_sentinels) cls = held(tr, r.cls->sentinels);
   const std::vector<double> y = run_filter(tr.u, cls, tr.T, {off.F, off.alpha, off.hold_sentinels});
-  row.tuned_rmse = rmse_after_warmup(y, tr.truth);
+  AutoOptions own = o;
+  if (o.memory_fraction > 0) own.memory_s = o.memory_fraction * row.seconds;
+  row.memory_s = own.memory_s;
+  const size_t n = tr.size();
+  const size_t from = std::max<size_t>(size_t(std::ceil(0.1 * double(n))),
+                                       size_t(std::ceil(3 * own.memory_s / tr.T)));
+  row.from_s = double(from) * tr.T;
+  row.tuned_rmse = rmse(y, tr.truth, std::min(from, n - 1), n);
   const double centre = start_F(off, o);
-  const AutoRun a = run_auto(tr, r.cls->sentinels, centre, off.diag.F_min, off.diag.F_max, o);
-  row.auto_rmse = rmse_after_warmup(a.x1, tr.truth);
+  const AutoRun a = run_auto(tr, r.cls->sentinels, centre, off.diag.F_min, off.diag.F_max, own);
+  row.auto_rmse = rmse(a.x1, tr.truth, std::min(from, n - 1), n);
   row.switches = a.switches;
   row.auto_F = a.F_trace.back().second;
 
   // Convergence from 100 x too high and too low (within the range widened to hold the start):
   // the first time, on a 0.5 s grid, from which the rest of the recording is within 1.10.
-  const size_t n = tr.size(), grid = std::max<size_t>(1, size_t(0.5 / tr.T));
+  const size_t grid = std::max<size_t>(1, size_t(0.5 / tr.T));
   auto converge = [&](double F0) {
     const AutoRun s = run_auto(tr, r.cls->sentinels, F0, std::fmin(off.diag.F_min, F0),
-                               std::fmax(off.diag.F_max, F0), o);
+                               std::fmax(off.diag.F_max, F0), own);
     double se_a = 0, se_t = 0, found = nan;
     // Backwards from the end: the suffix sums of both errors, checked at every grid point.
     for (size_t k = n; k-- > 0;) {

@@ -11,6 +11,7 @@
 // AutoFilter<double, 8> starts as qsmf-filter --F auto does: at the first sample it accepts, at
 // rest, at F = the geometric centre of the tuner's searched range [F_min, F_max] (which is also
 // its range), with its default ratio, memory and margin; sentinels are held.
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -21,10 +22,11 @@
 namespace qsmf::tune::validate {
 
 struct AutoOptions {
-  double memory_s = 10;   // AutoParams::memory_s
-  double settle = 0.05;   // the settling window after the start and after a change: a fraction
-                          // of the recording
-  double start = 0.5;     // the start F: this far from F_min to F_max on a log scale
+  double memory_s = 10;        // AutoParams::memory_s
+  double memory_fraction = 0;  // > 0: memory_s is this fraction of each recording's length
+  double settle = 0.05;        // the settling window after the start and after a change: a fraction
+                               // of the recording
+  double start = 0.5;          // the start F: this far from F_min to F_max on a log scale
 };
 
 struct Regime {
@@ -42,8 +44,8 @@ struct ChangingRow {
   double start_F = 0;
   unsigned switches = 0;
   std::vector<std::pair<double, double>> F_trace;  // (time s, live F) at the start and each switch
-  double auto_worst() const;    // max over regimes of auto_rmse / best_rmse
-  double single_worst() const;  // max over regimes of single_rmse / best_rmse
+  double auto_worst() const;                       // max over regimes of auto_rmse / best_rmse
+  double single_worst() const;                     // max over regimes of single_rmse / best_rmse
 };
 
 ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o = {});
@@ -52,14 +54,20 @@ struct StationaryRow {
   std::string cls;
   uint64_t seed = 0;
   bool recommended = false;
-  double seconds = 0;  // the recording's length
+  double seconds = 0;   // the recording's length
+  double memory_s = 0;  // AutoFilter's memory on it
+  // Both RMSEs are taken from here (s): after the tenth of the recording the offline tuner's
+  // table leaves out, and after three of AutoFilter's memories (its warm-up: the first epoch
+  // settles the noise estimate, a switch needs two more). NaN ratios where that leaves less than
+  // half the recording.
+  double from_s = 0;
   double auto_rmse = 0, tuned_rmse = 0;
   double tuned_F = 0, auto_F = 0;  // the offline choice; AutoFilter's F at the end
   unsigned switches = 0;
   // Started at tuned_F x 100 and / 100: the first time (s) from which its RMSE over the rest of
   // the recording stays within 1.10 of the offline choice's over the same samples (NaN: never).
   double converge_high_s = 0, converge_low_s = 0;
-  double ratio() const { return auto_rmse / tuned_rmse; }
+  double ratio() const { return from_s <= seconds / 2 ? auto_rmse / tuned_rmse : std::nan(""); }
 };
 
 StationaryRow validate_stationary(const Recording& r, const AutoOptions& o = {});
