@@ -151,10 +151,10 @@ int main(int argc, char** argv) {
                        row.single_alpha);
           for (const Regime& g : row.regimes)
             std::fprintf(stderr,
-                         "  samples %zu-%zu: auto %.4g, own best %.4g (F %.4g alpha %g), single "
-                         "%.4g\n",
+                         "  samples %zu-%zu: auto %.4g, own best %.4g (F %.4g alpha %g; at "
+                         "auto's alpha %.4g, F %.4g), single %.4g\n",
                          g.from, g.to, g.auto_rmse, g.best_rmse, g.best_F, g.best_alpha,
-                         g.single_rmse);
+                         g.best_at_alpha, g.best_F_at_alpha, g.single_rmse);
           for (const auto& [t, F] : row.F_trace) std::fprintf(stderr, "  t %.2f s: F %.4g\n", t, F);
         }
       }

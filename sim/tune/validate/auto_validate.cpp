@@ -112,7 +112,7 @@ ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o) 
     g.from = starts[i] + settle;
     g.to = i + 1 < starts.size() ? starts[i + 1] : n;
     if (g.from >= g.to) throw std::logic_error("auto_validate: a regime is shorter than settling");
-    g.best_rmse = std::numeric_limits<double>::infinity();
+    g.best_rmse = g.best_at_alpha = std::numeric_limits<double>::infinity();
     row.regimes.push_back(g);
   }
   const Result off = offline(tr, r.sentinels);
@@ -143,6 +143,8 @@ ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o) 
         Regime& g = row.regimes[i];
         per[i] = rmse(y, tr.truth, g.from, g.to);
         if (per[i] < g.best_rmse) g.best_rmse = per[i], g.best_F = F, g.best_alpha = alpha;
+        if (alpha == auto_alpha && per[i] < g.best_at_alpha)
+          g.best_at_alpha = per[i], g.best_F_at_alpha = F;
       }
       if (whole < best_whole) {
         best_whole = whole;

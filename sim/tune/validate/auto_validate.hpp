@@ -33,6 +33,7 @@ struct Regime {
   size_t from = 0, to = 0;  // the samples judged: [from, to)
   double auto_rmse = 0;
   double best_rmse = 0, best_F = 0, best_alpha = 0;  // the regime's own best fixed
+  double best_at_alpha = 0, best_F_at_alpha = 0;     // ... at AutoFilter's alpha
   double single_rmse = 0;                            // the whole recording's best fixed
 };
 
