@@ -128,7 +128,9 @@ int main(int argc, char** argv) {
   if (!trace_path.empty()) {
     trace.open(trace_path);
     if (!trace) usage("--trace: cannot write '" + trace_path + "'");
-    trace << "class,seed,t,F\n";
+    // "live": AutoFilter's F from t0 (its start and each switch); "best": a regime's own best
+    // fixed F at AutoFilter's alpha, over the regime's judged samples [t0, t1).
+    trace << "class,seed,kind,t0,t1,F\n";
   }
   if (part != "stationary") {
     std::printf(markdown ? "| class | recordings | AutoFilter median | worst | best single fixed "
@@ -143,8 +145,14 @@ int main(int argc, char** argv) {
         a.push_back(row.auto_worst());
         s.push_back(row.single_worst());
         sw.push_back(row.switches);
-        for (const auto& [t, F] : row.F_trace)
-          if (trace) trace << c.name << "," << row.seed << "," << t << "," << F << "\n";
+        if (trace) {
+          const double T = row.T;
+          for (const auto& [t, F] : row.F_trace)
+            trace << c.name << "," << row.seed << ",live," << t << ",," << F << "\n";
+          for (const Regime& g : row.regimes)
+            trace << c.name << "," << row.seed << ",best," << double(g.from) * T << ","
+                  << double(g.to) * T << "," << g.best_F_at_alpha << "\n";
+        }
         if (detail) {
           std::fprintf(stderr, "%s seed %llu: start F %.4g, single fixed F %.4g alpha %g\n",
                        c.name.c_str(), (unsigned long long)row.seed, row.start_F, row.single_F,

@@ -105,6 +105,7 @@ ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o) 
   ChangingRow row;
   row.cls = r.cls;
   row.seed = r.seed;
+  row.T = tr.T;
   std::vector<size_t> starts{0};
   starts.insert(starts.end(), r.changes.begin(), r.changes.end());
   for (size_t i = 0; i < starts.size(); ++i) {

@@ -40,6 +40,7 @@ struct Regime {
 struct ChangingRow {
   std::string cls;
   uint64_t seed = 0;
+  double T = 0;
   std::vector<Regime> regimes;
   double single_F = 0, single_alpha = 0;
   double start_F = 0;
