@@ -738,7 +738,7 @@ class AutoTest(unittest.TestCase):
     """--F auto (issue 21): qsmf::AutoFilter through the registry's kind auto. Between switches
     its output is (21) at the F --trace-params reports, so the two are checked together against
     (21) as written; the range without --F-min/--F-max is qsmf-tune's (tests/sim/tune checks
-    searched_F_range against tune()'s own), the first F its geometric middle."""
+    searched_F_range against tune()'s own), the first F 7/8 of the way up it on a log scale."""
 
     T = 0.001
 
@@ -784,7 +784,7 @@ class AutoTest(unittest.TestCase):
         self.assertIsNotNone(m, err)
         lo, hi = float(m.group(1)), float(m.group(2))
         self.assertLess(lo, hi)
-        self.assertAlmostEqual(rows[0][1], math.sqrt(lo * hi), delta=1e-12 * rows[0][1])
+        self.assertAlmostEqual(rows[0][1], lo ** 0.125 * hi ** 0.875, delta=1e-12 * rows[0][1])
 
     def test_the_readme_command(self):
         rc, out, err = run(["--F", "auto", "--T", "0.01"], read_example())

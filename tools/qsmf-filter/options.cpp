@@ -404,7 +404,7 @@ Filter:
                             --F-min LO --F-max HI  the range F may take; without them, the range
                                 qsmf-tune would search on this input (the input is then read
                                 whole first; give them to filter a stream)
-                            --F-start F  the first F (default: the geometric middle of the range)
+                            --F-start F  the first F (default: 7/8 of the way up the range, log scale)
                             --alpha A    alpha (default 4); --alpha auto chooses it too
                                 (the same as --adapt-alpha yes; default no)
                             --objective value|derivative  the error its scores estimate, of x1

@@ -479,7 +479,7 @@ constexpr Key keys[] = {
        return p.number(v, c.F_min, 0, true, "a number > 0 (input units/s^2)");
      },
      [](const NC&, const CC&) { return std::string("with F = auto: required"); },
-     "with F = auto: the least F the filter may choose (it starts at the geometric middle of "
+     "with F = auto: the least F the filter may choose (it starts 7/8 of the way up, on a log scale, of "
      "[F_min, F_max])"},
     {K::F_max, "F_max", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) {
@@ -574,7 +574,7 @@ bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen) {
 }
 
 // F = auto: its range, both keys, 0 < F_min <= F_max, a float policy; F is then the first F,
-// the range's geometric middle (what the registry's kind auto starts at). F_min and F_max
+// qsmf::auto_start_F of the range (what the registry's kind auto starts at). F_min and F_max
 // without F = auto are refused, as a key of another sensor is.
 bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
   const std::string section = "[channel " + c.name + "]: ";
@@ -595,7 +595,7 @@ bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
     return p.fail_line(seen.at(K::F), section +
                                           "F = auto needs policy float or double (qsmf::AutoFilter "
                                           "has no fixed-point version yet)");
-  c.F = std::sqrt(c.F_min * c.F_max);
+  c.F = qsmf::auto_start_F(c.F_min, c.F_max);
   return true;
 }
 

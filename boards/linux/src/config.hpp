@@ -40,7 +40,7 @@ struct ChannelConfig {
   Sensor sensor = Sensor::encoder;
   hal::FrameId input{};
   hal::FrameId output{};  // {0, false}: the protocol default for the sensor and mode
-  double F = 0;           // with F = auto: the first F, the geometric middle of [F_min, F_max]
+  double F = 0;           // with F = auto: the first F, qsmf::auto_start_F(F_min, F_max)
   double alpha = 0;
   // F = auto: qsmf::AutoFilter chooses F in [F_min, F_max] while the node runs (float, double).
   bool F_auto = false;

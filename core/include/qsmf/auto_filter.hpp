@@ -77,6 +77,18 @@ template <class R> struct AutoParams {
   bool adapt_alpha = false;  // also choose alpha (else it stays as start.alpha)
 };
 
+// Where the front ends start an AutoFilter given only its range: 7/8 of the way from F_min to
+// F_max on a log scale (three square roots, no libm). High, because too high an F costs at most
+// the noise it passes, too low a lag without bound: on the changing recordings of docs/tuning.md
+// ("Self-tuning") a start in the middle of the range was ten times worse than one up here.
+template <class R> constexpr R auto_start_F(R F_min, R F_max) {
+  const R top = detail::sqrt(F_max);
+  R f = detail::sqrt(F_min) * top;  // 1/2
+  f = detail::sqrt(f) * top;        // 3/4
+  f = detail::sqrt(f) * top;        // 7/8
+  return f < F_min ? F_min : (f > F_max ? F_max : f);
+}
+
 template <class R> constexpr Status check(const AutoParams<R>& p) {
   const Status s = check(p.start);
   if (s != Status::ok) return s;

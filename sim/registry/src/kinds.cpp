@@ -95,7 +95,8 @@ constexpr ParamInfo velocity_stage_params[] = {F_, qsmf_params[1], ratio_, T_};
 // the front ends that read a whole recording take them from it (qsmf::tune::searched_F_range).
 constexpr qsmf::AutoParams<double> auto_core{};
 constexpr ParamInfo auto_params[] = {
-    {"F_start", "the first live F; 0: the geometric middle of [F_min, F_max]", true, 0.0, false},
+    {"F_start", "the first live F; 0: 7/8 of the way up [F_min, F_max] on a log scale", true, 0.0,
+     false},
     {"alpha", ">= 1", true, 4.0, false},
     T_,
     {"F_min", "the least F the filter may choose", false, 0.0, false},

@@ -52,14 +52,14 @@ template <class R> qsmf::VelocityStageParams<R> stage_params(const Spec& s) {
 
 template <class R> using AutoOf = qsmf::AutoFilter<R, auto_candidates>;
 
-// The parameters in auto_param's order; F_start 0 (its default) is the geometric middle of the
-// range, where the ladder reaches both ends soonest.
+// The parameters in auto_param's order; F_start 0 (its default) is qsmf::auto_start_F of the
+// range.
 template <class R> qsmf::AutoParams<R> auto_params(const Spec& s) {
   using namespace auto_param;
   qsmf::AutoParams<R> p{
       {at<R>(s, F_start), at<R>(s, alpha), at<R>(s, T)}, at<R>(s, F_min), at<R>(s, F_max)};
   if (s.values[F_start] == 0 && s.values[F_min] > 0 && s.values[F_max] > 0)
-    p.start.F = R(std::sqrt(s.values[F_min] * s.values[F_max]));
+    p.start.F = R(qsmf::auto_start_F(s.values[F_min], s.values[F_max]));
   p.ratio = at<R>(s, ladder);
   p.memory_s = at<R>(s, memory_s);
   p.margin = at<R>(s, margin);

@@ -82,6 +82,7 @@ Result offline(const qsmf::sim::Trace& tr, const std::vector<double>& sentinels)
 
 // Where AutoFilter starts: at `start` of the way from F_min to F_max, on a log scale.
 double start_F(const Result& off, const AutoOptions& o) {
+  if (o.start < 0) return auto_start_F(off.diag.F_min, off.diag.F_max);
   const double F = off.diag.F_min * std::pow(off.diag.F_max / off.diag.F_min, o.start);
   return std::fmin(std::fmax(F, off.diag.F_min), off.diag.F_max);
 }

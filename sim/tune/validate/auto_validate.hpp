@@ -9,8 +9,8 @@
 //  - started 100 times too high or too low: how long until it stays within 1.10 of the offline
 //    choice's error.
 // AutoFilter<double, 8> starts as qsmf-filter --F auto does: at the first sample it accepts, at
-// rest, at F = the geometric centre of the tuner's searched range [F_min, F_max] (which is also
-// its range), with its default ratio, memory and margin; sentinels are held.
+// rest, at qsmf::auto_start_F of the tuner's searched range [F_min, F_max] (which is also its
+// range), with its default ratio, memory and margin; sentinels are held.
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -26,7 +26,9 @@ struct AutoOptions {
   double memory_fraction = 0;  // > 0: memory_s is this fraction of each recording's length
   double settle = 0.05;        // the settling window after the start and after a change: a fraction
                                // of the recording
-  double start = 0.5;          // the start F: this far from F_min to F_max on a log scale
+  // The start F: this far from F_min to F_max on a log scale; < 0: as the front ends start it,
+  // qsmf::auto_start_F (7/8 of the way).
+  double start = -1;
 };
 
 struct Regime {

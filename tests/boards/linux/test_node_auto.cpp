@@ -1,10 +1,11 @@
-// qsmf-node's F = auto channel, offline: it runs qsmf::AutoFilter (started at the range's
-// geometric middle it re-chooses F on a constant speed under noise), reports the live tuning in
+// qsmf-node's F = auto channel, offline: it runs qsmf::AutoFilter (started 7/8 of the way up its
+// range it re-chooses F on a constant speed under noise), reports the live tuning in
 // --stats, the summary and STATUS= with the values Node::tuning() has, its outputs until the
 // first switch are the fixed-F channel's at the start F, bit for bit, and --write-config's text
 // is a fixed-tuning config with the learned F and alpha exactly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
@@ -37,7 +38,9 @@ alpha = 4
 T = 0.001
 policy = double
 )";
-const std::string auto_conf = head + "F = auto\nF_min = 1\nF_max = 1e8\n";
+const std::string auto_conf = head + "F = auto\nF_min = 1\nF_max = 1e8\n";  // starts at 1e7
+// A range whose start (10^3) is far below what this encoder's counts make it choose: it switches.
+const std::string switching_conf = head + "F = auto\nF_min = 1e-4\nF_max = 1e4\n";
 
 std::unique_ptr<qsmf::node::Node> node_of(const std::string& text) {
   qsmf::node::NodeConfig cfg;
@@ -68,12 +71,12 @@ Collect run(qsmf::node::Node& node, int n) {
 }
 
 TEST(NodeAuto, ReportsItsLiveTuning) {
-  auto node = node_of(auto_conf);
+  auto node = node_of(switching_conf);
   run(*node, 20000);
   const qsmf::node::ChannelTuning k = node->tuning(0);
   ASSERT_TRUE(k.is_auto);
   EXPECT_GE(k.switches, 1u);
-  EXPECT_NE(k.F, 1e4);  // moved from the start, sqrt(1 * 1e8)
+  EXPECT_NE(k.F, qsmf::auto_start_F(1e-4, 1e4));  // moved from the start
   EXPECT_EQ(k.alpha, 4.0);
   char F[40];
   snprintf(F, sizeof F, "%.17g", k.F);
@@ -96,7 +99,7 @@ TEST(NodeAuto, ReportsItsLiveTuning) {
 
 TEST(NodeAuto, UntilItsFirstSwitchItIsTheFixedChannelAtTheStartF) {
   auto a = node_of(auto_conf);
-  auto f = node_of(head + "F = 10000\n");
+  auto f = node_of(head + "F = 10000000\n");  // auto_conf's start, exactly
   const int n = 2000;  // the first epoch decides nothing: no switch before 2.5 s
   const Collect oa = run(*a, n), of = run(*f, n);
   ASSERT_EQ(a->tuning(0).switches, 0u);
@@ -140,7 +143,7 @@ TEST(NodeAuto, ADbcChannelTakesFAuto) {
   ASSERT_NE(node, nullptr);
   const qsmf::node::ChannelTuning k = node->tuning(0);
   EXPECT_TRUE(k.is_auto);
-  EXPECT_EQ(k.F, double(float(100.0)));  // sqrt(1 * 1e4), as float
+  EXPECT_FLOAT_EQ(float(k.F), float(std::pow(10.0, 3.5)));  // 7/8 up [1, 1e4], as float
   EXPECT_EQ(k.switches, 0u);
 }
 

@@ -2,6 +2,7 @@
 // is refused with "file:line: key 'k': why".
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -154,7 +155,7 @@ TEST(NodeConfig, FAutoTakesItsRange) {
   EXPECT_TRUE(c.channels[0].F_auto);
   EXPECT_EQ(c.channels[0].F_min, 10.0);
   EXPECT_EQ(c.channels[0].F_max, 1000.0);
-  EXPECT_DOUBLE_EQ(c.channels[0].F, 100.0);
+  EXPECT_NEAR(c.channels[0].F, std::pow(10.0, 2.75), 1e-9);  // 7/8 up, log scale
   EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\n"),
             "n.conf:6: [channel a]: F = auto needs F_min and F_max (the range the filter may "
             "choose F in)");

@@ -32,3 +32,14 @@ add_test(NAME tune.validation_velocity
           --class ultrasonic-0cm,ultrasonic-80cm,false-echoes,encoder-velocity,bursts-dense,dropouts,heavy-tailed,encoder-counts
           --check --max-median-d 1.05 --max-worst-d 1.30 --max-velocity 1.05)
 set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEOUT 300)
+
+# Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on
+# seeds 1-2: a guard against getting worse, NOT the issue's targets, which it misses today
+# (changing classes median 1.40 against <= 1.15; stationary 1.28 against <= 1.10): the changing
+# classes' median worst-regime ratio <= 1.6 and the recommended stationary classes' median <= 1.5
+# (at a memory of a tenth of each recording; their worst is not bounded). About 3 s; the full table
+# is sim/tune/validate/auto_validate.sh.
+add_test(NAME tune.auto_validation COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2 --part all
+                                          --memory-fraction 0.1 --check --max-changing 1.6
+                                          --max-median 1.5 --max-worst 1e9 --no-beat-single)
+set_tests_properties(tune.auto_validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)

@@ -89,7 +89,7 @@ TEST(SimRow, BeatsTheTruthRuleWhereQsmfIsRecommended) {
 }
 
 // The qsmf-auto row (issue 21) in every scenario: its range the tuner's searched range of the
-// input, its F over time (Run::F) inside it and starting at its geometric middle, and until its
+// input, its F over time (Run::F) inside it and starting 7/8 of the way up it (log scale), and until its
 // first switch its output is qsmf::Filter's at that F, started as the sim starts every row (at
 // rest at zero), sample for sample.
 TEST(SimRow, EveryScenarioHasAnAutoRowWithItsFOverTime) {
@@ -99,7 +99,7 @@ TEST(SimRow, EveryScenarioHasAnAutoRowWithItsFOverTime) {
     const FilterResult* a = r.find("qsmf-auto");
     ASSERT_NE(a, nullptr) << s.name;
     const qsmf::tune::FRange range = qsmf::tune::searched_F_range(r.trace.u, r.trace.T);
-    const double F0 = std::sqrt(range.F_min * range.F_max);
+    const double F0 = std::pow(range.F_min, 0.125) * std::pow(range.F_max, 0.875);
     ASSERT_EQ(a->run.F.size(), r.trace.size()) << s.name;
     size_t first_switch = a->run.F.size();
     for (size_t k = 0; k < a->run.F.size(); ++k) {

@@ -66,10 +66,10 @@ def test_functions_and_cli_agree_bit_for_bit(cli):
     assert rc == 0, err
     got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
     assert np.array_equal(got[:, 0], a1) and np.array_equal(got[:, 1], a2)
-    # The range both took: the one qsmf-tune searches, the start its geometric middle.
+    # The range both took: the one qsmf-tune searches, the start 7/8 of the way up it on a log scale.
     lo, hi = (float(x) for x in re.search(r"F in \[(\S+), (\S+)\]", err).groups())
     f = qsmf.AutoFilter(T, lo, hi)
-    assert f.F == pytest.approx(math.sqrt(lo * hi), rel=1e-12)
+    assert f.F == pytest.approx(lo ** 0.125 * hi ** 0.875, rel=1e-12)
     c1, _ = f(u)
     assert np.array_equal(c1, a1)
 

@@ -276,8 +276,8 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
       "AutoFilter(T, F_min, F_max, *, F_start=0, alpha=4, ladder=4, memory_s=10, margin=0.05, "
       "objective='value', adapt_alpha=False, dtype='float64', x0=None, v0=None): qsmf choosing "
       "and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter, 8 "
-      "candidates on a ladder of step `ladder`, scored over `memory_s` seconds); F_start 0 is the "
-      "geometric middle of the range. .F, .alpha: the live tuning; .switches: how often it "
+      "candidates on a ladder of step `ladder`, scored over `memory_s` seconds); F_start 0 is 7/8 "
+      "of the way up the range (log scale). .F, .alpha: the live tuning; .switches: how often it "
       "changed. float64, float32; dt= in both.")
       .def(py::init([params](double T, double F_min, double F_max, double F_start, double alpha,
                              double ladder, double memory_s, double margin,

@@ -36,7 +36,7 @@
 //   qsmf-tuned-d qsmf with the tuner's choice for the objective derivative: F and alpha for x2.
 //   qsmf-auto   qsmf::AutoFilter (the registry's kind auto, as qsmf-filter --F auto runs it): F
 //               chosen while it runs, in the range qsmf::tune would search on the input
-//               (searched_F_range), from its geometric middle, alpha 4; the input fed raw.
+//               (searched_F_range), from qsmf::auto_start_F of it, alpha 4; the input fed raw.
 //               Its F over time is Run::F (the trace CSV's F_qsmf-auto, plotted).
 #include <cstdint>
 #include <functional>

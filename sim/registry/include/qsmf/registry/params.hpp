@@ -26,7 +26,7 @@ struct ParamInfo {
 //              one-euro: T, min_cutoff, beta, d_cutoff   kalman: ratio, T
 //              velocity-stage: F, alpha, ratio, T
 //              auto: F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective,
-//                    adapt_alpha (qsmf::AutoParams; F_start 0 is the geometric middle of
+//                    adapt_alpha (qsmf::AutoParams; F_start 0 is qsmf::auto_start_F of
 //                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1)
 std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).

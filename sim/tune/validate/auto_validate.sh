@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The self-tuning tables and figure of docs/tuning.md ("Self-tuning"): qsmf::AutoFilter against
+# the truth on 12 recordings of each changing class (per regime, against each regime's own best
+# fixed (F, alpha)) and of each stationary class (against the offline tuner, at a memory of a
+# tenth of each recording), and its F over time on seed 1 of each changing class.
+#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR]   (defaults: build/default, auto-out)
+set -euo pipefail
+build=${1:-build/default}
+out=${2:-auto-out}
+mkdir -p "$out"
+"$build/bin/qsmf-auto-validate" --seeds 12 --part changing --markdown --trace "$out/trace.csv" |
+  tee "$out/changing.md"
+"$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 --markdown |
+  tee "$out/stationary.md"
+/usr/bin/python3 "$(dirname "$0")/plot_auto.py" "$out/trace.csv" "$out/auto-F.png"
+echo "wrote $out/changing.md, $out/stationary.md, $out/auto-F.png" >&2
