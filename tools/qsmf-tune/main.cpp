@@ -48,6 +48,20 @@ void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) 
     set.push_back({"velocity_ratio", shortest(v.ratio)});
   else if (v.chosen)
     drop.push_back("velocity_ratio");
+  // A channel with F = auto gets the tuned F: its range keys, which only F = auto takes, go.
+  qsmf::node::NodeConfig before;
+  std::string before_error;
+  bool was_auto = false;
+  if (qsmf::node::parse_config(ss.str(), o.config, before, before_error))
+    for (const auto& c : before.channels) was_auto = was_auto || (c.name == o.channel && c.F_auto);
+  if (was_auto) {
+    drop.push_back("F_min");
+    drop.push_back("F_max");
+    std::fprintf(stderr,
+                 "qsmf-tune: --write-config: [channel %s] had F = auto; it now has the tuned F "
+                 "(its F_min and F_max dropped)\n",
+                 o.channel.c_str());
+  }
   const std::string text = qsmf::cli::with_channel_keys(ss.str(), o.channel, set, drop, o.config);
   qsmf::node::NodeConfig check;
   std::string error;
