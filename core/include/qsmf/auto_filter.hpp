@@ -18,7 +18,7 @@
 // change of level).
 //
 // Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 4
-// and K = 8 alike in at most 318 instructions a sample, 7.4 plain float steps; docs/budgets.md):
+// and K = 8 alike in at most 338 instructions a sample, 8.3 plain float steps; docs/budgets.md):
 // only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
 // memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
 // state is handed over as it is), and gathers its t less the live filter's t on the same samples
@@ -45,6 +45,16 @@
 // so the output does not jump (the next step moves by at most |T x2| + alpha c, as any step of
 // (21) does); what was found for the old ladder and the windows still running are dropped, and
 // the live error is gathered again, so that a rung must win again on the new F.
+//
+// The scores are slow by design (a round is memory_s / 4 at K = 4), and a lag has no bound: a
+// filter whose F a long rest drove down lags the next motion by seconds until two rounds agree.
+// So a lag guard watches the live filter's unmasked residuals: where, over the last 16 scored
+// samples, they keep one sign (|mean| > 0.9 mean |r|) and are more than twice their usual size,
+// the live F goes up to the second rung above it (x ratio^1.5: 8 at the default ratio 4) at once,
+// and again 16 scored samples later while the lag lasts. Measured on the changing recordings of docs/tuning.md ("Self-tuning"), 12 seeds: a
+// drift at rest then fast moves went from 21.6 to 4.2 times each regime's own best (below the best
+// single fixed tuning's 5.9), ultrasonic moves with late dropouts from 1.42 to 1.31, the other
+// classes unchanged; jumping further (the third rung above, or the top one) was worse.
 //
 // Assumptions and limits: the noise is white (the offline tuner's lag-1 correction for correlated
 // noise is not made here), alpha stays as given, the ladder cannot leave [F_min, F_max], and the
@@ -301,7 +311,24 @@ template <class R, size_t K> class AutoFilter {
     // otherwise mask the new noise for good.
     acc_r_ += gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
     masked_run_ = masked ? masked_run_ + 1u : 0u;  // scored samples: 16 samples at most
-    return !masked && seen_ >= epoch_;             // the first epoch: the noise estimate settles
+    // A lag guard: residuals of one sign and larger than usual, over the last 16 scored samples,
+    // are a motion the live F cannot follow. A lag has no bound (too high an F costs at most the
+    // noise it passes), so the live F goes up a rung at once instead of waiting for the scores.
+    // (Masked samples, impulses, are left out: a burst is one-signed too.)
+    if (!masked) {
+      const R d = u - pred;
+      lag_m_ += (d - lag_m_) * R(0.0625);
+      lag_a_ += (r - lag_a_) * R(0.0625);
+      if (lag_n_ < 16u) ++lag_n_;
+    }
+    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_a_ > R(2) * mean_r &&
+        detail::abs(lag_m_) > R(0.9) * lag_a_ && switch_to_ == K && F_ < p_.F_max) {
+      switch_to_ = K / 2 + 1;
+      lag_n_ = 0;
+      lag_m_ = R(0);
+      lag_a_ = R(0);
+    }
+    return !masked && seen_ >= epoch_;  // the first epoch: the noise estimate settles
   }
 
   // The sample clock of the windows, on the odd samples (the even ones score). Every part_ odd
@@ -428,6 +455,9 @@ template <class R, size_t K> class AutoFilter {
   uint32_t seen_ = 0;
   uint32_t have_ = 0;
   uint32_t masked_run_ = 0;
+  R lag_m_ = R(0);  // forgetting means (16 scored samples) of the signed and absolute residual
+  R lag_a_ = R(0);
+  uint32_t lag_n_ = 0;  // scored samples since the guard last raised F
   uint32_t streak_ = 0;
   size_t streak_index_ = 0;
   uint32_t switches_ = 0;

@@ -35,7 +35,7 @@ set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEO
 
 # Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on
 # seeds 1-2: a guard against getting worse, NOT the issue's targets, which it misses today
-# (changing classes median 1.40 against <= 1.15; stationary 1.28 against <= 1.10): the changing
+# (changing classes median 1.34 against <= 1.15; stationary 1.28 against <= 1.10): the changing
 # classes' median worst-regime ratio <= 1.6 and the recommended stationary classes' median <= 1.5
 # (at a memory of a tenth of each recording; their worst is not bounded). About 3 s; the full table
 # is sim/tune/validate/auto_validate.sh.
