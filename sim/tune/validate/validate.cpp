@@ -54,6 +54,39 @@ Tuned tuned_with(const Recording& r, Score score, Objective objective) {
   return t;
 }
 
+// What the truth-seeing grids share: every sample but the held sentinels scored against the
+// truth as the level (and the truth's derivative as x2's reference), from the tenth the tables
+// leave out; the truth's range R, the decades of c = F T^2 searched below it, T^2. Neither copied
+// nor moved: st holds a span of cls.
+struct TruthScoring {
+  TruthScoring(const Recording& r, const std::vector<SampleClass>& held) : cls(held) {
+    const auto& tr = r.trace;
+    double lo = tr.truth[0], hi = tr.truth[0];
+    for (double x : tr.truth) {
+      lo = std::fmin(lo, x);
+      hi = std::fmax(hi, x);
+    }
+    R = hi - lo > 0 ? hi - lo : 1.0;
+    decades = 2 * std::log10(double(tr.size()));
+    T2 = tr.T * tr.T;
+    for (SampleClass& c : cls)
+      if (c != SampleClass::sentinel) c = SampleClass::impulse;
+    st.u = tr.u;
+    st.T = tr.T;
+    st.cls = cls;
+    st.level = tr.truth;
+    st.dref = tr.truth_d;
+    st.to2 = tr.size();
+    st.from = size_t(std::ceil(0.1 * double(tr.size())));
+    st.to = tr.size();
+  }
+  TruthScoring(const TruthScoring&) = delete;
+  TruthScoring& operator=(const TruthScoring&) = delete;
+  std::vector<SampleClass> cls;
+  ScoreSetup st;
+  double R = 1, decades = 0, T2 = 0;
+};
+
 // The oracles: log10(c) on a grid of 24 per decade from the truth's range R (c = R) down to
 // R / N^2, alpha in {1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8}; then 96 per decade over +-1/24
 // decade around the best, at its alpha, for x1 and for x2 each. The RMSEs come from the tuner's
@@ -66,27 +99,9 @@ struct Oracles {
 };
 
 Oracles oracle(const Recording& r, const std::vector<SampleClass>& cls, bool hold) {
-  const auto& tr = r.trace;
-  double lo = tr.truth[0], hi = tr.truth[0];
-  for (double x : tr.truth) {
-    lo = std::fmin(lo, x);
-    hi = std::fmax(hi, x);
-  }
-  const double R = hi - lo > 0 ? hi - lo : 1.0;
-  const double decades = 2 * std::log10(double(tr.size()));
-  const double T2 = tr.T * tr.T;
-  std::vector<SampleClass> all(cls);
-  for (SampleClass& c : all)
-    if (c != SampleClass::sentinel) c = SampleClass::impulse;
-  ScoreSetup st;
-  st.u = tr.u;
-  st.T = tr.T;
-  st.cls = all;
-  st.level = tr.truth;
-  st.dref = tr.truth_d;
-  st.to2 = tr.size();
-  st.from = size_t(std::ceil(0.1 * double(tr.size())));
-  st.to = tr.size();
+  const TruthScoring ts(r, cls);
+  const ScoreSetup& st = ts.st;
+  const double R = ts.R, decades = ts.decades, T2 = ts.T2;
   const double big = std::numeric_limits<double>::infinity();
   Oracles best{{0, 0, hold, big, big}, {0, 0, hold, big, big}, {}};
   double e_best[2] = {0, 0};
@@ -134,27 +149,9 @@ Oracles oracle(const Recording& r, const std::vector<SampleClass>& cls, bool hol
 // Scored as oracle() scores x2 (the truth's derivative as the reference, no Stein terms).
 Setting stage_oracle(const Recording& r, const std::vector<SampleClass>& cls, bool hold,
                      const Setting& tuned) {
-  const auto& tr = r.trace;
-  double lo = tr.truth[0], hi = tr.truth[0];
-  for (double x : tr.truth) {
-    lo = std::fmin(lo, x);
-    hi = std::fmax(hi, x);
-  }
-  const double R = hi - lo > 0 ? hi - lo : 1.0;
-  const double decades = 2 * std::log10(double(tr.size()));
-  const double T2 = tr.T * tr.T;
-  std::vector<SampleClass> all(cls);
-  for (SampleClass& c : all)
-    if (c != SampleClass::sentinel) c = SampleClass::impulse;
-  ScoreSetup st;
-  st.u = tr.u;
-  st.T = tr.T;
-  st.cls = all;
-  st.level = tr.truth;
-  st.dref = tr.truth_d;
-  st.to2 = tr.size();
-  st.from = size_t(std::ceil(0.1 * double(tr.size())));
-  st.to = tr.size();
+  const TruthScoring ts(r, cls);
+  const ScoreSetup& st = ts.st;
+  const double R = ts.R, decades = ts.decades, T2 = ts.T2;
   struct P {
     double e, a, l;
   };
