@@ -104,7 +104,7 @@ struct Ratios {
   // (issue 23), and the value's comparators at their best against qsmf at the tuner's choice.
   std::vector<double> d_x2_oracle, d_kalman_oracle, d_stage_oracle, d_x2_tuned, d_kalman_tuned,
       d_stage_tuned, d_chosen, v_qsmf_oracle, v_median, v_butterworth, v_one_euro, v_kalman,
-      v_kalman_tuned;
+      v_kalman_tuned, d_median, d_butterworth, d_one_euro, d_kalman;
   int stage_chosen = 0;
   void add_estimators(const Row& row) {
     const double b = row.best_x2_or_kalman(), q = row.tuned.rmse;
@@ -122,6 +122,12 @@ struct Ratios {
     v_one_euro.push_back(row.oracle_one_euro / q);
     v_kalman.push_back(row.oracle_kalman1.rmse / q);
     v_kalman_tuned.push_back(row.kalman_tuned.rmse / q);
+    // The derivative's comparators at their own best over the chosen velocity.
+    const double c = row.tuned_velocity.rmse2;
+    d_median.push_back(row.oracle_median2 / c);
+    d_butterworth.push_back(row.oracle_butterworth2 / c);
+    d_one_euro.push_back(row.oracle_one_euro2 / c);
+    d_kalman.push_back(row.oracle_kalman2.rmse2 / c);
   }
   void add(const Row& row, bool sentinels) {
     if (std::isfinite(row.oracle_stage.rmse2)) add_estimators(row);
@@ -309,7 +315,7 @@ int main(int argc, char** argv) {
             "warnings\n";
   }
   Ratios rec;  // the recommended classes
-  std::vector<std::string> table1, table2, table3, table4;
+  std::vector<std::string> table1, table2, table3, table4, table5;
   table3.push_back(
       "| class | qsmf recommended | recordings | qsmf x2 oracle | Kalman oracle | stage oracle | "
       "qsmf x2 tuned | Kalman tuned | stage tuned | chosen (tuned) | worst | stage chosen |");
@@ -318,6 +324,10 @@ int main(int argc, char** argv) {
       "| class | qsmf recommended | recordings | qsmf oracle | median best | Butterworth best | "
       "1-euro best | Kalman best | Kalman tuned |");
   table4.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|");
+  table5.push_back(
+      "| class | qsmf recommended | recordings | median best | Butterworth best | 1-euro best | "
+      "Kalman best |");
+  table5.push_back("|---|---|---:|---:|---:|---:|---:|");
   bool velocity_ok = true;
   std::string velocity_misses;
   if (markdown) {
@@ -412,6 +422,10 @@ int main(int argc, char** argv) {
                     f3(median(r.v_butterworth)).c_str(), f3(median(r.v_one_euro)).c_str(),
                     f3(median(r.v_kalman)).c_str(), f3(median(r.v_kalman_tuned)).c_str());
       table4.push_back(e);
+      std::snprintf(e, sizeof e, "| %s | %s | %d | %s | %s | %s | %s |", c->name.c_str(), yes,
+                    seeds, f3(median(r.d_median)).c_str(), f3(median(r.d_butterworth)).c_str(),
+                    f3(median(r.d_one_euro)).c_str(), f3(median(r.d_kalman)).c_str());
+      table5.push_back(e);
       if (max_velocity > 0 && !(median(r.d_chosen) <= max_velocity)) {
         velocity_ok = false;
         velocity_misses += " " + c->name + " " + f3(median(r.d_chosen));
@@ -438,6 +452,11 @@ int main(int argc, char** argv) {
           "over qsmf's at qsmf-tune's choice, median per class; above 1: qsmf-tune's choice is "
           "better):\n\n");
       for (const auto& l : table4) std::printf("%s\n", l.c_str());
+      std::printf(
+          "\nThe derivative's comparators at their own best (x2 RMSE of each truth-seeing grid's "
+          "best, the output's difference over T, and the Kalman filter's velocity, over the chosen "
+          "velocity's, median per class; above 1: qsmf-tune's velocity is better):\n\n");
+      for (const auto& l : table5) std::printf("%s\n", l.c_str());
     }
     std::printf("\n");
   }

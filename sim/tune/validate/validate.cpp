@@ -259,13 +259,17 @@ void comparator_oracles(const Recording& r, const std::vector<SampleClass>& cls,
   p.clear();
   for (double w = 3; w <= 4095; w = std::fmax(w + 2, std::round(w * 1.4 / 2) * 2 + 1))
     p.push_back({w, T});
-  row.oracle_median = best_over(r, cls, registry::Kind::median, p).x1;
+  const Best med = best_over(r, cls, registry::Kind::median, p);
+  row.oracle_median = med.x1;
+  row.oracle_median2 = med.x2;
   std::vector<double> cut;
   for (double l = std::log10(1 / (N * T)); l <= std::log10(0.45 / T); l += 1.0 / 8)
     cut.push_back(std::pow(10.0, l));
   p.clear();
   for (double fc : cut) p.push_back({fc, T});
-  row.oracle_butterworth = best_over(r, cls, registry::Kind::butterworth, p).x1;
+  const Best bw = best_over(r, cls, registry::Kind::butterworth, p);
+  row.oracle_butterworth = bw.x1;
+  row.oracle_butterworth2 = bw.x2;
   double vmax = 0;
   for (double v : r.trace.truth_d) vmax = std::fmax(vmax, std::fabs(v));
   p.clear();
@@ -274,7 +278,9 @@ void comparator_oracles(const Recording& r, const std::vector<SampleClass>& cls,
     for (double l = -3; l <= 2 + 1e-9; l += 0.5)
       if (vmax > 0) p.push_back({T, cut[i], std::pow(10.0, l) / vmax, 1.0});
   }
-  row.oracle_one_euro = best_over(r, cls, registry::Kind::one_euro, p).x1;
+  const Best oe = best_over(r, cls, registry::Kind::one_euro, p);
+  row.oracle_one_euro = oe.x1;
+  row.oracle_one_euro2 = oe.x2;
 }
 
 }  // namespace

@@ -58,6 +58,8 @@ struct Row {
   // over its ratio, for x2 and for x1; the value's comparators for x1 (sentinels both ways).
   Setting oracle_stage, oracle_kalman2, oracle_kalman1;
   double oracle_median = 0, oracle_butterworth = 0, oracle_one_euro = 0;  // x1 RMSEs
+  // Their x2 RMSEs (each its own grid's best for x2: the output's difference over T)
+  double oracle_median2 = 0, oracle_butterworth2 = 0, oracle_one_euro2 = 0;
   // The better of the qsmf-x2 and Kalman oracles, the issue-23 target's denominator.
   double best_x2_or_kalman() const { return std::fmin(oracle2.rmse2, oracle_kalman2.rmse2); }
   std::vector<std::string> warnings;
