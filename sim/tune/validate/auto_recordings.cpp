@@ -56,6 +56,20 @@ ChangingRecording recording(const char* cls, uint64_t seed, qsmf::sim::Trace tr,
   return {cls, seed, std::move(sentinels), std::move(changes), std::move(tr)};
 }
 
+// Holds and minimum-jerk moves from t s to the recording's end, each hold in [h0, h1] s, each move
+// in [m0, m1] s to a level in [l0, l1], then a last hold to exactly 120 s: the segments after a
+// signal's start, "; hold H; minjerk TO D ...; hold REST\n".
+std::string moves_to_end(Draw& d, double t, double h0, double h1, double m0, double m1, double l0,
+                         double l1) {
+  std::string sig;
+  while (t + h1 + m1 < seconds) {  // so that the last hold is >= 0
+    const double hold = d.u(h0, h1), move = d.u(m0, m1), to = d.u(l0, l1);
+    sig += "; hold " + fmt(hold, 4) + "; minjerk " + fmt(to, 4) + " " + fmt(move, 4);
+    t += hold + move;
+  }
+  return sig + "; hold " + fmt(seconds - t, 6) + "\n";
+}
+
 // A slow sine (0.1-0.4 Hz, amplitude 5-20) for the whole recording.
 std::string slow_sine(Draw& d, double& amp) {
   amp = d.u(5, 20);
@@ -79,14 +93,8 @@ ChangingRecording noise_x6(uint64_t seed) {
 ChangingRecording drift_then_moves(uint64_t seed) {
   Draw d(seed);
   const double level = d.u(20, 60), drift = d.u(1, 4);
-  std::string sig = "signal = set " + fmt(level, 4) + "; ramp " + fmt(level + drift, 4) + " 60";
-  double t = 60;
-  while (t + 4.5 < seconds) {
-    const double hold = d.u(1, 3), move = d.u(0.5, 1.5), to = d.u(10, 70);
-    sig += "; hold " + fmt(hold, 4) + "; minjerk " + fmt(to, 4) + " " + fmt(move, 4);
-    t += hold + move;
-  }
-  sig += "; hold " + fmt(seconds - t, 6) + "\n";
+  const std::string sig = "signal = set " + fmt(level, 4) + "; ramp " + fmt(level + drift, 4) +
+                          " 60" + moves_to_end(d, 60, 1, 3, 0.5, 1.5, 10, 70);
   const double sigma = d.u(0.1, 0.3);
   const auto tr = trace_of(header(seed) + sig + "noise = gaussian sigma=" + fmt(sigma, 4) + "\n",
                            "drift-then-moves");
@@ -114,14 +122,8 @@ ChangingRecording bursts_onset(uint64_t seed) {
 // (reported as 0 cm, held as a sentinel) for the second minute.
 ChangingRecording ultrasonic_late_dropouts(uint64_t seed) {
   Draw d(seed);
-  std::string sig = "signal = set " + fmt(d.u(30, 70), 4);
-  double t = 0;
-  while (t + 18 < seconds) {
-    const double hold = d.u(4, 10), move = d.u(3, 8), to = d.u(25, 70);
-    sig += "; hold " + fmt(hold, 4) + "; minjerk " + fmt(to, 4) + " " + fmt(move, 4);
-    t += hold + move;
-  }
-  sig += "; hold " + fmt(seconds - t, 6) + "\n";
+  const std::string start = "signal = set " + fmt(d.u(30, 70), 4);
+  const std::string sig = start + moves_to_end(d, 0, 4, 10, 3, 8, 25, 70);
   const std::string base = header(seed) + "units = cm\n" + sig +
                            "sensor = ultrasonic\nrange_max = 80\ntemperature_c = 20\n"
                            "no_echo = zero\nnoise = gaussian sigma=" +
