@@ -13,6 +13,7 @@
 #include "qsmf/tune/reference.hpp"
 #include "qsmf/tune/score.hpp"
 #include "qsmf/tune/tune.hpp"
+#include "score_truth.hpp"
 
 namespace {
 
@@ -110,19 +111,12 @@ TEST(StageScore, IsUnbiasedForWhiteNoise) {
       score_candidates(s, {&c, 1}, {&est, 1});
       std::vector<double> x2;
       run_stage(u, kept, T, c, &x2);
-      double mse = 0, b2 = 0, be = 0;
-      for (size_t i = 300; i < s.to2; ++i) {
-        const double e2 = x2[i] - d[i], b = rt[i] - d[i];
-        mse += e2 * e2;
-        b2 += b * b;
-        be += b * e2;
-      }
-      const double m = double(s.to2 - 300);
-      const double expected = (mse + b2 - 2 * be) / m;
+      const TruthTerms tt = truth_terms(x2, d, rt, 300, s.to2);
+      const double expected = tt.expected;
       const double got = sure_score_stage(est, noise, false, T, k);
       sum += got - expected;
       sum2 += (got - expected) * (got - expected);
-      mse_sum += mse / m;
+      mse_sum += tt.mse;
       CandidateSums no_stein = est;
       no_stein.stage.tv = no_stein.stage.dk = 0;
       const double nd = sure_score_stage(no_stein, noise, false, T, k) - expected;
