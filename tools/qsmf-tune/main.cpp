@@ -30,7 +30,7 @@ int fail(const std::string& message) {
 
 // --write-config: the configuration with the channel's F and alpha replaced (and, with the
 // objective derivative, its velocity keys), checked by the node's own parser before it is written.
-void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) {
+void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r, bool was_auto) {
   std::ifstream in(o.config, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -49,11 +49,6 @@ void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r) 
   else if (v.chosen)
     drop.push_back("velocity_ratio");
   // A channel with F = auto gets the tuned F: its range keys, which only F = auto takes, go.
-  qsmf::node::NodeConfig before;
-  std::string before_error;
-  bool was_auto = false;
-  if (qsmf::node::parse_config(ss.str(), o.config, before, before_error))
-    for (const auto& c : before.channels) was_auto = was_auto || (c.name == o.channel && c.F_auto);
   if (was_auto) {
     drop.push_back("F_min");
     drop.push_back("F_max");
@@ -97,7 +92,7 @@ int run(const qsmf::cli::TuneOptions& o) {
     r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)
                   : qsmf::tune::tune(rec.u, rec.T, to);
   } catch (const qsmf::tune::Error& e) { return fail(e.what()); }
-  if (!o.write_config.empty()) write_config(o, r);
+  if (!o.write_config.empty()) write_config(o, r, rec.channel_F_auto);
   std::string out;
   switch (o.format) {
     case qsmf::cli::Format::json: out = qsmf::tune::to_json(r); break;

@@ -32,6 +32,7 @@ struct Recording {
   bool stage_allowed = true;       // the velocity stage may be chosen (not a fixed-point channel)
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
+  bool channel_F_auto = false;     // a node channel with F = auto (--write-config fixes its F)
 };
 
 Recording read_recording(const TuneOptions& o, std::istream& in);
