@@ -165,6 +165,50 @@ TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
 
 // Every step of (21) moves x1 by v' with |v'| <= |v| + alpha c (the outer gsat of (21b)); a
 // bumpless switch keeps that bound with the new c, where a restart at rest or at u would not.
+// Dense impulse bursts (3 % of the samples start one, 1-8 samples long, 50-200 noise sds) and
+// false echoes (bursts of one plausible wrong value): a filter whose F follows them has an error
+// of the impulses' size, and the scores must see that, though a high F's prediction sits on a
+// burst after its first sample (the mask judges by an anchor that coasts through flagged
+// samples, and scores them against it). Started where the front ends start, 7/8 of the way up
+// a range of 10^7, which follows everything, it must come down to within 2.5 of the best fixed
+// filter (a truth-seeing grid; measured 1.06-1.89); before the anchor it went to the top of the
+// range (F_max, 13-14 times the best on all four).
+Recording with_bursts(size_t n, uint32_t seed, bool echo) {
+  Recording r = sine(n, 0.05, seed);
+  std::mt19937_64 rng(seed + 100);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (size_t k = 0; k < n;) {
+    if (u01(rng) >= 0.03) {
+      ++k;
+      continue;
+    }
+    const size_t len = 1 + size_t(u01(rng) * 8.0);
+    const double amp = (u01(rng) < 0.5 ? -1.0 : 1.0) * (2.5 + 7.5 * u01(rng));
+    for (size_t j = 0; j < len && k < n; ++j, ++k) r.u[k] = echo ? -3.0 : r.u[k] + amp;
+  }
+  return r;
+}
+
+TEST(AutoFilter, ImpulseBurstsDoNotDriveFUp) {
+  const size_t n = 30000;  // judged over the last 10 s
+  for (const bool echo : {false, true}) {
+    for (uint32_t seed : {1u, 2u}) {
+      const Recording r = with_bursts(n, seed, echo);
+      const Best b = best_fixed(r, 4.0, 20000, n);
+      qsmf::AutoParams<double> p = auto_params(qsmf::auto_start_F(1.0, 1e7));
+      qsmf::AutoFilter<double, 8> a{p};
+      const std::vector<double> y = run(a, r.u);
+      const double got = rmse(y, r.truth, 20000, n);
+      std::printf(
+          "%s seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, %u switches\n",
+          echo ? "false echoes" : "bursts", seed, a.params().F, b.F, got, b.rmse, got / b.rmse,
+          a.switches());
+      EXPECT_LT(got / b.rmse, 2.5) << (echo ? "echoes" : "bursts") << " seed " << seed;
+      EXPECT_LT(a.params().F, 30.0 * b.F);
+    }
+  }
+}
+
 TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   const Recording r = sine(30000, 0.2, 3);
   qsmf::AutoFilter<double, 4> a{auto_params(1e7)};  // 250 times the best F: several switches

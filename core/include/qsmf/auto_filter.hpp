@@ -12,16 +12,28 @@
 // forgetting mean over memory_s (live_error()). s2, the noise variance, is a forgetting mean too:
 // of the second difference of the input, e = u(k) - 2u(k-1) + u(k-2), whose variance is 6 s2 for
 // white noise on a signal that is smooth at the sampling rate; |e| is clipped at 3 times its
-// running mean first, so that an impulse moves it by little. A sample is masked (scored by no
-// filter, stepped by all) when it lies more than 5 running mean absolute deviations from the live
-// filter's one-step prediction x1 + T x2, for at most 8 samples in a row (a longer run is a real
-// change of level).
+// running mean first, so that an impulse moves it by little, and taken only where none of its
+// three samples is flagged.
+//
+// Impulses, as the offline tuner scores them: a sample that lies more than 5 running mean
+// absolute deviations from an anchor's prediction is a suspect, for at most 8 scored samples in
+// a row. The anchor is the live filter's prediction x1 + T x2 while the live filter agrees with
+// it, and else a small alpha-beta tracker of the samples kept, which coasts through suspects:
+// impulses do not move it, though a high F's prediction sits on a burst after its first sample.
+// A suspect's terms wait, both ways (as a reading, SURE; as an impulse, (x1 - anchor)^2 + s2:
+// against the level the impulse hides, as the offline tuner scores a masked sample against its
+// interpolated median), until the run ends: back near the anchor within 8 scored samples, it was
+// an impulse; still away, a move or a new level, and its samples were readings. Without this the
+// scores drove F to F_max on dense bursts and false echoes (11-23 times the offline tuner's
+// error, docs/tuning.md "Self-tuning"): a filter that follows a burst looked like one that
+// filters well.
 //
 // Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 4
-// and K = 8 alike in at most 338 instructions a sample, 8.3 plain float steps; docs/budgets.md):
-// only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
-// memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
-// state is handed over as it is), and gathers its t less the live filter's t on the same samples
+// and K = 8 alike, docs/budgets.md): only `lanes` = 2 candidate filters run at a time. Each runs
+// one rung for a window of memory_s / 8, starting from the live state (x1, v: every filter here
+// has the same T, so the state is handed over as it is; from the anchor's where an impulse has
+// thrown the live filter off it, since the way back alone would flatter a candidate that follows
+// everything: on false echoes such windows switched F up by decades), and gathers its t less the live filter's t on the same samples
 // over the window's last three quarters: the first quarter lets it forget the live state, which
 // otherwise flatters every candidate (it starts with the live filter's lag or its smoothing and
 // takes a while to show its own; measured: with no burn-in a ladder of 2x steps toggled between
@@ -40,7 +52,8 @@
 //
 // After each round of the K rungs (K / lanes windows; memory_s / 4 for K = 4) the rung with the
 // largest gain is compared with the live filter: if it is better by more than margin times the
-// live error in two rounds in a row, the live filter takes its F (a switch) and the ladder is
+// live error in two rounds in a row, on the same side of the live F, the live filter takes the
+// F of the nearer of the two winners (a switch) and the ladder is
 // re-centred on it. A switch is bumpless: the live state stays and only the step's terms change,
 // so the output does not jump (the next step moves by at most |T x2| + alpha c, as any step of
 // (21) does); what was found for the old ladder and the windows still running are dropped, and
@@ -48,19 +61,23 @@
 //
 // The scores are slow by design (a round is memory_s / 4 at K = 4), and a lag has no bound: a
 // filter whose F a long rest drove down lags the next motion by seconds until two rounds agree.
-// So a lag guard watches the live filter's unmasked residuals: where, over the last 16 scored
-// samples, they keep one sign (|mean| > 0.9 mean |r|) and are more than twice their usual size,
-// the live F goes up to the second rung above it (x ratio^1.5: 8 at the default ratio 4) at once,
-// and again 16 scored samples later while the lag lasts. Measured on the changing recordings of docs/tuning.md ("Self-tuning"), 12 seeds: a
-// drift at rest then fast moves went from 21.6 to 4.2 times each regime's own best (below the best
-// single fixed tuning's 5.9), ultrasonic moves with late dropouts from 1.42 to 1.31, the other
-// classes unchanged; jumping further (the third rung above, or the top one) was worse.
+// So a lag guard watches the live filter's residuals: 16 scored samples in a row beyond their
+// usual size (the mask's mean absolute deviation) and of one sign, suspects among them,
+// raise the live F to the second rung above it (x ratio^1.5: 8 at the default ratio 4) at once,
+// and again 16 scored samples later while the lag lasts. Measured on the changing recordings of
+// docs/tuning.md ("Self-tuning"), 12 seeds: a drift at rest then fast moves went from 21.6 to 4.2
+// times each regime's own best (below the best single fixed tuning's 5.9), ultrasonic moves with
+// late dropouts from 1.42 to 1.31; jumping further (the third rung above, or the top one) was
+// worse. (A forgetting mean of the residuals, the first guard, kept one large residual, a low
+// F's way back from a burst, for the whole window, and raised F six times in 6 s on dense bursts.)
 //
 // Assumptions and limits: the noise is white (the offline tuner's lag-1 correction for correlated
 // noise is not made here), alpha stays as given, the ladder cannot leave [F_min, F_max], and the
 // first epoch (memory_s / 4) scores nothing (the noise estimate settles). A switch takes effect
 // after the sample that made it. step(u, dt) with dt != T steps every filter over dt and scores
 // nothing (with jittered timestamps on every sample it never adapts).
+//EXP-BEGIN
+//EXP-END
 #include <stddef.h>
 #include <stdint.h>
 
@@ -168,18 +185,36 @@ template <class R, size_t K> class AutoFilter {
     u1_ = u;
     if (have_ < 2u) ++have_;
     if (seen_ < epoch_) ++seen_;
-    const R t_live = step_scored(live_, u, scored);
+    const Terms t_live = step_scored(live_, u, scored);
     if (scored) {
-      weight_ += gain_ * (R(1) - weight_);
-      score_ += gain_ * (t_live - score_);
+      if (resolve_ != Resolve::none) commit_live();
+      if (suspect_) {
+        live_pend_.sure += t_live.sure;
+        live_pend_.masked += t_live.masked;
+        ++pend_n_;
+      } else {
+        weight_ += gain_ * (R(1) - weight_);
+        score_ += gain_ * (t_live.sure - score_);
+      }
     }
     for (size_t i = 0; i < lanes; ++i) {
       Lane& l = lanes_[i];
       const bool judged = scored && l.age > burn_;
       ++l.age;
-      const R t = step_scored(l.t, u, judged);
-      if (judged) {
-        l.diff += t - t_live;
+      const Terms t = step_scored(l.t, u, judged);
+      if (!judged) continue;
+      if (resolve_ != Resolve::none) {
+        l.diff += resolve_ == Resolve::impulse ? l.pend.masked : l.pend.sure;
+        l.scored += l.pend_n;
+        l.pend = Terms{};
+        l.pend_n = 0;
+      }
+      if (suspect_) {
+        l.pend.sure += t.sure - t_live.sure;
+        l.pend.masked += t.masked - t_live.masked;
+        ++l.pend_n;
+      } else {
+        l.diff += t.sure - t_live.sure;
         ++l.scored;
       }
     }
@@ -236,8 +271,20 @@ template <class R, size_t K> class AutoFilter {
   };
   // A candidate filter in its evaluation window: it started from the live state at the window's
   // start and gathers its SURE terms less the live filter's on the same samples.
+  // A scored sample's two terms: as a reading (SURE, without -s2) and as an impulse (against
+  // the level the mask's anchor puts there, plus s2); the second only for a suspect sample.
+  struct Terms {
+    R sure = R(0);
+    R masked = R(0);
+  };
+  // How a run of suspect samples ended on this sample: none pending, the samples came back (an
+  // impulse: its samples are scored as impulses), or stayed away for 8 scored samples (a move
+  // or a new level: scored as readings).
+  enum class Resolve : uint8_t { none, impulse, readings };
   struct Lane {
     Track t{};
+    Terms pend{};         // the sums, less the live filter's, over the pending suspect samples
+    uint32_t pend_n = 0;  // how many
     R diff = R(0);
     uint32_t scored = 0;  // samples scored in this window
     uint32_t age = 0;     // samples since the window started
@@ -267,18 +314,53 @@ template <class R, size_t K> class AutoFilter {
   // and then v' = v* = sgn(d) |v*| exactly, with dx1/du = c / (c + |v'|); a clamped step does not
   // depend on u (dx1/du = 0). (The offline tuner reads the same derivative off the step's result
   // instead: detail/step_sensitivity.hpp.)
-  constexpr R step_scored(Track& f, R u, bool score) const {
+  constexpr Terms step_scored(Track& f, R u, bool score) const {
     const R d = f.s.x1 - u;
     const R ad = detail::abs(d);
     const R m = detail::neg_vstar_magnitude(ad, detail::sqrt(f.k.half_c + ad), f.k);
     const R vn = detail::next_v(d, m, f.s.v, f.k);
     f.s.x1 = f.s.x1 + vn;
     f.s.v = vn;
-    if (!score) return R(0);
+    if (!score) return Terms{};
     const R e = f.s.x1 - u;
     const R vstar = d > R(0) ? m : R(0) - m;
     const R D = vn == vstar ? f.k.c / (f.k.c + detail::abs(vn)) : R(0);
-    return e * e + two_s2_ * D;
+    Terms t{e * e + two_s2_ * D, R(0)};
+    if (suspect_) {
+      // Perhaps an impulse: scored as the offline tuner scores one, against the level it hides
+      // (here the anchor's prediction, which impulses do not move), plus s2 for the noise the
+      // SURE terms of readings carry (so that both kinds of term estimate the MSE plus s2).
+      const R a = f.s.x1 - ref_;
+      t.masked = a * a + s2_;
+    }
+    return t;
+  }
+
+  // A run of suspect samples has ended: the live filter's score takes their terms as the run's
+  // end says (one update of their mean, weighted by their number: the run is at most 8 scored
+  // samples, and a forgetting gain small against 1/8 loses almost nothing by it).
+  constexpr void commit_live() {
+    if (pend_n_ > 0u) {
+      const R sum = resolve_ == Resolve::impulse ? live_pend_.masked : live_pend_.sure;
+      const R n = R(pend_n_);
+      const R g = gain_ * n < R(1) ? gain_ * n : R(1);
+      weight_ += g * (R(1) - weight_);
+      score_ += g * (sum / n - score_);
+    }
+    live_pend_ = Terms{};
+    pend_n_ = 0;
+  }
+
+  // Suspect samples whose terms can no longer be scored as they were gathered (a switch, a dt
+  // step): dropped, for every filter.
+  constexpr void drop_pending() {
+    live_pend_ = Terms{};
+    pend_n_ = 0;
+    for (size_t i = 0; i < lanes; ++i) {
+      lanes_[i].pend = Terms{};
+      lanes_[i].pend_n = 0;
+    }
+    masked_run_ = 0;
   }
 
   constexpr void take_live_state(Track& t) const {
@@ -286,12 +368,34 @@ template <class R, size_t K> class AutoFilter {
     t.s.v = live_.s.v;
   }
 
-  // The noise estimate and the mask, from the sample and the live filter's prediction, on the
-  // scored (even) samples; true when the sample is scored.
-  constexpr bool observe(R u) {
-    if (have_ < 2) return false;  // no second difference yet (after the start or a dt step)
-    const R pred = live_.s.x1 + live_.s.v;
-    const R r = detail::abs(u - pred);
+  // The noise estimate and the mask, on the scored (even) samples; true when the sample is
+  // scored. A sample the mask flags is a suspect (suspect_): every filter's terms for it wait,
+  // both ways (as a reading and as an impulse, against ref_), until the run of suspects ends
+  // (resolve_): back within 8 scored samples, an impulse; still away, a move.
+  //
+  // The mask judges a sample by its distance from an anchor: a small alpha-beta tracker of the
+  // samples it has kept (position gain 1/2, slope gain 1/8 per scored sample, nearly critically
+  // damped), which coasts through the ones it flags. Not from the live filter's prediction: a
+  // live filter with a high F follows a burst, its prediction then sits on the burst and the
+  // burst's later samples look like readings; scored as readings they favour the F that follows
+  // them, and the scores drove F to F_max on dense bursts and false echoes (docs/tuning.md,
+  // "Self-tuning": 11-23 times the offline tuner's error). The odd sample between two scored
+  // ones is judged against the anchor too, so that the live filter's state after an impulse on
+  // it does not set the anchor.
+  // always_inline: GCC 12 at -O2 made it a function once the mask grew (one call per scored
+  // sample and its spills, on the M4F).
+  [[gnu::always_inline]] constexpr bool observe(R u) {
+    suspect_ = false;
+    resolve_ = Resolve::none;
+    if (have_ < 2) {  // after the start or a dt step: no second difference, the anchor restarts
+      anchor_ = u;
+      anchor_v_ = R(0);
+      drop_pending();
+      return false;
+    }
+    const R pred = live_.s.x1 + live_.s.v;  // the live filter's prediction
+    const R pt = anchor_ + anchor_v_;       // the tracker's
+    const R r_live = detail::abs(u - pred);
     // Forgetting means of |e| and |r|, each clipped at 3 times its mean so far (from the second
     // observation on) so that an impulse moves it little; the sums start at 0, so each mean is
     // its sum over the weight gathered (w -> 1), which keeps the first seconds unbiased (a clip
@@ -299,36 +403,83 @@ template <class R, size_t K> class AutoFilter {
     w_obs_ += gain_ * (R(1) - w_obs_);
     const R inv_w = R(1) / w_obs_;
     const R mean_e = acc_e_ * inv_w, mean_r = acc_r_ * inv_w;  // of the samples before
-    const R e = detail::abs(u - R(2) * u1_ + u2_);
-    // (A mean of exactly 0, a quantised input at rest, clips nothing: it could never grow.)
-    acc_e_ += gain_ * ((e < R(3) * mean_e || !(mean_e > R(0)) ? e : R(3) * mean_e) - acc_e_);
+    const R limit = R(5) * mean_r;
+    const bool judge = mean_r > R(0);
+    const bool odd_bad = judge && detail::abs(u1_ - (anchor_ + R(0.5) * anchor_v_)) > limit;
+    // The reference: the live prediction while the live filter agrees with the tracker and no
+    // impulse came since the last scored sample; else the tracker's.
+    const bool live_ok = !last_bad_ && !odd_bad && detail::abs(pred - pt) <= limit;
+    live_ok_ = live_ok;
+    const R pa = live_ok ? pred : pt;
+    const R r = live_ok ? r_live : detail::abs(u - pa);
+    const uint32_t run = masked_run_;  // suspects pending before this sample
+    const bool masked = judge && r > limit && run < 8u;
+    // The second difference only of three samples none of which is flagged: an impulse in it
+    // would count as noise (a third of the samples in a dense burst, enough to lift a clipped
+    // mean without bound).
+    if (!masked && !odd_bad && !last_bad_) {
+      const R e = detail::abs(u - R(2) * u1_ + u2_);
+      // (A mean of exactly 0, a quantised input at rest, clips nothing: it could never grow.)
+      acc_e_ += gain_ * ((e < R(3) * mean_e || !(mean_e > R(0)) ? e : R(3) * mean_e) - acc_e_);
+    }
+    last_bad_ = masked;
     // E|e| = sqrt(2/pi) sd(e) for Gaussian e, and Var(e) = 6 s2: s2 = (pi/2) E|e|^2 / 6.
     const R mean_e_now = acc_e_ * inv_w;
     s2_ = mean_e_now * mean_e_now * R(0.26179938779914941);
     two_s2_ = R(2) * s2_;
-    const bool masked = mean_r > R(0) && r > R(5) * mean_r && masked_run_ < 8u;
     // Updated on masked samples too (clipped), so that it follows noise that grows: it would
     // otherwise mask the new noise for good.
     acc_r_ += gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
-    masked_run_ = masked ? masked_run_ + 1u : 0u;  // scored samples: 16 samples at most
-    // A lag guard: residuals of one sign and larger than usual, over the last 16 scored samples,
-    // are a motion the live F cannot follow. A lag has no bound (too high an F costs at most the
-    // noise it passes), so the live F goes up a rung at once instead of waiting for the scores.
-    // (Masked samples, impulses, are left out: a burst is one-signed too.)
-    if (!masked) {
-      const R d = u - pred;
-      lag_m_ += (d - lag_m_) * R(0.0625);
-      lag_a_ += (r - lag_a_) * R(0.0625);
-      if (lag_n_ < 16u) ++lag_n_;
+    if (masked) {
+      anchor_ = pa;  // coasts
+      ++masked_run_;
+    } else if (run >= 8u) {
+      // A run too long for an impulse (16 samples) is a move or a new level: its samples were
+      // readings, and the anchor starts again here.
+      resolve_ = Resolve::readings;
+      anchor_ = u;
+      anchor_v_ = R(0);
+      masked_run_ = 0;
+    } else if (live_ok) {
+      // Takes the live filter's position; its slope stays its own (a high F's slope follows
+      // the noise, and after a burst its way back).
+      anchor_ = pa + R(0.5) * (u - pa);
+      anchor_v_ = anchor_v_ + R(0.125) * (u - pt);
+      masked_run_ = 0;
+    } else {
+      const R d = u - pa;
+      anchor_ = pa + R(0.5) * d;
+      anchor_v_ = anchor_v_ + R(0.125) * d;
+      masked_run_ = 0;
     }
-    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_a_ > R(2) * mean_r &&
-        detail::abs(lag_m_) > R(0.9) * lag_a_ && switch_to_ == K && F_ < p_.F_max) {
+    // A run that came back within 8 scored samples was an impulse.
+    if (!masked && resolve_ == Resolve::none && run > 0u) resolve_ = Resolve::impulse;
+    ref_ = pa;
+    // A lag guard: 16 scored samples in a row whose residuals from the live filter's prediction
+    // keep one sign and exceed the usual size (mean_r, the anchor's: about 0.8 sigma) are a
+    // motion the live F cannot follow. A lag has no bound (too high an F costs at most the noise
+    // it passes), so the live F goes up a rung at once instead of waiting for the scores. (Noise
+    // alone does that once in 10^10 samples; a bias of 2 sigma within about 100.) A run, not a
+    // forgetting mean: one large residual, the live filter's way back from where a burst threw
+    // it, held a mean up for the whole window and raised F on dense bursts six times in 6 s.
+    // Suspects count too: a lagging filter's residuals soon exceed the mask's 5 deviations, and
+    // ending the run on them delayed the guard by seconds after a rest (drift-then-moves worst
+    // 17.7 so, 13.1 counted); a burst's run ends where the live filter's way back, of the other
+    // sign, begins.
+    const R d = u - pred;
+    // (No usual size yet, or a quantised input at rest, whose residuals are 0: nothing to judge.)
+    const int8_t sign = !(mean_r > R(0)) ? int8_t(0)
+                        : d > mean_r     ? int8_t(1)
+                        : d < -mean_r    ? int8_t(-1)
+                                         : int8_t(0);
+    lag_n_ = sign == 0 || sign != lag_sign_ ? 0u : lag_n_ + 1u;
+    lag_sign_ = sign;
+    if (lag_n_ >= 16u && seen_ >= epoch_ && switch_to_ == K && F_ < p_.F_max) {
       switch_to_ = K / 2 + 1;
       lag_n_ = 0;
-      lag_m_ = R(0);
-      lag_a_ = R(0);
     }
-    return !masked && seen_ >= epoch_;  // the first epoch: the noise estimate settles
+    suspect_ = masked;
+    return seen_ >= epoch_;  // the first epoch: the noise estimate settles
   }
 
   // The sample clock of the windows, on the odd samples (the even ones score). Every part_ odd
@@ -375,10 +526,20 @@ template <class R, size_t K> class AutoFilter {
     l.rung = next_;
     next_ = next_ + 1u == K ? 0u : next_ + 1u;
     l.t.k = terms(rung_F(l.rung));
-    take_live_state(l.t);
+    if (live_ok_) {
+      take_live_state(l.t);
+    } else {
+      // The live filter is off the anchor (an impulse threw it, and a low F takes tens of
+      // samples back): a candidate started there would gain on it by the way back alone, most
+      // of all one that follows everything, so it starts on the anchor instead.
+      l.t.s.x1 = anchor_ + R(0.5) * anchor_v_;
+      l.t.s.v = R(0.5) * anchor_v_;
+    }
     l.diff = R(0);
     l.scored = 0;
     l.age = 0;
+    l.pend = Terms{};
+    l.pend_n = 0;
     l.ladder = ladder_;
   }
 
@@ -400,13 +561,20 @@ template <class R, size_t K> class AutoFilter {
       streak_ = 0;
       return;
     }
-    if (streak_ == 0 || best != streak_index_) {
+    // Two rounds in a row won on the same side of the live F: switch, on the next odd sample,
+    // to the nearer of the two winners. (Not only the same rung twice: where several rungs are
+    // far better, which of them scores best flips from round to round with the impulses each
+    // window saw, and on false echoes a filter that followed them stayed live for 7 s with
+    // every rung below it 30-70 times better.)
+    const bool below = best < K / 2;
+    if (streak_ == 0 || below != (streak_index_ < K / 2)) {
       streak_ = 1;
       streak_index_ = best;
       return;
     }
     streak_ = 0;
-    switch_to_ = best;  // two rounds in a row: switch, on the next odd sample
+    switch_to_ = below ? (best > streak_index_ ? best : streak_index_)
+                       : (best < streak_index_ ? best : streak_index_);
   }
 
   // A switch, bumpless: the state stays; only the terms change.
@@ -416,6 +584,7 @@ template <class R, size_t K> class AutoFilter {
     score_ = R(0);  // the live error is gathered again, for the new F
     weight_ = R(0);
     detail::sat_inc(switches_);
+    drop_pending();
     ++ladder_;  // the ladder is re-centred on the new F; what was found for the old is dropped
     next_ = 0;
   }
@@ -455,9 +624,18 @@ template <class R, size_t K> class AutoFilter {
   uint32_t seen_ = 0;
   uint32_t have_ = 0;
   uint32_t masked_run_ = 0;
-  R lag_m_ = R(0);  // forgetting means (16 scored samples) of the signed and absolute residual
-  R lag_a_ = R(0);
-  uint32_t lag_n_ = 0;  // scored samples since the guard last raised F
+  R anchor_ = R(0);  // the mask's tracker of the kept samples: position and slope per scored sample
+  R anchor_v_ = R(0);
+  R ref_ = R(0);                     // its prediction for the sample being scored
+  bool suspect_ = false;             // the sample being scored may be an impulse: its terms wait
+  Resolve resolve_ = Resolve::none;  // how the pending run ended on this sample
+  Terms live_pend_{};                // the live filter's terms over the pending suspect samples
+  uint32_t pend_n_ = 0;
+  bool last_bad_ = false;
+  bool live_ok_ =
+      true;  // the live filter agreed with the anchor at the last scored sample  // the previous scored sample was flagged
+  int8_t lag_sign_ = 0;  // the sign of the last scored residual beyond mean_r (0: within it)
+  uint32_t lag_n_ = 0;   // scored samples in a row beyond mean_r with that sign
   uint32_t streak_ = 0;
   size_t streak_index_ = 0;
   uint32_t switches_ = 0;

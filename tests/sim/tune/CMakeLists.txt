@@ -35,11 +35,13 @@ set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEO
 
 # Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on
 # seeds 1-2: a guard against getting worse, NOT the issue's targets, which it misses today
-# (changing classes median 1.34 against <= 1.15; stationary 1.28 against <= 1.10): the changing
-# classes' median worst-regime ratio <= 1.6 and the recommended stationary classes' median <= 1.5
-# (at a memory of a tenth of each recording; their worst is not bounded). About 3 s; the full table
-# is sim/tune/validate/auto_validate.sh.
+# (changing classes median 1.32 against <= 1.15; stationary 1.16 against <= 1.10, worst 7.9
+# against <= 1.30): the changing classes' median worst-regime ratio <= 1.6, the recommended
+# stationary classes' median <= 1.5 and their worst <= 12 (at a memory of a tenth of each
+# recording; measured on these seeds 1.28, 1.24 and 7.7; before the impulse anchor the worst was
+# 32, false echoes driving F to the top of its range). About 3 s; the full table is
+# sim/tune/validate/auto_validate.sh.
 add_test(NAME tune.auto_validation COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2 --part all
                                           --memory-fraction 0.1 --check --max-changing 1.6
-                                          --max-median 1.5 --max-worst 1e9 --no-beat-single)
+                                          --max-median 1.5 --max-worst 12 --no-beat-single)
 set_tests_properties(tune.auto_validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
