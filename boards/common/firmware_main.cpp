@@ -350,7 +350,8 @@ template <size_t K, size_t... I> constexpr bool autos_ok(std::index_sequence<I..
 static_assert(autos_ok<4>(std::make_index_sequence<n_scenarios>{}) &&
                   autos_ok<8>(std::make_index_sequence<n_scenarios>{}),
               "the auto-tuned channel's parameters are refused for a scenario");
-static_assert(sizeof(Auto<8>) <= 1024, "the auto-tuned channel's state must fit 1 KiB");
+// 1 KiB for the float filter; the fixed-point one has 1128 B since its impulse anchor.
+static_assert(sizeof(Auto<8>) <= 1152, "the auto-tuned channel's state must fit 1.125 KiB");
 // The working copies in static storage, not on the stack: the copies a count needs of a filter
 // of up to 1 KiB would overflow the M0's 4 KiB stack.
 template <size_t K> Auto<K> auto_work = autos<K>[0];

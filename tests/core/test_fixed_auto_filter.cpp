@@ -107,6 +107,49 @@ template <size_t K> void against_double(double ratio) {
 TEST(FixedAutoFilter, MatchesTheDoubleAutoFilterFromFarAboveAndBelow) { against_double<4>(4.0); }
 TEST(FixedAutoFilter, EightCandidatesMatchTheDoubleAutoFilter) { against_double<8>(2.0); }
 
+// Dense impulse bursts (as test_auto_filter.cpp's ImpulseBurstsDoNotDriveFUp: 3 % of the samples
+// start one, 1-8 samples long, 50-200 noise sds): started near the top of what q16_16 holds here
+// (6e5, about 90 times the best F), the integer filter must come down as the double one does, to
+// within 2.5 of the best fixed filter (measured 1.04-1.37). Before it had the double one's impulse
+// anchor it never switched (11.5-11.8 times the best).
+TEST(FixedAutoFilter, ImpulseBurstsDoNotHoldFUp) {
+  const size_t n = 30000, from = 20000;
+  for (uint32_t seed : {1u, 2u}) {
+    Recording r = sine(n, 0.05, seed);
+    std::mt19937_64 rng(seed + 100);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    for (size_t k = 0; k < n;) {
+      if (u01(rng) >= 0.03) {
+        ++k;
+        continue;
+      }
+      const size_t len = 1 + size_t(u01(rng) * 8.0);
+      const double amp = (u01(rng) < 0.5 ? -1.0 : 1.0) * (2.5 + 7.5 * u01(rng));
+      for (size_t j = 0; j < len && k < n; ++j, ++k) r.u[k] += amp;
+    }
+    double best_F = 0;
+    const double best = best_fixed_rmse(r, from, &best_F);
+    qsmf::AutoParams<double> p = params(6e5);
+    qsmf::FixedAutoFilter<Q, 8> fx{p};
+    qsmf::AutoFilter<double, 8> fl{p};
+    ASSERT_EQ(fx.status(), qsmf::Status::ok);
+    fx.reset(Q::from_double(r.u[0]));
+    fl.reset(r.u[0]);
+    std::vector<double> yx(n), yf(n);
+    for (size_t k = 0; k < n; ++k) {
+      yx[k] = fx.step(Q::from_double(r.u[k])).to_double();
+      yf[k] = fl.step(r.u[k]);
+    }
+    const double ex = rmse(yx, r.truth, from), ef = rmse(yf, r.truth, from);
+    std::printf(
+        "bursts seed %u: fixed F %.4g (%u switches) RMSE %.4g, double F %.4g RMSE %.4g, best "
+        "fixed %.4g: %.4g; fixed/best %.3f\n",
+        seed, fx.params().F, fx.switches(), ex, fl.params().F, ef, best_F, best, ex / best);
+    EXPECT_LT(ex / best, 2.5) << "seed " << seed;
+    EXPECT_GE(fx.switches(), 1u);
+  }
+}
+
 // With a grid of one level nothing can win, and the output is FixedFilter's, bit for bit.
 TEST(FixedAutoFilter, WithoutAChoiceIsTheFixedFilter) {
   const Recording r = sine(20000, 0.2, 5);
@@ -174,7 +217,8 @@ TEST(FixedAutoFilter, FollowsTheSetupContract) {
   for (double u : {1.0, 2.0, 5.0}) EXPECT_EQ(inert.step(Q::from_double(u)).raw, 0);
   EXPECT_EQ(inert.derivative().raw, 0);
   EXPECT_EQ(inert.switches(), 0u);
-  static_assert(sizeof(qsmf::FixedAutoFilter<Q, 8>) <= 1024, "state within 1 KiB");
+  // 1 KiB before the impulse anchor (1008 B); it and its pending terms take 120 B more.
+  static_assert(sizeof(qsmf::FixedAutoFilter<Q, 8>) <= 1152, "state within 1.125 KiB");
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // qsmf::FixedAutoFilter<Qt, K>: AutoFilter (auto_filter.hpp) in integer arithmetic, for the
 // fixed-point samples of FixedFilter (fixed_filter.hpp): the same live filter, the same K-rung
 // ladder judged in evaluation windows by two candidate filters at a time, the same SURE score,
-// noise estimate and impulse mask, the same even/odd split of scoring and bookkeeping. Every
+// noise estimate, impulse anchor (suspects scored against it once their run comes back), lag
+// guard and switching rule, the same even/odd split of scoring and bookkeeping. Every
 // filter is a FixedFilter step (bit for bit qsmf::step on FixedCoeffs), so the live output is
 // what a FixedFilter at the live F gives.
 //
@@ -23,6 +24,9 @@
 //   shift and a multiply by 2/3 in Q0.16): a masked sample counts as a difference of 0, which draws the mean towards 0 (fewer
 //   switches, never more).
 // - A step whose result lies exactly on a bound of (21b)'s clamp counts as clamped (D = 0).
+// - A run of suspects that ends enters the live error as one update of its mean (a reciprocal
+//   of the count, n <= 8), with the ramp's shift less floor(log2 n): the float one's gain times
+//   n, rounded down to a power of two.
 //
 // Scaling and overflow of the scores (R = raw units of the sample, 2^-Frac):
 //   e   = x1 - u at the sample's scale (x1 rounded from scale S), |e| clipped at 2^22 R: a filter
@@ -91,15 +95,35 @@ class FixedAutoFilter {
     u1_ = u.raw;
     if (have_ < 2u) ++have_;
     if (seen_ < epoch_) ++seen_;
-    const int64_t t_live = stepscored(live_, u, scored);
-    if (scored) score16_ += (t_live * 65536 - score16_) >> score_ramp_.take(g_);
+    const Terms t_live = stepscored(live_, u, scored);
+    if (scored) {
+      if (resolve_ != Resolve::none) commit_live();
+      if (suspect_) {
+        live_pend_.sure += t_live.sure;
+        live_pend_.masked += t_live.masked;
+        ++pend_n_;
+      } else {
+        score16_ += (t_live.sure * 65536 - score16_) >> score_ramp_.take(g_);
+      }
+    }
     for (size_t i = 0; i < lanes; ++i) {
       Lane& l = lanes_[i];
       const bool judged = scored && l.age > burn_;
       ++l.age;
-      const int64_t t = stepscored(l.t, u, judged);
-      if (judged) {
-        l.diff += t - t_live;
+      const Terms t = stepscored(l.t, u, judged);
+      if (!judged) continue;
+      if (resolve_ != Resolve::none) {
+        l.diff += resolve_ == Resolve::impulse ? l.pend.masked : l.pend.sure;
+        l.scored += l.pend_n;
+        l.pend = Terms{};
+        l.pend_n = 0;
+      }
+      if (suspect_) {
+        l.pend.sure += t.sure - t_live.sure;
+        l.pend.masked += t.masked - t_live.masked;
+        ++l.pend_n;
+      } else {
+        l.diff += t.sure - t_live.sure;
         ++l.scored;
       }
     }
@@ -161,8 +185,17 @@ class FixedAutoFilter {
     coeffs_type k{Params<double>{0.0, 0.0, 0.0}};
     FixedState s{};
   };
+  // A scored sample's terms as a reading (SURE) and as an impulse (the second for a suspect
+  // only), as AutoFilter's; the sums of a run of suspects, less the live filter's for a lane.
+  struct Terms {
+    int64_t sure = 0;
+    int64_t masked = 0;
+  };
+  enum class Resolve : uint8_t { none, impulse, readings };
   struct Lane {
     Track t{};
+    Terms pend{};
+    uint32_t pend_n = 0;
     int64_t diff = 0;
     uint32_t scored = 0;
     uint32_t age = 0;
@@ -253,11 +286,11 @@ class FixedAutoFilter {
   }
 
   // One FixedFilter step; when `score`, its SURE term t (see the top).
-  constexpr int64_t stepscored(Track& f, Qt u, bool score) const {
+  constexpr Terms stepscored(Track& f, Qt u, bool score) const {
     const int32_t v = f.s.v;
     const int64_t d = f.s.x1 - detail::shift_left(u.raw, Guard);
     qsmf::step(f.k, f.s, u);
-    if (!score) return 0;
+    if (!score) return Terms{};
     const int64_t vn = f.s.v, c = f.k.c, ac = f.k.ac;
     // Linear iff v' lies strictly inside the clamp the step applied (fixed_filter.hpp: for
     // d > 0 and v > c the lower bound always acts, and the mirror).
@@ -269,8 +302,40 @@ class FixedAutoFilter {
       const int sh = den >= 0x10000u ? 16 - __builtin_clz(den) : 0;
       D16 = int64_t(((uint32_t(c) >> sh) << 16) / (den >> sh));
     }
-    const int64_t e = clip(detail::round_shr(f.s.x1, Guard) - int64_t(u.raw));
-    return e * e + ((2 * s2_ * D16) >> 16);
+    const int64_t x1 = detail::round_shr(f.s.x1, Guard);
+    const int64_t e = clip(x1 - int64_t(u.raw));
+    Terms t{e * e + ((2 * s2_ * D16) >> 16), 0};
+    if (suspect_) {
+      const int64_t a = clip(x1 - ref_);  // against the anchor, as AutoFilter's
+      t.masked = a * a + s2_;
+    }
+    return t;
+  }
+
+  // A run of suspects has ended: the live error takes their terms as AutoFilter's does, one
+  // update of their mean with the gain times their number (a shift less by log2 of it, rounded
+  // down). The mean by a reciprocal: n <= 8 sums of terms < 2^45 are < 2^48; >> 8 and times
+  // 2^16 / n stays below 2^56.
+  constexpr void commit_live() {
+    if (pend_n_ > 0u) {
+      const int64_t sum = resolve_ == Resolve::impulse ? live_pend_.masked : live_pend_.sure;
+      const int64_t m = ((sum >> 8) * int64_t(65536u / pend_n_)) >> 8;
+      uint32_t sh = score_ramp_.take(g_);
+      for (uint32_t n = pend_n_; n > 1u && sh > 0u; n >>= 1) --sh;
+      score16_ += (m * 65536 - score16_) >> sh;
+    }
+    live_pend_ = Terms{};
+    pend_n_ = 0;
+  }
+
+  constexpr void drop_pending() {
+    live_pend_ = Terms{};
+    pend_n_ = 0;
+    for (size_t i = 0; i < lanes; ++i) {
+      lanes_[i].pend = Terms{};
+      lanes_[i].pend_n = 0;
+    }
+    masked_run_ = 0;
   }
 
   constexpr void take_live_state(Track& t) const {
@@ -278,22 +343,72 @@ class FixedAutoFilter {
     t.s.v = live_.s.v;
   }
 
-  // The noise estimate and the mask, as AutoFilter's (auto_filter.hpp), on raw samples.
+  // The noise estimate, the mask and the lag guard, as AutoFilter's (auto_filter.hpp), on raw
+  // samples. The anchor in raw units with 16 fraction bits (as the means): position and slope
+  // per scored sample, |value| < 2^47 (samples are 32-bit); its gains 1/2 and 1/8 are shifts.
   constexpr bool observe(int32_t u) {
-    if (have_ < 2) return false;
+    suspect_ = false;
+    resolve_ = Resolve::none;
+    const int64_t u16 = int64_t(u) * 65536;
+    if (have_ < 2) {
+      anchor16_ = u16;
+      anchor_v16_ = 0;
+      drop_pending();
+      return false;
+    }
     const int64_t pred = detail::round_shr(live_.s.x1 + live_.s.v, Guard);
-    const int64_t r16 = clip(int64_t(u) - pred) * 65536;
+    const int64_t pred16 = pred * 65536;
+    const int64_t pt16 = anchor16_ + anchor_v16_;
     const int64_t e16 = clip(int64_t(u) - 2 * int64_t(u1_) + int64_t(u2_)) * 65536;
     const uint32_t sh = obs_ramp_.take(g_);
     const bool first = sh == 0;
+    const bool judge = !first && r16_ > 0;
+    const int64_t limit = 5 * r16_;
+    const int64_t odd_off = int64_t(u1_) * 65536 - (anchor16_ + anchor_v16_ / 2);
+    const bool odd_bad = judge && (odd_off < 0 ? -odd_off : odd_off) > limit;
+    const int64_t gap = pred16 - pt16;
+    const bool live_ok = !last_bad_ && !odd_bad && (gap < 0 ? -gap : gap) <= limit;
+    live_ok_ = live_ok;
+    const int64_t pa16 = live_ok ? pred16 : pt16;
+    const int64_t r16 = clip(detail::round_shr(u16 - pa16, 16)) * 65536;
+    const uint32_t run = masked_run_;
+    const bool masked = judge && r16 > limit && run < 8u;
     // (A mean of 0, a quantised input at rest, clips and masks nothing: it could never grow.)
-    e16_ += ((e16 < 3 * e16_ || first || e16_ == 0 ? e16 : 3 * e16_) - e16_) >> sh;
+    if (!masked && !odd_bad && !last_bad_)
+      e16_ += ((e16 < 3 * e16_ || first || e16_ == 0 ? e16 : 3 * e16_) - e16_) >> sh;
+    last_bad_ = masked;
     const int64_t a = e16_ >> 8;            // mean |e2| with 8 fraction bits, < 2^30
     s2_ = (((a * a) >> 16) * 17157) >> 16;  // 17157 = pi / 12 in Q0.16
-    const bool masked = !first && r16_ > 0 && r16 > 5 * r16_ && masked_run_ < 8u;
     r16_ += ((r16 < 3 * r16_ || first || r16_ == 0 ? r16 : 3 * r16_) - r16_) >> sh;
-    masked_run_ = masked ? masked_run_ + 1u : 0u;
-    return !masked && seen_ >= epoch_;
+    if (masked) {
+      anchor16_ = pa16;
+      ++masked_run_;
+    } else if (run >= 8u) {
+      resolve_ = Resolve::readings;
+      anchor16_ = u16;
+      anchor_v16_ = 0;
+      masked_run_ = 0;
+    } else {
+      anchor16_ = pa16 + (u16 - pa16) / 2;
+      anchor_v16_ += (u16 - (live_ok ? pt16 : pa16)) / 8;
+      masked_run_ = 0;
+    }
+    if (!masked && resolve_ == Resolve::none && run > 0u) resolve_ = Resolve::impulse;
+    ref_ = detail::round_shr(pa16, 16);
+    // The lag guard: 16 scored residuals in a row beyond mean |r| and of one sign.
+    const int64_t d16 = u16 - pred16;
+    const int8_t sign = r16_ <= 0     ? int8_t(0)
+                        : d16 > r16_  ? int8_t(1)
+                        : d16 < -r16_ ? int8_t(-1)
+                                      : int8_t(0);
+    lag_n_ = sign == 0 || sign != lag_sign_ ? 0u : lag_n_ + 1u;
+    lag_sign_ = sign;
+    if (lag_n_ >= 16u && seen_ >= epoch_ && switch_to_ == K && level_ + 1u < levels_) {
+      switch_to_ = K / 2 + 1;
+      lag_n_ = 0;
+    }
+    suspect_ = masked;
+    return seen_ >= epoch_;
   }
 
   constexpr void schedule() {
@@ -335,10 +450,18 @@ class FixedAutoFilter {
     next_ = next_ + 1u == K ? 0u : next_ + 1u;
     l.t.k = coeffs_of(rung_level(l.rung));
     l.t.s.saturated = 0;
-    take_live_state(l.t);
+    if (live_ok_) {
+      take_live_state(l.t);
+    } else {  // from the anchor, as AutoFilter's (x1 at Guard's scale, v per sample)
+      l.t.s.x1 = detail::round_shr(anchor16_ + anchor_v16_ / 2, 16 - Guard);
+      l.t.s.v = int32_t(
+          detail::sat(detail::round_shr(anchor_v16_ / 2, 16 - Guard), -0x7FFFFFFF, 0x7FFFFFFF));
+    }
     l.diff = 0;
     l.scored = 0;
     l.age = 0;
+    l.pend = Terms{};
+    l.pend_n = 0;
     l.ladder = ladder_;
   }
 
@@ -359,13 +482,15 @@ class FixedAutoFilter {
       streak_ = 0;
       return;
     }
-    if (streak_ == 0 || best != streak_index_) {
+    const bool below = best < K / 2;  // two rounds on one side: the nearer, as AutoFilter
+    if (streak_ == 0 || below != (streak_index_ < K / 2)) {
       streak_ = 1;
       streak_index_ = best;
       return;
     }
     streak_ = 0;
-    switch_to_ = best;
+    switch_to_ = below ? (best > streak_index_ ? best : streak_index_)
+                       : (best < streak_index_ ? best : streak_index_);
   }
 
   constexpr void switch_to(size_t best) {
@@ -376,6 +501,7 @@ class FixedAutoFilter {
     score_ramp_ = Ramp{};  // the live error is gathered again, for the new F
     score16_ = 0;
     detail::sat_inc(switches_);
+    drop_pending();
     ++ladder_;
     next_ = 0;
   }
@@ -405,6 +531,14 @@ class FixedAutoFilter {
   uint32_t switches_ = 0;
   Ramp score_ramp_{};
   Ramp obs_ramp_{};
+  int64_t anchor16_ = 0, anchor_v16_ = 0;  // the mask's anchor (observe())
+  int64_t ref_ = 0;                        // its prediction for the sample scored, raw
+  Terms live_pend_{};
+  uint32_t pend_n_ = 0;
+  uint32_t lag_n_ = 0;
+  int8_t lag_sign_ = 0;
+  Resolve resolve_ = Resolve::none;
+  bool suspect_ = false, last_bad_ = false, live_ok_ = true;
   bool odd_ = true;
 };
 
