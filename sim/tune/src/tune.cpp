@@ -396,11 +396,13 @@ std::vector<Choice> search_choices(const Search& s, size_t& scored) {
 // (score.hpp: the same reference, the Stein terms through the Kalman filter's tangent), over the
 // Kalman ratio, as Kalata's index Lambda = ratio T^2, and over qsmf's c and alpha, the sentinels
 // fed as x2's choice feeds them (so that one qsmf-filter command serves either). Coordinate-wise
-// from x2's choice: Lambda from 1e-8 to 1000 at 2 per decade at x2's c and at 10 and 100 times
-// it; at the best Lambda, c at 3 per decade from 10 times below x2's to 1000 times above for the
-// coarse alphas (qsmf before a Kalman filter need only keep the impulses out, so its best c lies
-// above x2's); then Lambda +-1/2 decade at 8 per decade and c +-1/4 decade at 12 per decade for
-// every alpha; then Lambda +-1/8 decade at 32 and c +-1/16 decade at 48 per decade.
+// from x2's choice: Lambda from 1e-8 to 1000 at 2 per decade at x2's c and at 10 to 10^4 times
+// it (each decade); at the best Lambda, c at 3 per decade from 10 times below x2's to 10^4 times
+// above for the coarse alphas (qsmf before a Kalman filter need only keep the impulses out, so
+// its best c lies above x2's: on the spiky encoder velocity from 400 to 5600 times above, beyond
+// 1000 times on 4 of the 12 recordings of the validation); then Lambda +-1/2 decade at 8 per
+// decade and c +-1/4 decade at 12 per decade for every alpha; then Lambda +-1/8 decade at 32 and
+// c +-1/16 decade at 48 per decade.
 Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
   const double T2 = s.setup.T * s.setup.T;
   constexpr double l_lo = -8, l_hi = 3 - 1e-9;  // log10 Lambda (kalman_cv.hpp's domain)
@@ -412,14 +414,15 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
   };
   const double e0 = s.range.exponent(x2.c);
   std::vector<Point> pts;
-  for (double de : {0.0, -1.0, -2.0})
+  constexpr double above = 4;  // decades of c above x2's
+  for (double de = 0; de >= -above - 1e-9; de -= 1)
     if (s.range.contains(e0 + de))
       for (double l = l_lo; l <= l_hi; l += 0.5)
         pts.push_back({e0 + de, x2.alpha, x2.hold, ratio_of(l)});
   Choice b = improve(pts, Choice{});
   if (!std::isfinite(b.score)) return b;
   pts.clear();
-  for (double e = e0 - 3; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
+  for (double e = e0 - above; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
     if (s.range.contains(e))
       for (double a : s.coarse_alphas) pts.push_back({e, a, x2.hold, b.ratio});
   b = improve(pts, b);
