@@ -23,6 +23,7 @@
 
 #include "program.hpp"
 #include "qsmf/sim/text.hpp"
+#include "qsmf/tune/mask.hpp"
 #include "recordings.hpp"
 #include "validate.hpp"
 
@@ -81,16 +82,21 @@ std::string f3(double x) {
   return b;
 }
 
+// The recording as CSV, with the tuner's mask (kept: 1 where make_mask keeps the sample as a
+// reading, with the class's sentinels), for prototypes of truth-free rules outside the tree.
 void write_recording(const Recording& r, const std::string& dir) {
   const std::string base = dir + "/" + r.cls->name + "-" + std::to_string(r.seed);
   std::ofstream ini(base + ".ini");
   ini << r.scenario_text;
   std::ofstream csv(base + ".csv");
-  csv << "t,u,truth,truth_d\n";
+  qsmf::tune::Options o;
+  o.sentinels = r.cls->sentinels;
+  const qsmf::tune::Mask m = qsmf::tune::make_mask(r.trace.u, o);
+  csv << "t,u,truth,truth_d,kept\n";
   for (size_t k = 0; k < r.trace.size(); ++k)
     csv << qsmf::sim::fmt(r.trace.t[k], 10) << "," << qsmf::sim::fmt(r.trace.u[k], 17) << ","
         << qsmf::sim::fmt(r.trace.truth[k], 17) << "," << qsmf::sim::fmt(r.trace.truth_d[k], 17)
-        << "\n";
+        << "," << (m.cls[k] == qsmf::tune::SampleClass::kept ? 1 : 0) << "\n";
   if (!csv || !ini) throw std::runtime_error(base + ": cannot write");
 }
 
