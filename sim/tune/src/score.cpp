@@ -8,6 +8,7 @@
 #include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/detail/step_sensitivity.hpp"
 #include "qsmf/filter.hpp"
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/registry/make_filter.hpp"
 #include "qsmf/velocity_stage.hpp"
 
@@ -58,6 +59,9 @@ struct Lane {
   bool stage = false;
   qsmf::KalmanCV<double> k{qsmf::KalmanCVParams<double>::from_ratio(0, 1)};
   double kx = 0, kv = 0;
+  // The gated stage (Candidate::gate > 0): its Kalman filter's state (x, v per sample), stepped
+  // as GatedStage steps it, with the same gains (k's).
+  double gate = 0, gx = 0, gv = 0;
 };
 
 // What the samples tell every lane alike: the flags of lane_step's template, and these.
@@ -117,7 +121,45 @@ template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
       l.tv *= lam;
     }
     l.wild = l.wild || std::fabs(l.tv) > sv.tangent_limit || std::fabs(l.t1) > sv.tangent_limit;
-    if (l.stage) {
+    if (l.stage && l.gate > 0) {
+      // The gated stage: the Kalman filter on the lane's input where |u - x1| <= gate, else it
+      // coasts (GatedStage::step). Its tangent through an update x' = (1 - a)(x + v) + a u,
+      // v' = v - b (x + v) + b u, where du(k)/du(k) = 1 for a reading (0 otherwise: its noise
+      // is not the readings'); through a coast x' = x + v. The gate's decision is piecewise
+      // constant in u: Stein's identity holds between its edges, which the score ignores.
+      const qsmf::AlphaBeta<double> g = l.k.gains();
+      const double bin = sv.kept ? 1.0 : 0.0;
+      double dv = 0;  // dv(k)/du(k)
+      if (reset) {
+        l.gx = x;
+        l.gv = 0;
+        l.kx = bin;
+        l.kv = 0;
+      } else if (stepped) {
+        const double p = l.gx + l.gv, s = l.kx + l.kv;
+        if (std::fabs(x - l.f.value()) <= l.gate) {
+          const double r = x - p;
+          l.gx = p + g.alpha * r;
+          l.gv += g.beta * r;
+          l.kx = lam * (1 - g.alpha) * s + g.alpha * bin;
+          l.kv = lam * (l.kv - g.beta * s) + g.beta * bin;
+          dv = g.beta * bin;
+        } else {
+          l.gx = p;
+          l.kx = lam * s;
+          l.kv *= lam;
+        }
+      } else {
+        l.kx *= lam;
+        l.kv *= lam;
+      }
+      if (sv.scored2) {
+        const double rs = l.gv * l.f.coeffs().inv_T - sv.dref;
+        a.stage.fit2 += rs * rs;
+        a.stage.tv += l.kv;
+        a.stage.dk += dv;
+      }
+    } else if (l.stage) {
       // The Kalman filter steps on x1 where qsmf stepped (VelocityStage); its tangent through
       // x' = (1 - a)(x + v) + a x1, v' = v - b (x + v) + b x1 (v per sample).
       const qsmf::AlphaBeta<double> g = l.k.gains();
@@ -240,10 +282,14 @@ void score_candidates(const ScoreSetup& s, std::span<const Candidate> cands,
     const bool stage = cands[i].ratio > 0;
     if (stage && qsmf::VelocityStage<double>::check({p, cands[i].ratio}) != qsmf::Status::ok)
       continue;
+    if (cands[i].gate > 0 &&
+        qsmf::GatedStage<double>::check({p, cands[i].ratio, cands[i].gate}) != qsmf::Status::ok)
+      continue;
     Lane l{qsmf::Filter<double>{p}, cands[i].hold_sentinels, false, 0.0};
     if (stage) {
       l.stage = true;
       l.k = qsmf::KalmanCV<double>{qsmf::KalmanCVParams<double>::from_ratio(cands[i].ratio, s.T)};
+      l.gate = cands[i].gate;
     }
     lanes.push_back(l);
     index.push_back(i);

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "qsmf/tune/kalman_ratio.hpp"
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
 #include "qsmf/tune/score.hpp"
@@ -442,6 +443,66 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
   return b;
 }
 
+// The gated stage's search (Options::gated_stage): its velocity scored as the stage's is, the
+// gate as G sigma (sigma the noise's, G from 2 to 30), coordinate-wise. qsmf here only says
+// which samples are readings, so its best c can lie far from x2's (measured 0.001 to 10^4
+// times it); the Kalman filter sees the readings, so its Lambda starts where the prediction
+// error method (kalman_ratio, over the mask) puts it. First c at 3 per decade from 10 times
+// below x2's to 10^4 times above for the coarse alphas and G in {3, 6, 12, 30}; then at the best
+// c and alpha Lambda from 1e-5 to 10 at 4 per decade for every G in {2, 3, 4, 6, 8, 12, 20, 30};
+// then c +-1/4 decade at 12 per decade for every alpha and Lambda +-1/4 decade at 16 per decade.
+VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lambda0, double sigma,
+                                   size_t& scored) {
+  const double T = s.setup.T, T2 = T * T;
+  struct P {
+    double e, alpha, l, G;
+  };
+  P best{0, 0, 0, 0};
+  double best_score = inf;
+  auto improve = [&](const std::vector<P>& ps) {
+    std::vector<Candidate> cands;
+    for (const P& p : ps)
+      cands.push_back(
+          {s.range.c_at(p.e) / T2, p.alpha, x2.hold, std::pow(10.0, p.l) / T2, p.G * sigma});
+    std::vector<CandidateSums> sums(cands.size());
+    score_candidates(s.setup, cands, sums);
+    scored += cands.size();
+    for (size_t i = 0; i < cands.size(); ++i) {
+      const double sc = sure_score_stage(sums[i], s.noise, s.correlated, T, *s.kernel);
+      if (sc < best_score) best_score = sc, best = ps[i];
+    }
+  };
+  const double e0 = s.range.exponent(x2.c);
+  const double l0 = std::clamp(std::log10(lambda0), -5.0, 1.0);
+  std::vector<P> ps;
+  for (double e = e0 - 4; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
+    if (s.range.contains(e))
+      for (double a : s.coarse_alphas)
+        for (double G : {3.0, 6.0, 12.0, 30.0}) ps.push_back({e, a, l0, G});
+  improve(ps);
+  VelocityChoice::Gated g;
+  if (!std::isfinite(best_score)) return g;
+  ps.clear();
+  for (double l = -5; l <= 1 + 1e-9; l += 0.25)
+    for (double G : {2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 20.0, 30.0})
+      ps.push_back({best.e, best.alpha, l, G});
+  improve(ps);
+  const P b = best;
+  ps.clear();
+  for (double a : s.alphas)
+    for (int i = -3; i <= 3; ++i)
+      if (const double e = b.e + i / 12.0; s.range.contains(e)) ps.push_back({e, a, b.l, b.G});
+  for (int j = -4; j <= 4; ++j)
+    if (j != 0) ps.push_back({b.e, b.alpha, b.l + j / 16.0, b.G});
+  improve(ps);
+  g.F = std::strtod(num(s.range.c_at(best.e) / T2, 4).c_str(), nullptr);
+  g.alpha = best.alpha;
+  g.ratio = std::strtod(num(std::pow(10.0, best.l) / T2, 4).c_str(), nullptr);
+  g.gate = std::strtod(num(best.G * sigma, 4).c_str(), nullptr);
+  g.expected_rmse = std::sqrt(std::max(0.0, best_score));
+  return g;
+}
+
 // F as the result gives it: four significant digits (the search's resolution is 1/48 decade,
 // 5 %, so more would only make every format print a long tail).
 double rounded_F(double c, double T) { return std::strtod(num(c / (T * T), 4).c_str(), nullptr); }
@@ -749,6 +810,10 @@ Result tune(std::span<const double> u, double T, const Options& o) {
         v.expected_rmse = root(st.s2);
         v.stage = st.score < ch.score;
       }
+    }
+    if (o.score == Score::sure && o.gated_stage) {
+      const double lambda0 = kalman_ratio(u, T, c.mask).ratio * T * T;
+      v.gated = search_gated(s, ch, lambda0, std::sqrt(noise.gamma0), dg.candidates);
     }
   }
   return r;

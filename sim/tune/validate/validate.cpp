@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/registry/make_filter.hpp"
 #include "qsmf/tune/format.hpp"
 #include "qsmf/tune/kalman_ratio.hpp"
@@ -40,11 +41,12 @@ struct Tuned {
   double seconds = 0;
 };
 
-Tuned tuned_with(const Recording& r, Score score, Objective objective) {
+Tuned tuned_with(const Recording& r, Score score, Objective objective, bool gated = false) {
   Options o;
   o.sentinels = r.cls->sentinels;
   o.score = score;
   o.objective = objective;
+  o.gated_stage = gated;
   const auto t0 = std::chrono::steady_clock::now();
   Tuned t;
   t.result = tune(r.trace.u, r.trace.T, o);
@@ -86,6 +88,30 @@ struct TruthScoring {
   ScoreSetup st;
   double R = 1, decades = 0, T2 = 0;
 };
+
+// The gated stage (qsmf/gated_stage.hpp) as a user runs it: started at the first sample it
+// accepts (reset), the sentinels held (refused: every state holds) or fed as values.
+Setting run_gated(const Recording& r, const std::vector<SampleClass>& cls, double F, double alpha,
+                  bool hold, double ratio, double gate) {
+  const auto& tr = r.trace;
+  qsmf::GatedStage<double> g{{{F, alpha, tr.T}, ratio, gate}};
+  std::vector<double> y(tr.size()), dy(tr.size());
+  bool started = false;
+  for (size_t k = 0; k < tr.size(); ++k) {
+    const double x = filter_input(tr.u[k], cls[k], hold);
+    if (!started && std::isfinite(x) && std::fabs(x) <= qsmf::GatedStage<double>::max_sample) {
+      g.reset(x);
+      started = true;
+    } else {
+      g.step(x);
+    }
+    y[k] = g.value();
+    dy[k] = g.derivative();
+  }
+  Setting s{F, alpha, hold, rmse_after_warmup(y, tr.truth), rmse_after_warmup(dy, tr.truth_d)};
+  s.ratio = ratio;
+  return s;
+}
 
 // The oracles: log10(c) on a grid of 24 per decade from the truth's range R (c = R) down to
 // R / N^2, alpha in {1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8}; then 96 per decade over +-1/24
@@ -315,7 +341,7 @@ Row validate(const Recording& r, const Which& which) {
     row.expected_rmse = t.result.diag.expected_rmse;
   }
   if (which.derivative) {
-    const Tuned t = tuned_with(r, Score::sure, Objective::derivative);
+    const Tuned t = tuned_with(r, Score::sure, Objective::derivative, which.estimators);
     row.tuned_d = t.setting;
     row.tune_seconds_d = t.seconds;
     row.expected_rmse2 = t.result.diag.expected_rmse_x2;
@@ -329,7 +355,7 @@ Row validate(const Recording& r, const Which& which) {
       t.result = derivative_result;
       t.setting = row.tuned_d;
     } else {
-      t = tuned_with(r, Score::sure, Objective::derivative);
+      t = tuned_with(r, Score::sure, Objective::derivative, true);
     }
     const VelocityChoice& v = t.result.velocity;
     const std::vector<SampleClass> held = sentinel_classes(r.trace.u, r.cls->sentinels);
@@ -341,6 +367,13 @@ Row validate(const Recording& r, const Which& which) {
                          rmse_after_warmup(x2, r.trace.truth_d)};
       row.tuned_stage.ratio = v.ratio;
     }
+    if (v.gated.ratio > 0) {
+      row.tuned_gated = run_gated(r, held, v.gated.F, v.gated.alpha, t.result.hold_sentinels,
+                                  v.gated.ratio, v.gated.gate);
+      row.gated_gate = v.gated.gate;
+      row.gated_expected = v.gated.expected_rmse;
+    }
+    row.chosen_expected = v.stage ? v.expected_rmse : t.result.diag.expected_rmse_x2;
     row.stage_chosen = v.stage;
     row.stage_ratio = v.ratio;
     row.tuned_velocity = v.stage ? row.tuned_stage : t.setting;

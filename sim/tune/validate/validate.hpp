@@ -50,6 +50,15 @@ struct Row {
   // (Which::estimators; NaN otherwise). The velocity the objective derivative chose (x2 or the
   // stage) and the stage at the tuner's stage settings whichever was chosen:
   Setting tuned_velocity, tuned_stage;
+  // The gated stage at the tuner's gated settings (Options::gated_stage; reported, not chosen):
+  // F, alpha, ratio and the RMSEs; its gate (input units) and the score's expected x2 RMSE.
+  Setting tuned_gated;
+  double gated_gate = 0, gated_expected = 0;
+  double chosen_expected = 0;  // the score's expected x2 RMSE of the chosen velocity
+  // The velocity the same score would choose among x2, the stage and the gated stage.
+  const Setting& by_score() const {
+    return gated_expected > 0 && gated_expected < chosen_expected ? tuned_gated : tuned_velocity;
+  }
   bool stage_chosen = false;
   double stage_ratio = 0;   // the tuner's stage ratio
   Setting kalman_tuned;     // the Kalman filter on the input, its ratio by kalman_ratio

@@ -1,7 +1,7 @@
 # tests/sim/tune: the tuner library (qsmf::tune) and its validation against the truth.
 add_executable(qsmf_tune_tests test_mask.cpp test_noise.cpp test_score.cpp test_tune.cpp test_format.cpp
                                test_validate.cpp test_sim_row.cpp test_kalman_ratio.cpp
-                               test_derivative.cpp test_stage_score.cpp)
+                               test_derivative.cpp test_stage_score.cpp test_gated_score.cpp)
 target_link_libraries(qsmf_tune_tests PRIVATE qsmf::tune qsmf::tune_validate GTest::gtest_main qsmf::warnings)
 target_compile_definitions(qsmf_tune_tests PRIVATE QSMF_TUNE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(qsmf_tune_tests TEST_PREFIX tune. PROPERTIES LABELS sim DISCOVERY_TIMEOUT 60)

@@ -53,6 +53,9 @@ struct Candidate {
   // > 0: the velocity stage too (qsmf/velocity_stage.hpp), a Kalman filter of this ratio (1/s^2)
   // on the candidate's x1, its velocity scored as x2 is (CandidateSums::stage).
   double ratio = 0;
+  // > 0 with ratio: instead, the gated stage (qsmf/gated_stage.hpp), the Kalman filter on the
+  // input where |u - x1| <= gate (input units), coasting elsewhere, scored in CandidateSums::stage.
+  double gate = 0;
 };
 
 struct ScoreSetup {

@@ -108,6 +108,9 @@ struct Options {
   // Objective derivative: also search the velocity stage (VelocityChoice); false: qsmf's x2 only
   // (a node channel in fixed point, which has no stage).
   bool velocity_stage = true;
+  // Objective derivative: also search the gated stage (qsmf/gated_stage.hpp; VelocityChoice::
+  // gated), by the same score; it is reported, not chosen (no front end runs it yet).
+  bool gated_stage = false;
   // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
   // counts as serving both (above it, Result::both.served is false and both choices are given).
   double both_tolerance = 1.10;
@@ -169,6 +172,11 @@ struct VelocityChoice {
   double tracking_index = 0;    // ratio T^2
   double expected_rmse = 0;     // the stage's velocity's RMSE as the score estimates it
   double expected_rmse_x1 = 0;  // its x1's (qsmf's x1 at the stage's F, alpha)
+  // Options::gated_stage: the gated stage's best by the same score (ratio 0: not searched).
+  struct Gated {
+    double F = 0, alpha = 0, ratio = 0, gate = 0;  // gate in input units
+    double expected_rmse = 0;
+  } gated;
 };
 
 // One (F, alpha) and what the tuner expects of it.
