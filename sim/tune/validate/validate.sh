@@ -5,7 +5,8 @@
 # compromise), as markdown, and one CSV row per recording (every tuning's and oracle's settings
 # and RMSEs, the old rule, the tuner's warnings and its time per objective). --estimators adds
 # issue 23's table (qsmf's x2, the Kalman filter on the input and the velocity stage, each at its
-# oracle and tuned without the truth) and issue 20's comparators at their own best for the value.
+# oracle and tuned without the truth), the gated stage tuned by the same score (not chosen) and
+# issue 20's comparators at their own best for the value.
 #   sim/tune/validate/validate.sh [BUILD_DIR] [OUT_DIR]     (defaults: build/default, tune-out)
 set -euo pipefail
 build=${1:-build/default}
