@@ -13,6 +13,7 @@
 #include "qsmf/bank.hpp"
 #include "qsmf/comparators.hpp"
 #include "qsmf/comparators/kalman_cv.hpp"
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/qsmf.hpp"
 #include "qsmf/velocity_stage.hpp"
 
@@ -122,6 +123,18 @@ template <class R> struct Case<qsmf::VelocityStage<R>> {
   }
 };
 
+template <class R> struct Case<qsmf::GatedStage<R>> {
+  using P = qsmf::GatedStageParams<R>;
+  static constexpr P good{{R(200), R(4), R(0.001)}, R(1000), R(0.5)};
+  static std::vector<std::pair<P, Status>> bad() {
+    return {{{{R(0), R(4), R(0.001)}, R(1000), R(0.5)}, Status::bad_F},
+            {{{R(200), R(0.5), R(0.001)}, R(1000), R(0.5)}, Status::bad_alpha},
+            {{{R(200), R(4), R(0.001)}, R(-1), R(0.5)}, Status::bad_param},
+            {{{R(200), R(4), R(0.001)}, R(1000), R(0)}, Status::bad_param},
+            {{{R(200), R(4), R(0.001)}, R(1000), R(nan)}, Status::bad_param}};
+  }
+};
+
 template <class V> V sample(double x) {
   if constexpr (qsmf::is_q<V>) {
     return V::from_double(x);
@@ -145,7 +158,8 @@ using Kinds =
                      qsmf::Butterworth<qsmf::q16_16>, qsmf::Median<double, 7>,
                      qsmf::Median<qsmf::q16_16, 7>, qsmf::OneEuro<float>, qsmf::OneEuro<double>,
                      qsmf::KalmanCV<float>, qsmf::KalmanCV<double>, qsmf::VelocityStage<float>,
-                     qsmf::VelocityStage<double>>;
+                     qsmf::VelocityStage<double>, qsmf::GatedStage<float>,
+                     qsmf::GatedStage<double>>;
 TYPED_TEST_SUITE(SetupContract, Kinds);
 
 // The sample type a filter steps: what value() returns.

@@ -111,6 +111,18 @@ template <class R> class GatedStage {
     x_ = u0;
     v_ = R(0);
   }
+  // Both filters' state: value() == x1 (and the Kalman filter's position), derivative() == x2
+  // (the Kalman filter's; qsmf's x2 is the same, limited as VelocityStage::reset limits it). An
+  // x1 outside the sample range, an x2 T beyond max_state or a non-finite one becomes 0.
+  constexpr void reset(R x1, R x2) {
+    if (status_ != Status::ok) return;
+    const R x = detail::within(x1, max_sample) ? x1 : R(0);
+    const R v = detail::within(x2, detail::float_limits<R>::max) ? x2 * c_.T : R(0);
+    v_ = detail::within(v, max_state) ? v : R(0);
+    x_ = x;
+    const R lim = detail::sqrt(c_.c * max_sample);  // per sample, as VelocityStage's
+    detail::reset_state(c_, s_, x, (v_ > lim ? lim : (v_ < -lim ? -lim : v_)) * c_.inv_T);
+  }
 
   constexpr Status status() const { return status_; }
   constexpr const Coeffs<R>& coeffs() const { return c_; }  // qsmf's
