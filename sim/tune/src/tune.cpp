@@ -444,7 +444,8 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
 }
 
 // The gated stage's search (Options::gated_stage): its velocity scored as the stage's is, the
-// gate as G sigma (sigma the noise's, G from 2 to 30), coordinate-wise. qsmf here only says
+// gate as G sigma (sigma the noise's, on a lattice at least the step's rounding error, G from 2
+// to 30), coordinate-wise. qsmf here only says
 // which samples are readings, so its best c can lie far from x2's (measured 0.001 to 10^4
 // times it); the Kalman filter sees the readings, so its Lambda starts where the prediction
 // error method (kalman_ratio, over the mask) puts it. First c at 3 per decade from 10 times
@@ -813,7 +814,10 @@ Result tune(std::span<const double> u, double T, const Options& o) {
     }
     if (o.score == Score::sure && o.gated_stage) {
       const double lambda0 = kalman_ratio(u, T, c.mask).ratio * T * T;
-      v.gated = search_gated(s, ch, lambda0, std::sqrt(noise.gamma0), dg.candidates);
+      // On a lattice the noise estimate can be ~0: the gate takes the step's rounding error then.
+      const double sigma =
+          std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
+      v.gated = search_gated(s, ch, lambda0, sigma, dg.candidates);
     }
   }
   return r;
