@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "qsmf/tune/kalman_ratio.hpp"
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
 #include "qsmf/tune/score.hpp"
@@ -396,11 +397,13 @@ std::vector<Choice> search_choices(const Search& s, size_t& scored) {
 // (score.hpp: the same reference, the Stein terms through the Kalman filter's tangent), over the
 // Kalman ratio, as Kalata's index Lambda = ratio T^2, and over qsmf's c and alpha, the sentinels
 // fed as x2's choice feeds them (so that one qsmf-filter command serves either). Coordinate-wise
-// from x2's choice: Lambda from 1e-8 to 1000 at 2 per decade at x2's c and at 10 and 100 times
-// it; at the best Lambda, c at 3 per decade from 10 times below x2's to 1000 times above for the
-// coarse alphas (qsmf before a Kalman filter need only keep the impulses out, so its best c lies
-// above x2's); then Lambda +-1/2 decade at 8 per decade and c +-1/4 decade at 12 per decade for
-// every alpha; then Lambda +-1/8 decade at 32 and c +-1/16 decade at 48 per decade.
+// from x2's choice: Lambda from 1e-8 to 1000 at 2 per decade at x2's c and at 10 to 10^4 times
+// it (each decade); at the best Lambda, c at 3 per decade from 10 times below x2's to 10^4 times
+// above for the coarse alphas (qsmf before a Kalman filter need only keep the impulses out, so
+// its best c lies above x2's: on the spiky encoder velocity from 400 to 5600 times above, beyond
+// 1000 times on 4 of the 12 recordings of the validation); then Lambda +-1/2 decade at 8 per
+// decade and c +-1/4 decade at 12 per decade for every alpha; then Lambda +-1/8 decade at 32 and
+// c +-1/16 decade at 48 per decade.
 Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
   const double T2 = s.setup.T * s.setup.T;
   constexpr double l_lo = -8, l_hi = 3 - 1e-9;  // log10 Lambda (kalman_cv.hpp's domain)
@@ -412,14 +415,15 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
   };
   const double e0 = s.range.exponent(x2.c);
   std::vector<Point> pts;
-  for (double de : {0.0, -1.0, -2.0})
+  constexpr double above = 4;  // decades of c above x2's
+  for (double de = 0; de >= -above - 1e-9; de -= 1)
     if (s.range.contains(e0 + de))
       for (double l = l_lo; l <= l_hi; l += 0.5)
         pts.push_back({e0 + de, x2.alpha, x2.hold, ratio_of(l)});
   Choice b = improve(pts, Choice{});
   if (!std::isfinite(b.score)) return b;
   pts.clear();
-  for (double e = e0 - 3; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
+  for (double e = e0 - above; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
     if (s.range.contains(e))
       for (double a : s.coarse_alphas) pts.push_back({e, a, x2.hold, b.ratio});
   b = improve(pts, b);
@@ -437,6 +441,67 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
     b = improve(pts, b);
   }
   return b;
+}
+
+// The gated stage's search (Options::gated_stage): its velocity scored as the stage's is, the
+// gate as G sigma (sigma the noise's, on a lattice at least the step's rounding error, G from 2
+// to 30), coordinate-wise. qsmf here only says
+// which samples are readings, so its best c can lie far from x2's (measured 0.001 to 10^4
+// times it); the Kalman filter sees the readings, so its Lambda starts where the prediction
+// error method (kalman_ratio, over the mask) puts it. First c at 3 per decade from 10 times
+// below x2's to 10^4 times above for the coarse alphas and G in {3, 6, 12, 30}; then at the best
+// c and alpha Lambda from 1e-5 to 10 at 4 per decade for every G in {2, 3, 4, 6, 8, 12, 20, 30};
+// then c +-1/4 decade at 12 per decade for every alpha and Lambda +-1/4 decade at 16 per decade.
+VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lambda0, double sigma,
+                                   size_t& scored) {
+  const double T = s.setup.T, T2 = T * T;
+  struct P {
+    double e, alpha, l, G;
+  };
+  P best{0, 0, 0, 0};
+  double best_score = inf;
+  auto improve = [&](const std::vector<P>& ps) {
+    std::vector<Candidate> cands;
+    for (const P& p : ps)
+      cands.push_back(
+          {s.range.c_at(p.e) / T2, p.alpha, x2.hold, std::pow(10.0, p.l) / T2, p.G * sigma});
+    std::vector<CandidateSums> sums(cands.size());
+    score_candidates(s.setup, cands, sums);
+    scored += cands.size();
+    for (size_t i = 0; i < cands.size(); ++i) {
+      const double sc = sure_score_stage(sums[i], s.noise, s.correlated, T, *s.kernel);
+      if (sc < best_score) best_score = sc, best = ps[i];
+    }
+  };
+  const double e0 = s.range.exponent(x2.c);
+  const double l0 = std::clamp(std::log10(lambda0), -5.0, 1.0);
+  std::vector<P> ps;
+  for (double e = e0 - 4; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
+    if (s.range.contains(e))
+      for (double a : s.coarse_alphas)
+        for (double G : {3.0, 6.0, 12.0, 30.0}) ps.push_back({e, a, l0, G});
+  improve(ps);
+  VelocityChoice::Gated g;
+  if (!std::isfinite(best_score)) return g;
+  ps.clear();
+  for (double l = -5; l <= 1 + 1e-9; l += 0.25)
+    for (double G : {2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 20.0, 30.0})
+      ps.push_back({best.e, best.alpha, l, G});
+  improve(ps);
+  const P b = best;
+  ps.clear();
+  for (double a : s.alphas)
+    for (int i = -3; i <= 3; ++i)
+      if (const double e = b.e + i / 12.0; s.range.contains(e)) ps.push_back({e, a, b.l, b.G});
+  for (int j = -4; j <= 4; ++j)
+    if (j != 0) ps.push_back({b.e, b.alpha, b.l + j / 16.0, b.G});
+  improve(ps);
+  g.F = std::strtod(num(s.range.c_at(best.e) / T2, 4).c_str(), nullptr);
+  g.alpha = best.alpha;
+  g.ratio = std::strtod(num(std::pow(10.0, best.l) / T2, 4).c_str(), nullptr);
+  g.gate = std::strtod(num(best.G * sigma, 4).c_str(), nullptr);
+  g.expected_rmse = std::sqrt(std::max(0.0, best_score));
+  return g;
 }
 
 // F as the result gives it: four significant digits (the search's resolution is 1/48 decade,
@@ -746,6 +811,13 @@ Result tune(std::span<const double> u, double T, const Options& o) {
         v.expected_rmse = root(st.s2);
         v.stage = st.score < ch.score;
       }
+    }
+    if (o.score == Score::sure && o.gated_stage) {
+      const double lambda0 = kalman_ratio(u, T, c.mask).ratio * T * T;
+      // On a lattice the noise estimate can be ~0: the gate takes the step's rounding error then.
+      const double sigma =
+          std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
+      v.gated = search_gated(s, ch, lambda0, sigma, dg.candidates);
     }
   }
   return r;
