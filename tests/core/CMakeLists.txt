@@ -11,6 +11,7 @@ add_executable(qsmf_core_tests
   test_constexpr.cpp
   test_setup_contract.cpp
   test_auto_filter.cpp
+  test_auto_filter_derivative.cpp
   test_fixed_auto_filter.cpp
   test_isqrt.cpp
   test_fixed.cpp

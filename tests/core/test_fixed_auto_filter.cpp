@@ -163,7 +163,7 @@ TEST(FixedAutoFilter, FollowsTheSetupContract) {
   bad.memory_s = 2000.0;  // memory_s / T beyond 2^20
   EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
   bad = good;
-  bad.objective = qsmf::AutoObjective::derivative;  // not built
+  bad.objective = qsmf::AutoObjective::derivative;  // the float AutoFilter's only
   EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
   bad = good;
   bad.start.alpha = 0.5;

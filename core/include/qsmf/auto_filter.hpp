@@ -56,6 +56,17 @@
 // single fixed tuning's 5.9), ultrasonic moves with late dropouts from 1.42 to 1.31, the other
 // classes unchanged; jumping further (the third rung above, or the top one) was worse.
 //
+// The objective derivative scores x2 instead, with a delay and no Stein term: x2(k) against the
+// slope at k of a quadratic fitted to block means of later readings only (step_derivative;
+// reference_block() B readings a block, chosen so that the reference's variance is at most a
+// quarter of the live x2's error), whose noise is independent of x2(k)'s, so that the score
+// expects x2's mean square error plus a constant common to every filter (up to the reference's
+// bias, the signal's third derivative times (B T)^2; tests/core/test_auto_filter_derivative.cpp).
+// Its lag guard is off (x2's best F lags x1 by far more than the guard allows). Measured on a
+// sine under noise (that test): from 100x above and 10x below the best fixed F for x2 it ends
+// within 1.08 of that filter's x2 RMSE; from 100x below it can stay low (x2's error is flat in F
+// where the filter cannot follow the signal at all, x2 near 0: no rung near it is better).
+//
 // Assumptions and limits: the noise is white (the offline tuner's lag-1 correction for correlated
 // noise is not made here), alpha stays as given, the ladder cannot leave [F_min, F_max], and the
 // first epoch (memory_s / 4) scores nothing (the noise estimate settles). A switch takes effect
@@ -64,6 +75,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "qsmf/detail/derivative_reference.hpp"
 #include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
 #include "qsmf/filter.hpp"
@@ -113,8 +125,10 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
   if (!(p.memory_s >= R(8) * p.start.T && p.memory_s / p.start.T <= R(1e9)))
     return Status::bad_param;
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
-  // Not built yet: refused rather than silently scored for the value.
-  if (p.objective != AutoObjective::value || p.adapt_alpha) return Status::bad_param;
+  if (p.objective != AutoObjective::value && p.objective != AutoObjective::derivative)
+    return Status::bad_param;
+  // Not built yet: refused rather than silently scored with alpha as given.
+  if (p.adapt_alpha) return Status::bad_param;
   return Status::ok;
 }
 
@@ -164,6 +178,7 @@ template <class R, size_t K> class AutoFilter {
     // costs never add up on one sample.
     odd_ = !odd_;
     const bool scored = !odd_ && observe(u);
+    if (p_.objective == AutoObjective::derivative) return step_derivative(u);
     u2_ = u1_;
     u1_ = u;
     if (have_ < 2u) ++have_;
@@ -199,7 +214,8 @@ template <class R, size_t K> class AutoFilter {
       Lane& l = lanes_[i];
       qsmf::step(Coeffs<R>{Params<R>{rung_F(l.rung), p_.start.alpha, p_.start.T}}, l.t.s, u, dt);
     }
-    have_ = 0;  // the second difference needs equal periods: start it again
+    have_ = 0;   // the second difference needs equal periods: start it again
+    clean_ = 0;  // and x2's reference its m readings
     return live_.s.x1;
   }
 
@@ -216,7 +232,19 @@ template <class R, size_t K> class AutoFilter {
   }
   // The running estimates, for reports: the noise variance s2 and the live filter's error.
   constexpr R noise_variance() const { return s2_; }
-  constexpr R live_error() const { return weight_ > R(0) ? score_ / weight_ - s2_ : R(0); }
+  // (Of x1 in input units^2 for the objective value, of x2 in (input units/s)^2 for derivative.)
+  constexpr R live_error() const {
+    return weight_ > R(0) ? score_ / weight_ - score_constant() : R(0);
+  }
+  // The objective derivative's reference (step_derivative): x2 at k against the slope of a
+  // quadratic through the means of ref_taps blocks of B readings, ref_gap to ref_gap + ref_taps - 1
+  // blocks after k's; sum w_j^2 of its weights (per block), for reports and tests: its variance
+  // is s2 w2 / (B^3 T^2) for white noise.
+  static constexpr uint32_t ref_gap = 2;
+  static constexpr uint32_t ref_taps = 8;
+  static constexpr R reference_w2() { return ref_.w2; }
+  // B, the readings per block of that reference now (1 until the first scores).
+  constexpr uint32_t reference_block() const { return block_; }
 
   // As Filter::reset: every filter takes (x1, x2); the tuning and the scores stay.
   constexpr void reset(R x1, R x2) {
@@ -224,6 +252,7 @@ template <class R, size_t K> class AutoFilter {
     detail::reset_state(live_.k, live_.s, x1, x2);
     for (size_t i = 0; i < lanes; ++i) take_live_state(lanes_[i].t);
     have_ = 0;
+    clean_ = 0;
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
@@ -307,6 +336,7 @@ template <class R, size_t K> class AutoFilter {
     s2_ = mean_e_now * mean_e_now * R(0.26179938779914941);
     two_s2_ = R(2) * s2_;
     const bool masked = mean_r > R(0) && r > R(5) * mean_r && masked_run_ < 8u;
+    mean_r_ = mean_r;  // for the objective derivative's mask of every sample
     // Updated on masked samples too (clipped), so that it follows noise that grows: it would
     // otherwise mask the new noise for good.
     acc_r_ += gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
@@ -321,7 +351,7 @@ template <class R, size_t K> class AutoFilter {
       lag_a_ += (r - lag_a_) * R(0.0625);
       if (lag_n_ < 16u) ++lag_n_;
     }
-    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_a_ > R(2) * mean_r &&
+    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_a_ > R(2) * mean_r && lag_guarded() &&
         detail::abs(lag_m_) > R(0.9) * lag_a_ && switch_to_ == K && F_ < p_.F_max) {
       switch_to_ = K / 2 + 1;
       lag_n_ = 0;
@@ -420,6 +450,129 @@ template <class R, size_t K> class AutoFilter {
     next_ = 0;
   }
 
+  // The objective derivative (step() on a checked sample, after observe()): x2 scored with a
+  // delay against a reference made of later readings only. The readings are taken in blocks of B
+  // samples (B odd); when a block ends, x2(k) at the centre k of the block 9 blocks back is judged
+  // against the slope at k of the least-squares quadratic through the means of the last 8 blocks
+  // (offsets 2..9 blocks from k: detail/derivative_reference.hpp). Its noise is independent of
+  // x2(k)'s for white noise (and for noise correlated over less than the gap, B + (B + 1) / 2
+  // samples), so E (x2 - ref)^2 = MSE(x2) + Var(ref) + (a bias term common to every filter), and
+  // the ranking needs no Stein term. B sets the reference's noise against its bias: it is made
+  // about half the filter's own time scale sqrt(sigma / F) (live F, sigma the noise estimate),
+  // chosen again at each switch (ref_block()). Masked samples: as observe() masks (more than 5
+  // mean residuals off the live prediction, in runs of at most 16), but on every sample; a block
+  // that holds one makes the next 10 judgements void.
+  constexpr R step_derivative(R u) {
+    const R r = detail::abs(u - (live_.s.x1 + live_.s.v));
+    const bool masked = mean_r_ > R(0) && r > R(5) * mean_r_ && d_masked_run_ < 16u;
+    // A run that long is a change of level (or a lag) rather than impulses: its blocks count as
+    // clean, else a filter lagging by more than the mask would never be judged again.
+    if (!masked && d_masked_run_ >= 16u) {
+      block_dirty_ = false;
+      clean_ = hist_len;
+    }
+    d_masked_run_ = masked ? d_masked_run_ + 1u : 0u;
+    u2_ = u1_;
+    u1_ = u;
+    if (have_ < 2u) ++have_;
+    if (seen_ < epoch_) ++seen_;
+    step_scored(live_, u, false);
+    for (size_t i = 0; i < lanes; ++i) {
+      step_scored(lanes_[i].t, u, false);
+      ++lanes_[i].age;
+    }
+    if (seen_ >= epoch_ && ladder_ != hist_ladder_) {  // the first scores, or a switch
+      hist_ladder_ = ladder_;
+      live_age_ = 0;
+      const uint32_t B = ref_block();
+      d_gain_ = gain_ * R(B) * R(0.5);  // gain_ is per scored sample, every other one
+      if (d_gain_ > R(0.5)) d_gain_ = R(0.5);
+      if (B != block_) {
+        block_ = B;
+        inv_block_ = R(1) / R(B);
+        clean_ = 0;
+        block_n_ = 0;
+        block_acc_ = R(0);
+      }
+    }
+    if (live_age_ <= ref_span()) ++live_age_;
+    block_dirty_ = block_dirty_ || masked;
+    block_acc_ += u;
+    ++block_n_;
+    if (block_n_ == (block_ + 1u) / 2u) {  // the block's centre: x2 waits to be judged
+      const R inv_T = live_.k.inv_T;
+      hist_[0][hist_pos_] = live_.s.v * inv_T;
+      for (size_t i = 0; i < lanes; ++i) hist_[1 + i][hist_pos_] = lanes_[i].t.s.v * inv_T;
+    }
+    if (block_n_ == block_) end_block();
+    if (odd_) schedule();
+    return live_.s.x1;
+  }
+
+  static constexpr uint32_t hist_len = ref_gap + ref_taps;  // blocks from the judged to the last
+
+  constexpr void end_block() {
+    const R mean = block_acc_ * inv_block_;
+    means_[means_pos_] = mean;
+    means_[means_pos_ + ref_taps] = mean;
+    means_pos_ = means_pos_ + 1u == ref_taps ? 0u : means_pos_ + 1u;
+    clean_ = block_dirty_ ? 0u : (clean_ < hist_len ? clean_ + 1u : clean_);
+    block_dirty_ = false;
+    block_acc_ = R(0);
+    block_n_ = 0;
+    hist_pos_ = hist_pos_ + 1u == hist_len ? 0u : hist_pos_ + 1u;  // now the judged block's
+    if (!(seen_ >= epoch_ && clean_ >= hist_len && live_age_ > ref_span())) return;
+    R ref = R(0);
+    const R* m = means_ + means_pos_;  // the oldest of the last ref_taps blocks first
+    for (uint32_t j = 0; j < ref_taps; ++j) ref += ref_.w[j] * m[j];
+    ref = ref * inv_block_ * live_.k.inv_T;
+    const R e_live = hist_[0][hist_pos_] - ref;
+    const R t_live = e_live * e_live;
+    weight_ += d_gain_ * (R(1) - weight_);
+    score_ += d_gain_ * (t_live - score_);
+    last_mse_ = score_ / weight_ - score_constant();
+    for (size_t i = 0; i < lanes; ++i) {
+      Lane& l = lanes_[i];
+      if (l.age <= burn_ + ref_span()) continue;  // its x2(k) from before its burn-in ended
+      const R e = hist_[1 + i][hist_pos_] - ref;
+      l.diff += (e * e - t_live) * R(block_);  // as if each of the block's samples were scored
+      l.scored += block_;
+    }
+  }
+
+  // Samples from a judged x2 to its judgement, at most.
+  constexpr uint32_t ref_span() const { return (hist_len + 1u) * block_; }
+
+  // B: the reference's variance s2 w2 / (B^3 T^2) at most a quarter of the live x2's mean square
+  // error as last scored (the smallest such B, so that the reference's bias, which grows as B^2,
+  // stays small), odd; before any score, half of the filter's time scale sqrt(sigma / F). At most
+  // a fifth of a lane's window (4 part_ samples) from x2(k) to its judgement.
+  constexpr uint32_t ref_block() const {
+    const uint32_t top = (4u * part_) / (5u * (hist_len + 1u));
+    uint32_t B = 1;
+    const R mse = last_mse_;
+    if (mse > R(0)) {
+      const R need = s2_ * ref_.w2 * live_.k.inv_T * live_.k.inv_T / (R(0.25) * mse);
+      while (2u * B + 1u <= top && R(B) * R(B) * R(B) < need) B = 2u * B + 1u;
+      return B;
+    }
+    const R b = R(0.5) * detail::sqrt(detail::sqrt(s2_) / F_) * live_.k.inv_T;
+    B = b < R(1) ? 1u : (b > R(top) ? top : uint32_t(b));
+    return B % 2u == 1u ? B : B + 1u;
+  }
+
+  // The lag guard serves the value: x2's best F lags x1 by far more than the value's does (on a
+  // sine under noise, 68 times lower in F), and the guard, raising F at the first one-signed
+  // residuals after a switch down, undid every such switch (measured in
+  // test_auto_filter_derivative.cpp).
+  constexpr bool lag_guarded() const { return p_.objective == AutoObjective::value; }
+
+  // What live_error() subtracts: SURE's -s2 for the value; the reference's variance for x2.
+  constexpr R score_constant() const {
+    if (p_.objective != AutoObjective::derivative) return s2_;
+    return s2_ * inv_block_ * ref_.w2 * inv_block_ * inv_block_ * live_.k.inv_T * live_.k.inv_T;
+  }
+
   // Rung j of the ladder around the live F: F x ratio^(j - (K-1)/2), within [F_min, F_max].
   constexpr R rung_F(size_t j) const {
     const R f = F_ * rung_factor_[j];
@@ -467,6 +620,27 @@ template <class R, size_t K> class AutoFilter {
   size_t scan_best_ = K;
   R scan_gain_ = R(0);
   bool odd_ = true;  // the last sample was odd: the first is even, scored
+  // The objective derivative's state (step_derivative): the means of the last ref_taps blocks,
+  // twice so that the FIR reads them in one run; the x2 of the live filter and the lanes at the
+  // centres of the last hist_len blocks; the block being gathered; clean blocks in a row.
+  static constexpr detail::DerivativeReference<R, ref_taps> ref_ =
+      detail::derivative_reference<R, ref_gap, ref_taps>();
+  R means_[2 * ref_taps] = {};
+  R hist_[1 + lanes][hist_len] = {};
+  R block_acc_ = R(0);
+  R inv_block_ = R(1);
+  R d_gain_ = R(0);    // the live score's forgetting per judgement: B samples' worth
+  R mean_r_ = R(0);    // observe()'s mean residual, for the mask
+  R last_mse_ = R(0);  // live_error() at the last judgement (a switch clears the score)
+  uint32_t block_ = 1;
+  uint32_t block_n_ = 0;
+  uint32_t means_pos_ = 0;
+  uint32_t hist_pos_ = 0;
+  uint32_t hist_ladder_ = 0xFFFFFFFFu;
+  uint32_t clean_ = 0;
+  uint32_t live_age_ = 0;
+  uint32_t d_masked_run_ = 0;
+  bool block_dirty_ = false;
 };
 
 }  // namespace qsmf

@@ -198,6 +198,8 @@ class FixedAutoFilter {
   constexpr Status setup(const AutoParams<double>& p) {
     const Status s = qsmf::check(p);
     if (s != Status::ok) return s;
+    // The objective derivative is the float AutoFilter's only (auto_filter.hpp): refused here.
+    if (p.objective != AutoObjective::value) return Status::bad_param;
     if (base_.status() != Status::ok) return base_.status();
     if (!(p.memory_s / p.start.T <= double(1 << 20))) return Status::bad_param;
     const double rise = detail::sqrt(p.ratio);
