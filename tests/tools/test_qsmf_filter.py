@@ -777,6 +777,30 @@ class AutoTest(unittest.TestCase):
             self.assertLessEqual(abs(g2 - e2), 1e-6, f"x2 at sample {k}")
         self.assertEqual(got[0], (us[0], 0.0))
 
+    def test_objective_derivative(self):
+        # x2's error chosen: on the slow sine started 100 times above x2's best fixed F (about
+        # 560 here, x1's about 4e4; tests/core/test_auto_filter_derivative.cpp), it must end far
+        # below where the objective value ends, x2 closer to the truth's slope than value's, and
+        # still be (21) at the traced F.
+        n = 60000
+        us = noisy_sine(n, self.T, 0.2, seed=14)
+        common = ["--F-min", "1", "--F-max", "1e7", "--F-start", "5.6e4"]
+        got, rows, _ = self.run_auto(us, common + ["--objective", "derivative"])
+        val, vrows, _ = self.run_auto(us, common)
+        self.assertGreaterEqual(len(rows), 2, "no switch on a start 100x too high")
+        self.assertLess(rows[-1][1], 2000)
+        self.assertGreater(vrows[-1][1] / rows[-1][1], 10)
+        slope = [10 * 2 * math.pi * 0.5 * math.cos(2 * math.pi * 0.5 * k * self.T) for k in range(n)]
+        def x2_rmse(out):
+            return math.sqrt(sum((out[k][1] - slope[k]) ** 2 for k in range(40000, n)) / (n - 40000))
+        self.assertLess(x2_rmse(got), 0.5 * x2_rmse(val))
+        F_at = {-1: rows[0][1]}
+        for t, F, alpha in rows[1:]:
+            F_at[round(t / self.T)] = F
+        want = qsmf_switching(us, F_at, 4.0, self.T)
+        for k, ((g1, _), (e1, _)) in enumerate(zip(got, want)):
+            self.assertLessEqual(abs(g1 - e1), 1e-9, f"x1 at sample {k}")
+
     def test_range_from_the_input_and_its_middle(self):
         us = noisy_sine(3000, self.T, 0.05, seed=12)
         _, rows, err = self.run_auto(us, [])
@@ -804,7 +828,6 @@ class AutoTest(unittest.TestCase):
     def test_not_yet_and_errors(self):
         ok = ["--F-min", "1", "--F-max", "1e4"]
         for extra, needles in [
-                (ok + ["--objective", "derivative"], ["--objective derivative", "not in this build's qsmf::AutoFilter yet"]),
                 (ok + ["--alpha", "auto"], ["--alpha auto", "not in this build's qsmf::AutoFilter yet"]),
                 (ok + ["--objective", "speed"], ["--objective", "'speed' is not value or derivative"]),
                 (["--F-min", "10"], ["--F-max"]),

@@ -408,15 +408,16 @@ Filter:
                             --alpha A    alpha (default 4); --alpha auto chooses it too
                                 (the same as --adapt-alpha yes; default no)
                             --objective value|derivative  the error its scores estimate, of x1
-                                (default) or of x2
+                                (default) or of x2 (judged against later readings, so its
+                                scores lag the input by about 10 blocks of readings)
                             --ladder R   the candidates' step in F (default 4)
                             --memory-s S the scores' time constant in s (default 10, >= 8 T)
                             --margin M   how much better a candidate must score to take over
                                 (default 0.05)
                             --trace-params FILE  one line "t F alpha" for the start and for each
                                 switch: t in s (the sample's time stamp, or its index times T)
-                            A choice this build's AutoFilter does not do yet (--objective
-                            derivative, --alpha auto) is refused with exit status 2
+                            A choice this build's AutoFilter does not do yet (--alpha auto) is
+                            refused with exit status 2
                   x2 is each filter's derivative: the sliding mode filters' and the Kalman
                   filter's velocity state x2; for butterworth, median and one-euro the
                   backward difference of the output, (x1(k) - x1(k-1)) / T.

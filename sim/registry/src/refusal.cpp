@@ -117,21 +117,14 @@ std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
     return "invalid parameters: " + std::to_string(s.values.size()) + " values for " +
            name(s.kind) + ", which takes " + std::to_string(params(s.kind).size());
   if (s.kind == Kind::auto_ && st == Status::bad_param) {
-    // The options the core has in its API but does not do yet: say so, not "out of its domain".
+    // The option the core has in its API but does not do yet: say so, not "out of its domain".
     Spec plain = s;
-    plain.values[auto_param::objective] = 0;
     plain.values[auto_param::adapt_alpha] = 0;
     const Words w(s, style);
-    const bool asked =
-        s.values[auto_param::objective] == 1 || s.values[auto_param::adapt_alpha] == 1;
-    if (asked && check(plain) == Status::ok) {
-      std::string what;
-      for (size_t i : {size_t(auto_param::objective), size_t(auto_param::adapt_alpha)})
-        if (s.values[i] == 1) what += (what.empty() ? "" : " with ") + w.one(i);
-      return "invalid parameter: " + what +
-             ": not in this build's qsmf::AutoFilter yet (it scores x1's error, with alpha as "
-             "given; its check() refuses the choice)";
-    }
+    if (s.values[auto_param::adapt_alpha] == 1 && check(plain) == Status::ok)
+      return "invalid parameter: " + w.one(auto_param::adapt_alpha) +
+             ": not in this build's qsmf::AutoFilter yet (it keeps alpha as given; its check() "
+             "refuses the choice)";
   }
   std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;

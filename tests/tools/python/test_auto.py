@@ -93,10 +93,28 @@ def test_copy_and_pickle_continue_the_same():
     assert f.params["objective"] == "value" and f.params["adapt_alpha"] is False
 
 
+def test_objective_derivative():
+    # Started 100 times above x2's best fixed F (about 560 on this sine; x1's about 4e4): x2's
+    # error chosen, it ends far below the objective value's F and its x2 is closer to the slope;
+    # the function, the class and qsmf.filter agree.
+    n = 60000
+    u = noisy_sine(n, 0.2, seed=26)
+    slope = 10 * np.pi * np.cos(np.pi * np.arange(n) * T)
+    d = qsmf.AutoFilter(T, 1.0, 1e7, F_start=5.6e4, objective="derivative")
+    v = qsmf.AutoFilter(T, 1.0, 1e7, F_start=5.6e4)
+    _, d2 = d(u)
+    _, v2 = v(u)
+    assert d.params["objective"] == "derivative"
+    assert d.switches >= 1 and d.F < 2000 and v.F / d.F > 10
+    rmse = lambda x2: np.sqrt(np.mean((x2[40000:] - slope[40000:]) ** 2))
+    assert rmse(d2) < 0.5 * rmse(v2)
+    a1, a2 = qsmf.auto(u, T, 1.0, 1e7, F_start=5.6e4, objective="derivative")
+    b1, b2 = qsmf.filter(u, "auto", T=T, F_min=1.0, F_max=1e7, F_start=5.6e4, objective="derivative")
+    assert np.array_equal(a2, d2) and np.array_equal(a1, b1) and np.array_equal(a2, b2)
+
+
 def test_refusals_say_why():
     u = noisy_sine(1000, 0.05, seed=25)
-    with pytest.raises(ValueError, match="objective=derivative: not in this build's qsmf::AutoFilter yet"):
-        qsmf.auto(u, T, 1.0, 1e4, objective="derivative")
     with pytest.raises(ValueError, match="adapt_alpha=yes: not in this build's qsmf::AutoFilter yet"):
         qsmf.filter(u, "auto", "auto", T, F_min=1.0, F_max=1e4)
     with pytest.raises(ValueError, match="objective: expected 'value' or 'derivative'"):
