@@ -26,7 +26,10 @@ inline hal::TimeSource time_of(const ChannelConfig& c) {
 inline constexpr size_t auto_candidates = 8;
 template <class V> using AutoFilterOf = qsmf::AutoFilter<V, auto_candidates>;
 inline AutoParams<double> auto_params(const ChannelConfig& c) {
-  return AutoParams<double>{{c.F, c.alpha, c.T}, c.F_min, c.F_max};
+  AutoParams<double> p{{c.F, c.alpha, c.T}, c.F_min, c.F_max};
+  p.objective = c.objective == TuneFor::derivative ? qsmf::AutoObjective::derivative
+                                                   : qsmf::AutoObjective::value;
+  return p;
 }
 
 // A sensor's HAL configs (decoder and codec) with the keys every sensor has.

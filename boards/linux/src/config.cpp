@@ -225,7 +225,8 @@ enum class K : uint8_t {
   output_status,
   output_counter,  // sensor = dbc
   F_min,
-  F_max,  // [channel] with F = auto
+  F_max,      // [channel] with F = auto
+  objective,  // [channel] with F = auto
   count
 };
 constexpr size_t key_count = size_t(K::count);
@@ -487,6 +488,11 @@ constexpr Key keys[] = {
      },
      [](const NC&, const CC&) { return std::string("with F = auto: required"); },
      "with F = auto: the largest F the filter may choose"},
+    {K::objective, "objective", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, tune_fors, c.objective); },
+     [](const NC&, const CC& c) { return word_of(tune_fors, c.objective); },
+     "with F = auto: the error the filter's scores estimate, `value` (x1's) or `derivative` "
+     "(x2's, a velocity: its F ends lower)"},
 };
 
 constexpr bool keys_in_order() {
@@ -579,7 +585,7 @@ bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen) {
 bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
   const std::string section = "[channel " + c.name + "]: ";
   if (!c.F_auto) {
-    for (K k : {K::F_min, K::F_max})
+    for (K k : {K::F_min, K::F_max, K::objective})
       if (seen.has(k)) return p.fail_line(seen.at(k), "key '" + name(k) + "': only with F = auto");
     return true;
   }

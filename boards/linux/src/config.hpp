@@ -45,7 +45,8 @@ struct ChannelConfig {
   // F = auto: qsmf::AutoFilter chooses F in [F_min, F_max] while the node runs (float, double).
   bool F_auto = false;
   double F_min = 0, F_max = 0;
-  double T = 0;                  // nominal period, s
+  TuneFor objective = TuneFor::value;  // F = auto: what its scores estimate the error of
+  double T = 0;                        // nominal period, s
   bool from_timestamps = false;  // dt from timestamps instead of T (T is then the nominal period)
   bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or
                                     // the log's (replay) instead of the sensor's own field

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <random>
 #include <sstream>
 #include <string>
@@ -129,6 +131,33 @@ TEST(NodeAuto, WriteConfigKeepsTheLearnedTuning) {
   // A config without F = auto comes back as it was.
   auto fixed = node_of(head + "F = 100\n");
   EXPECT_EQ(qsmf::node::with_learned_tuning(head + "F = 100\n", *fixed), head + "F = 100\n");
+}
+
+// objective = derivative reaches the channel's AutoFilter: on the same frames it scores x2 and
+// so chooses otherwise than the objective value (the outputs part: the two are deterministic and
+// equal until one switches), and --write-config comments the key out with the range (a fixed F
+// refuses it). (On this encoder's noise, 126 deg/s a frame, x2's reference is too noisy for its
+// 1.25 s windows to rank the rungs: it keeps its start F. A longer memory_s would.)
+TEST(NodeAuto, ObjectiveDerivativeReachesTheFilter) {
+  const std::string conf = switching_conf + "objective = derivative\n";
+  auto d = node_of(conf);
+  auto v = node_of(switching_conf);
+  const Collect od = run(*d, 20000), ov = run(*v, 20000);
+  ASSERT_EQ(od.frames.size(), ov.frames.size());
+  ASSERT_TRUE(d->tuning(0).is_auto);
+  size_t differ = 0;
+  for (size_t i = 0; i < od.frames.size(); ++i)
+    if (std::memcmp(od.frames[i].data, ov.frames[i].data, sizeof od.frames[i].data) != 0) ++differ;
+  EXPECT_GT(differ, 0u);
+  std::printf("derivative: F %.4g, %u switches; value: F %.4g, %u switches; %zu frames differ\n",
+              d->tuning(0).F, d->tuning(0).switches, v->tuning(0).F, v->tuning(0).switches, differ);
+  const std::string text = qsmf::node::with_learned_tuning(conf, *d);
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  ASSERT_TRUE(qsmf::node::parse_config(text, "learned.conf", cfg, err)) << err << "\n" << text;
+  EXPECT_FALSE(cfg.channels[0].F_auto);
+  EXPECT_EQ(cfg.channels[0].F, d->tuning(0).F);
+  EXPECT_NE(text.find("# objective = derivative  # F = auto's range"), std::string::npos) << text;
 }
 
 // sensor = dbc takes F = auto too (DbcChannel<V, AutoFilter>): the diffdrive example's left

@@ -141,7 +141,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     ++keys;
     EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
-  EXPECT_EQ(keys, 38u);
+  EXPECT_EQ(keys, 39u);
 }
 
 // F = auto: the range is required, ordered and only with F = auto; the first F is its geometric
@@ -167,6 +167,19 @@ TEST(NodeConfig, FAutoTakesItsRange) {
             "no fixed-point version yet)");
   EXPECT_EQ(error_of(head + "F = auto\nF_min = 0\n"),
             "n.conf:7: key 'F_min': expected a number > 0 (input units/s^2), got 0");
+  // objective: what the scores judge, x1 (value, the default) or x2 (derivative), to the filter.
+  EXPECT_EQ(c.channels[0].objective, qsmf::node::TuneFor::value);
+  EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).objective, qsmf::AutoObjective::value);
+  ASSERT_TRUE(parse_config(head + "F = auto\nF_min = 10\nF_max = 1000\nobjective = derivative\n",
+                           "n.conf", c, err))
+      << err;
+  EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).objective, qsmf::AutoObjective::derivative);
+  EXPECT_EQ(qsmf::node::AutoFilterOf<double>::check(qsmf::node::auto_params(c.channels[0])),
+            qsmf::Status::ok);
+  EXPECT_EQ(error_of(head + "F = 10\nobjective = derivative\n"),
+            "n.conf:7: key 'objective': only with F = auto");
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\nobjective = speed\n"),
+            "n.conf:9: key 'objective': expected value or derivative, got 'speed'");
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {
