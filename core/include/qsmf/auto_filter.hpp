@@ -296,7 +296,7 @@ template <class R, size_t K> class AutoFilter {
   // and then v' = v* = sgn(d) |v*| exactly, with dx1/du = c / (c + |v'|); a clamped step does not
   // depend on u (dx1/du = 0). (The offline tuner reads the same derivative off the step's result
   // instead: detail/step_sensitivity.hpp.)
-  constexpr R step_scored(Track& f, R u, bool score) const {
+  [[gnu::always_inline]] constexpr R step_scored(Track& f, R u, bool score) const {
     const R d = f.s.x1 - u;
     const R ad = detail::abs(d);
     const R m = detail::neg_vstar_magnitude(ad, detail::sqrt(f.k.half_c + ad), f.k);
@@ -462,7 +462,10 @@ template <class R, size_t K> class AutoFilter {
   // chosen again at each switch (ref_block()). Masked samples: as observe() masks (more than 5
   // mean residuals off the live prediction, in runs of at most 16), but on every sample; a block
   // that holds one makes the next 10 judgements void.
-  constexpr R step_derivative(R u) {
+  // (Out of line, and step_scored always inline: the value's step then stays as it was but for
+  // the dispatch; still, on the Cortex-M4F the objective value went from 248.8 to 255.6
+  // instructions a sample on average, 338 to 349 at most: docs/budgets.md.)
+  [[gnu::noinline]] constexpr R step_derivative(R u) {
     const R r = detail::abs(u - (live_.s.x1 + live_.s.v));
     const bool masked = mean_r_ > R(0) && r > R(5) * mean_r_ && d_masked_run_ < 16u;
     // A run that long is a change of level (or a lag) rather than impulses: its blocks count as
