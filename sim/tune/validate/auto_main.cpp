@@ -2,7 +2,8 @@
 // "Self-tuning").
 //   qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]
 //                      [--memory S | --memory-fraction F] [--start FRACTION]
-//                      [--settle FRACTION] [--markdown] [--trace FILE.csv] [--detail]
+//                      [--settle FRACTION] [--objective value|derivative] [--markdown]
+//                      [--trace FILE.csv] [--detail]
 //                      [--check [--max-changing M] [--max-median M] [--max-worst W]
 //                               [--no-beat-single]]
 // Prints, per class, the median and worst of a recording's figure: on the changing classes its
@@ -11,7 +12,9 @@
 // tuner's and the times it takes from 100 x too high and too low. --check exits 1 unless issue
 // 21's targets hold (or the limits given): changing median <= 1.15 and each changing class's
 // median below the best single fixed's; stationary median <= 1.10 and worst <= 1.30 over the
-// recommended classes.
+// recommended classes. --objective derivative runs AutoFilter's objective derivative and judges
+// x2 against the truth's derivative the same way (each regime's best fixed for x2; the offline
+// tuner's objective derivative's x2).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -36,7 +39,8 @@ constexpr double target_median = 1.10, target_worst = 1.30;  // issue 21: statio
 const char* const usage_text =
     "usage: qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]\n"
     "                          [--memory S | --memory-fraction F] [--start FRACTION]\n"
-    "                          [--settle FRACTION] [--markdown] [--trace FILE.csv] [--detail]\n"
+    "                          [--settle FRACTION] [--objective value|derivative] [--markdown]\n"
+    "                          [--trace FILE.csv] [--detail]\n"
     "                          [--check [--max-changing M] [--max-median M] [--max-worst W]\n"
     "                                   [--no-beat-single]]\n"
     "       qsmf-auto-validate --help | --version\n"
@@ -47,7 +51,9 @@ const char* const usage_text =
     "the time to converge from 100 x too high and too low. --check exits 1 unless the changing\n"
     "median <= --max-changing (1.15) and, unless --no-beat-single, every changing class's median\n"
     "is below the best single fixed's; and the recommended stationary median <= --max-median\n"
-    "(1.10) and worst <= --max-worst (1.30): issue 21's targets by default.\n";
+    "(1.10) and worst <= --max-worst (1.30): issue 21's targets by default. --objective\n"
+    "derivative: AutoFilter's objective derivative, every RMSE x2's against the truth's\n"
+    "derivative (the regimes' best fixed for x2; the offline tuner's objective derivative).\n";
 
 [[noreturn]] void usage(const std::string& why) {
   const char* const hint = " (see --help)";
@@ -104,7 +110,12 @@ int main(int argc, char** argv) {
       opt.start = number(-1e-9);
     else if (a == "--settle")
       opt.settle = number(0);
-    else if (a == "--markdown")
+    else if (a == "--objective") {
+      const std::string v = value();
+      if (v != "value" && v != "derivative")
+        usage("--objective: '" + v + "' is not value or derivative");
+      opt.derivative = v == "derivative";
+    } else if (a == "--markdown")
       markdown = true;
     else if (a == "--trace")
       trace_path = value();

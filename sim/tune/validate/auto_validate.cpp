@@ -34,6 +34,7 @@ AutoRun run_auto(const qsmf::sim::Trace& tr, const std::vector<double>& sentinel
                  double F_min, double F_max, const AutoOptions& o) {
   AutoParams<double> p{{F0, auto_alpha, tr.T}, F_min, F_max};
   p.memory_s = o.memory_s;
+  if (o.derivative) p.objective = AutoObjective::derivative;
   AutoFilter<double, K> f{p};
   if (f.status() != Status::ok)
     throw std::runtime_error(std::string("AutoFilter refused its parameters: ") +
@@ -73,11 +74,27 @@ double rmse(const std::vector<double>& y, const std::vector<double>& truth, size
   return std::sqrt(s / double(to - from));
 }
 
-// The tuner's range (and its choice), as qsmf-filter --F auto takes it.
-Result offline(const qsmf::sim::Trace& tr, const std::vector<double>& sentinels) {
+// The tuner's range (and its choice), as qsmf-filter --F auto takes it; with `derivative`, the
+// objective derivative's choice for qsmf's x2 (the velocity stage not searched).
+Result offline(const qsmf::sim::Trace& tr, const std::vector<double>& sentinels,
+               bool derivative = false) {
   Options opt;
   opt.sentinels = sentinels;
+  if (derivative) {
+    opt.objective = Objective::derivative;
+    opt.velocity_stage = false;
+  }
   return tune(tr.u, tr.T, opt);
+}
+
+// What is judged: x1 against the truth, or (objective derivative) x2 against its derivative.
+const std::vector<double>& judged(const AutoRun& a, const AutoOptions& o) {
+  return o.derivative ? a.x2 : a.x1;
+}
+const std::vector<double>& truth_of(const qsmf::sim::Trace& tr, const AutoOptions& o) {
+  if (o.derivative && !tr.has_truth_d())
+    throw std::logic_error("auto_validate: a recording without the truth's derivative");
+  return o.derivative ? tr.truth_d : tr.truth;
 }
 
 // Where AutoFilter starts: at `start` of the way from F_min to F_max, on a log scale.
@@ -122,7 +139,8 @@ ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o) 
   const AutoRun a = run_auto(tr, r.sentinels, row.start_F, off.diag.F_min, off.diag.F_max, o);
   row.switches = a.switches;
   row.F_trace = a.F_trace;
-  for (Regime& g : row.regimes) g.auto_rmse = rmse(a.x1, tr.truth, g.from, g.to);
+  const std::vector<double>& truth = truth_of(tr, o);
+  for (Regime& g : row.regimes) g.auto_rmse = rmse(judged(a, o), truth, g.from, g.to);
 
   // The fixed grid: c = F T^2 at 24 per decade from the truth's range R down to R / N^2, and
   // alpha in {1, 1.5, 2, 3, 4, 6}; each filter run over the whole recording as qsmf-filter runs
@@ -138,12 +156,14 @@ ChangingRow validate_changing(const ChangingRecording& r, const AutoOptions& o) 
     for (int s = 0; s <= steps; ++s) {
       const double F = R * std::pow(10.0, -double(s) / 24) / T2;
       if (check(Params<double>{F, alpha, tr.T}) != Status::ok) continue;
-      const std::vector<double> y = run_filter(tr.u, cls, tr.T, {F, alpha, true});
-      const double whole = rmse(y, tr.truth, settle, n);
+      std::vector<double> x2;
+      std::vector<double> y = run_filter(tr.u, cls, tr.T, {F, alpha, true}, &x2);
+      if (o.derivative) y = std::move(x2);
+      const double whole = rmse(y, truth, settle, n);
       std::vector<double> per(row.regimes.size());
       for (size_t i = 0; i < row.regimes.size(); ++i) {
         Regime& g = row.regimes[i];
-        per[i] = rmse(y, tr.truth, g.from, g.to);
+        per[i] = rmse(y, truth, g.from, g.to);
         if (per[i] < g.best_rmse) g.best_rmse = per[i], g.best_F = F, g.best_alpha = alpha;
         if (alpha == auto_alpha && per[i] < g.best_at_alpha)
           g.best_at_alpha = per[i], g.best_F_at_alpha = F;
@@ -166,11 +186,14 @@ StationaryRow validate_stationary(const Recording& r, const AutoOptions& o) {
   row.seed = r.seed;
   row.recommended = r.cls->recommended;
   row.seconds = double(tr.size()) * tr.T;
-  const Result off = offline(tr, r.cls->sentinels);
+  const Result off = offline(tr, r.cls->sentinels, o.derivative);
   row.tuned_F = off.F;
   std::vector<SampleClass> cls(tr.size(), SampleClass::kept);
   if (off.hold_sentinels) cls = held(tr, r.cls->sentinels);
-  const std::vector<double> y = run_filter(tr.u, cls, tr.T, {off.F, off.alpha, off.hold_sentinels});
+  std::vector<double> x2;
+  std::vector<double> y = run_filter(tr.u, cls, tr.T, {off.F, off.alpha, off.hold_sentinels}, &x2);
+  if (o.derivative) y = std::move(x2);
+  const std::vector<double>& truth = truth_of(tr, o);
   AutoOptions own = o;
   if (o.memory_fraction > 0) own.memory_s = o.memory_fraction * row.seconds;
   row.memory_s = own.memory_s;
@@ -178,10 +201,10 @@ StationaryRow validate_stationary(const Recording& r, const AutoOptions& o) {
   const size_t from = std::max<size_t>(size_t(std::ceil(0.1 * double(n))),
                                        size_t(std::ceil(3 * own.memory_s / tr.T)));
   row.from_s = double(from) * tr.T;
-  row.tuned_rmse = rmse(y, tr.truth, std::min(from, n - 1), n);
+  row.tuned_rmse = rmse(y, truth, std::min(from, n - 1), n);
   const double centre = start_F(off, o);
   const AutoRun a = run_auto(tr, r.cls->sentinels, centre, off.diag.F_min, off.diag.F_max, own);
-  row.auto_rmse = rmse(a.x1, tr.truth, std::min(from, n - 1), n);
+  row.auto_rmse = rmse(judged(a, own), truth, std::min(from, n - 1), n);
   row.switches = a.switches;
   row.auto_F = a.F_trace.back().second;
 
@@ -194,8 +217,9 @@ StationaryRow validate_stationary(const Recording& r, const AutoOptions& o) {
     double se_a = 0, se_t = 0, found = nan;
     // Backwards from the end: the suffix sums of both errors, checked at every grid point.
     for (size_t k = n; k-- > 0;) {
-      se_a += (s.x1[k] - tr.truth[k]) * (s.x1[k] - tr.truth[k]);
-      se_t += (y[k] - tr.truth[k]) * (y[k] - tr.truth[k]);
+      const double e_a = judged(s, own)[k] - truth[k], e_t = y[k] - truth[k];
+      se_a += e_a * e_a;
+      se_t += e_t * e_t;
       if (k % grid == 0 && n - k >= 10 * grid) {
         if (se_a > 1.21 * se_t) break;  // not within from here: the last time that held stands
         found = double(k) * tr.T;

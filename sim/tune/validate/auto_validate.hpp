@@ -29,6 +29,10 @@ struct AutoOptions {
   // The start F: this far from F_min to F_max on a log scale; < 0: as the front ends start it,
   // qsmf::auto_start_F (7/8 of the way).
   double start = -1;
+  // The objective derivative: AutoFilter scores x2, and every RMSE here is x2's against the
+  // truth's derivative (the regimes' best fixed are x2's best, the offline tuner's choice is
+  // qsmf-tune --objective derivative's x2).
+  bool derivative = false;
 };
 
 struct Regime {

@@ -3,11 +3,21 @@
 # the truth on 12 recordings of each changing class (per regime, against each regime's own best
 # fixed (F, alpha)) and of each stationary class (against the offline tuner, at a memory of a
 # tenth of each recording), and its F over time on seed 1 of each changing class.
-#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR]   (defaults: build/default, auto-out)
+#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative]
+#   (defaults: build/default, auto-out; `derivative`: the objective derivative's tables, x2 judged
+#   against the truth's derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md)
 set -euo pipefail
 build=${1:-build/default}
 out=${2:-auto-out}
 mkdir -p "$out"
+if [[ ${3:-} == derivative ]]; then
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --objective derivative --markdown |
+    tee "$out/changing-derivative.md"
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 \
+    --objective derivative --markdown | tee "$out/stationary-derivative.md"
+  echo "wrote $out/changing-derivative.md, $out/stationary-derivative.md" >&2
+  exit 0
+fi
 "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --markdown --trace "$out/trace.csv" |
   tee "$out/changing.md"
 "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 --markdown |
