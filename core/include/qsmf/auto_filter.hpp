@@ -18,7 +18,7 @@
 // change of level).
 //
 // Evaluation windows, so that the cost per sample does not grow with K (a Cortex-M4F runs K = 4
-// and K = 8 alike in at most 338 instructions a sample, 8.3 plain float steps; docs/budgets.md):
+// and K = 8 alike in at most 349 instructions a sample, 8.6 plain float steps; docs/budgets.md):
 // only `lanes` = 2 candidate filters run at a time. Each runs one rung for a window of
 // memory_s / 8, starting from the live state (x1, v: every filter here has the same T, so the
 // state is handed over as it is), and gathers its t less the live filter's t on the same samples
