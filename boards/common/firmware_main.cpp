@@ -351,12 +351,30 @@ static_assert(autos_ok<4>(std::make_index_sequence<n_scenarios>{}) &&
                   autos_ok<8>(std::make_index_sequence<n_scenarios>{}),
               "the auto-tuned channel's parameters are refused for a scenario");
 static_assert(sizeof(Auto<8>) <= 1024, "the auto-tuned channel's state must fit 1 KiB");
+#if !QSMF_FW_FIXED
+// The objective derivative (K = 8), for its instruction counts: the same channels scoring x2.
+constexpr Auto<8> make_auto_derivative_at(size_t i) {
+  qsmf::AutoParams<float> p = qsmf::board::auto_channel_params<8>(setups[i]);
+  p.objective = qsmf::AutoObjective::derivative;
+  return Auto<8>{p};
+}
+template <size_t... I> constexpr auto make_autos_derivative(std::index_sequence<I...>) {
+  return std::array<Auto<8>, sizeof...(I)>{make_auto_derivative_at(I)...};
+}
+constexpr auto autos_derivative = make_autos_derivative(std::make_index_sequence<n_scenarios>{});
+template <size_t... I> constexpr bool autos_derivative_ok(std::index_sequence<I...>) {
+  return ((autos_derivative[I].status() == qsmf::Status::ok) && ...);
+}
+static_assert(autos_derivative_ok(std::make_index_sequence<n_scenarios>{}),
+              "the objective derivative's parameters are refused for a scenario");
+#endif
 // The working copies in static storage, not on the stack: the copies a count needs of a filter
 // of up to 1 KiB would overflow the M0's 4 KiB stack.
 template <size_t K> Auto<K> auto_work = autos<K>[0];
 template <size_t K> Auto<K> auto_saved = autos<K>[0];
-template <size_t K> void load_auto(Auto<K>& a, size_t i) {
-  a = autos<K>[i];
+template <size_t K> using Autos = std::array<Auto<K>, n_scenarios>;
+template <size_t K> void load_auto(Auto<K>& a, size_t i, const Autos<K>& from = autos<K>) {
+  a = from[i];
   a.reset(Policy::sample(Policy::scenarios[i].x0));
 }
 template <size_t K> __attribute__((noipa)) Sample auto_step_fn(Auto<K>& a, Sample u) {
@@ -364,12 +382,17 @@ template <size_t K> __attribute__((noipa)) Sample auto_step_fn(Auto<K>& a, Sampl
 }
 template <size_t K> __attribute__((noipa)) Sample auto_empty_fn(Auto<K>&, Sample u) { return u; }
 
-template <size_t K> void run_auto(int out_handle) {
+// `from`: the filters to run (by default the value objective's, autos<K>); `name` the report's
+// name for them; with `write` false the outputs are not written, only hashed (only the value
+// objective's go to qsmf-auto.bin, which the host test recomputes).
+template <size_t K> void run_auto(int out_handle, const Autos<K>& from = autos<K>,
+                                  const char* name = nullptr, bool write = true) {
+  if (name == nullptr) name = K == 4 ? "k4" : "k8";
   qsmf::board::StepCounter<Auto<K>, Sample> counter{board};
   Auto<K>& work = auto_work<K>;
   Auto<K>& saved = auto_saved<K>;
   {
-    load_auto<K>(work, 0);
+    load_auto<K>(work, 0, from);
     saved = work;
     Sample sink{};
     counter.calibrate(auto_empty_fn<K>, &work, &saved,
@@ -379,15 +402,15 @@ template <size_t K> void run_auto(int out_handle) {
   uint32_t switches = 0;
   for (size_t i = 0; i < n_scenarios; ++i) {
     const auto& sc = Policy::scenarios[i];
-    load_auto<K>(work, i);
+    load_auto<K>(work, i, from);
     Fnv loop_fnv;
     for (uint32_t k = 0; k < sc.n; ++k) {
       loop_fnv.add(Policy::bits(work.step(Policy::sample(sc.samples[k]))));
       loop_fnv.add(Policy::bits(work.derivative()));
     }
-    load_auto<K>(work, i);
+    load_auto<K>(work, i, from);
     Sample sink{};
-    Sink out{out_handle};
+    Sink out{write ? out_handle : -1};
     Totals t;
     for (uint32_t k = 0; k < sc.n; ++k) {
       saved = work;
@@ -403,7 +426,8 @@ template <size_t K> void run_auto(int out_handle) {
     Line{}
         .str("QSMF-AUTO")
         .ks("name", sc.name)
-        .str(K == 4 ? "-k4" : "-k8")
+        .str("-")
+        .str(name)
         .kv("min", t.min)
         .centi("mean", t.mean100())
         .kv("max", t.max)
@@ -416,7 +440,7 @@ template <size_t K> void run_auto(int out_handle) {
   }
   Line{}
       .str("QSMF-AUTO-STEPS")
-      .ks("name", K == 4 ? "k4" : "k8")
+      .ks("name", name)
       .kv("min", all.min)
       .centi("mean", all.mean100())
       .kv("max", all.max)
@@ -463,6 +487,9 @@ int main() {
     if (auto_out < 0) fail("cannot open qsmf-auto.bin over semihosting");
     run_auto<4>(auto_out);
     run_auto<8>(auto_out);
+#if !QSMF_FW_FIXED
+    run_auto<8>(auto_out, autos_derivative, "k8d", false);
+#endif
     sh::close(auto_out);
   }
 #if !QSMF_FW_FIXED
