@@ -383,10 +383,9 @@ template <size_t K> __attribute__((noipa)) Sample auto_step_fn(Auto<K>& a, Sampl
 template <size_t K> __attribute__((noipa)) Sample auto_empty_fn(Auto<K>&, Sample u) { return u; }
 
 // `from`: the filters to run (by default the value objective's, autos<K>); `name` the report's
-// name for them; with `write` false the outputs are not written, only hashed (only the value
-// objective's go to qsmf-auto.bin, which the host test recomputes).
-template <size_t K> void run_auto(int out_handle, const Autos<K>& from = autos<K>,
-                                  const char* name = nullptr, bool write = true) {
+// name for them. Their outputs go to qsmf-auto.bin in the order run, for the host to recompute.
+template <size_t K>
+void run_auto(int out_handle, const Autos<K>& from = autos<K>, const char* name = nullptr) {
   if (name == nullptr) name = K == 4 ? "k4" : "k8";
   qsmf::board::StepCounter<Auto<K>, Sample> counter{board};
   Auto<K>& work = auto_work<K>;
@@ -410,7 +409,7 @@ template <size_t K> void run_auto(int out_handle, const Autos<K>& from = autos<K
     }
     load_auto<K>(work, i, from);
     Sample sink{};
-    Sink out{write ? out_handle : -1};
+    Sink out{out_handle};
     Totals t;
     for (uint32_t k = 0; k < sc.n; ++k) {
       saved = work;
@@ -488,7 +487,7 @@ int main() {
     run_auto<4>(auto_out);
     run_auto<8>(auto_out);
 #if !QSMF_FW_FIXED
-    run_auto<8>(auto_out, autos_derivative, "k8d", false);
+    run_auto<8>(auto_out, autos_derivative, "k8d");  // after the value's: the host reads them so
 #endif
     sh::close(auto_out);
   }

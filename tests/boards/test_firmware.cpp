@@ -199,12 +199,14 @@ TEST(Firmware, M4fVelocityStageAddsAtMost15Instructions) {
             << " instructions per step, adds at most " << added << " to qsmf's float step\n";
 }
 
-// The auto-tuned channel, K = 4 then K = 8 over every scenario, recomputed here from the same
-// parameters and samples: the same bits at every step, the same switches and final tuning.
+// The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
+// objective derivative, "k8d"), recomputed here from the same parameters and samples: the same
+// bits at every step, the same switches and final tuning.
 template <size_t K, class Scen, class Make, class ToSample, class Tuning>
 void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make make,
                          ToSample to_sample, Tuning tuning, const char* tuning_key,
-                         const std::vector<uint32_t>& out, size_t& at, uint32_t& switches) {
+                         const std::vector<uint32_t>& out, size_t& at, uint32_t& switches,
+                         const char* name = K == 4 ? "k4" : "k8") {
   const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
   for (const auto& sc : scenarios) {
     SCOPED_TRACE(mcu + " K " + std::to_string(K) + " scenario " + sc.name);
@@ -223,7 +225,7 @@ void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make mak
                       << ", host " << hex(y) << " " << hex(dy);
     }
     EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
-    const std::string key = std::string("QSMF-AUTO ") + sc.name + (K == 4 ? "-k4" : "-k8");
+    const std::string key = std::string("QSMF-AUTO ") + sc.name + "-" + name;
     EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
     EXPECT_EQ(r.num(key, "switches"), a.switches());
     EXPECT_EQ(r.get(key, tuning_key), hex(tuning(a)));
@@ -236,19 +238,22 @@ TEST(Firmware, M4fAutoFilterOutputsEqualHostBitForBit) {
   const auto out = qsmf::test::read_words<uint32_t>(run_dir("cortex-m4f") + "/qsmf-auto.bin");
   size_t at = 0;
   uint32_t switches = 0;
-  auto run = [&](auto tag) {
+  auto run = [&](auto tag, bool derivative) {
     constexpr size_t K = decltype(tag)::value;
     expect_auto_matches<K>(
         "cortex-m4f", qsmf_scenarios::f32_scenarios,
-        [](const auto& sc) {
-          return qsmf::AutoFilter<float, K>{qsmf::board::auto_channel_params<K>(
-              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)})};
+        [derivative](const auto& sc) {
+          qsmf::AutoParams<float> p = qsmf::board::auto_channel_params<K>(
+              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)});
+          if (derivative) p.objective = qsmf::AutoObjective::derivative;
+          return qsmf::AutoFilter<float, K>{p};
         },
         [](float u) { return u; }, [](const auto& a) { return bits(a.params().F); }, "F", out, at,
-        switches);
+        switches, derivative ? "k8d" : (K == 4 ? "k4" : "k8"));
   };
-  run(std::integral_constant<size_t, 4>{});
-  run(std::integral_constant<size_t, 8>{});
+  run(std::integral_constant<size_t, 4>{}, false);
+  run(std::integral_constant<size_t, 8>{}, false);
+  run(std::integral_constant<size_t, 8>{}, true);
   EXPECT_EQ(at, out.size()) << "qsmf-auto.bin holds more records than the runs";
   EXPECT_GT(switches, 0u) << "no switch: the counts did not see a judgement act";
 }
