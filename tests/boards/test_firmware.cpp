@@ -306,17 +306,17 @@ TEST(Firmware, AutoFilterWithinBudget) {
 }
 
 // The objective derivative (AutoFilter<float, 8> scoring x2, boards/common/firmware_main.cpp
-// "k8d") on the M4F: counted as the value's are. Its own budget, from its measurement (395.69
-// mean, 513 max; the scenarios' memory of 400 periods makes its blocks B = 1, a judgement every
-// sample, its dearest case): above the 350, reported in docs/budgets.md.
+// "k8d") on the M4F: counted as the value's are. Its own budget, from its measurement (360.13
+// mean, 474 max; the scenarios' memory of 400 periods makes its blocks B = 1, a judgement every
+// other sample, its dearest case): above the 350, reported in docs/budgets.md.
 TEST(Firmware, AutoFilterDerivativeWithinItsBudget) {
   const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
   const std::string key = "QSMF-AUTO-STEPS k8d";
   EXPECT_EQ(r.num(key, "exact"), 1u) << "counts were not integral";
   const uint64_t max = r.num(key, "max");
   const double mean = std::stod(r.get(key, "mean"));
-  EXPECT_LE(max, 530u);
-  EXPECT_LE(mean, 410.0);
+  EXPECT_LE(max, 490u);
+  EXPECT_LE(mean, 370.0);
   EXPECT_LE(r.num(key, "sizeof_auto"), 1024u) << "state beyond 1 KiB";
   EXPECT_GE(r.num(key, "switches"), 1u) << "no switch: the counts did not see a judgement act";
   for (const char* sc : {"ultrasonic", "encoder", "extreme_float"})

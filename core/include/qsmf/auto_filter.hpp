@@ -216,6 +216,7 @@ template <class R, size_t K> class AutoFilter {
     }
     have_ = 0;   // the second difference needs equal periods: start it again
     clean_ = 0;  // and x2's reference its m readings
+    judge_pending_ = false;
     return live_.s.x1;
   }
 
@@ -253,6 +254,7 @@ template <class R, size_t K> class AutoFilter {
     for (size_t i = 0; i < lanes; ++i) take_live_state(lanes_[i].t);
     have_ = 0;
     clean_ = 0;
+    judge_pending_ = false;
   }
   constexpr void reset(R u0) { reset(u0, R(0)); }
 
@@ -452,16 +454,16 @@ template <class R, size_t K> class AutoFilter {
 
   // The objective derivative (step() on a checked sample, after observe()): x2 scored with a
   // delay against a reference made of later readings only. The readings are taken in blocks of B
-  // samples (B odd); when a block ends, x2(k) at the centre k of the block 9 blocks back is judged
-  // against the slope at k of the least-squares quadratic through the means of the last 8 blocks
-  // (offsets 2..9 blocks from k: detail/derivative_reference.hpp). Its noise is independent of
-  // x2(k)'s for white noise (and for noise correlated over less than the gap, B + (B + 1) / 2
-  // samples), so E (x2 - ref)^2 = MSE(x2) + Var(ref) + (a bias term common to every filter), and
-  // the ranking needs no Stein term. B sets the reference's noise against its bias: it is made
-  // about half the filter's own time scale sqrt(sigma / F) (live F, sigma the noise estimate),
-  // chosen again at each switch (ref_block()). Masked samples: as observe() masks (more than 5
-  // mean residuals off the live prediction, in runs of at most 16), but on every sample; a block
-  // that holds one makes the next 10 judgements void.
+  // samples (B odd); after a block ends, on the first even sample (unless a newer block has ended
+  // by then: with B = 1 every other block), x2(k) at the centre k of the block 9 blocks back is
+  // judged against the slope at k of the least-squares quadratic through the means of the last 8
+  // blocks (offsets 2..9 blocks from k: detail/derivative_reference.hpp). Its noise is
+  // independent of x2(k)'s for white noise (and for noise correlated over less than the gap,
+  // B + (B + 1) / 2 samples), so E (x2 - ref)^2 = MSE(x2) + Var(ref) + (a bias term from the
+  // signal's third derivative), and the ranking needs no Stein term. B sets the reference's noise
+  // against its bias (ref_block()), chosen again at each switch. Masked samples: as observe()
+  // masks (more than 5 mean residuals off the live prediction, in runs of at most 16), but on
+  // every sample; a block that holds one makes the next 10 judgements void.
   // (Out of line, and step_scored always inline: the value's step then stays as it was but for
   // the dispatch; still, on the Cortex-M4F the objective value went from 248.8 to 255.6
   // instructions a sample on average, 338 to 349 at most: docs/budgets.md.)
@@ -488,7 +490,8 @@ template <class R, size_t K> class AutoFilter {
       hist_ladder_ = ladder_;
       live_age_ = 0;
       const uint32_t B = ref_block();
-      d_gain_ = gain_ * R(B) * R(0.5);  // gain_ is per scored sample, every other one
+      judged_per_ = B == 1u ? 2u : B;             // samples between judgements
+      d_gain_ = gain_ * R(judged_per_) * R(0.5);  // gain_ is per scored sample, every other one
       if (d_gain_ > R(0.5)) d_gain_ = R(0.5);
       if (B != block_) {
         block_ = B;
@@ -496,6 +499,7 @@ template <class R, size_t K> class AutoFilter {
         clean_ = 0;
         block_n_ = 0;
         block_acc_ = R(0);
+        judge_pending_ = false;
       }
     }
     if (live_age_ <= ref_span()) ++live_age_;
@@ -508,6 +512,10 @@ template <class R, size_t K> class AutoFilter {
       for (size_t i = 0; i < lanes; ++i) hist_[1 + i][hist_pos_] = lanes_[i].t.s.v * inv_T;
     }
     if (block_n_ == block_) end_block();
+    if (judge_pending_ && !odd_) {
+      judge();
+      judge_pending_ = false;
+    }
     if (odd_) schedule();
     return live_.s.x1;
   }
@@ -524,7 +532,12 @@ template <class R, size_t K> class AutoFilter {
     block_acc_ = R(0);
     block_n_ = 0;
     hist_pos_ = hist_pos_ + 1u == hist_len ? 0u : hist_pos_ + 1u;  // now the judged block's
-    if (!(seen_ >= epoch_ && clean_ >= hist_len && live_age_ > ref_span())) return;
+    // Judged on the first even sample from here (the odd ones keep the windows' bookkeeping, as
+    // for the value), unless a newer block has ended by then (B = 1: every other block).
+    judge_pending_ = seen_ >= epoch_ && clean_ >= hist_len && live_age_ > ref_span();
+  }
+
+  constexpr void judge() {
     R ref = R(0);
     const R* m = means_ + means_pos_;  // the oldest of the last ref_taps blocks first
     for (uint32_t j = 0; j < ref_taps; ++j) ref += ref_.w[j] * m[j];
@@ -538,8 +551,8 @@ template <class R, size_t K> class AutoFilter {
       Lane& l = lanes_[i];
       if (l.age <= burn_ + ref_span()) continue;  // its x2(k) from before its burn-in ended
       const R e = hist_[1 + i][hist_pos_] - ref;
-      l.diff += (e * e - t_live) * R(block_);  // as if each of the block's samples were scored
-      l.scored += block_;
+      l.diff += (e * e - t_live) * R(judged_per_);  // as if each sample it stands for were scored
+      l.scored += judged_per_;
     }
   }
 
@@ -636,6 +649,7 @@ template <class R, size_t K> class AutoFilter {
   R mean_r_ = R(0);    // observe()'s mean residual, for the mask
   R last_mse_ = R(0);  // live_error() at the last judgement (a switch clears the score)
   uint32_t block_ = 1;
+  uint32_t judged_per_ = 2;
   uint32_t block_n_ = 0;
   uint32_t means_pos_ = 0;
   uint32_t hist_pos_ = 0;
@@ -644,6 +658,7 @@ template <class R, size_t K> class AutoFilter {
   uint32_t live_age_ = 0;
   uint32_t d_masked_run_ = 0;
   bool block_dirty_ = false;
+  bool judge_pending_ = false;
 };
 
 }  // namespace qsmf
