@@ -163,6 +163,58 @@ TEST(AutoFilterDerivative, ScoreExpectsTheMeanSquareErrorOfX2PlusAConstant) {
   }
 }
 
+// Correlated noise: the reference starts at least 2 samples after k, so noise correlated at lag 1
+// (moving average e(k) = (w(k) + w(k-1)) / sqrt 2) leaves it independent of x2(k): the score
+// still expects x2's error against the clean reference plus the reference's own noise variance
+// (measured here on the noise alone, the FIR of its block means). Noise correlated over longer
+// lags (AR(1), rho = 0.9) couples them; the printout shows by how much.
+TEST(AutoFilterDerivative, ScoreUnbiasedForNoiseCorrelatedAtLagOne) {
+  const size_t n = 30000, from = 10000;
+  const double F = 562.0;
+  for (double rho : {-1.0, 0.9}) {  // -1: the moving average; else AR(1) with this rho
+    double sum = 0, sum2 = 0, sum_expect = 0;
+    const int seeds = 24;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      Recording r = sine(n, 0.0, uint32_t(seed), 0.5, 0.37 * seed);
+      std::mt19937_64 rng(uint64_t(seed) + 1000);
+      std::normal_distribution<double> g(0.0, 0.2);
+      std::vector<double> e(n);
+      double w_prev = g(rng), a = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const double w = g(rng);
+        a = rho * a + std::sqrt(1 - rho * rho) * w;
+        e[k] = rho < 0 ? (w + w_prev) / std::sqrt(2.0) : a;
+        w_prev = w;
+        r.u[k] = r.truth[k] + e[k];
+      }
+      qsmf::AutoParams<double> p = auto_params(F, qsmf::AutoObjective::derivative);
+      p.F_min = p.F_max = F;
+      p.memory_s = 40.0;
+      p.margin = 0.99;
+      using A = qsmf::AutoFilter<double, 4>;
+      A af{p};
+      const std::vector<double> x2 = run_x2(af, r.u);
+      const size_t B = af.reference_block();
+      const double scale = A::reference_w2() / (double(B * B * B) * kT * kT);
+      const double raw = af.live_error() + af.noise_variance() * scale;
+      sum += raw;
+      sum2 += raw * raw;
+      double e2 = 0, v = 0;
+      size_t m = 0;
+      for (size_t k = from; k + 10 * B < n; ++k, ++m) {
+        e2 += std::pow(x2[k] - clean_reference(r.truth, k, B), 2);
+        v += std::pow(clean_reference(e, k, B), 2);
+      }
+      sum_expect += (e2 + v) / double(m);
+    }
+    const double mean = sum / seeds, expect = sum_expect / seeds;
+    const double se = std::sqrt((sum2 / seeds - mean * mean) / (seeds - 1));
+    std::printf("%s: mean score %.4g (standard error %.3g), expected if independent %.4g\n",
+                rho < 0 ? "moving average (lag 1)" : "AR(1) rho 0.9", mean, se, expect);
+    if (rho < 0) { EXPECT_LT(std::fabs(mean - expect), 3.0 * se + 0.01 * expect); }
+  }
+}
+
 // Started 100 times too high and 10 times too low in F, the objective derivative must reach the
 // F a truth-seeing grid finds best for x2 (within a factor 3), filter x2 within 15 % of that
 // fixed filter's RMSE, and end far below the objective value's F, as the grid's bests are (x2's
