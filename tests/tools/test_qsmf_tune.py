@@ -664,13 +664,14 @@ class NodeTest(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
 
     def test_write_config_on_an_F_auto_channel_fixes_F(self):
-        # The channel's F = auto becomes the tuned F; F_min and F_max, which only F = auto takes,
-        # go (qsmf-node would refuse them), and qsmf-tune says so.
+        # The channel's F = auto becomes the tuned F; F_min, F_max and objective, which only
+        # F = auto takes, go (qsmf-node would refuse them), and qsmf-tune says so.
         with open(CONFIG) as f:
             text = f.read()
         head, sep, rest = text.partition("[channel range]\n")
         body, nxt, tail = rest.partition("\n[")
-        body = re.sub(r"^F = [^\n]*$", "F = auto\nF_min = 1\nF_max = 1e9", body, count=1, flags=re.M)
+        body = re.sub(r"^F = [^\n]*$", "F = auto\nF_min = 1\nF_max = 1e9\nobjective = derivative", body,
+                      count=1, flags=re.M)
         conf = os.path.join(self.dir, "auto.conf")
         with open(conf, "w") as f:
             f.write(head + sep + body + nxt + tail)
@@ -684,6 +685,7 @@ class NodeTest(unittest.TestCase):
         section = written.partition("[channel range]\n")[2].partition("\n[")[0]
         self.assertNotIn("F_min", section)
         self.assertNotIn("F_max", section)
+        self.assertNotIn("objective", section)
         self.assertEqual(float(re.search(r"^F = (\S+)", section, re.M).group(1)), json.loads(out)["F"])
         p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write",
                             os.path.join(self.dir, "out_auto.log"), "--quiet"], capture_output=True, text=True,

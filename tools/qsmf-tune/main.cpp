@@ -48,13 +48,15 @@ void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r, 
     set.push_back({"velocity_ratio", shortest(v.ratio)});
   else if (v.chosen)
     drop.push_back("velocity_ratio");
-  // A channel with F = auto gets the tuned F: its range keys, which only F = auto takes, go.
+  // A channel with F = auto gets the tuned F: its range and objective keys, which only F = auto
+  // takes, go.
   if (was_auto) {
     drop.push_back("F_min");
     drop.push_back("F_max");
+    drop.push_back("objective");
     std::fprintf(stderr,
                  "qsmf-tune: --write-config: [channel %s] had F = auto; it now has the tuned F "
-                 "(its F_min and F_max dropped)\n",
+                 "(its F_min and F_max dropped, and its objective if set)\n",
                  o.channel.c_str());
   }
   const std::string text = qsmf::cli::with_channel_keys(ss.str(), o.channel, set, drop, o.config);
