@@ -36,8 +36,8 @@ constexpr uint32_t fixed_step_budget_m0 = 492;
 // The auto-tuned channel (boards/common/auto_channel.hpp: qsmf::AutoFilter<float, K> on the
 // M4F, qsmf::FixedAutoFilter<q16_16, K> on the M3 and M0), per sample, max and mean over every
 // step of the three scenarios, about 1.1x measured (issue 21; the cost does not grow with K):
-//   M4F K = 4 max 448 mean 285.40, K = 8 max 448 mean 285.33 (the issue's target: K = 8
-//       within about 350, 8 plain float steps: the mean is 7.0, the max 11.1 since the
+//   M4F K = 4 max 463 mean 293.65, K = 8 max 463 mean 293.57 (the issue's target: K = 8
+//       within about 350, 8 plain float steps: the mean is 7.3, the max 11.4 since the
 //       impulse anchor of issue 21's second round; before it max 338 mean 248.77)
 //   M3  K = 4 max 1238 mean 827.58, K = 8 max 1258 mean 827.15 (990 and 720.50 before the
 //       impulse anchor and the lag guard)
@@ -204,12 +204,14 @@ TEST(Firmware, M4fVelocityStageAddsAtMost15Instructions) {
             << " instructions per step, adds at most " << added << " to qsmf's float step\n";
 }
 
-// The auto-tuned channel, K = 4 then K = 8 over every scenario, recomputed here from the same
-// parameters and samples: the same bits at every step, the same switches and final tuning.
+// The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
+// objective derivative, "k8d"), recomputed here from the same parameters and samples: the same
+// bits at every step, the same switches and final tuning.
 template <size_t K, class Scen, class Make, class ToSample, class Tuning>
 void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make make,
                          ToSample to_sample, Tuning tuning, const char* tuning_key,
-                         const std::vector<uint32_t>& out, size_t& at, uint32_t& switches) {
+                         const std::vector<uint32_t>& out, size_t& at, uint32_t& switches,
+                         const char* name = K == 4 ? "k4" : "k8") {
   const Report r = qsmf::test::read_report(run_dir(mcu) + "/report.txt");
   for (const auto& sc : scenarios) {
     SCOPED_TRACE(mcu + " K " + std::to_string(K) + " scenario " + sc.name);
@@ -228,7 +230,7 @@ void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make mak
                       << ", host " << hex(y) << " " << hex(dy);
     }
     EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
-    const std::string key = std::string("QSMF-AUTO ") + sc.name + (K == 4 ? "-k4" : "-k8");
+    const std::string key = std::string("QSMF-AUTO ") + sc.name + "-" + name;
     EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
     EXPECT_EQ(r.num(key, "switches"), a.switches());
     EXPECT_EQ(r.get(key, tuning_key), hex(tuning(a)));
@@ -241,19 +243,22 @@ TEST(Firmware, M4fAutoFilterOutputsEqualHostBitForBit) {
   const auto out = qsmf::test::read_words<uint32_t>(run_dir("cortex-m4f") + "/qsmf-auto.bin");
   size_t at = 0;
   uint32_t switches = 0;
-  auto run = [&](auto tag) {
+  auto run = [&](auto tag, bool derivative) {
     constexpr size_t K = decltype(tag)::value;
     expect_auto_matches<K>(
         "cortex-m4f", qsmf_scenarios::f32_scenarios,
-        [](const auto& sc) {
-          return qsmf::AutoFilter<float, K>{qsmf::board::auto_channel_params<K>(
-              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)})};
+        [derivative](const auto& sc) {
+          qsmf::AutoParams<float> p = qsmf::board::auto_channel_params<K>(
+              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)});
+          if (derivative) p.objective = qsmf::AutoObjective::derivative;
+          return qsmf::AutoFilter<float, K>{p};
         },
         [](float u) { return u; }, [](const auto& a) { return bits(a.params().F); }, "F", out, at,
-        switches);
+        switches, derivative ? "k8d" : (K == 4 ? "k4" : "k8"));
   };
-  run(std::integral_constant<size_t, 4>{});
-  run(std::integral_constant<size_t, 8>{});
+  run(std::integral_constant<size_t, 4>{}, false);
+  run(std::integral_constant<size_t, 8>{}, false);
+  run(std::integral_constant<size_t, 8>{}, true);
   EXPECT_EQ(at, out.size()) << "qsmf-auto.bin holds more records than the runs";
   EXPECT_GT(switches, 0u) << "no switch: the counts did not see a judgement act";
 }
@@ -303,6 +308,28 @@ TEST(Firmware, AutoFilterWithinBudget) {
                 << r.num(key, "switches") << " switches\n";
     }
   }
+}
+
+// The objective derivative (AutoFilter<float, 8> scoring x2, boards/common/firmware_main.cpp
+// "k8d") on the M4F: counted as the value's are. Its own budget, from its measurement (377.25
+// mean, 532 max with the value's impulse anchor in observe(), which it shares; 360.13 and 474
+// before; the scenarios' memory of 400 periods makes its blocks B = 1, a judgement every other
+// sample, its dearest case): above the issue's 350, reported in docs/budgets.md.
+TEST(Firmware, AutoFilterDerivativeWithinItsBudget) {
+  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
+  const std::string key = "QSMF-AUTO-STEPS k8d";
+  EXPECT_EQ(r.num(key, "exact"), 1u) << "counts were not integral";
+  const uint64_t max = r.num(key, "max");
+  const double mean = std::stod(r.get(key, "mean"));
+  EXPECT_LE(max, 585u);
+  EXPECT_LE(mean, 415.0);
+  EXPECT_LE(r.num(key, "sizeof_auto"), 1024u) << "state beyond 1 KiB";
+  EXPECT_GE(r.num(key, "switches"), 1u) << "no switch: the counts did not see a judgement act";
+  for (const char* sc : {"ultrasonic", "encoder", "extreme_float"})
+    EXPECT_EQ(r.num(std::string("QSMF-AUTO ") + sc + "-k8d", "replay_matches_loop"), 1u) << sc;
+  std::cout << "cortex-m4f AutoFilter k8d (objective derivative): instructions per sample min "
+            << r.num(key, "min") << " mean " << mean << " max " << max << ", state "
+            << r.num(key, "sizeof_auto") << " bytes, " << r.num(key, "switches") << " switches\n";
 }
 
 TEST(Firmware, StatePerChannelAtMost16Bytes) {

@@ -58,13 +58,13 @@ template <class R> qsmf::AutoParams<R> auto_params(const Spec& s) {
   using namespace auto_param;
   qsmf::AutoParams<R> p{
       {at<R>(s, F_start), at<R>(s, alpha), at<R>(s, T)}, at<R>(s, F_min), at<R>(s, F_max)};
-  if (s.values[F_start] == 0 && s.values[F_min] > 0 && s.values[F_max] > 0)
-    p.start.F = R(qsmf::auto_start_F(s.values[F_min], s.values[F_max]));
   p.ratio = at<R>(s, ladder);
   p.memory_s = at<R>(s, memory_s);
   p.margin = at<R>(s, margin);
   p.objective =
       s.values[objective] == 1 ? qsmf::AutoObjective::derivative : qsmf::AutoObjective::value;
+  if (s.values[F_start] == 0 && s.values[F_min] > 0 && s.values[F_max] > 0)
+    p.start.F = R(qsmf::auto_start_F(s.values[F_min], s.values[F_max], p.objective));
   p.adapt_alpha = s.values[adapt_alpha] == 1;
   return p;
 }
