@@ -36,7 +36,7 @@ constexpr uint32_t fixed_step_budget_m0 = 492;
 // The auto-tuned channel (boards/common/auto_channel.hpp: qsmf::AutoFilter<float, K> on the
 // M4F, qsmf::FixedAutoFilter<q16_16, K> on the M3 and M0), per sample, max and mean over every
 // step of the three scenarios, about 1.1x measured (issue 21; the cost does not grow with K):
-//   M4F K = 4 max 463 mean 293.65, K = 8 max 463 mean 293.57 (the issue's target: K = 8
+//   M4F K = 4 max 463 mean 294.74, K = 8 max 463 mean 294.67 (the issue's target: K = 8
 //       within about 350, 8 plain float steps: the mean is 7.3, the max 11.4 since the
 //       impulse anchor of issue 21's second round; before it max 338 mean 248.77)
 //   M3  K = 4 max 1238 mean 827.58, K = 8 max 1258 mean 827.15 (990 and 720.50 before the
@@ -311,7 +311,7 @@ TEST(Firmware, AutoFilterWithinBudget) {
 }
 
 // The objective derivative (AutoFilter<float, 8> scoring x2, boards/common/firmware_main.cpp
-// "k8d") on the M4F: counted as the value's are. Its own budget, from its measurement (377.25
+// "k8d") on the M4F: counted as the value's are. Its own budget, from its measurement (378.34
 // mean, 532 max with the value's impulse anchor in observe(), which it shares; 360.13 and 474
 // before; the scenarios' memory of 400 periods makes its blocks B = 1, a judgement every other
 // sample, its dearest case): above the issue's 350, reported in docs/budgets.md.

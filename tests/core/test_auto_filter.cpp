@@ -209,6 +209,44 @@ TEST(AutoFilter, ImpulseBurstsDoNotDriveFUp) {
   }
 }
 
+// adapt_alpha: two more rungs, the live F scaled with alpha at half and twice the live alpha
+// (within [1, 8]). From 100 times too high in F at alpha 4, it must reach within 1.15 of the best
+// fixed (F, alpha) over alpha 1, 2, 4, 8 (a truth-seeing grid; measured 1.05-1.07), as the
+// fixed-alpha filter reaches its alpha's best; the live alpha stays one of 1, 2, 4, 8.
+TEST(AutoFilter, AdaptAlphaReachesTheBestTuning) {
+  const size_t n = 60000;
+  for (uint32_t seed : {1u, 2u}) {
+    const Recording r = sine(n, 0.2, seed);
+    Best best{0, std::numeric_limits<double>::infinity()};
+    double best_alpha = 0;
+    for (double alpha : {1.0, 2.0, 4.0, 8.0}) {
+      const Best b = best_fixed(r, alpha, 40000, n);
+      if (b.rmse < best.rmse) {
+        best = b;
+        best_alpha = alpha;
+      }
+    }
+    qsmf::AutoParams<double> p = auto_params(best.F * 100.0);
+    p.adapt_alpha = true;
+    qsmf::AutoFilter<double, 8> a{p};
+    ASSERT_EQ(a.status(), qsmf::Status::ok);
+    const std::vector<double> y = run(a, r.u);
+    const double got = rmse(y, r.truth, 40000, n);
+    const double alpha = a.params().alpha;
+    std::printf("seed %u: live F %.4g alpha %g (best %.4g alpha %g), RMSE %.4g / %.4g = %.3f\n",
+                seed, a.params().F, alpha, best.F, best_alpha, got, best.rmse, got / best.rmse);
+    EXPECT_LT(got / best.rmse, 1.15);
+    EXPECT_TRUE(alpha == 1.0 || alpha == 2.0 || alpha == 4.0 || alpha == 8.0) << alpha;
+    // The best alpha here is 1 (measured: live 1 and 2): it moved from 4 toward it.
+    EXPECT_LT(alpha, 4.0);
+  }
+  // Its alphas reach 8: the range must hold there, and the start alpha must be one it can take.
+  qsmf::AutoParams<double> p = auto_params(100.0);
+  p.adapt_alpha = true;
+  p.start.alpha = 10.0;
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::bad_alpha);
+}
+
 TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   const Recording r = sine(30000, 0.2, 3);
   qsmf::AutoFilter<double, 4> a{auto_params(1e7)};  // 250 times the best F: several switches

@@ -12,6 +12,7 @@ import os
 import random
 import re
 import subprocess
+import tempfile
 import sys
 import unittest
 
@@ -825,10 +826,26 @@ class AutoTest(unittest.TestCase):
             self.assertEqual(rc, 0, err)
             self.assertEqual(len(out.splitlines()), len(us))
 
+    def test_alpha_auto_chooses_alpha_too(self):
+        # --alpha auto: alpha chosen beside F, from 4 by factors of 2 within [1, 8]; the trace's
+        # third column is the live alpha at each switch
+        us = [10.0 * math.sin(2 * math.pi * 0.5 * 0.001 * k) + 0.2 * ((k * 7919) % 13 - 6) / 6
+              for k in range(20000)]
+        with tempfile.TemporaryDirectory() as d:
+            trace = os.path.join(d, "trace.txt")
+            rc, out, err = run(["--F", "auto", "--alpha", "auto", "--T", "0.001", "--F-min", "1",
+                                "--F-max", "1e7", "--memory-s", "2", "--trace-params", trace],
+                               "".join(f"{u}\n" for u in us))
+            self.assertEqual(rc, 0, err)
+            self.assertEqual(len(out.splitlines()), len(us))
+            with open(trace) as f:
+                alphas = [float(line.split()[2]) for line in f]
+        self.assertEqual(alphas[0], 4.0)
+        self.assertTrue(set(alphas) <= {1.0, 2.0, 4.0, 8.0}, alphas)
+
     def test_not_yet_and_errors(self):
         ok = ["--F-min", "1", "--F-max", "1e4"]
         for extra, needles in [
-                (ok + ["--alpha", "auto"], ["--alpha auto", "not in this build's qsmf::AutoFilter yet"]),
                 (ok + ["--objective", "speed"], ["--objective", "'speed' is not value or derivative"]),
                 (["--F-min", "10"], ["--F-max"]),
                 (["--F-min", "100", "--F-max", "10"], ["--F-min 100", "--F-max 10", "F must be"]),

@@ -405,8 +405,9 @@ Filter:
                                 qsmf-tune would search on this input (the input is then read
                                 whole first; give them to filter a stream)
                             --F-start F  the first F (default: 7/8 of the way up the range, log scale)
-                            --alpha A    alpha (default 4); --alpha auto chooses it too
-                                (the same as --adapt-alpha yes; default no)
+                            --alpha A    alpha (default 4); --alpha auto chooses it too, from
+                                4 by factors of 2 within [1, 8] (the same as --adapt-alpha
+                                yes; default no)
                             --objective value|derivative  the error its scores estimate, of x1
                                 (default) or of x2 (judged against later readings, so its
                                 scores lag the input by about 10 blocks of readings)
@@ -416,8 +417,6 @@ Filter:
                                 (default 0.05)
                             --trace-params FILE  one line "t F alpha" for the start and for each
                                 switch: t in s (the sample's time stamp, or its index times T)
-                            A choice this build's AutoFilter does not do yet (--alpha auto) is
-                            refused with exit status 2
                   x2 is each filter's derivative: the sliding mode filters' and the Kalman
                   filter's velocity state x2; for butterworth, median and one-euro the
                   backward difference of the output, (x1(k) - x1(k-1)) / T.

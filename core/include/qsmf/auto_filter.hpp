@@ -82,8 +82,14 @@
 // within 1.08 of that filter's x2 RMSE; from 100x below it can stay low (x2's error is flat in F
 // where the filter cannot follow the signal at all, x2 near 0: no rung near it is better).
 //
+// adapt_alpha: two more candidates, rungs K and K + 1, the live F scaled with alpha (F alpha' /
+// alpha: the best F grows about as alpha does) at half and twice the live alpha, within [1, 8];
+// a round is then K + 2 windows. Measured (docs/tuning.md, "Self-tuning"), it does not help yet:
+// 1.20 against 1.16 the offline tuner's error on the stationary classes, 1.44 against 1.32 each
+// regime's best on the changing ones (at the live F unscaled: 1.21 and 1.44).
+//
 // Assumptions and limits: the noise is white (the offline tuner's lag-1 correction for correlated
-// noise is not made here), alpha stays as given, the ladder cannot leave [F_min, F_max], and the
+// noise is not made here), alpha stays as given unless adapt_alpha, the ladder cannot leave [F_min, F_max], and the
 // first epoch (memory_s / 4) scores nothing (the noise estimate settles). A switch takes effect
 // after the sample that made it. step(u, dt) with dt != T steps every filter over dt and scores
 // nothing (with jittered timestamps on every sample it never adapts).
@@ -113,7 +119,7 @@ template <class R> struct AutoParams {
   R memory_s = R(10);  // the scores' time constant in s, at least 8 T
   R margin = R(0.05);  // a candidate must be this much better (0 <= margin < 1)
   AutoObjective objective = AutoObjective::value;
-  bool adapt_alpha = false;  // also choose alpha (else it stays as start.alpha)
+  bool adapt_alpha = false;  // also choose alpha, start.alpha x 2^i in [1, 8] (float only)
 };
 
 // Where the front ends start an AutoFilter given only its range. For the value, 7/8 of the way
@@ -135,6 +141,10 @@ constexpr R auto_start_F(R F_min, R F_max, AutoObjective objective = AutoObjecti
   return f < F_min ? F_min : (f > F_max ? F_max : f);
 }
 
+// The alphas adapt_alpha chooses from: start.alpha x 2^i within these (1, 2, 4, 8 from 4).
+template <class R> inline constexpr R auto_alpha_min = R(1);
+template <class R> inline constexpr R auto_alpha_max = R(8);
+
 template <class R> constexpr Status check(const AutoParams<R>& p) {
   const Status s = check(p.start);
   if (s != Status::ok) return s;
@@ -142,17 +152,21 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
   if (!(p.F_min > R(0) && p.F_min <= p.start.F && p.start.F <= p.F_max &&
         p.F_max <= float_limits<R>::max))
     return Status::bad_F;
-  if (check(Params<R>{p.F_min, p.start.alpha, p.start.T}) != Status::ok ||
-      check(Params<R>{p.F_max, p.start.alpha, p.start.T}) != Status::ok)
+  // With adapt_alpha, alpha takes values of start.alpha x 2^i within [1, 8] (the offline tuner's
+  // alphas span that): the range must hold at both ends of it.
+  const R a_lo = p.adapt_alpha ? auto_alpha_min<R> : p.start.alpha;
+  const R a_hi = p.adapt_alpha ? auto_alpha_max<R> : p.start.alpha;
+  if (check(Params<R>{p.F_min, a_lo, p.start.T}) != Status::ok ||
+      check(Params<R>{p.F_max, a_hi, p.start.T}) != Status::ok)
     return Status::bad_range;
+  if (p.adapt_alpha && !(p.start.alpha >= auto_alpha_min<R> && p.start.alpha <= auto_alpha_max<R>))
+    return Status::bad_alpha;
   if (!(p.ratio > R(1) && p.ratio <= R(1e6))) return Status::bad_param;
   if (!(p.memory_s >= R(8) * p.start.T && p.memory_s / p.start.T <= R(1e9)))
     return Status::bad_param;
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
   if (p.objective != AutoObjective::value && p.objective != AutoObjective::derivative)
     return Status::bad_param;
-  // Not built yet: refused rather than silently scored with alpha as given.
-  if (p.adapt_alpha) return Status::bad_param;
   return Status::ok;
 }
 
@@ -170,7 +184,9 @@ template <class R, size_t K> class AutoFilter {
   constexpr explicit AutoFilter(const AutoParams<R>& p) : p_(p), status_(check(p)) {
     if (status_ != Status::ok) return;
     F_ = p.start.F;
-    live_.k = terms(F_);
+    alpha_ = p.start.alpha;
+    rungs_ = p.adapt_alpha ? uint32_t(K + 2) : uint32_t(K);
+    live_.k = terms(F_, alpha_);
     gain_ = R(2) * p.start.T / p.memory_s;  // per scored sample, every other one
     epoch_ = uint32_t(p.memory_s / p.start.T / R(4));
     // Windows of an eighth of the memory (half an epoch), a lane's window ending every part_
@@ -254,7 +270,8 @@ template <class R, size_t K> class AutoFilter {
     if (live_.s.rejected != before) detail::sat_inc(rejected_);
     for (size_t i = 0; i < lanes; ++i) {
       Lane& l = lanes_[i];
-      qsmf::step(Coeffs<R>{Params<R>{rung_F(l.rung), p_.start.alpha, p_.start.T}}, l.t.s, u, dt);
+      qsmf::step(Coeffs<R>{Params<R>{rung_F(l.rung), rung_alpha(l.rung), p_.start.T}}, l.t.s, u,
+                 dt);
     }
     have_ = 0;   // the second difference needs equal periods: start it again
     clean_ = 0;  // and x2's reference its m readings
@@ -268,7 +285,7 @@ template <class R, size_t K> class AutoFilter {
   static constexpr uint32_t saturated() { return 0; }
   constexpr uint32_t switches() const { return switches_; }
   // The live tuning: F as chosen now, alpha and T as given.
-  constexpr Params<R> params() const { return Params<R>{F_, p_.start.alpha, p_.start.T}; }
+  constexpr Params<R> params() const { return Params<R>{F_, alpha_, p_.start.T}; }
   // Candidate j's F now (j < K), for reports.
   constexpr R candidate_F(size_t j) const {
     return j < K && status_ == Status::ok ? rung_F(j) : R(0);
@@ -342,8 +359,8 @@ template <class R, size_t K> class AutoFilter {
 
   // The terms of a step at this F (within [F_min, F_max], which check() has accepted: c and
   // (alpha + 1) c grow with F, so every F between passes too).
-  constexpr detail::PeriodTerms<R> terms(R F) const {
-    return detail::period_terms(F, p_.start.alpha, p_.start.T);
+  constexpr detail::PeriodTerms<R> terms(R F, R alpha) const {
+    return detail::period_terms(F, alpha, p_.start.T);
   }
 
   // One step (21) of a checked sample, the expressions of Filter's step (filter.hpp, step_with)
@@ -513,7 +530,7 @@ template <class R, size_t K> class AutoFilter {
                                          : int8_t(0);
     lag_n_ = sign == 0 || sign != lag_sign_ ? 0u : lag_n_ + 1u;
     lag_sign_ = sign;
-    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == K && F_ < p_.F_max) {
+    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == none && F_ < p_.F_max) {
       switch_to_ = K / 2 + 1;
       lag_n_ = 0;
     }
@@ -530,10 +547,10 @@ template <class R, size_t K> class AutoFilter {
     ++tick_;
     const bool ends = tick_ >= part_;
     if (!ends || part_ < 3u) {  // (with windows this short, the samples cannot be kept apart)
-      if (switch_to_ < K) {
+      if (switch_to_ < none) {
         switch_to(switch_to_);
-        switch_to_ = K;
-      } else if (scan_ < K) {
+        switch_to_ = none;
+      } else if (scan_ < rungs_) {
         scan_one();
       }
     }
@@ -543,10 +560,10 @@ template <class R, size_t K> class AutoFilter {
     turn_ = turn_ + 1u == lanes ? 0u : turn_ + 1u;
     end_window(l);
     start_window(l);
-    if (++ends_ >= K) {  // a round: judge it over the next K odd samples
+    if (++ends_ >= rungs_) {  // a round: judge it over the next rungs_ odd samples
       ends_ = 0;
       scan_ = 0;
-      scan_best_ = K;
+      scan_best_ = none;
     }
   }
 
@@ -563,8 +580,8 @@ template <class R, size_t K> class AutoFilter {
 
   constexpr void start_window(Lane& l) {
     l.rung = next_;
-    next_ = next_ + 1u == K ? 0u : next_ + 1u;
-    l.t.k = terms(rung_F(l.rung));
+    next_ = next_ + 1u == rungs_ ? 0u : next_ + 1u;
+    l.t.k = terms(rung_F(l.rung), rung_alpha(l.rung));
     if (live_ok_) {
       take_live_state(l.t);
     } else {
@@ -586,16 +603,16 @@ template <class R, size_t K> class AutoFilter {
   // one's is most negative), one rung per odd sample so that K = 8 costs no more than K = 4.
   constexpr void scan_one() {
     const Found& f = found_[scan_];
-    if (f.ladder == ladder_ && (scan_best_ == K || f.mean < scan_gain_)) {
+    if (f.ladder == ladder_ && (scan_best_ == none || f.mean < scan_gain_)) {
       scan_best_ = scan_;
       scan_gain_ = f.mean;
     }
-    if (++scan_ == K) decide(scan_best_, scan_gain_);
+    if (++scan_ == rungs_) decide(scan_best_, scan_gain_);
   }
 
   constexpr void decide(size_t best, R best_gain) {
     const R live_mse = live_error();
-    const bool wins = best < K && live_mse > R(0) && best_gain < -p_.margin * live_mse;
+    const bool wins = best < rungs_ && live_mse > R(0) && best_gain < -p_.margin * live_mse;
     if (!wins) {
       streak_ = 0;
       return;
@@ -605,21 +622,25 @@ template <class R, size_t K> class AutoFilter {
     // far better, which of them scores best flips from round to round with the impulses each
     // window saw, and on false echoes a filter that followed them stayed live for 7 s with
     // every rung below it 30-70 times better.)
+    // (An alpha rung, adapt_alpha's, is a side of its own: the same rung twice.)
     const bool below = best < K / 2;
-    if (streak_ == 0 || below != (streak_index_ < K / 2)) {
+    if (streak_ == 0 || side(best) != side(streak_index_)) {
       streak_ = 1;
       streak_index_ = best;
       return;
     }
     streak_ = 0;
-    switch_to_ = below ? (best > streak_index_ ? best : streak_index_)
-                       : (best < streak_index_ ? best : streak_index_);
+    switch_to_ = best >= K ? best
+                 : below   ? (best > streak_index_ ? best : streak_index_)
+                           : (best < streak_index_ ? best : streak_index_);
   }
 
   // A switch, bumpless: the state stays; only the terms change.
   constexpr void switch_to(size_t best) {
-    F_ = rung_F(best);
-    live_.k = terms(F_);
+    const R F = rung_F(best), alpha = rung_alpha(best);
+    F_ = F;
+    alpha_ = alpha;
+    live_.k = terms(F_, alpha_);
     score_ = R(0);  // the live error is gathered again, for the new F
     weight_ = R(0);
     detail::sat_inc(switches_);
@@ -766,21 +787,31 @@ template <class R, size_t K> class AutoFilter {
     return s2_ * inv_block_ * ref_.w2 * inv_block_ * inv_block_ * live_.k.inv_T * live_.k.inv_T;
   }
 
-  // Rung j of the ladder around the live F: F x ratio^(j - (K-1)/2), within [F_min, F_max].
+  // Rung j of the ladder around the live F: F x ratio^(j - (K-1)/2), within [F_min, F_max];
+  // with adapt_alpha, rungs K and K + 1 are the live F at half and twice the live alpha (within
+  // [1, 8]: at an end, the live alpha itself, which cannot win).
   constexpr R rung_F(size_t j) const {
-    const R f = F_ * rung_factor_[j];
+    const R f = j < K ? F_ * rung_factor_[j] : F_ * rung_alpha(j) / alpha_;
     return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
   }
+  constexpr R rung_alpha(size_t j) const {
+    if (j < K) return alpha_;
+    const R a = j == K ? alpha_ * R(0.5) : alpha_ * R(2);
+    return a < auto_alpha_min<R> || a > auto_alpha_max<R> ? alpha_ : a;
+  }
+  static constexpr size_t side(size_t j) { return j < K / 2 ? 0u : (j < K ? 1u : j); }
 
   AutoParams<R> p_;
   Status status_;
   Track live_{};
   Lane lanes_[lanes] = {};
   R rung_factor_[K] = {};
-  Found found_[K] = {};
-  R score_ = R(0);   // the live filter's forgetting sum of SURE terms (without -s2)
-  R weight_ = R(0);  // the weight score_ has gathered: 1 - (1 - g)^(scored samples)
+  Found found_[K + 2] = {};  // K + 2: adapt_alpha's two alpha rungs
+  R score_ = R(0);           // the live filter's forgetting sum of SURE terms (without -s2)
+  R weight_ = R(0);          // the weight score_ has gathered: 1 - (1 - g)^(scored samples)
   R F_ = R(0);
+  R alpha_ = R(0);      // the live alpha (start.alpha unless adapt_alpha)
+  uint32_t rungs_ = K;  // the candidates of a round: K, and 2 alpha rungs with adapt_alpha
   R gain_ = R(0);
   R inv_window_ = R(0);
   R s2_ = R(0);
@@ -817,9 +848,10 @@ template <class R, size_t K> class AutoFilter {
   size_t streak_index_ = 0;
   uint32_t switches_ = 0;
   uint32_t rejected_ = 0;
-  size_t switch_to_ = K;  // a rung to switch to on the next odd sample, K for none
-  uint32_t scan_ = K;     // the next rung to judge, K when not judging
-  size_t scan_best_ = K;
+  static constexpr size_t none = K + 2;  // no rung
+  size_t switch_to_ = none;              // a rung to switch to on the next odd sample
+  uint32_t scan_ = none;                 // the next rung to judge, none when not judging
+  size_t scan_best_ = none;
   R scan_gain_ = R(0);
   bool odd_ = true;  // the last sample was odd: the first is even, scored
   // The objective derivative's state (step_derivative): the means of the last ref_taps blocks,

@@ -231,6 +231,8 @@ class FixedAutoFilter {
   constexpr Status setup(const AutoParams<double>& p) {
     const Status s = qsmf::check(p);
     if (s != Status::ok) return s;
+    // Its grid holds one alpha's coefficients: alpha is not chosen here (the float one chooses).
+    if (p.adapt_alpha) return Status::bad_param;
     // The objective derivative is the float AutoFilter's only (auto_filter.hpp): refused here.
     if (p.objective != AutoObjective::value) return Status::bad_param;
     if (base_.status() != Status::ok) return base_.status();

@@ -116,16 +116,6 @@ std::string describe(const Spec& s, qsmf::Status st, const Style& style) {
   if (s.values.size() != params(s.kind).size())  // check() says bad_param; name no parameter
     return "invalid parameters: " + std::to_string(s.values.size()) + " values for " +
            name(s.kind) + ", which takes " + std::to_string(params(s.kind).size());
-  if (s.kind == Kind::auto_ && st == Status::bad_param) {
-    // The option the core has in its API but does not do yet: say so, not "out of its domain".
-    Spec plain = s;
-    plain.values[auto_param::adapt_alpha] = 0;
-    const Words w(s, style);
-    if (s.values[auto_param::adapt_alpha] == 1 && check(plain) == Status::ok)
-      return "invalid parameter: " + w.one(auto_param::adapt_alpha) +
-             ": not in this build's qsmf::AutoFilter yet (it keeps alpha as given; its check() "
-             "refuses the choice)";
-  }
   std::string what = culprit(s, st, Words(s, style));
   if (s.type == NumberType::f32 && st != Status::bad_window) what += style.float_suffix;
   return "invalid parameter: " + what + ": " + qsmf::to_string(st);

@@ -2,7 +2,8 @@
 // "Self-tuning").
 //   qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]
 //                      [--memory S | --memory-fraction F] [--start FRACTION]
-//                      [--settle FRACTION] [--objective value|derivative] [--markdown]
+//                      [--settle FRACTION] [--objective value|derivative] [--alpha 4|auto]
+//                      [--markdown]
 //                      [--trace FILE.csv] [--detail]
 //                      [--check [--max-changing M] [--max-median M] [--max-worst W]
 //                               [--no-beat-single]]
@@ -39,7 +40,8 @@ constexpr double target_median = 1.10, target_worst = 1.30;  // issue 21: statio
 const char* const usage_text =
     "usage: qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]\n"
     "                          [--memory S | --memory-fraction F] [--start FRACTION]\n"
-    "                          [--settle FRACTION] [--objective value|derivative] [--markdown]\n"
+    "                          [--settle FRACTION] [--objective value|derivative]\n"
+    "                          [--alpha 4|auto] [--markdown]\n"
     "                          [--trace FILE.csv] [--detail]\n"
     "                          [--check [--max-changing M] [--max-median M] [--max-worst W]\n"
     "                                   [--no-beat-single]]\n"
@@ -115,6 +117,10 @@ int main(int argc, char** argv) {
       if (v != "value" && v != "derivative")
         usage("--objective: '" + v + "' is not value or derivative");
       opt.derivative = v == "derivative";
+    } else if (a == "--alpha") {
+      const std::string v = value();
+      if (v != "auto" && v != "4") usage("--alpha: '" + v + "' is not auto or 4");
+      opt.adapt_alpha = v == "auto";
     } else if (a == "--markdown")
       markdown = true;
     else if (a == "--trace")

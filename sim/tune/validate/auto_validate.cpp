@@ -35,6 +35,7 @@ AutoRun run_auto(const qsmf::sim::Trace& tr, const std::vector<double>& sentinel
   AutoParams<double> p{{F0, auto_alpha, tr.T}, F_min, F_max};
   p.memory_s = o.memory_s;
   if (o.derivative) p.objective = AutoObjective::derivative;
+  p.adapt_alpha = o.adapt_alpha;
   AutoFilter<double, K> f{p};
   if (f.status() != Status::ok)
     throw std::runtime_error(std::string("AutoFilter refused its parameters: ") +

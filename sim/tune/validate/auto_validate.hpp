@@ -33,6 +33,8 @@ struct AutoOptions {
   // truth's derivative (the regimes' best fixed are x2's best, the offline tuner's choice is
   // qsmf-tune --objective derivative's x2).
   bool derivative = false;
+  // alpha chosen too (AutoParams::adapt_alpha, qsmf-filter --alpha auto), from 4.
+  bool adapt_alpha = false;
 };
 
 struct Regime {

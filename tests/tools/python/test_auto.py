@@ -113,10 +113,22 @@ def test_objective_derivative():
     assert np.array_equal(a2, d2) and np.array_equal(a1, b1) and np.array_equal(a2, b2)
 
 
+def test_alpha_auto():
+    # qsmf.filter(u, "auto", "auto", T) is auto(adapt_alpha=True), qsmf-filter --alpha auto's bits
+    u = noisy_sine(4000, 0.05, seed=26)
+    a1, a2 = qsmf.filter(u, "auto", "auto", T, F_min=1.0, F_max=1e6)
+    b1, b2 = qsmf.auto(u, T, 1.0, 1e6, adapt_alpha=True)
+    assert np.array_equal(a1, b1) and np.array_equal(a2, b2)
+    f = qsmf.AutoFilter(T, 1.0, 1e6, adapt_alpha=True)
+    for x in u:
+        f.step(x)
+    assert f.alpha in (1.0, 2.0, 4.0, 8.0)
+
+
 def test_refusals_say_why():
     u = noisy_sine(1000, 0.05, seed=25)
-    with pytest.raises(ValueError, match="adapt_alpha=yes: not in this build's qsmf::AutoFilter yet"):
-        qsmf.filter(u, "auto", "auto", T, F_min=1.0, F_max=1e4)
+    with pytest.raises(ValueError, match="alpha"):  # adapt_alpha takes alphas in [1, 8] only
+        qsmf.auto(u, T, 1.0, 1e4, alpha=10.0, adapt_alpha=True)
     with pytest.raises(ValueError, match="objective: expected 'value' or 'derivative'"):
         qsmf.auto(u, T, 1.0, 1e4, objective="speed")
     with pytest.raises(ValueError, match="F_min and F_max: give both"):

@@ -192,8 +192,8 @@ def auto(u, T, F_min=None, F_max=None, *, F_start=0.0, alpha=4.0, ladder=4.0, me
     """(x1, x2) of qsmf::AutoFilter over u: AutoFilter(T, F_min, F_max, ...)(u, dt), qsmf choosing
     and re-choosing its own F in [F_min, F_max] while it runs (float64, float32). Without F_min
     and F_max the range is the one tune(u, T) searches (qsmf-filter --F auto takes the same).
-    objective='derivative' scores x2's error instead of x1's; adapt_alpha=True is refused with
-    ValueError until the core's AutoFilter does it. For the F it chose over time, run AutoFilter sample by sample
+    objective='derivative' scores x2's error instead of x1's; adapt_alpha=True chooses alpha too,
+    from alpha x 2^i within [1, 8]. For the F it chose over time, run AutoFilter sample by sample
     (f.step(u); f.F, f.alpha, f.switches)."""
     if (F_min is None) != (F_max is None):
         raise ValueError("F_min and F_max: give both, or neither (the range tune() searches on u)")
