@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "impulse_bursts.hpp"
 #include "qsmf/auto_filter.hpp"
 #include "qsmf/filter.hpp"
 
@@ -175,17 +176,7 @@ TEST(AutoFilter, FollowsTheSignalWhenItSpeedsUp) {
 // range (F_max, 13-14 times the best on all four).
 Recording with_bursts(size_t n, uint32_t seed, bool echo) {
   Recording r = sine(n, 0.05, seed);
-  std::mt19937_64 rng(seed + 100);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  for (size_t k = 0; k < n;) {
-    if (u01(rng) >= 0.03) {
-      ++k;
-      continue;
-    }
-    const size_t len = 1 + size_t(u01(rng) * 8.0);
-    const double amp = (u01(rng) < 0.5 ? -1.0 : 1.0) * (2.5 + 7.5 * u01(rng));
-    for (size_t j = 0; j < len && k < n; ++j, ++k) r.u[k] = echo ? -3.0 : r.u[k] + amp;
-  }
+  qsmf::test::add_bursts(r.u, seed, echo);
   return r;
 }
 

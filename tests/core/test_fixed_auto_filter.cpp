@@ -11,8 +11,10 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include "impulse_bursts.hpp"
 #include "qsmf/auto_filter.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_auto_filter.hpp"
@@ -70,6 +72,20 @@ qsmf::AutoParams<double> params(double F0) {
   return p;
 }
 
+// Both filters started at the first sample and run over r: their RMSEs from `from` on.
+template <size_t K> std::pair<double, double> run_both(qsmf::FixedAutoFilter<Q, K>& fx,
+                                                       qsmf::AutoFilter<double, K>& fl,
+                                                       const Recording& r, size_t from) {
+  fx.reset(Q::from_double(r.u[0]));
+  fl.reset(r.u[0]);
+  std::vector<double> yx(r.u.size()), yf(r.u.size());
+  for (size_t k = 0; k < r.u.size(); ++k) {
+    yx[k] = fx.step(Q::from_double(r.u[k])).to_double();
+    yf[k] = fl.step(r.u[k]);
+  }
+  return {rmse(yx, r.truth, from), rmse(yf, r.truth, from)};
+}
+
 template <size_t K> void against_double(double ratio) {
   const size_t n = 60000, from = 40000;
   for (uint32_t seed : {1u, 2u}) {
@@ -83,14 +99,7 @@ template <size_t K> void against_double(double ratio) {
       qsmf::AutoFilter<double, K> fl{p};
       ASSERT_EQ(fx.status(), qsmf::Status::ok);
       ASSERT_EQ(fl.status(), qsmf::Status::ok);
-      fx.reset(Q::from_double(r.u[0]));
-      fl.reset(r.u[0]);
-      std::vector<double> yx(n), yf(n);
-      for (size_t k = 0; k < n; ++k) {
-        yx[k] = fx.step(Q::from_double(r.u[k])).to_double();
-        yf[k] = fl.step(r.u[k]);
-      }
-      const double ex = rmse(yx, r.truth, from), ef = rmse(yf, r.truth, from);
+      const auto [ex, ef] = run_both(fx, fl, r, from);
       std::printf(
           "K %zu seed %u start %.4g: fixed F %.4g (%u switches) RMSE %.4g, double F %.4g (%u "
           "switches) RMSE %.4g, best fixed %.4g: %.4g; fixed/double %.3f, fixed/best %.3f\n",
@@ -116,31 +125,14 @@ TEST(FixedAutoFilter, ImpulseBurstsDoNotHoldFUp) {
   const size_t n = 30000, from = 20000;
   for (uint32_t seed : {1u, 2u}) {
     Recording r = sine(n, 0.05, seed);
-    std::mt19937_64 rng(seed + 100);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
-    for (size_t k = 0; k < n;) {
-      if (u01(rng) >= 0.03) {
-        ++k;
-        continue;
-      }
-      const size_t len = 1 + size_t(u01(rng) * 8.0);
-      const double amp = (u01(rng) < 0.5 ? -1.0 : 1.0) * (2.5 + 7.5 * u01(rng));
-      for (size_t j = 0; j < len && k < n; ++j, ++k) r.u[k] += amp;
-    }
+    qsmf::test::add_bursts(r.u, seed);
     double best_F = 0;
     const double best = best_fixed_rmse(r, from, &best_F);
     qsmf::AutoParams<double> p = params(6e5);
     qsmf::FixedAutoFilter<Q, 8> fx{p};
     qsmf::AutoFilter<double, 8> fl{p};
     ASSERT_EQ(fx.status(), qsmf::Status::ok);
-    fx.reset(Q::from_double(r.u[0]));
-    fl.reset(r.u[0]);
-    std::vector<double> yx(n), yf(n);
-    for (size_t k = 0; k < n; ++k) {
-      yx[k] = fx.step(Q::from_double(r.u[k])).to_double();
-      yf[k] = fl.step(r.u[k]);
-    }
-    const double ex = rmse(yx, r.truth, from), ef = rmse(yf, r.truth, from);
+    const auto [ex, ef] = run_both(fx, fl, r, from);
     std::printf(
         "bursts seed %u: fixed F %.4g (%u switches) RMSE %.4g, double F %.4g RMSE %.4g, best "
         "fixed %.4g: %.4g; fixed/best %.3f\n",
