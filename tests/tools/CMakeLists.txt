@@ -2,10 +2,14 @@
 # (cli_reference.py: algorithm (21) as written and rewritten, float32 via numpy, exact integers
 # for the fixed-point formats).
 set(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/test_qsmf_filter.py)
+# qsmf::GatedStage stepped directly, which qsmf-filter --gated-stage must equal bit for bit.
+add_executable(qsmf-gated-stage-step gated_stage_step.cpp)
+target_link_libraries(qsmf-gated-stage-step PRIVATE qsmf::core qsmf::warnings)
 foreach(group DoubleTest FloatTest FixedTest ComparatorTest ErrorTest CsvTest TimeTest AutoTest)
   add_test(NAME tools.qsmf_filter.${group}
     COMMAND ${QSMF_PYTHON} ${cli_test} --binary $<TARGET_FILE:qsmf-filter>
-            --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt ${group})
+            --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt
+            --gated-stage-step $<TARGET_FILE:qsmf-gated-stage-step> ${group})
   set_tests_properties(tools.qsmf_filter.${group} PROPERTIES LABELS "tools" TIMEOUT 300)
 endforeach()
 

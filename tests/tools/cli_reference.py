@@ -147,6 +147,29 @@ def one_euro(us, min_cutoff, beta, d_cutoff, T):
     return out
 
 
+def gated_kalman_cv(us, x1s, ratio, T, gate):
+    """kalman_cv's filter, started at (us[0], 0), that takes u only where |u - x1| <= gate (x1
+    qsmf's output after that sample) and otherwise predicts alone. Returns ((position, velocity)
+    per sample, the number of samples outside the gate)."""
+    from scipy import linalg
+    A = np.array([[1.0, T], [0.0, 1.0]])
+    G = np.array([[T * T / 2.0], [T]])
+    H = np.array([[1.0, 0.0]])
+    P = linalg.solve_discrete_are(A.T, H.T, ratio ** 2 * (G @ G.T), np.array([[1.0]]))
+    K = ((P @ H.T) / (H @ P @ H.T + 1.0)).ravel()
+    x = np.array([us[0], 0.0])
+    out, coasted = [], 0
+    for u, x1 in zip(us, x1s):
+        xp = A @ x
+        if abs(u - x1) <= gate:
+            x = xp + K * (u - xp[0])
+        else:
+            x = xp
+            coasted += 1
+        out.append((x[0], x[1]))
+    return out, coasted
+
+
 def kalman_cv(us, ratio, T, u0):
     """The constant-velocity Kalman filter (white acceleration of sigma_a = ratio sigma_n held over
     each period) with its steady-state gain from scipy.linalg.solve_discrete_are, started at

@@ -22,6 +22,7 @@ import cli_reference as ref  # noqa: E402
 
 BINARY = None
 EXAMPLE = None
+GATED_STAGE_STEP = None  # qsmf::GatedStage stepped directly (tests/tools/gated_stage_step.cpp)
 QSMF = ["--F", "200", "--alpha", "4", "--T", "0.001"]
 
 
@@ -375,6 +376,46 @@ class ComparatorTest(unittest.TestCase):
             rc, out, err = run(args, "1\n")
             self.assertEqual((rc, out), (2, ""), args)
             self.assertIn(needle, err)
+
+    def test_gated_stage_is_qsmf_and_the_kalman_filter_on_the_samples_near_x1(self):
+        plain = self.output(QSMF)
+        got = self.output([*QSMF, "--gated-stage", "3e4", "--gate", "0.1"])
+        self.assertEqual(got, self.output(["--filter", "gated-stage", "--F", "200", "--alpha", "4",
+                                           "--ratio", "3e4", "--gate", "0.1", "--T", "0.001"]))
+        # qsmf::GatedStage stepped directly: the same bits.
+        p = subprocess.run([GATED_STAGE_STEP, "200", "4", "0.001", "3e4", "0.1"], input=self.text,
+                           capture_output=True, text=True, timeout=60, check=True)
+        self.assertEqual(got, [tuple(map(float, l.split())) for l in p.stdout.splitlines()])
+        self.assertEqual([g[0] for g in got], [q[0] for q in plain])  # x1 is qsmf's, bit for bit
+        # Against the DARE's Kalman filter fed the samples within 0.1 of qsmf's x1, coasting
+        # through the rest: the outliers (0.3 to 3 off) and the step's transient are left out.
+        x1 = [q[0] for q in plain]
+        want, coasted = ref.gated_kalman_cv(self.us, x1, 3e4, 0.001, 0.1)
+        self.assertGreater(coasted, 60)
+        self.assert_close(got, [(a, k[1]) for a, k in zip(x1, want)], rtol=1e-9, atol=0.0,
+                          atol2=1e-9)
+        # The gate matters: the ungated Kalman filter on the input is far from it.
+        ungated = ref.kalman_cv(self.us, 3e4, 0.001, self.us[0])
+        self.assertGreater(max(abs(g[1] - k[1]) for g, k in zip(got, ungated)), 10.0)
+        for args, needle in (
+                ([*QSMF, "--gated-stage", "0", "--gate", "1"], "--gated-stage 0 with --T 0.001"),
+                ([*QSMF, "--gated-stage", "1e3", "--gate", "0"], "--gate 0"),
+                ([*QSMF, "--gated-stage", "1e3", "--gate", "-1"], "--gate -1"),
+                ([*QSMF, "--gated-stage", "1e3", "--gate", "nan"], "--gate nan"),
+                ([*QSMF, "--gated-stage", "1e3"], "--gate"),
+                ([*QSMF, "--gated-stage", "1", "--ratio", "1", "--gate", "1"], "same parameter"),
+                ([*QSMF, "--gated-stage", "1", "--velocity-stage", "1", "--gate", "1"],
+                 "give one"),
+                ([*QSMF, "--gate", "1"], "--gate"),
+                ([*QSMF, "--gated-stage", "1e3", "--gate", "1", "--type", "q16_16"], "q16_16"),
+                (["--csv", "--time-column", "1", "--column", "2", "--F", "200", "--alpha", "4",
+                  "--T", "from-timestamps", "--gated-stage", "1e3", "--gate", "1"],
+                 "has a fixed period"),
+                (["--filter", "esds-be", "--F", "1", "--T", "1", "--gated-stage", "1", "--gate",
+                  "1"], "--gated-stage needs --filter qsmf")):
+            rc, out, err = run(args, "1\n")
+            self.assertEqual((rc, out), (2, ""), args)
+            self.assertIn(needle, err, args)
 
     def test_comparator_errors(self):
         bad = [
@@ -831,12 +872,13 @@ class AutoTest(unittest.TestCase):
 
 
 def main():
-    global BINARY, EXAMPLE
+    global BINARY, EXAMPLE, GATED_STAGE_STEP
     parser = argparse.ArgumentParser()
     parser.add_argument("--binary", required=True)
     parser.add_argument("--example", required=True)
+    parser.add_argument("--gated-stage-step", required=True)
     args, rest = parser.parse_known_args()
-    BINARY, EXAMPLE = args.binary, args.example
+    BINARY, EXAMPLE, GATED_STAGE_STEP = args.binary, args.example, args.gated_stage_step
     unittest.main(argv=[sys.argv[0], "-v", *rest])
 
 

@@ -125,6 +125,9 @@ std::unique_ptr<registry::AnyFilter> make_filter(const Options& o) {
     if (o.velocity_stage.given)  // the user gave the ratio as --velocity-stage
       if (const size_t at = why.find("--ratio "); at != string::npos)
         why.replace(at, 8, "--velocity-stage ");
+    if (o.gated_stage.given)  // the user gave the ratio as --gated-stage
+      if (const size_t at = why.find("--ratio "); at != string::npos)
+        why.replace(at, 8, "--gated-stage ");
     if (o.param("adapt_alpha").text == "yes" && o.param("adapt_alpha").given)
       if (const size_t at = why.find("--adapt-alpha yes"); at != string::npos)
         why.replace(at, 17, "--alpha auto");  // as the user wrote it (--alpha auto)

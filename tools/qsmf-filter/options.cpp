@@ -297,6 +297,8 @@ Options parse_options(int argc, const char* const* argv) {
       set_number(o.v0, opt, value());
     else if (opt == "--velocity-stage")
       set_number(o.velocity_stage, opt, value());
+    else if (opt == "--gated-stage")
+      set_number(o.gated_stage, opt, value());
     else if (opt == "--filter") {
       if (filter_given) throw UsageError("--filter is given twice");
       filter_given = true;
@@ -327,6 +329,18 @@ Options parse_options(int argc, const char* const* argv) {
     } else {
       throw UsageError(program::unknown_option(option));
     }
+  }
+  if (o.velocity_stage.given && o.gated_stage.given)
+    throw UsageError("--velocity-stage and --gated-stage are two velocities: give one");
+  if (o.gated_stage.given) {
+    if (o.filter != FilterKind::qsmf)
+      throw UsageError(std::string("--gated-stage needs --filter qsmf (the gate is around qsmf's "
+                                   "x1), not --filter ") +
+                       registry::name(o.filter));
+    if (o.param("ratio").given)
+      throw UsageError("--gated-stage RATIO and --ratio are the same parameter: give one");
+    o.filter = FilterKind::gated_stage;
+    o.params["ratio"] = o.gated_stage;
   }
   if (o.velocity_stage.given) {
     if (o.filter != FilterKind::qsmf)
@@ -368,6 +382,7 @@ Usage:
   qsmf-filter --filter one-euro --T T [--min-cutoff HZ --beta B --d-cutoff HZ] < input > output
   qsmf-filter --filter kalman --ratio R --T T [options] < input > output
   qsmf-filter --F F --alpha ALPHA --T T --velocity-stage RATIO [options] < input > output
+  qsmf-filter --F F --alpha ALPHA --T T --gated-stage RATIO --gate G [options] < input > output
   qsmf-filter --F auto [--alpha A|auto] --T T [--F-min LO --F-max HI] [--objective value|derivative]
               [--trace-params FILE] [options] < input > output
   qsmf-filter --candump LOG --dbc FILE --signal MESSAGE.SIGNAL [--counter C] [--range LO:HI|off]
@@ -399,6 +414,11 @@ Filter:
                     velocity-stage: qsmf, then the kalman filter on qsmf's x1: x1 is qsmf's,
                             x2 the Kalman filter's velocity; needs --F, --alpha, --ratio, --T
                             (what --velocity-stage RATIO with qsmf's options gives)
+                    gated-stage: qsmf, and the kalman filter on the input samples within
+                            --gate of qsmf's x1, coasting through the others: x1 is qsmf's,
+                            x2 the Kalman filter's velocity; needs --F, --alpha, --ratio,
+                            --gate, --T (what --gated-stage RATIO --gate G with qsmf's options
+                            gives); a fixed period (no time stamps)
                     auto (or --F auto): qsmf choosing and re-choosing its own F while it runs
                             (qsmf::AutoFilter, 8 candidates); needs --T. Its options:
                             --F-min LO --F-max HI  the range F may take; without them, the range
@@ -429,7 +449,7 @@ Filter:
   --min-cutoff HZ   one-euro minimum cutoff in Hz (default 1)
   --beta B          one-euro speed coefficient, >= 0 (default 0)
   --d-cutoff HZ     one-euro cutoff of the derivative in Hz (default 1)
-  --ratio R         kalman, velocity-stage: sigma_a / sigma_n in 1/s^2, the white
+  --ratio R         kalman, velocity-stage, gated-stage: sigma_a / sigma_n in 1/s^2, the white
                     acceleration's standard deviation over the measurement noise's; R T^2 is
                     Kalata's tracking index (1e-20 to 1000). Larger follows faster, smaller
                     smooths more
@@ -437,6 +457,13 @@ Filter:
                     (--ratio R) run on qsmf's x1 instead of qsmf's own x2; x1 is unchanged.
                     Better where the bad samples are refused or removed by qsmf and the rest is
                     noise (docs/velocity.md)
+  --gated-stage R   with qsmf and --gate G: print as x2 the velocity of a constant-velocity
+                    Kalman filter (--ratio R) fed only the input samples u with |u - x1| <= G
+                    and coasting through the others; x1 is unchanged. Better where impulses
+                    (false echoes, spikes, bursts) cannot be told by their value
+                    (docs/tuning.md, "The gated stage"); qsmf-tune --objective derivative
+                    chooses it by its score
+  --gate G          gated-stage: the gate in input units, > 0
   --type TYPE       number type of the filter: double (default), float, or the fixed-point
                     formats q16_16, q8_24, q24_8 (32-bit) and q1_15 (16-bit, [-1, 1))
                     (Q<integer bits, fraction bits>: samples are

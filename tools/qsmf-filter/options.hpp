@@ -49,6 +49,9 @@ struct Options {
   // --velocity-stage RATIO: qsmf's x1 with the velocity of a Kalman filter on it; parse_options()
   // turns it into filter = velocity_stage with params["ratio"].
   Number velocity_stage;
+  // --gated-stage RATIO (with --gate G): qsmf's x1 with the velocity of a Kalman filter on the
+  // samples within G of it; parse_options() turns it into filter = gated_stage, params["ratio"].
+  Number gated_stage;
   bool csv = false;
   bool header = false;                // --csv with a numbered column: skip the first line
   std::optional<std::string> column;  // 1-based number, or a header name

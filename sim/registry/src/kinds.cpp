@@ -16,6 +16,7 @@ const char* name(Kind k) {
     case Kind::one_euro: return "one-euro";
     case Kind::kalman: return "kalman";
     case Kind::velocity_stage: return "velocity-stage";
+    case Kind::gated_stage: return "gated-stage";
     case Kind::auto_: return "auto";
   }
   return "?";
@@ -90,6 +91,14 @@ constexpr ParamInfo ratio_{"ratio", "sigma_a / sigma_n in 1/s^2, the tracking in
 constexpr ParamInfo kalman_params[] = {ratio_, T_};
 // qsmf, then the Kalman filter on its x1 (qsmf/velocity_stage.hpp).
 constexpr ParamInfo velocity_stage_params[] = {F_, qsmf_params[1], ratio_, T_};
+// qsmf, then the Kalman filter on the samples within the gate of its x1 (qsmf/gated_stage.hpp).
+constexpr ParamInfo gated_stage_params[] = {
+    F_,
+    qsmf_params[1],
+    ratio_,
+    {"gate", "> 0, input units: the Kalman filter takes u where |u - x1| <= gate", false, 0.0,
+     false},
+    T_};
 // qsmf::AutoParams, in auto_param's order, with the core's defaults. alpha has a default so that
 // `--F auto --T S` is a whole command: 4, the paper's; F_min and F_max have none here because
 // the front ends that read a whole recording take them from it (qsmf::tune::searched_F_range).
@@ -126,6 +135,7 @@ std::span<const ParamInfo> params(Kind k) {
     case Kind::one_euro: return one_euro_params;
     case Kind::kalman: return kalman_params;
     case Kind::velocity_stage: return velocity_stage_params;
+    case Kind::gated_stage: return gated_stage_params;
     case Kind::auto_: return auto_params;
   }
   return {};

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "qsmf/comparators.hpp"
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/qsmf.hpp"
 #include "qsmf/registry/box.hpp"
 
@@ -48,6 +49,12 @@ template <class R> qsmf::KalmanCVParams<R> kalman_params(const Spec& s) {
 
 template <class R> qsmf::VelocityStageParams<R> stage_params(const Spec& s) {
   return qsmf::VelocityStageParams<R>{{at<R>(s, 0), at<R>(s, 1), at<R>(s, 3)}, at<R>(s, 2)};
+}
+
+// Spec order F, alpha, ratio, gate, T.
+template <class R> qsmf::GatedStageParams<R> gated_params(const Spec& s) {
+  return qsmf::GatedStageParams<R>{
+      {at<R>(s, 0), at<R>(s, 1), at<R>(s, 4)}, at<R>(s, 2), at<R>(s, 3)};
 }
 
 template <class R> using AutoOf = qsmf::AutoFilter<R, auto_candidates>;
@@ -96,6 +103,7 @@ template <class R> Status check_float(const Spec& s) {
     case Kind::one_euro: return qsmf::OneEuro<R>::check(one_euro_params<R>(s));
     case Kind::kalman: return qsmf::KalmanCV<R>::check(kalman_params<R>(s));
     case Kind::velocity_stage: return qsmf::VelocityStage<R>::check(stage_params<R>(s));
+    case Kind::gated_stage: return qsmf::GatedStage<R>::check(gated_params<R>(s));
     case Kind::auto_: return AutoOf<R>::check(auto_params<R>(s));
   }
   return Status::bad_param;
@@ -126,6 +134,7 @@ template <class R> std::unique_ptr<AnyFilter> make_float(const Spec& s) {
     case Kind::one_euro: return box<R>(qsmf::OneEuro<R>{one_euro_params<R>(s)});
     case Kind::kalman: return box<R>(qsmf::KalmanCV<R>{kalman_params<R>(s)});
     case Kind::velocity_stage: return box<R>(qsmf::VelocityStage<R>{stage_params<R>(s)});
+    case Kind::gated_stage: return box<R>(qsmf::GatedStage<R>{gated_params<R>(s)});
     case Kind::auto_: return box<R>(AutoOf<R>{auto_params<R>(s)});
   }
   return nullptr;

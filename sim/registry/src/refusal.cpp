@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/hal/host/number_text.hpp"
 #include "qsmf/registry/make_filter.hpp"
 
@@ -58,6 +59,12 @@ class Words {
   const std::vector<std::string>& texts_;
 };
 
+// The Kalman filter's ratio with T, as the stages check it (KalmanCV's domain).
+bool ratio_ok(double ratio, double T) {
+  return qsmf::KalmanCV<double>::check(qsmf::KalmanCVParams<double>::from_ratio(ratio, T)) ==
+         qsmf::Status::ok;
+}
+
 // Kind auto: the parameters each status is about (auto_param's indices).
 std::string auto_culprit(const Spec& s, qsmf::Status st, const Words& w) {
   using namespace auto_param;
@@ -102,6 +109,8 @@ std::string culprit(const Spec& s, qsmf::Status st, const Words& w) {
       return w.one(0) + " (at most " + std::to_string(median_capacity) + " here)";
     case Status::bad_param:
       if (s.kind == Kind::velocity_stage) return w.one(2) + " with " + w.one(3);  // ratio, T
+      if (s.kind == Kind::gated_stage)  // GatedStage::check: the ratio with T first, then the gate
+        return ratio_ok(s.values[2], s.values[4]) ? w.one(3) : w.one(2) + " with " + w.one(4);
       return s.kind == Kind::one_euro ? w.one(2) : w.all();
     case Status::unstable_coeffs: return w.one(0) + " with " + w.one(1);
     case Status::bad_lane:  // the bank's (Bank::set), never a filter's here

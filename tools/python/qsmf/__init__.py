@@ -45,18 +45,18 @@ except ImportError as e:
         f"qsmf: the compiled module _qsmf is not beside {__file__} ({e}); import qsmf from the "
         "build tree (PYTHONPATH=build/default/tools/python) or from an installed copy (cmake "
         "--install), with Debian's /usr/bin/python3") from e
-from ._qsmf import (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro,
+from ._qsmf import (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, GatedStage, Kalman, Median, OneEuro,
                     Status, VelocityStage, __git_revision__, __version__, frame_dtype,
                     read_candump)
 
 __all__ = [
-    "AutoFilter", "auto", "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "Kalman", "Median", "OneEuro",
+    "AutoFilter", "auto", "Butterworth", "EsdsBe", "EsdsEuler", "EsdsRk4", "Filter", "GatedStage", "Kalman", "Median", "OneEuro",
     "Status", "VelocityStage", "RejectedSampleWarning", "butterworth", "decode", "esds_be",
-    "esds_euler", "esds_rk4", "filter", "frame_dtype", "kalman", "median", "one_euro",
+    "esds_euler", "esds_rk4", "filter", "frame_dtype", "gated_stage", "kalman", "median", "one_euro",
     "read_candump", "tune", "validate", "velocity_stage",
 ]
 
-for _cls in (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, Kalman, Median, OneEuro, Status,
+for _cls in (AutoFilter, Butterworth, EsdsBe, EsdsEuler, EsdsRk4, Filter, GatedStage, Kalman, Median, OneEuro, Status,
              VelocityStage):
     _cls.__module__ = "qsmf"
 read_candump.__module__ = "qsmf"
@@ -184,6 +184,13 @@ def velocity_stage(u, F, alpha, T, ratio, *, dtype="float64", x0=None, v0=None, 
     """(x1, x2) of the velocity stage (float64, float32): x1 of algorithm (21), x2 the velocity
     of a constant-velocity Kalman filter with this ratio on that x1 (qsmf-filter --velocity-stage)."""
     return _run(VelocityStage(F, alpha, T, ratio, dtype=dtype, x0=x0, v0=v0), u, dt)
+
+
+def gated_stage(u, F, alpha, T, ratio, gate, *, dtype="float64", x0=None, v0=None):
+    """(x1, x2) of the gated stage (float64, float32): x1 of algorithm (21), x2 the velocity of a
+    constant-velocity Kalman filter with this ratio on the samples within gate of that x1, coasting
+    through the others (qsmf-filter --gated-stage). No dt=: its period is T."""
+    return _run(GatedStage(F, alpha, T, ratio, gate, dtype=dtype, x0=x0, v0=v0), u, None)
 
 
 def auto(u, T, F_min=None, F_max=None, *, F_start=0.0, alpha=4.0, ladder=4.0, memory_s=10.0,

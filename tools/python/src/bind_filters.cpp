@@ -215,6 +215,7 @@ std::unique_ptr<Handle> make_kind(Kind k, Spec s) {
     case Kind::one_euro: return std::make_unique<Py<Kind::one_euro>>(std::move(s));
     case Kind::kalman: return std::make_unique<Py<Kind::kalman>>(std::move(s));
     case Kind::velocity_stage: return std::make_unique<Py<Kind::velocity_stage>>(std::move(s));
+    case Kind::gated_stage: return std::make_unique<Py<Kind::gated_stage>>(std::move(s));
     case Kind::auto_: return std::make_unique<Py<Kind::auto_>>(std::move(s));
   }
   return nullptr;
@@ -533,6 +534,24 @@ void bind_filters(py::module_& m) {
           },
           "F"_a, "alpha"_a, "T"_a, "ratio"_a, py::kw_only(), dtype)
       .def("__repr__", [](const Handle& h) { return repr(h, "VelocityStage"); });
+
+  py::class_<Py<Kind::gated_stage>, Handle>(
+      m, "GatedStage",
+      "GatedStage(F, alpha, T, ratio, gate, *, dtype='float64', x0=None, v0=None): qsmf's filter "
+      "(21), and the constant-velocity Kalman filter with this ratio on the samples within gate "
+      "of qsmf's x1, coasting through the others; x1 is qsmf's, x2 the Kalman filter's velocity.")
+      .def(py::init([](double F, double alpha, double T, double ratio, double gate, py::object d,
+                       std::optional<double> a, std::optional<double> b) {
+             return build<Kind::gated_stage>({F, alpha, ratio, gate, T}, d, a, b);
+           }),
+           "F"_a, "alpha"_a, "T"_a, "ratio"_a, "gate"_a, py::kw_only(), dtype, x0, v0)
+      .def_static(
+          "validate",
+          [](double F, double alpha, double T, double ratio, double gate, py::object d) {
+            return validate(Kind::gated_stage, {F, alpha, ratio, gate, T}, d);
+          },
+          "F"_a, "alpha"_a, "T"_a, "ratio"_a, "gate"_a, py::kw_only(), dtype)
+      .def("__repr__", [](const Handle& h) { return repr(h, "GatedStage"); });
 
   bind_auto(m, dtype, x0, v0);
 }

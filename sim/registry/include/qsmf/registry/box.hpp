@@ -12,6 +12,7 @@
 
 #include "qsmf/auto_filter.hpp"
 #include "qsmf/comparators.hpp"
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/qsmf.hpp"
 #include "qsmf/registry/any_filter.hpp"
 #include "qsmf/registry/kinds.hpp"
@@ -269,6 +270,14 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::state() const {
     d.push_back(field("qsmf_x2", double(f_.qsmf_derivative())));
     d.push_back(field("kalman_x1", double(f_.kalman().value())));
     d.push_back(field("rejected", f_.rejected()));
+  } else if constexpr (requires { f_.coasted(); }) {  // GatedStage: both filters' states
+    d.push_back(field("x1", value()));
+    d.push_back(field("x2", derivative()));  // the Kalman filter's velocity
+    d.push_back(field("qsmf_x2", double(f_.qsmf_derivative())));
+    d.push_back(field("kalman_x1", double(f_.kalman_value())));
+    d.push_back(field("coasted", f_.coasted()));  // samples outside the gate
+    d.push_back(field("rejected", f_.rejected()));
+    d.push_back(field("saturated", f_.saturated()));
   } else {
     // The comparators keep their internals private: what they show.
     d.push_back(field("x1", value()));
@@ -335,6 +344,14 @@ template <class S, class Flt> std::vector<Field> Box<S, Flt>::coeffs() const {
     d.push_back(field("ratio", double(f_.kalman().ratio())));
     d.push_back(field("kalman_alpha", double(f_.kalman().gains().alpha)));
     d.push_back(field("kalman_beta", double(f_.kalman().gains().beta)));
+  } else if constexpr (requires { f_.coasted(); }) {  // GatedStage
+    const qsmf::Coeffs<S>& k = f_.coeffs();
+    d.push_back(field("F", double(k.F)));
+    d.push_back(field("alpha", double(k.alpha)));
+    d.push_back(field("T", double(k.T)));
+    d.push_back(field("gate", double(f_.gate())));
+    d.push_back(field("kalman_alpha", double(f_.gains().alpha)));
+    d.push_back(field("kalman_beta", double(f_.gains().beta)));
   } else if constexpr (requires { f_.gains(); }) {  // KalmanCV
     d.push_back(field("ratio", double(f_.ratio())));
     d.push_back(field("alpha", double(f_.gains().alpha)));

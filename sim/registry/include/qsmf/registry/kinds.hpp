@@ -22,13 +22,15 @@ enum class Kind : uint8_t {
   one_euro,
   kalman,
   velocity_stage,
-  auto_  // qsmf::AutoFilter: qsmf that chooses its own F while it runs ("auto")
+  gated_stage,  // qsmf::GatedStage: the Kalman filter on the samples within a gate of qsmf's x1
+  auto_         // qsmf::AutoFilter: qsmf that chooses its own F while it runs ("auto")
 };
 enum class NumberType : uint8_t { f64, f32, q16_16, q8_24, q24_8, q1_15 };
 
-inline constexpr std::array<Kind, 10> all_kinds{
-    Kind::qsmf,   Kind::esds_be,  Kind::esds_euler, Kind::esds_rk4,       Kind::butterworth,
-    Kind::median, Kind::one_euro, Kind::kalman,     Kind::velocity_stage, Kind::auto_};
+inline constexpr std::array<Kind, 11> all_kinds{
+    Kind::qsmf,           Kind::esds_be,     Kind::esds_euler, Kind::esds_rk4,
+    Kind::butterworth,    Kind::median,      Kind::one_euro,   Kind::kalman,
+    Kind::velocity_stage, Kind::gated_stage, Kind::auto_};
 inline constexpr std::array<NumberType, 6> all_types{NumberType::f64,    NumberType::f32,
                                                      NumberType::q16_16, NumberType::q8_24,
                                                      NumberType::q24_8,  NumberType::q1_15};
@@ -43,8 +45,8 @@ constexpr bool is_fixed(NumberType t) { return t != NumberType::f64 && t != Numb
 // The fraction bits of a fixed-point type (0 for the float types).
 int frac_bits(NumberType t);
 // Whether the core has the kind in the number type: the comparators without a fixed-point
-// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman, the velocity stage) are float only, and so
-// is auto while qsmf::AutoFilter is (float and double).
+// version (ESDS-Euler, ESDS-RK4, 1€, the CV Kalman, the velocity and gated stages) are float
+// only, and so is auto while qsmf::AutoFilter is (float and double).
 bool has_version(Kind k, NumberType t);
 
 // The shortest text that reads back as x (std::to_chars: 200, 0.001, 1e+05, nan), for messages.

@@ -25,6 +25,7 @@ struct ParamInfo {
 //              butterworth: cutoff, T            median: window, T
 //              one-euro: T, min_cutoff, beta, d_cutoff   kalman: ratio, T
 //              velocity-stage: F, alpha, ratio, T
+//              gated-stage: F, alpha, ratio, gate, T
 //              auto: F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective,
 //                    adapt_alpha (qsmf::AutoParams; F_start 0 is qsmf::auto_start_F of
 //                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1)
