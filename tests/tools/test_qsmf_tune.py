@@ -242,6 +242,30 @@ def estimator_args(j, T):
     return x2, stage
 
 
+def gated_args(j, T):
+    """qsmf-filter's arguments for the gated stage, as the JSON's velocity.gated gives them."""
+    g = j["velocity"]["gated"]
+    return ["--F", repr(g["F"]), "--alpha", repr(g["alpha"]), "--T", T, "--gated-stage",
+            repr(g["ratio"]), "--gate", repr(g["gate"])]
+
+
+def burst_recording(seed, n=20000, T=0.001):
+    """A slow sine (cm) at 1 kHz with Gaussian noise and, at 1 % of the samples, a burst of 3
+    to 15 readings offset by 3 to 15 cm: impulses that a value cannot tell and a Kalman filter on
+    the input cannot refuse. Returns u and the truth's derivative."""
+    rng = random.Random(seed)
+    u, velocity, left, off = [], [], 0, 0.0
+    for k in range(n):
+        t = k * T
+        x = 50 + 10 * math.sin(2 * math.pi * 0.3 * t)
+        velocity.append(10 * 2 * math.pi * 0.3 * math.cos(2 * math.pi * 0.3 * t))
+        if left == 0 and rng.random() < 0.01:
+            left, off = rng.randint(3, 15), rng.choice((-1, 1)) * rng.uniform(3.0, 15.0)
+        u.append(x + rng.gauss(0.0, 0.3) + (off if left > 0 else 0.0))
+        left = max(0, left - 1)
+    return u, velocity
+
+
 class DerivativeTest(unittest.TestCase):
     """--objective derivative: the velocity estimator chosen without the truth (qsmf's x2 or the
     velocity stage, each at its own F and alpha, scored the same way), and the qsmf-filter
@@ -255,24 +279,58 @@ class DerivativeTest(unittest.TestCase):
             self.assertEqual(rc, 0, err)
             j = json.loads(out)
             v = j["velocity"]
-            self.assertIn(v["estimator"], ("x2", "stage"))
+            self.assertIn(v["estimator"], ("x2", "stage", "gated"))
             a_x2, a_stage = estimator_args(j, "0.001")
-            x2 = estimator_rmse(a_x2, lines(u), velocity, 2000)
-            stage = estimator_rmse(a_stage, lines(u), velocity, 2000)
-            chosen, other = (stage, x2) if v["estimator"] == "stage" else (x2, stage)
-            # Against the truth, the choice is the better one (a near tie may go either way:
-            # 2 % is about the estimate's own scatter between the two).
-            self.assertLessEqual(chosen, 1.02 * other, (seed, v["estimator"], x2, stage))
+            each = {"x2": a_x2, "stage": a_stage, "gated": gated_args(j, "0.001")}
+            rmse = {k: estimator_rmse(a, lines(u), velocity, 2000) for k, a in each.items()}
+            chosen = rmse[v["estimator"]]
+            # Against the truth, the choice is the best one (a near tie may go either way: 2 %
+            # is about the estimate's own scatter between them).
+            self.assertLessEqual(chosen, 1.02 * min(rmse.values()), (seed, v["estimator"], rmse))
             args = j["qsmf_filter_args"]
-            want = a_stage if v["estimator"] == "stage" else a_x2
+            want = each[v["estimator"]]
             self.assertEqual(args[0::2], want[0::2])
             self.assertEqual([float(x) for x in args[1::2]], [float(x) for x in want[1::2]])
             self.assertEqual(estimator_rmse(args, lines(u), velocity, 2000), chosen)
             # The text output's command line is the same arguments.
             rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
             self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
-            self.assertIn("velocity   " + ("the velocity stage" if v["estimator"] == "stage"
-                                           else "qsmf's x2"), text)
+            self.assertIn("velocity   " + {"stage": "the velocity stage", "x2": "qsmf's x2",
+                                          "gated": "the gated stage"}[v["estimator"]], text)
+
+    def test_dense_bursts_get_the_gated_stage_and_its_args_give_the_velocity_it_describes(self):
+        for seed in (1, 2):
+            u, velocity = burst_recording(seed)
+            rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"],
+                               lines(u))
+            self.assertEqual(rc, 0, err)
+            j = json.loads(out)
+            v = j["velocity"]
+            self.assertEqual(v["estimator"], "gated", v)
+            args = j["qsmf_filter_args"]
+            self.assertEqual(args[0::2], ["--F", "--alpha", "--T", "--gated-stage", "--gate"])
+            g = v["gated"]
+            self.assertEqual([float(x) for x in args[1::2]],
+                             [g["F"], g["alpha"], 0.001, g["ratio"], g["gate"]])
+            got = estimator_rmse(args, lines(u), velocity, 2000)
+            # The same filter as --filter gated-stage spelled out, bit for bit.
+            self.assertEqual(got, estimator_rmse(
+                ["--filter", "gated-stage", "--F", args[1], "--alpha", args[3], "--T", "0.001",
+                 "--ratio", args[7], "--gate", args[9]], lines(u), velocity, 2000))
+            # The velocity it describes: its expected RMSE against the truth's within 15 %, and
+            # better than x2 and the stage (measured 1.24x on these recordings).
+            self.assertLess(abs(g["expected_rmse_x2"] / got - 1), 0.15, (g, got))
+            a_x2, a_stage = estimator_args(j, "0.001")
+            for other in (a_x2, a_stage):
+                self.assertLess(got, estimator_rmse(other, lines(u), velocity, 2000) / 1.1)
+            rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
+            self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
+            self.assertIn("velocity   the gated stage (F = ", text)
+            # The node has no gated stage: its config keys are the better of x2 and the stage.
+            rc, ini, err = run(["--T", "0.001", "--objective", "derivative", "--format", "ini"],
+                               lines(u))
+            self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage ", ini)
+            self.assertIn("\nvelocity = ", ini)
 
     def test_on_held_dropouts_the_velocity_is_within_1_05_of_the_kalman_oracle(self):
         # Issue 23's done-when: where the bad samples are known and held, a Kalman filter on the
@@ -482,8 +540,14 @@ class ObjectiveTest(unittest.TestCase):
         self.assertIn("objective  derivative (the error of x2, the derivative)", text)
         self.assertIn("expected   rmse x1 ", text)
         # The command and the ini's node keys are the velocity's (x2's, or the stage's F, alpha and
-        # velocity = stage with its ratio).
+        # velocity = stage with its ratio); the gated stage's, which a node has not, in a comment
+        # before the better of the other two's keys.
         self.assertIn("qsmf-filter --csv --column 2 " + " ".join(j["qsmf_filter_args"]), text)
+        if j["velocity"]["estimator"] == "gated":
+            self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage %s --gate %s "
+                          % tuple(j["qsmf_filter_args"][7::2]), ini)
+            self.assertRegex(ini, "\nvelocity = (x2|stage)\n")
+            return
         self.assertIn("qsmf-filter --csv --column 2 --F %s " % ini.split("\nF = ")[1].split("\n")[0], text)
         self.assertIn("\nvelocity = %s\n" % j["velocity"]["estimator"], ini)
         if j["velocity"]["estimator"] == "stage":

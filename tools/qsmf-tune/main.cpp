@@ -87,6 +87,7 @@ int run(const qsmf::cli::TuneOptions& o) {
   to.score = o.score;
   to.objective = o.objective.value_or(rec.objective);
   to.velocity_stage = rec.stage_allowed;
+  to.gated_stage = !o.node_input();  // a node channel has no gated stage
   qsmf::tune::Result r;
   try {
     r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)

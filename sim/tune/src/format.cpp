@@ -50,6 +50,11 @@ std::string shortest(double x) {
 }
 
 std::vector<std::string> qsmf_filter_args(const Result& r) {
+  if (r.velocity.chosen && r.velocity.gated_chosen) {
+    const VelocityChoice::Gated& g = r.velocity.gated;
+    return {"--F",         shortest(g.F),   "--alpha",         shortest(g.alpha), "--T",
+            shortest(r.T), "--gated-stage", shortest(g.ratio), "--gate",          shortest(g.gate)};
+  }
   const bool stage = r.velocity.chosen && r.velocity.stage;
   const double F = stage ? r.velocity.F : r.F, alpha = stage ? r.velocity.alpha : r.alpha;
   std::vector<std::string> a{"--F", shortest(F), "--alpha", shortest(alpha), "--T", shortest(r.T)};
@@ -65,6 +70,14 @@ std::string setting_json(const Pick& s, bool sentinels) {
   if (sentinels) o += ", \"hold_sentinels\": " + jbool(s.hold_sentinels);
   return o + ", \"expected_rmse\": " + jnum(s.expected_rmse_x1) +
          ", \"expected_rmse_x2\": " + jnum(s.expected_rmse_x2) + "}";
+}
+
+// The gated stage's best ("gated": ratio 0 where it was not searched).
+std::string gated_json(const VelocityChoice& v) {
+  if (v.gated.ratio <= 0) return "";
+  return ", \"gated\": {\"F\": " + jnum(v.gated.F) + ", \"alpha\": " + jnum(v.gated.alpha) +
+         ", \"ratio\": " + jnum(v.gated.ratio) + ", \"gate\": " + jnum(v.gated.gate) +
+         ", \"expected_rmse_x2\": " + jnum(v.gated.expected_rmse) + "}";
 }
 
 std::string to_json(const Result& r) {
@@ -90,14 +103,17 @@ std::string to_json(const Result& r) {
          ", \"held\": " + std::to_string(t.held) + "}";
   }
   if (r.velocity.chosen)
-    o += ", \"velocity\": {\"estimator\": " + jstr(r.velocity.stage ? "stage" : "x2") +
+    o += ", \"velocity\": {\"estimator\": " +
+         jstr(r.velocity.gated_chosen ? "gated"
+              : r.velocity.stage      ? "stage"
+                                      : "x2") +
          ", \"stage\": {\"F\": " + jnum(r.velocity.F) + ", \"alpha\": " + jnum(r.velocity.alpha) +
          ", \"ratio\": " + jnum(r.velocity.ratio) +
          ", \"tracking_index\": " + jnum(r.velocity.tracking_index) +
          ", \"expected_rmse\": " + jnum(r.velocity.expected_rmse_x1) +
          ", \"expected_rmse_x2\": " + jnum(r.velocity.expected_rmse) +
          "}, \"x2\": {\"F\": " + jnum(r.F) + ", \"alpha\": " + jnum(r.alpha) +
-         ", \"expected_rmse_x2\": " + jnum(d.expected_rmse_x2) + "}}";
+         ", \"expected_rmse_x2\": " + jnum(d.expected_rmse_x2) + "}" + gated_json(r.velocity) + "}";
   o += ", \"qsmf_filter_args\": [";
   const std::vector<std::string> args = qsmf_filter_args(r);
   for (size_t i = 0; i < args.size(); ++i) o += (i ? ", " : "") + jstr(args[i]);
@@ -162,6 +178,12 @@ std::string to_ini(const Result& r) {
   }
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
+  if (r.velocity.chosen && r.velocity.gated_chosen)
+    o += "# the gated stage is the choice (qsmf-filter --gated-stage " +
+         shortest(r.velocity.gated.ratio) + " --gate " + shortest(r.velocity.gated.gate) +
+         " with F = " + shortest(r.velocity.gated.F) +
+         ", alpha = " + shortest(r.velocity.gated.alpha) +
+         "); a node has none: the better of x2 and the stage\n";
   if (r.velocity.chosen && r.velocity.stage) {
     // The node's keys of the velocity stage (its own F and alpha); x2's choice in the comment.
     o += "# the velocity stage (qsmf's x2 alone: F = " + shortest(r.F) +
@@ -244,13 +266,21 @@ std::string to_text(const Result& r, const TextContext& ctx) {
                               ", alpha = " + g(v.alpha, 3) + ", a Kalman filter of ratio " +
                               g(v.ratio, 4) + " 1/s^2 on x1)";
     const std::string x2 = "qsmf's x2 (F = " + g(r.F, 4) + ", alpha = " + g(r.alpha, 3) + ")";
-    o += "velocity   " + (v.stage ? stage : x2) + ": expected rmse " +
-         g(v.stage ? v.expected_rmse : d.expected_rmse_x2, 3) + " against " +
-         g(v.stage ? d.expected_rmse_x2 : v.expected_rmse, 3) + " for " +
-         (v.stage       ? x2
-          : v.ratio > 0 ? stage
-                        : std::string("the stage (none scored)")) +
-         "\n";
+    if (v.gated_chosen)
+      o += "velocity   the gated stage (F = " + g(v.gated.F, 4) +
+           ", alpha = " + g(v.gated.alpha, 3) + ", a Kalman filter of ratio " +
+           g(v.gated.ratio, 4) + " 1/s^2 on the samples within " + g(v.gated.gate, 4) +
+           " of x1): expected rmse " + g(v.gated.expected_rmse, 3) + " against " +
+           g(v.stage ? v.expected_rmse : d.expected_rmse_x2, 3) + " for " + (v.stage ? stage : x2) +
+           "\n";
+    else
+      o += "velocity   " + (v.stage ? stage : x2) + ": expected rmse " +
+           g(v.stage ? v.expected_rmse : d.expected_rmse_x2, 3) + " against " +
+           g(v.stage ? d.expected_rmse_x2 : v.expected_rmse, 3) + " for " +
+           (v.stage       ? x2
+            : v.ratio > 0 ? stage
+                          : std::string("the stage (none scored)")) +
+           "\n";
   }
   std::string cmd =
       "qsmf-filter " + (ctx.filter_input.empty() ? std::string() : ctx.filter_input + " ");

@@ -104,7 +104,10 @@ OnPeriod on_period(std::span<const double> t, std::span<const double> u, std::op
 Result tune(std::span<const double> t, std::span<const double> u, std::optional<double> T,
             const Options& options) {
   const OnPeriod p = on_period(t, u, T, options.sentinels);
-  Result r = tune(p.u, p.timing.T, options);
+  // The filter steps over the measured dt, and the gated stage has no step(u, dt): not offered.
+  Options o = options;
+  o.gated_stage = false;
+  Result r = tune(p.u, p.timing.T, o);
   r.timing = p.timing;
   const Timing& tm = p.timing;
   if (tm.jitter > 0.05)

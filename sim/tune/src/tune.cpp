@@ -453,7 +453,7 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
 // c and alpha Lambda from 1e-5 to 10 at 4 per decade for every G in {2, 3, 4, 6, 8, 12, 20, 30};
 // then c +-1/4 decade at 12 per decade for every alpha and Lambda +-1/4 decade at 16 per decade.
 VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lambda0, double sigma,
-                                   size_t& scored) {
+                                   size_t& scored, double& score) {
   const double T = s.setup.T, T2 = T * T;
   struct P {
     double e, alpha, l, G;
@@ -501,6 +501,7 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
   g.ratio = std::strtod(num(std::pow(10.0, best.l) / T2, 4).c_str(), nullptr);
   g.gate = std::strtod(num(best.G * sigma, 4).c_str(), nullptr);
   g.expected_rmse = std::sqrt(std::max(0.0, best_score));
+  score = best_score;
   return g;
 }
 
@@ -796,13 +797,16 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   r.warnings = warnings_for(r, c, setup, lattice.distinct, range.exponent(ch.c), range.decades,
                             o.short_readings);
   if (o.objective == Objective::derivative) {
-    // The velocity: qsmf's x2 or the velocity stage, whichever the same score expects to be
-    // closer to the truth's derivative (VelocityChoice). The prediction score has no stage.
+    // The velocity: qsmf's x2, the velocity stage or the gated stage, whichever the same score
+    // expects to be closer to the truth's derivative (VelocityChoice). The prediction score has
+    // no stage.
     VelocityChoice& v = r.velocity;
     v.chosen = true;
+    double best_score = ch.score;  // of x2 and the stage, to beat for the gated stage
     if (o.score == Score::sure && o.velocity_stage) {
       const Choice st = search_stage(s, ch, dg.candidates);
       if (std::isfinite(st.score)) {
+        best_score = std::min(best_score, st.score);
         v.F = rounded_F(st.c, T);
         v.alpha = st.alpha;
         v.ratio = std::strtod(num(st.ratio, 4).c_str(), nullptr);
@@ -817,7 +821,10 @@ Result tune(std::span<const double> u, double T, const Options& o) {
       // On a lattice the noise estimate can be ~0: the gate takes the step's rounding error then.
       const double sigma =
           std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
-      v.gated = search_gated(s, ch, lambda0, sigma, dg.candidates);
+      double gated_score = inf;
+      v.gated = search_gated(s, ch, lambda0, sigma, dg.candidates, gated_score);
+      // By the same score as x2 and the stage (docs/tuning.md "The gated stage" measures it).
+      v.gated_chosen = v.gated.ratio > 0 && gated_score < best_score;
     }
   }
   return r;

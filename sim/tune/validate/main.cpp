@@ -110,9 +110,9 @@ struct Ratios {
   // (issue 23), and the value's comparators at their best against qsmf at the tuner's choice.
   std::vector<double> d_x2_oracle, d_kalman_oracle, d_stage_oracle, d_x2_tuned, d_kalman_tuned,
       d_stage_tuned, d_chosen, v_qsmf_oracle, v_median, v_butterworth, v_one_euro, v_kalman,
-      v_kalman_tuned, d_median, d_butterworth, d_one_euro, d_kalman, d_gated_tuned,
-      d_gated_vs_chosen, d_gated_expected, d_by_score;
-  int gated_by_score = 0;
+      v_kalman_tuned, d_median, d_butterworth, d_one_euro, d_kalman, d_gated_tuned, d_ungated,
+      d_gated_vs_chosen, d_gated_expected;
+  int gated_chosen = 0;
   int stage_chosen = 0;
   void add_estimators(const Row& row) {
     const double b = row.best_x2_or_kalman(), q = row.tuned.rmse;
@@ -124,10 +124,10 @@ struct Ratios {
     d_stage_tuned.push_back(row.tuned_stage.rmse2 / b);
     d_chosen.push_back(row.tuned_velocity.rmse2 / b);
     d_gated_tuned.push_back(row.tuned_gated.rmse2 / b);
-    d_gated_vs_chosen.push_back(row.tuned_gated.rmse2 / row.tuned_velocity.rmse2);
+    d_ungated.push_back(row.tuned_ungated.rmse2 / b);
+    d_gated_vs_chosen.push_back(row.tuned_gated.rmse2 / row.tuned_ungated.rmse2);
     d_gated_expected.push_back(row.gated_expected / row.tuned_gated.rmse2);
-    d_by_score.push_back(row.by_score().rmse2 / b);
-    gated_by_score += &row.by_score() == &row.tuned_gated ? 1 : 0;
+    gated_chosen += row.gated_chosen ? 1 : 0;
     stage_chosen += row.stage_chosen ? 1 : 0;
     v_qsmf_oracle.push_back(row.oracle.rmse / q);
     v_median.push_back(row.oracle_median / q);
@@ -225,7 +225,7 @@ void write_row(std::ofstream& rows, const Row& row) {
        << fmt(row.oracle_one_euro, 6) << "," << fmt(row.tuned_gated.F, 6) << ","
        << row.tuned_gated.alpha << "," << fmt(row.tuned_gated.ratio, 6) << ","
        << fmt(row.gated_gate, 6) << "," << fmt(row.tuned_gated.rmse2, 6) << ","
-       << fmt(row.gated_expected, 6) << ",\"" << w << "\"\n";
+       << fmt(row.gated_expected, 6) << "," << row.gated_chosen << ",\"" << w << "\"\n";
 }
 
 }  // namespace
@@ -329,14 +329,14 @@ int main(int argc, char** argv) {
             "oracle_stage_alpha,oracle_stage_ratio,oracle_stage_rmse2,oracle_kalman_rmse,"
             "oracle_kalman_rmse2,oracle_median_rmse,oracle_butterworth_rmse,oracle_one_euro_rmse,"
             "gated_F,gated_alpha,gated_ratio,gated_gate,gated_rmse2,gated_expected_rmse2,"
-            "warnings\n";
+            "gated_chosen,warnings\n";
   }
   Ratios rec;  // the recommended classes
   std::vector<std::string> table1, table2, table3, table4, table5, table6;
   table6.push_back(
-      "| class | qsmf recommended | recordings | chosen (tuned) | gated tuned | worst | "
-      "gated / chosen | worst | score's expected / true | by score of the three | worst | gated "
-      "by score |");
+      "| class | qsmf recommended | recordings | x2 or stage (tuned) | gated tuned | worst | "
+      "gated / x2 or stage | worst | score's expected / true | chosen of the three | worst | "
+      "gated chosen |");
   table6.push_back("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
   table3.push_back(
       "| class | qsmf recommended | recordings | qsmf x2 oracle | Kalman oracle | stage oracle | "
@@ -448,13 +448,13 @@ int main(int argc, char** argv) {
                     seeds, f3(median(r.d_median)).c_str(), f3(median(r.d_butterworth)).c_str(),
                     f3(median(r.d_one_euro)).c_str(), f3(median(r.d_kalman)).c_str());
       table5.push_back(e);
-      const std::string gated_s = std::to_string(r.gated_by_score) + "/" + std::to_string(seeds);
+      const std::string gated_s = std::to_string(r.gated_chosen) + "/" + std::to_string(seeds);
       std::snprintf(e, sizeof e, "| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |",
-                    c->name.c_str(), yes, seeds, f3(median(r.d_chosen)).c_str(),
+                    c->name.c_str(), yes, seeds, f3(median(r.d_ungated)).c_str(),
                     f3(median(r.d_gated_tuned)).c_str(), f3(worst(r.d_gated_tuned)).c_str(),
                     f3(median(r.d_gated_vs_chosen)).c_str(), f3(worst(r.d_gated_vs_chosen)).c_str(),
-                    f3(median(r.d_gated_expected)).c_str(), f3(median(r.d_by_score)).c_str(),
-                    f3(worst(r.d_by_score)).c_str(), gated_s.c_str());
+                    f3(median(r.d_gated_expected)).c_str(), f3(median(r.d_chosen)).c_str(),
+                    f3(worst(r.d_chosen)).c_str(), gated_s.c_str());
       table6.push_back(e);
       if (max_velocity > 0 && !(median(r.d_chosen) <= max_velocity)) {
         velocity_ok = false;
@@ -490,8 +490,9 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "\nThe gated stage (qsmf/gated_stage.hpp: the Kalman filter on the input where |u - x1| "
-        "<= gate), tuned by the derivative's score (Options::gated_stage; not chosen), x2 RMSE "
-        "over the better of the two oracles and over the chosen velocity's, median per class:\n\n");
+        "<= gate), tuned by the derivative's score (Options::gated_stage), x2 RMSE over the "
+        "better of the two oracles and over the better of x2 and the stage, median per class; "
+        "then the velocity chosen of the three:\n\n");
     for (const auto& l : table6) std::printf("%s\n", l.c_str());
     std::printf("\n");
   }

@@ -329,6 +329,7 @@ Row validate(const Recording& r, const Which& which) {
   const Setting none{nan, nan, false, nan, nan};
   row.tuned = row.tuned_d = row.tuned_b = row.predicted = row.predicted_d = none;
   row.tuned_velocity = row.tuned_stage = row.kalman_tuned = row.oracle_stage = none;
+  row.tuned_gated = row.tuned_ungated = none;
   row.oracle_kalman1 = row.oracle_kalman2 = none;
   row.oracle_median = row.oracle_butterworth = row.oracle_one_euro = nan;
   Result derivative_result;
@@ -373,10 +374,11 @@ Row validate(const Recording& r, const Which& which) {
       row.gated_gate = v.gated.gate;
       row.gated_expected = v.gated.expected_rmse;
     }
-    row.chosen_expected = v.stage ? v.expected_rmse : t.result.diag.expected_rmse_x2;
-    row.stage_chosen = v.stage;
+    row.stage_chosen = v.stage && !v.gated_chosen;
+    row.gated_chosen = v.gated_chosen;
     row.stage_ratio = v.ratio;
-    row.tuned_velocity = v.stage ? row.tuned_stage : t.setting;
+    row.tuned_ungated = v.stage ? row.tuned_stage : t.setting;
+    row.tuned_velocity = v.gated_chosen ? row.tuned_gated : row.tuned_ungated;
     // The Kalman filter on the input without the truth: kalman_ratio over the tuner's mask, the
     // sentinels held (a user who knows them refuses them; the impulses go in as values).
     Options o;

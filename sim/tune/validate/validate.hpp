@@ -47,22 +47,19 @@ struct Row {
   // x2 at the value's choice against the x2 oracle (what issue 20 measured: 3.2 median).
   double ratio_value_x2() const { return tuned.rmse2 / oracle2.rmse2; }
   // Issue 23's velocity estimators and issue 20's comparators at their own best
-  // (Which::estimators; NaN otherwise). The velocity the objective derivative chose (x2 or the
-  // stage) and the stage at the tuner's stage settings whichever was chosen:
+  // (Which::estimators; NaN otherwise). The velocity the objective derivative chose (x2, the
+  // stage or the gated stage) and the stage at the tuner's stage settings whichever was chosen:
   Setting tuned_velocity, tuned_stage;
-  // The gated stage at the tuner's gated settings (Options::gated_stage; reported, not chosen):
-  // F, alpha, ratio and the RMSEs; its gate (input units) and the score's expected x2 RMSE.
-  Setting tuned_gated;
+  // The gated stage at the tuner's gated settings (Options::gated_stage): F, alpha, ratio and
+  // the RMSEs; its gate (input units) and the score's expected x2 RMSE. tuned_ungated is the
+  // better of x2 and the stage by the score (the choice without the gated stage).
+  Setting tuned_gated, tuned_ungated;
   double gated_gate = 0, gated_expected = 0;
-  double chosen_expected = 0;  // the score's expected x2 RMSE of the chosen velocity
-  // The velocity the same score would choose among x2, the stage and the gated stage.
-  const Setting& by_score() const {
-    return gated_expected > 0 && gated_expected < chosen_expected ? tuned_gated : tuned_velocity;
-  }
-  bool stage_chosen = false;
-  double stage_ratio = 0;   // the tuner's stage ratio
-  Setting kalman_tuned;     // the Kalman filter on the input, its ratio by kalman_ratio
-  double kalman_ratio = 0;  // (F, alpha unused)
+  bool gated_chosen = false;  // tuned_velocity is the gated stage
+  bool stage_chosen = false;  // tuned_velocity is the velocity stage
+  double stage_ratio = 0;     // the tuner's stage ratio
+  Setting kalman_tuned;       // the Kalman filter on the input, its ratio by kalman_ratio
+  double kalman_ratio = 0;    // (F, alpha unused)
   // Truth-seeing grids: the stage over (F, alpha, ratio) for x2; the Kalman filter on the input
   // over its ratio, for x2 and for x1; the value's comparators for x1 (sentinels both ways).
   Setting oracle_stage, oracle_kalman2, oracle_kalman1;

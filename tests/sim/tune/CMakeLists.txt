@@ -24,13 +24,15 @@ add_test(NAME tune.validation COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 
 set_tests_properties(tune.validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 
 # Issue 23's velocity estimators on a fixed seed set: on seeds 1-3 of the recommended classes, the
-# velocity qsmf-tune --objective derivative chooses (qsmf's x2 or the velocity stage) has a median
-# x2 RMSE within 1.05 of the better of the qsmf-x2 oracle and the Kalman filter's oracle on every
-# class (about 8 s; the full table of docs/tuning.md is sim/tune/validate/validate.sh).
+# velocity qsmf-tune --objective derivative chooses (qsmf's x2, the velocity stage or the gated
+# stage) has a median x2 RMSE within 1.02 of the better of the qsmf-x2 oracle and the Kalman
+# filter's oracle on every class (issue 23's target is 1.05; measured at most 1.000 since the
+# gated stage is chosen, 1.016 before). About 8 s; the full table of docs/tuning.md is
+# sim/tune/validate/validate.sh.
 add_test(NAME tune.validation_velocity
   COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 3 --objective derivative --velocity-estimators
           --class ultrasonic-0cm,ultrasonic-80cm,false-echoes,encoder-velocity,bursts-dense,dropouts,heavy-tailed,encoder-counts
-          --check --max-median-d 1.05 --max-worst-d 1.30 --max-velocity 1.05)
+          --check --max-median-d 1.05 --max-worst-d 1.30 --max-velocity 1.02)
 set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 
 # Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on

@@ -109,8 +109,10 @@ struct Options {
   // (a node channel in fixed point, which has no stage).
   bool velocity_stage = true;
   // Objective derivative: also search the gated stage (qsmf/gated_stage.hpp; VelocityChoice::
-  // gated), by the same score; it is reported, not chosen (no front end runs it yet).
-  bool gated_stage = false;
+  // gated) by the same score, and choose it where that score expects it better than both x2 and
+  // the stage (VelocityChoice::gated_chosen); false: x2 and the stage only (qsmf-tune on a node's
+  // recording: the node has no gated stage).
+  bool gated_stage = true;
   // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
   // counts as serving both (above it, Result::both.served is false and both choices are given).
   double both_tolerance = 1.10;
@@ -172,6 +174,9 @@ struct VelocityChoice {
   double tracking_index = 0;    // ratio T^2
   double expected_rmse = 0;     // the stage's velocity's RMSE as the score estimates it
   double expected_rmse_x1 = 0;  // its x1's (qsmf's x1 at the stage's F, alpha)
+  // Options::gated_stage: the gated stage chosen over both x2 and the stage (qsmf-filter
+  // --gated-stage); stage above still says which of those two is the better.
+  bool gated_chosen = false;
   // Options::gated_stage: the gated stage's best by the same score (ratio 0: not searched).
   struct Gated {
     double F = 0, alpha = 0, ratio = 0, gate = 0;  // gate in input units
