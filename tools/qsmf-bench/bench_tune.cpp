@@ -51,10 +51,12 @@ double filter_pass_seconds(const std::vector<double>& u) {
 }
 
 void tune_bench(benchmark::State& st, bool dropouts,
-                qsmf::tune::Objective objective = qsmf::tune::Objective::value) {
+                qsmf::tune::Objective objective = qsmf::tune::Objective::value,
+                bool gated_stage = true) {
   const std::vector<double> u = recording(size_t(st.range(0)), dropouts);
   qsmf::tune::Options o;
   o.objective = objective;
+  o.gated_stage = gated_stage;
   if (dropouts) o.sentinels = {sentinel};
   double tune_s = 0, pass_s = 0;
   size_t candidates = 0;
@@ -101,6 +103,10 @@ BENCHMARK_CAPTURE(tune_bench, derivative, false, qsmf::tune::Objective::derivati
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tune_bench, derivative_sentinels, true, qsmf::tune::Objective::derivative)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
+// Without the gated stage's search (Options::gated_stage false: a node's channel), for its cost.
+BENCHMARK_CAPTURE(tune_bench, derivative_ungated, false, qsmf::tune::Objective::derivative, false)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tune_bench, both, false, qsmf::tune::Objective::both)

@@ -823,8 +823,10 @@ Result tune(std::span<const double> u, double T, const Options& o) {
           std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
       double gated_score = inf;
       v.gated = search_gated(s, ch, lambda0, sigma, dg.candidates, gated_score);
-      // By the same score as x2 and the stage (docs/tuning.md "The gated stage" measures it).
-      v.gated_chosen = v.gated.ratio > 0 && gated_score < best_score;
+      // By the same score as x2 and the stage (docs/tuning.md "The gated stage" measures it);
+      // not where its expected mean square is 0 or below: there the score has broken down (on a
+      // lattice a search can end at Lambda = 10 with a score of 0 and a velocity 10^3 times off).
+      v.gated_chosen = v.gated.ratio > 0 && gated_score > 0 && gated_score < best_score;
     }
   }
   return r;

@@ -162,7 +162,9 @@ struct Diagnostics {
 // The velocity estimator, chosen without the truth (objective derivative, SURE score): qsmf's
 // own x2 at the objective's (F, alpha), or the velocity stage (qsmf/velocity_stage.hpp) at its
 // own (F, alpha) and Kalman ratio, whichever x2's score (tune.hpp step 3: the same reference and
-// Stein terms, through the stage's own tangent) expects to be closer to the truth's derivative.
+// Stein terms, through the stage's own tangent) expects to be closer to the truth's derivative;
+// and with Options::gated_stage the gated stage (qsmf/gated_stage.hpp, Gated below) where the
+// same score expects it closer than both (gated_chosen).
 // The stage is searched from x2's choice (tune.cpp, search_stage); its qsmf F is typically
 // higher than x2's, since qsmf before a Kalman filter need only keep the impulses out.
 // docs/velocity.md has the measurements behind the rule.
