@@ -449,9 +449,11 @@ Choice search_stage(const Search& s, const Choice& x2, size_t& scored) {
 // which samples are readings, so its best c can lie far from x2's (measured 0.001 to 10^4
 // times it); the Kalman filter sees the readings, so its Lambda starts where the prediction
 // error method (kalman_ratio, over the mask) puts it. First c at 3 per decade from 10 times
-// below x2's to 10^4 times above for the coarse alphas and G in {3, 6, 12, 30}; then at the best
-// c and alpha Lambda from 1e-5 to 10 at 4 per decade for every G in {2, 3, 4, 6, 8, 12, 20, 30};
-// then c +-1/4 decade at 12 per decade for every alpha and Lambda +-1/4 decade at 16 per decade.
+// below x2's to 10^4 times above for the coarse alphas and G in {3, 12}; then at the best c and
+// alpha Lambda from 1e-5 to 10 at 2 per decade for every G in {2, 3, 4, 6, 8, 12, 20, 30}; then
+// c +-1/4 decade at 12 per decade for every alpha and Lambda +-1/2 decade at 16 per decade.
+// (G in {3, 6, 12, 30} first and Lambda at 4 per decade, 465 candidates against 273 on the
+// bench, gave the same medians to 0.005 on the recommended classes in 1.2 times the time.)
 VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lambda0, double sigma,
                                    size_t& scored, double& score) {
   const double T = s.setup.T, T2 = T * T;
@@ -479,12 +481,12 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
   for (double e = e0 - 4; e <= e0 + 1 + 1e-9; e += 1.0 / 3)
     if (s.range.contains(e))
       for (double a : s.coarse_alphas)
-        for (double G : {3.0, 6.0, 12.0, 30.0}) ps.push_back({e, a, l0, G});
+        for (double G : {3.0, 12.0}) ps.push_back({e, a, l0, G});
   improve(ps);
   VelocityChoice::Gated g;
   if (!std::isfinite(best_score)) return g;
   ps.clear();
-  for (double l = -5; l <= 1 + 1e-9; l += 0.25)
+  for (double l = -5; l <= 1 + 1e-9; l += 0.5)
     for (double G : {2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 20.0, 30.0})
       ps.push_back({best.e, best.alpha, l, G});
   improve(ps);
@@ -493,7 +495,7 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
   for (double a : s.alphas)
     for (int i = -3; i <= 3; ++i)
       if (const double e = b.e + i / 12.0; s.range.contains(e)) ps.push_back({e, a, b.l, b.G});
-  for (int j = -4; j <= 4; ++j)
+  for (int j = -8; j <= 8; ++j)
     if (j != 0) ps.push_back({b.e, b.alpha, b.l + j / 16.0, b.G});
   improve(ps);
   g.F = std::strtod(num(s.range.c_at(best.e) / T2, 4).c_str(), nullptr);
