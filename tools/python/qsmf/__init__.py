@@ -12,6 +12,8 @@ Functions (u a 1-D array; they return (x1, x2): the filtered value and its deriv
     butterworth(u, cutoff, T)     median(u, window, T)     one_euro(u, T, min_cutoff, beta, d_cutoff)
     kalman(u, ratio, T)           velocity_stage(u, F, alpha, T, ratio): x1 of filter, x2 of a
                                   kalman on that x1
+    gated_stage(u, F, alpha, T, ratio, gate): x1 of filter, x2 of a kalman on the samples
+                                  within gate of that x1 (no dt=)
     auto(u, T, F_min=None, F_max=None, ...) or filter(u, "auto", T=T, ...): qsmf choosing its
                                   own F while it runs (AutoFilter); the range, when not given,
                                   is the one tune() searches on u
@@ -19,7 +21,7 @@ each with the keywords dtype= ('float64', 'float32', 'q16_16', 'q8_24', 'q24_8',
 x0=, v0= (the start state; default: start at the first accepted sample, at rest), and for filter,
 esds_be, kalman and velocity_stage in float types dt= (one period per sample). Each is its class
 (Filter, EsdsBe, EsdsEuler, EsdsRk4, Butterworth, Median, OneEuro, Kalman, VelocityStage,
-AutoFilter) called
+GatedStage, AutoFilter) called
 once on u.
 
 Samples the filter refuses (NaN, Inf, beyond its range) hold the output and are counted (the
