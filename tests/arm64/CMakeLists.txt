@@ -73,6 +73,10 @@ endforeach()
 
 # qsmf-filter against tests/tools' independent references, one test per test class there.
 qsmf_arm64_wrapper(qsmf-filter _filter)
+# The gated stage's direct reference (tests/tools/gated_stage_step.cpp) on the arm64 too.
+add_executable(arm64_gated_stage_step ${_tests}/tools/gated_stage_step.cpp)
+target_link_libraries(arm64_gated_stage_step PRIVATE qsmf::core qsmf::warnings)
+qsmf_arm64_wrapper(arm64_gated_stage_step _gated_step)
 file(STRINGS ${_tests}/tools/test_qsmf_filter.py _classes REGEX "^class [A-Za-z]+Test\\(")
 list(TRANSFORM _classes REPLACE "^class ([A-Za-z]+Test)\\(.*" "\\1")
 if(NOT _classes)
@@ -81,7 +85,8 @@ endif()
 foreach(group IN LISTS _classes)
   add_test(NAME arm64.qsmf_filter.${group}
     COMMAND ${QSMF_PYTHON} ${_tests}/tools/test_qsmf_filter.py --binary ${_filter}
-            --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt ${group})
+            --example ${PROJECT_SOURCE_DIR}/tools/qsmf-filter/example.txt
+            --gated-stage-step ${_gated_step} ${group})
   set_tests_properties(arm64.qsmf_filter.${group} PROPERTIES TIMEOUT 600)
 endforeach()
 

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <utility>
 #include <vector>
 
 #include "impulse_bursts.hpp"
@@ -73,9 +72,11 @@ qsmf::AutoParams<double> params(double F0) {
 }
 
 // Both filters started at the first sample and run over r: their RMSEs from `from` on.
-template <size_t K> std::pair<double, double> run_both(qsmf::FixedAutoFilter<Q, K>& fx,
-                                                       qsmf::AutoFilter<double, K>& fl,
-                                                       const Recording& r, size_t from) {
+struct Both {
+  double fixed, dbl;
+};
+template <size_t K> Both run_both(qsmf::FixedAutoFilter<Q, K>& fx, qsmf::AutoFilter<double, K>& fl,
+                                  const Recording& r, size_t from) {
   fx.reset(Q::from_double(r.u[0]));
   fl.reset(r.u[0]);
   std::vector<double> yx(r.u.size()), yf(r.u.size());
