@@ -137,7 +137,9 @@ TEST(GatedStage, ParametersAreChecked) {
   EXPECT_EQ(GatedStage<double>::check(P{{200.0, 4.0, 1e-3}, 3e4, 0.0}), Status::bad_param);
   EXPECT_EQ(GatedStage<double>::check(P{{200.0, 4.0, 1e-3}, 3e4, -1.0}), Status::bad_param);
   EXPECT_EQ(GatedStage<double>::check(P{{200.0, 4.0, 1e-3}, 3e4, std::nan("")}), Status::bad_param);
-  EXPECT_EQ(GatedStage<double>::check(P{{200.0, 4.0, 1e-3}, 3e4, INFINITY}), Status::ok);
+  EXPECT_EQ(GatedStage<double>::check(
+                P{{200.0, 4.0, 1e-3}, 3e4, std::numeric_limits<double>::infinity()}),
+            Status::ok);
   EXPECT_EQ(GatedStage<double>::check(P{{200.0, 0.5, 1e-3}, 3e4, 0.1}), Status::bad_alpha);
   EXPECT_EQ(GatedStage<double>::check(P{{200.0, 4.0, 1e-3}, -1.0, 0.1}), Status::bad_param);
   // An inert stage stays at 0 and counts only what a working one refuses too.
