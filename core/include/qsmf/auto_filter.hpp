@@ -496,16 +496,12 @@ template <class R, size_t K> class AutoFilter {
       anchor_ = u;
       anchor_v_ = R(0);
       masked_run_ = 0;
-    } else if (live_ok) {
-      // Takes the live filter's position; its slope stays its own (a high F's slope follows
-      // the noise, and after a burst its way back).
+    } else {
+      // Position from the reference (the live filter's prediction while it agrees), slope its
+      // own, from its own prediction pt (a high F's slope follows the noise, and after a burst
+      // its way back).
       anchor_ = pa + R(0.5) * (u - pa);
       anchor_v_ = anchor_v_ + R(0.125) * (u - pt);
-      masked_run_ = 0;
-    } else {
-      const R d = u - pa;
-      anchor_ = pa + R(0.5) * d;
-      anchor_v_ = anchor_v_ + R(0.125) * d;
       masked_run_ = 0;
     }
     // A run that came back within 8 scored samples was an impulse.

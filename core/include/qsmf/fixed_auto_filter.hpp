@@ -394,7 +394,7 @@ class FixedAutoFilter {
       masked_run_ = 0;
     } else {
       anchor16_ = pa16 + (u16 - pa16) / 2;
-      anchor_v16_ += (u16 - (live_ok ? pt16 : pa16)) / 8;
+      anchor_v16_ += (u16 - pt16) / 8;  // its own slope, as AutoFilter's
       masked_run_ = 0;
     }
     if (!masked && resolve_ == Resolve::none && run > 0u) resolve_ = Resolve::impulse;
