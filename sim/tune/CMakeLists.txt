@@ -6,6 +6,7 @@ add_library(qsmf_tune STATIC
   src/noise.cpp
   src/score.cpp
   src/reference.cpp
+  src/steps.cpp
   src/timestamps.cpp
   src/tune.cpp
   src/format.cpp

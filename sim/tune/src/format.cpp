@@ -153,6 +153,7 @@ std::string to_json(const Result& r) {
   field("value_window", count(d.value_window));
   field("derivative_window", count(d.derivative_window));
   field("reference_rmse", jnum(d.reference_rmse));
+  field("steps", count(d.steps));
   field("F_min", jnum(d.F_min));
   field("F_max", jnum(d.F_max));
   field("candidates", count(d.candidates));

@@ -161,7 +161,8 @@ Width choose_width(ReferenceKind kind, std::span<const double> y, double T, doub
   const size_t n = y.size();
   to = std::min(to, n);
   std::vector<size_t> grid;
-  for (double g = 4; g <= 1024 && size_t(g) * 4 < n; g *= std::sqrt(2.0))
+  const size_t reach = kind == ReferenceKind::derivative ? 8 : 4;
+  for (double g = 4; g <= 1024 && size_t(g) * reach < n; g *= std::sqrt(2.0))
     if (grid.empty() || size_t(std::lround(g)) != grid.back())
       grid.push_back(size_t(std::lround(g)));
   if (grid.size() < 3 || from >= to) return {grid.empty() ? 4 : grid.front(), 0};

@@ -62,6 +62,7 @@ struct Lane {
   // The gated stage (Candidate::gate > 0): its Kalman filter's state (x, v per sample), stepped
   // as GatedStage steps it, with the same gains (k's).
   double gate = 0, gx = 0, gv = 0;
+  size_t coast = 0;  // readings refused by the gate in a row, up to this sample
 };
 
 // What the samples tell every lane alike: the flags of lane_step's template, and these.
@@ -144,10 +145,12 @@ template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
           l.kx = lam * (1 - g.alpha) * s + g.alpha * bin;
           l.kv = lam * (l.kv - g.beta * s) + g.beta * bin;
           dv = g.beta * bin;
+          l.coast = 0;
         } else {
           l.gx = p;
           l.kx = lam * s;
           l.kv *= lam;
+          if (sv.kept) a.stage.longest_coast = std::max(a.stage.longest_coast, ++l.coast);
         }
       } else {
         l.kx *= lam;

@@ -13,6 +13,7 @@
 #include "qsmf/tune/mask.hpp"
 #include "qsmf/tune/noise.hpp"
 #include "qsmf/tune/score.hpp"
+#include "qsmf/tune/steps.hpp"
 
 namespace qsmf::tune {
 namespace {
@@ -462,6 +463,12 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
   };
   P best{0, 0, 0, 0};
   double best_score = inf;
+  // A candidate whose gate refuses more readings in a row than twice the reference's span is
+  // not taken: its velocity is a coast there, not the readings', and the score, whose reference
+  // cannot see past its span, judges a coast at the velocity before a step as good (steps-spikes:
+  // runs of 2200-3200 readings, the whole recording after the first step, at 3-6 spans; every
+  // recommended class's choice: at most 49, 1.07 spans).
+  const size_t max_coast = 2 * s.kernel->q.size();
   auto improve = [&](const std::vector<P>& ps) {
     std::vector<Candidate> cands;
     for (const P& p : ps)
@@ -471,6 +478,7 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
     score_candidates(s.setup, cands, sums);
     scored += cands.size();
     for (size_t i = 0; i < cands.size(); ++i) {
+      if (sums[i].stage.longest_coast > max_coast) continue;
       const double sc = sure_score_stage(sums[i], s.noise, s.correlated, T, *s.kernel);
       if (sc < best_score) best_score = sc, best = ps[i];
     }
@@ -603,6 +611,15 @@ Lattice lattice_of(std::vector<double> kept_values, double R) {
   return {kept_values.size(), quantisation_step(kept_values, R)};
 }
 
+// The readings' steps (steps.hpp). They are found before the noise is described, which then
+// reads the readings without them: a jump left in its residuals reads as noise correlated at
+// lag 1 (rho1 0.26-0.29 on steps-spikes recordings whose noise is white).
+std::vector<Step> steps_of(std::span<const double> y, const Classified& c, const Options& o) {
+  const double R = quantile(c.kept_values, 0.99) - quantile(c.kept_values, 0.01);
+  return find_steps(y, c.keep, c.mask.level, c.mask.scale, lattice_of(c.kept_values, R).step,
+                    o.hampel_level_half_window);
+}
+
 // How far the level (the truth's estimate) moves over the readings: a still signal under noise
 // spans about 4.7 sigma in its raw samples, but its level hardly moves.
 double level_range(const Classified& c) {
@@ -661,6 +678,11 @@ std::vector<std::string> warnings_for(const Result& r, const Classified& c, cons
                 " (an encoder's count?), not much smaller than its noise " + num(dg.noise_sigma) +
                 ": Stein's identity needs smoothly distributed noise, so x1 was scored against "
                 "a line through the readings ahead instead (docs/tuning.md)");
+  if (dg.steps > 0 && r.objective != Objective::value)
+    w.push_back("the input jumps " + std::to_string(dg.steps) +
+                (dg.steps == 1 ? " time" : " times") +
+                " by many noise deviations within a sample, flat either side: x2 was scored "
+                "taking each as a step, whose velocity is 0, not as a move (docs/tuning.md)");
   if (r.objective == Objective::both && !r.both.served)
     w.push_back("no single (F, alpha) keeps both x1 and x2 close to their own best (x1 " +
                 num(r.both.x1_ratio) + ", x2 " + num(r.both.x2_ratio) +
@@ -699,16 +721,23 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   const size_t edge = hampel_edge(o, c.mask, u.size());
   const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
   dg.scored = setup.to - setup.from;
-  const NoiseEstimate noise = describe_noise(u, c.keep, edge, o.correlation_threshold, dg);
+  const std::vector<double> y = readings_or_level(u, c);
+  const std::vector<Step> steps = steps_of(y, c, o);
+  dg.steps = steps.size();
+  const NoiseEstimate noise = describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep,
+                                             edge, o.correlation_threshold, dg);
   // The references must not reach into the last Hampel window (hampel_edge).
   const size_t ref_to = u.size() - std::min(u.size() / 4, c.mask.half_window);
-  const std::vector<double> y = readings_or_level(u, c);
   const double g1 = dg.noise_correlated ? noise.gamma1 : 0.0;
-  // x2's reference (every objective reports x2's expected error).
+  const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
+  const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
+  // x2's reference (every objective reports x2's expected error), on the readings without their
+  // steps: the truth's derivative across a jump is 0, not the jump over T (steps.hpp).
+  const std::vector<double> yd = steps.empty() ? y : without_steps(y, steps, c.keep);
   const Width wd =
-      choose_width(ReferenceKind::derivative, y, T, noise.gamma0, g1, setup.from, ref_to);
+      choose_width(ReferenceKind::derivative, yd, T, noise.gamma0, g1, setup.from, ref_to);
   const DerivativeKernel dkernel = derivative_kernel(wd.h);
-  const std::vector<double> dref = derivative_reference(y, T, dkernel);
+  const std::vector<double> dref = derivative_reference(yd, T, dkernel);
   dg.derivative_window = wd.h;
   dg.reference_rmse = wd.rmse;
   ScoreSetup setup_d = setup;
@@ -717,7 +746,6 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   setup_d.stein = true;
   setup_d.lambda = dkernel.lambda;
   if (o.score == Score::prediction) setup_d.ahead = 30;
-  const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
   std::vector<bool> ways{false};
   if (r.sentinels_given && dg.sentinel > 0) ways.push_back(true);
   std::vector<double> alphas = o.alphas;
@@ -725,7 +753,6 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   std::vector<double> coarse_alphas = coarse_alphas_of(alphas);
   // On a lattice (steps not much smaller than the noise) x1 is scored against the reference of
   // the readings ahead instead of by Stein's identity (reference.hpp, docs/tuning.md).
-  const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
   dg.quantisation_step = lattice.step;
   dg.lattice_score = o.score == Score::sure && lattice.step > 0 && dg.noise_sigma > 0 &&
                      lattice.step >= 0.5 * dg.noise_sigma;
@@ -841,7 +868,9 @@ FRange searched_F_range(std::span<const double> u, double T, const Options& o) {
   require_enough_finite(u, T, o, dg);
   const Classified c = classify_samples(u, T, o, dg);
   const size_t edge = hampel_edge(o, c.mask, u.size());
-  describe_noise(u, c.keep, edge, o.correlation_threshold, dg);  // dg.noise_sigma, for R
+  const std::vector<Step> steps = steps_of(readings_or_level(u, c), c, o);
+  describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep, edge, o.correlation_threshold,
+                 dg);  // dg.noise_sigma, for R
   search_range(c.kept_values, u.size(), T, dg);
   return FRange{dg.F_min, dg.F_max};
 }

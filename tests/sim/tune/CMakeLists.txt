@@ -1,7 +1,8 @@
 # tests/sim/tune: the tuner library (qsmf::tune) and its validation against the truth.
 add_executable(qsmf_tune_tests test_mask.cpp test_noise.cpp test_score.cpp test_tune.cpp test_format.cpp
                                test_validate.cpp test_sim_row.cpp test_kalman_ratio.cpp
-                               test_derivative.cpp test_stage_score.cpp test_gated_score.cpp)
+                               test_derivative.cpp test_stage_score.cpp test_gated_score.cpp
+                               test_steps.cpp)
 target_link_libraries(qsmf_tune_tests PRIVATE qsmf::tune qsmf::tune_validate GTest::gtest_main qsmf::warnings)
 target_compile_definitions(qsmf_tune_tests PRIVATE QSMF_TUNE_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(qsmf_tune_tests TEST_PREFIX tune. PROPERTIES LABELS sim DISCOVERY_TIMEOUT 60)
@@ -23,15 +24,16 @@ add_test(NAME tune.validation COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 
                                       --max-worst 1.25 --max-median-d 1.05 --max-worst-d 1.30 --max-both 1.05)
 set_tests_properties(tune.validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 
-# Issue 23's velocity estimators on a fixed seed set: on seeds 1-3 of the recommended classes, the
-# velocity qsmf-tune --objective derivative chooses (qsmf's x2, the velocity stage or the gated
-# stage) has a median x2 RMSE within 1.02 of the better of the qsmf-x2 oracle and the Kalman
-# filter's oracle on every class (issue 23's target is 1.05; measured at most 1.000 since the
-# gated stage is chosen, 1.016 before). About 8 s; the full table of docs/tuning.md is
-# sim/tune/validate/validate.sh.
+# Issue 23's velocity estimators on a fixed seed set: on seeds 1-3 of the recommended classes and
+# of steps-spikes, the velocity qsmf-tune --objective derivative chooses (qsmf's x2, the velocity
+# stage or the gated stage) has a median x2 RMSE within 1.02 of the better of the qsmf-x2 oracle
+# and the Kalman filter's oracle on every class (issue 23's target is 1.05; measured at most 1.000
+# on the recommended classes since the gated stage is chosen, 1.016 before; 0.53 on steps-spikes,
+# 386 before its steps were taken out of x2's reference and coasting gated stages refused). About
+# 11 s; the full table of docs/tuning.md is sim/tune/validate/validate.sh.
 add_test(NAME tune.validation_velocity
   COMMAND $<TARGET_FILE:qsmf-tune-validate> --seeds 3 --objective derivative --velocity-estimators
-          --class ultrasonic-0cm,ultrasonic-80cm,false-echoes,encoder-velocity,bursts-dense,dropouts,heavy-tailed,encoder-counts
+          --class ultrasonic-0cm,ultrasonic-80cm,false-echoes,encoder-velocity,bursts-dense,dropouts,heavy-tailed,encoder-counts,steps-spikes
           --check --max-median-d 1.05 --max-worst-d 1.30 --max-velocity 1.02)
 set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 

@@ -4,8 +4,10 @@
 // filter), and the score against the truth over seeds of a sine with impulses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "qsmf/gated_stage.hpp"
@@ -162,6 +164,44 @@ TEST(GatedScore, IsUnbiasedOnAnImpulsiveSine) {
     const double nm = naive / double(seeds);
     const double nsd = std::sqrt(std::max(0.0, naive2 / double(seeds) - nm * nm));
     EXPECT_GT(std::fabs(nm / (nsd / std::sqrt(double(seeds)))), 10) << at << " " << nm;
+  }
+}
+
+// The longest run of readings the gate refused in a row (CandidateSums::Stage::longest_coast,
+// what search_gated refuses candidates by) against qsmf::GatedStage's own coasted() counter,
+// on the impulsive sine with a step of 2 in it, which a slow qsmf takes long to reach.
+TEST(GatedScore, TheLongestCoastIsTheGatedStagesOwn) {
+  const size_t n = 3000;
+  const double T = 0.001;
+  Recording r = impulsive_sine(n, T, 0.02, 7);
+  for (size_t k = 1500; k < n; ++k) r.u[k] += 2;
+  const std::vector<double> dref(n, 0.0);
+  for (const auto& [F, gate] :
+       {std::pair{20.0, 0.1}, std::pair{2000.0, 0.1}, std::pair{2e5, 0.3}}) {
+    ScoreSetup s{r.u, T, r.cls, r.truth, 300, n};
+    s.dref = dref;
+    s.to2 = n;
+    s.stein = true;
+    s.lambda = 0.9;
+    const Candidate c{F, 2.0, false, 1e4, gate};
+    CandidateSums got;
+    score_candidates(s, {&c, 1}, {&got, 1});
+    ASSERT_TRUE(got.valid);
+    qsmf::GatedStage<double> g{{{c.F, c.alpha, T}, c.ratio, c.gate}};
+    size_t run = 0, longest = 0;
+    g.reset(r.u[0]);
+    for (size_t k = 1; k < n; ++k) {
+      const uint32_t before = g.coasted();
+      g.step(r.u[k]);
+      if (g.coasted() == before)
+        run = 0;
+      else if (r.cls[k] == SampleClass::kept)
+        longest = std::max(longest, ++run);
+    }
+    EXPECT_EQ(got.stage.longest_coast, longest) << "F " << F;
+    if (F == 20.0) {
+      EXPECT_GT(longest, 300u) << "the slow qsmf's case must coast through the step";
+    }
   }
 }
 

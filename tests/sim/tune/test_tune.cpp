@@ -165,6 +165,29 @@ TEST(Tune, CorrectsAndReportsDifferencedNoise) {
   EXPECT_TRUE(has_warning(r, "correlated at lag 1"));
 }
 
+// A recording of steps (steps-spikes' kind): the objective derivative takes its 4 jumps as steps
+// (steps.hpp) and says so; the noise it describes without them is white, as it was made. A sine
+// of the same noise has none.
+TEST(Tune, TakesJumpsAsStepsForTheDerivative) {
+  qsmf::sim::Rng rng(9);
+  std::vector<double> u;
+  for (double level : {0.0, 0.8, -0.4, 0.5, 1.6})
+    for (int i = 0; i < 700; ++i) u.push_back(level + 0.01 * rng.normal());
+  Options o;
+  o.objective = Objective::derivative;
+  const Result r = tune(u, 0.001, o);
+  EXPECT_EQ(r.diag.steps, 4u);
+  EXPECT_TRUE(has_warning(r, "jumps 4 times"));
+  EXPECT_FALSE(r.diag.noise_correlated) << "rho1 " << r.diag.noise_rho1;
+  EXPECT_LT(std::fabs(r.diag.noise_rho1), 0.1);
+  EXPECT_NEAR(r.diag.noise_sigma, 0.01, 0.002);
+  const Result v = tune(u, 0.001);  // the value's score does not read x2's reference
+  EXPECT_FALSE(has_warning(v, "jumps"));
+  const Result smooth = tune(sine_noise(6000, 0.01, 3), 0.001, o);
+  EXPECT_EQ(smooth.diag.steps, 0u);
+  EXPECT_FALSE(has_warning(smooth, "jumps"));
+}
+
 TEST(Tune, WarnsWhereTheRecordingCannotSupportAChoice) {
   // Short.
   EXPECT_TRUE(has_warning(tune(sine_noise(600, 0.05, 7), 0.001), "short recording"));

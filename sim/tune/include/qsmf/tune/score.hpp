@@ -101,6 +101,9 @@ struct CandidateSums {
   // x1's tangent, t_K(k) = lambda A t_K(k-1) + g t1(k), with the update's matrix A and gains g.
   struct Stage {
     double fit2 = 0, tv = 0, dk = 0;
+    // The gated stage: the longest run of readings (kept samples) its gate refused in a row,
+    // over every sample (scored or not): the Kalman filter coasts there while qsmf's x1 lags.
+    size_t longest_coast = 0;
   } stage;
   // The tangent grew beyond max(20, 2 / (1 - lambda)) somewhere: the candidate's linearised
   // dynamics expand (alpha = 1 chattering between its bounds at a high F), so the Stein terms

@@ -151,6 +151,9 @@ struct Diagnostics {
   // derivative.
   size_t derivative_window = 0;
   double reference_rmse = 0;
+  // Steps (steps.hpp): jumps of the level within one sample, flat on both sides, taken out of
+  // the readings x2's reference reads (a jump is not a velocity).
+  size_t steps = 0;
   // The input is on a lattice (quantisation_step >= noise_sigma / 2): x1 was scored against the
   // reference of the readings ahead (reference.hpp), of this width, instead of by Stein's identity.
   bool lattice_score = false;
