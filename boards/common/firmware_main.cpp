@@ -7,6 +7,8 @@
 //   qsmf-counts.bin  per step: instructions of that step (uint16), from step_counter.hpp
 //   qsmf-auto.bin    per step of the auto-tuned channel, K = 4 then K = 8 over every
 //                    scenario: value and derivative as raw 32-bit words
+//   qsmf-gated.bin   (float) per step of the gated stage over every scenario: value and
+//                    derivative as float bits
 // The policy (float or q16_16) is chosen by QSMF_FW_FIXED, set per MCU by boards/firmware.cmake.
 #include <stddef.h>
 #include <stdint.h>
@@ -17,6 +19,7 @@
 #include "auto_channel.hpp"
 #include "board.hpp"
 #include "fnv.hpp"
+#include "gated_channel.hpp"
 #include "qsmf/qsmf.hpp"
 #include "scenarios.hpp"
 #include "semihosting.hpp"
@@ -169,6 +172,43 @@ Stage make_stage(size_t i) {
 }
 #endif
 
+#if !QSMF_FW_FIXED
+// The gated stage (qsmf/gated_stage.hpp; parameters in gated_channel.hpp), counted as the
+// velocity stage is, and its outputs written for the host to recompute (qsmf-gated.bin).
+using Gated = qsmf::GatedStage<float>;
+__attribute__((noipa)) Sample gated_step_fn(Gated& g, Sample u) { return g.step(u); }
+__attribute__((noipa)) Sample gated_empty_fn(Gated&, Sample u) { return u; }
+template <size_t... I> constexpr auto make_gateds(std::index_sequence<I...>) {
+  return std::array<Gated, sizeof...(I)>{
+      Gated{qsmf::board::gated_channel_params(setups[I], Policy::scenarios[I].gate)}...};
+}
+constexpr auto gateds = make_gateds(std::make_index_sequence<n_scenarios>{});
+template <size_t... I> constexpr bool gateds_ok(std::index_sequence<I...>) {
+  return ((gateds[I].status() == qsmf::Status::ok) && ...);
+}
+static_assert(gateds_ok(std::make_index_sequence<n_scenarios>{}),
+              "the gated stage does not validate for a scenario");
+Gated make_gated(size_t i) {
+  Gated g = gateds[i];
+  g.reset(Policy::scenarios[i].x0);
+  return g;
+}
+
+// The physical limit of a step whose loop-carried chain holds a square root of its last output
+// (tools/qsmf-bench/bench_bank.cpp's LatencyFloor: sub, abs, add, sqrt, mul, sub, add), counted
+// as a step is, so that the stages' counts can be put as multiples of it.
+struct Floor {
+  float x1 = 0.0f, c = 0.0f, h = 0.0f, s = 0.0f;
+  float step(float u) {
+    const float a = qsmf::detail::abs(x1 - u);
+    x1 = x1 + (c - s * qsmf::detail::sqrt(a + h));
+    return x1;
+  }
+};
+__attribute__((noipa)) Sample floor_step_fn(Floor& f, Sample u) { return f.step(u); }
+__attribute__((noipa)) Sample floor_empty_fn(Floor&, Sample u) { return u; }
+#endif
+
 struct Totals {
   uint32_t min = 0xFFFFFFFFu, max = 0;
   uint64_t sum = 0, n = 0;
@@ -315,6 +355,162 @@ void run_stage_counts(size_t i, qsmf::board::StepCounter<Filter, Sample>& counte
     ++all.n;
     if (Policy::bits(swork.value()) != Policy::bits(work.value())) all.same_value = false;
   }
+}
+#endif
+
+#if !QSMF_FW_FIXED
+// What the gated stage adds to qsmf's count of the same step, by the branch the step took: the
+// sample within the gate (the Kalman update) or outside it (the coast); a sample the stage
+// refuses takes neither.
+struct Added {
+  int32_t min = 0x7FFFFFFF, max = -0x7FFFFFFF;
+  int64_t sum = 0;
+  uint32_t n = 0;
+  void add(int32_t d) {
+    min = d < min ? d : min;
+    max = d > max ? d : max;
+    sum += d;
+    ++n;
+  }
+  uint64_t mean100() const {  // 0 if negative: reported apart (added_negative)
+    const int64_t m = n == 0 ? 0 : (sum * 100 + int64_t(n / 2)) / int64_t(n);
+    return uint64_t(m < 0 ? 0 : m);
+  }
+};
+struct GatedTotals {
+  Totals gated;                       // the stage's own counts, every step
+  Added all, in_gate, coasted;        // over qsmf's, where compared
+  uint32_t n_in = 0, n_coasted = 0;   // every step, by branch
+  uint32_t n_refused = 0;             // steps the stage refused (neither branch)
+  uint32_t diverged = 0;              // steps not compared (as run_stage_counts says)
+  bool same_value = true;             // the stage's value is qsmf's, bit for bit, where compared
+};
+
+// A real loop (its outputs' checksum), then every step counted beside qsmf's from the same
+// states, its outputs written to qsmf-gated.bin for the host to recompute.
+void run_gated(size_t i, int out_handle, qsmf::board::StepCounter<Filter, Sample>& counter,
+               qsmf::board::StepCounter<Gated, Sample>& gated_counter, GatedTotals& all) {
+  const auto& sc = Policy::scenarios[i];
+  Fnv loop_fnv;
+  {
+    Gated g = make_gated(i);
+    for (uint32_t k = 0; k < sc.n; ++k) {
+      loop_fnv.add(Policy::bits(g.step(Policy::sample(sc.samples[k]))));
+      loop_fnv.add(Policy::bits(g.derivative()));
+    }
+  }
+  Filter work = make_filter(i);
+  Filter saved = work;
+  Gated gwork = make_gated(i);
+  Gated gsaved = gwork;
+  Sample sink{};
+  Sink out{out_handle};
+  bool diverged = false;
+  uint32_t in = 0, coasted = 0, refused = 0;
+  Totals t;
+  for (uint32_t k = 0; k < sc.n; ++k) {
+    const Sample u = Policy::sample(sc.samples[k]);
+    saved = work;
+    gsaved = gwork;
+    const uint32_t c = counter.count(step_fn, &work, &saved, u, &sink);
+    const uint32_t cg = gated_counter.count(gated_step_fn, &gwork, &gsaved, u, &sink);
+    all.gated.add(cg);
+    t.add(cg);
+    out.put(Policy::bits(gwork.value()), Policy::bits(gwork.derivative()));
+    const bool was_refused = gwork.rejected() != gsaved.rejected();
+    const bool was_coasted = gwork.coasted() != gsaved.coasted();
+    refused += was_refused;
+    coasted += was_coasted;
+    in += !was_refused && !was_coasted;
+    const float a = u < 0 ? -u : u;
+    if (!(a <= Gated::max_sample) && a <= qsmf::max_sample<float>) diverged = true;
+    if (diverged) {
+      ++all.diverged;
+      continue;
+    }
+    const int32_t d = int32_t(cg) - int32_t(c);
+    all.all.add(d);
+    if (was_coasted) all.coasted.add(d);
+    if (!was_refused && !was_coasted) all.in_gate.add(d);
+    if (Policy::bits(gwork.value()) != Policy::bits(work.value())) all.same_value = false;
+  }
+  out.flush();
+  if (!out.ok) fail("semihosting write to qsmf-gated.bin failed");
+  all.n_in += in;
+  all.n_coasted += coasted;
+  all.n_refused += refused;
+  // in, coasted, refused: the steps by branch (coasted and refused are the stage's counters).
+  Line{}
+      .str("QSMF-GATED")
+      .ks("name", sc.name)
+      .kv("min", t.min)
+      .centi("mean", t.mean100())
+      .kv("max", t.max)
+      .kv("in", in)
+      .kv("coasted", coasted)
+      .kv("refused", refused)
+      .kv("saturated", gwork.saturated())
+      .kx("output_fnv", out.fnv.h)
+      .kv("replay_matches_loop", out.fnv.h == loop_fnv.h)
+      .emit();
+}
+
+void report_gated(const GatedTotals& t, const qsmf::board::StepCounter<Gated, Sample>& counter) {
+  Line{}
+      .str("QSMF-GATED-STEPS")
+      .kv("min", t.gated.min)
+      .centi("mean", t.gated.mean100())
+      .kv("max", t.gated.max)
+      .kv("added_min", uint32_t(t.all.min < 0 ? 0 : t.all.min))
+      .kv("added_negative", t.all.min < 0)
+      .centi("added_mean", t.all.mean100())
+      .kv("added_max", uint32_t(t.all.max < 0 ? 0 : t.all.max))
+      .kv("same_value", t.same_value)
+      .kv("compared", t.all.n)
+      .kv("not_compared", t.diverged)
+      .kv("exact", counter.residual_ok)
+      .kv("sizeof_gated", uint32_t(sizeof(Gated)))
+      .emit();
+  Line{}  // by branch: every step, then over qsmf's where compared
+      .str("QSMF-GATED-BRANCHES")
+      .kv("in", t.n_in)
+      .kv("coast", t.n_coasted)
+      .kv("refused", t.n_refused)
+      .kv("in_n", t.in_gate.n)
+      .centi("in_mean", t.in_gate.mean100())
+      .kv("in_max", uint32_t(t.in_gate.max < 0 ? 0 : t.in_gate.max))
+      .kv("coast_n", t.coasted.n)
+      .centi("coast_mean", t.coasted.mean100())
+      .kv("coast_max", uint32_t(t.coasted.max < 0 ? 0 : t.coasted.max))
+      .kv("in_min", uint32_t(t.in_gate.min < 0 ? 0 : t.in_gate.min))
+      .kv("coast_min", uint32_t(t.coasted.min < 0 ? 0 : t.coasted.min))
+      .emit();
+}
+
+// The floor's count over every scenario's samples (it has no branch: one count, checked).
+void run_floor(const qsmf::board::BoardDescription& b) {
+  qsmf::board::StepCounter<Floor, Sample> counter{b};
+  // Scenario 0's (F, T): c = F T^2, h = c / 2, s = sqrt(2 c), as the host bench sets them.
+  Floor work{0.0f, 8e-4f, 4e-4f, 0.04f};
+  Floor saved = work;
+  Sample sink{};
+  counter.calibrate(floor_empty_fn, &work, &saved, Policy::sample(Policy::scenarios[0].samples[0]),
+                    &sink);
+  Totals t;
+  for (size_t i = 0; i < n_scenarios; ++i) {
+    const auto& sc = Policy::scenarios[i];
+    for (uint32_t k = 0; k < sc.n; ++k) {
+      saved = work;
+      t.add(counter.count(floor_step_fn, &work, &saved, Policy::sample(sc.samples[k]), &sink));
+    }
+  }
+  Line{}
+      .str("QSMF-FLOOR-STEPS")
+      .kv("min", t.min)
+      .centi("mean", t.mean100())
+      .kv("max", t.max)
+      .kv("exact", counter.residual_ok)
+      .emit();
 }
 #endif
 
@@ -519,6 +715,23 @@ int main() {
         .kv("exact", stage_counter.residual_ok)
         .kv("sizeof_stage", uint32_t(sizeof(Stage)))
         .emit();
+  }
+#endif
+#if !QSMF_FW_FIXED
+  {
+    const int gated_out = sh::open_write("qsmf-gated.bin");
+    if (gated_out < 0) fail("cannot open qsmf-gated.bin over semihosting");
+    qsmf::board::StepCounter<Gated, Sample> gated_counter{board};
+    Gated work = make_gated(0);
+    const Gated saved = work;
+    Sample sink{};
+    gated_counter.calibrate(gated_empty_fn, &work, &saved,
+                            Policy::sample(Policy::scenarios[0].samples[0]), &sink);
+    GatedTotals g_all;
+    for (size_t i = 0; i < n_scenarios; ++i) run_gated(i, gated_out, counter, gated_counter, g_all);
+    sh::close(gated_out);
+    report_gated(g_all, gated_counter);
+    run_floor(board);
   }
 #endif
   Line{}

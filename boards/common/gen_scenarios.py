@@ -13,6 +13,8 @@ Scenarios (T is the sensor's sampling period):
   extreme     per policy: q16_16 steps between the format's raw_min and raw_max from a start
               near the top (v and x1 saturate); float steps to +-FLT_MAX/4 plus samples the filter must refuse (NaN,
               +-Inf, beyond FLT_MAX/4).
+Each scenario also names the gate of the float firmware's gated stage (gated_channel.hpp), in
+its input units, chosen so that its samples take both of the stage's branches.
 usage: gen_scenarios.py OUT.hpp
 """
 import math
@@ -58,7 +60,8 @@ def ultrasonic(n=2000):
         elif r < 0.06:
             x = 0.25 + 0.1 * rng.uniform()  # spurious near echo
         out.append(x)
-    return dict(name="ultrasonic", F=2.0, alpha=4.0, T=T, samples=out)
+    # gate 5 cm: 25 noise sigmas; a dropout (4 m) or a near echo lies over 1 m from x1.
+    return dict(name="ultrasonic", F=2.0, alpha=4.0, T=T, gate=0.05, samples=out)
 
 
 def encoder(n=2000):
@@ -74,7 +77,10 @@ def encoder(n=2000):
         if 900 <= k < 903:
             counts += 60  # electrical glitch: an impulse in the position
         out.append(counts / counts_per_rad)
-    return dict(name="encoder", F=400.0, alpha=4.0, T=T, samples=out)
+    # gate 0.5 rad: qsmf's x1 lags the ramp by up to v^2 / 2F = 2 rad at 40 rad/s (this F is not
+    # the tuner's), so the fast part of the run and the glitch lie outside the gate, the slow
+    # start and end within it.
+    return dict(name="encoder", F=400.0, alpha=4.0, T=T, gate=0.5, samples=out)
 
 
 Q16_MAX = 0x7FFFFFFF
@@ -107,7 +113,9 @@ def extreme_float(n=1200):
         elif j == 83:
             x = 1.0e38  # beyond FLT_MAX/4: refused
         out.append(x)
-    return dict(name="extreme_float", F=1.0e6, alpha=2.0, T=0.001, samples=out)
+    # gate 0.25: the stage refuses every sample beyond max/2^32 (it takes the levels 0 and 1
+    # only), and the step 0 -> 1 lies outside the gate for the one sample x1 needs to reach it.
+    return dict(name="extreme_float", F=1.0e6, alpha=2.0, T=0.001, gate=0.25, samples=out)
 
 
 def f32(x):
@@ -149,7 +157,8 @@ def main():
              "#pragma once", "#include <stdint.h>", "", "namespace qsmf_scenarios {", "",
              "template <class S> struct Scenario {", "  const char* name;",
              "  double F, alpha, T;", "  S x0;  // the filter starts at rest at x0 (reset(x0))",
-             "  uint32_t n;", "  const S* samples;", "};", ""]
+             "  uint32_t n;", "  const S* samples;",
+             "  double gate;  // the gated stage's (firmware_main.cpp), in input units", "};", ""]
     for s in flt:
         parts.append(array("float", s["name"] + "_f32", [float_literal(x) for x in s["samples"]]))
     for s in fixed:
@@ -163,7 +172,8 @@ def main():
 
     def table(ctype, suffix, lst):
         rows = [f'  {{"{s["name"]}", {s["F"]!r}, {s["alpha"]!r}, {s["T"]!r}, {x0(s, suffix)}, '
-                f'{len(s.get("samples", s.get("raw")))}u, {s["name"]}{suffix}}},' for s in lst]
+                f'{len(s.get("samples", s.get("raw")))}u, {s["name"]}{suffix}, '
+                f'{s.get("gate", 0.0)!r}}},' for s in lst]
         return "\n".join([f"inline constexpr Scenario<{ctype}> {suffix[1:]}_scenarios[] = {{"]
                          + rows + ["};"])
     parts.append(table("float", "_f32", flt))

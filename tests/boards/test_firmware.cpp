@@ -15,6 +15,7 @@
 
 #include "auto_channel.hpp"
 #include "firmware_report.hpp"
+#include "gated_channel.hpp"
 #include "qsmf/qsmf.hpp"
 #include "scenarios.hpp"
 #include "synthetic_sensor.hpp"
@@ -33,6 +34,12 @@ constexpr uint32_t fixed_step_budget_m3 = 168;
 // sample (issue 23).
 constexpr uint32_t stage_added_budget_m4f = 15;
 constexpr uint32_t fixed_step_budget_m0 = 492;
+// The gated stage (qsmf::GatedStage<float>, boards/common/gated_channel.hpp) over qsmf's own
+// float step of the same sample, about 1.1x measured: it added 26 to 29 (mean 27.62; within the
+// gate 28 to 29, mean 28.48; coasting 26 to 27, mean 26.04), the stage alone 71 at most.
+constexpr uint32_t gated_added_max_budget_m4f = 32;
+constexpr double gated_added_mean_budget_m4f = 30.5;
+constexpr uint32_t gated_step_budget_m4f = 78;
 // The auto-tuned channel (boards/common/auto_channel.hpp: qsmf::AutoFilter<float, K> on the
 // M4F, qsmf::FixedAutoFilter<q16_16, K> on the M3 and M0), per sample, max and mean over every
 // step of the three scenarios, about 1.1x measured (issue 21; the cost does not grow with K):
@@ -202,6 +209,76 @@ TEST(Firmware, M4fVelocityStageAddsAtMost15Instructions) {
       << "the velocity stage adds " << added << " instructions to a float step, over the budget";
   std::cout << "cortex-m4f velocity stage: max " << r.num("QSMF-STAGE-STEPS", "max")
             << " instructions per step, adds at most " << added << " to qsmf's float step\n";
+}
+
+// The gated stage over every scenario, recomputed here from the same parameters and samples:
+// the same bits at every step, the same counts of coasted, refused and saturated samples.
+TEST(Firmware, M4fGatedStageOutputsEqualHostBitForBit) {
+  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
+  const auto out = qsmf::test::read_words<uint32_t>(run_dir("cortex-m4f") + "/qsmf-gated.bin");
+  size_t at = 0;
+  uint32_t in = 0, coasted = 0;
+  for (const auto& sc : qsmf_scenarios::f32_scenarios) {
+    SCOPED_TRACE(std::string("gated stage, scenario ") + sc.name);
+    qsmf::GatedStage<float> g{qsmf::board::gated_channel_params(
+        qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)}, sc.gate)};
+    ASSERT_EQ(g.status(), qsmf::Status::ok);
+    g.reset(sc.x0);
+    ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-gated.bin is shorter than the runs";
+    Fnv host;
+    uint32_t mismatches = 0;
+    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
+      const uint32_t y = bits(g.step(sc.samples[k])), dy = bits(g.derivative());
+      host.add(y);
+      host.add(dy);
+      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
+        ADD_FAILURE() << "step " << k << ": firmware " << hex(out[at]) << " " << hex(out[at + 1])
+                      << ", host " << hex(y) << " " << hex(dy);
+    }
+    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+    const std::string key = std::string("QSMF-GATED ") + sc.name;
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    EXPECT_EQ(r.num(key, "coasted"), g.coasted());
+    EXPECT_EQ(r.num(key, "refused"), g.rejected());
+    EXPECT_EQ(r.num(key, "saturated"), g.saturated());
+    EXPECT_EQ(r.num(key, "in") + g.coasted() + g.rejected(), sc.n) << "a step took no branch";
+    EXPECT_EQ(r.get(key, "replay_matches_loop"), "1") << "replayed outputs differ";
+    in += uint32_t(r.num(key, "in"));
+    coasted += g.coasted();
+  }
+  EXPECT_EQ(at, out.size()) << "qsmf-gated.bin holds more records than the runs";
+  EXPECT_GT(in, 0u) << "no sample within the gate: the update branch did not run";
+  EXPECT_GT(coasted, 0u) << "no sample outside the gate: the coast did not run";
+}
+
+// The gated stage's count of every step against qsmf's count of the same step, as the velocity
+// stage's; both branches must have been compared. Also the latency floor (one square root in
+// the chain), to put the counts as multiples of it.
+TEST(Firmware, M4fGatedStageWithinBudget) {
+  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
+  const std::string key = "QSMF-GATED-STEPS", br = "QSMF-GATED-BRANCHES";
+  EXPECT_EQ(r.num(key, "exact"), 1u) << "gated stage counts were not integral";
+  EXPECT_EQ(r.num(key, "same_value"), 1u) << "the gated stage's x1 is not qsmf's";
+  EXPECT_EQ(r.num(key, "added_negative"), 0u) << "a step cost less than qsmf's";
+  EXPECT_GT(r.num(br, "in_n"), 0u) << "no compared step within the gate";
+  EXPECT_GT(r.num(br, "coast_n"), 0u) << "no compared step outside the gate";
+  const uint64_t added_max = r.num(key, "added_max"), max = r.num(key, "max");
+  const double added_mean = std::stod(r.get(key, "added_mean"));
+  EXPECT_LE(added_max, gated_added_max_budget_m4f) << "the slowest step's addition, over budget";
+  EXPECT_LE(added_mean, gated_added_mean_budget_m4f) << "the mean addition, over budget";
+  EXPECT_LE(max, gated_step_budget_m4f) << "the gated stage's slowest step, over budget";
+  EXPECT_EQ(r.num("QSMF-FLOOR-STEPS", "exact"), 1u) << "floor counts were not integral";
+  const double floor = std::stod(r.get("QSMF-FLOOR-STEPS", "mean"));
+  const double plain = std::stod(r.get("QSMF-STEPS-ALL", "mean"));
+  std::cout << "cortex-m4f gated stage: max " << max << " instructions per step, adds "
+            << r.num(key, "added_min") << " to " << added_max << " (mean " << added_mean
+            << ") to qsmf's float step (within the gate mean " << r.get(br, "in_mean") << " max "
+            << r.num(br, "in_max") << " over " << r.num(br, "in_n") << " steps; coasting mean "
+            << r.get(br, "coast_mean") << " max " << r.num(br, "coast_max") << " over "
+            << r.num(br, "coast_n") << "); every step: " << r.num(br, "in") << " within, "
+            << r.num(br, "coast") << " coasting, " << r.num(br, "refused")
+            << " refused; latency floor " << floor << " (qsmf's float step " << plain / floor
+            << "x it, the gated stage's slowest " << double(max) / floor << "x)\n";
 }
 
 // The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
