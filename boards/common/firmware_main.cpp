@@ -378,12 +378,12 @@ struct Added {
   }
 };
 struct GatedTotals {
-  Totals gated;                       // the stage's own counts, every step
-  Added all, in_gate, coasted;        // over qsmf's, where compared
-  uint32_t n_in = 0, n_coasted = 0;   // every step, by branch
-  uint32_t n_refused = 0;             // steps the stage refused (neither branch)
-  uint32_t diverged = 0;              // steps not compared (as run_stage_counts says)
-  bool same_value = true;             // the stage's value is qsmf's, bit for bit, where compared
+  Totals gated;                      // the stage's own counts, every step
+  Added all, in_gate, coasted;       // over qsmf's, where compared
+  uint32_t n_in = 0, n_coasted = 0;  // every step, by branch
+  uint32_t n_refused = 0;            // steps the stage refused (neither branch)
+  uint32_t diverged = 0;             // steps not compared (as run_stage_counts says)
+  bool same_value = true;            // the stage's value is qsmf's, bit for bit, where compared
 };
 
 // A real loop (its outputs' checksum), then every step counted beside qsmf's from the same
