@@ -355,9 +355,14 @@ def main():
         check(d.find_element(By.ID, "error").text == "", "no error tuning for the derivative")
         tuned = check_tuned(d, a.bin, want + ["--objective", "derivative"], csv, "derivative objective")
         series = check_series(d, a.bin, csv, "derivative objective")
-        stage = tuned["velocity"]["estimator"] == "stage"
-        check(("velocity-stage" in series) == stage,
-              f"the tuner's velocity estimator ({tuned['velocity']['estimator']}) is plotted")
+        estimator = tuned["velocity"]["estimator"]
+        check(("velocity-stage" in series) == (estimator == "stage") and
+              ("gated-stage" in series) == (estimator == "gated"),
+              f"the tuner's velocity estimator ({estimator}) is plotted: {sorted(series)}")
+        if estimator == "gated":  # the page's command line is the tuner's qsmf_filter_args
+            check(series["gated-stage"]["args"][:10] == tuned["qsmf_filter_args"],
+                  f"the gated stage as qsmf-tune gives it: {series['gated-stage']['args']} "
+                  f"{tuned['qsmf_filter_args']}")
         # the same recording with its times in ms (--time-unit ms)
         csv_ms = os.path.join(tmp, "log-ms.csv")
         with open(csv) as f, open(csv_ms, "w") as g:
@@ -384,6 +389,22 @@ def main():
         check("velocity-stage" in series and series["velocity-stage"]["args"][:8] ==
               ["--F", "200", "--alpha", "4", "--velocity-stage", "826.4", "--csv", "--column"],
               "the velocity stage is plotted: " + str(series.get("velocity-stage", {}).get("args")))
+        # the gated stage (qsmf-tune's "velocity": {"estimator": "gated", "gated": {F, alpha,
+        # ratio, gate}}), put in by hand: at the fixed period (the time stamps' median, the
+        # tuner's T), as qsmf-filter --gated-stage takes no time column; against qsmf-filter
+        d.execute_script("const s = window.playground.state;"
+                         "s.tuned.velocity = {estimator: 'gated',"
+                         "                    gated: {F: 200, alpha: 4, ratio: 826.4, gate: 1.5}};"
+                         "window.playground.refresh();")
+        series = check_series(d, a.bin, csv, "gated stage")
+        gated = series.get("gated-stage", {}).get("args", [])
+        check("velocity-stage" not in series and gated ==
+              ["--F", "200", "--alpha", "4", "--T", series["median"]["args"][5], "--gated-stage",
+               "826.4", "--gate", "1.5", "--csv", "--column", "distance"],
+              "the gated stage is plotted, at the median period: " + str(gated))
+        export = d.find_element(By.ID, "export").text
+        check("qsmf-filter " + " ".join(gated) + " < log.csv   # the tuner's velocity" in export,
+              "the export has the gated stage's command line: " + export)
         Select(d.find_element(By.ID, "objective")).select_by_value("value")
         idle(d)
 
@@ -408,6 +429,16 @@ def main():
         check(not same_bits(series["qsmf"]["x1"], fixed[0]),
               "the log's measured dt matters: qsmf at the fixed median period differs")
         check_tuned(d, a.bin, want[2:], None, "candump log")
+        # the gated stage on the log: at its median interval (no --T from-timestamps)
+        d.execute_script("const s = window.playground.state;"
+                         "s.tuned.velocity = {estimator: 'gated',"
+                         "                    gated: {F: 200, alpha: 4, ratio: 826.4, gate: 0.5}};"
+                         "window.playground.refresh();")
+        series = check_series(d, a.bin, None, "candump log, gated stage")
+        gated = series.get("gated-stage", {}).get("args", [])
+        check(gated == ["--F", "200", "--alpha", "4", "--T", series["median"]["args"][5],
+                        "--gated-stage", "826.4", "--gate", "0.5"] + want[2:],
+              "the gated stage on the log, at the median interval: " + str(gated))
         status = d.find_element(By.ID, "status").text
         check_params_line(d.find_element(By.ID, "export").text,
                           d.execute_script("return window.playground.readParams()"))

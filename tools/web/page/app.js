@@ -89,6 +89,13 @@ function filterArgs() {
     out["velocity-stage"] = ["--F", fmt(v.stage.F), "--alpha", fmt(v.stage.alpha)]
                                 .concat(qsmfT(p), ["--velocity-stage", fmt(v.stage.ratio)],
                                         inputArgs(true));
+  // The tuner's gated stage, as its qsmf_filter_args give it; at a fixed period, as the
+  // comparators are: qsmf-filter's gated stage takes no step over dt (no --time-column, no --T
+  // from-timestamps), so with time stamps it runs at their median interval, the tuner's T.
+  if (v && v.estimator === "gated" && v.gated)
+    out["gated-stage"] = ["--F", fmt(v.gated.F), "--alpha", fmt(v.gated.alpha), "--T", p.T,
+                          "--gated-stage", fmt(v.gated.ratio), "--gate", fmt(v.gated.gate)]
+                             .concat(fixed);
   if ($("use-median").checked)
     out.median = ["--filter", "median", "--window", $("median-window").value.trim(), "--T", p.T]
                      .concat(fixed);
@@ -310,9 +317,10 @@ function exportText() {
     "# qsmf-filter",
     pipe + "qsmf-filter " + args.join(" ") + stdin,
   ];
-  if (state.series["velocity-stage"])
-    lines.push(pipe + "qsmf-filter " + state.series["velocity-stage"].args.join(" ") + stdin +
-               "   # the tuner's velocity");
+  for (const name of ["velocity-stage", "gated-stage"])
+    if (state.series[name])
+      lines.push(pipe + "qsmf-filter " + state.series[name].args.join(" ") + stdin +
+                 "   # the tuner's velocity");
   lines.push(
     "",
     "# qsmf-node: the channel's filter lines",
@@ -332,7 +340,8 @@ function exportText() {
 }
 
 const colours = { input: "#bbb", truth: "#000", qsmf: "#d62728", median: "#1f77b4",
-                  butterworth: "#2ca02c", "one-euro": "#9467bd", "velocity-stage": "#ff7f0e" };
+                  butterworth: "#2ca02c", "one-euro": "#9467bd", "velocity-stage": "#ff7f0e",
+                  "gated-stage": "#8c564b" };
 
 function draw() {
   for (const p of state.plots) p.destroy();
