@@ -487,6 +487,27 @@ void report_gated(const GatedTotals& t, const qsmf::board::StepCounter<Gated, Sa
       .emit();
 }
 
+// The clamp (gated_channel.hpp's case, from scenario 0's stage): the second step counted, its
+// outputs and counters reported for the host to recompute.
+void run_gated_clamp(qsmf::board::StepCounter<Gated, Sample>& counter) {
+  Gated work = gateds[0];
+  work.reset(0.0f, qsmf::board::gated_clamp_x2(setups[0].T));
+  Sample sink{};
+  sink = work.step(qsmf::board::gated_clamp_u);
+  const Gated saved = work;
+  const uint32_t c = counter.count(gated_step_fn, &work, &saved, qsmf::board::gated_clamp_u, &sink);
+  Line{}
+      .str("QSMF-GATED-CLAMP")
+      .kv("count", c)
+      .kv("coasted", work.coasted())
+      .kv("saturated", work.saturated())
+      .kx("value", Policy::bits(work.value()))
+      .kx("derivative", Policy::bits(work.derivative()))
+      .kx("kalman_value", Policy::bits(work.kalman_value()))
+      .kv("exact", counter.residual_ok)
+      .emit();
+}
+
 // The floor's count over every scenario's samples (it has no branch: one count, checked).
 void run_floor(const qsmf::board::BoardDescription& b) {
   qsmf::board::StepCounter<Floor, Sample> counter{b};
@@ -731,6 +752,7 @@ int main() {
     for (size_t i = 0; i < n_scenarios; ++i) run_gated(i, gated_out, counter, gated_counter, g_all);
     sh::close(gated_out);
     report_gated(g_all, gated_counter);
+    run_gated_clamp(gated_counter);
     run_floor(board);
   }
 #endif

@@ -16,4 +16,10 @@ constexpr GatedStageParams<float> gated_channel_params(const Params<float>& p, d
   return GatedStageParams<float>{p, gated_channel_ratio, float(gate)};
 }
 
+// The clamp that keeps the Kalman filter's state within max_state, which no scenario reaches:
+// the stage at rest at 0 with v = 3/4 max_state (reset(0, x2)), then two samples outside the
+// gate: the first coast takes x to 3/4 max_state, the second beyond it, clamped.
+constexpr float gated_clamp_x2(float T) { return 0.75f * GatedStage<float>::max_state / T; }
+inline constexpr float gated_clamp_u = 1.0f;
+
 }  // namespace qsmf::board

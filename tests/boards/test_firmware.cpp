@@ -40,6 +40,9 @@ constexpr uint32_t fixed_step_budget_m0 = 492;
 constexpr uint32_t gated_added_max_budget_m4f = 32;
 constexpr double gated_added_mean_budget_m4f = 30.5;
 constexpr uint32_t gated_step_budget_m4f = 78;
+// Its clamp (the Kalman filter's state kept within max_state), which no scenario reaches, from
+// gated_channel.hpp's constructed state: 80 measured.
+constexpr uint32_t gated_clamp_budget_m4f = 88;
 // The auto-tuned channel (boards/common/auto_channel.hpp: qsmf::AutoFilter<float, K> on the
 // M4F, qsmf::FixedAutoFilter<q16_16, K> on the M3 and M0), per sample, max and mean over every
 // step of the three scenarios, about 1.1x measured (issue 21; the cost does not grow with K):
@@ -249,6 +252,21 @@ TEST(Firmware, M4fGatedStageOutputsEqualHostBitForBit) {
   EXPECT_EQ(at, out.size()) << "qsmf-gated.bin holds more records than the runs";
   EXPECT_GT(in, 0u) << "no sample within the gate: the update branch did not run";
   EXPECT_GT(coasted, 0u) << "no sample outside the gate: the coast did not run";
+
+  // The clamp's case, from the first scenario's stage.
+  const auto& sc = qsmf_scenarios::f32_scenarios[0];
+  const qsmf::Params<float> p{float(sc.F), float(sc.alpha), float(sc.T)};
+  qsmf::GatedStage<float> g{qsmf::board::gated_channel_params(p, sc.gate)};
+  g.reset(0.0f, qsmf::board::gated_clamp_x2(p.T));
+  g.step(qsmf::board::gated_clamp_u);
+  g.step(qsmf::board::gated_clamp_u);
+  const std::string key = "QSMF-GATED-CLAMP";
+  EXPECT_EQ(g.saturated(), 1u) << "the host's stage did not clamp";
+  EXPECT_EQ(r.num(key, "saturated"), g.saturated());
+  EXPECT_EQ(r.num(key, "coasted"), g.coasted());
+  EXPECT_EQ(r.get(key, "value"), hex(bits(g.value())));
+  EXPECT_EQ(r.get(key, "derivative"), hex(bits(g.derivative())));
+  EXPECT_EQ(r.get(key, "kalman_value"), hex(bits(g.kalman_value())));
 }
 
 // The gated stage's count of every step against qsmf's count of the same step, as the velocity
@@ -267,6 +285,10 @@ TEST(Firmware, M4fGatedStageWithinBudget) {
   EXPECT_LE(added_max, gated_added_max_budget_m4f) << "the slowest step's addition, over budget";
   EXPECT_LE(added_mean, gated_added_mean_budget_m4f) << "the mean addition, over budget";
   EXPECT_LE(max, gated_step_budget_m4f) << "the gated stage's slowest step, over budget";
+  EXPECT_EQ(r.num("QSMF-GATED-CLAMP", "exact"), 1u) << "the clamp's count was not integral";
+  EXPECT_EQ(r.num("QSMF-GATED-CLAMP", "saturated"), 1u) << "the clamp's case did not clamp";
+  const uint64_t clamp = r.num("QSMF-GATED-CLAMP", "count");
+  EXPECT_LE(clamp, gated_clamp_budget_m4f) << "the clamped step, over budget";
   EXPECT_EQ(r.num("QSMF-FLOOR-STEPS", "exact"), 1u) << "floor counts were not integral";
   const double floor = std::stod(r.get("QSMF-FLOOR-STEPS", "mean"));
   const double plain = std::stod(r.get("QSMF-STEPS-ALL", "mean"));
@@ -277,8 +299,9 @@ TEST(Firmware, M4fGatedStageWithinBudget) {
             << r.get(br, "coast_mean") << " max " << r.num(br, "coast_max") << " over "
             << r.num(br, "coast_n") << "); every step: " << r.num(br, "in") << " within, "
             << r.num(br, "coast") << " coasting, " << r.num(br, "refused")
-            << " refused; latency floor " << floor << " (qsmf's float step " << plain / floor
-            << "x it, the gated stage's slowest " << double(max) / floor << "x)\n";
+            << " refused; a clamped step " << clamp << "; latency floor " << floor
+            << " (qsmf's float step " << plain / floor << "x it, the gated stage's slowest "
+            << double(max) / floor << "x)\n";
 }
 
 // The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
