@@ -161,7 +161,10 @@ Width choose_width(ReferenceKind kind, std::span<const double> y, double T, doub
   const size_t n = y.size();
   to = std::min(to, n);
   std::vector<size_t> grid;
-  const size_t reach = kind == ReferenceKind::derivative ? 8 : 4;
+  // x2's reference spans at most an eighth of a recording: a flat signal wants the widest, which
+  // at a quarter left the last quarter unscored (a steps recording's last step); a short one
+  // keeps the quarter, or it would have too few widths to choose from.
+  const size_t reach = kind == ReferenceKind::derivative && n >= 256 ? 8 : 4;
   for (double g = 4; g <= 1024 && size_t(g) * reach < n; g *= std::sqrt(2.0))
     if (grid.empty() || size_t(std::lround(g)) != grid.back())
       grid.push_back(size_t(std::lround(g)));

@@ -72,10 +72,11 @@ struct SampleView {
   double dref;    // the reference for x2 (kX2 only)
   double lambda;  // the reference's past ratio (kX2 only)
   double tangent_limit;
-  double u_ahead;  // u(k+m) where kept (ScoreSetup::ahead), else NaN
-  double mT;       // m T
-  bool kept;       // a reading (its noise is the noise of the score's Stein terms)
-  bool scored2;    // x2 is scored here (kX2 only)
+  double u_ahead;     // u(k+m) where kept (ScoreSetup::ahead), else NaN
+  double mT;          // m T
+  bool kept;          // a reading (its noise is the noise of the score's Stein terms)
+  bool scored2;       // x2 is scored here (kX2 only)
+  bool from = false;  // at or after the scored window's start (the gated stage's coasts count)
 };
 
 // One sample through one lane: the filter's step and the sums of its score. x is what the lane
@@ -150,7 +151,8 @@ template <bool kScored, bool kKept, bool kDifferentiate, bool kX2>
           l.gx = p;
           l.kx = lam * s;
           l.kv *= lam;
-          if (sv.kept) a.stage.longest_coast = std::max(a.stage.longest_coast, ++l.coast);
+          if (sv.kept && sv.from)
+            a.stage.longest_coast = std::max(a.stage.longest_coast, ++l.coast);
         }
       } else {
         l.kx *= lam;
@@ -247,6 +249,7 @@ template <bool kX2> void sample_step(std::vector<Lane>& lanes, std::vector<Candi
     sv.lambda = s.stein ? s.lambda : 0.0;
     sv.tangent_limit = s.stein ? std::max(20.0, 2 / (1 - s.lambda)) : 0.0;
     sv.scored2 = j >= s.from && j < s.to2;
+    sv.from = j >= s.from;
     const std::span<const SampleClass> c2 = s.cls2.empty() ? s.cls : s.cls2;
     if (s.ahead > 0 && j + s.ahead < s.u.size() && c2[j + s.ahead] == SampleClass::kept) {
       sv.u_ahead = s.u[j + s.ahead];

@@ -27,7 +27,7 @@ size_t split_at(std::span<const double> y, std::span<const uint8_t> kept, size_t
 
 }  // namespace
 
-std::vector<Step> find_steps(std::span<const double> y, std::span<const uint8_t> kept,
+std::vector<Step> find_steps(std::span<const double> u, std::span<const uint8_t> kept,
                              std::span<const double> level, double scale, double lattice,
                              size_t half) {
   std::vector<Step> steps;
@@ -51,7 +51,16 @@ std::vector<Step> find_steps(std::span<const double> y, std::span<const uint8_t>
                    std::fabs(level[k + w - 1 + i] - after) <= flat;
     if (!flat_sides) continue;
     const size_t lo = k - w + 1, hi = k + w - 1;
-    steps.push_back({split_at(y, kept, lo, hi, before, after), jump, before, after, lo, hi});
+    // A move as fast leaves readings on its way (a minimum-jerk move of 10 samples passes every
+    // test above); a jump leaves none but noise: two readings between the sides, clear of both,
+    // are a move.
+    const double margin = std::fmax(3 * scale, 0.5 * lattice);
+    const double low = std::fmin(before, after) + margin, high = std::fmax(before, after) - margin;
+    size_t between = 0;
+    // (Every finite sample, kept or flagged: the mask flags a fast move's readings as often.)
+    for (size_t i = lo; i < hi; ++i) between += u[i] > low && u[i] < high;
+    if (between >= 2) continue;
+    steps.push_back({split_at(u, kept, lo, hi, before, after), jump, before, after, lo, hi});
     k += 2 * w;  // one step per jump (the level's sides overlap the next k otherwise)
   }
   return steps;

@@ -467,8 +467,9 @@ VelocityChoice::Gated search_gated(const Search& s, const Choice& x2, double lam
   // not taken: its velocity is a coast there, not the readings', and the score, whose reference
   // cannot see past its span, judges a coast at the velocity before a step as good (steps-spikes:
   // runs of 2200-3200 readings, the whole recording after the first step, at 3-6 spans; every
-  // recommended class's choice: at most 49, 1.07 spans).
-  const size_t max_coast = 2 * s.kernel->q.size();
+  // recommended class's choice: at most 49, 1.07 spans; at least 64 readings, for narrow
+  // references).
+  const size_t max_coast = std::max<size_t>(2 * s.kernel->q.size(), 64);
   auto improve = [&](const std::vector<P>& ps) {
     std::vector<Candidate> cands;
     for (const P& p : ps)
@@ -614,9 +615,10 @@ Lattice lattice_of(std::vector<double> kept_values, double R) {
 // The readings' steps (steps.hpp). They are found before the noise is described, which then
 // reads the readings without them: a jump left in its residuals reads as noise correlated at
 // lag 1 (rho1 0.26-0.29 on steps-spikes recordings whose noise is white).
-std::vector<Step> steps_of(std::span<const double> y, const Classified& c, const Options& o) {
+std::vector<Step> steps_of(std::span<const double> u, const Classified& c, const Options& o) {
+  if (!o.find_steps) return {};
   const double R = quantile(c.kept_values, 0.99) - quantile(c.kept_values, 0.01);
-  return find_steps(y, c.keep, c.mask.level, c.mask.scale, lattice_of(c.kept_values, R).step,
+  return find_steps(u, c.keep, c.mask.level, c.mask.scale, lattice_of(c.kept_values, R).step,
                     o.hampel_level_half_window);
 }
 
@@ -722,7 +724,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
   dg.scored = setup.to - setup.from;
   const std::vector<double> y = readings_or_level(u, c);
-  const std::vector<Step> steps = steps_of(y, c, o);
+  const std::vector<Step> steps = steps_of(u, c, o);
   dg.steps = steps.size();
   const NoiseEstimate noise = describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep,
                                              edge, o.correlation_threshold, dg);
@@ -846,7 +848,9 @@ Result tune(std::span<const double> u, double T, const Options& o) {
       }
     }
     if (o.score == Score::sure && o.gated_stage) {
-      const double lambda0 = kalman_ratio(u, T, c.mask).ratio * T * T;
+      // (Its start from the readings without their steps, which it would read as motion.)
+      const double lambda0 =
+          kalman_ratio(steps.empty() ? u : without_steps(u, steps), T, c.mask).ratio * T * T;
       // On a lattice the noise estimate can be ~0: the gate takes the step's rounding error then.
       const double sigma =
           std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
@@ -868,7 +872,7 @@ FRange searched_F_range(std::span<const double> u, double T, const Options& o) {
   require_enough_finite(u, T, o, dg);
   const Classified c = classify_samples(u, T, o, dg);
   const size_t edge = hampel_edge(o, c.mask, u.size());
-  const std::vector<Step> steps = steps_of(readings_or_level(u, c), c, o);
+  const std::vector<Step> steps = steps_of(u, c, o);
   describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep, edge, o.correlation_threshold,
                  dg);  // dg.noise_sigma, for R
   search_range(c.kept_values, u.size(), T, dg);

@@ -169,7 +169,8 @@ TEST(GatedScore, IsUnbiasedOnAnImpulsiveSine) {
 
 // The longest run of readings the gate refused in a row (CandidateSums::Stage::longest_coast,
 // what search_gated refuses candidates by) against qsmf::GatedStage's own coasted() counter,
-// on the impulsive sine with a step of 2 in it, which a slow qsmf takes long to reach.
+// from the scored window on, on the impulsive sine with a step of 2 in it, which a slow qsmf takes
+// long to reach.
 TEST(GatedScore, TheLongestCoastIsTheGatedStagesOwn) {
   const size_t n = 3000;
   const double T = 0.001;
@@ -195,7 +196,7 @@ TEST(GatedScore, TheLongestCoastIsTheGatedStagesOwn) {
       g.step(r.u[k]);
       if (g.coasted() == before)
         run = 0;
-      else if (r.cls[k] == SampleClass::kept)
+      else if (r.cls[k] == SampleClass::kept && k >= 300)  // counted from the scored window on
         longest = std::max(longest, ++run);
     }
     EXPECT_EQ(got.stage.longest_coast, longest) << "F " << F;

@@ -25,13 +25,9 @@ struct Found {
 Found steps_in(const std::vector<double>& u, double lattice = 0) {
   const Options o;
   const Mask m = make_mask(u, o);
-  std::vector<double> y(u.size());
   std::vector<uint8_t> kept(u.size());
-  for (size_t k = 0; k < u.size(); ++k) {
-    kept[k] = m.cls[k] == SampleClass::kept;
-    y[k] = kept[k] ? u[k] : m.level[k];
-  }
-  return {find_steps(y, kept, m.level, m.scale, lattice, o.hampel_level_half_window), kept};
+  for (size_t k = 0; k < u.size(); ++k) kept[k] = m.cls[k] == SampleClass::kept;
+  return {find_steps(u, kept, m.level, m.scale, lattice, o.hampel_level_half_window), kept};
 }
 
 // Step s lies at `want` or off it by masked samples only (the mask flags the readings at a jump
@@ -75,7 +71,8 @@ TEST(FindSteps, FindsEveryJumpWhereItIsAndItsSize) {
 
 TEST(FindSteps, FindsNoneInFastSmoothMotion) {
   // A sine whose slope reaches 3 noise deviations per sample, and minimum-jerk moves of the same
-  // size as the steps above made in 20 samples: fast, but no jump within one sample.
+  // size as the steps above made in 5 to 20 samples: fast, but no jump within one sample (a move
+  // of 5 leaves 2 readings clear of both sides on its way; one of 4 leaves 1, and is a jump).
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     qsmf::sim::Rng rng(seed);
     const double sigma = 0.01;
@@ -84,18 +81,20 @@ TEST(FindSteps, FindsNoneInFastSmoothMotion) {
       u.push_back(std::sin(2 * M_PI * double(k) / 200) * 3 * sigma * 200 / (2 * M_PI) +
                   sigma * rng.normal());
     EXPECT_EQ(steps_in(u).steps.size(), 0u) << "sine, seed " << seed;
-    u.clear();
-    double level = 0;
-    for (int m = 0; m < 6; ++m) {
-      for (int i = 0; i < 400; ++i) u.push_back(level + sigma * rng.normal());
-      const double j = rng.uniform(0.3, 1.5);
-      for (int i = 1; i <= 20; ++i) {
-        const double s = i / 20.0;
-        u.push_back(level + j * s * s * s * (10 - 15 * s + 6 * s * s) + sigma * rng.normal());
+    for (int len : {5, 8, 12, 20}) {
+      u.clear();
+      double level = 0;
+      for (int m = 0; m < 6; ++m) {
+        for (int i = 0; i < 400; ++i) u.push_back(level + sigma * rng.normal());
+        const double j = rng.uniform(0.3, 1.5);
+        for (int i = 1; i < len; ++i) {
+          const double s = double(i) / len;
+          u.push_back(level + j * s * s * s * (10 - 15 * s + 6 * s * s) + sigma * rng.normal());
+        }
+        level += j;
       }
-      level += j;
+      EXPECT_EQ(steps_in(u).steps.size(), 0u) << "moves of " << len << ", seed " << seed;
     }
-    EXPECT_EQ(steps_in(u).steps.size(), 0u) << "moves, seed " << seed;
   }
 }
 

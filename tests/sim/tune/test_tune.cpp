@@ -181,6 +181,14 @@ TEST(Tune, TakesJumpsAsStepsForTheDerivative) {
   EXPECT_FALSE(r.diag.noise_correlated) << "rho1 " << r.diag.noise_rho1;
   EXPECT_LT(std::fabs(r.diag.noise_rho1), 0.1);
   EXPECT_NEAR(r.diag.noise_sigma, 0.01, 0.002);
+  // Read as motion (Options::find_steps false), each jump J is J/T in x2's reference: its
+  // expected error is far larger.
+  Options as_motion = o;
+  as_motion.find_steps = false;
+  const Result m = tune(u, 0.001, as_motion);
+  EXPECT_EQ(m.diag.steps, 0u);
+  EXPECT_GT(m.diag.expected_rmse_x2, 10 * r.diag.expected_rmse_x2)
+      << m.diag.expected_rmse_x2 << " " << r.diag.expected_rmse_x2;
   const Result v = tune(u, 0.001);  // the value's score does not read x2's reference
   EXPECT_FALSE(has_warning(v, "jumps"));
   const Result smooth = tune(sine_noise(6000, 0.01, 3), 0.001, o);

@@ -102,7 +102,8 @@ struct CandidateSums {
   struct Stage {
     double fit2 = 0, tv = 0, dk = 0;
     // The gated stage: the longest run of readings (kept samples) its gate refused in a row,
-    // over every sample (scored or not): the Kalman filter coasts there while qsmf's x1 lags.
+    // from the scored window's start to its end (x1's, `to`: past x2's) whatever x2's own
+    // window: the Kalman filter coasts there while qsmf's x1 lags.
     size_t longest_coast = 0;
   } stage;
   // The tangent grew beyond max(20, 2 / (1 - lambda)) somewhere: the candidate's linearised

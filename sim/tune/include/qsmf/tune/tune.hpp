@@ -113,6 +113,10 @@ struct Options {
   // the stage (VelocityChoice::gated_chosen); false: x2 and the stage only (qsmf-tune on a node's
   // recording: the node has no gated stage).
   bool gated_stage = true;
+  // Take the input's steps (steps.hpp: one-sample jumps, flat either side) out of x2's reference
+  // and of the noise's description; false: read them as motion (a recording of real moves made
+  // within a sample or two, which steps.hpp would take for steps).
+  bool find_steps = true;
   // `both`: the largest ratio of a compromise's expected RMSE to each output's own best that still
   // counts as serving both (above it, Result::both.served is false and both choices are given).
   double both_tolerance = 1.10;
