@@ -21,13 +21,19 @@
 // is marginally stable, x += v with v fixed), so the Kalman filter's state is kept within
 // |x|, |v| <= 2^16 max_sample (max/2^16), far beyond any value an accepted sample gives (KalmanCV:
 // |v| <= 2^12 max_sample); a step that would leave it is clamped and counted (saturated()). From
-// there p, r, x and v stay below max/2^13: no step can overflow.
-// No step(u, dt) yet: a period other than T is not modelled.
+// there p, r, x and v stay below max/2^13: no step can overflow. The Kalman filter is
+// detail::GatedKalman, which the node's channel stage (hal/filter_stage.hpp) shares.
+// step(u, dt) steps both over dt, as VelocityStage::step(u, dt) does: qsmf's step over dt, the
+// Kalman filter's prediction over dt (p = x + v dt/T, also when it coasts) and, within the gate,
+// the gains of Lambda = ratio dt^2 (KalmanCV::update(u, dt)); the gate stays |u - x1| <= gate. A
+// dt either refuses (qsmf's rule, or outside T/2^16 .. 2^16 T) refuses the sample, counted,
+// every state held; dt == T is step(u), bit for bit.
 #include <stdint.h>
 
 #include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/detail/fixed_math.hpp"
 #include "qsmf/detail/float_ops.hpp"
+#include "qsmf/detail/gated_kalman.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/params.hpp"
 #include "qsmf/status.hpp"
@@ -46,7 +52,7 @@ template <class R> class GatedStage {
  public:
   using params_type = GatedStageParams<R>;
   static constexpr R max_sample = KalmanCV<R>::max_sample;
-  static constexpr R max_state = max_sample * R(65536);
+  static constexpr R max_state = detail::GatedKalman<R>::max_state;
 
   // qsmf's parameters as Filter takes them (bad_F, bad_alpha, bad_T, bad_range), the Kalman
   // filter's ratio with T (bad_param), then the gate: bad_param unless > 0 (NaN fails).
@@ -64,8 +70,9 @@ template <class R> class GatedStage {
   constexpr explicit GatedStage(const params_type& p)
       : status_(check(p)),
         c_(status_ == Status::ok ? p.qsmf : Params<R>{R(1), R(1), R(1)}),
-        g_(status_ == Status::ok ? detail::kalata_gains(p.ratio * p.qsmf.T * p.qsmf.T)
-                                 : AlphaBeta<R>{R(0), R(0)}),
+        k_(status_ == Status::ok ? detail::kalata_gains(p.ratio * p.qsmf.T * p.qsmf.T)
+                                 : AlphaBeta<R>{R(0), R(0)},
+           status_ == Status::ok ? p.ratio : R(0), c_.T),
         gate_(status_ == Status::ok ? p.gate : R(0)),
         limit_(status_ == Status::ok ? max_sample : R(-1)) {}
 
@@ -73,30 +80,29 @@ template <class R> class GatedStage {
     if (!detail::within(u, limit_)) return refuse(u);
     // Filter's step without its check: |u| <= max/2^32 < max/4.
     const R y = detail::step_with<R, false>(s_, u, static_cast<const detail::PeriodTerms<R>&>(c_));
-    const R p = x_ + v_;
-    if (detail::abs(u - y) <= gate_) {
-      const R r = u - p;
-      x_ = p + g_.alpha * r;
-      v_ = v_ + g_.beta * r;
-    } else {
-      x_ = p;
-      detail::sat_inc(coasted_);
-    }
-    if (!detail::within(x_, max_state) || !detail::within(v_, max_state)) {
-      x_ = clamp(x_);
-      v_ = clamp(v_);
-      detail::sat_inc(saturated_);
-    }
+    k_.step(u, detail::abs(u - y) <= gate_);
+    return y;
+  }
+
+  // A step over dt seconds; dt == T is step(u), bit for bit.
+  constexpr R step(R u, R dt) {
+    if (!detail::within(u, limit_)) return refuse(u);
+    if (!k_.period_ok(dt)) return status_ == Status::ok ? refuse() : s_.x1;
+    if (dt == c_.T) return step(u);
+    const uint32_t before = s_.rejected;
+    const R y = qsmf::step(c_, s_, u, dt);
+    if (s_.rejected != before) return y;  // qsmf refused the dt (counted there): both hold
+    k_.step(u, detail::abs(u - y) <= gate_, dt);
     return y;
   }
 
   constexpr R value() const { return s_.x1; }
-  constexpr R derivative() const { return v_ * c_.inv_T; }  // the Kalman filter's, units/s
-  constexpr R kalman_value() const { return x_; }
+  constexpr R derivative() const { return k_.derivative(); }  // the Kalman filter's, units/s
+  constexpr R kalman_value() const { return k_.value(); }
   constexpr R qsmf_derivative() const { return qsmf::derivative(c_, s_); }  // qsmf's own x2
   constexpr uint32_t rejected() const { return detail::sat_add(rejected_, s_.rejected); }
-  constexpr uint32_t saturated() const { return saturated_; }
-  constexpr uint32_t coasted() const { return coasted_; }  // samples outside the gate
+  constexpr uint32_t saturated() const { return k_.saturated(); }
+  constexpr uint32_t coasted() const { return k_.coasted(); }  // samples outside the gate
 
   // Both filters at u0, at rest (qsmf-filter's start at its first accepted sample). A u0
   // outside the sample range is refused and counted, as step() refuses it. Not for an inert
@@ -108,8 +114,7 @@ template <class R> class GatedStage {
       return;
     }
     detail::reset_state(c_, s_, u0, R(0));
-    x_ = u0;
-    v_ = R(0);
+    k_.reset(u0, R(0));
   }
   // Both filters' state: value() == x1 (and the Kalman filter's position), derivative() == x2
   // (the Kalman filter's; qsmf's x2 is the same, limited as VelocityStage::reset limits it). An
@@ -117,24 +122,25 @@ template <class R> class GatedStage {
   constexpr void reset(R x1, R x2) {
     if (status_ != Status::ok) return;
     const R x = detail::within(x1, max_sample) ? x1 : R(0);
-    const R v = detail::within(x2, detail::float_limits<R>::max) ? x2 * c_.T : R(0);
-    v_ = detail::within(v, max_state) ? v : R(0);
-    x_ = x;
+    const R w = detail::within(x2, detail::float_limits<R>::max) ? x2 * c_.T : R(0);
+    const R v = detail::within(w, max_state) ? w : R(0);
+    k_.reset(x, v);
     const R lim = detail::sqrt(c_.c * max_sample);  // per sample, as VelocityStage's
-    detail::reset_state(c_, s_, x, (v_ > lim ? lim : (v_ < -lim ? -lim : v_)) * c_.inv_T);
+    detail::reset_state(c_, s_, x, (v > lim ? lim : (v < -lim ? -lim : v)) * c_.inv_T);
   }
 
   constexpr Status status() const { return status_; }
   constexpr const Coeffs<R>& coeffs() const { return c_; }  // qsmf's
   constexpr const State<R>& state() const { return s_; }    // qsmf's
-  constexpr AlphaBeta<R> gains() const { return g_; }
+  constexpr AlphaBeta<R> gains() const { return k_.gains(); }
   constexpr R gate() const { return gate_; }
 
  private:
-  static constexpr R clamp(R z) {
-    return z > max_state ? max_state : (z < -max_state ? -max_state : z);
-  }
   // Holds every state; counts the sample unless it is one only an inert stage refuses.
+  constexpr R refuse() {
+    detail::sat_inc(rejected_);
+    return s_.x1;
+  }
   constexpr R refuse(R u) {
     if (!detail::within(u, max_sample)) detail::sat_inc(rejected_);
     return s_.x1;
@@ -143,11 +149,10 @@ template <class R> class GatedStage {
   Status status_;
   Coeffs<R> c_;
   State<R> s_{};
-  AlphaBeta<R> g_;
+  detail::GatedKalman<R> k_;
   R gate_;
   R limit_;
-  R x_ = R(0), v_ = R(0);  // the Kalman filter's state, v per sample
-  uint32_t rejected_ = 0, saturated_ = 0, coasted_ = 0;
+  uint32_t rejected_ = 0;
 };
 
 }  // namespace qsmf

@@ -13,6 +13,9 @@ that rounding cannot flip a decision between the C++ and this reference.
 Run with Debian's python3 (numpy, scipy):  /usr/bin/python3 make_golden.py [outdir]
 Plain text: '#' lines are comments, the first other line holds F alpha T ratio gate, then one
 line per sample: u x1 v_kalman accepted (v in input units per second; accepted 1 or 0).
+The gated_stage_dt_*.txt cases step over a dt per sample (GatedStage::step(u, dt)): qsmf's (21)
+with dt in place of T, the matrix Kalman filter predicting over dt and, within the gate, with the
+DARE's gain at dt; one line per sample: u dt x1 v_kalman accepted.
 """
 import importlib.util
 import os
@@ -41,16 +44,28 @@ CASES = [(200.0, 4.0, 1e-3, 3e4, 0.15, 900), (50.0, 2.0, 1e-3, 1e5, 0.3, 901),
          (200.0, 4.0, 1e-3, 3e4, 1e9, 904)]
 
 
-def run(u, F, alpha, T, ratio, gate):
-    a, b = cv_steady_gain(ratio, T)
-    K = np.array([a, b / T])
-    A = np.array([[1.0, T], [0.0, 1.0]])
+# (F, alpha, T, ratio, gate, seed, dt pattern in periods): T itself (the step(u) path) mixed with
+# others, lost frames (a burst of 4 T and one of 20 T, coasting where outside the gate), and
+# jittered time stamps (T +- 15 %, no dt equal to T).
+DT_CASES = [(200.0, 4.0, 1e-3, 3e4, 0.15, 910, [1.0, 1.0, 2.0, 1.0, 0.5, 3.0]),
+            (50.0, 2.0, 1e-3, 1e5, 0.3, 911, [1.0] * 97 + [4.0, 1.0, 20.0]),
+            (5.0, 8.0, 1e-2, 30.0, 0.2, 912, None)]
+
+
+def run(u, F, alpha, T, ratio, gate, dts=None):
+    dts = [T] * len(u) if dts is None else dts
+    gains = {}
     x1, x2 = u[0], 0.0
     x = np.array([u[0], 0.0])
     rows = [[g(u[0]), g(x1), g(0.0), "1"]]
     margin = np.inf
-    for uk in u[1:]:
-        x1, x2 = step21(x1, x2, uk, F, alpha, T)
+    for uk, dt in zip(u[1:], dts[1:]):
+        if dt not in gains:
+            gains[dt] = cv_steady_gain(ratio, dt)
+        a, b = gains[dt]
+        K = np.array([a, b / dt])
+        A = np.array([[1.0, dt], [0.0, 1.0]])
+        x1, x2 = step21(x1, x2, uk, F, alpha, dt)
         xp = A @ x
         d = abs(uk - x1)
         margin = min(margin, abs(d - gate))
@@ -71,6 +86,21 @@ def main():
             f.write(" ".join(g(x) for x in (F, alpha, T, ratio, gate)) + "\n")
             for r in rows:
                 f.write(" ".join(r) + "\n")
+    for i, (F, alpha, T, ratio, gate, seed, pattern) in enumerate(DT_CASES):
+        u = test_signal(2000, T, seed)
+        if pattern is None:
+            rng = np.random.RandomState(seed)
+            dts = [float(T * (1.0 + 0.3 * (z - 0.5))) for z in rng.random_sample(len(u))]
+        else:
+            dts = [T * pattern[k % len(pattern)] for k in range(len(u))]
+        assert max(ratio * dt * dt for dt in dts) < 1000.0  # below the index GatedStage clamps to
+        rows = run(u, F, alpha, T, ratio, gate, dts)
+        with open(os.path.join(OUT, "gated_stage_dt_%d.txt" % i), "w") as f:
+            f.write("# F alpha T ratio gate | per sample: u dt x1 v_kalman accepted (from u[0], at rest;"
+                    " its dt unused)\n")
+            f.write(" ".join(g(x) for x in (F, alpha, T, ratio, gate)) + "\n")
+            for r, dt in zip(rows, dts):
+                f.write(" ".join([r[0], g(dt)] + r[1:]) + "\n")
 
 
 if __name__ == "__main__":
