@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "qsmf/filter.hpp"
+#include "qsmf/gated_stage.hpp"
 #include "qsmf/hal/channel.hpp"
 #include "qsmf/velocity_stage.hpp"
 
@@ -102,6 +103,77 @@ TEST(Channel, VelocityStagePublishesTheStagesVelocity) {
   q.params = {200.0, 4.0, 0.01};
   q.velocity_ratio = 3e4;
   EXPECT_FALSE(UsQ{q}.ok());
+}
+
+// velocity_ratio and velocity_gate > 0 (the node's velocity = gated): the published derivative is
+// the gated stage's, bit for bit qsmf::GatedStage<float> on the same samples: over the nominal T
+// with a lost frame (both step over the two periods), and over the sensor's time stamps (both step
+// over the frame's dt); the impulses lie outside the gate (coasted by both). Fixed point, and a
+// gate that is not > 0, are refused.
+void expect_gated_channel(bool sensor_time) {
+  EncF::Config cfg = angle_cfg();
+  cfg.velocity_ratio = 3e4;
+  cfg.velocity_gate = 2.0;  // deg; the impulses are 8.1
+  if (sensor_time) cfg.codec.time = TimeSource::sensor;
+  EncF ch{cfg};
+  ASSERT_TRUE(ch.ok()) << ch.setup_error();
+  qsmf::GatedStage<float> ref{{{2000.0f, 4.0f, 0.001f}, 3e4f, 2.0f}};
+  qsmf::VelocityStage<float> stage{{{2000.0f, 4.0f, 0.001f}, 3e4f}};
+  OutputDecoder od{default_encoder_angle_out_id};
+  bool differs = false;
+  uint16_t t_us = 0;
+  for (int k = 0; k < 400; ++k) {
+    const uint16_t dt_us = uint16_t(k % 5 == 2 ? 1300 : k % 5 == 4 ? 700 : 1000);
+    t_us = uint16_t(t_us + dt_us);
+    if (k == 200) continue;  // a lost frame
+    const uint32_t count = uint32_t(int32_t(400.0 * std::sin(0.01 * k)) + (k % 13 == 0 ? 90 : 0));
+    CanFrame out;
+    ASSERT_TRUE(ch.on_frame(encode(default_encoder_id, EncoderMsg{count, t_us, uint8_t(k)}), out)
+                    .published);
+    const float u = float(qsmf::hal::count_delta(count, 0)) * float(360.0 / 4000.0);
+    if (k == 0) {
+      ref.reset(u);
+      stage.reset(u);
+    } else if (sensor_time) {
+      const uint16_t dt = k == 201 ? uint16_t(dt_us + 1000) : dt_us;  // frame 200's dt is 1000
+      ref.step(u, float(dt) * float(1e-6));
+      stage.step(u, float(dt) * float(1e-6));
+    } else if (k == 201) {
+      ref.step(u, 2.0f * 0.001f);
+      stage.step(u, 2.0f * 0.001f);
+    } else {
+      ref.step(u);
+      stage.step(u);
+    }
+    ASSERT_EQ(ch.value(), double(ref.value())) << k;
+    ASSERT_EQ(ch.derivative(), double(ref.derivative())) << k;
+    differs = differs || ref.derivative() != stage.derivative();
+    const auto d = od.decode(out);
+    ASSERT_TRUE(d.ok());
+    EXPECT_EQ(d.msg.status & out_status::saturated, 0);
+    const double dv = double(ref.derivative()) / 0.01;
+    EXPECT_NEAR(d.msg.derivative, dv, 0.5 + 1e-6 * std::fabs(dv)) << k;
+  }
+  EXPECT_TRUE(differs);  // not the velocity stage's
+  EXPECT_GE(ref.coasted(), 30u);
+  EXPECT_EQ(ch.velocity_coasted(), ref.coasted());
+  EXPECT_EQ(ch.counters().filter_rejected, 0u);
+}
+
+TEST(Channel, GatedStagePublishesTheGatedStagesVelocity) {
+  expect_gated_channel(false);
+  expect_gated_channel(true);
+  UsQ::Config q;
+  q.params = {200.0, 4.0, 0.01};
+  q.velocity_ratio = 3e4;
+  q.velocity_gate = 1.0;
+  EXPECT_FALSE(UsQ{q}.ok());
+  for (const double gate : {-1.0, std::nan("")}) {
+    EncF::Config c = angle_cfg();
+    c.velocity_ratio = 3e4;
+    c.velocity_gate = gate;
+    EXPECT_STREQ(EncF{c}.setup_error(), qsmf::to_string(qsmf::Status::bad_param)) << gate;
+  }
 }
 
 TEST(Channel, StartsAtFirstSample) {

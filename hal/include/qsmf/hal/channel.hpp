@@ -99,13 +99,16 @@ template <class Codec, class Flt = qsmf::Filter<typename Codec::value_type>> cla
     // > 0: the output's derivative is the velocity stage's (a Kalman filter of this ratio, 1/s^2,
     // on x1; filter_stage.hpp), not qsmf's x2. Float and double only.
     double velocity_ratio = 0;
+    // > 0 with velocity_ratio: the gated stage's instead (the Kalman filter on the sample, taking
+    // it where |u - x1| <= velocity_gate, input units; qsmf/gated_stage.hpp).
+    double velocity_gate = 0;
   };
 
   constexpr explicit Channel(const Config& c)
       : cfg_(c),
         decoder_(c.decoder),
         codec_(c.codec),
-        stage_(c.params, c.start_at_first_sample, c.velocity_ratio) {
+        stage_(c.params, c.start_at_first_sample, c.velocity_ratio, c.velocity_gate) {
     if (cfg_.out.id == 0 && !cfg_.out.extended) cfg_.out = Codec::default_output_id(c.codec);
     kind_ = Codec::output_kind(c.codec);
     const OutputScale os = output_scale(kind_);
@@ -176,6 +179,8 @@ template <class Codec, class Flt = qsmf::Filter<typename Codec::value_type>> cla
   double derivative() const { return double(Scale<value_type>::to_real(stage_.velocity())); }
 
   constexpr const filter_type& filter() const { return stage_.filter(); }
+  // Samples the gated stage coasted through (velocity_gate: outside the gate; 0 without it).
+  constexpr uint32_t velocity_coasted() const { return stage_.coasted(); }
   constexpr const Codec& codec() const { return codec_; }
   constexpr Codec& codec() { return codec_; }  // e.g. UltrasonicCodec::set_temperature
   constexpr const Config& config() const { return cfg_; }

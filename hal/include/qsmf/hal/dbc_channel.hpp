@@ -55,6 +55,7 @@ struct DbcChannelConfig {
   Params<double> params{100.0, 2.0, 0.01};  // F, alpha, T (the nominal period, s)
   bool start_at_first_sample = true;
   double velocity_ratio = 0;  // > 0: the velocity stage's velocity is published (channel.hpp)
+  double velocity_gate = 0;   // > 0 with velocity_ratio: the gated stage's (channel.hpp)
 };
 
 // Flt: qsmf::Filter<V> set up from Config::params, or qsmf::AutoFilter<V, K> (the node's
@@ -67,7 +68,9 @@ template <class V, class Flt = qsmf::Filter<V>> class DbcChannel final : public 
 
   constexpr explicit DbcChannel(const Config& c) : DbcChannel(c, c.params) {}
   constexpr DbcChannel(const Config& c, const typename StageSetup<Flt>::config& filter)
-      : cfg_(c), decoder_(c.in), stage_(filter, c.start_at_first_sample, c.velocity_ratio) {
+      : cfg_(c),
+        decoder_(c.in),
+        stage_(filter, c.start_at_first_sample, c.velocity_ratio, c.velocity_gate) {
     if (c.format == DbcOutputFormat::qsmf && c.value_lsb > 0 && c.derivative_lsb > 0) {
       value_out_ = output_scale_for<V>(1.0 / c.value_lsb);
       derivative_out_ = output_scale_for<V>(1.0 / c.derivative_lsb);
@@ -153,6 +156,8 @@ template <class V, class Flt = qsmf::Filter<V>> class DbcChannel final : public 
   double value() const { return double(Scale<V>::to_real(filter().value())); }
   double derivative() const { return double(Scale<V>::to_real(stage_.velocity())); }
   constexpr const filter_type& filter() const { return stage_.filter(); }
+  // Samples the gated stage coasted through (velocity_gate: outside the gate; 0 without it).
+  constexpr uint32_t velocity_coasted() const { return stage_.coasted(); }
   constexpr const Config& config() const { return cfg_; }
 
  private:

@@ -9,13 +9,17 @@
 // qsmf::AutoFilter<V, K> (F = auto in the node), set up from StageSetup<Flt>::config. With a
 // velocity ratio > 0 (a node channel's `velocity = stage`) the velocity it publishes is the
 // velocity stage's (qsmf/velocity_stage.hpp): a constant-velocity Kalman filter on x1, stepped
-// where qsmf steps, over the same dt; float and double only (fixed point refuses it: bad_param).
+// where qsmf steps, over the same dt; with a velocity gate > 0 as well (`velocity = gated`) the
+// gated stage's (qsmf/gated_stage.hpp): the Kalman filter on the sample u, taking it where
+// |u - x1| <= gate and coasting elsewhere. Float and double only (fixed point refuses both:
+// bad_param).
 #include <stddef.h>
 #include <stdint.h>
 
 #include "qsmf/auto_filter.hpp"
 #include "qsmf/comparators/kalman_cv.hpp"
 #include "qsmf/detail/fixed_math.hpp"
+#include "qsmf/detail/gated_kalman.hpp"
 #include "qsmf/filter.hpp"
 #include "qsmf/fixed_filter.hpp"
 #include "qsmf/hal/can_frame.hpp"
@@ -53,42 +57,81 @@ template <class V> struct StepReal_ { using type = V; };
 template <class Int, int Frac> struct StepReal_<Q<Int, Frac>> { using type = double; };  // unused
 template <class V> using StepReal = typename StepReal_<V>::type;
 
-// The velocity stage's Kalman filter on x1 (ratio > 0), or none (ratio 0: qsmf's own x2).
+// The published velocity's Kalman filter: none (ratio 0: qsmf's own x2), the velocity stage's on
+// x1 (gate 0), or the gated stage's on u (gate > 0). Both are qsmf::detail::GatedKalman, the
+// gated stage's own, so that a channel steps the bits qsmf::VelocityStage and qsmf::GatedStage
+// step: the stage's with KalmanCV's gains (computed in double) and its gate always open (for an
+// x1 within KalmanCV's range its guard never acts: KalmanCV's range argument keeps |v| below
+// 2^14 max_sample; beyond, up to qsmf's max/4, it clamps where KalmanCV alone could reach Inf),
+// the gated stage's with GatedStage's gains (in V) and its gate.
 template <class V> class StageKalman {
+  enum class Kind : uint8_t { off, stage, gated };
+
  public:
-  constexpr StageKalman(double ratio, double T)
-      : on_(ratio > 0),
-        k_(KalmanCVParams<V>::from_ratio(on_ ? V(ratio) : V(0), on_ ? V(T) : V(1))) {}
-  constexpr Status status() const { return on_ ? k_.status() : Status::ok; }
+  constexpr StageKalman(double ratio, double T, double gate = 0)
+      : kind_(!(ratio > 0) ? Kind::off
+              : gate != 0  ? Kind::gated
+                           : Kind::stage),
+        status_(check(kind_, ratio, T, gate)),
+        gate_(V(gate)),
+        k_(gains(kind_, status_, ratio, T), status_ == Status::ok ? V(ratio) : V(0),
+           status_ == Status::ok ? V(T) : V(1)) {}
+  constexpr Status status() const { return status_; }
   constexpr void reset(V x1) {
-    if (on_) k_.reset(x1);
+    if (kind_ != Kind::off)
+      k_.reset(qsmf::detail::within(x1, KalmanCV<V>::max_sample) ? x1 : V(0), V(0));
   }
   // After a step qsmf took, over what it stepped: dt_us (its dt), else `periods` of T, else T
-  // (FilterStage::step). The Kalman filter holds where the dt is outside its range.
-  constexpr void update(V x1, uint32_t dt_us, uint32_t periods, V T) {
-    if (!on_) return;
+  // (FilterStage::step). The Kalman filter holds where the dt is outside its range. The gated
+  // stage takes u where |u - x1| <= gate and u is within the Kalman filter's range (which
+  // GatedStage refuses beyond), and coasts elsewhere. Returns whether the guard clamped it.
+  constexpr bool update(V u, V x1, uint32_t dt_us, uint32_t periods, V T) {
+    if (kind_ == Kind::off) return false;
+    const bool gated = kind_ == Kind::gated;
+    const V z = gated ? u : x1;
+    const bool take = !gated || (qsmf::detail::within(u, KalmanCV<V>::max_sample) &&
+                                 qsmf::detail::abs(u - x1) <= gate_);
+    const uint32_t sat = k_.saturated();
     if (dt_us == 0 && periods <= 1) {
-      k_.update(x1);
-      return;
+      k_.step(z, take);
+    } else {
+      const V dt = dt_us != 0 ? V(dt_us) * V(1e-6) : V(periods) * T;
+      if (dt == T)  // as VelocityStage::step(u, dt) and GatedStage::step(u, dt) do
+        k_.step(z, take);
+      else if (k_.period_ok(dt))
+        k_.step(z, take, dt);
     }
-    const V dt = dt_us != 0 ? V(dt_us) * V(1e-6) : V(periods) * T;
-    if (dt == T)  // as VelocityStage::step(u, dt) does
-      k_.update(x1);
-    else if (k_.period_ok(dt))
-      k_.update(x1, dt);
+    return k_.saturated() != sat;
   }
-  constexpr V velocity(V x2) const { return on_ ? k_.derivative() : x2; }
+  constexpr V velocity(V x2) const { return kind_ != Kind::off ? k_.derivative() : x2; }
+  constexpr uint32_t coasted() const { return k_.coasted(); }  // the gated stage's
 
  private:
-  bool on_;
-  KalmanCV<V> k_;
+  static constexpr Status check(Kind kind, double ratio, double T, double gate) {
+    if (kind == Kind::off) return Status::ok;
+    const Status k = KalmanCV<V>::check(KalmanCVParams<V>::from_ratio(V(ratio), V(T)));
+    if (k != Status::ok) return k;
+    return kind == Kind::stage || V(gate) > V(0) ? Status::ok : Status::bad_param;
+  }
+  static constexpr AlphaBeta<V> gains(Kind kind, Status s, double ratio, double T) {
+    if (s != Status::ok || kind == Kind::off) return {V(0), V(0)};
+    if (kind == Kind::stage)
+      return KalmanCV<V>(KalmanCVParams<V>::from_ratio(V(ratio), V(T))).gains();
+    return qsmf::detail::kalata_gains(V(ratio) * V(T) * V(T));  // as GatedStage's
+  }
+
+  Kind kind_;
+  Status status_;
+  V gate_;
+  qsmf::detail::GatedKalman<V> k_;
 };
 template <class Int, int Frac> class StageKalman<Q<Int, Frac>> {
  public:
-  constexpr StageKalman(double ratio, double) : refused_(ratio > 0) {}
+  constexpr StageKalman(double ratio, double, double = 0) : refused_(ratio > 0) {}
   constexpr Status status() const { return refused_ ? Status::bad_param : Status::ok; }
   constexpr void reset(Q<Int, Frac>) {}
-  constexpr void update(Q<Int, Frac>, uint32_t, uint32_t, double) {}
+  constexpr bool update(Q<Int, Frac>, Q<Int, Frac>, uint32_t, uint32_t, double) { return false; }
+  static constexpr uint32_t coasted() { return 0; }
   constexpr Q<Int, Frac> velocity(Q<Int, Frac> x2) const { return x2; }
 
  private:
@@ -126,9 +169,9 @@ template <class V, class Flt = qsmf::Filter<V>> class FilterStage {
   using setup = StageSetup<Flt>;
 
   constexpr FilterStage(const typename setup::config& p, bool start_at_first_sample,
-                        double velocity_ratio = 0)
+                        double velocity_ratio = 0, double velocity_gate = 0)
       : filter_(setup::params(p)),
-        kalman_(velocity_ratio, setup::T(p)),
+        kalman_(velocity_ratio, setup::T(p), velocity_gate),
         T_(detail::StepReal<V>(setup::T(p))),
         status_(filter_type::check(setup::params(p)) != Status::ok
                     ? filter_type::check(setup::params(p))
@@ -158,8 +201,8 @@ template <class V, class Flt = qsmf::Filter<V>> class FilterStage {
       if (filter_.rejected() != rej0) {
         flags |= out_status::rejected;
         qsmf::detail::sat_inc(filter_rejected_);
-      } else {
-        kalman_.update(filter_.value(), dt_us, periods, T_);
+      } else if (kalman_.update(u, filter_.value(), dt_us, periods, T_)) {
+        flags |= out_status::saturated;  // the gated stage's guard clamped its velocity
       }
       if (filter_.saturated() != sat0) flags |= out_status::saturated;
     }
@@ -174,8 +217,10 @@ template <class V, class Flt = qsmf::Filter<V>> class FilterStage {
     return out_status::rejected;
   }
 
-  // The velocity the output publishes: qsmf's x2, or the velocity stage's.
+  // The velocity the output publishes: qsmf's x2, or the velocity stage's or gated stage's.
   constexpr V velocity() const { return kalman_.velocity(filter_.derivative()); }
+  // Samples the gated stage's Kalman filter coasted through (outside the gate; 0 otherwise).
+  constexpr uint32_t coasted() const { return kalman_.coasted(); }
 
   // An output frame's status: its own bits and the pending ones, which it now reports.
   uint8_t output_status(uint8_t flags) {
@@ -232,7 +277,7 @@ template <class V, class Flt = qsmf::Filter<V>> class FilterStage {
   }
 
   filter_type filter_;
-  detail::StageKalman<V> kalman_;  // velocity = stage: the Kalman filter on x1
+  detail::StageKalman<V> kalman_;  // velocity = stage (on x1) or gated (on u): its Kalman filter
   // Converted once, so a lost frame costs no double->float helper.
   detail::StepReal<V> T_;
   Status status_;
