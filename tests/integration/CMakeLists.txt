@@ -9,7 +9,7 @@ file(MAKE_DIRECTORY ${QSMF_INTEGRATION_WORK})
 # test fails, never skips, when no vcan0 can be made.
 # (QSMF_VCAN_TESTS is OFF in sanitized builds: see tools/vcan/vcan.cmake.)
 if(QSMF_VCAN_TESTS)
-foreach(case filter lost malformed recovery burst stage)
+foreach(case filter lost malformed recovery burst stage gated)
   set(timeout 150)
   if(case STREQUAL burst)
     set(timeout 300)

@@ -123,6 +123,7 @@ class EncoderVelocityChannel:
         self.last = count
         periods = lost + 1
         u = delta * self.deg_per_count / (self.T * periods)
+        self.u = u  # the sample the filter took (the gated stage's Kalman filter's input)
         self.f.step(u, self.T * periods)
         return self.f.x1, self.f.x2
 

@@ -205,11 +205,36 @@ def stage_reference(values, ratio, T):
     return out
 
 
-def case_stage(args, work):
-    # velocity = stage on the wheel channel (node_stage.conf): live on vcan0, its published
-    # derivative is the stage's on qsmf's x1 (the Python reference of (21), then the Kalman
-    # filter), not qsmf's x2, and the replay gives the same bytes.
-    args.config = os.path.join(HERE, "node_stage.conf")
+def gated_reference(samples, values, ratio, gate, T):
+    """The gated stage's velocity: the same Kalman filter on the samples u (one per filtered
+    frame), fed only those within gate of qsmf's x1 (values) and predicting through the others,
+    started at the first sample at rest (qsmf/gated_stage.hpp, written out). Also the smallest
+    distance of |u - x1| from the gate, so that the check knows no decision is rounding's."""
+    lam = ratio * T * T
+    s = 2 * lam / (math.sqrt(lam * lam + 8 * lam) + lam)
+    a, b = s * (2 - s), 2 * s * s
+    x, v, out, coasted, margin = None, 0.0, [], 0, math.inf
+    for u, y in zip(samples, values):
+        if x is None:
+            x = u
+        else:
+            p = x + v
+            margin = min(margin, abs(abs(u - y) - gate))
+            if abs(u - y) <= gate:
+                r = u - p
+                x, v = p + a * r, v + b * r
+            else:
+                x = p
+                coasted += 1
+        out.append(v / T)
+    return out, coasted, margin
+
+
+def velocity_case(args, work, conf, reference, what):
+    # The wheel channel's published derivative is the reference's (qsmf's x1 from the Python
+    # reference of (21), then reference(x1s, us)), not qsmf's x2, live on vcan0, and the replay
+    # gives the same bytes.
+    args.config = os.path.join(HERE, conf)
     lines = make_log(os.path.join(work, "in.log"), "--frames", "2000")
     bus(args, work, "lost")  # the bus half: candump, the node, canplayer -I in.log
     st = node_stats(work)
@@ -222,9 +247,14 @@ def case_stage(args, work):
     import canmatrix.formats
     db = canmatrix.formats.loadp_flat(args.dbc)
     enc = w.EncoderVelocityChannel(F=20000, alpha=4, T=0.001, counts_per_rev=4096)
-    ref = [r for r in (enc.on_frame(int.from_bytes(d[0:4], "little"), d[6])
-                       for _, _, cid, d in ins if cid == 0x100 and len(d) == 8) if r is not None]
-    stage = stage_reference([r[0] for r in ref], 1e5, 0.001)
+    ref, us = [], []
+    for _, _, cid, d in ins:
+        if cid == 0x100 and len(d) == 8:
+            r = enc.on_frame(int.from_bytes(d[0:4], "little"), d[6])
+            if r is not None:
+                ref.append(r)
+                us.append(enc.u)
+    stage = reference([r[0] for r in ref], us)
     fe = db.frame_by_id(canmatrix.ArbitrationId(0x201))
     got = [fe.decode(d) for _, _, _, d in outputs(seen, 0x201)]
     check(len(got) == len(ref) and len(got) > 0,
@@ -236,7 +266,7 @@ def case_stage(args, work):
     off_x2 = max((abs(g - r[1]) for g, r in zip(acc, ref)), default=0)
     check(worst_v <= 0.01 * 0.5 + 1e-6, "Velocity (qsmf's x1) vs reference (21): worst %.6f deg/s" % worst_v)
     check(worst_s <= 0.1 * 0.5 + 1e-4,
-          "Acceleration is the stage's: worst %.6f deg/s^2 from the reference (LSB 0.1)" % worst_s)
+          "Acceleration is the %s's: worst %.6f deg/s^2 from the reference (LSB 0.1)" % (what, worst_s))
     check(off_x2 > 10, "... and not qsmf's x2 (up to %.1f deg/s^2 apart)" % off_x2)
     cap = os.path.join(work, "captured-inputs.log")
     write_log(cap, ins)
@@ -244,6 +274,31 @@ def case_stage(args, work):
     live_out = [f for f in seen if f[2] in (0x201, 0x210)]
     check([(c, d) for _, _, c, d in live_out] == [(c, d) for _, _, c, d in rep],
           "live output == --replay output, frame for frame (%d frames)" % len(rep))
+    return acc, stage
+
+
+def case_stage(args, work):
+    # velocity = stage on the wheel channel (node_stage.conf): the stage's on qsmf's x1.
+    velocity_case(args, work, "node_stage.conf",
+                  lambda x1s, us: stage_reference(x1s, 1e5, 0.001), "stage")
+
+
+def case_gated(args, work):
+    # velocity = gated on the wheel channel (node_gated.conf): the Kalman filter on the velocity
+    # samples within 500 deg/s of qsmf's x1; the impulses (2 % of the frames) coast, and the
+    # result is neither the stage's nor x2.
+    info = {}
+
+    def reference(x1s, us):
+        out, info["coasted"], info["margin"] = gated_reference(us, x1s, 1e5, 500.0, 0.001)
+        info["stage"] = stage_reference(x1s, 1e5, 0.001)
+        return out
+
+    acc, gated = velocity_case(args, work, "node_gated.conf", reference, "gated stage")
+    check(info["coasted"] >= 20, "the gate refused %d samples (the impulses)" % info["coasted"])
+    check(info["margin"] > 1e-6, "no |u - x1| within 1e-6 of the gate (%.3g)" % info["margin"])
+    off_stage = max((abs(g - r) for g, r in zip(acc, info["stage"])), default=0)
+    check(off_stage > 10, "... and not the velocity stage's (up to %.1f deg/s^2 apart)" % off_stage)
 
 
 def case_lost(args, work):
@@ -369,7 +424,7 @@ def case_burst(args, work):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["filter", "lost", "malformed", "recovery", "burst", "stage"])
+    ap.add_argument("case", choices=["filter", "lost", "malformed", "recovery", "burst", "stage", "gated"])
     ap.add_argument("--node", required=True)
     ap.add_argument("--dbc", required=True)
     ap.add_argument("--config", required=True)

@@ -47,7 +47,8 @@ typename Ch::Config channel_config(const Keys& sensor, const ChannelConfig& c) {
   else
     k.params = {c.F, c.alpha, c.T};
   k.start_at_first_sample = c.start_at_first_sample;
-  k.velocity_ratio = c.velocity == Velocity::stage ? c.velocity_ratio : 0;
+  k.velocity_ratio = c.velocity != Velocity::x2 ? c.velocity_ratio : 0;
+  k.velocity_gate = c.velocity == Velocity::gated ? c.velocity_gate : 0;
   return k;
 }
 
@@ -71,7 +72,8 @@ inline hal::DbcChannelConfig dbc_config(const ChannelConfig& c) {
   if (k.format == hal::DbcOutputFormat::qsmf) k.out = c.output;
   k.params = {c.F, c.alpha, c.T};
   k.start_at_first_sample = c.start_at_first_sample;
-  k.velocity_ratio = c.velocity == Velocity::stage ? c.velocity_ratio : 0;
+  k.velocity_ratio = c.velocity != Velocity::x2 ? c.velocity_ratio : 0;
+  k.velocity_gate = c.velocity == Velocity::gated ? c.velocity_gate : 0;
   return k;
 }
 

@@ -88,7 +88,8 @@ constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
 constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
 constexpr Choice<TuneFor> tune_fors[] = {{"value", TuneFor::value},
                                          {"derivative", TuneFor::derivative}};
-constexpr Choice<Velocity> velocities[] = {{"x2", Velocity::x2}, {"stage", Velocity::stage}};
+constexpr Choice<Velocity> velocities[] = {
+    {"x2", Velocity::x2}, {"stage", Velocity::stage}, {"gated", Velocity::gated}};
 
 template <class T, size_t N> std::string word_of(const Choice<T> (&c)[N], T v) {
   for (const Choice<T>& x : c)
@@ -204,6 +205,7 @@ enum class K : uint8_t {
   tune_for,
   velocity,
   velocity_ratio,
+  velocity_gate,
   stale_timeout_ms,  // [channel], every sensor
   counts_per_rev,
   mode,
@@ -349,16 +351,24 @@ constexpr Key keys[] = {
     {K::velocity, "velocity", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, velocities, c.velocity); },
      [](const NC&, const CC& c) { return word_of(velocities, c.velocity); },
-     "the derivative the output publishes: `x2` (qsmf's) or `stage` (the velocity stage's: a "
-     "constant-velocity Kalman filter on x1, what `qsmf-tune --objective derivative` may choose; "
-     "float and double policies)"},
+     "the derivative the output publishes: `x2` (qsmf's), `stage` (the velocity stage's: a "
+     "constant-velocity Kalman filter on x1) or `gated` (the gated stage's: the Kalman filter on "
+     "the input, fed the samples within velocity_gate of x1); what `qsmf-tune --objective "
+     "derivative` may choose; stage and gated: float and double policies"},
     {K::velocity_ratio, "velocity_ratio", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) {
        return p.number(v, c.velocity_ratio, 0, true, "a ratio > 0 (1/s^2)");
      },
      nullptr,
-     "with velocity = stage, the Kalman filter's ratio sigma_a/sigma_n in 1/s² (ratio T² from "
-     "1e-20 to 1000)"},
+     "with velocity = stage or gated, the Kalman filter's ratio sigma_a/sigma_n in 1/s² (ratio T² "
+     "from 1e-20 to 1000)"},
+    {K::velocity_gate, "velocity_gate", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) {
+       return p.number(v, c.velocity_gate, 0, true, "a gate > 0 (input units)");
+     },
+     nullptr,
+     "with velocity = gated, the gate in input units: the Kalman filter takes the samples u with "
+     "|u - x1| <= gate and coasts through the others"},
     {K::stale_timeout_ms, "stale_timeout_ms", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) { return p.integer(v, c.stale_timeout_ms, 0, 3600000); },
      [](const NC&, const CC& c) { return std::to_string(c.stale_timeout_ms); },
@@ -607,6 +617,30 @@ bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
   return true;
 }
 
+// velocity = stage and gated: their keys (the ratio for both, the gate for gated only), refused
+// without them and in fixed point, which has neither stage.
+bool finish_velocity(Parser& p, const ChannelConfig& c, const Seen& seen) {
+  const std::string v = word_of(velocities, c.velocity);
+  if (c.velocity != Velocity::x2 && !seen.has(K::velocity_ratio))
+    return p.fail_line(seen.at(K::velocity), "[channel " + c.name + "]: velocity = " + v +
+                                                 " needs " + name(K::velocity_ratio));
+  if (c.velocity == Velocity::gated && !seen.has(K::velocity_gate))
+    return p.fail_line(seen.at(K::velocity), "[channel " + c.name + "]: velocity = gated needs " +
+                                                 name(K::velocity_gate) + " (input units)");
+  if (c.velocity == Velocity::x2 && seen.has(K::velocity_ratio))
+    return p.fail_line(seen.at(K::velocity_ratio), "key '" + name(K::velocity_ratio) +
+                                                       "': only with velocity = stage or gated");
+  if (c.velocity != Velocity::gated && seen.has(K::velocity_gate))
+    return p.fail_line(seen.at(K::velocity_gate),
+                       "key '" + name(K::velocity_gate) + "': only with velocity = gated");
+  if (c.velocity != Velocity::x2 && c.policy == Policy::fixed)
+    return p.fail_line(seen.at(K::velocity), "key '" + name(K::velocity) + "': " + v +
+                                                 " needs policy = float or double (the " +
+                                                 (c.velocity == Velocity::gated ? "gated " : "") +
+                                                 "stage has no fixed point)");
+  return true;
+}
+
 bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
   for (const Key& k : keys)
     if (k.where == Where::channel && k.need == Need::required && !seen.has(k.id) &&
@@ -632,17 +666,7 @@ bool finish_channel(Parser& p, ChannelConfig& c, const Seen& seen) {
                          std::string("key '") + k.name +
                              "': only for sensor = " + word_of(sensors, sensor_of(k.where)) +
                              ", this channel is sensor = " + word_of(sensors, c.sensor));
-  if (c.velocity == Velocity::stage && !seen.has(K::velocity_ratio))
-    return p.fail_line(seen.at(K::velocity), "[channel " + c.name + "]: velocity = stage needs " +
-                                                 name(K::velocity_ratio));
-  if (c.velocity != Velocity::stage && seen.has(K::velocity_ratio))
-    return p.fail_line(seen.at(K::velocity_ratio),
-                       "key '" + name(K::velocity_ratio) + "': only with velocity = stage");
-  if (c.velocity == Velocity::stage && c.policy == Policy::fixed)
-    return p.fail_line(
-        seen.at(K::velocity),
-        "key '" + name(K::velocity) +
-            "': stage needs policy = float or double (the stage has no fixed point)");
+  if (!finish_velocity(p, c, seen)) return false;
   return c.sensor != Sensor::dbc || finish_dbc(p, c, seen);
 }
 

@@ -27,8 +27,9 @@ enum class Policy : uint8_t { f32, f64, fixed };  // float, double, Q16.16 fixed
 // What qsmf-tune --config ... --write-config chooses F and alpha for: the channel's value x1 or
 // its derivative x2 (the node itself filters the same either way).
 enum class TuneFor : uint8_t { value, derivative };
-// What the output's derivative is: qsmf's x2, or the velocity stage's (qsmf/velocity_stage.hpp).
-enum class Velocity : uint8_t { x2, stage };
+// What the output's derivative is: qsmf's x2, the velocity stage's (qsmf/velocity_stage.hpp) or
+// the gated stage's (qsmf/gated_stage.hpp).
+enum class Velocity : uint8_t { x2, stage, gated };
 
 // A [channel NAME] section. Every key writes one field below (config.cpp's key table says which,
 // and docs/node-keys.md lists them); a key not set leaves its field's default, which for every
@@ -56,7 +57,8 @@ struct ChannelConfig {
   int stale_timeout_ms = 0;           // 0: no stale outputs
   TuneFor tune_for = TuneFor::value;  // read by qsmf-tune --config only
   Velocity velocity = Velocity::x2;
-  double velocity_ratio = 0;  // velocity = stage: the Kalman filter's ratio, 1/s^2
+  double velocity_ratio = 0;  // velocity = stage or gated: the Kalman filter's ratio, 1/s^2
+  double velocity_gate = 0;   // velocity = gated: the gate on |u - x1|, input units
   // Each sensor's own keys, in the HAL's configs. Their identifier, T and time source are the
   // keys above, which channel_config.hpp sets when it builds the channel.
   struct Encoder {

@@ -141,7 +141,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     ++keys;
     EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
-  EXPECT_EQ(keys, 39u);
+  EXPECT_EQ(keys, 40u);
 }
 
 // F = auto: the range is required, ordered and only with F = auto; the first F is its geometric
@@ -349,14 +349,63 @@ TEST(NodeConfig, VelocityStageAndItsRatio) {
   EXPECT_EQ(error_of(channel_head + "velocity = stage\n"),
             "n.conf:7: [channel a]: velocity = stage needs velocity_ratio");
   EXPECT_EQ(error_of(channel_head + "velocity_ratio = 3e4\n"),
-            "n.conf:7: key 'velocity_ratio': only with velocity = stage");
+            "n.conf:7: key 'velocity_ratio': only with velocity = stage or gated");
   EXPECT_EQ(error_of(channel_head + "velocity = stage\nvelocity_ratio = 3e4\npolicy = fixed\n"),
             "n.conf:7: key 'velocity': stage needs policy = float or double (the stage has no "
             "fixed point)");
   EXPECT_EQ(error_of(channel_head + "velocity = kalman\n"),
-            "n.conf:7: key 'velocity': expected x2 or stage, got 'kalman'");
+            "n.conf:7: key 'velocity': expected x2, stage or gated, got 'kalman'");
   EXPECT_EQ(error_of(channel_head + "velocity = stage\nvelocity_ratio = 0\n"),
             "n.conf:8: key 'velocity_ratio': expected a ratio > 0 (1/s^2), got 0");
+}
+
+// velocity = gated with its ratio and gate reaches the channel's HAL config (the published
+// derivative is the gated stage's: tests/hal/test_channel.cpp); it needs both, the gate is for
+// gated only, and the fixed-point policy refuses it, as velocity = stage's rules.
+TEST(NodeConfig, VelocityGatedItsRatioAndGate) {
+  NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(
+      parse_config(channel_head + "velocity = gated\nvelocity_ratio = 3e4\nvelocity_gate = 0.5\n",
+                   "n.conf", c, err))
+      << err;
+  ASSERT_EQ(c.channels.size(), 1u);
+  EXPECT_EQ(c.channels[0].velocity, Velocity::gated);
+  EXPECT_EQ(c.channels[0].velocity_ratio, 3e4);
+  EXPECT_EQ(c.channels[0].velocity_gate, 0.5);
+  EXPECT_EQ(qsmf::node::encoder_config<float>(c.channels[0]).velocity_ratio, 3e4);
+  EXPECT_EQ(qsmf::node::encoder_config<float>(c.channels[0]).velocity_gate, 0.5);
+  EXPECT_EQ(qsmf::node::ultrasonic_config<double>(c.channels[0]).velocity_gate, 0.5);
+  EXPECT_EQ(qsmf::node::dbc_config(c.channels[0]).velocity_gate, 0.5);
+  EXPECT_EQ(qsmf::node::dbc_config(c.channels[0]).velocity_ratio, 3e4);
+  // velocity = stage passes no gate to the HAL (it would make the channel's stage the gated one).
+  ASSERT_TRUE(
+      parse_config(channel_head + "velocity = stage\nvelocity_ratio = 3e4\n", "n.conf", c, err))
+      << err;
+  EXPECT_EQ(qsmf::node::encoder_config<float>(c.channels[0]).velocity_gate, 0.0);
+  EXPECT_EQ(qsmf::node::dbc_config(c.channels[0]).velocity_gate, 0.0);
+  EXPECT_EQ(error_of(channel_head + "velocity = gated\nvelocity_gate = 0.5\n"),
+            "n.conf:7: [channel a]: velocity = gated needs velocity_ratio");
+  EXPECT_EQ(error_of(channel_head + "velocity = gated\nvelocity_ratio = 3e4\n"),
+            "n.conf:7: [channel a]: velocity = gated needs velocity_gate (input units)");
+  EXPECT_EQ(error_of(channel_head + "velocity_gate = 0.5\n"),
+            "n.conf:7: key 'velocity_gate': only with velocity = gated");
+  EXPECT_EQ(
+      error_of(channel_head + "velocity = stage\nvelocity_ratio = 3e4\nvelocity_gate = 0.5\n"),
+      "n.conf:9: key 'velocity_gate': only with velocity = gated");
+  EXPECT_EQ(
+      error_of(channel_head +
+               "velocity = gated\nvelocity_ratio = 3e4\nvelocity_gate = 0.5\npolicy = fixed\n"),
+      "n.conf:7: key 'velocity': gated needs policy = float or double (the gated stage has "
+      "no fixed point)");
+  for (const char* bad : {"0", "-1", "nan", "inf", "wide"})
+    EXPECT_EQ(
+        error_of(channel_head + "velocity = gated\nvelocity_ratio = 3e4\nvelocity_gate = " + bad +
+                 "\n"),
+        std::string("n.conf:9: key 'velocity_gate': expected a gate > 0 (input units), got ") +
+            (std::string(bad) == "0" || std::string(bad) == "-1" ? "" : "'") + bad +
+            (std::string(bad) == "0" || std::string(bad) == "-1" ? "" : "'"))
+        << bad;
 }
 
 }  // namespace
