@@ -777,19 +777,65 @@ class NodeTest(unittest.TestCase):
         with open(out_conf) as f:
             written = [line.split("#")[0].split("=") for line in f.read().split("[channel range]")[1].splitlines()]
         keys = {k.strip(): v.strip() for k, v in (kv for kv in written if len(kv) == 2)}
-        # The velocity it chose: x2's F and alpha, or the stage's with velocity = stage and its
-        # ratio (qsmf_filter_args has the same settings), and qsmf-node reads the result.
+        # The velocity it chose: x2's F and alpha, the stage's with velocity = stage and its
+        # ratio, or the gated stage's with velocity = gated, its ratio and gate (qsmf_filter_args
+        # has the same settings), and qsmf-node reads the result. On this recording (the sim's
+        # ultrasonic with its no-echo values at 80 cm) the gated stage is the choice.
         args = d["qsmf_filter_args"]
         self.assertEqual(float(keys["F"]), float(args[1]))
         self.assertEqual(float(keys["alpha"]), float(args[3]))
         self.assertEqual(keys["velocity"], d["velocity"]["estimator"])
-        if d["velocity"]["estimator"] == "stage":
-            self.assertEqual(float(keys["velocity_ratio"]), d["velocity"]["stage"]["ratio"])
-        else:
-            self.assertEqual(float(keys["F"]), d["F"])
-            self.assertNotIn("velocity_ratio", keys)
-        p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write",
-                            os.path.join(self.dir, "out_d.log"), "--quiet"], capture_output=True, text=True,
+        self.assertEqual(d["velocity"]["estimator"], "gated")
+        g = d["velocity"]["gated"]
+        self.assertEqual(args[6:], ["--gated-stage", keys["velocity_ratio"], "--gate", keys["velocity_gate"]])
+        self.assertEqual((float(keys["F"]), float(keys["alpha"])), (g["F"], g["alpha"]))
+        self.assertEqual(float(keys["velocity_ratio"]), g["ratio"])
+        self.assertEqual(float(keys["velocity_gate"]), g["gate"])
+        out_log = os.path.join(self.dir, "out_d.log")
+        p = subprocess.run([NODE, "--config", out_conf, "--replay", self.log, "--write", out_log, "--quiet"],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # The node ran the gated stage (its published velocity is checked bit for bit against
+        # qsmf::GatedStage in tests/hal/test_channel.cpp): every input frame gave an output.
+        self.assertGreater(os.path.getsize(out_log), 0)
+        rc, page, err = run(["--config", conf, "--channel", "range", "--replay", self.log])
+        self.assertIn("config     [channel range]: F = %s, alpha = %s, velocity = gated, velocity_ratio = %s, "
+                      "velocity_gate = %s for the derivative" % (keys["F"], keys["alpha"], keys["velocity_ratio"],
+                                                               keys["velocity_gate"]), page)
+        # Tuned again, the written configuration keeps one line per key (its velocity keys, now
+        # after alpha, are replaced where they stand) and gives the same choice.
+        again = os.path.join(self.dir, "tuned_d_again.conf")
+        rc, out2, err = run(["--config", out_conf, "--channel", "range", "--replay", self.log, "--format", "json",
+                             "--write-config", again])
+        self.assertEqual(rc, 0, err)
+        with open(out_conf) as f, open(again) as g:
+            self.assertEqual(f.read(), g.read())
+        # Over time stamps (T = from-timestamps) the tuner's gated search, which scores at one
+        # period, is off: the velocity is x2 or the stage, and the gated stage's keys of the
+        # configuration written above go (velocity_gate; with x2 velocity_ratio too).
+        timed = os.path.join(self.dir, "tune_for_timed.conf")
+        with open(out_conf) as f:
+            head, tail = f.read().split("[channel range]\n", 1)
+        self.assertIn("\nvelocity_gate = ", tail.split("\n[")[0])
+        tail = re.sub(r"^T = [^\n]*$", "T = from-timestamps\nnominal_T = 0.01\ntimestamps = receive", tail,
+                      count=1, flags=re.M)
+        self.assertIn("T = from-timestamps", tail.split("\n[")[0])
+        with open(timed, "w") as f:
+            f.write(head + "[channel range]\n" + tail)
+        timed_out = os.path.join(self.dir, "tuned_timed.conf")
+        rc, out, err = run(["--config", timed, "--channel", "range", "--replay", self.log, "--format", "json",
+                            "--write-config", timed_out])
+        self.assertEqual(rc, 0, err)
+        t = json.loads(out)["velocity"]
+        self.assertIn(t["estimator"], ("x2", "stage"))
+        with open(timed_out) as f:
+            section = f.read().split("[channel range]")[1].split("\n[")[0]
+        self.assertEqual(re.findall(r"^velocity = (\S+)", section, re.M), [t["estimator"]])
+        self.assertNotIn("velocity_gate", section)
+        self.assertEqual(re.findall(r"^velocity_ratio = (\S+)", section, re.M),
+                         ["%g" % t["stage"]["ratio"]] if t["estimator"] == "stage" else [])
+        p = subprocess.run([NODE, "--config", timed_out, "--replay", self.log, "--write",
+                            os.path.join(self.dir, "out_timed.log"), "--quiet"], capture_output=True, text=True,
                            timeout=60)
         self.assertEqual(p.returncode, 0, p.stderr)
         # A fixed-point channel has no stage: there the velocity is x2.

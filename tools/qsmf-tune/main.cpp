@@ -28,26 +28,46 @@ int fail(const std::string& message) {
   return 2;
 }
 
-// --write-config: the configuration with the channel's F and alpha replaced (and, with the
-// objective derivative, its velocity keys), checked by the node's own parser before it is written.
+// The channel's keys the choice sets and those it drops. With the objective derivative, the
+// velocity it chose: the gated stage's F, alpha and velocity = gated with its ratio and gate,
+// the stage's F, alpha and velocity = stage with its ratio, or x2's F and alpha and
+// velocity = x2 (the keys it no longer takes dropped).
+struct ChannelKeys {
+  std::vector<qsmf::cli::KeyValue> set;  // F and alpha first
+  std::vector<std::string> drop;
+};
+ChannelKeys channel_keys(const qsmf::tune::Result& r) {
+  using qsmf::tune::shortest;
+  const qsmf::tune::VelocityChoice& v = r.velocity;
+  const bool gated = v.chosen && v.gated_chosen;
+  const bool stage = v.chosen && v.stage && !gated;
+  const double F = gated ? v.gated.F : stage ? v.F : r.F;
+  const double alpha = gated ? v.gated.alpha : stage ? v.alpha : r.alpha;
+  ChannelKeys k{{{"F", shortest(F)}, {"alpha", shortest(alpha)}}, {}};
+  if (v.chosen) k.set.push_back({"velocity", gated ? "gated" : stage ? "stage" : "x2"});
+  if (gated) {
+    k.set.push_back({"velocity_ratio", shortest(v.gated.ratio)});
+    k.set.push_back({"velocity_gate", shortest(v.gated.gate)});
+  } else if (stage) {
+    k.set.push_back({"velocity_ratio", shortest(v.ratio)});
+    k.drop.push_back("velocity_gate");
+  } else if (v.chosen) {
+    k.drop.push_back("velocity_ratio");
+    k.drop.push_back("velocity_gate");
+  }
+  return k;
+}
+
+// --write-config: the configuration with the channel's keys replaced (channel_keys), checked by
+// the node's own parser before it is written.
 void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r, bool was_auto) {
   std::ifstream in(o.config, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   if (!in) throw UsageError("--config " + o.config + ": cannot read: " + std::strerror(errno));
-  // With the objective derivative, the velocity it chose: the stage's F, alpha and
-  // velocity = stage with its ratio, or x2's F and alpha and velocity = x2 (its ratio dropped).
-  using qsmf::tune::shortest;
-  const qsmf::tune::VelocityChoice& v = r.velocity;
-  const bool stage = v.chosen && v.stage;
-  std::vector<qsmf::cli::KeyValue> set{{"F", shortest(stage ? v.F : r.F)},
-                                       {"alpha", shortest(stage ? v.alpha : r.alpha)}};
-  std::vector<std::string> drop;
-  if (v.chosen) set.push_back({"velocity", stage ? "stage" : "x2"});
-  if (stage)
-    set.push_back({"velocity_ratio", shortest(v.ratio)});
-  else if (v.chosen)
-    drop.push_back("velocity_ratio");
+  ChannelKeys k = channel_keys(r);
+  std::vector<qsmf::cli::KeyValue>& set = k.set;
+  std::vector<std::string>& drop = k.drop;
   // A channel with F = auto gets the tuned F: its range and objective keys, which only F = auto
   // takes, go.
   if (was_auto) {
@@ -89,7 +109,8 @@ int run(const qsmf::cli::TuneOptions& o) {
   to.score = o.score;
   to.objective = o.objective.value_or(rec.objective);
   to.velocity_stage = rec.stage_allowed;
-  to.gated_stage = !o.node_input();  // a node channel has no gated stage
+  // A node channel runs the gated stage (velocity = gated) but in fixed point or over time stamps.
+  to.gated_stage = rec.gated_allowed;
   qsmf::tune::Result r;
   try {
     r = rec.timed ? qsmf::tune::tune(rec.t, rec.u, rec.T_given, to)
@@ -105,8 +126,12 @@ int run(const qsmf::cli::TuneOptions& o) {
           r, {to.sentinels, rec.filter_input, rec.filter_readable, rec.filter_reads_stdin});
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       if (o.node_input()) {
-        out += "config     [channel " + o.channel + "]: F = " + qsmf::tune::shortest(r.F) +
-               ", alpha = " + qsmf::tune::shortest(r.alpha) + " for the " +
+        const ChannelKeys k = channel_keys(r);
+        std::string keys;  // the velocity's keys, where it was chosen
+        for (size_t i = 2; i < k.set.size(); ++i)
+          keys += ", " + k.set[i].key + " = " + k.set[i].value;
+        out += "config     [channel " + o.channel + "]: F = " + k.set[0].value +
+               ", alpha = " + k.set[1].value + keys + " for the " +
                qsmf::tune::to_string(r.objective) +
                (o.objective ? " (--objective)" : " (the channel's tune_for)") +
                (o.write_config.empty() ? " (--write-config OUT writes them)"

@@ -8,8 +8,18 @@ namespace qsmf::cli {
 std::string with_channel_keys(std::string_view text, const std::string& channel,
                               const std::vector<KeyValue>& set,
                               const std::vector<std::string>& drop, const std::string& filename) {
-  bool in_section = false, found_section = false, inserted = false;
-  std::vector<bool> found(set.size(), false);
+  // First which keys of `set` the section has, wherever they stand: one after its alpha line
+  // (velocity, written by an earlier --write-config) is replaced there, not added again.
+  std::vector<bool> present(set.size(), false);
+  bool in_section = false;
+  node::rewrite_config(text, [&](const node::ConfigLine& l) -> std::optional<std::string> {
+    if (l.header) in_section = !l.channel.empty() && l.channel == channel;
+    if (in_section && !l.header && !l.key.empty())
+      for (size_t i = 0; i < set.size(); ++i) present[i] = present[i] || l.key == set[i].key;
+    return std::nullopt;
+  });
+  bool found_section = false, inserted = false;
+  in_section = false;
   const std::string out =
       node::rewrite_config(text, [&](const node::ConfigLine& l) -> std::optional<std::string> {
         if (l.header) {
@@ -22,13 +32,12 @@ std::string with_channel_keys(std::string_view text, const std::string& channel,
           if (l.key == d) return std::string();
         for (size_t i = 0; i < set.size(); ++i) {
           if (l.key != set[i].key) continue;
-          found[i] = true;
           std::string r = l.with_value(set[i].value);
           // The keys of `set` past F and alpha that the section lacks go after its alpha line.
           if (i == 1 && !inserted) {
             if (l.last) r += l.newline();
             for (size_t j = 2; j < set.size(); ++j)
-              if (!found[j]) r += set[j].key + " = " + set[j].value + l.newline();
+              if (!present[j]) r += set[j].key + " = " + set[j].value + l.newline();
             inserted = true;
           }
           return r;
@@ -37,9 +46,9 @@ std::string with_channel_keys(std::string_view text, const std::string& channel,
       });
   if (!found_section)
     throw UsageError(filename + ": no [channel " + channel + "] to write F and alpha into");
-  if (!found[0] || !found[1])
+  if (!present[0] || !present[1])
     throw UsageError(filename + ": [channel " + channel + "] has no '" +
-                     (found[0] ? "alpha" : "F") + "' line to replace");
+                     (present[0] ? "alpha" : "F") + "' line to replace");
   return out;
 }
 

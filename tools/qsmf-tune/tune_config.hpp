@@ -19,8 +19,9 @@ struct KeyValue {
   std::string key, value;
 };
 // The same for the keys of `set`, whose first two are F and alpha (required, as above); a later
-// key the section lacks is added after its alpha line, and the lines of the keys in `drop` are
-// left out (qsmf-tune's velocity choice: velocity and velocity_ratio).
+// key the section lacks is added after its alpha line (one it has, before or after alpha, is
+// replaced where it stands), and the lines of the keys in `drop` are left out (qsmf-tune's
+// velocity choice: velocity, velocity_ratio and velocity_gate).
 std::string with_channel_keys(std::string_view text, const std::string& channel,
                               const std::vector<KeyValue>& set,
                               const std::vector<std::string>& drop, const std::string& filename);

@@ -63,6 +63,7 @@ Recording read_node_channel(const TuneOptions& o) {
                                                                 : qsmf::tune::Objective::value;
   r.filter_readable = false;
   r.stage_allowed = ch->policy != qsmf::node::Policy::fixed;  // the node's stage is float/double
+  r.gated_allowed = r.stage_allowed && !ch->from_timestamps;
   r.channel_F_auto = ch->F_auto;
   if (ch->sensor == qsmf::node::Sensor::ultrasonic) {
     if (ch->ultrasonic.codec.no_echo == qsmf::hal::NoEcho::zero) r.sentinels.push_back(0.0);

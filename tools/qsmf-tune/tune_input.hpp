@@ -29,7 +29,10 @@ struct Recording {
   std::vector<std::string> dropped;
   // The objective the source asks for (a node channel's tune_for), where --objective is not given.
   qsmf::tune::Objective objective = qsmf::tune::Objective::value;
-  bool stage_allowed = true;       // the velocity stage may be chosen (not a fixed-point channel)
+  bool stage_allowed = true;  // the velocity stage may be chosen (not a fixed-point channel)
+  // The gated stage may be chosen: not on a fixed-point channel (the node's gated stage is float and
+  // double) nor on one with T = from-timestamps (the tuner's gated search scores at one period).
+  bool gated_allowed = true;
   bool filter_readable = true;     // qsmf-filter could read the same input (not a CAN log)
   bool filter_reads_stdin = true;  // false: filter_input names the files (--candump ...)
   bool channel_F_auto = false;     // a node channel with F = auto (--write-config fixes its F)
