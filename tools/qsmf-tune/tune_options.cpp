@@ -283,9 +283,10 @@ What to minimise:
                      the error of x2, the filtered derivative (a velocity from an angle or
                      encoder counts): a much lower F than the value's; it also chooses the
                      velocity estimator, qsmf's x2, the velocity stage (a Kalman filter on
-                     x1) and its ratio (qsmf-filter --velocity-stage, docs/velocity.md) or,
-                     except for a node's channel, the gated stage (a Kalman filter on the
-                     samples near x1; qsmf-filter --gated-stage R --gate G, docs/tuning.md)
+                     x1) and its ratio (qsmf-filter --velocity-stage, docs/velocity.md) or
+                     the gated stage (a Kalman filter on the samples near x1; qsmf-filter
+                     --gated-stage R --gate G, docs/tuning.md; a node's velocity = gated, but
+                     not on a fixed-point channel nor with T = from-timestamps)
   --objective both   one (F, alpha) that keeps x1 and x2 each close to its own best; where none
                      does, it says so and gives each objective's own choice too
 
