@@ -326,7 +326,8 @@ class DerivativeTest(unittest.TestCase):
             rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
             self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
             self.assertIn("velocity   the gated stage (F = ", text)
-            # The node has no gated stage: its config keys are the better of x2 and the stage.
+            # The ini output's node keys are still the better of x2 and the stage (the gated
+            # stage named in a comment); --config --write-config writes velocity = gated (NodeTest).
             rc, ini, err = run(["--T", "0.001", "--objective", "derivative", "--format", "ini"],
                                lines(u))
             self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage ", ini)
@@ -540,8 +541,8 @@ class ObjectiveTest(unittest.TestCase):
         self.assertIn("objective  derivative (the error of x2, the derivative)", text)
         self.assertIn("expected   rmse x1 ", text)
         # The command and the ini's node keys are the velocity's (x2's, or the stage's F, alpha and
-        # velocity = stage with its ratio); the gated stage's, which a node has not, in a comment
-        # before the better of the other two's keys.
+        # velocity = stage with its ratio); the gated stage's in a comment before the better of
+        # the other two's keys (the ini output has no velocity = gated yet: sim/tune's format).
         self.assertIn("qsmf-filter --csv --column 2 " + " ".join(j["qsmf_filter_args"]), text)
         if j["velocity"]["estimator"] == "gated":
             self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage %s --gate %s "
