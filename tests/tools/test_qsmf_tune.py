@@ -326,12 +326,13 @@ class DerivativeTest(unittest.TestCase):
             rc, text, err = run(["--T", "0.001", "--objective", "derivative"], lines(u))
             self.assertIn("qsmf-filter " + " ".join(args) + " < RECORDING", text)
             self.assertIn("velocity   the gated stage (F = ", text)
-            # The ini output's node keys are still the better of x2 and the stage (the gated
-            # stage named in a comment); --config --write-config writes velocity = gated (NodeTest).
+            # The ini output's node keys are the gated stage's (as --config --write-config
+            # writes them, NodeTest): its F and alpha, velocity = gated, its ratio and gate.
             rc, ini, err = run(["--T", "0.001", "--objective", "derivative", "--format", "ini"],
                                lines(u))
-            self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage ", ini)
-            self.assertIn("\nvelocity = ", ini)
+            self.assertIn("\nF = %s\nalpha = %s\n" % (args[1], args[3]), ini)
+            self.assertIn("\nvelocity = gated\nvelocity_ratio = %s\nvelocity_gate = %s\n"
+                          % tuple(args[7::2]), ini)
 
     def test_on_held_dropouts_the_velocity_is_within_1_05_of_the_kalman_oracle(self):
         # Issue 23's done-when: where the bad samples are known and held, a Kalman filter on the
@@ -541,13 +542,14 @@ class ObjectiveTest(unittest.TestCase):
         self.assertIn("objective  derivative (the error of x2, the derivative)", text)
         self.assertIn("expected   rmse x1 ", text)
         # The command and the ini's node keys are the velocity's (x2's, or the stage's F, alpha and
-        # velocity = stage with its ratio); the gated stage's in a comment before the better of
-        # the other two's keys (the ini output has no velocity = gated yet: sim/tune's format).
+        # velocity = stage with its ratio, or the gated stage's with velocity = gated, its ratio
+        # and its gate).
         self.assertIn("qsmf-filter --csv --column 2 " + " ".join(j["qsmf_filter_args"]), text)
         if j["velocity"]["estimator"] == "gated":
-            self.assertIn("# the gated stage is the choice (qsmf-filter --gated-stage %s --gate %s "
-                          % tuple(j["qsmf_filter_args"][7::2]), ini)
-            self.assertRegex(ini, "\nvelocity = (x2|stage)\n")
+            args = j["qsmf_filter_args"]
+            self.assertIn("\nF = %s\nalpha = %s\n" % (args[1], args[3]), ini)
+            self.assertIn("\nvelocity = gated\nvelocity_ratio = %s\nvelocity_gate = %s\n"
+                          % tuple(args[7::2]), ini)
             return
         self.assertIn("qsmf-filter --csv --column 2 --F %s " % ini.split("\nF = ")[1].split("\n")[0], text)
         self.assertIn("\nvelocity = %s\n" % j["velocity"]["estimator"], ini)
@@ -572,6 +574,27 @@ class ObjectiveTest(unittest.TestCase):
         rc, text, err = run(["--T", "0.005", "--csv", "--column", "2", "--objective", "both"], self.csv)
         self.assertIn("both       the value's own choice: F = ", text)
         self.assertIn("both       the derivative's own choice: F = ", text)
+
+    def test_steps(self):
+        # Four jumps of 0.4-1.1 at rest under noise of 0.01 (a seeded generator): the derivative
+        # takes them as steps and says so; --steps off reads them as motion; a bad value is refused.
+        rng = random.Random(4)
+        levels = [0.0, 0.8, -0.3, 0.5, 1.6]
+        text = "".join("%.6f\n" % (lv + rng.gauss(0, 0.01)) for lv in levels for _ in range(700))
+        rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json"], text)
+        self.assertEqual(rc, 0, err)
+        j = json.loads(out)
+        self.assertEqual(j["diagnostics"]["steps"], 4)
+        self.assertTrue([w for w in j["warnings"] if w.startswith("the input jumps 4 times")], j["warnings"])
+        rc, out, err = run(["--T", "0.001", "--objective", "derivative", "--format", "json",
+                            "--steps", "off"], text)
+        self.assertEqual(rc, 0, err)
+        off = json.loads(out)
+        self.assertEqual(off["diagnostics"]["steps"], 0)
+        self.assertGreater(off["expected_rmse_x2"], 10 * j["expected_rmse_x2"])
+        rc, out, err = run(["--T", "0.001", "--steps", "maybe"], text)
+        self.assertEqual(rc, 2)
+        self.assertIn("--steps: 'maybe' is not on or off", err)
 
     def test_bad_objective(self):
         rc, out, err = run(["--T", "0.005", "--objective", "x2"], "1\n")

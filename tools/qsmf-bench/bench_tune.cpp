@@ -105,7 +105,8 @@ BENCHMARK_CAPTURE(tune_bench, derivative, false, qsmf::tune::Objective::derivati
 BENCHMARK_CAPTURE(tune_bench, derivative_sentinels, true, qsmf::tune::Objective::derivative)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
-// Without the gated stage's search (Options::gated_stage false: a node's channel), for its cost.
+// Without the gated stage's search (Options::gated_stage false: a fixed-point node channel), for
+// its cost.
 BENCHMARK_CAPTURE(tune_bench, derivative_ungated, false, qsmf::tune::Objective::derivative, false)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond);

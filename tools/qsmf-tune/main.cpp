@@ -107,6 +107,7 @@ int run(const qsmf::cli::TuneOptions& o) {
   if (!o.dbc_input()) to.range = o.range;
   if (!o.alphas.empty()) to.alphas = o.alphas;
   to.score = o.score;
+  to.find_steps = o.find_steps;
   to.objective = o.objective.value_or(rec.objective);
   to.velocity_stage = rec.stage_allowed;
   // A node channel runs the gated stage (velocity = gated) but in fixed point or over time stamps.

@@ -134,6 +134,13 @@ TuneOptions parse_tune_options(int argc, const char* const* argv) {
         o.score = qsmf::tune::Score::prediction;
       else
         throw UsageError("--score: '" + qsmf::hal::escape_text(v) + "' is not sure or prediction");
+    } else if (opt == "--steps") {
+      once(option);
+      const string_view v = value();
+      if (v == "on" || v == "off")
+        o.find_steps = v == "on";
+      else
+        throw UsageError("--steps: '" + qsmf::hal::escape_text(v) + "' is not on or off");
     } else if (opt == "--objective") {
       once(option);
       const string_view v = value();
@@ -303,6 +310,10 @@ Output:
                      reference of the readings around each sample; prediction, the one-step
                      prediction error for x1 and the 30-step one for x2, is kept for
                      comparison, docs/tuning.md)
+  --steps on|off     on (default): a jump of many noise deviations within a sample or a few,
+                     flat either side, is a step, not a velocity: taken out of x2's
+                     reference (the diagnostics' "steps" counts them, a warning says so);
+                     off: every jump is motion (real moves made within 4 samples)
 
   --help, -h         this text
   --version          the version (and the git revision it was built from)

@@ -36,6 +36,7 @@ struct TuneOptions {
   qsmf::hal::DbcRange dbc_range{};  // Kind::dbc: not given
   std::vector<double> alphas;       // empty: the tuner's default list
   qsmf::tune::Score score = qsmf::tune::Score::sure;
+  bool find_steps = true;                          // --steps on|off (Options::find_steps)
   std::optional<qsmf::tune::Objective> objective;  // not given: value (or the channel's tune_for)
   Format format = Format::text;
   bool node_input() const { return !config.empty(); }

@@ -179,12 +179,16 @@ std::string to_ini(const Result& r) {
   }
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
-  if (r.velocity.chosen && r.velocity.gated_chosen)
-    o += "# the gated stage is the choice (qsmf-filter --gated-stage " +
-         shortest(r.velocity.gated.ratio) + " --gate " + shortest(r.velocity.gated.gate) +
-         " with F = " + shortest(r.velocity.gated.F) +
-         ", alpha = " + shortest(r.velocity.gated.alpha) +
-         "); a node has none: the better of x2 and the stage\n";
+  if (r.velocity.chosen && r.velocity.gated_chosen) {
+    // The node's keys of the gated stage (its own F and alpha; velocity_gate in input units).
+    const VelocityChoice::Gated& gs = r.velocity.gated;
+    o += "# the gated stage (qsmf's x2 alone: F = " + shortest(r.F) +
+         ", alpha = " + shortest(r.alpha) + ")\n";
+    o += "F = " + shortest(gs.F) + "\nalpha = " + shortest(gs.alpha) + "\nT = " + shortest(r.T) +
+         "\nvelocity = gated\nvelocity_ratio = " + shortest(gs.ratio) +
+         "\nvelocity_gate = " + shortest(gs.gate) + "\n";
+    return o;
+  }
   if (r.velocity.chosen && r.velocity.stage) {
     // The node's keys of the velocity stage (its own F and alpha); x2's choice in the comment.
     o += "# the velocity stage (qsmf's x2 alone: F = " + shortest(r.F) +

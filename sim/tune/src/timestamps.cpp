@@ -104,7 +104,7 @@ OnPeriod on_period(std::span<const double> t, std::span<const double> u, std::op
 Result tune(std::span<const double> t, std::span<const double> u, std::optional<double> T,
             const Options& options) {
   const OnPeriod p = on_period(t, u, T, options.sentinels);
-  // The filter steps over the measured dt, and the gated stage has no step(u, dt): not offered.
+  // The filter steps over the measured dt, and the gated search scores at one period: not offered.
   Options o = options;
   o.gated_stage = false;
   Result r = tune(p.u, p.timing.T, o);

@@ -111,7 +111,7 @@ struct Options {
   // Objective derivative: also search the gated stage (qsmf/gated_stage.hpp; VelocityChoice::
   // gated) by the same score, and choose it where that score expects it better than both x2 and
   // the stage (VelocityChoice::gated_chosen); false: x2 and the stage only (qsmf-tune on a node's
-  // recording: the node has no gated stage).
+  // channel in fixed point or with T = from-timestamps, where the node runs no gated stage).
   bool gated_stage = true;
   // Take the input's steps (steps.hpp: one-sample jumps, flat either side) out of x2's reference
   // and of the noise's description; false: read them as motion (a recording of real moves made
