@@ -12,7 +12,7 @@ namespace {
 size_t split_at(std::span<const double> y, std::span<const uint8_t> kept, size_t lo, size_t hi,
                 double before, double after) {
   size_t first = lo, last = lo;  // the splits of least cost: they differ by masked samples only
-  double best_cost = INFINITY;
+  double best_cost = HUGE_VAL;
   for (size_t j = lo; j <= hi; ++j) {
     double cost = 0;
     for (size_t i = lo; i < hi; ++i)
