@@ -28,45 +28,15 @@ int fail(const std::string& message) {
   return 2;
 }
 
-// The channel's keys the choice sets and those it drops. With the objective derivative, the
-// velocity it chose: the gated stage's F, alpha and velocity = gated with its ratio and gate,
-// the stage's F, alpha and velocity = stage with its ratio, or x2's F and alpha and
-// velocity = x2 (the keys it no longer takes dropped).
-struct ChannelKeys {
-  std::vector<qsmf::cli::KeyValue> set;  // F and alpha first
-  std::vector<std::string> drop;
-};
-ChannelKeys channel_keys(const qsmf::tune::Result& r) {
-  using qsmf::tune::shortest;
-  const qsmf::tune::VelocityChoice& v = r.velocity;
-  const bool gated = v.chosen && v.gated_chosen;
-  const bool stage = v.chosen && v.stage && !gated;
-  const double F = gated ? v.gated.F : stage ? v.F : r.F;
-  const double alpha = gated ? v.gated.alpha : stage ? v.alpha : r.alpha;
-  ChannelKeys k{{{"F", shortest(F)}, {"alpha", shortest(alpha)}}, {}};
-  if (v.chosen) k.set.push_back({"velocity", gated ? "gated" : stage ? "stage" : "x2"});
-  if (gated) {
-    k.set.push_back({"velocity_ratio", shortest(v.gated.ratio)});
-    k.set.push_back({"velocity_gate", shortest(v.gated.gate)});
-  } else if (stage) {
-    k.set.push_back({"velocity_ratio", shortest(v.ratio)});
-    k.drop.push_back("velocity_gate");
-  } else if (v.chosen) {
-    k.drop.push_back("velocity_ratio");
-    k.drop.push_back("velocity_gate");
-  }
-  return k;
-}
-
-// --write-config: the configuration with the channel's keys replaced (channel_keys), checked by
-// the node's own parser before it is written.
+// --write-config: the configuration with the channel's keys replaced (qsmf::tune::node_keys),
+// checked by the node's own parser before it is written.
 void write_config(const qsmf::cli::TuneOptions& o, const qsmf::tune::Result& r, bool was_auto) {
   std::ifstream in(o.config, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   if (!in) throw UsageError("--config " + o.config + ": cannot read: " + std::strerror(errno));
-  ChannelKeys k = channel_keys(r);
-  std::vector<qsmf::cli::KeyValue>& set = k.set;
+  qsmf::tune::NodeKeys k = qsmf::tune::node_keys(r);
+  std::vector<qsmf::tune::NodeKey>& set = k.set;
   std::vector<std::string>& drop = k.drop;
   // A channel with F = auto gets the tuned F: its range and objective keys, which only F = auto
   // takes, go.
@@ -127,7 +97,7 @@ int run(const qsmf::cli::TuneOptions& o) {
           r, {to.sentinels, rec.filter_input, rec.filter_readable, rec.filter_reads_stdin});
       for (const std::string& n : rec.notes) out += "input      " + n + "\n";
       if (o.node_input()) {
-        const ChannelKeys k = channel_keys(r);
+        const qsmf::tune::NodeKeys k = qsmf::tune::node_keys(r);
         std::string keys;  // the velocity's keys, where it was chosen
         for (size_t i = 2; i < k.set.size(); ++i)
           keys += ", " + k.set[i].key + " = " + k.set[i].value;

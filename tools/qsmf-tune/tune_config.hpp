@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "qsmf/tune/format.hpp"
+
 namespace qsmf::cli {
 
 // Returns `text` with the values of the keys F and alpha in [channel NAME] replaced by F and
@@ -15,9 +17,7 @@ std::string with_channel_params(std::string_view text, const std::string& channe
                                 const std::string& F, const std::string& alpha,
                                 const std::string& filename);
 
-struct KeyValue {
-  std::string key, value;
-};
+using KeyValue = qsmf::tune::NodeKey;  // qsmf::tune::node_keys gives them
 // The same for the keys of `set`, whose first two are F and alpha (required, as above); a later
 // key the section lacks is added after its alpha line (one it has, before or after alpha, is
 // replaced where it stands), and the lines of the keys in `drop` are left out (qsmf-tune's

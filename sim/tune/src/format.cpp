@@ -49,18 +49,38 @@ std::string shortest(double x) {
   return g(x, 17);
 }
 
-std::vector<std::string> qsmf_filter_args(const Result& r) {
-  if (r.velocity.chosen && r.velocity.gated_chosen) {
-    const VelocityChoice::Gated& g = r.velocity.gated;
-    return {"--F",         shortest(g.F),   "--alpha",         shortest(g.alpha), "--T",
-            shortest(r.T), "--gated-stage", shortest(g.ratio), "--gate",          shortest(g.gate)};
+NodeKeys node_keys(const Result& r) {
+  const VelocityChoice& v = r.velocity;
+  const bool gated = v.chosen && v.gated_chosen;
+  const bool stage = v.chosen && v.stage && !gated;
+  const double F = gated ? v.gated.F : stage ? v.F : r.F;
+  const double alpha = gated ? v.gated.alpha : stage ? v.alpha : r.alpha;
+  NodeKeys k{{{"F", shortest(F)}, {"alpha", shortest(alpha)}}, {}};
+  if (v.chosen) k.set.push_back({"velocity", gated ? "gated" : stage ? "stage" : "x2"});
+  if (gated) {
+    k.set.push_back({"velocity_ratio", shortest(v.gated.ratio)});
+    k.set.push_back({"velocity_gate", shortest(v.gated.gate)});
+  } else if (stage) {
+    k.set.push_back({"velocity_ratio", shortest(v.ratio)});
+    k.drop.push_back("velocity_gate");
+  } else if (v.chosen) {
+    k.drop.push_back("velocity_ratio");
+    k.drop.push_back("velocity_gate");
   }
-  const bool stage = r.velocity.chosen && r.velocity.stage;
-  const double F = stage ? r.velocity.F : r.F, alpha = stage ? r.velocity.alpha : r.alpha;
-  std::vector<std::string> a{"--F", shortest(F), "--alpha", shortest(alpha), "--T", shortest(r.T)};
-  if (stage) {
-    a.push_back("--velocity-stage");
-    a.push_back(shortest(r.velocity.ratio));
+  return k;
+}
+
+std::vector<std::string> qsmf_filter_args(const Result& r) {
+  const NodeKeys k = node_keys(r);
+  std::vector<std::string> a{"--F",          k.set[0].value, "--alpha",
+                             k.set[1].value, "--T",          shortest(r.T)};
+  // The stage's keys as qsmf-filter's options: its ratio names which stage, the gate follows.
+  const bool gated = k.set.size() > 2 && k.set[2].value == "gated";
+  for (size_t i = 3; i < k.set.size(); ++i) {
+    a.push_back(k.set[i].key == "velocity_gate" ? "--gate"
+                : gated                         ? "--gated-stage"
+                                                : "--velocity-stage");
+    a.push_back(k.set[i].value);
   }
   return a;
 }
@@ -179,27 +199,16 @@ std::string to_ini(const Result& r) {
   }
   if (r.sentinels_given && r.hold_sentinels)
     o += "# hold the sentinel samples: no_echo = no-sample (an ultrasonic channel)\n";
-  if (r.velocity.chosen && r.velocity.gated_chosen) {
-    // The node's keys of the gated stage (its own F and alpha; velocity_gate in input units).
-    const VelocityChoice::Gated& gs = r.velocity.gated;
-    o += "# the gated stage (qsmf's x2 alone: F = " + shortest(r.F) +
-         ", alpha = " + shortest(r.alpha) + ")\n";
-    o += "F = " + shortest(gs.F) + "\nalpha = " + shortest(gs.alpha) + "\nT = " + shortest(r.T) +
-         "\nvelocity = gated\nvelocity_ratio = " + shortest(gs.ratio) +
-         "\nvelocity_gate = " + shortest(gs.gate) + "\n";
-    return o;
+  // The node's keys (node_keys): a stage's own F and alpha, x2's choice in a comment.
+  const NodeKeys k = node_keys(r);
+  const std::string velocity = k.set.size() > 2 ? k.set[2].value : "x2";
+  if (velocity != "x2")
+    o += std::string("# the ") + (velocity == "gated" ? "gated" : "velocity") +
+         " stage (qsmf's x2 alone: F = " + shortest(r.F) + ", alpha = " + shortest(r.alpha) + ")\n";
+  for (const NodeKey& key : k.set) {
+    o += key.key + " = " + key.value + "\n";
+    if (key.key == "alpha") o += "T = " + shortest(r.T) + "\n";
   }
-  if (r.velocity.chosen && r.velocity.stage) {
-    // The node's keys of the velocity stage (its own F and alpha); x2's choice in the comment.
-    o += "# the velocity stage (qsmf's x2 alone: F = " + shortest(r.F) +
-         ", alpha = " + shortest(r.alpha) + ")\n";
-    o += "F = " + shortest(r.velocity.F) + "\nalpha = " + shortest(r.velocity.alpha) +
-         "\nT = " + shortest(r.T) +
-         "\nvelocity = stage\nvelocity_ratio = " + shortest(r.velocity.ratio) + "\n";
-    return o;
-  }
-  if (r.velocity.chosen) o += "velocity = x2\n";
-  o += "F = " + shortest(r.F) + "\nalpha = " + shortest(r.alpha) + "\nT = " + shortest(r.T) + "\n";
   return o;
 }
 

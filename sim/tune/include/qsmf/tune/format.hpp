@@ -19,12 +19,27 @@ namespace qsmf::tune {
 // Non-finite numbers are written as null. Ends with a newline.
 std::string to_json(const Result& r);
 
-// --F F --alpha A --T T, and --velocity-stage RATIO where the stage was chosen: the choice as
-// qsmf-filter takes it (how to feed it the input, and held sentinels as nan, is the caller's).
+// The qsmf-node [channel] keys of the choice: F and alpha first (with the objective derivative
+// the chosen velocity's own), then `velocity` and the keys its stage takes (velocity_ratio, and
+// velocity_gate for the gated stage); `drop`: the velocity keys it does not take. The one place
+// the choice becomes keys: to_ini writes them, qsmf_filter_args turns them into options, and
+// qsmf-tune --write-config sets them in a configuration.
+struct NodeKey {
+  std::string key, value;
+};
+struct NodeKeys {
+  std::vector<NodeKey> set;
+  std::vector<std::string> drop;
+};
+NodeKeys node_keys(const Result& r);
+
+// --F F --alpha A --T T, and --velocity-stage RATIO or --gated-stage RATIO --gate G where a stage
+// was chosen: the choice as qsmf-filter takes it (how to feed it the input, and held sentinels
+// as nan, is the caller's).
 std::vector<std::string> qsmf_filter_args(const Result& r);
 
-// "F = ...\nalpha = ...\nT = ...\n" after a comment line; with hold_sentinels a comment says
-// to set the channel's no_echo = no-sample.
+// "F = ...\nalpha = ...\nT = ...\n" (and the velocity's keys, node_keys) after a comment line;
+// with hold_sentinels a comment says to set the channel's no_echo = no-sample.
 std::string to_ini(const Result& r);
 
 // What the page's qsmf-filter command line needs to know about the input.
