@@ -226,9 +226,14 @@ struct SearchRange {
 // From moving the signal's range R once over the whole recording (c = R / N^2) to jumping it in
 // one sample (c = R). A recording without range or noise still gets one: the size of its
 // median, at least 1.
+// R: the kept values' 1st to 99th percentile.
+double kept_range(const std::vector<double>& kept_values) {
+  return quantile(kept_values, 0.99) - quantile(kept_values, 0.01);
+}
+
 SearchRange search_range(const std::vector<double>& kept_values, size_t n, double T,
                          Diagnostics& dg) {
-  const double R = quantile(kept_values, 0.99) - quantile(kept_values, 0.01);
+  const double R = kept_range(kept_values);
   dg.signal_range = R;
   double Reff = std::max(R, 6 * dg.noise_sigma);
   if (!(Reff > 0)) Reff = std::max(1.0, std::fabs(quantile(kept_values, 0.5)));
@@ -612,14 +617,23 @@ Lattice lattice_of(std::vector<double> kept_values, double R) {
   return {kept_values.size(), quantisation_step(kept_values, R)};
 }
 
-// The readings' steps (steps.hpp). They are found before the noise is described, which then
-// reads the readings without them: a jump left in its residuals reads as noise correlated at
-// lag 1 (rho1 0.26-0.29 on steps-spikes recordings whose noise is white).
-std::vector<Step> steps_of(std::span<const double> u, const Classified& c, const Options& o) {
-  if (!o.find_steps) return {};
-  const double R = quantile(c.kept_values, 0.99) - quantile(c.kept_values, 0.01);
-  return find_steps(u, c.keep, c.mask.level, c.mask.scale, lattice_of(c.kept_values, R).step,
-                    o.hampel_level_half_window);
+// The readings' steps (steps.hpp, into dg) and the noise (into dg), described on the readings
+// without them: a jump left in its residuals reads as noise correlated at lag 1 (rho1 0.26-0.29
+// on steps-spikes recordings whose noise is white). lattice: the kept values' step.
+struct StepsAndNoise {
+  std::vector<Step> steps;
+  NoiseEstimate noise;
+};
+StepsAndNoise steps_and_noise(std::span<const double> u, const Classified& c, const Options& o,
+                              size_t edge, double lattice, Diagnostics& dg) {
+  StepsAndNoise s;
+  if (o.find_steps)
+    s.steps =
+        find_steps(u, c.keep, c.mask.level, c.mask.scale, lattice, o.hampel_level_half_window);
+  dg.steps = s.steps.size();
+  s.noise = describe_noise(s.steps.empty() ? u : without_steps(u, s.steps), c.keep, edge,
+                           o.correlation_threshold, dg);
+  return s;
 }
 
 // How far the level (the truth's estimate) moves over the readings: a still signal under noise
@@ -724,15 +738,14 @@ Result tune(std::span<const double> u, double T, const Options& o) {
   const ScoreSetup setup = scored_window(u, T, c.mask, o, edge);
   dg.scored = setup.to - setup.from;
   const std::vector<double> y = readings_or_level(u, c);
-  const std::vector<Step> steps = steps_of(u, c, o);
-  dg.steps = steps.size();
-  const NoiseEstimate noise = describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep,
-                                             edge, o.correlation_threshold, dg);
+  const Lattice lattice = lattice_of(c.kept_values, kept_range(c.kept_values));
+  const StepsAndNoise sn = steps_and_noise(u, c, o, edge, lattice.step, dg);
+  const std::vector<Step>& steps = sn.steps;
+  const NoiseEstimate& noise = sn.noise;
   // The references must not reach into the last Hampel window (hampel_edge).
   const size_t ref_to = u.size() - std::min(u.size() / 4, c.mask.half_window);
   const double g1 = dg.noise_correlated ? noise.gamma1 : 0.0;
   const SearchRange range = search_range(c.kept_values, u.size(), T, dg);
-  const Lattice lattice = lattice_of(c.kept_values, dg.signal_range);
   // x2's reference (every objective reports x2's expected error), on the readings without their
   // steps: the truth's derivative across a jump is 0, not the jump over T (steps.hpp).
   const std::vector<double> yd = steps.empty() ? y : without_steps(y, steps, c.keep);
@@ -872,9 +885,8 @@ FRange searched_F_range(std::span<const double> u, double T, const Options& o) {
   require_enough_finite(u, T, o, dg);
   const Classified c = classify_samples(u, T, o, dg);
   const size_t edge = hampel_edge(o, c.mask, u.size());
-  const std::vector<Step> steps = steps_of(u, c, o);
-  describe_noise(steps.empty() ? u : without_steps(u, steps), c.keep, edge, o.correlation_threshold,
-                 dg);  // dg.noise_sigma, for R
+  // dg.noise_sigma, for R
+  steps_and_noise(u, c, o, edge, lattice_of(c.kept_values, kept_range(c.kept_values)).step, dg);
   search_range(c.kept_values, u.size(), T, dg);
   return FRange{dg.F_min, dg.F_max};
 }
