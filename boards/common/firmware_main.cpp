@@ -89,10 +89,24 @@ using Sample = Policy::Sample;
 using Filter = Policy::Filter;
 constexpr size_t n_scenarios = sizeof(Policy::scenarios) / sizeof(Policy::scenarios[0]);
 
-template <size_t... I> constexpr auto make_setups(std::index_sequence<I...>) {
-  return std::array<Policy::Setup, sizeof...(I)>{Policy::setup(Policy::scenarios[I])...};
+// One T per scenario, made by make(i) at compile time: no setup arithmetic (square roots,
+// divisions, the double arithmetic parameters are designed in, which no M4F image may hold, its
+// FPU being single precision) at run time. all_valid: every one's status() is ok.
+template <class T, class Make, size_t... I>
+constexpr std::array<T, sizeof...(I)> per_scenario(Make make, std::index_sequence<I...>) {
+  return {make(I)...};
 }
-constexpr auto setups = make_setups(std::make_index_sequence<n_scenarios>{});
+template <class T, class Make> constexpr std::array<T, n_scenarios> per_scenario(Make make) {
+  return per_scenario<T>(make, std::make_index_sequence<n_scenarios>{});
+}
+template <class T, size_t N> constexpr bool all_valid(const std::array<T, N>& filters) {
+  for (const T& f : filters)
+    if (f.status() != qsmf::Status::ok) return false;
+  return true;
+}
+
+constexpr auto setups =
+    per_scenario<Policy::Setup>([](size_t i) { return Policy::setup(Policy::scenarios[i]); });
 template <size_t... I> constexpr bool all_ok(std::index_sequence<I...>) {
   return (Policy::ok(setups[I]) && ...);
 }
@@ -154,17 +168,11 @@ using Stage = qsmf::VelocityStage<float>;
 constexpr float stage_ratio = 1e4f;
 __attribute__((noipa)) Sample stage_step_fn(Stage& s, Sample u) { return s.step(u); }
 __attribute__((noipa)) Sample stage_empty_fn(Stage&, Sample u) { return u; }
-// Built at compile time (the Kalman filter's gains are designed in double: no double arithmetic
-// may reach the M4F image, whose FPU is single precision).
-template <size_t... I> constexpr auto make_stages(std::index_sequence<I...>) {
-  return std::array<Stage, sizeof...(I)>{Stage{{setups[I], stage_ratio}}...};
-}
-constexpr auto stages = make_stages(std::make_index_sequence<n_scenarios>{});
-template <size_t... I> constexpr bool stages_ok(std::index_sequence<I...>) {
-  return ((stages[I].status() == qsmf::Status::ok) && ...);
-}
-static_assert(stages_ok(std::make_index_sequence<n_scenarios>{}),
-              "the velocity stage does not validate for a scenario");
+// (The Kalman filter's gains are designed in double: per_scenario builds them at compile time.)
+constexpr auto stages = per_scenario<Stage>([](size_t i) {
+  return Stage{{setups[i], stage_ratio}};
+});
+static_assert(all_valid(stages), "the velocity stage does not validate for a scenario");
 Stage make_stage(size_t i) {
   Stage s = stages[i];
   s.reset(Policy::scenarios[i].x0);
@@ -178,16 +186,10 @@ Stage make_stage(size_t i) {
 using Gated = qsmf::GatedStage<float>;
 __attribute__((noipa)) Sample gated_step_fn(Gated& g, Sample u) { return g.step(u); }
 __attribute__((noipa)) Sample gated_empty_fn(Gated&, Sample u) { return u; }
-template <size_t... I> constexpr auto make_gateds(std::index_sequence<I...>) {
-  return std::array<Gated, sizeof...(I)>{
-      Gated{qsmf::board::gated_channel_params(setups[I], Policy::scenarios[I].gate)}...};
-}
-constexpr auto gateds = make_gateds(std::make_index_sequence<n_scenarios>{});
-template <size_t... I> constexpr bool gateds_ok(std::index_sequence<I...>) {
-  return ((gateds[I].status() == qsmf::Status::ok) && ...);
-}
-static_assert(gateds_ok(std::make_index_sequence<n_scenarios>{}),
-              "the gated stage does not validate for a scenario");
+constexpr auto gateds = per_scenario<Gated>([](size_t i) {
+  return Gated{qsmf::board::gated_channel_params(setups[i], Policy::scenarios[i].gate)};
+});
+static_assert(all_valid(gateds), "the gated stage does not validate for a scenario");
 Gated make_gated(size_t i) {
   Gated g = gateds[i];
   g.reset(Policy::scenarios[i].x0);
@@ -555,17 +557,8 @@ template <size_t K> constexpr Auto<K> make_auto_at(size_t i) {
 template <size_t K> uint32_t live_tuning(const Auto<K>& a) { return Policy::bits(a.params().F); }
 constexpr const char* live_tuning_name = "F";
 #endif
-template <size_t K, size_t... I> constexpr auto make_autos(std::index_sequence<I...>) {
-  return std::array<Auto<K>, sizeof...(I)>{make_auto_at<K>(I)...};
-}
-// Built at compile time: no setup arithmetic (square roots, divisions, the fixed grid's double
-// arithmetic) at run time.
-template <size_t K> constexpr auto autos = make_autos<K>(std::make_index_sequence<n_scenarios>{});
-template <size_t K, size_t... I> constexpr bool autos_ok(std::index_sequence<I...>) {
-  return ((autos<K>[I].status() == qsmf::Status::ok) && ...);
-}
-static_assert(autos_ok<4>(std::make_index_sequence<n_scenarios>{}) &&
-                  autos_ok<8>(std::make_index_sequence<n_scenarios>{}),
+template <size_t K> constexpr auto autos = per_scenario<Auto<K>>(make_auto_at<K>);
+static_assert(all_valid(autos<4>) && all_valid(autos<8>),
               "the auto-tuned channel's parameters are refused for a scenario");
 // 1 KiB for the float filter; the fixed-point one has 1128 B since its impulse anchor.
 static_assert(sizeof(Auto<8>) <= 1152, "the auto-tuned channel's state must fit 1.125 KiB");
@@ -576,14 +569,8 @@ constexpr Auto<8> make_auto_derivative_at(size_t i) {
   p.objective = qsmf::AutoObjective::derivative;
   return Auto<8>{p};
 }
-template <size_t... I> constexpr auto make_autos_derivative(std::index_sequence<I...>) {
-  return std::array<Auto<8>, sizeof...(I)>{make_auto_derivative_at(I)...};
-}
-constexpr auto autos_derivative = make_autos_derivative(std::make_index_sequence<n_scenarios>{});
-template <size_t... I> constexpr bool autos_derivative_ok(std::index_sequence<I...>) {
-  return ((autos_derivative[I].status() == qsmf::Status::ok) && ...);
-}
-static_assert(autos_derivative_ok(std::make_index_sequence<n_scenarios>{}),
+constexpr auto autos_derivative = per_scenario<Auto<8>>(make_auto_derivative_at);
+static_assert(all_valid(autos_derivative),
               "the objective derivative's parameters are refused for a scenario");
 #endif
 // The working copies in static storage, not on the stack: the copies a count needs of a filter
