@@ -84,6 +84,32 @@ std::string hex(uint32_t v) {
 static_assert(sizeof(qsmf::State<float>) <= 16, "float state per channel must fit 16 bytes");
 static_assert(sizeof(qsmf::FixedState) <= 16, "q16_16 state per channel must fit 16 bytes");
 
+// Steps f over a scenario's samples (each as to_sample gives it, the firmware policy's type) and
+// compares each step's value and derivative bits with the firmware's two words out[at] and
+// out[at + 1], at advancing; returns the checksums of the samples fed and of the host's outputs.
+// The caller checks first that out holds the scenario's 2 n words.
+struct Replay {
+  uint32_t in, out;
+};
+template <class Flt, class Scen, class ToSample>
+Replay replay_against_firmware(Flt& f, const Scen& sc, ToSample to_sample,
+                               const std::vector<uint32_t>& out, size_t& at) {
+  Fnv in, host;
+  uint32_t mismatches = 0;
+  for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
+    const auto u = to_sample(sc.samples[k]);
+    in.add(bits(u));
+    const uint32_t y = bits(f.step(u)), dy = bits(f.derivative());
+    host.add(y);
+    host.add(dy);
+    if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
+      ADD_FAILURE() << "step " << k << ": firmware value " << hex(out[at]) << " derivative "
+                    << hex(out[at + 1]) << ", host " << hex(y) << " " << hex(dy);
+  }
+  EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+  return {in.h, host.h};
+}
+
 // The host runs the very filter the firmware runs, on the same generated samples, and the
 // firmware's output file must hold the same bits, step by step.
 template <class Scen, class MakeFilter, class ToSample>
@@ -96,23 +122,10 @@ void expect_outputs_match(const std::string& mcu, const Scen& scenarios, MakeFil
     SCOPED_TRACE(mcu + " scenario " + sc.name);
     const std::string key = std::string("QSMF-SCENARIO ") + sc.name;
     auto f = make(sc);
-    Fnv in, host;
-    uint32_t mismatches = 0;
     ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-out.bin is shorter than the scenarios";
-    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
-      const auto u = to_sample(sc.samples[k]);
-      in.add(bits(u));
-      const uint32_t y = bits(f.step(u));
-      const uint32_t dy = bits(f.derivative());
-      host.add(y);
-      host.add(dy);
-      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
-        ADD_FAILURE() << "step " << k << ": firmware value " << hex(out[at]) << " derivative "
-                      << hex(out[at + 1]) << ", host " << hex(y) << " " << hex(dy);
-    }
-    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
-    EXPECT_EQ(r.get(key, "input_fnv"), hex(in.h)) << "the firmware filtered other samples";
-    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    const Replay host = replay_against_firmware(f, sc, to_sample, out, at);
+    EXPECT_EQ(r.get(key, "input_fnv"), hex(host.in)) << "the firmware filtered other samples";
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.out));
     EXPECT_EQ(r.get(key, "last_value"), hex(bits(f.value())));
   }
   EXPECT_EQ(at, out.size()) << "qsmf-out.bin holds more records than the scenarios";
@@ -228,19 +241,10 @@ TEST(Firmware, M4fGatedStageOutputsEqualHostBitForBit) {
     ASSERT_EQ(g.status(), qsmf::Status::ok);
     g.reset(sc.x0);
     ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-gated.bin is shorter than the runs";
-    Fnv host;
-    uint32_t mismatches = 0;
-    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
-      const uint32_t y = bits(g.step(sc.samples[k])), dy = bits(g.derivative());
-      host.add(y);
-      host.add(dy);
-      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
-        ADD_FAILURE() << "step " << k << ": firmware " << hex(out[at]) << " " << hex(out[at + 1])
-                      << ", host " << hex(y) << " " << hex(dy);
-    }
-    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+    const Replay host = replay_against_firmware(
+        g, sc, [](auto u) { return u; }, out, at);
     const std::string key = std::string("QSMF-GATED ") + sc.name;
-    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.out));
     EXPECT_EQ(r.num(key, "coasted"), g.coasted());
     EXPECT_EQ(r.num(key, "refused"), g.rejected());
     EXPECT_EQ(r.num(key, "saturated"), g.saturated());
@@ -319,19 +323,9 @@ void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make mak
     ASSERT_EQ(a.status(), qsmf::Status::ok);
     a.reset(to_sample(sc.x0));
     ASSERT_LE(at + 2 * size_t(sc.n), out.size()) << "qsmf-auto.bin is shorter than the runs";
-    Fnv host;
-    uint32_t mismatches = 0;
-    for (uint32_t k = 0; k < sc.n; ++k, at += 2) {
-      const uint32_t y = bits(a.step(to_sample(sc.samples[k]))), dy = bits(a.derivative());
-      host.add(y);
-      host.add(dy);
-      if ((y != out[at] || dy != out[at + 1]) && mismatches++ < 5)
-        ADD_FAILURE() << "step " << k << ": firmware " << hex(out[at]) << " " << hex(out[at + 1])
-                      << ", host " << hex(y) << " " << hex(dy);
-    }
-    EXPECT_EQ(mismatches, 0u) << "steps that differ from the host";
+    const Replay host = replay_against_firmware(a, sc, to_sample, out, at);
     const std::string key = std::string("QSMF-AUTO ") + sc.name + "-" + name;
-    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.h));
+    EXPECT_EQ(r.get(key, "output_fnv"), hex(host.out));
     EXPECT_EQ(r.num(key, "switches"), a.switches());
     EXPECT_EQ(r.get(key, tuning_key), hex(tuning(a)));
     EXPECT_EQ(r.get(key, "replay_matches_loop"), "1") << "replayed outputs differ";
