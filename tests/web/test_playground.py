@@ -132,6 +132,13 @@ def page_series(d):
         "return o;")
 
 
+def put_in_velocity(d, velocity):
+    """The tuner's velocity choice (qsmf-tune's "velocity" object, as JavaScript) put in by hand,
+    the page refreshed: the series of a stage the test's recordings do not make the tuner choose."""
+    d.execute_script("window.playground.state.tuned.velocity = " + velocity + ";"
+                     "window.playground.refresh();")
+
+
 def check_series(d, bin_dir, path, label):
     """Every plotted series against qsmf-filter run with the page's own command line for it (on
     the recording with the sentinel readings written nan where the page holds them)."""
@@ -381,10 +388,7 @@ def main():
 
         # the stage at its own tuning (qsmf-tune's "velocity": {"stage": {F, alpha, ratio}}), put
         # in by hand so that it differs from x2's; the series against qsmf-filter --velocity-stage
-        d.execute_script("const s = window.playground.state;"
-                         "s.tuned.velocity = {estimator: 'stage',"
-                         "                    stage: {F: 200, alpha: 4, ratio: 826.4}};"
-                         "window.playground.refresh();")
+        put_in_velocity(d, "{estimator: 'stage', stage: {F: 200, alpha: 4, ratio: 826.4}}")
         series = check_series(d, a.bin, csv, "velocity stage")
         check("velocity-stage" in series and series["velocity-stage"]["args"][:8] ==
               ["--F", "200", "--alpha", "4", "--velocity-stage", "826.4", "--csv", "--column"],
@@ -392,10 +396,7 @@ def main():
         # the gated stage (qsmf-tune's "velocity": {"estimator": "gated", "gated": {F, alpha,
         # ratio, gate}}), put in by hand: at the fixed period (the time stamps' median, the
         # tuner's T), as qsmf-filter --gated-stage takes no time column; against qsmf-filter
-        d.execute_script("const s = window.playground.state;"
-                         "s.tuned.velocity = {estimator: 'gated',"
-                         "                    gated: {F: 200, alpha: 4, ratio: 826.4, gate: 1.5}};"
-                         "window.playground.refresh();")
+        put_in_velocity(d, "{estimator: 'gated', gated: {F: 200, alpha: 4, ratio: 826.4, gate: 1.5}}")
         series = check_series(d, a.bin, csv, "gated stage")
         gated = series.get("gated-stage", {}).get("args", [])
         check("velocity-stage" not in series and gated ==
@@ -430,10 +431,7 @@ def main():
               "the log's measured dt matters: qsmf at the fixed median period differs")
         check_tuned(d, a.bin, want[2:], None, "candump log")
         # the gated stage on the log: at its median interval (no --T from-timestamps)
-        d.execute_script("const s = window.playground.state;"
-                         "s.tuned.velocity = {estimator: 'gated',"
-                         "                    gated: {F: 200, alpha: 4, ratio: 826.4, gate: 0.5}};"
-                         "window.playground.refresh();")
+        put_in_velocity(d, "{estimator: 'gated', gated: {F: 200, alpha: 4, ratio: 826.4, gate: 0.5}}")
         series = check_series(d, a.bin, None, "candump log, gated stage")
         gated = series.get("gated-stage", {}).get("args", [])
         check(gated == ["--F", "200", "--alpha", "4", "--T", series["median"]["args"][5],
