@@ -223,14 +223,14 @@ struct SearchRange {
   bool contains(double e) const { return e >= -1e-9 && e <= decades + 1e-9; }
 };
 
-// From moving the signal's range R once over the whole recording (c = R / N^2) to jumping it in
-// one sample (c = R). A recording without range or noise still gets one: the size of its
-// median, at least 1.
 // R: the kept values' 1st to 99th percentile.
 double kept_range(const std::vector<double>& kept_values) {
   return quantile(kept_values, 0.99) - quantile(kept_values, 0.01);
 }
 
+// From moving the signal's range R once over the whole recording (c = R / N^2) to jumping it in
+// one sample (c = R). A recording without range or noise still gets one: the size of its
+// median, at least 1.
 SearchRange search_range(const std::vector<double>& kept_values, size_t n, double T,
                          Diagnostics& dg) {
   const double R = kept_range(kept_values);
@@ -622,7 +622,12 @@ Lattice lattice_of(std::vector<double> kept_values, double R) {
 // on steps-spikes recordings whose noise is white). lattice: the kept values' step.
 struct StepsAndNoise {
   std::vector<Step> steps;
+  std::vector<double> steady;  // the samples without the steps (empty where there are none)
   NoiseEstimate noise;
+  // The samples without the steps: u itself where there are none.
+  std::span<const double> of(std::span<const double> u) const {
+    return steps.empty() ? u : std::span<const double>(steady);
+  }
 };
 StepsAndNoise steps_and_noise(std::span<const double> u, const Classified& c, const Options& o,
                               size_t edge, double lattice, Diagnostics& dg) {
@@ -630,9 +635,9 @@ StepsAndNoise steps_and_noise(std::span<const double> u, const Classified& c, co
   if (o.find_steps)
     s.steps =
         find_steps(u, c.keep, c.mask.level, c.mask.scale, lattice, o.hampel_level_half_window);
+  if (!s.steps.empty()) s.steady = without_steps(u, s.steps);
   dg.steps = s.steps.size();
-  s.noise = describe_noise(s.steps.empty() ? u : without_steps(u, s.steps), c.keep, edge,
-                           o.correlation_threshold, dg);
+  s.noise = describe_noise(s.of(u), c.keep, edge, o.correlation_threshold, dg);
   return s;
 }
 
@@ -862,8 +867,7 @@ Result tune(std::span<const double> u, double T, const Options& o) {
     }
     if (o.score == Score::sure && o.gated_stage) {
       // (Its start from the readings without their steps, which it would read as motion.)
-      const double lambda0 =
-          kalman_ratio(steps.empty() ? u : without_steps(u, steps), T, c.mask).ratio * T * T;
+      const double lambda0 = kalman_ratio(sn.of(u), T, c.mask).ratio * T * T;
       // On a lattice the noise estimate can be ~0: the gate takes the step's rounding error then.
       const double sigma =
           std::max(std::sqrt(noise.gamma0), dg.quantisation_step / std::sqrt(12.0));
