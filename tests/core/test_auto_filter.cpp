@@ -256,6 +256,100 @@ TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   EXPECT_GE(seen, 3u);
 }
 
+// search = hill: two lanes beside the live F (F / s and F x s) that climb towards the better side.
+// From 100 times too high and too low it must reach within 1.15 of the best fixed F's RMSE (a
+// truth-seeing grid) and within 3 times that F, as the ladder does; every switch bumpless; the
+// lanes it reports around the live F; and a hill with what it cannot do (the objective
+// derivative, adapt_alpha) refused.
+TEST(AutoFilterHill, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
+  const size_t n = 60000;
+  for (uint32_t seed : {1u, 2u}) {
+    const Recording r = sine(n, 0.2, seed);
+    const Best b = best_fixed(r, 4.0, 40000, n);
+    for (double start : {b.F * 100.0, b.F / 100.0}) {
+      qsmf::AutoParams<double> p = auto_params(start);
+      p.search = qsmf::AutoSearch::hill;
+      qsmf::AutoFilter<double, 4> a{p};
+      ASSERT_EQ(a.status(), qsmf::Status::ok);
+      const std::vector<double> y = run(a, r.u);
+      const double got = rmse(y, r.truth, 40000, n);
+      std::printf("hill seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = "
+                  "%.3f, %u switches\n",
+                  seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+      EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
+      EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
+      EXPECT_GE(a.switches(), 2u);  // 100 times off is more than one step of 4 away
+      // The lanes lie on either side of the live F.
+      EXPECT_LT(a.candidate_F(0), a.params().F);
+      EXPECT_GT(a.candidate_F(1), a.params().F);
+      EXPECT_EQ(a.candidate_F(2), 0.0);
+    }
+  }
+}
+
+TEST(AutoFilterHill, ASwitchDoesNotMakeTheOutputJump) {
+  const Recording r = sine(30000, 0.2, 3);
+  qsmf::AutoParams<double> p = auto_params(1e7);
+  p.search = qsmf::AutoSearch::hill;
+  qsmf::AutoFilter<double, 4> a{p};
+  ASSERT_EQ(a.status(), qsmf::Status::ok);
+  a.reset(r.u[0]);
+  uint32_t seen = 0;
+  for (size_t k = 0; k < r.u.size(); ++k) {
+    const double x1 = a.value(), v = a.derivative() * kT, c = a.params().F * kT * kT;
+    const uint32_t before = a.switches();
+    a.step(r.u[k]);
+    EXPECT_LE(std::fabs(a.value() - x1), (std::fabs(v) + 4.0 * c) * (1 + 1e-12)) << "step " << k;
+    if (a.switches() != before) ++seen;
+  }
+  EXPECT_GE(seen, 3u);
+}
+
+TEST(AutoFilterHill, ImpulseBurstsDoNotDriveFUp) {
+  const size_t n = 30000;
+  for (const bool echo : {false, true}) {
+    for (uint32_t seed : {1u, 2u}) {
+      const Recording r = with_bursts(n, seed, echo);
+      const Best b = best_fixed(r, 4.0, 20000, n);
+      qsmf::AutoParams<double> p = auto_params(qsmf::auto_start_F(1.0, 1e7));
+      p.search = qsmf::AutoSearch::hill;
+      qsmf::AutoFilter<double, 8> a{p};
+      const std::vector<double> y = run(a, r.u);
+      const double got = rmse(y, r.truth, 20000, n);
+      std::printf("hill %s seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f\n",
+                  echo ? "false echoes" : "bursts", seed, a.params().F, b.F, got, b.rmse,
+                  got / b.rmse);
+      EXPECT_LT(got / b.rmse, 2.5) << (echo ? "echoes" : "bursts") << " seed " << seed;
+      EXPECT_LT(a.params().F, 30.0 * b.F);
+    }
+  }
+}
+
+TEST(AutoFilterHill, RefusesWhatItCannotDoAndBadSamples) {
+  qsmf::AutoParams<double> p = auto_params(100.0);
+  p.search = qsmf::AutoSearch::hill;
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::ok);
+  p.objective = qsmf::AutoObjective::derivative;
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::bad_param);
+  p.objective = qsmf::AutoObjective::value;
+  p.adapt_alpha = true;
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::bad_param);
+  p.adapt_alpha = false;
+  p.search = static_cast<qsmf::AutoSearch>(7);
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::bad_param);
+  // A NaN is refused, counted, and leaves the output where it was; float builds too.
+  qsmf::AutoParams<float> pf{{100.0f, 4.0f, 0.001f}, 1.0f, 1e7f};
+  pf.search = qsmf::AutoSearch::hill;
+  qsmf::AutoFilter<float, 4> a{pf};
+  ASSERT_EQ(a.status(), qsmf::Status::ok);
+  a.reset(1.0f);
+  for (int k = 0; k < 1000; ++k) a.step(1.0f + 0.01f * float(k % 3));
+  const float held = a.value();
+  EXPECT_EQ(a.step(std::numeric_limits<float>::quiet_NaN()), held);
+  EXPECT_EQ(a.rejected(), 1u);
+  EXPECT_EQ(a.value(), held);
+}
+
 // step(u, dt): dt == T is step(u), bit for bit; another dt steps the live filter as Filter's
 // step(u, dt) does (nothing is scored, so nothing switches), and a dt that Filter refuses is
 // counted in rejected().

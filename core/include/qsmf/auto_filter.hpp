@@ -93,8 +93,21 @@
 // first epoch (memory_s / 4) scores nothing (the noise estimate settles). A switch takes effect
 // after the sample that made it. step(u, dt) with dt != T steps every filter over dt and scores
 // nothing (with jittered timestamps on every sample it never adapts).
-//EXP-BEGIN
-//EXP-END
+//
+// search = hill (AutoSearch::hill, value objective, alpha fixed): instead of the ladder, the two
+// lanes run for as long as they are not beaten, at F / s and F x s around the live F, and are
+// compared with the live filter on every scored sample since they started (after a burn-in of a
+// 32nd of the memory): paired over the same readings, so a rare burst counts for every filter
+// alike, where the ladder compares each rung on its own windows. Once a lane has been scored for
+// a quarter of the memory and beats the live error by the margin,
+// the live F takes its F (bumpless, as above) and both lanes start again around it. The step s
+// starts at `ratio`, is squared after a switch the same way as the last (up to 64: from a start
+// three decades off, four switches) and square-rooted after one the other way (down to sqrt 2);
+// when both lanes have been scored for a whole memory and neither wins, s is square-rooted too (the
+// best F lies between them), and at sqrt 2 their sums are halved instead, so that they follow a
+// change. The lag guard raises F 8 times at once. Measured (docs/tuning.md, "Self-tuning"):
+// recommended stationary classes 1.07 the offline tuner's error (median) where the ladder gives
+// 1.16; changing classes 1.29 each regime's best where it gives 1.32. K is unused by it.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -109,6 +122,9 @@ namespace qsmf {
 
 // What the scores estimate: the error of the value x1, or of the derivative x2.
 enum class AutoObjective : uint8_t { value, derivative };
+// How the candidates are chosen: a ladder of K rungs taken in turns, or two lanes beside the live
+// F that climb towards the better side (see the header's comment, "search = hill").
+enum class AutoSearch : uint8_t { ladder, hill };
 
 template <class R> struct AutoParams {
   static_assert(detail::is_floating<R>, "qsmf::AutoParams<R>: R must be float or double");
@@ -120,6 +136,7 @@ template <class R> struct AutoParams {
   R margin = R(0.05);  // a candidate must be this much better (0 <= margin < 1)
   AutoObjective objective = AutoObjective::value;
   bool adapt_alpha = false;  // also choose alpha, start.alpha x 2^i in [1, 8] (float only)
+  AutoSearch search = AutoSearch::ladder;  // hill: the objective value, alpha fixed
 };
 
 // Where the front ends start an AutoFilter given only its range. For the value, 7/8 of the way
@@ -167,6 +184,9 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
   if (p.objective != AutoObjective::value && p.objective != AutoObjective::derivative)
     return Status::bad_param;
+  if (p.search != AutoSearch::ladder &&
+      !(p.search == AutoSearch::hill && p.objective == AutoObjective::value && !p.adapt_alpha))
+    return Status::bad_param;
   return Status::ok;
 }
 
@@ -202,6 +222,20 @@ template <class R, size_t K> class AutoFilter {
     for (size_t j = 0; j < K; ++j) {
       rung_factor_[j] = f;
       f = f * half_step * half_step;
+    }
+    if (p.search == AutoSearch::hill) {
+      hill_ = true;
+      step_ = p.ratio;
+      // Burn-in a 32nd of the memory (a lane runs far longer than a ladder's window, so little
+      // is lost by it; an eighth made the stationary classes 1.13 the offline tuner's, a
+      // quarter 1.10); a judgement after a quarter of the memory's scored samples, the step
+      // shortened after a whole memory's.
+      burn_ = epoch_ / 8u;
+      hill_min_ = epoch_ / 2u > 0u ? epoch_ / 2u : 1u;
+      hill_max_ = 2u * epoch_;
+      lanes_[1].rung = 1;  // lane 0 below the live F, lane 1 above
+      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+      return;
     }
     for (size_t i = 0; i < lanes; ++i) start_window(lanes_[i]);
   }
@@ -288,7 +322,7 @@ template <class R, size_t K> class AutoFilter {
   constexpr Params<R> params() const { return Params<R>{F_, alpha_, p_.start.T}; }
   // Candidate j's F now (j < K), for reports.
   constexpr R candidate_F(size_t j) const {
-    return j < K && status_ == Status::ok ? rung_F(j) : R(0);
+    return j < (hill_ ? lanes : K) && status_ == Status::ok ? rung_F(j) : R(0);
   }
   // The running estimates, for reports: the noise variance s2 and the live filter's error.
   constexpr R noise_variance() const { return s2_; }
@@ -527,7 +561,7 @@ template <class R, size_t K> class AutoFilter {
     lag_n_ = sign == 0 || sign != lag_sign_ ? 0u : lag_n_ + 1u;
     lag_sign_ = sign;
     if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == none && F_ < p_.F_max) {
-      switch_to_ = K / 2 + 1;
+      switch_to_ = hill_ ? hill_raise : K / 2 + 1;
       lag_n_ = 0;
     }
     suspect_ = masked;
@@ -540,6 +574,7 @@ template <class R, size_t K> class AutoFilter {
   // candidates are judged half-way between two window ends, and a switch made on the odd sample
   // after: the costly samples never coincide.
   constexpr void schedule() {
+    if (hill_) return hill_schedule();
     ++tick_;
     const bool ends = tick_ >= part_;
     if (!ends || part_ < 3u) {  // (with windows this short, the samples cannot be kept apart)
@@ -561,6 +596,69 @@ template <class R, size_t K> class AutoFilter {
       scan_ = 0;
       scan_best_ = none;
     }
+  }
+
+  // search = hill: a lane starts again (at its F around the live one) from the live state, or
+  // from the anchor's where an impulse has thrown the live filter off it (start_window's reason).
+  constexpr void hill_start(Lane& l) {
+    const uint32_t rung = l.rung;
+    start_window(l);
+    l.rung = rung;
+    l.t.k = terms(rung_F(rung), alpha_);
+  }
+
+  // search = hill, on the odd samples: a switch the lag guard or the last judgement asked for;
+  // else every part_ odd samples, the judgement of the two lanes against the live filter.
+  constexpr void hill_schedule() {
+    if (switch_to_ < none) {
+      const size_t j = switch_to_;
+      switch_to_ = none;
+      switch_to(j);  // to the F the lane had, before its step changes
+      if (j < lanes) {
+        // The same way as the last switch: take longer steps; the other way: shorter.
+        const int8_t dir = j == 0 ? int8_t(-1) : int8_t(1);
+        if (dir == last_dir_)
+          step_ = step_ * step_ > hill_step_max ? hill_step_max : step_ * step_;
+        else
+          shorten_step();
+        last_dir_ = dir;
+      }
+      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+      return;
+    }
+    if (++tick_ < part_) return;
+    tick_ = 0;
+    const R live_mse = live_error();
+    size_t best = none;
+    R best_gain = R(0);
+    bool both_long = true;
+    for (size_t i = 0; i < lanes; ++i) {
+      const Lane& l = lanes_[i];
+      if (l.scored < hill_max_) both_long = false;
+      if (l.scored < hill_min_) continue;
+      const R g = l.diff / R(l.scored);
+      if (best == none || g < best_gain) best = i, best_gain = g;
+    }
+    if (best != none && live_mse > R(0) && best_gain < -p_.margin * live_mse) {
+      switch_to_ = best;  // on the next odd sample
+      return;
+    }
+    if (!both_long) return;
+    // (A step square-rooted down to sqrt 2 may round a little above it.)
+    if (step_ > hill_step_min * R(1.0001)) {  // neither side better: the best F lies between
+      shorten_step();
+      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+    } else {  // at the finest step, forget half of what they found, to follow a change
+      for (size_t i = 0; i < lanes; ++i) {
+        lanes_[i].diff = lanes_[i].diff * R(0.5);
+        lanes_[i].scored = lanes_[i].scored / 2u;
+      }
+    }
+  }
+
+  constexpr void shorten_step() {
+    step_ = detail::sqrt(step_);
+    if (step_ < hill_step_min) step_ = hill_step_min;
   }
 
   constexpr void end_window(const Lane& l) {
@@ -787,14 +885,23 @@ template <class R, size_t K> class AutoFilter {
   // with adapt_alpha, rungs K and K + 1 are the live F at half and twice the live alpha (within
   // [1, 8]: at an end, the live alpha itself, which cannot win).
   constexpr R rung_F(size_t j) const {
+    if (hill_) {
+      const R f = j == 0 ? F_ / step_ : (j == 1 ? F_ * step_ : F_ * R(8));
+      return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
+    }
     const R f = j < K ? F_ * rung_factor_[j] : F_ * rung_alpha(j) / alpha_;
     return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
   }
   constexpr R rung_alpha(size_t j) const {
-    if (j < K) return alpha_;
+    if (hill_ || j < K) return alpha_;
     const R a = j == K ? alpha_ * R(0.5) : alpha_ * R(2);
     return a < auto_alpha_min<R> || a > auto_alpha_max<R> ? alpha_ : a;
   }
+  // search = hill's steps in F: from sqrt 2 (the best F's error is flat within it) to 64 (from
+  // a start three decades off, four switches).
+  static constexpr R hill_step_min = R(1.4142135623730951);
+  static constexpr R hill_step_max = R(64);
+  static constexpr size_t hill_raise = 2;  // rung_F(2): the lag guard's F x 8
   static constexpr size_t side(size_t j) { return j < K / 2 ? 0u : (j < K ? 1u : j); }
 
   AutoParams<R> p_;
@@ -850,6 +957,14 @@ template <class R, size_t K> class AutoFilter {
   size_t scan_best_ = none;
   R scan_gain_ = R(0);
   bool odd_ = true;  // the last sample was odd: the first is even, scored
+  // search = hill's state: the step in F of the two lanes, the way of the last switch (-1 down,
+  // 1 up, 0 none yet), and the scored samples a lane needs before a judgement and after which
+  // the step shortens.
+  bool hill_ = false;
+  int8_t last_dir_ = 0;
+  R step_ = R(4);
+  uint32_t hill_min_ = 1;
+  uint32_t hill_max_ = 1;
   // The objective derivative's state (step_derivative): the means of the last ref_taps blocks,
   // twice so that the FIR reads them in one run; the x2 of the live filter and the lanes at the
   // centres of the last hist_len blocks; the block being gathered; clean blocks in a row.

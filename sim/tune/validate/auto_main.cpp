@@ -3,7 +3,7 @@
 //   qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]
 //                      [--memory S | --memory-fraction F] [--start FRACTION]
 //                      [--settle FRACTION] [--objective value|derivative] [--alpha 4|auto]
-//                      [--markdown]
+//                      [--search ladder|hill] [--markdown]
 //                      [--trace FILE.csv] [--detail]
 //                      [--check [--max-changing M] [--max-median M] [--max-worst W]
 //                               [--no-beat-single]]
@@ -41,7 +41,7 @@ const char* const usage_text =
     "usage: qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]\n"
     "                          [--memory S | --memory-fraction F] [--start FRACTION]\n"
     "                          [--settle FRACTION] [--objective value|derivative]\n"
-    "                          [--alpha 4|auto] [--markdown]\n"
+    "                          [--alpha 4|auto] [--search ladder|hill] [--markdown]\n"
     "                          [--trace FILE.csv] [--detail]\n"
     "                          [--check [--max-changing M] [--max-median M] [--max-worst W]\n"
     "                                   [--no-beat-single]]\n"
@@ -55,7 +55,9 @@ const char* const usage_text =
     "is below the best single fixed's; and the recommended stationary median <= --max-median\n"
     "(1.10) and worst <= --max-worst (1.30): issue 21's targets by default. --objective\n"
     "derivative: AutoFilter's objective derivative, every RMSE x2's against the truth's\n"
-    "derivative (the regimes' best fixed for x2; the offline tuner's objective derivative).\n";
+    "derivative (the regimes' best fixed for x2; the offline tuner's objective derivative).\n"
+    "--search hill: AutoParams::search = hill (two lanes that climb towards the better F) in\n"
+    "place of the ladder of 8 rungs. --detail: every recording's figures on stderr.\n";
 
 [[noreturn]] void usage(const std::string& why) {
   const char* const hint = " (see --help)";
@@ -121,6 +123,10 @@ int main(int argc, char** argv) {
       const std::string v = value();
       if (v != "auto" && v != "4") usage("--alpha: '" + v + "' is not auto or 4");
       opt.adapt_alpha = v == "auto";
+    } else if (a == "--search") {
+      const std::string v = value();
+      if (v != "ladder" && v != "hill") usage("--search: '" + v + "' is not ladder or hill");
+      opt.hill = v == "hill";
     } else if (a == "--markdown")
       markdown = true;
     else if (a == "--trace")
@@ -213,6 +219,12 @@ int main(int argc, char** argv) {
         hi.push_back(row.converge_high_s);
         lo.push_back(row.converge_low_s);
         len.push_back(row.seconds);
+        if (detail)
+          std::fprintf(stderr,
+                       "%s seed %llu: auto/tuner %.4g (from %.2f s); tuner F %.4g alpha %g; "
+                       "AutoFilter's F at the end %.4g after %u switches\n",
+                       c.name.c_str(), (unsigned long long)row.seed, row.ratio(), row.from_s,
+                       row.tuned_F, row.tuned_alpha, row.auto_F, row.switches);
       }
       if (c.recommended) rec.insert(rec.end(), r.begin(), r.end());
       std::printf(

@@ -36,6 +36,7 @@ AutoRun run_auto(const qsmf::sim::Trace& tr, const std::vector<double>& sentinel
   p.memory_s = o.memory_s;
   if (o.derivative) p.objective = AutoObjective::derivative;
   p.adapt_alpha = o.adapt_alpha;
+  if (o.hill) p.search = AutoSearch::hill;
   AutoFilter<double, K> f{p};
   if (f.status() != Status::ok)
     throw std::runtime_error(std::string("AutoFilter refused its parameters: ") +
@@ -191,6 +192,7 @@ StationaryRow validate_stationary(const Recording& r, const AutoOptions& o) {
   row.seconds = double(tr.size()) * tr.T;
   const Result off = offline(tr, r.cls->sentinels, o.derivative);
   row.tuned_F = off.F;
+  row.tuned_alpha = off.alpha;
   std::vector<SampleClass> cls(tr.size(), SampleClass::kept);
   if (off.hold_sentinels) cls = held(tr, r.cls->sentinels);
   std::vector<double> x2;

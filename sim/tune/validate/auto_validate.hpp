@@ -35,6 +35,8 @@ struct AutoOptions {
   bool derivative = false;
   // alpha chosen too (AutoParams::adapt_alpha, qsmf-filter --alpha auto), from 4.
   bool adapt_alpha = false;
+  // AutoParams::search = hill in place of the ladder (qsmf-auto-validate --search hill).
+  bool hill = false;
 };
 
 struct Regime {
@@ -73,6 +75,7 @@ struct StationaryRow {
   double from_s = 0;
   double auto_rmse = 0, tuned_rmse = 0;
   double tuned_F = 0, auto_F = 0;  // the offline choice; AutoFilter's F at the end
+  double tuned_alpha = 0;
   unsigned switches = 0;
   // Started at tuned_F x 100 and / 100: the first time (s) from which its RMSE over the rest of
   // the recording stays within 1.10 of the offline choice's over the same samples (NaN: never).

@@ -5,7 +5,9 @@
 # tenth of each recording), and its F over time on seed 1 of each changing class.
 #   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative]
 #   (defaults: build/default, auto-out; `derivative`: the objective derivative's tables, x2 judged
-#   against the truth's derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md)
+#   against the truth's derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md;
+#   `hill`: the same tables for AutoParams::search = hill, in OUT_DIR/changing-hill.md and
+#   stationary-hill.md)
 set -euo pipefail
 build=${1:-build/default}
 out=${2:-auto-out}
@@ -16,6 +18,14 @@ if [[ ${3:-} == derivative ]]; then
   "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 \
     --objective derivative --markdown | tee "$out/stationary-derivative.md"
   echo "wrote $out/changing-derivative.md, $out/stationary-derivative.md" >&2
+  exit 0
+fi
+if [[ ${3:-} == hill ]]; then
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --search hill --markdown |
+    tee "$out/changing-hill.md"
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 \
+    --search hill --markdown | tee "$out/stationary-hill.md"
+  echo "wrote $out/changing-hill.md, $out/stationary-hill.md" >&2
   exit 0
 fi
 "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --markdown --trace "$out/trace.csv" |
