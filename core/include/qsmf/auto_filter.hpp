@@ -228,7 +228,7 @@ template <class R, size_t K> class AutoFilter {
       step_ = p.ratio;
       // Burn-in a 32nd of the memory (a lane runs far longer than a ladder's window, so little
       // is lost by it; an eighth made the stationary classes 1.13 the offline tuner's, a
-      // quarter 1.10); a judgement after a quarter of the memory's scored samples, the step
+      // sixteenth 1.10); a judgement after a quarter of the memory's scored samples, the step
       // shortened after a whole memory's.
       burn_ = epoch_ / 8u;
       hill_min_ = epoch_ / 2u > 0u ? epoch_ / 2u : 1u;
