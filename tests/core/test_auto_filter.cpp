@@ -273,9 +273,10 @@ TEST(AutoFilterHill, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
       ASSERT_EQ(a.status(), qsmf::Status::ok);
       const std::vector<double> y = run(a, r.u);
       const double got = rmse(y, r.truth, 40000, n);
-      std::printf("hill seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = "
-                  "%.3f, %u switches\n",
-                  seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+      std::printf(
+          "hill seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = "
+          "%.3f, %u switches\n",
+          seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
       EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
       EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
       EXPECT_GE(a.switches(), 2u);  // 100 times off is more than one step of 4 away
