@@ -320,8 +320,10 @@ TEST(AutoFilterHill, ImpulseBurstsDoNotDriveFUp) {
       std::printf("hill %s seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f\n",
                   echo ? "false echoes" : "bursts", seed, a.params().F, b.F, got, b.rmse,
                   got / b.rmse);
-      EXPECT_LT(got / b.rmse, 2.5) << (echo ? "echoes" : "bursts") << " seed " << seed;
-      EXPECT_LT(a.params().F, 30.0 * b.F);
+      // Measured 1.00-1.21 (the ladder 1.06-1.89; 1.60-1.94 before the lag guard ignored the
+      // way back after an impulse).
+      EXPECT_LT(got / b.rmse, 1.4) << (echo ? "echoes" : "bursts") << " seed " << seed;
+      EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0));
     }
   }
 }

@@ -99,15 +99,17 @@
 // compared with the live filter on every scored sample since they started (after a burn-in of a
 // 32nd of the memory): paired over the same readings, so a rare burst counts for every filter
 // alike, where the ladder compares each rung on its own windows. Once a lane has been scored for
-// a quarter of the memory and beats the live error by the margin,
-// the live F takes its F (bumpless, as above) and both lanes start again around it. The step s
-// starts at `ratio`, is squared after a switch the same way as the last (up to 64: from a start
-// three decades off, four switches) and square-rooted after one the other way (down to sqrt 2);
-// when both lanes have been scored for a whole memory and neither wins, s is square-rooted too (the
-// best F lies between them), and at sqrt 2 their sums are halved instead, so that they follow a
-// change. The lag guard raises F 8 times at once. Measured (docs/tuning.md, "Self-tuning"):
-// recommended stationary classes 1.07 the offline tuner's error (median) where the ladder gives
-// 1.16; changing classes 1.29 each regime's best where it gives 1.32. K is unused by it.
+// a quarter of the memory and beats the live error by the margin, the live F takes its F
+// (bumpless, as above) and both lanes start again around it. The step s starts at `ratio`, is
+// squared after a switch the same way as the last (up to 64: from a start three decades off, four
+// switches) and square-rooted after one the other way (down to sqrt 2); when both lanes have been
+// scored for a whole memory and neither wins, s is square-rooted too (the best F lies between
+// them), and at sqrt 2 their sums are halved instead, so that they follow a change. The lag
+// guard raises F 8 times at once and starts the steps again at `ratio`; it ignores the live
+// filter's way back after an impulse. The noise estimate forgets 4 times faster than the scores.
+// Measured (docs/tuning.md, "Self-tuning"): recommended stationary classes 1.07 the offline
+// tuner's error (median) where the ladder gives 1.16; changing classes 1.23 each regime's best
+// where it gives 1.32, below the best single fixed tuning on 4 classes of 5. K is unused by it.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -208,6 +210,7 @@ template <class R, size_t K> class AutoFilter {
     rungs_ = p.adapt_alpha ? uint32_t(K + 2) : uint32_t(K);
     live_.k = terms(F_, alpha_);
     gain_ = R(2) * p.start.T / p.memory_s;  // per scored sample, every other one
+    obs_gain_ = gain_;
     epoch_ = uint32_t(p.memory_s / p.start.T / R(4));
     // Windows of an eighth of the memory (half an epoch), a lane's window ending every part_
     // odd samples: a round of the K rungs takes K / lanes windows. A window is 4 part_ samples;
@@ -226,6 +229,14 @@ template <class R, size_t K> class AutoFilter {
     if (p.search == AutoSearch::hill) {
       hill_ = true;
       step_ = p.ratio;
+      // The noise estimate and the mask's usual residual forget 4 times faster than the scores
+      // (a quarter of the memory): after the noise grows, an s2 still the old one makes SURE's
+      // penalty 2 s2 dx1/du too small, and the lanes then favour the F that follows the noise
+      // (noise-x6: F went up 10 times after the change, where its best is 2 times lower; with
+      // this the changing classes went from 1.29 to 1.24 their regimes' best, the stationary
+      // ones stayed at 1.07). (On the ladder it helped the changing classes as much and made
+      // the stationary ones 1.24, so the ladder keeps one time constant.)
+      obs_gain_ = R(4) * gain_;
       // Burn-in a 32nd of the memory (a lane runs far longer than a ladder's window, so little
       // is lost by it; an eighth made the stationary classes 1.13 the offline tuner's, a
       // sixteenth 1.10); a judgement after a quarter of the memory's scored samples, the step
@@ -489,7 +500,7 @@ template <class R, size_t K> class AutoFilter {
     // observation on) so that an impulse moves it little; the sums start at 0, so each mean is
     // its sum over the weight gathered (w -> 1), which keeps the first seconds unbiased (a clip
     // against a mean still rising from 0 would hold it near 0 for tens of seconds).
-    w_obs_ += gain_ * (R(1) - w_obs_);
+    w_obs_ += obs_gain_ * (R(1) - w_obs_);
     const R inv_w = R(1) / w_obs_;
     const R mean_e = acc_e_ * inv_w, mean_r = acc_r_ * inv_w;  // of the samples before
     const R limit = R(5) * mean_r;
@@ -509,7 +520,7 @@ template <class R, size_t K> class AutoFilter {
     if (!masked && !odd_bad && !last_bad_) {
       const R e = detail::abs(u - R(2) * u1_ + u2_);
       // (A mean of exactly 0, a quantised input at rest, clips nothing: it could never grow.)
-      acc_e_ += gain_ * ((e < R(3) * mean_e || !(mean_e > R(0)) ? e : R(3) * mean_e) - acc_e_);
+      acc_e_ += obs_gain_ * ((e < R(3) * mean_e || !(mean_e > R(0)) ? e : R(3) * mean_e) - acc_e_);
     }
     last_bad_ = masked;
     // E|e| = sqrt(2/pi) sd(e) for Gaussian e, and Var(e) = 6 s2: s2 = (pi/2) E|e|^2 / 6.
@@ -519,7 +530,7 @@ template <class R, size_t K> class AutoFilter {
     mean_r_ = mean_r;  // for the objective derivative's mask of every sample
     // Updated on masked samples too (clipped), so that it follows noise that grows: it would
     // otherwise mask the new noise for good.
-    acc_r_ += gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
+    acc_r_ += obs_gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
     if (masked) {
       anchor_ = pa;  // coasts
       ++masked_run_;
@@ -560,6 +571,20 @@ template <class R, size_t K> class AutoFilter {
                                          : int8_t(0);
     lag_n_ = sign == 0 || sign != lag_sign_ ? 0u : lag_n_ + 1u;
     lag_sign_ = sign;
+    if (hill_) {
+      // search = hill: after an impulse the live filter's way back is a run of one sign too, and
+      // on dense bursts it raised F at every other burst (2.85 the offline tuner's there, 2.13
+      // without): no run counts until the live filter is back on the anchor or within its usual
+      // residual, for at most 32 scored samples (a lag with impulses in it still raises).
+      if (resolve_ == Resolve::impulse)
+        thrown_ = 32u;
+      else if (live_ok_ || sign == 0)
+        thrown_ = 0;
+      if (thrown_ > 0u) {
+        --thrown_;
+        lag_n_ = 0;
+      }
+    }
     if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == none && F_ < p_.F_max) {
       switch_to_ = hill_ ? hill_raise : K / 2 + 1;
       lag_n_ = 0;
@@ -622,6 +647,12 @@ template <class R, size_t K> class AutoFilter {
         else
           shorten_step();
         last_dir_ = dir;
+      } else {
+        // The lag guard's raise: the steps that led here were too long the other way; start
+        // again from the first step (on dense bursts a step of 64 right after a raise took F
+        // up 64 times).
+        if (step_ > p_.ratio) step_ = p_.ratio;
+        last_dir_ = 0;
       }
       for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
       return;
@@ -916,6 +947,7 @@ template <class R, size_t K> class AutoFilter {
   R alpha_ = R(0);      // the live alpha (start.alpha unless adapt_alpha)
   uint32_t rungs_ = K;  // the candidates of a round: K, and 2 alpha rungs with adapt_alpha
   R gain_ = R(0);
+  R obs_gain_ = R(0);  // the noise estimate's and the mask's: gain_, or 4 gain_ for hill
   R inv_window_ = R(0);
   R s2_ = R(0);
   R two_s2_ = R(0);
@@ -961,6 +993,7 @@ template <class R, size_t K> class AutoFilter {
   // 1 up, 0 none yet), and the scored samples a lane needs before a judgement and after which
   // the step shortens.
   bool hill_ = false;
+  uint32_t thrown_ = 0;  // scored samples the lag guard still ignores after an impulse
   int8_t last_dir_ = 0;
   R step_ = R(4);
   uint32_t hill_min_ = 1;

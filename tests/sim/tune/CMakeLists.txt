@@ -50,9 +50,9 @@ add_test(NAME tune.auto_validation COMMAND $<TARGET_FILE:qsmf-auto-validate> --s
                                           --max-median 1.5 --max-worst 12 --no-beat-single)
 set_tests_properties(tune.auto_validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 # The same guard for AutoParams::search = hill (qsmf-auto-validate --search hill): on these seeds
-# 1.31, 1.18 and 4.2 (12 seeds: 1.29 and 1.07, worst 9.6; docs/tuning.md "Self-tuning"). About 3 s.
+# 1.19, 1.12 and 3.4 (12 seeds: 1.23 and 1.07, worst 7.6; docs/tuning.md "Self-tuning"). About 3 s.
 add_test(NAME tune.auto_validation_hill COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2
                                                --part all --memory-fraction 0.1 --search hill
-                                               --check --max-changing 1.5 --max-median 1.35
-                                               --max-worst 8 --no-beat-single)
+                                               --check --max-changing 1.4 --max-median 1.3
+                                               --max-worst 6 --no-beat-single)
 set_tests_properties(tune.auto_validation_hill PROPERTIES LABELS "sim;tune" TIMEOUT 300)
