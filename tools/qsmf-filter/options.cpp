@@ -432,6 +432,10 @@ Filter:
                                 (default) or of x2 (judged against later readings, so its
                                 scores lag the input by about 10 blocks of readings)
                             --ladder R   the candidates' step in F (default 4)
+                            --search ladder|hill  how the candidates are chosen: the ladder of
+                                8 taken in turns (default), or two lanes beside the live F that
+                                climb towards the better one (the objective value, a fixed
+                                alpha; docs/tuning.md "Self-tuning")
                             --memory-s S the scores' time constant in s (default 10, >= 8 T)
                             --margin M   how much better a candidate must score to take over
                                 (default 0.05)

@@ -29,6 +29,7 @@ inline AutoParams<double> auto_params(const ChannelConfig& c) {
   AutoParams<double> p{{c.F, c.alpha, c.T}, c.F_min, c.F_max};
   p.objective = c.objective == TuneFor::derivative ? qsmf::AutoObjective::derivative
                                                    : qsmf::AutoObjective::value;
+  p.search = c.search;
   return p;
 }
 

@@ -88,6 +88,8 @@ constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
 constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
 constexpr Choice<TuneFor> tune_fors[] = {{"value", TuneFor::value},
                                          {"derivative", TuneFor::derivative}};
+constexpr Choice<qsmf::AutoSearch> searches[] = {{"ladder", qsmf::AutoSearch::ladder},
+                                                 {"hill", qsmf::AutoSearch::hill}};
 constexpr Choice<Velocity> velocities[] = {
     {"x2", Velocity::x2}, {"stage", Velocity::stage}, {"gated", Velocity::gated}};
 
@@ -229,6 +231,7 @@ enum class K : uint8_t {
   F_min,
   F_max,      // [channel] with F = auto
   objective,  // [channel] with F = auto
+  search,     // [channel] with F = auto
   count
 };
 constexpr size_t key_count = size_t(K::count);
@@ -503,6 +506,11 @@ constexpr Key keys[] = {
      [](const NC&, const CC& c) { return word_of(tune_fors, c.objective); },
      "with F = auto: the error the filter's scores estimate, `value` (x1's) or `derivative` "
      "(x2's, a velocity: its F ends lower)"},
+    {K::search, "search", Where::channel, Need::optional,
+     [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, searches, c.search); },
+     [](const NC&, const CC& c) { return word_of(searches, c.search); },
+     "with F = auto: how the candidates are chosen, `ladder` (8 taken in turns) or `hill` (two "
+     "lanes beside the live F that climb towards the better one; objective = value only)"},
 };
 
 constexpr bool keys_in_order() {
@@ -595,10 +603,14 @@ bool finish_dbc(Parser& p, ChannelConfig& c, const Seen& seen) {
 bool finish_F_auto(Parser& p, ChannelConfig& c, const Seen& seen) {
   const std::string section = "[channel " + c.name + "]: ";
   if (!c.F_auto) {
-    for (K k : {K::F_min, K::F_max, K::objective})
+    for (K k : {K::F_min, K::F_max, K::objective, K::search})
       if (seen.has(k)) return p.fail_line(seen.at(k), "key '" + name(k) + "': only with F = auto");
     return true;
   }
+  if (c.search == qsmf::AutoSearch::hill && c.objective == TuneFor::derivative)
+    return p.fail_line(seen.at(K::search),
+                       "key 'search': hill scores the value only, not "
+                       "objective = derivative (use search = ladder)");
   for (K k : {K::F_min, K::F_max})
     if (!seen.has(k))
       return p.fail_line(seen.at(K::F), section +

@@ -32,7 +32,7 @@ std::string with_learned_tuning(std::string_view text, const Node& node) {
     if (!in.is_auto) return std::nullopt;
     if (l.key == "F" || l.key == "alpha")
       return l.with_value(text_of(l.key == "F" ? in.F : in.alpha));
-    if (l.key == "F_min" || l.key == "F_max" || l.key == "objective")
+    if (l.key == "F_min" || l.key == "F_max" || l.key == "objective" || l.key == "search")
       return "# " + std::string(l.body) + "  # F = auto's range (qsmf-node --write-config)" +
              l.end();
     return std::nullopt;

@@ -120,7 +120,14 @@ constexpr ParamInfo auto_params[] = {
      0.0,
      true,
      {"value", "derivative"}},
-    {"adapt_alpha", "also choose alpha", true, 0.0, true, {"no", "yes"}}};
+    {"adapt_alpha", "also choose alpha", true, 0.0, true, {"no", "yes"}},
+    {"search",
+     "how the candidates are chosen: a ladder of 8 F taken in turns, or two lanes that climb "
+     "towards the better F (the objective value, alpha fixed)",
+     true,
+     0.0,
+     true,
+     {"ladder", "hill"}}};
 
 }  // namespace
 

@@ -81,7 +81,13 @@ std::string auto_culprit(const Spec& s, qsmf::Status st, const Words& w) {
     case Status::bad_F:  // the core's reason is F's alone: say the order too
       return some({F_start, F_min, F_max}) + " (0 < F_min <= F_start <= F_max)";
     case Status::bad_range: return some({F_min, F_max, alpha, T});
-    case Status::bad_param: return some({ladder, memory_s, margin, objective, adapt_alpha, T});
+    case Status::bad_param:
+      // The hill search takes neither (AutoParams' check): name the pair, and why.
+      if (s.values[search] == 1 && (s.values[objective] == 1 || s.values[adapt_alpha] == 1))
+        return w.one(search) + " with " +
+               w.one(s.values[objective] == 1 ? objective : adapt_alpha) +
+               " (the hill search scores the value at a fixed alpha)";
+      return some({ladder, memory_s, margin, objective, adapt_alpha, search, T});
     default: return "";
   }
 }

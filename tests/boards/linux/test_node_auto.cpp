@@ -160,6 +160,32 @@ TEST(NodeAuto, ObjectiveDerivativeReachesTheFilter) {
   EXPECT_NE(text.find("# objective = derivative  # F = auto's range"), std::string::npos) << text;
 }
 
+// search = hill reaches the channel's AutoFilter: on the same frames it chooses otherwise than
+// the ladder (the two are equal until one switches) and reports its live F; --write-config
+// comments the key out with the range.
+TEST(NodeAuto, SearchHillReachesTheFilter) {
+  const std::string conf = switching_conf + "search = hill\n";
+  auto h = node_of(conf);
+  auto l = node_of(switching_conf);
+  const Collect oh = run(*h, 20000), ol = run(*l, 20000);
+  ASSERT_EQ(oh.frames.size(), ol.frames.size());
+  ASSERT_TRUE(h->tuning(0).is_auto);
+  size_t differ = 0;
+  for (size_t i = 0; i < oh.frames.size(); ++i)
+    if (std::memcmp(oh.frames[i].data, ol.frames[i].data, sizeof oh.frames[i].data) != 0) ++differ;
+  EXPECT_GT(differ, 0u);
+  EXPECT_GE(h->tuning(0).switches, 1u);
+  std::printf("hill: F %.4g, %u switches; ladder: F %.4g, %u switches; %zu frames differ\n",
+              h->tuning(0).F, h->tuning(0).switches, l->tuning(0).F, l->tuning(0).switches, differ);
+  const std::string text = qsmf::node::with_learned_tuning(conf, *h);
+  qsmf::node::NodeConfig cfg;
+  std::string err;
+  ASSERT_TRUE(qsmf::node::parse_config(text, "learned.conf", cfg, err)) << err << "\n" << text;
+  EXPECT_FALSE(cfg.channels[0].F_auto);
+  EXPECT_EQ(cfg.channels[0].F, h->tuning(0).F);
+  EXPECT_NE(text.find("# search = hill  # F = auto's range"), std::string::npos) << text;
+}
+
 // sensor = dbc takes F = auto too (DbcChannel<V, AutoFilter>): the diffdrive example's left
 // wheel, in float, builds and reports its start.
 TEST(NodeAuto, ADbcChannelTakesFAuto) {

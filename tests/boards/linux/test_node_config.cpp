@@ -141,7 +141,7 @@ TEST(NodeConfig, TheExampleFileShowsEveryKey) {
     ++keys;
     EXPECT_TRUE(sets_key(example.str(), key)) << key;
   }
-  EXPECT_EQ(keys, 40u);
+  EXPECT_EQ(keys, 41u);
 }
 
 // F = auto: the range is required, ordered and only with F = auto; the first F is its geometric
@@ -180,6 +180,22 @@ TEST(NodeConfig, FAutoTakesItsRange) {
             "n.conf:7: key 'objective': only with F = auto");
   EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\nobjective = speed\n"),
             "n.conf:9: key 'objective': expected value or derivative, got 'speed'");
+  // search: the ladder (default) or the hill search, to the filter; hill scores the value only.
+  EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).search, qsmf::AutoSearch::ladder);
+  ASSERT_TRUE(
+      parse_config(head + "F = auto\nF_min = 10\nF_max = 1000\nsearch = hill\n", "n.conf", c, err))
+      << err;
+  EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).search, qsmf::AutoSearch::hill);
+  EXPECT_EQ(qsmf::node::AutoFilterOf<double>::check(qsmf::node::auto_params(c.channels[0])),
+            qsmf::Status::ok);
+  EXPECT_EQ(error_of(head + "F = 10\nsearch = hill\n"),
+            "n.conf:7: key 'search': only with F = auto");
+  EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\nsearch = climb\n"),
+            "n.conf:9: key 'search': expected ladder or hill, got 'climb'");
+  EXPECT_EQ(
+      error_of(head + "F = auto\nF_min = 10\nF_max = 100\nobjective = derivative\nsearch = hill\n"),
+      "n.conf:10: key 'search': hill scores the value only, not objective = derivative (use "
+      "search = ladder)");
 }
 
 TEST(NodeConfig, BadValuesNameFileLineAndKey) {

@@ -163,3 +163,40 @@ def test_decode_of_an_F_auto_channel_is_qsmf_auto(tmp_path, source_dir):
     x1, x2 = f(d["u"][m].astype(np.float32), d["dt"][m].astype(np.float32))
     assert np.array_equal(x1, d["x1"][m].astype(np.float32))
     assert np.array_equal(x2, d["x2"][m].astype(np.float32))
+
+
+def test_search_hill(cli):
+    # search='hill' (qsmf-filter --search hill): started about 100 times too high it switches
+    # down, each sample (21) at the F it reported after the sample before, as the ladder's; the
+    # function, qsmf.filter and qsmf-filter give the same bits, and the ladder's are others.
+    u = noisy_sine(8000, 0.05, seed=27)
+    f = qsmf.AutoFilter(T, 1.0, 1e7, F_start=4e6, memory_s=0.5, search="hill")
+    x1, Fs = [], []
+    for s in u:
+        x1.append(f.step(s))
+        Fs.append(f.F)
+    assert f.params["search"] == "hill"
+    assert f.switches >= 2 and Fs[-1] < 4e5 and len(set(Fs)) >= 3
+    assert np.max(np.abs(np.array(x1) - qsmf_switching(u, Fs, 4.0)[:, 0])) < 1e-9
+    a1, a2 = qsmf.auto(u, T, 1.0, 1e7, F_start=4e6, memory_s=0.5, search="hill")
+    b1, b2 = qsmf.filter(u, "auto", T=T, F_min=1.0, F_max=1e7, F_start=4e6, memory_s=0.5,
+                         search="hill")
+    assert np.array_equal(a1, np.array(x1)) and np.array_equal(a1, b1) and np.array_equal(a2, b2)
+    rc, out, err = cli(["--F", "auto", "--T", repr(T), "--F-min", "1", "--F-max", "1e7",
+                        "--F-start", "4e6", "--memory-s", "0.5", "--search", "hill"],
+                       "".join(f"{x!r}\n" for x in u))
+    assert rc == 0, err
+    got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
+    assert np.array_equal(got[:, 0], a1) and np.array_equal(got[:, 1], a2)
+    ladder, _ = qsmf.auto(u, T, 1.0, 1e7, F_start=4e6, memory_s=0.5)
+    assert not np.array_equal(ladder, a1)
+    # What the hill search cannot do is refused, saying why; a search it does not know too.
+    with pytest.raises(ValueError, match=r"search=hill with objective=derivative \(the hill search"):
+        qsmf.auto(u, T, 1.0, 1e7, search="hill", objective="derivative")
+    with pytest.raises(ValueError, match=r"search=hill with adapt_alpha=yes|search=hill with adapt_alpha"):
+        qsmf.auto(u, T, 1.0, 1e7, search="hill", adapt_alpha=True)
+    with pytest.raises(ValueError, match="search: expected 'ladder' or 'hill', got 'climb'"):
+        qsmf.auto(u, T, 1.0, 1e7, search="climb")
+    rc, _, err = cli(["--F", "auto", "--alpha", "auto", "--T", repr(T), "--F-min", "1",
+                      "--F-max", "1e7", "--search", "hill"], "1\n")
+    assert rc == 2 and "--search hill with --alpha auto (the hill search" in err, err

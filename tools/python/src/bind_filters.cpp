@@ -240,12 +240,13 @@ std::unique_ptr<Handle> restore(int version, const std::string& kind, const std:
   throw py::value_error("qsmf pickle: unknown filter kind '" + kind + "'");
 }
 
-// objective='value' | 'derivative' as the registry's choice 0 | 1.
-double objective_of(const std::string& o) {
-  const registry::ParamInfo& p = registry::params(Kind::auto_)[registry::auto_param::objective];
+// objective='value' | 'derivative', search='ladder' | 'hill' as the registry's choice 0 | 1.
+double choice_of(size_t param, const std::string& o) {
+  const registry::ParamInfo& p = registry::params(Kind::auto_)[param];
   if (o == p.choice[0]) return 0.0;
   if (o == p.choice[1]) return 1.0;
-  throw py::value_error("objective: expected 'value' or 'derivative', got '" + o + "'");
+  throw py::value_error(std::string(p.name) + ": expected '" + p.choice[0] + "' or '" +
+                        p.choice[1] + "', got '" + o + "'");
 }
 
 // The live tuning of an AutoFilter (kind auto always has one).
@@ -260,7 +261,7 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
   const auto def = [](size_t i) { return registry::params(Kind::auto_)[i].default_value; };
   auto params = [](double T, double F_min, double F_max, double F_start, double alpha,
                    double ladder, double memory_s, double margin, const std::string& objective,
-                   bool adapt_alpha) {
+                   bool adapt_alpha, const std::string& search) {
     return std::vector<double>{F_start,
                                alpha,
                                T,
@@ -269,43 +270,46 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
                                ladder,
                                memory_s,
                                margin,
-                               objective_of(objective),
-                               adapt_alpha ? 1.0 : 0.0};
+                               choice_of(ap::objective, objective),
+                               adapt_alpha ? 1.0 : 0.0,
+                               choice_of(ap::search, search)};
   };
   py::class_<Py<Kind::auto_>, Handle>(
       m, "AutoFilter",
       "AutoFilter(T, F_min, F_max, *, F_start=0, alpha=4, ladder=4, memory_s=10, margin=0.05, "
-      "objective='value', adapt_alpha=False, dtype='float64', x0=None, v0=None): qsmf choosing "
-      "and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter, 8 "
-      "candidates on a ladder of step `ladder`, scored over `memory_s` seconds); F_start 0 is 7/8 "
+      "objective='value', adapt_alpha=False, search='ladder', dtype='float64', x0=None, v0=None): "
+      "qsmf choosing and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter, "
+      "8 candidates on a ladder of step `ladder`, or with search='hill' two lanes that climb, "
+      "scored over `memory_s` seconds); F_start 0 is 7/8 "
       "of the way up the range (log scale). .F, .alpha: the live tuning; .switches: how often it "
       "changed. float64, float32; dt= in both.")
       .def(py::init([params](double T, double F_min, double F_max, double F_start, double alpha,
                              double ladder, double memory_s, double margin,
-                             const std::string& objective, bool adapt_alpha, py::object d,
-                             std::optional<double> a, std::optional<double> b) {
+                             const std::string& objective, bool adapt_alpha,
+                             const std::string& search, py::object d, std::optional<double> a,
+                             std::optional<double> b) {
              return build<Kind::auto_>(params(T, F_min, F_max, F_start, alpha, ladder, memory_s,
-                                              margin, objective, adapt_alpha),
+                                              margin, objective, adapt_alpha, search),
                                        d, a, b);
            }),
            "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
            "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
            "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
-           "adapt_alpha"_a = false, dtype, x0, v0)
+           "adapt_alpha"_a = false, "search"_a = "ladder", dtype, x0, v0)
       .def_static(
           "validate",
           [params](double T, double F_min, double F_max, double F_start, double alpha,
                    double ladder, double memory_s, double margin, const std::string& objective,
-                   bool adapt_alpha, py::object d) {
+                   bool adapt_alpha, const std::string& search, py::object d) {
             return validate(Kind::auto_,
                             params(T, F_min, F_max, F_start, alpha, ladder, memory_s, margin,
-                                   objective, adapt_alpha),
+                                   objective, adapt_alpha, search),
                             d);
           },
           "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
           "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
           "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
-          "adapt_alpha"_a = false, dtype)
+          "adapt_alpha"_a = false, "search"_a = "ladder", dtype)
       .def_property_readonly(
           "F", [](Handle& h) { return tuning_of(h).F; }, "the live F, as chosen now")
       .def_property_readonly(

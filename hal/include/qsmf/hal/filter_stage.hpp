@@ -163,6 +163,7 @@ template <class V, size_t K> struct StageSetup<qsmf::AutoFilter<V, K>> {
     a.margin = V(p.margin);
     a.objective = p.objective;
     a.adapt_alpha = p.adapt_alpha;
+    a.search = p.search;
     return a;
   }
   static constexpr double T(const config& p) { return p.start.T; }

@@ -16,7 +16,7 @@ struct ParamInfo {
   bool has_default;  // optional, with this default (the 1€ filter's three)
   double default_value;
   bool integer;  // the median window; a choice
-  // A choice (kind auto's objective and adapt_alpha): the names of the values 0 and 1, which
+  // A choice (kind auto's objective, adapt_alpha, search): the names of the values 0 and 1, which
   // qsmf-filter and Python take instead of the number; nullptr for a number.
   const char* choice[2] = {nullptr, nullptr};
 };
@@ -27,14 +27,27 @@ struct ParamInfo {
 //              velocity-stage: F, alpha, ratio, T
 //              gated-stage: F, alpha, ratio, gate, T
 //              auto: F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective,
-//                    adapt_alpha (qsmf::AutoParams; F_start 0 is qsmf::auto_start_F of
-//                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1)
+//                    adapt_alpha, search (qsmf::AutoParams; F_start 0 is qsmf::auto_start_F of
+//                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1;
+//                    search 0 ladder, 1 hill)
 std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).
 size_t T_index(Kind k);
 // Kind auto's parameters by their index in the Spec.
 namespace auto_param {
-enum : size_t { F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective, adapt_alpha };
+enum : size_t {
+  F_start,
+  alpha,
+  T,
+  F_min,
+  F_max,
+  ladder,
+  memory_s,
+  margin,
+  objective,
+  adapt_alpha,
+  search
+};
 }
 
 // A filter as asked for: one value per params(kind). A float filter takes each parameter the
