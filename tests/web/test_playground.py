@@ -509,20 +509,20 @@ def main():
         recording(big, 1_000_000, 3)
         d.execute_script("document.getElementById('csv').checked = false;")  # a plain column again
         set_field(d, "truth", "")
-        d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;")
+        d.execute_script("window.playground.state.series = {}; window.playground.state.busy = true;"
+                         " window.playground.state.stepsShown = [];")
         d.find_element(By.ID, "file").send_keys(big)
-        seen = set()
         end = time.time() + 120
         while time.time() < end:
-            shown, busy, status = d.execute_script(
-                "const s = window.playground.state; return [!document.getElementById('progress').hidden,"
-                " s.busy && s.series.qsmf === undefined, document.getElementById('status').textContent];")
-            if shown and "step" in status:
-                seen.add(status.split(" (step")[0].split(" ")[0])
+            busy = d.execute_script(
+                "const s = window.playground.state; return s.busy && s.series.qsmf === undefined;")
             if not busy:
                 break
             time.sleep(0.02)
         idle(d)
+        # The steps the page showed with the progress bar (a poll from here sees a step only if it
+        # lands in the 20 ms the page paints it in: 1 of 3 were seen once on a loaded machine).
+        seen = {m.split(" ")[0] for m in d.execute_script("return window.playground.state.stepsShown;")}
         check(d.find_element(By.ID, "error").text == "", "10^6 samples read")
         check(len(seen) >= 2, f"a progress bar and the step shown while 10^6 samples load: {sorted(seen)}")
         check(d.execute_script("return document.getElementById('progress').hidden"),

@@ -7,7 +7,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   module: null, name: "", text: "", kind: "text", dbc: null, u: null, truth: null, tuned: null,
   times: null, perSecond: 1, nominalT: NaN, tuneU: null, counts: "",
-  series: {}, timings: {}, plots: [], busy: false, pending: false,
+  series: {}, timings: {}, plots: [], busy: false, pending: false, stepsShown: [],
 };
 
 // A candump -l log: "(1718100000.000000) can0 655#A0001DD000000000" lines.
@@ -435,6 +435,9 @@ function inSteps(steps) {
     const message = typeof what === "function" ? what() : what;
     setStatus(message + " (step " + (i + 1) + " of " + steps.length + ")");
     bar.value = i / steps.length;
+    // What was shown, for the page's test: a poll from outside sees a step only if it lands in
+    // the 20 ms before the step's synchronous work.
+    state.stepsShown.push(message);
     ++i;
     setTimeout(() => {
       try {
