@@ -245,7 +245,7 @@ template <class R, size_t K> class AutoFilter {
       hill_min_ = epoch_ / 2u > 0u ? epoch_ / 2u : 1u;
       hill_max_ = 2u * epoch_;
       lanes_[1].rung = 1;  // lane 0 below the live F, lane 1 above
-      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+      for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
       return;
     }
     for (size_t i = 0; i < lanes; ++i) start_window(lanes_[i]);
@@ -623,15 +623,6 @@ template <class R, size_t K> class AutoFilter {
     }
   }
 
-  // search = hill: a lane starts again (at its F around the live one) from the live state, or
-  // from the anchor's where an impulse has thrown the live filter off it (start_window's reason).
-  constexpr void hill_start(Lane& l) {
-    const uint32_t rung = l.rung;
-    start_window(l);
-    l.rung = rung;
-    l.t.k = terms(rung_F(rung), alpha_);
-  }
-
   // search = hill, on the odd samples: a switch the lag guard or the last judgement asked for;
   // else every part_ odd samples, the judgement of the two lanes against the live filter.
   constexpr void hill_schedule() {
@@ -654,7 +645,7 @@ template <class R, size_t K> class AutoFilter {
         if (step_ > p_.ratio) step_ = p_.ratio;
         last_dir_ = 0;
       }
-      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+      for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
       return;
     }
     if (++tick_ < part_) return;
@@ -678,7 +669,7 @@ template <class R, size_t K> class AutoFilter {
     // (A step square-rooted down to sqrt 2 may round a little above it.)
     if (step_ > hill_step_min * R(1.0001)) {  // neither side better: the best F lies between
       shorten_step();
-      for (size_t i = 0; i < lanes; ++i) hill_start(lanes_[i]);
+      for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
     } else {  // at the finest step, forget half of what they found, to follow a change
       for (size_t i = 0; i < lanes; ++i) {
         lanes_[i].diff = lanes_[i].diff * R(0.5);
@@ -706,6 +697,12 @@ template <class R, size_t K> class AutoFilter {
   constexpr void start_window(Lane& l) {
     l.rung = next_;
     next_ = next_ + 1u == rungs_ ? 0u : next_ + 1u;
+    start_lane(l);
+  }
+
+  // A lane starts (again) at its rung's F and alpha: the ladder's at each window, the hill's
+  // after each switch and each shorter step.
+  constexpr void start_lane(Lane& l) {
     l.t.k = terms(rung_F(l.rung), rung_alpha(l.rung));
     if (live_ok_) {
       take_live_state(l.t);
