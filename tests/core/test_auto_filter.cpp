@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "impulse_bursts.hpp"
@@ -87,8 +88,11 @@ template <size_t K> std::vector<double> run(qsmf::AutoFilter<double, K>& a,
   return y;
 }
 
-// K = 4 on a ladder of ratio 4 (rungs F/8 .. 8F) and K = 8 on a ladder of ratio 2 (F/11 .. 11F).
-template <size_t K> void reaches_the_best(double ratio) {
+// K = 4 on a ladder of ratio 4 (rungs F/8 .. 8F) and K = 8 on a ladder of ratio 2 (F/11 .. 11F);
+// the hill search from a step of `ratio`, its two lanes reported on either side of the live F.
+template <size_t K>
+void reaches_the_best(double ratio, qsmf::AutoSearch search = qsmf::AutoSearch::ladder) {
+  const bool hill = search == qsmf::AutoSearch::hill;
   const size_t n = 60000;  // 60 s; judged over the last 20
   for (uint32_t seed : {1u, 2u}) {
     const Recording r = sine(n, 0.2, seed);
@@ -96,18 +100,26 @@ template <size_t K> void reaches_the_best(double ratio) {
     for (double start : {b.F * 100.0, b.F / 100.0}) {
       qsmf::AutoParams<double> p = auto_params(start);
       p.ratio = ratio;
+      p.search = search;
       qsmf::AutoFilter<double, K> a{p};
       ASSERT_EQ(a.status(), qsmf::Status::ok);
       const std::vector<double> y = run(a, r.u);
       const double got = rmse(y, r.truth, 40000, n);
       std::printf(
-          "K %zu seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, "
-          "%u switches\n",
-          K, seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+          "%s K %zu seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = "
+          "%.3f, %u switches\n",
+          hill ? "hill" : "ladder", K, seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse,
+          a.switches());
       EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
       EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
-      // 100 times off is more than one switch away: the outer rungs are 8 and 11 times off.
+      // 100 times off is more than one switch away: the outer rungs are 8 and 11 times off, the
+      // hill's first step 4.
       EXPECT_GE(a.switches(), 2u);
+      if (hill) {  // the lanes lie on either side of the live F; there are two
+        EXPECT_LT(a.candidate_F(0), a.params().F);
+        EXPECT_GT(a.candidate_F(1), a.params().F);
+        EXPECT_EQ(a.candidate_F(2), 0.0);
+      }
     }
   }
 }
@@ -180,23 +192,39 @@ Recording with_bursts(size_t n, uint32_t seed, bool echo) {
   return r;
 }
 
-TEST(AutoFilter, ImpulseBurstsDoNotDriveFUp) {
-  const size_t n = 30000;  // judged over the last 10 s
+// AutoFilter<double, 8> started as the front ends start it, on bursts and on false echoes (seeds
+// 1-2, 30 s, judged over the last 10): its RMSE over the best fixed F's, its F and that best F.
+struct BurstRun {
+  std::string what;  // "bursts seed 1", ...
+  double ratio, F, best_F;
+};
+std::vector<BurstRun> burst_runs(qsmf::AutoSearch search) {
+  const size_t n = 30000;
+  std::vector<BurstRun> runs;
   for (const bool echo : {false, true}) {
     for (uint32_t seed : {1u, 2u}) {
       const Recording r = with_bursts(n, seed, echo);
       const Best b = best_fixed(r, 4.0, 20000, n);
       qsmf::AutoParams<double> p = auto_params(qsmf::auto_start_F(1.0, 1e7));
+      p.search = search;
       qsmf::AutoFilter<double, 8> a{p};
       const std::vector<double> y = run(a, r.u);
       const double got = rmse(y, r.truth, 20000, n);
-      std::printf(
-          "%s seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, %u switches\n",
-          echo ? "false echoes" : "bursts", seed, a.params().F, b.F, got, b.rmse, got / b.rmse,
-          a.switches());
-      EXPECT_LT(got / b.rmse, 2.5) << (echo ? "echoes" : "bursts") << " seed " << seed;
-      EXPECT_LT(a.params().F, 30.0 * b.F);
+      runs.push_back(
+          {std::string(echo ? "false echoes" : "bursts") + " seed " + std::to_string(seed),
+           got / b.rmse, a.params().F, b.F});
+      std::printf("%s %s: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, %u switches\n",
+                  search == qsmf::AutoSearch::hill ? "hill" : "ladder", runs.back().what.c_str(),
+                  a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
     }
+  }
+  return runs;
+}
+
+TEST(AutoFilter, ImpulseBurstsDoNotDriveFUp) {
+  for (const BurstRun& r : burst_runs(qsmf::AutoSearch::ladder)) {
+    EXPECT_LT(r.ratio, 2.5) << r.what;
+    EXPECT_LT(r.F, 30.0 * r.best_F) << r.what;
   }
 }
 
@@ -238,9 +266,13 @@ TEST(AutoFilter, AdaptAlphaReachesTheBestTuning) {
   EXPECT_EQ(qsmf::check(p), qsmf::Status::bad_alpha);
 }
 
-TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
+// Started at 1e7, 250 times the best F: several switches, none of which moves the output by more
+// than a step of (21) at the F it ran with may.
+void switches_bumplessly(qsmf::AutoSearch search) {
   const Recording r = sine(30000, 0.2, 3);
-  qsmf::AutoFilter<double, 4> a{auto_params(1e7)};  // 250 times the best F: several switches
+  qsmf::AutoParams<double> p = auto_params(1e7);
+  p.search = search;
+  qsmf::AutoFilter<double, 4> a{p};
   ASSERT_EQ(a.status(), qsmf::Status::ok);
   a.reset(r.u[0]);
   uint32_t seen = 0;
@@ -256,75 +288,27 @@ TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) {
   EXPECT_GE(seen, 3u);
 }
 
+TEST(AutoFilter, ASwitchDoesNotMakeTheOutputJump) { switches_bumplessly(qsmf::AutoSearch::ladder); }
+
 // search = hill: two lanes beside the live F (F / s and F x s) that climb towards the better side.
 // From 100 times too high and too low it must reach within 1.15 of the best fixed F's RMSE (a
 // truth-seeing grid) and within 3 times that F, as the ladder does; every switch bumpless; the
 // lanes it reports around the live F; and a hill with what it cannot do (the objective
 // derivative, adapt_alpha) refused.
 TEST(AutoFilterHill, ReachesTheBestFixedTuningFromFarAboveAndBelow) {
-  const size_t n = 60000;
-  for (uint32_t seed : {1u, 2u}) {
-    const Recording r = sine(n, 0.2, seed);
-    const Best b = best_fixed(r, 4.0, 40000, n);
-    for (double start : {b.F * 100.0, b.F / 100.0}) {
-      qsmf::AutoParams<double> p = auto_params(start);
-      p.search = qsmf::AutoSearch::hill;
-      qsmf::AutoFilter<double, 4> a{p};
-      ASSERT_EQ(a.status(), qsmf::Status::ok);
-      const std::vector<double> y = run(a, r.u);
-      const double got = rmse(y, r.truth, 40000, n);
-      std::printf(
-          "hill seed %u start F %.4g: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = "
-          "%.3f, %u switches\n",
-          seed, start, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
-      EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "start " << start;
-      EXPECT_LT(got / b.rmse, 1.15) << "start " << start;
-      EXPECT_GE(a.switches(), 2u);  // 100 times off is more than one step of 4 away
-      // The lanes lie on either side of the live F.
-      EXPECT_LT(a.candidate_F(0), a.params().F);
-      EXPECT_GT(a.candidate_F(1), a.params().F);
-      EXPECT_EQ(a.candidate_F(2), 0.0);
-    }
-  }
+  reaches_the_best<4>(4.0, qsmf::AutoSearch::hill);
 }
 
 TEST(AutoFilterHill, ASwitchDoesNotMakeTheOutputJump) {
-  const Recording r = sine(30000, 0.2, 3);
-  qsmf::AutoParams<double> p = auto_params(1e7);
-  p.search = qsmf::AutoSearch::hill;
-  qsmf::AutoFilter<double, 4> a{p};
-  ASSERT_EQ(a.status(), qsmf::Status::ok);
-  a.reset(r.u[0]);
-  uint32_t seen = 0;
-  for (size_t k = 0; k < r.u.size(); ++k) {
-    const double x1 = a.value(), v = a.derivative() * kT, c = a.params().F * kT * kT;
-    const uint32_t before = a.switches();
-    a.step(r.u[k]);
-    EXPECT_LE(std::fabs(a.value() - x1), (std::fabs(v) + 4.0 * c) * (1 + 1e-12)) << "step " << k;
-    if (a.switches() != before) ++seen;
-  }
-  EXPECT_GE(seen, 3u);
+  switches_bumplessly(qsmf::AutoSearch::hill);
 }
 
 TEST(AutoFilterHill, ImpulseBurstsDoNotDriveFUp) {
-  const size_t n = 30000;
-  for (const bool echo : {false, true}) {
-    for (uint32_t seed : {1u, 2u}) {
-      const Recording r = with_bursts(n, seed, echo);
-      const Best b = best_fixed(r, 4.0, 20000, n);
-      qsmf::AutoParams<double> p = auto_params(qsmf::auto_start_F(1.0, 1e7));
-      p.search = qsmf::AutoSearch::hill;
-      qsmf::AutoFilter<double, 8> a{p};
-      const std::vector<double> y = run(a, r.u);
-      const double got = rmse(y, r.truth, 20000, n);
-      std::printf("hill %s seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f\n",
-                  echo ? "false echoes" : "bursts", seed, a.params().F, b.F, got, b.rmse,
-                  got / b.rmse);
-      // Measured 1.00-1.21 (the ladder 1.06-1.89; 1.60-1.94 before the lag guard ignored the
-      // way back after an impulse).
-      EXPECT_LT(got / b.rmse, 1.4) << (echo ? "echoes" : "bursts") << " seed " << seed;
-      EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0));
-    }
+  for (const BurstRun& r : burst_runs(qsmf::AutoSearch::hill)) {
+    // Measured 1.00-1.21 (the ladder 1.06-1.89; 1.60-1.94 before the lag guard ignored the
+    // way back after an impulse).
+    EXPECT_LT(r.ratio, 1.4) << r.what;
+    EXPECT_LT(std::fabs(std::log(r.F / r.best_F)), std::log(3.0)) << r.what;
   }
 }
 

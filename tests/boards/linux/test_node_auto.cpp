@@ -133,57 +133,47 @@ TEST(NodeAuto, WriteConfigKeepsTheLearnedTuning) {
   EXPECT_EQ(qsmf::node::with_learned_tuning(head + "F = 100\n", *fixed), head + "F = 100\n");
 }
 
-// objective = derivative reaches the channel's AutoFilter: on the same frames it scores x2 and
-// so chooses otherwise than the objective value (the outputs part: the two are deterministic and
-// equal until one switches), and --write-config comments the key out with the range (a fixed F
-// refuses it). (On this encoder's noise, 126 deg/s a frame, x2's reference is too noisy for its
-// 1.25 s windows to rank the rungs: it keeps its start F. A longer memory_s would.)
-TEST(NodeAuto, ObjectiveDerivativeReachesTheFilter) {
-  const std::string conf = switching_conf + "objective = derivative\n";
-  auto d = node_of(conf);
-  auto v = node_of(switching_conf);
-  const Collect od = run(*d, 20000), ov = run(*v, 20000);
-  ASSERT_EQ(od.frames.size(), ov.frames.size());
-  ASSERT_TRUE(d->tuning(0).is_auto);
+// switching_conf with `key` (an F = auto key) against switching_conf alone, on the same frames:
+// the two are deterministic and equal until one switches, so frames differ where the key reaches
+// the channel's AutoFilter; and --write-config writes a fixed F that loads, the key commented out
+// with the range (a fixed F refuses it). *tuned: the keyed channel's live tuning at the end.
+void reaches_the_filter(const std::string& key, qsmf::node::ChannelTuning* tuned) {
+  const std::string conf = switching_conf + key + "\n";
+  auto k = node_of(conf);
+  auto plain = node_of(switching_conf);
+  const Collect ok = run(*k, 20000), op = run(*plain, 20000);
+  ASSERT_EQ(ok.frames.size(), op.frames.size());
+  ASSERT_TRUE(k->tuning(0).is_auto);
   size_t differ = 0;
-  for (size_t i = 0; i < od.frames.size(); ++i)
-    if (std::memcmp(od.frames[i].data, ov.frames[i].data, sizeof od.frames[i].data) != 0) ++differ;
-  EXPECT_GT(differ, 0u);
-  std::printf("derivative: F %.4g, %u switches; value: F %.4g, %u switches; %zu frames differ\n",
-              d->tuning(0).F, d->tuning(0).switches, v->tuning(0).F, v->tuning(0).switches, differ);
-  const std::string text = qsmf::node::with_learned_tuning(conf, *d);
+  for (size_t i = 0; i < ok.frames.size(); ++i)
+    if (std::memcmp(ok.frames[i].data, op.frames[i].data, sizeof ok.frames[i].data) != 0) ++differ;
+  EXPECT_GT(differ, 0u) << key;
+  std::printf("%s: F %.4g, %u switches; without it: F %.4g, %u switches; %zu frames differ\n",
+              key.c_str(), k->tuning(0).F, k->tuning(0).switches, plain->tuning(0).F,
+              plain->tuning(0).switches, differ);
+  const std::string text = qsmf::node::with_learned_tuning(conf, *k);
   qsmf::node::NodeConfig cfg;
   std::string err;
   ASSERT_TRUE(qsmf::node::parse_config(text, "learned.conf", cfg, err)) << err << "\n" << text;
   EXPECT_FALSE(cfg.channels[0].F_auto);
-  EXPECT_EQ(cfg.channels[0].F, d->tuning(0).F);
-  EXPECT_NE(text.find("# objective = derivative  # F = auto's range"), std::string::npos) << text;
+  EXPECT_EQ(cfg.channels[0].F, k->tuning(0).F);
+  EXPECT_NE(text.find("# " + key + "  # F = auto's range"), std::string::npos) << text;
+  *tuned = k->tuning(0);
 }
 
-// search = hill reaches the channel's AutoFilter: on the same frames it chooses otherwise than
-// the ladder (the two are equal until one switches) and reports its live F; --write-config
-// comments the key out with the range.
+// objective = derivative: the filter scores x2 and so chooses otherwise than the objective value.
+// (On this encoder's noise, 126 deg/s a frame, x2's reference is too noisy for its 1.25 s windows
+// to rank the rungs: it keeps its start F. A longer memory_s would.)
+TEST(NodeAuto, ObjectiveDerivativeReachesTheFilter) {
+  qsmf::node::ChannelTuning tuned{};
+  reaches_the_filter("objective = derivative", &tuned);
+}
+
+// search = hill: the hill search chooses otherwise than the ladder, and switches.
 TEST(NodeAuto, SearchHillReachesTheFilter) {
-  const std::string conf = switching_conf + "search = hill\n";
-  auto h = node_of(conf);
-  auto l = node_of(switching_conf);
-  const Collect oh = run(*h, 20000), ol = run(*l, 20000);
-  ASSERT_EQ(oh.frames.size(), ol.frames.size());
-  ASSERT_TRUE(h->tuning(0).is_auto);
-  size_t differ = 0;
-  for (size_t i = 0; i < oh.frames.size(); ++i)
-    if (std::memcmp(oh.frames[i].data, ol.frames[i].data, sizeof oh.frames[i].data) != 0) ++differ;
-  EXPECT_GT(differ, 0u);
-  EXPECT_GE(h->tuning(0).switches, 1u);
-  std::printf("hill: F %.4g, %u switches; ladder: F %.4g, %u switches; %zu frames differ\n",
-              h->tuning(0).F, h->tuning(0).switches, l->tuning(0).F, l->tuning(0).switches, differ);
-  const std::string text = qsmf::node::with_learned_tuning(conf, *h);
-  qsmf::node::NodeConfig cfg;
-  std::string err;
-  ASSERT_TRUE(qsmf::node::parse_config(text, "learned.conf", cfg, err)) << err << "\n" << text;
-  EXPECT_FALSE(cfg.channels[0].F_auto);
-  EXPECT_EQ(cfg.channels[0].F, h->tuning(0).F);
-  EXPECT_NE(text.find("# search = hill  # F = auto's range"), std::string::npos) << text;
+  qsmf::node::ChannelTuning tuned{};
+  reaches_the_filter("search = hill", &tuned);
+  EXPECT_GE(tuned.switches, 1u);
 }
 
 // sensor = dbc takes F = auto too (DbcChannel<V, AutoFilter>): the diffdrive example's left
