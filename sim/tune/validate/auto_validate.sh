@@ -3,7 +3,7 @@
 # the truth on 12 recordings of each changing class (per regime, against each regime's own best
 # fixed (F, alpha)) and of each stationary class (against the offline tuner, at a memory of a
 # tenth of each recording), and its F over time on seed 1 of each changing class.
-#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative]
+#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative|hill]
 #   (defaults: build/default, auto-out; `derivative`: the objective derivative's tables, x2 judged
 #   against the truth's derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md;
 #   `hill`: the same tables for AutoParams::search = hill, in OUT_DIR/changing-hill.md and
@@ -12,22 +12,22 @@ set -euo pipefail
 build=${1:-build/default}
 out=${2:-auto-out}
 mkdir -p "$out"
-if [[ ${3:-} == derivative ]]; then
-  "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --objective derivative --markdown |
-    tee "$out/changing-derivative.md"
-  "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 \
-    --objective derivative --markdown | tee "$out/stationary-derivative.md"
-  echo "wrote $out/changing-derivative.md, $out/stationary-derivative.md" >&2
-  exit 0
-fi
-if [[ ${3:-} == hill ]]; then
-  "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --search hill --markdown |
-    tee "$out/changing-hill.md"
-  "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 \
-    --search hill --markdown | tee "$out/stationary-hill.md"
-  echo "wrote $out/changing-hill.md, $out/stationary-hill.md" >&2
-  exit 0
-fi
+# Both tables with these extra options, written to OUT_DIR/changing-NAME.md and stationary-NAME.md.
+tables() {
+  local name=$1
+  shift
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part changing "$@" --markdown |
+    tee "$out/changing-$name.md"
+  "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 "$@" \
+    --markdown | tee "$out/stationary-$name.md"
+  echo "wrote $out/changing-$name.md, $out/stationary-$name.md" >&2
+}
+case ${3:-} in
+  derivative) tables derivative --objective derivative && exit 0 ;;
+  hill) tables hill --search hill && exit 0 ;;
+  "") ;;
+  *) echo "auto_validate.sh: '${3}' is not derivative or hill" >&2 && exit 2 ;;
+esac
 "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --markdown --trace "$out/trace.csv" |
   tee "$out/changing.md"
 "$build/bin/qsmf-auto-validate" --seeds 12 --part stationary --memory-fraction 0.1 --markdown |
