@@ -422,6 +422,7 @@ function refreshSoon() {
 // seconds together.
 function inSteps(steps) {
   state.busy = true;
+  state.stepsShown = [];  // the steps of the last long work only
   const bar = $("progress");
   bar.hidden = false;
   let i = 0;
