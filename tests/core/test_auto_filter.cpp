@@ -312,6 +312,35 @@ TEST(AutoFilterHill, ImpulseBurstsDoNotDriveFUp) {
   }
 }
 
+// Contaminated Gaussian noise (heavy-tailed in sim/tune/validate: 8 % of the samples carry a
+// single-sample impulse of up to 15 sds, half of them small enough to pass the mask as readings)
+// on a minimum-jerk-like sine: above the best F the error curve is flat for decades, where the
+// filter passes the noise, and a fine pair of lanes sees no slope there. Started 300 times too
+// high, on that flat top, it must come down to within 3 times the best fixed F and 1.5 of its
+// RMSE over the last 20 s of 60 (measured: 1.17 times the F, RMSE 1.01-1.44, the first switch
+// after 2-32 s); without the wide probe two of the three seeds never switched (RMSE 2.0-2.1).
+TEST(AutoFilterHill, LeavesTheFlatTopOfTheErrorCurve) {
+  const size_t n = 60000;
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    Recording r = sine(n, 0.02, seed, 0, 0, 0.5);
+    std::mt19937_64 rng(seed + 100);
+    std::uniform_real_distribution<double> p01(0.0, 1.0);
+    for (double& u : r.u)
+      if (p01(rng) < 0.08) u += (p01(rng) < 0.5 ? -1.0 : 1.0) * 15.0 * 0.02 * p01(rng);
+    const Best b = best_fixed(r, 4.0, 40000, n);
+    qsmf::AutoParams<double> p = auto_params(b.F * 300.0);
+    p.search = qsmf::AutoSearch::hill;
+    qsmf::AutoFilter<double, 4> a{p};
+    ASSERT_EQ(a.status(), qsmf::Status::ok);
+    const std::vector<double> y = run(a, r.u);
+    const double got = rmse(y, r.truth, 40000, n);
+    std::printf("seed %u: live F %.4g (best fixed %.4g), RMSE %.4g / %.4g = %.3f, %u switches\n",
+                seed, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
+    EXPECT_LT(std::fabs(std::log(a.params().F / b.F)), std::log(3.0)) << "seed " << seed;
+    EXPECT_LT(got / b.rmse, 1.5) << "seed " << seed;
+  }
+}
+
 TEST(AutoFilterHill, RefusesWhatItCannotDoAndBadSamples) {
   qsmf::AutoParams<double> p = auto_params(100.0);
   p.search = qsmf::AutoSearch::hill;

@@ -104,7 +104,11 @@
 // squared after a switch the same way as the last (up to 64: from a start three decades off, four
 // switches) and square-rooted after one the other way (down to sqrt 2); when both lanes have been
 // scored for a whole memory and neither wins, s is square-rooted too (the best F lies between
-// them), and at sqrt 2 their sums are halved instead, so that they follow a change. The lag
+// them). At sqrt 2 the lanes then take turns between that fine pair and a wide probe, F / 16 and
+// F x sqrt 2, which must win by 4 times the margin: above the best F the error flattens out
+// where the filter passes the noise, and there a step of sqrt 2 sees no slope (heavy tails
+// stayed at 650 times the best F, 4.95 times the offline tuner's error); the larger margin,
+// because a rest favours a far lower F whose lag shows only at the next move. The lag
 // guard raises F 8 times at once and starts the steps again at `ratio`; it ignores the live
 // filter's way back after an impulse. The noise estimate forgets 4 times faster than the scores.
 // Measured (docs/tuning.md, "Self-tuning"): recommended stationary classes 1.07 the offline
@@ -630,6 +634,7 @@ template <class R, size_t K> class AutoFilter {
       const size_t j = switch_to_;
       switch_to_ = none;
       switch_to(j);  // to the F the lane had, before its step changes
+      wide_ = false;
       if (j < lanes) {
         // The same way as the last switch: take longer steps; the other way: shorter.
         const int8_t dir = j == 0 ? int8_t(-1) : int8_t(1);
@@ -661,21 +666,19 @@ template <class R, size_t K> class AutoFilter {
       const R g = l.diff / R(l.scored);
       if (best == none || g < best_gain) best = i, best_gain = g;
     }
-    if (best != none && live_mse > R(0) && best_gain < -p_.margin * live_mse) {
+    // The wide probe's lower lane must win by more (the header's comment).
+    const R need = wide_ && best == 0 ? R(4) * p_.margin : p_.margin;
+    if (best != none && live_mse > R(0) && best_gain < -need * live_mse) {
       switch_to_ = best;  // on the next odd sample
       return;
     }
     if (!both_long) return;
     // (A step square-rooted down to sqrt 2 may round a little above it.)
-    if (step_ > hill_step_min * R(1.0001)) {  // neither side better: the best F lies between
+    if (step_ > hill_step_min * R(1.0001))  // neither side better: the best F lies between
       shorten_step();
-      for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
-    } else {  // at the finest step, forget half of what they found, to follow a change
-      for (size_t i = 0; i < lanes; ++i) {
-        lanes_[i].diff = lanes_[i].diff * R(0.5);
-        lanes_[i].scored = lanes_[i].scored / 2u;
-      }
-    }
+    else  // at the finest step: the wide probe and the fine pair take turns
+      wide_ = !wide_;
+    for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
   }
 
   constexpr void shorten_step() {
@@ -914,7 +917,7 @@ template <class R, size_t K> class AutoFilter {
   // [1, 8]: at an end, the live alpha itself, which cannot win).
   constexpr R rung_F(size_t j) const {
     if (hill_) {
-      const R f = j == 0 ? F_ / step_ : (j == 1 ? F_ * step_ : F_ * R(8));
+      const R f = j == 0 ? F_ / (wide_ ? hill_wide : step_) : (j == 1 ? F_ * step_ : F_ * R(8));
       return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
     }
     const R f = j < K ? F_ * rung_factor_[j] : F_ * rung_alpha(j) / alpha_;
@@ -929,6 +932,7 @@ template <class R, size_t K> class AutoFilter {
   // a start three decades off, four switches).
   static constexpr R hill_step_min = R(1.4142135623730951);
   static constexpr R hill_step_max = R(64);
+  static constexpr R hill_wide = R(16);    // the wide probe's lower lane: F / 16
   static constexpr size_t hill_raise = 2;  // rung_F(2): the lag guard's F x 8
   static constexpr size_t side(size_t j) { return j < K / 2 ? 0u : (j < K ? 1u : j); }
 
@@ -992,6 +996,7 @@ template <class R, size_t K> class AutoFilter {
   bool hill_ = false;
   uint32_t thrown_ = 0;  // scored samples the lag guard still ignores after an impulse
   int8_t last_dir_ = 0;
+  bool wide_ = false;  // at the finest step: the lower lane is the wide probe's
   R step_ = R(4);
   uint32_t hill_min_ = 1;
   uint32_t hill_max_ = 1;
