@@ -17,12 +17,13 @@
 //
 // Impulses, as the offline tuner scores them: a sample that lies more than 5 running mean
 // absolute deviations from an anchor's prediction is a suspect, for at most 8 scored samples in
-// a row. The anchor is the live filter's prediction x1 + T x2 while the live filter agrees with
-// it, and else a small alpha-beta tracker of the samples kept, which coasts through suspects:
-// impulses do not move it, though a high F's prediction sits on a burst after its first sample.
+// a row (32 for search = hill). The anchor is the live filter's prediction x1 + T x2 while the
+// live filter agrees with it, and else a small alpha-beta tracker of the samples kept, which
+// coasts through suspects: impulses do not move it, though a high F's prediction sits on a burst
+// after its first sample.
 // A suspect's terms wait, both ways (as a reading, SURE; as an impulse, (x1 - anchor)^2 + s2:
 // against the level the impulse hides, as the offline tuner scores a masked sample against its
-// interpolated median), until the run ends: back near the anchor within 8 scored samples, it was
+// interpolated median), until the run ends: back near the anchor within those samples, it was
 // an impulse; still away, a move or a new level, and its samples were readings. Without this the
 // scores drove F to F_max on dense bursts and false echoes (11-23 times the offline tuner's
 // error, docs/tuning.md "Self-tuning"): a filter that follows a burst looked like one that
@@ -102,18 +103,19 @@
 // a quarter of the memory and beats the live error by the margin, the live F takes its F
 // (bumpless, as above) and both lanes start again around it. The step s starts at `ratio`, is
 // squared after a switch the same way as the last (up to 64: from a start three decades off, four
-// switches) and square-rooted after one the other way (down to sqrt 2); when both lanes have been
-// scored for a whole memory and neither wins, s is square-rooted too (the best F lies between
-// them). At sqrt 2 the lanes then take turns between that fine pair and a wide probe, F / 16 and
+// switches) and square-rooted after one the other way (down to sqrt 2); the lower lane steps down
+// by at most `ratio` (too low an F lags without bound); when both lanes have been scored for a
+// whole memory and neither wins, s is square-rooted too (the best F lies between them). At sqrt 2 the lanes then take turns between that fine pair and a wide probe, F / 16 and
 // F x sqrt 2, which must win by 4 times the margin: above the best F the error flattens out
 // where the filter passes the noise, and there a step of sqrt 2 sees no slope (heavy tails
 // stayed at 650 times the best F, 4.95 times the offline tuner's error); the larger margin,
 // because a rest favours a far lower F whose lag shows only at the next move. The lag
 // guard raises F 8 times at once and starts the steps again at `ratio`; it ignores the live
-// filter's way back after an impulse. The noise estimate forgets 4 times faster than the scores.
-// Measured (docs/tuning.md, "Self-tuning"): recommended stationary classes 1.07 the offline
-// tuner's error (median) where the ladder gives 1.16; changing classes 1.23 each regime's best
-// where it gives 1.32, below the best single fixed tuning on 4 classes of 5. K is unused by it.
+// filter's way back after an impulse. The noise estimate forgets 4 times faster than the scores,
+// and a run of suspects may last 32 scored samples. Measured on 24 seeds (docs/tuning.md,
+// "Self-tuning"): recommended stationary classes 1.07 the offline tuner's error (median), changing
+// classes 1.19 each regime's best, below the best single fixed tuning on 3 classes of 5; the
+// ladder gives 1.18 and 1.34. K is unused by it.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -241,6 +243,13 @@ template <class R, size_t K> class AutoFilter {
       // ones stayed at 1.07). (On the ladder it helped the changing classes as much and made
       // the stationary ones 1.24, so the ladder keeps one time constant.)
       obs_gain_ = R(4) * gain_;
+      // Suspects for up to 32 scored samples (64 samples): of dense bursts of geometric length
+      // (mean 5), 3 % outlast 8 scored samples and were scored as readings, which favour the F
+      // that follows them (bursts-dense 1.82 the offline tuner's, worst 6.6; with 32, 1.50 and
+      // 2.1; 16 and 20 gave about the same). The lag guard counts suspects, so a real move
+      // still raises F after 16. (The ladder keeps 8: with 32 it gave 1.32 and 1.17 for 1.32
+      // and 1.16.)
+      suspect_max_ = 32u;
       // Burn-in a 32nd of the memory (a lane runs far longer than a ladder's window, so little
       // is lost by it; an eighth made the stationary classes 1.13 the offline tuner's, a
       // sixteenth 1.10); a judgement after a quarter of the memory's scored samples, the step
@@ -382,7 +391,7 @@ template <class R, size_t K> class AutoFilter {
     R masked = R(0);
   };
   // How a run of suspect samples ended on this sample: none pending, the samples came back (an
-  // impulse: its samples are scored as impulses), or stayed away for 8 scored samples (a move
+  // impulse: its samples are scored as impulses), or stayed away for suspect_max_ (a move
   // or a new level: scored as readings).
   enum class Resolve : uint8_t { none, impulse, readings };
   struct Lane {
@@ -441,8 +450,8 @@ template <class R, size_t K> class AutoFilter {
   }
 
   // A run of suspect samples has ended: the live filter's score takes their terms as the run's
-  // end says (one update of their mean, weighted by their number: the run is at most 8 scored
-  // samples, and a forgetting gain small against 1/8 loses almost nothing by it).
+  // end says (one update of their mean, weighted by their number: the run is at most 32 scored
+  // samples, and a forgetting gain small against 1/32 loses almost nothing by it).
   constexpr void commit_live() {
     if (pend_n_ > 0u) {
       const R sum = resolve_ == Resolve::impulse ? live_pend_.masked : live_pend_.sure;
@@ -475,7 +484,7 @@ template <class R, size_t K> class AutoFilter {
   // The noise estimate and the mask, on the scored (even) samples; true when the sample is
   // scored. A sample the mask flags is a suspect (suspect_): every filter's terms for it wait,
   // both ways (as a reading and as an impulse, against anchor_ref_), until the run of suspects ends
-  // (resolve_): back within 8 scored samples, an impulse; still away, a move.
+  // (resolve_): back within suspect_max_ scored samples, an impulse; still away, a move.
   //
   // The mask judges a sample by its distance from an anchor: a small alpha-beta tracker of the
   // samples it has kept (position gain 1/2, slope gain 1/8 per scored sample, nearly critically
@@ -517,7 +526,7 @@ template <class R, size_t K> class AutoFilter {
     const R pa = live_ok ? pred : pt;
     const R r = live_ok ? r_live : detail::abs(u - pa);
     const uint32_t run = masked_run_;  // suspects pending before this sample
-    const bool masked = judge && r > limit && run < 8u;
+    const bool masked = judge && r > limit && run < suspect_max_;
     // The second difference only of three samples none of which is flagged: an impulse in it
     // would count as noise (a third of the samples in a dense burst, enough to lift a clipped
     // mean without bound).
@@ -538,9 +547,9 @@ template <class R, size_t K> class AutoFilter {
     if (masked) {
       anchor_ = pa;  // coasts
       ++masked_run_;
-    } else if (run >= 8u) {
-      // A run too long for an impulse (16 samples) is a move or a new level: its samples were
-      // readings, and the anchor starts again here.
+    } else if (run >= suspect_max_) {
+      // A run too long for an impulse (16 samples, 64 for hill) is a move or a new level: its
+      // samples were readings, and the anchor starts again here.
       resolve_ = Resolve::readings;
       anchor_ = u;
       anchor_v_ = R(0);
@@ -553,7 +562,7 @@ template <class R, size_t K> class AutoFilter {
       anchor_v_ = anchor_v_ + R(0.125) * (u - pt);
       masked_run_ = 0;
     }
-    // A run that came back within 8 scored samples was an impulse.
+    // A run that came back within suspect_max_ scored samples was an impulse.
     if (!masked && resolve_ == Resolve::none && run > 0u) resolve_ = Resolve::impulse;
     anchor_ref_ = pa;
     // A lag guard: 16 scored samples in a row whose residuals from the live filter's prediction
@@ -917,7 +926,12 @@ template <class R, size_t K> class AutoFilter {
   // [1, 8]: at an end, the live alpha itself, which cannot win).
   constexpr R rung_F(size_t j) const {
     if (hill_) {
-      const R f = j == 0 ? F_ / (wide_ ? hill_wide : step_) : (j == 1 ? F_ * step_ : F_ * R(8));
+      // Down by at most `ratio` a switch, however long the step up has grown: too low an F
+      // costs a lag without bound, and a rest favours one (false echoes on chair moves: F went
+      // from 37 to 0.04 in two switches, of 16 and 64, and lagged the next move; 7.6 times the
+      // offline tuner's error, 1.17 with this).
+      const R down = wide_ ? hill_wide : (step_ > p_.ratio ? p_.ratio : step_);
+      const R f = j == 0 ? F_ / down : (j == 1 ? F_ * step_ : F_ * R(8));
       return f < p_.F_min ? p_.F_min : (f > p_.F_max ? p_.F_max : f);
     }
     const R f = j < K ? F_ * rung_factor_[j] : F_ * rung_alpha(j) / alpha_;
@@ -996,7 +1010,8 @@ template <class R, size_t K> class AutoFilter {
   bool hill_ = false;
   uint32_t thrown_ = 0;  // scored samples the lag guard still ignores after an impulse
   int8_t last_dir_ = 0;
-  bool wide_ = false;  // at the finest step: the lower lane is the wide probe's
+  bool wide_ = false;         // at the finest step: the lower lane is the wide probe's
+  uint32_t suspect_max_ = 8;  // scored samples a run of suspects may last: 32 for hill
   R step_ = R(4);
   uint32_t hill_min_ = 1;
   uint32_t hill_max_ = 1;
