@@ -5,7 +5,8 @@
 // counts then include the samples that judge and switch), in a range of 1000 either way. A
 // memory of 400 periods: an epoch of 100 samples, windows of 50, so the 2000-sample scenarios
 // see about 20 rounds (K = 4) or 10 (K = 8). K = 4 on a ladder of ratio 4, K = 8 of ratio 2, as
-// tests/core/test_auto_filter.cpp runs them.
+// tests/core/test_auto_filter.cpp runs them; and the channel as AutoParams leave the search,
+// AutoSearch::automatic (the hill search for the objective value), from K = 8's parameters.
 #include <stddef.h>
 
 #include "qsmf/auto_filter.hpp"
@@ -18,6 +19,13 @@ template <size_t K> constexpr AutoParams<float> auto_channel_params(const Params
   AutoParams<float> a{{16.0f * p.F, p.alpha, p.T}, p.F / 1000.0f, p.F * 1000.0f};
   a.ratio = K == 4 ? 4.0f : 2.0f;
   a.memory_s = 400.0f * p.T;
+  a.search = AutoSearch::ladder;
+  return a;
+}
+
+constexpr AutoParams<float> auto_channel_default_params(const Params<float>& p) {
+  AutoParams<float> a = auto_channel_params<8>(p);
+  a.search = AutoSearch::automatic;  // AutoParams' default
   return a;
 }
 

@@ -5,8 +5,9 @@
 //   stdout           the report, one "QSMF-..." line per fact (tests/boards parses it)
 //   qsmf-out.bin     per step: value and derivative as raw 32-bit words (float bits or Q raw)
 //   qsmf-counts.bin  per step: instructions of that step (uint16), from step_counter.hpp
-//   qsmf-auto.bin    per step of the auto-tuned channel, K = 4 then K = 8 over every
-//                    scenario: value and derivative as raw 32-bit words
+//   qsmf-auto.bin    per step of the auto-tuned channel, K = 4 then K = 8 on the ladder over
+//                    every scenario (float: then the objective derivative, then the default
+//                    search, hill): value and derivative as raw 32-bit words
 //   qsmf-gated.bin   (float) per step of the gated stage over every scenario: value and
 //                    derivative as float bits
 // The policy (float or q16_16) is chosen by QSMF_FW_FIXED, set per MCU by boards/firmware.cmake.
@@ -572,6 +573,12 @@ constexpr Auto<8> make_auto_derivative_at(size_t i) {
 constexpr auto autos_derivative = per_scenario<Auto<8>>(make_auto_derivative_at);
 static_assert(all_valid(autos_derivative),
               "the objective derivative's parameters are refused for a scenario");
+// The search AutoParams default to (the hill search, for the objective value), "hill".
+constexpr Auto<8> make_auto_default_at(size_t i) {
+  return Auto<8>{qsmf::board::auto_channel_default_params(setups[i])};
+}
+constexpr auto autos_default = per_scenario<Auto<8>>(make_auto_default_at);
+static_assert(all_valid(autos_default), "the default search's parameters are refused");
 #endif
 // The working copies in static storage, not on the stack: the copies a count needs of a filter
 // of up to 1 KiB would overflow the M0's 4 KiB stack.
@@ -693,6 +700,7 @@ int main() {
     run_auto<8>(auto_out);
 #if !QSMF_FW_FIXED
     run_auto<8>(auto_out, autos_derivative, "k8d");  // after the value's: the host reads them so
+    run_auto<8>(auto_out, autos_default, "hill");
 #endif
     sh::close(auto_out);
   }

@@ -309,7 +309,7 @@ TEST(Firmware, M4fGatedStageWithinBudget) {
 }
 
 // The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
-// objective derivative, "k8d"), recomputed here from the same parameters and samples: the same
+// objective derivative, "k8d", and with the search AutoParams default to, "hill"), recomputed here from the same parameters and samples: the same
 // bits at every step, the same switches and final tuning.
 template <size_t K, class Scen, class Make, class ToSample, class Tuning>
 void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make make,
@@ -337,22 +337,27 @@ TEST(Firmware, M4fAutoFilterOutputsEqualHostBitForBit) {
   const auto out = qsmf::test::read_words<uint32_t>(run_dir("cortex-m4f") + "/qsmf-auto.bin");
   size_t at = 0;
   uint32_t switches = 0;
-  auto run = [&](auto tag, bool derivative) {
+  auto run = [&](auto tag, const char* name) {
     constexpr size_t K = decltype(tag)::value;
+    const std::string n = name;
     expect_auto_matches<K>(
         "cortex-m4f", qsmf_scenarios::f32_scenarios,
-        [derivative](const auto& sc) {
-          qsmf::AutoParams<float> p = qsmf::board::auto_channel_params<K>(
-              qsmf::Params<float>{float(sc.F), float(sc.alpha), float(sc.T)});
-          if (derivative) p.objective = qsmf::AutoObjective::derivative;
-          return qsmf::AutoFilter<float, K>{p};
+        [n](const auto& sc) {
+          const qsmf::Params<float> s{float(sc.F), float(sc.alpha), float(sc.T)};
+          qsmf::AutoParams<float> p = n == "hill" ? qsmf::board::auto_channel_default_params(s)
+                                                  : qsmf::board::auto_channel_params<K>(s);
+          if (n == "k8d") p.objective = qsmf::AutoObjective::derivative;
+          qsmf::AutoFilter<float, K> a{p};
+          EXPECT_EQ(a.search() == qsmf::AutoSearch::hill, n == "hill") << n;
+          return a;
         },
         [](float u) { return u; }, [](const auto& a) { return bits(a.params().F); }, "F", out, at,
-        switches, derivative ? "k8d" : (K == 4 ? "k4" : "k8"));
+        switches, name);
   };
-  run(std::integral_constant<size_t, 4>{}, false);
-  run(std::integral_constant<size_t, 8>{}, false);
-  run(std::integral_constant<size_t, 8>{}, true);
+  run(std::integral_constant<size_t, 4>{}, "k4");
+  run(std::integral_constant<size_t, 8>{}, "k8");
+  run(std::integral_constant<size_t, 8>{}, "k8d");
+  run(std::integral_constant<size_t, 8>{}, "hill");
   EXPECT_EQ(at, out.size()) << "qsmf-auto.bin holds more records than the runs";
   EXPECT_GT(switches, 0u) << "no switch: the counts did not see a judgement act";
 }
@@ -424,6 +429,28 @@ TEST(Firmware, AutoFilterDerivativeWithinItsBudget) {
   std::cout << "cortex-m4f AutoFilter k8d (objective derivative): instructions per sample min "
             << r.num(key, "min") << " mean " << mean << " max " << max << ", state "
             << r.num(key, "sizeof_auto") << " bytes, " << r.num(key, "switches") << " switches\n";
+}
+
+// The search AutoParams default to, the hill search (AutoFilter<float, 8>, boards/common/
+// firmware_main.cpp "hill") on the M4F: within the ladder's budgets (measured 305.52 mean, 478
+// max, 860 B; the ladder's K = 8 297.42 and 468 in the same image).
+TEST(Firmware, AutoFilterHillWithinTheBudget) {
+  const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
+  const std::string key = "QSMF-AUTO-STEPS hill";
+  const AutoBudget& b = auto_budgets[0];
+  EXPECT_EQ(r.num(key, "exact"), 1u) << "counts were not integral";
+  const uint64_t max = r.num(key, "max");
+  const double mean = std::stod(r.get(key, "mean"));
+  EXPECT_LE(max, b.max);
+  EXPECT_LE(mean, double(b.mean));
+  EXPECT_LE(r.num(key, "sizeof_auto"), b.state) << "state beyond 1 KiB";
+  EXPECT_GE(r.num(key, "switches"), 1u) << "no switch: the counts did not see a judgement act";
+  for (const char* sc : {"ultrasonic", "encoder", "extreme_float"})
+    EXPECT_EQ(r.num(std::string("QSMF-AUTO ") + sc + "-hill", "replay_matches_loop"), 1u) << sc;
+  std::cout << "cortex-m4f AutoFilter hill (the default search): instructions per sample min "
+            << r.num(key, "min") << " mean " << mean << " max " << max << " (budgets " << b.mean
+            << ", " << b.max << "), state " << r.num(key, "sizeof_auto") << " bytes, "
+            << r.num(key, "switches") << " switches\n";
 }
 
 TEST(Firmware, StatePerChannelAtMost16Bytes) {

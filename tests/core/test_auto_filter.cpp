@@ -69,9 +69,11 @@ Best best_fixed(const Recording& r, double alpha, size_t from, size_t to) {
   return b;
 }
 
+// The ladder's (AutoFilter.*): the hill's tests (AutoFilterHill.*) set search = hill.
 qsmf::AutoParams<double> auto_params(double F0) {
   qsmf::AutoParams<double> p{{F0, 4.0, kT}, 1.0, 1e7};
   p.memory_s = 4.0;
+  p.search = qsmf::AutoSearch::ladder;
   return p;
 }
 
@@ -349,6 +351,33 @@ TEST(AutoFilterHill, LeavesTheFlatTopOfTheErrorCurve) {
                 seed, a.params().F, b.F, got, b.rmse, got / b.rmse, a.switches());
     EXPECT_LT(got / b.rmse, 1.5) << "seed " << seed;
   }
+}
+
+// AutoParams' default, AutoSearch::automatic: the hill search where it can (the objective value at
+// a fixed alpha), else the ladder; the hill's outputs then, bit for bit.
+TEST(AutoFilterHill, IsTheDefaultSearchForTheValueAtAFixedAlpha) {
+  const Recording r = sine(20000, 0.2, 5);
+  qsmf::AutoParams<double> p{{1e6, 4.0, kT}, 1.0, 1e7};
+  p.memory_s = 4.0;
+  EXPECT_EQ(p.search, qsmf::AutoSearch::automatic);
+  qsmf::AutoFilter<double, 8> def{p};
+  EXPECT_EQ(def.search(), qsmf::AutoSearch::hill);
+  p.search = qsmf::AutoSearch::hill;
+  qsmf::AutoFilter<double, 8> hill{p};
+  p.search = qsmf::AutoSearch::ladder;
+  qsmf::AutoFilter<double, 8> ladder{p};
+  EXPECT_EQ(ladder.search(), qsmf::AutoSearch::ladder);
+  const std::vector<double> y = run(def, r.u), y_hill = run(hill, r.u), y_ladder = run(ladder, r.u);
+  EXPECT_EQ(y, y_hill);
+  EXPECT_NE(y, y_ladder);
+  EXPECT_EQ(def.switches(), hill.switches());
+  p.search = qsmf::AutoSearch::automatic;
+  p.objective = qsmf::AutoObjective::derivative;
+  EXPECT_EQ((qsmf::AutoFilter<double, 8>{p}.search()), qsmf::AutoSearch::ladder);
+  p.objective = qsmf::AutoObjective::value;
+  p.adapt_alpha = true;
+  EXPECT_EQ((qsmf::AutoFilter<double, 8>{p}.search()), qsmf::AutoSearch::ladder);
+  EXPECT_EQ(qsmf::check(p), qsmf::Status::ok);
 }
 
 TEST(AutoFilterHill, RefusesWhatItCannotDoAndBadSamples) {

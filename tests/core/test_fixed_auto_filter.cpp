@@ -68,6 +68,7 @@ qsmf::AutoParams<double> params(double F0) {
   // from 16 times above to 64 times below (the float test's 100 times above is beyond it).
   qsmf::AutoParams<double> p{{F0, 4.0, kT}, 300.0, 7e5};
   p.memory_s = 4.0;
+  p.search = qsmf::AutoSearch::ladder;  // the double one's too: the fixed-point one has no hill
   return p;
 }
 
@@ -197,6 +198,9 @@ TEST(FixedAutoFilter, FollowsTheSetupContract) {
   EXPECT_EQ(A::check(bad), qsmf::Status::bad_range);
   bad = good;
   bad.memory_s = 2000.0;  // memory_s / T beyond 2^20
+  EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
+  bad = good;
+  bad.search = qsmf::AutoSearch::hill;  // the float AutoFilter's only; automatic is the ladder here
   EXPECT_EQ(A::check(bad), qsmf::Status::bad_param);
   bad = good;
   bad.objective = qsmf::AutoObjective::derivative;  // the float AutoFilter's only

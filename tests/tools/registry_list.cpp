@@ -6,6 +6,15 @@
 #include "qsmf/registry/kinds.hpp"
 #include "qsmf/registry/params.hpp"
 
+// A choice's names as a JSON list, or null for a number.
+std::string choices_json(const qsmf::registry::ParamInfo& p) {
+  const size_t n = qsmf::registry::choice_count(p);
+  if (n == 0) return "null";
+  std::string s = "[";
+  for (size_t i = 0; i < n; ++i) s += std::string(i ? "," : "") + "\"" + p.choice[i] + "\"";
+  return s + "]";
+}
+
 int main() {
   using namespace qsmf::registry;
   std::string out = "[";
@@ -15,14 +24,11 @@ int main() {
            "\",\"params\":[";
     bool first = true;
     for (const ParamInfo& p : params(k)) {
-      out +=
-          std::string(first ? "" : ",") + "{\"name\":\"" + p.name + "\",\"option\":\"" +
-          option_name(p) +
-          "\",\"default\":" + (p.has_default ? shortest(p.default_value) : "null") +
-          ",\"integer\":" + (p.integer ? "true" : "false") + ",\"choice\":" +
-          (p.choice[0] != nullptr ? std::string("[\"") + p.choice[0] + "\",\"" + p.choice[1] + "\"]"
-                                  : std::string("null")) +
-          "}";
+      out += std::string(first ? "" : ",") + "{\"name\":\"" + p.name + "\",\"option\":\"" +
+             option_name(p) +
+             "\",\"default\":" + (p.has_default ? shortest(p.default_value) : "null") +
+             ",\"integer\":" + (p.integer ? "true" : "false") + ",\"choice\":" + choices_json(p) +
+             "}";
       first = false;
     }
     out += "],\"types\":[";

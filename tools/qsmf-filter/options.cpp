@@ -260,13 +260,14 @@ Options parse_options(int argc, const char* const* argv) {
     } else if (const registry::ParamInfo* p = param_of_option(opt)) {
       if (opt == "--F" && F_auto) throw UsageError("--F is given twice");
       Number& n = o.params[p->name];
-      if (p->choice[0] != nullptr) {  // a choice: one of its two names
+      if (registry::choice_count(*p) > 0) {  // a choice: one of its names
         if (n.given) throw UsageError(option + " is given twice");
         const string_view v = value();
-        if (v != p->choice[0] && v != p->choice[1])
-          throw UsageError(option + ": '" + hal::escape_text(v) + "' is not " + p->choice[0] +
-                           " or " + p->choice[1]);
-        n = Number{true, std::string(v), v == p->choice[1] ? 1.0 : 0.0};
+        const double c = registry::choice_value(*p, v);
+        if (c < 0)
+          throw UsageError(option + ": '" + hal::escape_text(v) + "' is not " +
+                           registry::choice_list(*p));
+        n = Number{true, std::string(v), c};
       } else if (p->integer) {
         if (n.given) throw UsageError(option + " is given twice");
         const string_view v = value();
@@ -432,10 +433,11 @@ Filter:
                                 (default) or of x2 (judged against later readings, so its
                                 scores lag the input by about 10 blocks of readings)
                             --ladder R   the candidates' step in F (default 4)
-                            --search ladder|hill  how the candidates are chosen: the ladder of
-                                8 taken in turns (default), or two lanes beside the live F that
-                                climb towards the better one (the objective value, a fixed
-                                alpha; docs/tuning.md "Self-tuning")
+                            --search auto|hill|ladder  how the candidates are chosen: two lanes
+                                beside the live F that climb towards the better one (hill: the
+                                objective value, a fixed alpha), the ladder of 8 taken in turns,
+                                or auto (default): hill where it can, else the ladder
+                                (docs/tuning.md "Self-tuning")
                             --memory-s S the scores' time constant in s (default 10, >= 8 T)
                             --margin M   how much better a candidate must score to take over
                                 (default 0.05)

@@ -88,7 +88,8 @@ constexpr Choice<hal::NoEcho> no_echoes[] = {{"zero", hal::NoEcho::zero},
 constexpr Choice<bool> yes_no[] = {{"yes", true}, {"no", false}};  // parse_bool reads more words
 constexpr Choice<TuneFor> tune_fors[] = {{"value", TuneFor::value},
                                          {"derivative", TuneFor::derivative}};
-constexpr Choice<qsmf::AutoSearch> searches[] = {{"ladder", qsmf::AutoSearch::ladder},
+constexpr Choice<qsmf::AutoSearch> searches[] = {{"auto", qsmf::AutoSearch::automatic},
+                                                 {"ladder", qsmf::AutoSearch::ladder},
                                                  {"hill", qsmf::AutoSearch::hill}};
 constexpr Choice<Velocity> velocities[] = {
     {"x2", Velocity::x2}, {"stage", Velocity::stage}, {"gated", Velocity::gated}};
@@ -509,8 +510,9 @@ constexpr Key keys[] = {
     {K::search, "search", Where::channel, Need::optional,
      [](Parser& p, NC&, CC& c, SV v) { return p.choice(v, searches, c.search); },
      [](const NC&, const CC& c) { return word_of(searches, c.search); },
-     "with F = auto: how the candidates are chosen, `ladder` (8 taken in turns) or `hill` (two "
-     "lanes beside the live F that climb towards the better one; objective = value only)"},
+     "with F = auto: how the candidates are chosen, `hill` (two lanes beside the live F that "
+     "climb towards the better one; objective = value only), `ladder` (8 taken in turns) or "
+     "`auto`, the default (hill for objective = value, else ladder)"},
 };
 
 constexpr bool keys_in_order() {

@@ -47,8 +47,8 @@ struct ChannelConfig {
   bool F_auto = false;
   double F_min = 0, F_max = 0;
   TuneFor objective = TuneFor::value;  // F = auto: what its scores estimate the error of
-  qsmf::AutoSearch search = qsmf::AutoSearch::ladder;  // F = auto: how it chooses its candidates
-  double T = 0;                                        // nominal period, s
+  qsmf::AutoSearch search = qsmf::AutoSearch::automatic;  // F = auto: how it chooses candidates
+  double T = 0;                                           // nominal period, s
   bool from_timestamps = false;  // dt from timestamps instead of T (T is then the nominal period)
   bool receive_timestamps = false;  // with from_timestamps: the kernel's receive time (live) or
                                     // the log's (replay) instead of the sensor's own field

@@ -131,8 +131,10 @@ namespace qsmf {
 // What the scores estimate: the error of the value x1, or of the derivative x2.
 enum class AutoObjective : uint8_t { value, derivative };
 // How the candidates are chosen: a ladder of K rungs taken in turns, or two lanes beside the live
-// F that climb towards the better side (see the header's comment, "search = hill").
-enum class AutoSearch : uint8_t { ladder, hill };
+// F that climb towards the better side (see the header's comment, "search = hill"); automatic,
+// the default: hill where it can (the objective value at a fixed alpha, where it is the better
+// on every median of docs/tuning.md), else the ladder.
+enum class AutoSearch : uint8_t { ladder, hill, automatic };
 
 template <class R> struct AutoParams {
   static_assert(detail::is_floating<R>, "qsmf::AutoParams<R>: R must be float or double");
@@ -144,7 +146,7 @@ template <class R> struct AutoParams {
   R margin = R(0.05);  // a candidate must be this much better (0 <= margin < 1)
   AutoObjective objective = AutoObjective::value;
   bool adapt_alpha = false;  // also choose alpha, start.alpha x 2^i in [1, 8] (float only)
-  AutoSearch search = AutoSearch::ladder;  // hill: the objective value, alpha fixed
+  AutoSearch search = AutoSearch::automatic;  // hill: the objective value, alpha fixed
 };
 
 // Where the front ends start an AutoFilter given only its range. For the value, 7/8 of the way
@@ -192,7 +194,7 @@ template <class R> constexpr Status check(const AutoParams<R>& p) {
   if (!(p.margin >= R(0) && p.margin < R(1))) return Status::bad_param;
   if (p.objective != AutoObjective::value && p.objective != AutoObjective::derivative)
     return Status::bad_param;
-  if (p.search != AutoSearch::ladder &&
+  if (p.search != AutoSearch::ladder && p.search != AutoSearch::automatic &&
       !(p.search == AutoSearch::hill && p.objective == AutoObjective::value && !p.adapt_alpha))
     return Status::bad_param;
   return Status::ok;
@@ -232,7 +234,8 @@ template <class R, size_t K> class AutoFilter {
       rung_factor_[j] = f;
       f = f * half_step * half_step;
     }
-    if (p.search == AutoSearch::hill) {
+    if (p.search == AutoSearch::hill || (p.search == AutoSearch::automatic &&
+                                         p.objective == AutoObjective::value && !p.adapt_alpha)) {
       hill_ = true;
       step_ = p.ratio;
       // The noise estimate and the mask's usual residual forget 4 times faster than the scores
@@ -342,6 +345,8 @@ template <class R, size_t K> class AutoFilter {
   constexpr uint32_t rejected() const { return rejected_; }
   static constexpr uint32_t saturated() { return 0; }
   constexpr uint32_t switches() const { return switches_; }
+  // The search it runs: ladder or hill (automatic resolved).
+  constexpr AutoSearch search() const { return hill_ ? AutoSearch::hill : AutoSearch::ladder; }
   // The live tuning: F as chosen now, alpha and T as given.
   constexpr Params<R> params() const { return Params<R>{F_, alpha_, p_.start.T}; }
   // Candidate j's F now (j < K), for reports.

@@ -233,8 +233,10 @@ class FixedAutoFilter {
     if (s != Status::ok) return s;
     // Its grid holds one alpha's coefficients: alpha is not chosen here (the float one chooses).
     if (p.adapt_alpha) return Status::bad_param;
-    // The objective derivative is the float AutoFilter's only (auto_filter.hpp): refused here.
+    // The objective derivative is the float AutoFilter's only (auto_filter.hpp): refused here;
+    // so is the hill search: this one runs the ladder (AutoSearch::automatic picks it here).
     if (p.objective != AutoObjective::value) return Status::bad_param;
+    if (p.search == AutoSearch::hill) return Status::bad_param;
     if (base_.status() != Status::ok) return base_.status();
     if (!(p.memory_s / p.start.T <= double(1 << 20))) return Status::bad_param;
     const double rise = detail::sqrt(p.ratio);

@@ -122,12 +122,12 @@ constexpr ParamInfo auto_params[] = {
      {"value", "derivative"}},
     {"adapt_alpha", "also choose alpha", true, 0.0, true, {"no", "yes"}},
     {"search",
-     "how the candidates are chosen: a ladder of 8 F taken in turns, or two lanes that climb "
-     "towards the better F (the objective value, alpha fixed)",
+     "how the candidates are chosen: a ladder of 8 F taken in turns, two lanes that climb "
+     "towards the better F (the objective value, alpha fixed), or auto: hill where it can",
      true,
-     0.0,
+     2.0,
      true,
-     {"ladder", "hill"}}};
+     {"ladder", "hill", "auto"}}};
 
 }  // namespace
 
@@ -152,6 +152,34 @@ size_t T_index(Kind k) {
   if (k == Kind::one_euro) return 0;
   if (k == Kind::auto_) return auto_param::T;
   return params(k).size() - 1;
+}
+
+size_t choice_count(const ParamInfo& p) {
+  size_t n = 0;
+  while (n < std::size(p.choice) && p.choice[n] != nullptr) ++n;
+  return n;
+}
+
+const char* choice_name(const ParamInfo& p, double v) {
+  for (size_t i = 0; i < choice_count(p); ++i)
+    if (v == double(i)) return p.choice[i];
+  return nullptr;
+}
+
+double choice_value(const ParamInfo& p, std::string_view name) {
+  for (size_t i = 0; i < choice_count(p); ++i)
+    if (name == p.choice[i]) return double(i);
+  return -1.0;
+}
+
+std::string choice_list(const ParamInfo& p, std::string_view quote) {
+  const size_t n = choice_count(p);
+  std::string s;
+  for (size_t i = 0; i < n; ++i) {
+    s += i == 0 ? "" : (i + 1 == n ? " or " : ", ");
+    s += std::string(quote) + p.choice[i] + std::string(quote);
+  }
+  return s;
 }
 
 std::string option_name(std::string_view param_name) {

@@ -73,14 +73,18 @@ template <class R> qsmf::AutoParams<R> auto_params(const Spec& s) {
   if (s.values[F_start] == 0 && s.values[F_min] > 0 && s.values[F_max] > 0)
     p.start.F = R(qsmf::auto_start_F(s.values[F_min], s.values[F_max], p.objective));
   p.adapt_alpha = s.values[adapt_alpha] == 1;
-  p.search = s.values[search] == 1 ? qsmf::AutoSearch::hill : qsmf::AutoSearch::ladder;
+  p.search = s.values[search] == 1   ? qsmf::AutoSearch::hill
+             : s.values[search] == 0 ? qsmf::AutoSearch::ladder
+                                     : qsmf::AutoSearch::automatic;
   return p;
 }
 
-// A choice (objective, adapt_alpha, search) is 0 or 1; anything else is no choice.
+// A choice (objective, adapt_alpha, search) is one of its values, 0, 1 (or 2); anything else is
+// no choice.
 bool choices_ok(const Spec& s) {
   for (size_t i = 0; i < s.values.size(); ++i)
-    if (params(s.kind)[i].choice[0] != nullptr && s.values[i] != 0 && s.values[i] != 1)
+    if (choice_count(params(s.kind)[i]) > 0 &&
+        choice_name(params(s.kind)[i], s.values[i]) == nullptr)
       return false;
   return true;
 }

@@ -22,8 +22,7 @@ class Words {
 
   std::string value(size_t i) const {
     const ParamInfo& p = params(s_.kind)[i];
-    if (p.choice[0] != nullptr && (s_.values[i] == 0 || s_.values[i] == 1))
-      return p.choice[s_.values[i] == 1 ? 1 : 0];
+    if (const char* name = choice_name(p, s_.values[i])) return name;
     if (!texts_.empty() && !texts_[i].empty()) return texts_[i];
     if (params(s_.kind)[i].integer) return std::to_string(int64_t(s_.values[i]));
     return shortest(s_.values[i]);

@@ -3,7 +3,7 @@
 //   qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]
 //                      [--memory S | --memory-fraction F] [--start FRACTION]
 //                      [--settle FRACTION] [--objective value|derivative] [--alpha 4|auto]
-//                      [--search ladder|hill] [--markdown]
+//                      [--search auto|hill|ladder] [--markdown]
 //                      [--trace FILE.csv] [--detail]
 //                      [--check [--max-changing M] [--max-median M] [--max-worst W]
 //                               [--no-beat-single]]
@@ -41,7 +41,7 @@ const char* const usage_text =
     "usage: qsmf-auto-validate [--seeds N] [--first-seed S] [--part changing|stationary|all]\n"
     "                          [--memory S | --memory-fraction F] [--start FRACTION]\n"
     "                          [--settle FRACTION] [--objective value|derivative]\n"
-    "                          [--alpha 4|auto] [--search ladder|hill] [--markdown]\n"
+    "                          [--alpha 4|auto] [--search auto|hill|ladder] [--markdown]\n"
     "                          [--trace FILE.csv] [--detail]\n"
     "                          [--check [--max-changing M] [--max-median M] [--max-worst W]\n"
     "                                   [--no-beat-single]]\n"
@@ -56,8 +56,9 @@ const char* const usage_text =
     "(1.10) and worst <= --max-worst (1.30): issue 21's targets by default. --objective\n"
     "derivative: AutoFilter's objective derivative, every RMSE x2's against the truth's\n"
     "derivative (the regimes' best fixed for x2; the offline tuner's objective derivative).\n"
-    "--search hill: AutoParams::search = hill (two lanes that climb towards the better F) in\n"
-    "place of the ladder of 8 rungs. --detail: every recording's figures on stderr.\n";
+    "--search: AutoParams::search, auto (default: hill for the value at a fixed alpha, else the\n"
+    "ladder), hill (two lanes that climb towards the better F) or ladder (8 rungs). --detail:\n"
+    "every recording's figures on stderr.\n";
 
 [[noreturn]] void usage(const std::string& why) {
   const char* const hint = " (see --help)";
@@ -125,8 +126,11 @@ int main(int argc, char** argv) {
       opt.adapt_alpha = v == "auto";
     } else if (a == "--search") {
       const std::string v = value();
-      if (v != "ladder" && v != "hill") usage("--search: '" + v + "' is not ladder or hill");
-      opt.hill = v == "hill";
+      if (v != "ladder" && v != "hill" && v != "auto")
+        usage("--search: '" + v + "' is not auto, hill or ladder");
+      opt.search = v == "hill"     ? qsmf::AutoSearch::hill
+                   : v == "ladder" ? qsmf::AutoSearch::ladder
+                                   : qsmf::AutoSearch::automatic;
     } else if (a == "--markdown")
       markdown = true;
     else if (a == "--trace")

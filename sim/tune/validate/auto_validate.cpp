@@ -36,7 +36,7 @@ AutoRun run_auto(const qsmf::sim::Trace& tr, const std::vector<double>& sentinel
   p.memory_s = o.memory_s;
   if (o.derivative) p.objective = AutoObjective::derivative;
   p.adapt_alpha = o.adapt_alpha;
-  if (o.hill) p.search = AutoSearch::hill;
+  p.search = o.search;
   AutoFilter<double, K> f{p};
   if (f.status() != Status::ok)
     throw std::runtime_error(std::string("AutoFilter refused its parameters: ") +

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "auto_recordings.hpp"
+#include "qsmf/auto_filter.hpp"
 #include "recordings.hpp"
 
 namespace qsmf::tune::validate {
@@ -35,8 +36,8 @@ struct AutoOptions {
   bool derivative = false;
   // alpha chosen too (AutoParams::adapt_alpha, qsmf-filter --alpha auto), from 4.
   bool adapt_alpha = false;
-  // AutoParams::search = hill in place of the ladder (qsmf-auto-validate --search hill).
-  bool hill = false;
+  // AutoParams::search (qsmf-auto-validate --search): automatic, as AutoParams default it.
+  AutoSearch search = AutoSearch::automatic;
 };
 
 struct Regime {

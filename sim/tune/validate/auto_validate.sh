@@ -3,11 +3,12 @@
 # the truth on 12 recordings of each changing class (per regime, against each regime's own best
 # fixed (F, alpha)) and of each stationary class (against the offline tuner, at a memory of a
 # tenth of each recording), and its F over time on seed 1 of each changing class.
-#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative|hill]
-#   (defaults: build/default, auto-out; `derivative`: the objective derivative's tables, x2 judged
-#   against the truth's derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md;
-#   `hill`: the same tables for AutoParams::search = hill, in OUT_DIR/changing-hill.md and
-#   stationary-hill.md)
+#   sim/tune/validate/auto_validate.sh [BUILD_DIR] [OUT_DIR] [derivative|ladder]
+#   (defaults: build/default, auto-out; the search AutoParams default to, hill for the objective
+#   value; `derivative`: the objective derivative's tables, x2 judged against the truth's
+#   derivative, in OUT_DIR/changing-derivative.md and stationary-derivative.md; `ladder`: the
+#   same tables for AutoParams::search = ladder, in OUT_DIR/changing-ladder.md and
+#   stationary-ladder.md)
 set -euo pipefail
 build=${1:-build/default}
 out=${2:-auto-out}
@@ -24,9 +25,9 @@ tables() {
 }
 case ${3:-} in
   derivative) tables derivative --objective derivative && exit 0 ;;
-  hill) tables hill --search hill && exit 0 ;;
+  ladder) tables ladder --search ladder && exit 0 ;;
   "") ;;
-  *) echo "auto_validate.sh: '${3}' is not derivative or hill" >&2 && exit 2 ;;
+  *) echo "auto_validate.sh: '${3}' is not derivative or ladder" >&2 && exit 2 ;;
 esac
 "$build/bin/qsmf-auto-validate" --seeds 12 --part changing --markdown --trace "$out/trace.csv" |
   tee "$out/changing.md"

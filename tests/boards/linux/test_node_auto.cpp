@@ -169,10 +169,11 @@ TEST(NodeAuto, ObjectiveDerivativeReachesTheFilter) {
   reaches_the_filter("objective = derivative", &tuned);
 }
 
-// search = hill: the hill search chooses otherwise than the ladder, and switches.
-TEST(NodeAuto, SearchHillReachesTheFilter) {
+// search = ladder: the ladder chooses otherwise than the default (auto: the hill search for the
+// objective value), and switches.
+TEST(NodeAuto, SearchLadderReachesTheFilter) {
   qsmf::node::ChannelTuning tuned{};
-  reaches_the_filter("search = hill", &tuned);
+  reaches_the_filter("search = ladder", &tuned);
   EXPECT_GE(tuned.switches, 1u);
 }
 

@@ -180,7 +180,12 @@ TEST(NodeConfig, FAutoTakesItsRange) {
             "n.conf:7: key 'objective': only with F = auto");
   EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\nobjective = speed\n"),
             "n.conf:9: key 'objective': expected value or derivative, got 'speed'");
-  // search: the ladder (default) or the hill search, to the filter; hill scores the value only.
+  // search: auto (default: the hill search for the objective value), hill or the ladder, to the
+  // filter; hill scores the value only.
+  EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).search, qsmf::AutoSearch::automatic);
+  ASSERT_TRUE(parse_config(head + "F = auto\nF_min = 10\nF_max = 1000\nsearch = ladder\n", "n.conf",
+                           c, err))
+      << err;
   EXPECT_EQ(qsmf::node::auto_params(c.channels[0]).search, qsmf::AutoSearch::ladder);
   ASSERT_TRUE(
       parse_config(head + "F = auto\nF_min = 10\nF_max = 1000\nsearch = hill\n", "n.conf", c, err))
@@ -191,7 +196,7 @@ TEST(NodeConfig, FAutoTakesItsRange) {
   EXPECT_EQ(error_of(head + "F = 10\nsearch = hill\n"),
             "n.conf:7: key 'search': only with F = auto");
   EXPECT_EQ(error_of(head + "F = auto\nF_min = 10\nF_max = 100\nsearch = climb\n"),
-            "n.conf:9: key 'search': expected ladder or hill, got 'climb'");
+            "n.conf:9: key 'search': expected auto, ladder or hill, got 'climb'");
   EXPECT_EQ(
       error_of(head + "F = auto\nF_min = 10\nF_max = 100\nobjective = derivative\nsearch = hill\n"),
       "n.conf:10: key 'search': hill scores the value only, not objective = derivative (use "

@@ -38,21 +38,21 @@ add_test(NAME tune.validation_velocity
 set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEOUT 300)
 
 # Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on
-# seeds 1-2: a guard against getting worse, NOT the issue's targets, which it misses today
-# (changing classes median 1.32 against <= 1.15; stationary 1.16 against <= 1.10, worst 7.9
-# against <= 1.30): the changing classes' median worst-regime ratio <= 1.6, the recommended
-# stationary classes' median <= 1.5 and their worst <= 12 (at a memory of a tenth of each
-# recording; measured on these seeds 1.28, 1.24 and 7.7; before the impulse anchor the worst was
-# 32, false echoes driving F to the top of its range). About 3 s; the full table is
-# sim/tune/validate/auto_validate.sh.
+# seeds 1-2, with the search AutoParams default to (hill for the objective value): a guard against
+# getting worse, NOT the issue's targets, which it misses today (24 seeds: changing classes median
+# 1.19 against <= 1.15; stationary 1.07 within <= 1.10, but worst 8.8 against <= 1.30): the
+# changing classes' median worst-regime ratio <= 1.35, the recommended stationary classes'
+# median <= 1.3 and their worst <= 6 (at a memory of a tenth of each recording; measured on these
+# seeds 1.17, 1.12 and 3.4). About 3 s; the full table is sim/tune/validate/auto_validate.sh's.
 add_test(NAME tune.auto_validation COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2 --part all
-                                          --memory-fraction 0.1 --check --max-changing 1.6
-                                          --max-median 1.5 --max-worst 12 --no-beat-single)
+                                          --memory-fraction 0.1 --check --max-changing 1.35
+                                          --max-median 1.3 --max-worst 6 --no-beat-single)
 set_tests_properties(tune.auto_validation PROPERTIES LABELS "sim;tune" TIMEOUT 300)
-# The same guard for AutoParams::search = hill (qsmf-auto-validate --search hill): on these seeds
-# 1.19, 1.12 and 3.4 (12 seeds: 1.23 and 1.07, worst 7.6; docs/tuning.md "Self-tuning"). About 3 s.
-add_test(NAME tune.auto_validation_hill COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2
-                                               --part all --memory-fraction 0.1 --search hill
-                                               --check --max-changing 1.4 --max-median 1.3
-                                               --max-worst 6 --no-beat-single)
-set_tests_properties(tune.auto_validation_hill PROPERTIES LABELS "sim;tune" TIMEOUT 300)
+# The same guard for the ladder (--search ladder, the search of the objective derivative, of
+# adapt_alpha and of the fixed-point FixedAutoFilter): on these seeds 1.28, 1.24 and 7.7 (24 seeds:
+# 1.34 and 1.18, worst 9.4); limits 1.6, 1.5 and 12. About 3 s.
+add_test(NAME tune.auto_validation_ladder COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2
+                                                 --part all --memory-fraction 0.1 --search ladder
+                                                 --check --max-changing 1.6 --max-median 1.5
+                                                 --max-worst 12 --no-beat-single)
+set_tests_properties(tune.auto_validation_ladder PROPERTIES LABELS "sim;tune" TIMEOUT 300)

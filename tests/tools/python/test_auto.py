@@ -168,7 +168,8 @@ def test_decode_of_an_F_auto_channel_is_qsmf_auto(tmp_path, source_dir):
 def test_search_hill(cli):
     # search='hill' (qsmf-filter --search hill): started about 100 times too high it switches
     # down, each sample (21) at the F it reported after the sample before, as the ladder's; the
-    # function, qsmf.filter and qsmf-filter give the same bits, and the ladder's are others.
+    # function, qsmf.filter and qsmf-filter give the same bits, so does the default search
+    # ('auto': hill for the objective value), and the ladder's are others.
     u = noisy_sine(8000, 0.05, seed=27)
     f = qsmf.AutoFilter(T, 1.0, 1e7, F_start=4e6, memory_s=0.5, search="hill")
     x1, Fs = [], []
@@ -188,14 +189,17 @@ def test_search_hill(cli):
     assert rc == 0, err
     got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
     assert np.array_equal(got[:, 0], a1) and np.array_equal(got[:, 1], a2)
-    ladder, _ = qsmf.auto(u, T, 1.0, 1e7, F_start=4e6, memory_s=0.5)
+    default, _ = qsmf.auto(u, T, 1.0, 1e7, F_start=4e6, memory_s=0.5)
+    assert np.array_equal(default, a1)
+    assert qsmf.AutoFilter(T, 1.0, 1e7).params["search"] == "auto"
+    ladder, _ = qsmf.auto(u, T, 1.0, 1e7, F_start=4e6, memory_s=0.5, search="ladder")
     assert not np.array_equal(ladder, a1)
     # What the hill search cannot do is refused, saying why; a search it does not know too.
     with pytest.raises(ValueError, match=r"search=hill with objective=derivative \(the hill search"):
         qsmf.auto(u, T, 1.0, 1e7, search="hill", objective="derivative")
     with pytest.raises(ValueError, match=r"search=hill with adapt_alpha=yes|search=hill with adapt_alpha"):
         qsmf.auto(u, T, 1.0, 1e7, search="hill", adapt_alpha=True)
-    with pytest.raises(ValueError, match="search: expected 'ladder' or 'hill', got 'climb'"):
+    with pytest.raises(ValueError, match="search: expected 'ladder', 'hill' or 'auto', got 'climb'"):
         qsmf.auto(u, T, 1.0, 1e7, search="climb")
     rc, _, err = cli(["--F", "auto", "--alpha", "auto", "--T", repr(T), "--F-min", "1",
                       "--F-max", "1e7", "--search", "hill"], "1\n")

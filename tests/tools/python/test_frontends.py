@@ -22,7 +22,7 @@ EXAMPLE = {"F": 200.0, "alpha": 4.0, "T": 0.001, "cutoff": 20.0, "window": 7,
            "min_cutoff": 2.0, "beta": 0.05, "d_cutoff": 1.5, "ratio": 3e4, "gate": 0.5, "F_start": 200.0,
            "F_min": 20.0, "F_max": 2e4, "ladder": 2.0, "memory_s": 0.05, "margin": 0.1,
            "objective": 0, "adapt_alpha": 0, "search": 0}
-# A choice (the registry's "choice": the names of 0 and 1) as Python takes it: a name, or for a
+# A choice (the registry's "choice": the names of 0, 1 and 2) as Python takes it: a name, or for a
 # yes/no choice a bool.
 def python_choice(p, v):
     return bool(v) if p["choice"] == ["no", "yes"] else p["choice"][v]

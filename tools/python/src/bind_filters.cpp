@@ -150,7 +150,7 @@ py::dict fields(const std::vector<registry::Field>& fs) {
 // A choice's name (kind auto's objective), or nullptr for a number.
 const char* choice_name(const Spec& s, size_t i) {
   const registry::ParamInfo& p = registry::params(s.kind)[i];
-  return p.choice[0] == nullptr ? nullptr : p.choice[s.params[i] == 1 ? 1 : 0];
+  return registry::choice_name(p, s.params[i]);
 }
 
 // A choice as Python takes it: objective='value', adapt_alpha=False.
@@ -240,13 +240,15 @@ std::unique_ptr<Handle> restore(int version, const std::string& kind, const std:
   throw py::value_error("qsmf pickle: unknown filter kind '" + kind + "'");
 }
 
-// objective='value' | 'derivative', search='ladder' | 'hill' as the registry's choice 0 | 1.
+// objective='value' | 'derivative', search='ladder' | 'hill' | 'auto' as the registry's choice
+// 0 | 1 | 2.
 double choice_of(size_t param, const std::string& o) {
   const registry::ParamInfo& p = registry::params(Kind::auto_)[param];
-  if (o == p.choice[0]) return 0.0;
-  if (o == p.choice[1]) return 1.0;
-  throw py::value_error(std::string(p.name) + ": expected '" + p.choice[0] + "' or '" +
-                        p.choice[1] + "', got '" + o + "'");
+  const double v = registry::choice_value(p, o);
+  if (v < 0)
+    throw py::value_error(std::string(p.name) + ": expected " + registry::choice_list(p, "'") +
+                          ", got '" + o + "'");
+  return v;
 }
 
 // The live tuning of an AutoFilter (kind auto always has one).
@@ -277,10 +279,11 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
   py::class_<Py<Kind::auto_>, Handle>(
       m, "AutoFilter",
       "AutoFilter(T, F_min, F_max, *, F_start=0, alpha=4, ladder=4, memory_s=10, margin=0.05, "
-      "objective='value', adapt_alpha=False, search='ladder', dtype='float64', x0=None, v0=None): "
-      "qsmf choosing and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter, "
-      "8 candidates on a ladder of step `ladder`, or with search='hill' two lanes that climb, "
-      "scored over `memory_s` seconds); F_start 0 is 7/8 "
+      "objective='value', adapt_alpha=False, search='auto', dtype='float64', x0=None, v0=None): "
+      "qsmf choosing and re-choosing its own F in [F_min, F_max] while it runs (qsmf::AutoFilter: "
+      "search='hill' two lanes that climb, 'ladder' 8 candidates on a ladder of step `ladder`, "
+      "'auto' hill for the value at a fixed alpha, else the ladder; scored over `memory_s` "
+      "seconds); F_start 0 is 7/8 "
       "of the way up the range (log scale). .F, .alpha: the live tuning; .switches: how often it "
       "changed. float64, float32; dt= in both.")
       .def(py::init([params](double T, double F_min, double F_max, double F_start, double alpha,
@@ -295,7 +298,7 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
            "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
            "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
            "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
-           "adapt_alpha"_a = false, "search"_a = "ladder", dtype, x0, v0)
+           "adapt_alpha"_a = false, "search"_a = "auto", dtype, x0, v0)
       .def_static(
           "validate",
           [params](double T, double F_min, double F_max, double F_start, double alpha,
@@ -309,7 +312,7 @@ void bind_auto(py::module_& m, const py::arg_v& dtype, const py::arg_v& x0, cons
           "T"_a, "F_min"_a, "F_max"_a, py::kw_only(), "F_start"_a = def(ap::F_start),
           "alpha"_a = def(ap::alpha), "ladder"_a = def(ap::ladder),
           "memory_s"_a = def(ap::memory_s), "margin"_a = def(ap::margin), "objective"_a = "value",
-          "adapt_alpha"_a = false, "search"_a = "ladder", dtype)
+          "adapt_alpha"_a = false, "search"_a = "auto", dtype)
       .def_property_readonly(
           "F", [](Handle& h) { return tuning_of(h).F; }, "the live F, as chosen now")
       .def_property_readonly(

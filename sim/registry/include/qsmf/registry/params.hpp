@@ -16,10 +16,18 @@ struct ParamInfo {
   bool has_default;  // optional, with this default (the 1€ filter's three)
   double default_value;
   bool integer;  // the median window; a choice
-  // A choice (kind auto's objective, adapt_alpha, search): the names of the values 0 and 1, which
-  // qsmf-filter and Python take instead of the number; nullptr for a number.
-  const char* choice[2] = {nullptr, nullptr};
+  // A choice (kind auto's objective, adapt_alpha, search): the names of the values 0, 1 (and 2),
+  // which qsmf-filter and Python take instead of the number; nullptr for a number.
+  const char* choice[3] = {nullptr, nullptr, nullptr};
 };
+
+// A choice's names: how many (0 for a number); value v's (nullptr unless v is one of the values);
+// the value named (-1 for none); all of them for a message: "ladder, hill or auto", each name
+// between `quote`s.
+size_t choice_count(const ParamInfo& p);
+const char* choice_name(const ParamInfo& p, double v);
+double choice_value(const ParamInfo& p, std::string_view name);
+std::string choice_list(const ParamInfo& p, std::string_view quote = "");
 
 // Spec order:  qsmf: F, alpha, T                 esds-be, esds-euler, esds-rk4: F, T
 //              butterworth: cutoff, T            median: window, T
@@ -29,7 +37,8 @@ struct ParamInfo {
 //              auto: F_start, alpha, T, F_min, F_max, ladder, memory_s, margin, objective,
 //                    adapt_alpha, search (qsmf::AutoParams; F_start 0 is qsmf::auto_start_F of
 //                    [F_min, F_max]; objective 0 value, 1 derivative; adapt_alpha 0 or 1;
-//                    search 0 ladder, 1 hill)
+//                    search 0 ladder, 1 hill, 2 auto: hill for the value at a fixed alpha,
+//                    else the ladder)
 std::span<const ParamInfo> params(Kind k);
 // Index of T in params(k) (every kind has one).
 size_t T_index(Kind k);
