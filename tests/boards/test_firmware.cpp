@@ -432,8 +432,8 @@ TEST(Firmware, AutoFilterDerivativeWithinItsBudget) {
 }
 
 // The search AutoParams default to, the hill search (AutoFilter<float, 8>, boards/common/
-// firmware_main.cpp "hill") on the M4F: within the ladder's budgets (measured 305.52 mean, 478
-// max, 860 B; the ladder's K = 8 297.42 and 468 in the same image).
+// firmware_main.cpp "hill") on the M4F: within the ladder's budgets (measured 303.85 mean, 478
+// max, 860 B; the ladder's K = 8 296.20 and 465 in the same image).
 TEST(Firmware, AutoFilterHillWithinTheBudget) {
   const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
   const std::string key = "QSMF-AUTO-STEPS hill";

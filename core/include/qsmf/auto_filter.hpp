@@ -550,6 +550,9 @@ template <class R, size_t K> class AutoFilter {
     // otherwise mask the new noise for good.
     acc_r_ += obs_gain_ * ((r < R(3) * mean_r || !(mean_r > R(0)) ? r : R(3) * mean_r) - acc_r_);
     if (masked) {
+      // Whether the run holds a sample off the tracker too: a real impulse (below).
+      const bool off_tracker = detail::abs(u - pt) > limit;
+      run_off_tracker_ = run == 0u ? off_tracker : (run_off_tracker_ || off_tracker);
       anchor_ = pa;  // coasts
       ++masked_run_;
     } else if (run >= suspect_max_) {
@@ -593,8 +596,12 @@ template <class R, size_t K> class AutoFilter {
       // search = hill: after an impulse the live filter's way back is a run of one sign too, and
       // on dense bursts it raised F at every other burst (2.85 the offline tuner's there, 2.13
       // without): no run counts until the live filter is back on the anchor or within its usual
-      // residual, for at most 32 scored samples (a lag with impulses in it still raises).
-      if (resolve_ == Resolve::impulse)
+      // residual, for at most 32 scored samples (a lag with impulses in it still raises). Only
+      // after an impulse off the tracker too: when a lag begins, its first sample beyond the mask
+      // is a suspect judged by the live prediction, and the next, judged by the tracker once the
+      // live filter leaves it, ends that run as an "impulse"; that blinded the guard for 32
+      // scored samples while the lag grew (ultrasonic-0cm seed 5: 8.8 the tuner's error, 3.5).
+      if (resolve_ == Resolve::impulse && run_off_tracker_)
         thrown_ = 32u;
       else if (live_ok_ || sign == 0)
         thrown_ = 0;
@@ -1013,7 +1020,8 @@ template <class R, size_t K> class AutoFilter {
   // 1 up, 0 none yet), and the scored samples a lane needs before a judgement and after which
   // the step shortens.
   bool hill_ = false;
-  uint32_t thrown_ = 0;  // scored samples the lag guard still ignores after an impulse
+  uint32_t thrown_ = 0;           // scored samples the lag guard still ignores after an impulse
+  bool run_off_tracker_ = false;  // the suspects' run holds a sample off the tracker
   int8_t last_dir_ = 0;
   bool wide_ = false;         // at the finest step: the lower lane is the wide probe's
   uint32_t suspect_max_ = 8;  // scored samples a run of suspects may last: 32 for hill
