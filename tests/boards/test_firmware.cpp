@@ -309,8 +309,9 @@ TEST(Firmware, M4fGatedStageWithinBudget) {
 }
 
 // The auto-tuned channel, K = 4 then K = 8 over every scenario (on the M4F then K = 8 with the
-// objective derivative, "k8d", and with the search AutoParams default to, "hill"), recomputed here from the same parameters and samples: the same
-// bits at every step, the same switches and final tuning.
+// objective derivative, "k8d", and with the search AutoParams default to, "hill"), recomputed
+// here from the same parameters and samples: the same bits at every step, the same switches and
+// final tuning.
 template <size_t K, class Scen, class Make, class ToSample, class Tuning>
 void expect_auto_matches(const std::string& mcu, const Scen& scenarios, Make make,
                          ToSample to_sample, Tuning tuning, const char* tuning_key,

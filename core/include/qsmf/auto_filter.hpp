@@ -105,8 +105,9 @@
 // squared after a switch the same way as the last (up to 64: from a start three decades off, four
 // switches) and square-rooted after one the other way (down to sqrt 2); the lower lane steps down
 // by at most `ratio` (too low an F lags without bound); when both lanes have been scored for a
-// whole memory and neither wins, s is square-rooted too (the best F lies between them). At sqrt 2 the lanes then take turns between that fine pair and a wide probe, F / 16 and
-// F x sqrt 2, which must win by 4 times the margin: above the best F the error flattens out
+// whole memory and neither wins, s is square-rooted too (the best F lies between them). At sqrt 2
+// the lanes then take turns between that fine pair and a wide probe, F / 16 and F x sqrt 2,
+// which must win by 4 times the margin: above the best F the error flattens out
 // where the filter passes the noise, and there a step of sqrt 2 sees no slope (heavy tails
 // stayed at 650 times the best F, 4.95 times the offline tuner's error); the larger margin,
 // because a rest favours a far lower F whose lag shows only at the next move. The lag
