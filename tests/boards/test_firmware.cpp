@@ -433,8 +433,9 @@ TEST(Firmware, AutoFilterDerivativeWithinItsBudget) {
 }
 
 // The search AutoParams default to, the hill search (AutoFilter<float, 8>, boards/common/
-// firmware_main.cpp "hill") on the M4F: within the ladder's budgets (measured 303.85 mean, 478
-// max, 860 B; the ladder's K = 8 296.20 and 465 in the same image).
+// firmware_main.cpp "hill") on the M4F: within the ladder's budgets (measured 308.50 mean, 490
+// max, 872 B since its lag CUSUM, 303.85 and 478 before; the ladder's K = 8 296.36 and 466 in
+// the same image).
 TEST(Firmware, AutoFilterHillWithinTheBudget) {
   const Report r = qsmf::test::read_report(run_dir("cortex-m4f") + "/report.txt");
   const std::string key = "QSMF-AUTO-STEPS hill";

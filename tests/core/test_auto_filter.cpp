@@ -353,6 +353,41 @@ TEST(AutoFilterHill, LeavesTheFlatTopOfTheErrorCurve) {
   }
 }
 
+// A rest drives the live F down (no motion to follow), and the next motion then lags: a slow
+// one (a sine of 3 at 0.2 Hz under noise of 0.2, after 20 s at rest) lags by about a noise sd,
+// which breaks a run of 16 one-signed residuals every few samples, so the lag guard's run waited
+// for the lag to grow. With its CUSUM of the residuals' signs too, the RMSE over the 20 s of
+// motion is within 1.2 of the best fixed F's (median of six seeds; measured 1.07-1.21), where
+// the run alone gave 1.21-1.80 (median 1.36).
+TEST(AutoFilterHill, RaisesFSoonWhenASlowMotionFollowsARest) {
+  const size_t rest = 20000, n = 40000;
+  std::vector<double> ratios;
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Recording r;
+    for (size_t k = 0; k < n; ++k) {
+      const double t = double(k >= rest ? k - rest : 0) * kT;
+      r.truth.push_back(3.0 * (1.0 - std::cos(2.0 * M_PI * 0.2 * t)));
+      r.u.push_back(r.truth.back() + 0.2 * g(rng));
+    }
+    const Best b = best_fixed(r, 4.0, rest, n);
+    qsmf::AutoParams<double> p = auto_params(qsmf::auto_start_F(1.0, 1e7));
+    p.search = qsmf::AutoSearch::hill;
+    qsmf::AutoFilter<double, 4> a{p};
+    double F_rest = 0;
+    const std::vector<double> y = run(a, r.u, rest - 1, &F_rest);
+    ratios.push_back(rmse(y, r.truth, rest, n) / b.rmse);
+    std::printf(
+        "seed %u: live F %.4g at the end of the rest, RMSE over the motion %.3f the best "
+        "fixed's (F %.4g)\n",
+        seed, F_rest, ratios.back(), b.F);
+    EXPECT_LT(ratios.back(), 1.3) << "seed " << seed;
+  }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_LT(0.5 * (ratios[2] + ratios[3]), 1.2);
+}
+
 // AutoParams' default, AutoSearch::automatic: the hill search where it can (the objective value at
 // a fixed alpha), else the ladder; the hill's outputs then, bit for bit.
 TEST(AutoFilterHill, IsTheDefaultSearchForTheValueAtAFixedAlpha) {

@@ -112,11 +112,12 @@
 // stayed at 650 times the best F, 4.95 times the offline tuner's error); the larger margin,
 // because a rest favours a far lower F whose lag shows only at the next move. The lag
 // guard raises F 8 times at once and starts the steps again at `ratio`; it ignores the live
-// filter's way back after an impulse. The noise estimate forgets 4 times faster than the scores,
-// and a run of suspects may last 32 scored samples. Measured on 24 seeds (docs/tuning.md,
-// "Self-tuning"): recommended stationary classes 1.07 the offline tuner's error (median), changing
-// classes 1.19 each regime's best, below the best single fixed tuning on 3 classes of 5; the
-// ladder gives 1.18 and 1.34. K is unused by it.
+// filter's way back after an impulse, and a CUSUM of the residuals' signs finds the smaller lags
+// a run misses where no impulse came for an epoch. The noise estimate forgets 4 times faster
+// than the scores, and a run of suspects may last 32 scored samples. Measured on 24 seeds
+// (docs/tuning.md, "Self-tuning"): recommended stationary classes 1.06 the offline tuner's error
+// (median), changing classes 1.16 each regime's best, below the best single fixed tuning on 3
+// classes of 5; the ladder gives 1.18 and 1.34. K is unused by it.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -261,6 +262,7 @@ template <class R, size_t K> class AutoFilter {
       burn_ = epoch_ / 8u;
       hill_min_ = epoch_ / 2u > 0u ? epoch_ / 2u : 1u;
       hill_max_ = 2u * epoch_;
+      calm_len_ = epoch_ > 32u ? epoch_ : 32u;
       lanes_[1].rung = 1;  // lane 0 below the live F, lane 1 above
       for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
       return;
@@ -606,7 +608,32 @@ template <class R, size_t K> class AutoFilter {
         thrown_ = 32u;
       else if (live_ok_ || sign == 0)
         thrown_ = 0;
-      if (thrown_ > 0u) {
+      // A lag too small for a run of 16 (a bias near 1 sigma breaks the run every few samples)
+      // still costs seconds after a rest: a CUSUM of the residuals' signs finds it, in half
+      // units, > 0 for residuals above: 2 towards the sign of a residual beyond mean_r, 1 back
+      // towards 0 for one within (so it stays near 0 unless one sign is the likelier, a bias
+      // above about 0.8 sigma), raising at 32 either way (16 such residuals net): 2.5e8 scored
+      // samples between false alarms for Gaussian noise, 20 for a bias of 2 sigma. Only where
+      // no impulse came for half the memory (epoch_ scored samples), and only on samples the
+      // live filter is on the anchor for and the mask let through: after a burst the live
+      // filter is off the truth the same way for seconds, which a higher F mends at the price
+      // of passing the next burst (bursts-onset 1.33 each regime's best with a wait of 32
+      // scored samples, 1.20 with this one). Measured on 24 seeds (docs/tuning.md,
+      // "Self-tuning"): the changing classes 1.186 -> 1.158 their regimes' best
+      // (ultrasonic-late-dropouts 1.35 -> 1.20), the stationary ones 1.072 -> 1.063 the offline
+      // tuner's; on seeds 25-48 1.228 -> 1.173 and 1.095 -> 1.092. On the M4F it costs 4.7
+      // instructions a sample on average, 12 at most.
+      if (resolve_ == Resolve::impulse) {
+        calm_wait_ = calm_len_;
+        drift_ = 0;
+      }
+      if (calm_wait_ > 0u) {
+        --calm_wait_;
+      } else if (live_ok_ && !masked && (sign != 0 || drift_ != 0)) {
+        drift_ = cusum(drift_, sign);
+        if (drift_ == drift_raise || drift_ == -drift_raise) lag_n_ = 16u;  // as a run's raise
+      }
+      if (thrown_ > 0u) {  // (within calm_wait_: the CUSUM waits too)
         --thrown_;
         lag_n_ = 0;
       }
@@ -614,6 +641,7 @@ template <class R, size_t K> class AutoFilter {
     if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == none && F_ < p_.F_max) {
       switch_to_ = hill_ ? hill_raise : K / 2 + 1;
       lag_n_ = 0;
+      drift_ = 0;
     }
     suspect_ = masked;
     return seen_ >= epoch_;  // the first epoch: the noise estimate settles
@@ -702,6 +730,14 @@ template <class R, size_t K> class AutoFilter {
       wide_ = !wide_;
     for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
   }
+
+  // One step of the lag CUSUM (the comment in observe()); it stops at +-drift_raise, where the
+  // guard raises, so that a raise it cannot make (F at F_max) leaves no count to unwind.
+  static constexpr int8_t cusum(int8_t s, int8_t sign) {
+    const int t = sign == 0 ? (s > 0 ? s - 1 : (s < 0 ? s + 1 : 0)) : s + 2 * sign;
+    return int8_t(t > drift_raise ? drift_raise : (t < -drift_raise ? -drift_raise : t));
+  }
+  static constexpr int8_t drift_raise = 32;
 
   constexpr void shorten_step() {
     step_ = detail::sqrt(step_);
@@ -1023,6 +1059,9 @@ template <class R, size_t K> class AutoFilter {
   bool hill_ = false;
   uint32_t thrown_ = 0;           // scored samples the lag guard still ignores after an impulse
   bool run_off_tracker_ = false;  // the suspects' run holds a sample off the tracker
+  uint32_t calm_wait_ = 0;        // scored samples until the lag CUSUM counts again
+  uint32_t calm_len_ = 32;        // after an impulse: epoch_, at least thrown_'s 32
+  int8_t drift_ = 0;              // the lag CUSUM (half units; > 0: residuals above)
   int8_t last_dir_ = 0;
   bool wide_ = false;         // at the finest step: the lower lane is the wide probe's
   uint32_t suspect_max_ = 8;  // scored samples a run of suspects may last: 32 for hill

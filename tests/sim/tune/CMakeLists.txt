@@ -40,10 +40,11 @@ set_tests_properties(tune.validation_velocity PROPERTIES LABELS "sim;tune" TIMEO
 # Issue 21's AutoFilter against the truth (qsmf-auto-validate, docs/tuning.md "Self-tuning") on
 # seeds 1-2, with the search AutoParams default to (hill for the objective value): a guard against
 # getting worse, NOT the issue's targets, which it misses today (24 seeds: changing classes median
-# 1.19 against <= 1.15; stationary 1.07 within <= 1.10, but worst 6.6 against <= 1.30): the
+# 1.16 against <= 1.15; stationary 1.06 within <= 1.10, but worst 6.6 against <= 1.30): the
 # changing classes' median worst-regime ratio <= 1.35, the recommended stationary classes'
 # median <= 1.3 and their worst <= 6 (at a memory of a tenth of each recording; measured on these
-# seeds 1.17, 1.12 and 3.4). About 3 s; the full table is sim/tune/validate/auto_validate.sh's.
+# seeds 1.15, 1.18 and 3.4; 1.17, 1.12 and 3.4 before the hill's lag CUSUM, which is better on 24
+# seeds). About 3 s; the full table is sim/tune/validate/auto_validate.sh's.
 add_test(NAME tune.auto_validation COMMAND $<TARGET_FILE:qsmf-auto-validate> --seeds 2 --part all
                                           --memory-fraction 0.1 --check --max-changing 1.35
                                           --max-median 1.3 --max-worst 6 --no-beat-single)
@@ -59,7 +60,7 @@ set_tests_properties(tune.auto_validation_ladder PROPERTIES LABELS "sim;tune" TI
 # The stationary classes' seed 5 (the default search): ultrasonic-0cm's first move after a rest
 # came 8.8 times the offline tuner's error while the lag guard ignored a run it took for an
 # impulse's way back (auto_filter.hpp, "Only after an impulse off the tracker too"); 3.46 since,
-# the other classes at most 2.61. Worst <= 5, median <= 1.3 (measured 1.18). Under a second.
+# the other classes at most 2.61. Worst <= 5, median <= 1.3 (measured 1.00). Under a second.
 add_test(NAME tune.auto_validation_lag_onset COMMAND $<TARGET_FILE:qsmf-auto-validate>
                                                     --first-seed 5 --seeds 1 --part stationary
                                                     --memory-fraction 0.1 --check
