@@ -233,6 +233,20 @@ def case_notify(a):
             m.startswith("STATUS=") for _, m in n2.messages))
 
 
+def wait_frames_in(n, count, seconds):
+    """The index of the first STATUS= message saying frames_in >= count, or None."""
+    end, after = time.monotonic() + seconds, 0
+    while True:
+        for i in range(after, len(n.messages)):
+            m = re.search(r"frames_in (\d+)", n.messages[i][1])
+            if m and int(m.group(1)) >= count:
+                return i
+        after = len(n.messages)
+        if time.monotonic() >= end:
+            return None
+        n.collect(min(0.1, max(0.0, end - time.monotonic())))
+
+
 def case_reload(a):
     lines = make_log(a, 3000)
     q = len(lines) // 6
@@ -251,7 +265,12 @@ def case_reload(a):
         cd.kill()
         return
     send(logs[0])
-    time.sleep(0.5)
+    # Stop the node only once it has read the first batch (its STATUS= every second says how
+    # many frames it read): a fixed half second was too short on a loaded machine, and the rest
+    # of the batch, read after the SIGCONT but before the reload, came out on A's identifiers
+    # after the reload's time stamp.
+    if wait_frames_in(n, len(batches[0]), 20) is None:
+        fail("the node had not read the first %d frames after 20 s" % len(batches[0]))
     p.send_signal(signal.SIGSTOP)
     send(logs[1])  # queued in the stopped node's socket
     shutil.copy(a.config_b, conf)
