@@ -113,8 +113,8 @@
 // because a rest favours a far lower F whose lag shows only at the next move. The lag
 // guard raises F 8 times at once and starts the steps again at `ratio`; it ignores the live
 // filter's way back after an impulse, and a CUSUM of the residuals' signs finds the smaller lags
-// a run misses where no impulse came for an epoch. The noise estimate forgets 4 times faster
-// than the scores, and a run of suspects may last 32 scored samples. Measured on 24 seeds
+// a run misses where no impulse came for half the memory. The noise estimate forgets 4 times
+// faster than the scores, and a run of suspects may last 32 scored samples. Measured on 24 seeds
 // (docs/tuning.md, "Self-tuning"): recommended stationary classes 1.06 the offline tuner's error
 // (median), changing classes 1.16 each regime's best, below the best single fixed tuning on 3
 // classes of 5; the ladder gives 1.18 and 1.34. K is unused by it.
@@ -262,7 +262,7 @@ template <class R, size_t K> class AutoFilter {
       burn_ = epoch_ / 8u;
       hill_min_ = epoch_ / 2u > 0u ? epoch_ / 2u : 1u;
       hill_max_ = 2u * epoch_;
-      calm_len_ = epoch_ > 32u ? epoch_ : 32u;
+      calm_len_ = epoch_ > thrown_len ? epoch_ : thrown_len;
       lanes_[1].rung = 1;  // lane 0 below the live F, lane 1 above
       for (size_t i = 0; i < lanes; ++i) start_lane(lanes_[i]);
       return;
@@ -605,7 +605,7 @@ template <class R, size_t K> class AutoFilter {
       // live filter leaves it, ends that run as an "impulse"; that blinded the guard for 32
       // scored samples while the lag grew (ultrasonic-0cm seed 5: 8.8 the tuner's error, 3.5).
       if (resolve_ == Resolve::impulse && run_off_tracker_)
-        thrown_ = 32u;
+        thrown_ = thrown_len;
       else if (live_ok_ || sign == 0)
         thrown_ = 0;
       // A lag too small for a run of 16 (a bias near 1 sigma breaks the run every few samples)
@@ -631,14 +631,15 @@ template <class R, size_t K> class AutoFilter {
         --calm_wait_;
       } else if (live_ok_ && !masked && (sign != 0 || drift_ != 0)) {
         drift_ = cusum(drift_, sign);
-        if (drift_ == drift_raise || drift_ == -drift_raise) lag_n_ = 16u;  // as a run's raise
+        if (drift_ == drift_raise || drift_ == -drift_raise) lag_n_ = lag_run;  // a run's raise
       }
       if (thrown_ > 0u) {  // (within calm_wait_: the CUSUM waits too)
         --thrown_;
         lag_n_ = 0;
       }
     }
-    if (lag_n_ >= 16u && seen_ >= epoch_ && lag_guarded() && switch_to_ == none && F_ < p_.F_max) {
+    if (lag_n_ >= lag_run && seen_ >= epoch_ && lag_guarded() && switch_to_ == none &&
+        F_ < p_.F_max) {
       switch_to_ = hill_ ? hill_raise : K / 2 + 1;
       lag_n_ = 0;
       drift_ = 0;
@@ -738,6 +739,8 @@ template <class R, size_t K> class AutoFilter {
     return int8_t(t > drift_raise ? drift_raise : (t < -drift_raise ? -drift_raise : t));
   }
   static constexpr int8_t drift_raise = 32;
+  static constexpr uint32_t lag_run = 16;     // the lag guard's run: one-signed residuals in a row
+  static constexpr uint32_t thrown_len = 32;  // scored samples it ignores after an impulse
 
   constexpr void shorten_step() {
     step_ = detail::sqrt(step_);
@@ -1060,8 +1063,11 @@ template <class R, size_t K> class AutoFilter {
   uint32_t thrown_ = 0;           // scored samples the lag guard still ignores after an impulse
   bool run_off_tracker_ = false;  // the suspects' run holds a sample off the tracker
   uint32_t calm_wait_ = 0;        // scored samples until the lag CUSUM counts again
-  uint32_t calm_len_ = 32;        // after an impulse: epoch_, at least thrown_'s 32
-  int8_t drift_ = 0;              // the lag CUSUM (half units; > 0: residuals above)
+  // calm_wait_ after an impulse: epoch_, at least thrown_len (so thrown_ ends first). Kept, not
+  // derived where it is used: computing it there cost the M4F 1.7 instructions a sample on
+  // average on the hill, 2.8 on the ladder (GCC 12's code for observe()).
+  uint32_t calm_len_ = thrown_len;
+  int8_t drift_ = 0;  // the lag CUSUM (half units; > 0: residuals above)
   int8_t last_dir_ = 0;
   bool wide_ = false;         // at the finest step: the lower lane is the wide probe's
   uint32_t suspect_max_ = 8;  // scored samples a run of suspects may last: 32 for hill
