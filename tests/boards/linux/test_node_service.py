@@ -82,11 +82,15 @@ class Notify:
 
     def wait_for(self, key, seconds, after=0):
         """The first message from index `after` on with the line `key`: (time, text, index)."""
+        return self.wait_until(lambda m: key in m.split("\n"), seconds, after)
+
+    def wait_until(self, matches, seconds, after=0):
+        """The first message from index `after` on that `matches`: (time, text, index)."""
         end = time.monotonic() + seconds
         while True:
             for i in range(after, len(self.messages)):
                 t, m = self.messages[i]
-                if key in m.split("\n"):
+                if matches(m):
                     return t, m, i
             after = len(self.messages)
             if time.monotonic() >= end:
@@ -233,20 +237,6 @@ def case_notify(a):
             m.startswith("STATUS=") for _, m in n2.messages))
 
 
-def wait_frames_in(n, count, seconds):
-    """The index of the first STATUS= message saying frames_in >= count, or None."""
-    end, after = time.monotonic() + seconds, 0
-    while True:
-        for i in range(after, len(n.messages)):
-            m = re.search(r"frames_in (\d+)", n.messages[i][1])
-            if m and int(m.group(1)) >= count:
-                return i
-        after = len(n.messages)
-        if time.monotonic() >= end:
-            return None
-        n.collect(min(0.1, max(0.0, end - time.monotonic())))
-
-
 def case_reload(a):
     lines = make_log(a, 3000)
     q = len(lines) // 6
@@ -269,7 +259,11 @@ def case_reload(a):
     # many frames it read): a fixed half second was too short on a loaded machine, and the rest
     # of the batch, read after the SIGCONT but before the reload, came out on A's identifiers
     # after the reload's time stamp.
-    if wait_frames_in(n, len(batches[0]), 20) is None:
+    def read_all(m):
+        got = re.search(r"frames_in (\d+)", m)
+        return got is not None and int(got.group(1)) >= len(batches[0])
+
+    if n.wait_until(read_all, 20) is None:
         fail("the node had not read the first %d frames after 20 s" % len(batches[0]))
     p.send_signal(signal.SIGSTOP)
     send(logs[1])  # queued in the stopped node's socket
